@@ -1,0 +1,12 @@
+//! mbkf: state and force observers on planar multibody models.
+//!
+//! See `ARCHITECTURE.md` for the map of modules and the flow of data.
+
+pub mod error;
+pub mod evaluation;
+pub mod linalg;
+pub mod linkage;
+pub mod observer;
+pub mod sensors;
+
+pub use error::{Error, Result};

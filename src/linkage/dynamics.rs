@@ -1,0 +1,205 @@
+//! Matrix-R dynamics and the trapezoidal integrator (ALGORITHMS.md
+//! section 3, paper Eqs. 1-4).
+
+use super::kinematics::{mul_r, Kinematics, MotionState};
+use super::Linkage;
+use crate::linalg::Cholesky;
+use nalgebra::{DMatrix, DVector};
+
+/// Fixed-point iterations allowed per integrator step.
+const MAX_ITERATIONS: usize = 100;
+/// Convergence of the fixed-point iteration: change of the positions (rad).
+const STEP_TOLERANCE: f64 = 1e-10;
+
+/// Dynamics workspace for one linkage, allocated once and reused by every
+/// step: kinematics, `R`, `Mbar = R^T M R` and the force vectors.
+#[derive(Debug, Clone)]
+pub struct Dynamics {
+    pub kin: Kinematics,
+    /// `R` (n x g) at the last evaluated point.
+    pub r: DMatrix<f64>,
+    mr: DMatrix<f64>,
+    /// `Mbar = R^T M R` (g x g) at the last evaluated point.
+    pub mbar: DMatrix<f64>,
+    chol: Cholesky,
+    w: DVector<f64>,
+    qbar: DVector<f64>,
+    zd: Vec<f64>,
+    zdd_next: Vec<f64>,
+    r0: DMatrix<f64>,
+    fd: Vec<f64>,
+}
+
+impl Dynamics {
+    pub fn new(l: &Linkage) -> Self {
+        let (n, g) = (l.n(), l.g());
+        Self {
+            kin: Kinematics::new(l),
+            r: DMatrix::zeros(n, g),
+            mr: DMatrix::zeros(n, g),
+            mbar: DMatrix::zeros(g, g),
+            chol: Cholesky::new(g),
+            w: DVector::zeros(n),
+            qbar: DVector::zeros(g),
+            zd: vec![0.0; g],
+            zdd_next: vec![0.0; g],
+            r0: DMatrix::zeros(n, g),
+            fd: vec![0.0; 2 * g],
+        }
+    }
+
+    /// Evaluates the kinematic quantities at the assembled positions `s.q`
+    /// for independent velocities `zd`: `R`, `qd = R zd` and the bias
+    /// `Rdot zd` (left in `s.qdd`), plus `Mbar`.
+    pub fn kinematics_at(&mut self, l: &Linkage, zd: &[f64], s: &mut MotionState) -> Result<(), String> {
+        self.kin.factor(l, &s.q)?;
+        self.kin.velocity_matrix(&mut self.r);
+        mul_r(&self.r, zd, &mut s.qd);
+        self.kin.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
+        self.mr.gemm(1.0, &l.mass, &self.r, 0.0);
+        self.mbar.gemm_tr(1.0, &self.r, &self.mr, 0.0);
+        Ok(())
+    }
+
+    /// Forward dynamics at the assembled positions `s.q` with independent
+    /// velocities `zd` and an external generalized force `external` at the
+    /// DOFs (N m): fills `s.qd`, `s.qdd` (Eq. 4:
+    /// `zdd = (R^T M R)^-1 R^T (Q - M Rdot zd)`).
+    pub fn accelerations(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &mut MotionState) -> Result<(), String> {
+        self.kinematics_at(l, zd, s)?;
+        let nd = l.n_dependent();
+        // w = Q - M (Rdot zd); the bias sits in s.qdd.
+        self.w.copy_from(&l.gravity_force);
+        for i in 0..l.n() {
+            let mut mb = 0.0;
+            for j in 0..nd {
+                mb += l.mass[(i, j)] * s.qdd[j];
+            }
+            self.w[i] -= mb;
+        }
+        for (k, d) in l.dofs.iter().enumerate() {
+            self.w[nd + k] += d.torque - d.damping * zd[k] + external[k];
+        }
+        self.qbar.gemv_tr(1.0, &self.r, &self.w, 0.0);
+        self.chol
+            .factor(&self.mbar)
+            .map_err(|_| "the reduced mass matrix R^T M R is not positive definite".to_string())?;
+        self.chol.solve_in_place(self.qbar.as_mut_slice());
+        for i in 0..l.n() {
+            for k in 0..l.g() {
+                s.qdd[i] += self.r[(i, k)] * self.qbar[k];
+            }
+        }
+        Ok(())
+    }
+
+    /// Assembles `s.q` (its DOF angles fixed) and evaluates the dynamics:
+    /// a consistent state from positions and independent velocities.
+    pub fn settle(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &mut MotionState) -> Result<(), String> {
+        self.kin.assemble(l, &mut s.q)?;
+        self.accelerations(l, zd, external, s)
+    }
+
+    /// One step of `dt` (s) of the trapezoidal rule on the independent
+    /// coordinates, from the consistent state `from` to `to`, with the
+    /// fixed-point iteration of ALGORITHMS.md section 3:
+    ///
+    /// `z1 = z + dt zd + dt^2/4 (zdd + zdd1)`, `zd1 = zd + dt/2 (zdd + zdd1)`,
+    /// then the position, velocity and acceleration problems give `zdd1`,
+    /// until the positions change by less than 1e-10. Returns the number of
+    /// iterations.
+    pub fn step(
+        &mut self,
+        l: &Linkage,
+        from: &MotionState,
+        external: &[f64],
+        dt: f64,
+        to: &mut MotionState,
+    ) -> Result<usize, String> {
+        let (nd, g) = (l.n_dependent(), l.g());
+        for i in 0..l.n() {
+            to.q[i] = from.q[i] + dt * from.qd[i] + 0.5 * dt * dt * from.qdd[i];
+        }
+        self.zdd_next.copy_from_slice(&from.qdd[nd..]);
+        let h2 = 0.25 * dt * dt;
+        for it in 1..=MAX_ITERATIONS {
+            for k in 0..g {
+                let a = from.qdd[nd + k] + self.zdd_next[k];
+                to.q[nd + k] = from.q[nd + k] + dt * from.qd[nd + k] + h2 * a;
+                self.zd[k] = from.qd[nd + k] + 0.5 * dt * a;
+            }
+            let zd = std::mem::take(&mut self.zd);
+            let result = self.settle(l, &zd, external, to);
+            self.zd = zd;
+            result?;
+            let mut change = 0.0_f64;
+            for k in 0..g {
+                let new = to.qdd[nd + k];
+                change = change.max(h2 * (new - self.zdd_next[k]).abs());
+                self.zdd_next[k] = new;
+            }
+            if !change.is_finite() {
+                return Err("the integrator produced a non-finite acceleration".into());
+            }
+            if change < STEP_TOLERANCE {
+                return Ok(it);
+            }
+        }
+        Err(format!("the trapezoidal iteration did not converge in {MAX_ITERATIONS} iterations"))
+    }
+
+    /// `d zdd / dz` (A) and `d zdd / d zd` (B), g x g each, of the dynamics
+    /// at the consistent state `s` with external force `external`, by
+    /// central differences (`work` is scratch of the same size as `s`).
+    pub fn state_jacobians(
+        &mut self,
+        l: &Linkage,
+        s: &MotionState,
+        external: &[f64],
+        work: &mut MotionState,
+        a: &mut DMatrix<f64>,
+        b: &mut DMatrix<f64>,
+    ) -> Result<(), String> {
+        let (nd, g) = (l.n_dependent(), l.g());
+        let zd0 = &s.qd[nd..];
+        // R at s predicts the perturbed positions to first order, so Newton
+        // starts close.
+        work.copy_from(s);
+        self.kinematics_at(l, zd0, work)?;
+        self.r0.copy_from(&self.r);
+        let mut zd = std::mem::take(&mut self.zd);
+        let result = (|| {
+            for j in 0..g {
+                let h = 1e-5 * (1.0 + s.q[nd + j].abs());
+                for sign in [1.0, -1.0] {
+                    for i in 0..l.n() {
+                        work.q[i] = s.q[i] + sign * h * self.r0[(i, j)];
+                    }
+                    self.settle(l, zd0, external, work)?;
+                    for i in 0..g {
+                        self.fd[i + if sign > 0.0 { 0 } else { g }] = work.qdd[nd + i];
+                    }
+                }
+                for i in 0..g {
+                    a[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
+                }
+                let h = 1e-5 * (1.0 + zd0[j].abs());
+                for sign in [1.0, -1.0] {
+                    work.q.copy_from_slice(&s.q);
+                    zd.copy_from_slice(zd0);
+                    zd[j] += sign * h;
+                    self.accelerations(l, &zd, external, work)?;
+                    for i in 0..g {
+                        self.fd[i + if sign > 0.0 { 0 } else { g }] = work.qdd[nd + i];
+                    }
+                }
+                for i in 0..g {
+                    b[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
+                }
+            }
+            Ok(())
+        })();
+        self.zd = zd;
+        result
+    }
+}

@@ -1,0 +1,236 @@
+//! Constraints, their Jacobian and the position, velocity and acceleration
+//! problems (ALGORITHMS.md section 2).
+
+use super::{Linkage, PointRef};
+use crate::linalg::Lu;
+use nalgebra::DMatrix;
+
+/// Newton iterations allowed for the position problem.
+const MAX_NEWTON: usize = 50;
+
+/// Positions, velocities and accelerations of all `n` coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionState {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+}
+
+impl MotionState {
+    pub fn zeros(n: usize) -> Self {
+        Self { q: vec![0.0; n], qd: vec![0.0; n], qdd: vec![0.0; n] }
+    }
+
+    /// Copies `other` without allocating.
+    pub fn copy_from(&mut self, other: &MotionState) {
+        self.q.copy_from_slice(&other.q);
+        self.qd.copy_from_slice(&other.qd);
+        self.qdd.copy_from_slice(&other.qdd);
+    }
+}
+
+/// Whether a DOF uses the y form `yP - yF - L sin(theta)` (true) or the x
+/// form `xP - xF - L cos(theta)`: the one whose theta-derivative is large.
+#[inline]
+fn y_form(theta: f64) -> bool {
+    libm::sin(theta).abs() < 0.7
+}
+
+/// Kinematics workspace for one linkage: the Jacobian `Phi_q`, the LU of
+/// its dependent block and scratch vectors, allocated once.
+#[derive(Debug, Clone)]
+pub struct Kinematics {
+    nd: usize,
+    g: usize,
+    /// `Phi_q` (nd x n) at the last [`Kinematics::factor`] point.
+    pub jac: DMatrix<f64>,
+    dep: DMatrix<f64>,
+    lu: Lu,
+    phi: Vec<f64>,
+    rhs: Vec<f64>,
+    scratch: Vec<f64>,
+    /// Position tolerance on |Phi|_inf (m^2 for bars).
+    tol: f64,
+}
+
+impl Kinematics {
+    pub fn new(l: &Linkage) -> Self {
+        let (nd, g) = (l.n_dependent(), l.g());
+        let scale = l.bars.iter().map(|b| b.length).fold(1.0_f64, f64::max);
+        Self {
+            nd,
+            g,
+            jac: DMatrix::zeros(nd, nd + g),
+            dep: DMatrix::zeros(nd, nd),
+            lu: Lu::new(nd),
+            phi: vec![0.0; nd],
+            rhs: vec![0.0; nd],
+            scratch: vec![0.0; nd],
+            tol: 1e-12 * scale * scale,
+        }
+    }
+
+    /// Constraint residuals `Phi(q)` (nd values).
+    pub fn constraints(l: &Linkage, q: &[f64], phi: &mut [f64]) {
+        for (r, b) in l.bars.iter().enumerate() {
+            let (pi, pj) = (b.from.get(q, true), b.to.get(q, true));
+            let (dx, dy) = (pi[0] - pj[0], pi[1] - pj[1]);
+            phi[r] = dx * dx + dy * dy - b.length * b.length;
+        }
+        let nb = l.bars.len();
+        let nd = l.n_dependent();
+        for (k, d) in l.dofs.iter().enumerate() {
+            let theta = q[nd + k];
+            phi[nb + k] = if y_form(theta) {
+                q[d.tip + 1] - d.pivot[1] - d.length * libm::sin(theta)
+            } else {
+                q[d.tip] - d.pivot[0] - d.length * libm::cos(theta)
+            };
+        }
+    }
+
+    /// Fills `self.jac` with `Phi_q(q)`.
+    pub fn jacobian(&mut self, l: &Linkage, q: &[f64]) {
+        self.jac.fill(0.0);
+        for (r, b) in l.bars.iter().enumerate() {
+            let (pi, pj) = (b.from.get(q, true), b.to.get(q, true));
+            let (dx, dy) = (2.0 * (pi[0] - pj[0]), 2.0 * (pi[1] - pj[1]));
+            if let PointRef::Moving(i) = b.from {
+                self.jac[(r, i)] = dx;
+                self.jac[(r, i + 1)] = dy;
+            }
+            if let PointRef::Moving(j) = b.to {
+                self.jac[(r, j)] = -dx;
+                self.jac[(r, j + 1)] = -dy;
+            }
+        }
+        let nb = l.bars.len();
+        for (k, d) in l.dofs.iter().enumerate() {
+            let c = self.nd + k;
+            let theta = q[c];
+            if y_form(theta) {
+                self.jac[(nb + k, d.tip + 1)] = 1.0;
+                self.jac[(nb + k, c)] = -d.length * libm::cos(theta);
+            } else {
+                self.jac[(nb + k, d.tip)] = 1.0;
+                self.jac[(nb + k, c)] = d.length * libm::sin(theta);
+            }
+        }
+    }
+
+    /// `(dPhi_q/dt) qd` (nd values), the velocity-squared terms of the
+    /// acceleration problem.
+    pub fn jacobian_dot_qd(l: &Linkage, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        for (r, b) in l.bars.iter().enumerate() {
+            let (vi, vj) = (b.from.get(qd, false), b.to.get(qd, false));
+            let (dx, dy) = (vi[0] - vj[0], vi[1] - vj[1]);
+            out[r] = 2.0 * (dx * dx + dy * dy);
+        }
+        let nb = l.bars.len();
+        let nd = l.n_dependent();
+        for (k, d) in l.dofs.iter().enumerate() {
+            let (theta, w) = (q[nd + k], qd[nd + k]);
+            out[nb + k] = if y_form(theta) {
+                d.length * libm::sin(theta) * w * w
+            } else {
+                d.length * libm::cos(theta) * w * w
+            };
+        }
+    }
+
+    /// Builds `Phi_q(q)` and factors its dependent block.
+    pub fn factor(&mut self, l: &Linkage, q: &[f64]) -> Result<(), String> {
+        self.jacobian(l, q);
+        for c in 0..self.nd {
+            for r in 0..self.nd {
+                self.dep[(r, c)] = self.jac[(r, c)];
+            }
+        }
+        self.lu.factor(&self.dep).map_err(|_| {
+            "singular constraint Jacobian (the linkage is at a singular or locked position)".to_string()
+        })
+    }
+
+    /// Position problem: Newton-Raphson on the dependent coordinates of `q`
+    /// with the DOF angles held fixed, until |Phi|_inf is below the
+    /// tolerance. Returns the number of iterations.
+    pub fn assemble(&mut self, l: &Linkage, q: &mut [f64]) -> Result<usize, String> {
+        for it in 0..=MAX_NEWTON {
+            Self::constraints(l, q, &mut self.phi);
+            let res = self.phi.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            if !res.is_finite() {
+                return Err("the position problem produced a non-finite residual".into());
+            }
+            if res < self.tol {
+                return Ok(it);
+            }
+            if it == MAX_NEWTON {
+                break;
+            }
+            self.factor(l, q)?;
+            for (r, v) in self.rhs.iter_mut().zip(&self.phi) {
+                *r = -v;
+            }
+            self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
+            for (qi, dq) in q.iter_mut().zip(&self.rhs) {
+                *qi += dq;
+            }
+        }
+        Err(format!(
+            "the position problem did not converge in {MAX_NEWTON} Newton iterations (the linkage cannot assemble at these angles)"
+        ))
+    }
+
+    /// `R` (n x g) at the last factored point: column k is the velocity of
+    /// every coordinate for `zd = e_k` (Eq. 2).
+    pub fn velocity_matrix(&mut self, r: &mut DMatrix<f64>) {
+        r.fill(0.0);
+        for k in 0..self.g {
+            for i in 0..self.nd {
+                self.rhs[i] = -self.jac[(i, self.nd + k)];
+            }
+            self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
+            for i in 0..self.nd {
+                r[(i, k)] = self.rhs[i];
+            }
+            r[(self.nd + k, k)] = 1.0;
+        }
+    }
+
+    /// `Rdot zd` (n values): the acceleration-problem solution for `zdd = 0`
+    /// at the last factored point, with velocities `qd`.
+    pub fn acceleration_bias(&mut self, l: &Linkage, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        Self::jacobian_dot_qd(l, q, qd, &mut self.rhs);
+        for v in self.rhs.iter_mut() {
+            *v = -*v;
+        }
+        self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
+        out[..self.nd].copy_from_slice(&self.rhs);
+        out[self.nd..].fill(0.0);
+    }
+
+    /// Completes `s` from its positions and the independent velocities and
+    /// accelerations: `qd = R zd`, `qdd = R zdd + Rdot zd`. Needs `R` of the
+    /// factored point `s.q`.
+    pub fn complete(&mut self, l: &Linkage, r: &DMatrix<f64>, zd: &[f64], zdd: &[f64], s: &mut MotionState) {
+        mul_r(r, zd, &mut s.qd);
+        self.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
+        for (i, v) in s.qdd.iter_mut().enumerate() {
+            for k in 0..self.g {
+                *v += r[(i, k)] * zdd[k];
+            }
+        }
+    }
+}
+
+/// `out = R x`.
+#[inline]
+pub fn mul_r(r: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut s = 0.0;
+        for (k, xk) in x.iter().enumerate() {
+            s += r[(i, k)] * xk;
+        }
+        *o = s;
+    }
+}

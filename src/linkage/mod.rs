@@ -1,0 +1,362 @@
+//! Planar linkages of uniform slender bars in natural coordinates.
+//!
+//! A [`LinkageDescription`] is the serde form a user writes (points, bars,
+//! DOF angles); [`Linkage::new`] validates it and compiles it into the
+//! coordinate layout the kinematics and dynamics work on:
+//!
+//! `q = [x1, y1, ..., xK, yK, theta1, ..., thetag]`
+//!
+//! the x, y of every moving point followed by one angle per degree of freedom
+//! (the independent coordinates `z`). Constraints are one per bar (constant
+//! distance) and one per DOF (the angle of its bar), `2K` in all, so a
+//! well-formed linkage has `2K - g` bars.
+
+mod dynamics;
+mod kinematics;
+pub mod presets;
+
+pub use dynamics::Dynamics;
+pub use kinematics::{Kinematics, MotionState};
+
+use crate::error::{Problems, Result};
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// A point of the description: fixed to the ground or moving.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct PointSpec {
+    pub name: String,
+    /// Position (m); for a moving point, the initial guess for assembly.
+    pub x: f64,
+    pub y: f64,
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+/// A uniform slender bar between two points.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct BarSpec {
+    pub name: String,
+    pub from: String,
+    pub to: String,
+    /// Mass (kg).
+    pub mass: f64,
+    /// Length (m); default: the distance between the initial points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+}
+
+/// A degree of freedom: the angle (rad, from +x) of a bar hinged at a fixed
+/// point, measured from the fixed end to the moving end.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct DofSpec {
+    pub bar: String,
+    /// Initial angle (rad); default: the angle of the initial points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f64>,
+    /// Initial angular velocity (rad/s).
+    #[serde(default)]
+    pub velocity: f64,
+    /// Viscous damping at this DOF (N m s/rad): torque `-c * thetadot`.
+    #[serde(default)]
+    pub damping: f64,
+    /// Constant torque at this DOF (N m).
+    #[serde(default)]
+    pub torque: f64,
+}
+
+fn default_gravity() -> [f64; 2] {
+    [0.0, -9.81]
+}
+
+/// The serde description of a planar linkage (see the module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct LinkageDescription {
+    #[serde(default)]
+    pub name: String,
+    /// Gravity acceleration vector (m/s^2).
+    #[serde(default = "default_gravity")]
+    pub gravity: [f64; 2],
+    pub points: Vec<PointSpec>,
+    pub bars: Vec<BarSpec>,
+    pub dofs: Vec<DofSpec>,
+}
+
+/// Where a point lives: a constant position or two entries of `q`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PointRef {
+    Fixed([f64; 2]),
+    /// Index of the x coordinate in `q` (y follows).
+    Moving(usize),
+}
+
+impl PointRef {
+    /// Position, velocity or acceleration of the point given the matching
+    /// coordinate vector (zero velocity and acceleration for fixed points:
+    /// pass `is_position = false`).
+    #[inline]
+    pub fn get(&self, v: &[f64], is_position: bool) -> [f64; 2] {
+        match *self {
+            PointRef::Fixed(p) => {
+                if is_position {
+                    p
+                } else {
+                    [0.0, 0.0]
+                }
+            }
+            PointRef::Moving(i) => [v[i], v[i + 1]],
+        }
+    }
+}
+
+/// A compiled bar.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bar {
+    pub name: String,
+    pub from: PointRef,
+    pub to: PointRef,
+    pub mass: f64,
+    pub length: f64,
+}
+
+/// A compiled degree of freedom.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dof {
+    /// Index of the bar.
+    pub bar: usize,
+    /// Position of the fixed end.
+    pub pivot: [f64; 2],
+    /// Index of the moving end's x in `q`.
+    pub tip: usize,
+    pub length: f64,
+    pub damping: f64,
+    pub torque: f64,
+}
+
+/// A validated linkage: coordinate layout, mass matrix, gravity forces.
+#[derive(Debug, Clone)]
+pub struct Linkage {
+    pub description: LinkageDescription,
+    /// One entry per described point.
+    pub points: Vec<PointRef>,
+    pub bars: Vec<Bar>,
+    pub dofs: Vec<Dof>,
+    pub gravity: [f64; 2],
+    /// Number of moving points K.
+    pub moving: usize,
+    /// Constant mass matrix (n x n) in natural coordinates.
+    pub mass: DMatrix<f64>,
+    /// Constant generalized gravity force (n).
+    pub gravity_force: DVector<f64>,
+    /// The initial angles and velocities of the DOFs.
+    pub initial_angles: Vec<f64>,
+    pub initial_velocities: Vec<f64>,
+    /// The initial guess of q for assembly.
+    pub initial_guess: Vec<f64>,
+}
+
+impl Linkage {
+    /// Validates `description` (every problem at once, each naming its
+    /// field) and compiles it. It does not assemble: see
+    /// [`Kinematics::assemble`].
+    pub fn new(description: &LinkageDescription) -> Result<Self> {
+        let d = description;
+        let mut p = Problems::default();
+        for (k, &gk) in d.gravity.iter().enumerate() {
+            p.finite(format!("gravity[{k}]"), gk);
+        }
+        if d.dofs.is_empty() {
+            p.push("dofs", "a linkage needs at least one degree of freedom");
+        }
+        // Point layout.
+        let mut points = Vec::with_capacity(d.points.len());
+        let mut moving = 0;
+        for (i, pt) in d.points.iter().enumerate() {
+            if pt.name.trim().is_empty() {
+                p.push(format!("points[{i}].name"), "must not be empty");
+            }
+            if d.points[..i].iter().any(|o| o.name == pt.name) {
+                p.push(format!("points[{i}].name"), format!("duplicate point name \"{}\"", pt.name));
+            }
+            p.finite(format!("points[{i}].x"), pt.x);
+            p.finite(format!("points[{i}].y"), pt.y);
+            if pt.fixed {
+                points.push(PointRef::Fixed([pt.x, pt.y]));
+            } else {
+                points.push(PointRef::Moving(2 * moving));
+                moving += 1;
+            }
+        }
+        let point_names = || d.points.iter().map(|x| x.name.as_str()).collect::<Vec<_>>().join(", ");
+        let find_point = |name: &str| d.points.iter().position(|x| x.name == name);
+        let mut bars = Vec::with_capacity(d.bars.len());
+        for (i, b) in d.bars.iter().enumerate() {
+            if b.name.trim().is_empty() {
+                p.push(format!("bars[{i}].name"), "must not be empty");
+            }
+            if d.bars[..i].iter().any(|o| o.name == b.name) {
+                p.push(format!("bars[{i}].name"), format!("duplicate bar name \"{}\"", b.name));
+            }
+            let from = find_point(&b.from);
+            let to = find_point(&b.to);
+            if from.is_none() {
+                p.push(format!("bars[{i}].from"), format!("no point named \"{}\"; points are {}", b.from, point_names()));
+            }
+            if to.is_none() {
+                p.push(format!("bars[{i}].to"), format!("no point named \"{}\"; points are {}", b.to, point_names()));
+            }
+            p.positive(format!("bars[{i}].mass"), b.mass);
+            if let Some(l) = b.length {
+                p.positive(format!("bars[{i}].length"), l);
+            }
+            if let (Some(f), Some(t)) = (from, to) {
+                if f == t {
+                    p.push(format!("bars[{i}].to"), "a bar needs two different points");
+                }
+                if d.points[f].fixed && d.points[t].fixed {
+                    p.push(format!("bars[{i}]"), "both ends are fixed: the ground is implicit, leave this bar out");
+                }
+                let (pf, pt) = (&d.points[f], &d.points[t]);
+                let dist = ((pf.x - pt.x).powi(2) + (pf.y - pt.y).powi(2)).sqrt();
+                let length = b.length.unwrap_or(dist);
+                if b.length.is_none() && !(dist > 0.0) {
+                    p.push(format!("bars[{i}].length"), "the initial points coincide: give the length");
+                }
+                bars.push(Bar { name: b.name.clone(), from: points[f], to: points[t], mass: b.mass, length });
+            }
+        }
+        let bar_names = || d.bars.iter().map(|x| x.name.as_str()).collect::<Vec<_>>().join(", ");
+        let mut dofs = Vec::new();
+        let mut initial_angles = Vec::new();
+        let mut initial_velocities = Vec::new();
+        for (i, dof) in d.dofs.iter().enumerate() {
+            p.finite(format!("dofs[{i}].velocity"), dof.velocity);
+            p.finite(format!("dofs[{i}].torque"), dof.torque);
+            if !(dof.damping.is_finite() && dof.damping >= 0.0) {
+                p.push(format!("dofs[{i}].damping"), format!("must be a finite number >= 0 (got {})", dof.damping));
+            }
+            if let Some(a) = dof.angle {
+                p.finite(format!("dofs[{i}].angle"), a);
+            }
+            if d.dofs[..i].iter().any(|o| o.bar == dof.bar) {
+                p.push(format!("dofs[{i}].bar"), format!("bar \"{}\" already has a DOF", dof.bar));
+            }
+            let Some(bi) = d.bars.iter().position(|b| b.name == dof.bar) else {
+                p.push(format!("dofs[{i}].bar"), format!("no bar named \"{}\"; bars are {}", dof.bar, bar_names()));
+                continue;
+            };
+            let b = &d.bars[bi];
+            let (Some(f), Some(t)) = (find_point(&b.from), find_point(&b.to)) else { continue };
+            let (fixed, tip) = match (d.points[f].fixed, d.points[t].fixed) {
+                (true, false) => (f, t),
+                (false, true) => (t, f),
+                _ => {
+                    p.push(format!("dofs[{i}].bar"), format!("bar \"{}\" is not hinged at a fixed point (exactly one end must be fixed)", dof.bar));
+                    continue;
+                }
+            };
+            let (pf, pt) = (&d.points[fixed], &d.points[tip]);
+            let angle = dof.angle.unwrap_or_else(|| libm::atan2(pt.y - pf.y, pt.x - pf.x));
+            let PointRef::Moving(tip_index) = points[tip] else { unreachable!("checked above") };
+            let length = bars.iter().find(|x| x.name == b.name).map_or(1.0, |x| x.length);
+            dofs.push(Dof { bar: bi, pivot: [pf.x, pf.y], tip: tip_index, length, damping: dof.damping, torque: dof.torque });
+            initial_angles.push(angle);
+            initial_velocities.push(dof.velocity);
+        }
+        if d.bars.len() + d.dofs.len() != 2 * moving && p.is_empty() {
+            p.push(
+                "bars",
+                format!(
+                    "{} moving points need {} bars for {} DOF(s) (2 x points - DOFs), found {}: the linkage is {}",
+                    moving,
+                    (2 * moving).saturating_sub(d.dofs.len()),
+                    d.dofs.len(),
+                    d.bars.len(),
+                    if d.bars.len() + d.dofs.len() < 2 * moving { "under-constrained" } else { "over-constrained" }
+                ),
+            );
+        }
+        p.into_result(())?;
+        let g = dofs.len();
+        let n = 2 * moving + g;
+        let mut mass = DMatrix::zeros(n, n);
+        let mut gravity_force = DVector::zeros(n);
+        for b in &bars {
+            // Uniform rod: kinetic energy m/6 (v_i^2 + v_i.v_j + v_j^2).
+            let ends = [b.from, b.to];
+            for (a, ea) in ends.iter().enumerate() {
+                let PointRef::Moving(ia) = *ea else { continue };
+                for axis in 0..2 {
+                    mass[(ia + axis, ia + axis)] += b.mass / 3.0;
+                    gravity_force[ia + axis] += b.mass * d.gravity[axis] / 2.0;
+                }
+                if let PointRef::Moving(ib) = ends[1 - a] {
+                    for axis in 0..2 {
+                        mass[(ia + axis, ib + axis)] += b.mass / 6.0;
+                    }
+                }
+            }
+        }
+        let mut initial_guess = Vec::with_capacity(n);
+        for pt in d.points.iter().filter(|x| !x.fixed) {
+            initial_guess.extend([pt.x, pt.y]);
+        }
+        initial_guess.extend(&initial_angles);
+        Ok(Linkage {
+            description: d.clone(),
+            points,
+            bars,
+            dofs,
+            gravity: d.gravity,
+            moving,
+            mass,
+            gravity_force,
+            initial_angles,
+            initial_velocities,
+            initial_guess,
+        })
+    }
+
+    /// Number of coordinates n.
+    pub fn n(&self) -> usize {
+        2 * self.moving + self.dofs.len()
+    }
+
+    /// Number of degrees of freedom g.
+    pub fn g(&self) -> usize {
+        self.dofs.len()
+    }
+
+    /// Number of dependent coordinates (= constraints), 2K.
+    pub fn n_dependent(&self) -> usize {
+        2 * self.moving
+    }
+
+    /// Index of bar `name`.
+    pub fn bar_index(&self, name: &str) -> Option<usize> {
+        self.bars.iter().position(|b| b.name == name)
+    }
+
+    /// The names of the bars, comma-separated (for error messages).
+    pub fn bar_names(&self) -> String {
+        self.bars.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")
+    }
+
+    /// Mechanical energy: kinetic `qd^T M qd / 2` plus the gravity potential
+    /// `-Q_g . q` (J).
+    pub fn energy(&self, q: &[f64], qd: &[f64]) -> f64 {
+        let n = self.n();
+        let mut kinetic = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                kinetic += 0.5 * qd[i] * self.mass[(i, j)] * qd[j];
+            }
+        }
+        let potential: f64 = (0..n).map(|i| -self.gravity_force[i] * q[i]).sum();
+        kinetic + potential
+    }
+}

@@ -1,0 +1,81 @@
+//! The paper's mechanisms (Section 2, Tables 1-2) as linkage descriptions.
+
+use super::{BarSpec, DofSpec, LinkageDescription, PointSpec};
+use std::f64::consts::PI;
+
+fn point(name: &str, x: f64, y: f64, fixed: bool) -> PointSpec {
+    PointSpec { name: name.into(), x, y, fixed }
+}
+
+fn bar(name: &str, from: &str, to: &str, mass: f64, length: Option<f64>) -> BarSpec {
+    BarSpec { name: name.into(), from: from.into(), to: to.into(), mass, length }
+}
+
+fn dof(bar: &str, angle: f64) -> DofSpec {
+    DofSpec { bar: bar.into(), angle: Some(angle), velocity: 0.0, damping: 0.0, torque: 0.0 }
+}
+
+/// Four-bar linkage (1 DOF): ground A-B = 10 m, crank A-P1 (2 m, 2 kg),
+/// coupler P1-P2 (8 m, 8 kg), rocker P2-B (5 m, 5 kg); crank at pi/3,
+/// assembled with P2 above the x axis; gravity only.
+pub fn four_bar() -> LinkageDescription {
+    LinkageDescription {
+        name: "four-bar".into(),
+        gravity: [0.0, -9.81],
+        points: vec![point("A", 0.0, 0.0, true), point("B", 10.0, 0.0, true), point("P1", 0.0, 2.0, false), point("P2", 10.0, 5.0, false)],
+        bars: vec![
+            bar("crank", "A", "P1", 2.0, Some(2.0)),
+            bar("coupler", "P1", "P2", 8.0, Some(8.0)),
+            bar("rocker", "B", "P2", 5.0, Some(5.0)),
+        ],
+        dofs: vec![dof("crank", PI / 3.0)],
+    }
+}
+
+/// Five-bar linkage (2 DOF): ground A-B = 3 m, left crank A-P1 (0.5 m,
+/// 3 kg), left coupler P1-P2 (sqrt(4.25) m, 1 kg), right coupler P2-P3
+/// (sqrt(10.25) m, 2 kg), right crank B-P3 (0.5 m, 3 kg); cranks at 0 and
+/// pi; lengths are the distances of the initial points.
+pub fn five_bar() -> LinkageDescription {
+    LinkageDescription {
+        name: "five-bar".into(),
+        gravity: [0.0, -9.81],
+        points: vec![
+            point("A", 0.0, 0.0, true),
+            point("B", 3.0, 0.0, true),
+            point("P1", 0.5, 0.0, false),
+            point("P2", 0.0, 2.0, false),
+            point("P3", 2.5, 0.0, false),
+        ],
+        bars: vec![
+            bar("left-crank", "A", "P1", 3.0, None),
+            bar("left-coupler", "P1", "P2", 1.0, None),
+            bar("right-coupler", "P2", "P3", 2.0, None),
+            bar("right-crank", "B", "P3", 3.0, None),
+        ],
+        dofs: vec![dof("left-crank", 0.0), dof("right-crank", PI)],
+    }
+}
+
+/// The preset names, in the order the UI lists them.
+pub const NAMES: [&str; 2] = ["four-bar", "five-bar"];
+
+/// The preset named `name`.
+pub fn by_name(name: &str) -> Option<LinkageDescription> {
+    match name {
+        "four-bar" => Some(four_bar()),
+        "five-bar" => Some(five_bar()),
+        _ => None,
+    }
+}
+
+/// The hand-tuned errorEKF plant noise (variance of the acceleration
+/// noise, rad^2/s^4) of a preset: the same for every sensor set of a
+/// mechanism (ALGORITHMS.md section 6).
+pub fn tuned_plant_noise(name: &str) -> Option<f64> {
+    match name {
+        "four-bar" => Some(2.2907e-3),
+        "five-bar" => Some(0.10996),
+        _ => None,
+    }
+}

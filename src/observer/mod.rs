@@ -1,0 +1,3 @@
+//! The observer: errorEKF with optional ML adaptation and shaping filter.
+
+pub mod window;
