@@ -7,6 +7,9 @@ pub mod evaluation;
 pub mod linalg;
 pub mod linkage;
 pub mod observer;
+pub mod run;
+pub mod scenario;
 pub mod sensors;
+pub mod simulation;
 
 pub use error::{Error, Result};

@@ -61,14 +61,11 @@ impl Dynamics {
         Ok(())
     }
 
-    /// Forward dynamics at the assembled positions `s.q` with independent
-    /// velocities `zd` and an external generalized force `external` at the
-    /// DOFs (N m): fills `s.qd`, `s.qdd` (Eq. 4:
-    /// `zdd = (R^T M R)^-1 R^T (Q - M Rdot zd)`).
-    pub fn accelerations(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &mut MotionState) -> Result<(), String> {
-        self.kinematics_at(l, zd, s)?;
+    /// The reduced force `Qbar = R^T (Q - M Rdot zd)` (g values) after
+    /// [`Dynamics::kinematics_at`] (which left `Rdot zd` in `s.qdd`), with an
+    /// external generalized force `external` at the DOFs (N m).
+    pub fn reduced_force(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &MotionState) -> &[f64] {
         let nd = l.n_dependent();
-        // w = Q - M (Rdot zd); the bias sits in s.qdd.
         self.w.copy_from(&l.gravity_force);
         for i in 0..l.n() {
             let mut mb = 0.0;
@@ -81,6 +78,16 @@ impl Dynamics {
             self.w[nd + k] += d.torque - d.damping * zd[k] + external[k];
         }
         self.qbar.gemv_tr(1.0, &self.r, &self.w, 0.0);
+        self.qbar.as_slice()
+    }
+
+    /// Forward dynamics at the assembled positions `s.q` with independent
+    /// velocities `zd` and an external generalized force `external` at the
+    /// DOFs (N m): fills `s.qd`, `s.qdd` (Eq. 4:
+    /// `zdd = (R^T M R)^-1 R^T (Q - M Rdot zd)`).
+    pub fn accelerations(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &mut MotionState) -> Result<(), String> {
+        self.kinematics_at(l, zd, s)?;
+        self.reduced_force(l, zd, external, s);
         self.chol
             .factor(&self.mbar)
             .map_err(|_| "the reduced mass matrix R^T M R is not positive definite".to_string())?;

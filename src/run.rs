@@ -1,0 +1,428 @@
+//! Running a scenario: the three simulations, every requested observer on
+//! the same readings, and the evaluation of paper Section 3.
+
+use crate::error::{Error, Result};
+use crate::evaluation::{cumulative_periodogram, decimate_indices, lag1_autocorrelation};
+use crate::linkage::MotionState;
+use crate::observer::{Method, Observer, ObserverOptions, Shaping};
+use crate::scenario::Scenario;
+use crate::simulation::{readings, reference_force, simulate, Setup, Trajectory};
+use serde::Serialize;
+
+/// Histories keep at most this many samples per series (decimated by a
+/// whole stride); statistics always use every step.
+pub const MAX_HISTORY_POINTS: usize = 40_000;
+/// Plotted periodograms keep at most this many frequencies.
+pub const MAX_PERIODOGRAM_POINTS: usize = 2_000;
+
+/// What a run reports to its caller and asks of it: progress (return
+/// false to cancel) and a wall clock (the core has none of its own, so it
+/// runs the same natively and in WebAssembly).
+pub trait Monitor {
+    fn progress(&mut self, _fraction: f64, _stage: &str) -> bool {
+        true
+    }
+    /// Seconds from any fixed origin.
+    fn now(&self) -> f64;
+}
+
+/// A monitor with the native clock and no progress reports.
+#[cfg(not(target_arch = "wasm32"))]
+pub struct NativeClock(std::time::Instant);
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Default for NativeClock {
+    fn default() -> Self {
+        Self(std::time::Instant::now())
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Monitor for NativeClock {
+    fn now(&self) -> f64 {
+        self.0.elapsed().as_secs_f64()
+    }
+}
+
+/// The observer configuration of `method` in `setup`.
+pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
+    let f = &setup.scenario.filter;
+    ObserverOptions {
+        plant_noise: setup.plant_noise,
+        initial_covariance: f.initial_covariance,
+        adaptation: method.adapts().then_some(f.ml_window),
+        shaping: method
+            .shapes()
+            .then_some(Shaping { window: f.sh_window, initial_psi: f.initial_psi, threshold: f.sh_threshold }),
+    }
+}
+
+/// The first two simulations and the readings, shared by every method.
+#[derive(Debug, Clone)]
+pub struct ThreeSimulations {
+    pub setup: Setup,
+    pub truth: Trajectory,
+    pub model: Trajectory,
+    /// readings x m, row-major (see [`readings`]).
+    pub readings: Vec<f64>,
+    /// (steps + 1) x g.
+    pub reference_force: Vec<f64>,
+    pub model_initial: MotionState,
+}
+
+impl ThreeSimulations {
+    /// Simulates the ground truth and the model, draws the readings and
+    /// computes the reference force. `stride`: recording stride of the
+    /// positions of all coordinates.
+    pub fn new(setup: Setup, stride: usize, monitor: &mut dyn Monitor) -> Result<Self> {
+        let sc = &setup.scenario;
+        let (dt, steps) = (sc.dt, setup.steps);
+        let onset = sc.model_errors.onset.as_ref();
+        let total = steps as f64;
+        let truth = simulate(&setup.truth, dt, steps, stride, onset, "ground truth", &mut |k| {
+            monitor.progress(0.1 * k as f64 / total, "ground truth")
+        })?;
+        let model = simulate(&setup.model, dt, steps, stride, None, "model with errors", &mut |k| {
+            monitor.progress(0.1 + 0.1 * k as f64 / total, "model with errors")
+        })?;
+        let readings = readings(&setup.truth, &truth, &setup.truth_sensors, dt, sc.sample_every, sc.seed)?;
+        let reference_force = reference_force(&setup.model, &truth, dt)?;
+        let model_initial = Setup::initial_state(&setup.model, "observer")?;
+        Ok(Self { setup, truth, model, readings, reference_force, model_initial })
+    }
+
+    /// A fresh observer of `method` at time 0.
+    pub fn observer(&self, method: Method) -> Observer {
+        let s = &self.setup;
+        Observer::new(s.model.clone(), s.model_sensors.clone(), self.model_initial.clone(), s.scenario.dt, observer_options(s, method))
+    }
+
+    /// The reading at step `k` (1-based), if one is taken then.
+    pub fn reading(&self, k: usize) -> Option<&[f64]> {
+        let every = self.setup.scenario.sample_every;
+        let m = self.setup.truth_sensors.len();
+        if k == 0 || k % every != 0 {
+            return None;
+        }
+        let i = k / every - 1;
+        self.readings.get(i * m..(i + 1) * m)
+    }
+}
+
+/// Names of the DOFs, sensors and coordinates, for tables and plots.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Labels {
+    pub dofs: Vec<String>,
+    pub sensors: Vec<String>,
+    pub sensor_units: Vec<String>,
+    pub coordinates: Vec<String>,
+}
+
+/// RMSE per DOF over t >= warmup.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Rmse {
+    /// rad
+    pub position: Vec<f64>,
+    /// rad/s
+    pub velocity: Vec<f64>,
+    /// rad/s^2
+    pub acceleration: Vec<f64>,
+    /// N m (estimated force against the reference force)
+    pub force: Vec<f64>,
+}
+
+/// Whiteness of each innovation component over t >= warmup.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Whiteness {
+    pub lag1_autocorrelation: Vec<f64>,
+    /// Kolmogorov-Smirnov distance of the cumulative periodogram from the
+    /// white-noise line.
+    pub ks_distance: Vec<f64>,
+    /// The 95% band of the KS distance, 1.36 / sqrt(q).
+    pub band: Vec<f64>,
+    pub samples: usize,
+}
+
+/// The summary of one method.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct MethodSummary {
+    pub method: Method,
+    pub rmse: Rmse,
+    pub innovation: Whiteness,
+    /// Wall time of the observer loop alone (s).
+    pub observer_seconds: f64,
+    /// Observer time relative to errorEKF's (when errorEKF ran).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_ratio: Option<f64>,
+}
+
+/// Per-DOF series (one Vec per DOF) at the recorded steps.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Motion {
+    pub position: Vec<Vec<f64>>,
+    pub velocity: Vec<Vec<f64>>,
+    pub acceleration: Vec<Vec<f64>>,
+    /// Truth: the reference force; a method: its estimate; model: empty.
+    pub force: Vec<Vec<f64>>,
+    /// Every coordinate of q (one Vec per coordinate), for drawing.
+    pub coordinates: Vec<Vec<f64>>,
+}
+
+/// A plotted cumulative periodogram.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Periodogram {
+    /// cycles per sample
+    pub frequencies: Vec<f64>,
+    pub values: Vec<f64>,
+    pub band: f64,
+    pub ks_distance: f64,
+}
+
+/// The histories of one method.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct MethodHistory {
+    pub method: Method,
+    pub motion: Motion,
+    /// Per sensor; NaN at steps without a reading.
+    pub innovation: Vec<Vec<f64>>,
+    /// Plant-noise variance per DOF.
+    pub plant_noise: Vec<Vec<f64>>,
+    /// psi per state (3g).
+    pub psi: Vec<Vec<f64>>,
+    /// Diagonal of P per state (3g).
+    pub covariance: Vec<Vec<f64>>,
+    /// Per sensor.
+    pub periodograms: Vec<Option<Periodogram>>,
+}
+
+/// Everything recorded, every `stride` steps.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct History {
+    pub stride: usize,
+    pub time: Vec<f64>,
+    pub truth: Motion,
+    pub model: Motion,
+    pub methods: Vec<MethodHistory>,
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct RunResult {
+    pub scenario: Scenario,
+    pub labels: Labels,
+    pub methods: Vec<MethodSummary>,
+    #[serde(skip)]
+    pub history: History,
+}
+
+fn stride_for(steps: usize, max_points: usize) -> usize {
+    (steps + 1).div_ceil(max_points.max(2)).max(1)
+}
+
+fn columns(data: &[f64], width: usize, stride: usize) -> Vec<Vec<f64>> {
+    (0..width).map(|c| data.chunks_exact(width).step_by(stride).map(|row| row[c]).collect()).collect()
+}
+
+fn trajectory_motion(t: &Trajectory, force: Option<&[f64]>) -> Motion {
+    let (g, s) = (t.g, t.stride);
+    Motion {
+        position: columns(&t.z, g, s),
+        velocity: columns(&t.zd, g, s),
+        acceleration: columns(&t.zdd, g, s),
+        force: force.map_or_else(Vec::new, |f| columns(f, g, s)),
+        coordinates: columns(&t.q, t.n, 1),
+    }
+}
+
+/// Runs `scenario`: validation, the three simulations, every method, the
+/// evaluation. Histories keep at most `max_points` samples per series.
+pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) -> Result<RunResult> {
+    let setup = Setup::new(scenario)?;
+    let stride = stride_for(setup.steps, max_points);
+    let sims = ThreeSimulations::new(setup, stride, monitor)?;
+    let sc = &sims.setup.scenario;
+    let methods = sc.methods.clone();
+    let mut summaries = Vec::new();
+    let mut histories = Vec::new();
+    for (i, &method) in methods.iter().enumerate() {
+        let base = 0.2 + 0.8 * i as f64 / methods.len() as f64;
+        let span = 0.8 / methods.len() as f64;
+        let (summary, history) = run_method(&sims, method, stride, monitor, (base, span))?;
+        summaries.push(summary);
+        histories.push(history);
+    }
+    if let Some(reference) = summaries.iter().find(|s| s.method == Method::ErrorEkf).map(|s| s.observer_seconds) {
+        for s in &mut summaries {
+            s.cost_ratio = (reference > 0.0).then(|| s.observer_seconds / reference);
+        }
+    }
+    let setup = &sims.setup;
+    let labels = Labels {
+        dofs: setup.truth.dofs.iter().map(|d| setup.truth.bars[d.bar].name.clone()).collect(),
+        sensors: setup.truth_sensors.specs.iter().map(sensor_label).collect(),
+        sensor_units: setup.truth_sensors.specs.iter().map(|s| s.unit().to_string()).collect(),
+        coordinates: coordinate_labels(setup),
+    };
+    let time = (0..=setup.steps).step_by(stride).map(|k| k as f64 * sc.dt).collect();
+    Ok(RunResult {
+        scenario: sc.clone(),
+        labels,
+        methods: summaries,
+        history: History {
+            stride,
+            time,
+            truth: trajectory_motion(&sims.truth, Some(&sims.reference_force)),
+            model: trajectory_motion(&sims.model, None),
+            methods: histories,
+        },
+    })
+}
+
+fn coordinate_labels(setup: &Setup) -> Vec<String> {
+    let d = &setup.truth.description;
+    let mut out: Vec<String> = d.points.iter().filter(|p| !p.fixed).flat_map(|p| [format!("{}.x", p.name), format!("{}.y", p.name)]).collect();
+    out.extend(setup.truth.dofs.iter().map(|dof| format!("{}.angle", setup.truth.bars[dof.bar].name)));
+    out
+}
+
+/// A short label of a sensor: "encoder 0", "gyro crank", "accel crank @2 m 90°".
+pub fn sensor_label(s: &crate::sensors::SensorSpec) -> String {
+    use crate::sensors::SensorSpec::*;
+    match s {
+        Encoder { dof, .. } => format!("encoder {dof}"),
+        Gyroscope { bar, .. } => format!("gyro {bar}"),
+        Accelerometer { bar, distance, axis_angle, .. } => {
+            format!("accel {bar} @{distance} m {:.0}°", axis_angle.to_degrees())
+        }
+    }
+}
+
+/// One method over the whole run, recording every `stride` steps; its
+/// progress is reported as `start + span * fraction`.
+pub fn run_method(
+    sims: &ThreeSimulations,
+    method: Method,
+    stride: usize,
+    monitor: &mut dyn Monitor,
+    (start, span): (f64, f64),
+) -> Result<(MethodSummary, MethodHistory)> {
+    let setup = &sims.setup;
+    let sc = &setup.scenario;
+    let (g, m, n, nd) = (setup.model.g(), setup.model_sensors.len(), setup.model.n(), setup.model.n_dependent());
+    let steps = setup.steps;
+    let mut obs = sims.observer(method);
+    let rec = steps / stride + 1;
+    let series = |w: usize| vec![Vec::with_capacity(rec); w];
+    let mut motion = Motion { position: series(g), velocity: series(g), acceleration: series(g), force: series(g), coordinates: series(n) };
+    let (mut innovation, mut plant_noise, mut psi, mut covariance) = (series(m), series(g), series(3 * g), series(3 * g));
+    let mut p_diag = vec![0.0; 3 * g];
+    let warmup_step = (sc.warmup / sc.dt - 1e-9).ceil().max(1.0) as usize;
+    let mut sq = [vec![0.0; g], vec![0.0; g], vec![0.0; g], vec![0.0; g]];
+    let mut counted = 0usize;
+    let mut evaluated = vec![Vec::with_capacity((steps - warmup_step + 1) / sc.sample_every + 1); m];
+    let mut elapsed = 0.0;
+    let mut record = |obs: &Observer, k: usize, has_reading: bool| {
+        let s = obs.state();
+        for i in 0..g {
+            motion.position[i].push(s.q[nd + i]);
+            motion.velocity[i].push(s.qd[nd + i]);
+            motion.acceleration[i].push(s.qdd[nd + i]);
+            motion.force[i].push(obs.force()[i]);
+            plant_noise[i].push(obs.plant_noise()[i]);
+        }
+        for (c, v) in motion.coordinates.iter_mut().zip(&s.q) {
+            c.push(*v);
+        }
+        for (j, series) in innovation.iter_mut().enumerate() {
+            series.push(if has_reading && k > 0 { obs.innovation()[j] } else { f64::NAN });
+        }
+        obs.covariance_diagonal(&mut p_diag);
+        for i in 0..3 * g {
+            psi[i].push(obs.psi()[i]);
+            covariance[i].push(p_diag[i]);
+        }
+    };
+    record(&obs, 0, false);
+    let chunk = 500;
+    let mut k = 1;
+    while k <= steps {
+        let end = (k + chunk - 1).min(steps);
+        let t0 = monitor.now();
+        for step in k..=end {
+            let reading = sims.reading(step);
+            obs.step(reading, method.name())?;
+            if step >= warmup_step {
+                let s = obs.state();
+                for i in 0..g {
+                    let e = [
+                        s.q[nd + i] - sims.truth.z[step * g + i],
+                        s.qd[nd + i] - sims.truth.zd[step * g + i],
+                        s.qdd[nd + i] - sims.truth.zdd[step * g + i],
+                        obs.force()[i] - sims.reference_force[step * g + i],
+                    ];
+                    for (acc, e) in sq.iter_mut().zip(e) {
+                        acc[i] += e * e;
+                    }
+                }
+                counted += 1;
+                if reading.is_some() {
+                    for (j, v) in evaluated.iter_mut().enumerate() {
+                        v.push(obs.innovation()[j]);
+                    }
+                }
+            }
+            if step % stride == 0 {
+                record(&obs, step, reading.is_some());
+            }
+        }
+        elapsed += monitor.now() - t0;
+        if !monitor.progress(start + span * end as f64 / steps as f64, method.name()) {
+            return Err(Error::Cancelled);
+        }
+        k = end + 1;
+    }
+    let rms = |v: &[f64]| v.iter().map(|s| (s / counted.max(1) as f64).sqrt()).collect::<Vec<_>>();
+    let mut lag1 = Vec::with_capacity(m);
+    let mut ks = Vec::with_capacity(m);
+    let mut band = Vec::with_capacity(m);
+    let mut periodograms = Vec::with_capacity(m);
+    for seq in &evaluated {
+        lag1.push(lag1_autocorrelation(seq));
+        match cumulative_periodogram(seq) {
+            Some(p) => {
+                ks.push(p.ks_distance);
+                band.push(p.band);
+                let idx = decimate_indices(p.values.len(), MAX_PERIODOGRAM_POINTS);
+                periodograms.push(Some(Periodogram {
+                    frequencies: idx.iter().map(|&i| p.frequencies[i]).collect(),
+                    values: idx.iter().map(|&i| p.values[i]).collect(),
+                    band: p.band,
+                    ks_distance: p.ks_distance,
+                }));
+            }
+            None => {
+                ks.push(f64::NAN);
+                band.push(f64::NAN);
+                periodograms.push(None);
+            }
+        }
+    }
+    let summary = MethodSummary {
+        method,
+        rmse: Rmse { position: rms(&sq[0]), velocity: rms(&sq[1]), acceleration: rms(&sq[2]), force: rms(&sq[3]) },
+        innovation: Whiteness { lag1_autocorrelation: lag1, ks_distance: ks, band, samples: evaluated.first().map_or(0, Vec::len) },
+        observer_seconds: elapsed,
+        cost_ratio: None,
+    };
+    let history = MethodHistory { method, motion, innovation, plant_noise, psi, covariance, periodograms };
+    Ok((summary, history))
+}

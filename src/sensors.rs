@@ -1,0 +1,328 @@
+//! Encoders, gyroscopes and accelerometers (ALGORITHMS.md section 5):
+//! the measurement `h(q, qd, qdd)` and its Jacobian with respect to the
+//! filter state `[z, zd, zdd]`.
+
+use crate::error::{Problems, Result};
+use crate::linkage::{Dynamics, Linkage, MotionState, PointRef};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::FRAC_PI_2;
+
+/// Noise standard deviations of the paper's sensors (Table 3).
+pub const ENCODER_STD: f64 = 1.745e-2;
+/// rad/s
+pub const GYROSCOPE_STD: f64 = 9.839e-4;
+/// m/s^2
+pub const ACCELEROMETER_STD: f64 = 5.638e-2;
+
+/// One sensor as a user describes it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "camelCase", rename_all_fields = "camelCase", deny_unknown_fields)]
+pub enum SensorSpec {
+    /// The angle of DOF `dof` (0-based), rad.
+    Encoder {
+        dof: usize,
+        #[serde(default = "encoder_std")]
+        std: f64,
+    },
+    /// The angular velocity of a bar, rad/s.
+    Gyroscope {
+        bar: String,
+        #[serde(default = "gyroscope_std")]
+        std: f64,
+    },
+    /// The specific force along an axis at `distance` (m) from the bar's
+    /// `from` point, the axis at `axis_angle` (rad) from the bar direction
+    /// (0: along the bar, pi/2: normal to it), m/s^2.
+    Accelerometer {
+        bar: String,
+        distance: f64,
+        axis_angle: f64,
+        #[serde(default = "accelerometer_std")]
+        std: f64,
+    },
+}
+
+fn encoder_std() -> f64 {
+    ENCODER_STD
+}
+fn gyroscope_std() -> f64 {
+    GYROSCOPE_STD
+}
+fn accelerometer_std() -> f64 {
+    ACCELEROMETER_STD
+}
+
+impl SensorSpec {
+    pub fn std(&self) -> f64 {
+        match self {
+            SensorSpec::Encoder { std, .. } | SensorSpec::Gyroscope { std, .. } | SensorSpec::Accelerometer { std, .. } => *std,
+        }
+    }
+
+    /// The unit of the reading.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            SensorSpec::Encoder { .. } => "rad",
+            SensorSpec::Gyroscope { .. } => "rad/s",
+            SensorSpec::Accelerometer { .. } => "m/s^2",
+        }
+    }
+}
+
+/// The paper's named sensor sets (Figure 2), defined for any linkage from
+/// its DOF bars ("cranks"): `encoder` (one per DOF), `gyro-crank` (on each
+/// crank), `gyro-coupler` (on the bar hinged at each crank's tip),
+/// `accelerometers` (normal and longitudinal at each crank's tip).
+pub const SET_NAMES: [&str; 4] = ["encoder", "gyro-crank", "gyro-coupler", "accelerometers"];
+
+/// The sensors of the named set `name` on `l`.
+pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
+    let d = &l.description;
+    let mut out = Vec::new();
+    for (k, dof) in l.dofs.iter().enumerate() {
+        let crank = &d.bars[dof.bar];
+        // The crank runs from its fixed end to its tip.
+        let tip = if d.points.iter().any(|p| p.name == crank.from && p.fixed) { &crank.to } else { &crank.from };
+        match name {
+            "encoder" => out.push(SensorSpec::Encoder { dof: k, std: ENCODER_STD }),
+            "gyro-crank" => out.push(SensorSpec::Gyroscope { bar: crank.name.clone(), std: GYROSCOPE_STD }),
+            "gyro-coupler" => {
+                let coupler = d.bars.iter().find(|b| b.name != crank.name && (&b.from == tip || &b.to == tip));
+                let Some(coupler) = coupler else {
+                    return Err(crate::Error::field("sensors", format!("no bar is hinged at the tip of \"{}\"", crank.name)));
+                };
+                out.push(SensorSpec::Gyroscope { bar: coupler.name.clone(), std: GYROSCOPE_STD });
+            }
+            "accelerometers" => {
+                let forward = &crank.to == tip;
+                let length = l.bars[dof.bar].length;
+                // At the tip, whichever way the bar was described.
+                let (distance, flip) = if forward { (length, 0.0) } else { (0.0, std::f64::consts::PI) };
+                for axis in [FRAC_PI_2, 0.0] {
+                    out.push(SensorSpec::Accelerometer { bar: crank.name.clone(), distance, axis_angle: axis + flip, std: ACCELEROMETER_STD });
+                }
+            }
+            _ => {
+                return Err(crate::Error::field(
+                    "sensors",
+                    format!("unknown sensor set \"{name}\"; sets are {}", SET_NAMES.join(", ")),
+                ))
+            }
+        }
+    }
+    Ok(out)
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Encoder { coord: usize },
+    Gyroscope { from: PointRef, to: PointRef },
+    Accelerometer { from: PointRef, to: PointRef, distance: f64, cos: f64, sin: f64 },
+}
+
+/// Validated sensors on one linkage, with the nominal gravity the
+/// accelerometer model uses (also inside the observer).
+#[derive(Debug, Clone)]
+pub struct SensorSet {
+    kinds: Vec<Kind>,
+    pub specs: Vec<SensorSpec>,
+    /// Standard deviations of the reading noise.
+    pub stds: Vec<f64>,
+    pub gravity: [f64; 2],
+}
+
+impl SensorSet {
+    /// Validates `specs` against `l` (paths `sensors[i].field`).
+    pub fn new(specs: &[SensorSpec], l: &Linkage, gravity: [f64; 2]) -> Result<Self> {
+        let mut p = Problems::default();
+        if specs.is_empty() {
+            p.push("sensors", "at least one sensor is needed");
+        }
+        let mut kinds = Vec::new();
+        let nd = l.n_dependent();
+        let ends = |bar: &str, i: usize, p: &mut Problems| match l.bar_index(bar) {
+            Some(b) => Some((l.bars[b].from, l.bars[b].to, l.bars[b].length)),
+            None => {
+                p.push(format!("sensors[{i}].bar"), format!("no bar named \"{bar}\"; bars are {}", l.bar_names()));
+                None
+            }
+        };
+        for (i, s) in specs.iter().enumerate() {
+            p.positive(format!("sensors[{i}].std"), s.std());
+            match s {
+                SensorSpec::Encoder { dof, .. } => {
+                    if *dof >= l.g() {
+                        p.push(format!("sensors[{i}].dof"), format!("no DOF {dof}; the linkage has {} (0-based)", l.g()));
+                    } else {
+                        kinds.push(Kind::Encoder { coord: nd + dof });
+                    }
+                }
+                SensorSpec::Gyroscope { bar, .. } => {
+                    if let Some((from, to, _)) = ends(bar, i, &mut p) {
+                        kinds.push(Kind::Gyroscope { from, to });
+                    }
+                }
+                SensorSpec::Accelerometer { bar, distance, axis_angle, .. } => {
+                    p.finite(format!("sensors[{i}].axisAngle"), *axis_angle);
+                    if let Some((from, to, length)) = ends(bar, i, &mut p) {
+                        if !(distance.is_finite() && *distance >= 0.0 && *distance <= length * (1.0 + 1e-12)) {
+                            p.push(format!("sensors[{i}].distance"), format!("must be on the bar, between 0 and {length} m (got {distance})"));
+                        }
+                        kinds.push(Kind::Accelerometer {
+                            from,
+                            to,
+                            distance: *distance,
+                            cos: libm::cos(*axis_angle),
+                            sin: libm::sin(*axis_angle),
+                        });
+                    }
+                }
+            }
+        }
+        p.into_result(())?;
+        Ok(Self { kinds, specs: specs.to_vec(), stds: specs.iter().map(SensorSpec::std).collect(), gravity })
+    }
+
+    /// Number of readings m.
+    pub fn len(&self) -> usize {
+        self.kinds.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.kinds.is_empty()
+    }
+
+    /// Noise-free readings `h(q, qd, qdd)`.
+    pub fn measure(&self, s: &MotionState, out: &mut [f64]) {
+        for (o, k) in out.iter_mut().zip(&self.kinds) {
+            *o = match *k {
+                Kind::Encoder { coord } => s.q[coord],
+                Kind::Gyroscope { from, to } => {
+                    let (d, dd) = (diff(to, from, &s.q, true), diff(to, from, &s.qd, false));
+                    cross(d, dd) / dot(d, d)
+                }
+                Kind::Accelerometer { from, to, distance, cos, sin } => {
+                    let d = diff(to, from, &s.q, true);
+                    let (dd, ddd) = (diff(to, from, &s.qd, false), diff(to, from, &s.qdd, false));
+                    let len2 = dot(d, d);
+                    let len = len2.sqrt();
+                    let u = [d[0] / len, d[1] / len];
+                    let nrm = [-u[1], u[0]];
+                    let omega = cross(d, dd) / len2;
+                    let alpha = cross(d, ddd) / len2;
+                    let a1 = from.get(&s.qdd, false);
+                    let a = [
+                        a1[0] + distance * (alpha * nrm[0] - omega * omega * u[0]) - self.gravity[0],
+                        a1[1] + distance * (alpha * nrm[1] - omega * omega * u[1]) - self.gravity[1],
+                    ];
+                    let axis = [cos * u[0] + sin * nrm[0], cos * u[1] + sin * nrm[1]];
+                    dot(a, axis)
+                }
+            };
+        }
+    }
+}
+
+#[inline]
+fn diff(to: PointRef, from: PointRef, v: &[f64], position: bool) -> [f64; 2] {
+    let (a, b) = (to.get(v, position), from.get(v, position));
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+#[inline]
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+#[inline]
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// Workspace for the measurement Jacobian `H = dh/d[z, zd, zdd]` (m x 3g).
+#[derive(Debug, Clone)]
+pub struct MeasurementJacobian {
+    r0: DMatrix<f64>,
+    work: MotionState,
+    hp: Vec<f64>,
+    hm: Vec<f64>,
+    zd: Vec<f64>,
+}
+
+impl MeasurementJacobian {
+    pub fn new(l: &Linkage, m: usize) -> Self {
+        Self {
+            r0: DMatrix::zeros(l.n(), l.g()),
+            work: MotionState::zeros(l.n()),
+            hp: vec![0.0; m],
+            hm: vec![0.0; m],
+            zd: vec![0.0; l.g()],
+        }
+    }
+
+    /// `R` at the state of the last [`MeasurementJacobian::compute`].
+    pub fn r(&self) -> &DMatrix<f64> {
+        &self.r0
+    }
+
+    /// `H` at the consistent state `s`, by central differences through the
+    /// kinematics: `q(z)` from the position problem, `qd = R zd`,
+    /// `qdd = R zdd + Rdot zd`.
+    pub fn compute(&mut self, sensors: &SensorSet, l: &Linkage, dy: &mut Dynamics, s: &MotionState, h: &mut DMatrix<f64>) -> Result<(), String> {
+        let (nd, g) = (l.n_dependent(), l.g());
+        let zdd = &s.qdd[nd..];
+        self.work.copy_from(s);
+        dy.kinematics_at(l, &s.qd[nd..], &mut self.work)?;
+        self.r0.copy_from(&dy.r);
+        for block in 0..3 {
+            for j in 0..g {
+                let base = match block {
+                    0 => s.q[nd + j],
+                    1 => s.qd[nd + j],
+                    _ => s.qdd[nd + j],
+                };
+                let step = 1e-5 * (1.0 + base.abs());
+                for sign in [1.0, -1.0] {
+                    self.work.copy_from(s);
+                    match block {
+                        0 => {
+                            for i in 0..l.n() {
+                                self.work.q[i] += sign * step * self.r0[(i, j)];
+                            }
+                            dy.kin.assemble(l, &mut self.work.q)?;
+                            dy.kinematics_at(l, &s.qd[nd..], &mut self.work)?;
+                            add_r(&dy.r, zdd, &mut self.work.qdd);
+                        }
+                        1 => {
+                            self.zd.copy_from_slice(&s.qd[nd..]);
+                            self.zd[j] += sign * step;
+                            dy.kinematics_at(l, &self.zd, &mut self.work)?;
+                            add_r(&dy.r, zdd, &mut self.work.qdd);
+                        }
+                        _ => {
+                            for i in 0..l.n() {
+                                self.work.qdd[i] += sign * step * self.r0[(i, j)];
+                            }
+                        }
+                    }
+                    let out = if sign > 0.0 { &mut self.hp } else { &mut self.hm };
+                    sensors.measure(&self.work, out);
+                }
+                for i in 0..sensors.len() {
+                    h[(i, block * g + j)] = (self.hp[i] - self.hm[i]) / (2.0 * step);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `out += R x`.
+fn add_r(r: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        for (k, xk) in x.iter().enumerate() {
+            *o += r[(i, k)] * xk;
+        }
+    }
+}
