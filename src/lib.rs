@@ -11,5 +11,8 @@ pub mod run;
 pub mod scenario;
 pub mod sensors;
 pub mod simulation;
+pub mod study;
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
 
 pub use error::{Error, Result};
