@@ -262,7 +262,9 @@ mod tests {
 
     #[test]
     fn white_noise_passes_the_periodogram_test() {
-        let inside = (0..20)
+        // 95% band: of 200 white sequences about 190 stay inside; a binomial
+        // count below 180 would happen with probability < 1e-5.
+        let inside = (0..200)
             .filter(|&seed| {
                 let p = cumulative_periodogram(&white(100 + seed, 2001)).unwrap();
                 assert_eq!(p.values.len(), 1000);
@@ -271,7 +273,7 @@ mod tests {
                 is_white(&p)
             })
             .count();
-        assert!(inside >= 18, "{inside} of 20 inside the band");
+        assert!(inside >= 180, "{inside} of 200 inside the band");
     }
 
     #[test]

@@ -87,3 +87,291 @@ fn energy_is_conserved_and_the_integrator_is_second_order() {
         assert!((3.0..5.5).contains(&ratio), "{name}: error ratio {ratio} ({e1} / {e2})");
     }
 }
+
+#[test]
+fn constraint_jacobians_agree_with_finite_differences() {
+    for l in presets_linkages() {
+        let states = run(&l, 0.005, 300);
+        let s = &states[300];
+        let (nd, n) = (l.n_dependent(), l.n());
+        let mut kin = Kinematics::new(&l);
+        kin.jacobian(&l, &s.q);
+        let (mut pp, mut pm) = (vec![0.0; nd], vec![0.0; nd]);
+        let h = 1e-6;
+        for c in 0..n {
+            let (mut qp, mut qm) = (s.q.clone(), s.q.clone());
+            qp[c] += h;
+            qm[c] -= h;
+            Kinematics::constraints(&l, &qp, &mut pp);
+            Kinematics::constraints(&l, &qm, &mut pm);
+            for r in 0..nd {
+                let fd = (pp[r] - pm[r]) / (2.0 * h);
+                assert!((kin.jac[(r, c)] - fd).abs() < 1e-6, "Phi_q[{r},{c}] = {} vs {fd}", kin.jac[(r, c)]);
+            }
+        }
+        // (dPhi_q/dt) qd against the derivative of Phi_q(q + t qd) qd.
+        let mut dot = vec![0.0; nd];
+        Kinematics::jacobian_dot_qd(&l, &s.q, &s.qd, &mut dot);
+        let jq = |q: &[f64], kin: &mut Kinematics| {
+            kin.jacobian(&l, q);
+            (0..nd).map(|r| (0..n).map(|c| kin.jac[(r, c)] * s.qd[c]).sum::<f64>()).collect::<Vec<_>>()
+        };
+        let qp: Vec<f64> = s.q.iter().zip(&s.qd).map(|(q, v)| q + h * v).collect();
+        let qm: Vec<f64> = s.q.iter().zip(&s.qd).map(|(q, v)| q - h * v).collect();
+        let (a, b) = (jq(&qp, &mut kin), jq(&qm, &mut kin));
+        for r in 0..nd {
+            let fd = (a[r] - b[r]) / (2.0 * h);
+            assert!((dot[r] - fd).abs() < 1e-5 * (1.0 + fd.abs()), "row {r}: {} vs {fd}", dot[r]);
+        }
+        // Velocities of the trajectory satisfy Phi_q qd = 0.
+        kin.jacobian(&l, &s.q);
+        for r in 0..nd {
+            let v: f64 = (0..n).map(|c| kin.jac[(r, c)] * s.qd[c]).sum();
+            assert!(v.abs() < 1e-9, "velocity constraint {r}: {v}");
+        }
+    }
+}
+
+/// zdd from scratch at (z, zd): assembly from the initial guess each time.
+fn zdd_fresh(l: &Linkage, z: &[f64], zd: &[f64], guess: &[f64]) -> Vec<f64> {
+    let mut dy = Dynamics::new(l);
+    let mut s = MotionState::zeros(l.n());
+    s.q.copy_from_slice(guess);
+    let nd = l.n_dependent();
+    s.q[nd..].copy_from_slice(z);
+    dy.settle(l, zd, &vec![0.0; l.g()], &mut s).unwrap();
+    s.qdd[nd..].to_vec()
+}
+
+#[test]
+fn state_jacobians_agree_with_finite_differences() {
+    for l in presets_linkages() {
+        let states = run(&l, 0.005, 250);
+        let s = &states[250];
+        let (nd, g) = (l.n_dependent(), l.g());
+        let mut dy = Dynamics::new(&l);
+        let mut work = s.clone();
+        let (mut a, mut b) = (nalgebra::DMatrix::zeros(g, g), nalgebra::DMatrix::zeros(g, g));
+        dy.state_jacobians(&l, s, &vec![0.0; g], &mut work, &mut a, &mut b).unwrap();
+        let (z, zd) = (&s.q[nd..], &s.qd[nd..]);
+        let h = 1e-4;
+        for j in 0..g {
+            for (col, jac) in [(0, &a), (1, &b)] {
+                let (mut p, mut m) = ((z.to_vec(), zd.to_vec()), (z.to_vec(), zd.to_vec()));
+                if col == 0 {
+                    p.0[j] += h;
+                    m.0[j] -= h;
+                } else {
+                    p.1[j] += h;
+                    m.1[j] -= h;
+                }
+                let (fp, fm) = (zdd_fresh(&l, &p.0, &p.1, &s.q), zdd_fresh(&l, &m.0, &m.1, &s.q));
+                for i in 0..g {
+                    let fd = (fp[i] - fm[i]) / (2.0 * h);
+                    let got = jac[(i, j)];
+                    assert!((got - fd).abs() < 1e-5 * (1.0 + fd.abs()), "{} d zdd{i}/d {}{j}: {got} vs {fd}", l.description.name, ["z", "zd"][col]);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn damping_shows_in_the_velocity_jacobian() {
+    // At rest B = -c / Mbar for one DOF; the crank's Mbar at rest comes
+    // from the dynamics workspace.
+    let mut d = presets::four_bar();
+    d.dofs[0].damping = 3.0;
+    let l = Linkage::new(&d).unwrap();
+    let mut dy = Dynamics::new(&l);
+    let s = initial_state(&l, &mut dy);
+    let mbar = dy.mbar[(0, 0)];
+    let mut work = s.clone();
+    let (mut a, mut b) = (nalgebra::DMatrix::zeros(1, 1), nalgebra::DMatrix::zeros(1, 1));
+    dy.state_jacobians(&l, &s, &[0.0], &mut work, &mut a, &mut b).unwrap();
+    assert!((b[(0, 0)] + 3.0 / mbar).abs() < 1e-6, "B = {} vs {}", b[(0, 0)], -3.0 / mbar);
+}
+
+mod sensors {
+    use super::*;
+    use mbkf::sensors::{named_set, MeasurementJacobian, SensorSet, SensorSpec};
+    use std::f64::consts::FRAC_PI_2;
+
+    fn crank_sensors(l: &Linkage) -> SensorSet {
+        let specs = vec![
+            SensorSpec::Encoder { dof: 0, std: 0.01 },
+            SensorSpec::Gyroscope { bar: "crank".into(), std: 0.01 },
+            SensorSpec::Accelerometer { bar: "crank".into(), distance: 2.0, axis_angle: FRAC_PI_2, std: 0.01 },
+            SensorSpec::Accelerometer { bar: "crank".into(), distance: 2.0, axis_angle: 0.0, std: 0.01 },
+            SensorSpec::Gyroscope { bar: "coupler".into(), std: 0.01 },
+        ];
+        SensorSet::new(&specs, l, l.gravity).unwrap()
+    }
+
+    #[test]
+    fn accelerometers_at_rest_read_gravity() {
+        let l = Linkage::new(&presets::four_bar()).unwrap();
+        let mut dy = Dynamics::new(&l);
+        let mut s = initial_state(&l, &mut dy);
+        s.qdd.fill(0.0); // a pose held still
+        let set = crank_sensors(&l);
+        let mut h = vec![0.0; 5];
+        set.measure(&s, &mut h);
+        let theta = std::f64::consts::PI / 3.0;
+        assert!((h[0] - theta).abs() < 1e-12);
+        assert!(h[1].abs() < 1e-12 && h[4].abs() < 1e-12);
+        // Specific force = -g: normal axis n = (-sin, cos), along u = (cos, sin).
+        assert!((h[2] - 9.81 * theta.cos()).abs() < 1e-12, "{}", h[2]);
+        assert!((h[3] - 9.81 * theta.sin()).abs() < 1e-12, "{}", h[3]);
+    }
+
+    #[test]
+    fn crank_sensors_match_hand_computed_values_and_jacobians() {
+        let l = Linkage::new(&presets::four_bar()).unwrap();
+        let states = run(&l, 0.005, 200);
+        let s = &states[200];
+        let nd = l.n_dependent();
+        let (th, w, al) = (s.q[nd], s.qd[nd], s.qdd[nd]);
+        let set = crank_sensors(&l);
+        let mut h = vec![0.0; 5];
+        set.measure(s, &mut h);
+        let r = 2.0;
+        assert!((h[1] - w).abs() < 1e-12, "gyro {} vs {w}", h[1]);
+        assert!((h[2] - (r * al + 9.81 * th.cos())).abs() < 1e-9, "normal accel");
+        assert!((h[3] - (-w * w * r + 9.81 * th.sin())).abs() < 1e-9, "longitudinal accel");
+        let mut dy = Dynamics::new(&l);
+        let mut jac = MeasurementJacobian::new(&l, 5);
+        let mut hm = nalgebra::DMatrix::zeros(5, 3);
+        jac.compute(&set, &l, &mut dy, s, &mut hm).unwrap();
+        let expect = [
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [-9.81 * th.sin(), 0.0, r],
+            [9.81 * th.cos(), -2.0 * r * w, 0.0],
+        ];
+        for (i, row) in expect.iter().enumerate() {
+            for (c, e) in row.iter().enumerate() {
+                assert!((hm[(i, c)] - e).abs() < 1e-6, "H[{i},{c}] = {} vs {e}", hm[(i, c)]);
+            }
+        }
+        // The coupler gyro through the kinematics: against fresh finite
+        // differences of h(q(z), R zd, R zdd + Rdot zd).
+        let fresh = |z: f64, zd: f64, zdd: f64| {
+            let mut dy = Dynamics::new(&l);
+            let mut st = s.clone();
+            st.q[nd] = z;
+            dy.settle(&l, &[zd], &[0.0], &mut st).unwrap();
+            dy.kinematics_at(&l, &[zd], &mut st).unwrap();
+            for i in 0..l.n() {
+                st.qdd[i] += dy.r[(i, 0)] * zdd;
+            }
+            let mut out = vec![0.0; 5];
+            set.measure(&st, &mut out);
+            out[4]
+        };
+        let e = 1e-5;
+        let fd = [
+            (fresh(th + e, w, al) - fresh(th - e, w, al)) / (2.0 * e),
+            (fresh(th, w + e, al) - fresh(th, w - e, al)) / (2.0 * e),
+            (fresh(th, w, al + e) - fresh(th, w, al - e)) / (2.0 * e),
+        ];
+        for c in 0..3 {
+            assert!((hm[(4, c)] - fd[c]).abs() < 1e-6 * (1.0 + fd[c].abs()), "coupler H[{c}] = {} vs {}", hm[(4, c)], fd[c]);
+        }
+    }
+
+    #[test]
+    fn named_sets_are_the_papers() {
+        let four = Linkage::new(&presets::four_bar()).unwrap();
+        let five = Linkage::new(&presets::five_bar()).unwrap();
+        assert_eq!(named_set("encoder", &five).unwrap().len(), 2);
+        assert_eq!(
+            named_set("gyro-coupler", &five).unwrap(),
+            vec![
+                SensorSpec::Gyroscope { bar: "left-coupler".into(), std: mbkf::sensors::GYROSCOPE_STD },
+                SensorSpec::Gyroscope { bar: "right-coupler".into(), std: mbkf::sensors::GYROSCOPE_STD },
+            ]
+        );
+        let acc = named_set("accelerometers", &four).unwrap();
+        assert_eq!(
+            acc,
+            vec![
+                SensorSpec::Accelerometer { bar: "crank".into(), distance: 2.0, axis_angle: FRAC_PI_2, std: mbkf::sensors::ACCELEROMETER_STD },
+                SensorSpec::Accelerometer { bar: "crank".into(), distance: 2.0, axis_angle: 0.0, std: mbkf::sensors::ACCELEROMETER_STD },
+            ]
+        );
+        assert_eq!(named_set("accelerometers", &five).unwrap().len(), 4);
+        assert!(named_set("gyro", &four).unwrap_err().to_string().contains("unknown sensor set \"gyro\""));
+    }
+
+    #[test]
+    fn bad_sensors_name_the_field() {
+        let l = Linkage::new(&presets::four_bar()).unwrap();
+        let specs = vec![
+            SensorSpec::Gyroscope { bar: "cuopler".into(), std: 0.01 },
+            SensorSpec::Encoder { dof: 3, std: 0.01 },
+            SensorSpec::Accelerometer { bar: "crank".into(), distance: 5.0, axis_angle: 0.0, std: -1.0 },
+        ];
+        let msg = SensorSet::new(&specs, &l, l.gravity).unwrap_err().to_string();
+        for part in [
+            "sensors[0].bar: no bar named \"cuopler\"; bars are crank, coupler, rocker",
+            "sensors[1].dof",
+            "sensors[2].std",
+            "sensors[2].distance",
+        ] {
+            assert!(msg.contains(part), "{part} missing in: {msg}");
+        }
+    }
+}
+
+mod bad_input {
+    use super::*;
+
+    fn message(d: &mbkf::linkage::LinkageDescription) -> String {
+        Linkage::new(d).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn inconsistent_descriptions_name_the_field() {
+        let mut d = presets::four_bar();
+        d.bars[1].to = "P9".into();
+        d.bars[0].mass = 0.0;
+        d.bars[2].length = Some(-1.0);
+        let msg = message(&d);
+        for part in ["bars[1].to: no point named \"P9\"", "bars[0].mass", "bars[2].length"] {
+            assert!(msg.contains(part), "{part} missing in: {msg}");
+        }
+        let mut d = presets::four_bar();
+        d.dofs[0].bar = "coupler".into();
+        assert!(message(&d).contains("dofs[0].bar: bar \"coupler\" is not hinged at a fixed point"));
+        let mut d = presets::four_bar();
+        d.bars.pop();
+        assert!(message(&d).contains("under-constrained"));
+        let mut d = presets::four_bar();
+        d.points[1].name = "A".into();
+        assert!(message(&d).contains("points[1].name: duplicate point name"));
+    }
+
+    #[test]
+    fn a_linkage_that_cannot_assemble_is_an_error() {
+        // A coupler too short to reach the rocker.
+        let mut d = presets::four_bar();
+        d.bars[1].length = Some(1.0);
+        let l = Linkage::new(&d).unwrap();
+        let mut dy = Dynamics::new(&l);
+        let mut s = MotionState::zeros(l.n());
+        s.q.copy_from_slice(&l.initial_guess);
+        let err = dy.settle(&l, &[0.0], &[0.0], &mut s).unwrap_err();
+        assert!(err.contains("position problem") || err.contains("singular"), "{err}");
+    }
+
+    #[test]
+    fn a_step_that_does_not_converge_is_an_error() {
+        let l = Linkage::new(&presets::five_bar()).unwrap();
+        let mut dy = Dynamics::new(&l);
+        let s = initial_state(&l, &mut dy);
+        let mut next = s.clone();
+        let err = dy.step(&l, &s, &[500.0, -500.0], 5.0, &mut next).unwrap_err();
+        assert!(!err.is_empty());
+    }
+}

@@ -140,12 +140,14 @@ impl Dynamics {
             self.zd = zd;
             result?;
             let mut change = 0.0_f64;
+            let mut finite = true;
             for k in 0..g {
                 let new = to.qdd[nd + k];
+                finite &= new.is_finite() && to.qd[nd + k].is_finite();
                 change = change.max(h2 * (new - self.zdd_next[k]).abs());
                 self.zdd_next[k] = new;
             }
-            if !change.is_finite() {
+            if !finite || !change.is_finite() {
                 return Err("the integrator produced a non-finite acceleration".into());
             }
             if change < STEP_TOLERANCE {

@@ -157,8 +157,9 @@ impl Kinematics {
     pub fn assemble(&mut self, l: &Linkage, q: &mut [f64]) -> Result<usize, String> {
         for it in 0..=MAX_NEWTON {
             Self::constraints(l, q, &mut self.phi);
+            // `f64::max` drops NaN, so non-finite values are checked apart.
             let res = self.phi.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            if !res.is_finite() {
+            if !res.is_finite() || self.phi.iter().any(|v| !v.is_finite()) || q.iter().any(|v| !v.is_finite()) {
                 return Err("the position problem produced a non-finite residual".into());
             }
             if res < self.tol {
