@@ -1,0 +1,821 @@
+//! The WebAssembly API under Node: `wasm-pack test --node` (or
+//! `scripts/test-wasm.sh`).
+//!
+//! - Every method on both mechanisms gives the native results
+//!   (`tests/fixtures/native-results.json`, written by
+//!   `tests/wasm_fixture.rs`) to 1e-9.
+//! - Every kind of bad input is a JS `Error` naming its field, never a panic.
+//! - The presets' parameter ranges are those the validation enforces.
+//! - The step-by-step session reproduces `runScenario`.
+#![cfg(target_arch = "wasm32")]
+
+use js_sys::{Float64Array, Function, Reflect};
+use mbkf::wasm::{self, ProgressCallback, Session};
+use serde_json::{json, Value};
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use wasm_bindgen_test::*;
+
+const FIXTURE: &str = include_str!("fixtures/native-results.json");
+
+// ---------------------------------------------------------------------------
+// Helpers
+
+fn get(v: &JsValue, key: &str) -> JsValue {
+    Reflect::get(v, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
+}
+
+fn at(v: &JsValue, i: u32) -> JsValue {
+    Reflect::get_u32(v, i).unwrap_or(JsValue::UNDEFINED)
+}
+
+fn len(v: &JsValue) -> u32 {
+    get(v, "length").as_f64().unwrap_or(0.0) as u32
+}
+
+fn list(v: &JsValue) -> Vec<JsValue> {
+    (0..len(v)).map(|i| at(v, i)).collect()
+}
+
+fn floats(v: &JsValue) -> Vec<f64> {
+    assert!(
+        v.is_instance_of::<Float64Array>(),
+        "expected a Float64Array, got {v:?}"
+    );
+    v.unchecked_ref::<Float64Array>().to_vec()
+}
+
+fn to_json(v: &JsValue) -> Value {
+    serde_wasm_bindgen::from_value(v.clone()).expect("a plain JS value")
+}
+
+fn js(text: &str) -> JsValue {
+    js_sys::JSON::parse(text).expect("valid JSON")
+}
+
+fn sum(v: &[f64]) -> f64 {
+    v.iter().filter(|x| !x.is_nan()).sum()
+}
+
+fn last(v: &[f64]) -> f64 {
+    v.last().copied().unwrap_or(f64::NAN)
+}
+
+fn digest_array(v: &JsValue) -> Value {
+    let f = floats(v);
+    let abs: f64 = f.iter().filter(|x| !x.is_nan()).map(|x| x.abs()).sum();
+    json!({ "sum": sum(&f), "abs": abs, "last": last(&f), "len": f.len() })
+}
+
+fn digest_series(v: &JsValue) -> Value {
+    json!(list(v).iter().map(digest_array).collect::<Vec<_>>())
+}
+
+fn digest_motion(m: &JsValue) -> Value {
+    json!({
+        "position": digest_series(&get(m, "position")),
+        "velocity": digest_series(&get(m, "velocity")),
+        "acceleration": digest_series(&get(m, "acceleration")),
+        "force": digest_series(&get(m, "force")),
+        "coordinates": digest_series(&get(m, "coordinates")),
+    })
+}
+
+/// The digest of `tests/wasm_fixture.rs`, from the JS result.
+fn digest(r: &JsValue) -> Value {
+    let h = get(r, "history");
+    json!({
+        "labels": to_json(&get(r, "labels")),
+        "methods": list(&get(r, "methods")).iter().map(|m| {
+            let inn = get(m, "innovation");
+            json!({
+                "method": to_json(&get(m, "method")),
+                "rmse": to_json(&get(m, "rmse")),
+                "lag1Autocorrelation": to_json(&get(&inn, "lag1Autocorrelation")),
+                "ksDistance": to_json(&get(&inn, "ksDistance")),
+                "band": to_json(&get(&inn, "band")),
+                "samples": to_json(&get(&inn, "samples")),
+            })
+        }).collect::<Vec<_>>(),
+        "history": {
+            "stride": to_json(&get(&h, "stride")),
+            "time": digest_array(&get(&h, "time")),
+            "truth": digest_motion(&get(&h, "truth")),
+            "model": digest_motion(&get(&h, "model")),
+            "methods": list(&get(&h, "methods")).iter().map(|m| json!({
+                "method": to_json(&get(m, "method")),
+                "motion": digest_motion(&get(m, "motion")),
+                "innovation": digest_series(&get(m, "innovation")),
+                "plantNoise": digest_series(&get(m, "plantNoise")),
+                "psi": digest_series(&get(m, "psi")),
+                "covariance": digest_series(&get(m, "covariance")),
+                "periodograms": list(&get(m, "periodograms")).iter().map(|p| if p.is_null() { Value::Null } else { json!({
+                    "frequencies": digest_array(&get(p, "frequencies")),
+                    "values": digest_array(&get(p, "values")),
+                    "band": to_json(&get(p, "band")),
+                    "ksDistance": to_json(&get(p, "ksDistance")),
+                })}).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>(),
+        },
+    })
+}
+
+/// Numbers to `tol` relative (absolute below 1); null equals null (NaN).
+fn compare(path: &str, a: &Value, b: &Value, tol: f64, out: &mut Vec<String>) {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
+            if (x - y).abs() > tol * x.abs().max(y.abs()).max(1.0) {
+                out.push(format!("{path}: {x:e} vs {y:e}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+            for (i, (x, y)) in x.iter().zip(y).enumerate() {
+                compare(&format!("{path}[{i}]"), x, y, tol, out);
+            }
+        }
+        (Value::Object(x), Value::Object(y)) if x.contains_key("abs") && y.contains_key("abs") => {
+            // A series digest: sums and last values relative to the
+            // series' magnitude (sums of signed values cancel).
+            let f = |v: &Value, k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+            let n = f(a, "len").max(1.0);
+            let scale = f(a, "abs").max(f(b, "abs")).max(1.0);
+            for (k, s) in [("sum", scale), ("abs", scale), ("last", scale / n)] {
+                let (x, y) = (f(a, k), f(b, k));
+                if x.is_nan() != y.is_nan() || (x - y).abs() > tol * s {
+                    out.push(format!("{path}.{k}: {x:e} vs {y:e} (scale {s:e})"));
+                }
+            }
+            if a["len"] != b["len"] {
+                out.push(format!("{path}.len: {} vs {}", a["len"], b["len"]));
+            }
+        }
+        (Value::Object(x), Value::Object(y)) if x.len() == y.len() => {
+            for (k, v) in x {
+                match y.get(k) {
+                    Some(w) => compare(&format!("{path}.{k}"), v, w, tol, out),
+                    None => out.push(format!("{path}.{k}: missing")),
+                }
+            }
+        }
+        _ if a == b => {}
+        _ => out.push(format!("{path}: {a} vs {b}")),
+    }
+}
+
+fn message(e: &JsValue) -> String {
+    assert!(e.is_instance_of::<js_sys::Error>(), "not an Error: {e:?}");
+    String::from(e.unchecked_ref::<js_sys::Error>().message())
+}
+
+fn run(s: &JsValue) -> Result<JsValue, JsValue> {
+    wasm::run_scenario(s.clone(), None)
+}
+
+fn callback(f: &Closure<dyn FnMut(f64, String) -> JsValue>) -> ProgressCallback {
+    f.as_ref().clone().unchecked_into()
+}
+
+// ---------------------------------------------------------------------------
+// Equality with the native build
+
+#[wasm_bindgen_test]
+fn every_method_on_both_mechanisms_matches_native() {
+    let fixture: Value = serde_json::from_str(FIXTURE).expect("fixture is JSON");
+    let cases = fixture["cases"].as_array().expect("cases");
+    assert!(cases.len() >= 2);
+    let mut mechanisms = std::collections::BTreeSet::new();
+    for (i, case) in cases.iter().enumerate() {
+        let name = case["name"].as_str().unwrap_or("?");
+        let text = case["scenario"].to_string();
+        // As a JSON string, and (every other case) as a JS object.
+        let input = if i % 2 == 0 {
+            JsValue::from_str(&text)
+        } else {
+            js(&text)
+        };
+        let r = run(&input).unwrap_or_else(|e| panic!("{name}: {}", message(&e)));
+        let methods: Vec<String> = list(&get(&r, "methods"))
+            .iter()
+            .filter_map(|m| get(m, "method").as_string())
+            .collect();
+        assert_eq!(methods, ["errorEKF", "AerrorEKF", "AerrorEKF_SH"], "{name}");
+        for m in list(&get(&r, "methods")) {
+            for v in to_json(&get(&get(&m, "rmse"), "position"))
+                .as_array()
+                .into_iter()
+                .flatten()
+            {
+                assert!(v.as_f64().is_some_and(f64::is_finite), "{name}: RMSE {v}");
+            }
+        }
+        mechanisms.insert(
+            get(&get(&r, "scenario"), "mechanism")
+                .as_string()
+                .unwrap_or_default(),
+        );
+        let mut diffs = Vec::new();
+        compare(name, &case["digest"], &digest(&r), 1e-9, &mut diffs);
+        assert!(
+            diffs.is_empty(),
+            "wasm differs from native:\n{}",
+            diffs.join("\n")
+        );
+    }
+    assert!(mechanisms.contains("four-bar") && mechanisms.contains("five-bar"));
+}
+
+#[wasm_bindgen_test]
+fn histories_are_typed_arrays() {
+    let r = run(&js(
+        r#"{"duration": 1, "warmup": 0.2, "filter": {"mlWindow": 50, "shWindow": 50}}"#,
+    ))
+    .expect("runs");
+    let h = get(&r, "history");
+    assert_eq!(floats(&get(&h, "time")).len(), 201);
+    let truth = get(&h, "truth");
+    for key in [
+        "position",
+        "velocity",
+        "acceleration",
+        "force",
+        "coordinates",
+    ] {
+        for s in list(&get(&truth, key)) {
+            assert_eq!(floats(&s).len(), 201, "truth.{key}");
+        }
+    }
+    assert_eq!(
+        len(&get(&get(&h, "model"), "force")),
+        0,
+        "the model has no force"
+    );
+    for m in list(&get(&h, "methods")) {
+        for key in ["innovation", "plantNoise", "psi", "covariance"] {
+            assert!(len(&get(&m, key)) > 0);
+            for s in list(&get(&m, key)) {
+                assert_eq!(floats(&s).len(), 201, "{key}");
+            }
+        }
+        let p = at(&get(&m, "periodograms"), 0);
+        assert!(!floats(&get(&p, "values")).is_empty());
+    }
+    // The scenario comes back complete (defaults filled in).
+    assert_eq!(get(&get(&r, "scenario"), "dt").as_f64(), Some(0.005));
+}
+
+// ---------------------------------------------------------------------------
+// Bad input
+
+/// `input` is rejected by validateScenario and runScenario, both naming
+/// `path`, the run with an Error carrying `kind` and `problems`.
+fn rejected(input: &JsValue, path: &str, words: &str) {
+    let problems =
+        to_json(&wasm::validate_scenario(input.clone()).expect("validateScenario never throws"));
+    let problems = problems.as_array().cloned().unwrap_or_default();
+    assert!(
+        problems
+            .iter()
+            .any(|p| p["path"] == path && p["message"].as_str().is_some_and(|m| m.contains(words))),
+        "validateScenario({input:?}): no problem at {path:?} mentioning {words:?}: {problems:?}"
+    );
+    let e = run(input).expect_err("runScenario rejects it");
+    let msg = message(&e);
+    assert!(
+        msg.contains(path) && msg.contains(words),
+        "message {msg:?} should name {path:?} and say {words:?}"
+    );
+    let kind = get(&e, "kind").as_string().unwrap_or_default();
+    assert!(kind == "invalid" || kind == "parse", "kind {kind}");
+    let listed = to_json(&get(&e, "problems"));
+    assert!(
+        listed
+            .as_array()
+            .is_some_and(|l| l.iter().any(|p| p["path"] == path)),
+        "problems {listed}"
+    );
+}
+
+const CUSTOM_FOUR_BAR: &str = r#"{
+  "points": [{"name": "A", "x": 0, "y": 0, "fixed": true}, {"name": "B", "x": 10, "y": 0, "fixed": true},
+             {"name": "P1", "x": 0, "y": 2}, {"name": "P2", "x": 10, "y": 5}],
+  "bars": [{"name": "crank", "from": "A", "to": "P1", "mass": 2, "length": 2},
+           {"name": "coupler", "from": "P1", "to": "P2", "mass": 8, "length": COUPLER},
+           {"name": "rocker", "from": "B", "to": "P2", "mass": 5, "length": 5}],
+  "dofs": [{"bar": "crank", "angle": 1.0471975511965976}]
+}"#;
+
+fn custom(coupler: &str, extra: &str) -> JsValue {
+    let mech = CUSTOM_FOUR_BAR.replace("COUPLER", coupler);
+    JsValue::from_str(&format!(
+        r#"{{"mechanism": {mech}, "duration": 2, "warmup": 0.5, "filter": {{"mlWindow": 50, "shWindow": 50 {extra}}}}}"#
+    ))
+}
+
+#[wasm_bindgen_test]
+fn bad_json_and_wrong_types_name_the_field() {
+    let s = |t: &str| JsValue::from_str(t);
+    rejected(&s("{dt: }"), "", "key must be a string");
+    rejected(&s("{} trailing"), "", "trailing characters");
+    rejected(&s(""), "", "EOF");
+    rejected(&s(r#"{"dt": "fast"}"#), "dt", "invalid type");
+    rejected(&js(r#"{"dt": "fast"}"#), "dt", "invalid type");
+    rejected(
+        &js(r#"{"filter": {"mlWindow": 2.5}}"#),
+        "filter.mlWindow",
+        "invalid type",
+    );
+    rejected(&js(r#"{"seed": -1}"#), "seed", "invalid value");
+    rejected(&js(r#"{"dtt": 0.01}"#), "dtt", "unknown field `dtt`");
+    rejected(
+        &js(r#"{"filter": {"mlwindow": 10}}"#),
+        "filter.mlwindow",
+        "unknown field `mlwindow`",
+    );
+    rejected(
+        &js(r#"{"methods": ["KF"]}"#),
+        "methods[0]",
+        "unknown variant `KF`",
+    );
+    rejected(
+        &js(r#"{"sensors": [{"kind": "lidar"}]}"#),
+        "sensors[0].kind",
+        "unknown variant `lidar`",
+    );
+    rejected(&js(r#"{"sensors": 3}"#), "sensors", "invalid type");
+    rejected(&JsValue::from_f64(42.0), "", "invalid type");
+    rejected(&JsValue::NULL, "", "invalid type");
+    rejected(
+        &JsValue::UNDEFINED,
+        "",
+        "expected a scenario object or a JSON string",
+    );
+    // Non-finite numbers from JS objects are named at their field.
+    let o = js("{}");
+    Reflect::set(&o, &"dt".into(), &JsValue::from_f64(f64::NAN)).unwrap();
+    rejected(&o, "dt", "NaN");
+    let o = js(r#"{"filter": {}}"#);
+    Reflect::set(
+        &get(&o, "filter"),
+        &"initialPsi".into(),
+        &JsValue::from_f64(f64::INFINITY),
+    )
+    .unwrap();
+    rejected(&o, "filter.initialPsi", "Infinity");
+}
+
+#[wasm_bindgen_test]
+fn unknown_names_are_listed_with_the_valid_ones() {
+    rejected(
+        &js(r#"{"mechanism": "six-bar"}"#),
+        "mechanism",
+        "four-bar, five-bar",
+    );
+    rejected(
+        &js(r#"{"sensors": "lidar"}"#),
+        "sensors",
+        "encoder, gyro-crank",
+    );
+    rejected(
+        &js(r#"{"sensors": [{"kind": "gyroscope", "bar": "nope"}]}"#),
+        "sensors[0].bar",
+        "crank",
+    );
+    rejected(
+        &js(r#"{"sensors": [{"kind": "encoder", "dof": 3}]}"#),
+        "sensors[0].dof",
+        "no DOF 3",
+    );
+    rejected(
+        &js(r#"{"modelErrors": {"bars": [{"bar": "nope"}]}}"#),
+        "modelErrors.bars[0].bar",
+        "no bar named",
+    );
+    rejected(&js(r#"{"methods": []}"#), "methods", "choose at least one");
+    rejected(
+        &js(r#"{"methods": ["errorEKF", "errorEKF"]}"#),
+        "methods[1]",
+        "twice",
+    );
+}
+
+#[wasm_bindgen_test]
+fn out_of_range_values_name_the_field() {
+    rejected(&js(r#"{"dt": 0}"#), "dt", "(0, 0.05]");
+    rejected(&js(r#"{"dt": -0.01}"#), "dt", "(0, 0.05]");
+    rejected(&js(r#"{"dt": 0.1}"#), "dt", "(0, 0.05]");
+    rejected(&js(r#"{"duration": 1e9}"#), "duration", "exceed");
+    rejected(
+        &js(r#"{"duration": 0.01}"#),
+        "duration",
+        "at least 10 steps",
+    );
+    rejected(&js(r#"{"warmup": 200}"#), "warmup", "< duration");
+    rejected(&js(r#"{"warmup": -1}"#), "warmup", ">= 0");
+    rejected(&js(r#"{"sampleEvery": 0}"#), "sampleEvery", ">= 1");
+    rejected(
+        &js(r#"{"filter": {"mlWindow": 1}}"#),
+        "filter.mlWindow",
+        ">= 2",
+    );
+    rejected(
+        &js(r#"{"duration": 2, "warmup": 0.5, "filter": {"shWindow": 1000}}"#),
+        "filter.shWindow",
+        "number of readings",
+    );
+    rejected(
+        &js(r#"{"filter": {"initialPsi": 2}}"#),
+        "filter.initialPsi",
+        "between 0 and 1",
+    );
+    rejected(
+        &js(r#"{"filter": {"plantNoise": -1}}"#),
+        "filter.plantNoise",
+        "> 0",
+    );
+    rejected(
+        &js(r#"{"modelErrors": {"damping": -1}}"#),
+        "modelErrors.damping",
+        ">= 0",
+    );
+    rejected(
+        &js(r#"{"modelErrors": {"onset": {"time": 500}}}"#),
+        "modelErrors.onset.time",
+        "between 0 and duration",
+    );
+    rejected(
+        &js(r#"{"modelErrors": {"bars": [{"bar": "crank", "massScale": 0}]}}"#),
+        "modelErrors.bars[0].massScale",
+        "> 0",
+    );
+    // Every problem at once.
+    let problems = to_json(
+        &wasm::validate_scenario(js(
+            r#"{"dt": 0, "warmup": -1, "filter": {"initialPsi": 2}}"#,
+        ))
+        .unwrap(),
+    );
+    let paths: Vec<&str> = problems
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|p| p["path"].as_str())
+        .collect();
+    for p in ["dt", "warmup", "filter.initialPsi"] {
+        assert!(paths.contains(&p), "{p} in {paths:?}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn linkages_that_cannot_assemble_name_the_mechanism() {
+    // A valid custom linkage (the four-bar) runs, given its plant noise.
+    let ok = custom("8", r#", "plantNoise": 2.2907e-3"#);
+    assert_eq!(
+        to_json(&wasm::validate_scenario(ok.clone()).unwrap()),
+        json!([])
+    );
+    run(&ok).expect("the custom four-bar runs");
+    // Without one: the plant noise is required.
+    rejected(
+        &custom("8", ""),
+        "filter.plantNoise",
+        "required for a custom linkage",
+    );
+    // A coupler too short to close the loop.
+    rejected(
+        &custom("1", r#", "plantNoise": 2.2907e-3"#),
+        "mechanism",
+        "cannot be assembled",
+    );
+    // A model whose errors make it impossible to assemble.
+    rejected(
+        &js(r#"{"modelErrors": {"bars": [{"bar": "coupler", "lengthScale": 0.2}]}}"#),
+        "modelErrors",
+        "cannot be assembled",
+    );
+    // A description with unknown points.
+    let bad = CUSTOM_FOUR_BAR
+        .replace("COUPLER", "8")
+        .replace(r#""from": "P1", "to": "P2""#, r#""from": "P1", "to": "Q""#);
+    let s = JsValue::from_str(&format!(
+        r#"{{"mechanism": {bad}, "filter": {{"plantNoise": 1}}}}"#
+    ));
+    let problems = to_json(&wasm::validate_scenario(s.clone()).unwrap());
+    assert!(
+        problems
+            .as_array()
+            .is_some_and(|l| l.iter().any(|p| p["path"]
+                .as_str()
+                .is_some_and(|p| p.starts_with("mechanism.bars[1]")))),
+        "{problems}"
+    );
+    assert!(message(&run(&s).unwrap_err()).contains("mechanism.bars[1]"));
+}
+
+#[wasm_bindgen_test]
+fn session_and_callbacks_reject_bad_arguments() {
+    let s = js(r#"{"duration": 1, "warmup": 0.2, "filter": {"mlWindow": 50, "shWindow": 50}}"#);
+    let e = Session::new(
+        s.clone(),
+        Some(JsValue::from_str("KF").unchecked_into()),
+        None,
+    )
+    .err()
+    .expect("unknown method");
+    let msg = message(&e);
+    assert!(
+        msg.starts_with("method:") && msg.contains("AerrorEKF_SH"),
+        "{msg}"
+    );
+    let e = Session::new(
+        s.clone(),
+        Some(JsValue::from_f64(1.0).unchecked_into()),
+        None,
+    )
+    .err()
+    .expect("not a string");
+    assert!(message(&e).starts_with("method:"));
+    let e = Session::new(js(r#"{"dt": 1}"#), None, None)
+        .err()
+        .expect("bad scenario");
+    assert!(message(&e).starts_with("dt:"));
+    let e = wasm::run_scenario(s, Some(JsValue::from_f64(3.0).unchecked_into())).unwrap_err();
+    assert!(message(&e).starts_with("onProgress:"));
+}
+
+// ---------------------------------------------------------------------------
+// Progress and cancellation
+
+#[wasm_bindgen_test]
+fn progress_is_reported_and_false_cancels() {
+    // Long enough that the run outlasts the 50 ms throttle.
+    let s =
+        js(r#"{"mechanism": "five-bar", "sensors": "gyro-crank", "duration": 600, "warmup": 1}"#);
+    let calls = std::rc::Rc::new(std::cell::RefCell::new(Vec::<(f64, String)>::new()));
+    let seen = calls.clone();
+    let cb = Closure::<dyn FnMut(f64, String) -> JsValue>::new(move |f, stage| {
+        seen.borrow_mut().push((f, stage));
+        JsValue::FALSE
+    });
+    let e = wasm::run_scenario(s.clone(), Some(callback(&cb))).unwrap_err();
+    assert_eq!(message(&e), "cancelled");
+    assert_eq!(get(&e, "kind").as_string().as_deref(), Some("cancelled"));
+    let calls = calls.borrow();
+    assert_eq!(calls.len(), 1, "one call, which cancelled: {calls:?}");
+    assert!(
+        calls[0].0 > 0.0 && calls[0].0 < 1.0 && calls[0].1 == "ground truth",
+        "{calls:?}"
+    );
+
+    // An exception in the callback cancels and reaches the caller as is.
+    let thrower = Function::new_with_args("f, stage", "throw new RangeError('stop at ' + stage)");
+    let e = wasm::run_scenario(s, Some(thrower.unchecked_into())).unwrap_err();
+    assert!(e.is_instance_of::<js_sys::RangeError>(), "{e:?}");
+    assert_eq!(message(&e), "stop at ground truth");
+}
+
+#[wasm_bindgen_test]
+fn progress_ends_with_done() {
+    let calls = std::rc::Rc::new(std::cell::RefCell::new(Vec::<(f64, String)>::new()));
+    let seen = calls.clone();
+    let cb = Closure::<dyn FnMut(f64, String) -> JsValue>::new(move |f, stage| {
+        seen.borrow_mut().push((f, stage));
+        JsValue::UNDEFINED
+    });
+    let s = js(r#"{"duration": 20, "warmup": 1}"#);
+    wasm::run_scenario(s, Some(callback(&cb))).expect("runs");
+    let calls = calls.borrow();
+    assert_eq!(
+        calls.last().map(|c| (c.0, c.1.as_str())),
+        Some((1.0, "done"))
+    );
+    assert!(
+        calls.windows(2).all(|w| w[0].0 <= w[1].0),
+        "fractions increase: {calls:?}"
+    );
+}
+
+// ---------------------------------------------------------------------------
+// Presets
+
+#[wasm_bindgen_test]
+fn presets_describe_both_mechanisms() {
+    let p = to_json(&wasm::presets().unwrap());
+    let mechs = p["mechanisms"].as_array().unwrap();
+    assert_eq!(mechs.len(), 2);
+    let four = &mechs[0];
+    assert_eq!(four["name"], "four-bar");
+    assert_eq!(four["dofs"], json!(["crank"]));
+    assert_eq!(four["plantNoise"], 2.2907e-3);
+    let p1 = four["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == "P1")
+        .unwrap();
+    assert!(
+        (p1["x"].as_f64().unwrap() - 1.0).abs() < 1e-9
+            && (p1["y"].as_f64().unwrap() - 3f64.sqrt()).abs() < 1e-9,
+        "{p1}"
+    );
+    assert_eq!(four["bars"].as_array().unwrap().len(), 3);
+    let five = &mechs[1];
+    assert_eq!(five["dofs"], json!(["left-crank", "right-crank"]));
+    assert!((five["bars"][1]["length"].as_f64().unwrap() - 4.25f64.sqrt()).abs() < 1e-12);
+    assert_eq!(five["sensorSets"].as_array().unwrap().len(), 4);
+    assert_eq!(
+        p["methods"],
+        json!(["errorEKF", "AerrorEKF", "AerrorEKF_SH"])
+    );
+    assert_eq!(p["sensorSets"].as_array().unwrap().len(), 4);
+    assert_eq!(p["sensorKinds"].as_array().unwrap().len(), 3);
+    // The default scenario matches the parameters' defaults.
+    let d = to_json(&wasm::default_scenario().unwrap());
+    for param in p["parameters"].as_array().unwrap() {
+        let path = param["path"].as_str().unwrap();
+        let mut v = &d;
+        for k in path.split('.') {
+            v = &v[k];
+        }
+        if !param["optional"].as_bool().unwrap() {
+            assert_eq!(v, &param["default"], "default of {path}");
+        }
+    }
+}
+
+/// Sets `path` (dotted) in a JSON object, creating objects on the way.
+fn with(base: &Value, path: &str, value: f64) -> Value {
+    let mut out = base.clone();
+    let mut v = &mut out;
+    for k in path.split('.') {
+        if v.get(k).is_none() {
+            v[k] = json!({});
+        }
+        v = &mut v[k];
+    }
+    // Whole numbers as JSON integers (integer fields reject 2.0).
+    *v = if value.fract() == 0.0 && value.abs() < 1e15 {
+        json!(value as i64)
+    } else {
+        json!(value)
+    };
+    if path.starts_with("modelErrors.onset.") && path != "modelErrors.onset.time" {
+        out["modelErrors"]["onset"]["time"] = json!(1.0);
+    }
+    out
+}
+
+fn problems_at(s: &Value, path: &str) -> usize {
+    let list = to_json(&wasm::validate_scenario(JsValue::from_str(&s.to_string())).unwrap());
+    list.as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["path"] == path)
+        .count()
+}
+
+#[wasm_bindgen_test]
+fn parameter_ranges_are_the_validated_ones() {
+    let base = json!({"duration": 10, "warmup": 1, "filter": {"mlWindow": 100, "shWindow": 100}});
+    let readings = 2000.0;
+    let p = to_json(&wasm::presets().unwrap());
+    let mut checked = 0;
+    for param in p["parameters"].as_array().unwrap() {
+        let path = param["path"].as_str().unwrap();
+        let integer = param["integer"].as_bool().unwrap();
+        let step = if integer { 1.0 } else { 1e-6 };
+        let max = param["max"].as_f64().or(match param["maxField"].as_str() {
+            Some("duration") => Some(10.0),
+            Some("readings") => Some(readings),
+            _ => None,
+        });
+        for (bound, exclusive, outside) in [
+            (
+                param["min"].as_f64(),
+                param["exclusiveMin"].as_bool().unwrap(),
+                -step,
+            ),
+            (max, param["exclusiveMax"].as_bool().unwrap(), step),
+        ] {
+            let Some(b) = bound else { continue };
+            let inside = if exclusive { b - outside } else { b };
+            // The duration's real lower bound is limits.minSteps steps of dt.
+            let inside = if path == "duration" && outside < 0.0 {
+                10.0 * 0.005
+            } else {
+                inside
+            };
+            assert_eq!(
+                problems_at(&with(&base, path, inside), path),
+                0,
+                "{path} = {inside} is valid"
+            );
+            let beyond = if exclusive { b } else { b + outside };
+            if path == "seed" && beyond > b {
+                continue; // u32::MAX + 1 is a type error, checked below
+            }
+            assert_eq!(
+                problems_at(&with(&base, path, beyond), path),
+                1,
+                "{path} = {beyond} is invalid"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 14, "{checked} bounds checked");
+    assert!(problems_at(&with(&base, "seed", 4294967296.0), "seed") == 1);
+}
+
+// ---------------------------------------------------------------------------
+// Session
+
+#[wasm_bindgen_test]
+fn session_reproduces_run_scenario() {
+    let text = r#"{"mechanism": "five-bar", "sensors": "gyro-crank", "duration": 1, "warmup": 0.2, "filter": {"mlWindow": 50, "shWindow": 50}}"#;
+    let r = run(&JsValue::from_str(text)).unwrap();
+    let h = get(&r, "history");
+    for (i, method) in ["errorEKF", "AerrorEKF", "AerrorEKF_SH"].iter().enumerate() {
+        let mut s = Session::new(
+            JsValue::from_str(text),
+            Some(JsValue::from_str(method).unchecked_into()),
+            None,
+        )
+        .unwrap();
+        assert_eq!(s.steps(), 200);
+        assert_eq!(s.method(), *method);
+        assert!(s.step().unwrap());
+        assert_eq!(s.step_index(), 1);
+        assert_eq!(s.step_many(1000).unwrap(), 199);
+        assert!(!s.step().unwrap(), "no step past the end");
+        assert!((s.time() - 1.0).abs() < 1e-12);
+        let state = s.state();
+        let m = at(&get(&h, "methods"), i as u32);
+        let motion = get(&m, "motion");
+        for key in ["position", "velocity", "acceleration", "force"] {
+            let got = floats(&get(&state, key));
+            assert_eq!(got.len(), 2);
+            for (j, g) in got.iter().enumerate() {
+                let want = last(&floats(&at(&get(&motion, key), j as u32)));
+                assert_eq!(*g, want, "{method} {key}[{j}]");
+            }
+        }
+        let psi = floats(&get(&state, "psi"));
+        assert_eq!(psi.len(), 6);
+        let truth = s.truth();
+        let t = get(&h, "truth");
+        for key in ["position", "force"] {
+            let got = floats(&get(&truth, key));
+            assert_eq!(got[1], last(&floats(&at(&get(&t, key), 1))), "truth {key}");
+        }
+        assert_eq!(floats(&get(&truth, "coordinates")).len(), 8);
+        assert_eq!(floats(&get(&s.model(), "force")).len(), 0);
+        assert!(s.has_reading());
+        assert_eq!(floats(&s.reading()).len(), 2);
+        s.reset();
+        assert_eq!(s.step_index(), 0);
+        assert!(s.reading().is_null());
+        assert!(floats(&get(&s.state(), "innovation"))
+            .iter()
+            .all(|x| x.is_nan()));
+    }
+}
+
+#[wasm_bindgen_test]
+fn session_defaults_to_the_first_method() {
+    let s = Session::new(js(r#"{"duration": 1, "warmup": 0.2, "methods": ["AerrorEKF"], "filter": {"mlWindow": 50, "shWindow": 50}}"#), None, None).unwrap();
+    assert_eq!(s.method(), "AerrorEKF");
+    let labels = to_json(&s.labels().unwrap());
+    assert_eq!(labels["dofs"], json!(["crank"]));
+    assert_eq!(
+        labels["coordinates"],
+        json!(["P1.x", "P1.y", "P2.x", "P2.y", "crank.angle"])
+    );
+}
+
+// ---------------------------------------------------------------------------
+// Small things
+
+#[wasm_bindgen_test]
+fn version_and_random_seed() {
+    assert_eq!(wasm::version(), env!("CARGO_PKG_VERSION"));
+    let seeds: Vec<u32> = (0..8).map(|_| wasm::random_seed().unwrap()).collect();
+    assert!(seeds.windows(2).any(|w| w[0] != w[1]), "{seeds:?}");
+    let d = wasm::default_scenario().unwrap();
+    assert_eq!(
+        get(&d, "mechanism").as_string().as_deref(),
+        Some("four-bar")
+    );
+    assert_eq!(
+        to_json(&wasm::validate_scenario(d.clone()).unwrap()),
+        json!([])
+    );
+    // A round trip through JSON text is the same scenario.
+    let text = js_sys::JSON::stringify(&d).unwrap().as_string().unwrap();
+    assert_eq!(
+        to_json(&wasm::validate_scenario(JsValue::from_str(&text)).unwrap()),
+        json!([])
+    );
+}
