@@ -504,9 +504,16 @@ pub struct ReferenceSweep {
     pub lag1: Vec<Vec<Vec<f64>>>,
     /// errorEKF, per sensor.
     pub error_ekf_lag1: Vec<f64>,
+    /// Decimals the paper prints (4 in Table 4, 3 in Table 5).
+    pub decimals: usize,
 }
 
 impl ReferenceSweep {
+    /// A value with the paper's number of decimals.
+    pub fn format(&self, x: f64) -> String {
+        format!("{x:.*}", self.decimals)
+    }
+
     /// AerrorEKF_SH's lag-1 autocorrelation per sensor at windows (sh, ml).
     pub fn lag1_at(&self, sh: usize, ml: usize) -> Option<Vec<f64>> {
         let i = self.sh_windows.iter().position(|&w| w == sh)?;
@@ -611,6 +618,7 @@ pub fn paper_reference() -> PaperReference {
                 ml_windows: SWEEP_ML.to_vec(),
                 lag1: table4,
                 error_ekf_lag1: vec![0.0034],
+                decimals: 4,
             },
             ReferenceSweep {
                 table: "Table 5".into(),
@@ -620,6 +628,7 @@ pub fn paper_reference() -> PaperReference {
                 ml_windows: SWEEP_ML.to_vec(),
                 lag1: table5,
                 error_ekf_lag1: vec![0.824, 0.443],
+                decimals: 3,
             },
         ],
         cost_ratios: vec![
@@ -778,6 +787,7 @@ pub fn paper_markdown(study: &PaperStudy) -> String {
         let mut body = Vec::new();
         for r in &rows {
             let paper = reference.lag1(&r.mechanism, &r.sensors, r.method);
+            let table = reference.sweep(&r.mechanism, &r.sensors);
             let w = &r.summary.innovation;
             for (j, label) in r.sensor_labels.iter().enumerate() {
                 let ks = w.ks_distance.get(j).copied().unwrap_or(f64::NAN);
@@ -790,7 +800,8 @@ pub fn paper_markdown(study: &PaperStudy) -> String {
                     paper
                         .as_ref()
                         .and_then(|p| p.get(j))
-                        .map_or("—".into(), |&x| format!("{x}")),
+                        .zip(table)
+                        .map_or("—".into(), |(&x, t)| t.format(x)),
                     sig3(ks),
                     sig3(band),
                     if ks <= band {
@@ -920,13 +931,13 @@ pub fn sweep_markdown(sweep: &Sweep) -> String {
         let cell = |c: &SweepCell| {
             let ours = corr4(c.innovation.lag1_autocorrelation[j]);
             match paper_at(c.sh_window, c.ml_window) {
-                Some(p) => format!("{ours} ({p})"),
+                Some(x) => format!("{ours} ({})", paper.map_or(String::new(), |p| p.format(x))),
                 None => ours,
             }
         };
         let ours = corr4(sweep.error_ekf.innovation.lag1_autocorrelation[j]);
         let ekf = match paper.and_then(|p| p.error_ekf_lag1.get(j)) {
-            Some(&p) => format!("{ours} ({p})"),
+            Some(&x) => format!("{ours} ({})", paper.map_or(String::new(), |p| p.format(x))),
             None => ours,
         };
         out.push_str(&table(&cell, ekf));

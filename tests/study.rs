@@ -1,0 +1,342 @@
+//! The paper's studies: scenarios, the window sweep on shared simulations,
+//! the reference values and the Markdown tables.
+
+use mbkf::observer::Method;
+use mbkf::run::{run, run_method, MethodSummary, Monitor, NativeClock};
+use mbkf::scenario::{Mechanism, Scenario, Sensors};
+use mbkf::simulation::Setup;
+use mbkf::study::{self, PaperStudy, SWEEP_ML, SWEEP_SH};
+use mbkf::Error;
+
+fn short(mut sc: Scenario, duration: f64, warmup: f64) -> Scenario {
+    sc.duration = duration;
+    sc.warmup = warmup;
+    sc
+}
+
+/// Everything of a summary but the wall time.
+fn same_statistics(a: &MethodSummary, b: &MethodSummary) {
+    assert_eq!(a.method, b.method);
+    assert_eq!(a.rmse, b.rmse, "{}", a.method.name());
+    assert_eq!(
+        a.innovation.lag1_autocorrelation,
+        b.innovation.lag1_autocorrelation
+    );
+    assert_eq!(a.innovation.samples, b.innovation.samples);
+    for (x, y) in a
+        .innovation
+        .ks_distance
+        .iter()
+        .zip(&b.innovation.ks_distance)
+    {
+        assert!(x == y || (x.is_nan() && y.is_nan()));
+    }
+}
+
+#[test]
+fn paper_scenarios_are_the_eight_of_section_3_2() {
+    let all = study::paper_scenarios();
+    assert_eq!(all.len(), 8);
+    for (i, a) in all.iter().enumerate() {
+        for b in &all[..i] {
+            assert_ne!(a, b, "scenarios must be distinct");
+        }
+        assert_eq!(a.methods, Method::ALL.to_vec());
+        assert_eq!((a.duration, a.warmup, a.dt), (180.0, 20.0, 0.005));
+        assert_eq!((a.filter.ml_window, a.filter.sh_window), (500, 500));
+        assert_eq!(a.model_errors, Scenario::default().model_errors);
+        Setup::new(a).expect("every paper scenario is valid");
+    }
+    for mech in ["four-bar", "five-bar"] {
+        for sensors in mbkf::sensors::SET_NAMES {
+            let n = all
+                .iter()
+                .filter(|s| {
+                    s.mechanism == Mechanism::Preset(mech.into())
+                        && s.sensors == Sensors::Named(sensors.into())
+                })
+                .count();
+            assert_eq!(n, 1, "{mech} with {sensors}");
+        }
+    }
+}
+
+#[test]
+fn a_short_sweep_shares_one_set_of_simulations() {
+    let sc = short(study::sweep_scenario("five-bar", "gyro-crank"), 10.0, 2.0);
+    let sweep = study::run_sweep(&sc, &SWEEP_SH, &SWEEP_ML, &mut NativeClock::default()).unwrap();
+    assert_eq!(sweep.cells.len(), 12);
+    assert_eq!(sweep.sh_windows, SWEEP_SH.to_vec());
+    assert_eq!(sweep.ml_windows, SWEEP_ML.to_vec());
+    assert_eq!(sweep.dofs, vec!["left-crank", "right-crank"]);
+    assert_eq!(sweep.sensor_labels.len(), 2);
+    // Row-major order, every cell once.
+    for (i, c) in sweep.cells.iter().enumerate() {
+        assert_eq!(
+            (c.sh_window, c.ml_window),
+            (SWEEP_SH[i / 3], SWEEP_ML[i % 3])
+        );
+        assert!(c
+            .rmse
+            .position
+            .iter()
+            .chain(&c.rmse.force)
+            .all(|x| x.is_finite()));
+        assert_eq!(c.innovation.samples, 1601);
+    }
+    // The same readings as a plain run of the scenario: its errorEKF and
+    // its AerrorEKF_SH (windows 500/500) are reproduced exactly.
+    let plain = run(&sc, 2, &mut NativeClock::default()).unwrap();
+    let ekf = plain
+        .methods
+        .iter()
+        .find(|m| m.method == Method::ErrorEkf)
+        .unwrap();
+    same_statistics(&sweep.error_ekf, ekf);
+    let sh = plain
+        .methods
+        .iter()
+        .find(|m| m.method == Method::AErrorEkfSh)
+        .unwrap();
+    let cell = sweep.cell(500, 500).unwrap();
+    assert_eq!(&cell.rmse, &sh.rmse);
+    assert_eq!(
+        cell.innovation.lag1_autocorrelation,
+        sh.innovation.lag1_autocorrelation
+    );
+    // The windows matter.
+    assert_ne!(sweep.cell(50, 50).unwrap().rmse, cell.rmse);
+    assert_ne!(
+        sweep
+            .cell(750, 500)
+            .unwrap()
+            .innovation
+            .lag1_autocorrelation,
+        cell.innovation.lag1_autocorrelation
+    );
+}
+
+#[test]
+fn cells_run_in_any_order_give_the_same_sweep() {
+    let sc = short(study::sweep_scenario("four-bar", "encoder"), 5.0, 1.0);
+    let mut clock = NativeClock::default();
+    let sims = study::sweep_simulations(&sc, &mut clock).unwrap();
+    let (sh, ml) = ([50, 250], [50, 100]);
+    let mut cells = Vec::new();
+    for &s in sh.iter().rev() {
+        for &m in ml.iter().rev() {
+            cells.push(study::sweep_cell(&sims, s, m, &mut clock).unwrap());
+        }
+    }
+    let reference = study::sweep_reference(&sims, &mut clock).unwrap();
+    let sweep = study::assemble_sweep(&sims, &sh, &ml, cells, reference);
+    let order: Vec<(usize, usize)> = sweep
+        .cells
+        .iter()
+        .map(|c| (c.sh_window, c.ml_window))
+        .collect();
+    assert_eq!(order, vec![(50, 50), (50, 100), (250, 50), (250, 100)]);
+    let again = study::sweep_cell(&sims, 250, 100, &mut clock).unwrap();
+    assert_eq!(
+        sweep.cell(250, 100).unwrap().rmse,
+        again.rmse,
+        "a cell is deterministic"
+    );
+}
+
+#[test]
+fn summarize_matches_run_method_for_every_method() {
+    let sc = short(
+        Scenario {
+            sensors: Sensors::Named("accelerometers".into()),
+            ..Scenario::default()
+        },
+        5.0,
+        1.0,
+    );
+    let mut clock = NativeClock::default();
+    let sims = study::sweep_simulations(&sc, &mut clock).unwrap();
+    for m in Method::ALL {
+        let (core, _) = run_method(&sims, m, sims.setup.steps, &mut clock, (0.0, 1.0)).unwrap();
+        let ours =
+            study::summarize(&sims, m, study::default_options(&sims, m), &mut clock).unwrap();
+        same_statistics(&ours, &core);
+        assert!(ours.observer_seconds > 0.0);
+    }
+}
+
+#[test]
+fn bad_windows_name_their_field() {
+    let sc = short(study::sweep_scenario("four-bar", "encoder"), 5.0, 1.0);
+    let mut clock = NativeClock::default();
+    let sims = study::sweep_simulations(&sc, &mut clock).unwrap();
+    let e = study::sweep_cell(&sims, 1, 50, &mut clock).unwrap_err();
+    assert_eq!(e.field_errors().len(), 1, "{e}");
+    assert_eq!(e.field_errors()[0].path, "filter.shWindow");
+    let e = study::sweep_cell(&sims, 50, 5000, &mut clock).unwrap_err();
+    assert_eq!(e.field_errors()[0].path, "filter.mlWindow", "{e}");
+    let e = study::run_sweep(&sc, &[], &[50], &mut clock).unwrap_err();
+    assert_eq!(e.field_errors()[0].path, "shWindows");
+    // A bad base scenario is reported before anything runs.
+    let e = study::sweep_simulations(&study::sweep_scenario("four-bar", "sonar"), &mut clock)
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("sensors") && e.to_string().contains("sonar"),
+        "{e}"
+    );
+}
+
+struct CancelAfter(usize);
+
+impl Monitor for CancelAfter {
+    fn progress(&mut self, _: f64, _: &str) -> bool {
+        self.0 = self.0.saturating_sub(1);
+        self.0 > 0
+    }
+    fn now(&self) -> f64 {
+        0.0
+    }
+}
+
+#[test]
+fn a_cell_can_be_cancelled() {
+    let sc = short(study::sweep_scenario("four-bar", "encoder"), 10.0, 1.0);
+    let sims = study::sweep_simulations(&sc, &mut NativeClock::default()).unwrap();
+    let e = study::sweep_cell(&sims, 50, 50, &mut CancelAfter(2)).unwrap_err();
+    assert_eq!(e, Error::Cancelled);
+}
+
+#[test]
+fn the_paper_reference_holds_tables_4_and_5_and_the_cost_ratios() {
+    let r = study::paper_reference();
+    let t4 = r.sweep("four-bar", "encoder").unwrap();
+    assert_eq!(t4.table, "Table 4");
+    assert_eq!(t4.error_ekf_lag1, vec![0.0034]);
+    assert_eq!(t4.lag1_at(50, 50), Some(vec![0.0566]));
+    assert_eq!(t4.lag1_at(250, 500), Some(vec![0.0080]));
+    assert_eq!(t4.lag1_at(750, 250), Some(vec![0.0038]));
+    let t5 = r.sweep("five-bar", "gyro-crank").unwrap();
+    assert_eq!(t5.error_ekf_lag1, vec![0.824, 0.443]);
+    assert_eq!(t5.lag1_at(50, 50), Some(vec![0.628, 0.187]));
+    assert_eq!(t5.lag1_at(500, 500), Some(vec![0.110, 0.059]));
+    assert_eq!(t5.lag1_at(250, 250), Some(vec![0.126, 0.067]));
+    assert_eq!(t5.lag1_at(100, 500), None);
+    assert!(r.sweep("five-bar", "encoder").is_none());
+    // Section 3.2 uses windows 500/500.
+    assert_eq!(
+        r.lag1("five-bar", "gyro-crank", Method::AErrorEkfSh),
+        Some(vec![0.110, 0.059])
+    );
+    assert_eq!(
+        r.lag1("four-bar", "encoder", Method::ErrorEkf),
+        Some(vec![0.0034])
+    );
+    assert_eq!(r.lag1("four-bar", "encoder", Method::AErrorEkf), None);
+    assert_eq!(r.cost_ratio("four-bar", Method::AErrorEkf), Some(1.82));
+    assert_eq!(r.cost_ratio("five-bar", Method::AErrorEkf), Some(1.92));
+    assert_eq!(r.cost_ratio("four-bar", Method::AErrorEkfSh), Some(2.41));
+    assert_eq!(r.cost_ratio("five-bar", Method::AErrorEkfSh), Some(2.62));
+    assert_eq!(r.cost_ratio("five-bar", Method::ErrorEkf), Some(1.0));
+    assert_eq!(r.encoder_std, 1.745e-2);
+}
+
+fn two_short_runs() -> PaperStudy {
+    let scenarios: Vec<Scenario> = study::paper_scenarios()
+        .into_iter()
+        .filter(|s| {
+            matches!((&s.mechanism, &s.sensors), (Mechanism::Preset(m), Sensors::Named(n))
+                if (m == "four-bar" && n == "encoder") || (m == "five-bar" && n == "gyro-crank"))
+        })
+        .map(|s| short(s, 5.0, 1.0))
+        .collect();
+    assert_eq!(scenarios.len(), 2);
+    let runs: Vec<_> = scenarios
+        .iter()
+        .map(|s| study::run_paper_scenario(s, &mut NativeClock::default()).unwrap())
+        .collect();
+    PaperStudy::from_runs(&runs)
+}
+
+#[test]
+fn the_paper_tables_show_our_values_next_to_the_papers() {
+    let st = two_short_runs();
+    assert_eq!(st.rows.len(), 6);
+    let row = st.row("five-bar", "gyro-crank", Method::ErrorEkf).unwrap();
+    assert_eq!(row.dofs, vec!["left-crank", "right-crank"]);
+    assert_eq!(row.summary.rmse.position.len(), 2);
+    assert_eq!(row.sensor_labels.len(), 2);
+    let md = study::paper_markdown(&st);
+    for needle in [
+        "### four-bar: RMSE",
+        "### five-bar: innovation whiteness",
+        "| 0.824",
+        "| 0.443",
+        "| 0.0034",
+        "| 0.110 ",
+        "| 2.62",
+        "| 1.82",
+    ] {
+        assert!(md.contains(needle), "missing {needle:?} in\n{md}");
+    }
+    // Our lag-1 of the five-bar errorEKF, first gyro, in the table.
+    let ours = study::corr4(row.summary.innovation.lag1_autocorrelation[0]);
+    assert!(
+        md.contains(&format!("| {ours} ")),
+        "missing our value {ours}"
+    );
+    // Every Markdown table row has the same number of cells as its header.
+    for block in md.split("\n\n").filter(|b| b.starts_with('|')) {
+        let cells: Vec<usize> = block.lines().map(|l| l.matches('|').count()).collect();
+        assert!(
+            cells.iter().all(|&c| c == cells[0]),
+            "ragged table:\n{block}"
+        );
+    }
+    let json = serde_json::to_value(&st).unwrap();
+    let first = &json["rows"][0];
+    for key in [
+        "mechanism",
+        "sensors",
+        "method",
+        "dofs",
+        "sensorLabels",
+        "summary",
+    ] {
+        assert!(first.get(key).is_some(), "row key {key}");
+    }
+    assert!(first["summary"]["innovation"]["lag1Autocorrelation"].is_array());
+}
+
+#[test]
+fn the_sweep_tables_have_the_layout_of_tables_4_and_5() {
+    let sc = short(study::sweep_scenario("five-bar", "gyro-crank"), 5.0, 1.0);
+    let sweep = study::run_sweep(&sc, &SWEEP_SH, &SWEEP_ML, &mut NativeClock::default()).unwrap();
+    let md = study::sweep_markdown(&sweep);
+    assert!(md.contains("| SH \\ ML | 50 "), "{md}");
+    assert!(
+        md.contains("(0.628)") && md.contains("(0.187)") && md.contains("(0.824)"),
+        "{md}"
+    );
+    // 2 lag-1 tables + 4 levels x 2 DOFs of RMSE.
+    assert_eq!(md.matches("### ").count(), 2 + 8);
+    let first_table = md.split("\n\n").find(|b| b.starts_with('|')).unwrap();
+    assert_eq!(first_table.lines().count(), 2 + SWEEP_SH.len());
+    let value = serde_json::to_value(&sweep).unwrap();
+    assert_eq!(value["cells"].as_array().unwrap().len(), 12);
+    for key in ["scenario", "shWindows", "mlWindows", "cells", "errorEkf"] {
+        assert!(value.get(key).is_some(), "sweep key {key}");
+    }
+    assert!(
+        value["cells"][0].get("shWindow").is_some() && value["cells"][0].get("mlWindow").is_some()
+    );
+}
+
+#[test]
+fn numbers_are_formatted_for_the_tables() {
+    assert_eq!(study::sig3(0.004920955), "0.00492");
+    assert_eq!(study::sig3(7.717171), "7.72");
+    assert_eq!(study::sig3(123.456), "123");
+    assert_eq!(study::sig3(6.1e-4), "6.10e-4");
+    assert_eq!(study::sig3(0.0), "0");
+    assert_eq!(study::corr4(-0.29071), "-0.2907");
+}
