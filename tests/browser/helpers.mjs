@@ -1,0 +1,126 @@
+// Shared set-up of the browser tests: build dist/ (fast when up to date),
+// serve it with scripts/serve.mjs on a free port, drive Debian's Chromium
+// with playwright-core, and collect console errors per page.
+import { spawn, execFileSync } from 'node:child_process';
+import { mkdtempSync, mkdirSync, rmSync, existsSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+export const SHOTS = join(ROOT, 'artifacts', 'screenshots');
+const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+
+export function buildSite() {
+  if (process.env.MBKF_SKIP_BUILD === '1' && existsSync(join(ROOT, 'dist', 'pkg', 'mbkf_bg.wasm'))) return;
+  execFileSync(join(ROOT, 'scripts', 'build-site.sh'), { cwd: ROOT, stdio: ['ignore', 'inherit', 'inherit'] });
+}
+
+/** Starts scripts/serve.mjs on a free port; resolves {url, stop}. */
+export function startServer(dir = join(ROOT, 'dist')) {
+  return new Promise((resolve, reject) => {
+    const child = spawn(process.execPath, [join(ROOT, 'scripts', 'serve.mjs'), '0', dir], { stdio: ['ignore', 'pipe', 'pipe'] });
+    let out = '';
+    const timer = setTimeout(() => reject(new Error(`serve.mjs did not start: ${out}`)), 10_000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = /http:\/\/127\.0\.0\.1:(\d+)\//.exec(out);
+      if (m) {
+        clearTimeout(timer);
+        resolve({ url: m[0], stop: () => new Promise((r) => { child.once('exit', r); child.kill('SIGTERM'); }) });
+      }
+    });
+    child.stderr.on('data', (d) => (out += d));
+    child.once('exit', (code) => { clearTimeout(timer); reject(new Error(`serve.mjs exited (${code}): ${out}`)); });
+  });
+}
+
+export async function launch() {
+  const profile = mkdtempSync(join(tmpdir(), 'mbkf-chromium-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    viewport: { width: 1400, height: 1000 },
+    deviceScaleFactor: 1,
+    acceptDownloads: true,
+  });
+  return {
+    context,
+    async close() {
+      await context.close();
+      rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+/** A new page that records console errors, page errors and failed requests. */
+export async function openPage(context, url) {
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
+  page.on('requestfailed', (r) => errors.push(`requestfailed: ${r.url()} ${r.failure()?.errorText}`));
+  page.on('response', (r) => { if (r.status() >= 400) errors.push(`http ${r.status()}: ${r.url()}`); });
+  page.errors = errors;
+  if (url) await page.goto(url);
+  return page;
+}
+
+/** Waits until the page has finished `n` runs (perf.runs.length >= n) or failed. */
+export async function waitForRuns(page, n = 1, timeout = 90_000) {
+  await page.waitForFunction((k) => window.__mbkf && (window.__mbkf.runs.length >= k || window.__mbkf.state === 'failed' || window.__mbkf.state === 'fatal'), n, { timeout, polling: 100 });
+  const state = await page.evaluate(() => window.__mbkf.state);
+  if (state === 'failed' || state === 'fatal') {
+    const text = await page.evaluate(() => document.querySelector('#run-error')?.textContent + ' ' + document.querySelector('#notices')?.textContent);
+    throw new Error(`the run failed: ${text}`);
+  }
+}
+
+export async function waitReady(page) {
+  await page.waitForFunction(() => window.__mbkf?.ready === true, null, { timeout: 30_000 });
+}
+
+/** The RMSE values shown in the summary strip: {method: {position, ...}}. */
+export function summary(page) {
+  return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('#summary .method-card')].map((c) => [
+    c.dataset.method,
+    Object.fromEntries([...c.querySelectorAll('dd[data-testid]')].map((d) => [d.dataset.testid.replace('rmse-', ''), Number(d.dataset.value)])),
+  ])));
+}
+
+/**
+ * How much each canvas of a view has drawn: the number of saturated
+ * (coloured) pixels, i.e. data series and not axes or grid lines.
+ */
+export function coloredPixels(page, selector) {
+  return page.evaluate((sel) => [...document.querySelectorAll(`${sel} canvas`)].map((c) => {
+    const ctx = c.getContext('2d');
+    if (!ctx || !c.width || !c.height) return 0;
+    const { data } = ctx.getImageData(0, 0, c.width, c.height);
+    let n = 0;
+    for (let i = 0; i < data.length; i += 16) {
+      const [r, g, b, a] = [data[i], data[i + 1], data[i + 2], data[i + 3]];
+      if (a < 128) continue;
+      const mx = Math.max(r, g, b), mn = Math.min(r, g, b);
+      if (mx - mn > 60) n++;
+    }
+    return n;
+  }), selector);
+}
+
+export async function screenshot(page, name, locator) {
+  mkdirSync(SHOTS, { recursive: true });
+  const path = join(SHOTS, `${name}.png`);
+  if (locator) await page.locator(locator).screenshot({ path });
+  else await page.screenshot({ path, fullPage: true });
+  return path;
+}
+
+/** Sets a text field like a user: select all, type, and let the page react. */
+export async function typeInto(page, selector, text) {
+  const el = page.locator(selector);
+  await el.click();
+  await el.fill(text);
+}

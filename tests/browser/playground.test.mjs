@@ -1,0 +1,258 @@
+// End-to-end tests of the playground in headless Chromium (playwright-core,
+// Debian's /usr/bin/chromium). Run: node --test tests/browser/
+// Screenshots of every view go to artifacts/screenshots/, measurements to
+// artifacts/playground-perf.json (see docs/PLAYGROUND.md).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { writeFileSync, mkdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { ROOT, buildSite, startServer, launch, openPage, waitForRuns, waitReady, summary, coloredPixels, screenshot, typeInto } from './helpers.mjs';
+
+const METHODS = ['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'];
+const LEVELS = ['position', 'velocity', 'acceleration', 'force'];
+const VIEWS = ['mechanism', 'histories', 'accuracy', 'innovation', 'adaptation', 'sweep', 'cost', 'paper'];
+const b64 = (obj) => Buffer.from(JSON.stringify(obj)).toString('base64url');
+const SHORT = b64({ duration: 20, warmup: 5 });
+
+let server;
+let browser;
+const perf = {};
+
+before(async () => {
+  buildSite();
+  server = await startServer();
+  browser = await launch();
+}, { timeout: 900_000 });
+
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+  mkdirSync(join(ROOT, 'artifacts'), { recursive: true });
+  writeFileSync(join(ROOT, 'artifacts', 'playground-perf.json'), JSON.stringify(perf, null, 2) + '\n');
+});
+
+/** Shows a view by its tab and waits until it has drawn. */
+async function showView(page, id) {
+  await page.click(`#tab-${id}`);
+  await page.waitForSelector(`#view-${id}:not([hidden])`);
+  await page.waitForTimeout(150);
+}
+
+test('loads without console errors, runs the paper default and shows finite RMSE for the three methods', { timeout: 120_000 }, async () => {
+  const page = await openPage(browser.context, server.url);
+  await waitReady(page);
+  await waitForRuns(page, 1, 90_000);
+  const s = await summary(page);
+  assert.deepEqual(Object.keys(s), METHODS);
+  for (const m of METHODS) for (const l of LEVELS) assert.ok(Number.isFinite(s[m][l]) && s[m][l] > 0, `${m} ${l} RMSE ${s[m][l]}`);
+  // Paper: with the encoder, the position estimate beats the encoder's own noise (1 degree).
+  for (const m of METHODS) assert.ok(s[m].position < 1.745e-2, `${m} position RMSE ${s[m].position}`);
+  const scenario = await page.evaluate(() => window.__mbkf.lastScenario);
+  assert.equal(scenario.mechanism, 'four-bar');
+  assert.equal(scenario.sensors, 'encoder');
+  assert.equal(scenario.duration, 180);
+
+  // Measure a run started by a click, on the default scenario.
+  await page.evaluate(() => { window.__mbkf.longTasks.length = 0; window.__mbkf.clickAt = performance.now(); });
+  await page.click('#run');
+  await waitForRuns(page, 2, 90_000);
+  await page.waitForTimeout(300);
+  const m = await page.evaluate(() => ({ run: window.__mbkf.runs[1], longTasks: window.__mbkf.longTasks, cores: navigator.hardwareConcurrency }));
+  perf.defaultRun = { clickToDrawnMs: Math.round(m.run.totalMs), computeMs: Math.round(m.run.computeMs), drawMs: Math.round(m.run.drawMs), workers: m.run.workers, cores: m.cores, longestTaskMs: Math.max(0, ...m.longTasks.map((t) => t.duration)), longTasks: m.longTasks.length };
+
+  // Every view draws: canvases with coloured (data) pixels, tables with numbers.
+  perf.viewDrawMs = {};
+  for (const id of ['mechanism', 'histories', 'accuracy', 'innovation', 'adaptation', 'cost']) {
+    const t0 = Date.now();
+    await showView(page, id);
+    perf.viewDrawMs[id] = Date.now() - t0 - 150;
+    const px = await coloredPixels(page, `#view-${id}`);
+    assert.ok(px.length > 0, `${id}: no canvas`);
+    const drawn = px.filter((n) => n > 40).length;
+    const need = { mechanism: 1, histories: 4, accuracy: 4, innovation: 3, adaptation: 2, cost: 2 }[id];
+    assert.ok(drawn >= need, `${id}: ${drawn} of ${px.length} canvases drew data (${px.join(', ')})`);
+    await screenshot(page, `view-${id}`);
+  }
+  const rmseCells = await page.$$eval('#view-accuracy [data-testid="rmse-table"] td[data-value]', (tds) => tds.map((t) => Number(t.dataset.value)));
+  assert.equal(rmseCells.length, 12);
+  assert.ok(rmseCells.every(Number.isFinite));
+  const whiteness = await page.$$eval('#view-innovation [data-testid="whiteness-table"] tbody tr', (r) => r.length);
+  assert.equal(whiteness, 3);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('changing the sensor set and the methods reruns; an invalid field shows its error and keeps the results', { timeout: 120_000 }, async () => {
+  const page = await openPage(browser.context, `${server.url}#s=${SHORT}`);
+  await waitForRuns(page, 1);
+  const before = await summary(page);
+  assert.deepEqual(Object.keys(before), METHODS);
+
+  await page.selectOption('#f-sensors', 'gyro-crank');
+  await waitForRuns(page, 2);
+  let last = await page.evaluate(() => window.__mbkf.lastScenario);
+  assert.equal(last.sensors, 'gyro-crank');
+  const labels = await page.evaluate(() => window.__mbkf.lastLabels.sensors);
+  assert.ok(labels[0].includes('gyro'), labels.join());
+  const gyro = await summary(page);
+  assert.notEqual(gyro.errorEKF.position, before.errorEKF.position);
+
+  await page.uncheck('#f-method-AerrorEKF');
+  await waitForRuns(page, 3);
+  const two = await summary(page);
+  assert.deepEqual(Object.keys(two), ['errorEKF', 'AerrorEKF_SH']);
+  last = await page.evaluate(() => window.__mbkf.lastScenario);
+  assert.deepEqual(last.methods, ['errorEKF', 'AerrorEKF_SH']);
+
+  // Invalid: the API's message at the field, the run button says why, the results stay.
+  await typeInto(page, '#f-filter-mlWindow', '1');
+  const err = page.locator('#f-filter-mlWindow-err');
+  await assert.doesNotReject(err.filter({ hasText: /must be >= 2/ }).waitFor({ timeout: 5000 }));
+  assert.equal(await page.isDisabled('#run'), true);
+  const reason = await page.textContent('#run-reason');
+  assert.match(reason, /ML window/);
+  assert.match(reason, /must be >= 2/);
+  await page.waitForTimeout(800);
+  assert.equal(await page.evaluate(() => window.__mbkf.runs.length), 3, 'no run with an invalid field');
+  assert.deepEqual(await summary(page), two);
+  await screenshot(page, 'invalid-field');
+
+  await typeInto(page, '#f-filter-mlWindow', 'abc');
+  await err.filter({ hasText: /enter a number/ }).waitFor({ timeout: 5000 });
+  // Back to valid: the error clears and it reruns.
+  await typeInto(page, '#f-filter-mlWindow', '250');
+  await err.filter({ hasText: /^$/ }).waitFor({ state: 'attached', timeout: 5000 });
+  await waitForRuns(page, 4);
+  assert.equal((await page.evaluate(() => window.__mbkf.lastScenario)).filter.mlWindow, 250);
+
+  // A run that fails numerically: the error is shown, the previous results stay.
+  const kept = await summary(page);
+  await typeInto(page, '#f-modelErrors-torque', '1e5');
+  await page.waitForFunction(() => window.__mbkf.state === 'failed', null, { timeout: 30_000 });
+  const message = await page.textContent('#run-error');
+  assert.match(message, /ground truth at t = .* s/);
+  assert.match(message, /previous run/);
+  assert.deepEqual(await summary(page), kept);
+  await screenshot(page, 'failed-run');
+  assert.deepEqual(page.errors, []);
+
+  // The URL holds the scenario: a new page with it reproduces the run.
+  await page.evaluate(() => (window.__mbkf.state = 'idle'));
+  await typeInto(page, '#f-modelErrors-torque', '0');
+  await waitForRuns(page, 5);
+  const url = page.url();
+  assert.match(url, /#s=/);
+  const shared = await page.evaluate(() => ({ scenario: window.__mbkf.lastScenario, summary: window.__mbkf.lastSummary }));
+  const page2 = await openPage(browser.context, url);
+  await waitForRuns(page2, 1);
+  const again = await page2.evaluate(() => ({ scenario: window.__mbkf.lastScenario, summary: window.__mbkf.lastSummary }));
+  assert.deepEqual(again.scenario, shared.scenario);
+  for (let i = 0; i < shared.summary.length; i++) assert.deepEqual(again.summary[i].rmse, shared.summary[i].rmse);
+  assert.deepEqual(page2.errors, []);
+  await page2.close();
+  await page.close();
+});
+
+test('a malformed link falls back to the defaults with a notice, and URL text is never HTML', { timeout: 60_000 }, async () => {
+  const page = await openPage(browser.context, `${server.url}#s=%%%not-base64`);
+  await waitReady(page);
+  await page.waitForSelector('.notice.warn');
+  assert.match(await page.textContent('#notices'), /could not be used.*default/);
+  assert.equal(await page.inputValue('#f-duration'), '180');
+  await page.close();
+
+  const evil = b64({ mechanism: '<img src=x onerror="window.__xss=1">', duration: 10 });
+  const p2 = await openPage(browser.context, `${server.url}#s=${evil}`);
+  await waitReady(p2);
+  await p2.waitForSelector('.notice.warn');
+  const text = await p2.textContent('#notices');
+  assert.match(text, /<img src=x/);
+  assert.equal(await p2.evaluate(() => document.querySelectorAll('#notices img, img[src="x"]').length), 0);
+  assert.equal(await p2.evaluate(() => window.__xss), undefined);
+  const csp = await p2.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
+  assert.match(csp, /script-src 'self' 'wasm-unsafe-eval'/);
+  assert.doesNotMatch(csp, /unsafe-inline/);
+  assert.equal(await p2.evaluate(() => document.querySelectorAll('script:not([src])').length), 0);
+  await screenshot(p2, 'malformed-link');
+  await p2.close();
+});
+
+test('embed mode shows one view and a run button', { timeout: 60_000 }, async () => {
+  const page = await openPage(browser.context, `${server.url}?embed=1&view=accuracy#s=${SHORT}`);
+  await page.setViewportSize({ width: 820, height: 640 });
+  await waitForRuns(page, 1);
+  assert.equal(await page.isVisible('.sidebar'), false);
+  assert.equal(await page.isVisible('#tabs'), false);
+  assert.equal(await page.isVisible('#run'), true);
+  assert.equal(await page.isVisible('#view-accuracy'), true);
+  const px = await coloredPixels(page, '#view-accuracy');
+  assert.ok(px.filter((n) => n > 40).length >= 4, px.join());
+  assert.match(await page.getAttribute('#open-full', 'href'), /#.*s=/);
+  await screenshot(page, 'embed-accuracy');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('exports: the scenario JSON is the run’s scenario; results JSON, CSVs and PNGs download', { timeout: 60_000 }, async () => {
+  const page = await openPage(browser.context, `${server.url}#s=${SHORT}&view=accuracy`);
+  await waitForRuns(page, 1);
+  const scenario = await page.evaluate(() => window.__mbkf.lastScenario);
+  const get = async (sel) => {
+    const [d] = await Promise.all([page.waitForEvent('download'), page.click(sel)]);
+    return readFileSync(await d.path());
+  };
+  const exported = JSON.parse(await get('#export-scenario'));
+  assert.deepEqual(exported, scenario);
+  mkdirSync(join(ROOT, 'artifacts'), { recursive: true });
+  writeFileSync(join(ROOT, 'artifacts', 'exported-scenario.json'), JSON.stringify(exported, null, 2));
+  const results = JSON.parse(await get('#export-json'));
+  assert.equal(results.methods.length, 3);
+  assert.equal(results.history.time.length, results.history.truth.position[0].length);
+  const summaryCsv = (await get('#export-summary')).toString();
+  assert.match(summaryCsv.split('\n')[0], /^section,method,item,quantity,value,unit$/);
+  assert.match(summaryCsv, /rmse,AerrorEKF_SH,crank,position,[0-9.e-]+,rad/);
+  const hist = (await get('#export-history')).toString();
+  assert.match(hist.split('\n')[0], /^t \(s\),truth position crank \(rad\)/);
+  assert.equal(hist.trim().split('\n').length, results.history.time.length + 1);
+  const png = await get('#view-accuracy .plot-card button');
+  assert.deepEqual([...png.subarray(1, 4)], [...Buffer.from('PNG')]);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('window study runs its cells over several workers and draws heatmaps', { timeout: 120_000 }, async () => {
+  const page = await openPage(browser.context, `${server.url}#s=${SHORT}&view=sweep`);
+  await waitForRuns(page, 1);
+  await typeInto(page, '#sweep-duration', '12');
+  await page.click('#view-sweep button.primary');
+  await page.waitForFunction(() => /Done/.test(document.querySelector('#view-sweep .status-text')?.textContent ?? ''), null, { timeout: 100_000 });
+  const cells = await page.$$eval('#view-sweep table.heatmap tbody td', (tds) => tds.map((t) => Number(t.dataset.value)));
+  assert.ok(cells.length >= 12 * 5, `${cells.length} cells`);
+  assert.ok(cells.every(Number.isFinite), 'every cell has a value');
+  const colored = await page.$$eval('#view-sweep table.heatmap tbody td', (tds) => tds.filter((t) => t.style.backgroundColor).length);
+  assert.equal(colored, cells.length);
+  await screenshot(page, 'view-sweep');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('paper view runs the whole study (quick length) and puts the paper’s values alongside', { timeout: 180_000 }, async () => {
+  const page = await openPage(browser.context, `${server.url}#s=${b64({ duration: 10, warmup: 2 })}&view=paper`);
+  await waitForRuns(page, 1);
+  await page.selectOption('#paper-length', 'quick');
+  const t0 = Date.now();
+  await page.click('#view-paper button.primary');
+  await page.waitForFunction(() => /Done/.test(document.querySelector('#view-paper .status-text')?.textContent ?? ''), null, { timeout: 170_000 });
+  perf.paperQuickMs = Date.now() - t0;
+  await page.waitForTimeout(300);
+  const t4 = await page.$$eval('[data-testid="paper-table4"] .ours', (els) => els.map((e) => e.textContent));
+  assert.ok(t4.length >= 13 && t4.every((t) => t !== '…'), t4.join('|'));
+  assert.match(await page.textContent('[data-testid="paper-table4"]'), /paper 0\.0034/);
+  assert.match(await page.textContent('[data-testid="paper-table5"]'), /0\.824/);
+  assert.match(await page.textContent('[data-testid="paper-cost"]'), /1\.82×/);
+  const px = await coloredPixels(page, '#view-paper');
+  assert.ok(px.filter((n) => n > 40).length >= 8, px.join());
+  await screenshot(page, 'view-paper');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});

@@ -1,0 +1,177 @@
+// The page's side of the workers: requests as promises, progress
+// callbacks, cancellation (a synchronous wasm run cannot read messages, so
+// cancelling ends the worker and starts a fresh one) and a pool that spreads
+// independent runs (window-study cells, the paper's scenarios) over cores.
+
+const WORKER_URL = new URL('./worker.js', import.meta.url);
+
+export class CancelledError extends Error {
+  constructor() {
+    super('cancelled');
+    this.name = 'CancelledError';
+  }
+}
+
+/** An error from the wasm API, with its field problems when the input was invalid. */
+export class ApiError extends Error {
+  constructor({ message, problems, fatal }) {
+    super(message);
+    this.name = 'ApiError';
+    this.problems = problems ?? [];
+    this.fatal = !!fatal;
+  }
+}
+
+export class WasmWorker {
+  constructor(name = 'mbkf') {
+    this.name = name;
+    this.pending = new Map();
+    this.nextId = 1;
+    this.spawn();
+  }
+
+  spawn() {
+    this.worker = new Worker(WORKER_URL, { type: 'module', name: this.name });
+    this.worker.onmessage = ({ data }) => this.receive(data);
+    this.worker.onerror = (e) => {
+      e.preventDefault?.();
+      const err = new ApiError({ message: `the computation worker failed to start: ${e.message || 'see the console'}`, fatal: true });
+      this.failAll(err);
+    };
+  }
+
+  receive({ id, ok, value, error, progress }) {
+    const p = this.pending.get(id);
+    if (!p) return;
+    if (progress) return p.onProgress?.(progress[0], progress[1]);
+    this.pending.delete(id);
+    if (ok) p.resolve(value);
+    else {
+      const err = new ApiError(error);
+      if (err.fatal) this.restart(); // a trapped instance is not reused
+      p.reject(err);
+    }
+  }
+
+  /** Sends `op` with `args`; resolves with its value. */
+  call(op, args = {}, { onProgress, transfer } = {}) {
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve, reject, onProgress });
+      this.worker.postMessage({ id, op, ...args }, transfer ?? []);
+    });
+  }
+
+  get busy() {
+    return this.pending.size > 0;
+  }
+
+  failAll(err) {
+    const all = [...this.pending.values()];
+    this.pending.clear();
+    for (const p of all) p.reject(err);
+  }
+
+  /** Ends whatever runs and starts a fresh instance; pending calls reject with CancelledError. */
+  restart() {
+    this.worker.terminate();
+    this.failAll(new CancelledError());
+    this.spawn();
+  }
+
+  terminate() {
+    this.worker.terminate();
+    this.failAll(new CancelledError());
+  }
+}
+
+/** How many workers a study may use: the cores, minus one for the page, at least 2, at most 6. */
+export const poolSize = () => Math.max(2, Math.min(6, (navigator.hardwareConcurrency || 2) - 1));
+
+/**
+ * Runs `jobs` (scenarios) with op `summary` on `size` workers; calls
+ * `onCell(index, value)` as each finishes and `onProgress(fraction)` over
+ * the whole. Returns the results in order. `signal.cancelled = true` (or
+ * calling the returned cancel) stops it.
+ */
+export function runPool(jobs, { size = poolSize(), onCell, onProgress } = {}) {
+  const workers = Array.from({ length: Math.min(size, jobs.length) }, (_, i) => new WasmWorker(`mbkf-pool-${i}`));
+  const results = new Array(jobs.length);
+  const partial = new Array(jobs.length).fill(0);
+  let next = 0;
+  let cancelled = false;
+  const report = () => onProgress?.(partial.reduce((a, b) => a + b, 0) / jobs.length);
+  const loop = async (w) => {
+    while (!cancelled && next < jobs.length) {
+      const i = next++;
+      results[i] = await w.call('summary', { scenario: jobs[i] }, {
+        onProgress: (f) => {
+          partial[i] = f;
+          report();
+        },
+      });
+      partial[i] = 1;
+      report();
+      onCell?.(i, results[i]);
+    }
+  };
+  const done = Promise.all(workers.map(loop)).finally(() => workers.forEach((w) => w.terminate()));
+  return {
+    done: done.then(() => results),
+    cancel() {
+      cancelled = true;
+      workers.forEach((w) => w.terminate());
+    },
+  };
+}
+
+/** How many workers a single run may split its methods over. */
+export const runWorkerCount = () => Math.max(1, Math.min(3, navigator.hardwareConcurrency || 1));
+
+/**
+ * Runs `scenario` with its methods spread over `workers` (each runs the
+ * ground truth and the model itself, then its share of the methods: the
+ * readings come from the seed, so the numbers are those of one run with
+ * every method). Merges the results in the scenario's method order and
+ * recomputes the cost ratios against the errorEKF. A failure anywhere
+ * stops the others and rethrows.
+ */
+export async function runSplit(workers, scenario, onProgress) {
+  const methods = scenario.methods ?? [];
+  const w = Math.min(workers.length, methods.length);
+  if (w <= 1) return workers[0].call('run', { scenario }, { onProgress });
+  const groups = Array.from({ length: w }, () => []);
+  methods.forEach((m, i) => groups[i % w].push(m));
+  // The two simulations cost about as much as one method.
+  const weight = groups.map((g) => 1 + g.length);
+  const total = weight.reduce((a, b) => a + b, 0);
+  const fractions = new Array(w).fill(0);
+  let results;
+  try {
+    results = await Promise.all(groups.map((g, i) => workers[i].call('run', { scenario: { ...scenario, methods: g } }, {
+      onProgress: (f, stage) => {
+        fractions[i] = f;
+        onProgress?.(fractions.reduce((a, x, k) => a + x * weight[k], 0) / total, stage);
+      },
+    })));
+  } catch (e) {
+    for (const wk of workers.slice(0, w)) if (wk.busy) wk.restart();
+    throw e;
+  }
+  const by = new Map();
+  for (const r of results) r.methods.forEach((m, j) => by.set(m.method, { summary: m, history: r.history.methods[j] }));
+  const summaries = methods.map((m) => by.get(m).summary);
+  const ref = by.get('errorEKF')?.summary.observerSeconds;
+  for (const s of summaries) {
+    if (ref > 0) s.costRatio = s.observerSeconds / ref;
+    else delete s.costRatio;
+  }
+  const base = results[0];
+  return {
+    scenario: { ...base.scenario, methods },
+    labels: base.labels,
+    methods: summaries,
+    history: { ...base.history, methods: methods.map((m) => by.get(m).history) },
+    workers: w,
+  };
+}

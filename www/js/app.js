@@ -1,0 +1,559 @@
+// The playground page: boot, URL, controls, runs in a worker, views,
+// sharing and export. See docs/PLAYGROUND.md.
+import { h, $, $$, replace, download, nextFrame } from './dom.js';
+import { WasmWorker, CancelledError, runSplit, runWorkerCount } from './api.js';
+import { normalizeMeta } from './meta.js';
+import { Controls } from './controls.js';
+import { clone, encodeScenario, decodeScenario, readParams, merge, isObject } from './scenario.js';
+import { num, seconds } from './format.js';
+import { methodColor } from './plot.js';
+import { mechanismView } from './views/mechanism.js';
+import { historiesView } from './views/histories.js';
+import { accuracyView } from './views/accuracy.js';
+import { innovationView } from './views/innovation.js';
+import { adaptationView } from './views/adaptation.js';
+import { sweepView } from './views/sweep.js';
+import { costView } from './views/cost.js';
+import { paperView } from './views/paper.js';
+
+const VIEWS = [mechanismView, historiesView, accuracyView, innovationView, adaptationView, sweepView, costView, paperView];
+const DEFAULT_VIEW = 'mechanism';
+const VALIDATE_DELAY_MS = 120;
+const AUTORUN_DELAY_MS = 500;
+
+// Measurements for docs/PLAYGROUND.md and the browser tests.
+const perf = (window.__mbkf = { runs: [], longTasks: [], errors: [], ready: false, state: 'booting' });
+try {
+  new PerformanceObserver((list) => {
+    for (const e of list.getEntries()) perf.longTasks.push({ start: e.startTime, duration: e.duration });
+  }).observe({ type: 'longtask', buffered: true });
+} catch { /* not supported */ }
+
+const query = readParams(location.search);
+const EMBED = query.get('embed') === '1';
+const state = {
+  meta: null,
+  result: null, // the displayed result
+  submitted: null, // the scenario of the displayed result, as sent
+  problems: [], // API problems of the form's scenario
+  local: [], // unparsable fields
+  running: false,
+  runToken: 0,
+  view: DEFAULT_VIEW,
+  views: new Map(), // id -> {panel, tab, instance, renderedFor}
+  store: {},
+};
+
+const metaWorker = new WasmWorker('mbkf-meta');
+const runWorkers = Array.from({ length: runWorkerCount() }, (_, i) => new WasmWorker(`mbkf-run-${i}`));
+let controls;
+
+boot().catch((e) => {
+  fatal(`The playground could not start: ${e.message}`);
+  console.warn(e, e?.stack);
+});
+
+async function boot() {
+  document.body.classList.toggle('embed', EMBED);
+  setStatus('Loading the WebAssembly module…');
+  const raw = await metaWorker.call('meta');
+  const meta = (state.meta = normalizeMeta(raw));
+  const hash = readParams(location.hash);
+  const view = query.get('view') ?? hash.get('view');
+  if (view && VIEWS.some((v) => v.id === view)) state.view = view;
+
+  let scenario = clone(meta.defaults);
+  const s = hash.get('s');
+  if (s) {
+    try {
+      const candidate = decodeScenario(s, meta.defaults);
+      const problems = await validate(candidate);
+      if (problems.length) throw new Error(`its scenario is invalid (${problems.slice(0, 3).map((p) => `${p.path || 'scenario'}: ${p.message}`).join('; ')}${problems.length > 3 ? '; …' : ''})`);
+      scenario = candidate;
+    } catch (e) {
+      notice(`This link could not be used: ${e.message}. Showing the paper’s default scenario instead.`, 'warn');
+    }
+  }
+
+  controls = new Controls($('#controls-form'), meta, {
+    onChange: (sc, local) => formChanged(sc, local),
+  });
+  controls.setScenario(scenario);
+  buildChrome();
+  buildTabs();
+  await checkForm();
+  perf.ready = true;
+  perf.state = 'ready';
+  if (EMBED && query.get('autorun') === '0') {
+    setStatus('Press Run to compute.');
+    return;
+  }
+  if (EMBED) runWhenVisible();
+  else run('initial');
+}
+
+// ---------------------------------------------------------------- chrome
+
+function buildChrome() {
+  const meta = state.meta;
+  // Examples
+  const ex = $('#examples');
+  const examples = exampleScenarios(meta);
+  replace(ex, h('option', { value: '', text: 'Examples…' }), examples.map((e, i) => h('option', { value: String(i), text: e.label })));
+  ex.addEventListener('change', () => {
+    const e = examples[Number(ex.value)];
+    ex.value = '';
+    if (!e) return;
+    controls.setScenario(merge(meta.defaults, e.patch));
+    formChanged(controls.scenario, [], { immediate: true });
+  });
+  $('#reset').addEventListener('click', () => {
+    controls.setScenario(meta.defaults);
+    formChanged(controls.scenario, [], { immediate: true });
+  });
+  $('#run').addEventListener('click', () => run('click'));
+  $('#controls-form').addEventListener('submit', (e) => e.preventDefault());
+  $('#cancel').addEventListener('click', cancelRun);
+  $('#run-reason').addEventListener('click', () => {
+    const p = [...state.local, ...state.problems][0];
+    if (p) controls.focusField(p.path);
+  });
+  document.addEventListener('keydown', (e) => {
+    if ((e.ctrlKey || e.metaKey) && e.key === 'Enter') { e.preventDefault(); run('click'); }
+  });
+  // Share and export
+  $('#share').addEventListener('click', () => openShare());
+  $('#export-scenario').addEventListener('click', () => {
+    const s = state.submitted ?? controls.scenario;
+    download(new Blob([JSON.stringify(s, null, 2) + '\n'], { type: 'application/json' }), 'mbkf-scenario.json');
+  });
+  $('#import-scenario').addEventListener('change', importScenario);
+  for (const [id, kind, name, type] of [
+    ['export-json', 'json', 'mbkf-results.json', 'application/json'],
+    ['export-summary', 'summary-csv', 'mbkf-summary.csv', 'text/csv'],
+    ['export-history', 'history-csv', 'mbkf-histories.csv', 'text/csv'],
+  ]) {
+    $(`#${id}`).addEventListener('click', async (ev) => {
+      if (!state.result) return;
+      const btn = ev.currentTarget;
+      btn.disabled = true;
+      try {
+        const text = await metaWorker.call('exportFile', { kind, result: state.result });
+        download(new Blob([text], { type }), name);
+      } catch (e) {
+        notice(`Export failed: ${e.message}`, 'error');
+      } finally {
+        btn.disabled = false;
+      }
+    });
+  }
+  $('#open-full').href = fullUrl();
+  $('#auto-run').checked = !EMBED && localStorage.getItem('mbkf.autorun') !== '0';
+  $('#auto-run').addEventListener('change', (e) => localStorage.setItem('mbkf.autorun', e.target.checked ? '1' : '0'));
+}
+
+function exampleScenarios(meta) {
+  const has = (set) => meta.sensorSets.some((s) => s.name === set);
+  const list = [
+    { label: 'Paper default: four-bar, encoder on the crank', patch: {} },
+    { label: 'Four-bar, accelerometers at the crank tip (Figure 13)', patch: { sensors: 'accelerometers' }, need: 'accelerometers' },
+    { label: 'Four-bar, gyroscope on the coupler', patch: { sensors: 'gyro-coupler' }, need: 'gyro-coupler' },
+    { label: 'Five-bar, gyroscopes on the cranks (Table 5)', patch: { mechanism: 'five-bar', sensors: 'gyro-crank' }, need: 'gyro-crank' },
+    { label: 'A fault at 60 s: 5 N m torque appears (adaptation)', patch: { duration: 120, sensors: 'gyro-crank', modelErrors: { onset: { time: 60, damping: 0, torque: 5 } } }, need: 'gyro-crank' },
+    { label: 'Heavier coupler in the model (mass +20 %)', patch: { modelErrors: { bars: [{ bar: 'coupler', massScale: 1.2, lengthScale: 1 }] } } },
+    { label: 'Quick look: 30 s', patch: { duration: 30, warmup: 5 } },
+  ];
+  return list.filter((e) => !e.need || has(e.need));
+}
+
+function buildTabs() {
+  const nav = $('#tabs');
+  const panels = $('#views');
+  for (const v of VIEWS) {
+    const tab = h('button', { type: 'button', role: 'tab', id: `tab-${v.id}`, 'aria-controls': `view-${v.id}`, 'aria-selected': 'false', tabindex: '-1', text: v.title });
+    const panel = h('section', { role: 'tabpanel', id: `view-${v.id}`, 'aria-labelledby': `tab-${v.id}`, class: 'view', 'data-view': v.id, props: { hidden: true } });
+    tab.addEventListener('click', () => showView(v.id));
+    tab.addEventListener('keydown', (e) => {
+      const i = VIEWS.indexOf(v);
+      const j = e.key === 'ArrowRight' ? i + 1 : e.key === 'ArrowLeft' ? i - 1 : null;
+      if (j == null) return;
+      const next = VIEWS[(j + VIEWS.length) % VIEWS.length];
+      showView(next.id);
+      $(`#tab-${next.id}`).focus();
+    });
+    nav.append(tab);
+    panels.append(panel);
+    state.views.set(v.id, { panel, tab, instance: null, renderedFor: null });
+  }
+  showView(state.view);
+}
+
+function showView(id) {
+  const prev = state.views.get(state.view);
+  if (prev && state.view !== id) prev.instance?.hide?.();
+  state.view = id;
+  for (const [vid, v] of state.views) {
+    const on = vid === id;
+    v.tab.setAttribute('aria-selected', String(on));
+    v.tab.tabIndex = on ? 0 : -1;
+    v.panel.hidden = !on;
+  }
+  renderView(id);
+  state.views.get(id).instance?.show?.();
+  updateUrl();
+  $('#open-full').href = fullUrl();
+}
+
+/** Renders view `id` for the current result if it is not drawn for it yet. */
+function renderView(id) {
+  const def = VIEWS.find((v) => v.id === id);
+  const v = state.views.get(id);
+  const needs = def.needsResult !== false;
+  if (!needs) {
+    if (!v.instance) v.instance = def.render(v.panel, context()) ?? {};
+    return;
+  }
+  if (!state.result) {
+    if (!v.renderedFor) replace(v.panel, h('p', { class: 'empty-view', text: state.running ? 'Computing…' : 'Run a scenario to see this view.' }));
+    return;
+  }
+  if (v.renderedFor === state.result) return;
+  v.instance?.destroy?.();
+  v.instance = null;
+  try {
+    v.instance = def.render(v.panel, context()) ?? {};
+  } catch (e) {
+    console.warn(e);
+    replace(v.panel, h('p', { class: 'error-box', text: `This view could not be drawn: ${e.message}` }));
+  }
+  v.renderedFor = state.result;
+}
+
+function context() {
+  return {
+    result: state.result,
+    meta: state.meta,
+    store: state.store,
+    still: EMBED && query.get('play') === '0',
+    currentScenario: () => controls.scenario,
+    validate,
+  };
+}
+
+// ---------------------------------------------------------------- form and validation
+
+let validateTimer = 0;
+let autorunTimer = 0;
+let validateSeq = 0;
+
+function formChanged(scenario, local, { immediate = false } = {}) {
+  state.local = local;
+  updateRunButton();
+  clearTimeout(validateTimer);
+  validateTimer = setTimeout(async () => {
+    const ok = await checkForm();
+    if (ok && $('#auto-run').checked) {
+      clearTimeout(autorunTimer);
+      autorunTimer = setTimeout(() => run('auto'), immediate ? 0 : AUTORUN_DELAY_MS);
+    }
+  }, immediate ? 0 : VALIDATE_DELAY_MS);
+}
+
+/** Validates the form's scenario; shows the problems; true when it can run. */
+async function checkForm() {
+  const seq = ++validateSeq;
+  const scenario = clone(controls.scenario);
+  const problems = state.local.length ? [] : await validate(scenario);
+  if (seq !== validateSeq) return false;
+  state.problems = problems;
+  const unplaced = controls.showProblems(problems);
+  const general = $('#form-problems');
+  replace(general, unplaced.map((p) => h('li', { text: p.path ? `${p.path}: ${p.message}` : p.message })));
+  general.hidden = !unplaced.length;
+  updateRunButton();
+  if (!problems.length && !state.local.length) updateUrl();
+  markStale();
+  return !problems.length && !state.local.length;
+}
+
+async function validate(scenario) {
+  try {
+    const p = await metaWorker.call('validate', { scenario });
+    return Array.isArray(p) ? p.map((x) => ({ path: String(x.path ?? ''), message: String(x.message ?? '') })) : [];
+  } catch (e) {
+    if (e.problems?.length) return e.problems;
+    return [{ path: pathOf(e.message), message: e.message }];
+  }
+}
+
+/** "filter.mlWindow: must be ..." -> "filter.mlWindow". */
+const pathOf = (message) => /^([A-Za-z][\w.[\]]*): /.exec(message ?? '')?.[1] ?? '';
+
+function updateRunButton() {
+  const issues = [...state.local, ...state.problems];
+  const btn = $('#run');
+  const reason = $('#run-reason');
+  btn.disabled = issues.length > 0;
+  if (issues.length) {
+    const first = issues[0];
+    reason.textContent = `Can’t run: ${issues.length === 1 ? '' : `${issues.length} problems, first: `}${controls.labelFor(first.path)} — ${first.message}`;
+    reason.hidden = false;
+    btn.title = reason.textContent;
+  } else {
+    reason.textContent = '';
+    reason.hidden = true;
+    btn.title = 'Run this scenario (Ctrl+Enter)';
+  }
+}
+
+function markStale() {
+  const stale = state.result && state.submitted && JSON.stringify(state.submitted) !== JSON.stringify(controls.scenario);
+  $('#stale').hidden = !stale || state.running;
+}
+
+// ---------------------------------------------------------------- URL
+
+function updateUrl() {
+  if (EMBED || !state.meta) return;
+  const params = new URLSearchParams();
+  if (state.view !== DEFAULT_VIEW) params.set('view', state.view);
+  const ok = !state.problems.length && !state.local.length;
+  const s = ok ? encodeScenario(controls.scenario, state.meta.defaults) : readParams(location.hash).get('s');
+  if (s) params.set('s', s);
+  const hash = params.toString();
+  const url = `${location.pathname}${location.search}${hash ? `#${hash}` : ''}`;
+  if (url !== `${location.pathname}${location.search}${location.hash}`) history.replaceState(null, '', url);
+}
+
+/** The URL of the page for the current scenario (optionally embed mode with a view). */
+function shareUrl({ embed = false, view = state.view } = {}) {
+  const base = new URL('.', location.href);
+  const s = encodeScenario(state.submitted ?? controls.scenario, state.meta.defaults);
+  const hash = new URLSearchParams();
+  if (!embed && view !== DEFAULT_VIEW) hash.set('view', view);
+  if (s) hash.set('s', s);
+  if (embed) {
+    base.search = `?embed=1&view=${encodeURIComponent(view)}`;
+  }
+  base.hash = hash.toString();
+  return base.href;
+}
+
+function fullUrl() {
+  return state.meta ? shareUrl({ embed: false }) : location.href.replace(/[?&]embed=1/, '');
+}
+
+window.addEventListener('hashchange', async () => {
+  if (EMBED) return;
+  const hash = readParams(location.hash);
+  const v = hash.get('view');
+  if (v && v !== state.view && VIEWS.some((x) => x.id === v)) showView(v);
+  const s = hash.get('s');
+  const current = encodeScenario(controls.scenario, state.meta.defaults);
+  if ((s ?? '') === current) return;
+  try {
+    const sc = s ? decodeScenario(s, state.meta.defaults) : clone(state.meta.defaults);
+    const problems = await validate(sc);
+    if (problems.length) throw new Error(`its scenario is invalid (${problems[0].path}: ${problems[0].message})`);
+    controls.setScenario(sc);
+    formChanged(controls.scenario, [], { immediate: true });
+  } catch (e) {
+    notice(`This link could not be used: ${e.message}. The scenario was left as it was.`, 'warn');
+  }
+});
+
+// ---------------------------------------------------------------- runs
+
+function setRunning(on) {
+  state.running = on;
+  document.body.classList.toggle('running', on);
+  $('#cancel').hidden = !on;
+  $('#progress').hidden = !on;
+  markStale();
+}
+
+function cancelRun() {
+  if (!state.running) return;
+  state.runToken++;
+  for (const w of runWorkers) if (w.busy) w.restart();
+  setRunning(false);
+  setStatus(state.result ? 'Cancelled; the results shown are from the previous run.' : 'Cancelled.');
+}
+
+async function run(reason) {
+  clearTimeout(autorunTimer);
+  if (!(await checkForm())) {
+    if (reason === 'click') controls.focusField([...state.local, ...state.problems][0]?.path ?? '');
+    return;
+  }
+  if (state.running) for (const w of runWorkers) if (w.busy) w.restart(); // a new run replaces the one going on
+  const token = ++state.runToken;
+  const scenario = clone(controls.scenario);
+  const t0 = performance.now();
+  const longBefore = perf.longTasks.length;
+  setRunning(true);
+  setProgress(0, 'starting');
+  setStatus(`Running ${describeScenario(scenario)}…`);
+  for (const id of state.views.keys()) if (!state.result) renderView(id);
+  try {
+    const result = await runSplit(runWorkers, scenario, (f, stage) => token === state.runToken && setProgress(f, stage));
+    if (token !== state.runToken) return;
+    const t1 = performance.now();
+    state.result = result;
+    state.submitted = scenario;
+    performance.mark('mbkf:received');
+    renderSummary();
+    performance.measure('mbkf:summary', 'mbkf:received');
+    performance.mark('mbkf:view');
+    renderView(state.view);
+    performance.measure(`mbkf:view:${state.view}`, 'mbkf:view');
+    await nextFrame();
+    const t2 = performance.now();
+    setRunning(false);
+    clearError();
+    const record = { reason, workers: result.workers ?? 1, scenario: describeScenario(scenario), computeMs: t1 - t0, drawMs: t2 - t1, totalMs: t2 - t0, view: state.view, longTasksDuringRun: perf.longTasks.slice(longBefore).map((l) => l.duration) };
+    perf.runs.push(record);
+    perf.lastScenario = scenario;
+    perf.lastSummary = result.methods.map((m) => ({ method: m.method, rmse: m.rmse, innovation: m.innovation }));
+    perf.lastLabels = result.labels;
+    perf.state = 'done';
+    setStatus(`Done in ${seconds(record.totalMs / 1000)}: ${describeScenario(scenario)}.`);
+    $('#exports').classList.remove('disabled');
+    for (const b of $$('#exports button')) b.disabled = false;
+  } catch (e) {
+    if (token !== state.runToken) return;
+    setRunning(false);
+    if (e instanceof CancelledError) return;
+    perf.state = 'failed';
+    showRunError(e);
+  }
+}
+
+function runWhenVisible() {
+  const target = $('#views');
+  if (!('IntersectionObserver' in window)) return run('initial');
+  const io = new IntersectionObserver((entries) => {
+    if (entries.some((e) => e.isIntersecting)) {
+      io.disconnect();
+      run('initial');
+    }
+  });
+  io.observe(target);
+}
+
+function setProgress(f, stage) {
+  const bar = $('#progress');
+  bar.value = Math.max(0, Math.min(1, f));
+  bar.textContent = `${Math.round(f * 100)}%`;
+  $('#progress-label').textContent = `${stage ? `${stage} · ` : ''}${Math.round(f * 100)}%`;
+}
+
+function describeScenario(s) {
+  const mech = isObject(s.mechanism) ? s.mechanism.name || 'custom linkage' : s.mechanism;
+  const sensors = Array.isArray(s.sensors) ? `${s.sensors.length} custom sensor${s.sensors.length === 1 ? '' : 's'}` : s.sensors;
+  return `${mech}, ${sensors}, ${s.methods.join(' / ')}, ${s.duration} s`;
+}
+
+function showRunError(e) {
+  const box = $('#run-error');
+  const keep = state.result ? ' The results shown are from the previous run.' : '';
+  replace(box, h('strong', { text: 'The run failed. ' }), h('span', { text: e.message }), h('span', { text: keep }));
+  box.hidden = false;
+  setStatus('The run failed.');
+  if (e.problems?.length) controls.showProblems(e.problems);
+}
+
+function clearError() {
+  $('#run-error').hidden = true;
+}
+
+// ---------------------------------------------------------------- summary strip
+
+function renderSummary() {
+  const r = state.result;
+  const strip = $('#summary');
+  const dofs = r.labels.dofs;
+  const lv = [['position', 'rad'], ['velocity', 'rad/s'], ['acceleration', 'rad/s²'], ['force', 'N m']];
+  replace(strip, r.methods.map((m) => h('div', { class: `method-card method-${m.method}`, 'data-method': m.method },
+    h('div', { class: 'method-name' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
+    h('dl', {}, lv.map(([k, u]) => [
+      h('dt', { text: `${k}` }),
+      h('dd', { class: 'num', 'data-testid': `rmse-${k}`, 'data-value': String(m.rmse[k][0]), text: `${dofs.map((_, i) => num(m.rmse[k][i], 3)).join(' · ')} ${u}` }),
+    ])),
+    h('div', { class: 'method-cost', text: `observer ${seconds(m.observerSeconds)}${m.costRatio != null && m.method !== 'errorEKF' ? ` (${num(m.costRatio, 3)}× errorEKF)` : ''}` }))));
+  strip.prepend(h('div', { class: 'summary-head' }, h('span', { text: 'RMSE after warm-up' }), dofs.length > 1 ? h('span', { class: 'hint always', text: dofs.join(' · ') }) : null));
+  void methodColor;
+}
+
+// ---------------------------------------------------------------- sharing
+
+function openShare() {
+  const dlg = $('#share-dialog');
+  const link = shareUrl();
+  const viewSel = $('#embed-view');
+  if (!viewSel.options.length) for (const v of VIEWS) viewSel.append(h('option', { value: v.id, text: v.title }));
+  viewSel.value = state.view;
+  const update = () => {
+    const src = shareUrl({ embed: true, view: viewSel.value });
+    const title = `mbkf playground: ${VIEWS.find((v) => v.id === viewSel.value)?.title ?? ''}`;
+    $('#embed-code').value = `<iframe src="${attr(src)}" title="${attr(title)}" width="100%" height="560" style="border:0" loading="lazy"></iframe>`;
+  };
+  $('#share-link').value = link;
+  update();
+  viewSel.onchange = update;
+  dlg.showModal();
+}
+
+const attr = (s) => s.replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;');
+
+for (const [btn, field] of [['#copy-link', '#share-link'], ['#copy-embed', '#embed-code']]) {
+  document.querySelector(btn)?.addEventListener('click', async (e) => {
+    const text = $(field).value;
+    const b = e.currentTarget;
+    try {
+      await navigator.clipboard.writeText(text);
+      b.textContent = 'Copied ✓';
+    } catch {
+      $(field).select();
+      b.textContent = 'Selected: press Ctrl+C';
+    }
+    setTimeout(() => (b.textContent = 'Copy'), 2000);
+  });
+}
+
+async function importScenario(e) {
+  const file = e.target.files?.[0];
+  e.target.value = '';
+  if (!file) return;
+  try {
+    if (file.size > 1 << 20) throw new Error('the file is larger than 1 MB');
+    const parsed = JSON.parse(await file.text());
+    if (!isObject(parsed)) throw new Error('it is not a JSON object');
+    const sc = merge(state.meta.defaults, parsed);
+    controls.setScenario(sc);
+    formChanged(controls.scenario, [], { immediate: true });
+    notice(`Loaded ${file.name}.`, 'info');
+  } catch (err) {
+    notice(`Could not open ${file.name}: ${err.message}.`, 'error');
+  }
+}
+
+// ---------------------------------------------------------------- notices
+
+function setStatus(text) {
+  $('#status').textContent = text;
+}
+
+function notice(text, kind = 'info') {
+  const close = h('button', { type: 'button', class: 'small ghost', 'aria-label': 'Dismiss', text: '×' });
+  const n = h('div', { class: `notice ${kind}`, role: kind === 'error' ? 'alert' : 'status' }, h('span', { text }), close);
+  close.addEventListener('click', () => n.remove());
+  $('#notices').append(n);
+}
+
+function fatal(text) {
+  perf.state = 'fatal';
+  perf.errors.push(text);
+  setStatus('');
+  notice(text, 'error');
+}

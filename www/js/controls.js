@@ -1,0 +1,418 @@
+// The scenario form, generated from the API's presets and parameter list.
+// The scenario object is the source of truth; every field writes into it
+// and reports local problems (unparsable text). Problems from the API's
+// validation are shown at the field whose path they name.
+import { h, replace } from './dom.js';
+import { clone, getPath, setPath, isObject } from './scenario.js';
+import { linkageOf, dofBars, expandSensorSet, defaultStd, sensorUnit, barLength } from './meta.js';
+import { methodColor } from './plot.js';
+import { unit as fmtUnit } from './format.js';
+
+const CUSTOM = 'custom';
+
+/** Parses a number as typed: "0.005", "1e-3", "pi/16", "-2π", "2*pi/3". */
+export function parseNumber(text) {
+  const t = String(text).trim().replace(/\u2212/g, '-');
+  if (t === '') return { empty: true };
+  if (/^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(t)) return { value: Number(t) };
+  const m = /^([+-]?(?:\d+\.?\d*|\.\d+)?(?:e[+-]?\d+)?)\s*\*?\s*(?:pi|π)\s*(?:\/\s*(\d+\.?\d*|\.\d+))?$/i.exec(t);
+  if (m) {
+    const k = m[1] === '' || m[1] === '+' ? 1 : m[1] === '-' ? -1 : Number(m[1]);
+    const d = m[2] ? Number(m[2]) : 1;
+    if (Number.isFinite(k) && d !== 0) return { value: (k * Math.PI) / d };
+  }
+  return { error: 'enter a number (such as 0.005, 1e-3 or pi/16)' };
+}
+
+/** A value as shown in a field: short, but read back exactly when unchanged. */
+const show = (v) => (v == null ? '' : typeof v === 'number' ? String(Number(v.toPrecision(6))) : String(v));
+
+let uid = 0;
+const nextId = (p) => `${p}-${++uid}`;
+
+export class Controls {
+  /**
+   * root: the form element; meta: normalized presets; onChange(scenario,
+   * localProblems, {structural}) after every edit.
+   */
+  constructor(root, meta, { onChange, onRandomSeed }) {
+    this.root = root;
+    this.meta = meta;
+    this.onChange = onChange;
+    this.onRandomSeed = onRandomSeed;
+    this.fields = new Map(); // path -> {wrap, error, input?, exact?, shown?}
+    this.local = new Map(); // path -> message
+    this.params = new Map(meta.parameters.map((p) => [p.path, p]));
+    this.scenario = clone(meta.defaults);
+  }
+
+  get linkage() {
+    return linkageOf(this.meta, this.scenario.mechanism);
+  }
+
+  /** Replaces the scenario and rebuilds the form. */
+  setScenario(s) {
+    this.scenario = clone(s);
+    this.local.clear();
+    this.render();
+  }
+
+  changed(structural = false) {
+    if (structural) this.render();
+    this.onChange(this.scenario, [...this.local].map(([path, message]) => ({ path, message })));
+  }
+
+  render() {
+    const active = document.activeElement?.id;
+    this.fields.clear();
+    const s = this.scenario;
+    replace(
+      this.root,
+      this.section('Mechanism and sensors', 'mech', [this.mechanismField(), this.sensorsField()]),
+      this.section('Methods', 'methods', [this.methodsField()]),
+      this.section('Filter', 'filter', [
+        ...this.paramFields((p) => p.path.startsWith('filter.')),
+      ]),
+      this.section('Model errors', 'errors', [
+        ...this.paramFields((p) => p.path.startsWith('modelErrors.') && !p.path.startsWith('modelErrors.onset') && !p.path.startsWith('modelErrors.bars')),
+        this.barErrorsField(),
+        this.onsetField(),
+      ]),
+      this.section('Simulation', 'sim', [...this.paramFields((p) => !p.path.includes('.'))]),
+    );
+    if (active) document.getElementById(active)?.focus();
+    void s;
+  }
+
+  section(title, key, children) {
+    const open = this.openSections?.[key] ?? !['errors-closed'].includes(key);
+    const d = h('details', { class: 'section', 'data-section': key, open }, h('summary', { text: title }), ...children);
+    d.addEventListener('toggle', () => ((this.openSections ??= {})[key] = d.open));
+    return d;
+  }
+
+  /** One labelled text input bound to `path` (number). */
+  numberField(path, { label, unit, help, optional, placeholder, integer, min, max, id, spec } = {}) {
+    const p = spec ?? this.params.get(path) ?? {};
+    optional ??= p.optional && p.default == null;
+    label ??= p.label ?? path;
+    unit ??= p.unit;
+    help ??= p.help;
+    integer ??= p.integer;
+    const inputId = id ?? `f-${path.replace(/[^a-zA-Z0-9]+/g, '-')}`;
+    const hintId = `${inputId}-hint`;
+    const errId = `${inputId}-err`;
+    const value = getPath(this.scenario, path);
+    const input = h('input', {
+      id: inputId,
+      type: 'text',
+      inputmode: integer ? 'numeric' : 'decimal',
+      autocomplete: 'off',
+      spellcheck: 'false',
+      'data-path': path,
+      placeholder: placeholder ?? (optional ? 'default' : ''),
+      'aria-describedby': `${hintId} ${errId}`,
+      props: { value: show(value) },
+    });
+    const error = h('div', { class: 'field-error', id: errId, role: 'alert' });
+    const rangeText = rangeHint({ ...p, min: min ?? p.min, max: max ?? p.max });
+    const wrap = h('div', { class: 'field' },
+      h('label', { for: inputId }, h('span', { class: 'label-text', text: label }), unit ? h('span', { class: 'unit', text: fmtUnit(unit) }) : null),
+      input,
+      h('div', { class: 'hint', id: hintId, text: [help, rangeText].filter(Boolean).join(' ') }),
+      error);
+    const f = { wrap, error, input, exact: value, shown: show(value) };
+    this.fields.set(path, f);
+    input.addEventListener('input', () => {
+      const text = input.value;
+      let v;
+      if (text === f.shown && f.exact !== undefined) v = { value: f.exact };
+      else v = parseNumber(text);
+      if (v.empty && optional) {
+        this.local.delete(path);
+        setPath(this.scenario, path, undefined);
+      } else if (v.empty) {
+        this.local.set(path, 'required: enter a number');
+      } else if (v.error) {
+        this.local.set(path, v.error);
+      } else if (integer && !Number.isInteger(v.value)) {
+        this.local.set(path, 'must be a whole number');
+      } else {
+        this.local.delete(path);
+        setPath(this.scenario, path, v.value);
+      }
+      this.markLocal(path);
+      this.changed();
+    });
+    return wrap;
+  }
+
+  markLocal(path) {
+    const f = this.fields.get(path);
+    if (!f) return;
+    const msg = this.local.get(path);
+    f.error.textContent = msg ?? '';
+    f.wrap.classList.toggle('invalid', !!msg);
+    f.input?.setAttribute('aria-invalid', msg ? 'true' : 'false');
+  }
+
+  paramFields(pred) {
+    return this.meta.parameters.filter(pred).map((p) => {
+      if (p.path === 'filter.plantNoise') {
+        const mech = this.meta.mechanisms.find((m) => m.name === this.scenario.mechanism);
+        const tuned = mech?.plantNoise;
+        return this.numberField(p.path, {
+          optional: tuned != null,
+          placeholder: tuned != null ? `${show(tuned)} (${mech.name} tuned)` : 'required for a custom linkage',
+        });
+      }
+      return this.numberField(p.path);
+    });
+  }
+
+  selectField(path, label, options, value, onPick, { help, id } = {}) {
+    const inputId = id ?? `f-${path.replace(/[^a-zA-Z0-9]+/g, '-')}`;
+    const sel = h('select', { id: inputId, 'data-path': path, 'aria-describedby': `${inputId}-err` },
+      options.map(([v, text]) => h('option', { value: v, text, props: { selected: v === value } })));
+    const error = h('div', { class: 'field-error', id: `${inputId}-err`, role: 'alert' });
+    const wrap = h('div', { class: 'field' }, label ? h('label', { for: inputId }, h('span', { class: 'label-text', text: label })) : null, sel, help ? h('div', { class: 'hint always', text: help }) : null, error);
+    sel.addEventListener('change', () => onPick(sel.value));
+    this.fields.set(path, { wrap, error, input: sel });
+    return wrap;
+  }
+
+  mechanismField() {
+    const s = this.scenario;
+    const custom = isObject(s.mechanism);
+    const opts = this.meta.mechanisms.map((m) => [m.name, m.label || m.name]);
+    if (custom) opts.push([CUSTOM, `custom: ${s.mechanism.name || 'linkage'} (from the link or file)`]);
+    const mech = this.meta.mechanisms.find((m) => m.name === s.mechanism);
+    return this.selectField('mechanism', 'Mechanism', opts, custom ? CUSTOM : s.mechanism, (v) => {
+      if (v === CUSTOM) return;
+      s.mechanism = v;
+      this.changed(true);
+    }, { help: custom ? 'A linkage description given in the scenario.' : describeLinkage(mech) });
+  }
+
+  sensorsField() {
+    const s = this.scenario;
+    const custom = Array.isArray(s.sensors);
+    const opts = this.meta.sensorSets.map((x) => [x.name, x.label]);
+    opts.push([CUSTOM, 'custom list…']);
+    const set = this.meta.sensorSets.find((x) => x.name === s.sensors);
+    const field = this.selectField('sensors', 'Sensors', opts, custom ? CUSTOM : s.sensors, (v) => {
+      if (v === CUSTOM) s.sensors = clone(expandSensorSet(this.meta, s.sensors, this.linkage));
+      else s.sensors = v;
+      this.changed(true);
+    }, { help: custom ? 'Add, remove and place sensors below; noise σ per sensor.' : set?.text });
+    return h('div', {}, field, custom ? this.sensorList() : null);
+  }
+
+  sensorList() {
+    const s = this.scenario;
+    const l = this.linkage;
+    const bars = (l?.bars ?? []).map((b) => [b.name, b.name]);
+    const dofs = dofBars(l).map((b, i) => [String(i), `${i}: ${b}`]);
+    const rows = s.sensors.map((sensor, i) => {
+      const base = `sensors[${i}]`;
+      const kind = this.meta.sensorKinds.find((k) => k.kind === sensor.kind);
+      const kindOpts = this.meta.sensorKinds.map((k) => [k.kind, k.label]);
+      if (!kind) kindOpts.push([String(sensor.kind), `${sensor.kind} (unknown)`]);
+      const parts = [this.selectField(`${base}.kind`, 'Kind', kindOpts, sensor.kind, (v) => {
+        s.sensors[i] = newSensor(this.meta, v, l);
+        this.changed(true);
+      }, { id: `f-sensor-${i}-kind` })];
+      for (const f of kind?.fields ?? []) {
+        const path = `${base}.${f.name}`;
+        const id = `f-sensor-${i}-${f.name}`;
+        if (f.type === 'bar') {
+          const opts = bars.some(([b]) => b === sensor.bar) ? bars : [...bars, [String(sensor.bar ?? ''), `${sensor.bar ?? '?'} (not in this mechanism)`]];
+          parts.push(this.selectField(path, f.label, opts, sensor.bar, (v) => { sensor.bar = v; this.changed(true); }, { id }));
+        } else if (f.type === 'integer' && f.name === 'dof') {
+          const opts = dofs.some(([d]) => d === String(sensor.dof)) ? dofs : [...dofs, [String(sensor.dof), `${sensor.dof} (not in this mechanism)`]];
+          parts.push(this.selectField(path, f.label, opts, String(sensor.dof ?? 0), (v) => { sensor.dof = Number(v); this.changed(); }, { id }));
+        } else {
+          let help = f.help;
+          if (f.name === 'distance') {
+            const bar = l?.bars.find((b) => b.name === sensor.bar);
+            const len = bar ? barLength(l, bar) : NaN;
+            if (Number.isFinite(len)) help = `From the bar’s “${bar.from}” end: 0 to ${show(len)} m.`;
+          }
+          parts.push(this.numberField(path, { label: f.label, unit: f.unit, help, min: f.min, integer: f.type === 'integer', id }));
+        }
+      }
+      const remove = h('button', { type: 'button', class: 'small ghost remove', 'aria-label': `Remove sensor ${i + 1}`, title: 'Remove this sensor', text: '×' });
+      remove.addEventListener('click', () => { s.sensors.splice(i, 1); this.changed(true); });
+      const err = h('div', { class: 'field-error', role: 'alert' });
+      const row = h('div', { class: 'row-item' }, h('div', { class: 'row-head' }, h('span', { class: 'row-num', text: `Sensor ${i + 1}` }), remove), h('div', { class: 'row-fields' }, parts), err);
+      this.fields.set(base, { wrap: row, error: err });
+      return row;
+    });
+    const add = this.meta.sensorKinds.map((k) => {
+      const b = h('button', { type: 'button', class: 'small', text: `+ ${k.label}` });
+      b.addEventListener('click', () => { s.sensors.push(newSensor(this.meta, k.kind, l)); this.changed(true); });
+      return b;
+    });
+    return h('div', { class: 'row-list' }, rows.length ? rows : h('p', { class: 'empty', text: 'No sensors: add at least one.' }), h('div', { class: 'row-add' }, add));
+  }
+
+  methodsField() {
+    const s = this.scenario;
+    const err = h('div', { class: 'field-error', role: 'alert' });
+    const boxes = this.meta.methods.map((m) => {
+      const id = `f-method-${m.name}`;
+      const cb = h('input', { type: 'checkbox', id, value: m.name, props: { checked: s.methods.includes(m.name) } });
+      cb.addEventListener('change', () => {
+        const chosen = new Set(s.methods);
+        if (cb.checked) chosen.add(m.name);
+        else chosen.delete(m.name);
+        s.methods = this.meta.methods.map((x) => x.name).filter((n) => chosen.has(n));
+        this.changed();
+      });
+      const swatch = h('span', { class: `swatch method-${m.name}`, 'aria-hidden': 'true' });
+      return h('div', { class: 'check' }, cb, h('label', { for: id, title: m.text }, swatch, h('span', { text: m.name })), h('div', { class: 'hint', text: m.text }));
+    });
+    const wrap = h('div', { class: 'field methods' }, boxes, err);
+    this.fields.set('methods', { wrap, error: err });
+    void methodColor;
+    return wrap;
+  }
+
+  barErrorsField() {
+    const s = this.scenario;
+    const e = (s.modelErrors ??= {});
+    e.bars ??= [];
+    const bars = (this.linkage?.bars ?? []).map((b) => [b.name, b.name]);
+    const rows = e.bars.map((b, i) => {
+      const base = `modelErrors.bars[${i}]`;
+      const barOpts = bars.some(([n]) => n === b.bar) ? bars : [...bars, [b.bar ?? '', `${b.bar ?? '?'} (not in this mechanism)`]];
+      const remove = h('button', { type: 'button', class: 'small ghost remove', 'aria-label': `Remove bar error ${i + 1}`, title: 'Remove', text: '×' });
+      remove.addEventListener('click', () => { e.bars.splice(i, 1); this.changed(true); });
+      const row = h('div', { class: 'row-item' },
+        h('div', { class: 'row-head' }, h('span', { class: 'row-num', text: `${i + 1}` }), remove),
+        h('div', { class: 'row-fields' },
+          this.selectField(`${base}.bar`, 'Bar', barOpts, b.bar, (v) => { b.bar = v; this.changed(); }, { id: `f-barerr-${i}-bar` }),
+          this.barErrorParam(`${base}`, 'massScale', 'Mass factor', i),
+          this.barErrorParam(`${base}`, 'lengthScale', 'Length factor', i)));
+      this.fields.set(base, { wrap: row, error: row.querySelector('.field-error') });
+      return row;
+    });
+    const add = h('button', { type: 'button', class: 'small', text: '+ bar with wrong mass or length' });
+    add.addEventListener('click', () => {
+      e.bars.push({ bar: bars[0]?.[0] ?? '', massScale: 1.1, lengthScale: 1 });
+      this.changed(true);
+    });
+    const err = h('div', { class: 'field-error', role: 'alert' });
+    const wrap = h('div', { class: 'field' }, h('div', { class: 'label-text', text: 'Bars of the model' }), h('div', { class: 'row-list' }, rows, h('div', { class: 'row-add' }, add)), err);
+    this.fields.set('modelErrors.bars', { wrap, error: err });
+    return wrap;
+  }
+
+  barErrorParam(base, name, fallback, i) {
+    const p = this.meta.barErrorParameters.find((x) => x.path === name) ?? {};
+    return this.numberField(`${base}.${name}`, { label: p.label ?? fallback, spec: p, id: `f-barerr-${i}-${name}` });
+  }
+
+  onsetField() {
+    const s = this.scenario;
+    const e = (s.modelErrors ??= {});
+    const on = isObject(e.onset);
+    const cb = h('input', { type: 'checkbox', id: 'f-onset', props: { checked: on } });
+    cb.addEventListener('change', () => {
+      if (cb.checked) {
+        const d = (p, fallback) => this.params.get(`modelErrors.onset.${p}`)?.default ?? fallback;
+        e.onset = { time: Math.min(d('time', 90), (s.duration ?? 180) / 2), damping: d('damping', 0), torque: d('torque', 5) };
+      } else delete e.onset;
+      this.changed(true);
+    });
+    const fields = on ? this.meta.parameters.filter((p) => p.path.startsWith('modelErrors.onset.')).map((p) => this.numberField(p.path, { optional: false })) : [];
+    const err = h('div', { class: 'field-error', role: 'alert' });
+    const wrap = h('div', { class: 'field onset' },
+      h('div', { class: 'check' }, cb, h('label', { for: 'f-onset', text: 'A fault switches on during the run' })),
+      h('div', { class: 'hint always', text: 'Extra damping or torque in the real mechanism from a given time: watch the adaptive methods react (Adaptation view).' }),
+      fields, err);
+    this.fields.set('modelErrors.onset', { wrap, error: err });
+    return wrap;
+  }
+
+  /** Shows API problems at their fields; returns the ones with no field. */
+  showProblems(problems) {
+    for (const [path, f] of this.fields) {
+      if (this.local.has(path)) continue;
+      f.error.textContent = '';
+      f.wrap.classList.remove('invalid');
+      f.input?.setAttribute('aria-invalid', 'false');
+    }
+    const unplaced = [];
+    const byField = new Map();
+    for (const p of problems) {
+      const path = this.fieldFor(p.path);
+      if (!path) unplaced.push(p);
+      else byField.set(path, [...(byField.get(path) ?? []), p]);
+    }
+    for (const [path, ps] of byField) {
+      const f = this.fields.get(path);
+      const exact = ps.every((p) => p.path === path);
+      f.error.textContent = ps.map((p) => (exact ? p.message : `${p.path}: ${p.message}`)).join('; ');
+      f.wrap.classList.add('invalid');
+      f.input?.setAttribute('aria-invalid', 'true');
+    }
+    return unplaced;
+  }
+
+  /** The registered field for a problem path: itself or its nearest parent. */
+  fieldFor(path) {
+    let p = path ?? '';
+    while (p) {
+      if (this.fields.has(p)) return p;
+      const cut = Math.max(p.lastIndexOf('.'), p.lastIndexOf('['));
+      if (cut <= 0) break;
+      p = p.slice(0, cut);
+    }
+    return this.fields.has(p) ? p : null;
+  }
+
+  /** A short label for a path, for the run button's reason. */
+  labelFor(path) {
+    const f = this.fields.get(this.fieldFor(path) ?? '');
+    const text = f?.wrap.querySelector('.label-text')?.textContent;
+    return text || path || 'scenario';
+  }
+
+  focusField(path) {
+    const f = this.fields.get(this.fieldFor(path) ?? '');
+    if (!f) return;
+    f.wrap.closest('details')?.setAttribute('open', '');
+    (f.input ?? f.wrap.querySelector('input,select'))?.focus();
+  }
+}
+
+function rangeHint(p) {
+  const lo = p.min != null ? `${p.exclusiveMin ? '>' : '≥'} ${show(p.min)}` : '';
+  const bound = p.maxField === 'readings' ? 'the number of readings' : p.maxField ?? (p.max != null ? show(p.max) : null);
+  const hi = bound != null ? `${p.exclusiveMax ? '<' : '≤'} ${bound}` : '';
+  return lo || hi ? `Valid: ${[lo, hi].filter(Boolean).join(' and ')}.` : '';
+}
+
+function describeLinkage(mech) {
+  if (!mech) return '';
+  if (mech.text) return mech.text;
+  const l = mech.linkage;
+  return `${l.dofs?.length ?? '?'} DOF; bars ${l.bars?.map((b) => b.name).join(', ')}.`;
+}
+
+function newSensor(meta, kind, l) {
+  const crank = l?.dofs?.[0]?.bar ?? l?.bars?.[0]?.name ?? '';
+  const info = meta.sensorKinds.find((k) => k.kind === kind);
+  const out = { kind };
+  for (const f of info?.fields ?? []) {
+    if (f.type === 'bar') out[f.name] = crank;
+    else if (f.name === 'distance') {
+      const bar = l?.bars.find((b) => b.name === crank);
+      out.distance = bar ? barLength(l, bar) : 0;
+    } else if (f.name === 'axisAngle') out.axisAngle = Math.PI / 2;
+    else if (f.default != null) out[f.name] = f.default;
+  }
+  out.std ??= info?.std ?? defaultStd(kind);
+  return out;
+}

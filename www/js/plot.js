@@ -1,0 +1,290 @@
+// Plotting with uPlot (fast canvas charts: 36,000-point series draw in
+// milliseconds, ~50 KB, no dependencies, MIT): colours, cards with a PNG
+// button, level-of-detail decimation, synchronized cursors and zoom.
+import uPlot from '../vendor/uplot/uPlot.esm.js';
+import { h, download } from './dom.js';
+
+export { uPlot };
+
+// Okabe-Ito: safe for the common colour-vision deficiencies.
+export const METHOD_COLORS = { errorEKF: '#0072B2', AerrorEKF: '#E69F00', AerrorEKF_SH: '#009E73' };
+const SPARE = ['#CC79A7', '#D55E00', '#56B4E9', '#F0E442'];
+export const TRUTH_COLOR = '#000000';
+export const MODEL_COLOR = '#8c8c8c';
+export const BAND_FILL = 'rgba(86, 180, 233, 0.22)';
+
+export function methodColor(name) {
+  if (METHOD_COLORS[name]) return METHOD_COLORS[name];
+  const i = Object.keys(METHOD_COLORS).length;
+  METHOD_COLORS[name] = SPARE[i % SPARE.length];
+  return METHOD_COLORS[name];
+}
+
+/** Points per series drawn at once; zooming in re-reads the full data. */
+export const MAX_POINTS = 4000;
+
+/** Indices i0..i1 of sorted `x` covering [lo, hi] (with one point of margin). */
+function range(x, lo, hi) {
+  let a = 0;
+  let b = x.length - 1;
+  if (lo != null) {
+    let l = 0, r = b;
+    while (l < r) { const m = (l + r) >> 1; if (x[m] < lo) l = m + 1; else r = m; }
+    a = Math.max(0, l - 1);
+  }
+  if (hi != null) {
+    let l = 0, r = b;
+    while (l < r) { const m = (l + r + 1) >> 1; if (x[m] > hi) r = m - 1; else l = m; }
+    b = Math.min(x.length - 1, l + 1);
+  }
+  return [a, b];
+}
+
+/** Every `step`-th sample of columns between lo and hi, at most `max` points. */
+export function decimate(columns, lo, hi, max = MAX_POINTS) {
+  const x = columns[0];
+  const [a, b] = range(x, lo, hi);
+  const step = Math.max(1, Math.ceil((b - a + 1) / max));
+  const n = Math.floor((b - a) / step) + 1;
+  return columns.map((c) => {
+    if (!c) return c;
+    if (Array.isArray(c)) {
+      const out = new Array(n);
+      for (let i = 0, k = a; i < n; i++, k += step) out[i] = c[k];
+      return out;
+    }
+    const out = new Float64Array(n);
+    let gaps = false;
+    for (let i = 0, k = a; i < n; i++, k += step) {
+      out[i] = c[k];
+      if (out[i] !== out[i]) gaps = true;
+    }
+    // uPlot draws gaps at null, not at NaN.
+    return gaps ? Array.from(out, (v) => (v === v ? v : null)) : out;
+  });
+}
+
+/** A titled card around a chart with a PNG button; returns {card, body}. */
+export function card(title, { subtitle, png } = {}) {
+  const body = h('div', { class: 'plot-body' });
+  const btn = h('button', { type: 'button', class: 'small ghost', title: `Download “${title}” as PNG`, text: 'PNG' });
+  const card = h('figure', { class: 'plot-card' },
+    h('figcaption', {}, h('span', { class: 'plot-title', text: title }), subtitle ? h('span', { class: 'plot-sub', text: subtitle }) : null, btn),
+    body);
+  btn.addEventListener('click', () => png?.());
+  return { card, body, setPng: (fn) => (png = fn) };
+}
+
+/** Charts whose x zoom (and cursor, via uPlot's sync) move together. */
+export class SyncGroup {
+  constructor(key) {
+    this.key = key;
+    this.charts = new Set();
+    this.busy = false;
+  }
+  add(u) { this.charts.add(u); }
+  remove(u) { this.charts.delete(u); }
+  setX(from, min, max) {
+    if (this.busy) return;
+    this.busy = true;
+    try {
+      for (const u of this.charts) if (u !== from) u.setScale('x', { min, max });
+    } finally {
+      this.busy = false;
+    }
+  }
+}
+
+/**
+ * A line chart. `columns`: [x, y1, y2, ...] full-resolution arrays.
+ * `series`: [{label, color, width, dash, show, fill, band}] for y1.. .
+ * Options: xLabel, yLabel, height, group (SyncGroup), log (y), decorate
+ * (draw hook (u, ctx)), bands (uPlot bands), yRange.
+ */
+export function lineChart(container, { columns, series, xLabel, yLabel, height = 220, group, log, decorate, bands, yRange, xRange, legend = true, title }) {
+  let full = columns;
+  let lodBusy = false;
+  const width = Math.max(280, container.clientWidth || 600);
+  const initial = decimate(full, xRange?.[0], xRange?.[1]);
+  const opts = {
+    width,
+    height,
+    title: undefined,
+    pxAlign: 0,
+    legend: { show: legend, live: true },
+    cursor: {
+      sync: group ? { key: group.key, setSeries: false } : undefined,
+      drag: { x: true, y: false, setScale: true },
+      points: { size: 5 },
+    },
+    scales: {
+      x: { time: false, ...(xRange ? { range: () => [...xRange] } : {}) },
+      y: { distr: log ? 3 : 1, ...(yRange ? { range: yRange } : {}) },
+    },
+    axes: [
+      { label: xLabel, labelSize: 18, size: 36, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' } },
+      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: log ? logTicks : undefined },
+    ],
+    series: [
+      { label: xLabel?.replace(/ \(.*\)$/, '') ?? 'x', value: (u, v) => (v == null ? '–' : fmtTick(v)) },
+      ...series.map((s) => ({
+        label: s.label,
+        stroke: s.color,
+        width: s.width ?? 1.5,
+        dash: s.dash,
+        show: s.show ?? true,
+        fill: s.fill,
+        points: { show: false },
+        spanGaps: false,
+        value: (u, v) => (v == null ? '–' : fmtTick(v)),
+      })),
+    ],
+    bands,
+    hooks: {
+      draw: decorate ? [(u) => decorate(u, u.ctx)] : [],
+      setScale: [
+        (u, key) => {
+          if (key !== 'x' || lodBusy) return;
+          const { min, max } = u.scales.x;
+          // Re-decimate for the visible range: full resolution when zoomed in.
+          lodBusy = true;
+          try {
+            u.setData(decimate(full, min, max), false);
+          } finally {
+            lodBusy = false;
+          }
+          group?.setX(u, min, max);
+        },
+      ],
+    },
+  };
+  const u = new uPlot(opts, initial, container);
+  group?.add(u);
+  const ro = new ResizeObserver(() => {
+    const w = container.clientWidth;
+    if (w > 0 && Math.abs(w - u.width) > 2) u.setSize({ width: w, height });
+  });
+  ro.observe(container);
+  return {
+    u,
+    setColumns(cols) {
+      full = cols;
+      u.setData(decimate(full, u.scales.x.min, u.scales.x.max), false);
+    },
+    png: (name, heading) => downloadPng(u, name, heading ?? title),
+    destroy() {
+      ro.disconnect();
+      group?.remove(u);
+      u.destroy();
+    },
+  };
+}
+
+/** Tick labels of a log axis: 10^k as 1e-3 etc. */
+function logTicks(u, splits) {
+  return splits.map((v) => (v == null ? '' : fmtTick(v)));
+}
+
+export function fmtTick(v) {
+  if (v === 0) return '0';
+  const a = Math.abs(v);
+  if (a < 1e-3 || a >= 1e5) return v.toExponential(1).replace('e', 'e');
+  return String(Number(v.toPrecision(4)));
+}
+
+/**
+ * Grouped bar chart: categories along x, one bar per series in each group.
+ * values[s][c] = height of series s in category c.
+ */
+export function barChart(container, { categories, series, values, yLabel, height = 220, title, log }) {
+  const width = Math.max(260, container.clientWidth || 400);
+  const n = series.length;
+  const slot = 0.8 / Math.max(1, n);
+  const xs = categories.map((_, i) => i);
+  const barPaths = (si) =>
+    uPlot.paths.bars({
+      disp: {
+        x0: { unit: 1, values: () => xs.map((x) => x - 0.4 + si * slot + slot * 0.06) },
+        size: { unit: 1, values: () => [slot * 0.88] },
+      },
+    });
+  let maxV = 0;
+  let minPos = Infinity;
+  for (const row of values) for (const v of row) if (Number.isFinite(v)) { maxV = Math.max(maxV, v); if (v > 0) minPos = Math.min(minPos, v); }
+  const opts = {
+    width,
+    height,
+    legend: { show: true, live: false },
+    cursor: { show: true, drag: { x: false, y: false }, points: { show: false } },
+    select: { show: false },
+    scales: {
+      x: { time: false, range: () => [-0.5, categories.length - 0.5] },
+      y: log
+        ? { distr: 3, range: () => [minPos === Infinity ? 1e-6 : minPos / 2, maxV > 0 ? maxV * 2 : 1] }
+        : { range: () => [0, maxV > 0 ? maxV * 1.12 : 1] },
+    },
+    axes: [
+      { stroke: '#333', grid: { show: false }, ticks: { show: false }, splits: () => xs, values: () => categories, size: 40, gap: 6 },
+      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: (u, s) => s.map((v) => (v == null ? '' : fmtTick(v))) },
+    ],
+    series: [
+      { label: 'group', value: (u, v) => (v == null ? '–' : categories[Math.round(v)] ?? '') },
+      ...series.map((s, si) => ({
+        label: s.label,
+        fill: s.color,
+        stroke: s.color,
+        width: 0,
+        paths: barPaths(si),
+        points: { show: false },
+        value: (u, v) => (v == null ? '–' : fmtTick(v)),
+      })),
+    ],
+  };
+  const data = [Float64Array.from(xs), ...values.map((row) => row.map((v) => (Number.isFinite(v) ? v : null)))];
+  const u = new uPlot(opts, data, container);
+  const ro = new ResizeObserver(() => {
+    const w = container.clientWidth;
+    if (w > 0 && Math.abs(w - u.width) > 2) u.setSize({ width: w, height });
+  });
+  ro.observe(container);
+  return { u, png: (name, heading) => downloadPng(u, name, heading ?? title), destroy() { ro.disconnect(); u.destroy(); } };
+}
+
+/** The chart's canvas with a title and its legend, as a PNG file. */
+export function downloadPng(u, name, title) {
+  canvasWithLegend(u, title).toBlob((b) => b && download(b, `${name}.png`), 'image/png');
+}
+
+export function canvasWithLegend(u, title) {
+  const src = u.ctx.canvas;
+  const r = src.width / u.width || 1;
+  const items = u.series.slice(1).filter((s) => s.show !== false && s.label);
+  const pad = 10 * r;
+  const titleH = title ? 24 * r : 0;
+  const legendH = items.length ? 22 * r : 0;
+  const out = document.createElement('canvas');
+  out.width = src.width + 2 * pad;
+  out.height = src.height + titleH + legendH + 2 * pad;
+  const c = out.getContext('2d');
+  c.fillStyle = '#fff';
+  c.fillRect(0, 0, out.width, out.height);
+  c.fillStyle = '#111';
+  c.textBaseline = 'middle';
+  if (title) {
+    c.font = `600 ${14 * r}px system-ui, sans-serif`;
+    c.fillText(title, pad, pad + titleH / 2);
+  }
+  c.drawImage(src, pad, pad + titleH);
+  let x = pad;
+  const y = pad + titleH + src.height + legendH / 2;
+  c.font = `${12 * r}px system-ui, sans-serif`;
+  for (const s of items) {
+    const color = typeof s._stroke === 'string' ? s._stroke : typeof s._fill === 'string' ? s._fill : typeof s.stroke === 'function' ? s.stroke(u, 1) : '#000';
+    c.fillStyle = color;
+    c.fillRect(x, y - 4 * r, 16 * r, 8 * r);
+    c.fillStyle = '#111';
+    c.fillText(String(s.label), x + 20 * r, y);
+    x += 28 * r + c.measureText(String(s.label)).width;
+  }
+  return out;
+}

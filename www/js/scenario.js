@@ -1,0 +1,116 @@
+// The scenario as plain JSON (the format of `mbkf run FILE.json`), its
+// differences from the default, and its encoding in the URL.
+
+const UNSAFE_KEYS = new Set(['__proto__', 'constructor', 'prototype']);
+/** Longest `#s=` value accepted (characters): far above any real scenario. */
+export const MAX_URL_SCENARIO = 64 * 1024;
+
+export const isObject = (v) => v != null && typeof v === 'object' && !Array.isArray(v);
+
+export const clone = (v) => (v === undefined ? undefined : JSON.parse(JSON.stringify(v)));
+
+/** The fields of `s` that differ from `base` (objects compared field by field, arrays whole). */
+export function diff(s, base) {
+  const out = {};
+  for (const [k, v] of Object.entries(s)) {
+    if (UNSAFE_KEYS.has(k) || v === undefined) continue;
+    const b = base?.[k];
+    if (isObject(v) && isObject(b)) {
+      const d = diff(v, b);
+      if (Object.keys(d).length) out[k] = d;
+    } else if (JSON.stringify(v) !== JSON.stringify(b)) {
+      out[k] = v;
+    }
+  }
+  return out;
+}
+
+/** `patch` laid over `base` (objects merged field by field, everything else replaced). */
+export function merge(base, patch) {
+  const out = clone(base) ?? {};
+  for (const [k, v] of Object.entries(patch)) {
+    if (UNSAFE_KEYS.has(k)) continue;
+    out[k] = isObject(v) && isObject(out[k]) ? merge(out[k], v) : clone(v);
+  }
+  return out;
+}
+
+export function toBase64Url(text) {
+  const bytes = new TextEncoder().encode(text);
+  let bin = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+}
+
+/** Throws on anything that is not base64url of UTF-8. */
+export function fromBase64Url(text) {
+  if (!/^[A-Za-z0-9_-]*$/.test(text)) throw new Error('not base64url');
+  const b64 = text.replace(/-/g, '+').replace(/_/g, '/') + '='.repeat((4 - (text.length % 4)) % 4);
+  const bin = atob(b64);
+  const bytes = Uint8Array.from(bin, (c) => c.charCodeAt(0));
+  return new TextDecoder('utf-8', { fatal: true }).decode(bytes);
+}
+
+/** The `#s=` value of scenario `s` (only the fields that differ from `defaults`); '' for the default. */
+export function encodeScenario(s, defaults) {
+  const d = diff(s, defaults);
+  return Object.keys(d).length ? toBase64Url(JSON.stringify(d)) : '';
+}
+
+/**
+ * Decodes a `#s=` value into a full scenario over `defaults`. Throws an
+ * Error with a reader-friendly message when it is malformed.
+ */
+export function decodeScenario(value, defaults) {
+  if (value.length > MAX_URL_SCENARIO) throw new Error(`the scenario in the link is too long (${value.length} characters)`);
+  let text;
+  try {
+    text = fromBase64Url(value);
+  } catch {
+    throw new Error('the scenario in the link is not valid base64url');
+  }
+  let patch;
+  try {
+    patch = JSON.parse(text);
+  } catch (e) {
+    throw new Error(`the scenario in the link is not valid JSON (${e.message})`);
+  }
+  if (!isObject(patch)) throw new Error('the scenario in the link is not a JSON object');
+  return merge(defaults, patch);
+}
+
+/** Reads `#a=1&b=2` (or `?a=1&b=2`) into a Map, tolerating junk. */
+export function readParams(str) {
+  try {
+    return new URLSearchParams(str.replace(/^[#?]/, ''));
+  } catch {
+    return new URLSearchParams();
+  }
+}
+
+/** Gets a value at a dotted path ("filter.mlWindow", "modelErrors.bars[0].massScale"). */
+export function getPath(obj, path) {
+  let v = obj;
+  for (const key of splitPath(path)) {
+    if (v == null) return undefined;
+    v = v[key];
+  }
+  return v;
+}
+
+/** Sets a value at a dotted path, creating objects on the way. */
+export function setPath(obj, path, value) {
+  const keys = splitPath(path);
+  let v = obj;
+  for (const key of keys.slice(0, -1)) {
+    if (UNSAFE_KEYS.has(key)) return;
+    if (v[key] == null || typeof v[key] !== 'object') v[key] = {};
+    v = v[key];
+  }
+  const last = keys.at(-1);
+  if (UNSAFE_KEYS.has(last)) return;
+  if (value === undefined) delete v[last];
+  else v[last] = value;
+}
+
+export const splitPath = (path) => path.split(/\.|\[(\d+)\]/).filter((k) => k !== undefined && k !== '');

@@ -1,0 +1,67 @@
+// Accuracy: RMSE per level and method over t >= warm-up (paper Figures 10
+// and 15), as grouped bars and as a table.
+import { h, replace } from '../dom.js';
+import { card, barChart, methodColor } from '../plot.js';
+import { num } from '../format.js';
+import { LEVELS, segmented } from './common.js';
+
+export const accuracyView = {
+  id: 'accuracy',
+  title: 'Accuracy',
+  render(el, ctx) {
+    const { result } = ctx;
+    const dofs = result.labels.dofs;
+    const methods = result.methods;
+    let log = false;
+    const grid = h('div', { class: 'plot-grid four' });
+    const charts = [];
+    const scale = segmented('Scale', [['linear', 'Linear'], ['log', 'Log']], 'linear', (v) => { log = v === 'log'; build(); });
+    replace(el,
+      h('div', { class: 'view-intro' },
+        h('p', { text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}.` }),
+        h('div', { class: 'toolbar' }, scale.el)),
+      grid,
+      rmseTable(result));
+    function build() {
+      for (const c of charts) c.destroy();
+      charts.length = 0;
+      grid.replaceChildren();
+      for (const level of LEVELS) {
+        const title = `${level.label} RMSE`;
+        const { card: c, body, setPng } = card(title, { subtitle: level.unit });
+        grid.append(c);
+        const chart = barChart(body, {
+          categories: dofs,
+          series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
+          values: methods.map((m) => dofs.map((_, i) => m.rmse[level.key]?.[i])),
+          yLabel: `RMSE (${level.unit})`,
+          height: 230,
+          title,
+          log,
+        });
+        setPng(() => chart.png(`mbkf-rmse-${level.key}`, title));
+        charts.push(chart);
+      }
+    }
+    build();
+    return { destroy() { for (const c of charts) c.destroy(); } };
+  },
+};
+
+/** RMSE table: methods in rows, level x DOF in columns; the best of each column in bold. */
+export function rmseTable(result) {
+  const dofs = result.labels.dofs;
+  const cols = LEVELS.flatMap((l) => dofs.map((d, i) => ({ l, d, i })));
+  const best = cols.map(({ l, i }) => Math.min(...result.methods.map((m) => m.rmse[l.key]?.[i]).filter(Number.isFinite)));
+  return h('table', { class: 'data rmse-table', 'data-testid': 'rmse-table' },
+    h('caption', { text: 'RMSE over the evaluation window (best in bold)' }),
+    h('thead', {},
+      h('tr', {}, h('th', { rowspan: dofs.length > 1 ? 2 : 1, text: 'method' }), LEVELS.map((l) => h('th', { colspan: dofs.length, text: `${l.label} (${l.unit})` }))),
+      dofs.length > 1 ? h('tr', {}, cols.map(({ d }) => h('th', { text: d }))) : null),
+    h('tbody', {}, result.methods.map((m) => h('tr', {},
+      h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
+      cols.map(({ l, i }, c) => {
+        const v = m.rmse[l.key]?.[i];
+        return h('td', { class: v === best[c] && result.methods.length > 1 ? 'best num' : 'num', 'data-value': String(v), text: num(v, 3) });
+      })))));
+}

@@ -1,0 +1,69 @@
+// Adaptation: the shaping filter's psi over time (paper Figures 6-7) and the
+// plant noise each method uses (Figures 8-9: estimated by the adaptive
+// methods, constant for the errorEKF).
+import { h, replace } from '../dom.js';
+import { card, lineChart, SyncGroup, methodColor } from '../plot.js';
+import { stateLabel } from '../export.js';
+import { timeDecor, emptyNote } from './common.js';
+
+const DASHES = [undefined, [6, 3], [2, 3], [8, 3, 2, 3]];
+
+export const adaptationView = {
+  id: 'adaptation',
+  title: 'Adaptation',
+  render(el, ctx) {
+    const { result } = ctx;
+    const hist = result.history;
+    const dofs = result.labels.dofs;
+    const g = dofs.length;
+    const charts = [];
+    const group = new SyncGroup(`adapt-${Math.random()}`);
+    const decorate = timeDecor(result.scenario);
+    const grid = h('div', { class: 'plot-grid' });
+    replace(el,
+      h('div', { class: 'view-intro' }, h('p', { text: 'ψ weights how much of the estimated force carries over to the next step (AerrorEKF_SH; 1 = random walk of the errorEKF, 0 = forget). The plant noise is the variance of the acceleration noise each method assumes: hand-tuned and constant for the errorEKF, estimated by maximum likelihood for the adaptive methods.' })),
+      grid);
+    const shaping = hist.methods.filter((m) => m.psi?.length && m.method.endsWith('_SH'));
+    for (const m of shaping) {
+      const title = `ψ of ${m.method}`;
+      const { card: c, body, setPng } = card(title, { subtitle: 'acceleration states act; position and velocity shown faint' });
+      grid.append(c);
+      const series = [];
+      const cols = [hist.time];
+      m.psi.forEach((s, i) => {
+        const level = Math.floor(i / g);
+        series.push({ label: `ψ ${stateLabel(i, dofs)}`, color: level === 2 ? methodColor(m.method) : '#bbb', width: level === 2 ? 1.8 : 1, dash: DASHES[i % g], show: level === 2 });
+        cols.push(s);
+      });
+      const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'ψ (–)', height: 230, group, decorate, yRange: [-0.02, 1.02], title });
+      setPng(() => chart.png(`mbkf-psi-${m.method}`, title));
+      charts.push(chart);
+    }
+    if (!shaping.length) grid.append(emptyNote('ψ exists only for AerrorEKF_SH: add it to the methods to see it.'));
+    for (let i = 0; i < g; i++) {
+      const title = `Plant noise · ${dofs[i]}`;
+      const { card: c, body, setPng } = card(title, { subtitle: 'log scale' });
+      grid.append(c);
+      const series = [];
+      const cols = [hist.time];
+      for (const m of hist.methods) {
+        const s = m.plantNoise?.[i];
+        if (!s) continue;
+        series.push({ label: m.method, color: methodColor(m.method), width: 1.6 });
+        cols.push(positive(s));
+      }
+      const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'variance (rad²/s⁴)', height: 230, group, decorate, log: true, title });
+      setPng(() => chart.png(`mbkf-plant-noise-${dofs[i]}`, title));
+      charts.push(chart);
+    }
+    return { destroy() { for (const c of charts) c.destroy(); } };
+  },
+};
+
+/** Log axes need positive values: zeros and negatives become gaps. */
+function positive(s) {
+  let ok = true;
+  for (let i = 0; i < s.length; i++) if (!(s[i] > 0)) { ok = false; break; }
+  if (ok) return s;
+  return Array.from(s, (v) => (v > 0 ? v : null));
+}

@@ -1,0 +1,110 @@
+// Time histories: position, velocity, acceleration and force of each DOF:
+// the estimates against the ground truth (force: against the reference
+// force), paper Figures 11-13. Zoom by dragging (all plots follow),
+// double-click to reset; cursors are synchronized.
+import { h, replace } from '../dom.js';
+import { card, lineChart, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
+import { LEVELS, timeDecor, segmented } from './common.js';
+
+export const historiesView = {
+  id: 'histories',
+  title: 'Time histories',
+  render(el, ctx) {
+    const { result } = ctx;
+    const hist = result.history;
+    const dofs = result.labels.dofs;
+    const charts = [];
+    let mode = 'values';
+    const grid = h('div', { class: 'plot-grid' });
+    const dur = result.scenario.duration;
+    const warm = result.scenario.warmup ?? 0;
+    const windowStart = Math.min(Math.max(warm, dur / 2), Math.max(0, dur - 10));
+    const modeToggle = segmented('Show', [['values', 'Values'], ['errors', 'Errors (estimate − truth)']], mode, (v) => { mode = v; build(); });
+    const zoomBtns = [
+      ['Whole run', null],
+      [`10 s from ${Math.round(windowStart)} s`, [windowStart, Math.min(dur, windowStart + 10)]],
+      ['After warm-up', [warm, dur]],
+    ].map(([text, r]) => {
+      const b = h('button', { type: 'button', class: 'small', text });
+      b.addEventListener('click', () => {
+        const [lo, hi] = r ?? [hist.time[0], hist.time[hist.time.length - 1]];
+        charts[0]?.u.setScale('x', { min: lo, max: hi });
+      });
+      return b;
+    });
+    replace(el,
+      h('div', { class: 'view-intro' },
+        h('p', { text: 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth). Drag across a plot to zoom all of them, double-click to zoom out. Grey: warm-up, not in the statistics.' }),
+        h('div', { class: 'toolbar' }, modeToggle.el, h('span', { class: 'spacer' }), ...zoomBtns)),
+      grid);
+
+    const diffCache = new Map();
+    const minus = (a, b) => {
+      const key = a;
+      if (diffCache.has(key)) return diffCache.get(key);
+      const out = new Float64Array(a.length);
+      for (let i = 0; i < a.length; i++) out[i] = a[i] - b[i];
+      diffCache.set(key, out);
+      return out;
+    };
+
+    function build() {
+      const keep = charts[0] ? [charts[0].u.scales.x.min, charts[0].u.scales.x.max] : null;
+      for (const c of charts) c.destroy();
+      charts.length = 0;
+      grid.replaceChildren();
+      const group = new SyncGroup(`hist-${Math.random()}`);
+      const decorate = timeDecor(result.scenario);
+      dofs.forEach((dof, i) => {
+        if (dofs.length > 1) grid.append(h('h3', { class: 'grid-heading', text: `DOF ${i + 1}: ${dof} angle` }));
+        for (const level of LEVELS) {
+          const truth = hist.truth[level.key]?.[i];
+          if (!truth) continue;
+          const isForce = level.key === 'force';
+          const series = [];
+          const cols = [hist.time];
+          const errors = mode === 'errors';
+          if (!errors) {
+            series.push({ label: isForce ? 'reference force' : 'ground truth', color: TRUTH_COLOR, width: 2.2 });
+            cols.push(truth);
+            const model = hist.model[level.key]?.[i];
+            if (model && model.length) {
+              series.push({ label: 'model with errors', color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: !isForce });
+              cols.push(model);
+            }
+          } else if (!isForce) {
+            const model = hist.model[level.key]?.[i];
+            if (model && model.length) {
+              series.push({ label: 'model with errors', color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: false });
+              cols.push(minus(model, truth));
+            }
+          }
+          for (const m of hist.methods) {
+            const s = m.motion[level.key]?.[i];
+            if (!s) continue;
+            series.push({ label: m.method, color: methodColor(m.method), width: 1.3 });
+            cols.push(errors ? minus(s, truth) : s);
+          }
+          const title = `${level.label}${errors ? (isForce ? ' error (estimate − reference)' : ' error') : isForce ? ' (DOF force)' : ''} · ${dof}`;
+          const { card: c, body, setPng } = card(title);
+          grid.append(c);
+          const chart = lineChart(body, {
+            columns: cols,
+            series,
+            xLabel: 'time (s)',
+            yLabel: `${level.key}${errors ? ' error' : ''} (${level.unit})`,
+            height: 210,
+            group,
+            decorate,
+            title,
+          });
+          setPng(() => chart.png(`mbkf-${level.key}${errors ? '-error' : ''}-${dof}`, title));
+          charts.push(chart);
+        }
+      });
+      if (keep && Number.isFinite(keep[0])) charts[0]?.u.setScale('x', { min: keep[0], max: keep[1] });
+    }
+    build();
+    return { destroy() { for (const c of charts) c.destroy(); } };
+  },
+};

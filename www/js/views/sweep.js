@@ -1,0 +1,154 @@
+// Window study (paper Section 3.1, Figures 3-5, Tables 4-5): AerrorEKF_SH
+// over the grid of shaping (SH) and maximum-likelihood (ML) windows, run on
+// demand and spread over several workers, one cell per run. Heatmaps of
+// RMSE and of the innovations' lag-1 autocorrelation; the errorEKF alongside.
+import { h, replace, download } from '../dom.js';
+import { runPool, poolSize, CancelledError } from '../api.js';
+import { heatmap, heatmapCanvas } from '../heatmap.js';
+import { paperRef } from '../paperref.js';
+import { clone } from '../scenario.js';
+import { seconds } from '../format.js';
+import { LEVELS } from './common.js';
+
+export function sweepWindows(meta) {
+  const g = meta.sweepGrid ?? {};
+  const sh = g.shWindows ?? g.sh ?? g.shaping ?? paperRef(meta.paperReference).windows.sh;
+  const ml = g.mlWindows ?? g.ml ?? g.maximumLikelihood ?? paperRef(meta.paperReference).windows.ml;
+  return { sh: sh.map(Number), ml: ml.map(Number) };
+}
+
+const BASES = [
+  ['current', 'the current scenario'],
+  ['fig3', 'Figure 3 / Table 4: four-bar, encoder'],
+  ['fig4', 'Figure 4 / Table 5: five-bar, gyroscopes on the cranks'],
+  ['fig5', 'Figure 5: five-bar, accelerometers'],
+];
+
+/** The jobs of a window study over `base`: the errorEKF reference, then the cells. */
+export function sweepJobs(base, windows) {
+  const ref = clone(base);
+  ref.methods = ['errorEKF'];
+  const cells = [];
+  for (const ml of windows.ml) for (const sh of windows.sh) {
+    const s = clone(base);
+    s.methods = ['AerrorEKF_SH'];
+    s.filter = { ...(s.filter ?? {}), shWindow: sh, mlWindow: ml };
+    cells.push({ sh, ml, scenario: s });
+  }
+  return { ref, cells };
+}
+
+export const sweepView = {
+  id: 'sweep',
+  title: 'Window study',
+  needsResult: false,
+  render(el, ctx) {
+    const store = (ctx.store.sweep ??= {});
+    const windows = sweepWindows(ctx.meta);
+    const baseSel = h('select', { id: 'sweep-base' }, BASES.map(([v, t]) => h('option', { value: v, text: t, props: { selected: v === (store.baseKey ?? 'current') } })));
+    const durInput = h('input', { id: 'sweep-duration', type: 'text', inputmode: 'decimal', props: { value: String(store.duration ?? '') }, placeholder: 'as scenario' });
+    const runBtn = h('button', { type: 'button', class: 'primary', text: 'Run window study' });
+    const cancelBtn = h('button', { type: 'button', text: 'Cancel', props: { hidden: true } });
+    const status = h('span', { class: 'status-text', role: 'status' });
+    const bar = h('progress', { max: '1', props: { value: 0, hidden: true } });
+    const out = h('div', { class: 'heatmaps' });
+    const cells = windows.sh.length * windows.ml.length;
+    replace(el,
+      h('div', { class: 'view-intro' },
+        h('p', { text: `AerrorEKF_SH on every pair of windows: SH ∈ {${windows.sh.join(', ')}} × ML ∈ {${windows.ml.join(', ')}}, ${cells} runs plus one errorEKF run, spread over ${poolSize()} workers. Dark cells are better (lower error, whiter innovation).` }),
+        h('div', { class: 'toolbar' },
+          h('label', { for: 'sweep-base', text: 'Study ' }), baseSel,
+          h('label', { for: 'sweep-duration', text: 'Duration (s) ' }), durInput,
+          runBtn, cancelBtn, bar, status)),
+      out);
+
+    const baseScenario = () => {
+      const key = baseSel.value;
+      let s = clone(ctx.currentScenario());
+      const d = clone(ctx.meta.defaults);
+      if (key === 'fig3') s = { ...d, mechanism: 'four-bar', sensors: 'encoder' };
+      if (key === 'fig4') s = { ...d, mechanism: 'five-bar', sensors: 'gyro-crank' };
+      if (key === 'fig5') s = { ...d, mechanism: 'five-bar', sensors: 'accelerometers' };
+      const dur = Number(durInput.value);
+      if (durInput.value.trim() && Number.isFinite(dur) && dur > 0) {
+        s.duration = dur;
+        if (s.warmup >= dur) s.warmup = Math.min(20, dur / 5);
+      }
+      return s;
+    };
+
+    const draw = () => {
+      if (!store.cells) return;
+      const { labels } = store;
+      const val = (get) => (ml, sh) => {
+        const c = store.cells.find((x) => x.sh === sh && x.ml === ml);
+        return c?.value ? get(c.value.methods[0]) : undefined;
+      };
+      const ref = store.ref?.methods?.[0];
+      const maps = [];
+      const dofs = labels?.dofs ?? ['DOF'];
+      for (const level of LEVELS) dofs.forEach((d, i) => maps.push(heatmap({
+        title: `${level.label} RMSE · ${d}`, unit: `(${level.unit})`, rowLabel: 'ML', colLabel: 'SH', rows: windows.ml, cols: windows.sh,
+        value: val((m) => m.rmse[level.key]?.[i]),
+        reference: ref ? { label: 'errorEKF', value: ref.rmse[level.key]?.[i] } : null,
+      })));
+      (labels?.sensors ?? []).forEach((s, j) => maps.push(heatmap({
+        title: `Lag-1 autocorrelation · ${s}`, unit: '(–)', rowLabel: 'ML', colLabel: 'SH', rows: windows.ml, cols: windows.sh,
+        value: val((m) => m.innovation.lag1Autocorrelation[j]),
+        reference: ref ? { label: 'errorEKF', value: ref.innovation.lag1Autocorrelation[j] } : null,
+      })));
+      replace(out, maps.map((t) => {
+        const png = h('button', { type: 'button', class: 'small ghost', text: 'PNG' });
+        png.addEventListener('click', () => heatmapCanvas(t).toBlob((b) => b && download(b, `mbkf-window-study-${t.querySelector('.plot-title').textContent.replace(/[^a-z0-9]+/gi, '-').toLowerCase()}.png`)));
+        return h('div', { class: 'heatmap-card' }, t, png);
+      }));
+    };
+
+    const setRunning = (on) => {
+      runBtn.disabled = on;
+      cancelBtn.hidden = !on;
+      bar.hidden = !on;
+    };
+
+    runBtn.addEventListener('click', async () => {
+      const base = baseScenario();
+      const problems = await ctx.validate(base);
+      if (problems.length) {
+        status.textContent = `Cannot run: ${problems.map((p) => `${p.path}: ${p.message}`).join('; ')}`;
+        return;
+      }
+      store.baseKey = baseSel.value;
+      store.duration = durInput.value;
+      const { ref, cells: list } = sweepJobs(base, windows);
+      store.cells = list.map(({ sh, ml }) => ({ sh, ml }));
+      store.ref = null;
+      store.labels = null;
+      draw();
+      setRunning(true);
+      const t0 = performance.now();
+      status.textContent = `Running ${list.length + 1} runs…`;
+      const pool = runPool([ref, ...list.map((c) => c.scenario)], {
+        onProgress: (f) => { bar.value = f; },
+        onCell: (i, value) => {
+          store.labels ??= value.labels;
+          if (i === 0) store.ref = value;
+          else store.cells[i - 1].value = value;
+          draw();
+        },
+      });
+      store.cancel = () => pool.cancel();
+      try {
+        await pool.done;
+        status.textContent = `Done: ${list.length + 1} runs in ${seconds((performance.now() - t0) / 1000)}.`;
+      } catch (e) {
+        status.textContent = e instanceof CancelledError ? 'Cancelled.' : `Failed: ${e.message}`;
+      } finally {
+        setRunning(false);
+        store.cancel = null;
+      }
+    });
+    cancelBtn.addEventListener('click', () => store.cancel?.());
+    draw();
+    return {};
+  },
+};

@@ -1,0 +1,88 @@
+// A Web Worker holding one instance of the mbkf WebAssembly module. All
+// computation of the page happens in workers like this one, so the page
+// never freezes. Protocol: the page posts {id, op, ...}; the worker answers
+// {id, ok, value} or {id, ok: false, error: {message, problems, fatal}},
+// and {id, progress: [fraction, stage]} while a run goes on.
+import init, * as mbkf from '../pkg/mbkf.js';
+import { historyCsv, summaryCsv, resultJson } from './export.js';
+
+const ready = init();
+const PROGRESS_INTERVAL_MS = 50;
+
+const ops = {
+  meta() {
+    const maybe = (name) => (typeof mbkf[name] === 'function' ? mbkf[name]() : null);
+    return {
+      defaultScenario: mbkf.defaultScenario(),
+      presets: mbkf.presets(),
+      sweepGrid: maybe('sweepGrid'),
+      paperScenarios: maybe('paperScenarios'),
+      paperReference: maybe('paperReference'),
+    };
+  },
+  validate({ scenario }) {
+    return mbkf.validateScenario(scenario);
+  },
+  randomSeed() {
+    return mbkf.randomSeed();
+  },
+  run({ scenario }, progress) {
+    return mbkf.runScenario(scenario, progress);
+  },
+  /** A run whose histories are dropped: cells of the window study and the paper's study. */
+  summary({ scenario }, progress) {
+    const r = mbkf.runScenario(scenario, progress);
+    return { scenario: r.scenario, labels: r.labels, methods: r.methods };
+  },
+  exportFile({ kind, result }) {
+    if (kind === 'history-csv') return historyCsv(result);
+    if (kind === 'summary-csv') return summaryCsv(result);
+    if (kind === 'json') return resultJson(result);
+    throw new Error(`unknown export kind ${kind}`);
+  },
+};
+
+self.onmessage = async ({ data }) => {
+  const { id, op } = data;
+  try {
+    await ready;
+    const fn = ops[op];
+    if (!fn) throw new Error(`unknown operation ${op}`);
+    let last = 0;
+    const progress = (fraction, stage) => {
+      const now = performance.now();
+      if (now - last >= PROGRESS_INTERVAL_MS || fraction >= 1) {
+        last = now;
+        self.postMessage({ id, progress: [fraction, String(stage ?? '')] });
+      }
+      return true;
+    };
+    const value = fn(data, progress);
+    self.postMessage({ id, ok: true, value }, transferables(value));
+  } catch (e) {
+    self.postMessage({ id, ok: false, error: describe(e) });
+  }
+};
+
+function describe(e) {
+  const message = e instanceof Error ? e.message : typeof e === 'string' ? e : JSON.stringify(e);
+  const problems = Array.isArray(e?.problems) ? e.problems.map((p) => ({ path: String(p.path ?? ''), message: String(p.message ?? '') })) : undefined;
+  // A trap (Rust panic, out of memory) leaves the instance unusable.
+  const fatal = e instanceof WebAssembly.RuntimeError || /unreachable|out of memory/i.test(message);
+  return { message: message || 'unknown error', problems, fatal };
+}
+
+/** The distinct ArrayBuffers of the typed arrays in `value` (moved, not copied, to the page). */
+function transferables(value) {
+  const seen = new Set();
+  const walk = (v, depth) => {
+    if (v == null || typeof v !== 'object' || depth > 12) return;
+    if (ArrayBuffer.isView(v)) {
+      if (v.buffer instanceof ArrayBuffer && v.byteLength === v.buffer.byteLength) seen.add(v.buffer);
+      return;
+    }
+    for (const x of Array.isArray(v) ? v : Object.values(v)) walk(x, depth + 1);
+  };
+  walk(value, 0);
+  return [...seen];
+}
