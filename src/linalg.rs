@@ -15,38 +15,55 @@ pub enum Singular {
     NotPositiveDefinite(usize),
 }
 
-/// An LU factorization with partial pivoting, kept in a reusable workspace.
+/// An LU factorization with partial pivoting, kept in a reusable workspace
+/// (column-major, like nalgebra, but indexed directly: these run millions
+/// of times on 4x4 to 8x8 systems).
 #[derive(Debug, Clone)]
 pub struct Lu {
-    lu: DMatrix<f64>,
+    n: usize,
+    /// Row-major L\U factors.
+    lu: Vec<f64>,
     perm: Vec<usize>,
 }
 
 impl Lu {
     /// A workspace for `n x n` systems.
     pub fn new(n: usize) -> Self {
-        Self { lu: DMatrix::zeros(n, n), perm: (0..n).collect() }
+        Self { n, lu: vec![0.0; n * n], perm: (0..n).collect() }
     }
 
     pub fn dim(&self) -> usize {
-        self.perm.len()
+        self.n
     }
 
     /// Factors `a` (copied; `a` is untouched). Pivots below
     /// `1e-13 * max|a|` count as singular.
     pub fn factor(&mut self, a: &DMatrix<f64>) -> Result<(), Singular> {
-        let n = self.dim();
-        debug_assert_eq!(a.shape(), (n, n));
-        self.lu.copy_from(a);
-        let scale = a.amax().max(f64::MIN_POSITIVE);
+        debug_assert_eq!(a.shape(), (self.n, self.n));
+        self.factor_leading(a)
+    }
+
+    /// Factors the leading `n x n` block of `a` (n rows, at least n columns).
+    pub fn factor_leading(&mut self, a: &DMatrix<f64>) -> Result<(), Singular> {
+        let n = self.n;
+        debug_assert!(a.nrows() == n && a.ncols() >= n);
+        let lu = &mut self.lu;
+        let mut scale = f64::MIN_POSITIVE;
+        for r in 0..n {
+            for c in 0..n {
+                let v = a[(r, c)];
+                lu[r * n + c] = v;
+                scale = scale.max(v.abs());
+            }
+        }
         for (i, p) in self.perm.iter_mut().enumerate() {
             *p = i;
         }
         for k in 0..n {
             let mut piv = k;
-            let mut best = self.lu[(k, k)].abs();
+            let mut best = lu[k * n + k].abs();
             for r in k + 1..n {
-                let v = self.lu[(r, k)].abs();
+                let v = lu[r * n + k].abs();
                 if v > best {
                     best = v;
                     piv = r;
@@ -56,16 +73,20 @@ impl Lu {
                 return Err(Singular::Pivot(k));
             }
             if piv != k {
-                self.lu.swap_rows(k, piv);
+                for c in 0..n {
+                    lu.swap(k * n + c, piv * n + c);
+                }
                 self.perm.swap(k, piv);
             }
-            let d = self.lu[(k, k)];
-            for r in k + 1..n {
-                let f = self.lu[(r, k)] / d;
-                self.lu[(r, k)] = f;
+            let (top, rest) = lu.split_at_mut((k + 1) * n);
+            let pivot_row = &top[k * n..];
+            let d = pivot_row[k];
+            for row in rest.chunks_exact_mut(n) {
+                let f = row[k] / d;
+                row[k] = f;
                 if f != 0.0 {
-                    for c in k + 1..n {
-                        self.lu[(r, c)] -= f * self.lu[(k, c)];
+                    for (x, p) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                        *x -= f * p;
                     }
                 }
             }
@@ -75,25 +96,22 @@ impl Lu {
 
     /// Solves `a x = b` in place (`b` becomes `x`) using `scratch` (length n).
     pub fn solve_in_place(&self, b: &mut [f64], scratch: &mut [f64]) {
-        let n = self.dim();
-        for i in 0..n {
-            scratch[i] = b[self.perm[i]];
+        let n = self.n;
+        let (b, x) = (&mut b[..n], &mut scratch[..n]);
+        for (xi, &p) in x.iter_mut().zip(&self.perm) {
+            *xi = b[p];
         }
         for i in 0..n {
-            let mut s = scratch[i];
-            for j in 0..i {
-                s -= self.lu[(i, j)] * scratch[j];
-            }
-            scratch[i] = s;
+            let row = &self.lu[i * n..i * n + i];
+            let s: f64 = row.iter().zip(&x[..i]).map(|(l, v)| l * v).sum();
+            x[i] -= s;
         }
         for i in (0..n).rev() {
-            let mut s = scratch[i];
-            for j in i + 1..n {
-                s -= self.lu[(i, j)] * scratch[j];
-            }
-            scratch[i] = s / self.lu[(i, i)];
+            let row = &self.lu[i * n..(i + 1) * n];
+            let s: f64 = row[i + 1..].iter().zip(&x[i + 1..]).map(|(u, v)| u * v).sum();
+            x[i] = (x[i] - s) / row[i];
         }
-        b[..n].copy_from_slice(&scratch[..n]);
+        b.copy_from_slice(x);
     }
 }
 
@@ -221,7 +239,7 @@ mod tests {
         }
         assert!((ch.log_det() - a.determinant().ln()).abs() < 1e-10);
         let bad = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
-        assert_eq!(ch.factor(&bad.clone().resize(4, 4, 0.0)).is_err(), true);
+        assert!(ch.factor(&bad.clone().resize(4, 4, 0.0)).is_err());
         let mut c2 = Cholesky::new(2);
         assert_eq!(c2.factor(&bad), Err(Singular::NotPositiveDefinite(1)));
     }

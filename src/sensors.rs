@@ -3,7 +3,7 @@
 //! filter state `[z, zd, zdd]`.
 
 use crate::error::{Problems, Result};
-use crate::linkage::{Dynamics, Linkage, MotionState, PointRef};
+use crate::linkage::{mul_r, Dynamics, Linkage, MotionState, PointRef};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
@@ -275,7 +275,9 @@ impl MeasurementJacobian {
         self.work.copy_from(s);
         dy.kinematics_at(l, &s.qd[nd..], &mut self.work)?;
         self.r0.copy_from(&dy.r);
-        for block in 0..3 {
+        // Accelerations and velocities first: they keep the positions, so
+        // the factorization at s still holds; positions last.
+        for block in [2, 1, 0] {
             for j in 0..g {
                 let base = match block {
                     0 => s.q[nd + j],
@@ -297,8 +299,9 @@ impl MeasurementJacobian {
                         1 => {
                             self.zd.copy_from_slice(&s.qd[nd..]);
                             self.zd[j] += sign * step;
-                            dy.kinematics_at(l, &self.zd, &mut self.work)?;
-                            add_r(&dy.r, zdd, &mut self.work.qdd);
+                            mul_r(&self.r0, &self.zd, &mut self.work.qd);
+                            dy.kin.acceleration_bias(l, &self.work.q, &self.work.qd, &mut self.work.qdd);
+                            add_r(&self.r0, zdd, &mut self.work.qdd);
                         }
                         _ => {
                             for i in 0..l.n() {

@@ -87,17 +87,29 @@ impl Dynamics {
     /// `zdd = (R^T M R)^-1 R^T (Q - M Rdot zd)`).
     pub fn accelerations(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &mut MotionState) -> Result<(), String> {
         self.kinematics_at(l, zd, s)?;
-        self.reduced_force(l, zd, external, s);
+        self.factor_mass()?;
+        self.accelerations_at_factored(l, zd, external, s);
+        Ok(())
+    }
+
+    fn factor_mass(&mut self) -> Result<(), String> {
         self.chol
             .factor(&self.mbar)
-            .map_err(|_| "the reduced mass matrix R^T M R is not positive definite".to_string())?;
+            .map_err(|_| "the reduced mass matrix R^T M R is not positive definite".to_string())
+    }
+
+    /// [`Dynamics::accelerations`] for new velocities at the positions of the
+    /// last call: reuses the factorizations, `R` and `Mbar`.
+    fn accelerations_at_factored(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &mut MotionState) {
+        mul_r(&self.r, zd, &mut s.qd);
+        self.kin.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
+        self.reduced_force(l, zd, external, s);
         self.chol.solve_in_place(self.qbar.as_mut_slice());
         for i in 0..l.n() {
             for k in 0..l.g() {
                 s.qdd[i] += self.r[(i, k)] * self.qbar[k];
             }
         }
-        Ok(())
     }
 
     /// Assembles `s.q` (its DOF angles fixed) and evaluates the dynamics:
@@ -171,44 +183,40 @@ impl Dynamics {
     ) -> Result<(), String> {
         let (nd, g) = (l.n_dependent(), l.g());
         let zd0 = &s.qd[nd..];
-        // R at s predicts the perturbed positions to first order, so Newton
-        // starts close.
         work.copy_from(s);
         self.kinematics_at(l, zd0, work)?;
+        self.factor_mass()?;
+        // R at s predicts the perturbed positions to first order, so Newton
+        // starts close.
         self.r0.copy_from(&self.r);
         let mut zd = std::mem::take(&mut self.zd);
-        let result = (|| {
-            for j in 0..g {
-                let h = 1e-5 * (1.0 + s.q[nd + j].abs());
-                for sign in [1.0, -1.0] {
-                    for i in 0..l.n() {
-                        work.q[i] = s.q[i] + sign * h * self.r0[(i, j)];
-                    }
-                    self.settle(l, zd0, external, work)?;
-                    for i in 0..g {
-                        self.fd[i + if sign > 0.0 { 0 } else { g }] = work.qdd[nd + i];
-                    }
-                }
-                for i in 0..g {
-                    a[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
-                }
-                let h = 1e-5 * (1.0 + zd0[j].abs());
-                for sign in [1.0, -1.0] {
-                    work.q.copy_from_slice(&s.q);
-                    zd.copy_from_slice(zd0);
-                    zd[j] += sign * h;
-                    self.accelerations(l, &zd, external, work)?;
-                    for i in 0..g {
-                        self.fd[i + if sign > 0.0 { 0 } else { g }] = work.qdd[nd + i];
-                    }
-                }
-                for i in 0..g {
-                    b[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
-                }
+        // B first: only the velocities move, so the factorizations at s hold.
+        for j in 0..g {
+            let h = 1e-5 * (1.0 + zd0[j].abs());
+            for (slot, sign) in [(0, 1.0), (g, -1.0)] {
+                zd.copy_from_slice(zd0);
+                zd[j] += sign * h;
+                self.accelerations_at_factored(l, &zd, external, work);
+                self.fd[slot..slot + g].copy_from_slice(&work.qdd[nd..]);
             }
-            Ok(())
-        })();
+            for i in 0..g {
+                b[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
+            }
+        }
         self.zd = zd;
-        result
+        for j in 0..g {
+            let h = 1e-5 * (1.0 + s.q[nd + j].abs());
+            for (slot, sign) in [(0, 1.0), (g, -1.0)] {
+                for i in 0..l.n() {
+                    work.q[i] = s.q[i] + sign * h * self.r0[(i, j)];
+                }
+                self.settle(l, zd0, external, work)?;
+                self.fd[slot..slot + g].copy_from_slice(&work.qdd[nd..]);
+            }
+            for i in 0..g {
+                a[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
+            }
+        }
+        Ok(())
     }
 }

@@ -32,8 +32,8 @@ impl MotionState {
 /// Whether a DOF uses the y form `yP - yF - L sin(theta)` (true) or the x
 /// form `xP - xF - L cos(theta)`: the one whose theta-derivative is large.
 #[inline]
-fn y_form(theta: f64) -> bool {
-    libm::sin(theta).abs() < 0.7
+fn y_form(sin: f64) -> bool {
+    sin.abs() < 0.7
 }
 
 /// Kinematics workspace for one linkage: the Jacobian `Phi_q`, the LU of
@@ -44,8 +44,9 @@ pub struct Kinematics {
     g: usize,
     /// `Phi_q` (nd x n) at the last [`Kinematics::factor`] point.
     pub jac: DMatrix<f64>,
-    dep: DMatrix<f64>,
     lu: Lu,
+    /// Whether `lu` holds a factorization (of some recent point).
+    factored: bool,
     phi: Vec<f64>,
     rhs: Vec<f64>,
     scratch: Vec<f64>,
@@ -61,8 +62,8 @@ impl Kinematics {
             nd,
             g,
             jac: DMatrix::zeros(nd, nd + g),
-            dep: DMatrix::zeros(nd, nd),
             lu: Lu::new(nd),
+            factored: false,
             phi: vec![0.0; nd],
             rhs: vec![0.0; nd],
             scratch: vec![0.0; nd],
@@ -81,8 +82,9 @@ impl Kinematics {
         let nd = l.n_dependent();
         for (k, d) in l.dofs.iter().enumerate() {
             let theta = q[nd + k];
-            phi[nb + k] = if y_form(theta) {
-                q[d.tip + 1] - d.pivot[1] - d.length * libm::sin(theta)
+            let sin = libm::sin(theta);
+            phi[nb + k] = if y_form(sin) {
+                q[d.tip + 1] - d.pivot[1] - d.length * sin
             } else {
                 q[d.tip] - d.pivot[0] - d.length * libm::cos(theta)
             };
@@ -108,12 +110,13 @@ impl Kinematics {
         for (k, d) in l.dofs.iter().enumerate() {
             let c = self.nd + k;
             let theta = q[c];
-            if y_form(theta) {
+            let sin = libm::sin(theta);
+            if y_form(sin) {
                 self.jac[(nb + k, d.tip + 1)] = 1.0;
                 self.jac[(nb + k, c)] = -d.length * libm::cos(theta);
             } else {
                 self.jac[(nb + k, d.tip)] = 1.0;
-                self.jac[(nb + k, c)] = d.length * libm::sin(theta);
+                self.jac[(nb + k, c)] = d.length * sin;
             }
         }
     }
@@ -130,8 +133,9 @@ impl Kinematics {
         let nd = l.n_dependent();
         for (k, d) in l.dofs.iter().enumerate() {
             let (theta, w) = (q[nd + k], qd[nd + k]);
-            out[nb + k] = if y_form(theta) {
-                d.length * libm::sin(theta) * w * w
+            let sin = libm::sin(theta);
+            out[nb + k] = if y_form(sin) {
+                d.length * sin * w * w
             } else {
                 d.length * libm::cos(theta) * w * w
             };
@@ -141,20 +145,23 @@ impl Kinematics {
     /// Builds `Phi_q(q)` and factors its dependent block.
     pub fn factor(&mut self, l: &Linkage, q: &[f64]) -> Result<(), String> {
         self.jacobian(l, q);
-        for c in 0..self.nd {
-            for r in 0..self.nd {
-                self.dep[(r, c)] = self.jac[(r, c)];
-            }
-        }
-        self.lu.factor(&self.dep).map_err(|_| {
+        self.factored = false;
+        self.lu.factor_leading(&self.jac).map_err(|_| {
             "singular constraint Jacobian (the linkage is at a singular or locked position)".to_string()
-        })
+        })?;
+        self.factored = true;
+        Ok(())
     }
 
     /// Position problem: Newton-Raphson on the dependent coordinates of `q`
     /// with the DOF angles held fixed, until |Phi|_inf is below the
     /// tolerance. Returns the number of iterations.
+    ///
+    /// The steps reuse the last factorization (a chord method: the callers
+    /// start from a nearby point, where the Jacobian barely differs) and
+    /// refactor whenever the residual fails to drop tenfold.
     pub fn assemble(&mut self, l: &Linkage, q: &mut [f64]) -> Result<usize, String> {
+        let mut last = f64::INFINITY;
         for it in 0..=MAX_NEWTON {
             Self::constraints(l, q, &mut self.phi);
             // `f64::max` drops NaN, so non-finite values are checked apart.
@@ -168,7 +175,10 @@ impl Kinematics {
             if it == MAX_NEWTON {
                 break;
             }
-            self.factor(l, q)?;
+            if !self.factored || res > 0.1 * last {
+                self.factor(l, q)?;
+            }
+            last = res;
             for (r, v) in self.rhs.iter_mut().zip(&self.phi) {
                 *r = -v;
             }

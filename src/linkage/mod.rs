@@ -16,7 +16,7 @@ mod kinematics;
 pub mod presets;
 
 pub use dynamics::Dynamics;
-pub use kinematics::{Kinematics, MotionState};
+pub use kinematics::{mul_r, Kinematics, MotionState};
 
 use crate::error::{Problems, Result};
 use nalgebra::{DMatrix, DVector};
