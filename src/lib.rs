@@ -2,6 +2,10 @@
 //!
 //! See `ARCHITECTURE.md` for the map of modules and the flow of data.
 
+// Index loops read like the matrix formulas they implement, and `!(x > 0.0)`
+// is how the checks below also reject NaN.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod error;
 pub mod evaluation;
 pub mod linalg;
