@@ -2,7 +2,7 @@
 // serve it with scripts/serve.mjs on a free port, drive Debian's Chromium
 // with playwright-core, and collect console errors per page.
 import { spawn, execFileSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, rmSync, existsSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, rmSync, existsSync, statSync, readdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -123,4 +123,21 @@ export async function typeInto(page, selector, text) {
   const el = page.locator(selector);
   await el.click();
   await el.fill(text);
+}
+
+/**
+ * The `mbkf` CLI built from the current sources (release or debug), or
+ * null when there is none newer than src/ (a stale binary could disagree
+ * with the wasm for reasons that are not the page's).
+ */
+export function findCli() {
+  const newest = (dir) => readdirSync(dir, { withFileTypes: true, recursive: true }).filter((e) => e.isFile()).reduce((t, e) => Math.max(t, statSync(join(e.parentPath ?? e.path, e.name)).mtimeMs), 0);
+  const src = Math.max(newest(join(ROOT, 'src')), statSync(join(ROOT, 'Cargo.toml')).mtimeMs);
+  for (const kind of ['release', 'debug']) {
+    const bin = join(ROOT, 'target', kind, 'mbkf');
+    try {
+      if (statSync(bin).mtimeMs > src) return bin;
+    } catch { /* not built */ }
+  }
+  return null;
 }

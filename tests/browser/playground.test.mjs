@@ -6,7 +6,8 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { writeFileSync, mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ROOT, buildSite, startServer, launch, openPage, waitForRuns, waitReady, summary, coloredPixels, screenshot, typeInto } from './helpers.mjs';
+import { execFileSync } from 'node:child_process';
+import { ROOT, findCli, buildSite, startServer, launch, openPage, waitForRuns, waitReady, summary, coloredPixels, screenshot, typeInto } from './helpers.mjs';
 
 const METHODS = ['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'];
 const LEVELS = ['position', 'velocity', 'acceleration', 'force'];
@@ -30,6 +31,8 @@ after(async () => {
   mkdirSync(join(ROOT, 'artifacts'), { recursive: true });
   writeFileSync(join(ROOT, 'artifacts', 'playground-perf.json'), JSON.stringify(perf, null, 2) + '\n');
 });
+
+const page_summary = (page) => page.evaluate(() => window.__mbkf.lastSummary);
 
 /** Shows a view by its tab and waits until it has drawn. */
 async function showView(page, id) {
@@ -193,7 +196,7 @@ test('embed mode shows one view and a run button', { timeout: 60_000 }, async ()
   await page.close();
 });
 
-test('exports: the scenario JSON is the run’s scenario; results JSON, CSVs and PNGs download', { timeout: 60_000 }, async () => {
+test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduces it); results JSON, CSVs and PNGs download', { timeout: 60_000 }, async (t) => {
   const page = await openPage(browser.context, `${server.url}#s=${SHORT}&view=accuracy`);
   await waitForRuns(page, 1);
   const scenario = await page.evaluate(() => window.__mbkf.lastScenario);
@@ -204,7 +207,19 @@ test('exports: the scenario JSON is the run’s scenario; results JSON, CSVs and
   const exported = JSON.parse(await get('#export-scenario'));
   assert.deepEqual(exported, scenario);
   mkdirSync(join(ROOT, 'artifacts'), { recursive: true });
-  writeFileSync(join(ROOT, 'artifacts', 'exported-scenario.json'), JSON.stringify(exported, null, 2));
+  const file = join(ROOT, 'artifacts', 'exported-scenario.json');
+  writeFileSync(file, JSON.stringify(exported, null, 2));
+  const cli = findCli();
+  if (cli) {
+    const native = JSON.parse(execFileSync(cli, ['run', file, '--json'], { encoding: 'utf8', maxBuffer: 64 << 20 }));
+    const page = await page_summary(page);
+    for (const m of native.methods) {
+      const ours = page.find((x) => x.method === m.method);
+      for (const l of LEVELS) m.rmse[l].forEach((v, i) => assert.ok(Math.abs(v - ours.rmse[l][i]) <= 1e-9 * Math.max(1, Math.abs(v)), `${m.method} ${l}: CLI ${v}, page ${ours.rmse[l][i]}`));
+    }
+  } else {
+    t.diagnostic('no mbkf binary newer than src/: the CLI comparison was skipped');
+  }
   const results = JSON.parse(await get('#export-json'));
   assert.equal(results.methods.length, 3);
   assert.equal(results.history.time.length, results.history.truth.position[0].length);
@@ -226,10 +241,10 @@ test('window study runs its cells over several workers and draws heatmaps', { ti
   await typeInto(page, '#sweep-duration', '12');
   await page.click('#view-sweep button.primary');
   await page.waitForFunction(() => /Done/.test(document.querySelector('#view-sweep .status-text')?.textContent ?? ''), null, { timeout: 100_000 });
-  const cells = await page.$$eval('#view-sweep table.heatmap tbody td', (tds) => tds.map((t) => Number(t.dataset.value)));
+  const cells = await page.$$eval('#view-sweep table.heatmap tbody td[data-value]', (tds) => tds.map((t) => Number(t.dataset.value)));
   assert.ok(cells.length >= 12 * 5, `${cells.length} cells`);
   assert.ok(cells.every(Number.isFinite), 'every cell has a value');
-  const colored = await page.$$eval('#view-sweep table.heatmap tbody td', (tds) => tds.filter((t) => t.style.backgroundColor).length);
+  const colored = await page.$$eval('#view-sweep table.heatmap tbody td[data-value]', (tds) => tds.filter((t) => t.style.backgroundColor).length);
   assert.equal(colored, cells.length);
   await screenshot(page, 'view-sweep');
   assert.deepEqual(page.errors, []);
@@ -246,9 +261,12 @@ test('paper view runs the whole study (quick length) and puts the paper’s valu
   perf.paperQuickMs = Date.now() - t0;
   await page.waitForTimeout(300);
   const t4 = await page.$$eval('[data-testid="paper-table4"] .ours', (els) => els.map((e) => e.textContent));
-  assert.ok(t4.length >= 13 && t4.every((t) => t !== '…'), t4.join('|'));
+  assert.equal(t4.length, 13, t4.join('|'));
+  assert.ok(t4.every((t) => Number.isFinite(Number(t))), t4.join('|'));
+  assert.match(await page.textContent('[data-testid="paper-table4"]'), /paper 0\.0566/);
   assert.match(await page.textContent('[data-testid="paper-table4"]'), /paper 0\.0034/);
-  assert.match(await page.textContent('[data-testid="paper-table5"]'), /0\.824/);
+  assert.equal(await page.locator('[data-testid="paper-table5"]').count(), 2);
+  assert.match(await page.locator('[data-testid="paper-table5"]').first().textContent(), /paper 0\.824/);
   assert.match(await page.textContent('[data-testid="paper-cost"]'), /1\.82×/);
   const px = await coloredPixels(page, '#view-paper');
   assert.ok(px.filter((n) => n > 40).length >= 8, px.join());

@@ -77,6 +77,7 @@ async function boot() {
 
   controls = new Controls($('#controls-form'), meta, {
     onChange: (sc, local) => formChanged(sc, local),
+    onRandomSeed: () => metaWorker.call('randomSeed').catch(() => Math.floor(Math.random() * 2 ** 32)),
   });
   controls.setScenario(scenario);
   buildChrome();
@@ -235,8 +236,15 @@ function context() {
     meta: state.meta,
     store: state.store,
     still: EMBED && query.get('play') === '0',
+    embed: EMBED,
     currentScenario: () => controls.scenario,
+    submitted: state.submitted,
     validate,
+    /** A run of every method in sequence on one worker (clean timings); summaries only. */
+    runOnOneWorker: (scenario) => {
+      if (state.running) return Promise.reject(new Error('a run is going on'));
+      return runWorkers[0].call('summary', { scenario });
+    },
   };
 }
 
@@ -307,7 +315,8 @@ function updateRunButton() {
 }
 
 function markStale() {
-  const stale = state.result && state.submitted && JSON.stringify(state.submitted) !== JSON.stringify(controls.scenario);
+  const valid = !state.problems.length && !state.local.length;
+  const stale = valid && state.result && state.submitted && JSON.stringify(state.submitted) !== JSON.stringify(controls.scenario);
   $('#stale').hidden = !stale || state.running;
 }
 
@@ -457,7 +466,11 @@ function describeScenario(s) {
 function showRunError(e) {
   const box = $('#run-error');
   const keep = state.result ? ' The results shown are from the previous run.' : '';
-  replace(box, h('strong', { text: 'The run failed. ' }), h('span', { text: e.message }), h('span', { text: keep }));
+  const msg = e.message.replace(/\.?$/, '.');
+  const hint = /converge|non-finite|singular|positive definite/i.test(e.message)
+    ? ' The simulation became numerically unstable: very large errors, torques or velocities for this time step; smaller values or a smaller dt may help.'
+    : '';
+  replace(box, h('strong', { text: 'The run failed: ' }), h('span', { text: msg }), h('span', { text: hint }), h('span', { text: keep }));
   box.hidden = false;
   setStatus('The run failed.');
   if (e.problems?.length) controls.showProblems(e.problems);

@@ -166,6 +166,20 @@ export class Controls {
           placeholder: tuned != null ? `${show(tuned)} (${mech.name} tuned)` : 'required for a custom linkage',
         });
       }
+      if (p.path === 'seed' && this.onRandomSeed) {
+        const f = this.numberField(p.path);
+        const btn = h('button', { type: 'button', class: 'small', text: 'New seed', title: 'Draw a random seed: new sensor noise, same everything else' });
+        btn.addEventListener('click', async () => {
+          const seed = await this.onRandomSeed();
+          if (!Number.isInteger(seed)) return;
+          this.scenario.seed = seed;
+          this.local.delete('seed');
+          this.changed(true);
+        });
+        f.querySelector('input').after(btn);
+        f.classList.add('with-button');
+        return f;
+      }
       return this.numberField(p.path);
     });
   }
@@ -398,7 +412,9 @@ function describeLinkage(mech) {
   if (!mech) return '';
   if (mech.text) return mech.text;
   const l = mech.linkage;
-  return `${l.dofs?.length ?? '?'} DOF; bars ${l.bars?.map((b) => b.name).join(', ')}.`;
+  const n = l.dofs?.length ?? 0;
+  const bars = (l.bars ?? []).map((b) => `${b.name} ${show(barLength(l, b))} m, ${show(b.mass)} kg`).join('; ');
+  return `${n} DOF (${(l.dofs ?? []).map((d) => `${d.bar} angle`).join(', ')}), moved by gravity alone. Bars: ${bars}.`;
 }
 
 function newSensor(meta, kind, l) {

@@ -8,7 +8,7 @@ export function num(v, digits = 3) {
   const a = Math.abs(v);
   if (a < 1e-3 || a >= 1e5) {
     const [m, e] = v.toExponential(digits - 1).split('e');
-    return `${m}×10${superscript(e)}`;
+    return `${minus(m)}×10${superscript(e)}`;
   }
   return minus(Number(v.toPrecision(digits)).toString());
 }

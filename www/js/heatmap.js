@@ -21,30 +21,35 @@ const hex = (s) => [1, 3, 5].map((i) => parseInt(s.slice(i, i + 2), 16));
  * rows/cols: axis values; value(r, c) -> number|undefined (pending).
  * Low values are dark (better: errors and autocorrelations are minimized).
  */
-export function heatmap({ title, rowLabel, colLabel, rows, cols, value, unit, reference }) {
+export function heatmap({ title, rowLabel, colLabel, rows, cols, value, unit, reference, colorOf = (v) => v }) {
   const vals = [];
-  for (const r of rows) for (const c of cols) { const v = value(r, c); if (Number.isFinite(v)) vals.push(v); }
+  for (const r of rows) for (const c of cols) { const v = value(r, c); if (Number.isFinite(v)) vals.push(colorOf(v)); }
   const lo = Math.min(...vals), hi = Math.max(...vals);
+  const paint = (td, v) => {
+    if (!Number.isFinite(v) || !vals.length) return td;
+    const col = lerpColor(hi > lo ? (colorOf(v) - lo) / (hi - lo) : 0.5);
+    td.style.backgroundColor = col.css;
+    td.style.color = col.light ? '#111' : '#fff';
+    return td;
+  };
   const table = h('table', { class: 'heatmap' },
     h('caption', {}, h('span', { class: 'plot-title', text: title }), unit ? h('span', { class: 'plot-sub', text: ` ${unit}` }) : null),
-    h('thead', {}, h('tr', {}, h('th', { class: 'corner', text: `${rowLabel} ＼ ${colLabel}` }), cols.map((c) => h('th', { scope: 'col', text: String(c) })))),
-    h('tbody', {}, rows.map((r) => h('tr', {}, h('th', { scope: 'row', text: String(r) }), cols.map((c) => {
+    h('thead', {},
+      h('tr', {}, h('th', { class: 'corner', rowspan: 2, text: `${rowLabel} ↓` }), h('th', { class: 'axis', colspan: cols.length, text: `${colLabel} →` }), reference ? h('th', { class: 'axis', rowspan: 2, text: reference.label }) : null),
+      h('tr', {}, cols.map((c) => h('th', { scope: 'col', text: String(c) })))),
+    h('tbody', {}, rows.map((r, i) => h('tr', {}, h('th', { scope: 'row', text: String(r) }), cols.map((c) => {
       const v = value(r, c);
-      const td = h('td', { class: 'num', text: v === undefined ? '…' : num(v, 3), 'data-value': String(v) });
-      if (Number.isFinite(v)) {
-        const col = lerpColor(hi > lo ? (v - lo) / (hi - lo) : 0.5);
-        td.style.backgroundColor = col.css;
-        td.style.color = col.light ? '#111' : '#fff';
-      }
-      return td;
-    })))),
-    reference != null ? h('tfoot', {}, h('tr', {}, h('th', { text: reference.label }), h('td', { colspan: cols.length, class: 'num', text: num(reference.value, 3) }))) : null);
+      return paint(h('td', { class: 'num', text: v === undefined ? '…' : num(v, 3), 'data-value': String(v) }), v);
+    }), reference && i === 0 ? paint(h('td', { class: 'num ref', rowspan: rows.length, text: reference.value === undefined ? '…' : num(reference.value, 3), title: 'errorEKF, for comparison (does not use the windows)' }), reference.value) : null))));
   return table;
 }
 
 /** A heatmap table drawn onto a canvas, for PNG export. */
 export function heatmapCanvas(table) {
-  const cells = [...table.querySelectorAll('tr')].map((tr) => [...tr.children].map((td) => ({ text: td.textContent, bg: td.style.backgroundColor || (td.tagName === 'TH' ? '#f3f3f3' : '#fff'), fg: td.style.color || '#111', span: Number(td.getAttribute('colspan') || 1) })));
+  const cells = [...table.querySelectorAll('tbody tr')].map((tr) => [...tr.children].map((td) => ({ text: td.textContent, bg: td.style.backgroundColor || (td.tagName === 'TH' ? '#f3f3f3' : '#fff'), fg: td.style.color || '#111', span: 1 })));
+  const head = [...table.querySelectorAll('thead tr:last-child th')].map((th) => ({ text: th.textContent, bg: '#f3f3f3', fg: '#111', span: 1 }));
+  const corner = table.querySelector('th.corner')?.textContent ?? '';
+  cells.unshift([{ text: corner, bg: '#fff', fg: '#555', span: 1 }, ...head]);
   const r = window.devicePixelRatio || 1;
   const cw = 96, ch = 26, pad = 10, titleH = 26;
   const ncol = Math.max(...cells.map((row) => row.reduce((a, c) => a + c.span, 0)));

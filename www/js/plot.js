@@ -101,7 +101,10 @@ export class SyncGroup {
  * Options: xLabel, yLabel, height, group (SyncGroup), log (y), decorate
  * (draw hook (u, ctx)), bands (uPlot bands), yRange.
  */
-export function lineChart(container, { columns, series, xLabel, yLabel, height = 220, group, log, decorate, bands, yRange, xRange, legend = true, title }) {
+const embedded = () => document.body.classList.contains('embed');
+
+export function lineChart(container, { columns, series, xLabel, yLabel, height: h0 = 220, group, log, decorate, bands, yRange, xRange, legend = true, title }) {
+  const height = embedded() ? Math.round(h0 * 0.8) : h0;
   let full = columns;
   let lodBusy = false;
   const width = Math.max(280, container.clientWidth || 600);
@@ -116,6 +119,15 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height =
       sync: group ? { key: group.key, setSeries: false } : undefined,
       drag: { x: true, y: false, setScale: true },
       points: { size: 5 },
+      // Double-click: back to the whole run (uPlot's own reset would use
+      // the extent of the decimated, zoomed data).
+      bind: {
+        dblclick: (u) => () => {
+          const x = full[0];
+          if (x.length) u.setScale('x', { min: x[0], max: x[x.length - 1] });
+          return null;
+        },
+      },
     },
     scales: {
       x: { time: false, ...(xRange ? { range: () => [...xRange] } : {}) },
@@ -146,13 +158,18 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height =
         (u, key) => {
           if (key !== 'x' || lodBusy) return;
           const { min, max } = u.scales.x;
-          // Re-decimate for the visible range: full resolution when zoomed in.
-          lodBusy = true;
-          try {
-            u.setData(decimate(full, min, max), false);
-          } finally {
-            lodBusy = false;
-          }
+          // Re-decimate for the visible range (full resolution when zoomed
+          // in), after uPlot has finished this update. setData keeps the old
+          // index window, so the scale is set again to recompute it.
+          queueMicrotask(() => {
+            lodBusy = true;
+            try {
+              u.setData(decimate(full, min, max), false);
+              u.setScale('x', { min, max });
+            } finally {
+              lodBusy = false;
+            }
+          });
           group?.setX(u, min, max);
         },
       ],
@@ -169,7 +186,14 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height =
     u,
     setColumns(cols) {
       full = cols;
-      u.setData(decimate(full, u.scales.x.min, u.scales.x.max), false);
+      const { min, max } = u.scales.x;
+      lodBusy = true;
+      try {
+        u.setData(decimate(full, min, max), false);
+        u.setScale('x', { min, max });
+      } finally {
+        lodBusy = false;
+      }
     },
     png: (name, heading) => downloadPng(u, name, heading ?? title),
     destroy() {
@@ -196,7 +220,8 @@ export function fmtTick(v) {
  * Grouped bar chart: categories along x, one bar per series in each group.
  * values[s][c] = height of series s in category c.
  */
-export function barChart(container, { categories, series, values, yLabel, height = 220, title, log }) {
+export function barChart(container, { categories, series, values, yLabel, height: h0 = 220, title, log }) {
+  const height = embedded() ? Math.round(h0 * 0.75) : h0;
   const width = Math.max(260, container.clientWidth || 400);
   const n = series.length;
   const slot = 0.8 / Math.max(1, n);
@@ -220,11 +245,11 @@ export function barChart(container, { categories, series, values, yLabel, height
     scales: {
       x: { time: false, range: () => [-0.5, categories.length - 0.5] },
       y: log
-        ? { distr: 3, range: () => [minPos === Infinity ? 1e-6 : minPos / 2, maxV > 0 ? maxV * 2 : 1] }
+        ? { distr: 3, range: () => [minPos === Infinity ? 1e-6 : 10 ** Math.floor(Math.log10(minPos)), maxV > 0 ? 10 ** Math.ceil(Math.log10(maxV * 1.05)) : 1] }
         : { range: () => [0, maxV > 0 ? maxV * 1.12 : 1] },
     },
     axes: [
-      { stroke: '#333', grid: { show: false }, ticks: { show: false }, splits: () => xs, values: () => categories, size: 40, gap: 6 },
+      { stroke: '#333', grid: { show: false }, ticks: { show: false }, splits: () => xs, values: () => categories, size: categories.some((c) => c.includes('\n')) ? 50 : 36, gap: 6 },
       { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: (u, s) => s.map((v) => (v == null ? '' : fmtTick(v))) },
     ],
     series: [

@@ -4,6 +4,8 @@ import { h, replace } from '../dom.js';
 import { card, barChart, methodColor } from '../plot.js';
 import { num } from '../format.js';
 import { LEVELS, segmented } from './common.js';
+import { expandSensorSet, linkageOf, sensorUnit } from '../meta.js';
+import { unit as fmtUnit } from '../format.js';
 
 export const accuracyView = {
   id: 'accuracy',
@@ -18,7 +20,7 @@ export const accuracyView = {
     const scale = segmented('Scale', [['linear', 'Linear'], ['log', 'Log']], 'linear', (v) => { log = v === 'log'; build(); });
     replace(el,
       h('div', { class: 'view-intro' },
-        h('p', { text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}.` }),
+        h('p', { text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}.${noiseNote(ctx)}` }),
         h('div', { class: 'toolbar' }, scale.el)),
       grid,
       rmseTable(result));
@@ -47,6 +49,14 @@ export const accuracyView = {
     return { destroy() { for (const c of charts) c.destroy(); } };
   },
 };
+
+/** For scale: the noise of the sensors the observers read. */
+function noiseNote({ result, meta }) {
+  const sensors = Array.isArray(result.scenario.sensors) ? result.scenario.sensors : expandSensorSet(meta, result.scenario.sensors, linkageOf(meta, result.scenario.mechanism));
+  const seen = new Map();
+  for (const s of sensors) if (!seen.has(s.kind)) seen.set(s.kind, `${s.kind} σ = ${num(s.std, 4)} ${fmtUnit(sensorUnit(s.kind))}`);
+  return seen.size ? ` For scale, the sensor noise: ${[...seen.values()].join(', ')}.` : '';
+}
 
 /** RMSE table: methods in rows, level x DOF in columns; the best of each column in bold. */
 export function rmseTable(result) {

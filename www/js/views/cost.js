@@ -11,60 +11,98 @@ export const costView = {
   title: 'Cost',
   render(el, ctx) {
     const { result, meta } = ctx;
+    const store = (ctx.store.cost ??= {});
     const sc = result.scenario;
     const steps = Math.round(sc.duration / sc.dt);
     const ref = paperRef(meta.paperReference);
     const mech = typeof sc.mechanism === 'string' ? sc.mechanism : null;
-    const paper = mech ? ref.costRatios?.[mech] : null;
-    const methods = result.methods;
-    const base = methods.find((m) => m.method === 'errorEKF')?.observerSeconds;
-    const ratio = (m) => m.costRatio ?? (base ? m.observerSeconds / base : NaN);
+    const paperRatio = (m) => (mech ? ref.cost(mech, m) : null);
+    const paper = mech != null && ref.cost(mech, 'AerrorEKF') != null;
     const charts = [];
-    const grid = h('div', { class: 'plot-grid two' });
+    const body = h('div', {});
+    const note = h('p', { class: 'note' });
+    const measure = h('button', { type: 'button', class: 'small', text: 'Measure on one worker' });
+    const status = h('span', { class: 'status-text', role: 'status' });
     replace(el,
-      h('div', { class: 'view-intro' }, h('p', { text: `Time of the observer loop alone over ${steps.toLocaleString('en')} steps, in this browser (WebAssembly, one core). The paper’s figures are MATLAB (MBDE), which the authors call a worst case; the ratio between methods is what compares. Times vary from run to run with the machine’s load.` })),
-      grid,
-      h('table', { class: 'data', 'data-testid': 'cost-table' },
-        h('caption', { text: 'Observer cost' }),
-        h('thead', {}, h('tr', {}, ['method', 'observer time', 'per step', 'faster than real time', 'ratio to errorEKF', 'paper (MATLAB)'].map((t) => h('th', { text: t })))),
-        h('tbody', {}, methods.map((m) => h('tr', {},
-          h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
-          h('td', { class: 'num', text: seconds(m.observerSeconds) }),
-          h('td', { class: 'num', text: `${num((m.observerSeconds / steps) * 1e6, 3)} µs` }),
-          h('td', { class: 'num', text: `${num(sc.duration / m.observerSeconds, 3)}×` }),
-          h('td', { class: 'num', text: Number.isFinite(ratio(m)) ? `${fixed(ratio(m), 2)}×` : '–' }),
-          h('td', { class: 'num', text: paper?.[m.method] != null ? `${fixed(paper[m.method], 2)}×` : '–' }))))));
-    {
-      const title = 'Observer time per step';
-      const { card: c, body, setPng } = card(title, { subtitle: 'µs' });
-      grid.append(c);
-      const chart = barChart(body, {
-        categories: ['this browser'],
-        series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
-        values: methods.map((m) => [(m.observerSeconds / steps) * 1e6]),
-        yLabel: 'time per step (µs)',
-        height: 240,
-        title,
-      });
-      setPng(() => chart.png('mbkf-cost-time', title));
-      charts.push(chart);
-    }
-    if (base) {
-      const title = 'Cost relative to errorEKF';
-      const { card: c, body, setPng } = card(title, { subtitle: paper ? `ours and the paper’s (${mech})` : 'ours' });
-      grid.append(c);
-      const cats = paper ? ['mbkf (wasm)', 'paper (MATLAB)'] : ['mbkf (wasm)'];
-      const chart = barChart(body, {
-        categories: cats,
-        series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
-        values: methods.map((m) => (paper ? [ratio(m), paper[m.method]] : [ratio(m)])),
-        yLabel: 'ratio to errorEKF (–)',
-        height: 240,
-        title,
-      });
-      setPng(() => chart.png('mbkf-cost-ratio', title));
-      charts.push(chart);
-    }
+      h('div', { class: 'view-intro' },
+        h('p', { text: `Wall time of the observer loop alone (not the ground truth and model simulations) over ${steps.toLocaleString('en')} steps, in this browser (WebAssembly). The paper’s figures are MATLAB (MBDE), which its authors call a worst case: the ratio between methods is what compares. Times vary with the machine’s load.` }),
+        h('div', { class: 'toolbar' }, note, measure, status)),
+      body);
+
+    const draw = () => {
+      for (const c of charts) c.destroy();
+      charts.length = 0;
+      const own = store.for === result ? store.methods : null;
+      const methods = own ?? result.methods;
+      const parallel = !own && (result.workers ?? 1) > 1;
+      note.textContent = own
+        ? 'Measured on one worker, the methods one after the other (as the CLI does).'
+        : parallel
+          ? `The methods ran in parallel on ${result.workers} workers, which share the cores: for a clean comparison, measure them on one worker.`
+          : 'Measured on one worker, the methods one after the other.';
+      measure.hidden = !!own || !parallel;
+      const base = methods.find((m) => m.method === 'errorEKF')?.observerSeconds;
+      const ratio = (m) => (base ? m.observerSeconds / base : NaN);
+      const grid = h('div', { class: 'plot-grid two' });
+      replace(body, grid,
+        h('table', { class: 'data', 'data-testid': 'cost-table' },
+          h('caption', { text: 'Observer cost' }),
+          h('thead', {}, h('tr', {}, ['method', 'observer time', 'per step', 'faster than real time', 'ratio to errorEKF', 'paper (MATLAB)'].map((t) => h('th', { text: t })))),
+          h('tbody', {}, methods.map((m) => h('tr', {},
+            h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
+            h('td', { class: 'num', text: seconds(m.observerSeconds) }),
+            h('td', { class: 'num', text: `${num((m.observerSeconds / steps) * 1e6, 3)} µs` }),
+            h('td', { class: 'num', text: `${num(sc.duration / m.observerSeconds, 3)}×` }),
+            h('td', { class: 'num', text: Number.isFinite(ratio(m)) ? `${fixed(ratio(m), 2)}×` : '–' }),
+            h('td', { class: 'num', text: paperRatio(m.method) != null ? `${fixed(paperRatio(m.method), 2)}×` : '–' }))))),
+        h('p', { class: 'note', text: 'The paper’s windows are recomputed at every step; here they are kept with running sums (O(1) per step), so the adaptive methods cost little more than the errorEKF.' }));
+      {
+        const title = 'Observer time per step';
+        const { card: c, body: b, setPng } = card(title, { subtitle: 'µs' });
+        grid.append(c);
+        const chart = barChart(b, {
+          categories: ['this browser'],
+          series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
+          values: methods.map((m) => [(m.observerSeconds / steps) * 1e6]),
+          yLabel: 'time per step (µs)',
+          height: 240,
+          title,
+        });
+        setPng(() => chart.png('mbkf-cost-time', title));
+        charts.push(chart);
+      }
+      if (base) {
+        const title = 'Cost relative to errorEKF';
+        const { card: c, body: b, setPng } = card(title, { subtitle: paper ? `ours and the paper’s (${mech})` : 'ours' });
+        grid.append(c);
+        const chart = barChart(b, {
+          categories: paper ? ['mbkf (WebAssembly)', 'paper (MATLAB)'] : ['mbkf (WebAssembly)'],
+          series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
+          values: methods.map((m) => (paper ? [ratio(m), paperRatio(m.method)] : [ratio(m)])),
+          yLabel: 'ratio to errorEKF (–)',
+          height: 240,
+          title,
+        });
+        setPng(() => chart.png('mbkf-cost-ratio', title));
+        charts.push(chart);
+      }
+    };
+    measure.addEventListener('click', async () => {
+      measure.disabled = true;
+      status.textContent = 'Measuring…';
+      try {
+        const r = await ctx.runOnOneWorker(ctx.submitted);
+        store.for = result;
+        store.methods = r.methods;
+        status.textContent = '';
+        draw();
+      } catch (e) {
+        status.textContent = `Failed: ${e.message}`;
+      } finally {
+        measure.disabled = false;
+      }
+    });
+    draw();
     return { destroy() { for (const c of charts) c.destroy(); } };
   },
 };

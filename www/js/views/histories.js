@@ -18,7 +18,10 @@ export const historiesView = {
     const grid = h('div', { class: 'plot-grid' });
     const dur = result.scenario.duration;
     const warm = result.scenario.warmup ?? 0;
-    const windowStart = Math.min(Math.max(warm, dur / 2), Math.max(0, dur - 10));
+    // Open on 10 s after the warm-up (as the paper's Figure 12, lower plot):
+    // the whole run is tens of swings, too dense to read.
+    const windowStart = Math.min(warm, Math.max(0, dur - 10));
+    const initial = dur > 15 ? [windowStart, windowStart + 10] : null;
     const modeToggle = segmented('Show', [['values', 'Values'], ['errors', 'Errors (estimate − truth)']], mode, (v) => { mode = v; build(); });
     const zoomBtns = [
       ['Whole run', null],
@@ -34,7 +37,7 @@ export const historiesView = {
     });
     replace(el,
       h('div', { class: 'view-intro' },
-        h('p', { text: 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth). Drag across a plot to zoom all of them, double-click to zoom out. Grey: warm-up, not in the statistics.' }),
+        h('p', { text: 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth). Drag across a plot to zoom all of them, double-click to see the whole run; zoomed in, every recorded step is drawn. Grey: warm-up, not in the statistics. Click a legend entry to hide a series.' }),
         h('div', { class: 'toolbar' }, modeToggle.el, h('span', { class: 'spacer' }), ...zoomBtns)),
       grid);
 
@@ -102,7 +105,8 @@ export const historiesView = {
           charts.push(chart);
         }
       });
-      if (keep && Number.isFinite(keep[0])) charts[0]?.u.setScale('x', { min: keep[0], max: keep[1] });
+      const r = keep && Number.isFinite(keep[0]) ? keep : initial;
+      if (r) charts[0]?.u.setScale('x', { min: r[0], max: r[1] });
     }
     build();
     return { destroy() { for (const c of charts) c.destroy(); } };

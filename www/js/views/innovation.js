@@ -4,6 +4,7 @@
 import { h, replace } from '../dom.js';
 import { card, lineChart, methodColor, BAND_FILL } from '../plot.js';
 import { num, fixed } from '../format.js';
+import { segmented } from './common.js';
 
 export const innovationView = {
   id: 'innovation',
@@ -13,6 +14,13 @@ export const innovationView = {
     const sensors = result.labels.sensors;
     const charts = [];
     const grid = h('div', { class: 'plot-grid periodograms', 'data-cols': String(Math.min(4, sensors.length)) });
+    let mode = ctx.store.periodogramMode ?? 'cumulative';
+    const toggle = segmented('Plot', [['cumulative', 'Cumulative periodogram'], ['deviation', 'Deviation from white noise']], mode, (v) => { mode = ctx.store.periodogramMode = v; build(); });
+    const build = () => {
+    for (const c of charts) c.destroy();
+    charts.length = 0;
+    grid.replaceChildren();
+    const dev = mode === 'deviation';
     for (const mh of result.history.methods) {
       mh.periodograms.forEach((p, j) => {
         const title = `${mh.method} · ${sensors[j]}`;
@@ -20,11 +28,13 @@ export const innovationView = {
         grid.append(c);
         if (!p) return;
         const f = p.frequencies;
-        const ideal = Float64Array.from(f, (x) => x / 0.5);
+        const ideal = Float64Array.from(f, (x) => (dev ? 0 : x / 0.5));
         const hi = Float64Array.from(ideal, (x) => x + p.band);
         const lo = Float64Array.from(ideal, (x) => x - p.band);
+        const values = dev ? Float64Array.from(p.values, (v, i) => v - f[i] / 0.5) : p.values;
+        const lim = Math.max(p.band * 1.6, ...Array.from(values, Math.abs));
         const chart = lineChart(body, {
-          columns: [Float64Array.from(f), hi, lo, ideal, p.values],
+          columns: [Float64Array.from(f), hi, lo, ideal, values],
           series: [
             { label: '95% band', color: 'rgba(86,180,233,0.9)', width: 0.5 },
             { label: '', color: 'rgba(86,180,233,0.9)', width: 0.5 },
@@ -33,21 +43,24 @@ export const innovationView = {
           ],
           bands: [{ series: [1, 2], fill: BAND_FILL }],
           xLabel: 'frequency (cycles/sample)',
-          yLabel: 'cumulative (–)',
+          yLabel: dev ? 'deviation (–)' : 'cumulative (–)',
           height: 200,
-          yRange: [-0.05, 1.05],
+          yRange: dev ? [-lim * 1.05, lim * 1.05] : [-0.05, 1.05],
           legend: false,
           title,
         });
-        setPng(() => chart.png(`mbkf-periodogram-${mh.method}-${j}`, title));
+        setPng(() => chart.png(`mbkf-periodogram${dev ? '-deviation' : ''}-${mh.method}-${j}`, title));
         charts.push(chart);
       });
     }
+    };
     replace(el,
       h('div', { class: 'view-intro' },
         h('p', { text: 'A well-tuned observer leaves white innovations: the normalized cumulative periodogram then follows the straight line and stays inside the 95% band (blue). Rows: methods; columns: sensors. Lag-1 autocorrelation: 0 for white noise, |ρ| < 1.96/√N at 95%.' })),
       whitenessTable(result),
+      h('div', { class: 'toolbar' }, toggle.el),
       grid);
+    build();
     return { destroy() { for (const c of charts) c.destroy(); } };
   },
 };

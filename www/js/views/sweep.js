@@ -12,8 +12,9 @@ import { LEVELS } from './common.js';
 
 export function sweepWindows(meta) {
   const g = meta.sweepGrid ?? {};
-  const sh = g.shWindows ?? g.sh ?? g.shaping ?? paperRef(meta.paperReference).windows.sh;
-  const ml = g.mlWindows ?? g.ml ?? g.maximumLikelihood ?? paperRef(meta.paperReference).windows.ml;
+  const w = paperRef(meta.paperReference).windows;
+  const sh = g.shWindows ?? g.sh ?? w.sh;
+  const ml = g.mlWindows ?? g.ml ?? w.ml;
   return { sh: sh.map(Number), ml: ml.map(Number) };
 }
 
@@ -29,7 +30,7 @@ export function sweepJobs(base, windows) {
   const ref = clone(base);
   ref.methods = ['errorEKF'];
   const cells = [];
-  for (const ml of windows.ml) for (const sh of windows.sh) {
+  for (const sh of windows.sh) for (const ml of windows.ml) {
     const s = clone(base);
     s.methods = ['AerrorEKF_SH'];
     s.filter = { ...(s.filter ?? {}), shWindow: sh, mlWindow: ml };
@@ -55,7 +56,7 @@ export const sweepView = {
     const cells = windows.sh.length * windows.ml.length;
     replace(el,
       h('div', { class: 'view-intro' },
-        h('p', { text: `AerrorEKF_SH on every pair of windows: SH ∈ {${windows.sh.join(', ')}} × ML ∈ {${windows.ml.join(', ')}}, ${cells} runs plus one errorEKF run, spread over ${poolSize()} workers. Dark cells are better (lower error, whiter innovation).` }),
+        h('p', { text: `AerrorEKF_SH on every pair of windows: SH ∈ {${windows.sh.join(', ')}} × ML ∈ {${windows.ml.join(', ')}}, ${cells} runs plus one errorEKF run, spread over ${poolSize()} workers. Dark cells are better (lower error, whiter innovation); the errorEKF column is the same observer without adaptation.` }),
         h('div', { class: 'toolbar' },
           h('label', { for: 'sweep-base', text: 'Study ' }), baseSel,
           h('label', { for: 'sweep-duration', text: 'Duration (s) ' }), durInput,
@@ -80,7 +81,7 @@ export const sweepView = {
     const draw = () => {
       if (!store.cells) return;
       const { labels } = store;
-      const val = (get) => (ml, sh) => {
+      const val = (get) => (sh, ml) => {
         const c = store.cells.find((x) => x.sh === sh && x.ml === ml);
         return c?.value ? get(c.value.methods[0]) : undefined;
       };
@@ -88,17 +89,17 @@ export const sweepView = {
       const maps = [];
       const dofs = labels?.dofs ?? ['DOF'];
       for (const level of LEVELS) dofs.forEach((d, i) => maps.push(heatmap({
-        title: `${level.label} RMSE · ${d}`, unit: `(${level.unit})`, rowLabel: 'ML', colLabel: 'SH', rows: windows.ml, cols: windows.sh,
+        title: `${level.label} RMSE · ${d}`, unit: `(${level.unit})`, rowLabel: 'SH window', colLabel: 'ML window', rows: windows.sh, cols: windows.ml,
         value: val((m) => m.rmse[level.key]?.[i]),
-        reference: ref ? { label: 'errorEKF', value: ref.rmse[level.key]?.[i] } : null,
+        reference: { label: 'errorEKF', value: ref?.rmse[level.key]?.[i] },
       })));
       (labels?.sensors ?? []).forEach((s, j) => maps.push(heatmap({
-        title: `Lag-1 autocorrelation · ${s}`, unit: '(–)', rowLabel: 'ML', colLabel: 'SH', rows: windows.ml, cols: windows.sh,
-        value: val((m) => m.innovation.lag1Autocorrelation[j]),
-        reference: ref ? { label: 'errorEKF', value: ref.innovation.lag1Autocorrelation[j] } : null,
+        title: `Lag-1 autocorrelation · ${s}`, unit: '(–; colour by |ρ|)', rowLabel: 'SH window', colLabel: 'ML window', rows: windows.sh, cols: windows.ml,
+        value: val((m) => m.innovation.lag1Autocorrelation[j]), colorOf: Math.abs,
+        reference: { label: 'errorEKF', value: ref?.innovation.lag1Autocorrelation[j] },
       })));
       replace(out, maps.map((t) => {
-        const png = h('button', { type: 'button', class: 'small ghost', text: 'PNG' });
+        const png = h('button', { type: 'button', class: 'small ghost heatmap-png', text: 'PNG', title: 'Download this table as PNG' });
         png.addEventListener('click', () => heatmapCanvas(t).toBlob((b) => b && download(b, `mbkf-window-study-${t.querySelector('.plot-title').textContent.replace(/[^a-z0-9]+/gi, '-').toLowerCase()}.png`)));
         return h('div', { class: 'heatmap-card' }, t, png);
       }));
