@@ -10,7 +10,10 @@ use mbkf::simulation::{simulate, Setup};
 use std::hint::black_box;
 
 fn linkages() -> Vec<Linkage> {
-    vec![Linkage::new(&presets::four_bar()).unwrap(), Linkage::new(&presets::five_bar()).unwrap()]
+    vec![
+        Linkage::new(&presets::four_bar()).unwrap(),
+        Linkage::new(&presets::five_bar()).unwrap(),
+    ]
 }
 
 fn integrator(c: &mut Criterion) {
@@ -29,11 +32,15 @@ fn integrator(c: &mut Criterion) {
         let mut to = from.clone();
         let ext = vec![0.0; l.g()];
         group.throughput(Throughput::Elements(1));
-        group.bench_function(format!("{name} step"), |b| b.iter(|| dy.step(&l, black_box(&from), &ext, 0.005, &mut to).unwrap()));
+        group.bench_function(format!("{name} step"), |b| {
+            b.iter(|| dy.step(&l, black_box(&from), &ext, 0.005, &mut to).unwrap())
+        });
         assert!(to.q[nd].is_finite());
         group.throughput(Throughput::Elements(36_000));
         group.sample_size(10);
-        group.bench_function(format!("{name} 180 s run"), |b| b.iter(|| simulate(&l, 0.005, 36_000, 36_000, None, "bench", &mut |_| true).unwrap()));
+        group.bench_function(format!("{name} 180 s run"), |b| {
+            b.iter(|| simulate(&l, 0.005, 36_000, 36_000, None, "bench", &mut |_| true).unwrap())
+        });
         group.sample_size(100);
     }
     group.finish();
@@ -45,8 +52,17 @@ fn observers(c: &mut Criterion) {
     group.throughput(Throughput::Elements(STEPS as u64));
     group.sample_size(20);
     for mechanism in ["four-bar", "five-bar"] {
-        let scenario = Scenario { mechanism: Mechanism::Preset(mechanism.into()), duration: 40.0, ..Scenario::default() };
-        let sims = ThreeSimulations::new(Setup::new(&scenario).unwrap(), 1000, &mut NativeClock::default()).unwrap();
+        let scenario = Scenario {
+            mechanism: Mechanism::Preset(mechanism.into()),
+            duration: 40.0,
+            ..Scenario::default()
+        };
+        let sims = ThreeSimulations::new(
+            Setup::new(&scenario).unwrap(),
+            1000,
+            &mut NativeClock::default(),
+        )
+        .unwrap();
         for method in Method::ALL {
             group.bench_function(format!("{mechanism} {}", method.name()), |b| {
                 b.iter_batched(

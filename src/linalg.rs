@@ -29,7 +29,11 @@ pub struct Lu {
 impl Lu {
     /// A workspace for `n x n` systems.
     pub fn new(n: usize) -> Self {
-        Self { n, lu: vec![0.0; n * n], perm: (0..n).collect() }
+        Self {
+            n,
+            lu: vec![0.0; n * n],
+            perm: (0..n).collect(),
+        }
     }
 
     pub fn dim(&self) -> usize {
@@ -108,7 +112,11 @@ impl Lu {
         }
         for i in (0..n).rev() {
             let row = &self.lu[i * n..(i + 1) * n];
-            let s: f64 = row[i + 1..].iter().zip(&x[i + 1..]).map(|(u, v)| u * v).sum();
+            let s: f64 = row[i + 1..]
+                .iter()
+                .zip(&x[i + 1..])
+                .map(|(u, v)| u * v)
+                .sum();
             x[i] = (x[i] - s) / row[i];
         }
         b.copy_from_slice(x);
@@ -124,7 +132,9 @@ pub struct Cholesky {
 
 impl Cholesky {
     pub fn new(n: usize) -> Self {
-        Self { l: DMatrix::zeros(n, n) }
+        Self {
+            l: DMatrix::zeros(n, n),
+        }
     }
 
     pub fn dim(&self) -> usize {
@@ -177,7 +187,43 @@ impl Cholesky {
 
     /// log det(a) = 2 sum log L_ii.
     pub fn log_det(&self) -> f64 {
-        (0..self.dim()).map(|i| 2.0 * libm::log(self.l[(i, i)])).sum()
+        (0..self.dim())
+            .map(|i| 2.0 * libm::log(self.l[(i, i)]))
+            .sum()
+    }
+}
+
+/// `out = alpha * a * b`. A plain triple loop: at these sizes it beats a
+/// blocked kernel, and it never fuses multiply-adds, so native and
+/// WebAssembly builds round identically.
+pub fn mul_into(out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    let (n, k, m) = (a.nrows(), a.ncols(), b.ncols());
+    debug_assert_eq!((b.nrows(), out.nrows(), out.ncols()), (k, n, m));
+    let (a, b, o) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
+    for j in 0..m {
+        let col = &mut o[j * n..(j + 1) * n];
+        col.fill(0.0);
+        for p in 0..k {
+            let f = alpha * b[j * k + p];
+            if f != 0.0 {
+                for (c, x) in col.iter_mut().zip(&a[p * n..(p + 1) * n]) {
+                    *c += f * x;
+                }
+            }
+        }
+    }
+}
+
+/// `out = a^T * b`.
+pub fn mul_tr_into(out: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    let (k, n, m) = (a.nrows(), a.ncols(), b.ncols());
+    debug_assert_eq!((b.nrows(), out.nrows(), out.ncols()), (k, n, m));
+    for j in 0..m {
+        let bj = &b.as_slice()[j * k..(j + 1) * k];
+        for i in 0..n {
+            let ai = &a.as_slice()[i * k..(i + 1) * k];
+            out[(i, j)] = ai.iter().zip(bj).map(|(x, y)| x * y).sum();
+        }
     }
 }
 
@@ -192,6 +238,21 @@ mod tests {
             let x = ((i * 7 + j * 13) as u64 + seed) as f64;
             libm::sin(x) + if i == j { 3.0 } else { 0.0 }
         })
+    }
+
+    #[test]
+    fn products_match_nalgebra() {
+        let (a, b) = (
+            sample(5, 1).resize(5, 3, 0.5),
+            sample(3, 2).resize(3, 4, -1.0),
+        );
+        let mut out = DMatrix::zeros(5, 4);
+        mul_into(&mut out, -2.0, &a, &b);
+        assert!((out - (&a * &b) * -2.0).amax() < 1e-12);
+        let c = sample(5, 4).resize(5, 4, 2.0);
+        let mut out = DMatrix::zeros(3, 4);
+        mul_tr_into(&mut out, &a, &c);
+        assert!((out - a.transpose() * &c).amax() < 1e-12);
     }
 
     #[test]

@@ -51,9 +51,11 @@ pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
         plant_noise: setup.plant_noise,
         initial_covariance: f.initial_covariance,
         adaptation: method.adapts().then_some(f.ml_window),
-        shaping: method
-            .shapes()
-            .then_some(Shaping { window: f.sh_window, initial_psi: f.initial_psi, threshold: f.sh_threshold }),
+        shaping: method.shapes().then_some(Shaping {
+            window: f.sh_window,
+            initial_psi: f.initial_psi,
+            threshold: f.sh_threshold,
+        }),
     }
 }
 
@@ -79,22 +81,54 @@ impl ThreeSimulations {
         let (dt, steps) = (sc.dt, setup.steps);
         let onset = sc.model_errors.onset.as_ref();
         let total = steps as f64;
-        let truth = simulate(&setup.truth, dt, steps, stride, onset, "ground truth", &mut |k| {
-            monitor.progress(0.1 * k as f64 / total, "ground truth")
-        })?;
-        let model = simulate(&setup.model, dt, steps, stride, None, "model with errors", &mut |k| {
-            monitor.progress(0.1 + 0.1 * k as f64 / total, "model with errors")
-        })?;
-        let readings = readings(&setup.truth, &truth, &setup.truth_sensors, dt, sc.sample_every, sc.seed)?;
+        let truth = simulate(
+            &setup.truth,
+            dt,
+            steps,
+            stride,
+            onset,
+            "ground truth",
+            &mut |k| monitor.progress(0.1 * k as f64 / total, "ground truth"),
+        )?;
+        let model = simulate(
+            &setup.model,
+            dt,
+            steps,
+            stride,
+            None,
+            "model with errors",
+            &mut |k| monitor.progress(0.1 + 0.1 * k as f64 / total, "model with errors"),
+        )?;
+        let readings = readings(
+            &setup.truth,
+            &truth,
+            &setup.truth_sensors,
+            dt,
+            sc.sample_every,
+            sc.seed,
+        )?;
         let reference_force = reference_force(&setup.model, &truth, dt)?;
         let model_initial = Setup::initial_state(&setup.model, "observer")?;
-        Ok(Self { setup, truth, model, readings, reference_force, model_initial })
+        Ok(Self {
+            setup,
+            truth,
+            model,
+            readings,
+            reference_force,
+            model_initial,
+        })
     }
 
     /// A fresh observer of `method` at time 0.
     pub fn observer(&self, method: Method) -> Observer {
         let s = &self.setup;
-        Observer::new(s.model.clone(), s.model_sensors.clone(), self.model_initial.clone(), s.scenario.dt, observer_options(s, method))
+        Observer::new(
+            s.model.clone(),
+            s.model_sensors.clone(),
+            self.model_initial.clone(),
+            s.scenario.dt,
+            observer_options(s, method),
+        )
     }
 
     /// The reading at step `k` (1-based), if one is taken then.
@@ -229,7 +263,14 @@ fn stride_for(steps: usize, max_points: usize) -> usize {
 }
 
 fn columns(data: &[f64], width: usize, stride: usize) -> Vec<Vec<f64>> {
-    (0..width).map(|c| data.chunks_exact(width).step_by(stride).map(|row| row[c]).collect()).collect()
+    (0..width)
+        .map(|c| {
+            data.chunks_exact(width)
+                .step_by(stride)
+                .map(|row| row[c])
+                .collect()
+        })
+        .collect()
 }
 
 fn trajectory_motion(t: &Trajectory, force: Option<&[f64]>) -> Motion {
@@ -260,19 +301,36 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
         summaries.push(summary);
         histories.push(history);
     }
-    if let Some(reference) = summaries.iter().find(|s| s.method == Method::ErrorEkf).map(|s| s.observer_seconds) {
+    if let Some(reference) = summaries
+        .iter()
+        .find(|s| s.method == Method::ErrorEkf)
+        .map(|s| s.observer_seconds)
+    {
         for s in &mut summaries {
             s.cost_ratio = (reference > 0.0).then(|| s.observer_seconds / reference);
         }
     }
     let setup = &sims.setup;
     let labels = Labels {
-        dofs: setup.truth.dofs.iter().map(|d| setup.truth.bars[d.bar].name.clone()).collect(),
+        dofs: setup
+            .truth
+            .dofs
+            .iter()
+            .map(|d| setup.truth.bars[d.bar].name.clone())
+            .collect(),
         sensors: setup.truth_sensors.specs.iter().map(sensor_label).collect(),
-        sensor_units: setup.truth_sensors.specs.iter().map(|s| s.unit().to_string()).collect(),
+        sensor_units: setup
+            .truth_sensors
+            .specs
+            .iter()
+            .map(|s| s.unit().to_string())
+            .collect(),
         coordinates: coordinate_labels(setup),
     };
-    let time = (0..=setup.steps).step_by(stride).map(|k| k as f64 * sc.dt).collect();
+    let time = (0..=setup.steps)
+        .step_by(stride)
+        .map(|k| k as f64 * sc.dt)
+        .collect();
     Ok(RunResult {
         scenario: sc.clone(),
         labels,
@@ -289,8 +347,19 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
 
 fn coordinate_labels(setup: &Setup) -> Vec<String> {
     let d = &setup.truth.description;
-    let mut out: Vec<String> = d.points.iter().filter(|p| !p.fixed).flat_map(|p| [format!("{}.x", p.name), format!("{}.y", p.name)]).collect();
-    out.extend(setup.truth.dofs.iter().map(|dof| format!("{}.angle", setup.truth.bars[dof.bar].name)));
+    let mut out: Vec<String> = d
+        .points
+        .iter()
+        .filter(|p| !p.fixed)
+        .flat_map(|p| [format!("{}.x", p.name), format!("{}.y", p.name)])
+        .collect();
+    out.extend(
+        setup
+            .truth
+            .dofs
+            .iter()
+            .map(|dof| format!("{}.angle", setup.truth.bars[dof.bar].name)),
+    );
     out
 }
 
@@ -300,7 +369,12 @@ pub fn sensor_label(s: &crate::sensors::SensorSpec) -> String {
     match s {
         Encoder { dof, .. } => format!("encoder {dof}"),
         Gyroscope { bar, .. } => format!("gyro {bar}"),
-        Accelerometer { bar, distance, axis_angle, .. } => {
+        Accelerometer {
+            bar,
+            distance,
+            axis_angle,
+            ..
+        } => {
             format!("accel {bar} @{distance} m {:.0}°", axis_angle.to_degrees())
         }
     }
@@ -317,18 +391,31 @@ pub fn run_method(
 ) -> Result<(MethodSummary, MethodHistory)> {
     let setup = &sims.setup;
     let sc = &setup.scenario;
-    let (g, m, n, nd) = (setup.model.g(), setup.model_sensors.len(), setup.model.n(), setup.model.n_dependent());
+    let (g, m, n, nd) = (
+        setup.model.g(),
+        setup.model_sensors.len(),
+        setup.model.n(),
+        setup.model.n_dependent(),
+    );
     let steps = setup.steps;
     let mut obs = sims.observer(method);
     let rec = steps / stride + 1;
     let series = |w: usize| vec![Vec::with_capacity(rec); w];
-    let mut motion = Motion { position: series(g), velocity: series(g), acceleration: series(g), force: series(g), coordinates: series(n) };
-    let (mut innovation, mut plant_noise, mut psi, mut covariance) = (series(m), series(g), series(3 * g), series(3 * g));
+    let mut motion = Motion {
+        position: series(g),
+        velocity: series(g),
+        acceleration: series(g),
+        force: series(g),
+        coordinates: series(n),
+    };
+    let (mut innovation, mut plant_noise, mut psi, mut covariance) =
+        (series(m), series(g), series(3 * g), series(3 * g));
     let mut p_diag = vec![0.0; 3 * g];
     let warmup_step = (sc.warmup / sc.dt - 1e-9).ceil().max(1.0) as usize;
     let mut sq = [vec![0.0; g], vec![0.0; g], vec![0.0; g], vec![0.0; g]];
     let mut counted = 0usize;
-    let mut evaluated = vec![Vec::with_capacity((steps - warmup_step + 1) / sc.sample_every + 1); m];
+    let mut evaluated =
+        vec![Vec::with_capacity((steps - warmup_step + 1) / sc.sample_every + 1); m];
     let mut elapsed = 0.0;
     let mut record = |obs: &Observer, k: usize, has_reading: bool| {
         let s = obs.state();
@@ -343,7 +430,11 @@ pub fn run_method(
             c.push(*v);
         }
         for (j, series) in innovation.iter_mut().enumerate() {
-            series.push(if has_reading && k > 0 { obs.innovation()[j] } else { f64::NAN });
+            series.push(if has_reading && k > 0 {
+                obs.innovation()[j]
+            } else {
+                f64::NAN
+            });
         }
         obs.covariance_diagonal(&mut p_diag);
         for i in 0..3 * g {
@@ -390,7 +481,11 @@ pub fn run_method(
         }
         k = end + 1;
     }
-    let rms = |v: &[f64]| v.iter().map(|s| (s / counted.max(1) as f64).sqrt()).collect::<Vec<_>>();
+    let rms = |v: &[f64]| {
+        v.iter()
+            .map(|s| (s / counted.max(1) as f64).sqrt())
+            .collect::<Vec<_>>()
+    };
     let mut lag1 = Vec::with_capacity(m);
     let mut ks = Vec::with_capacity(m);
     let mut band = Vec::with_capacity(m);
@@ -418,11 +513,29 @@ pub fn run_method(
     }
     let summary = MethodSummary {
         method,
-        rmse: Rmse { position: rms(&sq[0]), velocity: rms(&sq[1]), acceleration: rms(&sq[2]), force: rms(&sq[3]) },
-        innovation: Whiteness { lag1_autocorrelation: lag1, ks_distance: ks, band, samples: evaluated.first().map_or(0, Vec::len) },
+        rmse: Rmse {
+            position: rms(&sq[0]),
+            velocity: rms(&sq[1]),
+            acceleration: rms(&sq[2]),
+            force: rms(&sq[3]),
+        },
+        innovation: Whiteness {
+            lag1_autocorrelation: lag1,
+            ks_distance: ks,
+            band,
+            samples: evaluated.first().map_or(0, Vec::len),
+        },
         observer_seconds: elapsed,
         cost_ratio: None,
     };
-    let history = MethodHistory { method, motion, innovation, plant_noise, psi, covariance, periodograms };
+    let history = MethodHistory {
+        method,
+        motion,
+        innovation,
+        plant_noise,
+        psi,
+        covariance,
+        periodograms,
+    };
     Ok((summary, history))
 }

@@ -27,7 +27,10 @@ fn run(l: &Linkage, dt: f64, steps: usize) -> Vec<MotionState> {
 }
 
 fn presets_linkages() -> Vec<Linkage> {
-    vec![Linkage::new(&presets::four_bar()).unwrap(), Linkage::new(&presets::five_bar()).unwrap()]
+    vec![
+        Linkage::new(&presets::four_bar()).unwrap(),
+        Linkage::new(&presets::five_bar()).unwrap(),
+    ]
 }
 
 #[test]
@@ -48,11 +51,18 @@ fn constraint_residuals_stay_small() {
         let mut phi = vec![0.0; l.n_dependent()];
         for s in &states {
             Kinematics::constraints(&l, &s.q, &mut phi);
-            assert!(phi.iter().all(|v| v.abs() < 1e-10), "{}: {phi:?}", l.description.name);
+            assert!(
+                phi.iter().all(|v| v.abs() < 1e-10),
+                "{}: {phi:?}",
+                l.description.name
+            );
         }
         // Something actually moved.
         let nd = l.n_dependent();
-        let swing = states.iter().map(|s| (s.q[nd] - states[0].q[nd]).abs()).fold(0.0, f64::max);
+        let swing = states
+            .iter()
+            .map(|s| (s.q[nd] - states[0].q[nd]).abs())
+            .fold(0.0, f64::max);
         assert!(swing > 0.1, "{}: swing {swing}", l.description.name);
     }
 }
@@ -65,7 +75,10 @@ fn energy_is_conserved_and_the_integrator_is_second_order() {
             let steps = (duration / dt).round() as usize;
             let states = run(&l, dt, steps);
             let e0 = l.energy(&states[0].q, &states[0].qd);
-            let drift = states.iter().map(|s| (l.energy(&s.q, &s.qd) - e0).abs()).fold(0.0, f64::max);
+            let drift = states
+                .iter()
+                .map(|s| (l.energy(&s.q, &s.qd) - e0).abs())
+                .fold(0.0, f64::max);
             (drift, states.last().unwrap().clone())
         };
         let (d1, s1) = energy_drift(0.01);
@@ -73,18 +86,30 @@ fn energy_is_conserved_and_the_integrator_is_second_order() {
         let (_, s8) = energy_drift(0.01 / 8.0);
         let potential_range = {
             let states = run(&l, 0.005, 400);
-            let v: Vec<f64> = states.iter().map(|s| l.energy(&s.q, &vec![0.0; l.n()])).collect();
+            let v: Vec<f64> = states
+                .iter()
+                .map(|s| l.energy(&s.q, &vec![0.0; l.n()]))
+                .collect();
             v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
         };
         let name = &l.description.name;
-        assert!(d2 < 1e-3 * potential_range, "{name}: drift {d2} vs range {potential_range}");
+        assert!(
+            d2 < 1e-3 * potential_range,
+            "{name}: drift {d2} vs range {potential_range}"
+        );
         let ratio = d1 / d2;
-        assert!((3.0..5.5).contains(&ratio), "{name}: energy drift ratio {ratio} ({d1} / {d2})");
+        assert!(
+            (3.0..5.5).contains(&ratio),
+            "{name}: energy drift ratio {ratio} ({d1} / {d2})"
+        );
         let nd = l.n_dependent();
         let e1 = (s1.q[nd] - s8.q[nd]).abs();
         let e2 = (s2.q[nd] - s8.q[nd]).abs();
         let ratio = e1 / e2;
-        assert!((3.0..5.5).contains(&ratio), "{name}: error ratio {ratio} ({e1} / {e2})");
+        assert!(
+            (3.0..5.5).contains(&ratio),
+            "{name}: error ratio {ratio} ({e1} / {e2})"
+        );
     }
 }
 
@@ -106,7 +131,11 @@ fn constraint_jacobians_agree_with_finite_differences() {
             Kinematics::constraints(&l, &qm, &mut pm);
             for r in 0..nd {
                 let fd = (pp[r] - pm[r]) / (2.0 * h);
-                assert!((kin.jac[(r, c)] - fd).abs() < 1e-6, "Phi_q[{r},{c}] = {} vs {fd}", kin.jac[(r, c)]);
+                assert!(
+                    (kin.jac[(r, c)] - fd).abs() < 1e-6,
+                    "Phi_q[{r},{c}] = {} vs {fd}",
+                    kin.jac[(r, c)]
+                );
             }
         }
         // (dPhi_q/dt) qd against the derivative of Phi_q(q + t qd) qd.
@@ -114,14 +143,20 @@ fn constraint_jacobians_agree_with_finite_differences() {
         Kinematics::jacobian_dot_qd(&l, &s.q, &s.qd, &mut dot);
         let jq = |q: &[f64], kin: &mut Kinematics| {
             kin.jacobian(&l, q);
-            (0..nd).map(|r| (0..n).map(|c| kin.jac[(r, c)] * s.qd[c]).sum::<f64>()).collect::<Vec<_>>()
+            (0..nd)
+                .map(|r| (0..n).map(|c| kin.jac[(r, c)] * s.qd[c]).sum::<f64>())
+                .collect::<Vec<_>>()
         };
         let qp: Vec<f64> = s.q.iter().zip(&s.qd).map(|(q, v)| q + h * v).collect();
         let qm: Vec<f64> = s.q.iter().zip(&s.qd).map(|(q, v)| q - h * v).collect();
         let (a, b) = (jq(&qp, &mut kin), jq(&qm, &mut kin));
         for r in 0..nd {
             let fd = (a[r] - b[r]) / (2.0 * h);
-            assert!((dot[r] - fd).abs() < 1e-5 * (1.0 + fd.abs()), "row {r}: {} vs {fd}", dot[r]);
+            assert!(
+                (dot[r] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                "row {r}: {} vs {fd}",
+                dot[r]
+            );
         }
         // Velocities of the trajectory satisfy Phi_q qd = 0.
         kin.jacobian(&l, &s.q);
@@ -151,8 +186,12 @@ fn state_jacobians_agree_with_finite_differences() {
         let (nd, g) = (l.n_dependent(), l.g());
         let mut dy = Dynamics::new(&l);
         let mut work = s.clone();
-        let (mut a, mut b) = (nalgebra::DMatrix::zeros(g, g), nalgebra::DMatrix::zeros(g, g));
-        dy.state_jacobians(&l, s, &vec![0.0; g], &mut work, &mut a, &mut b).unwrap();
+        let (mut a, mut b) = (
+            nalgebra::DMatrix::zeros(g, g),
+            nalgebra::DMatrix::zeros(g, g),
+        );
+        dy.state_jacobians(&l, s, &vec![0.0; g], &mut work, &mut a, &mut b)
+            .unwrap();
         let (z, zd) = (&s.q[nd..], &s.qd[nd..]);
         let h = 1e-4;
         for j in 0..g {
@@ -165,11 +204,19 @@ fn state_jacobians_agree_with_finite_differences() {
                     p.1[j] += h;
                     m.1[j] -= h;
                 }
-                let (fp, fm) = (zdd_fresh(&l, &p.0, &p.1, &s.q), zdd_fresh(&l, &m.0, &m.1, &s.q));
+                let (fp, fm) = (
+                    zdd_fresh(&l, &p.0, &p.1, &s.q),
+                    zdd_fresh(&l, &m.0, &m.1, &s.q),
+                );
                 for i in 0..g {
                     let fd = (fp[i] - fm[i]) / (2.0 * h);
                     let got = jac[(i, j)];
-                    assert!((got - fd).abs() < 1e-5 * (1.0 + fd.abs()), "{} d zdd{i}/d {}{j}: {got} vs {fd}", l.description.name, ["z", "zd"][col]);
+                    assert!(
+                        (got - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                        "{} d zdd{i}/d {}{j}: {got} vs {fd}",
+                        l.description.name,
+                        ["z", "zd"][col]
+                    );
                 }
             }
         }
@@ -187,9 +234,18 @@ fn damping_shows_in_the_velocity_jacobian() {
     let s = initial_state(&l, &mut dy);
     let mbar = dy.mbar[(0, 0)];
     let mut work = s.clone();
-    let (mut a, mut b) = (nalgebra::DMatrix::zeros(1, 1), nalgebra::DMatrix::zeros(1, 1));
-    dy.state_jacobians(&l, &s, &[0.0], &mut work, &mut a, &mut b).unwrap();
-    assert!((b[(0, 0)] + 3.0 / mbar).abs() < 1e-6, "B = {} vs {}", b[(0, 0)], -3.0 / mbar);
+    let (mut a, mut b) = (
+        nalgebra::DMatrix::zeros(1, 1),
+        nalgebra::DMatrix::zeros(1, 1),
+    );
+    dy.state_jacobians(&l, &s, &[0.0], &mut work, &mut a, &mut b)
+        .unwrap();
+    assert!(
+        (b[(0, 0)] + 3.0 / mbar).abs() < 1e-6,
+        "B = {} vs {}",
+        b[(0, 0)],
+        -3.0 / mbar
+    );
 }
 
 mod sensors {
@@ -200,10 +256,26 @@ mod sensors {
     fn crank_sensors(l: &Linkage) -> SensorSet {
         let specs = vec![
             SensorSpec::Encoder { dof: 0, std: 0.01 },
-            SensorSpec::Gyroscope { bar: "crank".into(), std: 0.01 },
-            SensorSpec::Accelerometer { bar: "crank".into(), distance: 2.0, axis_angle: FRAC_PI_2, std: 0.01 },
-            SensorSpec::Accelerometer { bar: "crank".into(), distance: 2.0, axis_angle: 0.0, std: 0.01 },
-            SensorSpec::Gyroscope { bar: "coupler".into(), std: 0.01 },
+            SensorSpec::Gyroscope {
+                bar: "crank".into(),
+                std: 0.01,
+            },
+            SensorSpec::Accelerometer {
+                bar: "crank".into(),
+                distance: 2.0,
+                axis_angle: FRAC_PI_2,
+                std: 0.01,
+            },
+            SensorSpec::Accelerometer {
+                bar: "crank".into(),
+                distance: 2.0,
+                axis_angle: 0.0,
+                std: 0.01,
+            },
+            SensorSpec::Gyroscope {
+                bar: "coupler".into(),
+                std: 0.01,
+            },
         ];
         SensorSet::new(&specs, l, l.gravity).unwrap()
     }
@@ -237,8 +309,14 @@ mod sensors {
         set.measure(s, &mut h);
         let r = 2.0;
         assert!((h[1] - w).abs() < 1e-12, "gyro {} vs {w}", h[1]);
-        assert!((h[2] - (r * al + 9.81 * th.cos())).abs() < 1e-9, "normal accel");
-        assert!((h[3] - (-w * w * r + 9.81 * th.sin())).abs() < 1e-9, "longitudinal accel");
+        assert!(
+            (h[2] - (r * al + 9.81 * th.cos())).abs() < 1e-9,
+            "normal accel"
+        );
+        assert!(
+            (h[3] - (-w * w * r + 9.81 * th.sin())).abs() < 1e-9,
+            "longitudinal accel"
+        );
         let mut dy = Dynamics::new(&l);
         let mut jac = MeasurementJacobian::new(&l, 5);
         let mut hm = nalgebra::DMatrix::zeros(5, 3);
@@ -251,7 +329,11 @@ mod sensors {
         ];
         for (i, row) in expect.iter().enumerate() {
             for (c, e) in row.iter().enumerate() {
-                assert!((hm[(i, c)] - e).abs() < 1e-6, "H[{i},{c}] = {} vs {e}", hm[(i, c)]);
+                assert!(
+                    (hm[(i, c)] - e).abs() < 1e-6,
+                    "H[{i},{c}] = {} vs {e}",
+                    hm[(i, c)]
+                );
             }
         }
         // The coupler gyro through the kinematics: against fresh finite
@@ -276,7 +358,12 @@ mod sensors {
             (fresh(th, w, al + e) - fresh(th, w, al - e)) / (2.0 * e),
         ];
         for c in 0..3 {
-            assert!((hm[(4, c)] - fd[c]).abs() < 1e-6 * (1.0 + fd[c].abs()), "coupler H[{c}] = {} vs {}", hm[(4, c)], fd[c]);
+            assert!(
+                (hm[(4, c)] - fd[c]).abs() < 1e-6 * (1.0 + fd[c].abs()),
+                "coupler H[{c}] = {} vs {}",
+                hm[(4, c)],
+                fd[c]
+            );
         }
     }
 
@@ -288,31 +375,60 @@ mod sensors {
         assert_eq!(
             named_set("gyro-coupler", &five).unwrap(),
             vec![
-                SensorSpec::Gyroscope { bar: "left-coupler".into(), std: mbkf::sensors::GYROSCOPE_STD },
-                SensorSpec::Gyroscope { bar: "right-coupler".into(), std: mbkf::sensors::GYROSCOPE_STD },
+                SensorSpec::Gyroscope {
+                    bar: "left-coupler".into(),
+                    std: mbkf::sensors::GYROSCOPE_STD
+                },
+                SensorSpec::Gyroscope {
+                    bar: "right-coupler".into(),
+                    std: mbkf::sensors::GYROSCOPE_STD
+                },
             ]
         );
         let acc = named_set("accelerometers", &four).unwrap();
         assert_eq!(
             acc,
             vec![
-                SensorSpec::Accelerometer { bar: "crank".into(), distance: 2.0, axis_angle: FRAC_PI_2, std: mbkf::sensors::ACCELEROMETER_STD },
-                SensorSpec::Accelerometer { bar: "crank".into(), distance: 2.0, axis_angle: 0.0, std: mbkf::sensors::ACCELEROMETER_STD },
+                SensorSpec::Accelerometer {
+                    bar: "crank".into(),
+                    distance: 2.0,
+                    axis_angle: FRAC_PI_2,
+                    std: mbkf::sensors::ACCELEROMETER_STD
+                },
+                SensorSpec::Accelerometer {
+                    bar: "crank".into(),
+                    distance: 2.0,
+                    axis_angle: 0.0,
+                    std: mbkf::sensors::ACCELEROMETER_STD
+                },
             ]
         );
         assert_eq!(named_set("accelerometers", &five).unwrap().len(), 4);
-        assert!(named_set("gyro", &four).unwrap_err().to_string().contains("unknown sensor set \"gyro\""));
+        assert!(named_set("gyro", &four)
+            .unwrap_err()
+            .to_string()
+            .contains("unknown sensor set \"gyro\""));
     }
 
     #[test]
     fn bad_sensors_name_the_field() {
         let l = Linkage::new(&presets::four_bar()).unwrap();
         let specs = vec![
-            SensorSpec::Gyroscope { bar: "cuopler".into(), std: 0.01 },
+            SensorSpec::Gyroscope {
+                bar: "cuopler".into(),
+                std: 0.01,
+            },
             SensorSpec::Encoder { dof: 3, std: 0.01 },
-            SensorSpec::Accelerometer { bar: "crank".into(), distance: 5.0, axis_angle: 0.0, std: -1.0 },
+            SensorSpec::Accelerometer {
+                bar: "crank".into(),
+                distance: 5.0,
+                axis_angle: 0.0,
+                std: -1.0,
+            },
         ];
-        let msg = SensorSet::new(&specs, &l, l.gravity).unwrap_err().to_string();
+        let msg = SensorSet::new(&specs, &l, l.gravity)
+            .unwrap_err()
+            .to_string();
         for part in [
             "sensors[0].bar: no bar named \"cuopler\"; bars are crank, coupler, rocker",
             "sensors[1].dof",
@@ -338,7 +454,11 @@ mod bad_input {
         d.bars[0].mass = 0.0;
         d.bars[2].length = Some(-1.0);
         let msg = message(&d);
-        for part in ["bars[1].to: no point named \"P9\"", "bars[0].mass", "bars[2].length"] {
+        for part in [
+            "bars[1].to: no point named \"P9\"",
+            "bars[0].mass",
+            "bars[2].length",
+        ] {
             assert!(msg.contains(part), "{part} missing in: {msg}");
         }
         let mut d = presets::four_bar();
@@ -362,7 +482,10 @@ mod bad_input {
         let mut s = MotionState::zeros(l.n());
         s.q.copy_from_slice(&l.initial_guess);
         let err = dy.settle(&l, &[0.0], &[0.0], &mut s).unwrap_err();
-        assert!(err.contains("position problem") || err.contains("singular"), "{err}");
+        assert!(
+            err.contains("position problem") || err.contains("singular"),
+            "{err}"
+        );
     }
 
     #[test]
@@ -371,7 +494,9 @@ mod bad_input {
         let mut dy = Dynamics::new(&l);
         let s = initial_state(&l, &mut dy);
         let mut next = s.clone();
-        let err = dy.step(&l, &s, &[500.0, -500.0], 5.0, &mut next).unwrap_err();
+        let err = dy
+            .step(&l, &s, &[500.0, -500.0], 5.0, &mut next)
+            .unwrap_err();
         assert!(!err.is_empty());
     }
 }

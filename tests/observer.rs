@@ -32,8 +32,13 @@ fn bad_model_rmse(r: &RunResult, level: usize) -> Vec<f64> {
     t.iter()
         .zip(&b)
         .map(|(t, b)| {
-            let pairs: Vec<(f64, f64)> =
-                h.time.iter().zip(t.iter().zip(b)).filter(|(time, _)| **time >= r.scenario.warmup).map(|(_, (t, b))| (*t, *b)).collect();
+            let pairs: Vec<(f64, f64)> = h
+                .time
+                .iter()
+                .zip(t.iter().zip(b))
+                .filter(|(time, _)| **time >= r.scenario.warmup)
+                .map(|(_, (t, b))| (*t, *b))
+                .collect();
             (pairs.iter().map(|(t, b)| (t - b).powi(2)).sum::<f64>() / pairs.len() as f64).sqrt()
         })
         .collect()
@@ -47,12 +52,24 @@ fn every_method_corrects_the_bad_model_by_orders_of_magnitude() {
         let bad_vel = bad_model_rmse(&r, 1);
         for m in &r.methods {
             for (dof, (est, bad)) in m.rmse.position.iter().zip(&bad_pos).enumerate() {
-                assert!(est * 20.0 < *bad, "{mechanism} {} dof {dof}: position {est} vs bad model {bad}", m.method.name());
+                assert!(
+                    est * 20.0 < *bad,
+                    "{mechanism} {} dof {dof}: position {est} vs bad model {bad}",
+                    m.method.name()
+                );
                 // The paper: better than the encoder's own noise.
-                assert!(*est < mbkf::sensors::ENCODER_STD, "{mechanism} {}: {est}", m.method.name());
+                assert!(
+                    *est < mbkf::sensors::ENCODER_STD,
+                    "{mechanism} {}: {est}",
+                    m.method.name()
+                );
             }
             for (est, bad) in m.rmse.velocity.iter().zip(&bad_vel) {
-                assert!(est * 10.0 < *bad, "{mechanism} {}: velocity {est} vs {bad}", m.method.name());
+                assert!(
+                    est * 10.0 < *bad,
+                    "{mechanism} {}: velocity {est} vs {bad}",
+                    m.method.name()
+                );
             }
             assert!(m.rmse.force.iter().all(|f| f.is_finite()));
         }
@@ -67,7 +84,10 @@ fn gyroscopes_and_accelerometers_also_observe() {
         let r = go(&s);
         let bad = bad_model_rmse(&r, 1);
         for (est, bad) in r.methods[0].rmse.velocity.iter().zip(&bad) {
-            assert!(est * 10.0 < *bad, "{mechanism} {sensors}: velocity {est} vs {bad}");
+            assert!(
+                est * 10.0 < *bad,
+                "{mechanism} {sensors}: velocity {est} vs {bad}"
+            );
         }
     }
 }
@@ -77,11 +97,19 @@ fn shaping_whitens_the_five_bar_gyroscope_innovations() {
     let mut s = scenario("five-bar", "gyro-crank", 180.0);
     s.methods = vec![Method::ErrorEkf, Method::AErrorEkfSh];
     let r = go(&s);
-    let (e, sh) = (&r.methods[0].innovation.lag1_autocorrelation, &r.methods[1].innovation.lag1_autocorrelation);
+    let (e, sh) = (
+        &r.methods[0].innovation.lag1_autocorrelation,
+        &r.methods[1].innovation.lag1_autocorrelation,
+    );
     for i in 0..2 {
         // Our errorEKF's autocorrelation is negative where the paper's is
         // positive (docs/RESULTS.md); whiteness compares magnitudes.
-        assert!(sh[i].abs() * 2.0 < e[i].abs(), "sensor {i}: SH {} vs errorEKF {}", sh[i], e[i]);
+        assert!(
+            sh[i].abs() * 2.0 < e[i].abs(),
+            "sensor {i}: SH {} vs errorEKF {}",
+            sh[i],
+            e[i]
+        );
         assert!(sh[i].abs() < 0.2, "sensor {i}: SH lag-1 {}", sh[i]);
     }
     let psi = &r.history.methods[1].psi;
@@ -125,9 +153,14 @@ fn the_reference_force_of_a_gravity_error_is_rt_times_the_gravity_difference() {
             let zd: Vec<f64> = r.history.truth.velocity.iter().map(|v| v[k]).collect();
             dy.kinematics_at(model, &zd, &mut st).unwrap();
             for i in 0..g {
-                let expected: f64 = (0..model.n()).map(|c| dy.r[(c, i)] * (truth.gravity_force[c] - model.gravity_force[c])).sum();
+                let expected: f64 = (0..model.n())
+                    .map(|c| dy.r[(c, i)] * (truth.gravity_force[c] - model.gravity_force[c]))
+                    .sum();
                 let got = r.history.truth.force[i][k];
-                assert!((got - expected).abs() < 1e-8 * (1.0 + expected.abs()), "{mechanism} step {k} dof {i}: {got} vs {expected}");
+                assert!(
+                    (got - expected).abs() < 1e-8 * (1.0 + expected.abs()),
+                    "{mechanism} step {k} dof {i}: {got} vs {expected}"
+                );
             }
             assert!(nd > 0);
         }
@@ -161,7 +194,11 @@ fn readings_every_other_step_still_observe() {
 #[test]
 fn an_onset_fault_is_tracked_by_the_force_estimate() {
     let mut s = scenario("four-bar", "gyro-crank", 40.0);
-    s.model_errors.onset = Some(mbkf::scenario::Onset { time: 20.0, damping: 0.0, torque: 30.0 });
+    s.model_errors.onset = Some(mbkf::scenario::Onset {
+        time: 20.0,
+        damping: 0.0,
+        torque: 30.0,
+    });
     let r = go(&s);
     let h = &r.history;
     let at = |t: f64| h.time.iter().position(|x| *x >= t).unwrap();
@@ -170,10 +207,16 @@ fn an_onset_fault_is_tracked_by_the_force_estimate() {
     assert!((jump - 30.0).abs() < 5.0, "reference jump {jump}");
     for (m, tracked) in h.methods.iter().zip([0.9, 0.9, 0.6]) {
         let (est, reference) = (&m.motion.force[0], &h.truth.force[0]);
-        let bias = |a: f64, b: f64| (at(a)..at(b)).map(|k| est[k] - reference[k]).sum::<f64>() / (at(b) - at(a)) as f64;
+        let bias = |a: f64, b: f64| {
+            (at(a)..at(b)).map(|k| est[k] - reference[k]).sum::<f64>() / (at(b) - at(a)) as f64
+        };
         let shift = bias(25.0, 40.0) - bias(10.0, 19.9);
         // The random-walk force model (errorEKF, AerrorEKF) follows a step
         // without bias; the shaping filter's psi < 1 leaks part of it.
-        assert!(shift.abs() < (1.0 - tracked) * 30.0, "{}: bias moved by {shift} after the step", m.method.name());
+        assert!(
+            shift.abs() < (1.0 - tracked) * 30.0,
+            "{}: bias moved by {shift} after the step",
+            m.method.name()
+        );
     }
 }

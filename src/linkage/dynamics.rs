@@ -3,7 +3,7 @@
 
 use super::kinematics::{mul_r, Kinematics, MotionState};
 use super::Linkage;
-use crate::linalg::Cholesky;
+use crate::linalg::{mul_into, mul_tr_into, Cholesky};
 use nalgebra::{DMatrix, DVector};
 
 /// Fixed-point iterations allowed per integrator step.
@@ -51,20 +51,31 @@ impl Dynamics {
     /// Evaluates the kinematic quantities at the assembled positions `s.q`
     /// for independent velocities `zd`: `R`, `qd = R zd` and the bias
     /// `Rdot zd` (left in `s.qdd`), plus `Mbar`.
-    pub fn kinematics_at(&mut self, l: &Linkage, zd: &[f64], s: &mut MotionState) -> Result<(), String> {
+    pub fn kinematics_at(
+        &mut self,
+        l: &Linkage,
+        zd: &[f64],
+        s: &mut MotionState,
+    ) -> Result<(), String> {
         self.kin.factor(l, &s.q)?;
         self.kin.velocity_matrix(&mut self.r);
         mul_r(&self.r, zd, &mut s.qd);
         self.kin.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
-        self.mr.gemm(1.0, &l.mass, &self.r, 0.0);
-        self.mbar.gemm_tr(1.0, &self.r, &self.mr, 0.0);
+        mul_into(&mut self.mr, 1.0, &l.mass, &self.r);
+        mul_tr_into(&mut self.mbar, &self.r, &self.mr);
         Ok(())
     }
 
     /// The reduced force `Qbar = R^T (Q - M Rdot zd)` (g values) after
     /// [`Dynamics::kinematics_at`] (which left `Rdot zd` in `s.qdd`), with an
     /// external generalized force `external` at the DOFs (N m).
-    pub fn reduced_force(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &MotionState) -> &[f64] {
+    pub fn reduced_force(
+        &mut self,
+        l: &Linkage,
+        zd: &[f64],
+        external: &[f64],
+        s: &MotionState,
+    ) -> &[f64] {
         let nd = l.n_dependent();
         self.w.copy_from(&l.gravity_force);
         for i in 0..l.n() {
@@ -77,7 +88,14 @@ impl Dynamics {
         for (k, d) in l.dofs.iter().enumerate() {
             self.w[nd + k] += d.torque - d.damping * zd[k] + external[k];
         }
-        self.qbar.gemv_tr(1.0, &self.r, &self.w, 0.0);
+        let n = l.n();
+        for (k, v) in self.qbar.iter_mut().enumerate() {
+            *v = self.r.as_slice()[k * n..(k + 1) * n]
+                .iter()
+                .zip(self.w.iter())
+                .map(|(r, w)| r * w)
+                .sum();
+        }
         self.qbar.as_slice()
     }
 
@@ -85,7 +103,13 @@ impl Dynamics {
     /// velocities `zd` and an external generalized force `external` at the
     /// DOFs (N m): fills `s.qd`, `s.qdd` (Eq. 4:
     /// `zdd = (R^T M R)^-1 R^T (Q - M Rdot zd)`).
-    pub fn accelerations(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &mut MotionState) -> Result<(), String> {
+    pub fn accelerations(
+        &mut self,
+        l: &Linkage,
+        zd: &[f64],
+        external: &[f64],
+        s: &mut MotionState,
+    ) -> Result<(), String> {
         self.kinematics_at(l, zd, s)?;
         self.factor_mass()?;
         self.accelerations_at_factored(l, zd, external, s);
@@ -100,7 +124,13 @@ impl Dynamics {
 
     /// [`Dynamics::accelerations`] for new velocities at the positions of the
     /// last call: reuses the factorizations, `R` and `Mbar`.
-    fn accelerations_at_factored(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &mut MotionState) {
+    fn accelerations_at_factored(
+        &mut self,
+        l: &Linkage,
+        zd: &[f64],
+        external: &[f64],
+        s: &mut MotionState,
+    ) {
         mul_r(&self.r, zd, &mut s.qd);
         self.kin.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
         self.reduced_force(l, zd, external, s);
@@ -114,7 +144,13 @@ impl Dynamics {
 
     /// Assembles `s.q` (its DOF angles fixed) and evaluates the dynamics:
     /// a consistent state from positions and independent velocities.
-    pub fn settle(&mut self, l: &Linkage, zd: &[f64], external: &[f64], s: &mut MotionState) -> Result<(), String> {
+    pub fn settle(
+        &mut self,
+        l: &Linkage,
+        zd: &[f64],
+        external: &[f64],
+        s: &mut MotionState,
+    ) -> Result<(), String> {
         self.kin.assemble(l, &mut s.q)?;
         self.accelerations(l, zd, external, s)
     }
@@ -166,7 +202,9 @@ impl Dynamics {
                 return Ok(it);
             }
         }
-        Err(format!("the trapezoidal iteration did not converge in {MAX_ITERATIONS} iterations"))
+        Err(format!(
+            "the trapezoidal iteration did not converge in {MAX_ITERATIONS} iterations"
+        ))
     }
 
     /// `d zdd / dz` (A) and `d zdd / d zd` (B), g x g each, of the dynamics

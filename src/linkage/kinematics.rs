@@ -18,7 +18,11 @@ pub struct MotionState {
 
 impl MotionState {
     pub fn zeros(n: usize) -> Self {
-        Self { q: vec![0.0; n], qd: vec![0.0; n], qdd: vec![0.0; n] }
+        Self {
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+        }
     }
 
     /// Copies `other` without allocating.
@@ -147,7 +151,8 @@ impl Kinematics {
         self.jacobian(l, q);
         self.factored = false;
         self.lu.factor_leading(&self.jac).map_err(|_| {
-            "singular constraint Jacobian (the linkage is at a singular or locked position)".to_string()
+            "singular constraint Jacobian (the linkage is at a singular or locked position)"
+                .to_string()
         })?;
         self.factored = true;
         Ok(())
@@ -166,7 +171,10 @@ impl Kinematics {
             Self::constraints(l, q, &mut self.phi);
             // `f64::max` drops NaN, so non-finite values are checked apart.
             let res = self.phi.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            if !res.is_finite() || self.phi.iter().any(|v| !v.is_finite()) || q.iter().any(|v| !v.is_finite()) {
+            if !res.is_finite()
+                || self.phi.iter().any(|v| !v.is_finite())
+                || q.iter().any(|v| !v.is_finite())
+            {
                 return Err("the position problem produced a non-finite residual".into());
             }
             if res < self.tol {
@@ -223,7 +231,14 @@ impl Kinematics {
     /// Completes `s` from its positions and the independent velocities and
     /// accelerations: `qd = R zd`, `qdd = R zdd + Rdot zd`. Needs `R` of the
     /// factored point `s.q`.
-    pub fn complete(&mut self, l: &Linkage, r: &DMatrix<f64>, zd: &[f64], zdd: &[f64], s: &mut MotionState) {
+    pub fn complete(
+        &mut self,
+        l: &Linkage,
+        r: &DMatrix<f64>,
+        zd: &[f64],
+        zdd: &[f64],
+        s: &mut MotionState,
+    ) {
         mul_r(r, zd, &mut s.qd);
         self.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
         for (i, v) in s.qdd.iter_mut().enumerate() {

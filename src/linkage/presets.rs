@@ -4,15 +4,32 @@ use super::{BarSpec, DofSpec, LinkageDescription, PointSpec};
 use std::f64::consts::PI;
 
 fn point(name: &str, x: f64, y: f64, fixed: bool) -> PointSpec {
-    PointSpec { name: name.into(), x, y, fixed }
+    PointSpec {
+        name: name.into(),
+        x,
+        y,
+        fixed,
+    }
 }
 
 fn bar(name: &str, from: &str, to: &str, mass: f64, length: Option<f64>) -> BarSpec {
-    BarSpec { name: name.into(), from: from.into(), to: to.into(), mass, length }
+    BarSpec {
+        name: name.into(),
+        from: from.into(),
+        to: to.into(),
+        mass,
+        length,
+    }
 }
 
 fn dof(bar: &str, angle: f64) -> DofSpec {
-    DofSpec { bar: bar.into(), angle: Some(angle), velocity: 0.0, damping: 0.0, torque: 0.0 }
+    DofSpec {
+        bar: bar.into(),
+        angle: Some(angle),
+        velocity: 0.0,
+        damping: 0.0,
+        torque: 0.0,
+    }
 }
 
 /// Four-bar linkage (1 DOF): ground A-B = 10 m, crank A-P1 (2 m, 2 kg),
@@ -22,7 +39,12 @@ pub fn four_bar() -> LinkageDescription {
     LinkageDescription {
         name: "four-bar".into(),
         gravity: [0.0, -9.81],
-        points: vec![point("A", 0.0, 0.0, true), point("B", 10.0, 0.0, true), point("P1", 0.0, 2.0, false), point("P2", 10.0, 5.0, false)],
+        points: vec![
+            point("A", 0.0, 0.0, true),
+            point("B", 10.0, 0.0, true),
+            point("P1", 0.0, 2.0, false),
+            point("P2", 10.0, 5.0, false),
+        ],
         bars: vec![
             bar("crank", "A", "P1", 2.0, Some(2.0)),
             bar("coupler", "P1", "P2", 8.0, Some(8.0)),

@@ -15,7 +15,7 @@
 pub mod window;
 
 use crate::error::{Error, Result};
-use crate::linalg::Cholesky;
+use crate::linalg::{mul_into, Cholesky};
 use crate::linkage::{Dynamics, Linkage, MotionState};
 use crate::sensors::{MeasurementJacobian, SensorSet};
 use nalgebra::DMatrix;
@@ -134,7 +134,13 @@ pub struct Observer {
 impl Observer {
     /// An observer of `model` (the model with errors) starting from its
     /// consistent state `initial` at time 0, stepping by `dt` (s).
-    pub fn new(model: Linkage, sensors: SensorSet, initial: MotionState, dt: f64, options: ObserverOptions) -> Self {
+    pub fn new(
+        model: Linkage,
+        sensors: SensorSet,
+        initial: MotionState,
+        dt: f64,
+        options: ObserverOptions,
+    ) -> Self {
         let (g, m) = (model.g(), sensors.len());
         let ns = 3 * g;
         let mut p = DMatrix::identity(ns, ns);
@@ -173,7 +179,9 @@ impl Observer {
             row: vec![0.0; m],
             zd: vec![0.0; g],
             ml: options.adaptation.map(|n| SlidingMean::new(g, n)),
-            sh: options.shaping.map(|s| Lag1Autocorrelation::new(m, s.window)),
+            sh: options
+                .shaping
+                .map(|s| Lag1Autocorrelation::new(m, s.window)),
             model,
             sensors,
             options,
@@ -186,7 +194,8 @@ impl Observer {
     /// `context` names the method in errors.
     pub fn step(&mut self, reading: Option<&[f64]>, context: &str) -> Result<()> {
         let t = self.time + self.dt;
-        self.advance(reading).map_err(|cause| Error::numerical(context, t, cause))?;
+        self.advance(reading)
+            .map_err(|cause| Error::numerical(context, t, cause))?;
         self.time = t;
         Ok(())
     }
@@ -203,8 +212,16 @@ impl Observer {
             }
         }
         // Transition Jacobian at the corrected state.
-        self.dy.state_jacobians(l, &self.state, &self.force, &mut self.work, &mut self.a, &mut self.b)?;
-        self.dy.step(l, &self.state, &self.force, dt, &mut self.predicted)?;
+        self.dy.state_jacobians(
+            l,
+            &self.state,
+            &self.force,
+            &mut self.work,
+            &mut self.a,
+            &mut self.b,
+        )?;
+        self.dy
+            .step(l, &self.state, &self.force, dt, &mut self.predicted)?;
         self.f.fill_with_identity();
         let h2 = 0.5 * dt * dt;
         for i in 0..g {
@@ -220,8 +237,8 @@ impl Observer {
         }
         self.f.transpose_to(&mut self.ft);
         // P- = F P F^T + Sigma^P (Eq. 6, 15).
-        self.fp.gemm(1.0, &self.f, &self.p, 0.0);
-        self.fpf.gemm(1.0, &self.fp, &self.ft, 0.0);
+        mul_into(&mut self.fp, 1.0, &self.f, &self.p);
+        mul_into(&mut self.fpf, 1.0, &self.fp, &self.ft);
         self.p.copy_from(&self.fpf);
         for k in 0..g {
             self.p[(2 * g + k, 2 * g + k)] += self.sigma_p[k];
@@ -232,15 +249,16 @@ impl Observer {
             return Ok(());
         };
         // Innovation and gain (Eqs. 7-9).
-        self.hjac.compute(&self.sensors, l, &mut self.dy, &self.predicted, &mut self.h)?;
+        self.hjac
+            .compute(&self.sensors, l, &mut self.dy, &self.predicted, &mut self.h)?;
         self.sensors.measure(&self.predicted, &mut self.expected);
         let m = self.sensors.len();
         for i in 0..m {
             self.innovation[i] = o[i] - self.expected[i];
         }
         self.h.transpose_to(&mut self.ht);
-        self.pht.gemm(1.0, &self.p, &self.ht, 0.0);
-        self.s.gemm(1.0, &self.h, &self.pht, 0.0);
+        mul_into(&mut self.pht, 1.0, &self.p, &self.ht);
+        mul_into(&mut self.s, 1.0, &self.h, &self.pht);
         for i in 0..m {
             self.s[(i, i)] += self.sensors.stds[i] * self.sensors.stds[i];
         }
@@ -261,18 +279,21 @@ impl Observer {
         for i in 0..ns {
             self.x[i] = (0..m).map(|j| self.k[(i, j)] * self.innovation[j]).sum();
         }
-        self.ikh.gemm(-1.0, &self.k, &self.h, 0.0);
+        mul_into(&mut self.ikh, -1.0, &self.k, &self.h);
         for i in 0..ns {
             self.ikh[(i, i)] += 1.0;
         }
         self.ikh.transpose_to(&mut self.ikht);
-        self.tmp.gemm(1.0, &self.ikh, &self.p, 0.0);
-        self.p.gemm(1.0, &self.tmp, &self.ikht, 0.0);
+        mul_into(&mut self.tmp, 1.0, &self.ikh, &self.p);
+        mul_into(&mut self.p, 1.0, &self.tmp, &self.ikht);
         for i in 0..ns {
             for j in 0..ns {
                 let mut v = 0.0;
                 for c in 0..m {
-                    v += self.k[(i, c)] * self.sensors.stds[c] * self.sensors.stds[c] * self.k[(j, c)];
+                    v += self.k[(i, c)]
+                        * self.sensors.stds[c]
+                        * self.sensors.stds[c]
+                        * self.k[(j, c)];
                 }
                 self.p[(i, j)] += v;
             }
@@ -284,7 +305,10 @@ impl Observer {
                 self.p[(j, i)] = v;
             }
             if !(self.p[(i, i)] > 0.0 && self.p[(i, i)].is_finite()) {
-                return Err(format!("the state covariance lost positive definiteness (P[{i},{i}] = {})", self.p[(i, i)]));
+                return Err(format!(
+                    "the state covariance lost positive definiteness (P[{i},{i}] = {})",
+                    self.p[(i, i)]
+                ));
             }
         }
         if self.x.iter().any(|v| !v.is_finite()) {
@@ -321,7 +345,8 @@ impl Observer {
         }
         for i in 0..l.n() {
             for k in 0..g {
-                self.state.qdd[i] += self.dy.r[(i, k)] * (self.predicted.qdd[nd + k] + self.x[2 * g + k]);
+                self.state.qdd[i] +=
+                    self.dy.r[(i, k)] * (self.predicted.qdd[nd + k] + self.x[2 * g + k]);
             }
         }
         Ok(())
@@ -357,7 +382,10 @@ impl Observer {
                 if self.rho[j] == 0.0 {
                     continue;
                 }
-                let norm = (0..3 * g).map(|i| self.k[(i, j)] * self.k[(i, j)]).sum::<f64>().sqrt();
+                let norm = (0..3 * g)
+                    .map(|i| self.k[(i, j)] * self.k[(i, j)])
+                    .sum::<f64>()
+                    .sqrt();
                 if norm > 0.0 {
                     for i in 0..3 * g {
                         self.psi[i] += self.k[(i, j)] / norm * self.rho[j] / n;
