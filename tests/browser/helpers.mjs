@@ -86,7 +86,7 @@ export async function waitReady(page) {
 export function summary(page) {
   return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('#summary .method-card')].map((c) => [
     c.dataset.method,
-    Object.fromEntries([...c.querySelectorAll('dd[data-testid]')].map((d) => [d.dataset.testid.replace('rmse-', ''), Number(d.dataset.value)])),
+    Object.fromEntries([...c.querySelectorAll('[data-testid^="rmse-"]')].map((d) => [d.dataset.testid.replace('rmse-', ''), Number(d.dataset.value)])),
   ])));
 }
 

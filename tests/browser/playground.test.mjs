@@ -212,9 +212,9 @@ test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduce
   const cli = findCli();
   if (cli) {
     const native = JSON.parse(execFileSync(cli, ['run', file, '--json'], { encoding: 'utf8', maxBuffer: 64 << 20 }));
-    const page = await page_summary(page);
+    const shown = await page_summary(page);
     for (const m of native.methods) {
-      const ours = page.find((x) => x.method === m.method);
+      const ours = shown.find((x) => x.method === m.method);
       for (const l of LEVELS) m.rmse[l].forEach((v, i) => assert.ok(Math.abs(v - ours.rmse[l][i]) <= 1e-9 * Math.max(1, Math.abs(v)), `${m.method} ${l}: CLI ${v}, page ${ours.rmse[l][i]}`));
     }
   } else {

@@ -89,22 +89,24 @@ export class WasmWorker {
 export const poolSize = () => Math.max(2, Math.min(6, (navigator.hardwareConcurrency || 2) - 1));
 
 /**
- * Runs `jobs` (scenarios) with op `summary` on `size` workers; calls
+ * Runs `jobs` ({op, args, weight}) on `size` workers, largest first; calls
  * `onCell(index, value)` as each finishes and `onProgress(fraction)` over
- * the whole. Returns the results in order. `signal.cancelled = true` (or
- * calling the returned cancel) stops it.
+ * the whole. `done` resolves with the results in order; `cancel()` stops.
  */
 export function runPool(jobs, { size = poolSize(), onCell, onProgress } = {}) {
   const workers = Array.from({ length: Math.min(size, jobs.length) }, (_, i) => new WasmWorker(`mbkf-pool-${i}`));
   const results = new Array(jobs.length);
   const partial = new Array(jobs.length).fill(0);
+  const weight = jobs.map((j) => j.weight ?? 1);
+  const total = weight.reduce((a, b) => a + b, 0);
+  const order = jobs.map((_, i) => i).sort((a, b) => weight[b] - weight[a]);
   let next = 0;
   let cancelled = false;
-  const report = () => onProgress?.(partial.reduce((a, b) => a + b, 0) / jobs.length);
+  const report = () => onProgress?.(partial.reduce((a, f, i) => a + f * weight[i], 0) / total);
   const loop = async (w) => {
-    while (!cancelled && next < jobs.length) {
-      const i = next++;
-      results[i] = await w.call('summary', { scenario: jobs[i] }, {
+    while (!cancelled && next < order.length) {
+      const i = order[next++];
+      results[i] = await w.call(jobs[i].op, jobs[i].args, {
         onProgress: (f) => {
           partial[i] = f;
           report();

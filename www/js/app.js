@@ -487,14 +487,19 @@ function renderSummary() {
   const strip = $('#summary');
   const dofs = r.labels.dofs;
   const lv = [['position', 'rad'], ['velocity', 'rad/s'], ['acceleration', 'rad/s²'], ['force', 'N m']];
+  const many = dofs.length > 1;
+  strip.classList.toggle('many', many);
+  const parallel = (r.workers ?? 1) > 1;
   replace(strip, r.methods.map((m) => h('div', { class: `method-card method-${m.method}`, 'data-method': m.method },
     h('div', { class: 'method-name' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
-    h('dl', {}, lv.map(([k, u]) => [
-      h('dt', { text: `${k}` }),
-      h('dd', { class: 'num', 'data-testid': `rmse-${k}`, 'data-value': String(m.rmse[k][0]), text: `${dofs.map((_, i) => num(m.rmse[k][i], 3)).join(' · ')} ${u}` }),
-    ])),
-    h('div', { class: 'method-cost', text: `observer ${seconds(m.observerSeconds)}${m.costRatio != null && m.method !== 'errorEKF' ? ` (${num(m.costRatio, 3)}× errorEKF)` : ''}` }))));
-  strip.prepend(h('div', { class: 'summary-head' }, h('span', { text: 'RMSE after warm-up' }), dofs.length > 1 ? h('span', { class: 'hint always', text: dofs.join(' · ') }) : null));
+    h('table', { class: 'card-table' },
+      many ? h('thead', {}, h('tr', {}, h('th', { text: '' }), dofs.map((d) => h('th', { text: d.replace(/-crank$/, '') })), h('th', { text: '' }))) : null,
+      h('tbody', {}, lv.map(([k, u]) => h('tr', {},
+        h('th', { scope: 'row', text: k }),
+        dofs.map((_, i) => h('td', { class: 'num', 'data-testid': i === 0 ? `rmse-${k}` : null, 'data-value': String(m.rmse[k][i]), text: num(m.rmse[k][i], 3) })),
+        h('td', { class: 'unit', text: u }))))),
+    h('div', { class: 'method-cost', text: `observer ${seconds(m.observerSeconds)}${!parallel && m.costRatio != null && m.method !== 'errorEKF' ? ` (${num(m.costRatio, 3)}× errorEKF)` : ''}` }))));
+  strip.prepend(h('div', { class: 'summary-head' }, h('span', { text: `RMSE after warm-up (t ≥ ${r.scenario.warmup} s)` })));
   void methodColor;
 }
 

@@ -135,7 +135,7 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height: 
     },
     axes: [
       { label: xLabel, labelSize: 18, size: 36, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' } },
-      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: log ? logTicks : undefined },
+      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: log ? logTicks : undefined, splits: log ? logSplits : undefined },
     ],
     series: [
       { label: xLabel?.replace(/ \(.*\)$/, '') ?? 'x', value: (u, v) => (v == null ? '–' : fmtTick(v)) },
@@ -204,6 +204,19 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height: 
   };
 }
 
+/** Splits of a log axis: 1, 2, 5 per decade over a narrow range, decades otherwise. */
+function logSplits(u, axisIdx, min, max) {
+  if (!(min > 0 && max > min)) return [];
+  const lo = Math.floor(Math.log10(min)), hi = Math.ceil(Math.log10(max));
+  const mult = hi - lo <= 2 ? [1, 2, 5] : hi - lo <= 4 ? [1, 3] : [1];
+  const out = [];
+  for (let e = lo; e <= hi; e++) for (const m of mult) {
+    const v = m * 10 ** e;
+    if (v >= min * 0.999 && v <= max * 1.001) out.push(Number(v.toPrecision(3)));
+  }
+  return out;
+}
+
 /** Tick labels of a log axis: 10^k as 1e-3 etc. */
 function logTicks(u, splits) {
   return splits.map((v) => (v == null ? '' : fmtTick(v)));
@@ -250,7 +263,7 @@ export function barChart(container, { categories, series, values, yLabel, height
     },
     axes: [
       { stroke: '#333', grid: { show: false }, ticks: { show: false }, splits: () => xs, values: () => categories, size: categories.some((c) => c.includes('\n')) ? 50 : 36, gap: 6 },
-      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: (u, s) => s.map((v) => (v == null ? '' : fmtTick(v))) },
+      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: (u, s) => s.map((v) => (v == null ? '' : fmtTick(v))), splits: log ? logSplits : undefined },
     ],
     series: [
       { label: 'group', value: (u, v) => (v == null ? '–' : categories[Math.round(v)] ?? '') },

@@ -16,6 +16,7 @@ const ops = {
       defaultScenario: mbkf.defaultScenario(),
       presets: mbkf.presets(),
       sweepGrid: maybe('sweepGrid'),
+      version: maybe('version'),
       paperScenarios: maybe('paperScenarios'),
       paperReference: maybe('paperReference'),
     };
@@ -29,10 +30,16 @@ const ops = {
   run({ scenario }, progress) {
     return mbkf.runScenario(scenario, progress);
   },
-  /** A run whose histories are dropped: cells of the window study and the paper's study. */
+  /** A run without its histories (the paper's study, cost measurements). */
   summary({ scenario }, progress) {
-    const r = mbkf.runScenario(scenario, progress);
+    const r = mbkf.runScenario(scenario, progress, { maxPoints: 2 });
     return { scenario: r.scenario, labels: r.labels, methods: r.methods };
+  },
+  /** AerrorEKF_SH over a grid of windows and the errorEKF, on one set of simulations. */
+  sweep({ scenario, grid }, progress) {
+    const r = mbkf.runSweep(scenario, progress, grid);
+    delete r.markdown;
+    return r;
   },
   exportFile({ kind, result }) {
     if (kind === 'history-csv') return historyCsv(result);

@@ -3,7 +3,6 @@
 // methods, constant for the errorEKF).
 import { h, replace } from '../dom.js';
 import { card, lineChart, SyncGroup, methodColor } from '../plot.js';
-import { stateLabel } from '../export.js';
 import { timeDecor, emptyNote } from './common.js';
 
 const DASHES = [undefined, [6, 3], [2, 3], [8, 3, 2, 3]];
@@ -26,13 +25,13 @@ export const adaptationView = {
     const shaping = hist.methods.filter((m) => m.psi?.length && m.method.endsWith('_SH'));
     for (const m of shaping) {
       const title = `ψ of ${m.method}`;
-      const { card: c, body, setPng } = card(title, { subtitle: 'acceleration states act; position and velocity shown faint' });
+      const { card: c, body, setPng } = card(title, { subtitle: 'of the acceleration states (the ones that act)' });
       grid.append(c);
       const series = [];
       const cols = [hist.time];
       m.psi.forEach((s, i) => {
-        const level = Math.floor(i / g);
-        series.push({ label: `ψ ${stateLabel(i, dofs)}`, color: level === 2 ? methodColor(m.method) : '#bbb', width: level === 2 ? 1.8 : 1, dash: DASHES[i % g], show: level === 2 });
+        if (Math.floor(i / g) !== 2) return;
+        series.push({ label: g > 1 ? `ψ ${dofs[i % g]}` : 'ψ', color: methodColor(m.method), width: 1.8, dash: DASHES[i % g] });
         cols.push(s);
       });
       const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'ψ (–)', height: 230, group, decorate, yRange: [-0.02, 1.02], title });

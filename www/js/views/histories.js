@@ -68,7 +68,7 @@ export const historiesView = {
           const cols = [hist.time];
           const errors = mode === 'errors';
           if (!errors) {
-            series.push({ label: isForce ? 'reference force' : 'ground truth', color: TRUTH_COLOR, width: 2.2 });
+            series.push({ label: isForce ? 'reference force' : 'ground truth', color: TRUTH_COLOR, width: 3 });
             cols.push(truth);
             const model = hist.model[level.key]?.[i];
             if (model && model.length) {
@@ -82,12 +82,14 @@ export const historiesView = {
               cols.push(minus(model, truth));
             }
           }
-          for (const m of hist.methods) {
+          // Decreasing widths in drawing order: where the estimates agree,
+          // each stays visible as a rim around the next.
+          hist.methods.forEach((m, k) => {
             const s = m.motion[level.key]?.[i];
-            if (!s) continue;
-            series.push({ label: m.method, color: methodColor(m.method), width: 1.3 });
+            if (!s) return;
+            series.push({ label: m.method, color: methodColor(m.method), width: Math.max(1, 2.3 - 0.6 * k) });
             cols.push(errors ? minus(s, truth) : s);
-          }
+          });
           const title = `${level.label}${errors ? (isForce ? ' error (estimate − reference)' : ' error') : isForce ? ' (DOF force)' : ''} · ${dof}`;
           const { card: c, body, setPng } = card(title);
           grid.append(c);

@@ -8,23 +8,35 @@ import { paperRef } from '../paperref.js';
 import { clone } from '../scenario.js';
 import { num, fixed, seconds } from '../format.js';
 import { LEVELS } from './common.js';
-import { sweepJobs } from './sweep.js';
+import { sweepJobs, mergeSweeps } from './sweep.js';
 
 const MECHS = ['four-bar', 'five-bar'];
 const SHORT_SET = { encoder: 'encoder', 'gyro-crank': 'gyro crank', 'gyro-coupler': 'gyro coupler', accelerometers: 'accel.' };
+const TINY_SET = { encoder: 'enc.', 'gyro-crank': 'gyro cr.', 'gyro-coupler': 'gyro cp.', accelerometers: 'acc.' };
 /** A two-line category label: the sensor set, and the DOF when there are several. */
-const category = (set, dof, many) => (many ? `${SHORT_SET[set] ?? set}\n${dof.replace(/-crank$/, '')}` : (SHORT_SET[set] ?? set).replace(' ', '\n'));
+const category = (set, dof, many) => (many ? `${TINY_SET[set] ?? set}\n${dof.replace(/-crank$/, '')}` : (SHORT_SET[set] ?? set).replace(' ', '\n'));
 
-/** Every run of the study, each with a key saying where its numbers go. */
+/**
+ * Every job of the study ({op, args, weight, key}): the comparison's
+ * scenarios (the API's paperScenarios(), else built here) and the window
+ * grids of the paper's tables, split over the workers.
+ */
 export function paperJobs(meta, quick = false) {
   const d = clone(meta.defaults);
-  if (quick) Object.assign(d, { duration: 30, warmup: 5 });
+  const short = (s) => (quick ? { ...s, duration: 30, warmup: 5 } : s);
   const sets = meta.sensorSets.map((s) => s.name);
-  const jobs = [];
-  for (const mechanism of MECHS) for (const sensors of sets) jobs.push({ key: { kind: 'accuracy', mechanism, sensors }, scenario: { ...clone(d), mechanism, sensors } });
+  const scenarios = Array.isArray(meta.paperScenarios) && meta.paperScenarios.length
+    ? meta.paperScenarios.map(clone)
+    : MECHS.flatMap((mechanism) => sets.map((sensors) => ({ ...clone(d), mechanism, sensors })));
+  const jobs = scenarios.map((s) => ({
+    key: { kind: 'accuracy', mechanism: s.mechanism, sensors: s.sensors },
+    op: 'summary',
+    args: { scenario: short(s) },
+    weight: (s.mechanism === 'five-bar' ? 2 : 1) * 4,
+  }));
   for (const s of paperRef(meta.paperReference).sweeps) {
-    const { cells } = sweepJobs({ ...clone(d), mechanism: s.mechanism, sensors: s.sensors }, { sh: s.shWindows, ml: s.mlWindows });
-    for (const c of cells) jobs.push({ key: { kind: 'sweep', table: s.table, sh: c.sh, ml: c.ml }, scenario: c.scenario });
+    const parts = sweepJobs(short({ ...clone(d), mechanism: s.mechanism, sensors: s.sensors, methods: ['errorEKF', 'AerrorEKF_SH'] }), { sh: s.shWindows, ml: s.mlWindows });
+    parts.forEach((p, part) => jobs.push({ ...p, key: { kind: 'sweep', table: s.table, part }, weight: p.weight * (s.mechanism === 'five-bar' ? 2 : 1) }));
   }
   return jobs;
 }
@@ -47,7 +59,7 @@ export const paperView = {
     const bar = h('progress', { max: '1', props: { value: 0, hidden: true } });
     const out = h('div', { class: 'paper-out' });
     const intro = h('p', {});
-    const setIntro = () => (intro.textContent = `The paper’s Section 3 in one go: both mechanisms with the four sensor sets and the three methods (Figures 10, 15 and 16), and AerrorEKF_SH over the window grids of Tables 4 and 5: ${jobs.length} runs spread over ${poolSize()} workers (${store.quick ? 'under a minute' : 'a few minutes'}). Our numbers sit next to the paper’s.`);
+    const setIntro = () => (intro.textContent = `The paper’s Section 3 in one go: both mechanisms with the four sensor sets and the three methods (Figures 10, 15 and 16), and AerrorEKF_SH over the window grids of Tables 4 and 5 (${ref.sweeps.reduce((a, w) => a + w.shWindows.length * w.mlWindows.length, 0)} observers): ${jobs.length} jobs spread over ${poolSize()} workers (${store.quick ? 'under a minute' : 'a few minutes'}). Our numbers sit next to the paper’s.`);
     setIntro();
     length.addEventListener('change', () => { store.quick = length.value === 'quick'; jobs = paperJobs(ctx.meta, store.quick); setIntro(); });
     replace(el,
@@ -117,14 +129,14 @@ export const paperView = {
 
       // Tables 4 and 5
       for (const sw of ref.sweeps) {
-        const cells = store.results.filter((r) => r.key.kind === 'sweep' && r.key.table === sw.table && r.value);
-        const e = acc(sw.mechanism, sw.sensors)?.methods.find((m) => m.method === 'errorEKF');
+        const merged = mergeSweeps(store.results.filter((r) => r.key.kind === 'sweep' && r.key.table === sw.table).map((r) => r.value));
+        const e = merged?.errorEkf ?? acc(sw.mechanism, sw.sensors)?.methods.find((m) => m.method === 'errorEKF');
         const fmt = (v) => (Number.isFinite(v) ? v.toFixed(sw.decimals) : '…');
         const tables = sw.errorEkfLag1.map((paperE, j) => {
           const body = sw.shWindows.map((sh, a) => h('tr', {}, h('th', { scope: 'row', text: String(sh) }),
             sw.mlWindows.map((ml, b) => {
-              const c = cells.find((r) => r.key.sh === sh && r.key.ml === ml);
-              const ours = c?.value.methods[0].innovation.lag1Autocorrelation[j];
+              const c = merged?.cell(sh, ml);
+              const ours = c?.innovation.lag1Autocorrelation[j];
               const theirs = sw.lag1[j]?.[a]?.[b];
               if (c) rows.push([sw.table, sw.mechanism, sw.sensors, `sensor ${j + 1} SH ${sh} ML ${ml}`, '', '', ours, theirs]);
               return pair(fmt(ours), fmt(theirs));
@@ -178,10 +190,10 @@ export const paperView = {
       store.results = jobs.map((j) => ({ key: j.key }));
       store.ranQuick = !!store.quick;
       const t0 = performance.now();
-      status.textContent = `Running ${jobs.length} runs…`;
+      status.textContent = `Running ${jobs.length} jobs…`;
       let timer = 0;
-      const pool = runPool(jobs.map((j) => j.scenario), {
-        onProgress: (f) => { bar.value = f; status.textContent = `Running ${jobs.length} runs… ${Math.round(f * 100)}%`; },
+      const pool = runPool(jobs, {
+        onProgress: (f) => { bar.value = f; status.textContent = `Running ${jobs.length} jobs… ${Math.round(f * 100)}%`; },
         onCell: (i, value) => {
           store.results[i].value = value;
           if (!timer) timer = setTimeout(() => { timer = 0; draw(); }, 600);
@@ -190,7 +202,7 @@ export const paperView = {
       store.cancel = () => pool.cancel();
       try {
         await pool.done;
-        status.textContent = `Done: ${jobs.length} runs in ${seconds((performance.now() - t0) / 1000)}.`;
+        status.textContent = `Done: ${jobs.length} jobs in ${seconds((performance.now() - t0) / 1000)}.`;
       } catch (e) {
         status.textContent = e instanceof CancelledError ? 'Cancelled; the runs that finished are shown.' : `Failed: ${e.message}`;
       } finally {

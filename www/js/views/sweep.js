@@ -25,18 +25,35 @@ const BASES = [
   ['fig5', 'Figure 5: five-bar, accelerometers'],
 ];
 
-/** The jobs of a window study over `base`: the errorEKF reference, then the cells. */
-export function sweepJobs(base, windows) {
-  const ref = clone(base);
-  ref.methods = ['errorEKF'];
-  const cells = [];
-  for (const sh of windows.sh) for (const ml of windows.ml) {
-    const s = clone(base);
-    s.methods = ['AerrorEKF_SH'];
-    s.filter = { ...(s.filter ?? {}), shWindow: sh, mlWindow: ml };
-    cells.push({ sh, ml, scenario: s });
-  }
-  return { ref, cells };
+/**
+ * The pool jobs of a window study over `base`: the SH windows split into
+ * `parts` groups, each a `runSweep` over its rows (one set of simulations
+ * per worker, the errorEKF reference in each).
+ */
+export function sweepJobs(base, windows, parts = poolSize()) {
+  const n = Math.max(1, Math.min(parts, windows.sh.length));
+  const groups = Array.from({ length: n }, () => []);
+  windows.sh.forEach((w, i) => groups[i % n].push(w));
+  return groups.map((sh) => ({
+    op: 'sweep',
+    args: { scenario: clone(base), grid: { shWindows: sh, mlWindows: windows.ml } },
+    weight: 1.7 + sh.length * windows.ml.length,
+  }));
+}
+
+/** The parts of a sweep (possibly still running: undefined) as one. */
+export function mergeSweeps(parts) {
+  const done = parts.filter(Boolean);
+  if (!done.length) return null;
+  return {
+    dofs: done[0].dofs,
+    sensorLabels: done[0].sensorLabels,
+    errorEkf: done[0].errorEkf,
+    cells: done.flatMap((p) => p.cells),
+    cell(sh, ml) {
+      return this.cells.find((c) => c.shWindow === sh && c.mlWindow === ml);
+    },
+  };
 }
 
 export const sweepView = {
@@ -54,9 +71,10 @@ export const sweepView = {
     const bar = h('progress', { max: '1', props: { value: 0, hidden: true } });
     const out = h('div', { class: 'heatmaps' });
     const cells = windows.sh.length * windows.ml.length;
+    const parts = Math.min(poolSize(), windows.sh.length);
     replace(el,
       h('div', { class: 'view-intro' },
-        h('p', { text: `AerrorEKF_SH on every pair of windows: SH ∈ {${windows.sh.join(', ')}} × ML ∈ {${windows.ml.join(', ')}}, ${cells} runs plus one errorEKF run, spread over ${poolSize()} workers. Dark cells are better (lower error, whiter innovation); the errorEKF column is the same observer without adaptation.` }),
+        h('p', { text: `AerrorEKF_SH on every pair of windows: SH ∈ {${windows.sh.join(', ')}} × ML ∈ {${windows.ml.join(', ')}}, ${cells} observers on the same readings, next to the errorEKF; the grid is split over ${parts} workers. Dark cells are better (lower error, whiter innovation); the errorEKF column is the same observer without adaptation.` }),
         h('div', { class: 'toolbar' },
           h('label', { for: 'sweep-base', text: 'Study ' }), baseSel,
           h('label', { for: 'sweep-duration', text: 'Duration (s) ' }), durInput,
@@ -79,21 +97,22 @@ export const sweepView = {
     };
 
     const draw = () => {
-      if (!store.cells) return;
-      const { labels } = store;
+      if (!store.parts) return;
+      const sw = mergeSweeps(store.parts);
       const val = (get) => (sh, ml) => {
-        const c = store.cells.find((x) => x.sh === sh && x.ml === ml);
-        return c?.value ? get(c.value.methods[0]) : undefined;
+        const c = sw?.cell(sh, ml);
+        return c ? get(c) : undefined;
       };
-      const ref = store.ref?.methods?.[0];
+      const ref = sw?.errorEkf;
       const maps = [];
-      const dofs = labels?.dofs ?? ['DOF'];
+      const dofs = sw?.dofs ?? store.dofs ?? ['DOF'];
+      const sensorLabels = sw?.sensorLabels ?? store.sensorLabels ?? [];
       for (const level of LEVELS) dofs.forEach((d, i) => maps.push(heatmap({
         title: `${level.label} RMSE · ${d}`, unit: `(${level.unit})`, rowLabel: 'SH window', colLabel: 'ML window', rows: windows.sh, cols: windows.ml,
         value: val((m) => m.rmse[level.key]?.[i]),
         reference: { label: 'errorEKF', value: ref?.rmse[level.key]?.[i] },
       })));
-      (labels?.sensors ?? []).forEach((s, j) => maps.push(heatmap({
+      sensorLabels.forEach((s, j) => maps.push(heatmap({
         title: `Lag-1 autocorrelation · ${s}`, unit: '(–; colour by |ρ|)', rowLabel: 'SH window', colLabel: 'ML window', rows: windows.sh, cols: windows.ml,
         value: val((m) => m.innovation.lag1Autocorrelation[j]), colorOf: Math.abs,
         reference: { label: 'errorEKF', value: ref?.innovation.lag1Autocorrelation[j] },
@@ -120,27 +139,23 @@ export const sweepView = {
       }
       store.baseKey = baseSel.value;
       store.duration = durInput.value;
-      const { ref, cells: list } = sweepJobs(base, windows);
-      store.cells = list.map(({ sh, ml }) => ({ sh, ml }));
-      store.ref = null;
-      store.labels = null;
-      draw();
+      const jobs = sweepJobs(base, windows);
+      store.parts = jobs.map(() => undefined);
+      replace(out, h('p', { class: 'empty-view', text: 'Computing… the tables fill in as the workers finish.' }));
       setRunning(true);
       const t0 = performance.now();
-      status.textContent = `Running ${list.length + 1} runs…`;
-      const pool = runPool([ref, ...list.map((c) => c.scenario)], {
-        onProgress: (f) => { bar.value = f; },
+      status.textContent = `Running ${cells} observers and the errorEKF…`;
+      const pool = runPool(jobs, {
+        onProgress: (f) => { bar.value = f; status.textContent = `Running… ${Math.round(f * 100)}%`; },
         onCell: (i, value) => {
-          store.labels ??= value.labels;
-          if (i === 0) store.ref = value;
-          else store.cells[i - 1].value = value;
+          store.parts[i] = value;
           draw();
         },
       });
       store.cancel = () => pool.cancel();
       try {
         await pool.done;
-        status.textContent = `Done: ${list.length + 1} runs in ${seconds((performance.now() - t0) / 1000)}.`;
+        status.textContent = `Done: ${cells} cells in ${seconds((performance.now() - t0) / 1000)}.`;
       } catch (e) {
         status.textContent = e instanceof CancelledError ? 'Cancelled.' : `Failed: ${e.message}`;
       } finally {
