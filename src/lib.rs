@@ -1,6 +1,24 @@
 //! mbkf: state and force observers on planar multibody models.
 //!
+//! The errorEKF (error-state extended Kalman filter with force estimation),
+//! AerrorEKF (plant noise by maximum likelihood) and AerrorEKF_SH (adaptive
+//! plus a shaping filter), on linkages in natural coordinates, tested with
+//! the three-simulation method (Rodriguez, Sanjurjo and Naya, Sensors 2025).
 //! See `ARCHITECTURE.md` for the map of modules and the flow of data.
+//!
+//! ```
+//! use mbkf::run::{run, NativeClock, MAX_HISTORY_POINTS};
+//! use mbkf::scenario::Scenario;
+//!
+//! // The paper's four-bar with an encoder, shortened to 30 s.
+//! let scenario = Scenario::from_json(r#"{"duration": 30, "warmup": 5}"#)?;
+//! let result = run(&scenario, MAX_HISTORY_POINTS, &mut NativeClock::default())?;
+//! for m in &result.methods {
+//!     // Better than the encoder's own noise (1 degree).
+//!     assert!(m.rmse.position[0] < mbkf::sensors::ENCODER_STD);
+//! }
+//! # Ok::<(), mbkf::Error>(())
+//! ```
 
 // Index loops read like the matrix formulas they implement, and `!(x > 0.0)`
 // is how the checks below also reject NaN.
