@@ -4,6 +4,8 @@
 //
 //   node scripts/serve.mjs [PORT] [DIR]     defaults: $PORT or 8080, dist/
 //   PORT=0 picks a free port; the first line printed is the URL.
+//   SERVE_WASM_TYPE=application/octet-stream serves .wasm with a wrong type,
+//   as some hosts do (the browser tests check that the page still works).
 import { createServer } from 'node:http';
 import { stat, readFile } from 'node:fs/promises';
 import { extname, join, normalize, resolve, sep } from 'node:path';
@@ -17,13 +19,14 @@ const port = Number(portArg ?? process.env.PORT ?? 8080);
 const root = resolve(dirArg ?? join(here, '..', 'dist'));
 const host = process.env.HOST ?? '127.0.0.1';
 
+const WASM_TYPE = process.env.SERVE_WASM_TYPE || 'application/wasm';
 const TYPES = {
   '.html': 'text/html; charset=utf-8',
   '.js': 'text/javascript; charset=utf-8',
   '.mjs': 'text/javascript; charset=utf-8',
   '.css': 'text/css; charset=utf-8',
   '.json': 'application/json; charset=utf-8',
-  '.wasm': 'application/wasm',
+  '.wasm': WASM_TYPE,
   '.svg': 'image/svg+xml',
   '.png': 'image/png',
   '.ico': 'image/x-icon',

@@ -18,9 +18,9 @@ export function buildSite() {
 }
 
 /** Starts scripts/serve.mjs on a free port; resolves {url, stop}. */
-export function startServer(dir = join(ROOT, 'dist')) {
+export function startServer(dir = join(ROOT, 'dist'), env = {}) {
   return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [join(ROOT, 'scripts', 'serve.mjs'), '0', dir], { stdio: ['ignore', 'pipe', 'pipe'] });
+    const child = spawn(process.execPath, [join(ROOT, 'scripts', 'serve.mjs'), '0', dir], { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, ...env } });
     let out = '';
     const timer = setTimeout(() => reject(new Error(`serve.mjs did not start: ${out}`)), 10_000);
     child.stdout.on('data', (d) => {

@@ -196,6 +196,22 @@ test('embed mode shows one view and a run button', { timeout: 60_000 }, async ()
   await page.close();
 });
 
+test('a host that serves the wasm with a wrong MIME type still works (instantiate fallback)', { timeout: 60_000 }, async () => {
+  const wrong = await startServer(undefined, { SERVE_WASM_TYPE: 'application/octet-stream' });
+  try {
+    const page = await openPage(browser.context, `${wrong.url}?embed=1&view=cost#s=${b64({ duration: 5, warmup: 1 })}`);
+    const warnings = [];
+    page.on('console', (m) => m.type() === 'warning' && warnings.push(m.text()));
+    await waitForRuns(page, 1);
+    const s = await summary(page);
+    assert.deepEqual(Object.keys(s), METHODS);
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  } finally {
+    await wrong.stop();
+  }
+});
+
 test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduces it); results JSON, CSVs and PNGs download', { timeout: 60_000 }, async (t) => {
   const page = await openPage(browser.context, `${server.url}#s=${SHORT}&view=accuracy`);
   await waitForRuns(page, 1);

@@ -420,7 +420,7 @@ async function run(reason) {
     const t2 = performance.now();
     setRunning(false);
     clearError();
-    const record = { reason, workers: result.workers ?? 1, scenario: describeScenario(scenario), computeMs: t1 - t0, drawMs: t2 - t1, totalMs: t2 - t0, view: state.view, longTasksDuringRun: perf.longTasks.slice(longBefore).map((l) => l.duration) };
+    const record = { reason, workers: result.workers ?? 1, historyBytes: typedBytes(result.history), recorded: result.history.time.length, stride: result.history.stride, scenario: describeScenario(scenario), computeMs: t1 - t0, drawMs: t2 - t1, totalMs: t2 - t0, view: state.view, longTasksDuringRun: perf.longTasks.slice(longBefore).map((l) => l.duration) };
     perf.runs.push(record);
     perf.lastScenario = scenario;
     perf.lastSummary = result.methods.map((m) => ({ method: m.method, rmse: m.rmse, innovation: m.innovation }));
@@ -436,6 +436,15 @@ async function run(reason) {
     perf.state = 'failed';
     showRunError(e);
   }
+}
+
+/** Bytes held in the typed arrays of `v` (the histories on the page). */
+function typedBytes(v, depth = 0) {
+  if (ArrayBuffer.isView(v)) return v.byteLength;
+  if (v == null || typeof v !== 'object' || depth > 8) return 0;
+  let n = 0;
+  for (const x of Array.isArray(v) ? v : Object.values(v)) n += typedBytes(x, depth + 1);
+  return n;
 }
 
 function runWhenVisible() {

@@ -67,7 +67,7 @@ export const mechanismView = {
     }));
     const readout = h('table', { class: 'data compact readout' });
     replace(el,
-      h('div', { class: 'view-intro' }, h('p', { text: 'The three simulations of the paper: the ground truth (wide grey), the model with errors running on its own (dashed) and each observer, which corrects that same model with the sensor readings. The estimates sit on top of the truth; the model with errors drifts away. Faint lines: paths of the moving joints.' })),
+      h('div', { class: 'view-intro' }, h('p', { text: 'The three simulations of the paper: the ground truth (wide grey), the model with errors running on its own (dashed) and each observer, which corrects that same model with the sensor readings. The estimates sit on top of the truth; the model with errors drifts away. Faint lines: paths of the moving joints over the first 30 s.' })),
       h('div', { class: 'mech-wrap' }, canvas, h('div', { class: 'mech-controls' }, restart, play, scrub, timeText, h('label', { class: 'inline' }, 'Speed ', speed), png), legend, readout));
 
     let k = 0;
@@ -78,6 +78,8 @@ export const mechanismView = {
     const dtRec = t.length > 1 ? t[1] - t[0] : 1;
 
     // Faint paths of the moving points of the truth.
+    let pathEnd = 0;
+    while (pathEnd < t.length && t[pathEnd] <= t[0] + 30 && pathEnd < 12000) pathEnd++;
     const paths = [...pointIndex.keys()].map((name) => {
       const ix = pointIndex.get(name);
       const xs = hist.truth.coordinates[ix.x], ys = hist.truth.coordinates[ix.y];
@@ -115,10 +117,11 @@ export const mechanismView = {
       // Paths
       if (visible.has('truth')) {
         c.strokeStyle = 'rgba(0,0,0,0.16)'; c.lineWidth = 1.5; // not a hairline: hairlines add up where the path repeats
+        // The paths over the first 30 s (a few swings), every recorded step:
+        // a decimated path over a long run would cut chords across the arcs.
         for (const { xs, ys } of paths) {
           c.beginPath();
-          const step = Math.max(1, Math.floor(xs.length / 3000));
-          for (let i = 0; i < xs.length; i += step) { const [px, py] = toPx([xs[i], ys[i]]); if (i === 0) c.moveTo(px, py); else c.lineTo(px, py); }
+          for (let i = 0; i < pathEnd; i++) { const [px, py] = toPx([xs[i], ys[i]]); if (i === 0) c.moveTo(px, py); else c.lineTo(px, py); }
           c.stroke();
         }
       }
