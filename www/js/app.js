@@ -4,7 +4,7 @@ import { h, $, $$, replace, download, nextFrame } from './dom.js';
 import { WasmWorker, CancelledError, runSplit, runWorkerCount } from './api.js';
 import { normalizeMeta } from './meta.js';
 import { Controls } from './controls.js';
-import { clone, encodeScenario, decodeScenario, readParams, merge, isObject } from './scenario.js';
+import { clone, encodeScenario, decodeScenario, readParams, merge, isObject, canonical } from './scenario.js';
 import { num, seconds } from './format.js';
 import { methodColor } from './plot.js';
 import { mechanismView } from './views/mechanism.js';
@@ -316,7 +316,7 @@ function updateRunButton() {
 
 function markStale() {
   const valid = !state.problems.length && !state.local.length;
-  const stale = valid && state.result && state.submitted && JSON.stringify(state.submitted) !== JSON.stringify(controls.scenario);
+  const stale = valid && state.result && state.submitted && canonical(state.submitted) !== canonical(controls.scenario);
   $('#stale').hidden = !stale || state.running;
 }
 

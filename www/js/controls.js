@@ -199,13 +199,13 @@ export class Controls {
     const s = this.scenario;
     const custom = isObject(s.mechanism);
     const opts = this.meta.mechanisms.map((m) => [m.name, m.label || m.name]);
-    if (custom) opts.push([CUSTOM, `custom: ${s.mechanism.name || 'linkage'} (from the link or file)`]);
+    if (custom) opts.push([CUSTOM, `custom: ${s.mechanism.name || 'linkage'}`]);
     const mech = this.meta.mechanisms.find((m) => m.name === s.mechanism);
     return this.selectField('mechanism', 'Mechanism', opts, custom ? CUSTOM : s.mechanism, (v) => {
       if (v === CUSTOM) return;
       s.mechanism = v;
       this.changed(true);
-    }, { help: custom ? 'A linkage description given in the scenario.' : describeLinkage(mech) });
+    }, { help: custom ? `From the link or file. ${describeLinkage({ linkage: s.mechanism })}` : describeLinkage(mech) });
   }
 
   sensorsField() {

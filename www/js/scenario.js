@@ -114,3 +114,8 @@ export function setPath(obj, path, value) {
 }
 
 export const splitPath = (path) => path.split(/\.|\[(\d+)\]/).filter((k) => k !== undefined && k !== '');
+
+/** JSON with object keys sorted: equal scenarios give equal text whatever the editing order. */
+export function canonical(v) {
+  return JSON.stringify(v, (k, x) => (isObject(x) ? Object.fromEntries(Object.keys(x).sort().map((key) => [key, x[key]])) : x));
+}

@@ -62,7 +62,7 @@ export const mechanismView = {
     const legend = h('div', { class: 'mech-legend' }, layers.map((l) => {
       const id = `mech-show-${l.key}`;
       const cb = h('input', { type: 'checkbox', id, props: { checked: true } });
-      cb.addEventListener('change', () => { if (cb.checked) visible.add(l.key); else visible.delete(l.key); draw(); });
+      cb.addEventListener('change', () => { if (cb.checked) visible.add(l.key); else visible.delete(l.key); background = null; draw(); });
       return h('span', { class: 'legend-item' }, cb, h('label', { for: id }, h('span', { class: `line-swatch layer-${l.key.replace(/[^a-zA-Z0-9_]/g, '')}`, 'aria-hidden': 'true' }), l.name));
     }));
     const readout = h('table', { class: 'data compact readout' });
@@ -75,6 +75,7 @@ export const mechanismView = {
     let raf = 0;
     let last = 0;
     let simTime = 0;
+    let lastReadout = 0;
     const dtRec = t.length > 1 ? t[1] - t[0] : 1;
 
     // Faint paths of the moving points of the truth.
@@ -100,21 +101,26 @@ export const mechanismView = {
       sc = Math.min(W / (x1 - x0), H / (y1 - y0));
       ox = (W - (x1 - x0) * sc) / 2;
       oy = (H - (y1 - y0) * sc) / 2;
+      background = null;
       draw();
     };
 
-    function draw() {
-      const c = ctx2;
+    // The static part (scale bar, joint paths, ground) is drawn once per
+    // size into an offscreen canvas; each frame copies it and draws the bars.
+    let background = null;
+    function drawBackground() {
+      background = document.createElement('canvas');
+      background.width = canvas.width;
+      background.height = canvas.height;
+      const c = background.getContext('2d');
       c.setTransform(dpr, 0, 0, dpr, 0, 0);
       c.fillStyle = '#fff';
       c.fillRect(0, 0, W, H);
-      // Scale bar
       const meter = niceLength((x1 - x0) / 5);
       c.strokeStyle = '#555'; c.fillStyle = '#555'; c.lineWidth = 1.5; c.setLineDash([]);
       c.beginPath(); c.moveTo(12, H - 14); c.lineTo(12 + meter * sc, H - 14); c.stroke();
       c.font = '12px system-ui, sans-serif'; c.textBaseline = 'bottom';
       c.fillText(`${meter} m`, 12, H - 18);
-      // Paths
       if (visible.has('truth')) {
         c.strokeStyle = 'rgba(0,0,0,0.16)'; c.lineWidth = 1.5; // not a hairline: hairlines add up where the path repeats
         // The paths over the first 30 s (a few swings), every recorded step:
@@ -125,12 +131,19 @@ export const mechanismView = {
           c.stroke();
         }
       }
-      // Ground
       const fixedList = [...fixedPts.values()];
       c.strokeStyle = '#999'; c.lineWidth = 1; c.setLineDash([3, 4]);
       if (fixedList.length > 1) { c.beginPath(); fixedList.forEach((p, i) => { const [px, py] = toPx(p); if (i) c.lineTo(px, py); else c.moveTo(px, py); }); c.stroke(); }
       c.setLineDash([]);
       for (const p of fixedList) groundSymbol(c, toPx(p));
+    }
+
+    function draw() {
+      const c = ctx2;
+      if (!background || background.width !== canvas.width || background.height !== canvas.height) drawBackground();
+      c.setTransform(1, 0, 0, 1, 0, 0);
+      c.drawImage(background, 0, 0);
+      c.setTransform(dpr, 0, 0, dpr, 0, 0);
       // Layers: truth first (wide, light), model, then the estimates.
       for (const layer of layers) {
         if (!visible.has(layer.key)) continue;
@@ -224,7 +237,10 @@ export const mechanismView = {
       scrub.value = String(k);
       timeText.textContent = `t = ${fixed(t[k], 2)} s`;
       draw();
-      updateReadout();
+      // The table below follows at 10 Hz while playing (text layout is the
+      // costly part of a frame), at once when scrubbing.
+      const now = performance.now();
+      if (!playing || now - lastReadout > 100) { lastReadout = now; updateReadout(); }
     };
     const tick = (now) => {
       if (!playing) return;
@@ -240,6 +256,7 @@ export const mechanismView = {
       playing = p;
       play.textContent = p ? 'Pause' : 'Play';
       play.classList.toggle('playing', p);
+      if (!p) updateReadout();
       cancelAnimationFrame(raf);
       if (p) { last = 0; simTime = k * dtRec; raf = requestAnimationFrame(tick); }
     };
