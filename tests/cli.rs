@@ -454,8 +454,14 @@ fn bad_input_names_the_field() {
 #[test]
 fn a_numerical_failure_exits_with_1() {
     let path = temp("diverging.json");
-    std::fs::write(&path, r#"{"duration": 5, "warmup": 1, "methods": ["errorEKF"], "modelErrors": {"initialVelocity": 5000}}"#).unwrap();
-    fails(&["run", path.to_str().unwrap()], 1, &[" s"]);
+    // A model spun at 900 rad/s (inside the accepted range): its trapezoidal
+    // iteration stops converging within the first second.
+    std::fs::write(&path, r#"{"duration": 5, "warmup": 1, "methods": ["errorEKF"], "modelErrors": {"initialVelocity": 900}}"#).unwrap();
+    fails(
+        &["run", path.to_str().unwrap()],
+        1,
+        &["model with errors", "at t = "],
+    );
 }
 
 #[test]
