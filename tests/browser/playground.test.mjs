@@ -37,8 +37,7 @@ const page_summary = (page) => page.evaluate(() => window.__mbkf.lastSummary);
 /** Shows a view by its tab and waits until it has drawn. */
 async function showView(page, id) {
   await page.click(`#tab-${id}`);
-  await page.waitForSelector(`#view-${id}:not([hidden])`);
-  await page.waitForTimeout(150);
+  await page.waitForSelector(`#view-${id}:not([hidden])[data-drawn="1"]`);
 }
 
 test('loads without console errors, runs the paper default and shows finite RMSE for the three methods', { timeout: 120_000 }, async () => {
@@ -65,10 +64,11 @@ test('loads without console errors, runs the paper default and shows finite RMSE
 
   // Every view draws: canvases with coloured (data) pixels, tables with numbers.
   perf.viewDrawMs = {};
+  await page.evaluate(() => { window.__mbkf.longTasks.length = 0; });
   for (const id of ['mechanism', 'histories', 'accuracy', 'innovation', 'adaptation', 'cost']) {
     const t0 = Date.now();
     await showView(page, id);
-    perf.viewDrawMs[id] = Date.now() - t0 - 150;
+    perf.viewDrawMs[id] = Date.now() - t0;
     const px = await coloredPixels(page, `#view-${id}`);
     assert.ok(px.length > 0, `${id}: no canvas`);
     const drawn = px.filter((n) => n > 40).length;
@@ -76,6 +76,24 @@ test('loads without console errors, runs the paper default and shows finite RMSE
     assert.ok(drawn >= need, `${id}: ${drawn} of ${px.length} canvases drew data (${px.join(', ')})`);
     await screenshot(page, `view-${id}`);
   }
+  perf.longestTaskSwitchingViewsMs = Math.max(0, ...(await page.evaluate(() => window.__mbkf.longTasks.map((t) => t.duration))));
+  const own = await page.evaluate(() => ({ render: window.__mbkf.viewRenderMs, drawn: window.__mbkf.viewDrawnMs }));
+  perf.viewFirstTaskMs = own.render;
+  perf.viewAllChartsMs = own.drawn;
+
+  // Cancel: the run stops, the previous results stay, a new run works.
+  const shown = await summary(page);
+  const nRuns = await page.evaluate(() => window.__mbkf.runs.length);
+  await page.click('#run');
+  await page.waitForSelector('#cancel:not([hidden])');
+  await page.waitForTimeout(400);
+  await page.click('#cancel');
+  assert.match(await page.textContent('#status'), /Cancelled/);
+  assert.equal(await page.isVisible('#cancel'), false);
+  await page.waitForTimeout(500);
+  assert.equal(await page.evaluate(() => window.__mbkf.runs.length), nRuns);
+  assert.deepEqual(await summary(page), shown);
+
   const rmseCells = await page.$$eval('#view-accuracy [data-testid="rmse-table"] td[data-value]', (tds) => tds.map((t) => Number(t.dataset.value)));
   assert.equal(rmseCells.length, 12);
   assert.ok(rmseCells.every(Number.isFinite));

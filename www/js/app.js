@@ -6,7 +6,7 @@ import { normalizeMeta } from './meta.js';
 import { Controls } from './controls.js';
 import { clone, encodeScenario, decodeScenario, readParams, merge, isObject, canonical } from './scenario.js';
 import { num, seconds } from './format.js';
-import { methodColor } from './plot.js';
+import { methodColor, later, settled } from './plot.js';
 import { mechanismView } from './views/mechanism.js';
 import { historiesView } from './views/histories.js';
 import { accuracyView } from './views/accuracy.js';
@@ -222,7 +222,18 @@ function renderView(id) {
   v.instance?.destroy?.();
   v.instance = null;
   try {
+    const t0 = performance.now();
+    v.panel.dataset.drawn = '0';
+    const rendered = state.result;
     v.instance = def.render(v.panel, context()) ?? {};
+    (perf.viewRenderMs ??= {})[id] = Math.round(performance.now() - t0);
+    // Charts are drawn one per task after render (plot.js later()); this
+    // runs after the last of them.
+    later(() => {
+      if (v.renderedFor !== rendered) return;
+      v.panel.dataset.drawn = '1';
+      (perf.viewDrawnMs ??= {})[id] = Math.round(performance.now() - t0);
+    });
   } catch (e) {
     console.warn(e);
     replace(v.panel, h('p', { class: 'error-box', text: `This view could not be drawn: ${e.message}` }));
@@ -239,6 +250,7 @@ function context() {
     embed: EMBED,
     currentScenario: () => controls.scenario,
     submitted: state.submitted,
+    isCurrent: (r) => r === state.result,
     validate,
     /** A run of every method in sequence on one worker (clean timings); summaries only. */
     runOnOneWorker: (scenario) => {
@@ -374,6 +386,10 @@ window.addEventListener('hashchange', async () => {
 // ---------------------------------------------------------------- runs
 
 function setRunning(on) {
+  // The current view's animation would compete with the workers for the
+  // cores (and its results are about to be replaced): pause it meanwhile.
+  const v = state.views.get(state.view)?.instance;
+  if (on && !state.running) v?.hide?.();
   state.running = on;
   document.body.classList.toggle('running', on);
   $('#cancel').hidden = !on;
@@ -386,6 +402,7 @@ function cancelRun() {
   state.runToken++;
   for (const w of runWorkers) if (w.busy) w.restart();
   setRunning(false);
+  state.views.get(state.view)?.instance?.show?.();
   setStatus(state.result ? 'Cancelled; the results shown are from the previous run.' : 'Cancelled.');
 }
 
@@ -415,6 +432,7 @@ async function run(reason) {
     performance.measure('mbkf:summary', 'mbkf:received');
     performance.mark('mbkf:view');
     renderView(state.view);
+    await settled(); // the view's charts, one per task
     performance.measure(`mbkf:view:${state.view}`, 'mbkf:view');
     await nextFrame();
     const t2 = performance.now();
@@ -434,6 +452,7 @@ async function run(reason) {
     setRunning(false);
     if (e instanceof CancelledError) return;
     perf.state = 'failed';
+    state.views.get(state.view)?.instance?.show?.();
     showRunError(e);
   }
 }
@@ -526,6 +545,7 @@ function openShare() {
     $('#embed-code').value = `<iframe src="${attr(src)}" title="${attr(title)}" width="100%" height="560" style="border:0" loading="lazy"></iframe>`;
   };
   $('#share-link').value = link;
+  for (const f of [$('#share-link'), $('#embed-code')]) f.onfocus = () => f.select();
   update();
   viewSel.onchange = update;
   dlg.showModal();

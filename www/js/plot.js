@@ -20,6 +20,33 @@ export function methodColor(name) {
   return METHOD_COLORS[name];
 }
 
+// Work queued with later() runs one item per task (a MessageChannel
+// message each), so that a view with many charts never blocks input for
+// long: each chart is created and drawn in its own task.
+const queue = [];
+let pumping = false;
+const channel = new MessageChannel();
+channel.port1.onmessage = () => {
+  const fn = queue.shift();
+  try {
+    fn?.();
+  } catch (e) {
+    console.warn(e);
+  } finally {
+    if (queue.length) channel.port2.postMessage(0);
+    else pumping = false;
+  }
+};
+export function later(fn) {
+  queue.push(fn);
+  if (!pumping) {
+    pumping = true;
+    channel.port2.postMessage(0);
+  }
+}
+/** Resolves when everything queued so far has run. */
+export const settled = () => new Promise((r) => later(r));
+
 /** Points per series drawn at once; zooming in re-reads the full data. */
 export const MAX_POINTS = 4000;
 
@@ -103,12 +130,13 @@ export class SyncGroup {
  */
 const embedded = () => document.body.classList.contains('embed');
 
-export function lineChart(container, { columns, series, xLabel, yLabel, height: h0 = 220, group, log, decorate, bands, yRange, xRange, legend = true, title }) {
+export function lineChart(container, { columns, series, xLabel, yLabel, height: h0 = 220, group, log, decorate, bands, yRange, xRange, xWindow, legend = true, title }) {
   const height = embedded() ? Math.round(h0 * 0.8) : h0;
   let full = columns;
   let lodBusy = false;
   const width = Math.max(280, container.clientWidth || 600);
-  const initial = decimate(full, xRange?.[0], xRange?.[1]);
+  // The data of the initial window only: uPlot's first auto-range is that window.
+  const initial = decimate(full, xWindow?.[0] ?? xRange?.[0], xWindow?.[1] ?? xRange?.[1]);
   const opts = {
     width,
     height,

@@ -1,7 +1,7 @@
 // Accuracy: RMSE per level and method over t >= warm-up (paper Figures 10
 // and 15), as grouped bars and as a table.
 import { h, replace } from '../dom.js';
-import { card, barChart, methodColor } from '../plot.js';
+import { card, barChart, later, methodColor } from '../plot.js';
 import { num } from '../format.js';
 import { LEVELS, segmented } from './common.js';
 import { expandSensorSet, linkageOf, sensorUnit } from '../meta.js';
@@ -24,14 +24,18 @@ export const accuracyView = {
         h('div', { class: 'toolbar' }, scale.el)),
       grid,
       rmseTable(result));
+    let generation = 0;
     function build() {
       for (const c of charts) c.destroy();
       charts.length = 0;
       grid.replaceChildren();
+      const gen = ++generation;
       for (const level of LEVELS) {
         const title = `${level.label} RMSE`;
         const { card: c, body, setPng } = card(title, { subtitle: level.unit });
         grid.append(c);
+        later(() => {
+        if (gen !== generation || !body.isConnected) return;
         const chart = barChart(body, {
           categories: dofs,
           series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
@@ -43,10 +47,11 @@ export const accuracyView = {
         });
         setPng(() => chart.png(`mbkf-rmse-${level.key}`, title));
         charts.push(chart);
+        });
       }
     }
     build();
-    return { destroy() { for (const c of charts) c.destroy(); } };
+    return { destroy() { generation++; for (const c of charts) c.destroy(); } };
   },
 };
 

@@ -2,7 +2,7 @@
 // plant noise each method uses (Figures 8-9: estimated by the adaptive
 // methods, constant for the errorEKF).
 import { h, replace } from '../dom.js';
-import { card, lineChart, SyncGroup, methodColor } from '../plot.js';
+import { card, lineChart, later, SyncGroup, methodColor } from '../plot.js';
 import { timeDecor, emptyNote } from './common.js';
 
 const DASHES = [undefined, [6, 3], [2, 3], [8, 3, 2, 3]];
@@ -16,6 +16,7 @@ export const adaptationView = {
     const dofs = result.labels.dofs;
     const g = dofs.length;
     const charts = [];
+    let dead = false;
     const group = new SyncGroup(`adapt-${Math.random()}`);
     const decorate = timeDecor(result.scenario);
     const grid = h('div', { class: 'plot-grid' });
@@ -34,9 +35,12 @@ export const adaptationView = {
         series.push({ label: g > 1 ? `ψ ${dofs[i % g]}` : 'ψ', color: methodColor(m.method), width: 1.8, dash: DASHES[i % g] });
         cols.push(s);
       });
-      const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'ψ (–)', height: 230, group, decorate, yRange: [-0.02, 1.02], title });
-      setPng(() => chart.png(`mbkf-psi-${m.method}`, title));
-      charts.push(chart);
+      later(() => {
+        if (dead || !body.isConnected) return;
+        const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'ψ (–)', height: 230, group, decorate, yRange: [-0.02, 1.02], title });
+        setPng(() => chart.png(`mbkf-psi-${m.method}`, title));
+        charts.push(chart);
+      });
     }
     if (!shaping.length) grid.append(emptyNote('ψ exists only for AerrorEKF_SH: add it to the methods to see it.'));
     for (let i = 0; i < g; i++) {
@@ -51,11 +55,14 @@ export const adaptationView = {
         series.push({ label: m.method, color: methodColor(m.method), width: 1.6 });
         cols.push(positive(s));
       }
-      const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'variance (rad²/s⁴)', height: 230, group, decorate, log: true, title });
-      setPng(() => chart.png(`mbkf-plant-noise-${dofs[i]}`, title));
-      charts.push(chart);
+      later(() => {
+        if (dead || !body.isConnected) return;
+        const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'variance (rad²/s⁴)', height: 230, group, decorate, log: true, title });
+        setPng(() => chart.png(`mbkf-plant-noise-${dofs[i]}`, title));
+        charts.push(chart);
+      });
     }
-    return { destroy() { for (const c of charts) c.destroy(); } };
+    return { destroy() { dead = true; for (const c of charts) c.destroy(); } };
   },
 };
 

@@ -2,7 +2,7 @@
 // and model simulations) and its ratio to the errorEKF, next to the
 // paper's MATLAB ratios (Figure 16).
 import { h, replace } from '../dom.js';
-import { card, barChart, methodColor } from '../plot.js';
+import { card, barChart, later, methodColor } from '../plot.js';
 import { num, fixed, seconds } from '../format.js';
 import { paperRef } from '../paperref.js';
 
@@ -25,7 +25,7 @@ export const costView = {
     const status = h('span', { class: 'status-text', role: 'status' });
     replace(el,
       h('div', { class: 'view-intro' },
-        h('p', { text: `Wall time of the observer loop alone (not the ground truth and model simulations) over ${steps.toLocaleString('en')} steps, in this browser (WebAssembly). The paper’s figures are MATLAB (MBDE), which its authors call a worst case: the ratio between methods is what compares. Times vary with the machine’s load.` }),
+        h('p', { text: `Wall time of the observer loop alone (not the ground truth and model simulations) over ${steps.toLocaleString('en')} steps, in this browser (WebAssembly). The paper’s figures are MATLAB (MBDE), which its authors call a worst case: the ratio between methods is what compares. Times vary with the machine’s load, and the first run after the page loads is slower while the browser optimizes the code: measure again for steady figures.` }),
         h('div', { class: 'toolbar' }, note, measure, status)),
       body);
 
@@ -40,7 +40,7 @@ export const costView = {
         : parallel
           ? `The methods ran in parallel on ${result.workers} workers, which share the cores: for a clean comparison, measure them on one worker.`
           : 'Measured on one worker, the methods one after the other.';
-      measure.hidden = !!own || !parallel;
+      measure.textContent = own ? 'Measure again' : 'Measure on one worker';
       const base = methods.find((m) => m.method === 'errorEKF')?.observerSeconds;
       const ratio = (m) => (base ? m.observerSeconds / base : NaN);
       const grid = h('div', { class: 'plot-grid two' });
@@ -60,6 +60,8 @@ export const costView = {
         const title = 'Observer time per step';
         const { card: c, body: b, setPng } = card(title, { subtitle: 'µs' });
         grid.append(c);
+        later(() => {
+        if (!b.isConnected) return;
         const chart = barChart(b, {
           categories: ['this browser'],
           series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
@@ -70,11 +72,14 @@ export const costView = {
         });
         setPng(() => chart.png('mbkf-cost-time', title));
         charts.push(chart);
+        });
       }
       if (base) {
         const title = 'Cost relative to errorEKF';
         const { card: c, body: b, setPng } = card(title, { subtitle: paper ? `ours and the paper’s (${mech})` : 'ours' });
         grid.append(c);
+        later(() => {
+        if (!b.isConnected) return;
         const chart = barChart(b, {
           categories: paper ? ['mbkf (WebAssembly)', 'paper (MATLAB)'] : ['mbkf (WebAssembly)'],
           series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
@@ -85,6 +90,7 @@ export const costView = {
         });
         setPng(() => chart.png('mbkf-cost-ratio', title));
         charts.push(chart);
+        });
       }
     };
     measure.addEventListener('click', async () => {
@@ -92,6 +98,7 @@ export const costView = {
       status.textContent = 'Measuring…';
       try {
         const r = await ctx.runOnOneWorker(ctx.submitted);
+        if (ctx.isCurrent && !ctx.isCurrent(result)) return;
         store.for = result;
         store.methods = r.methods;
         status.textContent = '';

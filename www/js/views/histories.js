@@ -3,7 +3,7 @@
 // force), paper Figures 11-13. Zoom by dragging (all plots follow),
 // double-click to reset; cursors are synchronized.
 import { h, replace } from '../dom.js';
-import { card, lineChart, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
+import { card, lineChart, later, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
 import { LEVELS, timeDecor, segmented } from './common.js';
 
 export const historiesView = {
@@ -51,12 +51,15 @@ export const historiesView = {
       return out;
     };
 
+    let generation = 0;
     function build() {
       const keep = charts[0] ? [charts[0].u.scales.x.min, charts[0].u.scales.x.max] : null;
       for (const c of charts) c.destroy();
       charts.length = 0;
+      const gen = ++generation;
       grid.replaceChildren();
       const group = new SyncGroup(`hist-${Math.random()}`);
+      const win = keep && Number.isFinite(keep[0]) ? keep : initial;
       const decorate = timeDecor(result.scenario);
       dofs.forEach((dof, i) => {
         if (dofs.length > 1) grid.append(h('h3', { class: 'grid-heading', text: `DOF ${i + 1}: ${dof} angle` }));
@@ -93,7 +96,10 @@ export const historiesView = {
           const title = `${level.label}${errors ? (isForce ? ' error (estimate − reference)' : ' error') : isForce ? ' (DOF force)' : ''} · ${dof}`;
           const { card: c, body, setPng } = card(title);
           grid.append(c);
+          later(() => {
+          if (gen !== generation || !body.isConnected) return;
           const chart = lineChart(body, {
+            xWindow: win,
             columns: cols,
             series,
             xLabel: 'time (s)',
@@ -105,12 +111,12 @@ export const historiesView = {
           });
           setPng(() => chart.png(`mbkf-${level.key}${errors ? '-error' : ''}-${dof}`, title));
           charts.push(chart);
+          });
         }
       });
-      const r = keep && Number.isFinite(keep[0]) ? keep : initial;
-      if (r) charts[0]?.u.setScale('x', { min: r[0], max: r[1] });
+
     }
     build();
-    return { destroy() { for (const c of charts) c.destroy(); } };
+    return { destroy() { generation++; for (const c of charts) c.destroy(); } };
   },
 };

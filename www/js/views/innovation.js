@@ -2,7 +2,7 @@
 // innovation per sensor with its 95% Kolmogorov-Smirnov band (paper
 // Figure 14), and the lag-1 autocorrelation and KS distance (Tables 4-5).
 import { h, replace } from '../dom.js';
-import { card, lineChart, methodColor, BAND_FILL } from '../plot.js';
+import { card, lineChart, later, methodColor, BAND_FILL } from '../plot.js';
 import { num, fixed } from '../format.js';
 import { segmented } from './common.js';
 
@@ -16,10 +16,12 @@ export const innovationView = {
     const grid = h('div', { class: 'plot-grid periodograms', 'data-cols': String(Math.min(4, sensors.length)) });
     let mode = ctx.store.periodogramMode ?? 'cumulative';
     const toggle = segmented('Plot', [['cumulative', 'Cumulative periodogram'], ['deviation', 'Deviation from white noise']], mode, (v) => { mode = ctx.store.periodogramMode = v; build(); });
+    let generation = 0;
     const build = () => {
     for (const c of charts) c.destroy();
     charts.length = 0;
     grid.replaceChildren();
+    const gen = ++generation;
     const dev = mode === 'deviation';
     for (const mh of result.history.methods) {
       mh.periodograms.forEach((p, j) => {
@@ -33,6 +35,8 @@ export const innovationView = {
         const lo = Float64Array.from(ideal, (x) => x - p.band);
         const values = dev ? Float64Array.from(p.values, (v, i) => v - f[i] / 0.5) : p.values;
         const lim = Math.max(p.band * 1.6, ...Array.from(values, Math.abs));
+        later(() => {
+        if (gen !== generation || !body.isConnected) return;
         const chart = lineChart(body, {
           columns: [Float64Array.from(f), hi, lo, ideal, values],
           series: [
@@ -51,6 +55,7 @@ export const innovationView = {
         });
         setPng(() => chart.png(`mbkf-periodogram${dev ? '-deviation' : ''}-${mh.method}-${j}`, title));
         charts.push(chart);
+        });
       });
     }
     };
@@ -61,7 +66,7 @@ export const innovationView = {
       h('div', { class: 'toolbar' }, toggle.el),
       grid);
     build();
-    return { destroy() { for (const c of charts) c.destroy(); } };
+    return { destroy() { generation++; for (const c of charts) c.destroy(); } };
   },
 };
 

@@ -41,12 +41,12 @@ export const mechanismView = {
 
     // World bounds over everything drawn.
     let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
-    const grow = (x, y) => { if (Number.isFinite(x) && Number.isFinite(y)) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); } };
-    for (const [x, y] of fixedPts.values()) grow(x, y);
+    for (const [x, y] of fixedPts.values()) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
     for (const layer of layers) {
       for (const { x, y } of pointIndex.values()) {
-        const xs = layer.coords[x], ys = layer.coords[y];
-        for (let k = 0; k < xs.length; k += 7) grow(xs[k], ys[k]);
+        const [ax, bx] = extent(layer.coords[x]);
+        const [ay, by] = extent(layer.coords[y]);
+        x0 = Math.min(x0, ax); x1 = Math.max(x1, bx); y0 = Math.min(y0, ay); y1 = Math.max(y1, by);
       }
     }
     const span = Math.max(x1 - x0, y1 - y0, 1e-6);
@@ -127,7 +127,7 @@ export const mechanismView = {
         // a decimated path over a long run would cut chords across the arcs.
         for (const { xs, ys } of paths) {
           c.beginPath();
-          for (let i = 0; i < pathEnd; i++) { const [px, py] = toPx([xs[i], ys[i]]); if (i === 0) c.moveTo(px, py); else c.lineTo(px, py); }
+          tracePath(c, xs, ys, pathEnd, x0, y1, sc, ox, oy);
           c.stroke();
         }
       }
@@ -269,7 +269,9 @@ export const mechanismView = {
       if (e.key === 'ArrowLeft') setFrame(k - Math.max(1, Math.round(0.1 / dtRec)));
     });
     png.addEventListener('click', () => canvas.toBlob((b) => b && download(b, 'mbkf-mechanism.png'), 'image/png'));
-    const ro = new ResizeObserver(() => resize());
+    const ro = new ResizeObserver(() => {
+      if (Math.abs((canvas.clientWidth || 0) - W) > 1) resize();
+    });
     ro.observe(canvas);
     resize();
     setFrame(0);
@@ -282,6 +284,26 @@ export const mechanismView = {
     };
   },
 };
+
+/** [min, max] of the finite values of a series. */
+function extent(a) {
+  let lo = Infinity, hi = -Infinity;
+  for (let i = 0; i < a.length; i++) {
+    const v = a[i];
+    if (v < lo) lo = v;
+    if (v > hi) hi = v;
+  }
+  return [lo, hi];
+}
+
+/** A polyline of n points in world coordinates onto the canvas path. */
+function tracePath(c, xs, ys, n, x0, y1, sc, ox, oy) {
+  for (let i = 0; i < n; i++) {
+    const px = ox + (xs[i] - x0) * sc, py = oy + (y1 - ys[i]) * sc;
+    if (i === 0) c.moveTo(px, py);
+    else c.lineTo(px, py);
+  }
+}
 
 function splitLabel(c) {
   const i = c.lastIndexOf('.');

@@ -3,7 +3,7 @@
 // puts our values next to the paper's (ALGORITHMS.md section 10).
 import { h, replace, download } from '../dom.js';
 import { runPool, poolSize, CancelledError } from '../api.js';
-import { card, barChart, methodColor } from '../plot.js';
+import { card, barChart, later, methodColor } from '../plot.js';
 import { paperRef } from '../paperref.js';
 import { clone } from '../scenario.js';
 import { num, fixed, seconds } from '../format.js';
@@ -94,6 +94,7 @@ export const paperView = {
           if (!first) continue;
           const values = methods.map((m) => sets.flatMap((s) => dofs.map((_, i) => acc(mechanism, s)?.methods.find((x) => x.method === m)?.rmse[level.key]?.[i])));
           pending.push(() => {
+            if (!body.isConnected) return;
             const chart = barChart(body, { categories: cats, series: methods.map((m) => ({ label: m, color: methodColor(m) })), values, yLabel: `RMSE (${level.unit})`, height: 250, title, log: true });
             setPng(() => chart.png(`mbkf-paper-${mechanism}-rmse-${level.key}`, title));
             store.charts.push(chart);
@@ -179,7 +180,7 @@ export const paperView = {
           h('p', { class: 'note', text: 'Ours: WebAssembly, each run on one worker (several runs at once share the cores). The paper’s: MATLAB, whose windows are recomputed every step; here they are kept with running sums.' }));
       }
       replace(out, sections);
-      for (const f of pending) f();
+      for (const f of pending) later(f);
       store.rows = rows;
       csvBtn.disabled = false;
     };
