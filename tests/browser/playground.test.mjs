@@ -6,6 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { writeFileSync, mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { loadavg, cpus } from 'node:os';
 import { execFileSync } from 'node:child_process';
 import { ROOT, findCli, buildSite, startServer, launch, openPage, waitForRuns, waitReady, summary, coloredPixels, screenshot, typeInto } from './helpers.mjs';
 
@@ -60,7 +61,8 @@ test('loads without console errors, runs the paper default and shows finite RMSE
   await waitForRuns(page, 2, 90_000);
   await page.waitForTimeout(300);
   const m = await page.evaluate(() => ({ run: window.__mbkf.runs[1], longTasks: window.__mbkf.longTasks, cores: navigator.hardwareConcurrency }));
-  perf.defaultRun = { clickToDrawnMs: Math.round(m.run.totalMs), computeMs: Math.round(m.run.computeMs), drawMs: Math.round(m.run.drawMs), workers: m.run.workers, cores: m.cores, longestTaskMs: Math.max(0, ...m.longTasks.map((t) => t.duration)), longTasks: m.longTasks.length };
+  perf.machine = { cpus: cpus().length, loadAverage1min: Number(loadavg()[0].toFixed(2)), when: new Date().toISOString() };
+  perf.defaultRun = { historyMB: Number((m.run.historyBytes / 2 ** 20).toFixed(1)), clickToDrawnMs: Math.round(m.run.totalMs), computeMs: Math.round(m.run.computeMs), drawMs: Math.round(m.run.drawMs), workers: m.run.workers, cores: m.cores, longestTaskMs: Math.max(0, ...m.longTasks.map((t) => t.duration)), longTasks: m.longTasks.length };
 
   // Every view draws: canvases with coloured (data) pixels, tables with numbers.
   perf.viewDrawMs = {};

@@ -45,7 +45,9 @@ const state = {
 };
 
 const metaWorker = new WasmWorker('mbkf-meta');
-const runWorkers = Array.from({ length: runWorkerCount() }, (_, i) => new WasmWorker(`mbkf-run-${i}`));
+// ?workers=N (1 to 3) overrides how many workers share a run's methods.
+const forcedWorkers = Number(query.get('workers'));
+const runWorkers = Array.from({ length: forcedWorkers >= 1 && forcedWorkers <= 3 ? Math.floor(forcedWorkers) : runWorkerCount() }, (_, i) => new WasmWorker(`mbkf-run-${i}`));
 let controls;
 
 boot().catch((e) => {
@@ -84,6 +86,7 @@ async function boot() {
   buildTabs();
   await checkForm();
   perf.ready = true;
+  perf.readyAt = Math.round(performance.now());
   perf.state = 'ready';
   if (EMBED && query.get('autorun') === '0') {
     setStatus('Press Run to compute.');
@@ -439,6 +442,7 @@ async function run(reason) {
     setRunning(false);
     clearError();
     const record = { reason, workers: result.workers ?? 1, historyBytes: typedBytes(result.history), recorded: result.history.time.length, stride: result.history.stride, scenario: describeScenario(scenario), computeMs: t1 - t0, drawMs: t2 - t1, totalMs: t2 - t0, view: state.view, longTasksDuringRun: perf.longTasks.slice(longBefore).map((l) => l.duration) };
+    record.doneAt = Math.round(performance.now());
     perf.runs.push(record);
     perf.lastScenario = scenario;
     perf.lastSummary = result.methods.map((m) => ({ method: m.method, rmse: m.rmse, innovation: m.innovation }));

@@ -21,7 +21,7 @@ export const accuracyView = {
     replace(el,
       h('div', { class: 'view-intro' },
         h('p', { text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}.${noiseNote(ctx)}` }),
-        h('div', { class: 'toolbar' }, scale.el)),
+        h('div', { class: 'toolbar' }, scale.el, h('span', { class: 'shared-legend', 'aria-hidden': 'true' }, methods.map((m) => h('span', { class: 'legend-item' }, h('span', { class: `swatch method-${m.method}` }), m.method))))),
       grid,
       rmseTable(result));
     let generation = 0;
