@@ -19,9 +19,10 @@ use crate::error::{Error, FieldError, Problems};
 use crate::linkage::{presets, Linkage, PointRef};
 use crate::observer::{Method, Observer};
 use crate::run::{self, Monitor, Motion, RunResult, ThreeSimulations, MAX_HISTORY_POINTS};
-use crate::scenario::{Scenario, MAX_STEPS};
+use crate::scenario::{Mechanism, Scenario, MAX_STEPS};
 use crate::sensors::{self, SensorSpec};
 use crate::simulation::Setup;
+use crate::study;
 use js_sys::{Array, Float64Array, Function, JsString, Object, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -38,6 +39,14 @@ extern "C" {
     /// `(fraction, stage) => boolean | void` (typed in the .d.ts).
     #[wasm_bindgen(typescript_type = "ProgressCallback")]
     pub type ProgressCallback;
+
+    /// `{maxPoints?}` (typed in the .d.ts).
+    #[wasm_bindgen(typescript_type = "RunOptions")]
+    pub type RunOptionsArg;
+
+    /// `{shWindows?, mlWindows?}` (typed in the .d.ts).
+    #[wasm_bindgen(typescript_type = "SweepGrid")]
+    pub type SweepGridArg;
 
     /// A method name (typed in the .d.ts).
     #[wasm_bindgen(typescript_type = "MethodName")]
@@ -132,19 +141,40 @@ fn parse_error_to_js(fe: &FieldError) -> JsValue {
 // ---------------------------------------------------------------------------
 // Scenario input
 
-/// Where a scenario cannot even be read: one problem, at the path serde
-/// reports ("" for the whole document).
-fn parse_json(text: &str) -> Result<Scenario, FieldError> {
+/// Parses `text` as a `T`; a failure is one problem at the path serde
+/// reports ("" for the whole document), under `prefix`.
+fn parse_json<T: serde::de::DeserializeOwned>(text: &str, prefix: &str) -> Result<T, FieldError> {
+    let located = |path: String, message: String| {
+        let path = clean_path(&path);
+        let path = match (prefix.is_empty(), path.is_empty()) {
+            (true, _) => path,
+            (false, true) => prefix.to_string(),
+            (false, false) => format!("{prefix}.{path}"),
+        };
+        FieldError::new(path, message)
+    };
     let mut de = serde_json::Deserializer::from_str(text);
-    let scenario: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        FieldError::new(
-            clean_path(&e.path().to_string()),
-            e.into_inner().to_string(),
-        )
-    })?;
+    let value: T = serde_path_to_error::deserialize(&mut de)
+        .map_err(|e| located(e.path().to_string(), e.into_inner().to_string()))?;
     // `deserialize` stops after the value: reject trailing characters.
-    de.end().map_err(|e| FieldError::new("", e.to_string()))?;
-    Ok(scenario)
+    de.end()
+        .map_err(|e| located(String::new(), e.to_string()))?;
+    Ok(value)
+}
+
+/// A `T` from a JS object or a JSON string.
+fn read_js<T: serde::de::DeserializeOwned>(
+    input: &JsValue,
+    prefix: &str,
+    what: &str,
+) -> Result<T, FieldError> {
+    if let Some(text) = input.as_string() {
+        return parse_json(&text, prefix);
+    }
+    if input.is_undefined() || input.is_function() || input.is_symbol() {
+        return Err(FieldError::new(prefix, format!("expected {what}")));
+    }
+    parse_json(&stringify(input, prefix)?, prefix)
 }
 
 /// A field path as the API reports it: no leading dot, no unknown
@@ -176,7 +206,7 @@ fn clean_paths(e: Error) -> Error {
 
 /// JSON text of a JS value, keeping non-finite numbers as strings so
 /// that they are reported at their field instead of as `null`.
-fn stringify(value: &JsValue) -> Result<String, FieldError> {
+fn stringify(value: &JsValue, prefix: &str) -> Result<String, FieldError> {
     let mut replacer = |_key: JsString, v: JsValue| -> Result<Option<JsValue>, JsError> {
         Ok(Some(match v.as_f64() {
             Some(x) if x.is_nan() => JsValue::from_str("NaN"),
@@ -189,14 +219,14 @@ fn stringify(value: &JsValue) -> Result<String, FieldError> {
     match js_sys::JSON::stringify_with_replacer_func(value, &mut replacer, None) {
         Ok(s) => s
             .as_string()
-            .ok_or_else(|| FieldError::new("", "expected a scenario object or a JSON string")),
+            .ok_or_else(|| FieldError::new(prefix, "cannot be converted to JSON")),
         Err(e) => {
             let why = e
                 .dyn_ref::<js_sys::Error>()
                 .map_or_else(|| format!("{e:?}"), |e| String::from(e.message()));
             Err(FieldError::new(
-                "",
-                format!("the scenario cannot be converted to JSON: {why}"),
+                prefix,
+                format!("cannot be converted to JSON: {why}"),
             ))
         }
     }
@@ -204,22 +234,32 @@ fn stringify(value: &JsValue) -> Result<String, FieldError> {
 
 /// A scenario from a JS object or a JSON string.
 fn read_scenario(input: &JsValue) -> Result<Scenario, FieldError> {
-    if let Some(text) = input.as_string() {
-        return parse_json(&text);
+    read_js(input, "", "a scenario object or a JSON string")
+}
+
+/// Without the core's "filter.plantNoise: required for a custom linkage"
+/// when the mechanism is merely an unknown preset name (the real problem,
+/// at `mechanism`, is reported too).
+fn drop_spurious(scenario: &Scenario, e: Error) -> Error {
+    let unknown_preset =
+        matches!(&scenario.mechanism, Mechanism::Preset(name) if presets::by_name(name).is_none());
+    match e {
+        Error::Invalid(list) if unknown_preset && list.len() > 1 => Error::Invalid(
+            list.into_iter()
+                .filter(|f| {
+                    !(f.path == "filter.plantNoise"
+                        && f.message.starts_with("required for a custom linkage"))
+                })
+                .collect(),
+        ),
+        other => other,
     }
-    if input.is_undefined() || input.is_function() || input.is_symbol() {
-        return Err(FieldError::new(
-            "",
-            "expected a scenario object or a JSON string",
-        ));
-    }
-    parse_json(&stringify(input)?)
 }
 
 /// Everything `Setup::new` checks plus the assembly of both linkages at
 /// their initial angles, with every problem naming its field.
 fn check(scenario: &Scenario) -> Result<Setup, Error> {
-    let setup = Setup::new(scenario).map_err(clean_paths)?;
+    let setup = Setup::new(scenario).map_err(|e| drop_spurious(scenario, clean_paths(e)))?;
     let cause = |e: Error| match e {
         Error::Numerical { cause, .. } => cause,
         other => other.to_string(),
@@ -258,9 +298,6 @@ struct JsMonitor {
     callback: Option<Function>,
     last: f64,
     thrown: Option<JsValue>,
-    /// Maps the core's fraction into a part of the whole (for studies).
-    offset: f64,
-    scale: f64,
 }
 
 const THROTTLE: f64 = 0.05;
@@ -280,8 +317,6 @@ impl JsMonitor {
             callback,
             last: now_seconds(),
             thrown: None,
-            offset: 0.0,
-            scale: 1.0,
         })
     }
 
@@ -322,8 +357,7 @@ impl Monitor for JsMonitor {
         if self.callback.is_none() || now_seconds() - self.last < THROTTLE {
             return true;
         }
-        let f = self.offset + self.scale * fraction.clamp(0.0, 1.0);
-        self.call(f, stage)
+        self.call(fraction.clamp(0.0, 1.0), stage)
     }
 
     fn now(&self) -> f64 {
@@ -379,15 +413,44 @@ pub fn validate(input: &JsValue) -> Vec<FieldError> {
 pub fn run_scenario(
     #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
     #[wasm_bindgen(js_name = onProgress)] on_progress: Option<ProgressCallback>,
+    options: Option<RunOptionsArg>,
 ) -> Result<JsValue, JsValue> {
     hook();
     let mut monitor = JsMonitor::new(on_progress)?;
+    let options = read_optional::<RunOptions>(options.map(Into::into), "options")?;
+    let max_points = options.max_points.unwrap_or(MAX_HISTORY_POINTS);
+    if !(2..=MAX_HISTORY_POINTS).contains(&max_points) {
+        let fe = FieldError::new(
+            "options.maxPoints",
+            format!("must be between 2 and {MAX_HISTORY_POINTS} (got {max_points})"),
+        );
+        return Err(js_error(&fe.to_string(), "invalid", Some(&[fe])));
+    }
     let (scenario, _) = scenario_and_setup(&scenario)?;
-    let result =
-        run::run(&scenario, MAX_HISTORY_POINTS, &mut monitor).map_err(|e| monitor.error(&e))?;
+    let result = run::run(&scenario, max_points, &mut monitor).map_err(|e| monitor.error(&e))?;
     let out = run_result_to_js(&result)?;
     monitor.done();
     Ok(out)
+}
+
+/// Options of `runScenario`.
+#[derive(serde::Deserialize, Default)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct RunOptions {
+    /// Samples kept per history series (2 ..= MAX_HISTORY_POINTS).
+    max_points: Option<usize>,
+}
+
+/// An optional argument read like a scenario (undefined/null: default).
+fn read_optional<T: serde::de::DeserializeOwned + Default>(
+    v: Option<JsValue>,
+    name: &str,
+) -> Result<T, JsValue> {
+    match v {
+        None => Ok(T::default()),
+        Some(v) if v.is_undefined() || v.is_null() => Ok(T::default()),
+        Some(v) => read_js(&v, name, "an object").map_err(|e| parse_error_to_js(&e)),
+    }
 }
 
 /// A `RunResult` as JS: the summaries by serde, the histories as typed
@@ -466,6 +529,120 @@ pub fn random_seed() -> Result<u32, JsValue> {
 #[wasm_bindgen]
 pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
+}
+
+// ---------------------------------------------------------------------------
+// The paper's studies (src/study.rs), in sequence; the grid and the
+// scenarios are exposed so that a page can spread them over workers.
+
+/// The window grid of a sweep.
+#[derive(serde::Deserialize, Serialize, Default)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+struct Grid {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sh_windows: Option<Vec<usize>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ml_windows: Option<Vec<usize>>,
+}
+
+/// The paper's window grid (Section 3.1, Tables 4-5):
+/// `{shWindows: [50, 250, 500, 750], mlWindows: [50, 250, 500]}`.
+#[wasm_bindgen(js_name = sweepGrid, unchecked_return_type = "Required<SweepGrid>")]
+pub fn sweep_grid() -> Result<JsValue, JsValue> {
+    hook();
+    to_js(&Grid {
+        sh_windows: Some(study::SWEEP_SH.to_vec()),
+        ml_windows: Some(study::SWEEP_ML.to_vec()),
+    })
+}
+
+/// The base scenario of a window study on a preset and a named sensor set
+/// (the paper's defaults, errorEKF and AerrorEKF_SH).
+#[wasm_bindgen(js_name = sweepScenario, unchecked_return_type = "Scenario")]
+pub fn sweep_scenario(mechanism: &str, sensors: &str) -> Result<JsValue, JsValue> {
+    hook();
+    to_js(&study::sweep_scenario(mechanism, sensors))
+}
+
+/// The window study of a scenario: AerrorEKF_SH at every (shWindow,
+/// mlWindow) of `grid` (default: `sweepGrid()`) and errorEKF, all on the
+/// same three simulations, in sequence. To use several workers, give each
+/// a part of the grid and merge the `cells`.
+#[wasm_bindgen(js_name = runSweep, unchecked_return_type = "Sweep")]
+pub fn run_sweep(
+    #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+    #[wasm_bindgen(js_name = onProgress)] on_progress: Option<ProgressCallback>,
+    grid: Option<SweepGridArg>,
+) -> Result<JsValue, JsValue> {
+    hook();
+    let mut monitor = JsMonitor::new(on_progress)?;
+    let grid = read_optional::<Grid>(grid.map(Into::into), "grid")?;
+    let (scenario, _) = scenario_and_setup(&scenario)?;
+    let sh = grid.sh_windows.unwrap_or_else(|| study::SWEEP_SH.to_vec());
+    let ml = grid.ml_windows.unwrap_or_else(|| study::SWEEP_ML.to_vec());
+    let sweep = study::run_sweep(&scenario, &sh, &ml, &mut monitor)
+        .map_err(|e| monitor.error(&grid_paths(e)))?;
+    let out = with_markdown(to_js(&sweep)?, &study::sweep_markdown(&sweep));
+    monitor.done();
+    Ok(out)
+}
+
+/// The scenarios of the paper's comparison (Section 3.2): both mechanisms
+/// x the four sensor sets, the three methods, 180 s each.
+#[wasm_bindgen(js_name = paperScenarios, unchecked_return_type = "Scenario[]")]
+pub fn paper_scenarios() -> Result<JsValue, JsValue> {
+    hook();
+    to_js(&study::paper_scenarios())
+}
+
+/// The paper's comparison in sequence (summaries only; long: 8 runs of
+/// 180 s). To use several workers, run `paperScenarios()` with
+/// `runScenario(s, cb, {maxPoints: 2})` instead.
+#[wasm_bindgen(js_name = runPaper, unchecked_return_type = "PaperStudy")]
+pub fn run_paper(
+    #[wasm_bindgen(js_name = onProgress)] on_progress: Option<ProgressCallback>,
+) -> Result<JsValue, JsValue> {
+    hook();
+    let mut monitor = JsMonitor::new(on_progress)?;
+    let paper = study::run_paper(&mut monitor).map_err(|e| monitor.error(&e))?;
+    let out = with_markdown(to_js(&paper)?, &study::paper_markdown(&paper));
+    monitor.done();
+    Ok(out)
+}
+
+/// What the paper reports: Tables 4-5 (lag-1 autocorrelations of the
+/// window study), Figure 16 (cost ratios), the encoder noise.
+#[wasm_bindgen(js_name = paperReference, unchecked_return_type = "PaperReference")]
+pub fn paper_reference() -> Result<JsValue, JsValue> {
+    hook();
+    to_js(&study::paper_reference())
+}
+
+/// The window problems of a sweep, at the grid's fields.
+fn grid_paths(e: Error) -> Error {
+    match e {
+        Error::Invalid(list) => Error::Invalid(
+            list.into_iter()
+                .map(|f| {
+                    let path = match f.path.as_str() {
+                        "shWindows" | "filter.shWindow" => "grid.shWindows".to_string(),
+                        "mlWindows" | "filter.mlWindow" => "grid.mlWindows".to_string(),
+                        other => clean_path(other),
+                    };
+                    FieldError {
+                        path,
+                        message: f.message,
+                    }
+                })
+                .collect(),
+        ),
+        other => other,
+    }
+}
+
+fn with_markdown(value: JsValue, markdown: &str) -> JsValue {
+    set(&value, "markdown", &JsValue::from_str(markdown));
+    value
 }
 
 // ---------------------------------------------------------------------------
@@ -1299,6 +1476,81 @@ export interface RunResult {
   labels: Labels;
   methods: MethodSummary[];
   history: History;
+}
+
+/** Options of runScenario. */
+export interface RunOptions {
+  /** Samples kept per history series, 2 ..= limits.maxHistoryPoints (default the maximum). */
+  maxPoints?: number;
+}
+
+/** The window grid of a sweep (default: sweepGrid()). */
+export interface SweepGrid {
+  shWindows?: number[];
+  mlWindows?: number[];
+}
+/** AerrorEKF_SH at one pair of windows. */
+export interface SweepCell {
+  shWindow: number;
+  mlWindow: number;
+  rmse: Rmse;
+  innovation: Whiteness;
+  observerSeconds: number;
+}
+/** The window study of one scenario (Tables 4-5, Figures 3-5). */
+export interface Sweep {
+  scenario: Scenario;
+  dofs: string[];
+  sensorLabels: string[];
+  shWindows: number[];
+  mlWindows: number[];
+  /** Row-major: for each SH window, every ML window. */
+  cells: SweepCell[];
+  /** The errorEKF on the same simulations. */
+  errorEkf: MethodSummary;
+  /** The tables as Markdown, with the paper's values where it has them. */
+  markdown: string;
+}
+/** One method on one scenario of the comparison. */
+export interface PaperRow {
+  mechanism: string;
+  sensors: string;
+  method: MethodName;
+  dofs: string[];
+  sensorLabels: string[];
+  summary: MethodSummary;
+}
+/** The comparison of Section 3.2 (Figures 10, 14, 15 and 16). */
+export interface PaperStudy {
+  rows: PaperRow[];
+  markdown: string;
+}
+export interface ReferenceSweep {
+  /** "Table 4", "Table 5" */
+  table: string;
+  mechanism: string;
+  sensors: string;
+  shWindows: number[];
+  mlWindows: number[];
+  /** AerrorEKF_SH, [sensor][sh][ml]. */
+  lag1: number[][][];
+  /** errorEKF, per sensor. */
+  errorEkfLag1: number[];
+  decimals: number;
+}
+export interface ReferenceCost {
+  mechanism: string;
+  method: MethodName;
+  ratio: number;
+}
+/** What the paper reports as numbers. */
+export interface PaperReference {
+  sweeps: ReferenceSweep[];
+  costRatios: ReferenceCost[];
+  /** rad */
+  encoderStd: number;
+  shWindow: number;
+  mlWindow: number;
 }
 
 export interface SessionState {

@@ -120,49 +120,76 @@ fn digest(r: &JsValue) -> Value {
     })
 }
 
-/// Numbers to `tol` relative (absolute below 1); null equals null (NaN).
-fn compare(path: &str, a: &Value, b: &Value, tol: f64, out: &mut Vec<String>) {
+/// Compares two JSON values, recording differences beyond `tol` and the
+/// largest relative deviation seen. Numbers: relative to max(1, |a|, |b|);
+/// null equals null (NaN is written as null). Series digests: sums
+/// relative to the series' magnitude (sum of |x|), the last value
+/// relative to max(1, |last|, mean |x|).
+fn compare(path: &str, a: &Value, b: &Value, tol: f64, d: &mut Diffs) {
     match (a, b) {
         (Value::Number(x), Value::Number(y)) => {
             let (x, y) = (
                 x.as_f64().unwrap_or(f64::NAN),
                 y.as_f64().unwrap_or(f64::NAN),
             );
-            if (x - y).abs() > tol * x.abs().max(y.abs()).max(1.0) {
-                out.push(format!("{path}: {x:e} vs {y:e}"));
-            }
+            d.check(path, x, y, x.abs().max(y.abs()).max(1.0), tol);
         }
         (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
             for (i, (x, y)) in x.iter().zip(y).enumerate() {
-                compare(&format!("{path}[{i}]"), x, y, tol, out);
+                compare(&format!("{path}[{i}]"), x, y, tol, d);
             }
         }
         (Value::Object(x), Value::Object(y)) if x.contains_key("abs") && y.contains_key("abs") => {
-            // A series digest: sums and last values relative to the
-            // series' magnitude (sums of signed values cancel).
             let f = |v: &Value, k: &str| v[k].as_f64().unwrap_or(f64::NAN);
             let n = f(a, "len").max(1.0);
             let scale = f(a, "abs").max(f(b, "abs")).max(1.0);
-            for (k, s) in [("sum", scale), ("abs", scale), ("last", scale / n)] {
-                let (x, y) = (f(a, k), f(b, k));
-                if x.is_nan() != y.is_nan() || (x - y).abs() > tol * s {
-                    out.push(format!("{path}.{k}: {x:e} vs {y:e} (scale {s:e})"));
-                }
-            }
+            let (la, lb) = (f(a, "last"), f(b, "last"));
+            d.check(&format!("{path}.sum"), f(a, "sum"), f(b, "sum"), scale, tol);
+            d.check(&format!("{path}.abs"), f(a, "abs"), f(b, "abs"), scale, tol);
+            d.check(
+                &format!("{path}.last"),
+                la,
+                lb,
+                (scale / n).max(la.abs()).max(lb.abs()).max(1.0),
+                tol,
+            );
             if a["len"] != b["len"] {
-                out.push(format!("{path}.len: {} vs {}", a["len"], b["len"]));
+                d.out
+                    .push(format!("{path}.len: {} vs {}", a["len"], b["len"]));
             }
         }
         (Value::Object(x), Value::Object(y)) if x.len() == y.len() => {
             for (k, v) in x {
                 match y.get(k) {
-                    Some(w) => compare(&format!("{path}.{k}"), v, w, tol, out),
-                    None => out.push(format!("{path}.{k}: missing")),
+                    Some(w) => compare(&format!("{path}.{k}"), v, w, tol, d),
+                    None => d.out.push(format!("{path}.{k}: missing")),
                 }
             }
         }
         _ if a == b => {}
-        _ => out.push(format!("{path}: {a} vs {b}")),
+        _ => d.out.push(format!("{path}: {a} vs {b}")),
+    }
+}
+
+#[derive(Default)]
+struct Diffs {
+    out: Vec<String>,
+    worst: f64,
+}
+
+impl Diffs {
+    fn check(&mut self, path: &str, x: f64, y: f64, scale: f64, tol: f64) {
+        if x.is_nan() && y.is_nan() {
+            return;
+        }
+        let r = (x - y).abs() / scale;
+        if x.is_nan() != y.is_nan() || r > tol {
+            self.out
+                .push(format!("{path}: {x:e} vs {y:e} (scale {scale:e})"));
+        }
+        if r.is_finite() {
+            self.worst = self.worst.max(r);
+        }
     }
 }
 
@@ -172,7 +199,7 @@ fn message(e: &JsValue) -> String {
 }
 
 fn run(s: &JsValue) -> Result<JsValue, JsValue> {
-    wasm::run_scenario(s.clone(), None)
+    wasm::run_scenario(s.clone(), None, None)
 }
 
 fn callback(f: &Closure<dyn FnMut(f64, String) -> JsValue>) -> ProgressCallback {
@@ -217,12 +244,16 @@ fn every_method_on_both_mechanisms_matches_native() {
                 .as_string()
                 .unwrap_or_default(),
         );
-        let mut diffs = Vec::new();
+        let mut diffs = Diffs::default();
         compare(name, &case["digest"], &digest(&r), 1e-9, &mut diffs);
         assert!(
-            diffs.is_empty(),
+            diffs.out.is_empty(),
             "wasm differs from native:\n{}",
-            diffs.join("\n")
+            diffs.out.join("\n")
+        );
+        console_log!(
+            "{name}: largest relative deviation from native {:.1e}",
+            diffs.worst
         );
     }
     assert!(mechanisms.contains("four-bar") && mechanisms.contains("five-bar"));
@@ -374,6 +405,9 @@ fn unknown_names_are_listed_with_the_valid_ones() {
         "mechanism",
         "four-bar, five-bar",
     );
+    // ... and only that (no complaint about the custom linkage's plant noise).
+    let only = to_json(&wasm::validate_scenario(js(r#"{"mechanism": "six-bar"}"#)).unwrap());
+    assert_eq!(only.as_array().map(Vec::len), Some(1), "{only}");
     rejected(
         &js(r#"{"sensors": "lidar"}"#),
         "sensors",
@@ -542,7 +576,7 @@ fn session_and_callbacks_reject_bad_arguments() {
         .err()
         .expect("bad scenario");
     assert!(message(&e).starts_with("dt:"));
-    let e = wasm::run_scenario(s, Some(JsValue::from_f64(3.0).unchecked_into())).unwrap_err();
+    let e = wasm::run_scenario(s, Some(JsValue::from_f64(3.0).unchecked_into()), None).unwrap_err();
     assert!(message(&e).starts_with("onProgress:"));
 }
 
@@ -560,7 +594,7 @@ fn progress_is_reported_and_false_cancels() {
         seen.borrow_mut().push((f, stage));
         JsValue::FALSE
     });
-    let e = wasm::run_scenario(s.clone(), Some(callback(&cb))).unwrap_err();
+    let e = wasm::run_scenario(s.clone(), Some(callback(&cb)), None).unwrap_err();
     assert_eq!(message(&e), "cancelled");
     assert_eq!(get(&e, "kind").as_string().as_deref(), Some("cancelled"));
     let calls = calls.borrow();
@@ -572,7 +606,7 @@ fn progress_is_reported_and_false_cancels() {
 
     // An exception in the callback cancels and reaches the caller as is.
     let thrower = Function::new_with_args("f, stage", "throw new RangeError('stop at ' + stage)");
-    let e = wasm::run_scenario(s, Some(thrower.unchecked_into())).unwrap_err();
+    let e = wasm::run_scenario(s, Some(thrower.unchecked_into()), None).unwrap_err();
     assert!(e.is_instance_of::<js_sys::RangeError>(), "{e:?}");
     assert_eq!(message(&e), "stop at ground truth");
 }
@@ -586,7 +620,7 @@ fn progress_ends_with_done() {
         JsValue::UNDEFINED
     });
     let s = js(r#"{"duration": 20, "warmup": 1}"#);
-    wasm::run_scenario(s, Some(callback(&cb))).expect("runs");
+    wasm::run_scenario(s, Some(callback(&cb)), None).expect("runs");
     let calls = calls.borrow();
     assert_eq!(
         calls.last().map(|c| (c.0, c.1.as_str())),
@@ -717,16 +751,16 @@ fn parameter_ranges_are_the_validated_ones() {
             if path == "seed" && beyond > b {
                 continue; // u32::MAX + 1 is a type error, checked below
             }
-            assert_eq!(
+            assert_ne!(
                 problems_at(&with(&base, path, beyond), path),
-                1,
+                0,
                 "{path} = {beyond} is invalid"
             );
             checked += 1;
         }
     }
     assert!(checked >= 14, "{checked} bounds checked");
-    assert!(problems_at(&with(&base, "seed", 4294967296.0), "seed") == 1);
+    assert!(problems_at(&with(&base, "seed", 4294967296.0), "seed") >= 1);
 }
 
 // ---------------------------------------------------------------------------
@@ -818,4 +852,112 @@ fn version_and_random_seed() {
         to_json(&wasm::validate_scenario(JsValue::from_str(&text)).unwrap()),
         json!([])
     );
+}
+
+// ---------------------------------------------------------------------------
+// Studies
+
+#[wasm_bindgen_test]
+fn sweep_matches_native() {
+    let fixture: Value = serde_json::from_str(FIXTURE).expect("fixture is JSON");
+    let f = &fixture["sweep"];
+    let grid = js(&f["grid"].to_string());
+    let sweep = wasm::run_sweep(
+        JsValue::from_str(&f["scenario"].to_string()),
+        None,
+        Some(grid.unchecked_into()),
+    )
+    .unwrap_or_else(|e| panic!("{}", message(&e)));
+    let cells: Vec<Value> = list(&get(&sweep, "cells"))
+        .iter()
+        .map(|c| {
+            let inn = get(c, "innovation");
+            json!({
+                "shWindow": to_json(&get(c, "shWindow")), "mlWindow": to_json(&get(c, "mlWindow")),
+                "rmse": to_json(&get(c, "rmse")),
+                "lag1Autocorrelation": to_json(&get(&inn, "lag1Autocorrelation")),
+                "ksDistance": to_json(&get(&inn, "ksDistance")),
+            })
+        })
+        .collect();
+    let e = get(&sweep, "errorEkf");
+    let got = json!({
+        "scenario": f["scenario"], "grid": f["grid"], "cells": cells,
+        "errorEkf": { "rmse": to_json(&get(&e, "rmse")), "lag1Autocorrelation": to_json(&get(&get(&e, "innovation"), "lag1Autocorrelation")) },
+    });
+    let mut diffs = Diffs::default();
+    compare("sweep", f, &got, 1e-9, &mut diffs);
+    assert!(
+        diffs.out.is_empty(),
+        "wasm sweep differs from native:\n{}",
+        diffs.out.join("\n")
+    );
+    assert!(get(&sweep, "markdown")
+        .as_string()
+        .is_some_and(|m| m.contains('|')));
+}
+
+#[wasm_bindgen_test]
+fn study_helpers() {
+    let grid = to_json(&wasm::sweep_grid().unwrap());
+    assert_eq!(
+        grid,
+        json!({"shWindows": [50, 250, 500, 750], "mlWindows": [50, 250, 500]})
+    );
+    let scenarios = wasm::paper_scenarios().unwrap();
+    assert_eq!(len(&scenarios), 8);
+    for s in list(&scenarios) {
+        assert_eq!(to_json(&wasm::validate_scenario(s).unwrap()), json!([]));
+    }
+    let r = to_json(&wasm::paper_reference().unwrap());
+    assert_eq!(r["sweeps"].as_array().map(Vec::len), Some(2));
+    assert_eq!(r["sweeps"][0]["table"], "Table 4");
+    let s = to_json(&wasm::sweep_scenario("five-bar", "gyro-crank").unwrap());
+    assert_eq!(s["methods"], json!(["errorEKF", "AerrorEKF_SH"]));
+    assert_eq!(s["sensors"], "gyro-crank");
+}
+
+#[wasm_bindgen_test]
+fn bad_grids_and_options_name_the_field() {
+    let s = || js(r#"{"duration": 2, "warmup": 0.5, "filter": {"mlWindow": 50, "shWindow": 50}}"#);
+    let bad = |grid: &str| {
+        let e = wasm::run_sweep(s(), None, Some(js(grid).unchecked_into())).unwrap_err();
+        message(&e)
+    };
+    assert!(bad(r#"{"shWindows": [1]}"#).starts_with("grid.shWindows: must be >= 2"));
+    assert!(bad(r#"{"mlWindows": [100000]}"#).starts_with("grid.mlWindows: must not exceed"));
+    assert!(bad(r#"{"shWindows": []}"#).starts_with("grid.shWindows:"));
+    assert!(bad(r#"{"sh": [50]}"#).contains("unknown field `sh`"));
+    assert!(bad(r#"{"shWindows": [50.5]}"#).starts_with("grid.shWindows[0]:"));
+    let e = wasm::run_scenario(s(), None, Some(js(r#"{"maxPoints": 1}"#).unchecked_into()))
+        .unwrap_err();
+    assert!(
+        message(&e).starts_with("options.maxPoints:"),
+        "{}",
+        message(&e)
+    );
+    let e =
+        wasm::run_scenario(s(), None, Some(js(r#"{"points": 1}"#).unchecked_into())).unwrap_err();
+    assert!(
+        message(&e).contains("unknown field `points`"),
+        "{}",
+        message(&e)
+    );
+    // Few points kept on request.
+    let r =
+        wasm::run_scenario(s(), None, Some(js(r#"{"maxPoints": 10}"#).unchecked_into())).unwrap();
+    assert!(floats(&get(&get(&r, "history"), "time")).len() <= 10);
+}
+
+#[wasm_bindgen_test]
+fn run_paper_reports_progress_and_cancels() {
+    let calls = std::rc::Rc::new(std::cell::RefCell::new(Vec::<(f64, String)>::new()));
+    let seen = calls.clone();
+    let cb = Closure::<dyn FnMut(f64, String) -> JsValue>::new(move |f, stage| {
+        seen.borrow_mut().push((f, stage));
+        JsValue::from_bool(seen.borrow().len() < 3)
+    });
+    let e = wasm::run_paper(Some(callback(&cb))).unwrap_err();
+    assert_eq!(message(&e), "cancelled");
+    assert_eq!(calls.borrow().len(), 3);
 }

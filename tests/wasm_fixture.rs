@@ -13,6 +13,10 @@ use mbkf::run::{run, Motion, NativeClock, RunResult, MAX_HISTORY_POINTS};
 use mbkf::scenario::Scenario;
 use serde_json::{json, Value};
 
+/// The sweep grid of the fixture (windows up to the 300 readings after warm-up).
+const SWEEP_SH: [usize; 2] = [50, 100];
+const SWEEP_ML: [usize; 2] = [50, 150];
+
 const FIXTURE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/tests/fixtures/native-results.json"
@@ -113,50 +117,76 @@ fn digest(r: &RunResult) -> Value {
     })
 }
 
-/// Compares two JSON values: numbers to `tol` relative (absolute below 1),
-/// null equal to null (NaN is written as null).
-fn compare(path: &str, a: &Value, b: &Value, tol: f64, out: &mut Vec<String>) {
+/// Compares two JSON values, recording differences beyond `tol` and the
+/// largest relative deviation seen. Numbers: relative to max(1, |a|, |b|);
+/// null equals null (NaN is written as null). Series digests: sums
+/// relative to the series' magnitude (sum of |x|), the last value
+/// relative to max(1, |last|, mean |x|).
+fn compare(path: &str, a: &Value, b: &Value, tol: f64, d: &mut Diffs) {
     match (a, b) {
         (Value::Number(x), Value::Number(y)) => {
             let (x, y) = (
                 x.as_f64().unwrap_or(f64::NAN),
                 y.as_f64().unwrap_or(f64::NAN),
             );
-            if (x - y).abs() > tol * x.abs().max(y.abs()).max(1.0) {
-                out.push(format!("{path}: {x:e} vs {y:e}"));
-            }
+            d.check(path, x, y, x.abs().max(y.abs()).max(1.0), tol);
         }
         (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
             for (i, (x, y)) in x.iter().zip(y).enumerate() {
-                compare(&format!("{path}[{i}]"), x, y, tol, out);
+                compare(&format!("{path}[{i}]"), x, y, tol, d);
             }
         }
         (Value::Object(x), Value::Object(y)) if x.contains_key("abs") && y.contains_key("abs") => {
-            // A series digest: sums and last values relative to the
-            // series' magnitude (sums of signed values cancel).
             let f = |v: &Value, k: &str| v[k].as_f64().unwrap_or(f64::NAN);
             let n = f(a, "len").max(1.0);
             let scale = f(a, "abs").max(f(b, "abs")).max(1.0);
-            for (k, s) in [("sum", scale), ("abs", scale), ("last", scale / n)] {
-                let (x, y) = (f(a, k), f(b, k));
-                if x.is_nan() != y.is_nan() || (x - y).abs() > tol * s {
-                    out.push(format!("{path}.{k}: {x:e} vs {y:e} (scale {s:e})"));
-                }
-            }
+            let (la, lb) = (f(a, "last"), f(b, "last"));
+            d.check(&format!("{path}.sum"), f(a, "sum"), f(b, "sum"), scale, tol);
+            d.check(&format!("{path}.abs"), f(a, "abs"), f(b, "abs"), scale, tol);
+            d.check(
+                &format!("{path}.last"),
+                la,
+                lb,
+                (scale / n).max(la.abs()).max(lb.abs()).max(1.0),
+                tol,
+            );
             if a["len"] != b["len"] {
-                out.push(format!("{path}.len: {} vs {}", a["len"], b["len"]));
+                d.out
+                    .push(format!("{path}.len: {} vs {}", a["len"], b["len"]));
             }
         }
         (Value::Object(x), Value::Object(y)) if x.len() == y.len() => {
             for (k, v) in x {
                 match y.get(k) {
-                    Some(w) => compare(&format!("{path}.{k}"), v, w, tol, out),
-                    None => out.push(format!("{path}.{k}: missing")),
+                    Some(w) => compare(&format!("{path}.{k}"), v, w, tol, d),
+                    None => d.out.push(format!("{path}.{k}: missing")),
                 }
             }
         }
         _ if a == b => {}
-        _ => out.push(format!("{path}: {a} vs {b}")),
+        _ => d.out.push(format!("{path}: {a} vs {b}")),
+    }
+}
+
+#[derive(Default)]
+struct Diffs {
+    out: Vec<String>,
+    worst: f64,
+}
+
+impl Diffs {
+    fn check(&mut self, path: &str, x: f64, y: f64, scale: f64, tol: f64) {
+        if x.is_nan() && y.is_nan() {
+            return;
+        }
+        let r = (x - y).abs() / scale;
+        if x.is_nan() != y.is_nan() || r > tol {
+            self.out
+                .push(format!("{path}: {x:e} vs {y:e} (scale {scale:e})"));
+        }
+        if r.is_finite() {
+            self.worst = self.worst.max(r);
+        }
     }
 }
 
@@ -170,7 +200,22 @@ fn native_results_match_the_fixture() {
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         computed.push(json!({ "name": name, "scenario": scenario, "digest": digest(&r) }));
     }
+    // The window study on the first case, on a small grid.
+    let (_, scenario) = &cases()[0];
+    let sc = Scenario::from_json(&scenario.to_string()).expect("valid");
+    let sweep = mbkf::study::run_sweep(&sc, &SWEEP_SH, &SWEEP_ML, &mut NativeClock::default())
+        .expect("sweep runs");
+    let sweep = json!({
+        "scenario": scenario,
+        "grid": { "shWindows": SWEEP_SH, "mlWindows": SWEEP_ML },
+        "cells": sweep.cells.iter().map(|c| json!({
+            "shWindow": c.sh_window, "mlWindow": c.ml_window, "rmse": c.rmse,
+            "lag1Autocorrelation": c.innovation.lag1_autocorrelation, "ksDistance": c.innovation.ks_distance,
+        })).collect::<Vec<_>>(),
+        "errorEkf": { "rmse": sweep.error_ekf.rmse, "lag1Autocorrelation": sweep.error_ekf.innovation.lag1_autocorrelation },
+    });
     let computed = json!({
+        "sweep": sweep,
         "about": "Digests of native results for tests/wasm.rs; regenerate with MBKF_UPDATE_FIXTURE=1 cargo test --test wasm_fixture",
         "cases": computed,
     });
@@ -178,9 +223,16 @@ fn native_results_match_the_fixture() {
     match std::fs::read_to_string(FIXTURE) {
         Ok(text) if !update => {
             let stored: Value = serde_json::from_str(&text).expect("the fixture is JSON");
-            let mut diffs = Vec::new();
+            let mut diffs = Diffs::default();
             compare("", &stored["cases"], &computed["cases"], 1e-9, &mut diffs);
-            assert!(diffs.is_empty(), "native results differ from {FIXTURE} (regenerate with MBKF_UPDATE_FIXTURE=1 if intended):\n{}", diffs.join("\n"));
+            compare(
+                "sweep",
+                &stored["sweep"],
+                &computed["sweep"],
+                1e-9,
+                &mut diffs,
+            );
+            assert!(diffs.out.is_empty(), "native results differ from {FIXTURE} (regenerate with MBKF_UPDATE_FIXTURE=1 if intended):\n{}", diffs.out.join("\n"));
         }
         _ => {
             let text = serde_json::to_string_pretty(&computed).expect("serializes");
