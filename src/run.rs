@@ -121,13 +121,18 @@ impl ThreeSimulations {
 
     /// A fresh observer of `method` at time 0.
     pub fn observer(&self, method: Method) -> Observer {
+        self.observer_with(observer_options(&self.setup, method))
+    }
+
+    /// A fresh observer with explicit options at time 0.
+    pub fn observer_with(&self, options: ObserverOptions) -> Observer {
         let s = &self.setup;
         Observer::new(
             s.model.clone(),
             s.model_sensors.clone(),
             self.model_initial.clone(),
             s.scenario.dt,
-            observer_options(s, method),
+            options,
         )
     }
 
@@ -387,6 +392,20 @@ pub fn run_method(
     method: Method,
     stride: usize,
     monitor: &mut dyn Monitor,
+    range: (f64, f64),
+) -> Result<(MethodSummary, MethodHistory)> {
+    let options = observer_options(&sims.setup, method);
+    run_observer(sims, method, options, stride, monitor, range)
+}
+
+/// [`run_method`] with explicit observer options (the window study varies
+/// them); `method` names the run in the summary and in errors.
+pub fn run_observer(
+    sims: &ThreeSimulations,
+    method: Method,
+    options: ObserverOptions,
+    stride: usize,
+    monitor: &mut dyn Monitor,
     (start, span): (f64, f64),
 ) -> Result<(MethodSummary, MethodHistory)> {
     let setup = &sims.setup;
@@ -398,7 +417,7 @@ pub fn run_method(
         setup.model.n_dependent(),
     );
     let steps = setup.steps;
-    let mut obs = sims.observer(method);
+    let mut obs = sims.observer_with(options);
     let rec = steps / stride + 1;
     let series = |w: usize| vec![Vec::with_capacity(rec); w];
     let mut motion = Motion {

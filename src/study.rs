@@ -15,12 +15,11 @@
 //! reference row ([`sweep_reference`]) run their observer on that one
 //! [`ThreeSimulations`].
 
-use crate::error::{Error, Problems, Result};
-use crate::evaluation::{cumulative_periodogram, lag1_autocorrelation};
-use crate::observer::{Method, Observer, ObserverOptions, Shaping};
+use crate::error::{Problems, Result};
+use crate::observer::{Method, ObserverOptions, Shaping};
 use crate::run::{
-    observer_options, run, run_method, sensor_label, MethodSummary, Monitor, Rmse, RunResult,
-    ThreeSimulations, Whiteness,
+    observer_options, run, run_method, run_observer, sensor_label, MethodSummary, Monitor, Rmse,
+    RunResult, ThreeSimulations, Whiteness,
 };
 use crate::scenario::{Mechanism, Scenario, Sensors};
 use crate::sensors::{ENCODER_STD, SET_NAMES};
@@ -381,102 +380,9 @@ pub fn summarize(
     options: ObserverOptions,
     monitor: &mut dyn Monitor,
 ) -> Result<MethodSummary> {
-    let setup = &sims.setup;
-    let sc = &setup.scenario;
-    let (g, m, nd) = (
-        setup.model.g(),
-        setup.model_sensors.len(),
-        setup.model.n_dependent(),
-    );
-    let steps = setup.steps;
-    let mut obs = Observer::new(
-        setup.model.clone(),
-        setup.model_sensors.clone(),
-        sims.model_initial.clone(),
-        sc.dt,
-        options,
-    );
-    let warmup_step = (sc.warmup / sc.dt - 1e-9).ceil().max(1.0) as usize;
-    let mut sq = [vec![0.0; g], vec![0.0; g], vec![0.0; g], vec![0.0; g]];
-    let mut counted = 0usize;
-    let mut evaluated =
-        vec![Vec::with_capacity((steps + 1).saturating_sub(warmup_step) / sc.sample_every + 1); m];
-    let mut elapsed = 0.0;
-    let chunk = 500;
-    let mut k = 1;
-    while k <= steps {
-        let end = (k + chunk - 1).min(steps);
-        let t0 = monitor.now();
-        for step in k..=end {
-            let reading = sims.reading(step);
-            obs.step(reading, method.name())?;
-            if step >= warmup_step {
-                let s = obs.state();
-                for i in 0..g {
-                    let e = [
-                        s.q[nd + i] - sims.truth.z[step * g + i],
-                        s.qd[nd + i] - sims.truth.zd[step * g + i],
-                        s.qdd[nd + i] - sims.truth.zdd[step * g + i],
-                        obs.force()[i] - sims.reference_force[step * g + i],
-                    ];
-                    for (acc, e) in sq.iter_mut().zip(e) {
-                        acc[i] += e * e;
-                    }
-                }
-                counted += 1;
-                if reading.is_some() {
-                    for (j, v) in evaluated.iter_mut().enumerate() {
-                        v.push(obs.innovation()[j]);
-                    }
-                }
-            }
-        }
-        elapsed += monitor.now() - t0;
-        if !monitor.progress(end as f64 / steps as f64, method.name()) {
-            return Err(Error::Cancelled);
-        }
-        k = end + 1;
-    }
-    let rms = |v: &[f64]| {
-        v.iter()
-            .map(|s| (s / counted.max(1) as f64).sqrt())
-            .collect::<Vec<_>>()
-    };
-    let (mut lag1, mut ks, mut band) = (
-        Vec::with_capacity(m),
-        Vec::with_capacity(m),
-        Vec::with_capacity(m),
-    );
-    for seq in &evaluated {
-        lag1.push(lag1_autocorrelation(seq));
-        match cumulative_periodogram(seq) {
-            Some(p) => {
-                ks.push(p.ks_distance);
-                band.push(p.band);
-            }
-            None => {
-                ks.push(f64::NAN);
-                band.push(f64::NAN);
-            }
-        }
-    }
-    Ok(MethodSummary {
-        method,
-        rmse: Rmse {
-            position: rms(&sq[0]),
-            velocity: rms(&sq[1]),
-            acceleration: rms(&sq[2]),
-            force: rms(&sq[3]),
-        },
-        innovation: Whiteness {
-            lag1_autocorrelation: lag1,
-            ks_distance: ks,
-            band,
-            samples: evaluated.first().map_or(0, Vec::len),
-        },
-        observer_seconds: elapsed,
-        cost_ratio: None,
-    })
+    // A stride of the whole run keeps only the first and last samples.
+    let stride = sims.setup.steps.max(1);
+    run_observer(sims, method, options, stride, monitor, (0.0, 1.0)).map(|(summary, _)| summary)
 }
 
 /// The observer options of `method` with the windows of `sims`' scenario
