@@ -6,7 +6,7 @@ import { normalizeMeta } from './meta.js';
 import { Controls } from './controls.js';
 import { clone, encodeScenario, decodeScenario, readParams, merge, isObject, canonical } from './scenario.js';
 import { num, seconds } from './format.js';
-import { methodColor, later, settled } from './plot.js';
+import { later, settled } from './plot.js';
 import { mechanismView } from './views/mechanism.js';
 import { historiesView } from './views/histories.js';
 import { accuracyView } from './views/accuracy.js';
@@ -532,7 +532,6 @@ function renderSummary() {
         h('td', { class: 'unit', text: u }))))),
     h('div', { class: 'method-cost', text: `observer ${seconds(m.observerSeconds)}${!parallel && m.costRatio != null && m.method !== 'errorEKF' ? ` (${num(m.costRatio, 3)}× errorEKF)` : ''}` }))));
   strip.prepend(h('div', { class: 'summary-head' }, h('span', { text: `RMSE after warm-up (t ≥ ${r.scenario.warmup} s)` })));
-  void methodColor;
 }
 
 // ---------------------------------------------------------------- sharing

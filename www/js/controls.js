@@ -5,7 +5,6 @@
 import { h, replace } from './dom.js';
 import { clone, getPath, setPath, isObject } from './scenario.js';
 import { linkageOf, dofBars, expandSensorSet, defaultStd, sensorUnit, barLength } from './meta.js';
-import { methodColor } from './plot.js';
 import { unit as fmtUnit } from './format.js';
 
 const CUSTOM = 'custom';
@@ -65,7 +64,6 @@ export class Controls {
   render() {
     const active = document.activeElement?.id;
     this.fields.clear();
-    const s = this.scenario;
     replace(
       this.root,
       this.section('Mechanism and sensors', 'mech', [this.mechanismField(), this.sensorsField()]),
@@ -81,7 +79,6 @@ export class Controls {
       this.section('Simulation', 'sim', [...this.paramFields((p) => !p.path.includes('.'))]),
     );
     if (active) document.getElementById(active)?.focus();
-    void s;
   }
 
   section(title, key, children) {
@@ -288,7 +285,6 @@ export class Controls {
     });
     const wrap = h('div', { class: 'field methods' }, boxes, err);
     this.fields.set('methods', { wrap, error: err });
-    void methodColor;
     return wrap;
   }
 

@@ -290,7 +290,7 @@ export function barChart(container, { categories, series, values, yLabel, height
         : { range: () => [0, maxV > 0 ? maxV * 1.12 : 1] },
     },
     axes: [
-      { stroke: '#333', grid: { show: false }, ticks: { show: false }, splits: () => xs, values: () => categories, size: categories.some((c) => c.includes('\n')) ? 50 : 36, gap: 6 },
+      { stroke: '#333', grid: { show: false }, ticks: { show: false }, splits: () => xs, values: () => categories, size: 22 + 14 * Math.max(...categories.map((c) => c.split('\n').length)), gap: 6 },
       { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: (u, s) => s.map((v) => (v == null ? '' : fmtTick(v))), splits: log ? logSplits : undefined },
     ],
     series: [

@@ -14,7 +14,7 @@ const MECHS = ['four-bar', 'five-bar'];
 const SHORT_SET = { encoder: 'encoder', 'gyro-crank': 'gyro crank', 'gyro-coupler': 'gyro coupler', accelerometers: 'accel.' };
 const TINY_SET = { encoder: 'enc.', 'gyro-crank': 'gyro cr.', 'gyro-coupler': 'gyro cp.', accelerometers: 'acc.' };
 /** A two-line category label: the sensor set, and the DOF when there are several. */
-const category = (set, dof, many) => (many ? `${TINY_SET[set] ?? set}\n${dof.replace(/-crank$/, '')}` : (SHORT_SET[set] ?? set).replace(' ', '\n'));
+const category = (set, dof, many) => (many ? `${(TINY_SET[set] ?? set).replace(' ', '\n')}\n${dof.replace(/-crank$/, '')}` : (SHORT_SET[set] ?? set).replace(' ', '\n'));
 
 /**
  * Every job of the study ({op, args, weight, key}): the comparison's
