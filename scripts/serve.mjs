@@ -78,7 +78,9 @@ const server = createServer(async (req, res) => {
     });
     res.end(req.method === 'HEAD' ? undefined : body);
   } catch (e) {
-    res.writeHead(e.code === 'EBADPATH' || e instanceof URIError ? 400 : 500).end();
+    if (res.headersSent) return res.destroy();
+    const status = e.code === 'EBADPATH' || e instanceof URIError ? 400 : e.code === 'ENOENT' || e.code === 'EISDIR' ? 404 : 500;
+    res.writeHead(status, { 'Content-Type': 'text/plain; charset=utf-8' }).end(status === 404 ? 'not found' : '');
   }
 });
 

@@ -2,7 +2,7 @@
 // serve it with scripts/serve.mjs on a free port, drive Debian's Chromium
 // with playwright-core, and collect console errors per page.
 import { spawn, execFileSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, rmSync, existsSync, statSync, readdirSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, rmSync, existsSync, statSync, readdirSync, cpSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -12,13 +12,25 @@ export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const SHOTS = join(ROOT, 'artifacts', 'screenshots');
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 
+let snapshot = null;
+
+/**
+ * Builds dist/ (fast when up to date) and copies it to a private folder:
+ * dist/ is shared, and a rebuild by someone else during the tests must not
+ * change what they serve. Returns that folder.
+ */
 export function buildSite() {
-  if (process.env.MBKF_SKIP_BUILD === '1' && existsSync(join(ROOT, 'dist', 'pkg', 'mbkf_bg.wasm'))) return;
-  execFileSync(join(ROOT, 'scripts', 'build-site.sh'), { cwd: ROOT, stdio: ['ignore', 'inherit', 'inherit'] });
+  if (!(process.env.MBKF_SKIP_BUILD === '1' && existsSync(join(ROOT, 'dist', 'pkg', 'mbkf_bg.wasm')))) {
+    execFileSync(join(ROOT, 'scripts', 'build-site.sh'), { cwd: ROOT, stdio: ['ignore', 'inherit', 'inherit'] });
+  }
+  snapshot = mkdtempSync(join(tmpdir(), 'mbkf-site-'));
+  cpSync(join(ROOT, 'dist'), snapshot, { recursive: true });
+  process.once('exit', () => rmSync(snapshot, { recursive: true, force: true }));
+  return snapshot;
 }
 
 /** Starts scripts/serve.mjs on a free port; resolves {url, stop}. */
-export function startServer(dir = join(ROOT, 'dist'), env = {}) {
+export function startServer(dir = snapshot ?? join(ROOT, 'dist'), env = {}) {
   return new Promise((resolve, reject) => {
     const child = spawn(process.execPath, [join(ROOT, 'scripts', 'serve.mjs'), '0', dir], { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, ...env } });
     let out = '';
