@@ -13,7 +13,11 @@ export const innovationView = {
     const { result } = ctx;
     const sensors = result.labels.sensors;
     const charts = [];
-    const grid = h('div', { class: 'plot-grid periodograms', 'data-cols': String(Math.min(4, sensors.length)) });
+    const grid = h('div', { class: 'plot-grid periodograms' });
+    // Rows: methods, columns: sensors (one sensor: the methods side by side).
+    const nMethods = result.history.methods.length;
+    const cols = sensors.length === 1 ? nMethods : sensors.length <= 4 ? sensors.length : 0;
+    if (cols) grid.style.gridTemplateColumns = `repeat(${cols}, minmax(0, 1fr))`;
     let mode = ctx.store.periodogramMode ?? 'cumulative';
     const toggle = segmented('Plot', [['cumulative', 'Cumulative periodogram'], ['deviation', 'Deviation from white noise']], mode, (v) => { mode = ctx.store.periodogramMode = v; build(); });
     let generation = 0;
@@ -26,7 +30,7 @@ export const innovationView = {
     for (const mh of result.history.methods) {
       mh.periodograms.forEach((p, j) => {
         const title = `${mh.method} · ${sensors[j]}`;
-        const { card: c, body, setPng } = card(title, { subtitle: p ? `KS ${fixed(p.ksDistance, 3)} (band ${fixed(p.band, 3)})` : 'no readings' });
+        const { card: c, body, setPng } = card(title, { subtitle: p ? `KS distance ${fixed(p.ksDistance, 3)}, 95% band ${fixed(p.band, 3)}${p.ksDistance > p.band ? ': not white' : ''}` : 'no readings' });
         grid.append(c);
         if (!p) return;
         const f = p.frequencies;
@@ -61,7 +65,7 @@ export const innovationView = {
     };
     replace(el,
       h('div', { class: 'view-intro' },
-        h('p', { text: 'A well-tuned observer leaves white innovations: the normalized cumulative periodogram then follows the straight line and stays inside the 95% band (blue). Rows: methods; columns: sensors. Lag-1 autocorrelation: 0 for white noise, |ρ| < 1.96/√N at 95%.' })),
+        h('p', { text: `A well-tuned observer leaves white innovations: the normalized cumulative periodogram then follows the straight line and stays inside the 95% band (blue). ${sensors.length > 1 ? 'Rows: methods; columns: sensors.' : 'One plot per method.'} Lag-1 autocorrelation: 0 for white noise, |ρ| < 1.96/√N at 95%.` })),
       whitenessTable(result),
       h('div', { class: 'toolbar' }, toggle.el),
       grid);
