@@ -20,25 +20,8 @@ needs_wasm() {
 }
 
 if [ "${MBKF_SKIP_WASM:-}" != 1 ] && needs_wasm; then
-  say "building the wasm package (wasm-pack, release; a few minutes on a small machine)"
-  # wasm-opt before binaryen 116 writes wasm-bindgen's externref table as
-  # `anyref`, which current browsers and Node reject ("WebAssembly.Table.set():
-  # Argument 1 is invalid"); Debian 12 ships 108. So: no wasm-opt in
-  # wasm-pack, then a wasm-opt >= 116 if one is at hand (scripts/build-pkg.sh
-  # installs one into target/npm-tools). It shrinks the module by about a
-  # sixth; the speed is the same.
-  wasm-pack build --target web --release --no-opt --out-dir www/pkg --out-name mbkf
-  rm -f www/pkg/.gitignore
-  for opt in node_modules/.bin/wasm-opt target/npm-tools/node_modules/.bin/wasm-opt "$(command -v wasm-opt || true)"; do
-    [ -n "$opt" ] && [ -x "$opt" ] || continue
-    version=$("$opt" --version 2>/dev/null | grep -oE '[0-9]+' | head -1 || true)
-    if [ -n "$version" ] && [ "$version" -ge 116 ]; then
-      say "optimizing with $opt (binaryen $version)"
-      "$opt" -O3 --enable-reference-types --enable-bulk-memory --enable-nontrapping-float-to-int \
-        --enable-sign-ext --enable-mutable-globals --enable-multivalue "$wasm" -o "$wasm.opt" && mv "$wasm.opt" "$wasm"
-      break
-    fi
-  done
+  say "building the wasm package (the npm package build: release, wasm-opt on)"
+  ./scripts/build-pkg.sh www/pkg
 fi
 [ -f "$wasm" ] || { say "www/pkg/mbkf_bg.wasm is missing: run without MBKF_SKIP_WASM"; exit 1; }
 
