@@ -63,8 +63,12 @@ impl Error {
     }
 
     /// Adds `context` in front of the context of a numerical error, or in
-    /// front of every path of an invalid-input error.
+    /// front of every path of an invalid-input error (an empty `context`
+    /// leaves them as they are).
     pub fn within(self, context: &str) -> Self {
+        if context.is_empty() {
+            return self;
+        }
         match self {
             Error::Numerical { context: c, time, cause } => {
                 Error::Numerical { context: format!("{context}: {c}"), time, cause }
@@ -91,6 +95,16 @@ impl Error {
     }
 }
 
+/// A number as messages show it: plain when moderate, in exponent form
+/// when huge or tiny (`1e308`, not 309 digits).
+pub fn show(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// Collects field errors so that validation reports every problem at once.
 #[derive(Debug, Default)]
 pub struct Problems(pub Vec<FieldError>);
@@ -103,22 +117,41 @@ impl Problems {
     /// Requires `value` to be finite and strictly positive.
     pub fn positive(&mut self, path: impl Into<String>, value: f64) {
         if !(value.is_finite() && value > 0.0) {
-            self.push(path, format!("must be a finite number > 0 (got {value})"));
+            self.push(path, format!("must be a finite number > 0 (got {})", show(value)));
         }
     }
 
     /// Requires `value` to be finite.
     pub fn finite(&mut self, path: impl Into<String>, value: f64) {
         if !value.is_finite() {
-            self.push(path, format!("must be a finite number (got {value})"));
+            self.push(path, format!("must be a finite number (got {})", show(value)));
         }
     }
 
     /// Requires `lo <= value <= hi`.
     pub fn in_range(&mut self, path: impl Into<String>, value: f64, lo: f64, hi: f64) {
         if !(value.is_finite() && value >= lo && value <= hi) {
-            self.push(path, format!("must be between {lo} and {hi} (got {value})"));
+            self.push(path, format!("must be between {} and {} (got {})", show(lo), show(hi), show(value)));
         }
+    }
+
+    /// Requires `0 < value <= hi`.
+    pub fn positive_at_most(&mut self, path: impl Into<String>, value: f64, hi: f64) {
+        if !(value.is_finite() && value > 0.0 && value <= hi) {
+            self.push(path, format!("must be a number > 0 and <= {} (got {})", show(hi), show(value)));
+        }
+    }
+
+    /// Requires `0 <= value <= hi`.
+    pub fn non_negative_at_most(&mut self, path: impl Into<String>, value: f64, hi: f64) {
+        if !(value.is_finite() && value >= 0.0 && value <= hi) {
+            self.push(path, format!("must be a number >= 0 and <= {} (got {})", show(hi), show(value)));
+        }
+    }
+
+    /// Requires `|value| <= limit`.
+    pub fn magnitude_at_most(&mut self, path: impl Into<String>, value: f64, limit: f64) {
+        self.in_range(path, value, -limit, limit);
     }
 
     pub fn extend(&mut self, prefix: &str, err: Error) {
