@@ -3,7 +3,7 @@
 //! four-bar, encoder on the crank, the three methods, 180 s at 200 Hz with
 //! 20 s of warm-up, gravity error 1 m/s^2 and initial-angle error pi/16.
 
-use crate::error::{Error, Problems, Result};
+use crate::error::{show, Error, Problems, Result};
 use crate::linkage::{presets, LinkageDescription};
 use crate::observer::Method;
 use crate::sensors::{self, SensorSpec};
@@ -14,6 +14,18 @@ use std::fmt;
 
 /// Largest number of integration steps one run may take (2 h at 200 Hz).
 pub const MAX_STEPS: usize = 1_440_000;
+/// Fewest integration steps of a run.
+pub const MIN_STEPS: usize = 10;
+/// Largest integration step (s).
+pub const MAX_DT: f64 = 0.05;
+/// Largest plant-noise variance and initial covariance.
+pub const MAX_VARIANCE: f64 = 1e6;
+/// Largest |initial-angle error| (rad): a full turn.
+pub const MAX_ANGLE_ERROR: f64 = 2.0 * PI;
+/// Largest mass or length factor of a bar of the model.
+pub const MAX_SCALE: f64 = 1e3;
+/// Largest shaping threshold (in units of 1/sqrt(n)).
+pub const MAX_SH_THRESHOLD: f64 = 1e3;
 
 /// Which mechanism: a preset name or a full description.
 #[derive(Debug, Clone, PartialEq)]
@@ -158,9 +170,12 @@ fn one() -> f64 {
 
 impl Scenario {
     /// Parses JSON; type errors name the field path (`filter.mlWindow: ...`).
+    /// Text after the scenario and lists where objects belong (serde would
+    /// read a struct from the list of its field values in order) are
+    /// errors too.
     pub fn from_json(text: &str) -> Result<Self> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(de).map_err(|e| {
+        let scenario = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner().to_string();
             if path == "." || path.is_empty() {
@@ -168,7 +183,17 @@ impl Scenario {
             } else {
                 Error::Parse(format!("{path}: {inner}"))
             }
-        })
+        })?;
+        de.end().map_err(|e| Error::Parse(format!("after the scenario: {e}")))?;
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| Error::Parse(e.to_string()))?;
+        if let Some(path) = list_for_object(&value) {
+            return Err(Error::Parse(if path.is_empty() {
+                "a scenario must be a JSON object with named fields, not a list".to_string()
+            } else {
+                format!("{path}: invalid type: a list, expected an object with named fields")
+            }));
+        }
+        Ok(scenario)
     }
 
     pub fn to_json(&self) -> String {
@@ -198,74 +223,142 @@ impl Scenario {
         })
     }
 
+    /// The first step whose state counts in the statistics (t >= warmup).
+    pub fn warmup_step(&self) -> usize {
+        (self.warmup / self.dt - 1e-9).ceil().max(1.0) as usize
+    }
+
     /// Checks the scalar fields (the linkage and sensors are checked when
     /// they are built). All problems at once.
     pub fn check_ranges(&self, p: &mut Problems) {
-        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.05) {
-            p.push("dt", format!("must be in (0, 0.05] s (got {})", self.dt));
+        use crate::linkage::limits::{MAX_BARS, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= MAX_DT) {
+            p.push("dt", format!("must be in (0, {MAX_DT}] s (got {})", show(self.dt)));
         }
         p.positive("duration", self.duration);
-        if p.is_empty() && self.steps() > MAX_STEPS {
-            p.push("duration", format!("{} steps of dt exceed the limit of {MAX_STEPS}: shorten the run or enlarge dt", self.steps()));
-        }
-        if p.is_empty() && self.steps() < 10 {
-            p.push("duration", "must be at least 10 steps of dt");
+        // The step count is known only for a valid dt and duration.
+        let steps = p.is_empty().then(|| self.steps());
+        if let Some(steps) = steps {
+            if steps > MAX_STEPS {
+                p.push("duration", format!("{steps} steps of dt exceed the limit of {MAX_STEPS}: shorten the run or enlarge dt"));
+            } else if steps < MIN_STEPS {
+                p.push("duration", format!("must be at least {MIN_STEPS} steps of dt"));
+            }
         }
         if !(self.warmup.is_finite() && self.warmup >= 0.0 && self.warmup < self.duration) {
-            p.push("warmup", format!("must be >= 0 and < duration ({} s) (got {})", self.duration, self.warmup));
+            p.push("warmup", format!("must be >= 0 and < duration ({} s) (got {})", show(self.duration), show(self.warmup)));
+        } else if let Some(steps) = steps.filter(|&s| self.warmup_step() > s) {
+            p.push(
+                "warmup",
+                format!(
+                    "leaves no step of dt for the statistics: must be at most {} s, the time of the last step (got {})",
+                    show(steps as f64 * self.dt),
+                    show(self.warmup)
+                ),
+            );
         }
         if self.sample_every == 0 {
             p.push("sampleEvery", "must be >= 1");
+        } else if let Some(steps) = steps.filter(|&s| self.sample_every > s) {
+            p.push("sampleEvery", format!("must not exceed the number of steps ({steps}): the run would have no reading"));
         }
         if self.methods.is_empty() {
             p.push("methods", format!("choose at least one of {}", method_names()));
         }
-        for (i, m) in self.methods.iter().enumerate() {
-            if self.methods[..i].contains(m) {
-                p.push(format!("methods[{i}]"), format!("{} is listed twice", m.name()));
+        if self.methods.len() > Method::ALL.len() {
+            p.push("methods", format!("lists {} methods: each of {} at most once", self.methods.len(), method_names()));
+        } else {
+            for (i, m) in self.methods.iter().enumerate() {
+                if self.methods[..i].contains(m) {
+                    p.push(format!("methods[{i}]"), format!("{} is listed twice", m.name()));
+                }
             }
         }
         let f = &self.filter;
         if let Some(q) = f.plant_noise {
-            p.positive("filter.plantNoise", q);
-        } else if self.plant_noise().is_none() {
+            p.positive_at_most("filter.plantNoise", q, MAX_VARIANCE);
+        } else if matches!(self.mechanism, Mechanism::Custom(_)) {
             p.push("filter.plantNoise", "required for a custom linkage (the errorEKF's hand-tuned value)");
         }
-        p.positive("filter.initialCovariance", f.initial_covariance);
-        let steps = if self.dt > 0.0 && self.duration > 0.0 { self.steps() / self.sample_every.max(1) } else { usize::MAX };
+        p.positive_at_most("filter.initialCovariance", f.initial_covariance, MAX_VARIANCE);
+        let readings = match steps {
+            Some(s) if self.sample_every > 0 => s / self.sample_every,
+            _ => usize::MAX,
+        };
         for (name, w) in [("filter.mlWindow", f.ml_window), ("filter.shWindow", f.sh_window)] {
             if w < 2 {
                 p.push(name, format!("must be >= 2 (got {w})"));
-            } else if w > steps {
-                p.push(name, format!("must not exceed the number of readings of the run ({steps}) (got {w})"));
+            } else if w > readings {
+                p.push(name, format!("must not exceed the number of readings of the run ({readings}) (got {w})"));
             }
         }
         p.in_range("filter.initialPsi", f.initial_psi, 0.0, 1.0);
-        if !(f.sh_threshold.is_finite() && f.sh_threshold >= 0.0) {
-            p.push("filter.shThreshold", format!("must be a finite number >= 0 (got {})", f.sh_threshold));
-        }
+        p.non_negative_at_most("filter.shThreshold", f.sh_threshold, MAX_SH_THRESHOLD);
         let e = &self.model_errors;
-        p.finite("modelErrors.gravity", e.gravity);
-        p.finite("modelErrors.initialAngle", e.initial_angle);
-        p.finite("modelErrors.initialVelocity", e.initial_velocity);
-        p.finite("modelErrors.torque", e.torque);
-        if !(e.damping.is_finite() && e.damping >= 0.0) {
-            p.push("modelErrors.damping", format!("must be a finite number >= 0 (got {})", e.damping));
-        }
-        for (i, b) in e.bars.iter().enumerate() {
-            p.positive(format!("modelErrors.bars[{i}].massScale"), b.mass_scale);
-            p.positive(format!("modelErrors.bars[{i}].lengthScale"), b.length_scale);
+        p.magnitude_at_most("modelErrors.gravity", e.gravity, MAX_GRAVITY);
+        p.magnitude_at_most("modelErrors.initialAngle", e.initial_angle, MAX_ANGLE_ERROR);
+        p.magnitude_at_most("modelErrors.initialVelocity", e.initial_velocity, MAX_VELOCITY);
+        p.magnitude_at_most("modelErrors.torque", e.torque, MAX_TORQUE);
+        p.non_negative_at_most("modelErrors.damping", e.damping, crate::linkage::limits::MAX_DAMPING);
+        if e.bars.len() > MAX_BARS {
+            p.push("modelErrors.bars", format!("at most {MAX_BARS} entries are supported (got {})", e.bars.len()));
+        } else {
+            for (i, b) in e.bars.iter().enumerate() {
+                p.positive_at_most(format!("modelErrors.bars[{i}].massScale"), b.mass_scale, MAX_SCALE);
+                p.positive_at_most(format!("modelErrors.bars[{i}].lengthScale"), b.length_scale, MAX_SCALE);
+                if e.bars[..i].iter().any(|o| o.bar == b.bar) {
+                    p.push(format!("modelErrors.bars[{i}].bar"), format!("bar \"{}\" is listed twice", b.bar));
+                }
+            }
         }
         if let Some(o) = &e.onset {
             if !(o.time.is_finite() && o.time >= 0.0 && o.time <= self.duration) {
-                p.push("modelErrors.onset.time", format!("must be between 0 and duration ({} s) (got {})", self.duration, o.time));
+                p.push("modelErrors.onset.time", format!("must be between 0 and duration ({} s) (got {})", show(self.duration), show(o.time)));
             }
-            p.finite("modelErrors.onset.torque", o.torque);
-            if !(o.damping.is_finite() && o.damping >= 0.0) {
-                p.push("modelErrors.onset.damping", format!("must be a finite number >= 0 (got {})", o.damping));
+            p.magnitude_at_most("modelErrors.onset.torque", o.torque, MAX_TORQUE);
+            p.non_negative_at_most("modelErrors.onset.damping", o.damping, crate::linkage::limits::MAX_DAMPING);
+        }
+    }
+}
+
+/// The path of the first list where the scenario format has an object
+/// (`""`: the whole text), if any.
+fn list_for_object(v: &serde_json::Value) -> Option<String> {
+    use serde_json::Value;
+    let Value::Object(root) = v else {
+        return v.is_array().then(String::new);
+    };
+    let mut objects: Vec<(String, &Value)> = Vec::new();
+    for key in ["filter", "modelErrors", "mechanism"] {
+        if let Some(x) = root.get(key) {
+            objects.push((key.to_string(), x));
+        }
+    }
+    let mut lists: Vec<(String, &Value)> = Vec::new();
+    if let Some(x) = root.get("sensors") {
+        lists.push(("sensors".into(), x));
+    }
+    if let Some(Value::Object(e)) = root.get("modelErrors") {
+        if let Some(x) = e.get("onset") {
+            objects.push(("modelErrors.onset".into(), x));
+        }
+        if let Some(x) = e.get("bars") {
+            lists.push(("modelErrors.bars".into(), x));
+        }
+    }
+    if let Some(Value::Object(m)) = root.get("mechanism") {
+        for key in ["points", "bars", "dofs"] {
+            if let Some(x) = m.get(key) {
+                lists.push((format!("mechanism.{key}"), x));
             }
         }
     }
+    for (path, list) in lists {
+        if let Value::Array(a) = list {
+            objects.extend(a.iter().enumerate().map(|(i, x)| (format!("{path}[{i}]"), x)));
+        }
+    }
+    objects.into_iter().find(|(_, x)| x.is_array()).map(|(path, _)| path)
 }
 
 fn method_names() -> String {

@@ -15,6 +15,14 @@ pub const GYROSCOPE_STD: f64 = 9.839e-4;
 /// m/s^2
 pub const ACCELEROMETER_STD: f64 = 5.638e-2;
 
+/// At most this many sensors (readings) per scenario: the observer factors
+/// an `m x m` innovation covariance every reading.
+pub const MAX_SENSORS: usize = 64;
+/// Largest noise standard deviation (in the reading's unit).
+pub const MAX_STD: f64 = 1e6;
+/// Largest |axisAngle| of an accelerometer (rad).
+pub const MAX_AXIS_ANGLE: f64 = 1e3;
+
 /// One sensor as a user describes it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "camelCase", rename_all_fields = "camelCase", deny_unknown_fields)]
@@ -135,9 +143,24 @@ pub struct SensorSet {
 impl SensorSet {
     /// Validates `specs` against `l` (paths `sensors[i].field`).
     pub fn new(specs: &[SensorSpec], l: &Linkage, gravity: [f64; 2]) -> Result<Self> {
+        Self::build(specs, l, gravity, true)
+    }
+
+    /// The sensors `specs`, validated on the real mechanism, on the model
+    /// `l` of it: an accelerometer keeps its distance from the bar's `from`
+    /// point even where the model's bar is shorter (a length error).
+    pub fn on_model(specs: &[SensorSpec], l: &Linkage, gravity: [f64; 2]) -> Result<Self> {
+        Self::build(specs, l, gravity, false)
+    }
+
+    fn build(specs: &[SensorSpec], l: &Linkage, gravity: [f64; 2], on_bar: bool) -> Result<Self> {
         let mut p = Problems::default();
         if specs.is_empty() {
             p.push("sensors", "at least one sensor is needed");
+        }
+        if specs.len() > MAX_SENSORS {
+            p.push("sensors", format!("at most {MAX_SENSORS} sensors are supported (got {})", specs.len()));
+            return Err(crate::Error::Invalid(p.0));
         }
         let mut kinds = Vec::new();
         let nd = l.n_dependent();
@@ -149,7 +172,7 @@ impl SensorSet {
             }
         };
         for (i, s) in specs.iter().enumerate() {
-            p.positive(format!("sensors[{i}].std"), s.std());
+            p.positive_at_most(format!("sensors[{i}].std"), s.std(), MAX_STD);
             match s {
                 SensorSpec::Encoder { dof, .. } => {
                     if *dof >= l.g() {
@@ -164,10 +187,11 @@ impl SensorSet {
                     }
                 }
                 SensorSpec::Accelerometer { bar, distance, axis_angle, .. } => {
-                    p.finite(format!("sensors[{i}].axisAngle"), *axis_angle);
+                    p.magnitude_at_most(format!("sensors[{i}].axisAngle"), *axis_angle, MAX_AXIS_ANGLE);
                     if let Some((from, to, length)) = ends(bar, i, &mut p) {
-                        if !(distance.is_finite() && *distance >= 0.0 && *distance <= length * (1.0 + 1e-12)) {
-                            p.push(format!("sensors[{i}].distance"), format!("must be on the bar, between 0 and {length} m (got {distance})"));
+                        let ahead = distance.is_finite() && *distance >= 0.0;
+                        if !ahead || (on_bar && *distance > length * (1.0 + 1e-12)) {
+                            p.push(format!("sensors[{i}].distance"), format!("must be on the bar, between 0 and {length} m (got {})", crate::error::show(*distance)));
                         }
                         kinds.push(Kind::Accelerometer {
                             from,

@@ -4,11 +4,16 @@
 //! [`crate::run`].
 
 use crate::error::{Error, Problems, Result};
-use crate::linkage::{Dynamics, Linkage, LinkageDescription, MotionState};
+use crate::linkage::{Dynamics, Kinematics, Linkage, LinkageDescription, MotionState};
 use crate::scenario::{sensor_specs, ModelErrors, Onset, Scenario};
 use crate::sensors::SensorSet;
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+/// Largest [`Setup::memory_estimate`] of a run (with the default history
+/// of `run::MAX_HISTORY_POINTS` samples per series): 1 GiB, well inside
+/// the 4 GiB of a WebAssembly page.
+pub const MAX_RUN_BYTES: usize = 1 << 30;
 
 /// A validated scenario: both linkages, both sensor sets, the step count.
 #[derive(Debug, Clone)]
@@ -32,23 +37,33 @@ impl Setup {
     pub fn new(scenario: &Scenario) -> Result<Self> {
         let mut p = Problems::default();
         scenario.check_ranges(&mut p);
+        let e = &scenario.model_errors;
         let description = match scenario.linkage() {
             Ok(d) => Some(d),
-            Err(e) => {
-                p.extend("", e);
+            Err(err) => {
+                p.extend("", err);
                 None
             }
         };
-        let truth = description.as_ref().and_then(|d| match Linkage::new(&truth_description(d, &scenario.model_errors)) {
+        // The user's linkage first, so that its problems name its fields;
+        // then the real mechanism and the model, whose problems can only
+        // come from the model errors.
+        let built = description.as_ref().and_then(|d| match Linkage::new(d) {
+            Ok(_) => Some(d),
+            Err(err) => {
+                p.extend("mechanism", err);
+                None
+            }
+        });
+        let truth = built.and_then(|d| match Linkage::new(&truth_description(d, e)) {
             Ok(l) => Some(l),
-            Err(e) => {
-                p.extend("mechanism", e);
+            Err(err) => {
+                blame_model_errors(&mut p, err, "real mechanism's", e, None);
                 None
             }
         });
         let mut built = None;
         if let (Some(d), Some(truth)) = (&description, truth) {
-            let e = &scenario.model_errors;
             for (i, b) in e.bars.iter().enumerate() {
                 if truth.bar_index(&b.bar).is_none() {
                     p.push(format!("modelErrors.bars[{i}].bar"), format!("no bar named \"{}\"; bars are {}", b.bar, truth.bar_names()));
@@ -59,17 +74,22 @@ impl Setup {
             match (model, specs) {
                 (Ok(model), Ok(specs)) => {
                     let gravity = truth.gravity;
-                    match (SensorSet::new(&specs, &truth, gravity), SensorSet::new(&specs, &model, gravity)) {
-                        (Ok(ts), Ok(ms)) => built = Some((truth, model, ts, ms)),
-                        (Err(e), _) | (_, Err(e)) => p.extend("", e),
+                    // Validated on the real mechanism; the model keeps every
+                    // sensor where it is on the real bars.
+                    match SensorSet::new(&specs, &truth, gravity) {
+                        Ok(ts) => match SensorSet::on_model(&specs, &model, gravity) {
+                            Ok(ms) => built = Some((truth, model, ts, ms)),
+                            Err(err) => p.extend("", err),
+                        },
+                        Err(err) => p.extend("", err),
                     }
                 }
                 (m, s) => {
-                    if let Err(e) = m {
-                        p.extend("modelErrors", e);
+                    if let Err(err) = m {
+                        blame_model_errors(&mut p, err, "model's", e, Some(&truth));
                     }
-                    if let Err(e) = s {
-                        p.extend("", e);
+                    if let Err(err) = s {
+                        p.extend("", err);
                     }
                 }
             }
@@ -78,7 +98,7 @@ impl Setup {
             Some(b) if p.is_empty() => b,
             _ => return Err(Error::Invalid(p.0)),
         };
-        Ok(Self {
+        let setup = Self {
             plant_noise: scenario.plant_noise().expect("checked by check_ranges"),
             steps: scenario.steps(),
             scenario: scenario.clone(),
@@ -86,7 +106,47 @@ impl Setup {
             model,
             truth_sensors,
             model_sensors,
-        })
+        };
+        let bytes = setup.memory_estimate(crate::run::MAX_HISTORY_POINTS);
+        if bytes > MAX_RUN_BYTES {
+            return Err(Error::field(
+                "duration",
+                format!(
+                    "the run would hold about {} MB ({} steps; {} DOF(s), {} reading(s) every {} step(s)), more than the limit of {} MB: \
+                     shorten it, enlarge dt or sampleEvery, or use fewer sensors",
+                    bytes >> 20,
+                    setup.steps,
+                    setup.truth.g(),
+                    setup.truth_sensors.len(),
+                    scenario.sample_every,
+                    MAX_RUN_BYTES >> 20
+                ),
+            ));
+        }
+        Ok(setup)
+    }
+
+    /// About how many bytes a run of this set-up holds at its peak when its
+    /// histories keep at most `max_points` samples per series: the two
+    /// trajectories, the reference force, the readings, one method's
+    /// innovations and periodogram work space, and every history
+    /// (tests/fuzz.rs checks it against a counting allocator).
+    pub fn memory_estimate(&self, max_points: usize) -> usize {
+        let (g, n, m) = (self.truth.g(), self.truth.n(), self.truth_sensors.len());
+        let steps = self.steps;
+        let readings = steps / self.scenario.sample_every.max(1);
+        let stride = (steps + 1).div_ceil(max_points.max(2)).max(1);
+        let recorded = steps / stride + 1;
+        let methods = self.scenario.methods.len();
+        let f = std::mem::size_of::<f64>();
+        let trajectories = 2 * ((steps + 1) * 3 * g + recorded * (n + 1)) * f;
+        let reference_force = (steps + 1) * g * f;
+        // The readings, and the innovations after the warm-up with the
+        // growth of their buffers (run.rs preallocates only one of them).
+        let readings_and_innovations = 5 * readings * m * f;
+        let periodogram = readings * 8 * f;
+        let histories = recorded * f * (1 + 2 * (4 * g + n) + methods * (11 * g + n + m));
+        trajectories + reference_force + readings_and_innovations + periodogram + histories
     }
 
     /// The consistent initial state of `l` (position problem at its
@@ -95,9 +155,63 @@ impl Setup {
         let mut s = MotionState::zeros(l.n());
         s.q.copy_from_slice(&l.initial_guess);
         let mut dy = Dynamics::new(l);
-        dy.settle(l, &l.initial_velocities, &vec![0.0; l.g()], &mut s)
+        assemble_from_guess(l, &mut dy.kin, &mut s.q)
+            .and_then(|_| dy.accelerations(l, &l.initial_velocities, &vec![0.0; l.g()], &mut s))
             .map_err(|cause| Error::numerical(format!("{context}: assembly"), 0.0, cause))?;
         Ok(s)
+    }
+}
+
+/// The position problem from a guess (`q`, its DOF angles fixed): from `q`
+/// as it is, and if that fails, once more with the moving end of every DOF
+/// bar placed at its angle. A described guess can make the Jacobian
+/// singular although the linkage assembles: the four-bar's crank tip at
+/// (0, 2) with the DOF's y form (crank angle below 0.775 rad) gives the
+/// crank and DOF rows the same direction.
+pub fn assemble_from_guess(l: &Linkage, kin: &mut Kinematics, q: &mut [f64]) -> Result<usize, String> {
+    let guess = q.to_vec();
+    kin.assemble(l, q).or_else(|_| {
+        q.copy_from_slice(&guess);
+        let nd = l.n_dependent();
+        for (k, d) in l.dofs.iter().enumerate() {
+            let theta = q[nd + k];
+            q[d.tip] = d.pivot[0] + d.length * libm::cos(theta);
+            q[d.tip + 1] = d.pivot[1] + d.length * libm::sin(theta);
+        }
+        kin.assemble(l, q)
+    })
+}
+
+/// Reports the problems of a linkage built from the user's (valid) one
+/// with the model errors applied at the scenario field responsible:
+/// `whose` names that linkage in the message ("model's").
+fn blame_model_errors(p: &mut Problems, err: Error, whose: &str, e: &ModelErrors, truth: Option<&Linkage>) {
+    let Error::Invalid(list) = err else {
+        p.push("modelErrors", format!("the {whose} linkage: {err}"));
+        return;
+    };
+    for f in list {
+        let field = f.path.rsplit('.').next().unwrap_or("");
+        // bars[i].x: the entry of modelErrors.bars that changed bar i.
+        let entry = || {
+            let i: usize = f.path.strip_prefix("bars[")?.split(']').next()?.parse().ok()?;
+            let name = &truth?.bars.get(i)?.name;
+            e.bars.iter().rposition(|b| &b.bar == name)
+        };
+        let path = match field {
+            _ if f.path.starts_with("gravity") => "modelErrors.gravity".to_string(),
+            "damping" => "modelErrors.damping".into(),
+            "torque" => "modelErrors.torque".into(),
+            "angle" => "modelErrors.initialAngle".into(),
+            "velocity" => "modelErrors.initialVelocity".into(),
+            "mass" => entry().map_or("modelErrors.bars".into(), |j| format!("modelErrors.bars[{j}].massScale")),
+            "length" => entry().map_or("modelErrors.bars".into(), |j| format!("modelErrors.bars[{j}].lengthScale")),
+            _ => "modelErrors".into(),
+        };
+        // Out of range on its own already: that problem says it all.
+        if !p.0.iter().any(|x| x.path == path) {
+            p.push(path, format!("makes the {whose} {} invalid: {}", f.path, f.message));
+        }
     }
 }
 
@@ -277,10 +391,15 @@ pub fn readings(
     s.q.copy_from_slice(&l.initial_guess);
     let mut h = vec![0.0; m];
     for k in (sample_every..=steps).step_by(sample_every) {
-        // Rebuild the full state from the DOFs (the trajectory keeps z only).
+        // Rebuild the full state from the DOFs (the trajectory keeps z only),
+        // from the last reading's positions.
         s.q[nd..].copy_from_slice(&truth.z[k * g..(k + 1) * g]);
         let fail = |c: String| Error::numerical("readings", k as f64 * dt, c);
-        dy.kin.assemble(l, &mut s.q).map_err(fail)?;
+        if k == sample_every {
+            assemble_from_guess(l, &mut dy.kin, &mut s.q).map_err(fail)?;
+        } else {
+            dy.kin.assemble(l, &mut s.q).map_err(fail)?;
+        }
         let zd = &truth.zd[k * g..(k + 1) * g];
         dy.kinematics_at(l, zd, &mut s).map_err(fail)?;
         let zdd = &truth.zdd[k * g..(k + 1) * g];
@@ -312,7 +431,11 @@ pub fn reference_force(model: &Linkage, truth: &Trajectory, dt: f64) -> Result<V
     for k in 0..truth.len() {
         s.q[nd..].copy_from_slice(&truth.z[k * g..(k + 1) * g]);
         let fail = |c: String| Error::numerical("reference force", k as f64 * dt, c);
-        dy.kin.assemble(l, &mut s.q).map_err(fail)?;
+        if k == 0 {
+            assemble_from_guess(l, &mut dy.kin, &mut s.q).map_err(fail)?;
+        } else {
+            dy.kin.assemble(l, &mut s.q).map_err(fail)?;
+        }
         let zd = &truth.zd[k * g..(k + 1) * g];
         dy.kinematics_at(l, zd, &mut s).map_err(fail)?;
         let zdd = &truth.zdd[k * g..(k + 1) * g];

@@ -68,6 +68,37 @@ pub struct DofSpec {
     pub torque: f64,
 }
 
+/// Valid ranges of a linkage description (docs/RELIABILITY.md has the
+/// table). They keep every simulation well inside `f64` and the per-step
+/// cost small: a step factors a few `2K x 2K` matrices.
+pub mod limits {
+    /// Points of a description (fixed and moving).
+    pub const MAX_POINTS: usize = 64;
+    /// Bars of a description.
+    pub const MAX_BARS: usize = 128;
+    /// Degrees of freedom.
+    pub const MAX_DOFS: usize = 8;
+    /// Characters of a point or bar name.
+    pub const MAX_NAME: usize = 64;
+    /// |x|, |y| of a point (m).
+    pub const MAX_COORDINATE: f64 = 1e3;
+    /// Bar lengths (m).
+    pub const MIN_LENGTH: f64 = 1e-3;
+    pub const MAX_LENGTH: f64 = 1e3;
+    /// Bar masses (kg).
+    pub const MIN_MASS: f64 = 1e-6;
+    pub const MAX_MASS: f64 = 1e6;
+    /// |g| of each gravity component (m/s^2).
+    pub const MAX_GRAVITY: f64 = 1e3;
+    /// |angle| of a DOF (rad).
+    pub const MAX_ANGLE: f64 = 1e3;
+    /// |velocity| of a DOF (rad/s).
+    pub const MAX_VELOCITY: f64 = 1e3;
+    /// Damping (N m s/rad) and |torque| (N m) at a DOF.
+    pub const MAX_DAMPING: f64 = 1e6;
+    pub const MAX_TORQUE: f64 = 1e6;
+}
+
 fn default_gravity() -> [f64; 2] {
     [0.0, -9.81]
 }
@@ -164,26 +195,41 @@ impl Linkage {
     /// field) and compiles it. It does not assemble: see
     /// [`Kinematics::assemble`].
     pub fn new(description: &LinkageDescription) -> Result<Self> {
+        use limits::*;
         let d = description;
         let mut p = Problems::default();
         for (k, &gk) in d.gravity.iter().enumerate() {
-            p.finite(format!("gravity[{k}]"), gk);
+            p.magnitude_at_most(format!("gravity[{k}]"), gk, MAX_GRAVITY);
         }
         if d.dofs.is_empty() {
             p.push("dofs", "a linkage needs at least one degree of freedom");
         }
+        // Sizes first: the checks below compare names pairwise.
+        for (path, len, max) in [("points", d.points.len(), MAX_POINTS), ("bars", d.bars.len(), MAX_BARS), ("dofs", d.dofs.len(), MAX_DOFS)] {
+            if len > max {
+                p.push(path, format!("at most {max} are supported (got {len})"));
+            }
+        }
+        if d.points.len() > MAX_POINTS || d.bars.len() > MAX_BARS || d.dofs.len() > MAX_DOFS {
+            return Err(crate::Error::Invalid(p.0));
+        }
+        let name = |p: &mut Problems, path: String, name: &str| {
+            if name.trim().is_empty() {
+                p.push(path, "must not be empty");
+            } else if name.chars().count() > MAX_NAME {
+                p.push(path, format!("must be at most {MAX_NAME} characters (got {})", name.chars().count()));
+            }
+        };
         // Point layout.
         let mut points = Vec::with_capacity(d.points.len());
         let mut moving = 0;
         for (i, pt) in d.points.iter().enumerate() {
-            if pt.name.trim().is_empty() {
-                p.push(format!("points[{i}].name"), "must not be empty");
-            }
+            name(&mut p, format!("points[{i}].name"), &pt.name);
             if d.points[..i].iter().any(|o| o.name == pt.name) {
                 p.push(format!("points[{i}].name"), format!("duplicate point name \"{}\"", pt.name));
             }
-            p.finite(format!("points[{i}].x"), pt.x);
-            p.finite(format!("points[{i}].y"), pt.y);
+            p.magnitude_at_most(format!("points[{i}].x"), pt.x, MAX_COORDINATE);
+            p.magnitude_at_most(format!("points[{i}].y"), pt.y, MAX_COORDINATE);
             if pt.fixed {
                 points.push(PointRef::Fixed([pt.x, pt.y]));
             } else {
@@ -195,9 +241,7 @@ impl Linkage {
         let find_point = |name: &str| d.points.iter().position(|x| x.name == name);
         let mut bars = Vec::with_capacity(d.bars.len());
         for (i, b) in d.bars.iter().enumerate() {
-            if b.name.trim().is_empty() {
-                p.push(format!("bars[{i}].name"), "must not be empty");
-            }
+            name(&mut p, format!("bars[{i}].name"), &b.name);
             if d.bars[..i].iter().any(|o| o.name == b.name) {
                 p.push(format!("bars[{i}].name"), format!("duplicate bar name \"{}\"", b.name));
             }
@@ -209,9 +253,9 @@ impl Linkage {
             if to.is_none() {
                 p.push(format!("bars[{i}].to"), format!("no point named \"{}\"; points are {}", b.to, point_names()));
             }
-            p.positive(format!("bars[{i}].mass"), b.mass);
+            p.in_range(format!("bars[{i}].mass"), b.mass, MIN_MASS, MAX_MASS);
             if let Some(l) = b.length {
-                p.positive(format!("bars[{i}].length"), l);
+                p.in_range(format!("bars[{i}].length"), l, MIN_LENGTH, MAX_LENGTH);
             }
             if let (Some(f), Some(t)) = (from, to) {
                 if f == t {
@@ -225,6 +269,11 @@ impl Linkage {
                 let length = b.length.unwrap_or(dist);
                 if b.length.is_none() && !(dist > 0.0) {
                     p.push(format!("bars[{i}].length"), "the initial points coincide: give the length");
+                } else if b.length.is_none() && dist.is_finite() && !(MIN_LENGTH..=MAX_LENGTH).contains(&dist) {
+                    p.push(
+                        format!("bars[{i}].length"),
+                        format!("the initial points are {dist} m apart: bars must be between {MIN_LENGTH} and {MAX_LENGTH} m long"),
+                    );
                 }
                 bars.push(Bar { name: b.name.clone(), from: points[f], to: points[t], mass: b.mass, length });
             }
@@ -234,13 +283,11 @@ impl Linkage {
         let mut initial_angles = Vec::new();
         let mut initial_velocities = Vec::new();
         for (i, dof) in d.dofs.iter().enumerate() {
-            p.finite(format!("dofs[{i}].velocity"), dof.velocity);
-            p.finite(format!("dofs[{i}].torque"), dof.torque);
-            if !(dof.damping.is_finite() && dof.damping >= 0.0) {
-                p.push(format!("dofs[{i}].damping"), format!("must be a finite number >= 0 (got {})", dof.damping));
-            }
+            p.magnitude_at_most(format!("dofs[{i}].velocity"), dof.velocity, MAX_VELOCITY);
+            p.magnitude_at_most(format!("dofs[{i}].torque"), dof.torque, MAX_TORQUE);
+            p.non_negative_at_most(format!("dofs[{i}].damping"), dof.damping, MAX_DAMPING);
             if let Some(a) = dof.angle {
-                p.finite(format!("dofs[{i}].angle"), a);
+                p.magnitude_at_most(format!("dofs[{i}].angle"), a, MAX_ANGLE);
             }
             if d.dofs[..i].iter().any(|o| o.bar == dof.bar) {
                 p.push(format!("dofs[{i}].bar"), format!("bar \"{}\" already has a DOF", dof.bar));
