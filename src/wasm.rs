@@ -16,10 +16,14 @@
 //! native build reads from the same JSON.
 
 use crate::error::{Error, FieldError, Problems};
+use crate::linkage::limits::{MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use crate::linkage::{presets, Linkage, PointRef};
 use crate::observer::{Method, Observer};
 use crate::run::{self, Monitor, Motion, RunResult, ThreeSimulations, MAX_HISTORY_POINTS};
-use crate::scenario::{Mechanism, Scenario, MAX_STEPS};
+use crate::scenario::{
+    Mechanism, Scenario, MAX_ANGLE_ERROR, MAX_DT, MAX_SCALE, MAX_SH_THRESHOLD, MAX_STEPS,
+    MAX_VARIANCE, MIN_STEPS,
+};
 use crate::sensors::{self, SensorSpec};
 use crate::simulation::Setup;
 use crate::study;
@@ -819,6 +823,10 @@ impl P {
         self.0.exclusive_max = exclusive;
         self
     }
+    /// |value| <= limit.
+    fn magnitude(self, limit: f64) -> Self {
+        self.min(-limit, false).max(limit, false)
+    }
     fn integer(mut self) -> Self {
         self.0.integer = true;
         self
@@ -834,25 +842,25 @@ pub fn parameters() -> Vec<Parameter> {
     let d = Scenario::default();
     let (f, e) = (&d.filter, &d.model_errors);
     vec![
-        P::new("dt", "Integration step", "s", Some(d.dt), "Step of the trapezoidal integrator and of the observer; readings come every sampleEvery steps.").min(0.0, true).max(0.05, false),
-        P::new("duration", "Duration", "s", Some(d.duration), "Simulated time: at least 10 and at most 1,440,000 steps of dt.").min(0.0, true),
+        P::new("dt", "Integration step", "s", Some(d.dt), "Step of the trapezoidal integrator and of the observer; readings come every sampleEvery steps.").min(0.0, true).max(MAX_DT, false),
+        P::new("duration", "Duration", "s", Some(d.duration), "Simulated time: at least limits.minSteps and at most limits.maxSteps steps of dt.").min(0.0, true),
         P::new("warmup", "Warm-up", "s", Some(d.warmup), "Statistics use t >= warmup (lets the adaptive methods settle); must be less than the duration.").min(0.0, false).max_field("duration", true),
         P::new("seed", "Noise seed", "", Some(f64::from(d.seed)), "Seed of the sensor noise: the same seed gives the same readings on every platform.").min(0.0, false).max(f64::from(u32::MAX), false).integer(),
         P::new("sampleEvery", "Steps between readings", "", Some(d.sample_every as f64), "1: a reading every step (200 Hz at dt = 5 ms).").min(1.0, false).integer(),
-        P::new("filter.plantNoise", "Plant noise (errorEKF)", "rad^2/s^4", None, "Variance of each DOF's acceleration noise: the errorEKF's hand-tuned value and the adaptive methods' start. Absent: the preset's tuned value (required for a custom linkage).").min(0.0, true).optional(),
-        P::new("filter.initialCovariance", "Initial covariance P0", "", Some(f.initial_covariance), "P0 = p0 I.").min(0.0, true),
+        P::new("filter.plantNoise", "Plant noise (errorEKF)", "rad^2/s^4", None, "Variance of each DOF's acceleration noise: the errorEKF's hand-tuned value and the adaptive methods' start. Absent: the preset's tuned value (required for a custom linkage).").min(0.0, true).max(MAX_VARIANCE, false).optional(),
+        P::new("filter.initialCovariance", "Initial covariance P0", "", Some(f.initial_covariance), "P0 = p0 I.").min(0.0, true).max(MAX_VARIANCE, false),
         P::new("filter.mlWindow", "ML window N", "corrections", Some(f.ml_window as f64), "Window of the maximum-likelihood plant-noise estimate (AerrorEKF, AerrorEKF_SH); at most the number of readings of the run.").min(2.0, false).max_field("readings", false).integer(),
         P::new("filter.shWindow", "Shaping window n", "innovations", Some(f.sh_window as f64), "Window of the innovation's lag-1 autocorrelation (AerrorEKF_SH); at most the number of readings of the run.").min(2.0, false).max_field("readings", false).integer(),
         P::new("filter.initialPsi", "Initial psi", "", Some(f.initial_psi), "Initial shaping weight of every state (AerrorEKF_SH).").min(0.0, false).max(1.0, false),
-        P::new("filter.shThreshold", "Shaping threshold", "1/sqrt(n)", Some(f.sh_threshold), "Autocorrelations within threshold/sqrt(n) count as white (1.96: the 95% band).").min(0.0, false),
-        P::new("modelErrors.gravity", "Gravity error", "m/s^2", Some(e.gravity), "Model gravity minus true gravity along y: +1 gives the model -8.81 for a true -9.81."),
-        P::new("modelErrors.initialAngle", "Initial-angle error", "rad", Some(e.initial_angle), "Added to every DOF's initial angle in the model."),
-        P::new("modelErrors.initialVelocity", "Initial-velocity error", "rad/s", Some(e.initial_velocity), "Added to every DOF's initial velocity in the model."),
-        P::new("modelErrors.damping", "Unmodelled damping", "N m s/rad", Some(e.damping), "Viscous damping at every DOF of the real mechanism that the model lacks.").min(0.0, false),
-        P::new("modelErrors.torque", "Unmodelled torque", "N m", Some(e.torque), "Constant torque at every DOF of the real mechanism that the model lacks."),
+        P::new("filter.shThreshold", "Shaping threshold", "1/sqrt(n)", Some(f.sh_threshold), "Autocorrelations within threshold/sqrt(n) count as white (1.96: the 95% band).").min(0.0, false).max(MAX_SH_THRESHOLD, false),
+        P::new("modelErrors.gravity", "Gravity error", "m/s^2", Some(e.gravity), "Model gravity minus true gravity along y: +1 gives the model -8.81 for a true -9.81.").magnitude(MAX_GRAVITY),
+        P::new("modelErrors.initialAngle", "Initial-angle error", "rad", Some(e.initial_angle), "Added to every DOF's initial angle in the model.").magnitude(MAX_ANGLE_ERROR),
+        P::new("modelErrors.initialVelocity", "Initial-velocity error", "rad/s", Some(e.initial_velocity), "Added to every DOF's initial velocity in the model.").magnitude(MAX_VELOCITY),
+        P::new("modelErrors.damping", "Unmodelled damping", "N m s/rad", Some(e.damping), "Viscous damping at every DOF of the real mechanism that the model lacks.").min(0.0, false).max(MAX_DAMPING, false),
+        P::new("modelErrors.torque", "Unmodelled torque", "N m", Some(e.torque), "Constant torque at every DOF of the real mechanism that the model lacks.").magnitude(MAX_TORQUE),
         P::new("modelErrors.onset.time", "Fault onset time", "s", None, "When a fault (extra damping and torque) appears in the real mechanism; absent: no fault.").min(0.0, false).max_field("duration", false).optional(),
-        P::new("modelErrors.onset.damping", "Fault damping", "N m s/rad", Some(0.0), "Extra viscous damping at every DOF from the onset on.").min(0.0, false).optional(),
-        P::new("modelErrors.onset.torque", "Fault torque", "N m", Some(0.0), "Extra constant torque at every DOF from the onset on.").optional(),
+        P::new("modelErrors.onset.damping", "Fault damping", "N m s/rad", Some(0.0), "Extra viscous damping at every DOF from the onset on.").min(0.0, false).max(MAX_DAMPING, false).optional(),
+        P::new("modelErrors.onset.torque", "Fault torque", "N m", Some(0.0), "Extra constant torque at every DOF from the onset on.").magnitude(MAX_TORQUE).optional(),
     ]
     .into_iter()
     .map(|p| p.0)
@@ -869,7 +877,8 @@ pub fn bar_error_parameters() -> Vec<Parameter> {
             Some(1.0),
             "The model's mass is the true mass times this factor.",
         )
-        .min(0.0, true),
+        .min(0.0, true)
+        .max(MAX_SCALE, false),
         P::new(
             "lengthScale",
             "Length factor",
@@ -877,7 +886,8 @@ pub fn bar_error_parameters() -> Vec<Parameter> {
             Some(1.0),
             "The model's length is the true length times this factor.",
         )
-        .min(0.0, true),
+        .min(0.0, true)
+        .max(MAX_SCALE, false),
     ]
     .into_iter()
     .map(|p| p.0)
@@ -1037,7 +1047,7 @@ fn presets_value() -> PresetsValue {
                 parameters: vec!["modelErrors.onset.time", "modelErrors.onset.damping", "modelErrors.onset.torque"],
             },
         ],
-        limits: Limits { max_steps: MAX_STEPS, min_steps: 10, max_history_points: MAX_HISTORY_POINTS },
+        limits: Limits { max_steps: MAX_STEPS, min_steps: MIN_STEPS, max_history_points: MAX_HISTORY_POINTS },
     }
 }
 

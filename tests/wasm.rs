@@ -736,6 +736,13 @@ fn parameter_ranges_are_the_validated_ones() {
         ] {
             let Some(b) = bound else { continue };
             let inside = if exclusive { b - outside } else { b };
+            // The model's gravity is the true one plus the error, so the
+            // model itself limits the error a little inside its bound.
+            let inside = if path == "modelErrors.gravity" {
+                0.98 * inside
+            } else {
+                inside
+            };
             // The duration's real lower bound is limits.minSteps steps of dt.
             let inside = if path == "duration" && outside < 0.0 {
                 10.0 * 0.005
@@ -759,7 +766,26 @@ fn parameter_ranges_are_the_validated_ones() {
             checked += 1;
         }
     }
-    assert!(checked >= 14, "{checked} bounds checked");
+    assert!(checked >= 20, "{checked} bounds checked");
+    // The fields of modelErrors.bars entries (lengthScale's upper bound is
+    // further limited by the linkage: a 2 km crank does not assemble).
+    for param in p["barErrorParameters"].as_array().unwrap() {
+        let name = param["name"].as_str().or(param["path"].as_str()).unwrap();
+        let path = format!("modelErrors.bars[0].{name}");
+        let at = |v: f64| {
+            let mut s = base.clone();
+            s["modelErrors"] = json!({"bars": [{"bar": "crank", name: v}]});
+            problems_at(&s, &path)
+        };
+        let min = param["min"].as_f64().unwrap();
+        assert_eq!(at(min), 1, "{path} = {min} (exclusive)");
+        assert_eq!(at(min + 1e-3), 0, "{path} just above its minimum");
+        if name == "massScale" {
+            let max = param["max"].as_f64().unwrap();
+            assert_eq!(at(max), 0, "{path} = {max}");
+            assert_ne!(at(max * 1.001), 0, "{path} above {max}");
+        }
+    }
     assert!(problems_at(&with(&base, "seed", 4294967296.0), "seed") >= 1);
 }
 
