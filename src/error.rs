@@ -15,7 +15,10 @@ pub struct FieldError {
 
 impl FieldError {
     pub fn new(path: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { path: path.into(), message: message.into() }
+        Self {
+            path: path.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -37,7 +40,11 @@ pub enum Error {
     Invalid(Vec<FieldError>),
     /// A numerical failure during a simulation or an observer run.
     #[error("{context} at t = {time:.3} s: {cause}")]
-    Numerical { context: String, time: f64, cause: String },
+    Numerical {
+        context: String,
+        time: f64,
+        cause: String,
+    },
     /// The input could not be parsed (JSON syntax or types).
     #[error("{0}")]
     Parse(String),
@@ -59,7 +66,11 @@ impl Error {
 
     /// A numerical failure of `context` (a method or a simulation) at time `time`.
     pub fn numerical(context: impl Into<String>, time: f64, cause: impl Into<String>) -> Self {
-        Error::Numerical { context: context.into(), time, cause: cause.into() }
+        Error::Numerical {
+            context: context.into(),
+            time,
+            cause: cause.into(),
+        }
     }
 
     /// Adds `context` in front of the context of a numerical error, or in
@@ -70,14 +81,24 @@ impl Error {
             return self;
         }
         match self {
-            Error::Numerical { context: c, time, cause } => {
-                Error::Numerical { context: format!("{context}: {c}"), time, cause }
-            }
+            Error::Numerical {
+                context: c,
+                time,
+                cause,
+            } => Error::Numerical {
+                context: format!("{context}: {c}"),
+                time,
+                cause,
+            },
             Error::Invalid(errors) => Error::Invalid(
                 errors
                     .into_iter()
                     .map(|e| FieldError {
-                        path: if e.path.is_empty() { context.to_string() } else { format!("{context}.{}", e.path) },
+                        path: if e.path.is_empty() {
+                            context.to_string()
+                        } else {
+                            format!("{context}.{}", e.path)
+                        },
                         message: e.message,
                     })
                     .collect(),
@@ -117,35 +138,63 @@ impl Problems {
     /// Requires `value` to be finite and strictly positive.
     pub fn positive(&mut self, path: impl Into<String>, value: f64) {
         if !(value.is_finite() && value > 0.0) {
-            self.push(path, format!("must be a finite number > 0 (got {})", show(value)));
+            self.push(
+                path,
+                format!("must be a finite number > 0 (got {})", show(value)),
+            );
         }
     }
 
     /// Requires `value` to be finite.
     pub fn finite(&mut self, path: impl Into<String>, value: f64) {
         if !value.is_finite() {
-            self.push(path, format!("must be a finite number (got {})", show(value)));
+            self.push(
+                path,
+                format!("must be a finite number (got {})", show(value)),
+            );
         }
     }
 
     /// Requires `lo <= value <= hi`.
     pub fn in_range(&mut self, path: impl Into<String>, value: f64, lo: f64, hi: f64) {
         if !(value.is_finite() && value >= lo && value <= hi) {
-            self.push(path, format!("must be between {} and {} (got {})", show(lo), show(hi), show(value)));
+            self.push(
+                path,
+                format!(
+                    "must be between {} and {} (got {})",
+                    show(lo),
+                    show(hi),
+                    show(value)
+                ),
+            );
         }
     }
 
     /// Requires `0 < value <= hi`.
     pub fn positive_at_most(&mut self, path: impl Into<String>, value: f64, hi: f64) {
         if !(value.is_finite() && value > 0.0 && value <= hi) {
-            self.push(path, format!("must be a number > 0 and <= {} (got {})", show(hi), show(value)));
+            self.push(
+                path,
+                format!(
+                    "must be a number > 0 and <= {} (got {})",
+                    show(hi),
+                    show(value)
+                ),
+            );
         }
     }
 
     /// Requires `0 <= value <= hi`.
     pub fn non_negative_at_most(&mut self, path: impl Into<String>, value: f64, hi: f64) {
         if !(value.is_finite() && value >= 0.0 && value <= hi) {
-            self.push(path, format!("must be a number >= 0 and <= {} (got {})", show(hi), show(value)));
+            self.push(
+                path,
+                format!(
+                    "must be a number >= 0 and <= {} (got {})",
+                    show(hi),
+                    show(value)
+                ),
+            );
         }
     }
 

@@ -95,7 +95,15 @@ pub struct ModelErrors {
 
 impl Default for ModelErrors {
     fn default() -> Self {
-        Self { gravity: 1.0, initial_angle: PI / 16.0, initial_velocity: 0.0, bars: Vec::new(), damping: 0.0, torque: 0.0, onset: None }
+        Self {
+            gravity: 1.0,
+            initial_angle: PI / 16.0,
+            initial_velocity: 0.0,
+            bars: Vec::new(),
+            damping: 0.0,
+            torque: 0.0,
+            onset: None,
+        }
     }
 }
 
@@ -122,7 +130,14 @@ pub struct FilterParams {
 
 impl Default for FilterParams {
     fn default() -> Self {
-        Self { plant_noise: None, initial_covariance: 7.6154e-3, ml_window: 500, sh_window: 500, initial_psi: 0.0, sh_threshold: 1.96 }
+        Self {
+            plant_noise: None,
+            initial_covariance: 7.6154e-3,
+            ml_window: 500,
+            sh_window: 500,
+            initial_psi: 0.0,
+            sh_threshold: 1.96,
+        }
     }
 }
 
@@ -184,8 +199,10 @@ impl Scenario {
                 Error::Parse(format!("{path}: {inner}"))
             }
         })?;
-        de.end().map_err(|e| Error::Parse(format!("after the scenario: {e}")))?;
-        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| Error::Parse(e.to_string()))?;
+        de.end()
+            .map_err(|e| Error::Parse(format!("after the scenario: {e}")))?;
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| Error::Parse(e.to_string()))?;
         if let Some(path) = list_for_object(&value) {
             return Err(Error::Parse(if path.is_empty() {
                 "a scenario must be a JSON object with named fields, not a list".to_string()
@@ -209,7 +226,13 @@ impl Scenario {
     pub fn linkage(&self) -> Result<LinkageDescription> {
         match &self.mechanism {
             Mechanism::Preset(name) => presets::by_name(name).ok_or_else(|| {
-                Error::field("mechanism", format!("unknown mechanism \"{name}\"; presets are {}", presets::NAMES.join(", ")))
+                Error::field(
+                    "mechanism",
+                    format!(
+                        "unknown mechanism \"{name}\"; presets are {}",
+                        presets::NAMES.join(", ")
+                    ),
+                )
             }),
             Mechanism::Custom(d) => Ok((**d).clone()),
         }
@@ -233,7 +256,10 @@ impl Scenario {
     pub fn check_ranges(&self, p: &mut Problems) {
         use crate::linkage::limits::{MAX_BARS, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= MAX_DT) {
-            p.push("dt", format!("must be in (0, {MAX_DT}] s (got {})", show(self.dt)));
+            p.push(
+                "dt",
+                format!("must be in (0, {MAX_DT}] s (got {})", show(self.dt)),
+            );
         }
         p.positive("duration", self.duration);
         // The step count is known only for a valid dt and duration.
@@ -242,11 +268,21 @@ impl Scenario {
             if steps > MAX_STEPS {
                 p.push("duration", format!("{steps} steps of dt exceed the limit of {MAX_STEPS}: shorten the run or enlarge dt"));
             } else if steps < MIN_STEPS {
-                p.push("duration", format!("must be at least {MIN_STEPS} steps of dt"));
+                p.push(
+                    "duration",
+                    format!("must be at least {MIN_STEPS} steps of dt"),
+                );
             }
         }
         if !(self.warmup.is_finite() && self.warmup >= 0.0 && self.warmup < self.duration) {
-            p.push("warmup", format!("must be >= 0 and < duration ({} s) (got {})", show(self.duration), show(self.warmup)));
+            p.push(
+                "warmup",
+                format!(
+                    "must be >= 0 and < duration ({} s) (got {})",
+                    show(self.duration),
+                    show(self.warmup)
+                ),
+            );
         } else if let Some(steps) = steps.filter(|&s| self.warmup_step() > s) {
             p.push(
                 "warmup",
@@ -260,17 +296,35 @@ impl Scenario {
         if self.sample_every == 0 {
             p.push("sampleEvery", "must be >= 1");
         } else if let Some(steps) = steps.filter(|&s| self.sample_every > s) {
-            p.push("sampleEvery", format!("must not exceed the number of steps ({steps}): the run would have no reading"));
+            p.push(
+                "sampleEvery",
+                format!(
+                    "must not exceed the number of steps ({steps}): the run would have no reading"
+                ),
+            );
         }
         if self.methods.is_empty() {
-            p.push("methods", format!("choose at least one of {}", method_names()));
+            p.push(
+                "methods",
+                format!("choose at least one of {}", method_names()),
+            );
         }
         if self.methods.len() > Method::ALL.len() {
-            p.push("methods", format!("lists {} methods: each of {} at most once", self.methods.len(), method_names()));
+            p.push(
+                "methods",
+                format!(
+                    "lists {} methods: each of {} at most once",
+                    self.methods.len(),
+                    method_names()
+                ),
+            );
         } else {
             for (i, m) in self.methods.iter().enumerate() {
                 if self.methods[..i].contains(m) {
-                    p.push(format!("methods[{i}]"), format!("{} is listed twice", m.name()));
+                    p.push(
+                        format!("methods[{i}]"),
+                        format!("{} is listed twice", m.name()),
+                    );
                 }
             }
         }
@@ -278,18 +332,33 @@ impl Scenario {
         if let Some(q) = f.plant_noise {
             p.positive_at_most("filter.plantNoise", q, MAX_VARIANCE);
         } else if matches!(self.mechanism, Mechanism::Custom(_)) {
-            p.push("filter.plantNoise", "required for a custom linkage (the errorEKF's hand-tuned value)");
+            p.push(
+                "filter.plantNoise",
+                "required for a custom linkage (the errorEKF's hand-tuned value)",
+            );
         }
-        p.positive_at_most("filter.initialCovariance", f.initial_covariance, MAX_VARIANCE);
+        p.positive_at_most(
+            "filter.initialCovariance",
+            f.initial_covariance,
+            MAX_VARIANCE,
+        );
         let readings = match steps {
             Some(s) if self.sample_every > 0 => s / self.sample_every,
             _ => usize::MAX,
         };
-        for (name, w) in [("filter.mlWindow", f.ml_window), ("filter.shWindow", f.sh_window)] {
+        for (name, w) in [
+            ("filter.mlWindow", f.ml_window),
+            ("filter.shWindow", f.sh_window),
+        ] {
             if w < 2 {
                 p.push(name, format!("must be >= 2 (got {w})"));
             } else if w > readings {
-                p.push(name, format!("must not exceed the number of readings of the run ({readings}) (got {w})"));
+                p.push(
+                    name,
+                    format!(
+                        "must not exceed the number of readings of the run ({readings}) (got {w})"
+                    ),
+                );
             }
         }
         p.in_range("filter.initialPsi", f.initial_psi, 0.0, 1.0);
@@ -297,26 +366,62 @@ impl Scenario {
         let e = &self.model_errors;
         p.magnitude_at_most("modelErrors.gravity", e.gravity, MAX_GRAVITY);
         p.magnitude_at_most("modelErrors.initialAngle", e.initial_angle, MAX_ANGLE_ERROR);
-        p.magnitude_at_most("modelErrors.initialVelocity", e.initial_velocity, MAX_VELOCITY);
+        p.magnitude_at_most(
+            "modelErrors.initialVelocity",
+            e.initial_velocity,
+            MAX_VELOCITY,
+        );
         p.magnitude_at_most("modelErrors.torque", e.torque, MAX_TORQUE);
-        p.non_negative_at_most("modelErrors.damping", e.damping, crate::linkage::limits::MAX_DAMPING);
+        p.non_negative_at_most(
+            "modelErrors.damping",
+            e.damping,
+            crate::linkage::limits::MAX_DAMPING,
+        );
         if e.bars.len() > MAX_BARS {
-            p.push("modelErrors.bars", format!("at most {MAX_BARS} entries are supported (got {})", e.bars.len()));
+            p.push(
+                "modelErrors.bars",
+                format!(
+                    "at most {MAX_BARS} entries are supported (got {})",
+                    e.bars.len()
+                ),
+            );
         } else {
             for (i, b) in e.bars.iter().enumerate() {
-                p.positive_at_most(format!("modelErrors.bars[{i}].massScale"), b.mass_scale, MAX_SCALE);
-                p.positive_at_most(format!("modelErrors.bars[{i}].lengthScale"), b.length_scale, MAX_SCALE);
+                p.positive_at_most(
+                    format!("modelErrors.bars[{i}].massScale"),
+                    b.mass_scale,
+                    MAX_SCALE,
+                );
+                p.positive_at_most(
+                    format!("modelErrors.bars[{i}].lengthScale"),
+                    b.length_scale,
+                    MAX_SCALE,
+                );
                 if e.bars[..i].iter().any(|o| o.bar == b.bar) {
-                    p.push(format!("modelErrors.bars[{i}].bar"), format!("bar \"{}\" is listed twice", b.bar));
+                    p.push(
+                        format!("modelErrors.bars[{i}].bar"),
+                        format!("bar \"{}\" is listed twice", b.bar),
+                    );
                 }
             }
         }
         if let Some(o) = &e.onset {
             if !(o.time.is_finite() && o.time >= 0.0 && o.time <= self.duration) {
-                p.push("modelErrors.onset.time", format!("must be between 0 and duration ({} s) (got {})", show(self.duration), show(o.time)));
+                p.push(
+                    "modelErrors.onset.time",
+                    format!(
+                        "must be between 0 and duration ({} s) (got {})",
+                        show(self.duration),
+                        show(o.time)
+                    ),
+                );
             }
             p.magnitude_at_most("modelErrors.onset.torque", o.torque, MAX_TORQUE);
-            p.non_negative_at_most("modelErrors.onset.damping", o.damping, crate::linkage::limits::MAX_DAMPING);
+            p.non_negative_at_most(
+                "modelErrors.onset.damping",
+                o.damping,
+                crate::linkage::limits::MAX_DAMPING,
+            );
         }
     }
 }
@@ -355,14 +460,25 @@ fn list_for_object(v: &serde_json::Value) -> Option<String> {
     }
     for (path, list) in lists {
         if let Value::Array(a) = list {
-            objects.extend(a.iter().enumerate().map(|(i, x)| (format!("{path}[{i}]"), x)));
+            objects.extend(
+                a.iter()
+                    .enumerate()
+                    .map(|(i, x)| (format!("{path}[{i}]"), x)),
+            );
         }
     }
-    objects.into_iter().find(|(_, x)| x.is_array()).map(|(path, _)| path)
+    objects
+        .into_iter()
+        .find(|(_, x)| x.is_array())
+        .map(|(path, _)| path)
 }
 
 fn method_names() -> String {
-    Method::ALL.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")
+    Method::ALL
+        .iter()
+        .map(|m| m.name())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The sensor specs of `sel` on linkage `l`.
@@ -391,13 +507,21 @@ impl<'de> Deserialize<'de> for Mechanism {
         impl<'de> Visitor<'de> for V {
             type Value = Mechanism;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                write!(f, "a preset name ({}) or a linkage description object", presets::NAMES.join(", "))
+                write!(
+                    f,
+                    "a preset name ({}) or a linkage description object",
+                    presets::NAMES.join(", ")
+                )
             }
             fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<Mechanism, E> {
                 Ok(Mechanism::Preset(v.to_string()))
             }
-            fn visit_map<A: MapAccess<'de>>(self, map: A) -> std::result::Result<Mechanism, A::Error> {
-                let d = LinkageDescription::deserialize(de::value::MapAccessDeserializer::new(map))?;
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> std::result::Result<Mechanism, A::Error> {
+                let d =
+                    LinkageDescription::deserialize(de::value::MapAccessDeserializer::new(map))?;
                 Ok(Mechanism::Custom(Box::new(d)))
             }
         }
@@ -420,13 +544,21 @@ impl<'de> Deserialize<'de> for Sensors {
         impl<'de> Visitor<'de> for V {
             type Value = Sensors;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                write!(f, "a sensor set name ({}) or a list of sensors", sensors::SET_NAMES.join(", "))
+                write!(
+                    f,
+                    "a sensor set name ({}) or a list of sensors",
+                    sensors::SET_NAMES.join(", ")
+                )
             }
             fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<Sensors, E> {
                 Ok(Sensors::Named(v.to_string()))
             }
-            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> std::result::Result<Sensors, A::Error> {
-                let list = Vec::<SensorSpec>::deserialize(de::value::SeqAccessDeserializer::new(seq))?;
+            fn visit_seq<A: SeqAccess<'de>>(
+                self,
+                seq: A,
+            ) -> std::result::Result<Sensors, A::Error> {
+                let list =
+                    Vec::<SensorSpec>::deserialize(de::value::SeqAccessDeserializer::new(seq))?;
                 Ok(Sensors::Custom(list))
             }
         }

@@ -25,7 +25,12 @@ pub const MAX_AXIS_ANGLE: f64 = 1e3;
 
 /// One sensor as a user describes it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "camelCase", rename_all_fields = "camelCase", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename_all = "camelCase",
+    rename_all_fields = "camelCase",
+    deny_unknown_fields
+)]
 pub enum SensorSpec {
     /// The angle of DOF `dof` (0-based), rad.
     Encoder {
@@ -64,7 +69,9 @@ fn accelerometer_std() -> f64 {
 impl SensorSpec {
     pub fn std(&self) -> f64 {
         match self {
-            SensorSpec::Encoder { std, .. } | SensorSpec::Gyroscope { std, .. } | SensorSpec::Accelerometer { std, .. } => *std,
+            SensorSpec::Encoder { std, .. }
+            | SensorSpec::Gyroscope { std, .. }
+            | SensorSpec::Accelerometer { std, .. } => *std,
         }
     }
 
@@ -91,30 +98,61 @@ pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
     for (k, dof) in l.dofs.iter().enumerate() {
         let crank = &d.bars[dof.bar];
         // The crank runs from its fixed end to its tip.
-        let tip = if d.points.iter().any(|p| p.name == crank.from && p.fixed) { &crank.to } else { &crank.from };
+        let tip = if d.points.iter().any(|p| p.name == crank.from && p.fixed) {
+            &crank.to
+        } else {
+            &crank.from
+        };
         match name {
-            "encoder" => out.push(SensorSpec::Encoder { dof: k, std: ENCODER_STD }),
-            "gyro-crank" => out.push(SensorSpec::Gyroscope { bar: crank.name.clone(), std: GYROSCOPE_STD }),
+            "encoder" => out.push(SensorSpec::Encoder {
+                dof: k,
+                std: ENCODER_STD,
+            }),
+            "gyro-crank" => out.push(SensorSpec::Gyroscope {
+                bar: crank.name.clone(),
+                std: GYROSCOPE_STD,
+            }),
             "gyro-coupler" => {
-                let coupler = d.bars.iter().find(|b| b.name != crank.name && (&b.from == tip || &b.to == tip));
+                let coupler = d
+                    .bars
+                    .iter()
+                    .find(|b| b.name != crank.name && (&b.from == tip || &b.to == tip));
                 let Some(coupler) = coupler else {
-                    return Err(crate::Error::field("sensors", format!("no bar is hinged at the tip of \"{}\"", crank.name)));
+                    return Err(crate::Error::field(
+                        "sensors",
+                        format!("no bar is hinged at the tip of \"{}\"", crank.name),
+                    ));
                 };
-                out.push(SensorSpec::Gyroscope { bar: coupler.name.clone(), std: GYROSCOPE_STD });
+                out.push(SensorSpec::Gyroscope {
+                    bar: coupler.name.clone(),
+                    std: GYROSCOPE_STD,
+                });
             }
             "accelerometers" => {
                 let forward = &crank.to == tip;
                 let length = l.bars[dof.bar].length;
                 // At the tip, whichever way the bar was described.
-                let (distance, flip) = if forward { (length, 0.0) } else { (0.0, std::f64::consts::PI) };
+                let (distance, flip) = if forward {
+                    (length, 0.0)
+                } else {
+                    (0.0, std::f64::consts::PI)
+                };
                 for axis in [FRAC_PI_2, 0.0] {
-                    out.push(SensorSpec::Accelerometer { bar: crank.name.clone(), distance, axis_angle: axis + flip, std: ACCELEROMETER_STD });
+                    out.push(SensorSpec::Accelerometer {
+                        bar: crank.name.clone(),
+                        distance,
+                        axis_angle: axis + flip,
+                        std: ACCELEROMETER_STD,
+                    });
                 }
             }
             _ => {
                 return Err(crate::Error::field(
                     "sensors",
-                    format!("unknown sensor set \"{name}\"; sets are {}", SET_NAMES.join(", ")),
+                    format!(
+                        "unknown sensor set \"{name}\"; sets are {}",
+                        SET_NAMES.join(", ")
+                    ),
                 ))
             }
         }
@@ -124,9 +162,20 @@ pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Kind {
-    Encoder { coord: usize },
-    Gyroscope { from: PointRef, to: PointRef },
-    Accelerometer { from: PointRef, to: PointRef, distance: f64, cos: f64, sin: f64 },
+    Encoder {
+        coord: usize,
+    },
+    Gyroscope {
+        from: PointRef,
+        to: PointRef,
+    },
+    Accelerometer {
+        from: PointRef,
+        to: PointRef,
+        distance: f64,
+        cos: f64,
+        sin: f64,
+    },
 }
 
 /// Validated sensors on one linkage, with the nominal gravity the
@@ -159,7 +208,13 @@ impl SensorSet {
             p.push("sensors", "at least one sensor is needed");
         }
         if specs.len() > MAX_SENSORS {
-            p.push("sensors", format!("at most {MAX_SENSORS} sensors are supported (got {})", specs.len()));
+            p.push(
+                "sensors",
+                format!(
+                    "at most {MAX_SENSORS} sensors are supported (got {})",
+                    specs.len()
+                ),
+            );
             return Err(crate::Error::Invalid(p.0));
         }
         let mut kinds = Vec::new();
@@ -167,7 +222,10 @@ impl SensorSet {
         let ends = |bar: &str, i: usize, p: &mut Problems| match l.bar_index(bar) {
             Some(b) => Some((l.bars[b].from, l.bars[b].to, l.bars[b].length)),
             None => {
-                p.push(format!("sensors[{i}].bar"), format!("no bar named \"{bar}\"; bars are {}", l.bar_names()));
+                p.push(
+                    format!("sensors[{i}].bar"),
+                    format!("no bar named \"{bar}\"; bars are {}", l.bar_names()),
+                );
                 None
             }
         };
@@ -176,7 +234,10 @@ impl SensorSet {
             match s {
                 SensorSpec::Encoder { dof, .. } => {
                     if *dof >= l.g() {
-                        p.push(format!("sensors[{i}].dof"), format!("no DOF {dof}; the linkage has {} (0-based)", l.g()));
+                        p.push(
+                            format!("sensors[{i}].dof"),
+                            format!("no DOF {dof}; the linkage has {} (0-based)", l.g()),
+                        );
                     } else {
                         kinds.push(Kind::Encoder { coord: nd + dof });
                     }
@@ -186,12 +247,27 @@ impl SensorSet {
                         kinds.push(Kind::Gyroscope { from, to });
                     }
                 }
-                SensorSpec::Accelerometer { bar, distance, axis_angle, .. } => {
-                    p.magnitude_at_most(format!("sensors[{i}].axisAngle"), *axis_angle, MAX_AXIS_ANGLE);
+                SensorSpec::Accelerometer {
+                    bar,
+                    distance,
+                    axis_angle,
+                    ..
+                } => {
+                    p.magnitude_at_most(
+                        format!("sensors[{i}].axisAngle"),
+                        *axis_angle,
+                        MAX_AXIS_ANGLE,
+                    );
                     if let Some((from, to, length)) = ends(bar, i, &mut p) {
                         let ahead = distance.is_finite() && *distance >= 0.0;
                         if !ahead || (on_bar && *distance > length * (1.0 + 1e-12)) {
-                            p.push(format!("sensors[{i}].distance"), format!("must be on the bar, between 0 and {length} m (got {})", crate::error::show(*distance)));
+                            p.push(
+                                format!("sensors[{i}].distance"),
+                                format!(
+                                    "must be on the bar, between 0 and {length} m (got {})",
+                                    crate::error::show(*distance)
+                                ),
+                            );
                         }
                         kinds.push(Kind::Accelerometer {
                             from,
@@ -205,7 +281,12 @@ impl SensorSet {
             }
         }
         p.into_result(())?;
-        Ok(Self { kinds, specs: specs.to_vec(), stds: specs.iter().map(SensorSpec::std).collect(), gravity })
+        Ok(Self {
+            kinds,
+            specs: specs.to_vec(),
+            stds: specs.iter().map(SensorSpec::std).collect(),
+            gravity,
+        })
     }
 
     /// Number of readings m.
@@ -226,7 +307,13 @@ impl SensorSet {
                     let (d, dd) = (diff(to, from, &s.q, true), diff(to, from, &s.qd, false));
                     cross(d, dd) / dot(d, d)
                 }
-                Kind::Accelerometer { from, to, distance, cos, sin } => {
+                Kind::Accelerometer {
+                    from,
+                    to,
+                    distance,
+                    cos,
+                    sin,
+                } => {
                     let d = diff(to, from, &s.q, true);
                     let (dd, ddd) = (diff(to, from, &s.qd, false), diff(to, from, &s.qdd, false));
                     let len2 = dot(d, d);
@@ -237,8 +324,10 @@ impl SensorSet {
                     let alpha = cross(d, ddd) / len2;
                     let a1 = from.get(&s.qdd, false);
                     let a = [
-                        a1[0] + distance * (alpha * nrm[0] - omega * omega * u[0]) - self.gravity[0],
-                        a1[1] + distance * (alpha * nrm[1] - omega * omega * u[1]) - self.gravity[1],
+                        a1[0] + distance * (alpha * nrm[0] - omega * omega * u[0])
+                            - self.gravity[0],
+                        a1[1] + distance * (alpha * nrm[1] - omega * omega * u[1])
+                            - self.gravity[1],
                     ];
                     let axis = [cos * u[0] + sin * nrm[0], cos * u[1] + sin * nrm[1]];
                     dot(a, axis)
@@ -293,7 +382,14 @@ impl MeasurementJacobian {
     /// `H` at the consistent state `s`, by central differences through the
     /// kinematics: `q(z)` from the position problem, `qd = R zd`,
     /// `qdd = R zdd + Rdot zd`.
-    pub fn compute(&mut self, sensors: &SensorSet, l: &Linkage, dy: &mut Dynamics, s: &MotionState, h: &mut DMatrix<f64>) -> Result<(), String> {
+    pub fn compute(
+        &mut self,
+        sensors: &SensorSet,
+        l: &Linkage,
+        dy: &mut Dynamics,
+        s: &MotionState,
+        h: &mut DMatrix<f64>,
+    ) -> Result<(), String> {
         let (nd, g) = (l.n_dependent(), l.g());
         let zdd = &s.qdd[nd..];
         self.work.copy_from(s);
@@ -324,7 +420,12 @@ impl MeasurementJacobian {
                             self.zd.copy_from_slice(&s.qd[nd..]);
                             self.zd[j] += sign * step;
                             mul_r(&self.r0, &self.zd, &mut self.work.qd);
-                            dy.kin.acceleration_bias(l, &self.work.q, &self.work.qd, &mut self.work.qdd);
+                            dy.kin.acceleration_bias(
+                                l,
+                                &self.work.q,
+                                &self.work.qd,
+                                &mut self.work.qdd,
+                            );
                             add_r(&self.r0, zdd, &mut self.work.qdd);
                         }
                         _ => {
@@ -333,7 +434,11 @@ impl MeasurementJacobian {
                             }
                         }
                     }
-                    let out = if sign > 0.0 { &mut self.hp } else { &mut self.hm };
+                    let out = if sign > 0.0 {
+                        &mut self.hp
+                    } else {
+                        &mut self.hm
+                    };
                     sensors.measure(&self.work, out);
                 }
                 for i in 0..sensors.len() {

@@ -66,7 +66,10 @@ impl Setup {
         if let (Some(d), Some(truth)) = (&description, truth) {
             for (i, b) in e.bars.iter().enumerate() {
                 if truth.bar_index(&b.bar).is_none() {
-                    p.push(format!("modelErrors.bars[{i}].bar"), format!("no bar named \"{}\"; bars are {}", b.bar, truth.bar_names()));
+                    p.push(
+                        format!("modelErrors.bars[{i}].bar"),
+                        format!("no bar named \"{}\"; bars are {}", b.bar, truth.bar_names()),
+                    );
                 }
             }
             let model = Linkage::new(&model_description(d, &truth, e));
@@ -168,7 +171,11 @@ impl Setup {
 /// singular although the linkage assembles: the four-bar's crank tip at
 /// (0, 2) with the DOF's y form (crank angle below 0.775 rad) gives the
 /// crank and DOF rows the same direction.
-pub fn assemble_from_guess(l: &Linkage, kin: &mut Kinematics, q: &mut [f64]) -> Result<usize, String> {
+pub fn assemble_from_guess(
+    l: &Linkage,
+    kin: &mut Kinematics,
+    q: &mut [f64],
+) -> Result<usize, String> {
     let guess = q.to_vec();
     kin.assemble(l, q).or_else(|_| {
         q.copy_from_slice(&guess);
@@ -185,7 +192,13 @@ pub fn assemble_from_guess(l: &Linkage, kin: &mut Kinematics, q: &mut [f64]) -> 
 /// Reports the problems of a linkage built from the user's (valid) one
 /// with the model errors applied at the scenario field responsible:
 /// `whose` names that linkage in the message ("model's").
-fn blame_model_errors(p: &mut Problems, err: Error, whose: &str, e: &ModelErrors, truth: Option<&Linkage>) {
+fn blame_model_errors(
+    p: &mut Problems,
+    err: Error,
+    whose: &str,
+    e: &ModelErrors,
+    truth: Option<&Linkage>,
+) {
     let Error::Invalid(list) = err else {
         p.push("modelErrors", format!("the {whose} linkage: {err}"));
         return;
@@ -194,7 +207,13 @@ fn blame_model_errors(p: &mut Problems, err: Error, whose: &str, e: &ModelErrors
         let field = f.path.rsplit('.').next().unwrap_or("");
         // bars[i].x: the entry of modelErrors.bars that changed bar i.
         let entry = || {
-            let i: usize = f.path.strip_prefix("bars[")?.split(']').next()?.parse().ok()?;
+            let i: usize = f
+                .path
+                .strip_prefix("bars[")?
+                .split(']')
+                .next()?
+                .parse()
+                .ok()?;
             let name = &truth?.bars.get(i)?.name;
             e.bars.iter().rposition(|b| &b.bar == name)
         };
@@ -204,13 +223,20 @@ fn blame_model_errors(p: &mut Problems, err: Error, whose: &str, e: &ModelErrors
             "torque" => "modelErrors.torque".into(),
             "angle" => "modelErrors.initialAngle".into(),
             "velocity" => "modelErrors.initialVelocity".into(),
-            "mass" => entry().map_or("modelErrors.bars".into(), |j| format!("modelErrors.bars[{j}].massScale")),
-            "length" => entry().map_or("modelErrors.bars".into(), |j| format!("modelErrors.bars[{j}].lengthScale")),
+            "mass" => entry().map_or("modelErrors.bars".into(), |j| {
+                format!("modelErrors.bars[{j}].massScale")
+            }),
+            "length" => entry().map_or("modelErrors.bars".into(), |j| {
+                format!("modelErrors.bars[{j}].lengthScale")
+            }),
             _ => "modelErrors".into(),
         };
         // Out of range on its own already: that problem says it all.
         if !p.0.iter().any(|x| x.path == path) {
-            p.push(path, format!("makes the {whose} {} invalid: {}", f.path, f.message));
+            p.push(
+                path,
+                format!("makes the {whose} {} invalid: {}", f.path, f.message),
+            );
         }
     }
 }
@@ -227,7 +253,11 @@ fn truth_description(d: &LinkageDescription, e: &ModelErrors) -> LinkageDescript
 
 /// The model with errors: gravity, initial angles and velocities, bar
 /// masses and lengths (the unmodelled forces are left out).
-fn model_description(d: &LinkageDescription, truth: &Linkage, e: &ModelErrors) -> LinkageDescription {
+fn model_description(
+    d: &LinkageDescription,
+    truth: &Linkage,
+    e: &ModelErrors,
+) -> LinkageDescription {
     let mut m = d.clone();
     m.gravity[1] += e.gravity;
     for (k, dof) in m.dofs.iter_mut().enumerate() {
@@ -349,7 +379,10 @@ pub struct Gaussian {
 
 impl Gaussian {
     pub fn new(seed: u32) -> Self {
-        Self { rng: ChaCha8Rng::seed_from_u64(u64::from(seed)), spare: None }
+        Self {
+            rng: ChaCha8Rng::seed_from_u64(u64::from(seed)),
+            spare: None,
+        }
     }
 
     fn uniform(&mut self) -> f64 {

@@ -205,7 +205,11 @@ impl Linkage {
             p.push("dofs", "a linkage needs at least one degree of freedom");
         }
         // Sizes first: the checks below compare names pairwise.
-        for (path, len, max) in [("points", d.points.len(), MAX_POINTS), ("bars", d.bars.len(), MAX_BARS), ("dofs", d.dofs.len(), MAX_DOFS)] {
+        for (path, len, max) in [
+            ("points", d.points.len(), MAX_POINTS),
+            ("bars", d.bars.len(), MAX_BARS),
+            ("dofs", d.dofs.len(), MAX_DOFS),
+        ] {
             if len > max {
                 p.push(path, format!("at most {max} are supported (got {len})"));
             }
@@ -217,7 +221,13 @@ impl Linkage {
             if name.trim().is_empty() {
                 p.push(path, "must not be empty");
             } else if name.chars().count() > MAX_NAME {
-                p.push(path, format!("must be at most {MAX_NAME} characters (got {})", name.chars().count()));
+                p.push(
+                    path,
+                    format!(
+                        "must be at most {MAX_NAME} characters (got {})",
+                        name.chars().count()
+                    ),
+                );
             }
         };
         // Point layout.
@@ -226,7 +236,10 @@ impl Linkage {
         for (i, pt) in d.points.iter().enumerate() {
             name(&mut p, format!("points[{i}].name"), &pt.name);
             if d.points[..i].iter().any(|o| o.name == pt.name) {
-                p.push(format!("points[{i}].name"), format!("duplicate point name \"{}\"", pt.name));
+                p.push(
+                    format!("points[{i}].name"),
+                    format!("duplicate point name \"{}\"", pt.name),
+                );
             }
             p.magnitude_at_most(format!("points[{i}].x"), pt.x, MAX_COORDINATE);
             p.magnitude_at_most(format!("points[{i}].y"), pt.y, MAX_COORDINATE);
@@ -237,21 +250,40 @@ impl Linkage {
                 moving += 1;
             }
         }
-        let point_names = || d.points.iter().map(|x| x.name.as_str()).collect::<Vec<_>>().join(", ");
+        let point_names = || {
+            d.points
+                .iter()
+                .map(|x| x.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         let find_point = |name: &str| d.points.iter().position(|x| x.name == name);
         let mut bars = Vec::with_capacity(d.bars.len());
         for (i, b) in d.bars.iter().enumerate() {
             name(&mut p, format!("bars[{i}].name"), &b.name);
             if d.bars[..i].iter().any(|o| o.name == b.name) {
-                p.push(format!("bars[{i}].name"), format!("duplicate bar name \"{}\"", b.name));
+                p.push(
+                    format!("bars[{i}].name"),
+                    format!("duplicate bar name \"{}\"", b.name),
+                );
             }
             let from = find_point(&b.from);
             let to = find_point(&b.to);
             if from.is_none() {
-                p.push(format!("bars[{i}].from"), format!("no point named \"{}\"; points are {}", b.from, point_names()));
+                p.push(
+                    format!("bars[{i}].from"),
+                    format!(
+                        "no point named \"{}\"; points are {}",
+                        b.from,
+                        point_names()
+                    ),
+                );
             }
             if to.is_none() {
-                p.push(format!("bars[{i}].to"), format!("no point named \"{}\"; points are {}", b.to, point_names()));
+                p.push(
+                    format!("bars[{i}].to"),
+                    format!("no point named \"{}\"; points are {}", b.to, point_names()),
+                );
             }
             p.in_range(format!("bars[{i}].mass"), b.mass, MIN_MASS, MAX_MASS);
             if let Some(l) = b.length {
@@ -262,23 +294,44 @@ impl Linkage {
                     p.push(format!("bars[{i}].to"), "a bar needs two different points");
                 }
                 if d.points[f].fixed && d.points[t].fixed {
-                    p.push(format!("bars[{i}]"), "both ends are fixed: the ground is implicit, leave this bar out");
+                    p.push(
+                        format!("bars[{i}]"),
+                        "both ends are fixed: the ground is implicit, leave this bar out",
+                    );
                 }
                 let (pf, pt) = (&d.points[f], &d.points[t]);
                 let dist = ((pf.x - pt.x).powi(2) + (pf.y - pt.y).powi(2)).sqrt();
                 let length = b.length.unwrap_or(dist);
                 if b.length.is_none() && !(dist > 0.0) {
-                    p.push(format!("bars[{i}].length"), "the initial points coincide: give the length");
-                } else if b.length.is_none() && dist.is_finite() && !(MIN_LENGTH..=MAX_LENGTH).contains(&dist) {
+                    p.push(
+                        format!("bars[{i}].length"),
+                        "the initial points coincide: give the length",
+                    );
+                } else if b.length.is_none()
+                    && dist.is_finite()
+                    && !(MIN_LENGTH..=MAX_LENGTH).contains(&dist)
+                {
                     p.push(
                         format!("bars[{i}].length"),
                         format!("the initial points are {dist} m apart: bars must be between {MIN_LENGTH} and {MAX_LENGTH} m long"),
                     );
                 }
-                bars.push(Bar { name: b.name.clone(), from: points[f], to: points[t], mass: b.mass, length });
+                bars.push(Bar {
+                    name: b.name.clone(),
+                    from: points[f],
+                    to: points[t],
+                    mass: b.mass,
+                    length,
+                });
             }
         }
-        let bar_names = || d.bars.iter().map(|x| x.name.as_str()).collect::<Vec<_>>().join(", ");
+        let bar_names = || {
+            d.bars
+                .iter()
+                .map(|x| x.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         let mut dofs = Vec::new();
         let mut initial_angles = Vec::new();
         let mut initial_velocities = Vec::new();
@@ -290,14 +343,22 @@ impl Linkage {
                 p.magnitude_at_most(format!("dofs[{i}].angle"), a, MAX_ANGLE);
             }
             if d.dofs[..i].iter().any(|o| o.bar == dof.bar) {
-                p.push(format!("dofs[{i}].bar"), format!("bar \"{}\" already has a DOF", dof.bar));
+                p.push(
+                    format!("dofs[{i}].bar"),
+                    format!("bar \"{}\" already has a DOF", dof.bar),
+                );
             }
             let Some(bi) = d.bars.iter().position(|b| b.name == dof.bar) else {
-                p.push(format!("dofs[{i}].bar"), format!("no bar named \"{}\"; bars are {}", dof.bar, bar_names()));
+                p.push(
+                    format!("dofs[{i}].bar"),
+                    format!("no bar named \"{}\"; bars are {}", dof.bar, bar_names()),
+                );
                 continue;
             };
             let b = &d.bars[bi];
-            let (Some(f), Some(t)) = (find_point(&b.from), find_point(&b.to)) else { continue };
+            let (Some(f), Some(t)) = (find_point(&b.from), find_point(&b.to)) else {
+                continue;
+            };
             let (fixed, tip) = match (d.points[f].fixed, d.points[t].fixed) {
                 (true, false) => (f, t),
                 (false, true) => (t, f),
@@ -307,10 +368,24 @@ impl Linkage {
                 }
             };
             let (pf, pt) = (&d.points[fixed], &d.points[tip]);
-            let angle = dof.angle.unwrap_or_else(|| libm::atan2(pt.y - pf.y, pt.x - pf.x));
-            let PointRef::Moving(tip_index) = points[tip] else { unreachable!("checked above") };
-            let length = bars.iter().find(|x| x.name == b.name).map_or(1.0, |x| x.length);
-            dofs.push(Dof { bar: bi, pivot: [pf.x, pf.y], tip: tip_index, length, damping: dof.damping, torque: dof.torque });
+            let angle = dof
+                .angle
+                .unwrap_or_else(|| libm::atan2(pt.y - pf.y, pt.x - pf.x));
+            let PointRef::Moving(tip_index) = points[tip] else {
+                unreachable!("checked above")
+            };
+            let length = bars
+                .iter()
+                .find(|x| x.name == b.name)
+                .map_or(1.0, |x| x.length);
+            dofs.push(Dof {
+                bar: bi,
+                pivot: [pf.x, pf.y],
+                tip: tip_index,
+                length,
+                damping: dof.damping,
+                torque: dof.torque,
+            });
             initial_angles.push(angle);
             initial_velocities.push(dof.velocity);
         }
@@ -390,7 +465,11 @@ impl Linkage {
 
     /// The names of the bars, comma-separated (for error messages).
     pub fn bar_names(&self) -> String {
-        self.bars.iter().map(|b| b.name.as_str()).collect::<Vec<_>>().join(", ")
+        self.bars
+            .iter()
+            .map(|b| b.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 
     /// Mechanical energy: kinetic `qd^T M qd / 2` plus the gravity potential
