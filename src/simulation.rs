@@ -129,11 +129,11 @@ impl Setup {
         Ok(setup)
     }
 
-    /// About how many bytes a run of this set-up holds at its peak when its
-    /// histories keep at most `max_points` samples per series: the two
-    /// trajectories, the reference force, the readings, one method's
+    /// An upper bound of the bytes a run of this set-up holds at its peak
+    /// when its histories keep at most `max_points` samples per series: the
+    /// two trajectories, the reference force, the readings, one method's
     /// innovations and periodogram work space, and every history
-    /// (tests/fuzz.rs checks it against a counting allocator).
+    /// (tests/fuzz.rs checks it against a counting allocator: within 2.5x).
     pub fn memory_estimate(&self, max_points: usize) -> usize {
         let (g, n, m) = (self.truth.g(), self.truth.n(), self.truth_sensors.len());
         let steps = self.steps;
@@ -147,7 +147,9 @@ impl Setup {
         // The readings, and the innovations after the warm-up with the
         // growth of their buffers (run.rs preallocates only one of them).
         let readings_and_innovations = 5 * readings * m * f;
-        let periodogram = readings * 8 * f;
+        // The FFT of the innovations: about 6 values per sample, 23 when
+        // their number is a large prime (rustfft's Bluestein algorithm).
+        let periodogram = readings * 23 * f;
         let histories = recorded * f * (1 + 2 * (4 * g + n) + methods * (11 * g + n + m));
         trajectories + reference_force + readings_and_innovations + periodogram + histories
     }

@@ -1639,7 +1639,7 @@ fn runs_that_would_exhaust_memory_are_invalid() {
     let text = json!({"mechanism": "five-bar", "sensors": sensors, "duration": 7200}).to_string();
     let e = invalid_paths(&text);
     assert!(
-        e.len() == 1 && e[0].starts_with("duration: the run would hold about 3"),
+        e.len() == 1 && e[0].starts_with("duration: the run would hold about 4"),
         "{e:?}"
     );
     // The paper's presets at the longest run fit.
@@ -1649,7 +1649,7 @@ fn runs_that_would_exhaust_memory_are_invalid() {
     ] {
         let setup = Setup::new(&Scenario::from_json(text).unwrap()).unwrap();
         assert!(
-            setup.memory_estimate(mbkf::run::MAX_HISTORY_POINTS) < 600 << 20,
+            setup.memory_estimate(mbkf::run::MAX_HISTORY_POINTS) < mbkf::simulation::MAX_RUN_BYTES,
             "{text}"
         );
     }
@@ -1777,7 +1777,7 @@ fn memory_per_simulated_second() {
                 .memory_estimate(max_points) as f64;
             println!("  estimate {estimate:.0} B, measured {measured:.0} B ({mechanism}, {sensors}, {t2} s, {max_points} points)");
             assert!(
-                measured <= 1.1 * estimate && estimate <= 1.5 * measured,
+                measured <= estimate && estimate <= 2.5 * measured,
                 "estimate {estimate} vs measured {measured}"
             );
         }
@@ -1815,11 +1815,16 @@ fn one_hour_three_methods() {
         let peak = counting::peak() - before;
         let kept = counting::live() - before;
         check_result(&r).unwrap();
+        let estimate = Setup::new(&s)
+            .unwrap()
+            .memory_estimate(mbkf::run::MAX_HISTORY_POINTS);
         println!(
-            "{mechanism}, encoder, 3600 s at 200 Hz, 3 methods: {:.1} s, peak {:.1} MB, result {:.1} MB",
+            "{mechanism}, encoder, 3600 s at 200 Hz, 3 methods: {:.1} s, peak {:.1} MB (estimate {:.1} MB), result {:.1} MB",
             t.elapsed().as_secs_f64(),
             peak as f64 / 1e6,
+            estimate as f64 / 1e6,
             kept as f64 / 1e6
         );
+        assert!(peak as usize <= estimate, "the estimate is an upper bound");
     }
 }
