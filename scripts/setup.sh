@@ -36,7 +36,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
-if [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/uplot ] || [ ! -d node_modules/typescript ] \
+if [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/uplot ] || [ ! -d node_modules/typescript ] || [ ! -d node_modules/binaryen ] \
   || [ package.json -nt node_modules/.package-lock.json ]; then
   say "installing Node packages"
   npm install --no-audit --no-fund --loglevel=error
