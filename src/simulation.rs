@@ -126,7 +126,28 @@ impl Setup {
                 ),
             ));
         }
-        Ok(setup)
+        // Both linkages must assemble at their initial angles: a field
+        // error here, not a numerical failure at t = 0 (the model only
+        // when the truth does, so one cause is told once).
+        let mut p = Problems::default();
+        let checks = [
+            (&setup.truth, "mechanism", "the linkage"),
+            (&setup.model, "modelErrors", "the model with errors"),
+        ];
+        for (l, path, what) in checks {
+            if let Err(e) = Self::initial_state(l, what) {
+                let cause = match e {
+                    Error::Numerical { cause, .. } => cause,
+                    other => other.to_string(),
+                };
+                p.push(
+                    path,
+                    format!("{what} cannot assemble at its initial angles: {cause}"),
+                );
+                break;
+            }
+        }
+        p.into_result(setup)
     }
 
     /// An upper bound of the bytes a run of this set-up holds at its peak
