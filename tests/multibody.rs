@@ -500,3 +500,41 @@ mod bad_input {
         assert!(!err.is_empty());
     }
 }
+
+#[test]
+fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
+    use mbkf::scenario::{Mechanism, Scenario};
+    let mut d = presets::four_bar();
+    d.bars[1].length = Some(1.0);
+    let mut s = Scenario {
+        mechanism: Mechanism::Custom(Box::new(d)),
+        duration: 10.0,
+        warmup: 1.0,
+        ..Scenario::default()
+    };
+    s.filter.plant_noise = Some(0.01);
+    s.filter.ml_window = 100;
+    s.filter.sh_window = 100;
+    let err = mbkf::simulation::Setup::new(&s).unwrap_err();
+    let paths: Vec<&str> = err.field_errors().iter().map(|e| e.path.as_str()).collect();
+    assert_eq!(paths, ["mechanism"], "{err}");
+    // A model error that breaks the model's assembly names modelErrors.
+    let mut s = Scenario {
+        duration: 10.0,
+        warmup: 1.0,
+        ..Scenario::default()
+    };
+    s.filter.ml_window = 100;
+    s.filter.sh_window = 100;
+    s.model_errors.bars = vec![mbkf::scenario::BarError {
+        bar: "coupler".into(),
+        mass_scale: 1.0,
+        length_scale: 0.2,
+    }];
+    let err = mbkf::simulation::Setup::new(&s).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("modelErrors: the model with errors cannot assemble"),
+        "{err}"
+    );
+}
