@@ -263,6 +263,11 @@ pub struct RunResult {
     pub history: History,
 }
 
+/// `count` empty series, each with room for `capacity` values.
+fn series_of(capacity: usize, count: usize) -> Vec<Vec<f64>> {
+    (0..count).map(|_| Vec::with_capacity(capacity)).collect()
+}
+
 fn stride_for(steps: usize, max_points: usize) -> usize {
     (steps + 1).div_ceil(max_points.max(2)).max(1)
 }
@@ -419,7 +424,8 @@ pub fn run_observer(
     let steps = setup.steps;
     let mut obs = sims.observer_with(options);
     let rec = steps / stride + 1;
-    let series = |w: usize| vec![Vec::with_capacity(rec); w];
+    // Not `vec![v; w]`: clones of `v` would not keep its capacity.
+    let series = |w: usize| series_of(rec, w);
     let mut motion = Motion {
         position: series(g),
         velocity: series(g),
@@ -433,8 +439,10 @@ pub fn run_observer(
     let warmup_step = (sc.warmup / sc.dt - 1e-9).ceil().max(1.0) as usize;
     let mut sq = [vec![0.0; g], vec![0.0; g], vec![0.0; g], vec![0.0; g]];
     let mut counted = 0usize;
-    let mut evaluated =
-        vec![Vec::with_capacity((steps - warmup_step + 1) / sc.sample_every + 1); m];
+    let mut evaluated = series_of(
+        (steps + 1).saturating_sub(warmup_step) / sc.sample_every + 1,
+        m,
+    );
     let mut elapsed = 0.0;
     let mut record = |obs: &Observer, k: usize, has_reading: bool| {
         let s = obs.state();
