@@ -142,7 +142,7 @@ impl Setup {
                 };
                 p.push(
                     path,
-                    format!("{what} cannot assemble at its initial angles: {cause}"),
+                    format!("{what} cannot be assembled at its initial angles: {cause}"),
                 );
                 break;
             }

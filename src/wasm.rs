@@ -15,7 +15,7 @@
 //! unknown fields are rejected and the numbers are exactly those the
 //! native build reads from the same JSON.
 
-use crate::error::{Error, FieldError, Problems};
+use crate::error::{Error, FieldError};
 use crate::linkage::limits::{MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use crate::linkage::{presets, Linkage, PointRef};
 use crate::observer::{Method, Observer};
@@ -260,30 +260,10 @@ fn drop_spurious(scenario: &Scenario, e: Error) -> Error {
     }
 }
 
-/// Everything `Setup::new` checks plus the assembly of both linkages at
-/// their initial angles, with every problem naming its field.
+/// Everything `Setup::new` checks (assembly of both linkages included),
+/// with every problem naming its field.
 fn check(scenario: &Scenario) -> Result<Setup, Error> {
-    let setup = Setup::new(scenario).map_err(|e| drop_spurious(scenario, clean_paths(e)))?;
-    let cause = |e: Error| match e {
-        Error::Numerical { cause, .. } => cause,
-        other => other.to_string(),
-    };
-    let mut p = Problems::default();
-    if let Err(e) = Setup::initial_state(&setup.truth, "mechanism") {
-        p.push(
-            "mechanism",
-            format!("cannot be assembled at its initial angles: {}", cause(e)),
-        );
-    } else if let Err(e) = Setup::initial_state(&setup.model, "model") {
-        p.push(
-            "modelErrors",
-            format!(
-                "the model with these errors cannot be assembled: {}",
-                cause(e)
-            ),
-        );
-    }
-    p.into_result(setup)
+    Setup::new(scenario).map_err(|e| drop_spurious(scenario, clean_paths(e)))
 }
 
 fn scenario_and_setup(input: &JsValue) -> Result<(Scenario, Setup), JsValue> {

@@ -534,7 +534,7 @@ fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
     let err = mbkf::simulation::Setup::new(&s).unwrap_err();
     assert!(
         err.to_string()
-            .starts_with("modelErrors: the model with errors cannot assemble"),
+            .starts_with("modelErrors: the model with errors cannot be assembled"),
         "{err}"
     );
 }
