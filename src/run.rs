@@ -335,7 +335,7 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
             .iter()
             .map(|s| s.unit().to_string())
             .collect(),
-        coordinates: coordinate_labels(setup),
+        coordinates: setup.truth.coordinate_labels(),
     };
     let time = (0..=setup.steps)
         .step_by(stride)
@@ -353,24 +353,6 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
             methods: histories,
         },
     })
-}
-
-fn coordinate_labels(setup: &Setup) -> Vec<String> {
-    let d = &setup.truth.description;
-    let mut out: Vec<String> = d
-        .points
-        .iter()
-        .filter(|p| !p.fixed)
-        .flat_map(|p| [format!("{}.x", p.name), format!("{}.y", p.name)])
-        .collect();
-    out.extend(
-        setup
-            .truth
-            .dofs
-            .iter()
-            .map(|dof| format!("{}.angle", setup.truth.bars[dof.bar].name)),
-    );
-    out
 }
 
 /// A short label of a sensor: "encoder 0", "gyro crank", "accel crank @2 m 90°".

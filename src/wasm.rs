@@ -922,26 +922,10 @@ fn mechanism_info(name: &str) -> Option<MechanismInfo> {
             .collect(),
         bars,
         points,
-        coordinates: coordinate_labels(&linkage),
+        coordinates: linkage.coordinate_labels(),
         sensor_sets,
         description,
     })
-}
-
-fn coordinate_labels(l: &Linkage) -> Vec<String> {
-    let d = &l.description;
-    let mut out: Vec<String> = d
-        .points
-        .iter()
-        .filter(|p| !p.fixed)
-        .flat_map(|p| [format!("{}.x", p.name), format!("{}.y", p.name)])
-        .collect();
-    out.extend(
-        l.dofs
-            .iter()
-            .map(|dof| format!("{}.angle", l.bars[dof.bar].name)),
-    );
-    out
 }
 
 fn presets_value() -> PresetsValue {
@@ -1204,7 +1188,7 @@ impl Session {
                 .iter()
                 .map(|x| x.unit().to_string())
                 .collect(),
-            coordinates: coordinate_labels(&s.truth),
+            coordinates: s.truth.coordinate_labels(),
         })
     }
 

@@ -458,6 +458,20 @@ impl Linkage {
         2 * self.moving
     }
 
+    /// A label per coordinate of `q`: `P1.x`, `P1.y`, ..., `crank.angle`.
+    pub fn coordinate_labels(&self) -> Vec<String> {
+        let moving = self.description.points.iter().filter(|p| !p.fixed);
+        let mut out: Vec<String> = moving
+            .flat_map(|p| [format!("{}.x", p.name), format!("{}.y", p.name)])
+            .collect();
+        out.extend(
+            self.dofs
+                .iter()
+                .map(|dof| format!("{}.angle", self.bars[dof.bar].name)),
+        );
+        out
+    }
+
     /// Index of bar `name`.
     pub fn bar_index(&self, name: &str) -> Option<usize> {
         self.bars.iter().position(|b| b.name == name)
