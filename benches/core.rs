@@ -2,11 +2,11 @@
 //! `cargo bench`; figures in docs/PERFORMANCE.md).
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use mbkf::linkage::{presets, Dynamics, Linkage};
-use mbkf::observer::Method;
-use mbkf::run::{NativeClock, ThreeSimulations};
-use mbkf::scenario::{Mechanism, Scenario};
-use mbkf::simulation::{simulate, Setup};
+use mbkf::experiment::run::{NativeClock, ThreeSimulations};
+use mbkf::experiment::scenario::{Mechanism, Scenario};
+use mbkf::experiment::simulation::{simulate, Setup};
+use mbkf::filter::Method;
+use mbkf::model::linkage::{presets, Dynamics, Linkage};
 use std::hint::black_box;
 
 fn linkages() -> Vec<Linkage> {

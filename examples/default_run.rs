@@ -3,8 +3,8 @@
 //!
 //! `cargo run --release --example default_run [SCENARIO.json]`
 
-use mbkf::run::{run, NativeClock, MAX_HISTORY_POINTS};
-use mbkf::scenario::Scenario;
+use mbkf::experiment::run::{run, NativeClock, MAX_HISTORY_POINTS};
+use mbkf::experiment::scenario::Scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let scenario = match std::env::args().nth(1) {

@@ -7,15 +7,15 @@
 //! See `ARCHITECTURE.md` for the map of modules and the flow of data.
 //!
 //! ```
-//! use mbkf::run::{run, NativeClock, MAX_HISTORY_POINTS};
-//! use mbkf::scenario::Scenario;
+//! use mbkf::experiment::run::{run, NativeClock, MAX_HISTORY_POINTS};
+//! use mbkf::experiment::scenario::Scenario;
 //!
 //! // The paper's four-bar with an encoder, shortened to 30 s.
 //! let scenario = Scenario::from_json(r#"{"duration": 30, "warmup": 5}"#)?;
 //! let result = run(&scenario, MAX_HISTORY_POINTS, &mut NativeClock::default())?;
 //! for m in &result.methods {
 //!     // Better than the encoder's own noise (1 degree).
-//!     assert!(m.rmse.position[0] < mbkf::sensors::ENCODER_STD);
+//!     assert!(m.rmse.position[0] < mbkf::model::sensors::ENCODER_STD);
 //! }
 //! # Ok::<(), mbkf::Error>(())
 //! ```
@@ -25,14 +25,10 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod error;
-pub mod evaluation;
+pub mod experiment;
+pub mod filter;
 pub mod linalg;
-pub mod linkage;
-pub mod observer;
-pub mod run;
-pub mod scenario;
-pub mod sensors;
-pub mod simulation;
+pub mod model;
 pub mod study;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

@@ -1,6 +1,6 @@
 //! The `mbkf` binary: output formats, round trips and bad input.
 
-use mbkf::scenario::Scenario;
+use mbkf::experiment::scenario::Scenario;
 use serde_json::Value;
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -155,7 +155,7 @@ fn simulate_json_is_an_object_of_equal_arrays() {
 #[test]
 fn simulate_a_linkage_file() {
     let path = temp("pendulum-four-bar.json");
-    let mut d = serde_json::to_value(mbkf::linkage::presets::four_bar()).unwrap();
+    let mut d = serde_json::to_value(mbkf::model::linkage::presets::four_bar()).unwrap();
     d["points"][2]["name"] = "Tip".into();
     d["bars"][0]["to"] = "Tip".into();
     d["bars"][1]["from"] = "Tip".into();

@@ -14,10 +14,10 @@
 //! `CASE_LIMIT` (a hang).
 
 use mbkf::error::{Error, FieldError};
-use mbkf::linkage::{BarSpec, DofSpec, Kinematics, Linkage, LinkageDescription, PointSpec};
-use mbkf::run::{run, NativeClock, RunResult};
-use mbkf::scenario::Scenario;
-use mbkf::simulation::{simulate, Setup, Trajectory};
+use mbkf::experiment::run::{run, NativeClock, RunResult};
+use mbkf::experiment::scenario::Scenario;
+use mbkf::experiment::simulation::{simulate, Setup, Trajectory};
+use mbkf::model::linkage::{BarSpec, DofSpec, Kinematics, Linkage, LinkageDescription, PointSpec};
 use proptest::prelude::*;
 use proptest::sample::Index;
 use proptest::test_runner::{TestCaseError, TestRunner};
@@ -1649,7 +1649,8 @@ fn runs_that_would_exhaust_memory_are_invalid() {
     ] {
         let setup = Setup::new(&Scenario::from_json(text).unwrap()).unwrap();
         assert!(
-            setup.memory_estimate(mbkf::run::MAX_HISTORY_POINTS) < mbkf::simulation::MAX_RUN_BYTES,
+            setup.memory_estimate(mbkf::experiment::run::MAX_HISTORY_POINTS)
+                < mbkf::experiment::simulation::MAX_RUN_BYTES,
             "{text}"
         );
     }
@@ -1808,7 +1809,7 @@ fn one_hour_three_methods() {
         counting::reset_peak();
         let r = run(
             &s,
-            mbkf::run::MAX_HISTORY_POINTS,
+            mbkf::experiment::run::MAX_HISTORY_POINTS,
             &mut NativeClock::default(),
         )
         .unwrap();
@@ -1817,7 +1818,7 @@ fn one_hour_three_methods() {
         check_result(&r).unwrap();
         let estimate = Setup::new(&s)
             .unwrap()
-            .memory_estimate(mbkf::run::MAX_HISTORY_POINTS);
+            .memory_estimate(mbkf::experiment::run::MAX_HISTORY_POINTS);
         println!(
             "{mechanism}, encoder, 3600 s at 200 Hz, 3 methods: {:.1} s, peak {:.1} MB (estimate {:.1} MB), result {:.1} MB",
             t.elapsed().as_secs_f64(),

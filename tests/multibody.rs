@@ -1,7 +1,7 @@
 //! Multibody core: assembly, constraints, energy, order of accuracy and
 //! Jacobians against finite differences.
 
-use mbkf::linkage::{presets, Dynamics, Kinematics, Linkage, MotionState};
+use mbkf::model::linkage::{presets, Dynamics, Kinematics, Linkage, MotionState};
 
 fn initial_state(l: &Linkage, dy: &mut Dynamics) -> MotionState {
     let mut s = MotionState::zeros(l.n());
@@ -250,7 +250,7 @@ fn damping_shows_in_the_velocity_jacobian() {
 
 mod sensors {
     use super::*;
-    use mbkf::sensors::{named_set, MeasurementJacobian, SensorSet, SensorSpec};
+    use mbkf::model::sensors::{named_set, MeasurementJacobian, SensorSet, SensorSpec};
     use std::f64::consts::FRAC_PI_2;
 
     fn crank_sensors(l: &Linkage) -> SensorSet {
@@ -377,11 +377,11 @@ mod sensors {
             vec![
                 SensorSpec::Gyroscope {
                     bar: "left-coupler".into(),
-                    std: mbkf::sensors::GYROSCOPE_STD
+                    std: mbkf::model::sensors::GYROSCOPE_STD
                 },
                 SensorSpec::Gyroscope {
                     bar: "right-coupler".into(),
-                    std: mbkf::sensors::GYROSCOPE_STD
+                    std: mbkf::model::sensors::GYROSCOPE_STD
                 },
             ]
         );
@@ -393,13 +393,13 @@ mod sensors {
                     bar: "crank".into(),
                     distance: 2.0,
                     axis_angle: FRAC_PI_2,
-                    std: mbkf::sensors::ACCELEROMETER_STD
+                    std: mbkf::model::sensors::ACCELEROMETER_STD
                 },
                 SensorSpec::Accelerometer {
                     bar: "crank".into(),
                     distance: 2.0,
                     axis_angle: 0.0,
-                    std: mbkf::sensors::ACCELEROMETER_STD
+                    std: mbkf::model::sensors::ACCELEROMETER_STD
                 },
             ]
         );
@@ -443,7 +443,7 @@ mod sensors {
 mod bad_input {
     use super::*;
 
-    fn message(d: &mbkf::linkage::LinkageDescription) -> String {
+    fn message(d: &mbkf::model::linkage::LinkageDescription) -> String {
         Linkage::new(d).unwrap_err().to_string()
     }
 
@@ -503,7 +503,7 @@ mod bad_input {
 
 #[test]
 fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
-    use mbkf::scenario::{Mechanism, Scenario};
+    use mbkf::experiment::scenario::{Mechanism, Scenario};
     let mut d = presets::four_bar();
     d.bars[1].length = Some(1.0);
     let mut s = Scenario {
@@ -515,7 +515,7 @@ fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
     s.filter.plant_noise = Some(0.01);
     s.filter.ml_window = 100;
     s.filter.sh_window = 100;
-    let err = mbkf::simulation::Setup::new(&s).unwrap_err();
+    let err = mbkf::experiment::simulation::Setup::new(&s).unwrap_err();
     let paths: Vec<&str> = err.field_errors().iter().map(|e| e.path.as_str()).collect();
     assert_eq!(paths, ["mechanism"], "{err}");
     // A model error that breaks the model's assembly names modelErrors.
@@ -526,12 +526,12 @@ fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
     };
     s.filter.ml_window = 100;
     s.filter.sh_window = 100;
-    s.model_errors.bars = vec![mbkf::scenario::BarError {
+    s.model_errors.bars = vec![mbkf::experiment::scenario::BarError {
         bar: "coupler".into(),
         mass_scale: 1.0,
         length_scale: 0.2,
     }];
-    let err = mbkf::simulation::Setup::new(&s).unwrap_err();
+    let err = mbkf::experiment::simulation::Setup::new(&s).unwrap_err();
     assert!(
         err.to_string()
             .starts_with("modelErrors: the model with errors cannot be assembled"),

@@ -1,10 +1,10 @@
 //! The observers against the paper's claims, and the reference force.
 
-use mbkf::linkage::{Dynamics, MotionState};
-use mbkf::observer::Method;
-use mbkf::run::{run, NativeClock, RunResult, MAX_HISTORY_POINTS};
-use mbkf::scenario::{Mechanism, Scenario, Sensors};
-use mbkf::simulation::Setup;
+use mbkf::experiment::run::{run, NativeClock, RunResult, MAX_HISTORY_POINTS};
+use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
+use mbkf::experiment::simulation::Setup;
+use mbkf::filter::Method;
+use mbkf::model::linkage::{Dynamics, MotionState};
 
 fn scenario(mechanism: &str, sensors: &str, duration: f64) -> Scenario {
     Scenario {
@@ -23,7 +23,7 @@ fn go(s: &Scenario) -> RunResult {
 /// the warm-up, from the histories.
 fn bad_model_rmse(r: &RunResult, level: usize) -> Vec<f64> {
     let h = &r.history;
-    let pick = |m: &mbkf::run::Motion| match level {
+    let pick = |m: &mbkf::experiment::run::Motion| match level {
         0 => m.position.clone(),
         1 => m.velocity.clone(),
         _ => m.acceleration.clone(),
@@ -59,7 +59,7 @@ fn every_method_corrects_the_bad_model_by_orders_of_magnitude() {
                 );
                 // The paper: better than the encoder's own noise.
                 assert!(
-                    *est < mbkf::sensors::ENCODER_STD,
+                    *est < mbkf::model::sensors::ENCODER_STD,
                     "{mechanism} {}: {est}",
                     m.method.name()
                 );
@@ -122,7 +122,7 @@ fn shaping_whitens_the_five_bar_gyroscope_innovations() {
 fn adaptation_estimates_a_plant_noise_and_errorekf_keeps_it() {
     let r = go(&scenario("four-bar", "encoder", 40.0));
     let h = &r.history.methods;
-    let q0 = mbkf::linkage::presets::tuned_plant_noise("four-bar").unwrap();
+    let q0 = mbkf::model::linkage::presets::tuned_plant_noise("four-bar").unwrap();
     assert!(h[0].plant_noise[0].iter().all(|v| *v == q0));
     let last = *h[1].plant_noise[0].last().unwrap();
     assert!(last > 0.0 && last.is_finite() && last != q0);
@@ -186,7 +186,7 @@ fn readings_every_other_step_still_observe() {
     s.sample_every = 2;
     s.methods = vec![Method::ErrorEkf];
     let r = go(&s);
-    assert!(r.methods[0].rmse.position[0] < mbkf::sensors::ENCODER_STD);
+    assert!(r.methods[0].rmse.position[0] < mbkf::model::sensors::ENCODER_STD);
     let inn = &r.history.methods[0].innovation[0];
     assert!(inn[1].is_nan() && inn[2].is_finite());
 }
@@ -194,7 +194,7 @@ fn readings_every_other_step_still_observe() {
 #[test]
 fn an_onset_fault_is_tracked_by_the_force_estimate() {
     let mut s = scenario("four-bar", "gyro-crank", 40.0);
-    s.model_errors.onset = Some(mbkf::scenario::Onset {
+    s.model_errors.onset = Some(mbkf::experiment::scenario::Onset {
         time: 20.0,
         damping: 0.0,
         torque: 30.0,

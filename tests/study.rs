@@ -1,10 +1,10 @@
 //! The paper's studies: scenarios, the window sweep on shared simulations,
 //! the reference values and the Markdown tables.
 
-use mbkf::observer::Method;
-use mbkf::run::{run, run_method, MethodSummary, Monitor, NativeClock};
-use mbkf::scenario::{Mechanism, Scenario, Sensors};
-use mbkf::simulation::Setup;
+use mbkf::experiment::run::{run, run_method, MethodSummary, Monitor, NativeClock};
+use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
+use mbkf::experiment::simulation::Setup;
+use mbkf::filter::Method;
 use mbkf::study::{self, PaperStudy, SWEEP_ML, SWEEP_SH};
 use mbkf::Error;
 
@@ -48,7 +48,7 @@ fn paper_scenarios_are_the_eight_of_section_3_2() {
         Setup::new(a).expect("every paper scenario is valid");
     }
     for mech in ["four-bar", "five-bar"] {
-        for sensors in mbkf::sensors::SET_NAMES {
+        for sensors in mbkf::model::sensors::SET_NAMES {
             let n = all
                 .iter()
                 .filter(|s| {

@@ -9,8 +9,8 @@
 //! `MBKF_UPDATE_FIXTURE=1 cargo test --test wasm_fixture`.
 #![cfg(not(target_arch = "wasm32"))]
 
-use mbkf::run::{run, Motion, NativeClock, RunResult, MAX_HISTORY_POINTS};
-use mbkf::scenario::Scenario;
+use mbkf::experiment::run::{run, Motion, NativeClock, RunResult, MAX_HISTORY_POINTS};
+use mbkf::experiment::scenario::Scenario;
 use serde_json::{json, Value};
 
 /// The sweep grid of the fixture (windows up to the 300 readings after warm-up).

@@ -2,11 +2,13 @@
 //! the same readings, and the evaluation of paper Section 3.
 
 use crate::error::{Error, Result};
-use crate::evaluation::{cumulative_periodogram, decimate_indices, lag1_autocorrelation};
-use crate::linkage::MotionState;
-use crate::observer::{Method, Observer, ObserverOptions, Shaping};
-use crate::scenario::Scenario;
-use crate::simulation::{readings, reference_force, simulate, Setup, Trajectory};
+use crate::experiment::evaluation::{
+    cumulative_periodogram, decimate_indices, lag1_autocorrelation,
+};
+use crate::experiment::scenario::Scenario;
+use crate::experiment::simulation::{readings, reference_force, simulate, Setup, Trajectory};
+use crate::filter::{Method, Observer, ObserverOptions, Shaping};
+use crate::model::linkage::MotionState;
 use serde::Serialize;
 
 /// Histories keep at most this many samples per series (decimated by a
@@ -356,8 +358,8 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
 }
 
 /// A short label of a sensor: "encoder 0", "gyro crank", "accel crank @2 m 90°".
-pub fn sensor_label(s: &crate::sensors::SensorSpec) -> String {
-    use crate::sensors::SensorSpec::*;
+pub fn sensor_label(s: &crate::model::sensors::SensorSpec) -> String {
+    use crate::model::sensors::SensorSpec::*;
     match s {
         Encoder { dof, .. } => format!("encoder {dof}"),
         Gyroscope { bar, .. } => format!("gyro {bar}"),

@@ -16,16 +16,18 @@
 //! native build reads from the same JSON.
 
 use crate::error::{Error, FieldError};
-use crate::linkage::limits::{MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
-use crate::linkage::{presets, Linkage, PointRef};
-use crate::observer::{Method, Observer};
-use crate::run::{self, Monitor, Motion, RunResult, ThreeSimulations, MAX_HISTORY_POINTS};
-use crate::scenario::{
+use crate::experiment::run::{
+    self, Monitor, Motion, RunResult, ThreeSimulations, MAX_HISTORY_POINTS,
+};
+use crate::experiment::scenario::{
     Mechanism, Scenario, MAX_ANGLE_ERROR, MAX_DT, MAX_SCALE, MAX_SH_THRESHOLD, MAX_STEPS,
     MAX_VARIANCE, MIN_STEPS,
 };
-use crate::sensors::{self, SensorSpec};
-use crate::simulation::Setup;
+use crate::experiment::simulation::Setup;
+use crate::filter::{Method, Observer};
+use crate::model::linkage::limits::{MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
+use crate::model::linkage::{presets, Linkage, PointRef};
+use crate::model::sensors::{self, SensorSpec};
 use crate::study;
 use js_sys::{Array, Float64Array, Function, JsString, Object, Reflect};
 use serde::Serialize;
@@ -658,7 +660,7 @@ struct Limits {
 #[serde(rename_all = "camelCase")]
 struct MechanismInfo {
     name: String,
-    description: crate::linkage::LinkageDescription,
+    description: crate::model::linkage::LinkageDescription,
     plant_noise: f64,
     dofs: Vec<String>,
     bars: Vec<BarInfo>,
@@ -1234,7 +1236,11 @@ impl Session {
     }
 }
 
-fn trajectory_at(t: &crate::simulation::Trajectory, k: usize, force: Option<&[f64]>) -> JsValue {
+fn trajectory_at(
+    t: &crate::experiment::simulation::Trajectory,
+    k: usize,
+    force: Option<&[f64]>,
+) -> JsValue {
     let (g, n) = (t.g, t.n);
     Obj::new()
         .with("position", f64_array(&t.z[k * g..(k + 1) * g]))

@@ -16,14 +16,14 @@
 //! [`ThreeSimulations`].
 
 use crate::error::{Problems, Result};
-use crate::observer::{Method, ObserverOptions, Shaping};
-use crate::run::{
+use crate::experiment::run::{
     observer_options, run, run_method, run_observer, sensor_label, MethodSummary, Monitor, Rmse,
     RunResult, ThreeSimulations, Whiteness,
 };
-use crate::scenario::{Mechanism, Scenario, Sensors};
-use crate::sensors::{ENCODER_STD, SET_NAMES};
-use crate::simulation::Setup;
+use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
+use crate::experiment::simulation::Setup;
+use crate::filter::{Method, ObserverOptions, Shaping};
+use crate::model::sensors::{ENCODER_STD, SET_NAMES};
 use serde::Serialize;
 use std::fmt::Write as _;
 

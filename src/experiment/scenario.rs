@@ -4,9 +4,9 @@
 //! 20 s of warm-up, gravity error 1 m/s^2 and initial-angle error pi/16.
 
 use crate::error::{show, Error, Problems, Result};
-use crate::linkage::{presets, LinkageDescription};
-use crate::observer::Method;
-use crate::sensors::{self, SensorSpec};
+use crate::filter::Method;
+use crate::model::linkage::{presets, LinkageDescription};
+use crate::model::sensors::{self, SensorSpec};
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 use std::f64::consts::PI;
@@ -254,7 +254,7 @@ impl Scenario {
     /// Checks the scalar fields (the linkage and sensors are checked when
     /// they are built). All problems at once.
     pub fn check_ranges(&self, p: &mut Problems) {
-        use crate::linkage::limits::{MAX_BARS, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
+        use crate::model::linkage::limits::{MAX_BARS, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= MAX_DT) {
             p.push(
                 "dt",
@@ -375,7 +375,7 @@ impl Scenario {
         p.non_negative_at_most(
             "modelErrors.damping",
             e.damping,
-            crate::linkage::limits::MAX_DAMPING,
+            crate::model::linkage::limits::MAX_DAMPING,
         );
         if e.bars.len() > MAX_BARS {
             p.push(
@@ -420,7 +420,7 @@ impl Scenario {
             p.non_negative_at_most(
                 "modelErrors.onset.damping",
                 o.damping,
-                crate::linkage::limits::MAX_DAMPING,
+                crate::model::linkage::limits::MAX_DAMPING,
             );
         }
     }
@@ -482,7 +482,7 @@ fn method_names() -> String {
 }
 
 /// The sensor specs of `sel` on linkage `l`.
-pub fn sensor_specs(sel: &Sensors, l: &crate::linkage::Linkage) -> Result<Vec<SensorSpec>> {
+pub fn sensor_specs(sel: &Sensors, l: &crate::model::linkage::Linkage) -> Result<Vec<SensorSpec>> {
     match sel {
         Sensors::Named(name) => sensors::named_set(name, l),
         Sensors::Custom(list) => Ok(list.clone()),

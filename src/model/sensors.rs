@@ -3,7 +3,7 @@
 //! filter state `[z, zd, zdd]`.
 
 use crate::error::{Problems, Result};
-use crate::linkage::{mul_r, Dynamics, Linkage, MotionState, PointRef};
+use crate::model::linkage::{mul_r, Dynamics, Linkage, MotionState, PointRef};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;

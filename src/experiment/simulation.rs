@@ -1,12 +1,12 @@
 //! The three-simulation method (paper Section 2, ALGORITHMS.md section 4):
 //! the ground truth, the model with errors, and seeded noisy readings of
 //! the ground truth. The third simulation, the observer, runs in
-//! [`crate::run`].
+//! [`crate::experiment::run`].
 
 use crate::error::{Error, Problems, Result};
-use crate::linkage::{Dynamics, Kinematics, Linkage, LinkageDescription, MotionState};
-use crate::scenario::{sensor_specs, ModelErrors, Onset, Scenario};
-use crate::sensors::SensorSet;
+use crate::experiment::scenario::{sensor_specs, ModelErrors, Onset, Scenario};
+use crate::model::linkage::{Dynamics, Kinematics, Linkage, LinkageDescription, MotionState};
+use crate::model::sensors::SensorSet;
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -110,7 +110,7 @@ impl Setup {
             truth_sensors,
             model_sensors,
         };
-        let bytes = setup.memory_estimate(crate::run::MAX_HISTORY_POINTS);
+        let bytes = setup.memory_estimate(crate::experiment::run::MAX_HISTORY_POINTS);
         if bytes > MAX_RUN_BYTES {
             return Err(Error::field(
                 "duration",

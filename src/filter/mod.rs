@@ -16,8 +16,8 @@ pub mod window;
 
 use crate::error::{Error, Result};
 use crate::linalg::{mul_into, Cholesky};
-use crate::linkage::{Dynamics, Linkage, MotionState};
-use crate::sensors::{MeasurementJacobian, SensorSet};
+use crate::model::linkage::{Dynamics, Linkage, MotionState};
+use crate::model::sensors::{MeasurementJacobian, SensorSet};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use window::{Lag1Autocorrelation, SlidingMean};

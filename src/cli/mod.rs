@@ -1,0 +1,993 @@
+//! The `mbkf` command-line tool: simulate a linkage, run the observers on a
+//! scenario, and reproduce the paper's studies (Sections 3.1 and 3.2).
+//!
+//! Exit codes: 0 success, 2 bad input (the message names the field or the
+//! flag), 1 numerical failure (the message names the method and the time).
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use mbkf::error::FieldError;
+use mbkf::experiment::run::{run, History, Labels, Monitor, Motion, RunResult};
+use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
+use mbkf::experiment::simulation::{readings, simulate, Setup};
+use mbkf::filter::Method;
+use mbkf::model::linkage::{presets, LinkageDescription};
+use mbkf::model::sensors::{SensorSpec, ENCODER_STD, SET_NAMES};
+use mbkf::study::{
+    self, corr4, markdown_table, sig3, PaperReference, PaperStudy, ReferenceSweep, Sweep, SWEEP_ML,
+    SWEEP_SH,
+};
+use rayon::prelude::*;
+use serde::ser::SerializeMap;
+use serde::{Serialize, Serializer};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+const HISTORY_COLUMNS: &str = "\
+History CSV (--history FILE.csv): one row per integration step (t = 0, dt, 2 dt, ...), every \
+series at every step, 'NaN' where a series has no value at a step (readings and innovations at \
+steps without a reading, e.g. t = 0). Columns, in this order:
+  t                               time (s)
+  gt.<dof>.position               ground truth DOF angle (rad)
+  gt.<dof>.velocity               ground truth DOF angular velocity (rad/s)
+  gt.<dof>.acceleration           ground truth DOF angular acceleration (rad/s^2)
+  gt.<dof>.force                  reference force: the DOF torque the bad model needs to follow the ground truth (N m)
+  gt.q.<coordinate>               every natural coordinate of the ground truth (<point>.x, <point>.y in m; <dof>.angle in rad)
+  model.<dof>.position|velocity|acceleration   the model with errors, without observer
+  model.q.<coordinate>            every natural coordinate of the model with errors
+  reading.<j>                     the noisy reading of sensor j (0-based index in the sensor list; rad, rad/s or m/s^2)
+then for each method run (<method> = errorEKF, AerrorEKF, AerrorEKF_SH):
+  <method>.<dof>.position|velocity|acceleration   the observer's estimate
+  <method>.<dof>.force            the estimated DOF force Qm (N m)
+  <method>.q.<coordinate>         the observer's natural coordinates
+  <method>.innovation.<j>         innovation (reading minus prediction) of sensor j
+  <method>.plantNoise.<dof>       plant-noise variance of the DOF acceleration (rad^2/s^4)
+  <method>.psi.<dof>.<level>      shaping weight psi of the state <level> (position, velocity, acceleration) of <dof>
+  <method>.P.<dof>.<level>        diagonal of the state covariance P for that state
+<dof> is the name of the DOF's bar (crank; left-crank, right-crank for the five-bar).";
+
+#[derive(Parser)]
+#[command(
+    name = "mbkf",
+    version,
+    about = "State and force observers (errorEKF, AerrorEKF, AerrorEKF_SH) on planar multibody linkages",
+    long_about = "State and force observers (errorEKF, AerrorEKF, AerrorEKF_SH) on planar multibody linkages: \
+the three-simulation method of Rodriguez, Sanjurjo and Naya (Sensors 2025).\n\n\
+Exit codes: 0 success, 2 bad input (the message names the field), 1 numerical failure."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate a linkage (ground truth or model with errors) and print its trajectory.
+    Simulate(SimulateArgs),
+    /// Run the observers on a scenario (the paper's default: four-bar, encoder, all methods, 180 s).
+    #[command(after_long_help = HISTORY_COLUMNS)]
+    Run(RunArgs),
+    /// The comparison of the paper's Section 3.2: 2 mechanisms x 4 sensor sets x 3 methods.
+    Paper(PaperArgs),
+    /// The window study of the paper's Section 3.1 (Tables 4-5): SH {50,250,500,750} x ML {50,250,500}.
+    Sweep(SweepArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModelKind {
+    /// The mechanism as specified (ground truth).
+    Gt,
+    /// The model with the scenario's default errors: gravity +1 m/s^2, initial angles +pi/16.
+    Bad,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Csv,
+    Json,
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// Preset mechanism: four-bar or five-bar.
+    #[arg(long, default_value = "four-bar", conflicts_with = "linkage")]
+    mechanism: String,
+    /// Which simulation.
+    #[arg(long, value_enum, default_value = "gt")]
+    model: ModelKind,
+    /// Simulated time (s).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    duration: f64,
+    /// Integration step (s).
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 0.005,
+        allow_negative_numbers = true
+    )]
+    dt: f64,
+    /// Output format. CSV columns: t,theta1,omega1,alpha1[,theta2,omega2,alpha2],<point>x,<point>y,...,energy
+    /// (the DOF angles, velocities and accelerations, the x,y of each moving point in description
+    /// order, lower-case names, then the mechanical energy in J). JSON: one object of arrays with the same keys.
+    #[arg(long, value_enum, default_value = "csv")]
+    format: Format,
+    /// A linkage description (JSON: points, bars, dofs) instead of a preset.
+    #[arg(long, value_name = "FILE.json")]
+    linkage: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// A scenario (JSON, camelCase keys; see --print-default-scenario). Flags override it.
+    #[arg(value_name = "SCENARIO.json")]
+    scenario: Option<PathBuf>,
+    /// Preset mechanism: four-bar or five-bar.
+    #[arg(long, value_name = "M")]
+    mechanism: Option<String>,
+    /// Named sensor set: encoder, gyro-crank, gyro-coupler or accelerometers.
+    #[arg(long, value_name = "S")]
+    sensors: Option<String>,
+    /// errorEKF, AerrorEKF, AerrorEKF_SH, a comma-separated list of them, or all.
+    #[arg(long)]
+    method: Option<String>,
+    /// Simulated time (s).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Statistics use t >= warmup (s); must be below the duration.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    warmup: Option<f64>,
+    /// ML window N (corrections) of AerrorEKF and AerrorEKF_SH.
+    #[arg(long, value_name = "N")]
+    ml_window: Option<usize>,
+    /// Shaping-filter window n (innovations) of AerrorEKF_SH.
+    #[arg(long, value_name = "n")]
+    sh_window: Option<usize>,
+    /// Seed of the sensor noise.
+    #[arg(long, value_name = "K")]
+    seed: Option<u32>,
+    /// Print one JSON object {scenario, labels, methods: [{method, rmse, innovation, observerSeconds, ...}]}.
+    #[arg(long)]
+    json: bool,
+    /// Write every history, every step, as CSV (columns: see `mbkf run --help`).
+    #[arg(long, value_name = "FILE.csv")]
+    history: Option<PathBuf>,
+    /// Print the default scenario (JSON) and exit.
+    #[arg(long)]
+    print_default_scenario: bool,
+}
+
+#[derive(Args)]
+struct PaperArgs {
+    /// Print JSON {rows: [{mechanism, sensors, method, dofs, sensorLabels, summary}], paperReference}.
+    #[arg(long)]
+    json: bool,
+    /// Simulated time of every run (s) [default: 180, the paper's].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Warm-up of every run (s) [default: 20, the paper's].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    warmup: Option<f64>,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// Preset mechanism: four-bar or five-bar.
+    #[arg(long, value_name = "M")]
+    mechanism: String,
+    /// Named sensor set: encoder, gyro-crank, gyro-coupler or accelerometers.
+    #[arg(long, value_name = "S")]
+    sensors: String,
+    /// Print JSON {scenario, dofs, sensorLabels, shWindows, mlWindows, cells, errorEkf, paperReference}.
+    #[arg(long)]
+    json: bool,
+    /// Simulated time (s) [default: 180, the paper's].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Warm-up (s) [default: 20, the paper's].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    warmup: Option<f64>,
+}
+
+/// Why the tool stops: bad input (exit 2) or a failure (exit 1).
+enum Failure {
+    Input(String),
+    Numerical(String),
+    /// stdout was closed (e.g. `| head`): stop quietly.
+    Closed,
+}
+
+impl From<mbkf::Error> for Failure {
+    fn from(e: mbkf::Error) -> Self {
+        match e {
+            mbkf::Error::Invalid(_) | mbkf::Error::Parse(_) => Failure::Input(e.to_string()),
+            mbkf::Error::Numerical { .. } | mbkf::Error::Cancelled => {
+                Failure::Numerical(e.to_string())
+            }
+        }
+    }
+}
+
+fn output_error(e: io::Error) -> Failure {
+    if e.kind() == io::ErrorKind::BrokenPipe {
+        Failure::Closed
+    } else {
+        Failure::Numerical(format!("writing the output: {e}"))
+    }
+}
+
+type Res<T> = std::result::Result<T, Failure>;
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(a) => cmd_simulate(a),
+        Command::Run(a) => cmd_run(a),
+        Command::Paper(a) => cmd_paper(a),
+        Command::Sweep(a) => cmd_sweep(a),
+    };
+    match result {
+        Ok(()) | Err(Failure::Closed) => ExitCode::SUCCESS,
+        Err(Failure::Input(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Numerical(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+// -- input ---------------------------------------------------------------
+
+fn check_mechanism(flag: &str, name: &str) -> Res<()> {
+    if presets::NAMES.contains(&name) {
+        Ok(())
+    } else {
+        Err(Failure::Input(format!(
+            "{flag}: unknown mechanism \"{name}\"; presets are {}",
+            presets::NAMES.join(", ")
+        )))
+    }
+}
+
+fn check_sensors(flag: &str, name: &str) -> Res<()> {
+    if SET_NAMES.contains(&name) {
+        Ok(())
+    } else {
+        Err(Failure::Input(format!(
+            "{flag}: unknown sensor set \"{name}\"; sets are {}",
+            SET_NAMES.join(", ")
+        )))
+    }
+}
+
+fn parse_methods(text: &str) -> Res<Vec<Method>> {
+    if text == "all" {
+        return Ok(Method::ALL.to_vec());
+    }
+    let names = || {
+        Method::ALL
+            .iter()
+            .map(|m| m.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    text.split(',')
+        .map(|s| {
+            Method::from_name(s.trim()).ok_or_else(|| {
+                Failure::Input(format!(
+                    "--method: unknown method \"{}\"; methods are {} (or all)",
+                    s.trim(),
+                    names()
+                ))
+            })
+        })
+        .collect()
+}
+
+fn read_text(path: &Path, what: &str) -> Res<String> {
+    std::fs::read_to_string(path)
+        .map_err(|e| Failure::Input(format!("{what} {}: cannot read: {e}", path.display())))
+}
+
+/// Renames the paths of field errors (a scenario field set by a flag is
+/// reported under the flag's name, the field in parentheses).
+fn rename(e: mbkf::Error, renames: &[(&str, String)], drop: &[&str]) -> Failure {
+    match e {
+        mbkf::Error::Invalid(list) => {
+            let list: Vec<FieldError> = list
+                .into_iter()
+                .filter(|f| {
+                    !drop
+                        .iter()
+                        .any(|d| f.path == *d || f.path.starts_with(&format!("{d}.")))
+                })
+                .map(|mut f| {
+                    for (from, to) in renames {
+                        if f.path == *from {
+                            f.path = to.clone();
+                        } else if let Some(rest) = f.path.strip_prefix(&format!("{from}.")) {
+                            f.path = format!("{to}: {rest}");
+                        }
+                    }
+                    f
+                })
+                .collect();
+            Failure::from(mbkf::Error::Invalid(list))
+        }
+        other => Failure::from(other),
+    }
+}
+
+// -- progress ------------------------------------------------------------
+
+/// A progress bar on stderr, shown once the work has taken a second
+/// (indicatif hides it when stderr is not a terminal). Clones share the
+/// bar; each clone reports the fraction of its own piece of the work.
+#[derive(Clone)]
+struct Progress {
+    bar: ProgressBar,
+    start: Instant,
+    shown: Arc<AtomicBool>,
+    /// Units of this piece (the bar counts pieces x UNITS).
+    last: u64,
+}
+
+const UNITS: u64 = 1000;
+
+impl Progress {
+    fn new(pieces: usize, prefix: &str) -> Self {
+        let bar = ProgressBar::with_draw_target(
+            Some(pieces as u64 * UNITS),
+            ProgressDrawTarget::hidden(),
+        );
+        if let Ok(style) =
+            ProgressStyle::with_template("{prefix} [{bar:40}] {percent:>3}% {elapsed} {msg}")
+        {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_prefix(prefix.to_string());
+        Self {
+            bar,
+            start: Instant::now(),
+            shown: Arc::new(AtomicBool::new(false)),
+            last: 0,
+        }
+    }
+
+    /// A monitor of one more piece of the work.
+    fn piece(&self) -> Self {
+        Self {
+            last: 0,
+            ..self.clone()
+        }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl Monitor for Progress {
+    fn progress(&mut self, fraction: f64, stage: &str) -> bool {
+        let units = (fraction.clamp(0.0, 1.0) * UNITS as f64) as u64;
+        if units > self.last {
+            self.bar.inc(units - self.last);
+            self.last = units;
+        }
+        if !self.shown.load(Ordering::Relaxed) && self.start.elapsed() > Duration::from_secs(1) {
+            self.shown.store(true, Ordering::Relaxed);
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+        self.bar.set_message(stage.to_string());
+        true
+    }
+
+    fn now(&self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+}
+
+// -- simulate ------------------------------------------------------------
+
+/// An object of named arrays, keys in order.
+struct Columns<'a>(&'a [(String, Vec<f64>)]);
+
+impl Serialize for Columns<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
+}
+
+fn cmd_simulate(a: SimulateArgs) -> Res<()> {
+    let mechanism = match &a.linkage {
+        Some(path) => {
+            let text = read_text(path, "--linkage")?;
+            let de = &mut serde_json::Deserializer::from_str(&text);
+            let d: LinkageDescription = serde_path_to_error::deserialize(de).map_err(|e| {
+                let p = e.path().to_string();
+                let inner = e.into_inner();
+                if p == "." {
+                    Failure::Input(format!("--linkage {}: {inner}", path.display()))
+                } else {
+                    Failure::Input(format!("--linkage {}: {p}: {inner}", path.display()))
+                }
+            })?;
+            Mechanism::Custom(Box::new(d))
+        }
+        None => {
+            check_mechanism("--mechanism", &a.mechanism)?;
+            Mechanism::Preset(a.mechanism.clone())
+        }
+    };
+    let custom = a.linkage.is_some();
+    // The scenario only carries the mechanism, the default model errors,
+    // dt and the duration; the filter fields are placeholders.
+    let mut sc = Scenario {
+        mechanism,
+        duration: a.duration,
+        dt: a.dt,
+        warmup: 0.0,
+        ..Scenario::default()
+    };
+    sc.sensors = Sensors::Custom(vec![SensorSpec::Encoder {
+        dof: 0,
+        std: ENCODER_STD,
+    }]);
+    sc.filter.ml_window = 2;
+    sc.filter.sh_window = 2;
+    if custom {
+        sc.filter.plant_noise = Some(1.0);
+    }
+    let linkage_flag = match &a.linkage {
+        Some(p) => format!("--linkage {}", p.display()),
+        None => "--mechanism".into(),
+    };
+    let renames = [
+        ("duration", "--duration".to_string()),
+        ("dt", "--dt".to_string()),
+        ("mechanism", linkage_flag),
+    ];
+    let setup = Setup::new(&sc)
+        .map_err(|e| rename(e, &renames, &["filter", "warmup", "sensors", "modelErrors"]))?;
+    let (linkage, context) = match a.model {
+        ModelKind::Gt => (&setup.truth, "ground truth"),
+        ModelKind::Bad => (&setup.model, "model with errors"),
+    };
+    let progress = Progress::new(1, "simulate");
+    let mut monitor = progress.piece();
+    let steps = setup.steps;
+    let traj = simulate(linkage, sc.dt, steps, 1, None, context, &mut |k| {
+        monitor.progress(k as f64 / steps as f64, context)
+    })?;
+    progress.finish();
+    let g = traj.g;
+    let rows = traj.len();
+    let mut cols: Vec<(String, Vec<f64>)> = Vec::new();
+    cols.push((
+        "t".into(),
+        (0..rows).map(|k| round_time(k as f64 * sc.dt)).collect(),
+    ));
+    for i in 0..g {
+        let pick = |v: &[f64]| (0..rows).map(|k| v[k * g + i]).collect::<Vec<_>>();
+        cols.push((format!("theta{}", i + 1), pick(&traj.z)));
+        cols.push((format!("omega{}", i + 1), pick(&traj.zd)));
+        cols.push((format!("alpha{}", i + 1), pick(&traj.zdd)));
+    }
+    let n = traj.n;
+    let moving = linkage.description.points.iter().filter(|p| !p.fixed);
+    for (j, p) in moving.enumerate() {
+        let name = p.name.to_lowercase();
+        cols.push((
+            format!("{name}x"),
+            (0..rows).map(|k| traj.q[k * n + 2 * j]).collect(),
+        ));
+        cols.push((
+            format!("{name}y"),
+            (0..rows).map(|k| traj.q[k * n + 2 * j + 1]).collect(),
+        ));
+    }
+    cols.push(("energy".into(), traj.energy.clone()));
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    match a.format {
+        Format::Json => {
+            serde_json::to_writer(&mut out, &Columns(&cols)).map_err(|e| output_error(e.into()))?;
+            writeln!(out).map_err(output_error)?;
+        }
+        Format::Csv => write_csv(
+            &mut out,
+            &cols
+                .iter()
+                .map(|(k, v)| (k.clone(), v.as_slice()))
+                .collect::<Vec<_>>(),
+            rows,
+        )
+        .map_err(output_error)?,
+    }
+    out.flush().map_err(output_error)
+}
+
+fn round_time(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
+}
+
+fn write_csv(out: &mut dyn Write, cols: &[(String, &[f64])], rows: usize) -> io::Result<()> {
+    let header: Vec<&str> = cols.iter().map(|(k, _)| k.as_str()).collect();
+    writeln!(out, "{}", header.join(","))?;
+    let mut line = String::new();
+    for k in 0..rows {
+        line.clear();
+        for (c, (_, v)) in cols.iter().enumerate() {
+            if c > 0 {
+                line.push(',');
+            }
+            let x = v.get(k).copied().unwrap_or(f64::NAN);
+            if x.is_nan() {
+                line.push_str("NaN");
+            } else {
+                use std::fmt::Write as _;
+                let _ = write!(line, "{x}");
+            }
+        }
+        line.push('\n');
+        out.write_all(line.as_bytes())?;
+    }
+    Ok(())
+}
+
+// -- run -----------------------------------------------------------------
+
+fn cmd_run(a: RunArgs) -> Res<()> {
+    if a.print_default_scenario {
+        println!("{}", Scenario::default().to_json());
+        return Ok(());
+    }
+    let mut sc = match &a.scenario {
+        Some(path) => {
+            let text = read_text(path, "scenario")?;
+            Scenario::from_json(&text)
+                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?
+        }
+        None => Scenario::default(),
+    };
+    let mut renames: Vec<(&str, String)> = Vec::new();
+    if let Some(m) = &a.mechanism {
+        check_mechanism("--mechanism", m)?;
+        sc.mechanism = Mechanism::Preset(m.clone());
+    }
+    if let Some(s) = &a.sensors {
+        check_sensors("--sensors", s)?;
+        sc.sensors = Sensors::Named(s.clone());
+    }
+    if let Some(m) = &a.method {
+        sc.methods = parse_methods(m)?;
+    }
+    if let Some(d) = a.duration {
+        sc.duration = d;
+        renames.push(("duration", "--duration (duration)".into()));
+    }
+    if let Some(w) = a.warmup {
+        sc.warmup = w;
+        renames.push(("warmup", "--warmup (warmup)".into()));
+    } else if a.duration.is_some() {
+        // The default 20 s warm-up must stay below a shortened run.
+        renames.push(("warmup", "warmup (set it with --warmup)".into()));
+    }
+    if let Some(n) = a.ml_window {
+        sc.filter.ml_window = n;
+        renames.push(("filter.mlWindow", "--ml-window (filter.mlWindow)".into()));
+    }
+    if let Some(n) = a.sh_window {
+        sc.filter.sh_window = n;
+        renames.push(("filter.shWindow", "--sh-window (filter.shWindow)".into()));
+    }
+    if let Some(k) = a.seed {
+        sc.seed = k;
+    }
+    // Validate first (all problems at once) so that the history file is
+    // not created for a bad scenario.
+    Setup::new(&sc).map_err(|e| rename(e, &renames, &[]))?;
+    let mut history_file = match &a.history {
+        Some(path) => Some(BufWriter::new(std::fs::File::create(path).map_err(
+            |e| Failure::Input(format!("--history {}: cannot create: {e}", path.display())),
+        )?)),
+        None => None,
+    };
+    let progress = Progress::new(1, "run");
+    let max_points = if a.history.is_some() {
+        usize::MAX
+    } else {
+        mbkf::experiment::run::MAX_HISTORY_POINTS
+    };
+    let result = run(&sc, max_points, &mut progress.piece());
+    progress.finish();
+    let result = result.map_err(|e| rename(e, &renames, &[]))?;
+    if let (Some(file), Some(path)) = (history_file.as_mut(), &a.history) {
+        let fail = |e: io::Error| Failure::Numerical(format!("--history {}: {e}", path.display()));
+        write_history(file, &result, &fail)?;
+        file.flush().map_err(fail)?;
+    }
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    if a.json {
+        serde_json::to_writer_pretty(&mut out, &result).map_err(|e| output_error(e.into()))?;
+        writeln!(out).map_err(output_error)?;
+    } else {
+        out.write_all(run_table(&result).as_bytes())
+            .map_err(output_error)?;
+    }
+    out.flush().map_err(output_error)
+}
+
+fn run_table(r: &RunResult) -> String {
+    let sc = &r.scenario;
+    let mut out = format!(
+        "{} with sensors {} ({}), {} s at dt = {} s, statistics over t >= {} s, seed {}\n\n",
+        study::mechanism_name(sc),
+        study::sensors_name(sc),
+        r.labels.sensors.join(", "),
+        sc.duration,
+        sc.dt,
+        sc.warmup,
+        sc.seed
+    );
+    let header: Vec<String> = [
+        "method",
+        "DOF",
+        "position (rad)",
+        "velocity (rad/s)",
+        "acceleration (rad/s²)",
+        "force (N m)",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let mut body = Vec::new();
+    for m in &r.methods {
+        for (i, d) in r.labels.dofs.iter().enumerate() {
+            let rm = &m.rmse;
+            body.push(vec![
+                m.method.name().into(),
+                d.clone(),
+                sig3(rm.position[i]),
+                sig3(rm.velocity[i]),
+                sig3(rm.acceleration[i]),
+                sig3(rm.force[i]),
+            ]);
+        }
+    }
+    out.push_str("RMSE\n\n");
+    out.push_str(&markdown_table(&header, &body));
+    let header: Vec<String> = [
+        "method",
+        "sensor",
+        "lag-1 autocorrelation",
+        "KS distance",
+        "95% band",
+        "white?",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let mut body = Vec::new();
+    for m in &r.methods {
+        let w = &m.innovation;
+        for (j, s) in r.labels.sensors.iter().enumerate() {
+            body.push(vec![
+                m.method.name().into(),
+                s.clone(),
+                corr4(w.lag1_autocorrelation[j]),
+                sig3(w.ks_distance[j]),
+                sig3(w.band[j]),
+                if w.ks_distance[j] <= w.band[j] {
+                    "yes".into()
+                } else {
+                    "no".into()
+                },
+            ]);
+        }
+    }
+    out.push_str("\nInnovation whiteness\n\n");
+    out.push_str(&markdown_table(&header, &body));
+    let header: Vec<String> = ["method", "observer time (s)", "ratio to errorEKF"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let body: Vec<Vec<String>> = r
+        .methods
+        .iter()
+        .map(|m| {
+            vec![
+                m.method.name().into(),
+                format!("{:.3}", m.observer_seconds),
+                m.cost_ratio.map_or("—".into(), |x| format!("{x:.2}")),
+            ]
+        })
+        .collect();
+    out.push_str("\nCost\n\n");
+    out.push_str(&markdown_table(&header, &body));
+    out
+}
+
+/// The readings of the run (the core's history does not keep them):
+/// the same seeded draw on the same ground truth, so the same numbers.
+fn run_readings(r: &RunResult) -> Res<(Vec<f64>, usize)> {
+    let setup = Setup::new(&r.scenario)?;
+    let sc = &setup.scenario;
+    let onset = sc.model_errors.onset.as_ref();
+    let truth = simulate(
+        &setup.truth,
+        sc.dt,
+        setup.steps,
+        setup.steps.max(1),
+        onset,
+        "ground truth",
+        &mut |_| true,
+    )?;
+    let values = readings(
+        &setup.truth,
+        &truth,
+        &setup.truth_sensors,
+        sc.dt,
+        sc.sample_every,
+        sc.seed,
+    )?;
+    Ok((values, setup.truth_sensors.len()))
+}
+
+fn motion_columns<'a>(
+    cols: &mut Vec<(String, &'a [f64])>,
+    labels: &Labels,
+    prefix: &str,
+    mo: &'a Motion,
+) {
+    for (i, d) in labels.dofs.iter().enumerate() {
+        cols.push((format!("{prefix}.{d}.position"), &mo.position[i]));
+        cols.push((format!("{prefix}.{d}.velocity"), &mo.velocity[i]));
+        cols.push((format!("{prefix}.{d}.acceleration"), &mo.acceleration[i]));
+        if let Some(f) = mo.force.get(i) {
+            cols.push((format!("{prefix}.{d}.force"), f));
+        }
+    }
+    for (c, name) in labels.coordinates.iter().enumerate() {
+        if let Some(v) = mo.coordinates.get(c) {
+            cols.push((format!("{prefix}.q.{name}"), v));
+        }
+    }
+}
+
+fn write_history(
+    out: &mut dyn Write,
+    r: &RunResult,
+    fail: &dyn Fn(io::Error) -> Failure,
+) -> Res<()> {
+    let h: &History = &r.history;
+    if h.stride != 1 {
+        return Err(Failure::Numerical(format!(
+            "history recorded every {} steps instead of every step",
+            h.stride
+        )));
+    }
+    let rows = h.time.len();
+    let (values, m) = run_readings(r)?;
+    let every = r.scenario.sample_every.max(1);
+    let reading: Vec<Vec<f64>> = (0..m)
+        .map(|j| {
+            (0..rows)
+                .map(|k| {
+                    if k > 0 && k % every == 0 {
+                        values
+                            .get((k / every - 1) * m + j)
+                            .copied()
+                            .unwrap_or(f64::NAN)
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let labels = &r.labels;
+    let g = labels.dofs.len();
+    let level = ["position", "velocity", "acceleration"];
+    let mut cols: Vec<(String, &[f64])> = vec![("t".into(), &h.time)];
+    motion_columns(&mut cols, labels, "gt", &h.truth);
+    motion_columns(&mut cols, labels, "model", &h.model);
+    for (j, v) in reading.iter().enumerate() {
+        cols.push((format!("reading.{j}"), v));
+    }
+    for mh in &h.methods {
+        let name = mh.method.name();
+        motion_columns(&mut cols, labels, name, &mh.motion);
+        for (j, v) in mh.innovation.iter().enumerate() {
+            cols.push((format!("{name}.innovation.{j}"), v));
+        }
+        for (i, d) in labels.dofs.iter().enumerate() {
+            cols.push((format!("{name}.plantNoise.{d}"), &mh.plant_noise[i]));
+        }
+        for (i, v) in mh.psi.iter().enumerate() {
+            cols.push((
+                format!("{name}.psi.{}.{}", labels.dofs[i % g], level[i / g]),
+                v,
+            ));
+        }
+        for (i, v) in mh.covariance.iter().enumerate() {
+            cols.push((
+                format!("{name}.P.{}.{}", labels.dofs[i % g], level[i / g]),
+                v,
+            ));
+        }
+    }
+    if let Some((name, v)) = cols.iter().find(|(_, v)| v.len() != rows) {
+        return Err(Failure::Numerical(format!(
+            "history column {name} has {} rows instead of {rows}",
+            v.len()
+        )));
+    }
+    write_csv(out, &cols, rows).map_err(fail)
+}
+
+// -- paper ---------------------------------------------------------------
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct PaperOutput<'a> {
+    #[serde(flatten)]
+    study: &'a PaperStudy,
+    paper_reference: PaperReference,
+}
+
+fn cmd_paper(a: PaperArgs) -> Res<()> {
+    let mut scenarios = study::paper_scenarios();
+    for sc in &mut scenarios {
+        if let Some(d) = a.duration {
+            sc.duration = d;
+        }
+        if let Some(w) = a.warmup {
+            sc.warmup = w;
+        }
+    }
+    let renames = [
+        ("duration", "--duration (duration)".to_string()),
+        ("warmup", "--warmup (warmup)".to_string()),
+    ];
+    for sc in &scenarios {
+        Setup::new(sc).map_err(|e| rename(e, &renames, &[]))?;
+    }
+    let started = Instant::now();
+    let progress = Progress::new(scenarios.len(), "paper");
+    let results: Result<Vec<RunResult>, mbkf::Error> = scenarios
+        .par_iter()
+        .map(|sc| study::run_paper_scenario(sc, &mut progress.piece()))
+        .collect();
+    progress.finish();
+    let results = results?;
+    let study = PaperStudy::from_runs(&results);
+    eprintln!(
+        "mbkf paper: {} method runs ({} scenarios) in {:.1} s on {} threads",
+        study.rows.len(),
+        scenarios.len(),
+        started.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    if a.json {
+        serde_json::to_writer_pretty(
+            &mut out,
+            &PaperOutput {
+                study: &study,
+                paper_reference: study::paper_reference(),
+            },
+        )
+        .map_err(|e| output_error(e.into()))?;
+        writeln!(out).map_err(output_error)?;
+    } else {
+        out.write_all(study::paper_markdown(&study).as_bytes())
+            .map_err(output_error)?;
+    }
+    out.flush().map_err(output_error)
+}
+
+// -- sweep ---------------------------------------------------------------
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct SweepOutput<'a> {
+    #[serde(flatten)]
+    sweep: &'a Sweep,
+    paper_reference: Option<ReferenceSweep>,
+}
+
+fn cmd_sweep(a: SweepArgs) -> Res<()> {
+    check_mechanism("--mechanism", &a.mechanism)?;
+    check_sensors("--sensors", &a.sensors)?;
+    let mut sc = study::sweep_scenario(&a.mechanism, &a.sensors);
+    if let Some(d) = a.duration {
+        sc.duration = d;
+    }
+    if let Some(w) = a.warmup {
+        sc.warmup = w;
+    }
+    let renames = [
+        ("duration", "--duration (duration)".to_string()),
+        ("warmup", "--warmup (warmup)".to_string()),
+    ];
+    let started = Instant::now();
+    let cells: Vec<(usize, usize)> = SWEEP_SH
+        .iter()
+        .flat_map(|&sh| SWEEP_ML.iter().map(move |&ml| (sh, ml)))
+        .collect();
+    // Pieces: the shared simulations (about one observer run's worth),
+    // the errorEKF and every cell.
+    let progress = Progress::new(cells.len() + 2, "sweep");
+    let sims = study::sweep_simulations(&sc, &mut progress.piece())
+        .map_err(|e| rename(e, &renames, &[]))?;
+    for &(sh, ml) in &cells {
+        study::check_windows(&sims, sh, ml).map_err(|e| rename(e, &renames, &[]))?;
+    }
+    enum Piece {
+        Reference(mbkf::experiment::run::MethodSummary),
+        Cell(study::SweepCell),
+    }
+    let tasks: Vec<Option<(usize, usize)>> = std::iter::once(None)
+        .chain(cells.iter().copied().map(Some))
+        .collect();
+    let pieces: Result<Vec<Piece>, mbkf::Error> = tasks
+        .par_iter()
+        .map(|task| match *task {
+            None => study::sweep_reference(&sims, &mut progress.piece()).map(Piece::Reference),
+            Some((sh, ml)) => {
+                study::sweep_cell(&sims, sh, ml, &mut progress.piece()).map(Piece::Cell)
+            }
+        })
+        .collect();
+    progress.finish();
+    let mut error_ekf = None;
+    let mut cells = Vec::new();
+    for p in pieces? {
+        match p {
+            Piece::Reference(s) => error_ekf = Some(s),
+            Piece::Cell(c) => cells.push(c),
+        }
+    }
+    let error_ekf = error_ekf
+        .ok_or_else(|| Failure::Numerical("the errorEKF reference run is missing".into()))?;
+    let sweep = study::assemble_sweep(&sims, &SWEEP_SH, &SWEEP_ML, cells, error_ekf);
+    eprintln!(
+        "mbkf sweep: {} cells + errorEKF in {:.1} s on {} threads",
+        sweep.cells.len(),
+        started.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    if a.json {
+        let paper_reference = study::paper_reference()
+            .sweep(&a.mechanism, &a.sensors)
+            .cloned();
+        serde_json::to_writer_pretty(
+            &mut out,
+            &SweepOutput {
+                sweep: &sweep,
+                paper_reference,
+            },
+        )
+        .map_err(|e| output_error(e.into()))?;
+        writeln!(out).map_err(output_error)?;
+    } else {
+        out.write_all(study::sweep_markdown(&sweep).as_bytes())
+            .map_err(output_error)?;
+    }
+    out.flush().map_err(output_error)
+}

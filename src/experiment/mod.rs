@@ -1,0 +1,8 @@
+//! The three-simulation experiment: the scenario format, the set-up of the
+//! ground truth and the model with errors, the seeded readings, running
+//! every method on them, and the evaluation (RMSE, whiteness).
+
+pub mod evaluation;
+pub mod run;
+pub mod scenario;
+pub mod simulation;
