@@ -5,7 +5,6 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughpu
 use mbkf::experiment::run::{NativeClock, ThreeSimulations};
 use mbkf::experiment::scenario::{Mechanism, Scenario};
 use mbkf::experiment::simulation::{simulate, Setup};
-use mbkf::filter::Method;
 use mbkf::model::linkage::{presets, Dynamics, Linkage};
 use std::hint::black_box;
 
@@ -63,7 +62,7 @@ fn observers(c: &mut Criterion) {
             &mut NativeClock::default(),
         )
         .unwrap();
-        for method in Method::ALL {
+        for method in mbkf::filter::PAPER_METHODS {
             group.bench_function(format!("{mechanism} {}", method.name()), |b| {
                 b.iter_batched(
                     || sims.observer(method),

@@ -80,7 +80,7 @@ fn every_method_corrects_the_bad_model_by_orders_of_magnitude() {
 fn gyroscopes_and_accelerometers_also_observe() {
     for (mechanism, sensors) in [("four-bar", "gyro-coupler"), ("five-bar", "accelerometers")] {
         let mut s = scenario(mechanism, sensors, 40.0);
-        s.methods = vec![Method::AErrorEkfSh];
+        s.methods = vec![Method::AERROR_EKF_SH];
         let r = go(&s);
         let bad = bad_model_rmse(&r, 1);
         for (est, bad) in r.methods[0].rmse.velocity.iter().zip(&bad) {
@@ -95,7 +95,7 @@ fn gyroscopes_and_accelerometers_also_observe() {
 #[test]
 fn shaping_whitens_the_five_bar_gyroscope_innovations() {
     let mut s = scenario("five-bar", "gyro-crank", 180.0);
-    s.methods = vec![Method::ErrorEkf, Method::AErrorEkfSh];
+    s.methods = vec![Method::ERROR_EKF, Method::AERROR_EKF_SH];
     let r = go(&s);
     let (e, sh) = (
         &r.methods[0].innovation.lag1_autocorrelation,
@@ -135,7 +135,7 @@ fn adaptation_estimates_a_plant_noise_and_errorekf_keeps_it() {
 fn the_reference_force_of_a_gravity_error_is_rt_times_the_gravity_difference() {
     for mechanism in ["four-bar", "five-bar"] {
         let mut s = scenario(mechanism, "encoder", 2.0);
-        s.methods = vec![Method::ErrorEkf];
+        s.methods = vec![Method::ERROR_EKF];
         s.warmup = 0.5;
         s.filter.ml_window = 100;
         s.filter.sh_window = 100;
@@ -184,7 +184,7 @@ fn the_same_seed_gives_the_same_results() {
 fn readings_every_other_step_still_observe() {
     let mut s = scenario("four-bar", "encoder", 30.0);
     s.sample_every = 2;
-    s.methods = vec![Method::ErrorEkf];
+    s.methods = vec![Method::ERROR_EKF];
     let r = go(&s);
     assert!(r.methods[0].rmse.position[0] < mbkf::model::sensors::ENCODER_STD);
     let inn = &r.history.methods[0].innovation[0];

@@ -41,7 +41,7 @@ fn paper_scenarios_are_the_eight_of_section_3_2() {
         for b in &all[..i] {
             assert_ne!(a, b, "scenarios must be distinct");
         }
-        assert_eq!(a.methods, Method::ALL.to_vec());
+        assert_eq!(a.methods, mbkf::filter::PAPER_METHODS.to_vec());
         assert_eq!((a.duration, a.warmup, a.dt), (180.0, 20.0, 0.005));
         assert_eq!((a.filter.ml_window, a.filter.sh_window), (500, 500));
         assert_eq!(a.model_errors, Scenario::default().model_errors);
@@ -90,13 +90,13 @@ fn a_short_sweep_shares_one_set_of_simulations() {
     let ekf = plain
         .methods
         .iter()
-        .find(|m| m.method == Method::ErrorEkf)
+        .find(|m| m.method == Method::ERROR_EKF)
         .unwrap();
     same_statistics(&sweep.error_ekf, ekf);
     let sh = plain
         .methods
         .iter()
-        .find(|m| m.method == Method::AErrorEkfSh)
+        .find(|m| m.method == Method::AERROR_EKF_SH)
         .unwrap();
     let cell = sweep.cell(500, 500).unwrap();
     assert_eq!(&cell.rmse, &sh.rmse);
@@ -156,7 +156,7 @@ fn summarize_matches_run_method_for_every_method() {
     );
     let mut clock = NativeClock::default();
     let sims = study::sweep_simulations(&sc, &mut clock).unwrap();
-    for m in Method::ALL {
+    for m in mbkf::filter::PAPER_METHODS {
         let (core, _) = run_method(&sims, m, sims.setup.steps, &mut clock, (0.0, 1.0)).unwrap();
         let ours =
             study::summarize(&sims, m, study::default_options(&sims, m), &mut clock).unwrap();
@@ -224,19 +224,19 @@ fn the_paper_reference_holds_tables_4_and_5_and_the_cost_ratios() {
     assert!(r.sweep("five-bar", "encoder").is_none());
     // Section 3.2 uses windows 500/500.
     assert_eq!(
-        r.lag1("five-bar", "gyro-crank", Method::AErrorEkfSh),
+        r.lag1("five-bar", "gyro-crank", Method::AERROR_EKF_SH),
         Some(vec![0.110, 0.059])
     );
     assert_eq!(
-        r.lag1("four-bar", "encoder", Method::ErrorEkf),
+        r.lag1("four-bar", "encoder", Method::ERROR_EKF),
         Some(vec![0.0034])
     );
-    assert_eq!(r.lag1("four-bar", "encoder", Method::AErrorEkf), None);
-    assert_eq!(r.cost_ratio("four-bar", Method::AErrorEkf), Some(1.82));
-    assert_eq!(r.cost_ratio("five-bar", Method::AErrorEkf), Some(1.92));
-    assert_eq!(r.cost_ratio("four-bar", Method::AErrorEkfSh), Some(2.41));
-    assert_eq!(r.cost_ratio("five-bar", Method::AErrorEkfSh), Some(2.62));
-    assert_eq!(r.cost_ratio("five-bar", Method::ErrorEkf), Some(1.0));
+    assert_eq!(r.lag1("four-bar", "encoder", Method::AERROR_EKF), None);
+    assert_eq!(r.cost_ratio("four-bar", Method::AERROR_EKF), Some(1.82));
+    assert_eq!(r.cost_ratio("five-bar", Method::AERROR_EKF), Some(1.92));
+    assert_eq!(r.cost_ratio("four-bar", Method::AERROR_EKF_SH), Some(2.41));
+    assert_eq!(r.cost_ratio("five-bar", Method::AERROR_EKF_SH), Some(2.62));
+    assert_eq!(r.cost_ratio("five-bar", Method::ERROR_EKF), Some(1.0));
     assert_eq!(r.encoder_std, 1.745e-2);
 }
 
@@ -261,7 +261,7 @@ fn two_short_runs() -> PaperStudy {
 fn the_paper_tables_show_our_values_next_to_the_papers() {
     let st = two_short_runs();
     assert_eq!(st.rows.len(), 6);
-    let row = st.row("five-bar", "gyro-crank", Method::ErrorEkf).unwrap();
+    let row = st.row("five-bar", "gyro-crank", Method::ERROR_EKF).unwrap();
     assert_eq!(row.dofs, vec!["left-crank", "right-crank"]);
     assert_eq!(row.summary.rmse.position.len(), 2);
     assert_eq!(row.sensor_labels.len(), 2);

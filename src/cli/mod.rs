@@ -10,7 +10,7 @@ use mbkf::error::FieldError;
 use mbkf::experiment::run::{run, History, Labels, Monitor, Motion, RunResult};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::{readings, simulate, Setup};
-use mbkf::filter::Method;
+use mbkf::filter::{Method, PAPER_METHODS};
 use mbkf::model::linkage::{presets, LinkageDescription};
 use mbkf::model::sensors::{SensorSpec, ENCODER_STD, SET_NAMES};
 use mbkf::study::{
@@ -268,20 +268,17 @@ fn check_sensors(flag: &str, name: &str) -> Res<()> {
 
 fn parse_methods(text: &str) -> Res<Vec<Method>> {
     if text == "all" {
-        return Ok(Method::ALL.to_vec());
+        return Ok(Method::all().collect());
     }
-    let names = || {
-        Method::ALL
-            .iter()
-            .map(|m| m.name())
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    if text == "paper" {
+        return Ok(PAPER_METHODS.to_vec());
+    }
+    let names = Method::names;
     text.split(',')
         .map(|s| {
             Method::from_name(s.trim()).ok_or_else(|| {
                 Failure::Input(format!(
-                    "--method: unknown method \"{}\"; methods are {} (or all)",
+                    "--method: unknown method \"{}\"; methods are {} (or all, or paper)",
                     s.trim(),
                     names()
                 ))

@@ -7,8 +7,11 @@ use crate::experiment::evaluation::{
 };
 use crate::experiment::scenario::Scenario;
 use crate::experiment::simulation::{readings, reference_force, simulate, Setup, Trajectory};
-use crate::filter::{Method, Observer, ObserverOptions, Shaping};
+use crate::filter::augmented::AugmentedShaping;
+use crate::filter::methods::ShapingAddOn;
+use crate::filter::{Method, ObserverOptions, Shaping, SHAPING_RULES};
 use crate::model::linkage::MotionState;
+use crate::model::observed::{LinkageModel, LinkageObserver};
 use serde::Serialize;
 
 /// Histories keep at most this many samples per series (decimated by a
@@ -49,14 +52,22 @@ impl Monitor for NativeClock {
 /// The observer configuration of `method` in `setup`.
 pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
     let f = &setup.scenario.filter;
+    let shaping = method.spec().shaping;
     ObserverOptions {
         plant_noise: setup.plant_noise,
         initial_covariance: f.initial_covariance,
         adaptation: method.adapts().then_some(f.ml_window),
-        shaping: method.shapes().then_some(Shaping {
+        shaping: (shaping == ShapingAddOn::Weights).then_some(Shaping {
             window: f.sh_window,
             initial_psi: f.initial_psi,
             threshold: f.sh_threshold,
+            rule: &SHAPING_RULES[0],
+        }),
+        augmented: (shaping == ShapingAddOn::Augmented).then(|| AugmentedShaping {
+            window: f.sh_aug_window,
+            initial_weight: f.sh_aug_initial_weight,
+            noise: setup.sh_aug_noise.clone(),
+            initial_noise_covariance: f.sh_aug_initial_covariance,
         }),
     }
 }
@@ -122,20 +133,20 @@ impl ThreeSimulations {
     }
 
     /// A fresh observer of `method` at time 0.
-    pub fn observer(&self, method: Method) -> Observer {
+    pub fn observer(&self, method: Method) -> LinkageObserver {
         self.observer_with(observer_options(&self.setup, method))
     }
 
     /// A fresh observer with explicit options at time 0.
-    pub fn observer_with(&self, options: ObserverOptions) -> Observer {
+    pub fn observer_with(&self, options: ObserverOptions) -> LinkageObserver {
         let s = &self.setup;
-        Observer::new(
+        let model = LinkageModel::new(
             s.model.clone(),
             s.model_sensors.clone(),
             self.model_initial.clone(),
             s.scenario.dt,
-            options,
-        )
+        );
+        LinkageObserver::new(model, s.scenario.dt, &options)
     }
 
     /// The reading at step `k` (1-based), if one is taken then.
@@ -315,7 +326,7 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
     }
     if let Some(reference) = summaries
         .iter()
-        .find(|s| s.method == Method::ErrorEkf)
+        .find(|s| s.method == Method::ERROR_EKF)
         .map(|s| s.observer_seconds)
     {
         for s in &mut summaries {
@@ -428,13 +439,13 @@ pub fn run_observer(
         m,
     );
     let mut elapsed = 0.0;
-    let mut record = |obs: &Observer, k: usize, has_reading: bool| {
-        let s = obs.state();
+    let mut record = |obs: &LinkageObserver, k: usize, has_reading: bool| {
+        let s = obs.model().state();
         for i in 0..g {
             motion.position[i].push(s.q[nd + i]);
             motion.velocity[i].push(s.qd[nd + i]);
             motion.acceleration[i].push(s.qdd[nd + i]);
-            motion.force[i].push(obs.force()[i]);
+            motion.force[i].push(obs.model().force()[i]);
             plant_noise[i].push(obs.plant_noise()[i]);
         }
         for (c, v) in motion.coordinates.iter_mut().zip(&s.q) {
@@ -463,13 +474,13 @@ pub fn run_observer(
             let reading = sims.reading(step);
             obs.step(reading, method.name())?;
             if step >= warmup_step {
-                let s = obs.state();
+                let s = obs.model().state();
                 for i in 0..g {
                     let e = [
                         s.q[nd + i] - sims.truth.z[step * g + i],
                         s.qd[nd + i] - sims.truth.zd[step * g + i],
                         s.qdd[nd + i] - sims.truth.zdd[step * g + i],
-                        obs.force()[i] - sims.reference_force[step * g + i],
+                        obs.model().force()[i] - sims.reference_force[step * g + i],
                     ];
                     for (acc, e) in sq.iter_mut().zip(e) {
                         acc[i] += e * e;

@@ -4,7 +4,7 @@
 //! 20 s of warm-up, gravity error 1 m/s^2 and initial-angle error pi/16.
 
 use crate::error::{show, Error, Problems, Result};
-use crate::filter::Method;
+use crate::filter::{Method, METHODS, PAPER_METHODS};
 use crate::model::linkage::{presets, LinkageDescription};
 use crate::model::sensors::{self, SensorSpec};
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
@@ -126,6 +126,17 @@ pub struct FilterParams {
     pub initial_psi: f64,
     /// Shaping threshold in units of the white-noise std 1/sqrt(n).
     pub sh_threshold: f64,
+    /// The augmented shaping filter (errorEKF_SHaug, AerrorEKF_SHaug):
+    /// window of corrected acceleration errors for the weights.
+    pub sh_aug_window: usize,
+    /// Its initial weight W (0: white noise, 1: random walk).
+    pub sh_aug_initial_weight: f64,
+    /// Its plant noise S on each DOF's acceleration noise state
+    /// (rad^2/s^4); default: the preset's, or `plantNoise` for every DOF.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sh_aug_noise: Option<Vec<f64>>,
+    /// Its initial covariance of the noise states.
+    pub sh_aug_initial_covariance: f64,
 }
 
 impl Default for FilterParams {
@@ -137,6 +148,10 @@ impl Default for FilterParams {
             sh_window: 500,
             initial_psi: 0.0,
             sh_threshold: 1.96,
+            sh_aug_window: 250,
+            sh_aug_initial_weight: 0.0,
+            sh_aug_noise: None,
+            sh_aug_initial_covariance: 1e-3,
         }
     }
 }
@@ -167,7 +182,7 @@ impl Default for Scenario {
         Self {
             mechanism: Mechanism::Preset("four-bar".into()),
             sensors: Sensors::Named("encoder".into()),
-            methods: Method::ALL.to_vec(),
+            methods: PAPER_METHODS.to_vec(),
             model_errors: ModelErrors::default(),
             dt: 0.005,
             duration: 180.0,
@@ -246,6 +261,20 @@ impl Scenario {
         })
     }
 
+    /// The augmented filter's plant noise S per DOF for `g` DOFs: the
+    /// field, the preset's, or the hand-tuned plant noise on every DOF.
+    pub fn sh_aug_noise(&self, g: usize) -> Option<Vec<f64>> {
+        if let Some(v) = &self.filter.sh_aug_noise {
+            return Some(v.clone());
+        }
+        if let Mechanism::Preset(name) = &self.mechanism {
+            if let Some(v) = presets::augmented_noise(name) {
+                return Some(v);
+            }
+        }
+        self.plant_noise().map(|q| vec![q; g])
+    }
+
     /// The first step whose state counts in the statistics (t >= warmup).
     pub fn warmup_step(&self) -> usize {
         (self.warmup / self.dt - 1e-9).ceil().max(1.0) as usize
@@ -309,7 +338,7 @@ impl Scenario {
                 format!("choose at least one of {}", method_names()),
             );
         }
-        if self.methods.len() > Method::ALL.len() {
+        if self.methods.len() > METHODS.len() {
             p.push(
                 "methods",
                 format!(
@@ -363,6 +392,40 @@ impl Scenario {
         }
         p.in_range("filter.initialPsi", f.initial_psi, 0.0, 1.0);
         p.non_negative_at_most("filter.shThreshold", f.sh_threshold, MAX_SH_THRESHOLD);
+        // A window longer than the run never fills, which is harmless; the
+        // augmented methods need not be in use for it to be checked.
+        if !(2..=MAX_STEPS).contains(&f.sh_aug_window) {
+            p.push(
+                "filter.shAugWindow",
+                format!(
+                    "must be between 2 and {MAX_STEPS} (got {})",
+                    f.sh_aug_window
+                ),
+            );
+        }
+        p.in_range(
+            "filter.shAugInitialWeight",
+            f.sh_aug_initial_weight,
+            0.0,
+            1.0,
+        );
+        p.positive_at_most(
+            "filter.shAugInitialCovariance",
+            f.sh_aug_initial_covariance,
+            MAX_VARIANCE,
+        );
+        if let Some(noise) = &f.sh_aug_noise {
+            if noise.len() > crate::model::linkage::limits::MAX_DOFS {
+                p.push(
+                    "filter.shAugNoise",
+                    format!("lists {} values, one per DOF", noise.len()),
+                );
+            } else {
+                for (i, &v) in noise.iter().enumerate() {
+                    p.non_negative_at_most(format!("filter.shAugNoise[{i}]"), v, MAX_VARIANCE);
+                }
+            }
+        }
         let e = &self.model_errors;
         p.magnitude_at_most("modelErrors.gravity", e.gravity, MAX_GRAVITY);
         p.magnitude_at_most("modelErrors.initialAngle", e.initial_angle, MAX_ANGLE_ERROR);
@@ -474,11 +537,7 @@ fn list_for_object(v: &serde_json::Value) -> Option<String> {
 }
 
 fn method_names() -> String {
-    Method::ALL
-        .iter()
-        .map(|m| m.name())
-        .collect::<Vec<_>>()
-        .join(", ")
+    Method::names()
 }
 
 /// The sensor specs of `sel` on linkage `l`.

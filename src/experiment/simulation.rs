@@ -28,6 +28,8 @@ pub struct Setup {
     /// The same sensors on the model (the observer's measurement model).
     pub model_sensors: SensorSet,
     pub plant_noise: f64,
+    /// The augmented shaping filter's S per DOF of the model.
+    pub sh_aug_noise: Vec<f64>,
     pub steps: usize,
 }
 
@@ -97,12 +99,27 @@ impl Setup {
                 }
             }
         }
+        if let (Some((_, model, _, _)), Some(noise)) = (&built, &scenario.filter.sh_aug_noise) {
+            if noise.len() != model.g() {
+                p.push(
+                    "filter.shAugNoise",
+                    format!(
+                        "lists {} values for {} DOF(s): one per DOF",
+                        noise.len(),
+                        model.g()
+                    ),
+                );
+            }
+        }
         let (truth, model, truth_sensors, model_sensors) = match built {
             Some(b) if p.is_empty() => b,
             _ => return Err(Error::Invalid(p.0)),
         };
         let setup = Self {
             plant_noise: scenario.plant_noise().expect("checked by check_ranges"),
+            sh_aug_noise: scenario
+                .sh_aug_noise(model.g())
+                .expect("checked by check_ranges"),
             steps: scenario.steps(),
             scenario: scenario.clone(),
             truth,

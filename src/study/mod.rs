@@ -22,7 +22,7 @@ use crate::experiment::run::{
 };
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
 use crate::experiment::simulation::Setup;
-use crate::filter::{Method, ObserverOptions, Shaping};
+use crate::filter::{Method, ObserverOptions, PAPER_METHODS};
 use crate::model::sensors::{ENCODER_STD, SET_NAMES};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -67,7 +67,7 @@ pub fn paper_scenarios() -> Vec<Scenario> {
             out.push(Scenario {
                 mechanism: Mechanism::Preset(mechanism.into()),
                 sensors: Sensors::Named(sensors.into()),
-                methods: Method::ALL.to_vec(),
+                methods: PAPER_METHODS.to_vec(),
                 ..Scenario::default()
             });
         }
@@ -212,7 +212,7 @@ pub fn sweep_scenario(mechanism: &str, sensors: &str) -> Scenario {
     Scenario {
         mechanism: Mechanism::Preset(mechanism.into()),
         sensors: Sensors::Named(sensors.into()),
-        methods: vec![Method::ErrorEkf, Method::AErrorEkfSh],
+        methods: vec![Method::ERROR_EKF, Method::AERROR_EKF_SH],
         ..Scenario::default()
     }
 }
@@ -254,18 +254,12 @@ pub fn sweep_cell(
     monitor: &mut dyn Monitor,
 ) -> Result<SweepCell> {
     check_windows(sims, sh, ml)?;
-    let f = &sims.setup.scenario.filter;
-    let options = ObserverOptions {
-        plant_noise: sims.setup.plant_noise,
-        initial_covariance: f.initial_covariance,
-        adaptation: Some(ml),
-        shaping: Some(Shaping {
-            window: sh,
-            initial_psi: f.initial_psi,
-            threshold: f.sh_threshold,
-        }),
-    };
-    let s = summarize(sims, Method::AErrorEkfSh, options, monitor)?;
+    let mut options = observer_options(&sims.setup, Method::AERROR_EKF_SH);
+    options.adaptation = Some(ml);
+    if let Some(shaping) = &mut options.shaping {
+        shaping.window = sh;
+    }
+    let s = summarize(sims, Method::AERROR_EKF_SH, options, monitor)?;
     Ok(SweepCell {
         sh_window: sh,
         ml_window: ml,
@@ -282,7 +276,7 @@ pub fn sweep_reference(
     monitor: &mut dyn Monitor,
 ) -> Result<MethodSummary> {
     let stride = sims.setup.steps.max(1);
-    run_method(sims, Method::ErrorEkf, stride, monitor, (0.0, 1.0)).map(|(s, _)| s)
+    run_method(sims, Method::ERROR_EKF, stride, monitor, (0.0, 1.0)).map(|(s, _)| s)
 }
 
 /// Puts the pieces of a sweep together (cells in any order: they are
@@ -469,15 +463,15 @@ impl PaperReference {
     pub fn lag1(&self, mechanism: &str, sensors: &str, method: Method) -> Option<Vec<f64>> {
         let s = self.sweep(mechanism, sensors)?;
         match method {
-            Method::ErrorEkf => Some(s.error_ekf_lag1.clone()),
-            Method::AErrorEkfSh => s.lag1_at(self.sh_window, self.ml_window),
-            Method::AErrorEkf => None,
+            Method::ERROR_EKF => Some(s.error_ekf_lag1.clone()),
+            Method::AERROR_EKF_SH => s.lag1_at(self.sh_window, self.ml_window),
+            _ => None,
         }
     }
 
     /// The paper's cost ratio of `method` on `mechanism` (1 for errorEKF).
     pub fn cost_ratio(&self, mechanism: &str, method: Method) -> Option<f64> {
-        if method == Method::ErrorEkf && PAPER_MECHANISMS.contains(&mechanism) {
+        if method == Method::ERROR_EKF && PAPER_MECHANISMS.contains(&mechanism) {
             return Some(1.0);
         }
         self.cost_ratios
@@ -538,10 +532,10 @@ pub fn paper_reference() -> PaperReference {
             },
         ],
         cost_ratios: vec![
-            cost("four-bar", Method::AErrorEkf, 1.82),
-            cost("five-bar", Method::AErrorEkf, 1.92),
-            cost("four-bar", Method::AErrorEkfSh, 2.41),
-            cost("five-bar", Method::AErrorEkfSh, 2.62),
+            cost("four-bar", Method::AERROR_EKF, 1.82),
+            cost("five-bar", Method::AERROR_EKF, 1.92),
+            cost("four-bar", Method::AERROR_EKF_SH, 2.41),
+            cost("five-bar", Method::AERROR_EKF_SH, 2.62),
         ],
         encoder_std: ENCODER_STD,
         sh_window: 500,
@@ -770,9 +764,9 @@ pub fn paper_markdown(study: &PaperStudy) -> String {
                 .map(|r| r.summary.observer_seconds)
                 .sum::<f64>()
         };
-        let base = total(Method::ErrorEkf);
+        let base = total(Method::ERROR_EKF);
         let mut body = Vec::new();
-        for m in Method::ALL {
+        for m in Method::all() {
             if !rows.iter().any(|r| r.method == m) {
                 continue;
             }

@@ -24,9 +24,11 @@ use crate::experiment::scenario::{
     MAX_VARIANCE, MIN_STEPS,
 };
 use crate::experiment::simulation::Setup;
-use crate::filter::{Method, Observer};
+use crate::filter::methods::ShapingAddOn;
+use crate::filter::Method;
 use crate::model::linkage::limits::{MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use crate::model::linkage::{presets, Linkage, PointRef};
+use crate::model::observed::LinkageObserver;
 use crate::model::sensors::{self, SensorSpec};
 use crate::study;
 use js_sys::{Array, Float64Array, Function, JsString, Object, Reflect};
@@ -730,8 +732,11 @@ struct SensorField {
 struct MethodInfo {
     name: &'static str,
     label: &'static str,
+    description: &'static str,
     adapts: bool,
     shapes: bool,
+    augmented: bool,
+    in_paper: bool,
 }
 
 #[derive(Serialize)]
@@ -991,12 +996,21 @@ fn presets_value() -> PresetsValue {
                 ],
             },
         ],
-        methods: Method::ALL.iter().map(|m| m.name()).collect(),
-        method_details: vec![
-            MethodInfo { name: "errorEKF", label: "errorEKF (hand-tuned plant noise)", adapts: false, shapes: false },
-            MethodInfo { name: "AerrorEKF", label: "AerrorEKF (ML-adaptive plant noise)", adapts: true, shapes: false },
-            MethodInfo { name: "AerrorEKF_SH", label: "AerrorEKF_SH (adaptive + shaping filter)", adapts: true, shapes: true },
-        ],
+        methods: Method::all().map(Method::name).collect(),
+        method_details: Method::all()
+            .map(|m| {
+                let spec = m.spec();
+                MethodInfo {
+                    name: spec.name,
+                    label: spec.label,
+                    description: spec.description,
+                    adapts: spec.adaptation,
+                    shapes: spec.shaping != ShapingAddOn::None,
+                    augmented: spec.shaping == ShapingAddOn::Augmented,
+                    in_paper: m.in_paper(),
+                }
+            })
+            .collect(),
         parameters: parameters(),
         bar_error_parameters: bar_error_parameters(),
         model_error_kinds: vec![
@@ -1026,13 +1040,9 @@ fn method_from_js(method: &JsValue, scenario: &Scenario) -> Result<Method, JsVal
             .methods
             .first()
             .copied()
-            .unwrap_or(Method::ErrorEkf));
+            .unwrap_or(Method::ERROR_EKF));
     }
-    let names = Method::ALL
-        .iter()
-        .map(|m| m.name())
-        .collect::<Vec<_>>()
-        .join(", ");
+    let names = Method::names();
     let fe = match method.as_string() {
         Some(name) => match Method::from_name(&name) {
             Some(m) => return Ok(m),
@@ -1052,7 +1062,7 @@ fn method_from_js(method: &JsValue, scenario: &Scenario) -> Result<Method, JsVal
 #[wasm_bindgen]
 pub struct Session {
     sims: ThreeSimulations,
-    observer: Observer,
+    observer: LinkageObserver,
     method: Method,
     k: usize,
     failed: Option<Error>,
@@ -1198,8 +1208,8 @@ impl Session {
     #[wasm_bindgen(unchecked_return_type = "SessionState")]
     pub fn state(&mut self) -> JsValue {
         let o = &self.observer;
-        let s = o.state();
-        let nd = o.model().n_dependent();
+        let s = o.model().state();
+        let nd = o.model().linkage().n_dependent();
         let innovation: Vec<f64> = if self.k > 0 && self.has_reading() {
             o.innovation().to_vec()
         } else {
@@ -1210,7 +1220,7 @@ impl Session {
             .with("position", f64_array(&s.q[nd..]))
             .with("velocity", f64_array(&s.qd[nd..]))
             .with("acceleration", f64_array(&s.qdd[nd..]))
-            .with("force", f64_array(o.force()))
+            .with("force", f64_array(o.model().force()))
             .with("coordinates", f64_array(&s.q))
             .with("innovation", f64_array(&innovation))
             .with("psi", f64_array(o.psi()))
@@ -1257,7 +1267,7 @@ fn trajectory_at(
 #[wasm_bindgen(typescript_custom_section)]
 const TYPESCRIPT: &str = r#"
 /** The paper's methods. */
-export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH";
+export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH" | "errorEKF_SHaug" | "AerrorEKF_SHaug";
 /** The preset mechanisms. */
 export type MechanismName = "four-bar" | "five-bar";
 /** The paper's named sensor sets, defined for any linkage from its DOF bars. */
@@ -1607,8 +1617,14 @@ export interface SensorKindInfo {
 export interface MethodInfo {
   name: MethodName;
   label: string;
+  /** One line: what the method adds. */
+  description: string;
   adapts: boolean;
   shapes: boolean;
+  /** The state augmented with coloured-noise states (the earlier shaping filter). */
+  augmented: boolean;
+  /** One of the paper's three methods (the default scenario's). */
+  inPaper: boolean;
 }
 /** A scalar field of the scenario with its default and valid range. */
 export interface ParameterInfo {

@@ -101,3 +101,14 @@ pub fn tuned_plant_noise(name: &str) -> Option<f64> {
         _ => None,
     }
 }
+
+/// The plant noise `S` of the augmented shaping filter on each DOF's
+/// acceleration noise state (rad^2/s^4) for a preset, the values used with
+/// the paper's mechanisms (../shared/design/SHAPING-AUGMENTED.md).
+pub fn augmented_noise(name: &str) -> Option<Vec<f64>> {
+    match name {
+        "four-bar" => Some(vec![2.3428e-6]),
+        "five-bar" => Some(vec![7.1105e-4, 2.1196e-4]),
+        _ => None,
+    }
+}

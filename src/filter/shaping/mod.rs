@@ -1,0 +1,138 @@
+//! AerrorEKF_SH's add-on: the shaping weights `psi` (docs/ALGORITHMS.md
+//! section 8, paper Eqs. 19-23). Before each prediction the model carries
+//! over only the fraction `psi` of its force estimate (Eq. 20, through
+//! [`ErrorStateModel::weight_carried`]); after each correction the lag-1
+//! autocorrelation `rho` of every innovation component over a window of `n`
+//! innovations (Eq. 21) moves `psi` by a rule.
+//!
+//! The rules are one table, [`SHAPING_RULES`]: a rule is one file here and
+//! one row there (the scenario field `filter.shapingRule` names it).
+
+mod paper;
+
+use super::hooks::Hook;
+use super::kalman::Correction;
+use super::window::Lag1Autocorrelation;
+use super::ErrorStateModel;
+use nalgebra::DMatrix;
+
+/// The shaping filter's parameters (scenario `filter` fields).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shaping {
+    /// Window n of innovations for the lag-1 autocorrelation.
+    pub window: usize,
+    /// Initial psi for every state.
+    pub initial_psi: f64,
+    /// Autocorrelations with |rho| < threshold / sqrt(n) count as white
+    /// (1.96: the 95% band of white noise).
+    pub threshold: f64,
+    /// The rule moving psi: a row of [`SHAPING_RULES`].
+    pub rule: &'static RuleSpec,
+}
+
+/// What a rule sees after a correction.
+#[derive(Debug, Clone, Copy)]
+pub struct RuleInput<'a> {
+    /// Lag-1 autocorrelation of each innovation component over the window.
+    pub rho: &'a [f64],
+    /// Innovations in the window now (`<= window`).
+    pub samples: usize,
+    pub params: &'a Shaping,
+    /// The gain `K` (n x m) of this correction.
+    pub gain: &'a DMatrix<f64>,
+    pub correction: &'a Correction<'a>,
+}
+
+/// A rule that moves the shaping weights.
+pub trait ShapingRule: std::fmt::Debug + Send {
+    /// Updates `psi` (one weight per error state) after a correction.
+    fn update(&mut self, input: &RuleInput<'_>, psi: &mut [f64]);
+    /// May change `F` for the weights in use (before `P- = F P F^T + Q`).
+    fn transition(&mut self, _psi: &[f64], _f: &mut DMatrix<f64>) {}
+    fn clone_box(&self) -> Box<dyn ShapingRule>;
+}
+
+impl Clone for Box<dyn ShapingRule> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// One row of the rules table.
+#[derive(Debug)]
+pub struct RuleSpec {
+    /// The name in scenarios (`filter.shapingRule`).
+    pub name: &'static str,
+    /// One line for the docs, the CLI and the page.
+    pub description: &'static str,
+    /// A fresh rule for `n` states and `m` readings.
+    pub build: fn(&Shaping, usize, usize) -> Box<dyn ShapingRule>,
+}
+
+impl PartialEq for RuleSpec {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+    }
+}
+
+/// Every shaping rule; the first is the default.
+pub const SHAPING_RULES: &[RuleSpec] = &[RuleSpec {
+    name: "paper",
+    description: "the paper's update (Eqs. 21-23): psi moves by K rho / n along each gain column, dead band 1.96/sqrt(n), clamped to [0, 1]",
+    build: paper::build,
+}];
+
+/// The rule named `name`.
+pub fn rule_named(name: &str) -> Option<&'static RuleSpec> {
+    SHAPING_RULES.iter().find(|r| r.name == name)
+}
+
+/// The shaping add-on: the innovation window, psi and the rule.
+#[derive(Debug, Clone)]
+pub struct PsiShaping {
+    params: Shaping,
+    window: Lag1Autocorrelation,
+    rho: Vec<f64>,
+    psi: Vec<f64>,
+    rule: Box<dyn ShapingRule>,
+}
+
+impl PsiShaping {
+    /// For `n` error states and `m` readings.
+    pub fn new(params: Shaping, n: usize, m: usize) -> Self {
+        Self {
+            window: Lag1Autocorrelation::new(m, params.window),
+            rho: vec![0.0; m],
+            psi: vec![params.initial_psi; n],
+            rule: (params.rule.build)(&params, n, m),
+            params,
+        }
+    }
+}
+
+impl<M: ErrorStateModel + ?Sized> Hook<M> for PsiShaping {
+    fn before_prediction(&mut self, model: &mut M, _plant_noise: &mut [f64]) {
+        model.weight_carried(&self.psi);
+    }
+
+    fn transition(&mut self, f: &mut DMatrix<f64>) {
+        self.rule.transition(&self.psi, f);
+    }
+
+    fn after_correction(&mut self, _model: &mut M, c: &Correction<'_>, _plant_noise: &mut [f64]) {
+        self.window.push(c.innovation);
+        self.window.rho(&mut self.rho);
+        let input = RuleInput {
+            rho: &self.rho,
+            samples: self.window.len(),
+            params: &self.params,
+            gain: c.gain,
+            correction: c,
+        };
+        self.rule.update(&input, &mut self.psi);
+    }
+
+    fn weights(&self) -> Option<&[f64]> {
+        Some(&self.psi)
+    }
+}

@@ -1,0 +1,191 @@
+//! The linkage with its sensors as the filter's model
+//! ([`ErrorStateModel`]): the error state is `x = [dz, dzd, dzdd]` of the
+//! model's DOFs (3g), the nominal state the corrected motion and the force
+//! estimate `Qm` at the DOFs (docs/ALGORITHMS.md section 6).
+//!
+//! Everything the step needs is evaluated here, on this model's own
+//! workspaces, and named for the state it belongs to.
+
+use super::linkage::{Dynamics, Linkage, MotionState};
+use super::sensors::{MeasurementJacobian, SensorSet};
+use crate::filter::ErrorStateModel;
+use crate::filter::Observer;
+use nalgebra::DMatrix;
+use std::ops::Range;
+
+/// A linkage (the model with errors) and the sensors on it, observed.
+#[derive(Debug, Clone)]
+pub struct LinkageModel {
+    linkage: Linkage,
+    sensors: SensorSet,
+    dt: f64,
+    dy: Dynamics,
+    hjac: MeasurementJacobian,
+    /// Corrected state.
+    state: MotionState,
+    /// The prediction of the last step (before correction).
+    predicted: MotionState,
+    work: MotionState,
+    /// Force estimate `Qm` at the DOFs (N m), carried from step to step.
+    force: Vec<f64>,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    /// `R` at the prediction (n x g), from [`ErrorStateModel::observe`].
+    r_predicted: DMatrix<f64>,
+    zd: Vec<f64>,
+}
+
+impl LinkageModel {
+    /// `linkage` starting from its consistent state `initial`, stepping by
+    /// `dt` (s), with no force estimate.
+    pub fn new(linkage: Linkage, sensors: SensorSet, initial: MotionState, dt: f64) -> Self {
+        let (n, g, m) = (linkage.n(), linkage.g(), sensors.len());
+        Self {
+            dy: Dynamics::new(&linkage),
+            hjac: MeasurementJacobian::new(&linkage, m),
+            work: initial.clone(),
+            predicted: initial.clone(),
+            state: initial,
+            force: vec![0.0; g],
+            a: DMatrix::zeros(g, g),
+            b: DMatrix::zeros(g, g),
+            r_predicted: DMatrix::zeros(n, g),
+            zd: vec![0.0; g],
+            linkage,
+            sensors,
+            dt,
+        }
+    }
+
+    /// The corrected state.
+    pub fn state(&self) -> &MotionState {
+        &self.state
+    }
+
+    /// The estimated force at the DOFs (N m): the carried correction `Qm`.
+    pub fn force(&self) -> &[f64] {
+        &self.force
+    }
+
+    pub fn linkage(&self) -> &Linkage {
+        &self.linkage
+    }
+
+    pub fn sensors(&self) -> &SensorSet {
+        &self.sensors
+    }
+}
+
+impl ErrorStateModel for LinkageModel {
+    fn state_len(&self) -> usize {
+        3 * self.linkage.g()
+    }
+
+    fn reading_len(&self) -> usize {
+        self.sensors.len()
+    }
+
+    /// The accelerations: the force enters as a random walk on them.
+    fn noise_states(&self) -> Range<usize> {
+        let g = self.linkage.g();
+        2 * g..3 * g
+    }
+
+    fn reading_std(&self) -> &[f64] {
+        &self.sensors.stds
+    }
+
+    /// Shaping (Eq. 20): only the fraction `psi_a` of the force carries over.
+    fn weight_carried(&mut self, weights: &[f64]) {
+        let g = self.linkage.g();
+        for k in 0..g {
+            self.force[k] *= weights[2 * g + k];
+        }
+    }
+
+    /// The model's step from the corrected state with the carried force, and
+    /// `F` of the error's discretized kinematics (Eq. 5) with `A = dzdd/dz`,
+    /// `B = dzdd/dzd` at the corrected state.
+    fn predict(&mut self, x_prior: &mut [f64], f: &mut DMatrix<f64>) -> Result<(), String> {
+        let l = &self.linkage;
+        let (g, dt) = (l.g(), self.dt);
+        x_prior.fill(0.0);
+        self.dy.state_jacobians(
+            l,
+            &self.state,
+            &self.force,
+            &mut self.work,
+            &mut self.a,
+            &mut self.b,
+        )?;
+        self.dy
+            .step(l, &self.state, &self.force, dt, &mut self.predicted)?;
+        f.fill_with_identity();
+        let h2 = 0.5 * dt * dt;
+        for i in 0..g {
+            f[(i, g + i)] += dt;
+            f[(i, 2 * g + i)] += h2;
+            f[(g + i, 2 * g + i)] += dt;
+            for j in 0..g {
+                f[(i, j)] += h2 * self.a[(i, j)];
+                f[(i, g + j)] += h2 * self.b[(i, j)];
+                f[(g + i, j)] += dt * self.a[(i, j)];
+                f[(g + i, g + j)] += dt * self.b[(i, j)];
+            }
+        }
+        Ok(())
+    }
+
+    fn observe(&mut self, expected: &mut [f64], h: &mut DMatrix<f64>) -> Result<(), String> {
+        let l = &self.linkage;
+        self.hjac
+            .compute(&self.sensors, l, &mut self.dy, &self.predicted, h)?;
+        self.r_predicted.copy_from(self.hjac.r());
+        self.sensors.measure(&self.predicted, expected);
+        Ok(())
+    }
+
+    /// Positions to first order through `R` at the prediction, then back
+    /// onto the constraints; velocities `zd- + dzd` through `R` at the
+    /// corrected positions; the force correction `Mbar dzdd` (Eq. 13) and the
+    /// accelerations `R (zdd- + dzdd) + Rdot zd` with `Mbar`, `R` at the
+    /// corrected positions (docs/ALGORITHMS.md section 6.4).
+    fn absorb(&mut self, x: &[f64]) -> Result<(), String> {
+        let l = &self.linkage;
+        let (nd, g) = (l.n_dependent(), l.g());
+        for i in 0..l.n() {
+            let mut dq = 0.0;
+            for k in 0..g {
+                dq += self.r_predicted[(i, k)] * x[k];
+            }
+            self.state.q[i] = self.predicted.q[i] + dq;
+        }
+        self.dy.kin.assemble(l, &mut self.state.q)?;
+        for k in 0..g {
+            self.zd[k] = self.predicted.qd[nd + k] + x[g + k];
+        }
+        // R and Mbar at the corrected positions; Rdot zd left in qdd.
+        self.dy.kinematics_at(l, &self.zd, &mut self.state)?;
+        let (r, mbar) = (&self.dy.r, &self.dy.mbar);
+        for i in 0..g {
+            for k in 0..g {
+                self.force[i] += mbar[(i, k)] * x[2 * g + k];
+            }
+        }
+        for i in 0..l.n() {
+            for k in 0..g {
+                self.state.qdd[i] += r[(i, k)] * (self.predicted.qdd[nd + k] + x[2 * g + k]);
+            }
+        }
+        Ok(())
+    }
+
+    /// The prior mean is zero: the prediction becomes the state.
+    fn skip_correction(&mut self, _x_prior: &[f64]) -> Result<(), String> {
+        self.state.copy_from(&self.predicted);
+        Ok(())
+    }
+}
+
+/// An observer of a linkage.
+pub type LinkageObserver = Observer<LinkageModel>;
