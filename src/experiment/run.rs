@@ -14,9 +14,7 @@ use crate::model::linkage::MotionState;
 use crate::model::observed::{LinkageModel, LinkageObserver};
 use serde::Serialize;
 
-/// Histories keep at most this many samples per series (decimated by a
-/// whole stride); statistics always use every step.
-pub const MAX_HISTORY_POINTS: usize = 40_000;
+pub use super::simulation::MAX_HISTORY_POINTS;
 /// Plotted periodograms keep at most this many frequencies.
 pub const MAX_PERIODOGRAM_POINTS: usize = 2_000;
 
@@ -310,7 +308,7 @@ fn trajectory_motion(t: &Trajectory, force: Option<&[f64]>) -> Motion {
 /// Runs `scenario`: validation, the three simulations, every method, the
 /// evaluation. Histories keep at most `max_points` samples per series.
 pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) -> Result<RunResult> {
-    let setup = Setup::new(scenario)?;
+    let setup = Setup::with_history(scenario, max_points)?;
     let stride = stride_for(setup.steps, max_points);
     let sims = ThreeSimulations::new(setup, stride, monitor)?;
     let sc = &sims.setup.scenario;

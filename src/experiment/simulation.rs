@@ -10,8 +10,11 @@ use crate::model::sensors::SensorSet;
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Largest [`Setup::memory_estimate`] of a run (with the default history
-/// of `run::MAX_HISTORY_POINTS` samples per series): 1 GiB, well inside
+/// Histories keep at most this many samples per series by default
+/// (decimated by a whole stride); statistics always use every step.
+pub const MAX_HISTORY_POINTS: usize = 40_000;
+
+/// Largest [`Setup::memory_estimate`] of a run: 1 GiB, well inside
 /// the 4 GiB of a WebAssembly page.
 pub const MAX_RUN_BYTES: usize = 1 << 30;
 
@@ -35,8 +38,15 @@ pub struct Setup {
 
 impl Setup {
     /// Validates every field of `scenario` (all problems at once) and builds
-    /// both linkages and sensor sets.
+    /// both linkages and sensor sets, for a run whose histories keep
+    /// [`MAX_HISTORY_POINTS`] samples per series.
     pub fn new(scenario: &Scenario) -> Result<Self> {
+        Self::with_history(scenario, MAX_HISTORY_POINTS)
+    }
+
+    /// [`Setup::new`] for histories of at most `max_points` samples per
+    /// series: the memory limit is checked for that size.
+    pub fn with_history(scenario: &Scenario, max_points: usize) -> Result<Self> {
         let mut p = Problems::default();
         scenario.check_ranges(&mut p);
         let e = &scenario.model_errors;
@@ -127,7 +137,7 @@ impl Setup {
             truth_sensors,
             model_sensors,
         };
-        let bytes = setup.memory_estimate(crate::experiment::run::MAX_HISTORY_POINTS);
+        let bytes = setup.memory_estimate(max_points);
         if bytes > MAX_RUN_BYTES {
             return Err(Error::field(
                 "duration",
