@@ -107,7 +107,7 @@ impl Default for ModelErrors {
     }
 }
 
-/// Filter parameters (ALGORITHMS.md sections 6-8).
+/// Filter parameters (docs/ALGORITHMS.md sections 6-8).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
 pub struct FilterParams {

@@ -1,7 +1,7 @@
 //! The paper's studies: the comparison of Section 3.2 (both mechanisms x
 //! the four sensor sets x the three methods) and the window-size study of
 //! Section 3.1 (Tables 4-5), with the values the paper reports
-//! (ALGORITHMS.md section 10) and Markdown renderers shared by the CLI, the
+//! (docs/ALGORITHMS.md section 10) and Markdown renderers shared by the CLI, the
 //! wasm API and `docs/RESULTS.md`.
 //!
 //! Nothing here spawns threads, touches files or reads a clock: every
@@ -386,7 +386,7 @@ pub fn default_options(sims: &ThreeSimulations, method: Method) -> ObserverOptio
 }
 
 // ---------------------------------------------------------------------------
-// What the paper reports (ALGORITHMS.md section 10)
+// What the paper reports (docs/ALGORITHMS.md section 10)
 // ---------------------------------------------------------------------------
 
 /// A window-study table of the paper: lag-1 autocorrelation of each
@@ -481,7 +481,7 @@ impl PaperReference {
     }
 }
 
-/// The values the paper reports (ALGORITHMS.md section 10).
+/// The values the paper reports (docs/ALGORITHMS.md section 10).
 pub fn paper_reference() -> PaperReference {
     let table4 = vec![vec![
         vec![0.0566, 0.0038, 0.0075],

@@ -1,4 +1,4 @@
-//! Matrix-R dynamics and the trapezoidal integrator (ALGORITHMS.md
+//! Matrix-R dynamics and the trapezoidal integrator (docs/ALGORITHMS.md
 //! section 3, paper Eqs. 1-4).
 
 use super::kinematics::{mul_r, Kinematics, MotionState};
@@ -157,7 +157,7 @@ impl Dynamics {
 
     /// One step of `dt` (s) of the trapezoidal rule on the independent
     /// coordinates, from the consistent state `from` to `to`, with the
-    /// fixed-point iteration of ALGORITHMS.md section 3:
+    /// fixed-point iteration of docs/ALGORITHMS.md section 3:
     ///
     /// `z1 = z + dt zd + dt^2/4 (zdd + zdd1)`, `zd1 = zd + dt/2 (zdd + zdd1)`,
     /// then the position, velocity and acceleration problems give `zdd1`,

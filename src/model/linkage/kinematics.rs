@@ -1,5 +1,5 @@
 //! Constraints, their Jacobian and the position, velocity and acceleration
-//! problems (ALGORITHMS.md section 2).
+//! problems (docs/ALGORITHMS.md section 2).
 
 use super::{Linkage, PointRef};
 use crate::linalg::Lu;
