@@ -8,8 +8,8 @@
 //! for every noise state `i` of the model (`dx = K y`, the correction), the
 //! absolute value keeping the variance positive (docs/ALGORITHMS.md 7).
 
+use super::hooks::Correction;
 use super::hooks::Hook;
-use super::kalman::Correction;
 use super::window::SlidingMean;
 use super::ErrorStateModel;
 use std::ops::Range;

@@ -17,8 +17,8 @@
 //! `r_j` of the corrected acceleration errors `dzdd+_j` over a window:
 //! `W_j += r_j / k` with `k` the samples in the window, clamped to [0, 1].
 
+use super::hooks::Correction;
 use super::hooks::Hook;
-use super::kalman::Correction;
 use super::window::Lag1Autocorrelation;
 use super::ErrorStateModel;
 use nalgebra::DMatrix;

@@ -20,31 +20,10 @@
 //! and makes its column of `K` exactly zero, so the step equals one without
 //! that sensor. Nothing is allocated after [`KalmanFilter::new`].
 
-use super::hooks::Hook;
+use super::hooks::{Correction, Hook};
 use super::ErrorStateModel;
 use crate::linalg::{mul_into, Cholesky};
 use nalgebra::DMatrix;
-
-/// What a correction computed, for the add-ons.
-#[derive(Debug, Clone, Copy)]
-pub struct Correction<'a> {
-    /// Prior mean `x-` (n).
-    pub x_prior: &'a [f64],
-    /// The correction `K y` (n), so `x+ = x- + K y`.
-    pub correction: &'a [f64],
-    /// Posterior mean `x+` (n).
-    pub x: &'a [f64],
-    /// `F P+_prev F^T` (n x n), the propagated covariance before `Q`.
-    pub propagated: &'a DMatrix<f64>,
-    /// `P+` (n x n).
-    pub p: &'a DMatrix<f64>,
-    /// `K` (n x m).
-    pub gain: &'a DMatrix<f64>,
-    /// `y = o - h - H x-` (m; 0 where a sensor gave no reading).
-    pub innovation: &'a [f64],
-    /// Which sensors gave a reading (m).
-    pub present: &'a [bool],
-}
 
 /// An error-state Kalman filter on `model`, with the add-ons `hooks`.
 #[derive(Debug, Clone)]

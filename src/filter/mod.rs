@@ -28,8 +28,8 @@ pub mod window;
 use nalgebra::DMatrix;
 use std::ops::Range;
 
-pub use hooks::Hook;
-pub use kalman::{Correction, KalmanFilter};
+pub use hooks::{Correction, Hook};
+pub use kalman::KalmanFilter;
 pub use methods::{Method, MethodSpec, Observer, ObserverOptions, METHODS, PAPER_METHODS};
 pub use shaping::{Shaping, ShapingRule, SHAPING_RULES};
 

@@ -10,8 +10,8 @@
 
 mod paper;
 
+use super::hooks::Correction;
 use super::hooks::Hook;
-use super::kalman::Correction;
 use super::window::Lag1Autocorrelation;
 use super::ErrorStateModel;
 use nalgebra::DMatrix;
