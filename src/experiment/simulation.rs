@@ -5,7 +5,9 @@
 
 use crate::error::{Error, Problems, Result};
 use crate::experiment::scenario::{sensor_specs, ModelErrors, Onset, Scenario};
-use crate::model::linkage::{Dynamics, Kinematics, Linkage, LinkageDescription, MotionState};
+use crate::model::linkage::{
+    Dynamics, Kinematics, Linkage, LinkageDescription, MotionState, Ranged,
+};
 use crate::model::sensors::SensorSet;
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -67,12 +69,21 @@ impl Setup {
                 None
             }
         });
-        let truth = built.and_then(|d| match Linkage::new(&truth_description(d, e)) {
-            Ok(l) => Some(l),
-            Err(err) => {
-                blame_model_errors(&mut p, err, "real mechanism's", e, None);
-                None
-            }
+        // Problems a model error causes are reported at that field while the
+        // linkage is changed; what is left names the linkage.
+        // Problems a model error causes are reported at that field (by
+        // check_ranges, or while the linkage is changed); what is left names
+        // the linkage.
+        let build = |d: LinkageDescription, p: &mut Problems, whose: &str| {
+            Linkage::new(&d).map_err(|err| {
+                if !p.0.iter().any(|f| f.path.starts_with("modelErrors")) {
+                    p.push("modelErrors", format!("the {whose} linkage: {err}"));
+                }
+            })
+        };
+        let truth = built.and_then(|d| {
+            let t = truth_description(d, e, &mut p);
+            build(t, &mut p, "real mechanism's").ok()
         });
         let mut built = None;
         if let (Some(d), Some(truth)) = (&description, truth) {
@@ -84,7 +95,8 @@ impl Setup {
                     );
                 }
             }
-            let model = Linkage::new(&model_description(d, &truth, e));
+            let m = model_description(d, &truth, e, &mut p);
+            let model = build(m, &mut p, "model's");
             let specs = sensor_specs(&scenario.sensors, &truth);
             match (model, specs) {
                 (Ok(model), Ok(specs)) => {
@@ -99,10 +111,7 @@ impl Setup {
                         Err(err) => p.extend("", err),
                     }
                 }
-                (m, s) => {
-                    if let Err(err) = m {
-                        blame_model_errors(&mut p, err, "model's", e, Some(&truth));
-                    }
+                (_, s) => {
                     if let Err(err) = s {
                         p.extend("", err);
                     }
@@ -239,49 +248,46 @@ pub fn assemble_from_guess(
     })
 }
 
-/// Reports the problems of a linkage built from the user's (valid) one
-/// with the model errors applied at the scenario field responsible:
-/// `whose` names that linkage in the message ("model's").
-fn blame_model_errors(
-    p: &mut Problems,
-    err: Error,
-    whose: &str,
+/// The real mechanism: the description plus the unmodelled forces.
+/// Values out of range are reported at the `modelErrors` field that moved
+/// them there.
+fn truth_description(
+    d: &LinkageDescription,
     e: &ModelErrors,
-    truth: Option<&Linkage>,
-) {
-    let Error::Invalid(list) = err else {
-        p.push("modelErrors", format!("the {whose} linkage: {err}"));
-        return;
-    };
-    for f in list {
-        let field = f.path.rsplit('.').next().unwrap_or("");
-        // bars[i].x: the entry of modelErrors.bars that changed bar i.
-        let entry = || {
-            let i: usize = f
-                .path
-                .strip_prefix("bars[")?
-                .split(']')
-                .next()?
-                .parse()
-                .ok()?;
-            let name = &truth?.bars.get(i)?.name;
-            e.bars.iter().rposition(|b| &b.bar == name)
-        };
-        let path = match field {
-            _ if f.path.starts_with("gravity") => "modelErrors.gravity".to_string(),
-            "damping" => "modelErrors.damping".into(),
-            "torque" => "modelErrors.torque".into(),
-            "angle" => "modelErrors.initialAngle".into(),
-            "velocity" => "modelErrors.initialVelocity".into(),
-            "mass" => entry().map_or("modelErrors.bars".into(), |j| {
-                format!("modelErrors.bars[{j}].massScale")
-            }),
-            "length" => entry().map_or("modelErrors.bars".into(), |j| {
-                format!("modelErrors.bars[{j}].lengthScale")
-            }),
-            _ => "modelErrors".into(),
-        };
-        // Out of range on its own already: that problem says it all.
+    p: &mut Problems,
+) -> LinkageDescription {
+    let mut t = d.clone();
+    for (i, dof) in t.dofs.iter_mut().enumerate() {
+        dof.damping += e.damping;
+        dof.torque += e.torque;
+        let whose = "real mechanism's";
+        blame(
+            p,
+            "modelErrors.damping",
+            whose,
+            Ranged::Damping,
+            format!("dofs[{i}].damping"),
+            dof.damping,
+        );
+        blame(
+            p,
+            "modelErrors.torque",
+            whose,
+            Ranged::Torque,
+            format!("dofs[{i}].torque"),
+            dof.torque,
+        );
+    }
+    t
+}
+
+/// Checks `value` of the description's field `field`; a problem is pushed
+/// at the scenario field `path` that changed it (once per path: a value out
+/// of range on its own already says it all).
+fn blame(p: &mut Problems, path: &str, whose: &str, rule: Ranged, field: String, value: f64) {
+    let mut q = Problems::default();
+    rule.check(&mut q, field, value);
+    for f in q.0 {
         if !p.0.iter().any(|x| x.path == path) {
             p.push(
                 path,
@@ -291,34 +297,79 @@ fn blame_model_errors(
     }
 }
 
-/// The real mechanism: the description plus the unmodelled forces.
-fn truth_description(d: &LinkageDescription, e: &ModelErrors) -> LinkageDescription {
-    let mut t = d.clone();
-    for dof in &mut t.dofs {
-        dof.damping += e.damping;
-        dof.torque += e.torque;
-    }
-    t
-}
-
 /// The model with errors: gravity, initial angles and velocities, bar
 /// masses and lengths (the unmodelled forces are left out).
 fn model_description(
     d: &LinkageDescription,
     truth: &Linkage,
     e: &ModelErrors,
+    p: &mut Problems,
 ) -> LinkageDescription {
+    let whose = "model's";
     let mut m = d.clone();
     m.gravity[1] += e.gravity;
+    blame(
+        p,
+        "modelErrors.gravity",
+        whose,
+        Ranged::Gravity,
+        "gravity[1]".into(),
+        m.gravity[1],
+    );
     for (k, dof) in m.dofs.iter_mut().enumerate() {
-        dof.angle = Some(truth.initial_angles[k] + e.initial_angle);
+        let angle = truth.initial_angles[k] + e.initial_angle;
+        dof.angle = Some(angle);
         dof.velocity += e.initial_velocity;
+        blame(
+            p,
+            "modelErrors.initialAngle",
+            whose,
+            Ranged::Angle,
+            format!("dofs[{k}].angle"),
+            angle,
+        );
+        blame(
+            p,
+            "modelErrors.initialVelocity",
+            whose,
+            Ranged::Velocity,
+            format!("dofs[{k}].velocity"),
+            dof.velocity,
+        );
     }
-    for b in &e.bars {
-        if let Some(i) = truth.bar_index(&b.bar) {
-            m.bars[i].mass *= b.mass_scale;
+    // Masses compound over the entries naming a bar, the last length
+    // holds; a problem is the last entry's.
+    for (j, b) in e.bars.iter().enumerate() {
+        let Some(i) = truth.bar_index(&b.bar) else {
+            continue;
+        };
+        m.bars[i].mass *= b.mass_scale;
+        if e.bars[j + 1..].iter().any(|later| later.bar == b.bar) {
             m.bars[i].length = Some(truth.bars[i].length * b.length_scale);
+            continue;
         }
+        let length = truth.bars[i].length * b.length_scale;
+        m.bars[i].length = Some(length);
+        let (mass_path, length_path) = (
+            format!("modelErrors.bars[{j}].massScale"),
+            format!("modelErrors.bars[{j}].lengthScale"),
+        );
+        blame(
+            p,
+            &mass_path,
+            whose,
+            Ranged::Mass,
+            format!("bars[{i}].mass"),
+            m.bars[i].mass,
+        );
+        blame(
+            p,
+            &length_path,
+            whose,
+            Ranged::Length,
+            format!("bars[{i}].length"),
+            length,
+        );
     }
     m
 }

@@ -71,6 +71,36 @@ pub struct DofSpec {
 /// Valid ranges of a linkage description (docs/RELIABILITY.md has the
 /// table). They keep every simulation well inside `f64` and the per-step
 /// cost small: a step factors a few `2K x 2K` matrices.
+/// A ranged value of a description: its rule lives here once, for the
+/// description's own fields and for the scenario fields that change it
+/// (`modelErrors`, experiment/simulation.rs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ranged {
+    Gravity,
+    Mass,
+    Length,
+    Angle,
+    Velocity,
+    Torque,
+    Damping,
+}
+
+impl Ranged {
+    /// Checks `value` of the field at `path`.
+    pub fn check(self, p: &mut Problems, path: impl Into<String>, value: f64) {
+        use limits::*;
+        match self {
+            Ranged::Gravity => p.magnitude_at_most(path, value, MAX_GRAVITY),
+            Ranged::Mass => p.in_range(path, value, MIN_MASS, MAX_MASS),
+            Ranged::Length => p.in_range(path, value, MIN_LENGTH, MAX_LENGTH),
+            Ranged::Angle => p.magnitude_at_most(path, value, MAX_ANGLE),
+            Ranged::Velocity => p.magnitude_at_most(path, value, MAX_VELOCITY),
+            Ranged::Torque => p.magnitude_at_most(path, value, MAX_TORQUE),
+            Ranged::Damping => p.non_negative_at_most(path, value, MAX_DAMPING),
+        }
+    }
+}
+
 pub mod limits {
     /// Points of a description (fixed and moving).
     pub const MAX_POINTS: usize = 64;
@@ -199,7 +229,7 @@ impl Linkage {
         let d = description;
         let mut p = Problems::default();
         for (k, &gk) in d.gravity.iter().enumerate() {
-            p.magnitude_at_most(format!("gravity[{k}]"), gk, MAX_GRAVITY);
+            Ranged::Gravity.check(&mut p, format!("gravity[{k}]"), gk);
         }
         if d.dofs.is_empty() {
             p.push("dofs", "a linkage needs at least one degree of freedom");
@@ -285,9 +315,9 @@ impl Linkage {
                     format!("no point named \"{}\"; points are {}", b.to, point_names()),
                 );
             }
-            p.in_range(format!("bars[{i}].mass"), b.mass, MIN_MASS, MAX_MASS);
+            Ranged::Mass.check(&mut p, format!("bars[{i}].mass"), b.mass);
             if let Some(l) = b.length {
-                p.in_range(format!("bars[{i}].length"), l, MIN_LENGTH, MAX_LENGTH);
+                Ranged::Length.check(&mut p, format!("bars[{i}].length"), l);
             }
             if let (Some(f), Some(t)) = (from, to) {
                 if f == t {
@@ -336,11 +366,11 @@ impl Linkage {
         let mut initial_angles = Vec::new();
         let mut initial_velocities = Vec::new();
         for (i, dof) in d.dofs.iter().enumerate() {
-            p.magnitude_at_most(format!("dofs[{i}].velocity"), dof.velocity, MAX_VELOCITY);
-            p.magnitude_at_most(format!("dofs[{i}].torque"), dof.torque, MAX_TORQUE);
-            p.non_negative_at_most(format!("dofs[{i}].damping"), dof.damping, MAX_DAMPING);
+            Ranged::Velocity.check(&mut p, format!("dofs[{i}].velocity"), dof.velocity);
+            Ranged::Torque.check(&mut p, format!("dofs[{i}].torque"), dof.torque);
+            Ranged::Damping.check(&mut p, format!("dofs[{i}].damping"), dof.damping);
             if let Some(a) = dof.angle {
-                p.magnitude_at_most(format!("dofs[{i}].angle"), a, MAX_ANGLE);
+                Ranged::Angle.check(&mut p, format!("dofs[{i}].angle"), a);
             }
             if d.dofs[..i].iter().any(|o| o.bar == dof.bar) {
                 p.push(
