@@ -918,3 +918,93 @@ fn run_paper_reports_progress_and_cancels() {
     assert_eq!(message(&e), "cancelled");
     assert_eq!(calls.borrow().len(), 3);
 }
+
+// ---------------------------------------------------------------------------
+// One scenario parser (the CLI's Scenario::parse) for the wasm API too
+
+#[wasm_bindgen_test]
+fn lists_where_objects_belong_are_rejected_as_by_the_cli() {
+    // serde alone reads a struct from the list of its field values, so
+    // these pass a parser that is not the CLI's.
+    for (text, path) in [
+        (r#"{"filter": [0.1]}"#, "filter"),
+        (r#"{"modelErrors": [1, 2]}"#, "modelErrors"),
+        (r#"{"modelErrors": {"onset": [1]}}"#, "modelErrors.onset"),
+    ] {
+        let native = mbkf::experiment::scenario::Scenario::from_json(text).unwrap_err();
+        assert!(native.to_string().starts_with(path), "{native}");
+        rejected(&JsValue::from_str(text), path, "a list");
+        rejected(&js(text), path, "a list");
+    }
+    rejected(&JsValue::from_str("[1, 2]"), "", "not a list");
+}
+
+#[wasm_bindgen_test]
+fn history_columns_are_the_cli_names_at_the_result_series() {
+    let s = js(
+        r#"{"duration": 2, "warmup": 0.5, "methods": ["errorEKF", "AerrorEKF_SH"], "filter": {"mlWindow": 50, "shWindow": 50}}"#,
+    );
+    let r = run(&s).unwrap();
+    let of = js("{}");
+    Reflect::set(&of, &"labels".into(), &get(&r, "labels")).unwrap();
+    Reflect::set(
+        &of,
+        &"methods".into(),
+        &js(r#"["errorEKF", "AerrorEKF_SH"]"#),
+    )
+    .unwrap();
+    let cols = to_json(&wasm::history_columns(of).unwrap());
+    let cols = cols.as_array().unwrap();
+    let names: Vec<&str> = cols.iter().map(|c| c["name"].as_str().unwrap()).collect();
+    // The four-bar: 1 DOF (crank), 5 coordinates, 1 sensor; the CLI's
+    // documented order (src/cli HISTORY_COLUMNS), readings left out.
+    assert_eq!(
+        &names[..6],
+        [
+            "t",
+            "gt.crank.position",
+            "gt.crank.velocity",
+            "gt.crank.acceleration",
+            "gt.crank.force",
+            "gt.q.P1.x"
+        ]
+    );
+    let per_method = 4 + 5 + 1 + 1 + 3 + 3;
+    assert_eq!(
+        names.len(),
+        1 + (4 + 5) + (3 + 5) + 2 * per_method,
+        "{names:?}"
+    );
+    assert!(names.contains(&"model.crank.acceleration") && !names.contains(&"model.crank.force"));
+    assert_eq!(names[names.len() - 1], "AerrorEKF_SH.P.crank.acceleration");
+    assert!(names.contains(&"AerrorEKF_SH.psi.crank.velocity"));
+    // Every path leads to a series as long as the time.
+    let h = get(&r, "history");
+    let n = floats(&get(&h, "time")).len();
+    let at = |path: &str| path.split('.').fold(h.clone(), |v, k| get(&v, k));
+    for c in cols {
+        let path = c["path"].as_str().unwrap();
+        assert_eq!(floats(&at(path)).len(), n, "{path}");
+    }
+    let psi = cols
+        .iter()
+        .find(|c| c["name"] == "AerrorEKF_SH.psi.crank.velocity")
+        .unwrap();
+    assert_eq!(psi["path"], "methods.1.psi.1");
+    let force = cols
+        .iter()
+        .find(|c| c["name"] == "errorEKF.crank.force")
+        .unwrap();
+    assert_eq!(force["path"], "methods.0.motion.force.0");
+}
+
+#[wasm_bindgen_test]
+fn cost_ratios_are_relative_to_the_error_ekf() {
+    let r = wasm::cost_ratios(js(
+        r#"[{"method": "AerrorEKF", "observerSeconds": 5}, {"method": "errorEKF", "observerSeconds": 2, "rmse": {}}]"#,
+    ))
+    .unwrap();
+    assert_eq!(to_json(&r), json!([2.5, 1.0]));
+    let r = wasm::cost_ratios(js(r#"[{"method": "AerrorEKF", "observerSeconds": 5}]"#)).unwrap();
+    assert_eq!(to_json(&r), json!([null]));
+}

@@ -7,7 +7,8 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use mbkf::error::FieldError;
-use mbkf::experiment::run::{run, History, Labels, Monitor, Motion, RunResult};
+use mbkf::experiment::columns::history_columns;
+use mbkf::experiment::run::{run, History, Monitor, RunResult};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::{readings, simulate, Setup};
 use mbkf::filter::{Method, PAPER_METHODS};
@@ -742,27 +743,6 @@ fn run_readings(r: &RunResult) -> Res<(Vec<f64>, usize)> {
     Ok((values, setup.truth_sensors.len()))
 }
 
-fn motion_columns<'a>(
-    cols: &mut Vec<(String, &'a [f64])>,
-    labels: &Labels,
-    prefix: &str,
-    mo: &'a Motion,
-) {
-    for (i, d) in labels.dofs.iter().enumerate() {
-        cols.push((format!("{prefix}.{d}.position"), &mo.position[i]));
-        cols.push((format!("{prefix}.{d}.velocity"), &mo.velocity[i]));
-        cols.push((format!("{prefix}.{d}.acceleration"), &mo.acceleration[i]));
-        if let Some(f) = mo.force.get(i) {
-            cols.push((format!("{prefix}.{d}.force"), f));
-        }
-    }
-    for (c, name) in labels.coordinates.iter().enumerate() {
-        if let Some(v) = mo.coordinates.get(c) {
-            cols.push((format!("{prefix}.q.{name}"), v));
-        }
-    }
-}
-
 fn write_history(
     out: &mut dyn Write,
     r: &RunResult,
@@ -794,36 +774,16 @@ fn write_history(
                 .collect()
         })
         .collect();
-    let labels = &r.labels;
-    let g = labels.dofs.len();
-    let level = ["position", "velocity", "acceleration"];
-    let mut cols: Vec<(String, &[f64])> = vec![("t".into(), &h.time)];
-    motion_columns(&mut cols, labels, "gt", &h.truth);
-    motion_columns(&mut cols, labels, "model", &h.model);
-    for (j, v) in reading.iter().enumerate() {
-        cols.push((format!("reading.{j}"), v));
-    }
-    for mh in &h.methods {
-        let name = mh.method.name();
-        motion_columns(&mut cols, labels, name, &mh.motion);
-        for (j, v) in mh.innovation.iter().enumerate() {
-            cols.push((format!("{name}.innovation.{j}"), v));
-        }
-        for (i, d) in labels.dofs.iter().enumerate() {
-            cols.push((format!("{name}.plantNoise.{d}"), &mh.plant_noise[i]));
-        }
-        for (i, v) in mh.psi.iter().enumerate() {
-            cols.push((
-                format!("{name}.psi.{}.{}", labels.dofs[i % g], level[i / g]),
-                v,
-            ));
-        }
-        for (i, v) in mh.covariance.iter().enumerate() {
-            cols.push((
-                format!("{name}.P.{}.{}", labels.dofs[i % g], level[i / g]),
-                v,
-            ));
-        }
+    let methods: Vec<_> = h.methods.iter().map(|mh| mh.method).collect();
+    let mut cols: Vec<(String, &[f64])> = Vec::new();
+    for c in history_columns(&r.labels, &methods, m) {
+        let Some(v) = c.series.values(h, &reading) else {
+            return Err(Failure::Numerical(format!(
+                "history column {} is missing",
+                c.name
+            )));
+        };
+        cols.push((c.name, v));
     }
     if let Some((name, v)) = cols.iter().find(|(_, v)| v.len() != rows) {
         return Err(Failure::Numerical(format!(

@@ -2,7 +2,9 @@
 //! ground truth and the model with errors, the seeded readings, running
 //! every method on them, and the evaluation (RMSE, whiteness).
 
+pub mod columns;
 pub mod evaluation;
+pub mod parameters;
 pub mod run;
 pub mod scenario;
 pub mod simulation;

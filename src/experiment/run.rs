@@ -161,8 +161,23 @@ impl ThreeSimulations {
     }
 }
 
+/// Each method's observer time relative to errorEKF's, when errorEKF is
+/// among `timed` (method, observer seconds) and took a measurable time
+/// (the page merges runs split over workers with it, through the wasm API).
+pub fn cost_ratios(timed: &[(Method, f64)]) -> Vec<Option<f64>> {
+    let reference = timed
+        .iter()
+        .find(|(m, _)| *m == Method::ERROR_EKF)
+        .map(|&(_, t)| t)
+        .filter(|&t| t > 0.0);
+    timed
+        .iter()
+        .map(|&(_, t)| reference.map(|r| t / r))
+        .collect()
+}
+
 /// Names of the DOFs, sensors and coordinates, for tables and plots.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Labels {
     pub dofs: Vec<String>,
@@ -324,14 +339,12 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
         summaries.push(summary);
         histories.push(history);
     }
-    if let Some(reference) = summaries
+    let timed: Vec<_> = summaries
         .iter()
-        .find(|s| s.method == Method::ERROR_EKF)
-        .map(|s| s.observer_seconds)
-    {
-        for s in &mut summaries {
-            s.cost_ratio = (reference > 0.0).then(|| s.observer_seconds / reference);
-        }
+        .map(|s| (s.method, s.observer_seconds))
+        .collect();
+    for (s, ratio) in summaries.iter_mut().zip(cost_ratios(&timed)) {
+        s.cost_ratio = ratio;
     }
     let setup = &sims.setup;
     let labels = Labels {

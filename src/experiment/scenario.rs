@@ -3,7 +3,7 @@
 //! four-bar, encoder on the crank, the three methods, 180 s at 200 Hz with
 //! 20 s of warm-up, gravity error 1 m/s^2 and initial-angle error pi/16.
 
-use crate::error::{show, Error, Problems, Result};
+use crate::error::{show, Error, FieldError, Problems, Result};
 use crate::filter::{Method, METHODS, PAPER_METHODS};
 use crate::model::linkage::{presets, LinkageDescription};
 use crate::model::sensors::{self, SensorSpec};
@@ -204,26 +204,28 @@ impl Scenario {
     /// read a struct from the list of its field values in order) are
     /// errors too.
     pub fn from_json(text: &str) -> Result<Self> {
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let scenario = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner().to_string();
-            if path == "." || path.is_empty() {
-                Error::Parse(inner)
-            } else {
-                Error::Parse(format!("{path}: {inner}"))
-            }
-        })?;
-        de.end()
-            .map_err(|e| Error::Parse(format!("after the scenario: {e}")))?;
+        Self::parse(text).map_err(|e| Error::Parse(e.to_string()))
+    }
+
+    /// [`Scenario::from_json`] with the problem as a located field error
+    /// (path "" for the whole text): the CLI and the wasm API both parse
+    /// scenarios here.
+    pub fn parse(text: &str) -> std::result::Result<Self, FieldError> {
+        let scenario = parse_located(text, "after the scenario: ")?;
         let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| Error::Parse(e.to_string()))?;
+            serde_json::from_str(text).map_err(|e| FieldError::new("", e.to_string()))?;
         if let Some(path) = list_for_object(&value) {
-            return Err(Error::Parse(if path.is_empty() {
-                "a scenario must be a JSON object with named fields, not a list".to_string()
+            return Err(if path.is_empty() {
+                FieldError::new(
+                    "",
+                    "a scenario must be a JSON object with named fields, not a list",
+                )
             } else {
-                format!("{path}: invalid type: a list, expected an object with named fields")
-            }));
+                FieldError::new(
+                    path,
+                    "invalid type: a list, expected an object with named fields",
+                )
+            });
         }
         Ok(scenario)
     }
@@ -283,7 +285,7 @@ impl Scenario {
     /// Checks the scalar fields (the linkage and sensors are checked when
     /// they are built). All problems at once.
     pub fn check_ranges(&self, p: &mut Problems) {
-        use crate::model::linkage::limits::{MAX_BARS, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
+        use crate::model::linkage::limits::MAX_BARS;
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= MAX_DT) {
             p.push(
                 "dt",
@@ -358,62 +360,16 @@ impl Scenario {
             }
         }
         let f = &self.filter;
-        if let Some(q) = f.plant_noise {
-            p.positive_at_most("filter.plantNoise", q, MAX_VARIANCE);
-        } else if matches!(self.mechanism, Mechanism::Custom(_)) {
+        // The fixed ranges: the parameter table's (experiment/parameters.rs).
+        crate::experiment::parameters::check_table(self, p);
+        if f.plant_noise.is_none() && matches!(self.mechanism, Mechanism::Custom(_)) {
             p.push(
                 "filter.plantNoise",
                 "required for a custom linkage (the errorEKF's hand-tuned value)",
             );
         }
-        p.positive_at_most(
-            "filter.initialCovariance",
-            f.initial_covariance,
-            MAX_VARIANCE,
-        );
-        let readings = match steps {
-            Some(s) if self.sample_every > 0 => s / self.sample_every,
-            _ => usize::MAX,
-        };
-        for (name, w) in [
-            ("filter.mlWindow", f.ml_window),
-            ("filter.shWindow", f.sh_window),
-        ] {
-            if w < 2 {
-                p.push(name, format!("must be >= 2 (got {w})"));
-            } else if w > readings {
-                p.push(
-                    name,
-                    format!(
-                        "must not exceed the number of readings of the run ({readings}) (got {w})"
-                    ),
-                );
-            }
-        }
-        p.in_range("filter.initialPsi", f.initial_psi, 0.0, 1.0);
-        p.non_negative_at_most("filter.shThreshold", f.sh_threshold, MAX_SH_THRESHOLD);
-        // A window longer than the run never fills, which is harmless; the
-        // augmented methods need not be in use for it to be checked.
-        if !(2..=MAX_STEPS).contains(&f.sh_aug_window) {
-            p.push(
-                "filter.shAugWindow",
-                format!(
-                    "must be between 2 and {MAX_STEPS} (got {})",
-                    f.sh_aug_window
-                ),
-            );
-        }
-        p.in_range(
-            "filter.shAugInitialWeight",
-            f.sh_aug_initial_weight,
-            0.0,
-            1.0,
-        );
-        p.positive_at_most(
-            "filter.shAugInitialCovariance",
-            f.sh_aug_initial_covariance,
-            MAX_VARIANCE,
-        );
+        self.check_window(p, "filter.mlWindow", f.ml_window);
+        self.check_window(p, "filter.shWindow", f.sh_window);
         if let Some(noise) = &f.sh_aug_noise {
             if noise.len() > crate::model::linkage::limits::MAX_DOFS {
                 p.push(
@@ -427,19 +383,6 @@ impl Scenario {
             }
         }
         let e = &self.model_errors;
-        p.magnitude_at_most("modelErrors.gravity", e.gravity, MAX_GRAVITY);
-        p.magnitude_at_most("modelErrors.initialAngle", e.initial_angle, MAX_ANGLE_ERROR);
-        p.magnitude_at_most(
-            "modelErrors.initialVelocity",
-            e.initial_velocity,
-            MAX_VELOCITY,
-        );
-        p.magnitude_at_most("modelErrors.torque", e.torque, MAX_TORQUE);
-        p.non_negative_at_most(
-            "modelErrors.damping",
-            e.damping,
-            crate::model::linkage::limits::MAX_DAMPING,
-        );
         if e.bars.len() > MAX_BARS {
             p.push(
                 "modelErrors.bars",
@@ -450,16 +393,6 @@ impl Scenario {
             );
         } else {
             for (i, b) in e.bars.iter().enumerate() {
-                p.positive_at_most(
-                    format!("modelErrors.bars[{i}].massScale"),
-                    b.mass_scale,
-                    MAX_SCALE,
-                );
-                p.positive_at_most(
-                    format!("modelErrors.bars[{i}].lengthScale"),
-                    b.length_scale,
-                    MAX_SCALE,
-                );
                 if e.bars[..i].iter().any(|o| o.bar == b.bar) {
                     p.push(
                         format!("modelErrors.bars[{i}].bar"),
@@ -479,14 +412,65 @@ impl Scenario {
                     ),
                 );
             }
-            p.magnitude_at_most("modelErrors.onset.torque", o.torque, MAX_TORQUE);
-            p.non_negative_at_most(
-                "modelErrors.onset.damping",
-                o.damping,
-                crate::model::linkage::limits::MAX_DAMPING,
+        }
+    }
+
+    /// The number of readings of the run, when dt, duration and
+    /// sampleEvery are valid (as check_ranges' step count).
+    fn readings(&self) -> Option<usize> {
+        let valid = self.dt.is_finite()
+            && self.dt > 0.0
+            && self.dt <= MAX_DT
+            && self.duration.is_finite()
+            && self.duration > 0.0
+            && self.sample_every > 0;
+        valid.then(|| self.steps() / self.sample_every)
+    }
+
+    /// Checks a window of `w` readings (the ML or the shaping window),
+    /// reporting at `path` (`filter.mlWindow`; a sweep's grid names its own).
+    pub fn check_window(&self, p: &mut Problems, path: &str, w: usize) {
+        let readings = self.readings().unwrap_or(usize::MAX);
+        if w < 2 {
+            p.push(path, format!("must be >= 2 (got {w})"));
+        } else if w > readings {
+            p.push(
+                path,
+                format!("must not exceed the number of readings of the run ({readings}) (got {w})"),
             );
         }
     }
+}
+
+/// Parses `text` as a `T`; a failure is one problem at the path serde
+/// reports ("" for the whole text). Text after the value is an error whose
+/// message starts with `trailing` (e.g. "after the scenario: ").
+pub fn parse_located<T: serde::de::DeserializeOwned>(
+    text: &str,
+    trailing: &str,
+) -> std::result::Result<T, FieldError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    let value: T = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
+        let path = api_path(&e.path().to_string());
+        FieldError::new(path, e.into_inner().to_string())
+    })?;
+    // `deserialize` stops after the value: reject trailing characters.
+    de.end()
+        .map_err(|e| FieldError::new("", format!("{trailing}{e}")))?;
+    Ok(value)
+}
+
+/// A serde path as the API reports it: no leading dot, no unknown
+/// segments ("?" where serde cannot name the key), "" for the whole input.
+fn api_path(path: &str) -> String {
+    let mut p = path.trim_start_matches('.');
+    while let Some(rest) = p.strip_suffix(".?") {
+        p = rest;
+    }
+    if p == "?" {
+        p = "";
+    }
+    p.to_string()
 }
 
 /// The path of the first list where the scenario format has an object

@@ -232,17 +232,10 @@ pub fn sweep_simulations(
 /// Checks that a shaping window `sh` and an ML window `ml` are valid for
 /// the run of `sims` (errors name `filter.shWindow` / `filter.mlWindow`).
 pub fn check_windows(sims: &ThreeSimulations, sh: usize, ml: usize) -> Result<()> {
-    let mut sc = sims.setup.scenario.clone();
-    sc.filter.sh_window = sh;
-    sc.filter.ml_window = ml;
-    let mut all = Problems::default();
-    sc.check_ranges(&mut all);
+    let sc = &sims.setup.scenario;
     let mut p = Problems::default();
-    for e in all.0 {
-        if e.path == "filter.shWindow" || e.path == "filter.mlWindow" {
-            p.0.push(e);
-        }
-    }
+    sc.check_window(&mut p, "filter.shWindow", sh);
+    sc.check_window(&mut p, "filter.mlWindow", ml);
     p.into_result(())
 }
 
@@ -331,11 +324,15 @@ pub fn run_sweep(
             span: 1.0 / pieces,
         },
     )?;
+    // The grid's own fields (the wasm API reports them under `grid`).
+    let mut p = Problems::default();
     for &sh in sh_windows {
-        for &ml in ml_windows {
-            check_windows(&sims, sh, ml)?;
-        }
+        sims.setup.scenario.check_window(&mut p, "shWindows", sh);
     }
+    for &ml in ml_windows {
+        sims.setup.scenario.check_window(&mut p, "mlWindows", ml);
+    }
+    p.into_result(())?;
     let error_ekf = sweep_reference(
         &sims,
         &mut Scaled {

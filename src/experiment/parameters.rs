@@ -1,0 +1,240 @@
+//! The one table of the scenario's scalar fields: path, label, unit,
+//! default, valid range, help. `Scenario::check_ranges` checks the fixed
+//! ranges from it, and the wasm API's `presets().parameters` is this table
+//! (the page builds its controls from it), so a range is written once.
+//!
+//! A row whose bound depends on other fields (`maxField`: the duration or
+//! the number of readings) or whose message says more than its range
+//! (`dt`, `duration`, `sampleEvery`, `seed`) is checked by its own rule in
+//! `check_ranges` (`Check::Own`); the wasm test
+//! `parameter_ranges_are_the_validated_ones` holds every row to the
+//! validation at both bounds.
+
+use crate::error::Problems;
+use crate::experiment::scenario::{
+    BarError, Scenario, MAX_ANGLE_ERROR, MAX_DT, MAX_SCALE, MAX_SH_THRESHOLD, MAX_STEPS,
+    MAX_VARIANCE,
+};
+use crate::model::linkage::limits::{MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
+use serde::Serialize;
+
+/// How `check_ranges` checks a row.
+#[derive(Clone, Copy, Debug)]
+pub enum Check {
+    /// The value of the field in a scenario (`None`: absent), checked
+    /// against the row's fixed range.
+    Scenario(fn(&Scenario) -> Option<f64>),
+    /// The same for a field of an entry of `modelErrors.bars`.
+    Bar(fn(&BarError) -> f64),
+    /// By its own rule in `check_ranges` (see the module comment).
+    Own,
+}
+
+/// One scalar field of the scenario with its valid range.
+#[derive(Serialize, Clone, Debug)]
+#[serde(rename_all = "camelCase")]
+pub struct Parameter {
+    pub path: &'static str,
+    pub label: &'static str,
+    pub unit: &'static str,
+    /// null: none (optional field, or the preset's value).
+    pub default: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub exclusive_min: bool,
+    pub exclusive_max: bool,
+    /// The upper bound is another value: "duration", or "readings"
+    /// (duration / dt / sampleEvery).
+    pub max_field: Option<&'static str>,
+    pub integer: bool,
+    /// Whether the field may be absent.
+    pub optional: bool,
+    pub help: &'static str,
+    #[serde(skip)]
+    pub check: Check,
+}
+
+impl Parameter {
+    fn new(
+        path: &'static str,
+        label: &'static str,
+        unit: &'static str,
+        default: Option<f64>,
+        help: &'static str,
+    ) -> Self {
+        Parameter {
+            path,
+            label,
+            unit,
+            default,
+            min: None,
+            max: None,
+            exclusive_min: false,
+            exclusive_max: false,
+            max_field: None,
+            integer: false,
+            optional: false,
+            help,
+            check: Check::Own,
+        }
+    }
+    fn min(mut self, v: f64, exclusive: bool) -> Self {
+        self.min = Some(v);
+        self.exclusive_min = exclusive;
+        self
+    }
+    fn max(mut self, v: f64, exclusive: bool) -> Self {
+        self.max = Some(v);
+        self.exclusive_max = exclusive;
+        self
+    }
+    fn max_field(mut self, f: &'static str, exclusive: bool) -> Self {
+        self.max_field = Some(f);
+        self.exclusive_max = exclusive;
+        self
+    }
+    /// |value| <= limit.
+    fn magnitude(self, limit: f64) -> Self {
+        self.min(-limit, false).max(limit, false)
+    }
+    fn integer(mut self) -> Self {
+        self.integer = true;
+        self
+    }
+    fn optional(mut self) -> Self {
+        self.optional = true;
+        self
+    }
+    fn of(mut self, f: fn(&Scenario) -> Option<f64>) -> Self {
+        self.check = Check::Scenario(f);
+        self
+    }
+    fn of_bar(mut self, f: fn(&BarError) -> f64) -> Self {
+        self.check = Check::Bar(f);
+        self
+    }
+
+    /// Checks `value` at `path` against the row's fixed range, with the
+    /// message of the range's shape ("> 0 and <= hi", "between lo and hi").
+    pub fn check_value(&self, p: &mut Problems, path: String, value: f64) {
+        match (self.min, self.max, self.exclusive_min) {
+            (Some(0.0), Some(hi), true) => p.positive_at_most(path, value, hi),
+            (Some(0.0), Some(hi), false) => p.non_negative_at_most(path, value, hi),
+            (Some(lo), Some(hi), false) => p.in_range(path, value, lo, hi),
+            // Every table-checked row has a closed or half-open range
+            // starting at 0 (the unit test below holds the table to it).
+            _ => p.finite(path, value),
+        }
+    }
+}
+
+/// Checks every table-checked field of `s` (`Check::Scenario` and
+/// `Check::Bar` rows); the rest is `check_ranges`' own.
+pub fn check_table(s: &Scenario, p: &mut Problems) {
+    for row in parameters() {
+        if let Check::Scenario(read) = row.check {
+            if let Some(v) = read(s) {
+                row.check_value(p, row.path.to_string(), v);
+            }
+        }
+    }
+    if s.model_errors.bars.len() > crate::model::linkage::limits::MAX_BARS {
+        return; // reported by check_ranges
+    }
+    let bar_rows = bar_error_parameters();
+    for (i, b) in s.model_errors.bars.iter().enumerate() {
+        for row in &bar_rows {
+            if let Check::Bar(read) = row.check {
+                row.check_value(p, format!("modelErrors.bars[{i}].{}", row.path), read(b));
+            }
+        }
+    }
+}
+
+/// Every scalar field of a scenario, with its default and valid range.
+pub fn parameters() -> Vec<Parameter> {
+    type P = Parameter;
+    let d = Scenario::default();
+    let (f, e) = (&d.filter, &d.model_errors);
+    vec![
+        P::new("dt", "Integration step", "s", Some(d.dt), "Step of the trapezoidal integrator and of the observer; readings come every sampleEvery steps.").min(0.0, true).max(MAX_DT, false),
+        P::new("duration", "Duration", "s", Some(d.duration), "Simulated time: at least limits.minSteps and at most limits.maxSteps steps of dt.").min(0.0, true),
+        P::new("warmup", "Warm-up", "s", Some(d.warmup), "Statistics use t >= warmup (lets the adaptive methods settle); must be less than the duration.").min(0.0, false).max_field("duration", true),
+        P::new("seed", "Noise seed", "", Some(f64::from(d.seed)), "Seed of the sensor noise: the same seed gives the same readings on every platform.").min(0.0, false).max(f64::from(u32::MAX), false).integer(),
+        P::new("sampleEvery", "Steps between readings", "", Some(d.sample_every as f64), "1: a reading every step (200 Hz at dt = 5 ms).").min(1.0, false).integer(),
+        // Its absence for a custom linkage is check_ranges' own rule.
+        P::new("filter.plantNoise", "Plant noise (errorEKF)", "rad^2/s^4", None, "Variance of each DOF's acceleration noise: the errorEKF's hand-tuned value and the adaptive methods' start. Absent: the preset's tuned value (required for a custom linkage).").min(0.0, true).max(MAX_VARIANCE, false).optional().of(|s| s.filter.plant_noise),
+        P::new("filter.initialCovariance", "Initial covariance P0", "", Some(f.initial_covariance), "P0 = p0 I.").min(0.0, true).max(MAX_VARIANCE, false).of(|s| Some(s.filter.initial_covariance)),
+        P::new("filter.mlWindow", "ML window N", "corrections", Some(f.ml_window as f64), "Window of the maximum-likelihood plant-noise estimate (AerrorEKF, AerrorEKF_SH); at most the number of readings of the run.").min(2.0, false).max_field("readings", false).integer(),
+        P::new("filter.shWindow", "Shaping window n", "innovations", Some(f.sh_window as f64), "Window of the innovation's lag-1 autocorrelation (AerrorEKF_SH); at most the number of readings of the run.").min(2.0, false).max_field("readings", false).integer(),
+        P::new("filter.initialPsi", "Initial psi", "", Some(f.initial_psi), "Initial shaping weight of every state (AerrorEKF_SH).").min(0.0, false).max(1.0, false).of(|s| Some(s.filter.initial_psi)),
+        P::new("filter.shThreshold", "Shaping threshold", "1/sqrt(n)", Some(f.sh_threshold), "Autocorrelations within threshold/sqrt(n) count as white (1.96: the 95% band).").min(0.0, false).max(MAX_SH_THRESHOLD, false).of(|s| Some(s.filter.sh_threshold)),
+        // A window longer than the run never fills, which is harmless.
+        P::new("filter.shAugWindow", "Augmented shaping window", "corrections", Some(f.sh_aug_window as f64), "Window of corrected acceleration errors for the weights of the augmented shaping filter (errorEKF_SHaug, AerrorEKF_SHaug).").min(2.0, false).max(MAX_STEPS as f64, false).integer().of(|s| Some(s.filter.sh_aug_window as f64)),
+        P::new("filter.shAugInitialWeight", "Augmented initial weight W", "", Some(f.sh_aug_initial_weight), "Initial weight of the augmented shaping filter's noise states (0: white noise, 1: random walk).").min(0.0, false).max(1.0, false).of(|s| Some(s.filter.sh_aug_initial_weight)),
+        P::new("filter.shAugInitialCovariance", "Augmented initial covariance", "", Some(f.sh_aug_initial_covariance), "Initial covariance of the augmented shaping filter's noise states.").min(0.0, true).max(MAX_VARIANCE, false).of(|s| Some(s.filter.sh_aug_initial_covariance)),
+        P::new("modelErrors.gravity", "Gravity error", "m/s^2", Some(e.gravity), "Model gravity minus true gravity along y: +1 gives the model -8.81 for a true -9.81.").magnitude(MAX_GRAVITY).of(|s| Some(s.model_errors.gravity)),
+        P::new("modelErrors.initialAngle", "Initial-angle error", "rad", Some(e.initial_angle), "Added to every DOF's initial angle in the model.").magnitude(MAX_ANGLE_ERROR).of(|s| Some(s.model_errors.initial_angle)),
+        P::new("modelErrors.initialVelocity", "Initial-velocity error", "rad/s", Some(e.initial_velocity), "Added to every DOF's initial velocity in the model.").magnitude(MAX_VELOCITY).of(|s| Some(s.model_errors.initial_velocity)),
+        P::new("modelErrors.damping", "Unmodelled damping", "N m s/rad", Some(e.damping), "Viscous damping at every DOF of the real mechanism that the model lacks.").min(0.0, false).max(MAX_DAMPING, false).of(|s| Some(s.model_errors.damping)),
+        P::new("modelErrors.torque", "Unmodelled torque", "N m", Some(e.torque), "Constant torque at every DOF of the real mechanism that the model lacks.").magnitude(MAX_TORQUE).of(|s| Some(s.model_errors.torque)),
+        P::new("modelErrors.onset.time", "Fault onset time", "s", None, "When a fault (extra damping and torque) appears in the real mechanism; absent: no fault.").min(0.0, false).max_field("duration", false).optional(),
+        P::new("modelErrors.onset.damping", "Fault damping", "N m s/rad", Some(0.0), "Extra viscous damping at every DOF from the onset on.").min(0.0, false).max(MAX_DAMPING, false).optional().of(|s| s.model_errors.onset.as_ref().map(|o| o.damping)),
+        P::new("modelErrors.onset.torque", "Fault torque", "N m", Some(0.0), "Extra constant torque at every DOF from the onset on.").magnitude(MAX_TORQUE).optional().of(|s| s.model_errors.onset.as_ref().map(|o| o.torque)),
+    ]
+}
+
+/// The fields of one entry of `modelErrors.bars` (paths relative to it).
+pub fn bar_error_parameters() -> Vec<Parameter> {
+    vec![
+        Parameter::new(
+            "massScale",
+            "Mass factor",
+            "",
+            Some(1.0),
+            "The model's mass is the true mass times this factor.",
+        )
+        .min(0.0, true)
+        .max(MAX_SCALE, false)
+        .of_bar(|b| b.mass_scale),
+        Parameter::new(
+            "lengthScale",
+            "Length factor",
+            "",
+            Some(1.0),
+            "The model's length is the true length times this factor.",
+        )
+        .min(0.0, true)
+        .max(MAX_SCALE, false)
+        .of_bar(|b| b.length_scale),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every table-checked row has a range `check_value` knows how to word
+    /// (a finite-only check would silently accept anything finite).
+    #[test]
+    fn table_checked_rows_have_a_worded_range() {
+        for row in parameters().iter().chain(&bar_error_parameters()) {
+            if matches!(row.check, Check::Own) {
+                continue;
+            }
+            let (lo, hi) = (row.min.expect(row.path), row.max.expect(row.path));
+            assert!(
+                row.max_field.is_none() && !row.exclusive_max,
+                "{}",
+                row.path
+            );
+            assert!(lo == 0.0 || !row.exclusive_min, "{}", row.path);
+            let mut p = Problems::default();
+            row.check_value(&mut p, row.path.into(), hi * 2.0 + 1.0);
+            assert_eq!(p.0.len(), 1, "{}", row.path);
+            let mut p = Problems::default();
+            row.check_value(&mut p, row.path.into(), hi);
+            assert!(p.is_empty(), "{}", row.path);
+        }
+    }
+}

@@ -1,0 +1,405 @@
+// TypeScript definitions of the structured values of the wasm API,
+// appended to mbkf.d.ts (src/wasm/mod.rs includes this file).
+/** The paper's methods. */
+export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH" | "errorEKF_SHaug" | "AerrorEKF_SHaug";
+/** The preset mechanisms. */
+export type MechanismName = "four-bar" | "five-bar";
+/** The paper's named sensor sets, defined for any linkage from its DOF bars. */
+export type SensorSetName = "encoder" | "gyro-crank" | "gyro-coupler" | "accelerometers";
+
+export interface PointSpec {
+  name: string;
+  /** m; for a moving point, the initial guess for assembly. */
+  x: number;
+  y: number;
+  fixed?: boolean;
+}
+export interface BarSpec {
+  name: string;
+  from: string;
+  to: string;
+  /** kg */
+  mass: number;
+  /** m; default: the distance between the initial points. */
+  length?: number;
+}
+export interface DofSpec {
+  bar: string;
+  /** rad; default: the angle of the initial points. */
+  angle?: number;
+  /** rad/s */
+  velocity?: number;
+  /** N m s/rad */
+  damping?: number;
+  /** N m */
+  torque?: number;
+}
+/** A planar linkage of uniform slender bars. */
+export interface LinkageDescription {
+  name?: string;
+  /** m/s^2, default [0, -9.81]. */
+  gravity?: [number, number];
+  points: PointSpec[];
+  bars: BarSpec[];
+  dofs: DofSpec[];
+}
+
+export type SensorSpec =
+  | { kind: "encoder"; /** 0-based DOF index */ dof: number; /** rad */ std?: number }
+  | { kind: "gyroscope"; bar: string; /** rad/s */ std?: number }
+  | {
+      kind: "accelerometer";
+      bar: string;
+      /** m from the bar's `from` point */
+      distance: number;
+      /** rad from the bar direction (0 along, pi/2 normal) */
+      axisAngle: number;
+      /** m/s^2 */
+      std?: number;
+    };
+
+export interface BarError {
+  bar: string;
+  massScale?: number;
+  lengthScale?: number;
+}
+export interface Onset {
+  /** s */
+  time: number;
+  /** N m s/rad */
+  damping?: number;
+  /** N m */
+  torque?: number;
+}
+export interface ModelErrors {
+  /** Model gravity minus true gravity along y (m/s^2). */
+  gravity?: number;
+  /** rad */
+  initialAngle?: number;
+  /** rad/s */
+  initialVelocity?: number;
+  bars?: BarError[];
+  /** N m s/rad, in the real mechanism only */
+  damping?: number;
+  /** N m, in the real mechanism only */
+  torque?: number;
+  onset?: Onset;
+}
+export interface FilterParams {
+  /** rad^2/s^4; absent: the preset's tuned value. */
+  plantNoise?: number;
+  initialCovariance?: number;
+  mlWindow?: number;
+  shWindow?: number;
+  initialPsi?: number;
+  shThreshold?: number;
+}
+/** A three-simulation scenario: every field has a default (the paper's). */
+export interface Scenario {
+  mechanism?: MechanismName | (string & {}) | LinkageDescription;
+  sensors?: SensorSetName | (string & {}) | SensorSpec[];
+  methods?: MethodName[];
+  modelErrors?: ModelErrors;
+  /** s */
+  dt?: number;
+  /** s */
+  duration?: number;
+  /** s */
+  warmup?: number;
+  /** u32 */
+  seed?: number;
+  sampleEvery?: number;
+  filter?: FilterParams;
+}
+
+/** One problem with an input, located by a field path such as `filter.mlWindow`. */
+export interface FieldError {
+  path: string;
+  message: string;
+}
+/** What every function of mbkf throws. */
+export interface MbkfError extends Error {
+  kind: "invalid" | "parse" | "numerical" | "cancelled" | "internal";
+  /** For "invalid" and "parse": every problem. */
+  problems?: FieldError[];
+}
+/** Called at most every 50 ms, and once with (1, "done"); return false to cancel. */
+export type ProgressCallback = (fraction: number, stage: string) => boolean | void;
+
+export interface Labels {
+  dofs: string[];
+  sensors: string[];
+  sensorUnits: string[];
+  coordinates: string[];
+}
+export interface Rmse {
+  /** rad, per DOF */
+  position: number[];
+  /** rad/s */
+  velocity: number[];
+  /** rad/s^2 */
+  acceleration: number[];
+  /** N m */
+  force: number[];
+}
+export interface Whiteness {
+  lag1Autocorrelation: number[];
+  ksDistance: number[];
+  band: number[];
+  samples: number;
+}
+export interface MethodSummary {
+  method: MethodName;
+  rmse: Rmse;
+  innovation: Whiteness;
+  /** Wall time of the observer loop alone (s). */
+  observerSeconds: number;
+  /** Relative to errorEKF's, when errorEKF ran. */
+  costRatio?: number;
+}
+/** Per-DOF series (one Float64Array per DOF) at the recorded steps. */
+export interface Motion {
+  position: Float64Array[];
+  velocity: Float64Array[];
+  acceleration: Float64Array[];
+  /** Truth: the reference force; a method: its estimate; model: empty. */
+  force: Float64Array[];
+  /** Every coordinate of q (labels.coordinates). */
+  coordinates: Float64Array[];
+}
+export interface Periodogram {
+  /** cycles per sample */
+  frequencies: Float64Array;
+  values: Float64Array;
+  band: number;
+  ksDistance: number;
+}
+export interface MethodHistory {
+  method: MethodName;
+  motion: Motion;
+  /** Per sensor; NaN at steps without a reading. */
+  innovation: Float64Array[];
+  /** Per DOF. */
+  plantNoise: Float64Array[];
+  /** Per state (3g). */
+  psi: Float64Array[];
+  /** Diagonal of P per state (3g). */
+  covariance: Float64Array[];
+  /** Per sensor. */
+  periodograms: (Periodogram | null)[];
+}
+export interface History {
+  stride: number;
+  time: Float64Array;
+  truth: Motion;
+  model: Motion;
+  methods: MethodHistory[];
+}
+export interface RunResult {
+  scenario: Scenario;
+  labels: Labels;
+  methods: MethodSummary[];
+  history: History;
+}
+
+/** Options of runScenario. */
+export interface RunOptions {
+  /** Samples kept per history series, 2 ..= limits.maxHistoryPoints (default the maximum). */
+  maxPoints?: number;
+}
+
+/** The window grid of a sweep (default: sweepGrid()). */
+export interface SweepGrid {
+  shWindows?: number[];
+  mlWindows?: number[];
+}
+/** AerrorEKF_SH at one pair of windows. */
+export interface SweepCell {
+  shWindow: number;
+  mlWindow: number;
+  rmse: Rmse;
+  innovation: Whiteness;
+  observerSeconds: number;
+}
+/** The window study of one scenario (Tables 4-5, Figures 3-5). */
+export interface Sweep {
+  scenario: Scenario;
+  dofs: string[];
+  sensorLabels: string[];
+  shWindows: number[];
+  mlWindows: number[];
+  /** Row-major: for each SH window, every ML window. */
+  cells: SweepCell[];
+  /** The errorEKF on the same simulations. */
+  errorEkf: MethodSummary;
+  /** The tables as Markdown, with the paper's values where it has them. */
+  markdown: string;
+}
+/** One method on one scenario of the comparison. */
+export interface PaperRow {
+  mechanism: string;
+  sensors: string;
+  method: MethodName;
+  dofs: string[];
+  sensorLabels: string[];
+  summary: MethodSummary;
+}
+/** The comparison of Section 3.2 (Figures 10, 14, 15 and 16). */
+export interface PaperStudy {
+  rows: PaperRow[];
+  markdown: string;
+}
+export interface ReferenceSweep {
+  /** "Table 4", "Table 5" */
+  table: string;
+  mechanism: string;
+  sensors: string;
+  shWindows: number[];
+  mlWindows: number[];
+  /** AerrorEKF_SH, [sensor][sh][ml]. */
+  lag1: number[][][];
+  /** errorEKF, per sensor. */
+  errorEkfLag1: number[];
+  decimals: number;
+}
+export interface ReferenceCost {
+  mechanism: string;
+  method: MethodName;
+  ratio: number;
+}
+/** What the paper reports as numbers. */
+export interface PaperReference {
+  sweeps: ReferenceSweep[];
+  costRatios: ReferenceCost[];
+  /** rad */
+  encoderStd: number;
+  shWindow: number;
+  mlWindow: number;
+}
+
+export interface SessionState {
+  position: Float64Array;
+  velocity: Float64Array;
+  acceleration: Float64Array;
+  force: Float64Array;
+  coordinates: Float64Array;
+  /** NaN where no reading was taken at this step. */
+  innovation: Float64Array;
+  psi: Float64Array;
+  plantNoise: Float64Array;
+  covariance: Float64Array;
+}
+export interface SessionTruth {
+  position: Float64Array;
+  velocity: Float64Array;
+  acceleration: Float64Array;
+  /** Truth: the reference force; model: empty. */
+  force: Float64Array;
+  coordinates: Float64Array;
+}
+
+export interface BarInfo {
+  name: string;
+  from: string;
+  to: string;
+  /** m */
+  length: number;
+  /** kg */
+  mass: number;
+}
+export interface PointInfo {
+  name: string;
+  /** Assembled initial position (m). */
+  x: number;
+  y: number;
+  fixed: boolean;
+}
+export interface MechanismInfo {
+  name: MechanismName;
+  description: LinkageDescription;
+  /** The hand-tuned errorEKF plant noise (rad^2/s^4). */
+  plantNoise: number;
+  /** The DOF bars. */
+  dofs: string[];
+  bars: BarInfo[];
+  points: PointInfo[];
+  coordinates: string[];
+  /** What each named sensor set is on this mechanism. */
+  sensorSets: { name: SensorSetName; sensors: SensorSpec[] }[];
+}
+export interface SensorSetInfo {
+  name: SensorSetName;
+  label: string;
+  help: string;
+}
+export interface SensorFieldInfo {
+  name: string;
+  label: string;
+  type: "integer" | "number" | "bar";
+  unit: string;
+  default?: number;
+  min?: number;
+  help: string;
+}
+export interface SensorKindInfo {
+  kind: "encoder" | "gyroscope" | "accelerometer";
+  label: string;
+  unit: string;
+  defaultStd: number;
+  fields: SensorFieldInfo[];
+}
+export interface MethodInfo {
+  name: MethodName;
+  label: string;
+  /** One line: what the method adds. */
+  description: string;
+  adapts: boolean;
+  shapes: boolean;
+  /** The state augmented with coloured-noise states (the earlier shaping filter). */
+  augmented: boolean;
+  /** One of the paper's three methods (the default scenario's). */
+  inPaper: boolean;
+}
+/** A scalar field of the scenario with its default and valid range. */
+export interface ParameterInfo {
+  path: string;
+  label: string;
+  unit: string;
+  /** null: none (optional field, or the preset's value). */
+  default: number | null;
+  min: number | null;
+  max: number | null;
+  exclusiveMin: boolean;
+  exclusiveMax: boolean;
+  /** The upper bound is another value: "duration", or "readings" (duration / dt / sampleEvery). */
+  maxField: string | null;
+  integer: boolean;
+  /** The field may be absent. */
+  optional: boolean;
+  help: string;
+}
+export interface ModelErrorKind {
+  name: string;
+  label: string;
+  help: string;
+  parameters: string[];
+}
+export interface Presets {
+  mechanisms: MechanismInfo[];
+  sensorSets: SensorSetInfo[];
+  sensorKinds: SensorKindInfo[];
+  methods: MethodName[];
+  methodDetails: MethodInfo[];
+  parameters: ParameterInfo[];
+  /** Fields of an entry of modelErrors.bars (paths relative to it). */
+  barErrorParameters: ParameterInfo[];
+  modelErrorKinds: ModelErrorKind[];
+  limits: { maxSteps: number; minSteps: number; maxHistoryPoints: number };
+}
+/** A column of `mbkf run --history` (historyColumns). */
+export interface HistoryColumn {
+  /** The CLI's column name, e.g. "gt.crank.position". */
+  name: string;
+  /** Dotted path of the series in RunResult.history, e.g. "truth.position.0". */
+  path: string;
+}
