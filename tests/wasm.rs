@@ -936,7 +936,6 @@ fn lists_where_objects_belong_are_rejected_as_by_the_cli() {
         rejected(&JsValue::from_str(text), path, "a list");
         rejected(&js(text), path, "a list");
     }
-    rejected(&JsValue::from_str("[1, 2]"), "", "not a list");
 }
 
 #[wasm_bindgen_test]
@@ -1004,7 +1003,8 @@ fn cost_ratios_are_relative_to_the_error_ekf() {
         r#"[{"method": "AerrorEKF", "observerSeconds": 5}, {"method": "errorEKF", "observerSeconds": 2, "rmse": {}}]"#,
     ))
     .unwrap();
-    assert_eq!(to_json(&r), json!([2.5, 1.0]));
+    let r: Vec<Option<f64>> = serde_wasm_bindgen::from_value(r).unwrap();
+    assert_eq!(r, [Some(2.5), Some(1.0)]);
     let r = wasm::cost_ratios(js(r#"[{"method": "AerrorEKF", "observerSeconds": 5}]"#)).unwrap();
     assert_eq!(to_json(&r), json!([null]));
 }

@@ -52,6 +52,9 @@ pub struct Parameter {
     pub help: &'static str,
     #[serde(skip)]
     pub check: Check,
+    /// Worded "between lo and hi" rather than ">= 0 and <= hi".
+    #[serde(skip)]
+    between: bool,
 }
 
 impl Parameter {
@@ -76,6 +79,7 @@ impl Parameter {
             optional: false,
             help,
             check: Check::Own,
+            between: false,
         }
     }
     fn min(mut self, v: f64, exclusive: bool) -> Self {
@@ -96,6 +100,11 @@ impl Parameter {
     /// |value| <= limit.
     fn magnitude(self, limit: f64) -> Self {
         self.min(-limit, false).max(limit, false)
+    }
+    /// lo <= value <= hi, worded "between lo and hi".
+    fn between(mut self, lo: f64, hi: f64) -> Self {
+        self.between = true;
+        self.min(lo, false).max(hi, false)
     }
     fn integer(mut self) -> Self {
         self.integer = true;
@@ -119,7 +128,9 @@ impl Parameter {
     pub fn check_value(&self, p: &mut Problems, path: String, value: f64) {
         match (self.min, self.max, self.exclusive_min) {
             (Some(0.0), Some(hi), true) => p.positive_at_most(path, value, hi),
-            (Some(0.0), Some(hi), false) => p.non_negative_at_most(path, value, hi),
+            (Some(0.0), Some(hi), false) if !self.between => {
+                p.non_negative_at_most(path, value, hi)
+            }
             (Some(lo), Some(hi), false) => p.in_range(path, value, lo, hi),
             // Every table-checked row has a closed or half-open range
             // starting at 0 (the unit test below holds the table to it).
@@ -167,11 +178,11 @@ pub fn parameters() -> Vec<Parameter> {
         P::new("filter.initialCovariance", "Initial covariance P0", "", Some(f.initial_covariance), "P0 = p0 I.").min(0.0, true).max(MAX_VARIANCE, false).of(|s| Some(s.filter.initial_covariance)),
         P::new("filter.mlWindow", "ML window N", "corrections", Some(f.ml_window as f64), "Window of the maximum-likelihood plant-noise estimate (AerrorEKF, AerrorEKF_SH); at most the number of readings of the run.").min(2.0, false).max_field("readings", false).integer(),
         P::new("filter.shWindow", "Shaping window n", "innovations", Some(f.sh_window as f64), "Window of the innovation's lag-1 autocorrelation (AerrorEKF_SH); at most the number of readings of the run.").min(2.0, false).max_field("readings", false).integer(),
-        P::new("filter.initialPsi", "Initial psi", "", Some(f.initial_psi), "Initial shaping weight of every state (AerrorEKF_SH).").min(0.0, false).max(1.0, false).of(|s| Some(s.filter.initial_psi)),
+        P::new("filter.initialPsi", "Initial psi", "", Some(f.initial_psi), "Initial shaping weight of every state (AerrorEKF_SH).").between(0.0, 1.0).of(|s| Some(s.filter.initial_psi)),
         P::new("filter.shThreshold", "Shaping threshold", "1/sqrt(n)", Some(f.sh_threshold), "Autocorrelations within threshold/sqrt(n) count as white (1.96: the 95% band).").min(0.0, false).max(MAX_SH_THRESHOLD, false).of(|s| Some(s.filter.sh_threshold)),
         // A window longer than the run never fills, which is harmless.
-        P::new("filter.shAugWindow", "Augmented shaping window", "corrections", Some(f.sh_aug_window as f64), "Window of corrected acceleration errors for the weights of the augmented shaping filter (errorEKF_SHaug, AerrorEKF_SHaug).").min(2.0, false).max(MAX_STEPS as f64, false).integer().of(|s| Some(s.filter.sh_aug_window as f64)),
-        P::new("filter.shAugInitialWeight", "Augmented initial weight W", "", Some(f.sh_aug_initial_weight), "Initial weight of the augmented shaping filter's noise states (0: white noise, 1: random walk).").min(0.0, false).max(1.0, false).of(|s| Some(s.filter.sh_aug_initial_weight)),
+        P::new("filter.shAugWindow", "Augmented shaping window", "corrections", Some(f.sh_aug_window as f64), "Window of corrected acceleration errors for the weights of the augmented shaping filter (errorEKF_SHaug, AerrorEKF_SHaug).").between(2.0, MAX_STEPS as f64).integer().of(|s| Some(s.filter.sh_aug_window as f64)),
+        P::new("filter.shAugInitialWeight", "Augmented initial weight W", "", Some(f.sh_aug_initial_weight), "Initial weight of the augmented shaping filter's noise states (0: white noise, 1: random walk).").between(0.0, 1.0).of(|s| Some(s.filter.sh_aug_initial_weight)),
         P::new("filter.shAugInitialCovariance", "Augmented initial covariance", "", Some(f.sh_aug_initial_covariance), "Initial covariance of the augmented shaping filter's noise states.").min(0.0, true).max(MAX_VARIANCE, false).of(|s| Some(s.filter.sh_aug_initial_covariance)),
         P::new("modelErrors.gravity", "Gravity error", "m/s^2", Some(e.gravity), "Model gravity minus true gravity along y: +1 gives the model -8.81 for a true -9.81.").magnitude(MAX_GRAVITY).of(|s| Some(s.model_errors.gravity)),
         P::new("modelErrors.initialAngle", "Initial-angle error", "rad", Some(e.initial_angle), "Added to every DOF's initial angle in the model.").magnitude(MAX_ANGLE_ERROR).of(|s| Some(s.model_errors.initial_angle)),

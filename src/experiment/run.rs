@@ -12,6 +12,7 @@ use crate::filter::methods::ShapingAddOn;
 use crate::filter::{Method, ObserverOptions, Shaping, SHAPING_RULES};
 use crate::model::linkage::MotionState;
 use crate::model::observed::{LinkageModel, LinkageObserver};
+use crate::model::sensors::SensorSpec;
 use serde::Serialize;
 
 /// Histories keep at most this many samples per series (decimated by a
@@ -287,6 +288,9 @@ pub struct RunResult {
     pub scenario: Scenario,
     pub labels: Labels,
     pub methods: Vec<MethodSummary>,
+    /// The sensors read (a named set expanded by the core), for drawing.
+    #[serde(skip)]
+    pub sensors: Vec<SensorSpec>,
     #[serde(skip)]
     pub history: History,
 }
@@ -371,6 +375,7 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
         scenario: sc.clone(),
         labels,
         methods: summaries,
+        sensors: sims.setup.truth_sensors.specs.clone(),
         history: History {
             stride,
             time,

@@ -324,15 +324,16 @@ pub fn run_sweep(
             span: 1.0 / pieces,
         },
     )?;
-    // The grid's own fields (the wasm API reports them under `grid`).
-    let mut p = Problems::default();
+    // The grid's own fields (the wasm API reports them under `grid`), at
+    // the first pair of windows with a problem.
     for &sh in sh_windows {
-        sims.setup.scenario.check_window(&mut p, "shWindows", sh);
+        for &ml in ml_windows {
+            let mut p = Problems::default();
+            sims.setup.scenario.check_window(&mut p, "shWindows", sh);
+            sims.setup.scenario.check_window(&mut p, "mlWindows", ml);
+            p.into_result(())?;
+        }
     }
-    for &ml in ml_windows {
-        sims.setup.scenario.check_window(&mut p, "mlWindows", ml);
-    }
-    p.into_result(())?;
     let error_ekf = sweep_reference(
         &sims,
         &mut Scaled {

@@ -3,17 +3,19 @@
 //! step-by-step `Session` in `session.rs`.
 
 use super::convert::{
-    hook, js_error, parse_error_to_js, read_optional, read_scenario, read_with, run_result_to_js,
-    scenario_and_setup, set, to_js, ProgressCallback, RunOptionsArg, SweepGridArg,
+    error_to_js, hook, js_error, parse_error_to_js, read_optional, read_scenario, read_with,
+    run_result_to_js, scenario_and_setup, set, to_js, ProgressCallback, RunOptionsArg,
+    SweepGridArg,
 };
 use super::presets::presets_value;
 use super::progress::JsMonitor;
 use crate::error::{Error, FieldError};
 use crate::experiment::columns;
 use crate::experiment::run::{self, Labels, MAX_HISTORY_POINTS};
-use crate::experiment::scenario::{parse_located, Scenario};
+use crate::experiment::scenario::{self, parse_located, Scenario};
 use crate::experiment::simulation::Setup;
 use crate::filter::Method;
+use crate::model::linkage::Linkage;
 use crate::study;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -276,4 +278,19 @@ pub fn cost_ratios(
         .map(|t| (t.method, t.observer_seconds))
         .collect();
     to_js(&run::cost_ratios(&timed))
+}
+
+/// The sensors of a scenario on its mechanism: a named set expanded by the
+/// core's rule (`model::sensors::named_set`), with its errors (a set the
+/// linkage cannot carry names `sensors`), or the custom list as given.
+#[wasm_bindgen(js_name = sensorSpecs, unchecked_return_type = "SensorSpec[]")]
+pub fn sensor_specs(
+    #[wasm_bindgen(unchecked_param_type = "Scenario | string")] scenario: JsValue,
+) -> Result<JsValue, JsValue> {
+    hook();
+    let s = read_scenario(&scenario).map_err(|e| parse_error_to_js(&e))?;
+    let description = s.linkage().map_err(|e| error_to_js(&e))?;
+    let linkage = Linkage::new(&description).map_err(|e| error_to_js(&e.within("mechanism")))?;
+    let specs = scenario::sensor_specs(&s.sensors, &linkage).map_err(|e| error_to_js(&e))?;
+    to_js(&specs)
 }

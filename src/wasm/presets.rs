@@ -7,7 +7,7 @@ use crate::experiment::run::MAX_HISTORY_POINTS;
 use crate::experiment::scenario::{MAX_STEPS, MIN_STEPS};
 use crate::experiment::simulation::Setup;
 use crate::filter::methods::ShapingAddOn;
-use crate::filter::Method;
+use crate::filter::{Method, PAPER_METHODS};
 use crate::model::linkage::{presets, Linkage, PointRef};
 use crate::model::sensors::{self, SensorSpec};
 use serde::Serialize;
@@ -239,7 +239,8 @@ pub(crate) fn presets_value() -> PresetsValue {
                 ],
             },
         ],
-        methods: Method::all().map(Method::name).collect(),
+        // The paper's three (the default scenario's); methodDetails lists every method.
+        methods: PAPER_METHODS.iter().map(|m| m.name()).collect(),
         method_details: Method::all()
             .map(|m| {
                 let spec = m.spec();

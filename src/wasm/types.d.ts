@@ -199,6 +199,8 @@ export interface RunResult {
   scenario: Scenario;
   labels: Labels;
   methods: MethodSummary[];
+  /** The sensors read (a named set as the core expands it). */
+  sensors: SensorSpec[];
   history: History;
 }
 
@@ -388,7 +390,9 @@ export interface Presets {
   mechanisms: MechanismInfo[];
   sensorSets: SensorSetInfo[];
   sensorKinds: SensorKindInfo[];
+  /** The paper's three methods (the default scenario's). */
   methods: MethodName[];
+  /** Every method (the paper's and the additions), with its add-ons. */
   methodDetails: MethodInfo[];
   parameters: ParameterInfo[];
   /** Fields of an entry of modelErrors.bars (paths relative to it). */

@@ -134,8 +134,8 @@ export const runWorkerCount = () => Math.max(1, Math.min(3, navigator.hardwareCo
  * Runs `scenario` with its methods spread over `workers` (each runs the
  * ground truth and the model itself, then its share of the methods: the
  * readings come from the seed, so the numbers are those of one run with
- * every method). Merges the results in the scenario's method order and
- * recomputes the cost ratios against the errorEKF. A failure anywhere
+ * every method). Merges the results in the scenario's method order, with
+ * the cost ratios of the merged summaries from the API (costRatios). A failure anywhere
  * stops the others and rethrows.
  */
 export async function runSplit(workers, scenario, onProgress) {
@@ -163,15 +163,17 @@ export async function runSplit(workers, scenario, onProgress) {
   const by = new Map();
   for (const r of results) r.methods.forEach((m, j) => by.set(m.method, { summary: m, history: r.history.methods[j] }));
   const summaries = methods.map((m) => by.get(m).summary);
-  const ref = by.get('errorEKF')?.summary.observerSeconds;
-  for (const s of summaries) {
-    if (ref > 0) s.costRatio = s.observerSeconds / ref;
-    else delete s.costRatio;
-  }
+  // The ratios to the errorEKF's time, by the core's rule (run.rs cost_ratios).
+  const ratios = await workers[0].call('costRatios', { methods: summaries.map((s) => ({ method: s.method, observerSeconds: s.observerSeconds })) });
+  summaries.forEach((s, i) => {
+    if (ratios[i] == null) delete s.costRatio;
+    else s.costRatio = ratios[i];
+  });
   const base = results[0];
   return {
     scenario: { ...base.scenario, methods },
     labels: base.labels,
+    sensors: base.sensors,
     methods: summaries,
     history: { ...base.history, methods: methods.map((m) => by.get(m).history) },
     workers: w,

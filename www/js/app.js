@@ -40,8 +40,7 @@ const state = {
   running: false,
   runToken: 0,
   view: DEFAULT_VIEW,
-  views: new Map(), // id -> {panel, tab, instance, renderedFor}
-  store: {},
+  views: new Map(), // id -> {panel, tab, instance, renderedFor, saved}
 };
 
 const metaWorker = new WasmWorker('mbkf-meta');
@@ -80,6 +79,7 @@ async function boot() {
   controls = new Controls($('#controls-form'), meta, {
     onChange: (sc, local) => formChanged(sc, local),
     onRandomSeed: () => metaWorker.call('randomSeed').catch(() => Math.floor(Math.random() * 2 ** 32)),
+    expandSensors: (scenario) => metaWorker.call('sensorSpecs', { scenario }),
   });
   controls.setScenario(scenario);
   buildChrome();
@@ -187,7 +187,7 @@ function buildTabs() {
     });
     nav.append(tab);
     panels.append(panel);
-    state.views.set(v.id, { panel, tab, instance: null, renderedFor: null });
+    state.views.set(v.id, { panel, tab, instance: null, renderedFor: null, saved: Object.freeze({}) });
   }
   showView(state.view);
 }
@@ -214,7 +214,7 @@ function renderView(id) {
   const v = state.views.get(id);
   const needs = def.needsResult !== false;
   if (!needs) {
-    if (!v.instance) v.instance = def.render(v.panel, context()) ?? {};
+    if (!v.instance) v.instance = def.render(v.panel, context(v)) ?? {};
     return;
   }
   if (!state.result) {
@@ -228,7 +228,7 @@ function renderView(id) {
     const t0 = performance.now();
     v.panel.dataset.drawn = '0';
     const rendered = state.result;
-    v.instance = def.render(v.panel, context()) ?? {};
+    v.instance = def.render(v.panel, context(v)) ?? {};
     (perf.viewRenderMs ??= {})[id] = Math.round(performance.now() - t0);
     // Charts are drawn one per task after render (plot.js later()); this
     // runs after the last of them.
@@ -244,11 +244,15 @@ function renderView(id) {
   v.renderedFor = state.result;
 }
 
-function context() {
+/** The ViewContext (views/common.js) of view entry `v`. */
+function context(v) {
   return {
     result: state.result,
     meta: state.meta,
-    store: state.store,
+    saved: v.saved,
+    save: (patch) => {
+      v.saved = Object.freeze({ ...v.saved, ...patch });
+    },
     still: EMBED && query.get('play') === '0',
     embed: EMBED,
     currentScenario: () => controls.scenario,

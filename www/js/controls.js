@@ -4,7 +4,7 @@
 // validation are shown at the field whose path they name.
 import { h, replace } from './dom.js';
 import { clone, getPath, setPath, isObject } from './scenario.js';
-import { linkageOf, dofBars, expandSensorSet, defaultStd, sensorUnit, barLength } from './meta.js';
+import { linkageOf, dofBars, barLength } from './meta.js';
 import { unit as fmtUnit } from './format.js';
 
 const CUSTOM = 'custom';
@@ -32,13 +32,16 @@ const nextId = (p) => `${p}-${++uid}`;
 export class Controls {
   /**
    * root: the form element; meta: normalized presets; onChange(scenario,
-   * localProblems, {structural}) after every edit.
+   * localProblems, {structural}) after every edit; expandSensors(scenario)
+   * resolves with the scenario's sensors as the core expands a named set
+   * (rejects with the core's error).
    */
-  constructor(root, meta, { onChange, onRandomSeed }) {
+  constructor(root, meta, { onChange, onRandomSeed, expandSensors }) {
     this.root = root;
     this.meta = meta;
     this.onChange = onChange;
     this.onRandomSeed = onRandomSeed;
+    this.expandSensors = expandSensors;
     this.fields = new Map(); // path -> {wrap, error, input?, exact?, shown?}
     this.local = new Map(); // path -> message
     this.params = new Map(meta.parameters.map((p) => [p.path, p]));
@@ -212,9 +215,26 @@ export class Controls {
     opts.push([CUSTOM, 'custom list…']);
     const set = this.meta.sensorSets.find((x) => x.name === s.sensors);
     const field = this.selectField('sensors', 'Sensors', opts, custom ? CUSTOM : s.sensors, (v) => {
-      if (v === CUSTOM) s.sensors = clone(expandSensorSet(this.meta, s.sensors, this.linkage));
-      else s.sensors = v;
-      this.changed(true);
+      if (v !== CUSTOM) {
+        s.sensors = v;
+        this.local.delete('sensors');
+        this.changed(true);
+        return;
+      }
+      // The named set as the core expands it on this mechanism.
+      this.expandSensors(clone(s)).then(
+        (list) => {
+          s.sensors = list;
+          this.local.delete('sensors');
+          this.changed(true);
+        },
+        (e) => {
+          this.local.set('sensors', e.message);
+          this.render();
+          this.markLocal('sensors');
+          this.changed();
+        },
+      );
     }, { help: custom ? 'Add, remove and place sensors below; noise σ per sensor.' : set?.text });
     return h('div', {}, field, custom ? this.sensorList() : null);
   }
@@ -425,6 +445,6 @@ function newSensor(meta, kind, l) {
     } else if (f.name === 'axisAngle') out.axisAngle = Math.PI / 2;
     else if (f.default != null) out[f.name] = f.default;
   }
-  out.std ??= info?.std ?? defaultStd(kind);
+  out.std ??= info?.std;
   return out;
 }

@@ -15,35 +15,21 @@ const csvCell = (v) => {
 };
 const csvRow = (cells) => cells.map(csvCell).join(',');
 
-/** Every recorded series of a run, one row per recorded time. */
-export function historyCsv(result) {
-  const { labels, history } = result;
-  const cols = [['t (s)', history.time]];
-  const motion = (prefix, m, withForce, forceName) => {
-    for (const [level, u] of LEVELS) {
-      if (level === 'force' && !withForce) continue;
-      (m[level] ?? []).forEach((s, i) => cols.push([`${prefix} ${level === 'force' ? forceName : level} ${labels.dofs[i]} (${u})`, s]));
-    }
-  };
-  motion('truth', history.truth, true, 'reference force');
-  motion('model', history.model, false);
-  for (const mh of history.methods) {
-    const name = mh.method;
-    motion(name, mh.motion, true, 'force');
-    (mh.innovation ?? []).forEach((s, j) => cols.push([`${name} innovation ${labels.sensors[j]} (${labels.sensorUnits[j]})`, s]));
-    (mh.plantNoise ?? []).forEach((s, i) => cols.push([`${name} plant noise ${labels.dofs[i]} (rad^2/s^4)`, s]));
-    (mh.psi ?? []).forEach((s, i) => cols.push([`${name} psi ${stateLabel(i, labels.dofs)}`, s]));
-  }
+/**
+ * Every recorded series of a run, one row per recorded time, under the
+ * column names of `mbkf run --history` (`columns`: the API's
+ * historyColumns(), each {name, path} with `path` the series' dotted path
+ * in `result.history`). The CLI records every step; the page's history is
+ * decimated by `history.stride`.
+ */
+export function historyCsv(result, columns) {
+  const { history } = result;
+  const at = (path) => path.split('.').reduce((v, k) => v?.[k], history);
+  const cols = columns.map((c) => [c.name, at(c.path)]);
   const rows = [csvRow(cols.map((c) => c[0]))];
   const n = history.time.length;
   for (let k = 0; k < n; k++) rows.push(csvRow(cols.map((c) => c[1]?.[k])));
-  return rows.join('\n') + '\n';
-}
-
-/** "position crank", "velocity crank", ... for the 3g filter states. */
-export function stateLabel(i, dofs) {
-  const g = dofs.length;
-  return `${['position', 'velocity', 'acceleration'][Math.floor(i / g)] ?? 'state'} ${dofs[i % g]}`;
+  return `${rows.join('\n')}\n`;
 }
 
 /** RMSE, whiteness and cost of each method, long format. */

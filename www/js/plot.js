@@ -7,8 +7,8 @@ import { h, download } from './dom.js';
 export { uPlot };
 
 // Okabe-Ito: safe for the common colour-vision deficiencies.
-export const METHOD_COLORS = { errorEKF: '#0072B2', AerrorEKF: '#E69F00', AerrorEKF_SH: '#009E73' };
-const SPARE = ['#CC79A7', '#D55E00', '#56B4E9', '#F0E442'];
+export const METHOD_COLORS = { errorEKF: '#0072B2', AerrorEKF: '#E69F00', AerrorEKF_SH: '#009E73', errorEKF_SHaug: '#CC79A7', AerrorEKF_SHaug: '#D55E00' };
+const SPARE = ['#56B4E9', '#F0E442'];
 export const TRUTH_COLOR = '#000000';
 export const MODEL_COLOR = '#8c8c8c';
 export const BAND_FILL = 'rgba(86, 180, 233, 0.22)';
@@ -46,6 +46,43 @@ export function later(fn) {
 }
 /** Resolves when everything queued so far has run. */
 export const settled = () => new Promise((r) => later(r));
+
+/**
+ * The charts of a view, one lifecycle for all of them: `add(body, make)`
+ * creates a chart in its own task (later) unless the set was cleared or
+ * `body` left the page meanwhile; `clear()` destroys every chart and
+ * drops the queued ones (a rebuild); `destroy()` is the view's. Each
+ * chart is also reachable from its body element (`body.chart`), so that
+ * a test can read what a chart draws.
+ */
+export class ChartSet {
+  constructor() {
+    this.charts = [];
+    this.generation = 0;
+  }
+  /** Queues `make()` (returning a chart with `destroy()`) for a later task. */
+  add(body, make) {
+    const gen = this.generation;
+    later(() => {
+      if (gen !== this.generation || !body.isConnected) return;
+      const chart = make();
+      body.chart = chart;
+      this.charts.push(chart);
+    });
+  }
+  /** The first chart created, if any. */
+  get first() {
+    return this.charts[0];
+  }
+  clear() {
+    this.generation++;
+    for (const c of this.charts) c.destroy();
+    this.charts.length = 0;
+  }
+  destroy() {
+    this.clear();
+  }
+}
 
 /** Points per series drawn at once; zooming in re-reads the full data. */
 export const MAX_POINTS = 4000;

@@ -11,15 +11,22 @@ const PROGRESS_INTERVAL_MS = 50;
 
 const ops = {
   meta() {
-    const maybe = (name) => (typeof mbkf[name] === 'function' ? mbkf[name]() : null);
     return {
       defaultScenario: mbkf.defaultScenario(),
       presets: mbkf.presets(),
-      sweepGrid: maybe('sweepGrid'),
-      version: maybe('version'),
-      paperScenarios: maybe('paperScenarios'),
-      paperReference: maybe('paperReference'),
+      sweepGrid: mbkf.sweepGrid(),
+      version: mbkf.version(),
+      paperScenarios: mbkf.paperScenarios(),
+      paperReference: mbkf.paperReference(),
     };
+  },
+  /** The sensors of a scenario on its mechanism (a named set expanded by the core). */
+  sensorSpecs({ scenario }) {
+    return mbkf.sensorSpecs(scenario);
+  },
+  /** Cost ratios of method summaries (runs split over workers). */
+  costRatios({ methods }) {
+    return mbkf.costRatios(methods);
   },
   validate({ scenario }) {
     return mbkf.validateScenario(scenario);
@@ -42,7 +49,7 @@ const ops = {
     return r;
   },
   exportFile({ kind, result }) {
-    if (kind === 'history-csv') return historyCsv(result);
+    if (kind === 'history-csv') return historyCsv(result, mbkf.historyColumns({ labels: result.labels, methods: result.history.methods.map((m) => m.method) }));
     if (kind === 'summary-csv') return summaryCsv(result);
     if (kind === 'json') return resultJson(result);
     throw new Error(`unknown export kind ${kind}`);

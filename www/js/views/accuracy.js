@@ -1,10 +1,10 @@
 // Accuracy: RMSE per level and method over t >= warm-up (paper Figures 10
 // and 15), as grouped bars and as a table.
 import { h, replace } from '../dom.js';
-import { card, barChart, later, methodColor } from '../plot.js';
+import { card, barChart, ChartSet, methodColor } from '../plot.js';
 import { num } from '../format.js';
 import { LEVELS, segmented } from './common.js';
-import { expandSensorSet, linkageOf, sensorUnit } from '../meta.js';
+import { sensorUnit } from '../meta.js';
 import { unit as fmtUnit } from '../format.js';
 
 export const accuracyView = {
@@ -16,7 +16,7 @@ export const accuracyView = {
     const methods = result.methods;
     let log = false;
     const grid = h('div', { class: 'plot-grid four' });
-    const charts = [];
+    const charts = new ChartSet();
     const scale = segmented('Scale', [['linear', 'Linear'], ['log', 'Log']], 'linear', (v) => { log = v === 'log'; build(); });
     replace(el,
       h('div', { class: 'view-intro' },
@@ -24,18 +24,14 @@ export const accuracyView = {
         h('div', { class: 'toolbar' }, scale.el, h('span', { class: 'shared-legend', 'aria-hidden': 'true' }, methods.map((m) => h('span', { class: 'legend-item' }, h('span', { class: `swatch method-${m.method}` }), m.method))))),
       grid,
       rmseTable(result));
-    let generation = 0;
     function build() {
-      for (const c of charts) c.destroy();
-      charts.length = 0;
+      charts.clear();
       grid.replaceChildren();
-      const gen = ++generation;
       for (const level of LEVELS) {
         const title = `${level.label} RMSE`;
         const { card: c, body, setPng } = card(title, { subtitle: level.unit });
         grid.append(c);
-        later(() => {
-        if (gen !== generation || !body.isConnected) return;
+        charts.add(body, () => {
         const chart = barChart(body, {
           categories: dofs,
           series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
@@ -46,20 +42,19 @@ export const accuracyView = {
           log,
         });
         setPng(() => chart.png(`mbkf-rmse-${level.key}`, title));
-        charts.push(chart);
+        return chart;
         });
       }
     }
     build();
-    return { destroy() { generation++; for (const c of charts) c.destroy(); } };
+    return { destroy: () => charts.destroy() };
   },
 };
 
 /** For scale: the noise of the sensors the observers read. */
 function noiseNote({ result, meta }) {
-  const sensors = Array.isArray(result.scenario.sensors) ? result.scenario.sensors : expandSensorSet(meta, result.scenario.sensors, linkageOf(meta, result.scenario.mechanism));
   const seen = new Map();
-  for (const s of sensors) if (!seen.has(s.kind)) seen.set(s.kind, `${s.kind} σ = ${num(s.std, 4)} ${fmtUnit(sensorUnit(s.kind))}`);
+  for (const s of result.sensors) if (!seen.has(s.kind)) seen.set(s.kind, `${s.kind} σ = ${num(s.std, 4)} ${fmtUnit(sensorUnit(meta, s.kind))}`);
   return seen.size ? ` For scale, the sensor noise: ${[...seen.values()].join(', ')}.` : '';
 }
 

@@ -2,7 +2,8 @@
 // plant noise each method uses (Figures 8-9: estimated by the adaptive
 // methods, constant for the errorEKF).
 import { h, replace } from '../dom.js';
-import { card, lineChart, later, SyncGroup, methodColor } from '../plot.js';
+import { card, lineChart, ChartSet, SyncGroup, methodColor } from '../plot.js';
+import { methodMeta } from '../meta.js';
 import { timeDecor, emptyNote } from './common.js';
 
 const DASHES = [undefined, [6, 3], [2, 3], [8, 3, 2, 3]];
@@ -15,15 +16,15 @@ export const adaptationView = {
     const hist = result.history;
     const dofs = result.labels.dofs;
     const g = dofs.length;
-    const charts = [];
-    let dead = false;
+    const charts = new ChartSet();
     const group = new SyncGroup(`adapt-${Math.random()}`);
     const decorate = timeDecor(result.scenario);
     const grid = h('div', { class: 'plot-grid' });
     replace(el,
       h('div', { class: 'view-intro' }, h('p', { text: 'ψ weights how much of the estimated force carries over to the next step (AerrorEKF_SH; 1 = random walk of the errorEKF, 0 = forget). The plant noise is the variance of the acceleration noise each method assumes: hand-tuned and constant for the errorEKF, estimated by maximum likelihood for the adaptive methods.' })),
       grid);
-    const shaping = hist.methods.filter((m) => m.psi?.length && m.method.endsWith('_SH'));
+    // The methods with a shaping filter (presets().methodDetails: weights or augmented).
+    const shaping = hist.methods.filter((m) => methodMeta(ctx.meta, m.method)?.shapes);
     for (const m of shaping) {
       const title = `ψ of ${m.method}`;
       const { card: c, body, setPng } = card(title, { subtitle: 'of the acceleration states (the ones that act)' });
@@ -35,14 +36,13 @@ export const adaptationView = {
         series.push({ label: g > 1 ? `ψ ${dofs[i % g]}` : 'ψ', color: methodColor(m.method), width: 1.8, dash: DASHES[i % g] });
         cols.push(s);
       });
-      later(() => {
-        if (dead || !body.isConnected) return;
+      charts.add(body, () => {
         const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'ψ (–)', height: 230, group, decorate, yRange: [-0.02, 1.02], title });
         setPng(() => chart.png(`mbkf-psi-${m.method}`, title));
-        charts.push(chart);
+        return chart;
       });
     }
-    if (!shaping.length) grid.append(emptyNote('ψ exists only for AerrorEKF_SH: add it to the methods to see it.'));
+    if (!shaping.length) grid.append(emptyNote(`ψ exists only for the methods with a shaping filter (${ctx.meta.methods.filter((m) => m.shapes).map((m) => m.name).join(', ')}): add one to the methods to see it.`));
     for (let i = 0; i < g; i++) {
       const title = `Plant noise · ${dofs[i]}`;
       const { card: c, body, setPng } = card(title, { subtitle: 'log scale' });
@@ -55,14 +55,13 @@ export const adaptationView = {
         series.push({ label: m.method, color: methodColor(m.method), width: 1.6 });
         cols.push(positive(s));
       }
-      later(() => {
-        if (dead || !body.isConnected) return;
+      charts.add(body, () => {
         const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'variance (rad²/s⁴)', height: 230, group, decorate, log: true, title });
         setPng(() => chart.png(`mbkf-plant-noise-${dofs[i]}`, title));
-        charts.push(chart);
+        return chart;
       });
     }
-    return { destroy() { dead = true; for (const c of charts) c.destroy(); } };
+    return { destroy: () => charts.destroy() };
   },
 };
 

@@ -1,5 +1,47 @@
-// Pieces shared by the views.
+// Pieces shared by the views, and the contract every view module keeps.
 import { h } from '../dom.js';
+
+/**
+ * What a view module exports (one object, listed in app.js VIEWS).
+ * @typedef {object} View
+ * @property {string} id the tab's id, also `?view=` in the URL
+ * @property {string} title the tab's text
+ * @property {boolean} [needsResult] false: drawn once at start, without a
+ *   result (the studies); otherwise drawn for each new result
+ * @property {(el: HTMLElement, ctx: ViewContext) => ViewInstance} render
+ *   fills `el` (the view's panel); charts are created in later tasks
+ *   (plot.js ChartSet), and app.js sets `el.dataset.drawn = '1'` once the
+ *   last of them is drawn
+ */
+
+/**
+ * What `render` returns: the hooks app.js calls.
+ * @typedef {object} ViewInstance
+ * @property {() => void} [destroy] before the view is drawn for another
+ *   result: free charts, stop timers
+ * @property {() => void} [show] the view's tab became visible
+ * @property {() => void} [hide] the tab was left, or a run started
+ */
+
+/**
+ * What app.js gives a view. Read-only: a view changes the page only
+ * through the functions here.
+ * @typedef {object} ViewContext
+ * @property {object} result the displayed RunResult (null for views with
+ *   needsResult: false)
+ * @property {object} meta the API's metadata (meta.js normalizeMeta)
+ * @property {object} submitted the scenario of the result, as sent
+ * @property {boolean} still embed mode with ?play=0: no animation
+ * @property {boolean} embed
+ * @property {() => object} currentScenario the form's scenario now
+ * @property {(r: object) => boolean} isCurrent whether `r` is still the displayed result
+ * @property {(scenario: object) => Promise<{path: string, message: string}[]>} validate
+ * @property {(scenario: object) => Promise<object>} runOnOneWorker a run's
+ *   summaries with every method in sequence on one worker
+ * @property {object} saved what this view saved last (frozen; {} at first)
+ * @property {(patch: object) => void} save keeps `patch` for the view's
+ *   next render (preferences that outlive a result)
+ */
 
 export const LEVELS = [
   { key: 'position', label: 'Position', unit: 'rad' },

@@ -2,23 +2,23 @@
 // and model simulations) and its ratio to the errorEKF, next to the
 // paper's MATLAB ratios (Figure 16).
 import { h, replace } from '../dom.js';
-import { card, barChart, later, methodColor } from '../plot.js';
+import { card, barChart, ChartSet, methodColor } from '../plot.js';
 import { num, fixed, seconds } from '../format.js';
-import { paperRef } from '../paperref.js';
+import { paperCost } from '../meta.js';
 
 export const costView = {
   id: 'cost',
   title: 'Cost',
   render(el, ctx) {
     const { result, meta } = ctx;
-    const store = (ctx.store.cost ??= {});
+    // A measurement on one worker, for this result (the view is drawn anew for another).
+    let measured = null;
     const sc = result.scenario;
     const steps = Math.round(sc.duration / sc.dt);
-    const ref = paperRef(meta.paperReference);
     const mech = typeof sc.mechanism === 'string' ? sc.mechanism : null;
-    const paperRatio = (m) => (mech ? ref.cost(mech, m) : null);
-    const paper = mech != null && ref.cost(mech, 'AerrorEKF') != null;
-    const charts = [];
+    const paperRatio = (m) => (mech ? paperCost(meta, mech, m) : null);
+    const paper = mech != null && paperCost(meta, mech, 'AerrorEKF') != null;
+    const charts = new ChartSet();
     const body = h('div', {});
     const note = h('p', { class: 'note' });
     const measure = h('button', { type: 'button', class: 'small', text: 'Measure on one worker' });
@@ -30,9 +30,8 @@ export const costView = {
       body);
 
     const draw = () => {
-      for (const c of charts) c.destroy();
-      charts.length = 0;
-      const own = store.for === result ? store.methods : null;
+      charts.clear();
+      const own = measured;
       const methods = own ?? result.methods;
       const parallel = !own && (result.workers ?? 1) > 1;
       note.textContent = own
@@ -41,8 +40,8 @@ export const costView = {
           ? `The methods ran in parallel on ${result.workers} workers, which share the cores: for a clean comparison, measure them on one worker.`
           : 'Measured on one worker, the methods one after the other.';
       measure.textContent = own ? 'Measure again' : 'Measure on one worker';
-      const base = methods.find((m) => m.method === 'errorEKF')?.observerSeconds;
-      const ratio = (m) => (base ? m.observerSeconds / base : NaN);
+      // The API's ratios to the errorEKF's time (absent without an errorEKF).
+      const ratio = (m) => m.costRatio ?? Number.NaN;
       const grid = h('div', { class: 'plot-grid two' });
       replace(body, grid,
         h('table', { class: 'data', 'data-testid': 'cost-table' },
@@ -60,8 +59,7 @@ export const costView = {
         const title = 'Observer time per step';
         const { card: c, body: b, setPng } = card(title, { subtitle: 'µs' });
         grid.append(c);
-        later(() => {
-        if (!b.isConnected) return;
+        charts.add(b, () => {
         const chart = barChart(b, {
           categories: ['this browser'],
           series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
@@ -71,15 +69,14 @@ export const costView = {
           title,
         });
         setPng(() => chart.png('mbkf-cost-time', title));
-        charts.push(chart);
+        return chart;
         });
       }
-      if (base) {
+      if (methods.some((m) => m.costRatio != null)) {
         const title = 'Cost relative to errorEKF';
         const { card: c, body: b, setPng } = card(title, { subtitle: paper ? `ours and the paper’s (${mech})` : 'ours' });
         grid.append(c);
-        later(() => {
-        if (!b.isConnected) return;
+        charts.add(b, () => {
         const chart = barChart(b, {
           categories: paper ? ['mbkf (WebAssembly)', 'paper (MATLAB)'] : ['mbkf (WebAssembly)'],
           series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
@@ -89,7 +86,7 @@ export const costView = {
           title,
         });
         setPng(() => chart.png('mbkf-cost-ratio', title));
-        charts.push(chart);
+        return chart;
         });
       }
     };
@@ -98,9 +95,8 @@ export const costView = {
       status.textContent = 'Measuring…';
       try {
         const r = await ctx.runOnOneWorker(ctx.submitted);
-        if (ctx.isCurrent && !ctx.isCurrent(result)) return;
-        store.for = result;
-        store.methods = r.methods;
+        if (!ctx.isCurrent(result)) return;
+        measured = r.methods;
         status.textContent = '';
         draw();
       } catch (e) {
@@ -110,6 +106,6 @@ export const costView = {
       }
     });
     draw();
-    return { destroy() { for (const c of charts) c.destroy(); } };
+    return { destroy: () => charts.destroy() };
   },
 };

@@ -3,7 +3,7 @@
 // force), paper Figures 11-13. Zoom by dragging (all plots follow),
 // double-click to reset; cursors are synchronized.
 import { h, replace } from '../dom.js';
-import { card, lineChart, later, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
+import { card, lineChart, ChartSet, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
 import { LEVELS, timeDecor, segmented } from './common.js';
 
 export const historiesView = {
@@ -13,7 +13,7 @@ export const historiesView = {
     const { result } = ctx;
     const hist = result.history;
     const dofs = result.labels.dofs;
-    const charts = [];
+    const charts = new ChartSet();
     let mode = 'values';
     const grid = h('div', { class: 'plot-grid' });
     const dur = result.scenario.duration;
@@ -31,7 +31,7 @@ export const historiesView = {
       const b = h('button', { type: 'button', class: 'small', text });
       b.addEventListener('click', () => {
         const [lo, hi] = r ?? [hist.time[0], hist.time[hist.time.length - 1]];
-        charts[0]?.u.setScale('x', { min: lo, max: hi });
+        charts.first?.u.setScale('x', { min: lo, max: hi });
       });
       return b;
     });
@@ -51,12 +51,9 @@ export const historiesView = {
       return out;
     };
 
-    let generation = 0;
     function build() {
-      const keep = charts[0] ? [charts[0].u.scales.x.min, charts[0].u.scales.x.max] : null;
-      for (const c of charts) c.destroy();
-      charts.length = 0;
-      const gen = ++generation;
+      const keep = charts.first ? [charts.first.u.scales.x.min, charts.first.u.scales.x.max] : null;
+      charts.clear();
       grid.replaceChildren();
       const group = new SyncGroup(`hist-${Math.random()}`);
       const win = keep && Number.isFinite(keep[0]) ? keep : initial;
@@ -96,8 +93,7 @@ export const historiesView = {
           const title = `${level.label}${errors ? (isForce ? ' error (estimate − reference)' : ' error') : isForce ? ' (DOF force)' : ''} · ${dof}`;
           const { card: c, body, setPng } = card(title);
           grid.append(c);
-          later(() => {
-          if (gen !== generation || !body.isConnected) return;
+          charts.add(body, () => {
           const chart = lineChart(body, {
             xWindow: win,
             columns: cols,
@@ -110,13 +106,13 @@ export const historiesView = {
             title,
           });
           setPng(() => chart.png(`mbkf-${level.key}${errors ? '-error' : ''}-${dof}`, title));
-          charts.push(chart);
+          return chart;
           });
         }
       });
 
     }
     build();
-    return { destroy() { generation++; for (const c of charts) c.destroy(); } };
+    return { destroy: () => charts.destroy() };
   },
 };

@@ -2,7 +2,7 @@
 // innovation per sensor with its 95% Kolmogorov-Smirnov band (paper
 // Figure 14), and the lag-1 autocorrelation and KS distance (Tables 4-5).
 import { h, replace } from '../dom.js';
-import { card, lineChart, later, methodColor, BAND_FILL } from '../plot.js';
+import { card, lineChart, ChartSet, methodColor, BAND_FILL } from '../plot.js';
 import { num, fixed } from '../format.js';
 import { segmented } from './common.js';
 
@@ -12,20 +12,22 @@ export const innovationView = {
   render(el, ctx) {
     const { result } = ctx;
     const sensors = result.labels.sensors;
-    const charts = [];
+    const charts = new ChartSet();
     const grid = h('div', { class: 'plot-grid periodograms' });
     // Rows: methods, columns: sensors (one sensor: the methods side by side).
     const nMethods = result.history.methods.length;
     const cols = sensors.length === 1 ? nMethods : sensors.length <= 4 ? sensors.length : 0;
     if (cols) grid.style.gridTemplateColumns = `repeat(${cols}, minmax(0, 1fr))`;
-    let mode = ctx.store.periodogramMode ?? 'cumulative';
-    const toggle = segmented('Plot', [['cumulative', 'Cumulative periodogram'], ['deviation', 'Deviation from white noise']], mode, (v) => { mode = ctx.store.periodogramMode = v; build(); });
-    let generation = 0;
+    // The plot mode outlives a result: kept by the page (ctx.saved / ctx.save).
+    let mode = ctx.saved.periodogramMode ?? 'cumulative';
+    const toggle = segmented('Plot', [['cumulative', 'Cumulative periodogram'], ['deviation', 'Deviation from white noise']], mode, (v) => {
+      mode = v;
+      ctx.save({ periodogramMode: v });
+      build();
+    });
     const build = () => {
-    for (const c of charts) c.destroy();
-    charts.length = 0;
+    charts.clear();
     grid.replaceChildren();
-    const gen = ++generation;
     const dev = mode === 'deviation';
     for (const mh of result.history.methods) {
       mh.periodograms.forEach((p, j) => {
@@ -39,8 +41,7 @@ export const innovationView = {
         const lo = Float64Array.from(ideal, (x) => x - p.band);
         const values = dev ? Float64Array.from(p.values, (v, i) => v - f[i] / 0.5) : p.values;
         const lim = Math.max(p.band * 1.6, ...Array.from(values, Math.abs));
-        later(() => {
-        if (gen !== generation || !body.isConnected) return;
+        charts.add(body, () => {
         const chart = lineChart(body, {
           columns: [Float64Array.from(f), hi, lo, ideal, values],
           series: [
@@ -58,7 +59,7 @@ export const innovationView = {
           title,
         });
         setPng(() => chart.png(`mbkf-periodogram${dev ? '-deviation' : ''}-${mh.method}-${j}`, title));
-        charts.push(chart);
+        return chart;
         });
       });
     }
@@ -70,7 +71,7 @@ export const innovationView = {
       h('div', { class: 'toolbar' }, toggle.el),
       grid);
     build();
-    return { destroy() { generation++; for (const c of charts) c.destroy(); } };
+    return { destroy: () => charts.destroy() };
   },
 };
 

@@ -3,7 +3,7 @@
 // scrub and speed. Drawn on a canvas (a drawing, not a chart).
 import { h, replace, download } from '../dom.js';
 import { TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
-import { linkageOf, expandSensorSet, barLength } from '../meta.js';
+import { linkageOf, barLength } from '../meta.js';
 import { num, fixed } from '../format.js';
 
 const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 5, 10];
@@ -29,7 +29,7 @@ export const mechanismView = {
       if (axis === 'x' || axis === 'y') pointIndex.set(name, { ...(pointIndex.get(name) ?? {}), [axis]: i });
     });
     const fixedPts = new Map(linkage.points.filter((p) => p.fixed).map((p) => [p.name, [p.x, p.y]]));
-    const sensors = Array.isArray(result.scenario.sensors) ? result.scenario.sensors : expandSensorSet(meta, result.scenario.sensors, linkage);
+    const sensors = result.sensors; // as the core expanded the scenario's set
 
     const pointAt = (coords, name, k) => {
       const f = fixedPts.get(name);

@@ -3,14 +3,13 @@
 // puts our values next to the paper's (ALGORITHMS.md section 10).
 import { h, replace, download } from '../dom.js';
 import { runPool, poolSize, CancelledError } from '../api.js';
-import { card, barChart, later, methodColor } from '../plot.js';
-import { paperRef } from '../paperref.js';
+import { card, barChart, ChartSet, methodColor } from '../plot.js';
+import { paperCost } from '../meta.js';
 import { clone } from '../scenario.js';
 import { num, fixed, seconds } from '../format.js';
 import { LEVELS } from './common.js';
 import { sweepJobs, mergeSweeps } from './sweep.js';
 
-const MECHS = ['four-bar', 'five-bar'];
 const SHORT_SET = { encoder: 'encoder', 'gyro-crank': 'gyro crank', 'gyro-coupler': 'gyro coupler', accelerometers: 'accel.' };
 const TINY_SET = { encoder: 'enc.', 'gyro-crank': 'gyro cr.', 'gyro-coupler': 'gyro cp.', accelerometers: 'acc.' };
 /** A two-line category label: the sensor set, and the DOF when there are several. */
@@ -18,23 +17,19 @@ const category = (set, dof, many) => (many ? `${(TINY_SET[set] ?? set).replace('
 
 /**
  * Every job of the study ({op, args, weight, key}): the comparison's
- * scenarios (the API's paperScenarios(), else built here) and the window
- * grids of the paper's tables, split over the workers.
+ * scenarios (the API's paperScenarios()) and the window grids of the
+ * paper's tables (paperReference()), split over the workers.
  */
 export function paperJobs(meta, quick = false) {
   const d = clone(meta.defaults);
   const short = (s) => (quick ? { ...s, duration: 30, warmup: 5 } : s);
-  const sets = meta.sensorSets.map((s) => s.name);
-  const scenarios = Array.isArray(meta.paperScenarios) && meta.paperScenarios.length
-    ? meta.paperScenarios.map(clone)
-    : MECHS.flatMap((mechanism) => sets.map((sensors) => ({ ...clone(d), mechanism, sensors })));
-  const jobs = scenarios.map((s) => ({
+  const jobs = meta.paperScenarios.map(clone).map((s) => ({
     key: { kind: 'accuracy', mechanism: s.mechanism, sensors: s.sensors },
     op: 'summary',
     args: { scenario: short(s) },
     weight: (s.mechanism === 'five-bar' ? 2 : 1) * 4,
   }));
-  for (const s of paperRef(meta.paperReference).sweeps) {
+  for (const s of meta.paperReference.sweeps) {
     const parts = sweepJobs(short({ ...clone(d), mechanism: s.mechanism, sensors: s.sensors, methods: ['errorEKF', 'AerrorEKF_SH'] }), { sh: s.shWindows, ml: s.mlWindows });
     parts.forEach((p, part) => jobs.push({ ...p, key: { kind: 'sweep', table: s.table, part }, weight: p.weight * (s.mechanism === 'five-bar' ? 2 : 1) }));
   }
@@ -46,8 +41,13 @@ export const paperView = {
   title: 'Paper',
   needsResult: false,
   render(el, ctx) {
-    const store = (ctx.store.paper ??= {});
-    const ref = paperRef(ctx.meta.paperReference);
+    // The view's own state (drawn once, kept for the page's life): the
+    // study's length, its results and its CSV rows.
+    const store = { quick: false, results: null, ranQuick: false, rows: null, cancel: null };
+    const charts = new ChartSet();
+    const ref = ctx.meta.paperReference;
+    // The mechanisms of the comparison, in the API's order.
+    const MECHS = [...new Set(ctx.meta.paperScenarios.map((s) => s.mechanism))];
     let jobs = paperJobs(ctx.meta, store.quick);
     const length = h('select', { id: 'paper-length', 'aria-label': 'Length of each run' },
       h('option', { value: 'paper', text: '180 s runs (as the paper)', props: { selected: !store.quick } }),
@@ -67,8 +67,7 @@ export const paperView = {
       out);
 
     const draw = () => {
-      for (const c of store.charts ?? []) c.destroy();
-      store.charts = [];
+      charts.clear();
       if (!store.results) {
         replace(out, h('p', { class: 'empty-view', text: 'Press “Run the paper’s study” to compute every figure and table of Section 3.' }));
         return;
@@ -93,12 +92,11 @@ export const paperView = {
           grid.append(c);
           if (!first) continue;
           const values = methods.map((m) => sets.flatMap((s) => dofs.map((_, i) => acc(mechanism, s)?.methods.find((x) => x.method === m)?.rmse[level.key]?.[i])));
-          pending.push(() => {
-            if (!body.isConnected) return;
+          pending.push(() => charts.add(body, () => {
             const chart = barChart(body, { categories: cats, series: methods.map((m) => ({ label: m, color: methodColor(m) })), values, yLabel: `RMSE (${level.unit})`, height: 250, title, log: true });
             setPng(() => chart.png(`mbkf-paper-${mechanism}-rmse-${level.key}`, title));
-            store.charts.push(chart);
-          });
+            return chart;
+          }));
         }
         sections.push(h('h3', { text: `Accuracy, ${mechanism} (paper Figure ${mechanism === 'four-bar' ? 10 : 15})` }), grid);
         const claims = [];
@@ -161,15 +159,12 @@ export const paperView = {
       {
         const lines = MECHS.map((mechanism) => {
           const runs = sets.map((s) => acc(mechanism, s)).filter(Boolean);
+          // Each run's ratios are the API's (one worker, the methods in sequence).
           const mean = (m) => {
-            const xs = runs.map((r) => {
-              const base = r.methods.find((x) => x.method === 'errorEKF')?.observerSeconds;
-              const t = r.methods.find((x) => x.method === m)?.observerSeconds;
-              return base ? t / base : NaN;
-            }).filter(Number.isFinite);
+            const xs = runs.map((r) => r.methods.find((x) => x.method === m)?.costRatio).filter(Number.isFinite);
             return xs.length ? xs.reduce((a, b) => a + b, 0) / xs.length : NaN;
           };
-          return [mechanism, ['AerrorEKF', 'AerrorEKF_SH'].map(mean), ['AerrorEKF', 'AerrorEKF_SH'].map((m) => ref.cost(mechanism, m))];
+          return [mechanism, ['AerrorEKF', 'AerrorEKF_SH'].map(mean), ['AerrorEKF', 'AerrorEKF_SH'].map((m) => paperCost(ctx.meta, mechanism, m))];
         });
         for (const [mech, ours, theirs] of lines) rows.push(['cost', mech, 'mean of the four sets', 'ratio to errorEKF: AerrorEKF, AerrorEKF_SH', '', ours[0], ours[1], `${theirs[0]} / ${theirs[1]}`]);
         sections.push(h('h3', { text: 'Cost relative to errorEKF (paper Figure 16; ours: mean over the four sensor sets)' }),
@@ -180,7 +175,7 @@ export const paperView = {
           h('p', { class: 'note', text: 'Ours: WebAssembly, each run on one worker (several runs at once share the cores). The paper’s: MATLAB, whose windows are recomputed every step; here they are kept with running sums.' }));
       }
       replace(out, sections);
-      for (const f of pending) later(f);
+      for (const f of pending) f();
       store.rows = rows;
       csvBtn.disabled = false;
     };
@@ -220,7 +215,7 @@ export const paperView = {
       download(new Blob([text], { type: 'text/csv' }), 'mbkf-paper-comparison.csv');
     });
     draw();
-    return {};
+    return { destroy: () => charts.destroy() };
   },
 };
 

@@ -5,17 +5,13 @@
 import { h, replace, download } from '../dom.js';
 import { runPool, poolSize, CancelledError } from '../api.js';
 import { heatmap, heatmapCanvas } from '../heatmap.js';
-import { paperRef } from '../paperref.js';
 import { clone } from '../scenario.js';
 import { seconds } from '../format.js';
 import { LEVELS } from './common.js';
 
+/** The paper's window grid (the API's sweepGrid()). */
 export function sweepWindows(meta) {
-  const g = meta.sweepGrid ?? {};
-  const w = paperRef(meta.paperReference).windows;
-  const sh = g.shWindows ?? g.sh ?? w.sh;
-  const ml = g.mlWindows ?? g.ml ?? w.ml;
-  return { sh: sh.map(Number), ml: ml.map(Number) };
+  return { sh: meta.sweepGrid.shWindows, ml: meta.sweepGrid.mlWindows };
 }
 
 const BASES = [
@@ -61,7 +57,8 @@ export const sweepView = {
   title: 'Window study',
   needsResult: false,
   render(el, ctx) {
-    const store = (ctx.store.sweep ??= {});
+    // The view's own state (drawn once, kept for the page's life).
+    const store = { baseKey: 'current', duration: '', parts: null, cancel: null };
     const windows = sweepWindows(ctx.meta);
     const baseSel = h('select', { id: 'sweep-base' }, BASES.map(([v, t]) => h('option', { value: v, text: t, props: { selected: v === (store.baseKey ?? 'current') } })));
     const durInput = h('input', { id: 'sweep-duration', type: 'text', inputmode: 'decimal', props: { value: String(store.duration ?? '') }, placeholder: 'as scenario' });
@@ -105,8 +102,8 @@ export const sweepView = {
       };
       const ref = sw?.errorEkf;
       const maps = [];
-      const dofs = sw?.dofs ?? store.dofs ?? ['DOF'];
-      const sensorLabels = sw?.sensorLabels ?? store.sensorLabels ?? [];
+      const dofs = sw?.dofs ?? ['DOF'];
+      const sensorLabels = sw?.sensorLabels ?? [];
       for (const level of LEVELS) dofs.forEach((d, i) => maps.push(heatmap({
         title: `${level.label} RMSE · ${d}`, unit: `(${level.unit})`, rowLabel: 'SH window', colLabel: 'ML window', rows: windows.sh, cols: windows.ml,
         value: val((m) => m.rmse[level.key]?.[i]),
