@@ -15,6 +15,7 @@ stage "format and lints"
 cargo fmt --check
 cargo clippy --all-targets --quiet -- -D warnings
 cargo clippy --lib --target wasm32-unknown-unknown --quiet -- -D warnings
+node_modules/.bin/biome ci  # the page's JS and browser tests: format and lint (biome.json)
 
 stage "native tests"
 cargo test --quiet

@@ -32,7 +32,10 @@ export function buildSite() {
 /** Starts scripts/serve.mjs on a free port; resolves {url, stop}. */
 export function startServer(dir = snapshot ?? join(ROOT, 'dist'), env = {}) {
   return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [join(ROOT, 'scripts', 'serve.mjs'), '0', dir], { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, ...env } });
+    const child = spawn(process.execPath, [join(ROOT, 'scripts', 'serve.mjs'), '0', dir], {
+      stdio: ['ignore', 'pipe', 'pipe'],
+      env: { ...process.env, ...env },
+    });
     let out = '';
     const timer = setTimeout(() => reject(new Error(`serve.mjs did not start: ${out}`)), 10_000);
     child.stdout.on('data', (d) => {
@@ -40,11 +43,21 @@ export function startServer(dir = snapshot ?? join(ROOT, 'dist'), env = {}) {
       const m = /http:\/\/127\.0\.0\.1:(\d+)\//.exec(out);
       if (m) {
         clearTimeout(timer);
-        resolve({ url: m[0], stop: () => new Promise((r) => { child.once('exit', r); child.kill('SIGTERM'); }) });
+        resolve({
+          url: m[0],
+          stop: () =>
+            new Promise((r) => {
+              child.once('exit', r);
+              child.kill('SIGTERM');
+            }),
+        });
       }
     });
     child.stderr.on('data', (d) => (out += d));
-    child.once('exit', (code) => { clearTimeout(timer); reject(new Error(`serve.mjs exited (${code}): ${out}`)); });
+    child.once('exit', (code) => {
+      clearTimeout(timer);
+      reject(new Error(`serve.mjs exited (${code}): ${out}`));
+    });
   });
 }
 
@@ -53,7 +66,16 @@ export async function launch() {
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: CHROMIUM,
     headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    args: [
+      '--headless',
+      '--no-sandbox',
+      '--disable-gpu',
+      '--disable-quic',
+      '--no-first-run',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+    ],
     viewport: { width: 1400, height: 1000 },
     deviceScaleFactor: 1,
     acceptDownloads: true,
@@ -71,10 +93,14 @@ export async function launch() {
 export async function openPage(context, url) {
   const page = await context.newPage();
   const errors = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(`console: ${m.text()}`);
+  });
   page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
   page.on('requestfailed', (r) => errors.push(`requestfailed: ${r.url()} ${r.failure()?.errorText}`));
-  page.on('response', (r) => { if (r.status() >= 400) errors.push(`http ${r.status()}: ${r.url()}`); });
+  page.on('response', (r) => {
+    if (r.status() >= 400) errors.push(`http ${r.status()}: ${r.url()}`);
+  });
   page.errors = errors;
   if (url) await page.goto(url);
   return page;
@@ -82,10 +108,14 @@ export async function openPage(context, url) {
 
 /** Waits until the page has finished `n` runs (perf.runs.length >= n) or failed. */
 export async function waitForRuns(page, n = 1, timeout = 90_000) {
-  await page.waitForFunction((k) => window.__mbkf && (window.__mbkf.runs.length >= k || window.__mbkf.state === 'failed' || window.__mbkf.state === 'fatal'), n, { timeout, polling: 100 });
+  await page.waitForFunction(
+    (k) => window.__mbkf && (window.__mbkf.runs.length >= k || window.__mbkf.state === 'failed' || window.__mbkf.state === 'fatal'),
+    n,
+    { timeout, polling: 100 },
+  );
   const state = await page.evaluate(() => window.__mbkf.state);
   if (state === 'failed' || state === 'fatal') {
-    const text = await page.evaluate(() => document.querySelector('#run-error')?.textContent + ' ' + document.querySelector('#notices')?.textContent);
+    const text = await page.evaluate(() => `${document.querySelector('#run-error')?.textContent} ${document.querySelector('#notices')?.textContent}`);
     throw new Error(`the run failed: ${text}`);
   }
 }
@@ -96,10 +126,14 @@ export async function waitReady(page) {
 
 /** The RMSE values shown in the summary strip: {method: {position, ...}}. */
 export function summary(page) {
-  return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('#summary .method-card')].map((c) => [
-    c.dataset.method,
-    Object.fromEntries([...c.querySelectorAll('[data-testid^="rmse-"]')].map((d) => [d.dataset.testid.replace('rmse-', ''), Number(d.dataset.value)])),
-  ])));
+  return page.evaluate(() =>
+    Object.fromEntries(
+      [...document.querySelectorAll('#summary .method-card')].map((c) => [
+        c.dataset.method,
+        Object.fromEntries([...c.querySelectorAll('[data-testid^="rmse-"]')].map((d) => [d.dataset.testid.replace('rmse-', ''), Number(d.dataset.value)])),
+      ]),
+    ),
+  );
 }
 
 /**
@@ -107,19 +141,24 @@ export function summary(page) {
  * (coloured) pixels, i.e. data series and not axes or grid lines.
  */
 export function coloredPixels(page, selector) {
-  return page.evaluate((sel) => [...document.querySelectorAll(`${sel} canvas`)].map((c) => {
-    const ctx = c.getContext('2d');
-    if (!ctx || !c.width || !c.height) return 0;
-    const { data } = ctx.getImageData(0, 0, c.width, c.height);
-    let n = 0;
-    for (let i = 0; i < data.length; i += 16) {
-      const [r, g, b, a] = [data[i], data[i + 1], data[i + 2], data[i + 3]];
-      if (a < 128) continue;
-      const mx = Math.max(r, g, b), mn = Math.min(r, g, b);
-      if (mx - mn > 60) n++;
-    }
-    return n;
-  }), selector);
+  return page.evaluate(
+    (sel) =>
+      [...document.querySelectorAll(`${sel} canvas`)].map((c) => {
+        const ctx = c.getContext('2d');
+        if (!ctx || !c.width || !c.height) return 0;
+        const { data } = ctx.getImageData(0, 0, c.width, c.height);
+        let n = 0;
+        for (let i = 0; i < data.length; i += 16) {
+          const [r, g, b, a] = [data[i], data[i + 1], data[i + 2], data[i + 3]];
+          if (a < 128) continue;
+          const mx = Math.max(r, g, b),
+            mn = Math.min(r, g, b);
+          if (mx - mn > 60) n++;
+        }
+        return n;
+      }),
+    selector,
+  );
 }
 
 export async function screenshot(page, name, locator) {
@@ -143,13 +182,18 @@ export async function typeInto(page, selector, text) {
  * with the wasm for reasons that are not the page's).
  */
 export function findCli() {
-  const newest = (dir) => readdirSync(dir, { withFileTypes: true, recursive: true }).filter((e) => e.isFile()).reduce((t, e) => Math.max(t, statSync(join(e.parentPath ?? e.path, e.name)).mtimeMs), 0);
+  const newest = (dir) =>
+    readdirSync(dir, { withFileTypes: true, recursive: true })
+      .filter((e) => e.isFile())
+      .reduce((t, e) => Math.max(t, statSync(join(e.parentPath ?? e.path, e.name)).mtimeMs), 0);
   const src = Math.max(newest(join(ROOT, 'src')), statSync(join(ROOT, 'Cargo.toml')).mtimeMs);
   for (const kind of ['release', 'debug']) {
     const bin = join(ROOT, 'target', kind, 'mbkf');
     try {
       if (statSync(bin).mtimeMs > src) return bin;
-    } catch { /* not built */ }
+    } catch {
+      /* not built */
+    }
   }
   return null;
 }

@@ -12,7 +12,6 @@ import { ROOT, findCli, buildSite, startServer, launch, openPage, waitForRuns, w
 
 const METHODS = ['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'];
 const LEVELS = ['position', 'velocity', 'acceleration', 'force'];
-const VIEWS = ['mechanism', 'histories', 'accuracy', 'innovation', 'adaptation', 'sweep', 'cost', 'paper'];
 const b64 = (obj) => Buffer.from(JSON.stringify(obj)).toString('base64url');
 const SHORT = b64({ duration: 20, warmup: 5 });
 
@@ -20,17 +19,20 @@ let server;
 let browser;
 const perf = {};
 
-before(async () => {
-  buildSite();
-  server = await startServer();
-  browser = await launch();
-}, { timeout: 900_000 });
+before(
+  async () => {
+    buildSite();
+    server = await startServer();
+    browser = await launch();
+  },
+  { timeout: 900_000 },
+);
 
 after(async () => {
   await browser?.close();
   await server?.stop();
   mkdirSync(join(ROOT, 'artifacts'), { recursive: true });
-  writeFileSync(join(ROOT, 'artifacts', 'playground-perf.json'), JSON.stringify(perf, null, 2) + '\n');
+  writeFileSync(join(ROOT, 'artifacts', 'playground-perf.json'), `${JSON.stringify(perf, null, 2)}\n`);
 });
 
 const page_summary = (page) => page.evaluate(() => window.__mbkf.lastSummary);
@@ -56,17 +58,31 @@ test('loads without console errors, runs the paper default and shows finite RMSE
   assert.equal(scenario.duration, 180);
 
   // Measure a run started by a click, on the default scenario.
-  await page.evaluate(() => { window.__mbkf.longTasks.length = 0; window.__mbkf.clickAt = performance.now(); });
+  await page.evaluate(() => {
+    window.__mbkf.longTasks.length = 0;
+    window.__mbkf.clickAt = performance.now();
+  });
   await page.click('#run');
   await waitForRuns(page, 2, 90_000);
   await page.waitForTimeout(300);
   const m = await page.evaluate(() => ({ run: window.__mbkf.runs[1], longTasks: window.__mbkf.longTasks, cores: navigator.hardwareConcurrency }));
   perf.machine = { cpus: cpus().length, loadAverage1min: Number(loadavg()[0].toFixed(2)), when: new Date().toISOString() };
-  perf.defaultRun = { historyMB: Number((m.run.historyBytes / 2 ** 20).toFixed(1)), clickToDrawnMs: Math.round(m.run.totalMs), computeMs: Math.round(m.run.computeMs), drawMs: Math.round(m.run.drawMs), workers: m.run.workers, cores: m.cores, longestTaskMs: Math.max(0, ...m.longTasks.map((t) => t.duration)), longTasks: m.longTasks.length };
+  perf.defaultRun = {
+    historyMB: Number((m.run.historyBytes / 2 ** 20).toFixed(1)),
+    clickToDrawnMs: Math.round(m.run.totalMs),
+    computeMs: Math.round(m.run.computeMs),
+    drawMs: Math.round(m.run.drawMs),
+    workers: m.run.workers,
+    cores: m.cores,
+    longestTaskMs: Math.max(0, ...m.longTasks.map((t) => t.duration)),
+    longTasks: m.longTasks.length,
+  };
 
   // Every view draws: canvases with coloured (data) pixels, tables with numbers.
   perf.viewDrawMs = {};
-  await page.evaluate(() => { window.__mbkf.longTasks.length = 0; });
+  await page.evaluate(() => {
+    window.__mbkf.longTasks.length = 0;
+  });
   for (const id of ['mechanism', 'histories', 'accuracy', 'innovation', 'adaptation', 'cost']) {
     const t0 = Date.now();
     await showView(page, id);
@@ -251,7 +267,10 @@ test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduce
     const shown = await page_summary(page);
     for (const m of native.methods) {
       const ours = shown.find((x) => x.method === m.method);
-      for (const l of LEVELS) m.rmse[l].forEach((v, i) => assert.ok(Math.abs(v - ours.rmse[l][i]) <= 1e-9 * Math.max(1, Math.abs(v)), `${m.method} ${l}: CLI ${v}, page ${ours.rmse[l][i]}`));
+      for (const l of LEVELS)
+        m.rmse[l].forEach((v, i) =>
+          assert.ok(Math.abs(v - ours.rmse[l][i]) <= 1e-9 * Math.max(1, Math.abs(v)), `${m.method} ${l}: CLI ${v}, page ${ours.rmse[l][i]}`),
+        );
     }
   } else {
     t.diagnostic('no mbkf binary newer than src/: the CLI comparison was skipped');
@@ -298,7 +317,10 @@ test('paper view runs the whole study (quick length) and puts the paper’s valu
   await page.waitForTimeout(300);
   const t4 = await page.$$eval('[data-testid="paper-table4"] .ours', (els) => els.map((e) => e.textContent));
   assert.equal(t4.length, 13, t4.join('|'));
-  assert.ok(t4.every((t) => Number.isFinite(Number(t))), t4.join('|'));
+  assert.ok(
+    t4.every((t) => Number.isFinite(Number(t))),
+    t4.join('|'),
+  );
   assert.match(await page.textContent('[data-testid="paper-table4"]'), /paper 0\.0566/);
   assert.match(await page.textContent('[data-testid="paper-table4"]'), /paper 0\.0034/);
   assert.equal(await page.locator('[data-testid="paper-table5"]').count(), 2);

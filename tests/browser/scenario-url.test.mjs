@@ -6,9 +6,15 @@ import assert from 'node:assert/strict';
 import { diff, merge, encodeScenario, decodeScenario, toBase64Url, fromBase64Url, canonical, setPath, getPath } from '../../www/js/scenario.js';
 
 const defaults = {
-  mechanism: 'four-bar', sensors: 'encoder', methods: ['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'],
+  mechanism: 'four-bar',
+  sensors: 'encoder',
+  methods: ['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'],
   modelErrors: { gravity: 1, initialAngle: Math.PI / 16, initialVelocity: 0, bars: [], damping: 0, torque: 0 },
-  dt: 0.005, duration: 180, warmup: 20, seed: 1, sampleEvery: 1,
+  dt: 0.005,
+  duration: 180,
+  warmup: 20,
+  seed: 1,
+  sampleEvery: 1,
   filter: { initialCovariance: 7.6154e-3, mlWindow: 500, shWindow: 500, initialPsi: 0, shThreshold: 1.96 },
 };
 
@@ -36,7 +42,8 @@ test('malformed values are refused with a reason', () => {
     [toBase64Url('"four-bar"'), /object/],
     ['A'.repeat(70_000), /too long/],
     [Buffer.from([0xff, 0xfe, 0x00]).toString('base64url'), /base64url/],
-  ]) assert.throws(() => decodeScenario(value, defaults), why, value.slice(0, 20));
+  ])
+    assert.throws(() => decodeScenario(value, defaults), why, value.slice(0, 20));
 });
 
 test('prototype keys from a link are dropped', () => {

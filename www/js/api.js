@@ -150,12 +150,20 @@ export async function runSplit(workers, scenario, onProgress) {
   const fractions = new Array(w).fill(0);
   let results;
   try {
-    results = await Promise.all(groups.map((g, i) => workers[i].call('run', { scenario: { ...scenario, methods: g } }, {
-      onProgress: (f, stage) => {
-        fractions[i] = f;
-        onProgress?.(fractions.reduce((a, x, k) => a + x * weight[k], 0) / total, stage);
-      },
-    })));
+    results = await Promise.all(
+      groups.map((g, i) =>
+        workers[i].call(
+          'run',
+          { scenario: { ...scenario, methods: g } },
+          {
+            onProgress: (f, stage) => {
+              fractions[i] = f;
+              onProgress?.(fractions.reduce((a, x, k) => a + x * weight[k], 0) / total, stage);
+            },
+          },
+        ),
+      ),
+    );
   } catch (e) {
     for (const wk of workers.slice(0, w)) if (wk.busy) wk.restart();
     throw e;

@@ -27,7 +27,25 @@ try {
   new PerformanceObserver((list) => {
     for (const e of list.getEntries()) perf.longTasks.push({ start: e.startTime, duration: e.duration });
   }).observe({ type: 'longtask', buffered: true });
-} catch { /* not supported */ }
+} catch {
+  /* not supported */
+}
+
+/**
+ * The page's state, for the user's eye (CSS) and for tests to wait on:
+ * body[data-state] is booting, ready, running, done, failed, cancelled or
+ * fatal; body[data-form] is checking, valid or invalid (the API's
+ * validation of the form); body[data-autorun] is scheduled while an
+ * automatic run waits for its delay, else idle.
+ */
+function setPageState(s) {
+  perf.state = s;
+  document.body.dataset.state = s;
+}
+const setFormState = (s) => (document.body.dataset.form = s);
+const setAutorun = (on) => (document.body.dataset.autorun = on ? 'scheduled' : 'idle');
+setPageState('booting');
+setAutorun(false);
 
 const query = readParams(location.search);
 const EMBED = query.get('embed') === '1';
@@ -46,7 +64,10 @@ const state = {
 const metaWorker = new WasmWorker('mbkf-meta');
 // ?workers=N (1 to 3) overrides how many workers share a run's methods.
 const forcedWorkers = Number(query.get('workers'));
-const runWorkers = Array.from({ length: forcedWorkers >= 1 && forcedWorkers <= 3 ? Math.floor(forcedWorkers) : runWorkerCount() }, (_, i) => new WasmWorker(`mbkf-run-${i}`));
+const runWorkers = Array.from(
+  { length: forcedWorkers >= 1 && forcedWorkers <= 3 ? Math.floor(forcedWorkers) : runWorkerCount() },
+  (_, i) => new WasmWorker(`mbkf-run-${i}`),
+);
 let controls;
 
 boot().catch((e) => {
@@ -69,7 +90,13 @@ async function boot() {
     try {
       const candidate = decodeScenario(s, meta.defaults);
       const problems = await validate(candidate);
-      if (problems.length) throw new Error(`its scenario is invalid (${problems.slice(0, 3).map((p) => `${p.path || 'scenario'}: ${p.message}`).join('; ')}${problems.length > 3 ? '; …' : ''})`);
+      if (problems.length)
+        throw new Error(
+          `its scenario is invalid (${problems
+            .slice(0, 3)
+            .map((p) => `${p.path || 'scenario'}: ${p.message}`)
+            .join('; ')}${problems.length > 3 ? '; …' : ''})`,
+        );
       scenario = candidate;
     } catch (e) {
       notice(`This link could not be used: ${e.message}. Showing the paper’s default scenario instead.`, 'warn');
@@ -87,7 +114,7 @@ async function boot() {
   await checkForm();
   perf.ready = true;
   perf.readyAt = Math.round(performance.now());
-  perf.state = 'ready';
+  setPageState('ready');
   if (EMBED && query.get('autorun') === '0') {
     setStatus('Press Run to compute.');
     return;
@@ -103,7 +130,11 @@ function buildChrome() {
   // Examples
   const ex = $('#examples');
   const examples = exampleScenarios(meta);
-  replace(ex, h('option', { value: '', text: 'Examples…' }), examples.map((e, i) => h('option', { value: String(i), text: e.label })));
+  replace(
+    ex,
+    h('option', { value: '', text: 'Examples…' }),
+    examples.map((e, i) => h('option', { value: String(i), text: e.label })),
+  );
   ex.addEventListener('change', () => {
     const e = examples[Number(ex.value)];
     ex.value = '';
@@ -123,13 +154,16 @@ function buildChrome() {
     if (p) controls.focusField(p.path);
   });
   document.addEventListener('keydown', (e) => {
-    if ((e.ctrlKey || e.metaKey) && e.key === 'Enter') { e.preventDefault(); run('click'); }
+    if ((e.ctrlKey || e.metaKey) && e.key === 'Enter') {
+      e.preventDefault();
+      run('click');
+    }
   });
   // Share and export
   $('#share').addEventListener('click', () => openShare());
   $('#export-scenario').addEventListener('click', () => {
     const s = state.submitted ?? controls.scenario;
-    download(new Blob([JSON.stringify(s, null, 2) + '\n'], { type: 'application/json' }), 'mbkf-scenario.json');
+    download(new Blob([`${JSON.stringify(s, null, 2)}\n`], { type: 'application/json' }), 'mbkf-scenario.json');
   });
   $('#import-scenario').addEventListener('change', importScenario);
   for (const [id, kind, name, type] of [
@@ -163,7 +197,11 @@ function exampleScenarios(meta) {
     { label: 'Four-bar, accelerometers at the crank tip (Figure 13)', patch: { sensors: 'accelerometers' }, need: 'accelerometers' },
     { label: 'Four-bar, gyroscope on the coupler', patch: { sensors: 'gyro-coupler' }, need: 'gyro-coupler' },
     { label: 'Five-bar, gyroscopes on the cranks (Table 5)', patch: { mechanism: 'five-bar', sensors: 'gyro-crank' }, need: 'gyro-crank' },
-    { label: 'A fault at 60 s: 5 N m torque appears (adaptation)', patch: { duration: 120, sensors: 'gyro-crank', modelErrors: { onset: { time: 60, damping: 0, torque: 5 } } }, need: 'gyro-crank' },
+    {
+      label: 'A fault at 60 s: 5 N m torque appears (adaptation)',
+      patch: { duration: 120, sensors: 'gyro-crank', modelErrors: { onset: { time: 60, damping: 0, torque: 5 } } },
+      need: 'gyro-crank',
+    },
     { label: 'Heavier coupler in the model (mass +20 %)', patch: { modelErrors: { bars: [{ bar: 'coupler', massScale: 1.2, lengthScale: 1 }] } } },
     { label: 'Quick look: 30 s', patch: { duration: 30, warmup: 5 } },
   ];
@@ -174,8 +212,23 @@ function buildTabs() {
   const nav = $('#tabs');
   const panels = $('#views');
   for (const v of VIEWS) {
-    const tab = h('button', { type: 'button', role: 'tab', id: `tab-${v.id}`, 'aria-controls': `view-${v.id}`, 'aria-selected': 'false', tabindex: '-1', text: v.title });
-    const panel = h('section', { role: 'tabpanel', id: `view-${v.id}`, 'aria-labelledby': `tab-${v.id}`, class: 'view', 'data-view': v.id, props: { hidden: true } });
+    const tab = h('button', {
+      type: 'button',
+      role: 'tab',
+      id: `tab-${v.id}`,
+      'aria-controls': `view-${v.id}`,
+      'aria-selected': 'false',
+      tabindex: '-1',
+      text: v.title,
+    });
+    const panel = h('section', {
+      role: 'tabpanel',
+      id: `view-${v.id}`,
+      'aria-labelledby': `tab-${v.id}`,
+      class: 'view',
+      'data-view': v.id,
+      props: { hidden: true },
+    });
     tab.addEventListener('click', () => showView(v.id));
     tab.addEventListener('keydown', (e) => {
       const i = VIEWS.indexOf(v);
@@ -273,34 +326,46 @@ let validateTimer = 0;
 let autorunTimer = 0;
 let validateSeq = 0;
 
-function formChanged(scenario, local, { immediate = false } = {}) {
+function formChanged(_scenario, local, { immediate = false } = {}) {
   state.local = local;
   updateRunButton();
+  setFormState('checking');
   clearTimeout(validateTimer);
-  validateTimer = setTimeout(async () => {
-    const ok = await checkForm();
-    if (ok && $('#auto-run').checked) {
-      clearTimeout(autorunTimer);
-      autorunTimer = setTimeout(() => run('auto'), immediate ? 0 : AUTORUN_DELAY_MS);
-    }
-  }, immediate ? 0 : VALIDATE_DELAY_MS);
+  validateTimer = setTimeout(
+    async () => {
+      const ok = await checkForm();
+      if (ok && $('#auto-run').checked) {
+        clearTimeout(autorunTimer);
+        setAutorun(true);
+        autorunTimer = setTimeout(() => run('auto'), immediate ? 0 : AUTORUN_DELAY_MS);
+      }
+    },
+    immediate ? 0 : VALIDATE_DELAY_MS,
+  );
 }
 
 /** Validates the form's scenario; shows the problems; true when it can run. */
 async function checkForm() {
   const seq = ++validateSeq;
   const scenario = clone(controls.scenario);
+  setFormState('checking');
   const problems = state.local.length ? [] : await validate(scenario);
   if (seq !== validateSeq) return false;
   state.problems = problems;
   const unplaced = controls.showProblems(problems);
   const general = $('#form-problems');
-  replace(general, unplaced.map((p) => h('li', { text: p.path ? `${p.path}: ${p.message}` : p.message })));
+  replace(
+    general,
+    unplaced.map((p) => h('li', { text: p.path ? `${p.path}: ${p.message}` : p.message })),
+  );
   general.hidden = !unplaced.length;
   updateRunButton();
   if (!problems.length && !state.local.length) updateUrl();
   markStale();
-  return !problems.length && !state.local.length;
+  const ok = !problems.length && !state.local.length;
+  // A later edit is checked again: only the last check sets the state.
+  if (seq === validateSeq) setFormState(ok ? 'valid' : 'invalid');
+  return ok;
 }
 
 async function validate(scenario) {
@@ -398,6 +463,7 @@ function setRunning(on) {
   const v = state.views.get(state.view)?.instance;
   if (on && !state.running) v?.hide?.();
   state.running = on;
+  if (on) setPageState('running');
   document.body.classList.toggle('running', on);
   $('#cancel').hidden = !on;
   $('#progress').hidden = !on;
@@ -409,12 +475,14 @@ function cancelRun() {
   state.runToken++;
   for (const w of runWorkers) if (w.busy) w.restart();
   setRunning(false);
+  setPageState('cancelled');
   state.views.get(state.view)?.instance?.show?.();
   setStatus(state.result ? 'Cancelled; the results shown are from the previous run.' : 'Cancelled.');
 }
 
 async function run(reason) {
   clearTimeout(autorunTimer);
+  setAutorun(false);
   if (!(await checkForm())) {
     if (reason === 'click') controls.focusField([...state.local, ...state.problems][0]?.path ?? '');
     return;
@@ -445,13 +513,25 @@ async function run(reason) {
     const t2 = performance.now();
     setRunning(false);
     clearError();
-    const record = { reason, workers: result.workers ?? 1, historyBytes: typedBytes(result.history), recorded: result.history.time.length, stride: result.history.stride, scenario: describeScenario(scenario), computeMs: t1 - t0, drawMs: t2 - t1, totalMs: t2 - t0, view: state.view, longTasksDuringRun: perf.longTasks.slice(longBefore).map((l) => l.duration) };
+    const record = {
+      reason,
+      workers: result.workers ?? 1,
+      historyBytes: typedBytes(result.history),
+      recorded: result.history.time.length,
+      stride: result.history.stride,
+      scenario: describeScenario(scenario),
+      computeMs: t1 - t0,
+      drawMs: t2 - t1,
+      totalMs: t2 - t0,
+      view: state.view,
+      longTasksDuringRun: perf.longTasks.slice(longBefore).map((l) => l.duration),
+    };
     record.doneAt = Math.round(performance.now());
     perf.runs.push(record);
     perf.lastScenario = scenario;
     perf.lastSummary = result.methods.map((m) => ({ method: m.method, rmse: m.rmse, innovation: m.innovation }));
     perf.lastLabels = result.labels;
-    perf.state = 'done';
+    setPageState('done');
     setStatus(`Done in ${seconds(record.totalMs / 1000)}: ${describeScenario(scenario)}.`);
     $('#exports').classList.remove('disabled');
     for (const b of $$('#exports button')) b.disabled = false;
@@ -459,7 +539,7 @@ async function run(reason) {
     if (token !== state.runToken) return;
     setRunning(false);
     if (e instanceof CancelledError) return;
-    perf.state = 'failed';
+    setPageState('failed');
     state.views.get(state.view)?.instance?.show?.();
     showRunError(e);
   }
@@ -522,19 +602,61 @@ function renderSummary() {
   const r = state.result;
   const strip = $('#summary');
   const dofs = r.labels.dofs;
-  const lv = [['position', 'rad'], ['velocity', 'rad/s'], ['acceleration', 'rad/s²'], ['force', 'N m']];
+  const lv = [
+    ['position', 'rad'],
+    ['velocity', 'rad/s'],
+    ['acceleration', 'rad/s²'],
+    ['force', 'N m'],
+  ];
   const many = dofs.length > 1;
   strip.classList.toggle('many', many);
   const parallel = (r.workers ?? 1) > 1;
-  replace(strip, r.methods.map((m) => h('div', { class: `method-card method-${m.method}`, 'data-method': m.method },
-    h('div', { class: 'method-name' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
-    h('table', { class: 'card-table' },
-      many ? h('thead', {}, h('tr', {}, h('th', { text: '' }), dofs.map((d) => h('th', { text: d.replace(/-crank$/, '') })), h('th', { text: '' }))) : null,
-      h('tbody', {}, lv.map(([k, u]) => h('tr', {},
-        h('th', { scope: 'row', text: k }),
-        dofs.map((_, i) => h('td', { class: 'num', 'data-testid': i === 0 ? `rmse-${k}` : null, 'data-value': String(m.rmse[k][i]), text: num(m.rmse[k][i], 3) })),
-        h('td', { class: 'unit', text: u }))))),
-    h('div', { class: 'method-cost', text: `observer ${seconds(m.observerSeconds)}${!parallel && m.costRatio != null && m.method !== 'errorEKF' ? ` (${num(m.costRatio, 3)}× errorEKF)` : ''}` }))));
+  replace(
+    strip,
+    r.methods.map((m) =>
+      h(
+        'div',
+        { class: `method-card method-${m.method}`, 'data-method': m.method },
+        h('div', { class: 'method-name' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
+        h(
+          'table',
+          { class: 'card-table' },
+          many
+            ? h(
+                'thead',
+                {},
+                h(
+                  'tr',
+                  {},
+                  h('th', { text: '' }),
+                  dofs.map((d) => h('th', { text: d.replace(/-crank$/, '') })),
+                  h('th', { text: '' }),
+                ),
+              )
+            : null,
+          h(
+            'tbody',
+            {},
+            lv.map(([k, u]) =>
+              h(
+                'tr',
+                {},
+                h('th', { scope: 'row', text: k }),
+                dofs.map((_, i) =>
+                  h('td', { class: 'num', 'data-testid': i === 0 ? `rmse-${k}` : null, 'data-value': String(m.rmse[k][i]), text: num(m.rmse[k][i], 3) }),
+                ),
+                h('td', { class: 'unit', text: u }),
+              ),
+            ),
+          ),
+        ),
+        h('div', {
+          class: 'method-cost',
+          text: `observer ${seconds(m.observerSeconds)}${!parallel && m.costRatio != null && m.method !== 'errorEKF' ? ` (${num(m.costRatio, 3)}× errorEKF)` : ''}`,
+        }),
+      ),
+    ),
+  );
   strip.prepend(h('div', { class: 'summary-head' }, h('span', { text: `RMSE after warm-up (t ≥ ${r.scenario.warmup} s)` })));
 }
 
@@ -560,7 +682,10 @@ function openShare() {
 
 const attr = (s) => s.replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;');
 
-for (const [btn, field] of [['#copy-link', '#share-link'], ['#copy-embed', '#embed-code']]) {
+for (const [btn, field] of [
+  ['#copy-link', '#share-link'],
+  ['#copy-embed', '#embed-code'],
+]) {
   document.querySelector(btn)?.addEventListener('click', async (e) => {
     const text = $(field).value;
     const b = e.currentTarget;
@@ -606,7 +731,7 @@ function notice(text, kind = 'info') {
 }
 
 function fatal(text) {
-  perf.state = 'fatal';
+  setPageState('fatal');
   perf.errors.push(text);
   setStatus('');
   notice(text, 'error');

@@ -11,7 +11,9 @@ const CUSTOM = 'custom';
 
 /** Parses a number as typed: "0.005", "1e-3", "pi/16", "-2π", "2*pi/3". */
 export function parseNumber(text) {
-  const t = String(text).trim().replace(/\u2212/g, '-');
+  const t = String(text)
+    .trim()
+    .replace(/\u2212/g, '-');
   if (t === '') return { empty: true };
   if (/^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(t)) return { value: Number(t) };
   const m = /^([+-]?(?:\d+\.?\d*|\.\d+)?(?:e[+-]?\d+)?)\s*\*?\s*(?:pi|π)\s*(?:\/\s*(\d+\.?\d*|\.\d+))?$/i.exec(t);
@@ -25,9 +27,6 @@ export function parseNumber(text) {
 
 /** A value as shown in a field: short, but read back exactly when unchanged. */
 const show = (v) => (v == null ? '' : typeof v === 'number' ? String(Number(v.toPrecision(6))) : String(v));
-
-let uid = 0;
-const nextId = (p) => `${p}-${++uid}`;
 
 export class Controls {
   /**
@@ -61,7 +60,10 @@ export class Controls {
 
   changed(structural = false) {
     if (structural) this.render();
-    this.onChange(this.scenario, [...this.local].map(([path, message]) => ({ path, message })));
+    this.onChange(
+      this.scenario,
+      [...this.local].map(([path, message]) => ({ path, message })),
+    );
   }
 
   render() {
@@ -71,9 +73,7 @@ export class Controls {
       this.root,
       this.section('Mechanism and sensors', 'mech', [this.mechanismField(), this.sensorsField()]),
       this.section('Methods', 'methods', [this.methodsField()]),
-      this.section('Filter', 'filter', [
-        ...this.paramFields((p) => p.path.startsWith('filter.')),
-      ]),
+      this.section('Filter', 'filter', [...this.paramFields((p) => p.path.startsWith('filter.'))]),
       this.section('Model errors', 'errors', [
         ...this.paramFields((p) => p.path.startsWith('modelErrors.') && !p.path.startsWith('modelErrors.onset') && !p.path.startsWith('modelErrors.bars')),
         this.barErrorsField(),
@@ -116,11 +116,14 @@ export class Controls {
     });
     const error = h('div', { class: 'field-error', id: errId, role: 'alert' });
     const rangeText = rangeHint({ ...p, min: min ?? p.min, max: max ?? p.max });
-    const wrap = h('div', { class: 'field' },
+    const wrap = h(
+      'div',
+      { class: 'field' },
       h('label', { for: inputId }, h('span', { class: 'label-text', text: label }), unit ? h('span', { class: 'unit', text: fmtUnit(unit) }) : null),
       input,
       h('div', { class: 'hint', id: hintId, text: [help, rangeText].filter(Boolean).join(' ') }),
-      error);
+      error,
+    );
     const f = { wrap, error, input, exact: value, shown: show(value) };
     this.fields.set(path, f);
     input.addEventListener('input', () => {
@@ -186,10 +189,20 @@ export class Controls {
 
   selectField(path, label, options, value, onPick, { help, id } = {}) {
     const inputId = id ?? `f-${path.replace(/[^a-zA-Z0-9]+/g, '-')}`;
-    const sel = h('select', { id: inputId, 'data-path': path, 'aria-describedby': `${inputId}-err` },
-      options.map(([v, text]) => h('option', { value: v, text, props: { selected: v === value } })));
+    const sel = h(
+      'select',
+      { id: inputId, 'data-path': path, 'aria-describedby': `${inputId}-err` },
+      options.map(([v, text]) => h('option', { value: v, text, props: { selected: v === value } })),
+    );
     const error = h('div', { class: 'field-error', id: `${inputId}-err`, role: 'alert' });
-    const wrap = h('div', { class: 'field' }, label ? h('label', { for: inputId }, h('span', { class: 'label-text', text: label })) : null, sel, help ? h('div', { class: 'hint always', text: help }) : null, error);
+    const wrap = h(
+      'div',
+      { class: 'field' },
+      label ? h('label', { for: inputId }, h('span', { class: 'label-text', text: label })) : null,
+      sel,
+      help ? h('div', { class: 'hint always', text: help }) : null,
+      error,
+    );
     sel.addEventListener('change', () => onPick(sel.value));
     this.fields.set(path, { wrap, error, input: sel });
     return wrap;
@@ -201,11 +214,18 @@ export class Controls {
     const opts = this.meta.mechanisms.map((m) => [m.name, m.label || m.name]);
     if (custom) opts.push([CUSTOM, `custom: ${s.mechanism.name || 'linkage'}`]);
     const mech = this.meta.mechanisms.find((m) => m.name === s.mechanism);
-    return this.selectField('mechanism', 'Mechanism', opts, custom ? CUSTOM : s.mechanism, (v) => {
-      if (v === CUSTOM) return;
-      s.mechanism = v;
-      this.changed(true);
-    }, { help: custom ? `From the link or file. ${describeLinkage({ linkage: s.mechanism })}` : describeLinkage(mech) });
+    return this.selectField(
+      'mechanism',
+      'Mechanism',
+      opts,
+      custom ? CUSTOM : s.mechanism,
+      (v) => {
+        if (v === CUSTOM) return;
+        s.mechanism = v;
+        this.changed(true);
+      },
+      { help: custom ? `From the link or file. ${describeLinkage({ linkage: s.mechanism })}` : describeLinkage(mech) },
+    );
   }
 
   sensorsField() {
@@ -214,28 +234,35 @@ export class Controls {
     const opts = this.meta.sensorSets.map((x) => [x.name, x.label]);
     opts.push([CUSTOM, 'custom list…']);
     const set = this.meta.sensorSets.find((x) => x.name === s.sensors);
-    const field = this.selectField('sensors', 'Sensors', opts, custom ? CUSTOM : s.sensors, (v) => {
-      if (v !== CUSTOM) {
-        s.sensors = v;
-        this.local.delete('sensors');
-        this.changed(true);
-        return;
-      }
-      // The named set as the core expands it on this mechanism.
-      this.expandSensors(clone(s)).then(
-        (list) => {
-          s.sensors = list;
+    const field = this.selectField(
+      'sensors',
+      'Sensors',
+      opts,
+      custom ? CUSTOM : s.sensors,
+      (v) => {
+        if (v !== CUSTOM) {
+          s.sensors = v;
           this.local.delete('sensors');
           this.changed(true);
-        },
-        (e) => {
-          this.local.set('sensors', e.message);
-          this.render();
-          this.markLocal('sensors');
-          this.changed();
-        },
-      );
-    }, { help: custom ? 'Add, remove and place sensors below; noise σ per sensor.' : set?.text });
+          return;
+        }
+        // The named set as the core expands it on this mechanism.
+        this.expandSensors(clone(s)).then(
+          (list) => {
+            s.sensors = list;
+            this.local.delete('sensors');
+            this.changed(true);
+          },
+          (e) => {
+            this.local.set('sensors', e.message);
+            this.render();
+            this.markLocal('sensors');
+            this.changed();
+          },
+        );
+      },
+      { help: custom ? 'Add, remove and place sensors below; noise σ per sensor.' : set?.text },
+    );
     return h('div', {}, field, custom ? this.sensorList() : null);
   }
 
@@ -249,19 +276,52 @@ export class Controls {
       const kind = this.meta.sensorKinds.find((k) => k.kind === sensor.kind);
       const kindOpts = this.meta.sensorKinds.map((k) => [k.kind, k.label]);
       if (!kind) kindOpts.push([String(sensor.kind), `${sensor.kind} (unknown)`]);
-      const parts = [this.selectField(`${base}.kind`, 'Kind', kindOpts, sensor.kind, (v) => {
-        s.sensors[i] = newSensor(this.meta, v, l);
-        this.changed(true);
-      }, { id: `f-sensor-${i}-kind` })];
+      const parts = [
+        this.selectField(
+          `${base}.kind`,
+          'Kind',
+          kindOpts,
+          sensor.kind,
+          (v) => {
+            s.sensors[i] = newSensor(this.meta, v, l);
+            this.changed(true);
+          },
+          { id: `f-sensor-${i}-kind` },
+        ),
+      ];
       for (const f of kind?.fields ?? []) {
         const path = `${base}.${f.name}`;
         const id = `f-sensor-${i}-${f.name}`;
         if (f.type === 'bar') {
           const opts = bars.some(([b]) => b === sensor.bar) ? bars : [...bars, [String(sensor.bar ?? ''), `${sensor.bar ?? '?'} (not in this mechanism)`]];
-          parts.push(this.selectField(path, f.label, opts, sensor.bar, (v) => { sensor.bar = v; this.changed(true); }, { id }));
+          parts.push(
+            this.selectField(
+              path,
+              f.label,
+              opts,
+              sensor.bar,
+              (v) => {
+                sensor.bar = v;
+                this.changed(true);
+              },
+              { id },
+            ),
+          );
         } else if (f.type === 'integer' && f.name === 'dof') {
           const opts = dofs.some(([d]) => d === String(sensor.dof)) ? dofs : [...dofs, [String(sensor.dof), `${sensor.dof} (not in this mechanism)`]];
-          parts.push(this.selectField(path, f.label, opts, String(sensor.dof ?? 0), (v) => { sensor.dof = Number(v); this.changed(); }, { id }));
+          parts.push(
+            this.selectField(
+              path,
+              f.label,
+              opts,
+              String(sensor.dof ?? 0),
+              (v) => {
+                sensor.dof = Number(v);
+                this.changed();
+              },
+              { id },
+            ),
+          );
         } else {
           let help = f.help;
           if (f.name === 'distance') {
@@ -272,19 +332,42 @@ export class Controls {
           parts.push(this.numberField(path, { label: f.label, unit: f.unit, help, min: f.min, integer: f.type === 'integer', id }));
         }
       }
-      const remove = h('button', { type: 'button', class: 'small ghost remove', 'aria-label': `Remove sensor ${i + 1}`, title: 'Remove this sensor', text: '×' });
-      remove.addEventListener('click', () => { s.sensors.splice(i, 1); this.changed(true); });
+      const remove = h('button', {
+        type: 'button',
+        class: 'small ghost remove',
+        'aria-label': `Remove sensor ${i + 1}`,
+        title: 'Remove this sensor',
+        text: '×',
+      });
+      remove.addEventListener('click', () => {
+        s.sensors.splice(i, 1);
+        this.changed(true);
+      });
       const err = h('div', { class: 'field-error', role: 'alert' });
-      const row = h('div', { class: 'row-item' }, h('div', { class: 'row-head' }, h('span', { class: 'row-num', text: `Sensor ${i + 1}` }), remove), h('div', { class: 'row-fields' }, parts), err);
+      const row = h(
+        'div',
+        { class: 'row-item' },
+        h('div', { class: 'row-head' }, h('span', { class: 'row-num', text: `Sensor ${i + 1}` }), remove),
+        h('div', { class: 'row-fields' }, parts),
+        err,
+      );
       this.fields.set(base, { wrap: row, error: err });
       return row;
     });
     const add = this.meta.sensorKinds.map((k) => {
       const b = h('button', { type: 'button', class: 'small', text: `+ ${k.label}` });
-      b.addEventListener('click', () => { s.sensors.push(newSensor(this.meta, k.kind, l)); this.changed(true); });
+      b.addEventListener('click', () => {
+        s.sensors.push(newSensor(this.meta, k.kind, l));
+        this.changed(true);
+      });
       return b;
     });
-    return h('div', { class: 'row-list' }, rows.length ? rows : h('p', { class: 'empty', text: 'No sensors: add at least one.' }), h('div', { class: 'row-add' }, add));
+    return h(
+      'div',
+      { class: 'row-list' },
+      rows.length ? rows : h('p', { class: 'empty', text: 'No sensors: add at least one.' }),
+      h('div', { class: 'row-add' }, add),
+    );
   }
 
   methodsField() {
@@ -301,7 +384,13 @@ export class Controls {
         this.changed();
       });
       const swatch = h('span', { class: `swatch method-${m.name}`, 'aria-hidden': 'true' });
-      return h('div', { class: 'check' }, cb, h('label', { for: id, title: m.text }, swatch, h('span', { text: m.name })), h('div', { class: 'hint', text: m.text }));
+      return h(
+        'div',
+        { class: 'check' },
+        cb,
+        h('label', { for: id, title: m.text }, swatch, h('span', { text: m.name })),
+        h('div', { class: 'hint', text: m.text }),
+      );
     });
     const wrap = h('div', { class: 'field methods' }, boxes, err);
     this.fields.set('methods', { wrap, error: err });
@@ -317,13 +406,32 @@ export class Controls {
       const base = `modelErrors.bars[${i}]`;
       const barOpts = bars.some(([n]) => n === b.bar) ? bars : [...bars, [b.bar ?? '', `${b.bar ?? '?'} (not in this mechanism)`]];
       const remove = h('button', { type: 'button', class: 'small ghost remove', 'aria-label': `Remove bar error ${i + 1}`, title: 'Remove', text: '×' });
-      remove.addEventListener('click', () => { e.bars.splice(i, 1); this.changed(true); });
-      const row = h('div', { class: 'row-item' },
+      remove.addEventListener('click', () => {
+        e.bars.splice(i, 1);
+        this.changed(true);
+      });
+      const row = h(
+        'div',
+        { class: 'row-item' },
         h('div', { class: 'row-head' }, h('span', { class: 'row-num', text: `${i + 1}` }), remove),
-        h('div', { class: 'row-fields' },
-          this.selectField(`${base}.bar`, 'Bar', barOpts, b.bar, (v) => { b.bar = v; this.changed(); }, { id: `f-barerr-${i}-bar` }),
+        h(
+          'div',
+          { class: 'row-fields' },
+          this.selectField(
+            `${base}.bar`,
+            'Bar',
+            barOpts,
+            b.bar,
+            (v) => {
+              b.bar = v;
+              this.changed();
+            },
+            { id: `f-barerr-${i}-bar` },
+          ),
           this.barErrorParam(`${base}`, 'massScale', 'Mass factor', i),
-          this.barErrorParam(`${base}`, 'lengthScale', 'Length factor', i)));
+          this.barErrorParam(`${base}`, 'lengthScale', 'Length factor', i),
+        ),
+      );
       this.fields.set(base, { wrap: row, error: row.querySelector('.field-error') });
       return row;
     });
@@ -333,7 +441,13 @@ export class Controls {
       this.changed(true);
     });
     const err = h('div', { class: 'field-error', role: 'alert' });
-    const wrap = h('div', { class: 'field' }, h('div', { class: 'label-text', text: 'Bars of the model' }), h('div', { class: 'row-list' }, rows, h('div', { class: 'row-add' }, add)), err);
+    const wrap = h(
+      'div',
+      { class: 'field' },
+      h('div', { class: 'label-text', text: 'Bars of the model' }),
+      h('div', { class: 'row-list' }, rows, h('div', { class: 'row-add' }, add)),
+      err,
+    );
     this.fields.set('modelErrors.bars', { wrap, error: err });
     return wrap;
   }
@@ -355,12 +469,21 @@ export class Controls {
       } else delete e.onset;
       this.changed(true);
     });
-    const fields = on ? this.meta.parameters.filter((p) => p.path.startsWith('modelErrors.onset.')).map((p) => this.numberField(p.path, { optional: false })) : [];
+    const fields = on
+      ? this.meta.parameters.filter((p) => p.path.startsWith('modelErrors.onset.')).map((p) => this.numberField(p.path, { optional: false }))
+      : [];
     const err = h('div', { class: 'field-error', role: 'alert' });
-    const wrap = h('div', { class: 'field onset' },
+    const wrap = h(
+      'div',
+      { class: 'field onset' },
       h('div', { class: 'check' }, cb, h('label', { for: 'f-onset', text: 'A fault switches on during the run' })),
-      h('div', { class: 'hint always', text: 'Extra damping or torque in the real mechanism from a given time: watch the adaptive methods react (Adaptation view).' }),
-      fields, err);
+      h('div', {
+        class: 'hint always',
+        text: 'Extra damping or torque in the real mechanism from a given time: watch the adaptive methods react (Adaptation view).',
+      }),
+      fields,
+      err,
+    );
     this.fields.set('modelErrors.onset', { wrap, error: err });
     return wrap;
   }
@@ -419,7 +542,7 @@ export class Controls {
 
 function rangeHint(p) {
   const lo = p.min != null ? `${p.exclusiveMin ? '>' : '≥'} ${show(p.min)}` : '';
-  const bound = p.maxField === 'readings' ? 'the number of readings' : p.maxField ?? (p.max != null ? show(p.max) : null);
+  const bound = p.maxField === 'readings' ? 'the number of readings' : (p.maxField ?? (p.max != null ? show(p.max) : null));
   const hi = bound != null ? `${p.exclusiveMax ? '<' : '≤'} ${bound}` : '';
   return lo || hi ? `Valid: ${[lo, hi].filter(Boolean).join(' and ')}.` : '';
 }

@@ -48,7 +48,7 @@ export function summaryCsv(result) {
     rows.push(csvRow(['cost', m.method, 'observer', 'time', m.observerSeconds, 's']));
     if (m.costRatio != null) rows.push(csvRow(['cost', m.method, 'observer', 'ratio to errorEKF', m.costRatio, '']));
   }
-  return rows.join('\n') + '\n';
+  return `${rows.join('\n')}\n`;
 }
 
 /** Typed arrays as plain arrays (NaN becomes null) for JSON. */

@@ -85,4 +85,3 @@ export function paperCost(meta, mechanism, method) {
   if (method === 'errorEKF') return ratios.some((c) => c.mechanism === mechanism) ? 1 : null;
   return ratios.find((c) => c.mechanism === mechanism && c.method === method)?.ratio ?? null;
 }
-

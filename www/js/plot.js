@@ -92,13 +92,23 @@ function range(x, lo, hi) {
   let a = 0;
   let b = x.length - 1;
   if (lo != null) {
-    let l = 0, r = b;
-    while (l < r) { const m = (l + r) >> 1; if (x[m] < lo) l = m + 1; else r = m; }
+    let l = 0,
+      r = b;
+    while (l < r) {
+      const m = (l + r) >> 1;
+      if (x[m] < lo) l = m + 1;
+      else r = m;
+    }
     a = Math.max(0, l - 1);
   }
   if (hi != null) {
-    let l = 0, r = b;
-    while (l < r) { const m = (l + r + 1) >> 1; if (x[m] > hi) r = m - 1; else l = m; }
+    let l = 0,
+      r = b;
+    while (l < r) {
+      const m = (l + r + 1) >> 1;
+      if (x[m] > hi) r = m - 1;
+      else l = m;
+    }
     b = Math.min(x.length - 1, l + 1);
   }
   return [a, b];
@@ -121,10 +131,10 @@ export function decimate(columns, lo, hi, max = MAX_POINTS) {
     let gaps = false;
     for (let i = 0, k = a; i < n; i++, k += step) {
       out[i] = c[k];
-      if (out[i] !== out[i]) gaps = true;
+      if (Number.isNaN(out[i])) gaps = true;
     }
     // uPlot draws gaps at null, not at NaN.
-    return gaps ? Array.from(out, (v) => (v === v ? v : null)) : out;
+    return gaps ? Array.from(out, (v) => (Number.isNaN(v) ? null : v)) : out;
   });
 }
 
@@ -132,9 +142,12 @@ export function decimate(columns, lo, hi, max = MAX_POINTS) {
 export function card(title, { subtitle, png } = {}) {
   const body = h('div', { class: 'plot-body' });
   const btn = h('button', { type: 'button', class: 'small ghost', title: `Download “${title}” as PNG`, text: 'PNG' });
-  const card = h('figure', { class: 'plot-card' },
+  const card = h(
+    'figure',
+    { class: 'plot-card' },
     h('figcaption', {}, h('span', { class: 'plot-title', text: title }), subtitle ? h('span', { class: 'plot-sub', text: subtitle }) : null, btn),
-    body);
+    body,
+  );
   btn.addEventListener('click', () => png?.());
   return { card, body, setPng: (fn) => (png = fn) };
 }
@@ -146,8 +159,12 @@ export class SyncGroup {
     this.charts = new Set();
     this.busy = false;
   }
-  add(u) { this.charts.add(u); }
-  remove(u) { this.charts.delete(u); }
+  add(u) {
+    this.charts.add(u);
+  }
+  remove(u) {
+    this.charts.delete(u);
+  }
   setX(from, min, max) {
     if (this.busy) return;
     this.busy = true;
@@ -167,7 +184,10 @@ export class SyncGroup {
  */
 const embedded = () => document.body.classList.contains('embed');
 
-export function lineChart(container, { columns, series, xLabel, yLabel, height: h0 = 220, group, log, decorate, bands, yRange, xRange, xWindow, legend = true, title }) {
+export function lineChart(
+  container,
+  { columns, series, xLabel, yLabel, height: h0 = 220, group, log, decorate, bands, yRange, xRange, xWindow, legend = true, title },
+) {
   const height = embedded() ? Math.round(h0 * 0.8) : h0;
   let full = columns;
   let lodBusy = false;
@@ -200,10 +220,19 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height: 
     },
     axes: [
       { label: xLabel, labelSize: 18, size: 36, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' } },
-      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: log ? logTicks : undefined, splits: log ? logSplits : undefined },
+      {
+        label: yLabel,
+        labelSize: 18,
+        size: 64,
+        stroke: '#333',
+        grid: { stroke: '#e6e6e6' },
+        ticks: { stroke: '#ccc' },
+        values: log ? logTicks : undefined,
+        splits: log ? logSplits : undefined,
+      },
     ],
     series: [
-      { label: xLabel?.replace(/ \(.*\)$/, '') ?? 'x', value: (u, v) => (v == null ? '–' : fmtTick(v)) },
+      { label: xLabel?.replace(/ \(.*\)$/, '') ?? 'x', value: (_u, v) => (v == null ? '–' : fmtTick(v)) },
       ...series.map((s) => ({
         label: s.label,
         stroke: s.color,
@@ -213,7 +242,7 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height: 
         fill: s.fill,
         points: { show: false },
         spanGaps: false,
-        value: (u, v) => (v == null ? '–' : fmtTick(v)),
+        value: (_u, v) => (v == null ? '–' : fmtTick(v)),
       })),
     ],
     bands,
@@ -270,20 +299,22 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height: 
 }
 
 /** Splits of a log axis: 1, 2, 5 per decade over a narrow range, decades otherwise. */
-function logSplits(u, axisIdx, min, max) {
+function logSplits(_u, _axisIdx, min, max) {
   if (!(min > 0 && max > min)) return [];
-  const lo = Math.floor(Math.log10(min)), hi = Math.ceil(Math.log10(max));
+  const lo = Math.floor(Math.log10(min)),
+    hi = Math.ceil(Math.log10(max));
   const mult = hi - lo <= 2 ? [1, 2, 5] : hi - lo <= 4 ? [1, 3] : [1];
   const out = [];
-  for (let e = lo; e <= hi; e++) for (const m of mult) {
-    const v = m * 10 ** e;
-    if (v >= min * 0.999 && v <= max * 1.001) out.push(Number(v.toPrecision(3)));
-  }
+  for (let e = lo; e <= hi; e++)
+    for (const m of mult) {
+      const v = m * 10 ** e;
+      if (v >= min * 0.999 && v <= max * 1.001) out.push(Number(v.toPrecision(3)));
+    }
   return out;
 }
 
 /** Tick labels of a log axis: 10^k as 1e-3 etc. */
-function logTicks(u, splits) {
+function logTicks(_u, splits) {
   return splits.map((v) => (v == null ? '' : fmtTick(v)));
 }
 
@@ -313,7 +344,12 @@ export function barChart(container, { categories, series, values, yLabel, height
     });
   let maxV = 0;
   let minPos = Infinity;
-  for (const row of values) for (const v of row) if (Number.isFinite(v)) { maxV = Math.max(maxV, v); if (v > 0) minPos = Math.min(minPos, v); }
+  for (const row of values)
+    for (const v of row)
+      if (Number.isFinite(v)) {
+        maxV = Math.max(maxV, v);
+        if (v > 0) minPos = Math.min(minPos, v);
+      }
   const opts = {
     width,
     height,
@@ -323,15 +359,35 @@ export function barChart(container, { categories, series, values, yLabel, height
     scales: {
       x: { time: false, range: () => [-0.5, categories.length - 0.5] },
       y: log
-        ? { distr: 3, range: () => [minPos === Infinity ? 1e-6 : 10 ** Math.floor(Math.log10(minPos)), maxV > 0 ? 10 ** Math.ceil(Math.log10(maxV * 1.05)) : 1] }
+        ? {
+            distr: 3,
+            range: () => [minPos === Infinity ? 1e-6 : 10 ** Math.floor(Math.log10(minPos)), maxV > 0 ? 10 ** Math.ceil(Math.log10(maxV * 1.05)) : 1],
+          }
         : { range: () => [0, maxV > 0 ? maxV * 1.12 : 1] },
     },
     axes: [
-      { stroke: '#333', grid: { show: false }, ticks: { show: false }, splits: () => xs, values: () => categories, size: 22 + 14 * Math.max(...categories.map((c) => c.split('\n').length)), gap: 6 },
-      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: (u, s) => s.map((v) => (v == null ? '' : fmtTick(v))), splits: log ? logSplits : undefined },
+      {
+        stroke: '#333',
+        grid: { show: false },
+        ticks: { show: false },
+        splits: () => xs,
+        values: () => categories,
+        size: 22 + 14 * Math.max(...categories.map((c) => c.split('\n').length)),
+        gap: 6,
+      },
+      {
+        label: yLabel,
+        labelSize: 18,
+        size: 64,
+        stroke: '#333',
+        grid: { stroke: '#e6e6e6' },
+        ticks: { stroke: '#ccc' },
+        values: (_u, s) => s.map((v) => (v == null ? '' : fmtTick(v))),
+        splits: log ? logSplits : undefined,
+      },
     ],
     series: [
-      { label: 'group', value: (u, v) => (v == null ? '–' : categories[Math.round(v)] ?? '') },
+      { label: 'group', value: (_u, v) => (v == null ? '–' : (categories[Math.round(v)] ?? '')) },
       ...series.map((s, si) => ({
         label: s.label,
         fill: s.color,
@@ -339,7 +395,7 @@ export function barChart(container, { categories, series, values, yLabel, height
         width: 0,
         paths: barPaths(si),
         points: { show: false },
-        value: (u, v) => (v == null ? '–' : fmtTick(v)),
+        value: (_u, v) => (v == null ? '–' : fmtTick(v)),
       })),
     ],
   };
@@ -350,7 +406,14 @@ export function barChart(container, { categories, series, values, yLabel, height
     if (w > 0 && Math.abs(w - u.width) > 2) u.setSize({ width: w, height });
   });
   ro.observe(container);
-  return { u, png: (name, heading) => downloadPng(u, name, heading ?? title), destroy() { ro.disconnect(); u.destroy(); } };
+  return {
+    u,
+    png: (name, heading) => downloadPng(u, name, heading ?? title),
+    destroy() {
+      ro.disconnect();
+      u.destroy();
+    },
+  };
 }
 
 /** The chart's canvas with a title and its legend, as a PNG file. */

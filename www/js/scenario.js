@@ -117,5 +117,13 @@ export const splitPath = (path) => path.split(/\.|\[(\d+)\]/).filter((k) => k !=
 
 /** JSON with object keys sorted: equal scenarios give equal text whatever the editing order. */
 export function canonical(v) {
-  return JSON.stringify(v, (k, x) => (isObject(x) ? Object.fromEntries(Object.keys(x).sort().map((key) => [key, x[key]])) : x));
+  return JSON.stringify(v, (_k, x) =>
+    isObject(x)
+      ? Object.fromEntries(
+          Object.keys(x)
+            .sort()
+            .map((key) => [key, x[key]]),
+        )
+      : x,
+  );
 }

@@ -17,13 +17,40 @@ export const accuracyView = {
     let log = false;
     const grid = h('div', { class: 'plot-grid four' });
     const charts = new ChartSet();
-    const scale = segmented('Scale', [['linear', 'Linear'], ['log', 'Log']], 'linear', (v) => { log = v === 'log'; build(); });
-    replace(el,
-      h('div', { class: 'view-intro' },
-        h('p', { text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}.${noiseNote(ctx)}` }),
-        h('div', { class: 'toolbar' }, scale.el, h('span', { class: 'shared-legend', 'aria-hidden': 'true' }, methods.map((m) => h('span', { class: 'legend-item' }, h('span', { class: `swatch method-${m.method}` }), m.method))))),
+    const scale = segmented(
+      'Scale',
+      [
+        ['linear', 'Linear'],
+        ['log', 'Log'],
+      ],
+      'linear',
+      (v) => {
+        log = v === 'log';
+        build();
+      },
+    );
+    replace(
+      el,
+      h(
+        'div',
+        { class: 'view-intro' },
+        h('p', {
+          text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}.${noiseNote(ctx)}`,
+        }),
+        h(
+          'div',
+          { class: 'toolbar' },
+          scale.el,
+          h(
+            'span',
+            { class: 'shared-legend', 'aria-hidden': 'true' },
+            methods.map((m) => h('span', { class: 'legend-item' }, h('span', { class: `swatch method-${m.method}` }), m.method)),
+          ),
+        ),
+      ),
       grid,
-      rmseTable(result));
+      rmseTable(result),
+    );
     function build() {
       charts.clear();
       grid.replaceChildren();
@@ -32,17 +59,17 @@ export const accuracyView = {
         const { card: c, body, setPng } = card(title, { subtitle: level.unit });
         grid.append(c);
         charts.add(body, () => {
-        const chart = barChart(body, {
-          categories: dofs,
-          series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
-          values: methods.map((m) => dofs.map((_, i) => m.rmse[level.key]?.[i])),
-          yLabel: `RMSE (${level.unit})`,
-          height: 230,
-          title,
-          log,
-        });
-        setPng(() => chart.png(`mbkf-rmse-${level.key}`, title));
-        return chart;
+          const chart = barChart(body, {
+            categories: dofs,
+            series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
+            values: methods.map((m) => dofs.map((_, i) => m.rmse[level.key]?.[i])),
+            yLabel: `RMSE (${level.unit})`,
+            height: 230,
+            title,
+            log,
+          });
+          setPng(() => chart.png(`mbkf-rmse-${level.key}`, title));
+          return chart;
         });
       }
     }
@@ -63,15 +90,41 @@ export function rmseTable(result) {
   const dofs = result.labels.dofs;
   const cols = LEVELS.flatMap((l) => dofs.map((d, i) => ({ l, d, i })));
   const best = cols.map(({ l, i }) => Math.min(...result.methods.map((m) => m.rmse[l.key]?.[i]).filter(Number.isFinite)));
-  return h('table', { class: 'data rmse-table', 'data-testid': 'rmse-table' },
+  return h(
+    'table',
+    { class: 'data rmse-table', 'data-testid': 'rmse-table' },
     h('caption', { text: 'RMSE over the evaluation window (best in bold)' }),
-    h('thead', {},
-      h('tr', {}, h('th', { rowspan: dofs.length > 1 ? 2 : 1, text: 'method' }), LEVELS.map((l) => h('th', { colspan: dofs.length, text: `${l.label} (${l.unit})` }))),
-      dofs.length > 1 ? h('tr', {}, cols.map(({ d }) => h('th', { text: d }))) : null),
-    h('tbody', {}, result.methods.map((m) => h('tr', {},
-      h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
-      cols.map(({ l, i }, c) => {
-        const v = m.rmse[l.key]?.[i];
-        return h('td', { class: v === best[c] && result.methods.length > 1 ? 'best num' : 'num', 'data-value': String(v), text: num(v, 3) });
-      })))));
+    h(
+      'thead',
+      {},
+      h(
+        'tr',
+        {},
+        h('th', { rowspan: dofs.length > 1 ? 2 : 1, text: 'method' }),
+        LEVELS.map((l) => h('th', { colspan: dofs.length, text: `${l.label} (${l.unit})` })),
+      ),
+      dofs.length > 1
+        ? h(
+            'tr',
+            {},
+            cols.map(({ d }) => h('th', { text: d })),
+          )
+        : null,
+    ),
+    h(
+      'tbody',
+      {},
+      result.methods.map((m) =>
+        h(
+          'tr',
+          {},
+          h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
+          cols.map(({ l, i }, c) => {
+            const v = m.rmse[l.key]?.[i];
+            return h('td', { class: v === best[c] && result.methods.length > 1 ? 'best num' : 'num', 'data-value': String(v), text: num(v, 3) });
+          }),
+        ),
+      ),
+    ),
+  );
 }

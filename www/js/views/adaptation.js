@@ -20,9 +20,17 @@ export const adaptationView = {
     const group = new SyncGroup(`adapt-${Math.random()}`);
     const decorate = timeDecor(result.scenario);
     const grid = h('div', { class: 'plot-grid' });
-    replace(el,
-      h('div', { class: 'view-intro' }, h('p', { text: 'ψ weights how much of the estimated force carries over to the next step (AerrorEKF_SH; 1 = random walk of the errorEKF, 0 = forget). The plant noise is the variance of the acceleration noise each method assumes: hand-tuned and constant for the errorEKF, estimated by maximum likelihood for the adaptive methods.' })),
-      grid);
+    replace(
+      el,
+      h(
+        'div',
+        { class: 'view-intro' },
+        h('p', {
+          text: 'ψ weights how much of the estimated force carries over to the next step (AerrorEKF_SH; 1 = random walk of the errorEKF, 0 = forget). The plant noise is the variance of the acceleration noise each method assumes: hand-tuned and constant for the errorEKF, estimated by maximum likelihood for the adaptive methods.',
+        }),
+      ),
+      grid,
+    );
     // The methods with a shaping filter (presets().methodDetails: weights or augmented).
     const shaping = hist.methods.filter((m) => methodMeta(ctx.meta, m.method)?.shapes);
     for (const m of shaping) {
@@ -37,12 +45,30 @@ export const adaptationView = {
         cols.push(s);
       });
       charts.add(body, () => {
-        const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'ψ (–)', height: 230, group, decorate, yRange: [-0.02, 1.02], title });
+        const chart = lineChart(body, {
+          columns: cols,
+          series,
+          xLabel: 'time (s)',
+          yLabel: 'ψ (–)',
+          height: 230,
+          group,
+          decorate,
+          yRange: [-0.02, 1.02],
+          title,
+        });
         setPng(() => chart.png(`mbkf-psi-${m.method}`, title));
         return chart;
       });
     }
-    if (!shaping.length) grid.append(emptyNote(`ψ exists only for the methods with a shaping filter (${ctx.meta.methods.filter((m) => m.shapes).map((m) => m.name).join(', ')}): add one to the methods to see it.`));
+    if (!shaping.length)
+      grid.append(
+        emptyNote(
+          `ψ exists only for the methods with a shaping filter (${ctx.meta.methods
+            .filter((m) => m.shapes)
+            .map((m) => m.name)
+            .join(', ')}): add one to the methods to see it.`,
+        ),
+      );
     for (let i = 0; i < g; i++) {
       const title = `Plant noise · ${dofs[i]}`;
       const { card: c, body, setPng } = card(title, { subtitle: 'log scale' });
@@ -56,7 +82,17 @@ export const adaptationView = {
         cols.push(positive(s));
       }
       charts.add(body, () => {
-        const chart = lineChart(body, { columns: cols, series, xLabel: 'time (s)', yLabel: 'variance (rad²/s⁴)', height: 230, group, decorate, log: true, title });
+        const chart = lineChart(body, {
+          columns: cols,
+          series,
+          xLabel: 'time (s)',
+          yLabel: 'variance (rad²/s⁴)',
+          height: 230,
+          group,
+          decorate,
+          log: true,
+          title,
+        });
         setPng(() => chart.png(`mbkf-plant-noise-${dofs[i]}`, title));
         return chart;
       });
@@ -68,7 +104,11 @@ export const adaptationView = {
 /** Log axes need positive values: zeros and negatives become gaps. */
 function positive(s) {
   let ok = true;
-  for (let i = 0; i < s.length; i++) if (!(s[i] > 0)) { ok = false; break; }
+  for (let i = 0; i < s.length; i++)
+    if (!(s[i] > 0)) {
+      ok = false;
+      break;
+    }
   if (ok) return s;
   return Array.from(s, (v) => (v > 0 ? v : null));
 }

@@ -55,11 +55,13 @@ export function timeDecor(scenario) {
   const warm = scenario.warmup ?? 0;
   const onset = scenario.modelErrors?.onset?.time;
   return (u, c) => {
-    const top = u.bbox.top, hgt = u.bbox.height;
+    const top = u.bbox.top,
+      hgt = u.bbox.height;
     const px = (v) => u.valToPos(v, 'x', true);
     c.save();
     if (warm > 0) {
-      const a = Math.max(u.bbox.left, px(0)), b = Math.min(u.bbox.left + u.bbox.width, px(warm));
+      const a = Math.max(u.bbox.left, px(0)),
+        b = Math.min(u.bbox.left + u.bbox.width, px(warm));
       if (b > a) {
         c.fillStyle = 'rgba(0,0,0,0.05)';
         c.fillRect(a, top, b - a, hgt);
@@ -77,7 +79,10 @@ export function timeDecor(scenario) {
         c.strokeStyle = '#D55E00';
         c.setLineDash([4 * devicePixelRatio, 3 * devicePixelRatio]);
         c.lineWidth = 1.5 * devicePixelRatio;
-        c.beginPath(); c.moveTo(x, top); c.lineTo(x, top + hgt); c.stroke();
+        c.beginPath();
+        c.moveTo(x, top);
+        c.lineTo(x, top + hgt);
+        c.stroke();
         c.fillStyle = '#D55E00';
         c.font = `${11 * devicePixelRatio}px system-ui, sans-serif`;
         c.textBaseline = 'top';

@@ -22,7 +22,18 @@ export const historiesView = {
     // the whole run is tens of swings, too dense to read.
     const windowStart = Math.min(warm, Math.max(0, dur - 10));
     const initial = dur > 15 ? [windowStart, windowStart + 10] : null;
-    const modeToggle = segmented('Show', [['values', 'Values'], ['errors', 'Errors (estimate − truth)']], mode, (v) => { mode = v; build(); });
+    const modeToggle = segmented(
+      'Show',
+      [
+        ['values', 'Values'],
+        ['errors', 'Errors (estimate − truth)'],
+      ],
+      mode,
+      (v) => {
+        mode = v;
+        build();
+      },
+    );
     const zoomBtns = [
       ['Whole run', null],
       [`10 s from ${Math.round(windowStart)} s`, [windowStart, Math.min(dur, windowStart + 10)]],
@@ -35,11 +46,18 @@ export const historiesView = {
       });
       return b;
     });
-    replace(el,
-      h('div', { class: 'view-intro' },
-        h('p', { text: 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth). Drag across a plot to zoom all of them, double-click to see the whole run; zoomed in, every recorded step is drawn. Grey: warm-up, not in the statistics. Click a legend entry to hide a series.' }),
-        h('div', { class: 'toolbar' }, modeToggle.el, h('span', { class: 'spacer' }), ...zoomBtns)),
-      grid);
+    replace(
+      el,
+      h(
+        'div',
+        { class: 'view-intro' },
+        h('p', {
+          text: 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth). Drag across a plot to zoom all of them, double-click to see the whole run; zoomed in, every recorded step is drawn. Grey: warm-up, not in the statistics. Click a legend entry to hide a series.',
+        }),
+        h('div', { class: 'toolbar' }, modeToggle.el, h('span', { class: 'spacer' }), ...zoomBtns),
+      ),
+      grid,
+    );
 
     const diffCache = new Map();
     const minus = (a, b) => {
@@ -71,13 +89,13 @@ export const historiesView = {
             series.push({ label: isForce ? 'reference force' : 'ground truth', color: TRUTH_COLOR, width: 3 });
             cols.push(truth);
             const model = hist.model[level.key]?.[i];
-            if (model && model.length) {
+            if (model?.length) {
               series.push({ label: 'model with errors', color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: !isForce });
               cols.push(model);
             }
           } else if (!isForce) {
             const model = hist.model[level.key]?.[i];
-            if (model && model.length) {
+            if (model?.length) {
               series.push({ label: 'model with errors', color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: false });
               cols.push(minus(model, truth));
             }
@@ -94,23 +112,22 @@ export const historiesView = {
           const { card: c, body, setPng } = card(title);
           grid.append(c);
           charts.add(body, () => {
-          const chart = lineChart(body, {
-            xWindow: win,
-            columns: cols,
-            series,
-            xLabel: 'time (s)',
-            yLabel: `${level.key}${errors ? ' error' : ''} (${level.unit})`,
-            height: 210,
-            group,
-            decorate,
-            title,
-          });
-          setPng(() => chart.png(`mbkf-${level.key}${errors ? '-error' : ''}-${dof}`, title));
-          return chart;
+            const chart = lineChart(body, {
+              xWindow: win,
+              columns: cols,
+              series,
+              xLabel: 'time (s)',
+              yLabel: `${level.key}${errors ? ' error' : ''} (${level.unit})`,
+              height: 210,
+              group,
+              decorate,
+              title,
+            });
+            setPng(() => chart.png(`mbkf-${level.key}${errors ? '-error' : ''}-${dof}`, title));
+            return chart;
           });
         }
       });
-
     }
     build();
     return { destroy: () => charts.destroy() };

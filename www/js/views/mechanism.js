@@ -41,34 +41,79 @@ export const mechanismView = {
 
     // World bounds over everything drawn.
     let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
-    for (const [x, y] of fixedPts.values()) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
+    for (const [x, y] of fixedPts.values()) {
+      x0 = Math.min(x0, x);
+      x1 = Math.max(x1, x);
+      y0 = Math.min(y0, y);
+      y1 = Math.max(y1, y);
+    }
     for (const layer of layers) {
       for (const { x, y } of pointIndex.values()) {
         const [ax, bx] = extent(layer.coords[x]);
         const [ay, by] = extent(layer.coords[y]);
-        x0 = Math.min(x0, ax); x1 = Math.max(x1, bx); y0 = Math.min(y0, ay); y1 = Math.max(y1, by);
+        x0 = Math.min(x0, ax);
+        x1 = Math.max(x1, bx);
+        y0 = Math.min(y0, ay);
+        y1 = Math.max(y1, by);
       }
     }
     const span = Math.max(x1 - x0, y1 - y0, 1e-6);
     [x0, x1, y0, y1] = [x0 - 0.08 * span, x1 + 0.08 * span, y0 - 0.08 * span, y1 + 0.08 * span];
 
-    const canvas = h('canvas', { class: 'mech-canvas', tabindex: '0', 'aria-label': 'Animation of the linkage: ground truth, model with errors and the estimates' });
+    const canvas = h('canvas', {
+      class: 'mech-canvas',
+      tabindex: '0',
+      'aria-label': 'Animation of the linkage: ground truth, model with errors and the estimates',
+    });
     const play = h('button', { type: 'button', class: 'small play', text: 'Play' });
     const restart = h('button', { type: 'button', class: 'small', title: 'Back to t = 0', text: 'Start' });
     const scrub = h('input', { type: 'range', min: '0', max: String(t.length - 1), step: '1', 'aria-label': 'Time', props: { value: '0' } });
     const timeText = h('output', { class: 'time-readout', text: 't = 0.00 s' });
-    const speed = h('select', { 'aria-label': 'Playback speed' }, SPEEDS.map((v) => h('option', { value: String(v), text: `${v}×`, props: { selected: v === 1 } })));
+    const speed = h(
+      'select',
+      { 'aria-label': 'Playback speed' },
+      SPEEDS.map((v) => h('option', { value: String(v), text: `${v}×`, props: { selected: v === 1 } })),
+    );
     const png = h('button', { type: 'button', class: 'small ghost', text: 'PNG', title: 'Download this frame as PNG' });
-    const legend = h('div', { class: 'mech-legend' }, layers.map((l) => {
-      const id = `mech-show-${l.key}`;
-      const cb = h('input', { type: 'checkbox', id, props: { checked: true } });
-      cb.addEventListener('change', () => { if (cb.checked) visible.add(l.key); else visible.delete(l.key); background = null; draw(); });
-      return h('span', { class: 'legend-item' }, cb, h('label', { for: id }, h('span', { class: `line-swatch layer-${l.key.replace(/[^a-zA-Z0-9_]/g, '')}`, 'aria-hidden': 'true' }), l.name));
-    }));
+    const legend = h(
+      'div',
+      { class: 'mech-legend' },
+      layers.map((l) => {
+        const id = `mech-show-${l.key}`;
+        const cb = h('input', { type: 'checkbox', id, props: { checked: true } });
+        cb.addEventListener('change', () => {
+          if (cb.checked) visible.add(l.key);
+          else visible.delete(l.key);
+          background = null;
+          draw();
+        });
+        return h(
+          'span',
+          { class: 'legend-item' },
+          cb,
+          h('label', { for: id }, h('span', { class: `line-swatch layer-${l.key.replace(/[^a-zA-Z0-9_]/g, '')}`, 'aria-hidden': 'true' }), l.name),
+        );
+      }),
+    );
     const readout = h('table', { class: 'data compact readout' });
-    replace(el,
-      h('div', { class: 'view-intro' }, h('p', { text: 'The three simulations of the paper: the ground truth (wide grey), the model with errors running on its own (dashed) and each observer, which corrects that same model with the sensor readings. The estimates sit on top of the truth; the model with errors drifts away. Faint lines: paths of the moving joints over the first 30 s.' })),
-      h('div', { class: 'mech-wrap' }, canvas, h('div', { class: 'mech-controls' }, restart, play, scrub, timeText, h('label', { class: 'inline' }, 'Speed ', speed), png), legend, readout));
+    replace(
+      el,
+      h(
+        'div',
+        { class: 'view-intro' },
+        h('p', {
+          text: 'The three simulations of the paper: the ground truth (wide grey), the model with errors running on its own (dashed) and each observer, which corrects that same model with the sensor readings. The estimates sit on top of the truth; the model with errors drifts away. Faint lines: paths of the moving joints over the first 30 s.',
+        }),
+      ),
+      h(
+        'div',
+        { class: 'mech-wrap' },
+        canvas,
+        h('div', { class: 'mech-controls' }, restart, play, scrub, timeText, h('label', { class: 'inline' }, 'Speed ', speed), png),
+        legend,
+        readout,
+      ),
+    );
 
     let k = 0;
     let playing = false;
@@ -83,24 +128,33 @@ export const mechanismView = {
     while (pathEnd < t.length && t[pathEnd] <= t[0] + 30 && pathEnd < 12000) pathEnd++;
     const paths = [...pointIndex.keys()].map((name) => {
       const ix = pointIndex.get(name);
-      const xs = hist.truth.coordinates[ix.x], ys = hist.truth.coordinates[ix.y];
+      const xs = hist.truth.coordinates[ix.x],
+        ys = hist.truth.coordinates[ix.y];
       return { xs, ys };
     });
 
     const ctx2 = canvas.getContext('2d');
-    let W = 0, H = 0, dpr = 1, sc = 1, ox = 0, oy = 0;
+    let W = 0,
+      H = 0,
+      dpr = 1,
+      sc = 1,
+      ox = 0,
+      oy = 0;
     const toPx = ([x, y]) => [ox + (x - x0) * sc, oy + (y1 - y) * sc];
     const resize = () => {
       dpr = window.devicePixelRatio || 1;
       const cw = canvas.clientWidth || 600;
-      const ch = Math.min(Math.max(260, cw * (y1 - y0) / (x1 - x0)), 520);
+      const ch = Math.min(Math.max(260, (cw * (y1 - y0)) / (x1 - x0)), 520);
       canvas.style.height = `${ch}px`;
-      W = cw; H = ch;
+      W = cw;
+      H = ch;
       canvas.width = Math.round(cw * dpr);
       canvas.height = Math.round(ch * dpr);
       sc = Math.min(W / (x1 - x0), H / (y1 - y0));
       ox = (W - (x1 - x0) * sc) / 2;
       oy = (H - (y1 - y0) * sc) / 2;
+      // The projection, for tests: px = ox + (x - x0) sc, py = oy + (y1 - y) sc (CSS pixels).
+      canvas.dataset.projection = JSON.stringify({ x0, y1, sc, ox, oy });
       background = null;
       draw();
     };
@@ -117,12 +171,20 @@ export const mechanismView = {
       c.fillStyle = '#fff';
       c.fillRect(0, 0, W, H);
       const meter = niceLength((x1 - x0) / 5);
-      c.strokeStyle = '#555'; c.fillStyle = '#555'; c.lineWidth = 1.5; c.setLineDash([]);
-      c.beginPath(); c.moveTo(12, H - 14); c.lineTo(12 + meter * sc, H - 14); c.stroke();
-      c.font = '12px system-ui, sans-serif'; c.textBaseline = 'bottom';
+      c.strokeStyle = '#555';
+      c.fillStyle = '#555';
+      c.lineWidth = 1.5;
+      c.setLineDash([]);
+      c.beginPath();
+      c.moveTo(12, H - 14);
+      c.lineTo(12 + meter * sc, H - 14);
+      c.stroke();
+      c.font = '12px system-ui, sans-serif';
+      c.textBaseline = 'bottom';
       c.fillText(`${meter} m`, 12, H - 18);
       if (visible.has('truth')) {
-        c.strokeStyle = 'rgba(0,0,0,0.16)'; c.lineWidth = 1.5; // not a hairline: hairlines add up where the path repeats
+        c.strokeStyle = 'rgba(0,0,0,0.16)';
+        c.lineWidth = 1.5; // not a hairline: hairlines add up where the path repeats
         // The paths over the first 30 s (a few swings), every recorded step:
         // a decimated path over a long run would cut chords across the arcs.
         for (const { xs, ys } of paths) {
@@ -132,8 +194,18 @@ export const mechanismView = {
         }
       }
       const fixedList = [...fixedPts.values()];
-      c.strokeStyle = '#999'; c.lineWidth = 1; c.setLineDash([3, 4]);
-      if (fixedList.length > 1) { c.beginPath(); fixedList.forEach((p, i) => { const [px, py] = toPx(p); if (i) c.lineTo(px, py); else c.moveTo(px, py); }); c.stroke(); }
+      c.strokeStyle = '#999';
+      c.lineWidth = 1;
+      c.setLineDash([3, 4]);
+      if (fixedList.length > 1) {
+        c.beginPath();
+        fixedList.forEach((p, i) => {
+          const [px, py] = toPx(p);
+          if (i) c.lineTo(px, py);
+          else c.moveTo(px, py);
+        });
+        c.stroke();
+      }
       c.setLineDash([]);
       for (const p of fixedList) groundSymbol(c, toPx(p));
     }
@@ -145,6 +217,8 @@ export const mechanismView = {
       c.drawImage(background, 0, 0);
       c.setTransform(dpr, 0, 0, dpr, 0, 0);
       // Layers: truth first (wide, light), model, then the estimates.
+      // The joints drawn (CSS pixels) are kept on the canvas for tests.
+      const joints = [];
       for (const layer of layers) {
         if (!visible.has(layer.key)) continue;
         c.globalAlpha = layer.alpha;
@@ -153,10 +227,15 @@ export const mechanismView = {
         c.lineCap = 'round';
         c.setLineDash(layer.dash ?? []);
         for (const bar of linkage.bars) {
-          const a = pointAt(layer.coords, bar.from, k), b = pointAt(layer.coords, bar.to, k);
+          const a = pointAt(layer.coords, bar.from, k),
+            b = pointAt(layer.coords, bar.to, k);
           if (!a || !b) continue;
-          const [ax, ay] = toPx(a), [bx, by] = toPx(b);
-          c.beginPath(); c.moveTo(ax, ay); c.lineTo(bx, by); c.stroke();
+          const [ax, ay] = toPx(a),
+            [bx, by] = toPx(b);
+          c.beginPath();
+          c.moveTo(ax, ay);
+          c.lineTo(bx, by);
+          c.stroke();
         }
         c.setLineDash([]);
         c.fillStyle = layer.color;
@@ -164,12 +243,17 @@ export const mechanismView = {
           const p = pointAt(layer.coords, name, k);
           if (!p) continue;
           const [px, py] = toPx(p);
-          c.beginPath(); c.arc(px, py, layer.key === 'truth' ? 5 : 2.5, 0, 2 * Math.PI); c.fill();
+          joints.push({ layer: layer.key, point: name, step: k, x: px, y: py });
+          c.beginPath();
+          c.arc(px, py, layer.key === 'truth' ? 5 : 2.5, 0, 2 * Math.PI);
+          c.fill();
         }
         c.globalAlpha = 1;
       }
       // Labels and sensors on the truth.
-      c.fillStyle = '#222'; c.font = '12px system-ui, sans-serif'; c.textBaseline = 'middle';
+      c.fillStyle = '#222';
+      c.font = '12px system-ui, sans-serif';
+      c.textBaseline = 'middle';
       for (const p of linkage.points) {
         const q = pointAt(hist.truth.coordinates, p.name, k);
         if (!q) continue;
@@ -177,39 +261,56 @@ export const mechanismView = {
         c.fillText(p.name, px + 8, py - 10);
       }
       drawSensors(c, sensors, k);
+      canvas.joints = joints;
     }
 
     function drawSensors(c, list, kk) {
       c.save();
-      c.strokeStyle = '#CC79A7'; c.fillStyle = '#CC79A7'; c.lineWidth = 2;
+      c.strokeStyle = '#CC79A7';
+      c.fillStyle = '#CC79A7';
+      c.lineWidth = 2;
       for (const s of list) {
         if (s.kind === 'encoder') {
           const bar = linkage.bars.find((b) => b.name === linkage.dofs[s.dof]?.bar);
           const hub = bar && (fixedPts.get(bar.from) ?? fixedPts.get(bar.to));
           if (!hub) continue;
           const [px, py] = toPx(hub);
-          c.beginPath(); c.arc(px, py, 11, 0, 2 * Math.PI); c.stroke();
+          c.beginPath();
+          c.arc(px, py, 11, 0, 2 * Math.PI);
+          c.stroke();
           label(c, 'encoder', px - 52, py + 4);
         } else {
           const bar = linkage.bars.find((b) => b.name === s.bar);
           if (!bar) continue;
-          const a = pointAt(hist.truth.coordinates, bar.from, kk), b = pointAt(hist.truth.coordinates, bar.to, kk);
+          const a = pointAt(hist.truth.coordinates, bar.from, kk),
+            b = pointAt(hist.truth.coordinates, bar.to, kk);
           if (!a || !b) continue;
           const len = Math.hypot(b[0] - a[0], b[1] - a[1]) || 1;
           const u = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
           if (s.kind === 'gyroscope') {
             const mid = toPx([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2]);
-            c.beginPath(); c.arc(mid[0], mid[1], 8, 0.3, 1.75 * Math.PI); c.stroke();
+            c.beginPath();
+            c.arc(mid[0], mid[1], 8, 0.3, 1.75 * Math.PI);
+            c.stroke();
             label(c, 'gyro', mid[0] + 10, mid[1] + 12);
           } else {
-            const d = s.distance / (barLength(linkage, bar) || len) * len;
+            const d = (s.distance / (barLength(linkage, bar) || len)) * len;
             const p = [a[0] + u[0] * d, a[1] + u[1] * d];
             const [px, py] = toPx(p);
             const ang = Math.atan2(u[1], u[0]) + (s.axisAngle ?? 0);
-            const ex = Math.cos(ang), ey = -Math.sin(ang);
+            const ex = Math.cos(ang),
+              ey = -Math.sin(ang);
             c.fillRect(px - 4, py - 4, 8, 8);
-            c.beginPath(); c.moveTo(px, py); c.lineTo(px + ex * 26, py + ey * 26); c.stroke();
-            c.beginPath(); c.moveTo(px + ex * 26, py + ey * 26); c.lineTo(px + ex * 20 - ey * 4, py + ey * 20 + ex * 4); c.lineTo(px + ex * 20 + ey * 4, py + ey * 20 - ex * 4); c.closePath(); c.fill();
+            c.beginPath();
+            c.moveTo(px, py);
+            c.lineTo(px + ex * 26, py + ey * 26);
+            c.stroke();
+            c.beginPath();
+            c.moveTo(px + ex * 26, py + ey * 26);
+            c.lineTo(px + ex * 20 - ey * 4, py + ey * 20 + ex * 4);
+            c.lineTo(px + ex * 20 + ey * 4, py + ey * 20 - ex * 4);
+            c.closePath();
+            c.fill();
           }
         }
       }
@@ -221,12 +322,35 @@ export const mechanismView = {
     const readRows = [
       { name: 'ground truth', get: (i) => `${fixed(hist.truth.position[i][k], 4)} rad`, cells: dofs.map(cell) },
       { name: 'model with errors', key: 'model', get: (i) => `${signed(hist.model.position[i][k] - hist.truth.position[i][k])} rad`, cells: dofs.map(cell) },
-      ...hist.methods.map((m) => ({ name: m.method, method: m.method, get: (i) => `${signed(m.motion.position[i][k] - hist.truth.position[i][k])} rad`, cells: dofs.map(cell) })),
+      ...hist.methods.map((m) => ({
+        name: m.method,
+        method: m.method,
+        get: (i) => `${signed(m.motion.position[i][k] - hist.truth.position[i][k])} rad`,
+        cells: dofs.map(cell),
+      })),
     ];
     const readCaption = h('caption', {});
-    replace(readout, readCaption,
-      h('thead', {}, h('tr', {}, h('th', { text: '' }), dofs.map((d, i) => h('th', { text: i === 0 && dofs.length === 1 ? `${d} angle (estimates: error)` : `${d} angle` })))),
-      h('tbody', {}, readRows.map((r) => h('tr', {}, h('th', {}, r.method ? h('span', { class: `swatch method-${r.method}`, 'aria-hidden': 'true' }) : null, r.name), r.cells))));
+    replace(
+      readout,
+      readCaption,
+      h(
+        'thead',
+        {},
+        h(
+          'tr',
+          {},
+          h('th', { text: '' }),
+          dofs.map((d, i) => h('th', { text: i === 0 && dofs.length === 1 ? `${d} angle (estimates: error)` : `${d} angle` })),
+        ),
+      ),
+      h(
+        'tbody',
+        {},
+        readRows.map((r) =>
+          h('tr', {}, h('th', {}, r.method ? h('span', { class: `swatch method-${r.method}`, 'aria-hidden': 'true' }) : null, r.name), r.cells),
+        ),
+      ),
+    );
     function updateReadout() {
       readCaption.textContent = `At t = ${fixed(t[k], 2)} s: angle of the truth; the others’ difference from it`;
       for (const r of readRows) r.cells.forEach((c, i) => (c.textContent = r.get(i)));
@@ -240,7 +364,10 @@ export const mechanismView = {
       // The table below follows at 10 Hz while playing (text layout is the
       // costly part of a frame), at once when scrubbing.
       const now = performance.now();
-      if (!playing || now - lastReadout > 100) { lastReadout = now; updateReadout(); }
+      if (!playing || now - lastReadout > 100) {
+        lastReadout = now;
+        updateReadout();
+      }
     };
     const tick = (now) => {
       if (!playing) return;
@@ -248,7 +375,10 @@ export const mechanismView = {
       last = now;
       simTime += dt * Number(speed.value);
       let i = Math.round(simTime / dtRec);
-      if (i >= t.length) { simTime = 0; i = 0; }
+      if (i >= t.length) {
+        simTime = 0;
+        i = 0;
+      }
       setFrame(i);
       raf = requestAnimationFrame(tick);
     };
@@ -258,13 +388,26 @@ export const mechanismView = {
       play.classList.toggle('playing', p);
       if (!p) updateReadout();
       cancelAnimationFrame(raf);
-      if (p) { last = 0; simTime = k * dtRec; raf = requestAnimationFrame(tick); }
+      if (p) {
+        last = 0;
+        simTime = k * dtRec;
+        raf = requestAnimationFrame(tick);
+      }
     };
     play.addEventListener('click', () => setPlaying(!playing));
-    restart.addEventListener('click', () => { simTime = 0; setFrame(0); });
-    scrub.addEventListener('input', () => { simTime = Number(scrub.value) * dtRec; setFrame(Number(scrub.value)); });
+    restart.addEventListener('click', () => {
+      simTime = 0;
+      setFrame(0);
+    });
+    scrub.addEventListener('input', () => {
+      simTime = Number(scrub.value) * dtRec;
+      setFrame(Number(scrub.value));
+    });
     canvas.addEventListener('keydown', (e) => {
-      if (e.key === ' ') { e.preventDefault(); setPlaying(!playing); }
+      if (e.key === ' ') {
+        e.preventDefault();
+        setPlaying(!playing);
+      }
       if (e.key === 'ArrowRight') setFrame(k + Math.max(1, Math.round(0.1 / dtRec)));
       if (e.key === 'ArrowLeft') setFrame(k - Math.max(1, Math.round(0.1 / dtRec)));
     });
@@ -278,16 +421,24 @@ export const mechanismView = {
     const reduced = window.matchMedia?.('(prefers-reduced-motion: reduce)').matches;
     if (!reduced && !ctx.still) setPlaying(true);
     return {
-      hide() { setPlaying(false); },
-      show() { if (!reduced && !ctx.still) setPlaying(true); },
-      destroy() { setPlaying(false); ro.disconnect(); },
+      hide() {
+        setPlaying(false);
+      },
+      show() {
+        if (!reduced && !ctx.still) setPlaying(true);
+      },
+      destroy() {
+        setPlaying(false);
+        ro.disconnect();
+      },
     };
   },
 };
 
 /** [min, max] of the finite values of a series. */
 function extent(a) {
-  let lo = Infinity, hi = -Infinity;
+  let lo = Infinity,
+    hi = -Infinity;
   for (let i = 0; i < a.length; i++) {
     const v = a[i];
     if (v < lo) lo = v;
@@ -299,7 +450,8 @@ function extent(a) {
 /** A polyline of n points in world coordinates onto the canvas path. */
 function tracePath(c, xs, ys, n, x0, y1, sc, ox, oy) {
   for (let i = 0; i < n; i++) {
-    const px = ox + (xs[i] - x0) * sc, py = oy + (y1 - ys[i]) * sc;
+    const px = ox + (xs[i] - x0) * sc,
+      py = oy + (y1 - ys[i]) * sc;
     if (i === 0) c.moveTo(px, py);
     else c.lineTo(px, py);
   }
@@ -324,15 +476,33 @@ function niceLength(v) {
 
 function groundSymbol(c, [x, y]) {
   c.save();
-  c.strokeStyle = '#444'; c.fillStyle = '#fff'; c.lineWidth = 1.5;
-  c.beginPath(); c.moveTo(x, y); c.lineTo(x - 9, y + 14); c.lineTo(x + 9, y + 14); c.closePath(); c.fill(); c.stroke();
+  c.strokeStyle = '#444';
+  c.fillStyle = '#fff';
+  c.lineWidth = 1.5;
   c.beginPath();
-  for (let i = -9; i <= 9; i += 4.5) { c.moveTo(x + i, y + 14); c.lineTo(x + i - 4, y + 19); }
+  c.moveTo(x, y);
+  c.lineTo(x - 9, y + 14);
+  c.lineTo(x + 9, y + 14);
+  c.closePath();
+  c.fill();
   c.stroke();
-  c.beginPath(); c.arc(x, y, 3, 0, 2 * Math.PI); c.fillStyle = '#444'; c.fill();
+  c.beginPath();
+  for (let i = -9; i <= 9; i += 4.5) {
+    c.moveTo(x + i, y + 14);
+    c.lineTo(x + i - 4, y + 19);
+  }
+  c.stroke();
+  c.beginPath();
+  c.arc(x, y, 3, 0, 2 * Math.PI);
+  c.fillStyle = '#444';
+  c.fill();
   c.restore();
 }
 
 function label(c, text, x, y) {
-  c.save(); c.font = '11px system-ui, sans-serif'; c.fillStyle = '#8a3f6f'; c.fillText(text, x, y); c.restore();
+  c.save();
+  c.font = '11px system-ui, sans-serif';
+  c.fillStyle = '#8a3f6f';
+  c.fillText(text, x, y);
+  c.restore();
 }

@@ -3,7 +3,7 @@
 // puts our values next to the paper's (ALGORITHMS.md section 10).
 import { h, replace, download } from '../dom.js';
 import { runPool, poolSize, CancelledError } from '../api.js';
-import { card, barChart, ChartSet, methodColor } from '../plot.js';
+import { card, barChart, ChartSet, methodColor, settled } from '../plot.js';
 import { paperCost } from '../meta.js';
 import { clone } from '../scenario.js';
 import { num, fixed, seconds } from '../format.js';
@@ -13,7 +13,8 @@ import { sweepJobs, mergeSweeps } from './sweep.js';
 const SHORT_SET = { encoder: 'encoder', 'gyro-crank': 'gyro crank', 'gyro-coupler': 'gyro coupler', accelerometers: 'accel.' };
 const TINY_SET = { encoder: 'enc.', 'gyro-crank': 'gyro cr.', 'gyro-coupler': 'gyro cp.', accelerometers: 'acc.' };
 /** A two-line category label: the sensor set, and the DOF when there are several. */
-const category = (set, dof, many) => (many ? `${(TINY_SET[set] ?? set).replace(' ', '\n')}\n${dof.replace(/-crank$/, '')}` : (SHORT_SET[set] ?? set).replace(' ', '\n'));
+const category = (set, dof, many) =>
+  many ? `${(TINY_SET[set] ?? set).replace(' ', '\n')}\n${dof.replace(/-crank$/, '')}` : (SHORT_SET[set] ?? set).replace(' ', '\n');
 
 /**
  * Every job of the study ({op, args, weight, key}): the comparison's
@@ -30,7 +31,10 @@ export function paperJobs(meta, quick = false) {
     weight: (s.mechanism === 'five-bar' ? 2 : 1) * 4,
   }));
   for (const s of meta.paperReference.sweeps) {
-    const parts = sweepJobs(short({ ...clone(d), mechanism: s.mechanism, sensors: s.sensors, methods: ['errorEKF', 'AerrorEKF_SH'] }), { sh: s.shWindows, ml: s.mlWindows });
+    const parts = sweepJobs(short({ ...clone(d), mechanism: s.mechanism, sensors: s.sensors, methods: ['errorEKF', 'AerrorEKF_SH'] }), {
+      sh: s.shWindows,
+      ml: s.mlWindows,
+    });
     parts.forEach((p, part) => jobs.push({ ...p, key: { kind: 'sweep', table: s.table, part }, weight: p.weight * (s.mechanism === 'five-bar' ? 2 : 1) }));
   }
   return jobs;
@@ -49,9 +53,12 @@ export const paperView = {
     // The mechanisms of the comparison, in the API's order.
     const MECHS = [...new Set(ctx.meta.paperScenarios.map((s) => s.mechanism))];
     let jobs = paperJobs(ctx.meta, store.quick);
-    const length = h('select', { id: 'paper-length', 'aria-label': 'Length of each run' },
+    const length = h(
+      'select',
+      { id: 'paper-length', 'aria-label': 'Length of each run' },
       h('option', { value: 'paper', text: '180 s runs (as the paper)', props: { selected: !store.quick } }),
-      h('option', { value: 'quick', text: '30 s runs (a quick look)', props: { selected: !!store.quick } }));
+      h('option', { value: 'quick', text: '30 s runs (a quick look)', props: { selected: !!store.quick } }),
+    );
     const runBtn = h('button', { type: 'button', class: 'primary', text: 'Run the paper’s study' });
     const cancelBtn = h('button', { type: 'button', text: 'Cancel', props: { hidden: true } });
     const csvBtn = h('button', { type: 'button', class: 'small', text: 'Comparison CSV', props: { disabled: true } });
@@ -59,12 +66,19 @@ export const paperView = {
     const bar = h('progress', { max: '1', props: { value: 0, hidden: true } });
     const out = h('div', { class: 'paper-out' });
     const intro = h('p', {});
-    const setIntro = () => (intro.textContent = `The paper’s Section 3 in one go: both mechanisms with the four sensor sets and the three methods (Figures 10, 15 and 16), and AerrorEKF_SH over the window grids of Tables 4 and 5 (${ref.sweeps.reduce((a, w) => a + w.shWindows.length * w.mlWindows.length, 0)} observers): ${jobs.length} jobs spread over ${poolSize()} workers (${store.quick ? 'under a minute' : 'a few minutes'}). Our numbers sit next to the paper’s.`);
+    const setIntro = () =>
+      (intro.textContent = `The paper’s Section 3 in one go: both mechanisms with the four sensor sets and the three methods (Figures 10, 15 and 16), and AerrorEKF_SH over the window grids of Tables 4 and 5 (${ref.sweeps.reduce((a, w) => a + w.shWindows.length * w.mlWindows.length, 0)} observers): ${jobs.length} jobs spread over ${poolSize()} workers (${store.quick ? 'under a minute' : 'a few minutes'}). Our numbers sit next to the paper’s.`);
     setIntro();
-    length.addEventListener('change', () => { store.quick = length.value === 'quick'; jobs = paperJobs(ctx.meta, store.quick); setIntro(); });
-    replace(el,
+    length.addEventListener('change', () => {
+      store.quick = length.value === 'quick';
+      jobs = paperJobs(ctx.meta, store.quick);
+      setIntro();
+    });
+    replace(
+      el,
       h('div', { class: 'view-intro' }, intro, h('div', { class: 'toolbar' }, length, runBtn, cancelBtn, bar, status, h('span', { class: 'spacer' }), csvBtn)),
-      out);
+      out,
+    );
 
     const draw = () => {
       charts.clear();
@@ -74,8 +88,10 @@ export const paperView = {
       }
       const rows = [];
       const sections = [];
-      if (store.ranQuick) sections.push(h('p', { class: 'notice warn', text: 'These are 30 s runs (statistics over 5–30 s): a quick look, not the paper’s 180 s set-up.' }));
-      const acc = (mechanism, sensors) => store.results.find((r) => r.key.kind === 'accuracy' && r.key.mechanism === mechanism && r.key.sensors === sensors)?.value;
+      if (store.ranQuick)
+        sections.push(h('p', { class: 'notice warn', text: 'These are 30 s runs (statistics over 5–30 s): a quick look, not the paper’s 180 s set-up.' }));
+      const acc = (mechanism, sensors) =>
+        store.results.find((r) => r.key.kind === 'accuracy' && r.key.mechanism === mechanism && r.key.sensors === sensors)?.value;
       const sets = ctx.meta.sensorSets.map((s) => s.name);
       const pending = [];
 
@@ -91,37 +107,69 @@ export const paperView = {
           const { card: c, body, setPng } = card(title, { subtitle: `${level.unit}, log scale` });
           grid.append(c);
           if (!first) continue;
-          const values = methods.map((m) => sets.flatMap((s) => dofs.map((_, i) => acc(mechanism, s)?.methods.find((x) => x.method === m)?.rmse[level.key]?.[i])));
-          pending.push(() => charts.add(body, () => {
-            const chart = barChart(body, { categories: cats, series: methods.map((m) => ({ label: m, color: methodColor(m) })), values, yLabel: `RMSE (${level.unit})`, height: 250, title, log: true });
-            setPng(() => chart.png(`mbkf-paper-${mechanism}-rmse-${level.key}`, title));
-            return chart;
-          }));
+          const values = methods.map((m) =>
+            sets.flatMap((s) => dofs.map((_, i) => acc(mechanism, s)?.methods.find((x) => x.method === m)?.rmse[level.key]?.[i])),
+          );
+          pending.push(() =>
+            charts.add(body, () => {
+              const chart = barChart(body, {
+                categories: cats,
+                series: methods.map((m) => ({ label: m, color: methodColor(m) })),
+                values,
+                yLabel: `RMSE (${level.unit})`,
+                height: 250,
+                title,
+                log: true,
+              });
+              setPng(() => chart.png(`mbkf-paper-${mechanism}-rmse-${level.key}`, title));
+              return chart;
+            }),
+          );
         }
         sections.push(h('h3', { text: `Accuracy, ${mechanism} (paper Figure ${mechanism === 'four-bar' ? 10 : 15})` }), grid);
         const claims = [];
-        let wins = 0, cases = 0;
+        let wins = 0,
+          cases = 0;
         const ratios = [];
         for (const s of sets) {
           const r = acc(mechanism, s);
           if (!r) continue;
           const get = (m) => r.methods.find((x) => x.method === m);
           const [e, a, sh] = [get('errorEKF'), get('AerrorEKF'), get('AerrorEKF_SH')];
-          for (const level of LEVELS) r.labels.dofs.forEach((dof, i) => {
-            if (a && sh) { cases++; if (sh.rmse[level.key][i] < a.rmse[level.key][i]) wins++; }
-            if (e && sh) ratios.push(sh.rmse[level.key][i] / e.rmse[level.key][i]);
-            rows.push(['rmse', mechanism, s, `${level.key} ${dof} (${level.unit})`, ...['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'].map((m) => get(m)?.rmse[level.key][i]), '']);
-          });
+          for (const level of LEVELS)
+            r.labels.dofs.forEach((dof, i) => {
+              if (a && sh) {
+                cases++;
+                if (sh.rmse[level.key][i] < a.rmse[level.key][i]) wins++;
+              }
+              if (e && sh) ratios.push(sh.rmse[level.key][i] / e.rmse[level.key][i]);
+              rows.push([
+                'rmse',
+                mechanism,
+                s,
+                `${level.key} ${dof} (${level.unit})`,
+                ...['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'].map((m) => get(m)?.rmse[level.key][i]),
+                '',
+              ]);
+            });
         }
         const enc = acc(mechanism, 'encoder');
         if (enc) {
           const worst = Math.max(...enc.methods.flatMap((m) => m.rmse.position));
-          claims.push([`Position RMSE with the encoder is below the encoder’s own noise (${ref.encoderStd} rad)`, `largest: ${num(worst)} rad`, worst < ref.encoderStd]);
+          claims.push([
+            `Position RMSE with the encoder is below the encoder’s own noise (${ref.encoderStd} rad)`,
+            `largest: ${num(worst)} rad`,
+            worst < ref.encoderStd,
+          ]);
         }
         if (cases) claims.push(['AerrorEKF_SH beats AerrorEKF in most cases', `${wins} of ${cases} (sensor set × level × DOF)`, wins > cases / 2]);
         if (ratios.length) {
           const med = [...ratios].sort((x, y) => x - y)[Math.floor(ratios.length / 2)];
-          claims.push(['AerrorEKF_SH reaches about the errorEKF’s (hand-tuned) accuracy', `median RMSE ratio AerrorEKF_SH / errorEKF: ${fixed(med, 2)}`, med < 1.5]);
+          claims.push([
+            'AerrorEKF_SH reaches about the errorEKF’s (hand-tuned) accuracy',
+            `median RMSE ratio AerrorEKF_SH / errorEKF: ${fixed(med, 2)}`,
+            med < 1.5,
+          ]);
         }
         if (claims.length) sections.push(claimsTable(claims));
       }
@@ -132,27 +180,58 @@ export const paperView = {
         const e = merged?.errorEkf ?? acc(sw.mechanism, sw.sensors)?.methods.find((m) => m.method === 'errorEKF');
         const fmt = (v) => (Number.isFinite(v) ? v.toFixed(sw.decimals) : '…');
         const tables = sw.errorEkfLag1.map((paperE, j) => {
-          const body = sw.shWindows.map((sh, a) => h('tr', {}, h('th', { scope: 'row', text: String(sh) }),
-            sw.mlWindows.map((ml, b) => {
-              const c = merged?.cell(sh, ml);
-              const ours = c?.innovation.lag1Autocorrelation[j];
-              const theirs = sw.lag1[j]?.[a]?.[b];
-              if (c) rows.push([sw.table, sw.mechanism, sw.sensors, `sensor ${j + 1} SH ${sh} ML ${ml}`, '', '', ours, theirs]);
-              return pair(fmt(ours), fmt(theirs));
-            }),
-            a === 0 ? h('td', { class: 'num ref-col', rowspan: sw.shWindows.length }, h('div', { class: 'ours', text: fmt(e?.innovation.lag1Autocorrelation[j]) }), h('div', { class: 'theirs', text: `paper ${fmt(paperE)}` })) : null));
+          const body = sw.shWindows.map((sh, a) =>
+            h(
+              'tr',
+              {},
+              h('th', { scope: 'row', text: String(sh) }),
+              sw.mlWindows.map((ml, b) => {
+                const c = merged?.cell(sh, ml);
+                const ours = c?.innovation.lag1Autocorrelation[j];
+                const theirs = sw.lag1[j]?.[a]?.[b];
+                if (c) rows.push([sw.table, sw.mechanism, sw.sensors, `sensor ${j + 1} SH ${sh} ML ${ml}`, '', '', ours, theirs]);
+                return pair(fmt(ours), fmt(theirs));
+              }),
+              a === 0
+                ? h(
+                    'td',
+                    { class: 'num ref-col', rowspan: sw.shWindows.length },
+                    h('div', { class: 'ours', text: fmt(e?.innovation.lag1Autocorrelation[j]) }),
+                    h('div', { class: 'theirs', text: `paper ${fmt(paperE)}` }),
+                  )
+                : null,
+            ),
+          );
           if (e) rows.push([sw.table, sw.mechanism, sw.sensors, `sensor ${j + 1} errorEKF`, e.innovation.lag1Autocorrelation[j], '', '', paperE]);
           const label = (acc(sw.mechanism, sw.sensors)?.labels.sensors ?? [])[j] ?? `sensor ${j + 1}`;
-          return h('table', { class: 'data paper-table', 'data-testid': `paper-${sw.table.replace(/\s+/g, '').toLowerCase()}` },
+          return h(
+            'table',
+            { class: 'data paper-table', 'data-testid': `paper-${sw.table.replace(/\s+/g, '').toLowerCase()}` },
             h('caption', { text: sw.errorEkfLag1.length > 1 ? `(${'ab'[j]}) ${label}` : label }),
-            h('thead', {},
-              h('tr', {}, h('th', { rowspan: 2, text: 'SH ↓' }), h('th', { colspan: sw.mlWindows.length, class: 'center', text: 'AerrorEKF_SH, ML →' }), h('th', { rowspan: 2, text: 'errorEKF' })),
-              h('tr', {}, sw.mlWindows.map((ml) => h('th', { text: String(ml) })))),
-            h('tbody', {}, body));
+            h(
+              'thead',
+              {},
+              h(
+                'tr',
+                {},
+                h('th', { rowspan: 2, text: 'SH ↓' }),
+                h('th', { colspan: sw.mlWindows.length, class: 'center', text: 'AerrorEKF_SH, ML →' }),
+                h('th', { rowspan: 2, text: 'errorEKF' }),
+              ),
+              h(
+                'tr',
+                {},
+                sw.mlWindows.map((ml) => h('th', { text: String(ml) })),
+              ),
+            ),
+            h('tbody', {}, body),
+          );
         });
-        sections.push(h('h3', { text: `Lag-1 autocorrelation of the innovation, ${sw.mechanism} with ${sw.sensors} (paper ${sw.table})` }),
+        sections.push(
+          h('h3', { text: `Lag-1 autocorrelation of the innovation, ${sw.mechanism} with ${sw.sensors} (paper ${sw.table})` }),
           h('p', { class: 'note', text: 'Ours in bold, the paper’s below, with the paper’s decimals.' }),
-          h('div', { class: 'paper-tables' }, tables));
+          h('div', { class: 'paper-tables' }, tables),
+        );
       }
 
       // Cost (Figure 16)
@@ -166,13 +245,32 @@ export const paperView = {
           };
           return [mechanism, ['AerrorEKF', 'AerrorEKF_SH'].map(mean), ['AerrorEKF', 'AerrorEKF_SH'].map((m) => paperCost(ctx.meta, mechanism, m))];
         });
-        for (const [mech, ours, theirs] of lines) rows.push(['cost', mech, 'mean of the four sets', 'ratio to errorEKF: AerrorEKF, AerrorEKF_SH', '', ours[0], ours[1], `${theirs[0]} / ${theirs[1]}`]);
-        sections.push(h('h3', { text: 'Cost relative to errorEKF (paper Figure 16; ours: mean over the four sensor sets)' }),
-          h('table', { class: 'data paper-table', 'data-testid': 'paper-cost' },
+        for (const [mech, ours, theirs] of lines)
+          rows.push(['cost', mech, 'mean of the four sets', 'ratio to errorEKF: AerrorEKF, AerrorEKF_SH', '', ours[0], ours[1], `${theirs[0]} / ${theirs[1]}`]);
+        sections.push(
+          h('h3', { text: 'Cost relative to errorEKF (paper Figure 16; ours: mean over the four sensor sets)' }),
+          h(
+            'table',
+            { class: 'data paper-table', 'data-testid': 'paper-cost' },
             h('thead', {}, h('tr', {}, h('th', { text: '' }), h('th', { text: 'AerrorEKF' }), h('th', { text: 'AerrorEKF_SH' }))),
-            h('tbody', {}, lines.map(([mech, ours, theirs]) => h('tr', {}, h('th', { scope: 'row', text: mech }),
-              [0, 1].map((j) => pair(Number.isFinite(ours[j]) ? `${fixed(ours[j], 2)}×` : '…', theirs[j] != null ? `${fixed(theirs[j], 2)}×` : '–')))))),
-          h('p', { class: 'note', text: 'Ours: WebAssembly, each run on one worker (several runs at once share the cores). The paper’s: MATLAB, whose windows are recomputed every step; here they are kept with running sums.' }));
+            h(
+              'tbody',
+              {},
+              lines.map(([mech, ours, theirs]) =>
+                h(
+                  'tr',
+                  {},
+                  h('th', { scope: 'row', text: mech }),
+                  [0, 1].map((j) => pair(Number.isFinite(ours[j]) ? `${fixed(ours[j], 2)}×` : '…', theirs[j] != null ? `${fixed(theirs[j], 2)}×` : '–')),
+                ),
+              ),
+            ),
+          ),
+          h('p', {
+            class: 'note',
+            text: 'Ours: WebAssembly, each run on one worker (several runs at once share the cores). The paper’s: MATLAB, whose windows are recomputed every step; here they are kept with running sums.',
+          }),
+        );
       }
       replace(out, sections);
       for (const f of pending) f();
@@ -180,38 +278,55 @@ export const paperView = {
       csvBtn.disabled = false;
     };
 
-    const setRunning = (on) => { runBtn.disabled = on; length.disabled = on; cancelBtn.hidden = !on; bar.hidden = !on; };
+    const setRunning = (on) => {
+      runBtn.disabled = on;
+      length.disabled = on;
+      cancelBtn.hidden = !on;
+      bar.hidden = !on;
+    };
     runBtn.addEventListener('click', async () => {
       setRunning(true);
+      el.dataset.study = 'running';
       store.results = jobs.map((j) => ({ key: j.key }));
       store.ranQuick = !!store.quick;
       const t0 = performance.now();
       status.textContent = `Running ${jobs.length} jobs…`;
       let timer = 0;
       const pool = runPool(jobs, {
-        onProgress: (f) => { bar.value = f; status.textContent = `Running ${jobs.length} jobs… ${Math.round(f * 100)}%`; },
+        onProgress: (f) => {
+          bar.value = f;
+          status.textContent = `Running ${jobs.length} jobs… ${Math.round(f * 100)}%`;
+        },
         onCell: (i, value) => {
           store.results[i].value = value;
-          if (!timer) timer = setTimeout(() => { timer = 0; draw(); }, 600);
+          if (!timer)
+            timer = setTimeout(() => {
+              timer = 0;
+              draw();
+            }, 600);
         },
       });
       store.cancel = () => pool.cancel();
+      let end = 'done';
       try {
         await pool.done;
         status.textContent = `Done: ${jobs.length} jobs in ${seconds((performance.now() - t0) / 1000)}.`;
       } catch (e) {
+        end = e instanceof CancelledError ? 'cancelled' : 'failed';
         status.textContent = e instanceof CancelledError ? 'Cancelled; the runs that finished are shown.' : `Failed: ${e.message}`;
       } finally {
         clearTimeout(timer);
         setRunning(false);
         draw();
+        // For tests and the eye: the study's end, once its charts are drawn.
+        settled().then(() => (el.dataset.study = end));
       }
     });
     cancelBtn.addEventListener('click', () => store.cancel?.());
     csvBtn.addEventListener('click', () => {
       const head = ['section', 'mechanism', 'sensors', 'item', 'errorEKF', 'AerrorEKF', 'AerrorEKF_SH', 'paper'];
       const esc = (v) => (v == null ? '' : /[",\n]/.test(String(v)) ? `"${String(v).replace(/"/g, '""')}"` : String(v));
-      const text = [head, ...(store.rows ?? [])].map((r) => r.map(esc).join(',')).join('\n') + '\n';
+      const text = `${[head, ...(store.rows ?? [])].map((r) => r.map(esc).join(',')).join('\n')}\n`;
       download(new Blob([text], { type: 'text/csv' }), 'mbkf-paper-comparison.csv');
     });
     draw();
@@ -222,10 +337,22 @@ export const paperView = {
 const pair = (ours, theirs) => h('td', { class: 'num' }, h('div', { class: 'ours', text: ours }), h('div', { class: 'theirs', text: `paper ${theirs}` }));
 
 function claimsTable(claims) {
-  return h('table', { class: 'data claims' },
+  return h(
+    'table',
+    { class: 'data claims' },
     h('caption', { text: 'The paper’s statements, checked on these runs' }),
-    h('tbody', {}, claims.map(([claim, detail, ok]) => h('tr', {},
-      h('td', { class: ok ? 'ok' : 'bad', text: ok ? '✓' : '✗', title: ok ? 'holds' : 'does not hold' }),
-      h('th', { scope: 'row', text: claim }),
-      h('td', { text: detail })))));
+    h(
+      'tbody',
+      {},
+      claims.map(([claim, detail, ok]) =>
+        h(
+          'tr',
+          {},
+          h('td', { class: ok ? 'ok' : 'bad', text: ok ? '✓' : '✗', title: ok ? 'holds' : 'does not hold' }),
+          h('th', { scope: 'row', text: claim }),
+          h('td', { text: detail }),
+        ),
+      ),
+    ),
+  );
 }

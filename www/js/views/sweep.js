@@ -4,6 +4,7 @@
 // RMSE and of the innovations' lag-1 autocorrelation; the errorEKF alongside.
 import { h, replace, download } from '../dom.js';
 import { runPool, poolSize, CancelledError } from '../api.js';
+import { settled } from '../plot.js';
 import { heatmap, heatmapCanvas } from '../heatmap.js';
 import { clone } from '../scenario.js';
 import { seconds } from '../format.js';
@@ -60,8 +61,18 @@ export const sweepView = {
     // The view's own state (drawn once, kept for the page's life).
     const store = { baseKey: 'current', duration: '', parts: null, cancel: null };
     const windows = sweepWindows(ctx.meta);
-    const baseSel = h('select', { id: 'sweep-base' }, BASES.map(([v, t]) => h('option', { value: v, text: t, props: { selected: v === (store.baseKey ?? 'current') } })));
-    const durInput = h('input', { id: 'sweep-duration', type: 'text', inputmode: 'decimal', props: { value: String(store.duration ?? '') }, placeholder: 'as scenario' });
+    const baseSel = h(
+      'select',
+      { id: 'sweep-base' },
+      BASES.map(([v, t]) => h('option', { value: v, text: t, props: { selected: v === (store.baseKey ?? 'current') } })),
+    );
+    const durInput = h('input', {
+      id: 'sweep-duration',
+      type: 'text',
+      inputmode: 'decimal',
+      props: { value: String(store.duration ?? '') },
+      placeholder: 'as scenario',
+    });
     const runBtn = h('button', { type: 'button', class: 'primary', text: 'Run window study' });
     const cancelBtn = h('button', { type: 'button', text: 'Cancel', props: { hidden: true } });
     const status = h('span', { class: 'status-text', role: 'status' });
@@ -69,14 +80,29 @@ export const sweepView = {
     const out = h('div', { class: 'heatmaps' });
     const cells = windows.sh.length * windows.ml.length;
     const parts = Math.min(poolSize(), windows.sh.length);
-    replace(el,
-      h('div', { class: 'view-intro' },
-        h('p', { text: `AerrorEKF_SH on every pair of windows: SH ∈ {${windows.sh.join(', ')}} × ML ∈ {${windows.ml.join(', ')}}, ${cells} observers on the same readings, next to the errorEKF; the grid is split over ${parts} workers. Dark cells are better (lower error, whiter innovation); the errorEKF column is the same observer without adaptation.` }),
-        h('div', { class: 'toolbar' },
-          h('label', { for: 'sweep-base', text: 'Study ' }), baseSel,
-          h('label', { for: 'sweep-duration', text: 'Duration (s) ' }), durInput,
-          runBtn, cancelBtn, bar, status)),
-      out);
+    replace(
+      el,
+      h(
+        'div',
+        { class: 'view-intro' },
+        h('p', {
+          text: `AerrorEKF_SH on every pair of windows: SH ∈ {${windows.sh.join(', ')}} × ML ∈ {${windows.ml.join(', ')}}, ${cells} observers on the same readings, next to the errorEKF; the grid is split over ${parts} workers. Dark cells are better (lower error, whiter innovation); the errorEKF column is the same observer without adaptation.`,
+        }),
+        h(
+          'div',
+          { class: 'toolbar' },
+          h('label', { for: 'sweep-base', text: 'Study ' }),
+          baseSel,
+          h('label', { for: 'sweep-duration', text: 'Duration (s) ' }),
+          durInput,
+          runBtn,
+          cancelBtn,
+          bar,
+          status,
+        ),
+      ),
+      out,
+    );
 
     const baseScenario = () => {
       const key = baseSel.value;
@@ -104,21 +130,56 @@ export const sweepView = {
       const maps = [];
       const dofs = sw?.dofs ?? ['DOF'];
       const sensorLabels = sw?.sensorLabels ?? [];
-      for (const level of LEVELS) dofs.forEach((d, i) => maps.push(heatmap({
-        title: `${level.label} RMSE · ${d}`, unit: `(${level.unit})`, rowLabel: 'SH window', colLabel: 'ML window', rows: windows.sh, cols: windows.ml,
-        value: val((m) => m.rmse[level.key]?.[i]),
-        reference: { label: 'errorEKF', value: ref?.rmse[level.key]?.[i] },
-      })));
-      sensorLabels.forEach((s, j) => maps.push(heatmap({
-        title: `Lag-1 autocorrelation · ${s}`, unit: '(–; colour by |ρ|)', rowLabel: 'SH window', colLabel: 'ML window', rows: windows.sh, cols: windows.ml,
-        value: val((m) => m.innovation.lag1Autocorrelation[j]), colorOf: Math.abs,
-        reference: { label: 'errorEKF', value: ref?.innovation.lag1Autocorrelation[j] },
-      })));
-      replace(out, maps.map((t) => {
-        const png = h('button', { type: 'button', class: 'small ghost heatmap-png', text: 'PNG', title: 'Download this table as PNG' });
-        png.addEventListener('click', () => heatmapCanvas(t).toBlob((b) => b && download(b, `mbkf-window-study-${t.querySelector('.plot-title').textContent.replace(/[^a-z0-9]+/gi, '-').toLowerCase()}.png`)));
-        return h('div', { class: 'heatmap-card' }, t, png);
-      }));
+      for (const level of LEVELS)
+        dofs.forEach((d, i) =>
+          maps.push(
+            heatmap({
+              title: `${level.label} RMSE · ${d}`,
+              unit: `(${level.unit})`,
+              rowLabel: 'SH window',
+              colLabel: 'ML window',
+              rows: windows.sh,
+              cols: windows.ml,
+              value: val((m) => m.rmse[level.key]?.[i]),
+              reference: { label: 'errorEKF', value: ref?.rmse[level.key]?.[i] },
+            }),
+          ),
+        );
+      sensorLabels.forEach((s, j) =>
+        maps.push(
+          heatmap({
+            title: `Lag-1 autocorrelation · ${s}`,
+            unit: '(–; colour by |ρ|)',
+            rowLabel: 'SH window',
+            colLabel: 'ML window',
+            rows: windows.sh,
+            cols: windows.ml,
+            value: val((m) => m.innovation.lag1Autocorrelation[j]),
+            colorOf: Math.abs,
+            reference: { label: 'errorEKF', value: ref?.innovation.lag1Autocorrelation[j] },
+          }),
+        ),
+      );
+      replace(
+        out,
+        maps.map((t) => {
+          const png = h('button', { type: 'button', class: 'small ghost heatmap-png', text: 'PNG', title: 'Download this table as PNG' });
+          png.addEventListener('click', () =>
+            heatmapCanvas(t).toBlob(
+              (b) =>
+                b &&
+                download(
+                  b,
+                  `mbkf-window-study-${t
+                    .querySelector('.plot-title')
+                    .textContent.replace(/[^a-z0-9]+/gi, '-')
+                    .toLowerCase()}.png`,
+                ),
+            ),
+          );
+          return h('div', { class: 'heatmap-card' }, t, png);
+        }),
+      );
     };
 
     const setRunning = (on) => {
@@ -140,24 +201,32 @@ export const sweepView = {
       store.parts = jobs.map(() => undefined);
       replace(out, h('p', { class: 'empty-view', text: 'Computing… the tables fill in as the workers finish.' }));
       setRunning(true);
+      el.dataset.study = 'running';
       const t0 = performance.now();
       status.textContent = `Running ${cells} observers and the errorEKF…`;
       const pool = runPool(jobs, {
-        onProgress: (f) => { bar.value = f; status.textContent = `Running… ${Math.round(f * 100)}%`; },
+        onProgress: (f) => {
+          bar.value = f;
+          status.textContent = `Running… ${Math.round(f * 100)}%`;
+        },
         onCell: (i, value) => {
           store.parts[i] = value;
           draw();
         },
       });
       store.cancel = () => pool.cancel();
+      let end = 'done';
       try {
         await pool.done;
         status.textContent = `Done: ${cells} cells in ${seconds((performance.now() - t0) / 1000)}.`;
       } catch (e) {
+        end = e instanceof CancelledError ? 'cancelled' : 'failed';
         status.textContent = e instanceof CancelledError ? 'Cancelled.' : `Failed: ${e.message}`;
       } finally {
         setRunning(false);
         store.cancel = null;
+        // For tests and the eye: the study's end, once everything is drawn.
+        settled().then(() => (el.dataset.study = end));
       }
     });
     cancelBtn.addEventListener('click', () => store.cancel?.());
