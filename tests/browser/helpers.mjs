@@ -106,18 +106,30 @@ export async function openPage(context, url) {
   return page;
 }
 
-/** Waits until the page has finished `n` runs (perf.runs.length >= n) or failed. */
+/**
+ * Waits until the page has finished `n` runs (perf.runs.length >= n), or
+ * has settled on a failure: body[data-state] failed or fatal with no form
+ * check going on and no automatic run scheduled (www/js/app.js
+ * setPageState), so that the failure of an earlier run does not count.
+ */
 export async function waitForRuns(page, n = 1, timeout = 90_000) {
   await page.waitForFunction(
-    (k) => window.__mbkf && (window.__mbkf.runs.length >= k || window.__mbkf.state === 'failed' || window.__mbkf.state === 'fatal'),
+    (k) => {
+      const d = document.body.dataset;
+      const failed = (d.state === 'failed' || d.state === 'fatal') && d.form !== 'checking' && d.autorun !== 'scheduled';
+      return window.__mbkf && (window.__mbkf.runs.length >= k || failed);
+    },
     n,
     { timeout, polling: 100 },
   );
-  const state = await page.evaluate(() => window.__mbkf.state);
-  if (state === 'failed' || state === 'fatal') {
-    const text = await page.evaluate(() => `${document.querySelector('#run-error')?.textContent} ${document.querySelector('#notices')?.textContent}`);
-    throw new Error(`the run failed: ${text}`);
-  }
+  if ((await page.evaluate(() => window.__mbkf.runs.length)) >= n) return;
+  const text = await page.evaluate(() => `${document.querySelector('#run-error')?.textContent} ${document.querySelector('#notices')?.textContent}`);
+  throw new Error(`the run failed: ${text}`);
+}
+
+/** Waits for body[data-state] to be `state` (www/js/app.js setPageState). */
+export async function waitForState(page, state, timeout = 90_000) {
+  await page.waitForSelector(`body[data-state="${state}"]`, { state: 'attached', timeout });
 }
 
 export async function waitReady(page) {
@@ -177,11 +189,12 @@ export async function typeInto(page, selector, text) {
 }
 
 /**
- * The `mbkf` CLI built from the current sources (release or debug), or
- * null when there is none newer than src/ (a stale binary could disagree
- * with the wasm for reasons that are not the page's).
+ * The `mbkf` CLI built from the current sources: a release or debug binary
+ * newer than src/, else a release build made now (cargo build --release
+ * --bin mbkf; a stale binary could disagree with the wasm for reasons that
+ * are not the page's).
  */
-export function findCli() {
+export function cli() {
   const newest = (dir) =>
     readdirSync(dir, { withFileTypes: true, recursive: true })
       .filter((e) => e.isFile())
@@ -195,5 +208,43 @@ export function findCli() {
       /* not built */
     }
   }
-  return null;
+  execFileSync('cargo', ['build', '--release', '--quiet', '--bin', 'mbkf'], { cwd: ROOT, stdio: ['ignore', 'inherit', 'inherit'] });
+  return join(ROOT, 'target', 'release', 'mbkf');
+}
+
+/**
+ * The wasm API under Node (the npm package's Node entry that
+ * scripts/build-pkg.sh put in www/pkg with the page's wasm): the page's
+ * numbers computed again without the page.
+ */
+export const nodeApi = () => import(join(ROOT, 'www', 'pkg', 'node.js'));
+
+/**
+ * A number as the page's tables show it (three significant digits; ×10ⁿ
+ * below 1e-3 and from 1e5; a real minus sign), written out here from that
+ * rule rather than imported from www/js/format.js.
+ */
+export function shown3(v) {
+  const minus = (t) => t.replace(/^-/, '\u2212');
+  if (v === 0) return '0';
+  const a = Math.abs(v);
+  if (a < 1e-3 || a >= 1e5) {
+    const [m, e] = v.toExponential(2).split('e');
+    const sup = {
+      '-': '\u207b',
+      '+': '',
+      0: '\u2070',
+      1: '\u00b9',
+      2: '\u00b2',
+      3: '\u00b3',
+      4: '\u2074',
+      5: '\u2075',
+      6: '\u2076',
+      7: '\u2077',
+      8: '\u2078',
+      9: '\u2079',
+    };
+    return `${minus(m)}\u00d710${[...e].map((c) => sup[c]).join('')}`;
+  }
+  return minus(String(Number(v.toPrecision(3))));
 }

@@ -8,7 +8,23 @@ import { writeFileSync, mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { loadavg, cpus } from 'node:os';
 import { execFileSync } from 'node:child_process';
-import { ROOT, findCli, buildSite, startServer, launch, openPage, waitForRuns, waitReady, summary, coloredPixels, screenshot, typeInto } from './helpers.mjs';
+import {
+  ROOT,
+  cli,
+  nodeApi,
+  shown3,
+  buildSite,
+  startServer,
+  launch,
+  openPage,
+  waitForRuns,
+  waitForState,
+  waitReady,
+  summary,
+  coloredPixels,
+  screenshot,
+  typeInto,
+} from './helpers.mjs';
 
 const METHODS = ['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'];
 const LEVELS = ['position', 'velocity', 'acceleration', 'force'];
@@ -64,7 +80,6 @@ test('loads without console errors, runs the paper default and shows finite RMSE
   });
   await page.click('#run');
   await waitForRuns(page, 2, 90_000);
-  await page.waitForTimeout(300);
   const m = await page.evaluate(() => ({ run: window.__mbkf.runs[1], longTasks: window.__mbkf.longTasks, cores: navigator.hardwareConcurrency }));
   perf.machine = { cpus: cpus().length, loadAverage1min: Number(loadavg()[0].toFixed(2)), when: new Date().toISOString() };
   perf.defaultRun = {
@@ -103,14 +118,19 @@ test('loads without console errors, runs the paper default and shows finite RMSE
   const shown = await summary(page);
   const nRuns = await page.evaluate(() => window.__mbkf.runs.length);
   await page.click('#run');
-  await page.waitForSelector('#cancel:not([hidden])');
-  await page.waitForTimeout(400);
+  await waitForState(page, 'running');
   await page.click('#cancel');
+  await waitForState(page, 'cancelled');
   assert.match(await page.textContent('#status'), /Cancelled/);
   assert.equal(await page.isVisible('#cancel'), false);
-  await page.waitForTimeout(500);
   assert.equal(await page.evaluate(() => window.__mbkf.runs.length), nRuns);
   assert.deepEqual(await summary(page), shown);
+  // The next run is the only one that completes (the cancelled one's
+  // workers were ended, so it cannot finish later and count too).
+  await page.click('#run');
+  await waitForRuns(page, nRuns + 1);
+  await waitForState(page, 'done');
+  assert.equal(await page.evaluate(() => window.__mbkf.runs.length), nRuns + 1);
 
   const rmseCells = await page.$$eval('#view-accuracy [data-testid="rmse-table"] td[data-value]', (tds) => tds.map((t) => Number(t.dataset.value)));
   assert.equal(rmseCells.length, 12);
@@ -151,7 +171,8 @@ test('changing the sensor set and the methods reruns; an invalid field shows its
   const reason = await page.textContent('#run-reason');
   assert.match(reason, /ML window/);
   assert.match(reason, /must be >= 2/);
-  await page.waitForTimeout(800);
+  // The page has checked the form and scheduled nothing: no run can start.
+  await page.waitForSelector('body[data-form="invalid"][data-autorun="idle"][data-state="done"]', { state: 'attached' });
   assert.equal(await page.evaluate(() => window.__mbkf.runs.length), 3, 'no run with an invalid field');
   assert.deepEqual(await summary(page), two);
   await screenshot(page, 'invalid-field');
@@ -167,7 +188,7 @@ test('changing the sensor set and the methods reruns; an invalid field shows its
   // A run that fails numerically: the error is shown, the previous results stay.
   const kept = await summary(page);
   await typeInto(page, '#f-modelErrors-torque', '1e5');
-  await page.waitForFunction(() => window.__mbkf.state === 'failed', null, { timeout: 30_000 });
+  await waitForState(page, 'failed', 30_000);
   const message = await page.textContent('#run-error');
   assert.match(message, /ground truth at t = .* s/);
   assert.match(message, /previous run/);
@@ -176,7 +197,6 @@ test('changing the sensor set and the methods reruns; an invalid field shows its
   assert.deepEqual(page.errors, []);
 
   // The URL holds the scenario: a new page with it reproduces the run.
-  await page.evaluate(() => (window.__mbkf.state = 'idle'));
   await typeInto(page, '#f-modelErrors-torque', '0');
   await waitForRuns(page, 5);
   const url = page.url();
@@ -248,7 +268,7 @@ test('a host that serves the wasm with a wrong MIME type still works (instantiat
   }
 });
 
-test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduces it); results JSON, CSVs and PNGs download', { timeout: 60_000 }, async (t) => {
+test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduces it); results JSON, CSVs and PNGs download', { timeout: 900_000 }, async () => {
   const page = await openPage(browser.context, `${server.url}#s=${SHORT}&view=accuracy`);
   await waitForRuns(page, 1);
   const scenario = await page.evaluate(() => window.__mbkf.lastScenario);
@@ -260,20 +280,17 @@ test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduce
   assert.deepEqual(exported, scenario);
   mkdirSync(join(ROOT, 'artifacts'), { recursive: true });
   const file = join(ROOT, 'artifacts', 'exported-scenario.json');
+  const histFile = join(ROOT, 'artifacts', 'exported-scenario-history.csv');
   writeFileSync(file, JSON.stringify(exported, null, 2));
-  const cli = findCli();
-  if (cli) {
-    const native = JSON.parse(execFileSync(cli, ['run', file, '--json'], { encoding: 'utf8', maxBuffer: 64 << 20 }));
-    const shown = await page_summary(page);
-    for (const m of native.methods) {
-      const ours = shown.find((x) => x.method === m.method);
-      for (const l of LEVELS)
-        m.rmse[l].forEach((v, i) =>
-          assert.ok(Math.abs(v - ours.rmse[l][i]) <= 1e-9 * Math.max(1, Math.abs(v)), `${m.method} ${l}: CLI ${v}, page ${ours.rmse[l][i]}`),
-        );
-    }
-  } else {
-    t.diagnostic('no mbkf binary newer than src/: the CLI comparison was skipped');
+  // The CLI on the exported scenario (built now when no binary is fresh).
+  const native = JSON.parse(execFileSync(cli(), ['run', file, '--json', '--history', histFile], { encoding: 'utf8', maxBuffer: 64 << 20 }));
+  const shown = await page_summary(page);
+  for (const m of native.methods) {
+    const ours = shown.find((x) => x.method === m.method);
+    for (const l of LEVELS)
+      m.rmse[l].forEach((v, i) =>
+        assert.ok(Math.abs(v - ours.rmse[l][i]) <= 1e-9 * Math.max(1, Math.abs(v)), `${m.method} ${l}: CLI ${v}, page ${ours.rmse[l][i]}`),
+      );
   }
   const results = JSON.parse(await get('#export-json'));
   assert.equal(results.methods.length, 3);
@@ -281,11 +298,122 @@ test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduce
   const summaryCsv = (await get('#export-summary')).toString();
   assert.match(summaryCsv.split('\n')[0], /^section,method,item,quantity,value,unit$/);
   assert.match(summaryCsv, /rmse,AerrorEKF_SH,crank,position,[0-9.e-]+,rad/);
+  // The Histories CSV has the CLI's --history columns (without its
+  // readings, which the page does not hold), one row per recorded step.
   const hist = (await get('#export-history')).toString();
-  assert.match(hist.split('\n')[0], /^t \(s\),truth position crank \(rad\)/);
+  const header = hist.split('\n')[0].split(',');
+  const cliHeader = readFileSync(histFile, 'utf8').split('\n')[0].split(',');
+  assert.deepEqual(
+    header,
+    cliHeader.filter((c) => !c.startsWith('reading.')),
+  );
+  assert.equal(header[1], 'gt.crank.position');
   assert.equal(hist.trim().split('\n').length, results.history.time.length + 1);
+  // A row of the page's CSV is the CLI's row at the same time.
+  const stride = results.history.stride;
+  const pageRow = hist.split('\n')[2].split(',');
+  const cliRow = readFileSync(histFile, 'utf8').split('\n')[1 + stride].split(',');
+  cliHeader.forEach((c, j) => {
+    if (c.startsWith('reading.')) return;
+    const v = Number(cliRow[j]);
+    const ours = pageRow[header.indexOf(c)];
+    if (Number.isNaN(v)) assert.equal(ours, '', c);
+    else assert.ok(Math.abs(Number(ours) - v) <= 1e-9 * Math.max(1, Math.abs(v)), `${c}: page ${ours}, CLI ${v}`);
+  });
   const png = await get('#view-accuracy .plot-card button');
   assert.deepEqual([...png.subarray(1, 4)], [...Buffer.from('PNG')]);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('what the page shows is the result: summary and tables as formatted text, a chart’s data, the mechanism’s joints (the run again under Node)', {
+  timeout: 180_000,
+}, async () => {
+  const page = await openPage(browser.context, `${server.url}#s=${SHORT}`);
+  await waitForRuns(page, 1);
+  const api = await nodeApi();
+  const r = api.runScenario({ duration: 20, warmup: 5 });
+  const dofs = r.labels.dofs;
+
+  // The summary strip: each method's RMSE per level, three digits.
+  const strip = await page.$$eval('#summary .method-card', (cards) =>
+    cards.map((c) => ({
+      method: c.dataset.method,
+      cells: [...c.querySelectorAll('tbody tr')].map((tr) => [...tr.querySelectorAll('td.num')].map((td) => td.textContent)),
+    })),
+  );
+  assert.deepEqual(
+    strip.map((c) => c.method),
+    r.methods.map((m) => m.method),
+  );
+  strip.forEach((c, k) => {
+    const m = r.methods[k];
+    assert.deepEqual(
+      c.cells,
+      LEVELS.map((l) => m.rmse[l].map(shown3)),
+      m.method,
+    );
+  });
+
+  // The accuracy table and the whiteness table.
+  await page.click('#tab-accuracy');
+  await page.waitForSelector('#view-accuracy:not([hidden])[data-drawn="1"]');
+  const rmse = await page.$$eval('#view-accuracy [data-testid="rmse-table"] tbody tr', (rows) =>
+    rows.map((tr) => [tr.querySelector('th').textContent, ...[...tr.querySelectorAll('td')].map((td) => td.textContent)]),
+  );
+  assert.deepEqual(
+    rmse,
+    r.methods.map((m) => [m.method, ...LEVELS.flatMap((l) => dofs.map((_, i) => shown3(m.rmse[l][i])))]),
+  );
+  await page.click('#tab-innovation');
+  await page.waitForSelector('#view-innovation:not([hidden])[data-drawn="1"]');
+  const white = await page.$$eval('#view-innovation [data-testid="whiteness-table"] tbody tr', (rows) =>
+    rows.map((tr) => [tr.querySelector('th').textContent, ...[...tr.querySelectorAll('td')].map((td) => td.textContent)]),
+  );
+  assert.deepEqual(
+    white,
+    r.methods.map((m) => [m.method, ...r.labels.sensors.flatMap((_, j) => [shown3(m.innovation.lag1Autocorrelation[j]), shown3(m.innovation.ksDistance[j])])]),
+  );
+
+  // The first chart of the histories: the position of the crank, every
+  // point drawn is the result's sample at that time.
+  await page.click('#tab-histories');
+  await page.waitForSelector('#view-histories:not([hidden])[data-drawn="1"]');
+  const data = await page.$eval('#view-histories .plot-card .plot-body', (b) => b.chart.u.data.map((s) => Array.from(s, (v) => (v == null ? null : v))));
+  const h = r.history;
+  const expected = [h.truth.position[0], h.model.position[0], ...h.methods.map((m) => m.motion.position[0])];
+  assert.equal(data.length, 1 + expected.length);
+  assert.ok(data[0].length > 100, `${data[0].length} points`);
+  const index = new Map(Array.from(h.time, (t, k) => [t, k]));
+  data[0].forEach((t, i) => {
+    const k = index.get(t);
+    assert.notEqual(k, undefined, `t = ${t} is a recorded time`);
+    expected.forEach((s, j) => assert.equal(data[j + 1][i], s[k], `series ${j} at t = ${t}`));
+  });
+
+  // The mechanism: every joint drawn sits at its coordinates, projected.
+  await page.click('#tab-mechanism');
+  await page.waitForSelector('#view-mechanism:not([hidden])[data-drawn="1"]');
+  const drawn = await page.$eval('#view-mechanism canvas.mech-canvas', (c) => {
+    const joints = c.joints;
+    const ctx = c.getContext('2d');
+    const dpr = c.width / c.clientWidth;
+    // The pixels under the truth's joints, read in the same task as the joints.
+    const under = joints.filter((j) => j.layer === 'truth').map((j) => [...ctx.getImageData(Math.round(j.x * dpr), Math.round(j.y * dpr), 1, 1).data]);
+    return { joints, projection: JSON.parse(c.dataset.projection), under };
+  });
+  const { x0, y1, sc, ox, oy } = drawn.projection;
+  const coordinates = { truth: h.truth.coordinates, model: h.model.coordinates, ...Object.fromEntries(h.methods.map((m) => [m.method, m.motion.coordinates])) };
+  const moving = [...new Set(r.labels.coordinates.filter((c) => c.endsWith('.x')).map((c) => c.slice(0, -2)))];
+  assert.equal(drawn.joints.length, moving.length * (2 + h.methods.length));
+  for (const j of drawn.joints) {
+    const ix = r.labels.coordinates.indexOf(`${j.point}.x`);
+    const iy = r.labels.coordinates.indexOf(`${j.point}.y`);
+    const [x, y] = [coordinates[j.layer][ix][j.step], coordinates[j.layer][iy][j.step]];
+    assert.ok(Math.abs(j.x - (ox + (x - x0) * sc)) < 1e-9 && Math.abs(j.y - (oy + (y1 - y) * sc)) < 1e-9, `${j.layer} ${j.point}`);
+  }
+  // Something is drawn there (not the white background).
+  for (const [red, green, blue] of drawn.under) assert.ok(red < 250 || green < 250 || blue < 250, `${red},${green},${blue}`);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
@@ -295,7 +423,8 @@ test('window study runs its cells over several workers and draws heatmaps', { ti
   await waitForRuns(page, 1);
   await typeInto(page, '#sweep-duration', '12');
   await page.click('#view-sweep button.primary');
-  await page.waitForFunction(() => /Done/.test(document.querySelector('#view-sweep .status-text')?.textContent ?? ''), null, { timeout: 100_000 });
+  await page.waitForSelector('#view-sweep[data-study="done"]', { state: 'attached', timeout: 100_000 });
+  assert.match(await page.textContent('#view-sweep .status-text'), /Done/);
   const cells = await page.$$eval('#view-sweep table.heatmap tbody td[data-value]', (tds) => tds.map((t) => Number(t.dataset.value)));
   assert.ok(cells.length >= 12 * 5, `${cells.length} cells`);
   assert.ok(cells.every(Number.isFinite), 'every cell has a value');
@@ -312,9 +441,9 @@ test('paper view runs the whole study (quick length) and puts the paper’s valu
   await page.selectOption('#paper-length', 'quick');
   const t0 = Date.now();
   await page.click('#view-paper button.primary');
-  await page.waitForFunction(() => /Done/.test(document.querySelector('#view-paper .status-text')?.textContent ?? ''), null, { timeout: 170_000 });
+  await page.waitForSelector('#view-paper[data-study="done"]', { state: 'attached', timeout: 170_000 });
+  assert.match(await page.textContent('#view-paper .status-text'), /Done/);
   perf.paperQuickMs = Date.now() - t0;
-  await page.waitForTimeout(300);
   const t4 = await page.$$eval('[data-testid="paper-table4"] .ours', (els) => els.map((e) => e.textContent));
   assert.equal(t4.length, 13, t4.join('|'));
   assert.ok(
