@@ -12,6 +12,7 @@ use crate::filter::methods::ShapingAddOn;
 use crate::filter::{Method, ObserverOptions, Shaping, SHAPING_RULES};
 use crate::model::linkage::MotionState;
 use crate::model::observed::{LinkageModel, LinkageObserver};
+use crate::model::sensors::SensorSpec;
 use serde::Serialize;
 
 pub use super::simulation::MAX_HISTORY_POINTS;
@@ -159,8 +160,23 @@ impl ThreeSimulations {
     }
 }
 
+/// Each method's observer time relative to errorEKF's, when errorEKF is
+/// among `timed` (method, observer seconds) and took a measurable time
+/// (the page merges runs split over workers with it, through the wasm API).
+pub fn cost_ratios(timed: &[(Method, f64)]) -> Vec<Option<f64>> {
+    let reference = timed
+        .iter()
+        .find(|(m, _)| *m == Method::ERROR_EKF)
+        .map(|&(_, t)| t)
+        .filter(|&t| t > 0.0);
+    timed
+        .iter()
+        .map(|&(_, t)| reference.map(|r| t / r))
+        .collect()
+}
+
 /// Names of the DOFs, sensors and coordinates, for tables and plots.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Labels {
     pub dofs: Vec<String>,
@@ -270,6 +286,9 @@ pub struct RunResult {
     pub scenario: Scenario,
     pub labels: Labels,
     pub methods: Vec<MethodSummary>,
+    /// The sensors read (a named set expanded by the core), for drawing.
+    #[serde(skip)]
+    pub sensors: Vec<SensorSpec>,
     #[serde(skip)]
     pub history: History,
 }
@@ -322,14 +341,12 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
         summaries.push(summary);
         histories.push(history);
     }
-    if let Some(reference) = summaries
+    let timed: Vec<_> = summaries
         .iter()
-        .find(|s| s.method == Method::ERROR_EKF)
-        .map(|s| s.observer_seconds)
-    {
-        for s in &mut summaries {
-            s.cost_ratio = (reference > 0.0).then(|| s.observer_seconds / reference);
-        }
+        .map(|s| (s.method, s.observer_seconds))
+        .collect();
+    for (s, ratio) in summaries.iter_mut().zip(cost_ratios(&timed)) {
+        s.cost_ratio = ratio;
     }
     let setup = &sims.setup;
     let labels = Labels {
@@ -356,6 +373,7 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
         scenario: sc.clone(),
         labels,
         methods: summaries,
+        sensors: sims.setup.truth_sensors.specs.clone(),
         history: History {
             stride,
             time,

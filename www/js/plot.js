@@ -7,8 +7,8 @@ import { h, download } from './dom.js';
 export { uPlot };
 
 // Okabe-Ito: safe for the common colour-vision deficiencies.
-export const METHOD_COLORS = { errorEKF: '#0072B2', AerrorEKF: '#E69F00', AerrorEKF_SH: '#009E73' };
-const SPARE = ['#CC79A7', '#D55E00', '#56B4E9', '#F0E442'];
+export const METHOD_COLORS = { errorEKF: '#0072B2', AerrorEKF: '#E69F00', AerrorEKF_SH: '#009E73', errorEKF_SHaug: '#CC79A7', AerrorEKF_SHaug: '#D55E00' };
+const SPARE = ['#56B4E9', '#F0E442'];
 export const TRUTH_COLOR = '#000000';
 export const MODEL_COLOR = '#8c8c8c';
 export const BAND_FILL = 'rgba(86, 180, 233, 0.22)';
@@ -47,6 +47,43 @@ export function later(fn) {
 /** Resolves when everything queued so far has run. */
 export const settled = () => new Promise((r) => later(r));
 
+/**
+ * The charts of a view, one lifecycle for all of them: `add(body, make)`
+ * creates a chart in its own task (later) unless the set was cleared or
+ * `body` left the page meanwhile; `clear()` destroys every chart and
+ * drops the queued ones (a rebuild); `destroy()` is the view's. Each
+ * chart is also reachable from its body element (`body.chart`), so that
+ * a test can read what a chart draws.
+ */
+export class ChartSet {
+  constructor() {
+    this.charts = [];
+    this.generation = 0;
+  }
+  /** Queues `make()` (returning a chart with `destroy()`) for a later task. */
+  add(body, make) {
+    const gen = this.generation;
+    later(() => {
+      if (gen !== this.generation || !body.isConnected) return;
+      const chart = make();
+      body.chart = chart;
+      this.charts.push(chart);
+    });
+  }
+  /** The first chart created, if any. */
+  get first() {
+    return this.charts[0];
+  }
+  clear() {
+    this.generation++;
+    for (const c of this.charts) c.destroy();
+    this.charts.length = 0;
+  }
+  destroy() {
+    this.clear();
+  }
+}
+
 /** Points per series drawn at once; zooming in re-reads the full data. */
 export const MAX_POINTS = 4000;
 
@@ -55,13 +92,23 @@ function range(x, lo, hi) {
   let a = 0;
   let b = x.length - 1;
   if (lo != null) {
-    let l = 0, r = b;
-    while (l < r) { const m = (l + r) >> 1; if (x[m] < lo) l = m + 1; else r = m; }
+    let l = 0,
+      r = b;
+    while (l < r) {
+      const m = (l + r) >> 1;
+      if (x[m] < lo) l = m + 1;
+      else r = m;
+    }
     a = Math.max(0, l - 1);
   }
   if (hi != null) {
-    let l = 0, r = b;
-    while (l < r) { const m = (l + r + 1) >> 1; if (x[m] > hi) r = m - 1; else l = m; }
+    let l = 0,
+      r = b;
+    while (l < r) {
+      const m = (l + r + 1) >> 1;
+      if (x[m] > hi) r = m - 1;
+      else l = m;
+    }
     b = Math.min(x.length - 1, l + 1);
   }
   return [a, b];
@@ -84,10 +131,10 @@ export function decimate(columns, lo, hi, max = MAX_POINTS) {
     let gaps = false;
     for (let i = 0, k = a; i < n; i++, k += step) {
       out[i] = c[k];
-      if (out[i] !== out[i]) gaps = true;
+      if (Number.isNaN(out[i])) gaps = true;
     }
     // uPlot draws gaps at null, not at NaN.
-    return gaps ? Array.from(out, (v) => (v === v ? v : null)) : out;
+    return gaps ? Array.from(out, (v) => (Number.isNaN(v) ? null : v)) : out;
   });
 }
 
@@ -95,9 +142,12 @@ export function decimate(columns, lo, hi, max = MAX_POINTS) {
 export function card(title, { subtitle, png } = {}) {
   const body = h('div', { class: 'plot-body' });
   const btn = h('button', { type: 'button', class: 'small ghost', title: `Download “${title}” as PNG`, text: 'PNG' });
-  const card = h('figure', { class: 'plot-card' },
+  const card = h(
+    'figure',
+    { class: 'plot-card' },
     h('figcaption', {}, h('span', { class: 'plot-title', text: title }), subtitle ? h('span', { class: 'plot-sub', text: subtitle }) : null, btn),
-    body);
+    body,
+  );
   btn.addEventListener('click', () => png?.());
   return { card, body, setPng: (fn) => (png = fn) };
 }
@@ -109,8 +159,12 @@ export class SyncGroup {
     this.charts = new Set();
     this.busy = false;
   }
-  add(u) { this.charts.add(u); }
-  remove(u) { this.charts.delete(u); }
+  add(u) {
+    this.charts.add(u);
+  }
+  remove(u) {
+    this.charts.delete(u);
+  }
   setX(from, min, max) {
     if (this.busy) return;
     this.busy = true;
@@ -130,7 +184,10 @@ export class SyncGroup {
  */
 const embedded = () => document.body.classList.contains('embed');
 
-export function lineChart(container, { columns, series, xLabel, yLabel, height: h0 = 220, group, log, decorate, bands, yRange, xRange, xWindow, legend = true, title }) {
+export function lineChart(
+  container,
+  { columns, series, xLabel, yLabel, height: h0 = 220, group, log, decorate, bands, yRange, xRange, xWindow, legend = true, title },
+) {
   const height = embedded() ? Math.round(h0 * 0.8) : h0;
   let full = columns;
   let lodBusy = false;
@@ -163,10 +220,19 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height: 
     },
     axes: [
       { label: xLabel, labelSize: 18, size: 36, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' } },
-      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: log ? logTicks : undefined, splits: log ? logSplits : undefined },
+      {
+        label: yLabel,
+        labelSize: 18,
+        size: 64,
+        stroke: '#333',
+        grid: { stroke: '#e6e6e6' },
+        ticks: { stroke: '#ccc' },
+        values: log ? logTicks : undefined,
+        splits: log ? logSplits : undefined,
+      },
     ],
     series: [
-      { label: xLabel?.replace(/ \(.*\)$/, '') ?? 'x', value: (u, v) => (v == null ? '–' : fmtTick(v)) },
+      { label: xLabel?.replace(/ \(.*\)$/, '') ?? 'x', value: (_u, v) => (v == null ? '–' : fmtTick(v)) },
       ...series.map((s) => ({
         label: s.label,
         stroke: s.color,
@@ -176,7 +242,7 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height: 
         fill: s.fill,
         points: { show: false },
         spanGaps: false,
-        value: (u, v) => (v == null ? '–' : fmtTick(v)),
+        value: (_u, v) => (v == null ? '–' : fmtTick(v)),
       })),
     ],
     bands,
@@ -233,20 +299,22 @@ export function lineChart(container, { columns, series, xLabel, yLabel, height: 
 }
 
 /** Splits of a log axis: 1, 2, 5 per decade over a narrow range, decades otherwise. */
-function logSplits(u, axisIdx, min, max) {
+function logSplits(_u, _axisIdx, min, max) {
   if (!(min > 0 && max > min)) return [];
-  const lo = Math.floor(Math.log10(min)), hi = Math.ceil(Math.log10(max));
+  const lo = Math.floor(Math.log10(min)),
+    hi = Math.ceil(Math.log10(max));
   const mult = hi - lo <= 2 ? [1, 2, 5] : hi - lo <= 4 ? [1, 3] : [1];
   const out = [];
-  for (let e = lo; e <= hi; e++) for (const m of mult) {
-    const v = m * 10 ** e;
-    if (v >= min * 0.999 && v <= max * 1.001) out.push(Number(v.toPrecision(3)));
-  }
+  for (let e = lo; e <= hi; e++)
+    for (const m of mult) {
+      const v = m * 10 ** e;
+      if (v >= min * 0.999 && v <= max * 1.001) out.push(Number(v.toPrecision(3)));
+    }
   return out;
 }
 
 /** Tick labels of a log axis: 10^k as 1e-3 etc. */
-function logTicks(u, splits) {
+function logTicks(_u, splits) {
   return splits.map((v) => (v == null ? '' : fmtTick(v)));
 }
 
@@ -276,7 +344,12 @@ export function barChart(container, { categories, series, values, yLabel, height
     });
   let maxV = 0;
   let minPos = Infinity;
-  for (const row of values) for (const v of row) if (Number.isFinite(v)) { maxV = Math.max(maxV, v); if (v > 0) minPos = Math.min(minPos, v); }
+  for (const row of values)
+    for (const v of row)
+      if (Number.isFinite(v)) {
+        maxV = Math.max(maxV, v);
+        if (v > 0) minPos = Math.min(minPos, v);
+      }
   const opts = {
     width,
     height,
@@ -286,15 +359,35 @@ export function barChart(container, { categories, series, values, yLabel, height
     scales: {
       x: { time: false, range: () => [-0.5, categories.length - 0.5] },
       y: log
-        ? { distr: 3, range: () => [minPos === Infinity ? 1e-6 : 10 ** Math.floor(Math.log10(minPos)), maxV > 0 ? 10 ** Math.ceil(Math.log10(maxV * 1.05)) : 1] }
+        ? {
+            distr: 3,
+            range: () => [minPos === Infinity ? 1e-6 : 10 ** Math.floor(Math.log10(minPos)), maxV > 0 ? 10 ** Math.ceil(Math.log10(maxV * 1.05)) : 1],
+          }
         : { range: () => [0, maxV > 0 ? maxV * 1.12 : 1] },
     },
     axes: [
-      { stroke: '#333', grid: { show: false }, ticks: { show: false }, splits: () => xs, values: () => categories, size: 22 + 14 * Math.max(...categories.map((c) => c.split('\n').length)), gap: 6 },
-      { label: yLabel, labelSize: 18, size: 64, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' }, values: (u, s) => s.map((v) => (v == null ? '' : fmtTick(v))), splits: log ? logSplits : undefined },
+      {
+        stroke: '#333',
+        grid: { show: false },
+        ticks: { show: false },
+        splits: () => xs,
+        values: () => categories,
+        size: 22 + 14 * Math.max(...categories.map((c) => c.split('\n').length)),
+        gap: 6,
+      },
+      {
+        label: yLabel,
+        labelSize: 18,
+        size: 64,
+        stroke: '#333',
+        grid: { stroke: '#e6e6e6' },
+        ticks: { stroke: '#ccc' },
+        values: (_u, s) => s.map((v) => (v == null ? '' : fmtTick(v))),
+        splits: log ? logSplits : undefined,
+      },
     ],
     series: [
-      { label: 'group', value: (u, v) => (v == null ? '–' : categories[Math.round(v)] ?? '') },
+      { label: 'group', value: (_u, v) => (v == null ? '–' : (categories[Math.round(v)] ?? '')) },
       ...series.map((s, si) => ({
         label: s.label,
         fill: s.color,
@@ -302,7 +395,7 @@ export function barChart(container, { categories, series, values, yLabel, height
         width: 0,
         paths: barPaths(si),
         points: { show: false },
-        value: (u, v) => (v == null ? '–' : fmtTick(v)),
+        value: (_u, v) => (v == null ? '–' : fmtTick(v)),
       })),
     ],
   };
@@ -313,7 +406,14 @@ export function barChart(container, { categories, series, values, yLabel, height
     if (w > 0 && Math.abs(w - u.width) > 2) u.setSize({ width: w, height });
   });
   ro.observe(container);
-  return { u, png: (name, heading) => downloadPng(u, name, heading ?? title), destroy() { ro.disconnect(); u.destroy(); } };
+  return {
+    u,
+    png: (name, heading) => downloadPng(u, name, heading ?? title),
+    destroy() {
+      ro.disconnect();
+      u.destroy();
+    },
+  };
 }
 
 /** The chart's canvas with a title and its legend, as a PNG file. */

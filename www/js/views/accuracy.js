@@ -1,10 +1,10 @@
 // Accuracy: RMSE per level and method over t >= warm-up (paper Figures 10
 // and 15), as grouped bars and as a table.
 import { h, replace } from '../dom.js';
-import { card, barChart, later, methodColor } from '../plot.js';
+import { card, barChart, ChartSet, methodColor } from '../plot.js';
 import { num } from '../format.js';
 import { LEVELS, segmented } from './common.js';
-import { expandSensorSet, linkageOf, sensorUnit } from '../meta.js';
+import { sensorUnit } from '../meta.js';
 import { unit as fmtUnit } from '../format.js';
 
 export const accuracyView = {
@@ -16,50 +16,72 @@ export const accuracyView = {
     const methods = result.methods;
     let log = false;
     const grid = h('div', { class: 'plot-grid four' });
-    const charts = [];
-    const scale = segmented('Scale', [['linear', 'Linear'], ['log', 'Log']], 'linear', (v) => { log = v === 'log'; build(); });
-    replace(el,
-      h('div', { class: 'view-intro' },
-        h('p', { text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}.${noiseNote(ctx)}` }),
-        h('div', { class: 'toolbar' }, scale.el, h('span', { class: 'shared-legend', 'aria-hidden': 'true' }, methods.map((m) => h('span', { class: 'legend-item' }, h('span', { class: `swatch method-${m.method}` }), m.method))))),
+    const charts = new ChartSet();
+    const scale = segmented(
+      'Scale',
+      [
+        ['linear', 'Linear'],
+        ['log', 'Log'],
+      ],
+      'linear',
+      (v) => {
+        log = v === 'log';
+        build();
+      },
+    );
+    replace(
+      el,
+      h(
+        'div',
+        { class: 'view-intro' },
+        h('p', {
+          text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}.${noiseNote(ctx)}`,
+        }),
+        h(
+          'div',
+          { class: 'toolbar' },
+          scale.el,
+          h(
+            'span',
+            { class: 'shared-legend', 'aria-hidden': 'true' },
+            methods.map((m) => h('span', { class: 'legend-item' }, h('span', { class: `swatch method-${m.method}` }), m.method)),
+          ),
+        ),
+      ),
       grid,
-      rmseTable(result));
-    let generation = 0;
+      rmseTable(result),
+    );
     function build() {
-      for (const c of charts) c.destroy();
-      charts.length = 0;
+      charts.clear();
       grid.replaceChildren();
-      const gen = ++generation;
       for (const level of LEVELS) {
         const title = `${level.label} RMSE`;
         const { card: c, body, setPng } = card(title, { subtitle: level.unit });
         grid.append(c);
-        later(() => {
-        if (gen !== generation || !body.isConnected) return;
-        const chart = barChart(body, {
-          categories: dofs,
-          series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
-          values: methods.map((m) => dofs.map((_, i) => m.rmse[level.key]?.[i])),
-          yLabel: `RMSE (${level.unit})`,
-          height: 230,
-          title,
-          log,
-        });
-        setPng(() => chart.png(`mbkf-rmse-${level.key}`, title));
-        charts.push(chart);
+        charts.add(body, () => {
+          const chart = barChart(body, {
+            categories: dofs,
+            series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
+            values: methods.map((m) => dofs.map((_, i) => m.rmse[level.key]?.[i])),
+            yLabel: `RMSE (${level.unit})`,
+            height: 230,
+            title,
+            log,
+          });
+          setPng(() => chart.png(`mbkf-rmse-${level.key}`, title));
+          return chart;
         });
       }
     }
     build();
-    return { destroy() { generation++; for (const c of charts) c.destroy(); } };
+    return { destroy: () => charts.destroy() };
   },
 };
 
 /** For scale: the noise of the sensors the observers read. */
 function noiseNote({ result, meta }) {
-  const sensors = Array.isArray(result.scenario.sensors) ? result.scenario.sensors : expandSensorSet(meta, result.scenario.sensors, linkageOf(meta, result.scenario.mechanism));
   const seen = new Map();
-  for (const s of sensors) if (!seen.has(s.kind)) seen.set(s.kind, `${s.kind} σ = ${num(s.std, 4)} ${fmtUnit(sensorUnit(s.kind))}`);
+  for (const s of result.sensors) if (!seen.has(s.kind)) seen.set(s.kind, `${s.kind} σ = ${num(s.std, 4)} ${fmtUnit(sensorUnit(meta, s.kind))}`);
   return seen.size ? ` For scale, the sensor noise: ${[...seen.values()].join(', ')}.` : '';
 }
 
@@ -68,15 +90,41 @@ export function rmseTable(result) {
   const dofs = result.labels.dofs;
   const cols = LEVELS.flatMap((l) => dofs.map((d, i) => ({ l, d, i })));
   const best = cols.map(({ l, i }) => Math.min(...result.methods.map((m) => m.rmse[l.key]?.[i]).filter(Number.isFinite)));
-  return h('table', { class: 'data rmse-table', 'data-testid': 'rmse-table' },
+  return h(
+    'table',
+    { class: 'data rmse-table', 'data-testid': 'rmse-table' },
     h('caption', { text: 'RMSE over the evaluation window (best in bold)' }),
-    h('thead', {},
-      h('tr', {}, h('th', { rowspan: dofs.length > 1 ? 2 : 1, text: 'method' }), LEVELS.map((l) => h('th', { colspan: dofs.length, text: `${l.label} (${l.unit})` }))),
-      dofs.length > 1 ? h('tr', {}, cols.map(({ d }) => h('th', { text: d }))) : null),
-    h('tbody', {}, result.methods.map((m) => h('tr', {},
-      h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
-      cols.map(({ l, i }, c) => {
-        const v = m.rmse[l.key]?.[i];
-        return h('td', { class: v === best[c] && result.methods.length > 1 ? 'best num' : 'num', 'data-value': String(v), text: num(v, 3) });
-      })))));
+    h(
+      'thead',
+      {},
+      h(
+        'tr',
+        {},
+        h('th', { rowspan: dofs.length > 1 ? 2 : 1, text: 'method' }),
+        LEVELS.map((l) => h('th', { colspan: dofs.length, text: `${l.label} (${l.unit})` })),
+      ),
+      dofs.length > 1
+        ? h(
+            'tr',
+            {},
+            cols.map(({ d }) => h('th', { text: d })),
+          )
+        : null,
+    ),
+    h(
+      'tbody',
+      {},
+      result.methods.map((m) =>
+        h(
+          'tr',
+          {},
+          h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
+          cols.map(({ l, i }, c) => {
+            const v = m.rmse[l.key]?.[i];
+            return h('td', { class: v === best[c] && result.methods.length > 1 ? 'best num' : 'num', 'data-value': String(v), text: num(v, 3) });
+          }),
+        ),
+      ),
+    ),
+  );
 }

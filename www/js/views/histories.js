@@ -3,7 +3,7 @@
 // force), paper Figures 11-13. Zoom by dragging (all plots follow),
 // double-click to reset; cursors are synchronized.
 import { h, replace } from '../dom.js';
-import { card, lineChart, later, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
+import { card, lineChart, ChartSet, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
 import { LEVELS, timeDecor, segmented } from './common.js';
 
 export const historiesView = {
@@ -13,7 +13,7 @@ export const historiesView = {
     const { result } = ctx;
     const hist = result.history;
     const dofs = result.labels.dofs;
-    const charts = [];
+    const charts = new ChartSet();
     let mode = 'values';
     const grid = h('div', { class: 'plot-grid' });
     const dur = result.scenario.duration;
@@ -22,7 +22,18 @@ export const historiesView = {
     // the whole run is tens of swings, too dense to read.
     const windowStart = Math.min(warm, Math.max(0, dur - 10));
     const initial = dur > 15 ? [windowStart, windowStart + 10] : null;
-    const modeToggle = segmented('Show', [['values', 'Values'], ['errors', 'Errors (estimate − truth)']], mode, (v) => { mode = v; build(); });
+    const modeToggle = segmented(
+      'Show',
+      [
+        ['values', 'Values'],
+        ['errors', 'Errors (estimate − truth)'],
+      ],
+      mode,
+      (v) => {
+        mode = v;
+        build();
+      },
+    );
     const zoomBtns = [
       ['Whole run', null],
       [`10 s from ${Math.round(windowStart)} s`, [windowStart, Math.min(dur, windowStart + 10)]],
@@ -31,15 +42,22 @@ export const historiesView = {
       const b = h('button', { type: 'button', class: 'small', text });
       b.addEventListener('click', () => {
         const [lo, hi] = r ?? [hist.time[0], hist.time[hist.time.length - 1]];
-        charts[0]?.u.setScale('x', { min: lo, max: hi });
+        charts.first?.u.setScale('x', { min: lo, max: hi });
       });
       return b;
     });
-    replace(el,
-      h('div', { class: 'view-intro' },
-        h('p', { text: 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth). Drag across a plot to zoom all of them, double-click to see the whole run; zoomed in, every recorded step is drawn. Grey: warm-up, not in the statistics. Click a legend entry to hide a series.' }),
-        h('div', { class: 'toolbar' }, modeToggle.el, h('span', { class: 'spacer' }), ...zoomBtns)),
-      grid);
+    replace(
+      el,
+      h(
+        'div',
+        { class: 'view-intro' },
+        h('p', {
+          text: 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth). Drag across a plot to zoom all of them, double-click to see the whole run; zoomed in, every recorded step is drawn. Grey: warm-up, not in the statistics. Click a legend entry to hide a series.',
+        }),
+        h('div', { class: 'toolbar' }, modeToggle.el, h('span', { class: 'spacer' }), ...zoomBtns),
+      ),
+      grid,
+    );
 
     const diffCache = new Map();
     const minus = (a, b) => {
@@ -51,12 +69,9 @@ export const historiesView = {
       return out;
     };
 
-    let generation = 0;
     function build() {
-      const keep = charts[0] ? [charts[0].u.scales.x.min, charts[0].u.scales.x.max] : null;
-      for (const c of charts) c.destroy();
-      charts.length = 0;
-      const gen = ++generation;
+      const keep = charts.first ? [charts.first.u.scales.x.min, charts.first.u.scales.x.max] : null;
+      charts.clear();
       grid.replaceChildren();
       const group = new SyncGroup(`hist-${Math.random()}`);
       const win = keep && Number.isFinite(keep[0]) ? keep : initial;
@@ -74,13 +89,13 @@ export const historiesView = {
             series.push({ label: isForce ? 'reference force' : 'ground truth', color: TRUTH_COLOR, width: 3 });
             cols.push(truth);
             const model = hist.model[level.key]?.[i];
-            if (model && model.length) {
+            if (model?.length) {
               series.push({ label: 'model with errors', color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: !isForce });
               cols.push(model);
             }
           } else if (!isForce) {
             const model = hist.model[level.key]?.[i];
-            if (model && model.length) {
+            if (model?.length) {
               series.push({ label: 'model with errors', color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: false });
               cols.push(minus(model, truth));
             }
@@ -96,27 +111,25 @@ export const historiesView = {
           const title = `${level.label}${errors ? (isForce ? ' error (estimate − reference)' : ' error') : isForce ? ' (DOF force)' : ''} · ${dof}`;
           const { card: c, body, setPng } = card(title);
           grid.append(c);
-          later(() => {
-          if (gen !== generation || !body.isConnected) return;
-          const chart = lineChart(body, {
-            xWindow: win,
-            columns: cols,
-            series,
-            xLabel: 'time (s)',
-            yLabel: `${level.key}${errors ? ' error' : ''} (${level.unit})`,
-            height: 210,
-            group,
-            decorate,
-            title,
-          });
-          setPng(() => chart.png(`mbkf-${level.key}${errors ? '-error' : ''}-${dof}`, title));
-          charts.push(chart);
+          charts.add(body, () => {
+            const chart = lineChart(body, {
+              xWindow: win,
+              columns: cols,
+              series,
+              xLabel: 'time (s)',
+              yLabel: `${level.key}${errors ? ' error' : ''} (${level.unit})`,
+              height: 210,
+              group,
+              decorate,
+              title,
+            });
+            setPng(() => chart.png(`mbkf-${level.key}${errors ? '-error' : ''}-${dof}`, title));
+            return chart;
           });
         }
       });
-
     }
     build();
-    return { destroy() { generation++; for (const c of charts) c.destroy(); } };
+    return { destroy: () => charts.destroy() };
   },
 };
