@@ -3,6 +3,7 @@
 //! every method on them, and the evaluation (RMSE, whiteness).
 
 pub mod evaluation;
+pub mod readings;
 pub mod run;
 pub mod scenario;
 pub mod simulation;

@@ -139,14 +139,7 @@ impl ThreeSimulations {
 
     /// A fresh observer with explicit options at time 0.
     pub fn observer_with(&self, options: ObserverOptions) -> LinkageObserver {
-        let s = &self.setup;
-        let model = LinkageModel::new(
-            s.model.clone(),
-            s.model_sensors.clone(),
-            self.model_initial.clone(),
-            s.scenario.dt,
-        );
-        LinkageObserver::new(model, s.scenario.dt, &options)
+        new_observer(&self.setup, &self.model_initial, &options)
     }
 
     /// The reading at step `k` (1-based), if one is taken then.
@@ -158,6 +151,58 @@ impl ThreeSimulations {
         }
         let i = k / every - 1;
         self.readings.get(i * m..(i + 1) * m)
+    }
+}
+
+/// A fresh observer of the model with errors of `setup`, from `initial`
+/// at time 0.
+pub fn new_observer(
+    setup: &Setup,
+    initial: &MotionState,
+    options: &ObserverOptions,
+) -> LinkageObserver {
+    let model = LinkageModel::new(
+        setup.model.clone(),
+        setup.model_sensors.clone(),
+        initial.clone(),
+        setup.scenario.dt,
+    );
+    LinkageObserver::new(model, setup.scenario.dt, options)
+}
+
+/// What an observer runs on, step by step: the readings and, where known,
+/// the truth its estimates are compared with. The three simulations are one
+/// source; recorded readings (`readings.rs`) are the other.
+pub trait Observations {
+    /// The reading at step `k` (1-based): `None` when no sensor read at
+    /// that step, NaN for one sensor without a reading.
+    fn reading(&self, k: usize) -> Option<&[f64]>;
+    /// The true value of `quantity` (0 position, 1 velocity, 2 acceleration,
+    /// 3 reference force) of DOF `dof` at step `k`; NaN when unknown.
+    fn truth(&self, k: usize, quantity: usize, dof: usize) -> f64;
+    /// At most how many readings of one sensor steps `from..` hold (the
+    /// capacity of the innovation buffers).
+    fn readings_from(&self, from: usize) -> usize;
+}
+
+impl Observations for ThreeSimulations {
+    fn reading(&self, k: usize) -> Option<&[f64]> {
+        ThreeSimulations::reading(self, k)
+    }
+
+    fn truth(&self, k: usize, quantity: usize, dof: usize) -> f64 {
+        let g = self.truth.g;
+        let series = match quantity {
+            0 => &self.truth.z,
+            1 => &self.truth.zd,
+            2 => &self.truth.zdd,
+            _ => &self.reference_force,
+        };
+        series[k * g + dof]
+    }
+
+    fn readings_from(&self, from: usize) -> usize {
+        (self.setup.steps + 1).saturating_sub(from) / self.setup.scenario.sample_every + 1
     }
 }
 
@@ -296,7 +341,9 @@ fn columns(data: &[f64], width: usize, stride: usize) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn trajectory_motion(t: &Trajectory, force: Option<&[f64]>) -> Motion {
+/// The recorded series of a simulated trajectory (`force`: the reference
+/// force, for the truth).
+pub fn trajectory_motion(t: &Trajectory, force: Option<&[f64]>) -> Motion {
     let (g, s) = (t.g, t.stride);
     Motion {
         position: columns(&t.z, g, s),
@@ -324,17 +371,38 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
         summaries.push(summary);
         histories.push(history);
     }
+    set_cost_ratios(&mut summaries);
+    let setup = &sims.setup;
+    Ok(RunResult {
+        scenario: sc.clone(),
+        labels: labels(setup),
+        methods: summaries,
+        history: History {
+            stride,
+            time: recorded_times(setup, stride),
+            truth: trajectory_motion(&sims.truth, Some(&sims.reference_force)),
+            model: trajectory_motion(&sims.model, None),
+            methods: histories,
+        },
+    })
+}
+
+/// Each method's observer time relative to errorEKF's, when errorEKF ran.
+pub fn set_cost_ratios(summaries: &mut [MethodSummary]) {
     if let Some(reference) = summaries
         .iter()
         .find(|s| s.method == Method::ERROR_EKF)
         .map(|s| s.observer_seconds)
     {
-        for s in &mut summaries {
+        for s in summaries {
             s.cost_ratio = (reference > 0.0).then(|| s.observer_seconds / reference);
         }
     }
-    let setup = &sims.setup;
-    let labels = Labels {
+}
+
+/// The labels of `setup`'s DOFs, sensors and coordinates.
+pub fn labels(setup: &Setup) -> Labels {
+    Labels {
         dofs: setup
             .truth
             .dofs
@@ -349,23 +417,20 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
             .map(|s| s.unit().to_string())
             .collect(),
         coordinates: setup.truth.coordinate_labels(),
-    };
-    let time = (0..=setup.steps)
+    }
+}
+
+/// The times of the steps recorded every `stride` steps.
+pub fn recorded_times(setup: &Setup, stride: usize) -> Vec<f64> {
+    (0..=setup.steps)
         .step_by(stride)
-        .map(|k| k as f64 * sc.dt)
-        .collect();
-    Ok(RunResult {
-        scenario: sc.clone(),
-        labels,
-        methods: summaries,
-        history: History {
-            stride,
-            time,
-            truth: trajectory_motion(&sims.truth, Some(&sims.reference_force)),
-            model: trajectory_motion(&sims.model, None),
-            methods: histories,
-        },
-    })
+        .map(|k| k as f64 * setup.scenario.dt)
+        .collect()
+}
+
+/// The stride that keeps at most `max_points` samples of `steps + 1`.
+pub fn history_stride(steps: usize, max_points: usize) -> usize {
+    stride_for(steps, max_points)
 }
 
 /// A short label of a sensor: "encoder 0", "gyro crank", "accel crank @2 m 90°".
@@ -406,9 +471,25 @@ pub fn run_observer(
     options: ObserverOptions,
     stride: usize,
     monitor: &mut dyn Monitor,
+    range: (f64, f64),
+) -> Result<(MethodSummary, MethodHistory)> {
+    let observer = sims.observer_with(options);
+    observe(sims, &sims.setup, observer, method, stride, monitor, range)
+}
+
+/// The statistics loop shared by simulated and recorded readings: runs
+/// `obs` over `setup.steps` steps of `data`, recording every `stride`
+/// steps; RMSE where `data` knows the truth (NaN for a series it never
+/// knows), whiteness of each sensor's innovations at its readings.
+pub fn observe<O: Observations + ?Sized>(
+    data: &O,
+    setup: &Setup,
+    mut obs: LinkageObserver,
+    method: Method,
+    stride: usize,
+    monitor: &mut dyn Monitor,
     (start, span): (f64, f64),
 ) -> Result<(MethodSummary, MethodHistory)> {
-    let setup = &sims.setup;
     let sc = &setup.scenario;
     let (g, m, n, nd) = (
         setup.model.g(),
@@ -417,7 +498,6 @@ pub fn run_observer(
         setup.model.n_dependent(),
     );
     let steps = setup.steps;
-    let mut obs = sims.observer_with(options);
     let rec = steps / stride + 1;
     // Not `vec![v; w]`: clones of `v` would not keep its capacity.
     let series = |w: usize| series_of(rec, w);
@@ -431,15 +511,14 @@ pub fn run_observer(
     let (mut innovation, mut plant_noise, mut psi, mut covariance) =
         (series(m), series(g), series(3 * g), series(3 * g));
     let mut p_diag = vec![0.0; 3 * g];
-    let warmup_step = (sc.warmup / sc.dt - 1e-9).ceil().max(1.0) as usize;
+    let warmup_step = sc.warmup_step();
+    // Squared errors and their counts per quantity and DOF: a series the
+    // data never knows has a count of 0 and an RMSE of NaN.
     let mut sq = [vec![0.0; g], vec![0.0; g], vec![0.0; g], vec![0.0; g]];
-    let mut counted = 0usize;
-    let mut evaluated = series_of(
-        (steps + 1).saturating_sub(warmup_step) / sc.sample_every + 1,
-        m,
-    );
+    let mut counted = [vec![0usize; g], vec![0; g], vec![0; g], vec![0; g]];
+    let mut evaluated = series_of(data.readings_from(warmup_step), m);
     let mut elapsed = 0.0;
-    let mut record = |obs: &LinkageObserver, k: usize, has_reading: bool| {
+    let mut record = |obs: &LinkageObserver, k: usize, reading: Option<&[f64]>| {
         let s = obs.model().state();
         for i in 0..g {
             motion.position[i].push(s.q[nd + i]);
@@ -452,10 +531,9 @@ pub fn run_observer(
             c.push(*v);
         }
         for (j, series) in innovation.iter_mut().enumerate() {
-            series.push(if has_reading && k > 0 {
-                obs.innovation()[j]
-            } else {
-                f64::NAN
+            series.push(match reading {
+                Some(r) if k > 0 && !r[j].is_nan() => obs.innovation()[j],
+                _ => f64::NAN,
             });
         }
         obs.covariance_diagonal(&mut p_diag);
@@ -464,37 +542,44 @@ pub fn run_observer(
             covariance[i].push(p_diag[i]);
         }
     };
-    record(&obs, 0, false);
+    record(&obs, 0, None);
     let chunk = 500;
     let mut k = 1;
     while k <= steps {
         let end = (k + chunk - 1).min(steps);
         let t0 = monitor.now();
         for step in k..=end {
-            let reading = sims.reading(step);
+            let reading = data.reading(step);
             obs.step(reading, method.name())?;
             if step >= warmup_step {
                 let s = obs.model().state();
                 for i in 0..g {
-                    let e = [
-                        s.q[nd + i] - sims.truth.z[step * g + i],
-                        s.qd[nd + i] - sims.truth.zd[step * g + i],
-                        s.qdd[nd + i] - sims.truth.zdd[step * g + i],
-                        obs.model().force()[i] - sims.reference_force[step * g + i],
+                    let estimate = [
+                        s.q[nd + i],
+                        s.qd[nd + i],
+                        s.qdd[nd + i],
+                        obs.model().force()[i],
                     ];
-                    for (acc, e) in sq.iter_mut().zip(e) {
-                        acc[i] += e * e;
+                    for (quantity, x) in estimate.into_iter().enumerate() {
+                        let truth = data.truth(step, quantity, i);
+                        if !truth.is_nan() {
+                            let e = x - truth;
+                            sq[quantity][i] += e * e;
+                            counted[quantity][i] += 1;
+                        }
                     }
                 }
-                counted += 1;
-                if reading.is_some() {
+                if let Some(r) = reading {
+                    // A sensor's whiteness is over its own readings.
                     for (j, v) in evaluated.iter_mut().enumerate() {
-                        v.push(obs.innovation()[j]);
+                        if !r[j].is_nan() {
+                            v.push(obs.innovation()[j]);
+                        }
                     }
                 }
             }
             if step % stride == 0 {
-                record(&obs, step, reading.is_some());
+                record(&obs, step, reading);
             }
         }
         elapsed += monitor.now() - t0;
@@ -503,9 +588,11 @@ pub fn run_observer(
         }
         k = end + 1;
     }
-    let rms = |v: &[f64]| {
-        v.iter()
-            .map(|s| (s / counted.max(1) as f64).sqrt())
+    let rms = |q: usize| {
+        sq[q]
+            .iter()
+            .zip(&counted[q])
+            .map(|(s, &c)| if c > 0 { (s / c as f64).sqrt() } else { f64::NAN })
             .collect::<Vec<_>>()
     };
     let mut lag1 = Vec::with_capacity(m);
@@ -536,16 +623,17 @@ pub fn run_observer(
     let summary = MethodSummary {
         method,
         rmse: Rmse {
-            position: rms(&sq[0]),
-            velocity: rms(&sq[1]),
-            acceleration: rms(&sq[2]),
-            force: rms(&sq[3]),
+            position: rms(0),
+            velocity: rms(1),
+            acceleration: rms(2),
+            force: rms(3),
         },
         innovation: Whiteness {
             lag1_autocorrelation: lag1,
             ks_distance: ks,
             band,
-            samples: evaluated.first().map_or(0, Vec::len),
+            // The fewest of any sensor (all equal without dropouts).
+            samples: evaluated.iter().map(Vec::len).min().unwrap_or(0),
         },
         observer_seconds: elapsed,
         cost_ratio: None,
