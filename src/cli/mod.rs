@@ -27,6 +27,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+mod observe;
+
 const HISTORY_COLUMNS: &str = "\
 History CSV (--history FILE.csv): one row per integration step (t = 0, dt, 2 dt, ...), every \
 series at every step, 'NaN' where a series has no value at a step (readings and innovations at \
@@ -75,6 +77,9 @@ enum Command {
     Paper(PaperArgs),
     /// The window study of the paper's Section 3.1 (Tables 4-5): SH {50,250,500,750} x ML {50,250,500}.
     Sweep(SweepArgs),
+    /// Run the scenario's methods on recorded readings (CSV): a real mechanism's sensors.
+    #[command(after_long_help = observe::READINGS_FORMAT)]
+    Observe(observe::ObserveArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -158,6 +163,9 @@ struct RunArgs {
     /// Print the default scenario (JSON) and exit.
     #[arg(long)]
     print_default_scenario: bool,
+    /// Write the run's readings as a readings CSV with its truth columns (input of `mbkf observe`).
+    #[arg(long, value_name = "FILE.csv")]
+    readings_out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -228,6 +236,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => cmd_run(a),
         Command::Paper(a) => cmd_paper(a),
         Command::Sweep(a) => cmd_sweep(a),
+        Command::Observe(a) => observe::cmd_observe(a),
     };
     match result {
         Ok(()) | Err(Failure::Closed) => ExitCode::SUCCESS,
@@ -600,6 +609,10 @@ fn cmd_run(a: RunArgs) -> Res<()> {
         )?)),
         None => None,
     };
+    let mut readings_out = match &a.readings_out {
+        Some(path) => Some(observe::create_readings_out(path)?),
+        None => None,
+    };
     let progress = Progress::new(1, "run");
     let max_points = if a.history.is_some() {
         usize::MAX
@@ -613,6 +626,9 @@ fn cmd_run(a: RunArgs) -> Res<()> {
         let fail = |e: io::Error| Failure::Numerical(format!("--history {}: {e}", path.display()));
         write_history(file, &result, &fail)?;
         file.flush().map_err(fail)?;
+    }
+    if let (Some(file), Some(path)) = (readings_out.as_mut(), &a.readings_out) {
+        observe::write_run_readings(file, path, &result.scenario)?;
     }
     let stdout = io::stdout();
     let mut out = BufWriter::new(stdout.lock());

@@ -56,7 +56,9 @@ impl Format {
             }
         }
         Self {
-            sensors: (0..l.sensors.len()).map(|j| format!("reading.{j}")).collect(),
+            sensors: (0..l.sensors.len())
+                .map(|j| format!("reading.{j}"))
+                .collect(),
             labels: l.sensors,
             truth,
             dt: setup.scenario.dt,
@@ -153,10 +155,9 @@ impl Observations for Readings {
     }
 
     fn truth(&self, k: usize, quantity: usize, dof: usize) -> f64 {
-        let (Some(Some(c)), Some(r)) = (
-            self.truth_index[quantity].get(dof).copied(),
-            self.row_of(k),
-        ) else {
+        let (Some(Some(c)), Some(r)) =
+            (self.truth_index[quantity].get(dof).copied(), self.row_of(k))
+        else {
             return f64::NAN;
         };
         self.truth[r * self.truth_columns.len() + c]
@@ -197,7 +198,8 @@ pub fn memory_estimate(
 /// [`MAX_RUN_BYTES`] with `truth_columns` truth columns, at most
 /// [`MAX_STEPS`].
 pub fn max_steps(setup: &Setup, truth_columns: usize) -> usize {
-    let fits = |s: usize| memory_estimate(setup, s, s, truth_columns, MAX_HISTORY_POINTS) <= MAX_RUN_BYTES;
+    let fits =
+        |s: usize| memory_estimate(setup, s, s, truth_columns, MAX_HISTORY_POINTS) <= MAX_RUN_BYTES;
     if fits(MAX_STEPS) {
         return MAX_STEPS;
     }
@@ -351,7 +353,11 @@ fn columns_of(header: &[String], format: &Format) -> Result<Vec<Column>> {
         if let Some(first) = columns.iter().position(|x| *x == column) {
             return Err(problem(
                 format!("{} \"{name}\"", at(c)),
-                format!("the same column as column {} \"{}\"", first + 1, header[first]),
+                format!(
+                    "the same column as column {} \"{}\"",
+                    first + 1,
+                    header[first]
+                ),
             ));
         }
         columns.push(column);
@@ -399,10 +405,7 @@ fn number(cell: &[u8], path: impl Fn() -> String) -> Result<Option<f64>> {
         ));
     }
     if v.is_infinite() {
-        return Err(problem(
-            path(),
-            format!("\"{}\" is not finite", shown()),
-        ));
+        return Err(problem(path(), format!("\"{}\" is not finite", shown())));
     }
     Ok(Some(v))
 }

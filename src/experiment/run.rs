@@ -592,7 +592,13 @@ pub fn observe<O: Observations + ?Sized>(
         sq[q]
             .iter()
             .zip(&counted[q])
-            .map(|(s, &c)| if c > 0 { (s / c as f64).sqrt() } else { f64::NAN })
+            .map(|(s, &c)| {
+                if c > 0 {
+                    (s / c as f64).sqrt()
+                } else {
+                    f64::NAN
+                }
+            })
             .collect::<Vec<_>>()
     };
     let mut lag1 = Vec::with_capacity(m);

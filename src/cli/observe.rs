@@ -1,0 +1,233 @@
+//! `mbkf observe SCENARIO.json --readings FILE.csv`: the scenario's methods
+//! on recorded readings (src/experiment/readings.rs, docs/READINGS.md), and
+//! `mbkf run --readings-out FILE.csv`, which writes a run's readings in
+//! that format.
+
+use super::{
+    motion_columns, output_error, read_text, run_table, write_csv, Failure, Progress, Res,
+};
+use clap::Args;
+use mbkf::experiment::readings::{self, ObservedRun, Readings, QUANTITIES};
+use mbkf::experiment::run::{Monitor, Observations, ThreeSimulations};
+use mbkf::experiment::scenario::Scenario;
+use mbkf::experiment::simulation::Setup;
+use std::fs::File;
+use std::io::{self, BufReader, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+pub const READINGS_FORMAT: &str = "\
+Readings CSV (--readings FILE.csv; docs/READINGS.md): a header, then one row per step with a reading.
+  t                        time (s): a step of the scenario's dt after t = 0 (the initial state), increasing
+  reading.<j>              sensor j of the scenario (0-based; or its label, e.g. 'encoder 0'), in rad, rad/s
+                           or m/s^2; an empty cell: no reading of that sensor at that step
+  gt.<dof>.position|velocity|acceleration|force   optional truth (the --history labels): turns on the RMSE
+Steps without a row, and rows whose reading cells are all empty, have no reading. The run lasts until the
+last row (the scenario's duration is replaced); the model is the scenario's model with errors from its
+initial state.";
+
+#[derive(Args)]
+pub struct ObserveArgs {
+    /// The scenario (JSON): the mechanism as the user models it (model errors included), its
+    /// sensors, methods, dt, warm-up and filter settings.
+    #[arg(value_name = "SCENARIO.json")]
+    scenario: PathBuf,
+    /// The readings (CSV; the format: see `mbkf observe --help`).
+    #[arg(long, value_name = "FILE.csv")]
+    readings: PathBuf,
+    /// Print one JSON object {scenario, labels, methods, readings: {rows, steps, duration, readings, truthColumns}}.
+    #[arg(long)]
+    json: bool,
+    /// Write every history, every step, as CSV (the columns of `mbkf run --history`, the truth
+    /// only where the readings give it).
+    #[arg(long, value_name = "FILE.csv")]
+    history: Option<PathBuf>,
+}
+
+fn create(path: &Path, flag: &str) -> Res<BufWriter<File>> {
+    File::create(path)
+        .map(BufWriter::new)
+        .map_err(|e| Failure::Input(format!("{flag} {}: cannot create: {e}", path.display())))
+}
+
+pub fn cmd_observe(a: ObserveArgs) -> Res<()> {
+    let text = read_text(&a.scenario, "scenario")?;
+    let scenario = Scenario::from_json(&text)
+        .map_err(|e| Failure::Input(format!("{}: {e}", a.scenario.display())))?;
+    let file = File::open(&a.readings).map_err(|e| {
+        Failure::Input(format!(
+            "--readings {}: cannot read: {e}",
+            a.readings.display()
+        ))
+    })?;
+    let size = file.metadata().map(|m| m.len()).unwrap_or(0).max(1);
+    let progress = Progress::new(2, "observe");
+    let mut parsing = progress.piece();
+    let read = readings::read(&scenario, BufReader::new(file), &mut |bytes| {
+        parsing.progress(bytes as f64 / size as f64, "reading")
+    });
+    let (setup, data) = read.map_err(|e| {
+        progress.finish();
+        let at = match &e {
+            // Problems of the file name its row; of the scenario, its field.
+            mbkf::Error::Invalid(list)
+                if list
+                    .iter()
+                    .any(|f| f.path.starts_with("row") || f.path == "readings") =>
+            {
+                format!("--readings {}", a.readings.display())
+            }
+            _ => a.scenario.display().to_string(),
+        };
+        Failure::Input(format!("{at}: {e}"))
+    })?;
+    let mut history_file = match &a.history {
+        Some(path) => Some(create(path, "--history")?),
+        None => None,
+    };
+    let max_points = if a.history.is_some() {
+        usize::MAX
+    } else {
+        mbkf::experiment::run::MAX_HISTORY_POINTS
+    };
+    let result = readings::run_readings(&setup, &data, max_points, &mut progress.piece());
+    progress.finish();
+    let result = result?;
+    if let (Some(file), Some(path)) = (history_file.as_mut(), &a.history) {
+        let fail = |e: io::Error| Failure::Numerical(format!("--history {}: {e}", path.display()));
+        write_history(file, &result, &data).map_err(fail)?;
+        file.flush().map_err(fail)?;
+    }
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    if a.json {
+        serde_json::to_writer_pretty(&mut out, &result).map_err(|e| output_error(e.into()))?;
+        writeln!(out).map_err(output_error)?;
+    } else {
+        out.write_all(table(&result).as_bytes())
+            .map_err(output_error)?;
+    }
+    out.flush().map_err(output_error)
+}
+
+/// `run`'s table with a header about the readings, the RMSE only where
+/// truth columns were given.
+fn table(r: &ObservedRun) -> String {
+    let info = &r.readings;
+    let run = &r.run;
+    let sc = &run.scenario;
+    let counts: Vec<String> = run
+        .labels
+        .sensors
+        .iter()
+        .zip(&info.readings)
+        .map(|(s, n)| format!("{s}: {n}"))
+        .collect();
+    let mut out = format!(
+        "{} rows of readings over {} s at dt = {} s (readings per sensor: {}), statistics over t >= {} s\n",
+        info.rows,
+        info.duration,
+        sc.dt,
+        counts.join(", "),
+        sc.warmup
+    );
+    let full = run_table(run);
+    let rmse = full.find("RMSE\n");
+    let whiteness = full.find("\nInnovation whiteness\n");
+    match (rmse, whiteness) {
+        (Some(a), Some(b)) if !info.truth_columns.is_empty() => {
+            out.push_str(&format!(
+                "truth columns: {} (RMSE NaN where a series has none)\n\n",
+                info.truth_columns.join(", ")
+            ));
+            out.push_str(&full[a..b]);
+            out.push_str(&full[b..]);
+        }
+        (_, Some(b)) => {
+            out.push_str("no truth columns: no RMSE\n");
+            out.push_str(&full[b..]);
+        }
+        _ => out.push_str(&full),
+    }
+    out
+}
+
+/// The observe history: `run --history`'s columns, the truth only for the
+/// truth columns given, the readings from the file.
+fn write_history(out: &mut dyn Write, r: &ObservedRun, data: &Readings) -> io::Result<()> {
+    let run = &r.run;
+    let h = &run.history;
+    let labels = &run.labels;
+    let rows = h.time.len();
+    let g = labels.dofs.len();
+    let mut cols: Vec<(String, &[f64])> = vec![("t".into(), &h.time)];
+    let truth = [
+        &h.truth.position,
+        &h.truth.velocity,
+        &h.truth.acceleration,
+        &h.truth.force,
+    ];
+    for (i, d) in labels.dofs.iter().enumerate() {
+        for (q, series) in truth.iter().enumerate() {
+            if let Some(v) = series.get(i) {
+                cols.push((format!("gt.{d}.{}", QUANTITIES[q]), v));
+            }
+        }
+    }
+    motion_columns(&mut cols, labels, "model", &h.model);
+    let reading: Vec<Vec<f64>> = (0..labels.sensors.len())
+        .map(|j| {
+            (0..rows)
+                .map(|k| data.reading(k).map_or(f64::NAN, |r| r[j]))
+                .collect()
+        })
+        .collect();
+    for (j, v) in reading.iter().enumerate() {
+        cols.push((format!("reading.{j}"), v));
+    }
+    let level = ["position", "velocity", "acceleration"];
+    for mh in &h.methods {
+        let name = mh.method.name();
+        motion_columns(&mut cols, labels, name, &mh.motion);
+        for (j, v) in mh.innovation.iter().enumerate() {
+            cols.push((format!("{name}.innovation.{j}"), v));
+        }
+        for (i, d) in labels.dofs.iter().enumerate() {
+            cols.push((format!("{name}.plantNoise.{d}"), &mh.plant_noise[i]));
+        }
+        for (i, v) in mh.psi.iter().enumerate() {
+            cols.push((
+                format!("{name}.psi.{}.{}", labels.dofs[i % g], level[i / g]),
+                v,
+            ));
+        }
+        for (i, v) in mh.covariance.iter().enumerate() {
+            cols.push((
+                format!("{name}.P.{}.{}", labels.dofs[i % g], level[i / g]),
+                v,
+            ));
+        }
+    }
+    write_csv(out, &cols, rows)
+}
+
+/// The file of `run --readings-out`, created before the run so that a bad
+/// path fails at once.
+pub fn create_readings_out(path: &Path) -> Res<BufWriter<File>> {
+    create(path, "--readings-out")
+}
+
+/// Writes the readings of `scenario`'s three simulations with their truth
+/// columns: the same seeded draw on the same ground truth as the run, so
+/// the same numbers.
+pub fn write_run_readings(file: &mut BufWriter<File>, path: &Path, scenario: &Scenario) -> Res<()> {
+    let setup = Setup::new(scenario)?;
+    let steps = setup.steps.max(1);
+    let sims = ThreeSimulations::new(
+        setup,
+        steps,
+        &mut mbkf::experiment::run::NativeClock::default(),
+    )?;
+    let fail = |e: io::Error| Failure::Numerical(format!("--readings-out {}: {e}", path.display()));
+    readings::write_readings(file, &sims, true).map_err(fail)?;
+    file.flush().map_err(fail)
+}
