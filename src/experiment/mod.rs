@@ -5,6 +5,7 @@
 pub mod columns;
 pub mod evaluation;
 pub mod parameters;
+pub mod readings;
 pub mod run;
 pub mod scenario;
 pub mod simulation;
