@@ -20,6 +20,10 @@ pub struct Correction<'a> {
     pub p: &'a DMatrix<f64>,
     /// `K` (n x m).
     pub gain: &'a DMatrix<f64>,
+    /// `H` (m x n; zero rows for sensors without a reading).
+    pub h: &'a DMatrix<f64>,
+    /// `S = H P- H^T + R` (m x m).
+    pub s: &'a DMatrix<f64>,
     /// `y = o - h - H x-` (m; 0 where a sensor gave no reading).
     pub innovation: &'a [f64],
     /// Which sensors gave a reading (m).
@@ -35,7 +39,7 @@ pub trait Hook<M: ?Sized> {
     fn before_prediction(&mut self, _model: &mut M, _plant_noise: &mut [f64]) {}
 
     /// After the model wrote `F`, before `P- = F P F^T + Q`.
-    fn transition(&mut self, _f: &mut DMatrix<f64>) {}
+    fn transition(&mut self, _model: &mut M, _f: &mut DMatrix<f64>) {}
 
     /// After a correction with a reading, the correction absorbed into the
     /// model; may update the plant noise.
@@ -56,9 +60,9 @@ impl<M: ?Sized, H: Hook<M>> Hook<M> for Option<H> {
             h.before_prediction(model, plant_noise);
         }
     }
-    fn transition(&mut self, f: &mut DMatrix<f64>) {
+    fn transition(&mut self, model: &mut M, f: &mut DMatrix<f64>) {
         if let Some(h) = self {
-            h.transition(f);
+            h.transition(model, f);
         }
     }
     fn after_correction(&mut self, model: &mut M, c: &Correction<'_>, plant_noise: &mut [f64]) {
@@ -76,9 +80,9 @@ impl<M: ?Sized, A: Hook<M>, B: Hook<M>> Hook<M> for (A, B) {
         self.0.before_prediction(model, plant_noise);
         self.1.before_prediction(model, plant_noise);
     }
-    fn transition(&mut self, f: &mut DMatrix<f64>) {
-        self.0.transition(f);
-        self.1.transition(f);
+    fn transition(&mut self, model: &mut M, f: &mut DMatrix<f64>) {
+        self.0.transition(model, f);
+        self.1.transition(model, f);
     }
     fn after_correction(&mut self, model: &mut M, c: &Correction<'_>, plant_noise: &mut [f64]) {
         self.0.after_correction(model, c, plant_noise);

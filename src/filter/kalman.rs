@@ -103,7 +103,7 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
         self.hooks
             .before_prediction(&mut self.model, &mut self.plant_noise);
         self.model.predict(&mut self.x_prior, &mut self.f)?;
-        self.hooks.transition(&mut self.f);
+        self.hooks.transition(&mut self.model, &mut self.f);
         self.propagate_covariance();
         match reading {
             Some(o) => self.correct(o),
@@ -195,6 +195,8 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
             propagated: &self.fpf,
             p: &self.p,
             gain: &self.k,
+            h: &self.h,
+            s: &self.s,
             innovation: &self.innovation,
             present: &self.present,
         };

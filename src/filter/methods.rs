@@ -274,7 +274,8 @@ impl<M: ErrorStateModel + Clone + Send + 'static> Observer<M> {
                 let ml = options
                     .adaptation
                     .map(|w| MlPlantNoise::new(model.noise_states(), w));
-                let sh = options.shaping.map(|s| PsiShaping::new(s, n, m));
+                let carried = model.noise_states().len();
+                let sh = options.shaping.map(|s| PsiShaping::new(s, n, carried, m));
                 Box::new(KalmanFilter::new(model, (ml, sh), p0, q))
             }
             Some(aug) => {

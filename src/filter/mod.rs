@@ -57,6 +57,14 @@ pub trait ErrorStateModel {
     /// steps (the force estimate), one weight per entry of `x`: called by a
     /// shaping add-on before the prediction. The default carries nothing.
     fn weight_carried(&mut self, _weights: &[f64]) {}
+    /// How the error state's prediction responds to the carry weights:
+    /// column `j` (one per noise state) is the change of the error state,
+    /// before the transition, per unit of the weight of noise state `j`
+    /// (a linkage: `Mbar^-1 e_j Qm_j` on the accelerations). `Ok(false)`
+    /// when the model carries nothing (the default).
+    fn carried_response(&mut self, _out: &mut DMatrix<f64>) -> Result<bool, String> {
+        Ok(false)
+    }
     /// Moves the model one step to its prediction; writes the prior mean of
     /// `x` (`n`) and `F` (`n x n`).
     fn predict(&mut self, x_prior: &mut [f64], f: &mut DMatrix<f64>) -> Result<(), String>;

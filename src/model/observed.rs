@@ -10,6 +10,7 @@ use super::linkage::{Dynamics, Linkage, MotionState};
 use super::sensors::{MeasurementJacobian, SensorSet};
 use crate::filter::ErrorStateModel;
 use crate::filter::Observer;
+use crate::linalg::Cholesky;
 use nalgebra::DMatrix;
 use std::ops::Range;
 
@@ -32,6 +33,11 @@ pub struct LinkageModel {
     b: DMatrix<f64>,
     /// `R` at the prediction (n x g), from [`ErrorStateModel::observe`].
     r_predicted: DMatrix<f64>,
+    /// `Mbar` at the corrected state, when `mbar_fresh` (set by `absorb`).
+    mbar_state: DMatrix<f64>,
+    mbar_fresh: bool,
+    mbar_chol: Cholesky,
+    column: Vec<f64>,
     zd: Vec<f64>,
 }
 
@@ -50,6 +56,10 @@ impl LinkageModel {
             a: DMatrix::zeros(g, g),
             b: DMatrix::zeros(g, g),
             r_predicted: DMatrix::zeros(n, g),
+            mbar_state: DMatrix::zeros(g, g),
+            mbar_fresh: false,
+            mbar_chol: Cholesky::new(g),
+            column: vec![0.0; g],
             zd: vec![0.0; g],
             linkage,
             sensors,
@@ -167,6 +177,8 @@ impl ErrorStateModel for LinkageModel {
         // R and Mbar at the corrected positions; Rdot zd left in qdd.
         self.dy.kinematics_at(l, &self.zd, &mut self.state)?;
         let (r, mbar) = (&self.dy.r, &self.dy.mbar);
+        self.mbar_state.copy_from(mbar);
+        self.mbar_fresh = true;
         for i in 0..g {
             for k in 0..g {
                 self.force[i] += mbar[(i, k)] * x[2 * g + k];
@@ -183,7 +195,36 @@ impl ErrorStateModel for LinkageModel {
     /// The prior mean is zero: the prediction becomes the state.
     fn skip_correction(&mut self, _x_prior: &[f64]) -> Result<(), String> {
         self.state.copy_from(&self.predicted);
+        self.mbar_fresh = false;
         Ok(())
+    }
+
+    /// A carried force `Qm_j` enters the accelerations through `Mbar^-1`
+    /// at the corrected state: column `j` is `Mbar^-1 e_j Qm_j` on the
+    /// acceleration block.
+    fn carried_response(&mut self, out: &mut DMatrix<f64>) -> Result<bool, String> {
+        let l = &self.linkage;
+        let (nd, g) = (l.n_dependent(), l.g());
+        if !self.mbar_fresh {
+            self.zd.copy_from_slice(&self.state.qd[nd..]);
+            self.work.copy_from(&self.state);
+            self.dy.kinematics_at(l, &self.zd, &mut self.work)?;
+            self.mbar_state.copy_from(&self.dy.mbar);
+            self.mbar_fresh = true;
+        }
+        self.mbar_chol
+            .factor(&self.mbar_state)
+            .map_err(|_| "the reduced mass matrix R^T M R is not positive definite".to_string())?;
+        out.fill(0.0);
+        for j in 0..g {
+            self.column.fill(0.0);
+            self.column[j] = 1.0;
+            self.mbar_chol.solve_in_place(&mut self.column);
+            for k in 0..g {
+                out[(2 * g + k, j)] = self.column[k] * self.force[j];
+            }
+        }
+        Ok(true)
     }
 }
 

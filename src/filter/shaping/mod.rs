@@ -47,8 +47,25 @@ pub struct RuleInput<'a> {
 pub trait ShapingRule: std::fmt::Debug + Send {
     /// Updates `psi` (one weight per error state) after a correction.
     fn update(&mut self, input: &RuleInput<'_>, psi: &mut [f64]);
-    /// May change `F` for the weights in use (before `P- = F P F^T + Q`).
-    fn transition(&mut self, _psi: &[f64], _f: &mut DMatrix<f64>) {}
+    /// The weights a run starts from (the scenario's `initialPsi` unless
+    /// the rule has its own neutral start).
+    fn initial_psi(&self, params: &Shaping) -> f64 {
+        params.initial_psi
+    }
+    /// Whether [`ShapingRule::transition`] needs the model's
+    /// [`ErrorStateModel::carried_response`].
+    fn needs_carried_response(&self) -> bool {
+        false
+    }
+    /// After the model wrote `F` (and may change it) with the weights in
+    /// use; `response` is the model's carried response when asked for.
+    fn transition(
+        &mut self,
+        _psi: &[f64],
+        _response: Option<&DMatrix<f64>>,
+        _f: &mut DMatrix<f64>,
+    ) {
+    }
     fn clone_box(&self) -> Box<dyn ShapingRule>;
 }
 
@@ -94,17 +111,26 @@ pub struct PsiShaping {
     window: Lag1Autocorrelation,
     rho: Vec<f64>,
     psi: Vec<f64>,
+    /// The model's carried response (n x noise states), when the rule asks.
+    response: DMatrix<f64>,
     rule: Box<dyn ShapingRule>,
 }
 
 impl PsiShaping {
-    /// For `n` error states and `m` readings.
-    pub fn new(params: Shaping, n: usize, m: usize) -> Self {
+    /// For `n` error states, `carried` noise states and `m` readings.
+    pub fn new(params: Shaping, n: usize, carried: usize, m: usize) -> Self {
+        let rule = (params.rule.build)(&params, n, m);
+        let cols = if rule.needs_carried_response() {
+            carried
+        } else {
+            0
+        };
         Self {
             window: Lag1Autocorrelation::new(m, params.window),
             rho: vec![0.0; m],
-            psi: vec![params.initial_psi; n],
-            rule: (params.rule.build)(&params, n, m),
+            psi: vec![rule.initial_psi(&params); n],
+            response: DMatrix::zeros(n, cols),
+            rule,
             params,
         }
     }
@@ -115,8 +141,20 @@ impl<M: ErrorStateModel + ?Sized> Hook<M> for PsiShaping {
         model.weight_carried(&self.psi);
     }
 
-    fn transition(&mut self, f: &mut DMatrix<f64>) {
-        self.rule.transition(&self.psi, f);
+    fn transition(&mut self, model: &mut M, f: &mut DMatrix<f64>) {
+        let response = if self.rule.needs_carried_response() {
+            // A model that carries nothing has no response: all zeros.
+            match model.carried_response(&mut self.response) {
+                Ok(true) => Some(&self.response),
+                _ => {
+                    self.response.fill(0.0);
+                    Some(&self.response)
+                }
+            }
+        } else {
+            None
+        };
+        self.rule.transition(&self.psi, response, f);
     }
 
     fn after_correction(&mut self, _model: &mut M, c: &Correction<'_>, _plant_noise: &mut [f64]) {
