@@ -212,6 +212,26 @@ test('changing the sensor set and the methods reruns; an invalid field shows its
   await page.close();
 });
 
+test('every method of the core’s table is selectable: an augmented one runs and shows its weights', { timeout: 120_000 }, async () => {
+  const page = await openPage(browser.context, `${server.url}#s=${SHORT}&view=adaptation`);
+  await waitForRuns(page, 1);
+  const listed = await page.$$eval('#controls-form .methods input[type=checkbox]', (cbs) => cbs.map((c) => c.value));
+  const api = await nodeApi();
+  assert.deepEqual(
+    listed,
+    api.presets().methodDetails.map((m) => m.name),
+  );
+  await page.check('#f-method-errorEKF_SHaug');
+  await waitForRuns(page, 2);
+  assert.deepEqual(Object.keys(await summary(page)), [...METHODS, 'errorEKF_SHaug']);
+  await page.waitForSelector('#view-adaptation[data-drawn="1"]');
+  const titles = await page.$$eval('#view-adaptation .plot-title', (t) => t.map((x) => x.textContent));
+  assert.ok(titles.includes('ψ of errorEKF_SHaug'), titles.join(' | '));
+  await screenshot(page, 'view-adaptation-augmented');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
 test('a malformed link falls back to the defaults with a notice, and URL text is never HTML', { timeout: 60_000 }, async () => {
   const page = await openPage(browser.context, `${server.url}#s=%%%not-base64`);
   await waitReady(page);

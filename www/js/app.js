@@ -49,7 +49,9 @@ setAutorun(false);
 
 const query = readParams(location.search);
 const EMBED = query.get('embed') === '1';
-const state = {
+// The page's state: replaced as a whole by update(), never written field
+// by field (it is frozen), so that every change is one visible call.
+let state = Object.freeze({
   meta: null,
   result: null, // the displayed result
   submitted: null, // the scenario of the displayed result, as sent
@@ -59,7 +61,12 @@ const state = {
   runToken: 0,
   view: DEFAULT_VIEW,
   views: new Map(), // id -> {panel, tab, instance, renderedFor, saved}
-};
+});
+
+/** Replaces the fields of `patch` in the page's state. */
+function update(patch) {
+  state = Object.freeze({ ...state, ...patch });
+}
 
 const metaWorker = new WasmWorker('mbkf-meta');
 // ?workers=N (1 to 3) overrides how many workers share a run's methods.
@@ -79,10 +86,11 @@ async function boot() {
   document.body.classList.toggle('embed', EMBED);
   setStatus('Loading the WebAssembly module…');
   const raw = await metaWorker.call('meta');
-  const meta = (state.meta = normalizeMeta(raw));
+  const meta = normalizeMeta(raw);
+  update({ meta });
   const hash = readParams(location.hash);
   const view = query.get('view') ?? hash.get('view');
-  if (view && VIEWS.some((v) => v.id === view)) state.view = view;
+  if (view && VIEWS.some((v) => v.id === view)) update({ view });
 
   let scenario = clone(meta.defaults);
   const s = hash.get('s');
@@ -248,7 +256,7 @@ function buildTabs() {
 function showView(id) {
   const prev = state.views.get(state.view);
   if (prev && state.view !== id) prev.instance?.hide?.();
-  state.view = id;
+  update({ view: id });
   for (const [vid, v] of state.views) {
     const on = vid === id;
     v.tab.setAttribute('aria-selected', String(on));
@@ -327,7 +335,7 @@ let autorunTimer = 0;
 let validateSeq = 0;
 
 function formChanged(_scenario, local, { immediate = false } = {}) {
-  state.local = local;
+  update({ local });
   updateRunButton();
   setFormState('checking');
   clearTimeout(validateTimer);
@@ -351,7 +359,7 @@ async function checkForm() {
   setFormState('checking');
   const problems = state.local.length ? [] : await validate(scenario);
   if (seq !== validateSeq) return false;
-  state.problems = problems;
+  update({ problems });
   const unplaced = controls.showProblems(problems);
   const general = $('#form-problems');
   replace(
@@ -462,7 +470,7 @@ function setRunning(on) {
   // cores (and its results are about to be replaced): pause it meanwhile.
   const v = state.views.get(state.view)?.instance;
   if (on && !state.running) v?.hide?.();
-  state.running = on;
+  update({ running: on });
   if (on) setPageState('running');
   document.body.classList.toggle('running', on);
   $('#cancel').hidden = !on;
@@ -472,7 +480,7 @@ function setRunning(on) {
 
 function cancelRun() {
   if (!state.running) return;
-  state.runToken++;
+  update({ runToken: state.runToken + 1 });
   for (const w of runWorkers) if (w.busy) w.restart();
   setRunning(false);
   setPageState('cancelled');
@@ -488,7 +496,8 @@ async function run(reason) {
     return;
   }
   if (state.running) for (const w of runWorkers) if (w.busy) w.restart(); // a new run replaces the one going on
-  const token = ++state.runToken;
+  update({ runToken: state.runToken + 1 });
+  const token = state.runToken;
   const scenario = clone(controls.scenario);
   const t0 = performance.now();
   const longBefore = perf.longTasks.length;
@@ -500,8 +509,7 @@ async function run(reason) {
     const result = await runSplit(runWorkers, scenario, (f, stage) => token === state.runToken && setProgress(f, stage));
     if (token !== state.runToken) return;
     const t1 = performance.now();
-    state.result = result;
-    state.submitted = scenario;
+    update({ result, submitted: scenario });
     performance.mark('mbkf:received');
     renderSummary();
     performance.measure('mbkf:summary', 'mbkf:received');
