@@ -187,6 +187,21 @@ pub struct Labels {
     pub coordinates: Vec<String>,
 }
 
+impl Labels {
+    /// The labels of a set-up: the DOF bars, the sensors and the
+    /// coordinates of the real mechanism.
+    pub fn of(setup: &Setup) -> Self {
+        let t = &setup.truth;
+        let specs = &setup.truth_sensors.specs;
+        Labels {
+            dofs: t.dofs.iter().map(|d| t.bars[d.bar].name.clone()).collect(),
+            sensors: specs.iter().map(sensor_label).collect(),
+            sensor_units: specs.iter().map(|s| s.unit().to_string()).collect(),
+            coordinates: t.coordinate_labels(),
+        }
+    }
+}
+
 /// RMSE per DOF over t >= warmup.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -351,22 +366,7 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
         s.cost_ratio = ratio;
     }
     let setup = &sims.setup;
-    let labels = Labels {
-        dofs: setup
-            .truth
-            .dofs
-            .iter()
-            .map(|d| setup.truth.bars[d.bar].name.clone())
-            .collect(),
-        sensors: setup.truth_sensors.specs.iter().map(sensor_label).collect(),
-        sensor_units: setup
-            .truth_sensors
-            .specs
-            .iter()
-            .map(|s| s.unit().to_string())
-            .collect(),
-        coordinates: setup.truth.coordinate_labels(),
-    };
+    let labels = Labels::of(setup);
     let time = (0..=setup.steps)
         .step_by(stride)
         .map(|k| k as f64 * sc.dt)

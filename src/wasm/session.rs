@@ -159,28 +159,7 @@ impl Session {
     /// Names of the DOFs, sensors and coordinates.
     #[wasm_bindgen(unchecked_return_type = "Labels")]
     pub fn labels(&self) -> Result<JsValue, JsValue> {
-        let s = &self.sims.setup;
-        to_js(&run::Labels {
-            dofs: s
-                .truth
-                .dofs
-                .iter()
-                .map(|d| s.truth.bars[d.bar].name.clone())
-                .collect(),
-            sensors: s
-                .truth_sensors
-                .specs
-                .iter()
-                .map(run::sensor_label)
-                .collect(),
-            sensor_units: s
-                .truth_sensors
-                .specs
-                .iter()
-                .map(|x| x.unit().to_string())
-                .collect(),
-            coordinates: s.truth.coordinate_labels(),
-        })
+        to_js(&run::Labels::of(&self.sims.setup))
     }
 
     /// The observer's estimate at the current step.
