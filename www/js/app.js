@@ -376,18 +376,17 @@ async function checkForm() {
   return ok;
 }
 
+/**
+ * The API's problems of a scenario (validateScenario never throws for a
+ * bad one: a failure here is the worker's, reported as one problem).
+ */
 async function validate(scenario) {
   try {
-    const p = await metaWorker.call('validate', { scenario });
-    return Array.isArray(p) ? p.map((x) => ({ path: String(x.path ?? ''), message: String(x.message ?? '') })) : [];
+    return await metaWorker.call('validate', { scenario });
   } catch (e) {
-    if (e.problems?.length) return e.problems;
-    return [{ path: pathOf(e.message), message: e.message }];
+    return [{ path: '', message: e.message }];
   }
 }
-
-/** "filter.mlWindow: must be ..." -> "filter.mlWindow". */
-const pathOf = (message) => /^([A-Za-z][\w.[\]]*): /.exec(message ?? '')?.[1] ?? '';
 
 function updateRunButton() {
   const issues = [...state.local, ...state.problems];
