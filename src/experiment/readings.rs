@@ -18,9 +18,9 @@
 
 use crate::error::{show, Error, FieldError, Result};
 use crate::experiment::run::{
-    history_stride, labels, new_observer, observe, observer_options, recorded_times,
-    set_cost_ratios, trajectory_motion, History, Monitor, Motion, Observations, RunResult,
-    ThreeSimulations, MAX_HISTORY_POINTS,
+    history_stride, new_observer, observe, observer_options, recorded_times, set_cost_ratios,
+    trajectory_motion, History, Labels, Monitor, Motion, Observations, RunResult, ThreeSimulations,
+    MAX_HISTORY_POINTS,
 };
 use crate::experiment::scenario::{Scenario, MAX_STEPS};
 use crate::experiment::simulation::{simulate, Setup, MAX_RUN_BYTES};
@@ -48,7 +48,7 @@ pub struct Format {
 
 impl Format {
     pub fn new(setup: &Setup) -> Self {
-        let l = labels(setup);
+        let l = Labels::of(setup);
         let mut truth = Vec::new();
         for (i, d) in l.dofs.iter().enumerate() {
             for (q, name) in QUANTITIES.iter().enumerate() {
@@ -707,7 +707,7 @@ pub fn run_readings(
     };
     let run = RunResult {
         scenario: sc.clone(),
-        labels: labels(setup),
+        labels: Labels::of(setup),
         methods: summaries,
         sensors: setup.truth_sensors.specs.clone(),
         history: History {

@@ -230,6 +230,21 @@ pub struct Labels {
     pub coordinates: Vec<String>,
 }
 
+impl Labels {
+    /// The labels of a set-up: the DOF bars, the sensors and the
+    /// coordinates of the real mechanism.
+    pub fn of(setup: &Setup) -> Self {
+        let t = &setup.truth;
+        let specs = &setup.truth_sensors.specs;
+        Labels {
+            dofs: t.dofs.iter().map(|d| t.bars[d.bar].name.clone()).collect(),
+            sensors: specs.iter().map(sensor_label).collect(),
+            sensor_units: specs.iter().map(|s| s.unit().to_string()).collect(),
+            coordinates: t.coordinate_labels(),
+        }
+    }
+}
+
 /// RMSE per DOF over t >= warmup.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -392,7 +407,7 @@ pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) ->
     let setup = &sims.setup;
     Ok(RunResult {
         scenario: sc.clone(),
-        labels: labels(setup),
+        labels: Labels::of(setup),
         methods: summaries,
         sensors: setup.truth_sensors.specs.clone(),
         history: History {
@@ -413,26 +428,6 @@ pub fn set_cost_ratios(summaries: &mut [MethodSummary]) {
         .collect();
     for (s, ratio) in summaries.iter_mut().zip(cost_ratios(&timed)) {
         s.cost_ratio = ratio;
-    }
-}
-
-/// The labels of `setup`'s DOFs, sensors and coordinates.
-pub fn labels(setup: &Setup) -> Labels {
-    Labels {
-        dofs: setup
-            .truth
-            .dofs
-            .iter()
-            .map(|d| setup.truth.bars[d.bar].name.clone())
-            .collect(),
-        sensors: setup.truth_sensors.specs.iter().map(sensor_label).collect(),
-        sensor_units: setup
-            .truth_sensors
-            .specs
-            .iter()
-            .map(|s| s.unit().to_string())
-            .collect(),
-        coordinates: setup.truth.coordinate_labels(),
     }
 }
 
