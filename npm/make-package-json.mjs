@@ -15,30 +15,39 @@ const field = (name) => {
   return JSON.parse(m[1].trim());
 };
 
+const repository = field("repository");
 const pkg = {
   name: field("name"),
   version: field("version"),
   description: field("description"),
   license: field("license"),
-  repository: { type: "git", url: field("repository") },
-  keywords: field("keywords"),
+  repository: { type: "git", url: `git+${repository}.git` },
+  homepage: `${repository}/blob/main/docs/API.md`,
+  bugs: { url: `${repository}/issues` },
+  keywords: [...field("keywords"), "kalman-filter", "webassembly", "multibody-dynamics"],
   type: "module",
   main: "./mbkf.js",
   module: "./mbkf.js",
   types: "./mbkf.d.ts",
+  // Each condition with its own types, so TypeScript (nodenext, bundler)
+  // resolves the declarations of the file it will load.
   exports: {
     ".": {
-      types: "./mbkf.d.ts",
-      node: "./node.js",
-      default: "./mbkf.js",
+      node: { types: "./node.d.ts", default: "./node.js" },
+      default: { types: "./mbkf.d.ts", default: "./mbkf.js" },
     },
     "./web": { types: "./mbkf.d.ts", default: "./mbkf.js" },
     "./node": { types: "./node.d.ts", default: "./node.js" },
     "./mbkf_bg.wasm": "./mbkf_bg.wasm",
     "./package.json": "./package.json",
   },
-  files: ["mbkf.js", "mbkf.d.ts", "mbkf_bg.wasm", "mbkf_bg.wasm.d.ts", "node.js", "node.d.ts", "README.md"],
-  sideEffects: ["./node.js", "./snippets/*"],
+  files: [
+    "mbkf.js", "mbkf.d.ts", "mbkf_bg.wasm", "mbkf_bg.wasm.d.ts", "node.js", "node.d.ts",
+    "README.md", "LICENSE-MIT", "LICENSE-APACHE",
+  ],
+  // node.js initialises the module on import, but an import of it whose
+  // bindings go unused needs none: bundlers may drop it like any module.
+  sideEffects: false,
   engines: { node: ">=18" },
 };
 writeFileSync(join(outDir, "package.json"), JSON.stringify(pkg, null, 2) + "\n");

@@ -1,18 +1,20 @@
 #!/usr/bin/env bash
-# Builds the npm package `mbkf` into pkg/ (or the directory given):
-# wasm-pack, --target web, release profile, wasm-opt on (flags in
-# Cargo.toml's [package.metadata.wasm-pack.profile.release]); then the
-# package.json (name, version, description, license, repository from
-# Cargo.toml; types, exports, files), the Node entry and the README.
+# Builds the npm package `mbkf` into pkg/ (or the directory given, relative
+# to the top of the repository or absolute): wasm-pack, --target web,
+# release profile (no wasm-opt: see Cargo.toml), then wasm-opt -O3 from the
+# npm binaryen (>= 116) here; then the package.json (name, version,
+# description, license, repository from Cargo.toml; types, exports, files:
+# npm/make-package-json.mjs), the Node entry, the README and the licenses.
 #
 # wasm-pack downloads nothing: it uses the wasm-bindgen CLI on PATH (its
-# version must equal the `=` pin in Cargo.toml) and the wasm-opt put first
-# on PATH below.
+# version must equal the `=` pin in Cargo.toml).
 #
 #   scripts/build-pkg.sh [OUT_DIR]      (default: pkg)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-pkg}"
+mkdir -p "$out"
+out="$(cd "$out" && pwd)"
 
 say() { printf '\033[1mbuild-pkg:\033[0m %s\n' "$*" >&2; }
 
@@ -40,21 +42,29 @@ if ! opt=$(pick_wasm_opt); then
   npm install --prefix target/npm-tools --no-audit --no-fund --loglevel=error "binaryen@$BINARYEN_VERSION" >&2
   opt=$(pick_wasm_opt) || { say "no wasm-opt >= 116 available"; exit 1; }
 fi
-opt_dir="$(cd "$(dirname "$opt")" && pwd)"
-say "wasm-opt $(opt_version "$opt") from $opt_dir"
+say "wasm-opt $(opt_version "$opt"): $opt"
 
 say "wasm-pack build --release --target web -> $out/"
-rm -rf "$out"
-PATH="$opt_dir:$PATH" wasm-pack --log-level warn build --release --target web --no-pack --out-dir "$out" --out-name mbkf
+find "$out" -mindepth 1 -delete
+wasm-pack --log-level warn build --release --target web --no-pack --out-dir "$out" --out-name mbkf
 # wasm-pack writes a .gitignore of "*" into the package: not wanted in it.
 rm -f "$out/.gitignore"
 
-cp npm/node.js npm/node.d.ts npm/README.md "$out/"
+# The features rustc enables for wasm32 (reference types and multi-value
+# since Rust 1.82, bulk memory, ...) must be enabled for wasm-opt to keep them.
+before=$(wc -c <"$out/mbkf_bg.wasm")
+"$opt" -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+  --enable-mutable-globals --enable-reference-types --enable-multivalue \
+  "$out/mbkf_bg.wasm" -o "$out/mbkf_bg.opt.wasm"
+mv "$out/mbkf_bg.opt.wasm" "$out/mbkf_bg.wasm"
+say "wasm-opt -O3: $before -> $(wc -c <"$out/mbkf_bg.wasm") bytes"
+
+cp npm/node.js npm/node.d.ts npm/README.md LICENSE-MIT LICENSE-APACHE "$out/"
 node npm/make-package-json.mjs Cargo.toml "$out" >/dev/null
 
 # The package must load (a broken optimizer shows here, not in a user's page).
-node --input-type=module -e "const m = await import('./$out/node.js'); if (m.version() !== process.argv[1]) throw new Error('version ' + m.version());" "$(node -p "require('./$out/package.json').version")"
+node --input-type=module -e "const m = await import(process.argv[1] + '/node.js'); if (m.version() !== process.argv[2]) throw new Error('version ' + m.version());" "$out" "$(node -p "require(process.argv[1] + '/package.json').version" "$out")"
 
 raw=$(wc -c <"$out/mbkf_bg.wasm")
 gz=$(gzip -9 -c "$out/mbkf_bg.wasm" | wc -c)
-say "$(node -p "require('./$out/package.json').name + '@' + require('./$out/package.json').version") in $out/: mbkf_bg.wasm $raw bytes, $gz gzip -9"
+say "$(node -p "const p = require(process.argv[1] + '/package.json'); p.name + '@' + p.version" "$out") in $out/: mbkf_bg.wasm $raw bytes, $gz gzip -9"

@@ -26,8 +26,11 @@ if [ "$(wasm-pack --version 2>/dev/null | awk '{print $2}')" != "$WASM_PACK_VERS
   cargo install wasm-pack --version "$WASM_PACK_VERSION"
 fi
 
+# No Debian binaryen: its wasm-opt (108 on Debian 12) corrupts this
+# wasm-bindgen's output. wasm-opt comes from the npm package binaryen
+# (package.json), which scripts/build-pkg.sh calls by its path; wasm-pack
+# never runs one (Cargo.toml).
 missing=()
-command -v wasm-opt >/dev/null || missing+=(binaryen)
 [ -x /usr/bin/chromium ] || missing+=(chromium)
 if [ ${#missing[@]} -gt 0 ]; then
   say "installing Debian packages: ${missing[*]}"
@@ -37,7 +40,12 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 if [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/uplot ] || [ ! -d node_modules/typescript ] || [ ! -d node_modules/binaryen ] \
+  || [ ! -d node_modules/esbuild ] \
   || [ package.json -nt node_modules/.package-lock.json ]; then
   say "installing Node packages"
   npm install --no-audit --no-fund --loglevel=error
+fi
+
+if command -v wasm-opt >/dev/null && [ "$(wasm-opt --version 2>/dev/null | grep -oE '[0-9]+' | head -1)" -lt 116 ] 2>/dev/null; then
+  say "note: $(command -v wasm-opt) is $(wasm-opt --version) (binaryen < 116 breaks wasm-bindgen output); nothing here uses it"
 fi

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The WebAssembly tests: the wasm-bindgen tests under Node (tests/wasm.rs,
 # against the native fixture of tests/wasm_fixture.rs), then the npm
-# package (scripts/build-pkg.sh into pkg/) and its tarball test
-# (tests/npm/test.sh: npm pack, install into an empty project, a plain
-# Node script, tsc --noEmit).
+# package (scripts/build-pkg.sh into pkg/, given as an absolute path) and
+# its tarball test (tests/npm/test.sh: npm publish --dry-run, npm pack,
+# install into an empty project, a plain Node script, tsc --noEmit, an
+# esbuild bundle in headless Chromium), then the plain wasm-pack command
+# for the three targets (scripts/test-wasm-pack.sh).
 #
 #   scripts/test-wasm.sh            everything
 #   MBKF_SKIP_PKG=1 scripts/test-wasm.sh   the wasm-bindgen tests only
@@ -31,7 +33,9 @@ if [ "${MBKF_SKIP_PKG:-}" = 1 ]; then
   exit 0
 fi
 say "npm package (scripts/build-pkg.sh)"
-scripts/build-pkg.sh pkg
+scripts/build-pkg.sh "$PWD/pkg"
 say "npm tarball test (tests/npm/test.sh)"
 tests/npm/test.sh pkg
+say "plain wasm-pack, three targets (scripts/test-wasm-pack.sh)"
+scripts/test-wasm-pack.sh
 say "passed"

@@ -34,3 +34,23 @@ pub mod study;
 pub mod wasm;
 
 pub use error::{Error, Result};
+
+/// The Rust snippets of the Markdown documents, compiled and run by
+/// `cargo test --doc` (this item exists only for rustdoc's doctests).
+#[cfg(doctest)]
+pub mod markdown_snippets {
+    #[doc = include_str!("../README.md")]
+    pub struct Readme;
+    #[doc = include_str!("../docs/API.md")]
+    pub struct Api;
+    #[doc = include_str!("../docs/ALGORITHMS-NOTES.md")]
+    pub struct AlgorithmsNotes;
+    #[doc = include_str!("../docs/PERFORMANCE.md")]
+    pub struct Performance;
+    #[doc = include_str!("../docs/PLAYGROUND.md")]
+    pub struct Playground;
+    #[doc = include_str!("../docs/RELIABILITY.md")]
+    pub struct Reliability;
+    #[doc = include_str!("../docs/RESULTS.md")]
+    pub struct Results;
+}

@@ -654,3 +654,115 @@ fn sweep_json_has_the_twelve_cells() {
         "no paper table for this configuration"
     );
 }
+
+/// Runs with `input` on standard input.
+fn mbkf_stdin(args: &[&str], input: &str) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mbkf"))
+        .args(args)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_dash_reads_the_scenario_from_stdin() {
+    let scenario = r#"{"mechanism": "five-bar", "sensors": "gyro-crank", "methods": ["AerrorEKF"],
+        "duration": 2, "warmup": 0.5, "seed": 9, "filter": {"mlWindow": 50, "shWindow": 50}}"#;
+    let file = temp("stdin-scenario.json");
+    std::fs::write(&file, scenario).unwrap();
+    let from_file = ok(&["run", file.to_str().unwrap(), "--json"]);
+    let o = mbkf_stdin(&["run", "-", "--json"], scenario);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let a: Value = serde_json::from_str(&from_file).unwrap();
+    let b: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(a["methods"][0]["rmse"], b["methods"][0]["rmse"]);
+    assert_eq!(b["scenario"]["seed"], 9);
+    assert_eq!(b["labels"]["dofs"].as_array().unwrap().len(), 2, "five-bar");
+    // Errors name standard input, and a flag still overrides the input.
+    let o = mbkf_stdin(&["run", "-"], r#"{"filter": {"mlWindow": "big"}}"#);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("(standard input): filter.mlWindow"), "{err}");
+    let o = mbkf_stdin(&["run", "-", "--duration", "0"], scenario);
+    assert!(stderr(&o).contains("--duration"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_dash_reads_the_linkage_from_stdin() {
+    let d = serde_json::to_string(&mbkf::model::linkage::presets::four_bar()).unwrap();
+    let args = ["simulate", "--linkage", "-", "--duration", "1"];
+    let o = mbkf_stdin(&args, &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let from_preset = ok(&["simulate", "--mechanism", "four-bar", "--duration", "1"]);
+    assert_eq!(
+        stdout(&o),
+        from_preset,
+        "the preset's description gives the preset's run"
+    );
+    let o = mbkf_stdin(&args, "{}");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--linkage (standard input)"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn version_and_help_with_examples() {
+    assert_eq!(
+        ok(&["--version"]).trim(),
+        format!("mbkf {}", env!("CARGO_PKG_VERSION"))
+    );
+    for cmd in ["simulate", "run", "paper", "sweep", "schema", "completions"] {
+        for flag in ["-h", "--help"] {
+            let help = ok(&[cmd, flag]);
+            assert!(help.contains("Usage: mbkf"), "{cmd} {flag}: {help}");
+            assert!(
+                help.contains(&format!("Examples:\n  mbkf {cmd}")),
+                "{cmd} {flag} has an example: {help}"
+            );
+        }
+    }
+    // The long help of run keeps the history columns after the examples.
+    let long = ok(&["run", "--help"]);
+    assert!(long.find("Examples:").unwrap() < long.find("History CSV").unwrap());
+    assert!(ok(&["--help"]).contains("mbkf run - < s.json"));
+}
+
+#[test]
+fn completions_for_each_shell() {
+    for (shell, marker) in [
+        ("bash", "complete -F"),
+        ("zsh", "#compdef mbkf"),
+        ("fish", "complete -c mbkf"),
+        ("elvish", "edit:completion"),
+        ("powershell", "Register-ArgumentCompleter"),
+    ] {
+        let script = ok(&["completions", shell]);
+        assert!(script.contains(marker), "{shell}: {script}");
+        for sub in ["simulate", "run", "paper", "sweep", "schema"] {
+            assert!(script.contains(sub), "{shell} completes {sub}");
+        }
+        assert!(script.contains("print-default-scenario"), "{shell}: flags");
+    }
+    let o = mbkf(&["completions", "tcsh"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn schema_prints_the_generated_schema() {
+    let printed: Value = serde_json::from_str(&ok(&["schema"])).unwrap();
+    assert_eq!(printed, mbkf::experiment::scenario::json_schema());
+    assert_eq!(printed["title"], "mbkf scenario");
+}

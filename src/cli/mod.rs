@@ -4,7 +4,7 @@
 //! Exit codes: 0 success, 2 bad input (the message names the field or the
 //! flag), 1 numerical failure (the message names the method and the time).
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use mbkf::error::FieldError;
 use mbkf::experiment::run::{run, History, Labels, Monitor, Motion, RunResult};
@@ -20,14 +20,17 @@ use mbkf::study::{
 use rayon::prelude::*;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
-use std::io::{self, BufWriter, Write};
+use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-const HISTORY_COLUMNS: &str = "\
+// A macro, not a const: `mbkf run --help` shows it after the examples (concat!).
+macro_rules! history_columns {
+    () => {
+        "\
 History CSV (--history FILE.csv): one row per integration step (t = 0, dt, 2 dt, ...), every \
 series at every step, 'NaN' where a series has no value at a step (readings and innovations at \
 steps without a reading, e.g. t = 0). Columns, in this order:
@@ -48,7 +51,9 @@ then for each method run (<method> = errorEKF, AerrorEKF, AerrorEKF_SH):
   <method>.plantNoise.<dof>       plant-noise variance of the DOF acceleration (rad^2/s^4)
   <method>.psi.<dof>.<level>      shaping weight psi of the state <level> (position, velocity, acceleration) of <dof>
   <method>.P.<dof>.<level>        diagonal of the state covariance P for that state
-<dof> is the name of the DOF's bar (crank; left-crank, right-crank for the five-bar).";
+<dof> is the name of the DOF's bar (crank; left-crank, right-crank for the five-bar)."
+    };
+}
 
 #[derive(Parser)]
 #[command(
@@ -57,7 +62,13 @@ then for each method run (<method> = errorEKF, AerrorEKF, AerrorEKF_SH):
     about = "State and force observers (errorEKF, AerrorEKF, AerrorEKF_SH) on planar multibody linkages",
     long_about = "State and force observers (errorEKF, AerrorEKF, AerrorEKF_SH) on planar multibody linkages: \
 the three-simulation method of Rodriguez, Sanjurjo and Naya (Sensors 2025).\n\n\
-Exit codes: 0 success, 2 bad input (the message names the field), 1 numerical failure."
+Exit codes: 0 success, 2 bad input (the message names the field), 1 numerical failure.\n\n\
+A file argument `-` is standard input.",
+    after_help = "Examples:\n  \
+mbkf run                                   the paper's default scenario, as a table\n  \
+mbkf run --print-default-scenario > s.json && mbkf run s.json\n  \
+mbkf run - < s.json                        the scenario from standard input\n  \
+mbkf completions bash > ~/.local/share/bash-completion/completions/mbkf"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -67,15 +78,63 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Simulate a linkage (ground truth or model with errors) and print its trajectory.
+    #[command(after_help = SIMULATE_EXAMPLES)]
     Simulate(SimulateArgs),
     /// Run the observers on a scenario (the paper's default: four-bar, encoder, all methods, 180 s).
-    #[command(after_long_help = HISTORY_COLUMNS)]
+    #[command(after_help = RUN_EXAMPLES, after_long_help = RUN_LONG_HELP)]
     Run(RunArgs),
     /// The comparison of the paper's Section 3.2: 2 mechanisms x 4 sensor sets x 3 methods.
+    #[command(after_help = PAPER_EXAMPLES)]
     Paper(PaperArgs),
     /// The window study of the paper's Section 3.1 (Tables 4-5): SH {50,250,500,750} x ML {50,250,500}.
+    #[command(after_help = SWEEP_EXAMPLES)]
     Sweep(SweepArgs),
+    /// Print the JSON Schema of the scenario format (docs/scenario.schema.json).
+    #[command(after_help = SCHEMA_EXAMPLES)]
+    Schema,
+    /// Print a shell completion script.
+    #[command(after_help = COMPLETIONS_EXAMPLES)]
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
 }
+
+const SIMULATE_EXAMPLES: &str = "Examples:
+  mbkf simulate --mechanism four-bar --model gt --duration 10 > gt.csv
+  mbkf simulate --linkage my-linkage.json --duration 5 --format json
+  cat my-linkage.json | mbkf simulate --linkage - --duration 5";
+
+macro_rules! run_examples {
+    () => {
+        "Examples:
+  mbkf run                                        the paper's default scenario
+  mbkf run --mechanism five-bar --sensors gyro-crank --method AerrorEKF_SH --json
+  mbkf run --print-default-scenario > s.json      edit it, then: mbkf run s.json
+  mbkf run - --duration 30 --warmup 5 < s.json    the scenario from standard input"
+    };
+}
+const RUN_EXAMPLES: &str = run_examples!();
+const RUN_LONG_HELP: &str = concat!(run_examples!(), "\n\n", history_columns!());
+
+const PAPER_EXAMPLES: &str = "Examples:
+  mbkf paper > comparison.md
+  mbkf paper --duration 60 --warmup 10 --json";
+
+const SWEEP_EXAMPLES: &str = "Examples:
+  mbkf sweep --mechanism four-bar --sensors encoder
+  mbkf sweep --mechanism five-bar --sensors gyro-crank --duration 60 --warmup 10 --json";
+
+const SCHEMA_EXAMPLES: &str = "Examples:
+  mbkf schema > scenario.schema.json
+  In a scenario file, editors that read JSON Schema (VS Code: \"json.schemas\") can map
+  *.scenario.json to it for completion and range checks.";
+
+const COMPLETIONS_EXAMPLES: &str = "Examples:
+  mbkf completions bash > ~/.local/share/bash-completion/completions/mbkf
+  mbkf completions zsh > ~/.zfunc/_mbkf
+  mbkf completions fish > ~/.config/fish/completions/mbkf.fish";
 
 #[derive(Clone, Copy, ValueEnum)]
 enum ModelKind {
@@ -115,14 +174,14 @@ struct SimulateArgs {
     /// order, lower-case names, then the mechanical energy in J). JSON: one object of arrays with the same keys.
     #[arg(long, value_enum, default_value = "csv")]
     format: Format,
-    /// A linkage description (JSON: points, bars, dofs) instead of a preset.
+    /// A linkage description (JSON: points, bars, dofs) instead of a preset; `-`: standard input.
     #[arg(long, value_name = "FILE.json")]
     linkage: Option<PathBuf>,
 }
 
 #[derive(Args)]
 struct RunArgs {
-    /// A scenario (JSON, camelCase keys; see --print-default-scenario). Flags override it.
+    /// A scenario (JSON, camelCase keys; see --print-default-scenario); `-`: standard input. Flags override it.
     #[arg(value_name = "SCENARIO.json")]
     scenario: Option<PathBuf>,
     /// Preset mechanism: four-bar or five-bar.
@@ -228,6 +287,8 @@ pub fn main() -> ExitCode {
         Command::Run(a) => cmd_run(a),
         Command::Paper(a) => cmd_paper(a),
         Command::Sweep(a) => cmd_sweep(a),
+        Command::Schema => cmd_schema(),
+        Command::Completions { shell } => cmd_completions(shell),
     };
     match result {
         Ok(()) | Err(Failure::Closed) => ExitCode::SUCCESS,
@@ -240,6 +301,22 @@ pub fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+fn cmd_schema() -> Res<()> {
+    let schema = mbkf::experiment::scenario::json_schema();
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    serde_json::to_writer_pretty(&mut out, &schema).map_err(|e| output_error(e.into()))?;
+    writeln!(out).map_err(output_error)?;
+    out.flush().map_err(output_error)
+}
+
+fn cmd_completions(shell: clap_complete::Shell) -> Res<()> {
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    clap_complete::generate(shell, &mut Cli::command(), "mbkf", &mut out);
+    out.flush().map_err(output_error)
 }
 
 // -- input ---------------------------------------------------------------
@@ -290,9 +367,29 @@ fn parse_methods(text: &str) -> Res<Vec<Method>> {
         .collect()
 }
 
+/// `-` is standard input (the Unix convention for a file argument).
+fn is_stdin(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// How messages name a file argument.
+fn shown(path: &Path) -> String {
+    if is_stdin(path) {
+        "(standard input)".into()
+    } else {
+        path.display().to_string()
+    }
+}
+
 fn read_text(path: &Path, what: &str) -> Res<String> {
-    std::fs::read_to_string(path)
-        .map_err(|e| Failure::Input(format!("{what} {}: cannot read: {e}", path.display())))
+    let fail = |e: io::Error| Failure::Input(format!("{what} {}: cannot read: {e}", shown(path)));
+    if is_stdin(path) {
+        let mut text = String::new();
+        io::stdin().lock().read_to_string(&mut text).map_err(fail)?;
+        Ok(text)
+    } else {
+        std::fs::read_to_string(path).map_err(fail)
+    }
 }
 
 /// Renames the paths of field errors (a scenario field set by a flag is
@@ -417,9 +514,9 @@ fn cmd_simulate(a: SimulateArgs) -> Res<()> {
                 let p = e.path().to_string();
                 let inner = e.into_inner();
                 if p == "." {
-                    Failure::Input(format!("--linkage {}: {inner}", path.display()))
+                    Failure::Input(format!("--linkage {}: {inner}", shown(path)))
                 } else {
-                    Failure::Input(format!("--linkage {}: {p}: {inner}", path.display()))
+                    Failure::Input(format!("--linkage {}: {p}: {inner}", shown(path)))
                 }
             })?;
             Mechanism::Custom(Box::new(d))
@@ -449,7 +546,7 @@ fn cmd_simulate(a: SimulateArgs) -> Res<()> {
         sc.filter.plant_noise = Some(1.0);
     }
     let linkage_flag = match &a.linkage {
-        Some(p) => format!("--linkage {}", p.display()),
+        Some(p) => format!("--linkage {}", shown(p)),
         None => "--mechanism".into(),
     };
     let renames = [
@@ -556,7 +653,7 @@ fn cmd_run(a: RunArgs) -> Res<()> {
         Some(path) => {
             let text = read_text(path, "scenario")?;
             Scenario::from_json(&text)
-                .map_err(|e| Failure::Input(format!("{}: {e}", path.display())))?
+                .map_err(|e| Failure::Input(format!("{}: {e}", shown(path))))?
         }
         None => Scenario::default(),
     };

@@ -5,8 +5,10 @@
 
 use crate::error::{show, Error, Problems, Result};
 use crate::filter::Method;
+use crate::model::linkage::limits::{MAX_BARS, MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use crate::model::linkage::{presets, LinkageDescription};
 use crate::model::sensors::{self, SensorSpec};
+use schemars::JsonSchema;
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 use std::f64::consts::PI;
@@ -42,51 +44,62 @@ pub enum Sensors {
 }
 
 /// A bar of the model with wrong mass or length.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct BarError {
     pub bar: String,
     /// The model's mass is the true mass times this factor.
     #[serde(default = "one")]
+    #[schemars(range(max = MAX_SCALE), extend("exclusiveMinimum" = 0.0))]
     pub mass_scale: f64,
     /// The model's length is the true length times this factor.
     #[serde(default = "one")]
+    #[schemars(range(max = MAX_SCALE), extend("exclusiveMinimum" = 0.0))]
     pub length_scale: f64,
 }
 
 /// A fault of the real mechanism that starts during the run: unmodelled
 /// damping and torque at every DOF from `time` on (to watch adaptation).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct Onset {
-    /// When the fault starts (s).
+    /// When the fault starts (s); at most the duration.
+    #[schemars(range(min = 0.0))]
     pub time: f64,
     /// Extra viscous damping (N m s/rad).
     #[serde(default)]
+    #[schemars(range(min = 0.0, max = MAX_DAMPING))]
     pub damping: f64,
     /// Extra constant torque (N m).
     #[serde(default)]
+    #[schemars(range(min = -MAX_TORQUE, max = MAX_TORQUE))]
     pub torque: f64,
 }
 
 /// How the model differs from the ground truth (paper Section 2).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
 pub struct ModelErrors {
     /// Model gravity minus true gravity along y (m/s^2): +1 gives the
     /// model -8.81 for a true -9.81.
+    #[schemars(range(min = -MAX_GRAVITY, max = MAX_GRAVITY))]
     pub gravity: f64,
     /// Added to every DOF's initial angle in the model (rad).
+    #[schemars(range(min = -MAX_ANGLE_ERROR, max = MAX_ANGLE_ERROR))]
     pub initial_angle: f64,
     /// Added to every DOF's initial velocity in the model (rad/s).
+    #[schemars(range(min = -MAX_VELOCITY, max = MAX_VELOCITY))]
     pub initial_velocity: f64,
     /// Bars of the model with wrong mass or length.
+    #[schemars(length(max = MAX_BARS))]
     pub bars: Vec<BarError>,
     /// Viscous damping at every DOF of the real mechanism that the model
     /// lacks (N m s/rad).
+    #[schemars(range(min = 0.0, max = MAX_DAMPING))]
     pub damping: f64,
     /// Constant torque at every DOF of the real mechanism that the model
     /// lacks (N m).
+    #[schemars(range(min = -MAX_TORQUE, max = MAX_TORQUE))]
     pub torque: f64,
     /// A fault that appears in the real mechanism during the run.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -108,23 +121,29 @@ impl Default for ModelErrors {
 }
 
 /// Filter parameters (ALGORITHMS.md sections 6-8).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
 pub struct FilterParams {
     /// errorEKF plant-noise variance of each DOF acceleration (rad^2/s^4),
     /// also the adaptive methods' starting value; default: the preset's
     /// hand-tuned value (required for a custom linkage).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(range(max = MAX_VARIANCE), extend("exclusiveMinimum" = 0.0))]
     pub plant_noise: Option<f64>,
     /// Initial covariance P0 = p0 I.
+    #[schemars(range(max = MAX_VARIANCE), extend("exclusiveMinimum" = 0.0))]
     pub initial_covariance: f64,
-    /// ML window N (corrections).
+    /// ML window N (corrections); at most the number of readings of the run.
+    #[schemars(range(min = 2))]
     pub ml_window: usize,
-    /// Shaping-filter window n (innovations).
+    /// Shaping-filter window n (innovations); at most the number of readings.
+    #[schemars(range(min = 2))]
     pub sh_window: usize,
     /// Initial psi.
+    #[schemars(range(min = 0.0, max = 1.0))]
     pub initial_psi: f64,
     /// Shaping threshold in units of the white-noise std 1/sqrt(n).
+    #[schemars(range(min = 0.0, max = MAX_SH_THRESHOLD))]
     pub sh_threshold: f64,
 }
 
@@ -142,24 +161,40 @@ impl Default for FilterParams {
 }
 
 /// A three-simulation scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+#[schemars(title = "mbkf scenario")]
 pub struct Scenario {
     pub mechanism: Mechanism,
     pub sensors: Sensors,
+    /// The observers to run, each at most once (method names as in
+    /// `mbkf run --method`).
+    // The names are checked by the core (Method); the schema lists them
+    // once the method table replaces the enum (src/filter/).
+    #[schemars(with = "Vec<String>", length(min = 1), extend("uniqueItems" = true))]
     pub methods: Vec<Method>,
     pub model_errors: ModelErrors,
     /// Integration step (s); readings come every `sample_every` steps.
+    #[schemars(range(max = MAX_DT), extend("exclusiveMinimum" = 0.0))]
     pub dt: f64,
-    /// Simulated time (s).
+    /// Simulated time (s): between MIN_STEPS and MAX_STEPS steps of dt.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
     pub duration: f64,
-    /// Statistics use t >= warmup (s).
+    /// Statistics use t >= warmup (s); below the duration.
+    #[schemars(range(min = 0.0))]
     pub warmup: f64,
     /// Seed of the sensor noise.
+    #[schemars(range(max = u32::MAX))]
     pub seed: u32,
     /// Steps between readings (1: a reading every step, 200 Hz at 5 ms).
+    #[schemars(range(min = 1))]
     pub sample_every: usize,
     pub filter: FilterParams,
+    /// The JSON Schema this file follows, for editors
+    /// (`docs/scenario.schema.json`); ignored, and not written back.
+    #[serde(rename = "$schema", skip_serializing)]
+    #[schemars(with = "String")]
+    pub schema: Option<String>,
 }
 
 impl Default for Scenario {
@@ -175,6 +210,7 @@ impl Default for Scenario {
             seed: 1,
             sample_every: 1,
             filter: FilterParams::default(),
+            schema: None,
         }
     }
 }
@@ -254,7 +290,6 @@ impl Scenario {
     /// Checks the scalar fields (the linkage and sensors are checked when
     /// they are built). All problems at once.
     pub fn check_ranges(&self, p: &mut Problems) {
-        use crate::model::linkage::limits::{MAX_BARS, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= MAX_DT) {
             p.push(
                 "dt",
@@ -372,11 +407,7 @@ impl Scenario {
             MAX_VELOCITY,
         );
         p.magnitude_at_most("modelErrors.torque", e.torque, MAX_TORQUE);
-        p.non_negative_at_most(
-            "modelErrors.damping",
-            e.damping,
-            crate::model::linkage::limits::MAX_DAMPING,
-        );
+        p.non_negative_at_most("modelErrors.damping", e.damping, MAX_DAMPING);
         if e.bars.len() > MAX_BARS {
             p.push(
                 "modelErrors.bars",
@@ -417,11 +448,7 @@ impl Scenario {
                 );
             }
             p.magnitude_at_most("modelErrors.onset.torque", o.torque, MAX_TORQUE);
-            p.non_negative_at_most(
-                "modelErrors.onset.damping",
-                o.damping,
-                crate::model::linkage::limits::MAX_DAMPING,
-            );
+            p.non_negative_at_most("modelErrors.onset.damping", o.damping, MAX_DAMPING);
         }
     }
 }
@@ -564,4 +591,57 @@ impl<'de> Deserialize<'de> for Sensors {
         }
         d.deserialize_any(V)
     }
+}
+
+// The schema of the two hand-written forms: what their visitors accept.
+
+impl JsonSchema for Mechanism {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Mechanism".into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let custom = generator.subschema_for::<LinkageDescription>();
+        schemars::json_schema!({
+            "description": "A preset name or a linkage description.",
+            "oneOf": [
+                { "type": "string", "enum": presets::NAMES, "description": "A preset mechanism of the paper." },
+                custom,
+            ]
+        })
+    }
+}
+
+impl JsonSchema for Sensors {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Sensors".into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let spec = generator.subschema_for::<SensorSpec>();
+        schemars::json_schema!({
+            "description": "A named sensor set of the paper (defined on any linkage from its DOF bars) or a list of sensors.",
+            "oneOf": [
+                { "type": "string", "enum": sensors::SET_NAMES, "description": "A named sensor set (Figure 2 of the paper)." },
+                { "type": "array", "items": spec, "minItems": 1, "maxItems": sensors::MAX_SENSORS },
+            ]
+        })
+    }
+}
+
+/// The JSON Schema (draft 2020-12) of the scenario format, generated from
+/// these types: `mbkf schema` prints it and `docs/scenario.schema.json`
+/// is its published copy (tests/schema.rs keeps the two equal and checks
+/// its ranges against [`Scenario::check_ranges`]). Cross-field bounds
+/// (warm-up below the duration, windows at most the number of readings,
+/// names of bars and points) are the core's alone.
+pub fn json_schema() -> serde_json::Value {
+    let mut schema = schemars::schema_for!(Scenario).to_value();
+    if let Some(root) = schema.as_object_mut() {
+        root.insert(
+            "$id".into(),
+            "https://github.com/mbkf/mbkf/blob/main/docs/scenario.schema.json".into(),
+        );
+    }
+    schema
 }

@@ -5,6 +5,7 @@
 use crate::error::{Problems, Result};
 use crate::model::linkage::{mul_r, Dynamics, Linkage, MotionState, PointRef};
 use nalgebra::DMatrix;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 
@@ -24,7 +25,7 @@ pub const MAX_STD: f64 = 1e6;
 pub const MAX_AXIS_ANGLE: f64 = 1e3;
 
 /// One sensor as a user describes it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(
     tag = "kind",
     rename_all = "camelCase",
@@ -35,13 +36,17 @@ pub enum SensorSpec {
     /// The angle of DOF `dof` (0-based), rad.
     Encoder {
         dof: usize,
+        /// Noise standard deviation (rad).
         #[serde(default = "encoder_std")]
+        #[schemars(range(max = MAX_STD), extend("exclusiveMinimum" = 0.0))]
         std: f64,
     },
     /// The angular velocity of a bar, rad/s.
     Gyroscope {
         bar: String,
+        /// Noise standard deviation (rad/s).
         #[serde(default = "gyroscope_std")]
+        #[schemars(range(max = MAX_STD), extend("exclusiveMinimum" = 0.0))]
         std: f64,
     },
     /// The specific force along an axis at `distance` (m) from the bar's
@@ -49,9 +54,14 @@ pub enum SensorSpec {
     /// (0: along the bar, pi/2: normal to it), m/s^2.
     Accelerometer {
         bar: String,
+        /// At most the bar's length.
+        #[schemars(range(min = 0.0))]
         distance: f64,
+        #[schemars(range(min = -MAX_AXIS_ANGLE, max = MAX_AXIS_ANGLE))]
         axis_angle: f64,
+        /// Noise standard deviation (m/s^2).
         #[serde(default = "accelerometer_std")]
+        #[schemars(range(max = MAX_STD), extend("exclusiveMinimum" = 0.0))]
         std: f64,
     },
 }

@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# The npm tarball test: packs pkg/ (built by scripts/build-pkg.sh), installs
-# the tarball into an empty temporary project (offline: it has no
-# dependencies), runs tests/npm/smoke.mjs there with plain Node and
-# type-checks tests/npm/usage.ts with tsc --noEmit (moduleResolution
-# nodenext and bundler) against the installed package.
+# The npm tarball test: `npm publish --dry-run` of pkg/ (built by
+# scripts/build-pkg.sh) is clean and publishes exactly the expected files
+# (tests/npm/package-check.mjs, which also checks package.json's fields);
+# then packs it, installs the tarball into an empty temporary project
+# (offline: it has no dependencies), runs tests/npm/smoke.mjs there with
+# plain Node, type-checks tests/npm/usage.ts with tsc --noEmit
+# (moduleResolution nodenext and bundler) against the installed package,
+# and bundles a small app with esbuild that runs the default scenario in
+# headless Chromium (tests/npm/bundle-browser.mjs).
 #
 #   tests/npm/test.sh [PKG_DIR]      (default: pkg)
 set -euo pipefail
@@ -17,6 +21,11 @@ tsc="$root/node_modules/.bin/tsc"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 say() { printf '\033[1mnpm test:\033[0m %s\n' "$*" >&2; }
+
+say "npm publish --dry-run $pkg"
+(cd "$pkg" && npm publish --dry-run --json --ignore-scripts >"$tmp/publish.json" 2>"$tmp/publish.err") \
+  || { cat "$tmp/publish.err" >&2; exit 1; }
+node "$here/package-check.mjs" "$pkg" "$tmp/publish.json" "$tmp/publish.err"
 
 say "npm pack $pkg"
 tarball="$(cd "$pkg" && npm pack --silent --pack-destination "$tmp")"
@@ -40,4 +49,6 @@ say "tsc --noEmit (nodenext)"
 "$tsc" -p tsconfig.json
 say "tsc --noEmit (bundler)"
 "$tsc" -p tsconfig.bundler.json
+say "esbuild bundle in headless Chromium"
+node "$here/bundle-browser.mjs" "$tmp/project"
 say "passed"

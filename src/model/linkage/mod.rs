@@ -19,52 +19,67 @@ pub use dynamics::Dynamics;
 pub use kinematics::{mul_r, Kinematics, MotionState};
 
 use crate::error::{Problems, Result};
+use limits::*;
 use nalgebra::{DMatrix, DVector};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// A point of the description: fixed to the ground or moving.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct PointSpec {
+    #[schemars(length(min = 1, max = MAX_NAME))]
     pub name: String,
     /// Position (m); for a moving point, the initial guess for assembly.
+    #[schemars(range(min = -MAX_COORDINATE, max = MAX_COORDINATE))]
     pub x: f64,
+    #[schemars(range(min = -MAX_COORDINATE, max = MAX_COORDINATE))]
     pub y: f64,
     #[serde(default)]
     pub fixed: bool,
 }
 
 /// A uniform slender bar between two points.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct BarSpec {
+    #[schemars(length(min = 1, max = MAX_NAME))]
     pub name: String,
+    /// The name of a point.
     pub from: String,
+    /// The name of another point.
     pub to: String,
     /// Mass (kg).
+    #[schemars(range(min = MIN_MASS, max = MAX_MASS))]
     pub mass: f64,
     /// Length (m); default: the distance between the initial points.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = MIN_LENGTH, max = MAX_LENGTH))]
     pub length: Option<f64>,
 }
 
 /// A degree of freedom: the angle (rad, from +x) of a bar hinged at a fixed
 /// point, measured from the fixed end to the moving end.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct DofSpec {
+    /// The name of a bar with exactly one fixed end.
     pub bar: String,
     /// Initial angle (rad); default: the angle of the initial points.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = -MAX_ANGLE, max = MAX_ANGLE))]
     pub angle: Option<f64>,
     /// Initial angular velocity (rad/s).
     #[serde(default)]
+    #[schemars(range(min = -MAX_VELOCITY, max = MAX_VELOCITY))]
     pub velocity: f64,
     /// Viscous damping at this DOF (N m s/rad): torque `-c * thetadot`.
     #[serde(default)]
+    #[schemars(range(min = 0.0, max = MAX_DAMPING))]
     pub damping: f64,
     /// Constant torque at this DOF (N m).
     #[serde(default)]
+    #[schemars(range(min = -MAX_TORQUE, max = MAX_TORQUE))]
     pub torque: f64,
 }
 
@@ -104,16 +119,20 @@ fn default_gravity() -> [f64; 2] {
 }
 
 /// The serde description of a planar linkage (see the module docs).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct LinkageDescription {
     #[serde(default)]
     pub name: String,
     /// Gravity acceleration vector (m/s^2).
     #[serde(default = "default_gravity")]
+    #[schemars(inner(range(min = -MAX_GRAVITY, max = MAX_GRAVITY)))]
     pub gravity: [f64; 2],
+    #[schemars(length(max = MAX_POINTS))]
     pub points: Vec<PointSpec>,
+    #[schemars(length(max = MAX_BARS))]
     pub bars: Vec<BarSpec>,
+    #[schemars(length(min = 1, max = MAX_DOFS))]
     pub dofs: Vec<DofSpec>,
 }
 
@@ -195,7 +214,6 @@ impl Linkage {
     /// field) and compiles it. It does not assemble: see
     /// [`Kinematics::assemble`].
     pub fn new(description: &LinkageDescription) -> Result<Self> {
-        use limits::*;
         let d = description;
         let mut p = Problems::default();
         for (k, &gk) in d.gravity.iter().enumerate() {
