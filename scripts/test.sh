@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of mbkf: formatting and lints, the native library and CLI
-# tests, the wasm build, the wasm tests under Node and the npm package, the
+# tests (with the doctests of README.md and docs/), cargo doc, the wasm
+# build, the wasm tests under Node, the npm package (publish dry-run,
+# tarball, esbuild bundle in Chromium) and the plain wasm-pack targets, the
 # playground in headless Chromium, and a bounded fuzz smoke test.
 # Installs what it needs first (scripts/setup.sh, idempotent).
 set -euo pipefail
@@ -16,8 +18,11 @@ cargo fmt --check
 cargo clippy --all-targets --quiet -- -D warnings
 cargo clippy --lib --target wasm32-unknown-unknown --quiet -- -D warnings
 
-stage "native tests"
+stage "native tests (and the Rust snippets of README.md and docs/ as doctests)"
 cargo test --quiet
+
+stage "API documentation without warnings"
+RUSTDOCFLAGS=-Dwarnings cargo doc --no-deps --quiet
 
 stage "wasm under Node and the npm package"
 ./scripts/test-wasm.sh
