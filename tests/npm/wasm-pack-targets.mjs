@@ -76,6 +76,7 @@ check('nodejs', require(join(dir, 'nodejs', 'mbkf.js')));
     bundle: true,
     format: 'esm',
     platform: 'neutral',
+    target: 'node18',
     outfile: join(out, 'bundle.mjs'),
     plugins: [wasmIntegration],
     logLevel: 'warning',
