@@ -52,7 +52,7 @@ const inputs = Object.keys(built.metafile.inputs);
 assert.ok(inputs.some((p) => p.endsWith('node_modules/mbkf/mbkf.js')), `the browser build was bundled: ${inputs}`);
 assert.ok(!inputs.some((p) => p.endsWith('node.js')), 'not the Node entry');
 copyFileSync(join(project, 'node_modules', 'mbkf', 'mbkf_bg.wasm'), join(out, 'mbkf_bg.wasm'));
-writeFileSync(join(out, 'index.html'), '<!doctype html><meta charset="utf-8"><title>mbkf bundle</title><script type="module" src="app.js"></script>\n');
+writeFileSync(join(out, 'index.html'), '<!doctype html><meta charset="utf-8"><title>mbkf bundle</title><link rel="icon" href="data:,"><script type="module" src="app.js"></script>\n');
 console.log(`esbuild: app.js ${statSync(join(out, 'app.js')).size} bytes + mbkf_bg.wasm ${statSync(join(out, 'mbkf_bg.wasm')).size} bytes`);
 
 const server = await startServer(out);

@@ -41,7 +41,8 @@ assert.ok(targets.some(([w, f]) => w === '..default.types' && f === './mbkf.d.ts
 
 // npm publish --dry-run: no warning, exactly the package's files.
 const stderr = readFileSync(errFile, 'utf8');
-const warnings = stderr.split('\n').filter((l) => /warn|error/i.test(l));
+// The one warning allowed: no npm login on this machine (a dry run needs none).
+const warnings = stderr.split('\n').filter((l) => /warn|error/i.test(l) && !/requires you to be logged in .*\(dry-run\)/.test(l));
 assert.deepEqual(warnings, [], `npm publish --dry-run printed warnings:\n${stderr}`);
 const report = JSON.parse(readFileSync(reportFile, 'utf8'));
 const published = (report[pkg.name] ?? report).files.map((f) => f.path).sort();
