@@ -9,10 +9,12 @@
 # and bundles a small app with esbuild that runs the default scenario in
 # headless Chromium (tests/npm/bundle-browser.mjs).
 #
-#   tests/npm/test.sh [PKG_DIR]      (default: pkg)
+#   tests/npm/test.sh [PKG_DIR]      (default: pkg; relative to the top or absolute)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
-pkg="$(cd "$root/${1:-pkg}" && pwd)"
+arg="${1:-pkg}"
+case "$arg" in /*) ;; *) arg="$root/$arg" ;; esac
+pkg="$(cd "$arg" && pwd)"
 here="$root/tests/npm"
 tsc="$root/node_modules/.bin/tsc"
 [ -f "$pkg/package.json" ] || { echo "no package in $pkg: run scripts/build-pkg.sh" >&2; exit 1; }
