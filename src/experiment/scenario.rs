@@ -174,7 +174,7 @@ pub struct Scenario {
     #[schemars(with = "Vec<String>", length(min = 1), extend("uniqueItems" = true))]
     pub methods: Vec<Method>,
     pub model_errors: ModelErrors,
-    /// Integration step (s); readings come every `sample_every` steps.
+    /// Integration step (s); readings come every `sampleEvery` steps.
     #[schemars(range(max = MAX_DT), extend("exclusiveMinimum" = 0.0))]
     pub dt: f64,
     /// Simulated time (s): between MIN_STEPS and MAX_STEPS steps of dt.
