@@ -17,6 +17,9 @@ use serde_json::{json, Value};
 const SWEEP_SH: [usize; 2] = [50, 100];
 const SWEEP_ML: [usize; 2] = [50, 150];
 
+/// The torque error of the torque-only case (N m).
+const TORQUE: f64 = 2.5;
+
 const FIXTURE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/tests/fixtures/native-results.json"
@@ -48,6 +51,15 @@ fn cases() -> Vec<(&'static str, Value)> {
             "four-bar gyro-coupler",
             json!({ "mechanism": "four-bar", "sensors": "gyro-coupler", "duration": 2.0, "warmup": 0.5, "seed": 5, "filter": filter }),
         ),
+        (
+            // Gravity and angle errors zero: the reference force is the
+            // torque error (`fixture_numbers_follow_from_the_equations`).
+            "four-bar encoder, torque error only",
+            json!({
+                "mechanism": "four-bar", "sensors": "encoder", "duration": 1.0, "warmup": 0.5, "seed": 9,
+                "filter": filter, "modelErrors": { "gravity": 0, "initialAngle": 0, "torque": TORQUE }
+            }),
+        ),
     ]
 }
 
@@ -59,12 +71,17 @@ fn last(v: &[f64]) -> f64 {
     v.last().copied().unwrap_or(f64::NAN)
 }
 
-/// The digest of a series: sum and sum of magnitudes (NaNs skipped), last
-/// value, length. Sums and last values are compared relative to the mean
-/// magnitude of the series.
+/// The digest of a series (`tests/common/json_compare.rs`, shared with
+/// `tests/wasm.rs`): sum and sum of magnitudes (NaNs skipped), last value,
+/// length, the position-weighted sum and sampled values (which a shift or
+/// a reordering inside the series changes).
 fn series_digest(s: &[f64]) -> Value {
     let abs: f64 = s.iter().filter(|x| !x.is_nan()).map(|x| x.abs()).sum();
-    json!({ "sum": sum(s), "abs": abs, "last": last(s), "len": s.len() })
+    json!({
+        "sum": sum(s), "abs": abs, "last": last(s), "len": s.len(),
+        "weighted": json_compare::weighted_sum(s),
+        "samples": json_compare::sampled(s),
+    })
 }
 
 fn digest_series(list: &[Vec<f64>]) -> Value {
@@ -152,6 +169,11 @@ fn native_results_match_the_fixture() {
     });
     let update = std::env::var_os("MBKF_UPDATE_FIXTURE").is_some();
     match std::fs::read_to_string(FIXTURE) {
+        // A missing fixture is a failure, never a fixture written by the
+        // code under test: regenerating is the explicit command above.
+        Err(e) if !update => panic!(
+            "cannot read {FIXTURE} ({e}); regenerate it with MBKF_UPDATE_FIXTURE=1 cargo test --test wasm_fixture"
+        ),
         Ok(text) if !update => {
             let stored: Value = serde_json::from_str(&text).expect("the fixture is JSON");
             let mut diffs = Diffs::default();
@@ -175,5 +197,163 @@ fn native_results_match_the_fixture() {
             .expect("creates tests/fixtures");
             std::fs::write(FIXTURE, text + "\n").expect("writes the fixture");
         }
+    }
+}
+
+/// The stored fixture's numbers that follow from the equations and the
+/// specification's constants (docs/ALGORITHMS.md sections 6-9), whatever
+/// the code computes: a fixture regenerated after a wrong change of these
+/// fails here.
+#[test]
+fn fixture_numbers_follow_from_the_equations() {
+    let text = std::fs::read_to_string(FIXTURE).unwrap_or_else(|e| panic!("{FIXTURE}: {e}"));
+    let stored: Value = serde_json::from_str(&text).expect("the fixture is JSON");
+    let cases = stored["cases"].as_array().expect("cases");
+    assert_eq!(cases.len(), cases_len(), "one stored case per scenario");
+    let num = |v: &Value| v.as_f64().unwrap_or(f64::NAN);
+    let near = |what: &str, got: f64, want: f64, tol: f64| {
+        assert!(
+            (got - want).abs() <= tol * want.abs().max(1e-300),
+            "{what}: stored {got:e}, expected {want:e}"
+        );
+    };
+    // Section 6: the hand-tuned plant noise and P0 = (5 degrees)^2 I.
+    let tuned = |mechanism: &str| match mechanism {
+        "four-bar" => 2.2907e-3,
+        "five-bar" => 0.10996,
+        other => panic!("no tuned plant noise for {other}"),
+    };
+    let p0 = 7.6154e-3;
+    let dt = 0.005;
+    let mut torque_case = false;
+    for case in cases {
+        let name = case["name"].as_str().expect("a name");
+        let mechanism = case["scenario"]["mechanism"].as_str().expect("a preset");
+        let h = &case["digest"]["history"];
+        let stride = h["stride"].as_u64().expect("a stride") as f64;
+        // The recorded times are k * stride * dt.
+        let time = &h["time"];
+        let len = num(&time["len"]);
+        near(
+            &format!("{name}: time sum"),
+            num(&time["sum"]),
+            dt * stride * len * (len - 1.0) / 2.0,
+            1e-12,
+        );
+        let weighted: f64 = (0..len as usize)
+            .map(|i| (i + 1) as f64 / len * i as f64 * stride * dt)
+            .sum();
+        near(
+            &format!("{name}: time weighted"),
+            num(&time["weighted"]),
+            weighted,
+            1e-12,
+        );
+        for m in h["methods"].as_array().expect("methods") {
+            let method = m["method"].as_str().expect("a method name");
+            let what = format!("{name}, {method}");
+            let series = |key: &str| m[key].as_array().expect("series").clone();
+            for p in series("covariance") {
+                near(&format!("{what}: P0"), num(&p["samples"][0]), p0, 0.0);
+                assert_eq!(num(&p["sum"]), num(&p["abs"]), "{what}: a variance < 0");
+            }
+            for inn in series("innovation") {
+                assert!(inn["samples"][0].is_null(), "{what}: a reading at t = 0");
+            }
+            for f in m["motion"]["force"].as_array().expect("force") {
+                assert_eq!(
+                    num(&f["samples"][0]),
+                    0.0,
+                    "{what}: no force estimate at t = 0"
+                );
+            }
+            for q in series("plantNoise") {
+                near(
+                    &format!("{what}: initial plant noise"),
+                    num(&q["samples"][0]),
+                    tuned(mechanism),
+                    0.0,
+                );
+                assert_eq!(num(&q["sum"]), num(&q["abs"]), "{what}: |ML mean| < 0");
+                if method == "errorEKF" {
+                    near(
+                        &format!("{what}: constant plant noise"),
+                        num(&q["sum"]),
+                        len * tuned(mechanism),
+                        1e-12,
+                    );
+                }
+            }
+            for psi in series("psi") {
+                let samples: Vec<f64> = psi["samples"]
+                    .as_array()
+                    .expect("samples")
+                    .iter()
+                    .map(num)
+                    .collect();
+                if method == "AerrorEKF_SH" {
+                    // Section 8: psi starts at 0 and stays in [0, 1].
+                    assert_eq!(samples[0], 0.0, "{what}: initial psi");
+                    assert!(
+                        samples.iter().all(|v| (0.0..=1.0).contains(v)),
+                        "{what}: psi {samples:?}"
+                    );
+                    assert!(num(&psi["sum"]) <= len, "{what}: psi above 1");
+                } else {
+                    assert_eq!(
+                        num(&psi["sum"]),
+                        len,
+                        "{what}: psi of a method without shaping"
+                    );
+                }
+            }
+        }
+        // Section 9 with gravity and angle errors zero: the reference force
+        // of a torque error is the torque, at every step.
+        if case["scenario"]["modelErrors"]["torque"].is_number() {
+            torque_case = true;
+            for f in h["truth"]["force"].as_array().expect("reference force") {
+                near(
+                    &format!("{name}: reference force sum"),
+                    num(&f["sum"]),
+                    len * TORQUE,
+                    1e-9,
+                );
+                for v in f["samples"].as_array().expect("samples") {
+                    near(&format!("{name}: reference force"), num(v), TORQUE, 1e-9);
+                }
+            }
+        }
+    }
+    assert!(torque_case, "the fixture has the torque-only case");
+}
+
+fn cases_len() -> usize {
+    cases().len()
+}
+
+/// The digest sees what sums cannot: two values swapped inside a series,
+/// or a series shifted by one step (same sum, magnitude, last value and
+/// length).
+#[test]
+fn the_digest_sees_a_reordering_and_a_shift() {
+    let s: Vec<f64> = (0..401).map(|k| (k as f64 * 0.05).sin() + 0.1 * k as f64).collect();
+    let mut swapped = s.clone();
+    swapped.swap(100, 200);
+    let mut shifted = s.clone();
+    // One step later, the first value moved to just before the last.
+    shifted[..400].rotate_left(1);
+    for (what, other) in [("swapped", &swapped), ("shifted", &shifted)] {
+        let (a, b) = (series_digest(&s), series_digest(other));
+        for key in ["len", "last"] {
+            assert_eq!(a[key], b[key], "{what}: {key}");
+        }
+        for key in ["sum", "abs"] {
+            let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+            assert!((x - y).abs() < 1e-9 * x.abs(), "{what}: {key}");
+        }
+        let mut diffs = Diffs::default();
+        compare(what, &a, &b, 1e-9, &mut diffs);
+        assert!(!diffs.out.is_empty(), "{what}: the digest misses it");
     }
 }
