@@ -64,7 +64,11 @@ fn last(v: &[f64]) -> f64 {
 fn digest_array(v: &JsValue) -> Value {
     let f = floats(v);
     let abs: f64 = f.iter().filter(|x| !x.is_nan()).map(|x| x.abs()).sum();
-    json!({ "sum": sum(&f), "abs": abs, "last": last(&f), "len": f.len() })
+    json!({
+        "sum": sum(&f), "abs": abs, "last": last(&f), "len": f.len(),
+        "weighted": json_compare::weighted_sum(&f),
+        "samples": json_compare::sampled(&f),
+    })
 }
 
 fn digest_series(v: &JsValue) -> Value {
@@ -514,53 +518,118 @@ fn session_and_callbacks_reject_bad_arguments() {
 // ---------------------------------------------------------------------------
 // Progress and cancellation
 
-#[wasm_bindgen_test]
-fn progress_is_reported_and_false_cancels() {
-    // Long enough that the run outlasts the 50 ms throttle.
-    let s =
-        js(r#"{"mechanism": "five-bar", "sensors": "gyro-crank", "duration": 600, "warmup": 1}"#);
+thread_local! {
+    /// The injected clock (s): every reading advances it by `TICK`.
+    static CLOCK: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
+    static TICK: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
+}
+
+/// A clock that moves by `TICK` seconds at every reading.
+fn ticking() -> f64 {
+    CLOCK.with(|c| {
+        c.set(c.get() + TICK.with(|t| t.get()));
+        c.get()
+    })
+}
+
+/// `runScenario` with the throttle's clock moving by `tick` seconds per
+/// reading, recording the calls; `answer(calls so far)` is returned to the
+/// run.
+fn progress_calls(
+    scenario: &str,
+    tick: f64,
+    answer: fn(usize) -> JsValue,
+) -> (Result<JsValue, JsValue>, Vec<(f64, String)>) {
+    TICK.with(|t| t.set(tick));
     let calls = std::rc::Rc::new(std::cell::RefCell::new(Vec::<(f64, String)>::new()));
     let seen = calls.clone();
     let cb = Closure::<dyn FnMut(f64, String) -> JsValue>::new(move |f, stage| {
         seen.borrow_mut().push((f, stage));
-        JsValue::FALSE
+        answer(seen.borrow().len())
     });
-    let e = wasm::run_scenario(s.clone(), Some(callback(&cb)), None).unwrap_err();
+    let r = wasm::run_scenario_with_clock(js(scenario), Some(callback(&cb)), None, ticking);
+    let calls = calls.borrow().clone();
+    (r, calls)
+}
+
+/// 4000 steps: the simulations report every 2000 steps, the methods every
+/// 500 (src/experiment/simulation.rs, run.rs).
+const SHORT: &str = r#"{"mechanism": "five-bar", "sensors": "gyro-crank", "duration": 20, "warmup": 1,
+    "filter": {"mlWindow": 50, "shWindow": 50}}"#;
+
+#[wasm_bindgen_test]
+fn progress_is_reported_and_false_cancels() {
+    // Every report passes the throttle: the first one cancels.
+    let (r, calls) = progress_calls(SHORT, 1.0, |_| JsValue::FALSE);
+    let e = r.unwrap_err();
     assert_eq!(message(&e), "cancelled");
     assert_eq!(get(&e, "kind").as_string().as_deref(), Some("cancelled"));
-    let calls = calls.borrow();
     assert_eq!(calls.len(), 1, "one call, which cancelled: {calls:?}");
     assert!(
-        calls[0].0 > 0.0 && calls[0].0 < 1.0 && calls[0].1 == "ground truth",
+        calls[0].0 > 0.0 && calls[0].0 < 0.1 && calls[0].1 == "ground truth",
         "{calls:?}"
     );
+    // Cancelling at the n-th report stops there, whatever the stage.
+    let (r, calls) = progress_calls(SHORT, 1.0, |n| JsValue::from_bool(n < 5));
+    assert_eq!(message(&r.unwrap_err()), "cancelled");
+    assert_eq!(calls.len(), 5);
+    assert_eq!(calls[4].1, "errorEKF", "{calls:?}");
 
     // An exception in the callback cancels and reaches the caller as is.
+    TICK.with(|t| t.set(1.0));
     let thrower = Function::new_with_args("f, stage", "throw new RangeError('stop at ' + stage)");
-    let e = wasm::run_scenario(s, Some(thrower.unchecked_into()), None).unwrap_err();
+    let e = wasm::run_scenario_with_clock(js(SHORT), Some(thrower.unchecked_into()), None, ticking)
+        .unwrap_err();
     assert!(e.is_instance_of::<js_sys::RangeError>(), "{e:?}");
     assert_eq!(message(&e), "stop at ground truth");
 }
 
 #[wasm_bindgen_test]
-fn progress_ends_with_done() {
-    let calls = std::rc::Rc::new(std::cell::RefCell::new(Vec::<(f64, String)>::new()));
-    let seen = calls.clone();
-    let cb = Closure::<dyn FnMut(f64, String) -> JsValue>::new(move |f, stage| {
-        seen.borrow_mut().push((f, stage));
-        JsValue::UNDEFINED
-    });
-    let s = js(r#"{"duration": 20, "warmup": 1}"#);
-    wasm::run_scenario(s, Some(callback(&cb)), None).expect("runs");
-    let calls = calls.borrow();
-    assert_eq!(
-        calls.last().map(|c| (c.0, c.1.as_str())),
-        Some((1.0, "done"))
-    );
+fn progress_is_throttled_and_ends_with_done() {
+    // A clock that never moves: no report passes the throttle, only the
+    // final (1, "done").
+    let (r, calls) = progress_calls(SHORT, 0.0, |_| JsValue::UNDEFINED);
+    r.expect("runs");
+    assert_eq!(calls, [(1.0, "done".to_string())]);
+
+    // Every report passes: two of each simulation, one per chunk of 500
+    // steps of each method, in the order of the run, then "done".
+    let (r, calls) = progress_calls(SHORT, 1.0, |_| JsValue::UNDEFINED);
+    r.expect("runs");
+    let steps = 4000;
+    let mut stages: Vec<(String, usize)> = Vec::new();
+    for (_, stage) in &calls {
+        match stages.last_mut() {
+            Some((s, n)) if s == stage => *n += 1,
+            _ => stages.push((stage.clone(), 1)),
+        }
+    }
+    let chunks = steps / 500;
+    let want: Vec<(String, usize)> = [
+        ("ground truth", steps / 2000),
+        ("model with errors", steps / 2000),
+        ("errorEKF", chunks),
+        ("AerrorEKF", chunks),
+        ("AerrorEKF_SH", chunks),
+        ("done", 1),
+    ]
+    .iter()
+    .map(|(s, n)| (s.to_string(), *n))
+    .collect();
+    assert_eq!(stages, want);
     assert!(
         calls.windows(2).all(|w| w[0].0 <= w[1].0),
         "fractions increase: {calls:?}"
     );
+    assert_eq!(calls[1].0, 0.1, "the ground truth is the first tenth");
+    // 1/32 s per reading (exact in binary), against a 50 ms throttle: a
+    // report 1/32 s after the last call is held back, the next one (1/16 s)
+    // passes, and the call itself reads the clock: every other report.
+    let (r, half) = progress_calls(SHORT, 1.0 / 32.0, |_| JsValue::UNDEFINED);
+    r.expect("runs");
+    let reports = calls.len() - 1;
+    assert_eq!(half.len(), reports / 2 + 1, "{half:?}");
+    assert_eq!(half[0], calls[1]);
 }
 
 // ---------------------------------------------------------------------------

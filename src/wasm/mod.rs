@@ -284,6 +284,8 @@ fn scenario_and_setup(input: &JsValue) -> Result<(Scenario, Setup), JsValue> {
 /// it cancels and is re-thrown to the caller.
 struct JsMonitor {
     callback: Option<Function>,
+    /// Seconds, for the throttle (`performance.now()`; tests inject one).
+    clock: fn() -> f64,
     last: f64,
     thrown: Option<JsValue>,
 }
@@ -292,6 +294,10 @@ const THROTTLE: f64 = 0.05;
 
 impl JsMonitor {
     fn new(callback: Option<ProgressCallback>) -> Result<Self, JsValue> {
+        Self::with_clock(callback, now_seconds)
+    }
+
+    fn with_clock(callback: Option<ProgressCallback>, clock: fn() -> f64) -> Result<Self, JsValue> {
         let callback = match callback.map(JsValue::from) {
             None => None,
             Some(f) if f.is_undefined() || f.is_null() => None,
@@ -303,7 +309,8 @@ impl JsMonitor {
         };
         Ok(Self {
             callback,
-            last: now_seconds(),
+            clock,
+            last: clock(),
             thrown: None,
         })
     }
@@ -312,7 +319,7 @@ impl JsMonitor {
         let Some(cb) = &self.callback else {
             return true;
         };
-        self.last = now_seconds();
+        self.last = (self.clock)();
         match cb.call2(
             &JsValue::NULL,
             &JsValue::from_f64(fraction),
@@ -342,7 +349,7 @@ impl JsMonitor {
 
 impl Monitor for JsMonitor {
     fn progress(&mut self, fraction: f64, stage: &str) -> bool {
-        if self.callback.is_none() || now_seconds() - self.last < THROTTLE {
+        if self.callback.is_none() || (self.clock)() - self.last < THROTTLE {
             return true;
         }
         self.call(fraction.clamp(0.0, 1.0), stage)
@@ -403,8 +410,20 @@ pub fn run_scenario(
     #[wasm_bindgen(js_name = onProgress)] on_progress: Option<ProgressCallback>,
     options: Option<RunOptionsArg>,
 ) -> Result<JsValue, JsValue> {
+    run_scenario_with_clock(scenario, on_progress, options, now_seconds)
+}
+
+/// [`run_scenario`] with the throttle's clock (s) given: the tests'
+/// progress reports then do not depend on the machine's speed.
+#[doc(hidden)]
+pub fn run_scenario_with_clock(
+    scenario: JsValue,
+    on_progress: Option<ProgressCallback>,
+    options: Option<RunOptionsArg>,
+    clock: fn() -> f64,
+) -> Result<JsValue, JsValue> {
     hook();
-    let mut monitor = JsMonitor::new(on_progress)?;
+    let mut monitor = JsMonitor::with_clock(on_progress, clock)?;
     let options = read_optional::<RunOptions>(options.map(Into::into), "options")?;
     let max_points = options.max_points.unwrap_or(MAX_HISTORY_POINTS);
     if !(2..=MAX_HISTORY_POINTS).contains(&max_points) {
