@@ -26,11 +26,19 @@ fn run(l: &Linkage, dt: f64, steps: usize) -> Vec<MotionState> {
     out
 }
 
+#[path = "common/linkages.rs"]
+mod linkages;
+use linkages::seven_bar;
+
+/// The presets and a linkage with three DOFs.
 fn presets_linkages() -> Vec<Linkage> {
-    vec![
+    let l = vec![
         Linkage::new(&presets::four_bar()).unwrap(),
         Linkage::new(&presets::five_bar()).unwrap(),
-    ]
+        Linkage::new(&seven_bar()).unwrap(),
+    ];
+    assert_eq!(l[2].g(), 3);
+    l
 }
 
 #[test]

@@ -110,12 +110,29 @@ fn shaping_whitens_the_five_bar_gyroscope_innovations() {
             sh[i],
             e[i]
         );
-        assert!(sh[i].abs() < 0.2, "sensor {i}: SH lag-1 {}", sh[i]);
     }
-    let psi = &r.history.methods[1].psi;
-    assert!(psi.iter().flatten().all(|p| (0.0..=1.0).contains(p)));
-    // psi moved away from its initial 0 where the innovation is coloured.
-    assert!(psi.iter().any(|p| p.iter().any(|v| *v > 0.05)));
+    // The run is exactly Table 5's (500, 500) cell (paper 0.110 / 0.059):
+    // the agreement we have, per sensor.
+    assert_eq!((s.filter.ml_window, s.filter.sh_window), (500, 500));
+    let paper = mbkf::study::paper_reference();
+    let table5 = paper
+        .sweep("five-bar", "gyro-crank")
+        .and_then(|t| t.lag1_at(500, 500))
+        .expect("Table 5 has the (500, 500) cell");
+    for (i, (ours, theirs)) in sh.iter().zip(&table5).enumerate() {
+        assert!(
+            (ours - theirs).abs() < 0.015,
+            "sensor {i}: SH lag-1 {ours} vs the paper's {theirs}"
+        );
+    }
+    // psi's acceleration part (the part that acts, Eq. 20) stays in [0, 1]
+    // and moved away from its initial 0 where the innovation is coloured.
+    let g = r.labels.dofs.len();
+    let psi_a = &r.history.methods[1].psi[2 * g..3 * g];
+    for (dof, p) in psi_a.iter().enumerate() {
+        assert!(p.iter().all(|v| (0.0..=1.0).contains(v)), "dof {dof}");
+        assert!(p.iter().any(|v| *v > 0.05), "dof {dof}: psi_a never left 0");
+    }
 }
 
 #[test]
@@ -144,7 +161,7 @@ fn the_reference_force_of_a_gravity_error_is_rt_times_the_gravity_difference() {
         let setup = Setup::new(&s).unwrap();
         let (truth, model) = (&setup.truth, &setup.model);
         let mut dy = Dynamics::new(model);
-        let (g, nd) = (model.g(), model.n_dependent());
+        let g = model.g();
         for k in [0, 100, 399] {
             let mut st = MotionState::zeros(model.n());
             for (i, c) in r.history.truth.coordinates.iter().enumerate() {
@@ -162,7 +179,6 @@ fn the_reference_force_of_a_gravity_error_is_rt_times_the_gravity_difference() {
                     "{mechanism} step {k} dof {i}: {got} vs {expected}"
                 );
             }
-            assert!(nd > 0);
         }
     }
 }

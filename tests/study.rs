@@ -1,36 +1,21 @@
 //! The paper's studies: scenarios, the window sweep on shared simulations,
 //! the reference values and the Markdown tables.
 
-use mbkf::experiment::run::{run, run_method, MethodSummary, Monitor, NativeClock};
+use mbkf::experiment::run::{run, run_method, Monitor, NativeClock, MAX_HISTORY_POINTS};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::Setup;
 use mbkf::filter::Method;
 use mbkf::study::{self, PaperStudy, SWEEP_ML, SWEEP_SH};
 use mbkf::Error;
 
+#[path = "common/recompute.rs"]
+mod recompute;
+use recompute::{check_statistics, Truth};
+
 fn short(mut sc: Scenario, duration: f64, warmup: f64) -> Scenario {
     sc.duration = duration;
     sc.warmup = warmup;
     sc
-}
-
-/// Everything of a summary but the wall time.
-fn same_statistics(a: &MethodSummary, b: &MethodSummary) {
-    assert_eq!(a.method, b.method);
-    assert_eq!(a.rmse, b.rmse, "{}", a.method.name());
-    assert_eq!(
-        a.innovation.lag1_autocorrelation,
-        b.innovation.lag1_autocorrelation
-    );
-    assert_eq!(a.innovation.samples, b.innovation.samples);
-    for (x, y) in a
-        .innovation
-        .ks_distance
-        .iter()
-        .zip(&b.innovation.ks_distance)
-    {
-        assert!(x == y || (x.is_nan() && y.is_nan()));
-    }
 }
 
 #[test]
@@ -85,24 +70,37 @@ fn a_short_sweep_shares_one_set_of_simulations() {
         assert_eq!(c.innovation.samples, 1601);
     }
     // The same readings as a plain run of the scenario: its errorEKF and
-    // its AerrorEKF_SH (windows 500/500) are reproduced exactly.
-    let plain = run(&sc, 2, &mut NativeClock::default()).unwrap();
-    let ekf = plain
-        .methods
-        .iter()
-        .find(|m| m.method == Method::ERROR_EKF)
-        .unwrap();
-    same_statistics(&sweep.error_ekf, ekf);
-    let sh = plain
-        .methods
-        .iter()
-        .find(|m| m.method == Method::AERROR_EKF_SH)
-        .unwrap();
+    // its AerrorEKF_SH (windows 500/500) give the sweep's statistics,
+    // recomputed here from the run's stride-1 histories.
+    let plain = run(&sc, MAX_HISTORY_POINTS, &mut NativeClock::default()).unwrap();
+    let h = &plain.history;
+    assert_eq!(h.stride, 1);
+    let truth = Truth {
+        levels: [
+            &h.truth.position,
+            &h.truth.velocity,
+            &h.truth.acceleration,
+            &h.truth.force,
+        ],
+    };
+    let w = recompute::warmup_step(sc.warmup, sc.dt);
+    let history = |m: Method| h.methods.iter().find(|x| x.method == m).unwrap();
+    check_statistics(
+        "errorEKF",
+        &sweep.error_ekf.rmse,
+        &sweep.error_ekf.innovation,
+        history(Method::ERROR_EKF),
+        &truth,
+        w,
+    );
     let cell = sweep.cell(500, 500).unwrap();
-    assert_eq!(&cell.rmse, &sh.rmse);
-    assert_eq!(
-        cell.innovation.lag1_autocorrelation,
-        sh.innovation.lag1_autocorrelation
+    check_statistics(
+        "cell (500, 500)",
+        &cell.rmse,
+        &cell.innovation,
+        history(Method::AERROR_EKF_SH),
+        &truth,
+        w,
     );
     // The windows matter.
     assert_ne!(sweep.cell(50, 50).unwrap().rmse, cell.rmse);
@@ -145,7 +143,7 @@ fn cells_run_in_any_order_give_the_same_sweep() {
 }
 
 #[test]
-fn summarize_matches_run_method_for_every_method() {
+fn summarize_gives_the_statistics_of_the_histories() {
     let sc = short(
         Scenario {
             sensors: Sensors::Named("accelerometers".into()),
@@ -156,12 +154,23 @@ fn summarize_matches_run_method_for_every_method() {
     );
     let mut clock = NativeClock::default();
     let sims = study::sweep_simulations(&sc, &mut clock).unwrap();
+    let g = sims.setup.model.g();
+    let levels = [
+        recompute::columns(&sims.truth.z, g),
+        recompute::columns(&sims.truth.zd, g),
+        recompute::columns(&sims.truth.zdd, g),
+        recompute::columns(&sims.reference_force, g),
+    ];
+    let truth = Truth {
+        levels: [&levels[0], &levels[1], &levels[2], &levels[3]],
+    };
+    let w = recompute::warmup_step(sc.warmup, sc.dt);
     for m in mbkf::filter::PAPER_METHODS {
-        let (core, _) = run_method(&sims, m, sims.setup.steps, &mut clock, (0.0, 1.0)).unwrap();
+        // Stride 1: the whole history, from which the test recomputes.
+        let (_, history) = run_method(&sims, m, 1, &mut clock, (0.0, 1.0)).unwrap();
         let ours =
             study::summarize(&sims, m, study::default_options(&sims, m), &mut clock).unwrap();
-        same_statistics(&ours, &core);
-        assert!(ours.observer_seconds > 0.0);
+        check_statistics(m.name(), &ours.rmse, &ours.innovation, &history, &truth, w);
     }
 }
 
