@@ -1,5 +1,5 @@
 //! The linkage observer's step recomputed by hand: AerrorEKF_SH on the
-//! four-bar (each sensor set), ML windows 1-3, shaping window 3, a few
+//! four-bar (each sensor set) and the five-bar, ML windows 1-3, shaping window 3, a few
 //! steps with the run's readings. Every quantity of the step is recomputed
 //! here with plain nalgebra from the model's public pieces (the dynamics'
 //! `A`, `B`, the trapezoidal step, the measurement Jacobian) and the
@@ -43,9 +43,9 @@ const TOL: f64 = 1e-12;
 /// The scenario: AerrorEKF_SH with ML window `ml`, shaping window 3 and a
 /// threshold low enough (0.5 / sqrt(3)) that some autocorrelations pass the
 /// dead band and some do not; psi starts inside (0, 1).
-fn scenario(sensors: &str, ml: usize) -> Scenario {
+fn scenario(mechanism: &str, sensors: &str, ml: usize) -> Scenario {
     let text = format!(
-        r#"{{"mechanism": "four-bar", "sensors": "{sensors}", "duration": 0.1,
+        r#"{{"mechanism": "{mechanism}", "sensors": "{sensors}", "duration": 0.1,
             "warmup": 0.05, "seed": 4, "methods": ["AerrorEKF_SH"],
             "filter": {{"mlWindow": {}, "shWindow": {SH_WINDOW}, "initialPsi": 0.6,
                         "shThreshold": 0.5}}}}"#,
@@ -150,8 +150,8 @@ struct Coverage {
 
 /// `STEPS` steps of the filter with ML window `ml`, each recomputed by
 /// hand; returns the worst relative deviation seen.
-fn check_case(sensors: &str, ml: usize, coverage: &mut Coverage) -> f64 {
-    let sc = scenario(sensors, ml);
+fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage) -> f64 {
+    let sc = scenario(mechanism, sensors, ml);
     let setup = Setup::new(&sc).expect("assembles");
     let sims = ThreeSimulations::new(setup, 1, &mut NativeClock::default()).expect("simulates");
     let mut options = observer_options(&sims.setup, Method::AERROR_EKF_SH);
@@ -357,11 +357,17 @@ fn check_case(sensors: &str, ml: usize, coverage: &mut Coverage) -> f64 {
 #[test]
 fn the_adaptive_shaping_step_is_the_equations_of_sections_6_to_8() {
     let mut coverage = Coverage::default();
-    for sensors in ["accelerometers", "encoder", "gyro-crank", "gyro-coupler"] {
+    // The four-bar with each sensor set; the five-bar (two DOFs: the
+    // off-diagonal blocks of A, B and Mbar act) with two.
+    let cases = ["accelerometers", "encoder", "gyro-crank", "gyro-coupler"]
+        .map(|s| ("four-bar", s))
+        .into_iter()
+        .chain([("five-bar", "gyro-crank"), ("five-bar", "accelerometers")]);
+    for (mechanism, sensors) in cases {
         for ml in 1..=3 {
-            let worst = check_case(sensors, ml, &mut coverage);
+            let worst = check_case(mechanism, sensors, ml, &mut coverage);
             println!(
-                "{sensors}, ML window {ml}: largest relative deviation {worst:.1e}, {coverage:?}"
+                "{mechanism} {sensors}, ML window {ml}: largest relative deviation {worst:.1e}, {coverage:?}"
             );
         }
     }
