@@ -337,7 +337,9 @@ fn cases_len() -> usize {
 /// length).
 #[test]
 fn the_digest_sees_a_reordering_and_a_shift() {
-    let s: Vec<f64> = (0..401).map(|k| (k as f64 * 0.05).sin() + 0.1 * k as f64).collect();
+    let s: Vec<f64> = (0..401)
+        .map(|k| (k as f64 * 0.05).sin() + 0.1 * k as f64)
+        .collect();
     let mut swapped = s.clone();
     swapped.swap(100, 200);
     let mut shifted = s.clone();
