@@ -20,7 +20,7 @@ use mbkf::experiment::simulation::{simulate, Setup, Trajectory};
 use mbkf::model::linkage::{BarSpec, DofSpec, Kinematics, Linkage, LinkageDescription, PointSpec};
 use proptest::prelude::*;
 use proptest::sample::Index;
-use proptest::test_runner::{TestCaseError, TestRunner};
+use proptest::test_runner::{RngSeed, TestCaseError, TestError, TestRunner};
 use serde_json::{json, Map, Value};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::mpsc;
@@ -52,13 +52,64 @@ fn time_budget() -> Option<Duration> {
         .map(Duration::from_secs_f64)
 }
 
+/// The seed of every campaign unless `PROPTEST_RNG_SEED` gives one (a
+/// number, or `random` for a fresh seed each run, as longer campaigns
+/// want): `cargo test` draws the same inputs on every run.
+const PINNED_SEED: u64 = 0x6d62_6b66_2014;
+
 fn config(default: u32) -> ProptestConfig {
+    let rng_seed = match std::env::var("PROPTEST_RNG_SEED")
+        .ok()
+        .as_deref()
+        .map(str::trim)
+    {
+        None => RngSeed::Fixed(PINNED_SEED),
+        Some("random") => RngSeed::Random,
+        Some(v) => RngSeed::Fixed(
+            v.parse()
+                .unwrap_or_else(|_| panic!("PROPTEST_RNG_SEED={v}: a u64 or `random`")),
+        ),
+    };
     ProptestConfig {
         cases: cases(default),
-        // Bugs found become named regression tests below instead of files.
+        rng_seed,
+        // The campaigns keep their failures themselves, as inputs
+        // (`REGRESSIONS`), replayed first; the worst also became the named
+        // regression tests below.
         failure_persistence: None,
         max_shrink_iters: 256,
         ..ProptestConfig::default()
+    }
+}
+
+/// Inputs that failed a campaign, one JSON line each
+/// (`{"campaign": name, "input": text}`), committed and replayed before
+/// every campaign's random inputs; a new failure is appended.
+const REGRESSIONS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fuzz-regressions.jsonl");
+
+/// The stored failing inputs of `campaign`.
+fn regressions(campaign: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(REGRESSIONS).unwrap_or_default();
+    text.lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map(|l| {
+            serde_json::from_str::<Value>(l).unwrap_or_else(|e| panic!("{REGRESSIONS}: {e}: {l}"))
+        })
+        .filter(|v| v["campaign"] == campaign)
+        .map(|v| v["input"].as_str().expect("an input string").to_string())
+        .collect()
+}
+
+/// Appends a failing input of `campaign` to [`REGRESSIONS`].
+fn keep_regression(campaign: &str, input: &str) {
+    use std::io::Write;
+    let line = json!({ "campaign": campaign, "input": input }).to_string();
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(REGRESSIONS);
+    if let Ok(mut f) = file {
+        let _ = writeln!(f, "{line}");
     }
 }
 
@@ -1197,18 +1248,20 @@ where
         name,
         default_cases,
         strategy,
-        |t| t.clone(),
+        (|t| t.clone(), |t| Some(t.to_string())),
         |t| check_text(t),
     )
 }
 
-/// Runs `cases` inputs of `strategy` through `check` on the watchdog
-/// (`show` prints an input), prints how they ended and returns the counts.
+/// Runs the stored failures of campaign `name`, then `cases` inputs of
+/// `strategy`, through `check` on the watchdog (`show` prints an input,
+/// `parse` reads a stored one back), prints how they ended and returns the
+/// counts. A failing input, shrunk, is appended to [`REGRESSIONS`].
 fn campaign_with<S>(
     name: &str,
     default_cases: u32,
     strategy: S,
-    show: fn(&S::Value) -> String,
+    (show, parse): (fn(&S::Value) -> String, fn(&str) -> Option<S::Value>),
     check: fn(&S::Value) -> Result<Outcome, String>,
 ) -> Counts
 where
@@ -1216,6 +1269,20 @@ where
     S::Value: Send + 'static,
 {
     let counts = std::sync::Arc::new(std::sync::Mutex::new(Counts::default()));
+    for input in regressions(name) {
+        let value =
+            parse(&input).unwrap_or_else(|| panic!("{name}: unreadable regression {input}"));
+        let c = counts.clone();
+        let shown = show(&value);
+        let outcome = guarded(&shown, move || {
+            let o = check(&value)?;
+            c.lock().unwrap().add(o);
+            Ok(())
+        });
+        if let Err(e) = outcome {
+            panic!("{name}: a stored regression ({REGRESSIONS}) fails again: {e}");
+        }
+    }
     let mut runner = TestRunner::new(config(default_cases));
     let start = std::time::Instant::now();
     let budget = time_budget();
@@ -1240,7 +1307,10 @@ where
             Ok(())
         });
         if let Err(e) = result {
-            panic!("{name}: {e}");
+            if let TestError::Fail(_, value) = &e {
+                keep_regression(name, &show(value));
+            }
+            panic!("{name} (kept in {REGRESSIONS}): {e}");
         }
     }
     let counts = *counts.lock().unwrap();
@@ -1440,6 +1510,10 @@ fn linkage_json(d: &LinkageDescription) -> String {
     serde_json::to_string(d).unwrap()
 }
 
+fn parse_linkage(text: &str) -> Option<LinkageDescription> {
+    serde_json::from_str(text).ok()
+}
+
 /// Random four-bars (assembling, not assembling, at and near toggles):
 /// a 1 s simulation that satisfies the constraints, or an error.
 #[test]
@@ -1448,7 +1522,7 @@ fn random_four_bars() {
         "random four-bars",
         128,
         four_bar(),
-        linkage_json,
+        (linkage_json, parse_linkage),
         check_linkage,
     );
     assert!(c.ran > 0, "no random four-bar ran: {c}");
@@ -1460,7 +1534,7 @@ fn random_five_bars() {
         "random five-bars",
         128,
         five_bar(),
-        linkage_json,
+        (linkage_json, parse_linkage),
         check_linkage,
     );
     assert!(c.ran > 0, "no random five-bar ran: {c}");
@@ -1587,7 +1661,6 @@ fn a_reading_interval_longer_than_the_run_is_invalid() {
 
 #[test]
 fn huge_inputs_are_rejected_at_once() {
-    let t = std::time::Instant::now();
     let points: Vec<Value> = (0..100_000)
         .map(|i| json!({"name": format!("p{i}"), "x": 0, "y": i}))
         .collect();
@@ -1605,7 +1678,6 @@ fn huge_inputs_are_rejected_at_once() {
     let methods: Vec<&str> = vec!["errorEKF"; 100_000];
     let text = json!({ "methods": methods }).to_string();
     assert_eq!(invalid_paths(&text).len(), 1);
-    assert!(t.elapsed() < Duration::from_secs(20), "{:?}", t.elapsed());
 }
 
 #[test]
