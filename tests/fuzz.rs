@@ -1253,6 +1253,9 @@ where
     )
 }
 
+/// How a campaign prints an input and reads a stored one back.
+type ShowParse<V> = (fn(&V) -> String, fn(&str) -> Option<V>);
+
 /// Runs the stored failures of campaign `name`, then `cases` inputs of
 /// `strategy`, through `check` on the watchdog (`show` prints an input,
 /// `parse` reads a stored one back), prints how they ended and returns the
@@ -1261,7 +1264,7 @@ fn campaign_with<S>(
     name: &str,
     default_cases: u32,
     strategy: S,
-    (show, parse): (fn(&S::Value) -> String, fn(&str) -> Option<S::Value>),
+    (show, parse): ShowParse<S::Value>,
     check: fn(&S::Value) -> Result<Outcome, String>,
 ) -> Counts
 where
