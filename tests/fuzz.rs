@@ -9,6 +9,12 @@
 //! more cases for about a minute, and docs/RELIABILITY.md explains how to
 //! run longer campaigns (`FUZZ_VERBOSE=1` prints every error met).
 //!
+//! The seed is pinned (`PINNED_SEED`): `cargo test` draws the same inputs
+//! every run; `PROPTEST_RNG_SEED=<u64>` picks another, `=random` a fresh
+//! one (longer campaigns). A failing input is appended to
+//! `tests/fuzz-regressions.jsonl` (commit it) and replayed before every
+//! later campaign of the same name.
+//!
 //! Every case runs on a watchdog thread: a panic becomes a test failure
 //! that prints the input, and so does a case that takes longer than
 //! `CASE_LIMIT` (a hang).
