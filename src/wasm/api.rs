@@ -3,8 +3,8 @@
 //! step-by-step `Session` in `session.rs`.
 
 use super::convert::{
-    error_to_js, hook, js_error, parse_error_to_js, read_optional, read_scenario, read_with,
-    run_result_to_js, scenario_and_setup, set, to_js, ProgressCallback, RunOptionsArg,
+    error_to_js, hook, js_error, now_seconds, parse_error_to_js, read_optional, read_scenario,
+    read_with, run_result_to_js, scenario_and_setup, set, to_js, ProgressCallback, RunOptionsArg,
     SweepGridArg,
 };
 use super::presets::presets_value;
@@ -67,8 +67,20 @@ pub fn run_scenario(
     #[wasm_bindgen(js_name = onProgress)] on_progress: Option<ProgressCallback>,
     options: Option<RunOptionsArg>,
 ) -> Result<JsValue, JsValue> {
+    run_scenario_with_clock(scenario, on_progress, options, now_seconds)
+}
+
+/// [`run_scenario`] with the throttle's clock (s) given: the tests'
+/// progress reports then do not depend on the machine's speed.
+#[doc(hidden)]
+pub fn run_scenario_with_clock(
+    scenario: JsValue,
+    on_progress: Option<ProgressCallback>,
+    options: Option<RunOptionsArg>,
+    clock: fn() -> f64,
+) -> Result<JsValue, JsValue> {
     hook();
-    let mut monitor = JsMonitor::new(on_progress)?;
+    let mut monitor = JsMonitor::with_clock(on_progress, clock)?;
     let options = read_optional::<RunOptions>(options.map(Into::into), "options")?;
     let max_points = options.max_points.unwrap_or(MAX_HISTORY_POINTS);
     if !(2..=MAX_HISTORY_POINTS).contains(&max_points) {

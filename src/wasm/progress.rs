@@ -12,6 +12,8 @@ use wasm_bindgen::prelude::*;
 /// it cancels and is re-thrown to the caller.
 pub(crate) struct JsMonitor {
     callback: Option<Function>,
+    /// Seconds, for the throttle (`performance.now()`; tests inject one).
+    clock: fn() -> f64,
     last: f64,
     thrown: Option<JsValue>,
 }
@@ -20,6 +22,13 @@ const THROTTLE: f64 = 0.05;
 
 impl JsMonitor {
     pub(crate) fn new(callback: Option<ProgressCallback>) -> Result<Self, JsValue> {
+        Self::with_clock(callback, now_seconds)
+    }
+
+    pub(crate) fn with_clock(
+        callback: Option<ProgressCallback>,
+        clock: fn() -> f64,
+    ) -> Result<Self, JsValue> {
         let callback = match callback.map(JsValue::from) {
             None => None,
             Some(f) if f.is_undefined() || f.is_null() => None,
@@ -31,7 +40,8 @@ impl JsMonitor {
         };
         Ok(Self {
             callback,
-            last: now_seconds(),
+            clock,
+            last: clock(),
             thrown: None,
         })
     }
@@ -40,7 +50,7 @@ impl JsMonitor {
         let Some(cb) = &self.callback else {
             return true;
         };
-        self.last = now_seconds();
+        self.last = (self.clock)();
         match cb.call2(
             &JsValue::NULL,
             &JsValue::from_f64(fraction),
@@ -70,7 +80,7 @@ impl JsMonitor {
 
 impl Monitor for JsMonitor {
     fn progress(&mut self, fraction: f64, stage: &str) -> bool {
-        if self.callback.is_none() || now_seconds() - self.last < THROTTLE {
+        if self.callback.is_none() || (self.clock)() - self.last < THROTTLE {
             return true;
         }
         self.call(fraction.clamp(0.0, 1.0), stage)
