@@ -733,15 +733,49 @@ pub fn run_readings(
     })
 }
 
-/// [`read`] then [`run_readings`].
+/// A monitor reporting `start + span * fraction` to another.
+pub struct Scaled<'a> {
+    pub monitor: &'a mut dyn Monitor,
+    pub start: f64,
+    pub span: f64,
+}
+
+impl Monitor for Scaled<'_> {
+    fn progress(&mut self, fraction: f64, stage: &str) -> bool {
+        self.monitor
+            .progress(self.start + self.span * fraction, stage)
+    }
+
+    fn now(&self) -> f64 {
+        self.monitor.now()
+    }
+}
+
+/// [`read`] then [`run_readings`]; progress: reading the `size` bytes of
+/// `input` (when known) the first tenth, the run the rest.
 pub fn observe_readings<R: BufRead>(
     scenario: &Scenario,
     input: R,
+    size: Option<u64>,
     max_points: usize,
     monitor: &mut dyn Monitor,
 ) -> Result<ObservedRun> {
-    let (setup, readings) = read(scenario, input, &mut |_| true)?;
-    run_readings(&setup, &readings, max_points, monitor)
+    let total = size.unwrap_or(0).max(1) as f64;
+    let known = size.is_some();
+    let (setup, readings) = read(scenario, input, &mut |bytes| {
+        let fraction = if known {
+            (bytes as f64 / total).min(1.0)
+        } else {
+            0.0
+        };
+        monitor.progress(0.1 * fraction, "reading")
+    })?;
+    let mut rest = Scaled {
+        monitor,
+        start: 0.1,
+        span: 0.9,
+    };
+    run_readings(&setup, &readings, max_points, &mut rest)
 }
 
 /// Decimals that write every multiple of `dt` on its grid exactly enough.

@@ -35,6 +35,8 @@ use js_sys::{Array, Float64Array, Function, JsString, Object, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+pub mod observe;
+
 // ---------------------------------------------------------------------------
 // Clock, errors, conversions
 
@@ -1466,6 +1468,27 @@ export interface RunResult {
   labels: Labels;
   methods: MethodSummary[];
   history: History;
+}
+
+/** What observeReadings read (docs/READINGS.md). */
+export interface ReadingsInfo {
+  /** Rows of the file. */
+  rows: number;
+  /** Steps observed: the step of the last row. */
+  steps: number;
+  /** The time of the last row (s): the run's duration. */
+  duration: number;
+  /** Readings per sensor. */
+  readings: number[];
+  /** The truth columns given (gt.<dof>.<quantity>); none: every RMSE is NaN. */
+  truthColumns: string[];
+}
+/**
+ * observeReadings' result: runScenario's, with RMSE NaN where the file gives no truth, truth
+ * histories only for the quantities it gives (empty arrays otherwise, no coordinates), and what was read.
+ */
+export interface ObservedRun extends RunResult {
+  readings: ReadingsInfo;
 }
 
 /** Options of runScenario. */
