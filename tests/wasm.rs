@@ -918,3 +918,76 @@ fn run_paper_reports_progress_and_cancels() {
     assert_eq!(message(&e), "cancelled");
     assert_eq!(calls.borrow().len(), 3);
 }
+
+// ---------------------------------------------------------------------------
+// Recorded readings (src/wasm/observe.rs)
+
+#[wasm_bindgen_test]
+fn observe_readings_reproduces_run_scenario() {
+    use mbkf::wasm::observe::{observe_readings, readings_csv};
+    let text = r#"{"sensors": "accelerometers", "duration": 2, "warmup": 0.5, "sampleEvery": 2, "filter": {"mlWindow": 50, "shWindow": 50}}"#;
+    let r = run(&JsValue::from_str(text)).unwrap();
+    let csv = readings_csv(JsValue::from_str(text), None).unwrap();
+    assert!(csv.starts_with("t,reading.0,reading.1,gt.crank.position,"));
+    // More than one piece of the JS string (64 Ki code units).
+    assert!(csv.len() > 1 << 16, "{}", csv.len());
+    let o = observe_readings(JsValue::from_str(text), JsValue::from_str(&csv), None, None).unwrap();
+    let (a, b) = (digest(&r), digest(&o));
+    assert_eq!(a["methods"], b["methods"], "RMSE and whiteness, bit for bit");
+    assert_eq!(a["history"]["methods"], b["history"]["methods"], "the histories");
+    assert_eq!(a["history"]["model"], b["history"]["model"]);
+    let info = to_json(&get(&o, "readings"));
+    assert_eq!(info["rows"], 400);
+    assert_eq!(info["readings"], json!([200, 200]));
+    // Without the truth columns: NaN RMSE, no truth histories.
+    let no_truth: String = csv
+        .lines()
+        .map(|l| l.split(',').take(3).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let o = observe_readings(JsValue::from_str(text), JsValue::from_str(&no_truth), None, None)
+        .unwrap();
+    let m0 = at(&get(&o, "methods"), 0);
+    let rmse = get(&get(&m0, "rmse"), "position");
+    assert!(at(&rmse, 0).as_f64().unwrap().is_nan());
+    assert_eq!(len(&get(&get(&get(&o, "history"), "truth"), "position")), 0);
+    assert_eq!(
+        digest(&o)["history"]["methods"],
+        a["history"]["methods"],
+        "the same estimates"
+    );
+}
+
+#[wasm_bindgen_test]
+fn bad_readings_throw_errors_naming_row_and_column() {
+    use mbkf::wasm::observe::observe_readings;
+    let sc = || JsValue::from_str(r#"{"duration": 2, "warmup": 0.01}"#);
+    let fails = |csv: JsValue, path: &str, message: &str| {
+        let e = observe_readings(sc(), csv, None, None).unwrap_err();
+        assert_eq!(get(&e, "kind").as_string().unwrap(), "invalid");
+        let p = at(&get(&e, "problems"), 0);
+        assert_eq!(get(&p, "path").as_string().unwrap(), path);
+        let text = get(&e, "message").as_string().unwrap();
+        assert!(text.contains(message), "{text}");
+    };
+    fails(JsValue::from_str(""), "readings", "the file is empty");
+    fails(
+        JsValue::from_str("t,reading.0\n0.005,1\n0.0101,2\n"),
+        "row 3, column t",
+        "not on the grid",
+    );
+    fails(
+        JsValue::from_str("t,reading.0\n0.005,Infinity\n"),
+        "row 2, column reading.0",
+        "is not finite",
+    );
+    fails(JsValue::from_f64(1.0), "csv", "must be a string");
+    // A surrogate pair across the 64 Ki pieces is read whole: the emoji is
+    // reported as it is, not as broken halves.
+    let padding = " ".repeat((1 << 16) - "t,reading.0\n0.005,".len() - 1);
+    let csv = format!("t,reading.0\n0.005,{padding}\u{1F600}\n");
+    fails(
+        JsValue::from_str(&csv),
+        "row 2, column reading.0",
+        "\"\u{1F600}\" is not a number",
+    );
+}

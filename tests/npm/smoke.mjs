@@ -7,6 +7,7 @@ import { createRequire } from "node:module";
 import init, {
   defaultScenario, presets, validateScenario, runScenario, runSweep, sweepGrid,
   paperScenarios, paperReference, Session, randomSeed, version,
+  observeReadings, readingsCsv,
 } from "mbkf";
 
 const require = createRequire(import.meta.url);
@@ -80,7 +81,32 @@ const seed = randomSeed();
 assert.ok(Number.isInteger(seed) && seed >= 0 && seed <= 0xffffffff);
 console.log("ok presets, studies, session");
 
-// 4. The browser build (mbkf/web) in Node, given the bytes.
+// 4. Recorded readings: a run's readings observed again give the run's numbers.
+{
+  const s = { ...short, sensors: "accelerometers", sampleEvery: 2 };
+  const r = runScenario(s);
+  const csv = readingsCsv(s);
+  assert.ok(csv.startsWith("t,reading.0,reading.1,gt.crank.position,"));
+  const o = observeReadings(s, csv);
+  for (const [i, m] of r.methods.entries()) {
+    assert.deepEqual(o.methods[i].rmse, m.rmse, `${m.method} RMSE`);
+    assert.deepEqual(o.methods[i].innovation, m.innovation, `${m.method} whiteness`);
+    assert.deepEqual(o.history.methods[i].motion.position, r.history.methods[i].motion.position);
+  }
+  assert.equal(o.readings.rows, 800);
+  assert.deepEqual(o.readings.readings, [400, 400]);
+  // Without the truth columns: the same estimates, no RMSE.
+  const bare = csv.split("\n").map((l) => l.split(",").slice(0, 3).join(",")).join("\n");
+  const b = observeReadings(JSON.stringify(s), bare, () => {});
+  assert.ok(Number.isNaN(b.methods[0].rmse.position[0]));
+  assert.deepEqual(b.methods[0].innovation, r.methods[0].innovation);
+  assert.deepEqual(b.readings.truthColumns, []);
+  const bad = throws(() => observeReadings(s, "t,reading.0,reading.1\n0.005,1,x\n"), "row 2, column reading.1", "invalid");
+  assert.equal(bad.message, 'row 2, column reading.1: "x" is not a number');
+  console.log("ok observeReadings reproduces runScenario");
+}
+
+// 5. The browser build (mbkf/web) in Node, given the bytes.
 const web = await import("mbkf/web");
 web.initSync({ module: readFileSync(require.resolve("mbkf/mbkf_bg.wasm")) });
 assert.equal(web.version(), pkg.version);

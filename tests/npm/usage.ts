@@ -3,10 +3,12 @@
 import init, {
   defaultScenario, presets, validateScenario, runScenario, runSweep, runPaper,
   sweepGrid, sweepScenario, paperScenarios, paperReference, Session, randomSeed, version,
+  observeReadings, readingsCsv,
 } from "mbkf";
 import type {
   Scenario, Presets, RunResult, FieldError, MbkfError, Motion, Sweep, PaperStudy,
   PaperReference, SessionState, ProgressCallback, MethodName, ParameterInfo,
+  ObservedRun, ReadingsInfo,
 } from "mbkf";
 
 export async function main(): Promise<void> {
@@ -24,6 +26,13 @@ export async function main(): Promise<void> {
   const r: RunResult = runScenario(s, onProgress, { maxPoints: 1000 });
   runScenario(s);
   runScenario(s, () => {});
+  const csv: string = readingsCsv(s);
+  const observed: ObservedRun = observeReadings(s, csv, onProgress, { maxPoints: 1000 });
+  const info: ReadingsInfo = observed.readings;
+  const rows: number = info.rows;
+  const truthColumns: string[] = info.truthColumns;
+  const asRun: RunResult = observeReadings(JSON.stringify(s), csv);
+  void rows; void truthColumns; void asRun;
   const position: Float64Array = r.history.methods[0].motion.position[0];
   const truth: Motion = r.history.truth;
   const lag1: number = r.methods[0].innovation.lag1Autocorrelation[0];
