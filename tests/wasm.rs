@@ -925,7 +925,7 @@ fn run_paper_reports_progress_and_cancels() {
 #[wasm_bindgen_test]
 fn observe_readings_reproduces_run_scenario() {
     use mbkf::wasm::observe::{observe_readings, readings_csv};
-    let text = r#"{"sensors": "accelerometers", "duration": 2, "warmup": 0.5, "sampleEvery": 2, "filter": {"mlWindow": 50, "shWindow": 50}}"#;
+    let text = r#"{"sensors": "accelerometers", "duration": 4, "warmup": 0.5, "sampleEvery": 2, "filter": {"mlWindow": 50, "shWindow": 50}}"#;
     let r = run(&JsValue::from_str(text)).unwrap();
     let csv = readings_csv(JsValue::from_str(text), None).unwrap();
     assert!(csv.starts_with("t,reading.0,reading.1,gt.crank.position,"));
@@ -933,19 +933,30 @@ fn observe_readings_reproduces_run_scenario() {
     assert!(csv.len() > 1 << 16, "{}", csv.len());
     let o = observe_readings(JsValue::from_str(text), JsValue::from_str(&csv), None, None).unwrap();
     let (a, b) = (digest(&r), digest(&o));
-    assert_eq!(a["methods"], b["methods"], "RMSE and whiteness, bit for bit");
-    assert_eq!(a["history"]["methods"], b["history"]["methods"], "the histories");
+    assert_eq!(
+        a["methods"], b["methods"],
+        "RMSE and whiteness, bit for bit"
+    );
+    assert_eq!(
+        a["history"]["methods"], b["history"]["methods"],
+        "the histories"
+    );
     assert_eq!(a["history"]["model"], b["history"]["model"]);
     let info = to_json(&get(&o, "readings"));
-    assert_eq!(info["rows"], 400);
-    assert_eq!(info["readings"], json!([200, 200]));
+    assert_eq!(info["rows"], 800);
+    assert_eq!(info["readings"], json!([400, 400]));
     // Without the truth columns: NaN RMSE, no truth histories.
     let no_truth: String = csv
         .lines()
         .map(|l| l.split(',').take(3).collect::<Vec<_>>().join(",") + "\n")
         .collect();
-    let o = observe_readings(JsValue::from_str(text), JsValue::from_str(&no_truth), None, None)
-        .unwrap();
+    let o = observe_readings(
+        JsValue::from_str(text),
+        JsValue::from_str(&no_truth),
+        None,
+        None,
+    )
+    .unwrap();
     let m0 = at(&get(&o, "methods"), 0);
     let rmse = get(&get(&m0, "rmse"), "position");
     assert!(at(&rmse, 0).as_f64().unwrap().is_nan());
@@ -960,7 +971,11 @@ fn observe_readings_reproduces_run_scenario() {
 #[wasm_bindgen_test]
 fn bad_readings_throw_errors_naming_row_and_column() {
     use mbkf::wasm::observe::observe_readings;
-    let sc = || JsValue::from_str(r#"{"duration": 2, "warmup": 0.01}"#);
+    let sc = || {
+        JsValue::from_str(
+            r#"{"duration": 2, "warmup": 0.01, "filter": {"mlWindow": 50, "shWindow": 50}}"#,
+        )
+    };
     let fails = |csv: JsValue, path: &str, message: &str| {
         let e = observe_readings(sc(), csv, None, None).unwrap_err();
         assert_eq!(get(&e, "kind").as_string().unwrap(), "invalid");
