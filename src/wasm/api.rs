@@ -100,9 +100,9 @@ pub fn run_scenario_with_clock(
 /// Options of `runScenario`.
 #[derive(serde::Deserialize, Default)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
-struct RunOptions {
+pub(crate) struct RunOptions {
     /// Samples kept per history series (2 ..= MAX_HISTORY_POINTS).
-    max_points: Option<usize>,
+    pub(crate) max_points: Option<usize>,
 }
 
 /// A random u32 for a "new seed" button (the noise itself always comes

@@ -19,6 +19,7 @@
 
 mod api;
 mod convert;
+pub mod observe;
 mod presets;
 mod progress;
 mod session;

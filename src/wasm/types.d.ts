@@ -204,6 +204,27 @@ export interface RunResult {
   history: History;
 }
 
+/** What observeReadings read (docs/READINGS.md). */
+export interface ReadingsInfo {
+  /** Rows of the file. */
+  rows: number;
+  /** Steps observed: the step of the last row. */
+  steps: number;
+  /** The time of the last row (s): the run's duration. */
+  duration: number;
+  /** Readings per sensor. */
+  readings: number[];
+  /** The truth columns given (gt.<dof>.<quantity>); none: every RMSE is NaN. */
+  truthColumns: string[];
+}
+/**
+ * observeReadings' result: runScenario's, with RMSE NaN where the file gives no truth, truth
+ * histories only for the quantities it gives (empty arrays otherwise, no coordinates), and what was read.
+ */
+export interface ObservedRun extends RunResult {
+  readings: ReadingsInfo;
+}
+
 /** Options of runScenario. */
 export interface RunOptions {
   /** Samples kept per history series, 2 ..= limits.maxHistoryPoints (default the maximum). */
