@@ -57,6 +57,7 @@ pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
             window: f.sh_window,
             initial_psi: f.initial_psi,
             threshold: f.sh_threshold,
+            rule: f.shaping_rule,
         }),
     }
 }

@@ -4,7 +4,7 @@
 //! 20 s of warm-up, gravity error 1 m/s^2 and initial-angle error pi/16.
 
 use crate::error::{show, Error, Problems, Result};
-use crate::filter::Method;
+use crate::filter::{Method, ShapingRule};
 use crate::model::linkage::{presets, LinkageDescription};
 use crate::model::sensors::{self, SensorSpec};
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
@@ -126,6 +126,9 @@ pub struct FilterParams {
     pub initial_psi: f64,
     /// Shaping threshold in units of the white-noise std 1/sqrt(n).
     pub sh_threshold: f64,
+    /// The rule that moves psi: `paper` (Eqs. 21-23 as specified) or
+    /// `robust` (src/filter/robust.rs).
+    pub shaping_rule: ShapingRule,
 }
 
 impl Default for FilterParams {
@@ -137,6 +140,7 @@ impl Default for FilterParams {
             sh_window: 500,
             initial_psi: 0.0,
             sh_threshold: 1.96,
+            shaping_rule: ShapingRule::Paper,
         }
     }
 }

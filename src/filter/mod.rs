@@ -12,6 +12,7 @@
 //! The filter state is the error `x = [dz, dzd, dzdd]` of the model's DOFs;
 //! after each correction it is absorbed into the model and reset to zero.
 
+pub mod robust;
 pub mod window;
 
 use crate::error::{Error, Result};
@@ -19,6 +20,8 @@ use crate::linalg::{mul_into, Cholesky};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
 use crate::model::sensors::{MeasurementJacobian, SensorSet};
 use nalgebra::DMatrix;
+pub use robust::ShapingRule;
+use robust::{RobustParams, RobustShaping};
 use serde::{Deserialize, Serialize};
 use window::{Lag1Autocorrelation, SlidingMean};
 
@@ -70,6 +73,9 @@ pub struct Shaping {
     /// Autocorrelations with |rho| < threshold / sqrt(n) count as white
     /// (1.96: the 95% band of white noise).
     pub threshold: f64,
+    /// Which rule moves psi (`robust`: [`robust`]; it starts at psi = 1 and
+    /// uses `window` as the memory of its recursion, not `threshold`).
+    pub rule: ShapingRule,
 }
 
 /// How the observer is configured.
@@ -129,6 +135,7 @@ pub struct Observer {
     zd: Vec<f64>,
     ml: Option<SlidingMean>,
     sh: Option<Lag1Autocorrelation>,
+    robust: Option<RobustShaping>,
 }
 
 impl Observer {
@@ -145,7 +152,22 @@ impl Observer {
         let ns = 3 * g;
         let mut p = DMatrix::identity(ns, ns);
         p *= options.initial_covariance;
-        let psi0 = options.shaping.map_or(1.0, |s| s.initial_psi);
+        let robust = options
+            .shaping
+            .filter(|s| s.rule == ShapingRule::Robust)
+            .map(|s| {
+                let params = RobustParams {
+                    window: s.window,
+                    initial_psi: 1.0,
+                    frozen: false,
+                };
+                RobustShaping::new(params, ns, m)
+            });
+        let psi0 = match (&robust, options.shaping) {
+            (Some(r), _) => r.initial_psi(),
+            (None, Some(s)) => s.initial_psi,
+            (None, None) => 1.0,
+        };
         Self {
             dy: Dynamics::new(&model),
             hjac: MeasurementJacobian::new(&model, m),
@@ -181,7 +203,9 @@ impl Observer {
             ml: options.adaptation.map(|n| SlidingMean::new(g, n)),
             sh: options
                 .shaping
+                .filter(|s| s.rule == ShapingRule::Paper)
                 .map(|s| Lag1Autocorrelation::new(m, s.window)),
+            robust,
             model,
             sensors,
             options,
@@ -234,6 +258,9 @@ impl Observer {
                 self.f[(g + i, j)] += dt * self.a[(i, j)];
                 self.f[(g + i, g + j)] += dt * self.b[(i, j)];
             }
+        }
+        if let Some(r) = &mut self.robust {
+            r.predict(&self.f, &self.force, &self.dy.mbar, &self.psi);
         }
         self.f.transpose_to(&mut self.ft);
         // P- = F P F^T + Sigma^P (Eq. 6, 15).
@@ -315,6 +342,10 @@ impl Observer {
             return Err("the state correction is not finite".into());
         }
         self.absorb()?;
+        if let Some(r) = &mut self.robust {
+            // S is intact: the Cholesky factor solved into scratch rows only.
+            r.correct(&self.innovation, &self.h, &self.s, &self.k, &mut self.psi);
+        }
         self.adapt(o);
         Ok(())
     }

@@ -263,6 +263,7 @@ pub fn sweep_cell(
             window: sh,
             initial_psi: f.initial_psi,
             threshold: f.sh_threshold,
+            rule: f.shaping_rule,
         }),
     };
     let s = summarize(sims, Method::AErrorEkfSh, options, monitor)?;
