@@ -10,12 +10,12 @@ use mbkf::error::FieldError;
 use mbkf::experiment::run::{run, History, Labels, Monitor, Motion, RunResult};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::{readings, simulate, Setup};
-use mbkf::filter::Method;
+use mbkf::filter::{Method, ShapingRule};
 use mbkf::model::linkage::{presets, LinkageDescription};
 use mbkf::model::sensors::{SensorSpec, ENCODER_STD, SET_NAMES};
 use mbkf::study::{
-    self, corr4, markdown_table, sig3, PaperReference, PaperStudy, ReferenceSweep, Sweep, SWEEP_ML,
-    SWEEP_SH,
+    self, corr4, markdown_table, seeds, sig3, PaperReference, PaperStudy, ReferenceSweep, Sweep,
+    SWEEP_ML, SWEEP_SH,
 };
 use rayon::prelude::*;
 use serde::ser::SerializeMap;
@@ -171,6 +171,18 @@ struct PaperArgs {
     /// Warm-up of every run (s) [default: 20, the paper's].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     warmup: Option<f64>,
+    /// Run every set with several noise seeds: N (seeds 1..N) or a list (3,7,11); every RMSE
+    /// and lag-1 becomes mean ± std over the seeds, with the per-seed ratios between methods
+    /// (JSON: {"mean", "std", "seeds": [...]}).
+    #[arg(long, value_name = "N|LIST")]
+    seeds: Option<String>,
+    /// Shaping rule of AerrorEKF_SH: paper (default) or robust; with --seeds also a list
+    /// (paper,robust: AerrorEKF_SH once per rule).
+    #[arg(long, value_name = "RULE")]
+    shaping_rule: Option<String>,
+    /// errorEKF, AerrorEKF, AerrorEKF_SH, a comma-separated list of them, or all [default: all].
+    #[arg(long)]
+    method: Option<String>,
 }
 
 #[derive(Args)]
@@ -847,8 +859,33 @@ struct PaperOutput<'a> {
     paper_reference: PaperReference,
 }
 
+fn parse_rules(text: &str) -> Res<Vec<ShapingRule>> {
+    let mut rules = Vec::new();
+    for part in text.split(',') {
+        let rule = ShapingRule::from_name(part.trim()).ok_or_else(|| {
+            Failure::Input(format!(
+                "--shaping-rule: unknown rule \"{}\"; rules are paper, robust",
+                part.trim()
+            ))
+        })?;
+        if rules.contains(&rule) {
+            return Err(Failure::Input(format!(
+                "--shaping-rule: \"{}\" is listed twice",
+                rule.name()
+            )));
+        }
+        rules.push(rule);
+    }
+    Ok(rules)
+}
+
 fn cmd_paper(a: PaperArgs) -> Res<()> {
     let mut scenarios = study::paper_scenarios();
+    let rules = match &a.shaping_rule {
+        Some(t) => parse_rules(t)?,
+        None => vec![ShapingRule::Paper],
+    };
+    let methods = a.method.as_deref().map(parse_methods).transpose()?;
     for sc in &mut scenarios {
         if let Some(d) = a.duration {
             sc.duration = d;
@@ -856,6 +893,20 @@ fn cmd_paper(a: PaperArgs) -> Res<()> {
         if let Some(w) = a.warmup {
             sc.warmup = w;
         }
+        sc.filter.shaping_rule = rules[0];
+        if let Some(m) = &methods {
+            sc.methods = m.clone();
+        }
+    }
+    if let Some(text) = &a.seeds {
+        let seeds = seeds::parse_seeds(text)
+            .map_err(|e| rename(e, &[("seeds", "--seeds".to_string())], &[]))?;
+        return paper_seeds(&a, &scenarios, &seeds, &rules);
+    }
+    if rules.len() > 1 {
+        return Err(Failure::Input(
+            "--shaping-rule: a list of rules needs --seeds (the rows name their rule there)".into(),
+        ));
     }
     let renames = [
         ("duration", "--duration (duration)".to_string()),
@@ -894,6 +945,42 @@ fn cmd_paper(a: PaperArgs) -> Res<()> {
         writeln!(out).map_err(output_error)?;
     } else {
         out.write_all(study::paper_markdown(&study).as_bytes())
+            .map_err(output_error)?;
+    }
+    out.flush().map_err(output_error)
+}
+
+fn paper_seeds(a: &PaperArgs, base: &[Scenario], seeds: &[u32], rules: &[ShapingRule]) -> Res<()> {
+    let renames = [
+        ("duration", "--duration (duration)".to_string()),
+        ("warmup", "--warmup (warmup)".to_string()),
+    ];
+    for sc in base {
+        Setup::new(sc).map_err(|e| rename(e, &renames, &[]))?;
+    }
+    let scenarios = seeds::seeded_scenarios(base, seeds, rules);
+    let started = Instant::now();
+    let progress = Progress::new(scenarios.len(), "paper");
+    let results: Result<Vec<RunResult>, mbkf::Error> = scenarios
+        .par_iter()
+        .map(|sc| study::run_paper_scenario(sc, &mut progress.piece()))
+        .collect();
+    progress.finish();
+    let study = seeds::SeedsStudy::from_runs(seeds, &results?)?;
+    eprintln!(
+        "mbkf paper: {} scenario runs ({} seeds) in {:.1} s on {} threads",
+        scenarios.len(),
+        seeds.len(),
+        started.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    if a.json {
+        serde_json::to_writer_pretty(&mut out, &study).map_err(|e| output_error(e.into()))?;
+        writeln!(out).map_err(output_error)?;
+    } else {
+        out.write_all(seeds::seeds_markdown(&study).as_bytes())
             .map_err(output_error)?;
     }
     out.flush().map_err(output_error)

@@ -15,6 +15,8 @@
 //! reference row ([`sweep_reference`]) run their observer on that one
 //! [`ThreeSimulations`].
 
+pub mod seeds;
+
 use crate::error::{Problems, Result};
 use crate::experiment::run::{
     observer_options, run, run_method, run_observer, sensor_label, MethodSummary, Monitor, Rmse,
