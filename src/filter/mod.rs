@@ -74,7 +74,7 @@ pub struct Shaping {
     /// (1.96: the 95% band of white noise).
     pub threshold: f64,
     /// Which rule moves psi (`robust`: [`robust`]; it starts at psi = 1 and
-    /// uses `window` as the memory of its recursion, not `threshold`).
+    /// uses none of `window`, `initial_psi`, `threshold`).
     pub rule: ShapingRule,
 }
 
@@ -155,9 +155,9 @@ impl Observer {
         let robust = options
             .shaping
             .filter(|s| s.rule == ShapingRule::Robust)
-            .map(|s| {
+            .map(|_| {
                 let params = RobustParams {
-                    window: s.window,
+                    dt,
                     initial_psi: 1.0,
                     frozen: false,
                 };
@@ -426,6 +426,14 @@ impl Observer {
             for v in &mut self.psi {
                 *v = v.clamp(0.0, 1.0);
             }
+        }
+    }
+
+    /// Freezes the robust rule's psi at its current value (no effect with
+    /// the paper's rule); for tests and studies of a fixed psi.
+    pub fn freeze_shaping(&mut self) {
+        if let Some(r) = &mut self.robust {
+            r.set_frozen(true);
         }
     }
 

@@ -26,8 +26,10 @@
 //! only where the innovations say a different psi would have predicted the
 //! readings better, in either direction, and it does not depend on the sign
 //! of a sensor's gain. psi starts at 1 (the neutral value: AerrorEKF) and
-//! stays in [`PSI_MIN`, 1] (a carried-force time constant of at least
-//! `dt / (1 - PSI_MIN)`).
+//! stays in [1 - dt / [`TAU_MIN`], 1]. A small margin toward 1
+//! ([`TAU_MARGIN`]) keeps it at 1 where the likelihood gains little from
+//! forgetting (a prior for the AR(1) coefficient of a force the model
+//! lacks, which is persistent).
 //!
 //! The observer calls [`RobustShaping::predict`] once the transition matrix
 //! F of the step is known and [`RobustShaping::correct`] after each
@@ -62,15 +64,23 @@ impl ShapingRule {
     }
 }
 
-/// Smallest psi_a of the robust rule.
-pub const PSI_MIN: f64 = 0.98;
+/// Shortest carried-force time constant `dt / (1 - psi_a)` (s): psi_a >=
+/// 1 - dt / TAU_MIN (0.98 at dt = 5 ms).
+pub const TAU_MIN: f64 = 0.25;
+/// The margin toward 1, as a time constant (s): psi_a settles at the
+/// likelihood's value plus dt / TAU_MARGIN (0.005 at dt = 5 ms). Measured
+/// in docs/RESULTS.md section 6: without it the likelihood's psi_a on the
+/// gyro-coupler sets (0.992-0.996) costs 2-5 % of force RMSE.
+pub const TAU_MARGIN: f64 = 1.0;
+/// Memory of the Gauss-Newton recursion in corrections: the gain is `1 / k`
+/// for the first `MEMORY` corrections, then `1 / MEMORY` (10 s at 200 Hz).
+pub const MEMORY: usize = 2000;
 
 /// Parameters of the robust rule.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobustParams {
-    /// Memory of the Gauss-Newton recursion in corrections: the gain is
-    /// `1 / k` for the first `window` corrections, then `1 / window`.
-    pub window: usize,
+    /// Step of the observer (s).
+    pub dt: f64,
     /// Starting psi_a (the neutral 1 by default).
     pub initial_psi: f64,
     /// Freeze psi (no update): for tests and studies of a fixed psi.
@@ -82,6 +92,8 @@ pub struct RobustParams {
 #[derive(Debug, Clone)]
 pub struct RobustShaping {
     params: RobustParams,
+    psi_min: f64,
+    margin: f64,
     g: usize,
     m: usize,
     /// xi_j (3g each), column j.
@@ -103,6 +115,8 @@ impl RobustShaping {
         let g = n_states / 3;
         Self {
             params,
+            psi_min: (1.0 - params.dt / TAU_MIN).max(0.0),
+            margin: params.dt / TAU_MARGIN,
             g,
             m: n_sensors,
             xi: DMatrix::zeros(n_states, g),
@@ -114,6 +128,11 @@ impl RobustShaping {
             sinv_y: vec![0.0; n_sensors],
             corrections: 0,
         }
+    }
+
+    /// Stops (or resumes) the updates of psi.
+    pub fn set_frozen(&mut self, frozen: bool) {
+        self.params.frozen = frozen;
     }
 
     /// The starting psi (every level).
@@ -140,7 +159,7 @@ impl RobustShaping {
                 self.xi[(i, j)] *= psi[i];
                 if ok {
                     // d(carried force)/d psi_j = e_j Qm_j (Qm before the
-                    // scaling; the scaled one differs by at most 1 - PSI_MIN).
+                    // scaling; the scaled one differs by at most 2 %).
                     self.xi[(i, j)] += self.mbar_inv[(k, j)] * force[j];
                 }
             }
@@ -167,7 +186,7 @@ impl RobustShaping {
         };
         let sy = chol.solve(&nalgebra::DVector::from_column_slice(y));
         self.sinv_y.copy_from_slice(sy.as_slice());
-        let gamma = 1.0 / (self.corrections.min(self.params.window.max(1)) as f64);
+        let gamma = 1.0 / (self.corrections.min(MEMORY) as f64);
         for j in 0..g {
             for c in 0..m {
                 self.phi[c] = (0..ns).map(|i| h[(c, i)] * self.xi[(i, j)]).sum();
@@ -179,7 +198,10 @@ impl RobustShaping {
             self.r[j] += gamma * (info - self.r[j]);
             if !self.params.frozen && self.r[j] > 0.0 && grad.is_finite() {
                 let i = 2 * g + j;
-                psi[i] = (psi[i] + gamma * grad / self.r[j]).clamp(PSI_MIN, 1.0);
+                // The margin moves the fixed point from the likelihood's psi*
+                // to psi* + margin (E[grad / R] = psi* - psi there).
+                let step = grad / self.r[j] + self.margin;
+                psi[i] = (psi[i] + gamma * step).clamp(self.psi_min, 1.0);
             }
         }
         // xi <- (I - K H) xi.
@@ -194,3 +216,4 @@ impl RobustShaping {
         }
     }
 }
+
