@@ -202,6 +202,13 @@ struct SweepArgs {
     /// Warm-up (s) [default: 20, the paper's].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     warmup: Option<f64>,
+    /// Run the study with several noise seeds: N (seeds 1..N) or a list (3,7,11); every RMSE
+    /// and lag-1 becomes mean ± std (JSON: {"mean", "std", "seeds": [...]}).
+    #[arg(long, value_name = "N|LIST")]
+    seeds: Option<String>,
+    /// Shaping rule of AerrorEKF_SH: paper (default) or robust.
+    #[arg(long, value_name = "RULE")]
+    shaping_rule: Option<String>,
 }
 
 /// Why the tool stops: bad input (exit 2) or a failure (exit 1).
@@ -1006,10 +1013,24 @@ fn cmd_sweep(a: SweepArgs) -> Res<()> {
     if let Some(w) = a.warmup {
         sc.warmup = w;
     }
+    if let Some(t) = &a.shaping_rule {
+        let rules = parse_rules(t)?;
+        if rules.len() > 1 {
+            return Err(Failure::Input(
+                "--shaping-rule: give one rule for a sweep".into(),
+            ));
+        }
+        sc.filter.shaping_rule = rules[0];
+    }
     let renames = [
         ("duration", "--duration (duration)".to_string()),
         ("warmup", "--warmup (warmup)".to_string()),
     ];
+    if let Some(text) = &a.seeds {
+        let seeds = seeds::parse_seeds(text)
+            .map_err(|e| rename(e, &[("seeds", "--seeds".to_string())], &[]))?;
+        return sweep_seeds(&a, &sc, &seeds, &renames);
+    }
     let started = Instant::now();
     let cells: Vec<(usize, usize)> = SWEEP_SH
         .iter()
@@ -1074,6 +1095,93 @@ fn cmd_sweep(a: SweepArgs) -> Res<()> {
         writeln!(out).map_err(output_error)?;
     } else {
         out.write_all(study::sweep_markdown(&sweep).as_bytes())
+            .map_err(output_error)?;
+    }
+    out.flush().map_err(output_error)
+}
+
+/// The window study once per seed (the cells of all seeds in parallel),
+/// reported as mean ± std over the seeds.
+fn sweep_seeds(
+    a: &SweepArgs,
+    base: &Scenario,
+    seeds: &[u32],
+    renames: &[(&str, String)],
+) -> Res<()> {
+    let started = Instant::now();
+    let cells: Vec<(usize, usize)> = SWEEP_SH
+        .iter()
+        .flat_map(|&sh| SWEEP_ML.iter().map(move |&ml| (sh, ml)))
+        .collect();
+    let progress = Progress::new(seeds.len() * (cells.len() + 2), "sweep");
+    let sims: Result<Vec<_>, mbkf::Error> = seeds
+        .par_iter()
+        .map(|&seed| {
+            let mut sc = base.clone();
+            sc.seed = seed;
+            study::sweep_simulations(&sc, &mut progress.piece())
+        })
+        .collect();
+    let sims = sims.map_err(|e| rename(e, renames, &[]))?;
+    for s in &sims {
+        for &(sh, ml) in &cells {
+            study::check_windows(s, sh, ml).map_err(|e| rename(e, renames, &[]))?;
+        }
+    }
+    // Task (seed index, None: errorEKF | Some(cell)).
+    let tasks: Vec<(usize, Option<(usize, usize)>)> = (0..seeds.len())
+        .flat_map(|i| std::iter::once((i, None)).chain(cells.iter().map(move |&c| (i, Some(c)))))
+        .collect();
+    enum Piece {
+        Reference(usize, mbkf::experiment::run::MethodSummary),
+        Cell(usize, study::SweepCell),
+    }
+    let pieces: Result<Vec<Piece>, mbkf::Error> = tasks
+        .par_iter()
+        .map(|&(i, task)| match task {
+            None => study::sweep_reference(&sims[i], &mut progress.piece())
+                .map(|s| Piece::Reference(i, s)),
+            Some((sh, ml)) => study::sweep_cell(&sims[i], sh, ml, &mut progress.piece())
+                .map(|c| Piece::Cell(i, c)),
+        })
+        .collect();
+    progress.finish();
+    let mut refs: Vec<Option<mbkf::experiment::run::MethodSummary>> = vec![None; seeds.len()];
+    let mut cells_of: Vec<Vec<study::SweepCell>> = vec![Vec::new(); seeds.len()];
+    for p in pieces? {
+        match p {
+            Piece::Reference(i, s) => refs[i] = Some(s),
+            Piece::Cell(i, c) => cells_of[i].push(c),
+        }
+    }
+    let mut sweeps = Vec::with_capacity(seeds.len());
+    for (i, s) in sims.iter().enumerate() {
+        let r = refs[i]
+            .take()
+            .ok_or_else(|| Failure::Numerical("the errorEKF reference run is missing".into()))?;
+        sweeps.push(study::assemble_sweep(
+            s,
+            &SWEEP_SH,
+            &SWEEP_ML,
+            std::mem::take(&mut cells_of[i]),
+            r,
+        ));
+    }
+    let study = seeds::SeedsSweep::from_sweeps(seeds, &sweeps)?;
+    eprintln!(
+        "mbkf sweep: {} cells + errorEKF x {} seeds in {:.1} s on {} threads",
+        cells.len(),
+        seeds.len(),
+        started.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    if a.json {
+        serde_json::to_writer_pretty(&mut out, &study).map_err(|e| output_error(e.into()))?;
+        writeln!(out).map_err(output_error)?;
+    } else {
+        out.write_all(seeds::seeds_sweep_markdown(&study).as_bytes())
             .map_err(output_error)?;
     }
     out.flush().map_err(output_error)

@@ -35,6 +35,7 @@
 //! F of the step is known and [`RobustShaping::correct`] after each
 //! correction; psi is the caller's (3g, only the acceleration level moves).
 
+use crate::linalg::{mul_into, Cholesky, Lu};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -101,8 +102,11 @@ pub struct RobustShaping {
     scratch: DMatrix<f64>,
     /// Gauss-Newton normalizers R_j.
     r: Vec<f64>,
-    /// `Mbar^-1` scratch.
-    mbar_inv: DMatrix<f64>,
+    /// Factors of `Mbar` and `S`, and a column of `Mbar^-1`.
+    lu: Lu,
+    chol: Cholesky,
+    column: Vec<f64>,
+    lu_scratch: Vec<f64>,
     phi: Vec<f64>,
     sinv_phi: Vec<f64>,
     sinv_y: Vec<f64>,
@@ -122,7 +126,10 @@ impl RobustShaping {
             xi: DMatrix::zeros(n_states, g),
             scratch: DMatrix::zeros(n_states, g),
             r: vec![0.0; g],
-            mbar_inv: DMatrix::zeros(g, g),
+            lu: Lu::new(g),
+            chol: Cholesky::new(n_sensors),
+            column: vec![0.0; g],
+            lu_scratch: vec![0.0; g],
             phi: vec![0.0; n_sensors],
             sinv_phi: vec![0.0; n_sensors],
             sinv_y: vec![0.0; n_sensors],
@@ -146,25 +153,25 @@ impl RobustShaping {
     /// sensitivities to the prediction.
     pub fn predict(&mut self, f: &DMatrix<f64>, force: &[f64], mbar: &DMatrix<f64>, psi: &[f64]) {
         let g = self.g;
-        let ok = match mbar.clone().try_inverse() {
-            Some(inv) => {
-                self.mbar_inv.copy_from(&inv);
-                true
-            }
-            None => false,
-        };
+        let ok = self.lu.factor(mbar).is_ok();
         for j in 0..g {
+            // Column j of Mbar^-1: d(carried force)/d psi_j = e_j Qm_j (Qm
+            // after the scaling; before it differs by at most 2 %).
+            self.column.fill(0.0);
+            self.column[j] = 1.0;
+            if ok {
+                self.lu
+                    .solve_in_place(&mut self.column, &mut self.lu_scratch);
+            }
             for k in 0..g {
                 let i = 2 * g + k;
                 self.xi[(i, j)] *= psi[i];
                 if ok {
-                    // d(carried force)/d psi_j = e_j Qm_j (Qm before the
-                    // scaling; the scaled one differs by at most 2 %).
-                    self.xi[(i, j)] += self.mbar_inv[(k, j)] * force[j];
+                    self.xi[(i, j)] += self.column[k] * force[j];
                 }
             }
         }
-        crate::linalg::mul_into(&mut self.scratch, 1.0, f, &self.xi);
+        mul_into(&mut self.scratch, 1.0, f, &self.xi);
         self.xi.copy_from(&self.scratch);
     }
 
@@ -181,18 +188,18 @@ impl RobustShaping {
     ) {
         let (g, m, ns) = (self.g, self.m, 3 * self.g);
         self.corrections += 1;
-        let Some(chol) = s.clone().cholesky() else {
+        if self.chol.factor(s).is_err() {
             return;
-        };
-        let sy = chol.solve(&nalgebra::DVector::from_column_slice(y));
-        self.sinv_y.copy_from_slice(sy.as_slice());
+        }
+        self.sinv_y.copy_from_slice(y);
+        self.chol.solve_in_place(&mut self.sinv_y);
         let gamma = 1.0 / (self.corrections.min(MEMORY) as f64);
         for j in 0..g {
             for c in 0..m {
                 self.phi[c] = (0..ns).map(|i| h[(c, i)] * self.xi[(i, j)]).sum();
             }
-            let sp = chol.solve(&nalgebra::DVector::from_column_slice(&self.phi));
-            self.sinv_phi.copy_from_slice(sp.as_slice());
+            self.sinv_phi.copy_from_slice(&self.phi);
+            self.chol.solve_in_place(&mut self.sinv_phi);
             let info: f64 = (0..m).map(|c| self.phi[c] * self.sinv_phi[c]).sum();
             let grad: f64 = (0..m).map(|c| self.phi[c] * self.sinv_y[c]).sum();
             self.r[j] += gamma * (info - self.r[j]);
@@ -216,4 +223,3 @@ impl RobustShaping {
         }
     }
 }
-

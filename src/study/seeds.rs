@@ -7,11 +7,11 @@
 //! runs the scenarios of [`seeded_scenarios`] in parallel and hands the
 //! results to [`SeedsStudy::from_runs`].
 
-use crate::error::{Problems, Result};
-use crate::experiment::run::{MethodSummary, RunResult};
+use crate::error::{Error, Problems, Result};
+use crate::experiment::run::{MethodSummary, Rmse, RunResult, Whiteness};
 use crate::experiment::scenario::Scenario;
 use crate::filter::{Method, ShapingRule};
-use crate::study::{markdown_table, mechanism_name, sensors_name, sig3};
+use crate::study::{markdown_table, mechanism_name, sensors_name, sig3, Sweep};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -212,6 +212,8 @@ pub struct SeedsStudy {
 }
 
 type Key = (String, String, Method, Option<ShapingRule>);
+/// DOF names, sensor labels and, per seed index, the run's summary.
+type Group = (Vec<String>, Vec<String>, Vec<Option<MethodSummary>>);
 
 impl SeedsStudy {
     /// Groups the runs (any order) by set, method and rule; every group
@@ -219,7 +221,7 @@ impl SeedsStudy {
     pub fn from_runs(seeds: &[u32], results: &[RunResult]) -> Result<Self> {
         let mut keys: Vec<Key> = Vec::new();
         // For each key: (dofs, labels, per seed index the summary).
-        let mut groups: Vec<(Vec<String>, Vec<String>, Vec<Option<MethodSummary>>)> = Vec::new();
+        let mut groups: Vec<Group> = Vec::new();
         let mut p = Problems::default();
         for r in results {
             let Some(si) = seeds.iter().position(|&s| s == r.scenario.seed) else {
@@ -464,6 +466,168 @@ pub fn seeds_markdown(study: &SeedsStudy) -> String {
         }
         out.push_str(&markdown_table(&header, &body));
         out.push('\n');
+    }
+    out
+}
+
+// ---------------------------------------------------------------------------
+// The window study over seeds
+// ---------------------------------------------------------------------------
+
+fn rmse_of(r: &Rmse, level: usize, dof: usize) -> f64 {
+    match level {
+        0 => r.position[dof],
+        1 => r.velocity[dof],
+        2 => r.acceleration[dof],
+        _ => r.force[dof],
+    }
+}
+
+/// One cell of the window study (or the errorEKF column) over seeds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SeedsSweepCell {
+    /// Absent for the errorEKF column.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sh_window: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ml_window: Option<usize>,
+    pub rmse: RmseStats,
+    pub lag1_autocorrelation: Vec<Stat>,
+    /// Per-seed RMSE over the errorEKF's (absent for the errorEKF column).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ratio_to_error_ekf: Option<RmseStats>,
+}
+
+/// The window study over seeds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SeedsSweep {
+    pub seeds: Vec<u32>,
+    /// The scenario of the first seed.
+    pub scenario: Scenario,
+    pub dofs: Vec<String>,
+    pub sensor_labels: Vec<String>,
+    pub sh_windows: Vec<usize>,
+    pub ml_windows: Vec<usize>,
+    pub cells: Vec<SeedsSweepCell>,
+    pub error_ekf: SeedsSweepCell,
+}
+
+impl SeedsSweep {
+    /// `sweeps[i]` is the sweep of `seeds[i]`; all on the same windows.
+    pub fn from_sweeps(seeds: &[u32], sweeps: &[Sweep]) -> Result<Self> {
+        let mut p = Problems::default();
+        if sweeps.is_empty() || sweeps.len() != seeds.len() {
+            p.push(
+                "seeds",
+                format!("{} sweeps for {} seeds", sweeps.len(), seeds.len()),
+            );
+            return Err(Error::Invalid(p.0));
+        }
+        let first = &sweeps[0];
+        for (s, w) in seeds.iter().zip(sweeps) {
+            if w.scenario.seed != *s || w.cells.len() != first.cells.len() {
+                p.push("seeds", format!("the sweep of seed {s} does not match"));
+            }
+        }
+        p.into_result(())?;
+        let n = seeds.len();
+        let dofs = first.dofs.len();
+        let sensors = first.sensor_labels.len();
+        let reference = |s: usize| &sweeps[s].error_ekf;
+        let lag1 = |f: &dyn Fn(usize) -> Whiteness| -> Vec<Stat> {
+            (0..sensors)
+                .map(|c| Stat::of((0..n).map(|s| f(s).lag1_autocorrelation[c]).collect()))
+                .collect()
+        };
+        let cells = first
+            .cells
+            .iter()
+            .enumerate()
+            .map(|(ci, c)| SeedsSweepCell {
+                sh_window: Some(c.sh_window),
+                ml_window: Some(c.ml_window),
+                rmse: RmseStats::build(n, dofs, |s, l, d| rmse_of(&sweeps[s].cells[ci].rmse, l, d)),
+                lag1_autocorrelation: lag1(&|s| sweeps[s].cells[ci].innovation.clone()),
+                ratio_to_error_ekf: Some(RmseStats::build(n, dofs, |s, l, d| {
+                    rmse_of(&sweeps[s].cells[ci].rmse, l, d) / rmse_of(&reference(s).rmse, l, d)
+                })),
+            })
+            .collect();
+        let error_ekf = SeedsSweepCell {
+            sh_window: None,
+            ml_window: None,
+            rmse: RmseStats::build(n, dofs, |s, l, d| rmse_of(&reference(s).rmse, l, d)),
+            lag1_autocorrelation: lag1(&|s| reference(s).innovation.clone()),
+            ratio_to_error_ekf: None,
+        };
+        Ok(Self {
+            seeds: seeds.to_vec(),
+            scenario: first.scenario.clone(),
+            dofs: first.dofs.clone(),
+            sensor_labels: first.sensor_labels.clone(),
+            sh_windows: first.sh_windows.clone(),
+            ml_windows: first.ml_windows.clone(),
+            cells,
+            error_ekf,
+        })
+    }
+
+    pub fn cell(&self, sh: usize, ml: usize) -> Option<&SeedsSweepCell> {
+        self.cells
+            .iter()
+            .find(|c| c.sh_window == Some(sh) && c.ml_window == Some(ml))
+    }
+}
+
+/// The window study over seeds as Markdown: per sensor the lag-1, per DOF
+/// the RMSE of each level, as mean ± std (rows SH windows, columns ML
+/// windows, errorEKF in the last column).
+pub fn seeds_sweep_markdown(sw: &SeedsSweep) -> String {
+    let mut out = String::new();
+    let mech = mechanism_name(&sw.scenario);
+    let sens = sensors_name(&sw.scenario);
+    let what = seeds_text(&sw.seeds);
+    let rule = sw.scenario.filter.shaping_rule.name();
+    let mut header = vec!["SH \\ ML".to_string()];
+    header.extend(sw.ml_windows.iter().map(|m| m.to_string()));
+    header.push("errorEKF".into());
+    let table = |f: &dyn Fn(&SeedsSweepCell) -> String| -> String {
+        let body: Vec<Vec<String>> = sw
+            .sh_windows
+            .iter()
+            .map(|&sh| {
+                let mut row = vec![sh.to_string()];
+                for &ml in &sw.ml_windows {
+                    row.push(sw.cell(sh, ml).map_or_else(String::new, f));
+                }
+                row.push(f(&sw.error_ekf));
+                row
+            })
+            .collect();
+        markdown_table(&header, &body)
+    };
+    for (c, name) in sw.sensor_labels.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "### {mech}, {sens} ({rule} rule): lag-1 autocorrelation of {name}, mean ± std over {what}\n"
+        );
+        out.push_str(&table(&|cell| {
+            let s = &cell.lag1_autocorrelation[c];
+            format!("{:.4} ± {:.4}", s.mean, s.std)
+        }));
+        out.push('\n');
+    }
+    for (l, (level_name, unit)) in LEVEL_NAMES.iter().enumerate() {
+        for (d, dof) in sw.dofs.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "### {mech}, {sens} ({rule} rule): RMSE of {level_name} of {dof} ({unit}), mean ± std over {what}\n"
+            );
+            out.push_str(&table(&|cell| level(&cell.rmse, l)[d].show()));
+            out.push('\n');
+        }
     }
     out
 }

@@ -1349,6 +1349,8 @@ export interface FilterParams {
   shWindow?: number;
   initialPsi?: number;
   shThreshold?: number;
+  /** AerrorEKF_SH's rule for psi: "paper" (default, Eqs. 21-23) or "robust". */
+  shapingRule?: "paper" | "robust";
 }
 /** A three-simulation scenario: every field has a default (the paper's). */
 export interface Scenario {
