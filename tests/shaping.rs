@@ -193,3 +193,34 @@ fn seeds_aggregate_the_single_runs() {
         .to_string();
     assert!(e.contains("seeds"), "{e}");
 }
+
+/// The window study over seeds keeps each seed's cell and errorEKF values.
+#[test]
+fn sweep_seeds_aggregate_the_single_sweeps() {
+    use mbkf::study::run_sweep;
+    use mbkf::study::seeds::SeedsSweep;
+    let seeds = [3, 4];
+    let sweeps: Vec<_> = seeds
+        .iter()
+        .map(|&seed| {
+            let mut sc = mbkf::study::sweep_scenario("four-bar", "gyro-crank");
+            sc.duration = 3.0;
+            sc.warmup = 1.0;
+            sc.seed = seed;
+            run_sweep(&sc, &[50, 100], &[50], &mut NativeClock::default()).unwrap()
+        })
+        .collect();
+    let sw = SeedsSweep::from_sweeps(&seeds, &sweeps).unwrap();
+    let c = sw.cell(100, 50).unwrap();
+    let v: Vec<f64> = sweeps
+        .iter()
+        .map(|s| s.cell(100, 50).unwrap().rmse.force[0])
+        .collect();
+    assert_eq!(c.rmse.force[0].seeds, v);
+    let e: Vec<f64> = sweeps.iter().map(|s| s.error_ekf.rmse.force[0]).collect();
+    assert_eq!(sw.error_ekf.rmse.force[0].seeds, e);
+    let q = c.ratio_to_error_ekf.as_ref().unwrap();
+    assert_eq!(q.force[0].seeds[1], v[1] / e[1]);
+    // Sweeps of other seeds than announced are an error.
+    assert!(SeedsSweep::from_sweeps(&[4, 3], &sweeps).is_err());
+}
