@@ -145,6 +145,7 @@ const FIELD_PATHS: &[&str] = &[
     "filter.shWindow",
     "filter.initialPsi",
     "filter.shThreshold",
+    "filter.shapingRule",
     "modelErrors",
     "modelErrors.gravity",
     "modelErrors.initialAngle",
