@@ -11,12 +11,12 @@ use mbkf::experiment::columns::history_columns;
 use mbkf::experiment::run::{run, History, Monitor, RunResult};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::{readings, simulate, Setup};
-use mbkf::filter::{Method, PAPER_METHODS};
+use mbkf::filter::{Method, ShapingRule, PAPER_METHODS};
 use mbkf::model::linkage::{presets, LinkageDescription};
 use mbkf::model::sensors::{SensorSpec, ENCODER_STD, SET_NAMES};
 use mbkf::study::{
-    self, corr4, markdown_table, sig3, PaperReference, PaperStudy, ReferenceSweep, Sweep, SWEEP_ML,
-    SWEEP_SH,
+    self, corr4, markdown_table, seeds, sig3, PaperReference, PaperStudy, ReferenceSweep, Sweep,
+    SWEEP_ML, SWEEP_SH,
 };
 use rayon::prelude::*;
 use serde::ser::SerializeMap;
@@ -239,6 +239,18 @@ struct PaperArgs {
     /// Warm-up of every run (s) [default: 20, the paper's].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     warmup: Option<f64>,
+    /// Run every set with several noise seeds: N (seeds 1..N) or a list (3,7,11); every RMSE
+    /// and lag-1 becomes mean ± std over the seeds, with the per-seed ratios between methods
+    /// (JSON: {"mean", "std", "seeds": [...]}).
+    #[arg(long, value_name = "N|LIST")]
+    seeds: Option<String>,
+    /// Shaping rule of AerrorEKF_SH: paper (default) or robust; with --seeds also a list
+    /// (paper,robust: AerrorEKF_SH once per rule).
+    #[arg(long, value_name = "RULE")]
+    shaping_rule: Option<String>,
+    /// errorEKF, AerrorEKF, AerrorEKF_SH, a comma-separated list of them, or all [default: all].
+    #[arg(long)]
+    method: Option<String>,
 }
 
 #[derive(Args)]
@@ -258,6 +270,13 @@ struct SweepArgs {
     /// Warm-up (s) [default: 20, the paper's].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     warmup: Option<f64>,
+    /// Run the study with several noise seeds: N (seeds 1..N) or a list (3,7,11); every RMSE
+    /// and lag-1 becomes mean ± std (JSON: {"mean", "std", "seeds": [...]}).
+    #[arg(long, value_name = "N|LIST")]
+    seeds: Option<String>,
+    /// Shaping rule of AerrorEKF_SH: paper (default) or robust.
+    #[arg(long, value_name = "RULE")]
+    shaping_rule: Option<String>,
 }
 
 /// Why the tool stops: bad input (exit 2) or a failure (exit 1).
@@ -917,8 +936,33 @@ struct PaperOutput<'a> {
     paper_reference: PaperReference,
 }
 
+fn parse_rules(text: &str) -> Res<Vec<ShapingRule>> {
+    let mut rules = Vec::new();
+    for part in text.split(',') {
+        let rule = ShapingRule::from_name(part.trim()).ok_or_else(|| {
+            Failure::Input(format!(
+                "--shaping-rule: unknown rule \"{}\"; rules are paper, robust",
+                part.trim()
+            ))
+        })?;
+        if rules.contains(&rule) {
+            return Err(Failure::Input(format!(
+                "--shaping-rule: \"{}\" is listed twice",
+                rule.name()
+            )));
+        }
+        rules.push(rule);
+    }
+    Ok(rules)
+}
+
 fn cmd_paper(a: PaperArgs) -> Res<()> {
     let mut scenarios = study::paper_scenarios();
+    let rules = match &a.shaping_rule {
+        Some(t) => parse_rules(t)?,
+        None => vec![ShapingRule::PAPER],
+    };
+    let methods = a.method.as_deref().map(parse_methods).transpose()?;
     for sc in &mut scenarios {
         if let Some(d) = a.duration {
             sc.duration = d;
@@ -926,6 +970,20 @@ fn cmd_paper(a: PaperArgs) -> Res<()> {
         if let Some(w) = a.warmup {
             sc.warmup = w;
         }
+        sc.filter.shaping_rule = rules[0];
+        if let Some(m) = &methods {
+            sc.methods = m.clone();
+        }
+    }
+    if let Some(text) = &a.seeds {
+        let seeds = seeds::parse_seeds(text)
+            .map_err(|e| rename(e, &[("seeds", "--seeds".to_string())], &[]))?;
+        return paper_seeds(&a, &scenarios, &seeds, &rules);
+    }
+    if rules.len() > 1 {
+        return Err(Failure::Input(
+            "--shaping-rule: a list of rules needs --seeds (the rows name their rule there)".into(),
+        ));
     }
     let renames = [
         ("duration", "--duration (duration)".to_string()),
@@ -969,6 +1027,42 @@ fn cmd_paper(a: PaperArgs) -> Res<()> {
     out.flush().map_err(output_error)
 }
 
+fn paper_seeds(a: &PaperArgs, base: &[Scenario], seeds: &[u32], rules: &[ShapingRule]) -> Res<()> {
+    let renames = [
+        ("duration", "--duration (duration)".to_string()),
+        ("warmup", "--warmup (warmup)".to_string()),
+    ];
+    for sc in base {
+        Setup::new(sc).map_err(|e| rename(e, &renames, &[]))?;
+    }
+    let scenarios = seeds::seeded_scenarios(base, seeds, rules);
+    let started = Instant::now();
+    let progress = Progress::new(scenarios.len(), "paper");
+    let results: Result<Vec<RunResult>, mbkf::Error> = scenarios
+        .par_iter()
+        .map(|sc| study::run_paper_scenario(sc, &mut progress.piece()))
+        .collect();
+    progress.finish();
+    let study = seeds::SeedsStudy::from_runs(seeds, &results?)?;
+    eprintln!(
+        "mbkf paper: {} scenario runs ({} seeds) in {:.1} s on {} threads",
+        scenarios.len(),
+        seeds.len(),
+        started.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    if a.json {
+        serde_json::to_writer_pretty(&mut out, &study).map_err(|e| output_error(e.into()))?;
+        writeln!(out).map_err(output_error)?;
+    } else {
+        out.write_all(seeds::seeds_markdown(&study).as_bytes())
+            .map_err(output_error)?;
+    }
+    out.flush().map_err(output_error)
+}
+
 // -- sweep ---------------------------------------------------------------
 
 #[derive(Serialize)]
@@ -989,10 +1083,24 @@ fn cmd_sweep(a: SweepArgs) -> Res<()> {
     if let Some(w) = a.warmup {
         sc.warmup = w;
     }
+    if let Some(t) = &a.shaping_rule {
+        let rules = parse_rules(t)?;
+        if rules.len() > 1 {
+            return Err(Failure::Input(
+                "--shaping-rule: give one rule for a sweep".into(),
+            ));
+        }
+        sc.filter.shaping_rule = rules[0];
+    }
     let renames = [
         ("duration", "--duration (duration)".to_string()),
         ("warmup", "--warmup (warmup)".to_string()),
     ];
+    if let Some(text) = &a.seeds {
+        let seeds = seeds::parse_seeds(text)
+            .map_err(|e| rename(e, &[("seeds", "--seeds".to_string())], &[]))?;
+        return sweep_seeds(&a, &sc, &seeds, &renames);
+    }
     let started = Instant::now();
     let cells: Vec<(usize, usize)> = SWEEP_SH
         .iter()
@@ -1057,6 +1165,93 @@ fn cmd_sweep(a: SweepArgs) -> Res<()> {
         writeln!(out).map_err(output_error)?;
     } else {
         out.write_all(study::sweep_markdown(&sweep).as_bytes())
+            .map_err(output_error)?;
+    }
+    out.flush().map_err(output_error)
+}
+
+/// The window study once per seed (the cells of all seeds in parallel),
+/// reported as mean ± std over the seeds.
+fn sweep_seeds(
+    a: &SweepArgs,
+    base: &Scenario,
+    seeds: &[u32],
+    renames: &[(&str, String)],
+) -> Res<()> {
+    let started = Instant::now();
+    let cells: Vec<(usize, usize)> = SWEEP_SH
+        .iter()
+        .flat_map(|&sh| SWEEP_ML.iter().map(move |&ml| (sh, ml)))
+        .collect();
+    let progress = Progress::new(seeds.len() * (cells.len() + 2), "sweep");
+    let sims: Result<Vec<_>, mbkf::Error> = seeds
+        .par_iter()
+        .map(|&seed| {
+            let mut sc = base.clone();
+            sc.seed = seed;
+            study::sweep_simulations(&sc, &mut progress.piece())
+        })
+        .collect();
+    let sims = sims.map_err(|e| rename(e, renames, &[]))?;
+    for s in &sims {
+        for &(sh, ml) in &cells {
+            study::check_windows(s, sh, ml).map_err(|e| rename(e, renames, &[]))?;
+        }
+    }
+    // Task (seed index, None: errorEKF | Some(cell)).
+    let tasks: Vec<(usize, Option<(usize, usize)>)> = (0..seeds.len())
+        .flat_map(|i| std::iter::once((i, None)).chain(cells.iter().map(move |&c| (i, Some(c)))))
+        .collect();
+    enum Piece {
+        Reference(usize, mbkf::experiment::run::MethodSummary),
+        Cell(usize, study::SweepCell),
+    }
+    let pieces: Result<Vec<Piece>, mbkf::Error> = tasks
+        .par_iter()
+        .map(|&(i, task)| match task {
+            None => study::sweep_reference(&sims[i], &mut progress.piece())
+                .map(|s| Piece::Reference(i, s)),
+            Some((sh, ml)) => study::sweep_cell(&sims[i], sh, ml, &mut progress.piece())
+                .map(|c| Piece::Cell(i, c)),
+        })
+        .collect();
+    progress.finish();
+    let mut refs: Vec<Option<mbkf::experiment::run::MethodSummary>> = vec![None; seeds.len()];
+    let mut cells_of: Vec<Vec<study::SweepCell>> = vec![Vec::new(); seeds.len()];
+    for p in pieces? {
+        match p {
+            Piece::Reference(i, s) => refs[i] = Some(s),
+            Piece::Cell(i, c) => cells_of[i].push(c),
+        }
+    }
+    let mut sweeps = Vec::with_capacity(seeds.len());
+    for (i, s) in sims.iter().enumerate() {
+        let r = refs[i]
+            .take()
+            .ok_or_else(|| Failure::Numerical("the errorEKF reference run is missing".into()))?;
+        sweeps.push(study::assemble_sweep(
+            s,
+            &SWEEP_SH,
+            &SWEEP_ML,
+            std::mem::take(&mut cells_of[i]),
+            r,
+        ));
+    }
+    let study = seeds::SeedsSweep::from_sweeps(seeds, &sweeps)?;
+    eprintln!(
+        "mbkf sweep: {} cells + errorEKF x {} seeds in {:.1} s on {} threads",
+        cells.len(),
+        seeds.len(),
+        started.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    if a.json {
+        serde_json::to_writer_pretty(&mut out, &study).map_err(|e| output_error(e.into()))?;
+        writeln!(out).map_err(output_error)?;
+    } else {
+        out.write_all(seeds::seeds_sweep_markdown(&study).as_bytes())
             .map_err(output_error)?;
     }
     out.flush().map_err(output_error)

@@ -9,7 +9,7 @@ use crate::experiment::scenario::Scenario;
 use crate::experiment::simulation::{readings, reference_force, simulate, Setup, Trajectory};
 use crate::filter::augmented::AugmentedShaping;
 use crate::filter::methods::ShapingAddOn;
-use crate::filter::{Method, ObserverOptions, Shaping, SHAPING_RULES};
+use crate::filter::{Method, ObserverOptions, Shaping};
 use crate::model::linkage::MotionState;
 use crate::model::observed::{LinkageModel, LinkageObserver};
 use crate::model::sensors::SensorSpec;
@@ -60,7 +60,9 @@ pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
             window: f.sh_window,
             initial_psi: f.initial_psi,
             threshold: f.sh_threshold,
-            rule: &SHAPING_RULES[0],
+            rule: f.shaping_rule,
+            dt: setup.scenario.dt,
+            frozen: false,
         }),
         augmented: (shaping == ShapingAddOn::Augmented).then(|| AugmentedShaping {
             window: f.sh_aug_window,

@@ -4,7 +4,7 @@
 //! 20 s of warm-up, gravity error 1 m/s^2 and initial-angle error pi/16.
 
 use crate::error::{show, Error, FieldError, Problems, Result};
-use crate::filter::{Method, METHODS, PAPER_METHODS};
+use crate::filter::{Method, ShapingRule, METHODS, PAPER_METHODS};
 use crate::model::linkage::limits::{MAX_BARS, MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use crate::model::linkage::{presets, LinkageDescription};
 use crate::model::sensors::{self, SensorSpec};
@@ -145,6 +145,11 @@ pub struct FilterParams {
     /// Shaping threshold in units of the white-noise std 1/sqrt(n).
     #[schemars(range(min = 0.0, max = MAX_SH_THRESHOLD))]
     pub sh_threshold: f64,
+    /// The rule that moves psi: `paper` (Eqs. 21-23 as specified) or
+    /// `robust` (src/filter/shaping/robust.rs); the names are
+    /// `filter::SHAPING_RULES`.
+    #[schemars(with = "String", extend("enum" = ["paper", "robust"]))]
+    pub shaping_rule: ShapingRule,
     /// The augmented shaping filter (errorEKF_SHaug, AerrorEKF_SHaug):
     /// window of corrected acceleration errors for the weights.
     #[schemars(range(min = 2, max = MAX_STEPS))]
@@ -171,6 +176,7 @@ impl Default for FilterParams {
             sh_window: 500,
             initial_psi: 0.0,
             sh_threshold: 1.96,
+            shaping_rule: ShapingRule::PAPER,
             sh_aug_window: 250,
             sh_aug_initial_weight: 0.0,
             sh_aug_noise: None,

@@ -121,6 +121,11 @@ impl Method {
         self.spec().adaptation
     }
 
+    /// Whether the scenario's `filter.shapingRule` moves its weights.
+    pub fn uses_shaping_rule(self) -> bool {
+        self.spec().shaping == ShapingAddOn::Weights
+    }
+
     /// Whether one of the paper's three.
     pub fn in_paper(self) -> bool {
         PAPER_METHODS.contains(&self)

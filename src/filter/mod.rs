@@ -31,7 +31,7 @@ use std::ops::Range;
 pub use hooks::{Correction, Hook};
 pub use kalman::KalmanFilter;
 pub use methods::{Method, MethodSpec, Observer, ObserverOptions, METHODS, PAPER_METHODS};
-pub use shaping::{Shaping, ShapingRule, SHAPING_RULES};
+pub use shaping::{PsiRule, Shaping, ShapingRule, SHAPING_RULES};
 
 /// A model observed by an error-state Kalman filter.
 ///

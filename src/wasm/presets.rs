@@ -20,10 +20,17 @@ pub(crate) struct PresetsValue {
     sensor_kinds: Vec<SensorKindInfo>,
     methods: Vec<&'static str>,
     method_details: Vec<MethodInfo>,
+    shaping_rules: Vec<RuleInfo>,
     parameters: Vec<Parameter>,
     bar_error_parameters: Vec<Parameter>,
     model_error_kinds: Vec<ModelErrorKind>,
     limits: Limits,
+}
+
+#[derive(Serialize)]
+struct RuleInfo {
+    name: &'static str,
+    description: &'static str,
 }
 
 #[derive(Serialize)]
@@ -253,6 +260,13 @@ pub(crate) fn presets_value() -> PresetsValue {
                     augmented: spec.shaping == ShapingAddOn::Augmented,
                     in_paper: m.in_paper(),
                 }
+            })
+            .collect(),
+        shaping_rules: crate::filter::SHAPING_RULES
+            .iter()
+            .map(|r| RuleInfo {
+                name: r.name,
+                description: r.description,
             })
             .collect(),
         parameters: parameters(),

@@ -93,6 +93,14 @@ export interface FilterParams {
   shWindow?: number;
   initialPsi?: number;
   shThreshold?: number;
+  /** AerrorEKF_SH's rule for psi: "paper" (default, Eqs. 21-23) or "robust" (presets().shapingRules). */
+  shapingRule?: "paper" | "robust";
+  /** The augmented shaping filter (errorEKF_SHaug, AerrorEKF_SHaug): window of the weights. */
+  shAugWindow?: number;
+  shAugInitialWeight?: number;
+  /** rad^2/s^4 per DOF; absent: the preset's. */
+  shAugNoise?: number[];
+  shAugInitialCovariance?: number;
 }
 /** A three-simulation scenario: every field has a default (the paper's). */
 export interface Scenario {
@@ -415,6 +423,8 @@ export interface Presets {
   methods: MethodName[];
   /** Every method (the paper's and the additions), with its add-ons. */
   methodDetails: MethodInfo[];
+  /** The shaping rules of AerrorEKF_SH (filter.shapingRule), the default first. */
+  shapingRules: { name: "paper" | "robust"; description: string }[];
   parameters: ParameterInfo[];
   /** Fields of an entry of modelErrors.bars (paths relative to it). */
   barErrorParameters: ParameterInfo[];

@@ -9,6 +9,7 @@
 //! one row there (the scenario field `filter.shapingRule` names it).
 
 mod paper;
+mod robust;
 
 use super::hooks::Correction;
 use super::hooks::Hook;
@@ -26,8 +27,12 @@ pub struct Shaping {
     /// Autocorrelations with |rho| < threshold / sqrt(n) count as white
     /// (1.96: the 95% band of white noise).
     pub threshold: f64,
-    /// The rule moving psi: a row of [`SHAPING_RULES`].
-    pub rule: &'static RuleSpec,
+    /// The rule moving psi (a row of [`SHAPING_RULES`]).
+    pub rule: ShapingRule,
+    /// The step dt (s), for rules with time constants.
+    pub dt: f64,
+    /// Psi held at its start (for tests and studies of a fixed psi).
+    pub frozen: bool,
 }
 
 /// What a rule sees after a correction.
@@ -44,7 +49,7 @@ pub struct RuleInput<'a> {
 }
 
 /// A rule that moves the shaping weights.
-pub trait ShapingRule: std::fmt::Debug + Send {
+pub trait PsiRule: std::fmt::Debug + Send {
     /// Updates `psi` (one weight per error state) after a correction.
     fn update(&mut self, input: &RuleInput<'_>, psi: &mut [f64]);
     /// The weights a run starts from (the scenario's `initialPsi` unless
@@ -52,7 +57,7 @@ pub trait ShapingRule: std::fmt::Debug + Send {
     fn initial_psi(&self, params: &Shaping) -> f64 {
         params.initial_psi
     }
-    /// Whether [`ShapingRule::transition`] needs the model's
+    /// Whether [`PsiRule::transition`] needs the model's
     /// [`ErrorStateModel::carried_response`].
     fn needs_carried_response(&self) -> bool {
         false
@@ -66,10 +71,10 @@ pub trait ShapingRule: std::fmt::Debug + Send {
         _f: &mut DMatrix<f64>,
     ) {
     }
-    fn clone_box(&self) -> Box<dyn ShapingRule>;
+    fn clone_box(&self) -> Box<dyn PsiRule>;
 }
 
-impl Clone for Box<dyn ShapingRule> {
+impl Clone for Box<dyn PsiRule> {
     fn clone(&self) -> Self {
         self.clone_box()
     }
@@ -83,7 +88,7 @@ pub struct RuleSpec {
     /// One line for the docs, the CLI and the page.
     pub description: &'static str,
     /// A fresh rule for `n` states and `m` readings.
-    pub build: fn(&Shaping, usize, usize) -> Box<dyn ShapingRule>,
+    pub build: fn(&Shaping, usize, usize) -> Box<dyn PsiRule>,
 }
 
 impl PartialEq for RuleSpec {
@@ -93,15 +98,72 @@ impl PartialEq for RuleSpec {
 }
 
 /// Every shaping rule; the first is the default.
-pub const SHAPING_RULES: &[RuleSpec] = &[RuleSpec {
-    name: "paper",
-    description: "the paper's update (Eqs. 21-23): psi moves by K rho / n along each gain column, dead band 1.96/sqrt(n), clamped to [0, 1]",
-    build: paper::build,
-}];
+pub const SHAPING_RULES: &[RuleSpec] = &[
+    RuleSpec {
+        name: "paper",
+        description: "the paper's update (Eqs. 21-23): psi moves by K rho / n along each gain column, dead band 1.96/sqrt(n), clamped to [0, 1]",
+        build: paper::build,
+    },
+    RuleSpec {
+        name: "robust",
+        description: "psi_a by the innovations' likelihood (a recursive prediction-error estimate), from 1, within [1 - dt/0.25 s, 1]",
+        build: robust::build,
+    },
+];
 
-/// The rule named `name`.
-pub fn rule_named(name: &str) -> Option<&'static RuleSpec> {
-    SHAPING_RULES.iter().find(|r| r.name == name)
+/// A shaping rule: a handle to a row of [`SHAPING_RULES`], by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ShapingRule(&'static str);
+
+impl ShapingRule {
+    pub const PAPER: ShapingRule = ShapingRule("paper");
+    pub const ROBUST: ShapingRule = ShapingRule("robust");
+
+    /// Every rule of the table, in its order.
+    pub fn all() -> impl Iterator<Item = ShapingRule> {
+        SHAPING_RULES.iter().map(|r| ShapingRule(r.name))
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::all().find(|r| r.0 == name)
+    }
+
+    pub fn name(self) -> &'static str {
+        self.0
+    }
+
+    /// The rule's row.
+    pub fn spec(self) -> &'static RuleSpec {
+        SHAPING_RULES
+            .iter()
+            .find(|r| r.name == self.0)
+            .expect("a ShapingRule is made from a row of SHAPING_RULES")
+    }
+}
+
+impl Default for ShapingRule {
+    fn default() -> Self {
+        ShapingRule(SHAPING_RULES[0].name)
+    }
+}
+
+impl serde::Serialize for ShapingRule {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.0)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for ShapingRule {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        ShapingRule::from_name(&name).ok_or_else(|| {
+            let names = ShapingRule::all()
+                .map(|r| format!("`{}`", r.name()))
+                .collect::<Vec<_>>()
+                .join(", ");
+            serde::de::Error::custom(format!("unknown variant `{name}`, expected one of {names}"))
+        })
+    }
 }
 
 /// The shaping add-on: the innovation window, psi and the rule.
@@ -113,13 +175,13 @@ pub struct PsiShaping {
     psi: Vec<f64>,
     /// The model's carried response (n x noise states), when the rule asks.
     response: DMatrix<f64>,
-    rule: Box<dyn ShapingRule>,
+    rule: Box<dyn PsiRule>,
 }
 
 impl PsiShaping {
     /// For `n` error states, `carried` noise states and `m` readings.
     pub fn new(params: Shaping, n: usize, carried: usize, m: usize) -> Self {
-        let rule = (params.rule.build)(&params, n, m);
+        let rule = (params.rule.spec().build)(&params, n, m);
         let cols = if rule.needs_carried_response() {
             carried
         } else {
@@ -158,6 +220,9 @@ impl<M: ErrorStateModel + ?Sized> Hook<M> for PsiShaping {
     }
 
     fn after_correction(&mut self, _model: &mut M, c: &Correction<'_>, _plant_noise: &mut [f64]) {
+        if self.params.frozen {
+            return;
+        }
         self.window.push(c.innovation);
         self.window.rho(&mut self.rho);
         let input = RuleInput {

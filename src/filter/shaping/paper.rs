@@ -3,18 +3,18 @@
 //! count as white; every other component moves psi along its unit gain
 //! column, `psi += K_j / |K_j| * rho_j / n`; psi is clamped to [0, 1].
 
-use super::{RuleInput, Shaping, ShapingRule};
+use super::{PsiRule, RuleInput, Shaping};
 
 #[derive(Debug, Clone)]
 struct PaperRule {
     rho: Vec<f64>,
 }
 
-pub(super) fn build(_params: &Shaping, _n: usize, m: usize) -> Box<dyn ShapingRule> {
+pub(super) fn build(_params: &Shaping, _n: usize, m: usize) -> Box<dyn PsiRule> {
     Box::new(PaperRule { rho: vec![0.0; m] })
 }
 
-impl ShapingRule for PaperRule {
+impl PsiRule for PaperRule {
     fn update(&mut self, input: &RuleInput<'_>, psi: &mut [f64]) {
         let band = input.params.threshold / (input.samples as f64).sqrt();
         for (r, &raw) in self.rho.iter_mut().zip(input.rho) {
@@ -41,7 +41,7 @@ impl ShapingRule for PaperRule {
         }
     }
 
-    fn clone_box(&self) -> Box<dyn ShapingRule> {
+    fn clone_box(&self) -> Box<dyn PsiRule> {
         Box::new(self.clone())
     }
 }
