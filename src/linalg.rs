@@ -121,6 +121,31 @@ impl Lu {
         }
         b.copy_from_slice(x);
     }
+
+    /// Solves `a^T x = b` in place (`b` becomes `x`) using `scratch`
+    /// (length n): `P a = L U`, so `U^T L^T (P x) = b`.
+    pub fn solve_transpose_in_place(&self, b: &mut [f64], scratch: &mut [f64]) {
+        let n = self.n;
+        let (b, w) = (&mut b[..n], &mut scratch[..n]);
+        // U^T y = b (forward), then L^T w = y (backward, unit diagonal).
+        for i in 0..n {
+            let mut s = b[i];
+            for k in 0..i {
+                s -= self.lu[k * n + i] * w[k];
+            }
+            w[i] = s / self.lu[i * n + i];
+        }
+        for i in (0..n).rev() {
+            let mut s = w[i];
+            for k in i + 1..n {
+                s -= self.lu[k * n + i] * w[k];
+            }
+            w[i] = s;
+        }
+        for (i, &p) in self.perm.iter().enumerate() {
+            b[p] = w[i];
+        }
+    }
 }
 
 /// A Cholesky factorization `a = L L^T` of a symmetric positive-definite
@@ -270,6 +295,30 @@ mod tests {
                 assert!((x[i] - expected[i]).abs() < 1e-12, "n={n} i={i}");
             }
         }
+    }
+
+    #[test]
+    fn lu_transpose_solve_matches_nalgebra() {
+        for n in 1..9 {
+            let a = sample(n, 5 + n as u64);
+            let b = DVector::from_fn(n, |i, _| 0.5 * i as f64 - 1.0);
+            let expected = a.transpose().lu().solve(&b).unwrap();
+            let mut lu = Lu::new(n);
+            lu.factor(&a).unwrap();
+            let mut x = b.as_slice().to_vec();
+            lu.solve_transpose_in_place(&mut x, &mut vec![0.0; n]);
+            for i in 0..n {
+                assert!((x[i] - expected[i]).abs() < 1e-12, "n={n} i={i}");
+            }
+        }
+        // A permuted system: the transpose solve must undo the pivoting.
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 2.0, 1.0, 1.0, 0.0, 3.0, 4.0, 1.0, 0.0]);
+        let mut lu = Lu::new(3);
+        lu.factor(&a).unwrap();
+        let mut x = [1.0, -2.0, 0.5];
+        lu.solve_transpose_in_place(&mut x, &mut [0.0; 3]);
+        let back = a.transpose() * DVector::from_column_slice(&x);
+        assert!((back - DVector::from_column_slice(&[1.0, -2.0, 0.5])).amax() < 1e-13);
     }
 
     #[test]

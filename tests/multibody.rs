@@ -538,3 +538,306 @@ fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
         "{err}"
     );
 }
+
+/// Exact Jacobians (A, B, H) against finite differences on random states.
+mod exact_jacobians {
+    use super::*;
+    use mbkf::model::linkage::{BarSpec, DofSpec, LinkageDescription, PointSpec};
+    use mbkf::model::sensors::{MeasurementJacobian, SensorSet, SensorSpec};
+    use nalgebra::DMatrix;
+
+    /// A small deterministic generator (xorshift), uniform in [lo, hi).
+    struct Rng(u64);
+    impl Rng {
+        fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
+    fn point(name: &str, x: f64, y: f64, fixed: bool) -> PointSpec {
+        PointSpec {
+            name: name.into(),
+            x,
+            y,
+            fixed,
+        }
+    }
+    fn bar(name: &str, from: &str, to: &str, mass: f64) -> BarSpec {
+        BarSpec {
+            name: name.into(),
+            from: from.into(),
+            to: to.into(),
+            mass,
+            length: None,
+        }
+    }
+    fn dof(bar: &str, velocity: f64, damping: f64) -> DofSpec {
+        DofSpec {
+            bar: bar.into(),
+            angle: None,
+            velocity,
+            damping,
+            torque: 0.0,
+        }
+    }
+
+    /// A four-bar of another shape, its crank described tip-first, with
+    /// damping and a torque.
+    fn custom_four_bar() -> LinkageDescription {
+        let mut crank = dof("crank", 2.0, 0.7);
+        crank.torque = 1.5;
+        LinkageDescription {
+            name: "custom four-bar".into(),
+            gravity: [0.5, -9.81],
+            points: vec![
+                point("A", 0.0, 0.0, true),
+                point("P1", 0.3, 1.0, false),
+                point("P2", 3.5, 2.0, false),
+                point("B", 4.0, -0.5, true),
+            ],
+            bars: vec![
+                bar("crank", "P1", "A", 1.5),
+                bar("coupler", "P1", "P2", 4.0),
+                bar("rocker", "B", "P2", 2.5),
+            ],
+            dofs: vec![crank],
+        }
+    }
+
+    /// Three DOFs: two five-bars sharing the middle crank.
+    fn three_dof() -> LinkageDescription {
+        LinkageDescription {
+            name: "three-dof".into(),
+            gravity: [0.0, -9.81],
+            points: vec![
+                point("A", 0.0, 0.0, true),
+                point("B", 2.0, 0.0, true),
+                point("C", 4.0, 0.0, true),
+                point("P1", 0.1, 0.5, false),
+                point("P2", 2.0, 0.5, false),
+                point("P3", 3.9, 0.5, false),
+                point("P4", 1.0, 2.0, false),
+                point("P5", 3.0, 2.1, false),
+            ],
+            bars: vec![
+                bar("c1", "A", "P1", 1.0),
+                bar("c2", "B", "P2", 1.5),
+                bar("c3", "C", "P3", 2.0),
+                bar("l1", "P1", "P4", 1.0),
+                bar("l2", "P2", "P4", 0.8),
+                bar("l3", "P2", "P5", 1.2),
+                bar("l4", "P3", "P5", 0.9),
+            ],
+            dofs: vec![
+                dof("c1", 1.0, 0.0),
+                dof("c2", -0.5, 0.2),
+                dof("c3", 0.8, 0.0),
+            ],
+        }
+    }
+
+    fn linkages() -> Vec<Linkage> {
+        let mut out = presets_linkages();
+        out.push(Linkage::new(&custom_four_bar()).unwrap());
+        out.push(Linkage::new(&three_dof()).unwrap());
+        out
+    }
+
+    /// States along a trajectory, each given random velocities, a random
+    /// external force and random accelerations (an observer's state need
+    /// not satisfy the dynamics): `(state, external)`.
+    fn random_states(l: &Linkage, rng: &mut Rng, count: usize) -> Vec<(MotionState, Vec<f64>)> {
+        let traj = run(l, 0.005, 40 * count);
+        let (nd, g) = (l.n_dependent(), l.g());
+        let mut dy = Dynamics::new(l);
+        (1..=count)
+            .map(|k| {
+                let mut s = traj[40 * k].clone();
+                let zd: Vec<f64> = (0..g).map(|_| rng.uniform(-3.0, 3.0)).collect();
+                let ext: Vec<f64> = (0..g).map(|_| rng.uniform(-20.0, 20.0)).collect();
+                let zdd: Vec<f64> = (0..g).map(|_| rng.uniform(-10.0, 10.0)).collect();
+                dy.kinematics_at(l, &zd, &mut s).unwrap();
+                for i in 0..l.n() {
+                    for (c, v) in zdd.iter().enumerate() {
+                        s.qdd[i] += dy.r[(i, c)] * v;
+                    }
+                }
+                assert_eq!(&s.qd[nd..], &zd[..]);
+                (s, ext)
+            })
+            .collect()
+    }
+
+    /// Central differences of `f` along coordinate `j`, Richardson
+    /// extrapolated (error O(h^4)), so that finite differences resolve the
+    /// derivatives to about 1e-9.
+    fn derivative(f: &mut dyn FnMut(f64) -> Vec<f64>, h: f64) -> Vec<f64> {
+        let d = |f: &mut dyn FnMut(f64) -> Vec<f64>, h: f64| -> Vec<f64> {
+            let (p, m) = (f(h), f(-h));
+            p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+        };
+        let (d1, d2) = (d(f, h), d(f, 0.5 * h));
+        d1.iter()
+            .zip(&d2)
+            .map(|(a, b)| (4.0 * b - a) / 3.0)
+            .collect()
+    }
+
+    /// The state at `(z, zd, zdd)` from scratch: positions assembled from
+    /// `guess`, `qd = R zd`, `qdd = R zdd + Rdot zd`.
+    fn state_at(l: &Linkage, guess: &[f64], z: &[f64], zd: &[f64], zdd: &[f64]) -> MotionState {
+        let nd = l.n_dependent();
+        let mut dy = Dynamics::new(l);
+        let mut s = MotionState::zeros(l.n());
+        s.q.copy_from_slice(guess);
+        s.q[nd..].copy_from_slice(z);
+        dy.kin.assemble(l, &mut s.q).unwrap();
+        dy.kinematics_at(l, zd, &mut s).unwrap();
+        for i in 0..l.n() {
+            for (c, v) in zdd.iter().enumerate() {
+                s.qdd[i] += dy.r[(i, c)] * v;
+            }
+        }
+        s
+    }
+
+    /// `|got - fd| <= 1e-6 (|fd| + 1e-3 max|fd|)`: relative 1e-6, with a
+    /// floor for entries that vanish against the rest of the matrix.
+    fn check(name: &str, what: &str, got: &DMatrix<f64>, fd: &DMatrix<f64>) -> f64 {
+        let scale = fd.amax();
+        let mut worst = 0.0_f64;
+        for i in 0..fd.nrows() {
+            for j in 0..fd.ncols() {
+                let (x, e) = (got[(i, j)], fd[(i, j)]);
+                let bound = 1e-6 * (e.abs() + 1e-3 * scale);
+                worst = worst.max((x - e).abs() / (e.abs() + 1e-3 * scale));
+                assert!(
+                    (x - e).abs() <= bound,
+                    "{name}: {what}[{i},{j}] = {x}, finite differences {e}"
+                );
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn state_jacobians_are_the_derivatives_of_the_dynamics() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for l in linkages() {
+            let (nd, g) = (l.n_dependent(), l.g());
+            let name = l.description.name.clone();
+            let mut dy = Dynamics::new(&l);
+            let mut worst = 0.0_f64;
+            for (s, ext) in random_states(&l, &mut rng, 6) {
+                let mut work = s.clone();
+                let (mut a, mut b) = (DMatrix::zeros(g, g), DMatrix::zeros(g, g));
+                dy.state_jacobians(&l, &s, &ext, &mut work, &mut a, &mut b)
+                    .unwrap();
+                let zdd_at = |z: &[f64], zd: &[f64]| {
+                    let mut dy = Dynamics::new(&l);
+                    let mut st = s.clone();
+                    st.q[nd..].copy_from_slice(z);
+                    dy.settle(&l, zd, &ext, &mut st).unwrap();
+                    st.qdd[nd..].to_vec()
+                };
+                let (mut fa, mut fb) = (DMatrix::zeros(g, g), DMatrix::zeros(g, g));
+                for j in 0..g {
+                    let col = derivative(
+                        &mut |e| {
+                            let mut z = s.q[nd..].to_vec();
+                            z[j] += e;
+                            zdd_at(&z, &s.qd[nd..])
+                        },
+                        1e-3,
+                    );
+                    fa.column_mut(j).copy_from_slice(&col);
+                    let col = derivative(
+                        &mut |e| {
+                            let mut zd = s.qd[nd..].to_vec();
+                            zd[j] += e;
+                            zdd_at(&s.q[nd..], &zd)
+                        },
+                        1e-3,
+                    );
+                    fb.column_mut(j).copy_from_slice(&col);
+                }
+                worst = worst.max(check(&name, "A", &a, &fa));
+                worst = worst.max(check(&name, "B", &b, &fb));
+            }
+            eprintln!("{name}: A, B worst relative error {worst:.1e}");
+        }
+    }
+
+    /// Every sensor kind on every bar: encoders, gyroscopes, and
+    /// accelerometers at random distances and axes.
+    fn all_sensors(l: &Linkage, rng: &mut Rng) -> SensorSet {
+        let mut specs: Vec<SensorSpec> = (0..l.g())
+            .map(|dof| SensorSpec::Encoder { dof, std: 0.01 })
+            .collect();
+        for b in &l.bars {
+            specs.push(SensorSpec::Gyroscope {
+                bar: b.name.clone(),
+                std: 0.01,
+            });
+            specs.push(SensorSpec::Accelerometer {
+                bar: b.name.clone(),
+                distance: rng.uniform(0.0, b.length),
+                axis_angle: rng.uniform(-3.2, 3.2),
+                std: 0.01,
+            });
+        }
+        SensorSet::new(&specs, l, l.gravity).unwrap()
+    }
+
+    #[test]
+    fn measurement_jacobian_is_the_derivative_of_the_readings() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        for l in linkages() {
+            let (nd, g) = (l.n_dependent(), l.g());
+            let name = l.description.name.clone();
+            let set = all_sensors(&l, &mut rng);
+            let m = set.len();
+            let mut dy = Dynamics::new(&l);
+            let mut jac = MeasurementJacobian::new(&l, m);
+            let mut worst = 0.0_f64;
+            for (s, _) in random_states(&l, &mut rng, 6) {
+                let mut h = DMatrix::zeros(m, 3 * g);
+                jac.compute(&set, &l, &mut dy, &s, &mut h).unwrap();
+                // The interface: R and R^T M R at s's positions.
+                let fresh = state_at(&l, &s.q, &s.q[nd..], &s.qd[nd..], &s.qdd[nd..]);
+                let mut dyf = Dynamics::new(&l);
+                let mut sf = fresh.clone();
+                dyf.kinematics_at(&l, &s.qd[nd..], &mut sf).unwrap();
+                assert!((jac.r() - &dyf.r).amax() < 1e-12);
+                assert!((&dy.r - &dyf.r).amax() < 1e-12);
+                assert!((&dy.mbar - &dyf.mbar).amax() < 1e-9);
+                let mut fd = DMatrix::zeros(m, 3 * g);
+                for block in 0..3 {
+                    for j in 0..g {
+                        let col = derivative(
+                            &mut |e| {
+                                let mut x = [
+                                    s.q[nd..].to_vec(),
+                                    s.qd[nd..].to_vec(),
+                                    s.qdd[nd..].to_vec(),
+                                ];
+                                x[block][j] += e;
+                                let st = state_at(&l, &s.q, &x[0], &x[1], &x[2]);
+                                let mut out = vec![0.0; m];
+                                set.measure(&st, &mut out);
+                                out
+                            },
+                            1e-3,
+                        );
+                        fd.column_mut(block * g + j).copy_from_slice(&col);
+                    }
+                }
+                worst = worst.max(check(&name, "H", &h, &fd));
+            }
+            eprintln!("{name}: H worst relative error {worst:.1e}");
+        }
+    }
+}

@@ -3,7 +3,7 @@
 //! filter state `[z, zd, zdd]`.
 
 use crate::error::{Problems, Result};
-use crate::model::linkage::{mul_r, Dynamics, Linkage, MotionState, PointRef};
+use crate::model::linkage::{Dynamics, Linkage, MotionState, PointRef};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
@@ -353,14 +353,76 @@ fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[1] - a[1] * b[0]
 }
 
+impl SensorSet {
+    /// The change of the noise-free readings along the tangent `ds` of the
+    /// motion `s` (forward-mode derivative of [`SensorSet::measure`]).
+    pub fn measure_tangent(&self, s: &MotionState, ds: &MotionState, out: &mut [f64]) {
+        for (o, k) in out.iter_mut().zip(&self.kinds) {
+            *o = match *k {
+                Kind::Encoder { coord } => ds.q[coord],
+                Kind::Gyroscope { from, to } => {
+                    let (d, dd) = (diff(to, from, &s.q, true), diff(to, from, &s.qd, false));
+                    let (t, td) = (diff(to, from, &ds.q, false), diff(to, from, &ds.qd, false));
+                    let len2 = dot(d, d);
+                    let omega = cross(d, dd) / len2;
+                    (cross(t, dd) + cross(d, td) - omega * 2.0 * dot(d, t)) / len2
+                }
+                Kind::Accelerometer {
+                    from,
+                    to,
+                    distance,
+                    cos,
+                    sin,
+                } => {
+                    let d = diff(to, from, &s.q, true);
+                    let (dd, ddd) = (diff(to, from, &s.qd, false), diff(to, from, &s.qdd, false));
+                    let t = diff(to, from, &ds.q, false);
+                    let (td, tdd) = (
+                        diff(to, from, &ds.qd, false),
+                        diff(to, from, &ds.qdd, false),
+                    );
+                    let len2 = dot(d, d);
+                    let dlen2 = 2.0 * dot(d, t);
+                    let len = len2.sqrt();
+                    let dlen = dlen2 / (2.0 * len);
+                    let u = [d[0] / len, d[1] / len];
+                    let du = [(t[0] - u[0] * dlen) / len, (t[1] - u[1] * dlen) / len];
+                    let (nrm, dnrm) = ([-u[1], u[0]], [-du[1], du[0]]);
+                    let omega = cross(d, dd) / len2;
+                    let domega = (cross(t, dd) + cross(d, td) - omega * dlen2) / len2;
+                    let alpha = cross(d, ddd) / len2;
+                    let dalpha = (cross(t, ddd) + cross(d, tdd) - alpha * dlen2) / len2;
+                    let a1 = from.get(&s.qdd, false);
+                    let da1 = from.get(&ds.qdd, false);
+                    let mut a = [0.0; 2];
+                    let mut da = [0.0; 2];
+                    for c in 0..2 {
+                        a[c] = a1[c] + distance * (alpha * nrm[c] - omega * omega * u[c])
+                            - self.gravity[c];
+                        da[c] = da1[c]
+                            + distance
+                                * (dalpha * nrm[c] + alpha * dnrm[c]
+                                    - 2.0 * omega * domega * u[c]
+                                    - omega * omega * du[c]);
+                    }
+                    let axis = [cos * u[0] + sin * nrm[0], cos * u[1] + sin * nrm[1]];
+                    let daxis = [cos * du[0] + sin * dnrm[0], cos * du[1] + sin * dnrm[1]];
+                    dot(da, axis) + dot(a, daxis)
+                }
+            };
+        }
+    }
+}
+
 /// Workspace for the measurement Jacobian `H = dh/d[z, zd, zdd]` (m x 3g).
 #[derive(Debug, Clone)]
 pub struct MeasurementJacobian {
     r0: DMatrix<f64>,
     work: MotionState,
-    hp: Vec<f64>,
-    hm: Vec<f64>,
-    zd: Vec<f64>,
+    tangent: MotionState,
+    column: Vec<f64>,
+    unit: Vec<f64>,
+    zeros: Vec<f64>,
 }
 
 impl MeasurementJacobian {
@@ -368,9 +430,10 @@ impl MeasurementJacobian {
         Self {
             r0: DMatrix::zeros(l.n(), l.g()),
             work: MotionState::zeros(l.n()),
-            hp: vec![0.0; m],
-            hm: vec![0.0; m],
-            zd: vec![0.0; l.g()],
+            tangent: MotionState::zeros(l.n()),
+            column: vec![0.0; m],
+            unit: vec![0.0; l.g()],
+            zeros: vec![0.0; l.g()],
         }
     }
 
@@ -379,9 +442,11 @@ impl MeasurementJacobian {
         &self.r0
     }
 
-    /// `H` at the consistent state `s`, by central differences through the
-    /// kinematics: `q(z)` from the position problem, `qd = R zd`,
-    /// `qdd = R zdd + Rdot zd`.
+    /// `H` at the consistent state `s` (`s.qdd = R zdd + Rdot zd`), exact:
+    /// the tangent of the motion along each of `z`, `zd`, `zdd`
+    /// ([`Kinematics::tangent`](crate::model::linkage::Kinematics::tangent))
+    /// through the derivative of every sensor model. Leaves `dy.r` and
+    /// `dy.mbar` at the positions of `s`.
     pub fn compute(
         &mut self,
         sensors: &SensorSet,
@@ -391,70 +456,27 @@ impl MeasurementJacobian {
         h: &mut DMatrix<f64>,
     ) -> Result<(), String> {
         let (nd, g) = (l.n_dependent(), l.g());
-        let zdd = &s.qdd[nd..];
         self.work.copy_from(s);
         dy.kinematics_at(l, &s.qd[nd..], &mut self.work)?;
         self.r0.copy_from(&dy.r);
-        // Accelerations and velocities first: they keep the positions, so
-        // the factorization at s still holds; positions last.
-        for block in [2, 1, 0] {
+        for block in 0..3 {
             for j in 0..g {
-                let base = match block {
-                    0 => s.q[nd + j],
-                    1 => s.qd[nd + j],
-                    _ => s.qdd[nd + j],
+                self.unit.fill(0.0);
+                self.unit[j] = 1.0;
+                let (u, z) = (&self.unit, &self.zeros);
+                let (dz, dzd, dzdd) = match block {
+                    0 => (u, z, z),
+                    1 => (z, u, z),
+                    _ => (z, z, u),
                 };
-                let step = 1e-5 * (1.0 + base.abs());
-                for sign in [1.0, -1.0] {
-                    self.work.copy_from(s);
-                    match block {
-                        0 => {
-                            for i in 0..l.n() {
-                                self.work.q[i] += sign * step * self.r0[(i, j)];
-                            }
-                            dy.kin.assemble(l, &mut self.work.q)?;
-                            dy.kinematics_at(l, &s.qd[nd..], &mut self.work)?;
-                            add_r(&dy.r, zdd, &mut self.work.qdd);
-                        }
-                        1 => {
-                            self.zd.copy_from_slice(&s.qd[nd..]);
-                            self.zd[j] += sign * step;
-                            mul_r(&self.r0, &self.zd, &mut self.work.qd);
-                            dy.kin.acceleration_bias(
-                                l,
-                                &self.work.q,
-                                &self.work.qd,
-                                &mut self.work.qdd,
-                            );
-                            add_r(&self.r0, zdd, &mut self.work.qdd);
-                        }
-                        _ => {
-                            for i in 0..l.n() {
-                                self.work.qdd[i] += sign * step * self.r0[(i, j)];
-                            }
-                        }
-                    }
-                    let out = if sign > 0.0 {
-                        &mut self.hp
-                    } else {
-                        &mut self.hm
-                    };
-                    sensors.measure(&self.work, out);
-                }
+                dy.kin
+                    .tangent(l, &self.r0, s, dz, dzd, dzdd, &mut self.tangent);
+                sensors.measure_tangent(s, &self.tangent, &mut self.column);
                 for i in 0..sensors.len() {
-                    h[(i, block * g + j)] = (self.hp[i] - self.hm[i]) / (2.0 * step);
+                    h[(i, block * g + j)] = self.column[i];
                 }
             }
         }
         Ok(())
-    }
-}
-
-/// `out += R x`.
-fn add_r(r: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        for (k, xk) in x.iter().enumerate() {
-            *o += r[(i, k)] * xk;
-        }
     }
 }

@@ -26,8 +26,15 @@ pub struct Dynamics {
     qbar: DVector<f64>,
     zd: Vec<f64>,
     zdd_next: Vec<f64>,
-    r0: DMatrix<f64>,
-    fd: Vec<f64>,
+    /// Tangent of the motion along one direction (exact Jacobians).
+    tangent: MotionState,
+    /// `M qdd - Q` (n) and the multipliers `Phi_d^-T (M qdd - Q)_d` (nd).
+    residual: Vec<f64>,
+    nu: Vec<f64>,
+    unit: Vec<f64>,
+    zeros: Vec<f64>,
+    column: Vec<f64>,
+    mu: Vec<f64>,
 }
 
 impl Dynamics {
@@ -43,8 +50,13 @@ impl Dynamics {
             qbar: DVector::zeros(g),
             zd: vec![0.0; g],
             zdd_next: vec![0.0; g],
-            r0: DMatrix::zeros(n, g),
-            fd: vec![0.0; 2 * g],
+            tangent: MotionState::zeros(n),
+            residual: vec![0.0; n],
+            nu: vec![0.0; l.n_dependent()],
+            unit: vec![0.0; g],
+            zeros: vec![0.0; g],
+            column: vec![0.0; g],
+            mu: vec![0.0; n],
         }
     }
 
@@ -208,8 +220,16 @@ impl Dynamics {
     }
 
     /// `d zdd / dz` (A) and `d zdd / d zd` (B), g x g each, of the dynamics
-    /// at the consistent state `s` with external force `external`, by
-    /// central differences (`work` is scratch of the same size as `s`).
+    /// at the consistent state `s` with external force `external` (`work` is
+    /// scratch of the same size as `s`). Exact: differentiating
+    /// `R^T (M qdd - Q) = 0` along a change of `z` or `zd` gives
+    ///
+    /// `Mbar dzdd = R^T (dQ - M u) - dR^T (M qdd - Q)`,
+    ///
+    /// with `u` the acceleration change at `dzdd = 0` from
+    /// [`Kinematics::tangent`]. `M qdd - Q = Phi_q^T nu` (constraint forces),
+    /// so `(dR^T (M qdd - Q))_k = -nu . (dPhi_q[dq] r_k)`: one transposed
+    /// solve for `nu` serves every column. ALGORITHMS.md section 3.
     pub fn state_jacobians(
         &mut self,
         l: &Linkage,
@@ -219,42 +239,102 @@ impl Dynamics {
         a: &mut DMatrix<f64>,
         b: &mut DMatrix<f64>,
     ) -> Result<(), String> {
-        let (nd, g) = (l.n_dependent(), l.g());
-        let zd0 = &s.qd[nd..];
+        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
         work.copy_from(s);
-        self.kinematics_at(l, zd0, work)?;
-        self.factor_mass()?;
-        // R at s predicts the perturbed positions to first order, so Newton
-        // starts close.
-        self.r0.copy_from(&self.r);
-        let mut zd = std::mem::take(&mut self.zd);
-        // B first: only the velocities move, so the factorizations at s hold.
-        for j in 0..g {
-            let h = 1e-5 * (1.0 + zd0[j].abs());
-            for (slot, sign) in [(0, 1.0), (g, -1.0)] {
-                zd.copy_from_slice(zd0);
-                zd[j] += sign * h;
-                self.accelerations_at_factored(l, &zd, external, work);
-                self.fd[slot..slot + g].copy_from_slice(&work.qdd[nd..]);
-            }
-            for i in 0..g {
-                b[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
-            }
+        // The dynamics' own accelerations at (z, zd): s.qdd may be an
+        // estimate.
+        let mut zd0 = std::mem::take(&mut self.zd);
+        zd0.copy_from_slice(&s.qd[nd..]);
+        let result = self.accelerations(l, &zd0, external, work);
+        self.zd = zd0;
+        result?;
+        // Q (left in w by reduced_force, with -M Rdot zd: rebuild it) and
+        // the residual M qdd - Q.
+        self.w.copy_from(&l.gravity_force);
+        for (k, d) in l.dofs.iter().enumerate() {
+            self.w[nd + k] += d.torque - d.damping * self.zd[k] + external[k];
         }
-        self.zd = zd;
-        for j in 0..g {
-            let h = 1e-5 * (1.0 + s.q[nd + j].abs());
-            for (slot, sign) in [(0, 1.0), (g, -1.0)] {
-                for i in 0..l.n() {
-                    work.q[i] = s.q[i] + sign * h * self.r0[(i, j)];
-                }
-                self.settle(l, zd0, external, work)?;
-                self.fd[slot..slot + g].copy_from_slice(&work.qdd[nd..]);
+        for i in 0..n {
+            let mut v = -self.w[i];
+            for j in 0..n {
+                v += l.mass[(i, j)] * work.qdd[j];
             }
+            self.residual[i] = v;
+        }
+        self.nu.copy_from_slice(&self.residual[..nd]);
+        self.kin.solve_dependent_transpose(&mut self.nu);
+        for j in 0..g {
+            self.unit.fill(0.0);
+            self.unit[j] = 1.0;
+            // A: along z_j.
+            self.kin.tangent(
+                l,
+                &self.r,
+                work,
+                &self.unit,
+                &self.zeros,
+                &self.zeros,
+                &mut self.tangent,
+            );
+            self.reduced_change(l, work, true, None);
             for i in 0..g {
-                a[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
+                a[(i, j)] = self.column[i];
+            }
+            // B: along zd_j.
+            self.kin.tangent(
+                l,
+                &self.r,
+                work,
+                &self.zeros,
+                &self.unit,
+                &self.zeros,
+                &mut self.tangent,
+            );
+            self.reduced_change(l, work, false, Some(j));
+            for i in 0..g {
+                b[(i, j)] = self.column[i];
             }
         }
         Ok(())
+    }
+
+    /// `dzdd` (in `self.column`) from the tangent in `self.tangent`:
+    /// `Mbar^-1 (R^T (dQ - M u) - dR^T (M qdd - Q))`; `moved` when the
+    /// positions change (the `dR` term), `damped` the DOF whose velocity
+    /// changes (`dQ = -c e_j`).
+    fn reduced_change(&mut self, l: &Linkage, s: &MotionState, moved: bool, damped: Option<usize>) {
+        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
+        // u = dqdd - R dzdd with dzdd = 0: the tangent's acceleration.
+        for i in 0..n {
+            let mut v = 0.0;
+            for j in 0..n {
+                v += l.mass[(i, j)] * self.tangent.qdd[j];
+            }
+            self.mu[i] = v;
+        }
+        for k in 0..g {
+            let rk = &self.r.as_slice()[k * n..(k + 1) * n];
+            let mut v = -rk.iter().zip(&self.mu).map(|(r, m)| r * m).sum::<f64>();
+            if moved {
+                Kinematics::jacobian_derivative(
+                    l,
+                    &s.q,
+                    &self.tangent.q,
+                    rk,
+                    &mut self.w.as_mut_slice()[..nd],
+                );
+                v += self
+                    .nu
+                    .iter()
+                    .zip(&self.w.as_slice()[..nd])
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>();
+            }
+            if damped == Some(k) {
+                v -= l.dofs[k].damping;
+            }
+            self.column[k] = v;
+        }
+        self.chol.solve_in_place(&mut self.column);
     }
 }

@@ -54,6 +54,7 @@ pub struct Kinematics {
     phi: Vec<f64>,
     rhs: Vec<f64>,
     scratch: Vec<f64>,
+    tmp: Vec<f64>,
     /// Position tolerance on |Phi|_inf (m^2 for bars).
     tol: f64,
 }
@@ -71,6 +72,7 @@ impl Kinematics {
             phi: vec![0.0; nd],
             rhs: vec![0.0; nd],
             scratch: vec![0.0; nd],
+            tmp: vec![0.0; nd],
             tol: 1e-12 * scale * scale,
         }
     }
@@ -143,6 +145,110 @@ impl Kinematics {
             } else {
                 d.length * libm::cos(theta) * w * w
             };
+        }
+    }
+
+    /// `(dPhi_q[v]) w` (nd values): the change of the constraint Jacobian
+    /// along `v`, applied to `w`. Symmetric in `v`, `w`; with `v = w = qd` it
+    /// is [`Kinematics::jacobian_dot_qd`].
+    pub fn jacobian_derivative(l: &Linkage, q: &[f64], v: &[f64], w: &[f64], out: &mut [f64]) {
+        for (r, b) in l.bars.iter().enumerate() {
+            let (vi, vj) = (b.from.get(v, false), b.to.get(v, false));
+            let (wi, wj) = (b.from.get(w, false), b.to.get(w, false));
+            out[r] = 2.0 * ((vi[0] - vj[0]) * (wi[0] - wj[0]) + (vi[1] - vj[1]) * (wi[1] - wj[1]));
+        }
+        let nb = l.bars.len();
+        let nd = l.n_dependent();
+        for (k, d) in l.dofs.iter().enumerate() {
+            let c = nd + k;
+            let sin = libm::sin(q[c]);
+            out[nb + k] = if y_form(sin) {
+                d.length * sin * v[c] * w[c]
+            } else {
+                d.length * libm::cos(q[c]) * v[c] * w[c]
+            };
+        }
+    }
+
+    /// The change of [`Kinematics::jacobian_dot_qd`] along the positions
+    /// `dq` at fixed `qd` (nd values): only the DOF rows depend on `q`.
+    pub fn jacobian_dot_qd_derivative(
+        l: &Linkage,
+        q: &[f64],
+        qd: &[f64],
+        dq: &[f64],
+        out: &mut [f64],
+    ) {
+        let nb = l.bars.len();
+        out[..nb].fill(0.0);
+        let nd = l.n_dependent();
+        for (k, d) in l.dofs.iter().enumerate() {
+            let c = nd + k;
+            let sin = libm::sin(q[c]);
+            let w2 = qd[c] * qd[c] * dq[c];
+            out[nb + k] = if y_form(sin) {
+                d.length * libm::cos(q[c]) * w2
+            } else {
+                -d.length * sin * w2
+            };
+        }
+    }
+
+    /// Solves `Phi_d^T x = b` in place (nd values) with the factorization of
+    /// the last [`Kinematics::factor`].
+    pub fn solve_dependent_transpose(&mut self, b: &mut [f64]) {
+        self.lu.solve_transpose_in_place(b, &mut self.scratch);
+    }
+
+    /// The tangent of the consistent motion `s` (`s.qd = R zd`,
+    /// `s.qdd = R zdd + Rdot zd`, `Phi_q` factored at `s.q`, `r` its `R`)
+    /// along a change `(dz, dzd, dzdd)` of the independent coordinates:
+    ///
+    /// `dq = R dz`; `dqd = R dzd + dR zd`, where `Phi_q dR = -dPhi_q[dq] R`;
+    /// `dqdd` from differentiating `Phi_q qdd + (dPhi_q[qd]) qd = 0`:
+    /// `Phi_q dqdd = -(dPhi_q[dq] qdd + d/dq((dPhi_q[qd]) qd) dq + 2 dPhi_q[qd] dqd)`.
+    /// Two solves with the factorization at `s` (one if `dz = 0`): exact
+    /// derivatives of `q(z)`, `qd` and `qdd` for the Jacobians.
+    #[allow(clippy::too_many_arguments)]
+    pub fn tangent(
+        &mut self,
+        l: &Linkage,
+        r: &DMatrix<f64>,
+        s: &MotionState,
+        dz: &[f64],
+        dzd: &[f64],
+        dzdd: &[f64],
+        out: &mut MotionState,
+    ) {
+        let nd = self.nd;
+        mul_r(r, dz, &mut out.q);
+        mul_r(r, dzd, &mut out.qd);
+        mul_r(r, dzdd, &mut out.qdd);
+        let moves = dz.iter().any(|v| *v != 0.0);
+        if moves {
+            Self::jacobian_derivative(l, &s.q, &out.q, &s.qd, &mut self.rhs);
+            self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
+            for (o, v) in out.qd[..nd].iter_mut().zip(&self.rhs) {
+                *o -= v;
+            }
+        }
+        Self::jacobian_derivative(l, &s.q, &s.qd, &out.qd, &mut self.rhs);
+        for v in self.rhs.iter_mut() {
+            *v *= 2.0;
+        }
+        if moves {
+            Self::jacobian_derivative(l, &s.q, &out.q, &s.qdd, &mut self.tmp);
+            for (v, t) in self.rhs.iter_mut().zip(&self.tmp) {
+                *v += t;
+            }
+            Self::jacobian_dot_qd_derivative(l, &s.q, &s.qd, &out.q, &mut self.tmp);
+            for (v, t) in self.rhs.iter_mut().zip(&self.tmp) {
+                *v += t;
+            }
+        }
+        self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
+        for (o, v) in out.qdd[..nd].iter_mut().zip(&self.rhs) {
+            *o -= v;
         }
     }
 
