@@ -494,10 +494,11 @@ mod bad_input {
         let mut dy = Dynamics::new(&l);
         let s = initial_state(&l, &mut dy);
         let mut next = s.clone();
+        // 50 s in one step (Newton solves the 5 s step of 500 N m).
         let err = dy
-            .step(&l, &s, &[500.0, -500.0], 5.0, &mut next)
+            .step(&l, &s, &[500.0, -500.0], 50.0, &mut next)
             .unwrap_err();
-        assert!(!err.is_empty());
+        assert!(err.contains("did not converge"), "{err}");
     }
 }
 
@@ -840,4 +841,109 @@ mod exact_jacobians {
             eprintln!("{name}: H worst relative error {worst:.1e}");
         }
     }
+}
+
+/// The preset four-bar's equation of motion in its crank angle, written
+/// here from the loop-closure equations (nothing of the library's
+/// kinematics): `theta'' = -(Mbar'/2 theta'^2 + V') / Mbar`.
+mod four_bar_by_hand {
+    /// Ground A = (0, 0), B = (10, 0); crank 2 m 2 kg, coupler 8 m 8 kg,
+    /// rocker 5 m 5 kg; g = 9.81 down; the rocker's tip above the x axis.
+    const L: [f64; 3] = [2.0, 8.0, 5.0];
+    const M: [f64; 3] = [2.0, 8.0, 5.0];
+    const B: [f64; 2] = [10.0, 0.0];
+
+    fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+        a[0] * b[0] + a[1] * b[1]
+    }
+    /// Solves `[r1; r2] x = [b1; b2]` (rows r1, r2) by Cramer's rule.
+    fn solve2(r1: [f64; 2], r2: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+        let det = r1[0] * r2[1] - r1[1] * r2[0];
+        [
+            (b[0] * r2[1] - r1[1] * b[1]) / det,
+            (r1[0] * b[1] - b[0] * r2[0]) / det,
+        ]
+    }
+
+    pub fn acceleration(theta: f64, omega: f64) -> f64 {
+        let (c, s) = (theta.cos(), theta.sin());
+        let p1 = [L[0] * c, L[0] * s];
+        // P2: circle(P1, coupler) meets circle(B, rocker), upper branch.
+        let v = [B[0] - p1[0], B[1] - p1[1]];
+        let d = dot(v, v).sqrt();
+        let a = (L[1] * L[1] - L[2] * L[2] + d * d) / (2.0 * d);
+        let h = (L[1] * L[1] - a * a).sqrt();
+        let p2 = [
+            p1[0] + (a * v[0] - h * v[1]) / d,
+            p1[1] + (a * v[1] + h * v[0]) / d,
+        ];
+        // dP/dtheta and d2P/dtheta2 from |P2-P1| = L2, |P2-B| = L3.
+        let j1 = [-L[0] * s, L[0] * c];
+        let k1 = [-L[0] * c, -L[0] * s];
+        let (e, f) = ([p2[0] - p1[0], p2[1] - p1[1]], [p2[0] - B[0], p2[1] - B[1]]);
+        let j2 = solve2(e, f, [dot(e, j1), 0.0]);
+        let dj = [j2[0] - j1[0], j2[1] - j1[1]];
+        let k2 = solve2(e, f, [dot(e, k1) - dot(dj, dj), -dot(j2, j2)]);
+        // Uniform rods: T = m/6 (v_i^2 + v_i.v_j + v_j^2).
+        let mbar = M[0] / 3.0 * dot(j1, j1)
+            + M[1] / 3.0 * (dot(j1, j1) + dot(j1, j2) + dot(j2, j2))
+            + M[2] / 3.0 * dot(j2, j2);
+        let half_dmbar = M[0] / 3.0 * dot(j1, k1)
+            + M[1] / 3.0 * (dot(j1, k1) + 0.5 * (dot(k1, j2) + dot(j1, k2)) + dot(j2, k2))
+            + M[2] / 3.0 * dot(j2, k2);
+        let dv = 9.81 * (M[0] / 2.0 * j1[1] + M[1] / 2.0 * (j1[1] + j2[1]) + M[2] / 2.0 * j2[1]);
+        -(half_dmbar * omega * omega + dv) / mbar
+    }
+
+    /// The trapezoidal scheme on (theta, omega), each step solved by
+    /// fixed-point iteration until the acceleration stops changing.
+    pub fn trajectory(theta0: f64, omega0: f64, dt: f64, steps: usize) -> Vec<f64> {
+        let (mut th, mut om) = (theta0, omega0);
+        let mut al = acceleration(th, om);
+        let mut out = vec![th];
+        for _ in 0..steps {
+            let mut x = al;
+            for it in 0.. {
+                let th1 = th + dt * om + dt * dt / 4.0 * (al + x);
+                let om1 = om + dt / 2.0 * (al + x);
+                let new = acceleration(th1, om1);
+                let change = (new - x).abs();
+                x = new;
+                if change <= 1e-15 * (1.0 + x.abs()) || it > 200 {
+                    break;
+                }
+            }
+            th += dt * om + dt * dt / 4.0 * (al + x);
+            om += dt / 2.0 * (al + x);
+            al = x;
+            out.push(th);
+        }
+        out
+    }
+}
+
+#[test]
+fn the_integrator_solves_the_trapezoidal_scheme_to_round_off() {
+    // 20 s of the preset four-bar against the same scheme on the crank
+    // angle's own equation of motion: a fixed-point iteration stopped on
+    // the positions alone leaves velocity errors of dt/2 times the
+    // acceleration's, which grow to ~1e-3 rad here.
+    let l = Linkage::new(&presets::four_bar()).unwrap();
+    let (dt, steps) = (0.005, 4000);
+    let nd = l.n_dependent();
+    let states = run(&l, dt, steps);
+    let first = four_bar_by_hand::acceleration(states[0].q[nd], 0.0);
+    assert!(
+        (first - states[0].qdd[nd]).abs() < 1e-10,
+        "initial acceleration {first} vs {}",
+        states[0].qdd[nd]
+    );
+    let reference = four_bar_by_hand::trajectory(states[0].q[nd], 0.0, dt, steps);
+    let worst = states
+        .iter()
+        .zip(&reference)
+        .map(|(s, r)| (s.q[nd] - r).abs())
+        .fold(0.0, f64::max);
+    eprintln!("largest crank-angle difference over 20 s: {worst:.2e} rad");
+    assert!(worst < 1e-7, "largest difference {worst} rad");
 }

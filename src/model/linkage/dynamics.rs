@@ -3,13 +3,14 @@
 
 use super::kinematics::{mul_r, Kinematics, MotionState};
 use super::Linkage;
-use crate::linalg::{mul_into, mul_tr_into, Cholesky};
+use crate::linalg::{mul_into, mul_tr_into, Cholesky, Lu};
 use nalgebra::{DMatrix, DVector};
 
-/// Fixed-point iterations allowed per integrator step.
-const MAX_ITERATIONS: usize = 100;
-/// Convergence of the fixed-point iteration: change of the positions (rad).
-const STEP_TOLERANCE: f64 = 1e-10;
+/// Newton iterations allowed per integrator step.
+const MAX_ITERATIONS: usize = 50;
+/// Convergence of the step: the residual of the accelerations relative to
+/// `1 + |zdd1|` (near round-off; the velocities carry dt/2 of it).
+const STEP_TOLERANCE: f64 = 1e-13;
 
 /// Dynamics workspace for one linkage, allocated once and reused by every
 /// step: kinematics, `R`, `Mbar = R^T M R` and the force vectors.
@@ -35,6 +36,14 @@ pub struct Dynamics {
     zeros: Vec<f64>,
     column: Vec<f64>,
     mu: Vec<f64>,
+    /// Newton on the trapezoidal step: A, B at the iterate, the iteration
+    /// matrix and its LU.
+    na: DMatrix<f64>,
+    nb: DMatrix<f64>,
+    newton: DMatrix<f64>,
+    newton_lu: Lu,
+    newton_scratch: Vec<f64>,
+    step_residual: Vec<f64>,
 }
 
 impl Dynamics {
@@ -57,6 +66,12 @@ impl Dynamics {
             zeros: vec![0.0; g],
             column: vec![0.0; g],
             mu: vec![0.0; n],
+            na: DMatrix::zeros(g, g),
+            nb: DMatrix::zeros(g, g),
+            newton: DMatrix::zeros(g, g),
+            newton_lu: Lu::new(g),
+            newton_scratch: vec![0.0; g],
+            step_residual: vec![0.0; g],
         }
     }
 
@@ -168,13 +183,16 @@ impl Dynamics {
     }
 
     /// One step of `dt` (s) of the trapezoidal rule on the independent
-    /// coordinates, from the consistent state `from` to `to`, with the
-    /// fixed-point iteration of ALGORITHMS.md section 3:
+    /// coordinates, from the consistent state `from` to `to`
+    /// (ALGORITHMS.md section 3):
     ///
     /// `z1 = z + dt zd + dt^2/4 (zdd + zdd1)`, `zd1 = zd + dt/2 (zdd + zdd1)`,
-    /// then the position, velocity and acceleration problems give `zdd1`,
-    /// until the positions change by less than 1e-10. Returns the number of
-    /// iterations.
+    /// `zdd1 = f(z1, zd1)` (the position, velocity and acceleration
+    /// problems), solved for `zdd1` by Newton's method on the residual
+    /// `zdd1 - f(z1, zd1)` with the exact Jacobian `I - dt^2/4 A - dt/2 B`
+    /// until the residual is at round-off: `to` is then the scheme's own
+    /// solution, velocities and accelerations included, not only its
+    /// positions. Returns the number of evaluations of `f`.
     pub fn step(
         &mut self,
         l: &Linkage,
@@ -183,40 +201,86 @@ impl Dynamics {
         dt: f64,
         to: &mut MotionState,
     ) -> Result<usize, String> {
-        let (nd, g) = (l.n_dependent(), l.g());
-        for i in 0..l.n() {
+        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
+        for i in 0..n {
             to.q[i] = from.q[i] + dt * from.qd[i] + 0.5 * dt * dt * from.qdd[i];
         }
         self.zdd_next.copy_from_slice(&from.qdd[nd..]);
         let h2 = 0.25 * dt * dt;
-        for it in 1..=MAX_ITERATIONS {
-            for k in 0..g {
-                let a = from.qdd[nd + k] + self.zdd_next[k];
-                to.q[nd + k] = from.q[nd + k] + dt * from.qd[nd + k] + h2 * a;
-                self.zd[k] = from.qd[nd + k] + 0.5 * dt * a;
+        let mut last = f64::INFINITY;
+        let mut last_refresh = f64::INFINITY;
+        let mut na = std::mem::replace(&mut self.na, DMatrix::zeros(0, 0));
+        let mut nb = std::mem::replace(&mut self.nb, DMatrix::zeros(0, 0));
+        let result = (|| {
+            for it in 1..=MAX_ITERATIONS {
+                for k in 0..g {
+                    let a = from.qdd[nd + k] + self.zdd_next[k];
+                    let z1 = from.q[nd + k] + dt * from.qd[nd + k] + h2 * a;
+                    if it > 1 {
+                        // First order along R from the last solution, so
+                        // the position problem starts at O(dz^2).
+                        let dz = z1 - to.q[nd + k];
+                        for i in 0..nd {
+                            to.q[i] += self.r[(i, k)] * dz;
+                        }
+                    }
+                    to.q[nd + k] = z1;
+                    self.zd[k] = from.qd[nd + k] + 0.5 * dt * a;
+                }
+                let zd = std::mem::take(&mut self.zd);
+                let result = self.settle(l, &zd, external, to);
+                self.zd = zd;
+                result?;
+                let (mut res, mut size) = (0.0_f64, 0.0_f64);
+                let mut finite = true;
+                for k in 0..g {
+                    let new = to.qdd[nd + k];
+                    finite &= new.is_finite() && to.qd[nd + k].is_finite();
+                    self.step_residual[k] = self.zdd_next[k] - new;
+                    res = res.max(self.step_residual[k].abs());
+                    size = size.max(new.abs());
+                }
+                if !finite || !res.is_finite() {
+                    return Err("the integrator produced a non-finite acceleration".into());
+                }
+                let tol = STEP_TOLERANCE * (1.0 + size);
+                // Converged, or at the round-off floor (the residual no
+                // longer halves once it is within 1e4 of the tolerance).
+                if res <= tol || (res <= 1e4 * tol && res > 0.5 * last) {
+                    return Ok(it);
+                }
+                last = res;
+                // Newton: (I - h2 A - dt/2 B) dx = residual, the matrix at
+                // the first iterate only (it moves by O(dt^2) of the
+                // residual afterwards, so the rate stays near quadratic),
+                // and again if convergence slows.
+                if it == 1 || res > 1e-3 * last_refresh {
+                    self.jacobians_at(l, to, external, &mut na, &mut nb);
+                    for i in 0..g {
+                        for j in 0..g {
+                            let id = if i == j { 1.0 } else { 0.0 };
+                            self.newton[(i, j)] = id - h2 * na[(i, j)] - 0.5 * dt * nb[(i, j)];
+                        }
+                    }
+                    self.newton_lu.factor(&self.newton).map_err(|_| {
+                        "the trapezoidal iteration matrix is singular (time step too large)"
+                            .to_string()
+                    })?;
+                    last_refresh = res;
+                }
+                self.newton_lu
+                    .solve_in_place(&mut self.step_residual, &mut self.newton_scratch);
+                for k in 0..g {
+                    self.zdd_next[k] -= self.step_residual[k];
+                }
             }
-            let zd = std::mem::take(&mut self.zd);
-            let result = self.settle(l, &zd, external, to);
-            self.zd = zd;
-            result?;
-            let mut change = 0.0_f64;
-            let mut finite = true;
-            for k in 0..g {
-                let new = to.qdd[nd + k];
-                finite &= new.is_finite() && to.qd[nd + k].is_finite();
-                change = change.max(h2 * (new - self.zdd_next[k]).abs());
-                self.zdd_next[k] = new;
-            }
-            if !finite || !change.is_finite() {
-                return Err("the integrator produced a non-finite acceleration".into());
-            }
-            if change < STEP_TOLERANCE {
-                return Ok(it);
-            }
-        }
-        Err(format!(
-            "the trapezoidal iteration did not converge in {MAX_ITERATIONS} iterations"
-        ))
+            Err(format!(
+                "the trapezoidal iteration did not converge in {MAX_ITERATIONS} iterations"
+            ))
+        })();
+        self.na = na;
+        self.nb = nb;
+        result
     }
 
     /// `d zdd / dz` (A) and `d zdd / d zd` (B), g x g each, of the dynamics
@@ -239,25 +303,40 @@ impl Dynamics {
         a: &mut DMatrix<f64>,
         b: &mut DMatrix<f64>,
     ) -> Result<(), String> {
-        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
+        let nd = l.n_dependent();
         work.copy_from(s);
         // The dynamics' own accelerations at (z, zd): s.qdd may be an
         // estimate.
-        let mut zd0 = std::mem::take(&mut self.zd);
-        zd0.copy_from_slice(&s.qd[nd..]);
-        let result = self.accelerations(l, &zd0, external, work);
-        self.zd = zd0;
+        let mut zd = std::mem::take(&mut self.zd);
+        zd.copy_from_slice(&s.qd[nd..]);
+        let result = self.accelerations(l, &zd, external, work);
+        self.zd = zd;
         result?;
-        // Q (left in w by reduced_force, with -M Rdot zd: rebuild it) and
-        // the residual M qdd - Q.
+        self.jacobians_at(l, work, external, a, b);
+        Ok(())
+    }
+
+    /// [`Dynamics::state_jacobians`] at the state `s` of the last
+    /// [`Dynamics::accelerations`] (its factorizations, `R`, and `s.qdd`
+    /// the dynamics' accelerations).
+    fn jacobians_at(
+        &mut self,
+        l: &Linkage,
+        s: &MotionState,
+        external: &[f64],
+        a: &mut DMatrix<f64>,
+        b: &mut DMatrix<f64>,
+    ) {
+        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
+        // Q and the residual M qdd - Q.
         self.w.copy_from(&l.gravity_force);
         for (k, d) in l.dofs.iter().enumerate() {
-            self.w[nd + k] += d.torque - d.damping * self.zd[k] + external[k];
+            self.w[nd + k] += d.torque - d.damping * s.qd[nd + k] + external[k];
         }
         for i in 0..n {
             let mut v = -self.w[i];
             for j in 0..n {
-                v += l.mass[(i, j)] * work.qdd[j];
+                v += l.mass[(i, j)] * s.qdd[j];
             }
             self.residual[i] = v;
         }
@@ -270,13 +349,13 @@ impl Dynamics {
             self.kin.tangent(
                 l,
                 &self.r,
-                work,
+                s,
                 &self.unit,
                 &self.zeros,
                 &self.zeros,
                 &mut self.tangent,
             );
-            self.reduced_change(l, work, true, None);
+            self.reduced_change(l, true, None);
             for i in 0..g {
                 a[(i, j)] = self.column[i];
             }
@@ -284,25 +363,24 @@ impl Dynamics {
             self.kin.tangent(
                 l,
                 &self.r,
-                work,
+                s,
                 &self.zeros,
                 &self.unit,
                 &self.zeros,
                 &mut self.tangent,
             );
-            self.reduced_change(l, work, false, Some(j));
+            self.reduced_change(l, false, Some(j));
             for i in 0..g {
                 b[(i, j)] = self.column[i];
             }
         }
-        Ok(())
     }
 
     /// `dzdd` (in `self.column`) from the tangent in `self.tangent`:
     /// `Mbar^-1 (R^T (dQ - M u) - dR^T (M qdd - Q))`; `moved` when the
     /// positions change (the `dR` term), `damped` the DOF whose velocity
     /// changes (`dQ = -c e_j`).
-    fn reduced_change(&mut self, l: &Linkage, s: &MotionState, moved: bool, damped: Option<usize>) {
+    fn reduced_change(&mut self, l: &Linkage, moved: bool, damped: Option<usize>) {
         let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
         // u = dqdd - R dzdd with dzdd = 0: the tangent's acceleration.
         for i in 0..n {
@@ -316,9 +394,8 @@ impl Dynamics {
             let rk = &self.r.as_slice()[k * n..(k + 1) * n];
             let mut v = -rk.iter().zip(&self.mu).map(|(r, m)| r * m).sum::<f64>();
             if moved {
-                Kinematics::jacobian_derivative(
+                self.kin.jacobian_derivative_at_factored(
                     l,
-                    &s.q,
                     &self.tangent.q,
                     rk,
                     &mut self.w.as_mut_slice()[..nd],

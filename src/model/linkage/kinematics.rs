@@ -54,7 +54,10 @@ pub struct Kinematics {
     phi: Vec<f64>,
     rhs: Vec<f64>,
     scratch: Vec<f64>,
-    tmp: Vec<f64>,
+    /// Per DOF at the last [`Kinematics::jacobian`] point: the coefficient
+    /// of its row in `dPhi_q[v] w` (`v_theta w_theta` times `L sin` in the y
+    /// form, `L cos` in the x form) and that coefficient's theta-derivative.
+    curvature: Vec<[f64; 2]>,
     /// Position tolerance on |Phi|_inf (m^2 for bars).
     tol: f64,
 }
@@ -72,7 +75,7 @@ impl Kinematics {
             phi: vec![0.0; nd],
             rhs: vec![0.0; nd],
             scratch: vec![0.0; nd],
-            tmp: vec![0.0; nd],
+            curvature: vec![[0.0; 2]; g],
             tol: 1e-12 * scale * scale,
         }
     }
@@ -117,12 +120,15 @@ impl Kinematics {
             let c = self.nd + k;
             let theta = q[c];
             let sin = libm::sin(theta);
+            let cos = libm::cos(theta);
             if y_form(sin) {
                 self.jac[(nb + k, d.tip + 1)] = 1.0;
-                self.jac[(nb + k, c)] = -d.length * libm::cos(theta);
+                self.jac[(nb + k, c)] = -d.length * cos;
+                self.curvature[k] = [d.length * sin, d.length * cos];
             } else {
                 self.jac[(nb + k, d.tip)] = 1.0;
                 self.jac[(nb + k, c)] = d.length * sin;
+                self.curvature[k] = [d.length * cos, -d.length * sin];
             }
         }
     }
@@ -144,52 +150,6 @@ impl Kinematics {
                 d.length * sin * w * w
             } else {
                 d.length * libm::cos(theta) * w * w
-            };
-        }
-    }
-
-    /// `(dPhi_q[v]) w` (nd values): the change of the constraint Jacobian
-    /// along `v`, applied to `w`. Symmetric in `v`, `w`; with `v = w = qd` it
-    /// is [`Kinematics::jacobian_dot_qd`].
-    pub fn jacobian_derivative(l: &Linkage, q: &[f64], v: &[f64], w: &[f64], out: &mut [f64]) {
-        for (r, b) in l.bars.iter().enumerate() {
-            let (vi, vj) = (b.from.get(v, false), b.to.get(v, false));
-            let (wi, wj) = (b.from.get(w, false), b.to.get(w, false));
-            out[r] = 2.0 * ((vi[0] - vj[0]) * (wi[0] - wj[0]) + (vi[1] - vj[1]) * (wi[1] - wj[1]));
-        }
-        let nb = l.bars.len();
-        let nd = l.n_dependent();
-        for (k, d) in l.dofs.iter().enumerate() {
-            let c = nd + k;
-            let sin = libm::sin(q[c]);
-            out[nb + k] = if y_form(sin) {
-                d.length * sin * v[c] * w[c]
-            } else {
-                d.length * libm::cos(q[c]) * v[c] * w[c]
-            };
-        }
-    }
-
-    /// The change of [`Kinematics::jacobian_dot_qd`] along the positions
-    /// `dq` at fixed `qd` (nd values): only the DOF rows depend on `q`.
-    pub fn jacobian_dot_qd_derivative(
-        l: &Linkage,
-        q: &[f64],
-        qd: &[f64],
-        dq: &[f64],
-        out: &mut [f64],
-    ) {
-        let nb = l.bars.len();
-        out[..nb].fill(0.0);
-        let nd = l.n_dependent();
-        for (k, d) in l.dofs.iter().enumerate() {
-            let c = nd + k;
-            let sin = libm::sin(q[c]);
-            let w2 = qd[c] * qd[c] * dq[c];
-            out[nb + k] = if y_form(sin) {
-                d.length * libm::cos(q[c]) * w2
-            } else {
-                -d.length * sin * w2
             };
         }
     }
@@ -225,31 +185,82 @@ impl Kinematics {
         mul_r(r, dzd, &mut out.qd);
         mul_r(r, dzdd, &mut out.qdd);
         let moves = dz.iter().any(|v| *v != 0.0);
+        if !moves && dzd.iter().all(|v| *v == 0.0) {
+            // Only the accelerations change: dqdd = R dzdd.
+            return;
+        }
         if moves {
-            Self::jacobian_derivative(l, &s.q, &out.q, &s.qd, &mut self.rhs);
+            self.jacobian_derivative_here(l, &out.q, &s.qd);
             self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
             for (o, v) in out.qd[..nd].iter_mut().zip(&self.rhs) {
                 *o -= v;
             }
         }
-        Self::jacobian_derivative(l, &s.q, &s.qd, &out.qd, &mut self.rhs);
-        for v in self.rhs.iter_mut() {
-            *v *= 2.0;
+        // 2 dPhi_q[qd] dqd (+ dPhi_q[dq] qdd + d/dq((dPhi_q[qd]) qd) dq).
+        for (row, b) in l.bars.iter().enumerate() {
+            let d = |v: &[f64]| {
+                let (a, c) = (b.from.get(v, false), b.to.get(v, false));
+                [a[0] - c[0], a[1] - c[1]]
+            };
+            let (w, dw) = (d(&s.qd), d(&out.qd));
+            let mut v = 4.0 * (w[0] * dw[0] + w[1] * dw[1]);
+            if moves {
+                let (x, a) = (d(&out.q), d(&s.qdd));
+                v += 2.0 * (x[0] * a[0] + x[1] * a[1]);
+            }
+            self.rhs[row] = v;
         }
-        if moves {
-            Self::jacobian_derivative(l, &s.q, &out.q, &s.qdd, &mut self.tmp);
-            for (v, t) in self.rhs.iter_mut().zip(&self.tmp) {
-                *v += t;
+        let nb = l.bars.len();
+        for (k, [kd, kt]) in self.curvature.iter().enumerate() {
+            let c = nd + k;
+            let mut v = 2.0 * kd * s.qd[c] * out.qd[c];
+            if moves {
+                v += (kd * s.qdd[c] + kt * s.qd[c] * s.qd[c]) * out.q[c];
             }
-            Self::jacobian_dot_qd_derivative(l, &s.q, &s.qd, &out.q, &mut self.tmp);
-            for (v, t) in self.rhs.iter_mut().zip(&self.tmp) {
-                *v += t;
-            }
+            self.rhs[nb + k] = v;
         }
         self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
         for (o, v) in out.qdd[..nd].iter_mut().zip(&self.rhs) {
             *o -= v;
         }
+    }
+
+    /// `(dPhi_q[v]) w` at the last factored point (its trigonometry
+    /// cached), into `self.rhs`.
+    fn jacobian_derivative_here(&mut self, l: &Linkage, v: &[f64], w: &[f64]) {
+        Self::derivative_with(l, &self.curvature, self.nd, v, w, &mut self.rhs);
+    }
+
+    fn derivative_with(
+        l: &Linkage,
+        curvature: &[[f64; 2]],
+        nd: usize,
+        v: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) {
+        for (r, b) in l.bars.iter().enumerate() {
+            let (vi, vj) = (b.from.get(v, false), b.to.get(v, false));
+            let (wi, wj) = (b.from.get(w, false), b.to.get(w, false));
+            out[r] = 2.0 * ((vi[0] - vj[0]) * (wi[0] - wj[0]) + (vi[1] - vj[1]) * (wi[1] - wj[1]));
+        }
+        let nb = l.bars.len();
+        for (k, [kd, _]) in curvature.iter().enumerate() {
+            out[nb + k] = kd * v[nd + k] * w[nd + k];
+        }
+    }
+
+    /// `(dPhi_q[v]) w` (nd values) at the last factored point: the change
+    /// of the constraint Jacobian along `v`, applied to `w`. Symmetric in
+    /// `v`, `w`; with `v = w = qd` it is [`Kinematics::jacobian_dot_qd`].
+    pub fn jacobian_derivative_at_factored(
+        &self,
+        l: &Linkage,
+        v: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) {
+        Self::derivative_with(l, &self.curvature, self.nd, v, w, out);
     }
 
     /// Builds `Phi_q(q)` and factors its dependent block.
