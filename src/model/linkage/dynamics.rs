@@ -44,6 +44,21 @@ pub struct Dynamics {
     newton_lu: Lu,
     newton_scratch: Vec<f64>,
     step_residual: Vec<f64>,
+    linearization: Linearization,
+}
+
+/// The dynamics linearized at the state of the last
+/// [`Dynamics::state_jacobians`]: the key (positions, velocities, force)
+/// and `f0`, `A`, `B` there.
+#[derive(Debug, Clone)]
+struct Linearization {
+    valid: bool,
+    q: Vec<f64>,
+    zd: Vec<f64>,
+    external: Vec<f64>,
+    zdd: Vec<f64>,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
 }
 
 impl Dynamics {
@@ -72,6 +87,15 @@ impl Dynamics {
             newton_lu: Lu::new(g),
             newton_scratch: vec![0.0; g],
             step_residual: vec![0.0; g],
+            linearization: Linearization {
+                valid: false,
+                q: vec![0.0; n],
+                zd: vec![0.0; g],
+                external: vec![0.0; g],
+                zdd: vec![0.0; g],
+                a: DMatrix::zeros(g, g),
+                b: DMatrix::zeros(g, g),
+            },
         }
     }
 
@@ -205,7 +229,7 @@ impl Dynamics {
         for i in 0..n {
             to.q[i] = from.q[i] + dt * from.qd[i] + 0.5 * dt * dt * from.qdd[i];
         }
-        self.zdd_next.copy_from_slice(&from.qdd[nd..]);
+        self.predict(l, from, external, dt);
         let h2 = 0.25 * dt * dt;
         let mut last = f64::INFINITY;
         let mut last_refresh = f64::INFINITY;
@@ -283,6 +307,38 @@ impl Dynamics {
         result
     }
 
+    /// The first iterate of a step's `zdd1`: `from`'s acceleration, or, if
+    /// [`Dynamics::state_jacobians`] was last called at `from` with the same
+    /// force, the solution of the trapezoidal equations for the dynamics
+    /// linearized there, `f(z1, zd1) ~ f0 + A (z1 - z) + B (zd1 - zd)`:
+    /// `(I - h2 A - dt/2 B) x = f0 + A (dt zd + h2 a0) + dt/2 B a0`.
+    fn predict(&mut self, l: &Linkage, from: &MotionState, external: &[f64], dt: f64) {
+        let (nd, g) = (l.n_dependent(), l.g());
+        let a0 = &from.qdd[nd..];
+        self.zdd_next.copy_from_slice(a0);
+        let c = &self.linearization;
+        if !(c.valid && c.q == from.q && c.zd == from.qd[nd..] && c.external == external) {
+            return;
+        }
+        let h2 = 0.25 * dt * dt;
+        for i in 0..g {
+            let mut v = c.zdd[i];
+            for j in 0..g {
+                v += c.a[(i, j)] * (dt * c.zd[j] + h2 * a0[j]) + 0.5 * dt * c.b[(i, j)] * a0[j];
+                let id = if i == j { 1.0 } else { 0.0 };
+                self.newton[(i, j)] = id - h2 * c.a[(i, j)] - 0.5 * dt * c.b[(i, j)];
+            }
+            self.step_residual[i] = v;
+        }
+        if self.newton_lu.factor(&self.newton).is_ok() {
+            self.newton_lu
+                .solve_in_place(&mut self.step_residual, &mut self.newton_scratch);
+            if self.step_residual.iter().all(|v| v.is_finite()) {
+                self.zdd_next.copy_from_slice(&self.step_residual);
+            }
+        }
+    }
+
     /// `d zdd / dz` (A) and `d zdd / d zd` (B), g x g each, of the dynamics
     /// at the consistent state `s` with external force `external` (`work` is
     /// scratch of the same size as `s`). Exact: differentiating
@@ -313,6 +369,16 @@ impl Dynamics {
         self.zd = zd;
         result?;
         self.jacobians_at(l, work, external, a, b);
+        // Kept for a step from this state (the observer's next call): its
+        // predictor linearizes the dynamics here.
+        let c = &mut self.linearization;
+        c.q.copy_from_slice(&s.q);
+        c.zd.copy_from_slice(&s.qd[nd..]);
+        c.external.copy_from_slice(external);
+        c.zdd.copy_from_slice(&work.qdd[nd..]);
+        c.a.copy_from(a);
+        c.b.copy_from(b);
+        c.valid = true;
         Ok(())
     }
 
