@@ -302,6 +302,19 @@ impl Dynamics {
                 "the trapezoidal iteration did not converge in {MAX_ITERATIONS} iterations"
             ))
         })();
+        if result.is_ok() {
+            // For the next step if it starts here (a simulation): the
+            // dynamics linearized at `to`, with the A, B of this step's
+            // iteration matrix (a nearby point: enough for a first iterate).
+            let c = &mut self.linearization;
+            c.q.copy_from_slice(&to.q);
+            c.zd.copy_from_slice(&to.qd[nd..]);
+            c.external.copy_from_slice(external);
+            c.zdd.copy_from_slice(&to.qdd[nd..]);
+            c.a.copy_from(&na);
+            c.b.copy_from(&nb);
+            c.valid = true;
+        }
         self.na = na;
         self.nb = nb;
         result
@@ -309,7 +322,7 @@ impl Dynamics {
 
     /// The first iterate of a step's `zdd1`: `from`'s acceleration, or, if
     /// [`Dynamics::state_jacobians`] was last called at `from` with the same
-    /// force, the solution of the trapezoidal equations for the dynamics
+    /// force or the last step ended there, the solution of the trapezoidal equations for the dynamics
     /// linearized there, `f(z1, zd1) ~ f0 + A (z1 - z) + B (zd1 - zd)`:
     /// `(I - h2 A - dt/2 B) x = f0 + A (dt zd + h2 a0) + dt/2 B a0`.
     fn predict(&mut self, l: &Linkage, from: &MotionState, external: &[f64], dt: f64) {
