@@ -7,6 +7,8 @@ use mbkf::experiment::scenario::{Mechanism, Scenario};
 use mbkf::experiment::simulation::{simulate, Setup};
 use mbkf::filter::Method;
 use mbkf::model::linkage::{presets, Dynamics, Linkage};
+use mbkf::model::sensors::{named_set, MeasurementJacobian, SensorSet, SET_NAMES};
+use nalgebra::DMatrix;
 use std::hint::black_box;
 
 fn linkages() -> Vec<Linkage> {
@@ -46,6 +48,47 @@ fn integrator(c: &mut Criterion) {
     group.finish();
 }
 
+/// `A`, `B` and `H` (encoders, gyroscopes and accelerometers of the paper's
+/// sets together) at a state in motion: the model-side cost of an observer
+/// step besides the integrator.
+fn jacobians(c: &mut Criterion) {
+    let mut group = c.benchmark_group("jacobians");
+    for l in linkages() {
+        let name = l.description.name.clone();
+        let (nd, g) = (l.n_dependent(), l.g());
+        let traj = simulate(&l, 0.005, 400, 400, None, "bench", &mut |_| true).unwrap();
+        let mut s = Setup::initial_state(&l, "bench").unwrap();
+        s.q.copy_from_slice(&traj.q[traj.n..2 * traj.n]);
+        let mut dy = Dynamics::new(&l);
+        let zd: Vec<f64> = traj.zd[400 * g..401 * g].to_vec();
+        let ext = vec![0.0; g];
+        dy.settle(&l, &zd, &ext, &mut s).unwrap();
+        let mut work = s.clone();
+        let (mut a, mut b) = (DMatrix::zeros(g, g), DMatrix::zeros(g, g));
+        group.bench_function(format!("{name} A, B"), |bench| {
+            bench.iter(|| {
+                dy.state_jacobians(&l, black_box(&s), &ext, &mut work, &mut a, &mut b)
+                    .unwrap()
+            })
+        });
+        let specs: Vec<_> = SET_NAMES
+            .iter()
+            .flat_map(|set| named_set(set, &l).unwrap())
+            .collect();
+        let sensors = SensorSet::new(&specs, &l, l.gravity).unwrap();
+        let mut jac = MeasurementJacobian::new(&l, sensors.len());
+        let mut h = DMatrix::zeros(sensors.len(), 3 * g);
+        group.bench_function(format!("{name} H ({} readings)", sensors.len()), |bench| {
+            bench.iter(|| {
+                jac.compute(&sensors, &l, &mut dy, black_box(&s), &mut h)
+                    .unwrap()
+            })
+        });
+        assert!(s.q[nd].is_finite());
+    }
+    group.finish();
+}
+
 fn observers(c: &mut Criterion) {
     let mut group = c.benchmark_group("observer");
     const STEPS: usize = 2_000;
@@ -81,5 +124,5 @@ fn observers(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, integrator, observers);
+criterion_group!(benches, integrator, jacobians, observers);
 criterion_main!(benches);
