@@ -214,7 +214,7 @@ impl Dynamics {
     /// `zdd1 = f(z1, zd1)` (the position, velocity and acceleration
     /// problems), solved for `zdd1` by Newton's method on the residual
     /// `zdd1 - f(z1, zd1)` with the exact Jacobian `I - dt^2/4 A - dt/2 B`
-    /// until the residual is at round-off: `to` is then the scheme's own
+    /// (taken at the first iterate) until the residual is at round-off: `to` is then the scheme's own
     /// solution, velocities and accelerations included, not only its
     /// positions. Returns the number of evaluations of `f`.
     pub fn step(
@@ -322,8 +322,8 @@ impl Dynamics {
 
     /// The first iterate of a step's `zdd1`: `from`'s acceleration, or, if
     /// [`Dynamics::state_jacobians`] was last called at `from` with the same
-    /// force or the last step ended there, the solution of the trapezoidal equations for the dynamics
-    /// linearized there, `f(z1, zd1) ~ f0 + A (z1 - z) + B (zd1 - zd)`:
+    /// force or the last step ended there, the solution of the trapezoidal
+    /// equations for the dynamics linearized there, `f(z1, zd1) ~ f0 + A (z1 - z) + B (zd1 - zd)`:
     /// `(I - h2 A - dt/2 B) x = f0 + A (dt zd + h2 a0) + dt/2 B a0`.
     fn predict(&mut self, l: &Linkage, from: &MotionState, external: &[f64], dt: f64) {
         let (nd, g) = (l.n_dependent(), l.g());
