@@ -10,8 +10,8 @@
 #     --sensors LIST     comma-separated sensor sets (default encoder)
 #     --mechanisms LIST  default four-bar,five-bar
 #
-# Builds BASE_COMMIT in a temporary git worktree (its own target directory
-# under target/bench-compare/, kept between calls so a second comparison
+# Builds BASE_COMMIT in a temporary git worktree (removed after the build;
+# the binary is kept under target/bench-compare/, so a second comparison
 # does not rebuild) and the working tree (release), then runs
 # `mbkf run --json` with both binaries alternately and prints, per
 # mechanism, sensor set and method, the observer steps/s of each
@@ -39,16 +39,19 @@ done
 sha=$(git rev-parse --short "$base^{commit}")
 work="$root/target/bench-compare"
 mkdir -p "$work"
-tree="$work/src-$sha"
-if [ ! -d "$tree" ]; then
-  git worktree add --detach "$tree" "$sha" >/dev/null
+old="$work/target-$sha/release/mbkf"
+# A commit never changes: its binary, once built, is reused. The temporary
+# worktree is removed again so that the repository lists no extra worktree.
+if [ ! -x "$old" ]; then
+  tree="$work/src-$sha"
+  [ -d "$tree" ] || git worktree add --detach "$tree" "$sha" >/dev/null
+  echo "building base $sha ..." >&2
+  cargo build --release --quiet --bin mbkf --manifest-path "$tree/Cargo.toml" \
+    --target-dir "$work/target-$sha"
+  git worktree remove --force "$tree"
 fi
-echo "building base $sha ..." >&2
-cargo build --release --quiet --bin mbkf --manifest-path "$tree/Cargo.toml" \
-  --target-dir "$work/target-$sha"
 echo "building the working tree ..." >&2
 cargo build --release --quiet --bin mbkf
-old="$work/target-$sha/release/mbkf"
 new="$root/target/release/mbkf"
 
 warmup=$(python3 -c "print(min(20.0, $duration / 2))")
