@@ -43,8 +43,10 @@ pub mod markdown_snippets {
     pub struct Readme;
     #[doc = include_str!("../docs/API.md")]
     pub struct Api;
-    #[doc = include_str!("../docs/ALGORITHMS-NOTES.md")]
-    pub struct AlgorithmsNotes;
+    #[doc = include_str!("../docs/ALGORITHMS.md")]
+    pub struct Algorithms;
+    #[doc = include_str!("../docs/READINGS.md")]
+    pub struct Readings;
     #[doc = include_str!("../docs/PERFORMANCE.md")]
     pub struct Performance;
     #[doc = include_str!("../docs/PLAYGROUND.md")]

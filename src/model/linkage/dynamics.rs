@@ -3,13 +3,14 @@
 
 use super::kinematics::{mul_r, Kinematics, MotionState};
 use super::Linkage;
-use crate::linalg::{mul_into, mul_tr_into, Cholesky};
+use crate::linalg::{mul_into, mul_tr_into, Cholesky, Lu};
 use nalgebra::{DMatrix, DVector};
 
-/// Fixed-point iterations allowed per integrator step.
-const MAX_ITERATIONS: usize = 100;
-/// Convergence of the fixed-point iteration: change of the positions (rad).
-const STEP_TOLERANCE: f64 = 1e-10;
+/// Newton iterations allowed per integrator step.
+const MAX_ITERATIONS: usize = 50;
+/// Convergence of the step: the residual of the accelerations relative to
+/// `1 + |zdd1|` (near round-off; the velocities carry dt/2 of it).
+const STEP_TOLERANCE: f64 = 1e-13;
 
 /// Dynamics workspace for one linkage, allocated once and reused by every
 /// step: kinematics, `R`, `Mbar = R^T M R` and the force vectors.
@@ -26,8 +27,38 @@ pub struct Dynamics {
     qbar: DVector<f64>,
     zd: Vec<f64>,
     zdd_next: Vec<f64>,
-    r0: DMatrix<f64>,
-    fd: Vec<f64>,
+    /// Tangent of the motion along one direction (exact Jacobians).
+    tangent: MotionState,
+    /// `M qdd - Q` (n) and the multipliers `Phi_d^-T (M qdd - Q)_d` (nd).
+    residual: Vec<f64>,
+    nu: Vec<f64>,
+    unit: Vec<f64>,
+    zeros: Vec<f64>,
+    column: Vec<f64>,
+    mu: Vec<f64>,
+    /// Newton on the trapezoidal step: A, B at the iterate, the iteration
+    /// matrix and its LU.
+    na: DMatrix<f64>,
+    nb: DMatrix<f64>,
+    newton: DMatrix<f64>,
+    newton_lu: Lu,
+    newton_scratch: Vec<f64>,
+    step_residual: Vec<f64>,
+    linearization: Linearization,
+}
+
+/// The dynamics linearized at the state of the last
+/// [`Dynamics::state_jacobians`]: the key (positions, velocities, force)
+/// and `f0`, `A`, `B` there.
+#[derive(Debug, Clone)]
+struct Linearization {
+    valid: bool,
+    q: Vec<f64>,
+    zd: Vec<f64>,
+    external: Vec<f64>,
+    zdd: Vec<f64>,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
 }
 
 impl Dynamics {
@@ -43,8 +74,28 @@ impl Dynamics {
             qbar: DVector::zeros(g),
             zd: vec![0.0; g],
             zdd_next: vec![0.0; g],
-            r0: DMatrix::zeros(n, g),
-            fd: vec![0.0; 2 * g],
+            tangent: MotionState::zeros(n),
+            residual: vec![0.0; n],
+            nu: vec![0.0; l.n_dependent()],
+            unit: vec![0.0; g],
+            zeros: vec![0.0; g],
+            column: vec![0.0; g],
+            mu: vec![0.0; n],
+            na: DMatrix::zeros(g, g),
+            nb: DMatrix::zeros(g, g),
+            newton: DMatrix::zeros(g, g),
+            newton_lu: Lu::new(g),
+            newton_scratch: vec![0.0; g],
+            step_residual: vec![0.0; g],
+            linearization: Linearization {
+                valid: false,
+                q: vec![0.0; n],
+                zd: vec![0.0; g],
+                external: vec![0.0; g],
+                zdd: vec![0.0; g],
+                a: DMatrix::zeros(g, g),
+                b: DMatrix::zeros(g, g),
+            },
         }
     }
 
@@ -156,13 +207,16 @@ impl Dynamics {
     }
 
     /// One step of `dt` (s) of the trapezoidal rule on the independent
-    /// coordinates, from the consistent state `from` to `to`, with the
-    /// fixed-point iteration of docs/ALGORITHMS.md section 3:
+    /// coordinates, from the consistent state `from` to `to`
+    /// (docs/ALGORITHMS.md section 3):
     ///
     /// `z1 = z + dt zd + dt^2/4 (zdd + zdd1)`, `zd1 = zd + dt/2 (zdd + zdd1)`,
-    /// then the position, velocity and acceleration problems give `zdd1`,
-    /// until the positions change by less than 1e-10. Returns the number of
-    /// iterations.
+    /// `zdd1 = f(z1, zd1)` (the position, velocity and acceleration
+    /// problems), solved for `zdd1` by Newton's method on the residual
+    /// `zdd1 - f(z1, zd1)` with the exact Jacobian `I - dt^2/4 A - dt/2 B`
+    /// (taken at the first iterate) until the residual is at round-off: `to` is then the scheme's own
+    /// solution, velocities and accelerations included, not only its
+    /// positions. Returns the number of evaluations of `f`.
     pub fn step(
         &mut self,
         l: &Linkage,
@@ -171,45 +225,144 @@ impl Dynamics {
         dt: f64,
         to: &mut MotionState,
     ) -> Result<usize, String> {
-        let (nd, g) = (l.n_dependent(), l.g());
-        for i in 0..l.n() {
+        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
+        for i in 0..n {
             to.q[i] = from.q[i] + dt * from.qd[i] + 0.5 * dt * dt * from.qdd[i];
         }
-        self.zdd_next.copy_from_slice(&from.qdd[nd..]);
+        self.predict(l, from, external, dt);
         let h2 = 0.25 * dt * dt;
-        for it in 1..=MAX_ITERATIONS {
-            for k in 0..g {
-                let a = from.qdd[nd + k] + self.zdd_next[k];
-                to.q[nd + k] = from.q[nd + k] + dt * from.qd[nd + k] + h2 * a;
-                self.zd[k] = from.qd[nd + k] + 0.5 * dt * a;
+        let mut last = f64::INFINITY;
+        let mut last_refresh = f64::INFINITY;
+        let mut na = std::mem::replace(&mut self.na, DMatrix::zeros(0, 0));
+        let mut nb = std::mem::replace(&mut self.nb, DMatrix::zeros(0, 0));
+        let result = (|| {
+            for it in 1..=MAX_ITERATIONS {
+                for k in 0..g {
+                    let a = from.qdd[nd + k] + self.zdd_next[k];
+                    let z1 = from.q[nd + k] + dt * from.qd[nd + k] + h2 * a;
+                    if it > 1 {
+                        // First order along R from the last solution, so
+                        // the position problem starts at O(dz^2).
+                        let dz = z1 - to.q[nd + k];
+                        for i in 0..nd {
+                            to.q[i] += self.r[(i, k)] * dz;
+                        }
+                    }
+                    to.q[nd + k] = z1;
+                    self.zd[k] = from.qd[nd + k] + 0.5 * dt * a;
+                }
+                let zd = std::mem::take(&mut self.zd);
+                let result = self.settle(l, &zd, external, to);
+                self.zd = zd;
+                result?;
+                let (mut res, mut size) = (0.0_f64, 0.0_f64);
+                let mut finite = true;
+                for k in 0..g {
+                    let new = to.qdd[nd + k];
+                    finite &= new.is_finite() && to.qd[nd + k].is_finite();
+                    self.step_residual[k] = self.zdd_next[k] - new;
+                    res = res.max(self.step_residual[k].abs());
+                    size = size.max(new.abs());
+                }
+                if !finite || !res.is_finite() {
+                    return Err("the integrator produced a non-finite acceleration".into());
+                }
+                let tol = STEP_TOLERANCE * (1.0 + size);
+                // Converged, or at the round-off floor (the residual no
+                // longer halves once it is within 1e4 of the tolerance).
+                if res <= tol || (res <= 1e4 * tol && res > 0.5 * last) {
+                    return Ok(it);
+                }
+                last = res;
+                // Newton: (I - h2 A - dt/2 B) dx = residual, the matrix at
+                // the first iterate only (it moves by O(dt^2) of the
+                // residual afterwards, so the rate stays near quadratic),
+                // and again if convergence slows.
+                if it == 1 || res > 1e-3 * last_refresh {
+                    self.jacobians_at(l, to, external, &mut na, &mut nb);
+                    for i in 0..g {
+                        for j in 0..g {
+                            let id = if i == j { 1.0 } else { 0.0 };
+                            self.newton[(i, j)] = id - h2 * na[(i, j)] - 0.5 * dt * nb[(i, j)];
+                        }
+                    }
+                    self.newton_lu.factor(&self.newton).map_err(|_| {
+                        "the trapezoidal iteration matrix is singular (time step too large)"
+                            .to_string()
+                    })?;
+                    last_refresh = res;
+                }
+                self.newton_lu
+                    .solve_in_place(&mut self.step_residual, &mut self.newton_scratch);
+                for k in 0..g {
+                    self.zdd_next[k] -= self.step_residual[k];
+                }
             }
-            let zd = std::mem::take(&mut self.zd);
-            let result = self.settle(l, &zd, external, to);
-            self.zd = zd;
-            result?;
-            let mut change = 0.0_f64;
-            let mut finite = true;
-            for k in 0..g {
-                let new = to.qdd[nd + k];
-                finite &= new.is_finite() && to.qd[nd + k].is_finite();
-                change = change.max(h2 * (new - self.zdd_next[k]).abs());
-                self.zdd_next[k] = new;
+            Err(format!(
+                "the trapezoidal iteration did not converge in {MAX_ITERATIONS} iterations"
+            ))
+        })();
+        if result.is_ok() {
+            // For the next step if it starts here (a simulation): the
+            // dynamics linearized at `to`, with the A, B of this step's
+            // iteration matrix (a nearby point: enough for a first iterate).
+            let c = &mut self.linearization;
+            c.q.copy_from_slice(&to.q);
+            c.zd.copy_from_slice(&to.qd[nd..]);
+            c.external.copy_from_slice(external);
+            c.zdd.copy_from_slice(&to.qdd[nd..]);
+            c.a.copy_from(&na);
+            c.b.copy_from(&nb);
+            c.valid = true;
+        }
+        self.na = na;
+        self.nb = nb;
+        result
+    }
+
+    /// The first iterate of a step's `zdd1`: `from`'s acceleration, or, if
+    /// [`Dynamics::state_jacobians`] was last called at `from` with the same
+    /// force or the last step ended there, the solution of the trapezoidal
+    /// equations for the dynamics linearized there, `f(z1, zd1) ~ f0 + A (z1 - z) + B (zd1 - zd)`:
+    /// `(I - h2 A - dt/2 B) x = f0 + A (dt zd + h2 a0) + dt/2 B a0`.
+    fn predict(&mut self, l: &Linkage, from: &MotionState, external: &[f64], dt: f64) {
+        let (nd, g) = (l.n_dependent(), l.g());
+        let a0 = &from.qdd[nd..];
+        self.zdd_next.copy_from_slice(a0);
+        let c = &self.linearization;
+        if !(c.valid && c.q == from.q && c.zd == from.qd[nd..] && c.external == external) {
+            return;
+        }
+        let h2 = 0.25 * dt * dt;
+        for i in 0..g {
+            let mut v = c.zdd[i];
+            for j in 0..g {
+                v += c.a[(i, j)] * (dt * c.zd[j] + h2 * a0[j]) + 0.5 * dt * c.b[(i, j)] * a0[j];
+                let id = if i == j { 1.0 } else { 0.0 };
+                self.newton[(i, j)] = id - h2 * c.a[(i, j)] - 0.5 * dt * c.b[(i, j)];
             }
-            if !finite || !change.is_finite() {
-                return Err("the integrator produced a non-finite acceleration".into());
-            }
-            if change < STEP_TOLERANCE {
-                return Ok(it);
+            self.step_residual[i] = v;
+        }
+        if self.newton_lu.factor(&self.newton).is_ok() {
+            self.newton_lu
+                .solve_in_place(&mut self.step_residual, &mut self.newton_scratch);
+            if self.step_residual.iter().all(|v| v.is_finite()) {
+                self.zdd_next.copy_from_slice(&self.step_residual);
             }
         }
-        Err(format!(
-            "the trapezoidal iteration did not converge in {MAX_ITERATIONS} iterations"
-        ))
     }
 
     /// `d zdd / dz` (A) and `d zdd / d zd` (B), g x g each, of the dynamics
-    /// at the consistent state `s` with external force `external`, by
-    /// central differences (`work` is scratch of the same size as `s`).
+    /// at the consistent state `s` with external force `external` (`work` is
+    /// scratch of the same size as `s`). Exact: differentiating
+    /// `R^T (M qdd - Q) = 0` along a change of `z` or `zd` gives
+    ///
+    /// `Mbar dzdd = R^T (dQ - M u) - dR^T (M qdd - Q)`,
+    ///
+    /// with `u` the acceleration change at `dzdd = 0` from
+    /// [`Kinematics::tangent`]. `M qdd - Q = Phi_q^T nu` (constraint forces),
+    /// so `(dR^T (M qdd - Q))_k = -nu . (dPhi_q[dq] r_k)`: one transposed
+    /// solve for `nu` serves every column. docs/ALGORITHMS.md section 3.
     pub fn state_jacobians(
         &mut self,
         l: &Linkage,
@@ -219,42 +372,125 @@ impl Dynamics {
         a: &mut DMatrix<f64>,
         b: &mut DMatrix<f64>,
     ) -> Result<(), String> {
-        let (nd, g) = (l.n_dependent(), l.g());
-        let zd0 = &s.qd[nd..];
+        let nd = l.n_dependent();
         work.copy_from(s);
-        self.kinematics_at(l, zd0, work)?;
-        self.factor_mass()?;
-        // R at s predicts the perturbed positions to first order, so Newton
-        // starts close.
-        self.r0.copy_from(&self.r);
+        // The dynamics' own accelerations at (z, zd): s.qdd may be an
+        // estimate.
         let mut zd = std::mem::take(&mut self.zd);
-        // B first: only the velocities move, so the factorizations at s hold.
-        for j in 0..g {
-            let h = 1e-5 * (1.0 + zd0[j].abs());
-            for (slot, sign) in [(0, 1.0), (g, -1.0)] {
-                zd.copy_from_slice(zd0);
-                zd[j] += sign * h;
-                self.accelerations_at_factored(l, &zd, external, work);
-                self.fd[slot..slot + g].copy_from_slice(&work.qdd[nd..]);
-            }
-            for i in 0..g {
-                b[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
-            }
-        }
+        zd.copy_from_slice(&s.qd[nd..]);
+        let result = self.accelerations(l, &zd, external, work);
         self.zd = zd;
-        for j in 0..g {
-            let h = 1e-5 * (1.0 + s.q[nd + j].abs());
-            for (slot, sign) in [(0, 1.0), (g, -1.0)] {
-                for i in 0..l.n() {
-                    work.q[i] = s.q[i] + sign * h * self.r0[(i, j)];
-                }
-                self.settle(l, zd0, external, work)?;
-                self.fd[slot..slot + g].copy_from_slice(&work.qdd[nd..]);
+        result?;
+        self.jacobians_at(l, work, external, a, b);
+        // Kept for a step from this state (the observer's next call): its
+        // predictor linearizes the dynamics here.
+        let c = &mut self.linearization;
+        c.q.copy_from_slice(&s.q);
+        c.zd.copy_from_slice(&s.qd[nd..]);
+        c.external.copy_from_slice(external);
+        c.zdd.copy_from_slice(&work.qdd[nd..]);
+        c.a.copy_from(a);
+        c.b.copy_from(b);
+        c.valid = true;
+        Ok(())
+    }
+
+    /// [`Dynamics::state_jacobians`] at the state `s` of the last
+    /// [`Dynamics::accelerations`] (its factorizations, `R`, and `s.qdd`
+    /// the dynamics' accelerations).
+    fn jacobians_at(
+        &mut self,
+        l: &Linkage,
+        s: &MotionState,
+        external: &[f64],
+        a: &mut DMatrix<f64>,
+        b: &mut DMatrix<f64>,
+    ) {
+        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
+        // Q and the residual M qdd - Q.
+        self.w.copy_from(&l.gravity_force);
+        for (k, d) in l.dofs.iter().enumerate() {
+            self.w[nd + k] += d.torque - d.damping * s.qd[nd + k] + external[k];
+        }
+        for i in 0..n {
+            let mut v = -self.w[i];
+            for j in 0..n {
+                v += l.mass[(i, j)] * s.qdd[j];
             }
+            self.residual[i] = v;
+        }
+        self.nu.copy_from_slice(&self.residual[..nd]);
+        self.kin.solve_dependent_transpose(&mut self.nu);
+        for j in 0..g {
+            self.unit.fill(0.0);
+            self.unit[j] = 1.0;
+            // A: along z_j.
+            self.kin.tangent(
+                l,
+                &self.r,
+                s,
+                &self.unit,
+                &self.zeros,
+                &self.zeros,
+                &mut self.tangent,
+            );
+            self.reduced_change(l, true, None);
             for i in 0..g {
-                a[(i, j)] = (self.fd[i] - self.fd[g + i]) / (2.0 * h);
+                a[(i, j)] = self.column[i];
+            }
+            // B: along zd_j.
+            self.kin.tangent(
+                l,
+                &self.r,
+                s,
+                &self.zeros,
+                &self.unit,
+                &self.zeros,
+                &mut self.tangent,
+            );
+            self.reduced_change(l, false, Some(j));
+            for i in 0..g {
+                b[(i, j)] = self.column[i];
             }
         }
-        Ok(())
+    }
+
+    /// `dzdd` (in `self.column`) from the tangent in `self.tangent`:
+    /// `Mbar^-1 (R^T (dQ - M u) - dR^T (M qdd - Q))`; `moved` when the
+    /// positions change (the `dR` term), `damped` the DOF whose velocity
+    /// changes (`dQ = -c e_j`).
+    fn reduced_change(&mut self, l: &Linkage, moved: bool, damped: Option<usize>) {
+        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
+        // u = dqdd - R dzdd with dzdd = 0: the tangent's acceleration.
+        for i in 0..n {
+            let mut v = 0.0;
+            for j in 0..n {
+                v += l.mass[(i, j)] * self.tangent.qdd[j];
+            }
+            self.mu[i] = v;
+        }
+        for k in 0..g {
+            let rk = &self.r.as_slice()[k * n..(k + 1) * n];
+            let mut v = -rk.iter().zip(&self.mu).map(|(r, m)| r * m).sum::<f64>();
+            if moved {
+                self.kin.jacobian_derivative_at_factored(
+                    l,
+                    &self.tangent.q,
+                    rk,
+                    &mut self.w.as_mut_slice()[..nd],
+                );
+                v += self
+                    .nu
+                    .iter()
+                    .zip(&self.w.as_slice()[..nd])
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>();
+            }
+            if damped == Some(k) {
+                v -= l.dofs[k].damping;
+            }
+            self.column[k] = v;
+        }
+        self.chol.solve_in_place(&mut self.column);
     }
 }

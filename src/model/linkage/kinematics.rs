@@ -54,6 +54,10 @@ pub struct Kinematics {
     phi: Vec<f64>,
     rhs: Vec<f64>,
     scratch: Vec<f64>,
+    /// Per DOF at the last [`Kinematics::jacobian`] point: the coefficient
+    /// of its row in `dPhi_q[v] w` (`v_theta w_theta` times `L sin` in the y
+    /// form, `L cos` in the x form) and that coefficient's theta-derivative.
+    curvature: Vec<[f64; 2]>,
     /// Position tolerance on |Phi|_inf (m^2 for bars).
     tol: f64,
 }
@@ -71,6 +75,7 @@ impl Kinematics {
             phi: vec![0.0; nd],
             rhs: vec![0.0; nd],
             scratch: vec![0.0; nd],
+            curvature: vec![[0.0; 2]; g],
             tol: 1e-12 * scale * scale,
         }
     }
@@ -115,12 +120,15 @@ impl Kinematics {
             let c = self.nd + k;
             let theta = q[c];
             let sin = libm::sin(theta);
+            let cos = libm::cos(theta);
             if y_form(sin) {
                 self.jac[(nb + k, d.tip + 1)] = 1.0;
-                self.jac[(nb + k, c)] = -d.length * libm::cos(theta);
+                self.jac[(nb + k, c)] = -d.length * cos;
+                self.curvature[k] = [d.length * sin, d.length * cos];
             } else {
                 self.jac[(nb + k, d.tip)] = 1.0;
                 self.jac[(nb + k, c)] = d.length * sin;
+                self.curvature[k] = [d.length * cos, -d.length * sin];
             }
         }
     }
@@ -144,6 +152,115 @@ impl Kinematics {
                 d.length * libm::cos(theta) * w * w
             };
         }
+    }
+
+    /// Solves `Phi_d^T x = b` in place (nd values) with the factorization of
+    /// the last [`Kinematics::factor`].
+    pub fn solve_dependent_transpose(&mut self, b: &mut [f64]) {
+        self.lu.solve_transpose_in_place(b, &mut self.scratch);
+    }
+
+    /// The tangent of the consistent motion `s` (`s.qd = R zd`,
+    /// `s.qdd = R zdd + Rdot zd`, `Phi_q` factored at `s.q`, `r` its `R`)
+    /// along a change `(dz, dzd, dzdd)` of the independent coordinates:
+    ///
+    /// `dq = R dz`; `dqd = R dzd + dR zd`, where `Phi_q dR = -dPhi_q[dq] R`;
+    /// `dqdd` from differentiating `Phi_q qdd + (dPhi_q[qd]) qd = 0`:
+    /// `Phi_q dqdd = -(dPhi_q[dq] qdd + d/dq((dPhi_q[qd]) qd) dq + 2 dPhi_q[qd] dqd)`.
+    /// Two solves with the factorization at `s` (one if `dz = 0`): exact
+    /// derivatives of `q(z)`, `qd` and `qdd` for the Jacobians.
+    #[allow(clippy::too_many_arguments)]
+    pub fn tangent(
+        &mut self,
+        l: &Linkage,
+        r: &DMatrix<f64>,
+        s: &MotionState,
+        dz: &[f64],
+        dzd: &[f64],
+        dzdd: &[f64],
+        out: &mut MotionState,
+    ) {
+        let nd = self.nd;
+        mul_r(r, dz, &mut out.q);
+        mul_r(r, dzd, &mut out.qd);
+        mul_r(r, dzdd, &mut out.qdd);
+        let moves = dz.iter().any(|v| *v != 0.0);
+        if !moves && dzd.iter().all(|v| *v == 0.0) {
+            // Only the accelerations change: dqdd = R dzdd.
+            return;
+        }
+        if moves {
+            self.jacobian_derivative_here(l, &out.q, &s.qd);
+            self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
+            for (o, v) in out.qd[..nd].iter_mut().zip(&self.rhs) {
+                *o -= v;
+            }
+        }
+        // 2 dPhi_q[qd] dqd (+ dPhi_q[dq] qdd + d/dq((dPhi_q[qd]) qd) dq).
+        for (row, b) in l.bars.iter().enumerate() {
+            let d = |v: &[f64]| {
+                let (a, c) = (b.from.get(v, false), b.to.get(v, false));
+                [a[0] - c[0], a[1] - c[1]]
+            };
+            let (w, dw) = (d(&s.qd), d(&out.qd));
+            let mut v = 4.0 * (w[0] * dw[0] + w[1] * dw[1]);
+            if moves {
+                let (x, a) = (d(&out.q), d(&s.qdd));
+                v += 2.0 * (x[0] * a[0] + x[1] * a[1]);
+            }
+            self.rhs[row] = v;
+        }
+        let nb = l.bars.len();
+        for (k, [kd, kt]) in self.curvature.iter().enumerate() {
+            let c = nd + k;
+            let mut v = 2.0 * kd * s.qd[c] * out.qd[c];
+            if moves {
+                v += (kd * s.qdd[c] + kt * s.qd[c] * s.qd[c]) * out.q[c];
+            }
+            self.rhs[nb + k] = v;
+        }
+        self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
+        for (o, v) in out.qdd[..nd].iter_mut().zip(&self.rhs) {
+            *o -= v;
+        }
+    }
+
+    /// `(dPhi_q[v]) w` at the last factored point (its trigonometry
+    /// cached), into `self.rhs`.
+    fn jacobian_derivative_here(&mut self, l: &Linkage, v: &[f64], w: &[f64]) {
+        Self::derivative_with(l, &self.curvature, self.nd, v, w, &mut self.rhs);
+    }
+
+    fn derivative_with(
+        l: &Linkage,
+        curvature: &[[f64; 2]],
+        nd: usize,
+        v: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) {
+        for (r, b) in l.bars.iter().enumerate() {
+            let (vi, vj) = (b.from.get(v, false), b.to.get(v, false));
+            let (wi, wj) = (b.from.get(w, false), b.to.get(w, false));
+            out[r] = 2.0 * ((vi[0] - vj[0]) * (wi[0] - wj[0]) + (vi[1] - vj[1]) * (wi[1] - wj[1]));
+        }
+        let nb = l.bars.len();
+        for (k, [kd, _]) in curvature.iter().enumerate() {
+            out[nb + k] = kd * v[nd + k] * w[nd + k];
+        }
+    }
+
+    /// `(dPhi_q[v]) w` (nd values) at the last factored point: the change
+    /// of the constraint Jacobian along `v`, applied to `w`. Symmetric in
+    /// `v`, `w`; with `v = w = qd` it is [`Kinematics::jacobian_dot_qd`].
+    pub fn jacobian_derivative_at_factored(
+        &self,
+        l: &Linkage,
+        v: &[f64],
+        w: &[f64],
+        out: &mut [f64],
+    ) {
+        Self::derivative_with(l, &self.curvature, self.nd, v, w, out);
     }
 
     /// Builds `Phi_q(q)` and factors its dependent block.
