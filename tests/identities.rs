@@ -49,6 +49,12 @@ fn pure_errors(extra: serde_json::Value) -> serde_json::Value {
            "filter": {"mlWindow": 100, "shWindow": 100}, "modelErrors": e})
 }
 
+/// The reference force re-assembles the model at the truth's angles (the
+/// position problem converges to ~1e-12 m), which leaves up to ~2e-8 N m in
+/// it (measured after the Newton integrator); a wrong sign or a dropped term
+/// is of the order of the force itself.
+const TOL: f64 = 1e-7;
+
 #[test]
 fn the_reference_force_of_a_pure_model_error_is_that_error() {
     // 1e-8 (relative) below: the reference force re-assembles the truth's
@@ -57,7 +63,7 @@ fn the_reference_force_of_a_pure_model_error_is_that_error() {
     let r = go(&pure_errors(json!({"torque": torque})));
     for (k, f) in r.history.truth.force[0].iter().enumerate() {
         assert!(
-            (f - torque).abs() < 1e-8 * (1.0 + torque.abs()),
+            (f - torque).abs() < TOL * (1.0 + torque.abs()),
             "step {k}: {f} vs torque {torque}"
         );
     }
@@ -68,7 +74,7 @@ fn the_reference_force_of_a_pure_model_error_is_that_error() {
     assert!(zd.iter().any(|v| v.abs() > 1.0), "the crank moves");
     for (k, f) in r.history.truth.force[0].iter().enumerate() {
         assert!(
-            (f + c * zd[k]).abs() < 1e-8 * (1.0 + (c * zd[k]).abs()),
+            (f + c * zd[k]).abs() < TOL * (1.0 + (c * zd[k]).abs()),
             "step {k}: {f} vs -c zd {}",
             -c * zd[k]
         );
@@ -86,7 +92,7 @@ fn the_reference_force_of_a_pure_model_error_is_that_error() {
         }
         let want = if *t < t0 { 0.0 } else { torque };
         assert!(
-            (f - want).abs() < 1e-8 * (1.0 + want.abs()),
+            (f - want).abs() < TOL * (1.0 + want.abs()),
             "step {k} (t = {t}): {f} vs {want}"
         );
     }

@@ -148,7 +148,7 @@ pub struct FilterParams {
     /// The rule that moves psi: `paper` (Eqs. 21-23 as specified) or
     /// `robust` (src/filter/shaping/robust.rs); the names are
     /// `filter::SHAPING_RULES`.
-    #[schemars(with = "String", extend("enum" = ["paper", "robust"]))]
+    #[schemars(schema_with = "rule_name_schema")]
     pub shaping_rule: ShapingRule,
     /// The augmented shaping filter (errorEKF_SHaug, AerrorEKF_SHaug):
     /// window of corrected acceleration errors for the weights.
@@ -194,9 +194,7 @@ pub struct Scenario {
     pub sensors: Sensors,
     /// The observers to run, each at most once (method names as in
     /// `mbkf run --method`).
-    // The names are checked by the core (Method); the schema lists them
-    // once the method table replaces the enum (src/filter/).
-    #[schemars(with = "Vec<String>", length(min = 1), extend("uniqueItems" = true))]
+    #[schemars(schema_with = "method_names_schema")]
     pub methods: Vec<Method>,
     pub model_errors: ModelErrors,
     /// Integration step (s); readings come every `sampleEvery` steps.
@@ -563,6 +561,23 @@ fn list_for_object(v: &serde_json::Value) -> Option<String> {
         .into_iter()
         .find(|(_, x)| x.is_array())
         .map(|(path, _)| path)
+}
+
+/// The schema of `methods`: names from the methods table (filter/methods.rs).
+fn method_names_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+    let names: Vec<&str> = Method::all().map(Method::name).collect();
+    schemars::json_schema!({
+        "type": "array",
+        "items": {"type": "string", "enum": names},
+        "minItems": 1,
+        "uniqueItems": true,
+    })
+}
+
+/// The schema of `filter.shapingRule`: names from the rules table.
+fn rule_name_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+    let names: Vec<&str> = ShapingRule::all().map(ShapingRule::name).collect();
+    schemars::json_schema!({"type": "string", "enum": names})
 }
 
 fn method_names() -> String {
