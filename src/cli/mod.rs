@@ -83,7 +83,7 @@ enum Command {
     /// Simulate a linkage (ground truth or model with errors) and print its trajectory.
     #[command(after_help = SIMULATE_EXAMPLES)]
     Simulate(SimulateArgs),
-    /// Run the observers on a scenario (the paper's default: four-bar, encoder, all methods, 180 s).
+    /// Run the observers on a scenario (the paper's default: four-bar, encoder, its three methods, 180 s).
     #[command(after_help = RUN_EXAMPLES, after_long_help = RUN_LONG_HELP)]
     Run(RunArgs),
     /// The comparison of the paper's Section 3.2: 2 mechanisms x 4 sensor sets x 3 methods.
@@ -248,7 +248,8 @@ struct PaperArgs {
     /// (paper,robust: AerrorEKF_SH once per rule).
     #[arg(long, value_name = "RULE")]
     shaping_rule: Option<String>,
-    /// errorEKF, AerrorEKF, AerrorEKF_SH, a comma-separated list of them, or all [default: all].
+    /// A method (errorEKF, AerrorEKF, AerrorEKF_SH, errorEKF_SHaug, AerrorEKF_SHaug), a
+    /// comma-separated list, all (every method) or paper [default: paper, the paper's three].
     #[arg(long)]
     method: Option<String>,
 }
