@@ -73,7 +73,7 @@ export class Controls {
       this.root,
       this.section('Mechanism and sensors', 'mech', [this.mechanismField(), this.sensorsField()]),
       this.section('Methods', 'methods', [this.methodsField()]),
-      this.section('Filter', 'filter', [...this.paramFields((p) => p.path.startsWith('filter.'))]),
+      this.section('Filter', 'filter', this.filterFields()),
       this.section('Model errors', 'errors', [
         ...this.paramFields((p) => p.path.startsWith('modelErrors.') && !p.path.startsWith('modelErrors.onset') && !p.path.startsWith('modelErrors.bars')),
         this.barErrorsField(),
@@ -206,6 +206,37 @@ export class Controls {
     sel.addEventListener('change', () => onPick(sel.value));
     this.fields.set(path, { wrap, error, input: sel });
     return wrap;
+  }
+
+  /** The filter's numeric fields with the shaping rule after the other shaping fields. */
+  filterFields() {
+    const params = this.meta.parameters.filter((p) => p.path.startsWith('filter.'));
+    const fields = this.paramFields((p) => p.path.startsWith('filter.'));
+    const at = params.findIndex((p) => p.path === 'filter.shThreshold');
+    fields.splice(at < 0 ? fields.length : at + 1, 0, this.shapingRuleField());
+    return fields;
+  }
+
+  /** filter.shapingRule: a name of presets().shapingRules (not in the numeric parameter table). */
+  shapingRuleField() {
+    const rules = this.meta.shapingRules;
+    if (!rules.length) return null;
+    const s = this.scenario;
+    const value = s.filter?.shapingRule ?? rules[0].name;
+    const opts = rules.map((r, i) => [r.name, i === 0 ? `${r.name} (default)` : r.name]);
+    // A name from a link or file that the core does not know stays visible; validation flags it.
+    if (!rules.some((r) => r.name === value)) opts.push([String(value), `${value} (unknown)`]);
+    return this.selectField(
+      'filter.shapingRule',
+      'Shaping rule (ψ)',
+      opts,
+      value,
+      (v) => {
+        setPath(s, 'filter.shapingRule', v);
+        this.changed(true);
+      },
+      { help: rules.find((r) => r.name === value)?.text ?? '' },
+    );
   }
 
   mechanismField() {

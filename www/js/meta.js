@@ -45,6 +45,8 @@ export function normalizeMeta(raw) {
     sensorSets,
     sensorKinds,
     methods,
+    // AerrorEKF_SH's rules for psi (filter.shapingRule), the default first.
+    shapingRules: (p.shapingRules ?? []).map((r) => ({ name: r.name, text: r.description })),
     parameters: p.parameters,
     barErrorParameters: p.barErrorParameters,
     limits: p.limits,

@@ -33,9 +33,13 @@ export const adaptationView = {
     );
     // The methods with a shaping filter (presets().methodDetails: weights or augmented).
     const shaping = hist.methods.filter((m) => methodMeta(ctx.meta, m.method)?.shapes);
+    // The weights methods move psi by filter.shapingRule; the augmented filter has its own rule.
+    const rule = result.scenario.filter?.shapingRule ?? ctx.meta.shapingRules[0]?.name;
     for (const m of shaping) {
       const title = `ψ of ${m.method}`;
-      const { card: c, body, setPng } = card(title, { subtitle: 'of the acceleration states (the ones that act)' });
+      const byRule = !methodMeta(ctx.meta, m.method)?.augmented && rule;
+      const subtitle = `of the acceleration states (the ones that act)${byRule ? ` · rule: ${rule}` : ''}`;
+      const { card: c, body, setPng } = card(title, { subtitle });
       grid.append(c);
       const series = [];
       const cols = [hist.time];
