@@ -174,24 +174,35 @@ function buildChrome() {
     download(new Blob([`${JSON.stringify(s, null, 2)}\n`], { type: 'application/json' }), 'mbkf-scenario.json');
   });
   $('#import-scenario').addEventListener('change', importScenario);
+  $('#import-readings').addEventListener('change', (e) => {
+    const file = e.target.files?.[0];
+    e.target.value = '';
+    if (file) observeFile(file);
+  });
+  // A CSV dropped anywhere on the page: the readings; a JSON: a scenario.
+  document.addEventListener('dragover', (e) => {
+    if (!e.dataTransfer?.types.includes('Files')) return;
+    e.preventDefault();
+    document.body.classList.add('dropping');
+  });
+  document.addEventListener('dragleave', (e) => {
+    if (e.relatedTarget == null) document.body.classList.remove('dropping');
+  });
+  document.addEventListener('drop', (e) => {
+    const file = e.dataTransfer?.files?.[0];
+    document.body.classList.remove('dropping');
+    if (!file) return;
+    e.preventDefault();
+    if (/\.json$/i.test(file.name)) importScenario({ target: { files: [file], value: '' } });
+    else observeFile(file);
+  });
+  $('#readings-download').addEventListener('click', () => exportHistories('mbkf-estimates.csv'));
   for (const [id, kind, name, type] of [
     ['export-json', 'json', 'mbkf-results.json', 'application/json'],
     ['export-summary', 'summary-csv', 'mbkf-summary.csv', 'text/csv'],
     ['export-history', 'history-csv', 'mbkf-histories.csv', 'text/csv'],
   ]) {
-    $(`#${id}`).addEventListener('click', async (ev) => {
-      if (!state.result) return;
-      const btn = ev.currentTarget;
-      btn.disabled = true;
-      try {
-        const text = await metaWorker.call('exportFile', { kind, result: state.result });
-        download(new Blob([text], { type }), name);
-      } catch (e) {
-        notice(`Export failed: ${e.message}`, 'error');
-      } finally {
-        btn.disabled = false;
-      }
-    });
+    $(`#${id}`).addEventListener('click', (ev) => exportFile(ev.currentTarget, kind, name, type));
   }
   $('#open-full').href = fullUrl();
   $('#auto-run').checked = !EMBED && localStorage.getItem('mbkf.autorun') !== '0';
@@ -252,6 +263,22 @@ function buildTabs() {
   }
   showView(state.view);
 }
+
+/** Formats an export of the shown result in a worker and downloads it. */
+async function exportFile(btn, kind, name, type) {
+  if (!state.result) return;
+  btn.disabled = true;
+  try {
+    const text = await metaWorker.call('exportFile', { kind, result: state.result });
+    download(new Blob([text], { type }), name);
+  } catch (e) {
+    notice(`Export failed: ${e.message}`, 'error');
+  } finally {
+    btn.disabled = false;
+  }
+}
+
+const exportHistories = (name) => exportFile($('#readings-download'), 'history-csv', name, 'text/csv');
 
 function showView(id) {
   const prev = state.views.get(state.view);
@@ -487,11 +514,17 @@ function cancelRun() {
   setStatus(state.result ? 'Cancelled; the results shown are from the previous run.' : 'Cancelled.');
 }
 
-async function run(reason) {
+/**
+ * Runs the form's scenario: its three simulations, or with `readings`
+ * ({name, csv}) the observers on those recorded readings (observeReadings,
+ * docs/READINGS.md), on one worker.
+ */
+async function run(reason, readings = null) {
   clearTimeout(autorunTimer);
   setAutorun(false);
   if (!(await checkForm())) {
-    if (reason === 'click') controls.focusField([...state.local, ...state.problems][0]?.path ?? '');
+    if (reason === 'click' || readings) controls.focusField([...state.local, ...state.problems][0]?.path ?? '');
+    if (readings) notice(`${readings.name} was not read: the scenario in the form has a problem (see the run button).`, 'warn');
     return;
   }
   if (state.running) for (const w of runWorkers) if (w.busy) w.restart(); // a new run replaces the one going on
@@ -502,15 +535,20 @@ async function run(reason) {
   const longBefore = perf.longTasks.length;
   setRunning(true);
   setProgress(0, 'starting');
-  setStatus(`Running ${describeScenario(scenario)}…`);
+  setStatus(readings ? `Observing ${readings.name} with ${describeScenario(scenario)}…` : `Running ${describeScenario(scenario)}…`);
   for (const id of state.views.keys()) if (!state.result) renderView(id);
   try {
-    const result = await runSplit(runWorkers, scenario, (f, stage) => token === state.runToken && setProgress(f, stage));
+    const progress = (f, stage) => token === state.runToken && setProgress(f, stage);
+    const result = readings
+      ? await runWorkers[0].call('observe', { scenario, csv: readings.csv }, { onProgress: progress })
+      : await runSplit(runWorkers, scenario, progress);
+    if (readings) result.readingsFile = readings.name;
     if (token !== state.runToken) return;
     const t1 = performance.now();
     update({ result, submitted: scenario });
     performance.mark('mbkf:received');
     renderSummary();
+    renderReadingsInfo();
     performance.measure('mbkf:summary', 'mbkf:received');
     performance.mark('mbkf:view');
     renderView(state.view);
@@ -538,8 +576,12 @@ async function run(reason) {
     perf.lastScenario = scenario;
     perf.lastSummary = result.methods.map((m) => ({ method: m.method, rmse: m.rmse, innovation: m.innovation }));
     perf.lastLabels = result.labels;
+    perf.lastReadings = result.readings ?? null;
     setPageState('done');
-    setStatus(`Done in ${seconds(record.totalMs / 1000)}: ${describeScenario(scenario)}.`);
+    // Observed readings last as long as the file (the result's scenario), not the form's duration.
+    setStatus(
+      `Done in ${seconds(record.totalMs / 1000)}: ${readings ? `${readings.name} observed with ${describeScenario(result.scenario)}` : describeScenario(scenario)}.`,
+    );
     $('#exports').classList.remove('disabled');
     for (const b of $$('#exports button')) b.disabled = false;
   } catch (e) {
@@ -548,7 +590,7 @@ async function run(reason) {
     if (e instanceof CancelledError) return;
     setPageState('failed');
     state.views.get(state.view)?.instance?.show?.();
-    showRunError(e);
+    showRunError(e, readings);
   }
 }
 
@@ -586,9 +628,23 @@ function describeScenario(s) {
   return `${mech}, ${sensors}, ${s.methods.join(' / ')}, ${s.duration} s`;
 }
 
-function showRunError(e) {
+function showRunError(e, readings = null) {
   const box = $('#run-error');
   const keep = state.result ? ' The results shown are from the previous run.' : '';
+  if (readings) {
+    // The core's message names the row and column (observe.rs); the form is left as it was.
+    const where = e.problems?.[0]?.path;
+    const msg = `${e.message}`.replace(/\.?$/, '.');
+    replace(
+      box,
+      h('strong', { text: `${readings.name} could not be observed: ` }),
+      h('span', { 'data-testid': 'readings-error', text: where && !msg.includes(where) ? `${where}: ${msg}` : msg }),
+      h('span', { text: ` The format is in docs/READINGS.md; the scenario in the form is unchanged.${keep}` }),
+    );
+    box.hidden = false;
+    setStatus('The readings could not be observed.');
+    return;
+  }
   const msg = e.message.replace(/\.?$/, '.');
   const hint = /converge|non-finite|singular|positive definite/i.test(e.message)
     ? ' The simulation became numerically unstable: very large errors, torques or velocities for this time step; smaller values or a smaller dt may help.'
@@ -601,6 +657,40 @@ function showRunError(e) {
 
 function clearError() {
   $('#run-error').hidden = true;
+}
+
+// ---------------------------------------------------------------- readings
+
+/** Reads a readings CSV file and observes it with the form's scenario. */
+async function observeFile(file) {
+  let csv;
+  try {
+    csv = await file.text();
+  } catch (e) {
+    notice(`Could not read ${file.name}: ${e.message}.`, 'error');
+    return;
+  }
+  await run('readings', { name: file.name, csv });
+}
+
+/** What the shown result observed: the readings file, or nothing for a simulation. */
+function renderReadingsInfo() {
+  const box = $('#readings-info');
+  const r = state.result;
+  const info = r?.readings;
+  document.body.dataset.source = info ? 'readings' : 'simulation';
+  box.hidden = !info;
+  if (!info) return;
+  const sensors = r.labels.sensors ?? [];
+  const counts = info.readings.map((n, i) => `${sensors[i] ?? `sensor ${i}`}: ${n.toLocaleString('en')}`).join(', ');
+  const truth = info.truthColumns.length
+    ? `truth columns ${info.truthColumns.join(', ')} (RMSE only where the file gives the truth)`
+    : 'no truth columns, so no RMSE and no ground truth in the views';
+  replace(
+    $('#readings-text'),
+    h('strong', { text: `Your readings: ${r.readingsFile ?? 'file'}` }),
+    h('span', { text: ` — ${info.rows.toLocaleString('en')} rows over ${num(info.duration, 4)} s (readings per sensor: ${counts}); ${truth}.` }),
+  );
 }
 
 // ---------------------------------------------------------------- summary strip

@@ -25,7 +25,8 @@ const csvRow = (cells) => cells.map(csvCell).join(',');
 export function historyCsv(result, columns) {
   const { history } = result;
   const at = (path) => path.split('.').reduce((v, k) => v?.[k], history);
-  const cols = columns.map((c) => [c.name, at(c.path)]);
+  // Recorded readings without truth have empty truth series: no such columns.
+  const cols = columns.map((c) => [c.name, at(c.path)]).filter((c) => c[1]?.length > 0);
   const rows = [csvRow(cols.map((c) => c[0]))];
   const n = history.time.length;
   for (let k = 0; k < n; k++) rows.push(csvRow(cols.map((c) => c[1]?.[k])));

@@ -37,6 +37,10 @@ const ops = {
   run({ scenario }, progress) {
     return mbkf.runScenario(scenario, progress);
   },
+  /** The observers on recorded readings (a CSV text; docs/READINGS.md). */
+  observe({ scenario, csv }, progress) {
+    return mbkf.observeReadings(scenario, csv, progress);
+  },
   /** A run without its histories (the paper's study, cost measurements). */
   summary({ scenario }, progress) {
     const r = mbkf.runScenario(scenario, progress, { maxPoints: 2 });

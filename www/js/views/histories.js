@@ -4,7 +4,7 @@
 // double-click to reset; cursors are synchronized.
 import { h, replace } from '../dom.js';
 import { card, lineChart, ChartSet, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
-import { LEVELS, timeDecor, segmented } from './common.js';
+import { LEVELS, timeDecor, segmented, emptyNote } from './common.js';
 
 export const historiesView = {
   id: 'histories',
@@ -52,13 +52,18 @@ export const historiesView = {
         'div',
         { class: 'view-intro' },
         h('p', {
-          text: 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth). Drag across a plot to zoom all of them, double-click to see the whole run; zoomed in, every recorded step is drawn. Grey: warm-up, not in the statistics. Click a legend entry to hide a series.',
+          text: `${
+            result.readings
+              ? `Your readings: the estimates at every level${result.readings.truthColumns.length ? ', against the truth columns the file gives' : ' (the file gives no truth)'}, and the model running on its own (dashed).`
+              : 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth).'
+          } Drag across a plot to zoom all of them, double-click to see the whole run; zoomed in, every recorded step is drawn. Grey: warm-up, not in the statistics. Click a legend entry to hide a series.`,
         }),
         h('div', { class: 'toolbar' }, modeToggle.el, h('span', { class: 'spacer' }), ...zoomBtns),
       ),
       grid,
     );
 
+    const modelLabel = result.readings ? 'model' : 'model with errors';
     const diffCache = new Map();
     const minus = (a, b) => {
       const key = a;
@@ -76,27 +81,34 @@ export const historiesView = {
       const group = new SyncGroup(`hist-${Math.random()}`);
       const win = keep && Number.isFinite(keep[0]) ? keep : initial;
       const decorate = timeDecor(result.scenario);
+      const missing = [];
       dofs.forEach((dof, i) => {
         if (dofs.length > 1) grid.append(h('h3', { class: 'grid-heading', text: `DOF ${i + 1}: ${dof} angle` }));
         for (const level of LEVELS) {
-          const truth = hist.truth[level.key]?.[i];
-          if (!truth) continue;
+          // Recorded readings may give no truth at this level (observeReadings: empty arrays).
+          const truth = hist.truth[level.key]?.[i]?.length ? hist.truth[level.key][i] : null;
+          const errors = mode === 'errors';
+          if (errors && !truth) {
+            missing.push(`${level.label.toLowerCase()} · ${dof}`);
+            continue;
+          }
           const isForce = level.key === 'force';
           const series = [];
           const cols = [hist.time];
-          const errors = mode === 'errors';
           if (!errors) {
-            series.push({ label: isForce ? 'reference force' : 'ground truth', color: TRUTH_COLOR, width: 3 });
-            cols.push(truth);
+            if (truth) {
+              series.push({ label: isForce ? 'reference force' : 'ground truth', color: TRUTH_COLOR, width: 3 });
+              cols.push(truth);
+            }
             const model = hist.model[level.key]?.[i];
             if (model?.length) {
-              series.push({ label: 'model with errors', color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: !isForce });
+              series.push({ label: modelLabel, color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: !isForce });
               cols.push(model);
             }
           } else if (!isForce) {
             const model = hist.model[level.key]?.[i];
             if (model?.length) {
-              series.push({ label: 'model with errors', color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: false });
+              series.push({ label: modelLabel, color: MODEL_COLOR, width: 1.2, dash: [6, 4], show: false });
               cols.push(minus(model, truth));
             }
           }
@@ -128,6 +140,7 @@ export const historiesView = {
           });
         }
       });
+      if (missing.length) grid.append(emptyNote(`No errors without the truth: the readings give none for ${missing.join(', ')}.`));
     }
     build();
     return { destroy: () => charts.destroy() };

@@ -17,9 +17,14 @@ export const mechanismView = {
     const hist = result.history;
     const labels = result.labels;
     const t = hist.time;
+    // Recorded readings (observeReadings) have no true coordinates: the
+    // first estimate carries the labels, sensors and paths instead.
+    const hasTruth = hist.truth.coordinates.length > 0;
+    const truthPos = hist.truth.position.length ? hist.truth.position : null;
+    const ref = hasTruth ? hist.truth.coordinates : (hist.methods[0]?.motion.coordinates ?? hist.model.coordinates);
     const layers = [
-      { name: 'ground truth', color: TRUTH_COLOR, width: 7, alpha: 0.28, coords: hist.truth.coordinates, key: 'truth' },
-      { name: 'model with errors', color: MODEL_COLOR, width: 2.5, dash: [7, 5], alpha: 1, coords: hist.model.coordinates, key: 'model' },
+      ...(hasTruth ? [{ name: 'ground truth', color: TRUTH_COLOR, width: 7, alpha: 0.28, coords: hist.truth.coordinates, key: 'truth' }] : []),
+      { name: hasTruth ? 'model with errors' : 'model', color: MODEL_COLOR, width: 2.5, dash: [7, 5], alpha: 1, coords: hist.model.coordinates, key: 'model' },
       ...hist.methods.map((m) => ({ name: m.method, color: methodColor(m.method), width: 2, alpha: 1, coords: m.motion.coordinates, key: m.method })),
     ];
     const visible = new Set(layers.map((l) => l.key));
@@ -102,7 +107,9 @@ export const mechanismView = {
         'div',
         { class: 'view-intro' },
         h('p', {
-          text: 'The three simulations of the paper: the ground truth (wide grey), the model with errors running on its own (dashed) and each observer, which corrects that same model with the sensor readings. The estimates sit on top of the truth; the model with errors drifts away. Faint lines: paths of the moving joints over the first 30 s.',
+          text: hasTruth
+            ? 'The three simulations of the paper: the ground truth (wide grey), the model with errors running on its own (dashed) and each observer, which corrects that same model with the sensor readings. The estimates sit on top of the truth; the model with errors drifts away. Faint lines: paths of the moving joints over the first 30 s.'
+            : `Your readings: no true coordinates, so no ground truth is drawn. The model running on its own (dashed) and each observer, which corrects that model with the readings. Faint lines: paths of the joints as ${hist.methods[0]?.method ?? 'the model'} estimates them over the first 30 s.`,
         }),
       ),
       h(
@@ -128,8 +135,8 @@ export const mechanismView = {
     while (pathEnd < t.length && t[pathEnd] <= t[0] + 30 && pathEnd < 12000) pathEnd++;
     const paths = [...pointIndex.keys()].map((name) => {
       const ix = pointIndex.get(name);
-      const xs = hist.truth.coordinates[ix.x],
-        ys = hist.truth.coordinates[ix.y];
+      const xs = ref[ix.x],
+        ys = ref[ix.y];
       return { xs, ys };
     });
 
@@ -182,7 +189,7 @@ export const mechanismView = {
       c.font = '12px system-ui, sans-serif';
       c.textBaseline = 'bottom';
       c.fillText(`${meter} m`, 12, H - 18);
-      if (visible.has('truth')) {
+      if (visible.has(hasTruth ? 'truth' : (hist.methods[0]?.method ?? 'model'))) {
         c.strokeStyle = 'rgba(0,0,0,0.16)';
         c.lineWidth = 1.5; // not a hairline: hairlines add up where the path repeats
         // The paths over the first 30 s (a few swings), every recorded step:
@@ -255,7 +262,7 @@ export const mechanismView = {
       c.font = '12px system-ui, sans-serif';
       c.textBaseline = 'middle';
       for (const p of linkage.points) {
-        const q = pointAt(hist.truth.coordinates, p.name, k);
+        const q = pointAt(ref, p.name, k);
         if (!q) continue;
         const [px, py] = toPx(q);
         c.fillText(p.name, px + 8, py - 10);
@@ -282,8 +289,8 @@ export const mechanismView = {
         } else {
           const bar = linkage.bars.find((b) => b.name === s.bar);
           if (!bar) continue;
-          const a = pointAt(hist.truth.coordinates, bar.from, kk),
-            b = pointAt(hist.truth.coordinates, bar.to, kk);
+          const a = pointAt(ref, bar.from, kk),
+            b = pointAt(ref, bar.to, kk);
           if (!a || !b) continue;
           const len = Math.hypot(b[0] - a[0], b[1] - a[1]) || 1;
           const u = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
@@ -319,13 +326,15 @@ export const mechanismView = {
 
     const dofs = labels.dofs;
     const cell = () => h('td', { class: 'num' });
+    // Without a true angle (readings without gt.<dof>.position) every row shows its own angle.
+    const vs = (x, i) => (truthPos ? `${signed(x - truthPos[i][k])} rad` : `${fixed(x, 4)} rad`);
     const readRows = [
-      { name: 'ground truth', get: (i) => `${fixed(hist.truth.position[i][k], 4)} rad`, cells: dofs.map(cell) },
-      { name: 'model with errors', key: 'model', get: (i) => `${signed(hist.model.position[i][k] - hist.truth.position[i][k])} rad`, cells: dofs.map(cell) },
+      ...(truthPos ? [{ name: 'ground truth', get: (i) => `${fixed(truthPos[i][k], 4)} rad`, cells: dofs.map(cell) }] : []),
+      { name: hasTruth ? 'model with errors' : 'model', key: 'model', get: (i) => vs(hist.model.position[i][k], i), cells: dofs.map(cell) },
       ...hist.methods.map((m) => ({
         name: m.method,
         method: m.method,
-        get: (i) => `${signed(m.motion.position[i][k] - hist.truth.position[i][k])} rad`,
+        get: (i) => vs(m.motion.position[i][k], i),
         cells: dofs.map(cell),
       })),
     ];
@@ -340,7 +349,7 @@ export const mechanismView = {
           'tr',
           {},
           h('th', { text: '' }),
-          dofs.map((d, i) => h('th', { text: i === 0 && dofs.length === 1 ? `${d} angle (estimates: error)` : `${d} angle` })),
+          dofs.map((d, i) => h('th', { text: i === 0 && dofs.length === 1 && truthPos ? `${d} angle (estimates: error)` : `${d} angle` })),
         ),
       ),
       h(
@@ -352,7 +361,9 @@ export const mechanismView = {
       ),
     );
     function updateReadout() {
-      readCaption.textContent = `At t = ${fixed(t[k], 2)} s: angle of the truth; the others’ difference from it`;
+      readCaption.textContent = truthPos
+        ? `At t = ${fixed(t[k], 2)} s: angle of the truth; the others’ difference from it`
+        : `At t = ${fixed(t[k], 2)} s: the estimated angles`;
       for (const r of readRows) r.cells.forEach((c, i) => (c.textContent = r.get(i)));
     }
 
