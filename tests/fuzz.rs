@@ -387,11 +387,18 @@ fn check_result(r: &RunResult) -> Result<(), String> {
         let w = &m.innovation;
         all_finite(&format!("{name} lag1"), &w.lag1_autocorrelation)?;
         if w.samples >= 5 {
-            all_finite(
-                &format!("{name} ks ({} samples)", w.samples),
-                &w.ks_distance,
-            )?;
-            all_finite(&format!("{name} band"), &w.band)?;
+            // No periodogram (NaN) only for an innovation without variance
+            // (a sensor whose noise underflows on an exact model): its lag-1
+            // is then exactly 0 too (evaluation.rs).
+            for (i, &ks) in w.ks_distance.iter().enumerate() {
+                let constant = w.lag1_autocorrelation[i] == 0.0 && w.band[i].is_nan();
+                if !(ks.is_finite() && w.band[i].is_finite() || ks.is_nan() && constant) {
+                    return Err(format!(
+                        "{name} ks ({} samples)[{i}] = {ks}, band {}, lag-1 {}",
+                        w.samples, w.band[i], w.lag1_autocorrelation[i]
+                    ));
+                }
+            }
         }
         if !(m.observer_seconds.is_finite() && m.observer_seconds >= 0.0) {
             return Err(format!("{name}: observer time {}", m.observer_seconds));
@@ -418,8 +425,10 @@ fn check_result(r: &RunResult) -> Result<(), String> {
         if m.psi.iter().flatten().any(|p| !(0.0..=1.0).contains(p)) {
             return Err(format!("{name}: psi outside [0, 1]"));
         }
-        if m.covariance.iter().flatten().any(|p| *p <= 0.0) {
-            return Err(format!("{name}: a covariance diagonal entry <= 0"));
+        // 0 is a state known exactly (a sensor of ~zero noise on an exact
+        // model; the augmented filter's unfed noise states): kalman.rs.
+        if m.covariance.iter().flatten().any(|p| *p < 0.0) {
+            return Err(format!("{name}: a covariance diagonal entry < 0"));
         }
         for (j, s) in m.innovation.iter().enumerate() {
             if s.iter().any(|v| v.is_infinite()) {
