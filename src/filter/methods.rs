@@ -185,44 +185,34 @@ trait Estimator<M>: Send {
     fn clone_box(&self) -> Box<dyn Estimator<M>>;
 }
 
-impl<M, H> Estimator<M> for KalmanFilter<M, H>
-where
-    M: ErrorStateModel + Clone + Send + 'static,
-    H: Hook<M> + Clone + Send + 'static,
-{
-    fn step(&mut self, reading: Option<&[f64]>) -> std::result::Result<(), String> {
-        KalmanFilter::step(self, reading)
-    }
-    fn model(&self) -> &M {
-        &self.model
-    }
-    fn innovation(&self) -> &[f64] {
-        KalmanFilter::innovation(self)
-    }
-    fn plant_noise(&self) -> &[f64] {
-        KalmanFilter::plant_noise(self)
-    }
-    fn weights(&self) -> &[f64] {
-        KalmanFilter::weights(self)
-    }
-    fn covariance(&self) -> &DMatrix<f64> {
-        KalmanFilter::covariance(self)
-    }
-    fn clone_box(&self) -> Box<dyn Estimator<M>> {
-        Box::new(self.clone())
+/// The model an observer reports: the filter's own, or the one inside an
+/// augmented model.
+trait Reported<M> {
+    fn reported(&self) -> &M;
+}
+
+impl<M> Reported<M> for M {
+    fn reported(&self) -> &M {
+        self
     }
 }
 
-impl<M, H> Estimator<M> for KalmanFilter<AugmentedModel<M>, H>
+impl<M: ErrorStateModel> Reported<M> for AugmentedModel<M> {
+    fn reported(&self) -> &M {
+        self.inner()
+    }
+}
+
+impl<M, W, H> Estimator<M> for KalmanFilter<W, H>
 where
-    M: ErrorStateModel + Clone + Send + 'static,
-    H: Hook<AugmentedModel<M>> + Clone + Send + 'static,
+    W: ErrorStateModel + Reported<M> + Clone + Send + 'static,
+    H: Hook<W> + Clone + Send + 'static,
 {
     fn step(&mut self, reading: Option<&[f64]>) -> std::result::Result<(), String> {
         KalmanFilter::step(self, reading)
     }
     fn model(&self) -> &M {
-        self.model.inner()
+        self.model.reported()
     }
     fn innovation(&self) -> &[f64] {
         KalmanFilter::innovation(self)
