@@ -1165,3 +1165,87 @@ fn bad_readings_throw_errors_naming_row_and_column() {
         "\"\u{1F600}\" is not a number",
     );
 }
+
+// ---------------------------------------------------------------------------
+// Statistics over seeds (src/wasm/seeds.rs against src/study/seeds.rs)
+
+#[wasm_bindgen_test]
+fn seeds_study_is_the_cores_on_a_tiny_case() {
+    use mbkf::experiment::run::{Monitor, RunResult};
+    use mbkf::experiment::scenario::Scenario;
+    use mbkf::filter::{Method, ShapingRule};
+    use mbkf::study::seeds::{seeded_scenarios, SeedsStudy};
+    struct Still;
+    impl Monitor for Still {
+        fn now(&self) -> f64 {
+            0.0
+        }
+    }
+    let base_text = r#"{"duration": 2, "warmup": 0.5, "filter": {"mlWindow": 50, "shWindow": 50}}"#;
+    let base = vec![Scenario::parse(base_text).unwrap()];
+    let seeds = [1u32, 2];
+    let rules = [ShapingRule::PAPER, ShapingRule::ROBUST];
+
+    let native_scenarios = seeded_scenarios(&base, &seeds, &rules);
+    let js_scenarios = wasm::seeded_scenarios(
+        js(&format!("[{base_text}]")),
+        js("[1, 2]"),
+        js(r#"["paper", "robust"]"#),
+    )
+    .unwrap();
+    // Both through JS numbers (serde_json tells 2 from 2.0).
+    fn native_js<T: serde::Serialize>(v: &T) -> Value {
+        to_json(&js(&serde_json::to_string(v).unwrap()))
+    }
+    assert_eq!(to_json(&js_scenarios), native_js(&native_scenarios));
+    // 2 seeds x (the three methods, AerrorEKF_SH robust).
+    assert_eq!(native_scenarios.len(), 4);
+
+    let native_runs: Vec<RunResult> = native_scenarios
+        .iter()
+        .map(|s| mbkf::experiment::run::run(s, 2, &mut Still).unwrap())
+        .collect();
+    let native = SeedsStudy::from_runs(&seeds, &native_runs).unwrap();
+    let js_runs = js_sys::Array::new();
+    for s in list(&js_scenarios) {
+        js_runs.push(&run(&s).unwrap());
+    }
+    let ours = wasm::seeds_study(js("[1, 2]"), js_runs.clone().into()).unwrap();
+    assert_eq!(to_json(&ours), native_js(&native));
+
+    // Pinned independently: a row's mean and std are those of its two runs.
+    let row = native
+        .rows
+        .iter()
+        .find(|r| r.method == Method::AERROR_EKF)
+        .unwrap();
+    let a = native_runs[0].methods[1].rmse.position[0];
+    let b = native_runs[2].methods[1].rmse.position[0];
+    assert_eq!(native_runs[0].methods[1].method, Method::AERROR_EKF);
+    let st = &row.rmse.position[0];
+    assert_eq!(st.seeds, vec![a, b]);
+    assert!((st.mean - (a + b) / 2.0).abs() <= 1e-15 * a.abs().max(b.abs()));
+    assert!((st.std - (a - b).abs() / 2f64.sqrt()).abs() <= 1e-12 * st.std.max(1e-300));
+    assert!(st.std > 0.0, "two seeds, two noise draws");
+    assert_eq!(
+        native.rows.len(),
+        4,
+        "errorEKF, AerrorEKF, SH paper, SH robust"
+    );
+
+    // A missing seed and a malformed summary are errors naming the field.
+    let e = wasm::seeds_study(js("[1, 2, 3]"), js_runs.clone().into()).unwrap_err();
+    assert!(message(&e).contains("a seed is missing"), "{}", message(&e));
+    let bad = at(&js_runs, 0);
+    let rmse = get(&at(&get(&bad, "methods"), 0), "rmse");
+    Reflect::set(&rmse, &JsValue::from_str("position"), &js("[]")).unwrap();
+    let e = wasm::seeds_study(js("[1, 2]"), js_runs.into()).unwrap_err();
+    let p = at(&get(&e, "problems"), 0);
+    assert_eq!(get(&p, "path").as_string().unwrap(), "runs[0].methods[0]");
+    let e = wasm::seeded_scenarios(js("[{}]"), js("[1, 1]"), js(r#"["paper"]"#)).unwrap_err();
+    assert!(
+        message(&e).contains("seed 1 is listed twice"),
+        "{}",
+        message(&e)
+    );
+}

@@ -248,7 +248,7 @@ impl Labels {
 }
 
 /// RMSE per DOF over t >= warmup.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Rmse {
     /// rad
@@ -262,7 +262,7 @@ pub struct Rmse {
 }
 
 /// Whiteness of each innovation component over t >= warmup.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Whiteness {
     pub lag1_autocorrelation: Vec<f64>,
@@ -275,7 +275,7 @@ pub struct Whiteness {
 }
 
 /// The summary of one method.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct MethodSummary {
     pub method: Method,

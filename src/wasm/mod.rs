@@ -22,10 +22,12 @@ mod convert;
 pub mod observe;
 mod presets;
 mod progress;
+mod seeds;
 mod session;
 
 pub use api::*;
 pub use convert::{run_result_to_js, MethodNameArg, ProgressCallback, RunOptionsArg, SweepGridArg};
+pub use seeds::{seeded_scenarios, seeds_study};
 pub use session::Session;
 
 // The TypeScript definitions of the structured values (appended to

@@ -438,3 +438,47 @@ export interface HistoryColumn {
   /** Dotted path of the series in RunResult.history, e.g. "truth.position.0". */
   path: string;
 }
+/** The summary part of a run (a RunResult has it), for seedsStudy. */
+export interface RunSummary {
+  scenario: Scenario;
+  labels: Labels;
+  methods: MethodSummary[];
+}
+/** A figure over seeds: mean, sample std (0 for one seed), every seed's value. */
+export interface SeedStat {
+  mean: number;
+  std: number;
+  seeds: number[];
+}
+export interface RmseStats {
+  position: SeedStat[];
+  velocity: SeedStat[];
+  acceleration: SeedStat[];
+  force: SeedStat[];
+}
+/** The per-seed ratio of a row's RMSE to another row's on the same set. */
+export interface SeedRatio {
+  to: MethodName;
+  /** The other row's shaping rule (AerrorEKF_SH only). */
+  toRule?: "paper" | "robust";
+  rmse: RmseStats;
+}
+/** One method (and, for AerrorEKF_SH, rule) on one set, over the seeds. */
+export interface SeedsRow {
+  mechanism: string;
+  sensors: string;
+  method: MethodName;
+  shapingRule?: "paper" | "robust";
+  dofs: string[];
+  sensorLabels: string[];
+  rmse: RmseStats;
+  lag1Autocorrelation: SeedStat[];
+  ksDistance: SeedStat[];
+  samples: number;
+  ratios: SeedRatio[];
+}
+/** The comparison over seeds (src/study/seeds.rs). */
+export interface SeedsStudy {
+  seeds: number[];
+  rows: SeedsRow[];
+}
