@@ -28,6 +28,14 @@ const ops = {
   costRatios({ methods }) {
     return mbkf.costRatios(methods);
   },
+  /** The paper's scenarios with every seed and rule (the core's seededScenarios). */
+  seededScenarios({ base, seeds, rules }) {
+    return mbkf.seededScenarios(base, seeds, rules);
+  },
+  /** Mean, std and per-seed values of the seeded runs' summaries (the core's seedsStudy). */
+  seedsStudy({ seeds, runs }) {
+    return mbkf.seedsStudy(seeds, runs);
+  },
   validate({ scenario }) {
     return mbkf.validateScenario(scenario);
   },

@@ -2,7 +2,7 @@
 // sensor sets, the three methods, and the window grids of Tables 4-5) and
 // puts our values next to the paper's (ALGORITHMS.md section 10).
 import { h, replace, download } from '../dom.js';
-import { runPool, poolSize, CancelledError } from '../api.js';
+import { runPool, poolSize, CancelledError, WasmWorker } from '../api.js';
 import { card, barChart, ChartSet, methodColor, settled } from '../plot.js';
 import { paperCost } from '../meta.js';
 import { clone } from '../scenario.js';
@@ -21,15 +21,26 @@ const category = (set, dof, many) =>
  * scenarios (the API's paperScenarios()) and the window grids of the
  * paper's tables (paperReference()), split over the workers.
  */
-export function paperJobs(meta, quick = false) {
+export function paperJobs(meta, quick = false, seeded = null) {
   const d = clone(meta.defaults);
   const short = (s) => (quick ? { ...s, duration: 30, warmup: 5 } : s);
-  const jobs = meta.paperScenarios.map(clone).map((s) => ({
-    key: { kind: 'accuracy', mechanism: s.mechanism, sensors: s.sensors },
-    op: 'summary',
-    args: { scenario: short(s) },
-    weight: (s.mechanism === 'five-bar' ? 2 : 1) * 4,
-  }));
+  // Over seeds (seeded: the core's seededScenarios of the shortened
+  // scenarios): the first seed's first-rule runs also draw the charts.
+  const first = (s) => s.seed === seeded.seeds[0] && s.filter.shapingRule === seeded.rules[0] && s.methods.length > 1;
+  const accuracy = seeded
+    ? seeded.scenarios.map((s) => ({
+        key: { kind: first(s) ? 'accuracy' : 'seeded', seeded: true, mechanism: s.mechanism, sensors: s.sensors },
+        op: 'summary',
+        args: { scenario: s },
+        weight: (s.mechanism === 'five-bar' ? 2 : 1) * s.methods.length,
+      }))
+    : meta.paperScenarios.map(clone).map((s) => ({
+        key: { kind: 'accuracy', mechanism: s.mechanism, sensors: s.sensors },
+        op: 'summary',
+        args: { scenario: short(s) },
+        weight: (s.mechanism === 'five-bar' ? 2 : 1) * 4,
+      }));
+  const jobs = accuracy;
   for (const s of meta.paperReference.sweeps) {
     const parts = sweepJobs(short({ ...clone(d), mechanism: s.mechanism, sensors: s.sensors, methods: ['errorEKF', 'AerrorEKF_SH'] }), {
       sh: s.shWindows,
@@ -47,7 +58,7 @@ export const paperView = {
   render(el, ctx) {
     // The view's own state (drawn once, kept for the page's life): the
     // study's length, its results and its CSV rows.
-    const store = { quick: false, results: null, ranQuick: false, rows: null, cancel: null };
+    const store = { quick: false, results: null, ranQuick: false, rows: null, cancel: null, seedsStudy: null };
     const charts = new ChartSet();
     const ref = ctx.meta.paperReference;
     // The mechanisms of the comparison, in the API's order.
@@ -59,6 +70,30 @@ export const paperView = {
       h('option', { value: 'paper', text: '180 s runs (as the paper)', props: { selected: !store.quick } }),
       h('option', { value: 'quick', text: '30 s runs (a quick look)', props: { selected: !!store.quick } }),
     );
+    // Over seeds (mbkf paper --seeds N --shaping-rule ...): 1 seed with the
+    // paper's rule is the single study.
+    const seedsInput = h('input', {
+      id: 'paper-seeds',
+      type: 'number',
+      min: '1',
+      max: '50',
+      step: '1',
+      value: '1',
+      'aria-label': 'Noise seeds',
+      title: 'Noise seeds: runs with seeds 1..N, figures as mean ± std',
+    });
+    const rulesSelect = h(
+      'select',
+      { id: 'paper-rules', 'aria-label': 'Shaping rules of AerrorEKF_SH' },
+      h('option', { value: 'paper', text: 'paper rule' }),
+      h('option', { value: 'robust', text: 'robust rule' }),
+      h('option', { value: 'paper,robust', text: 'both rules' }),
+    );
+    const seedOptions = () => {
+      const n = Math.max(1, Math.min(50, Math.round(Number(seedsInput.value)) || 1));
+      const rules = rulesSelect.value.split(',');
+      return n === 1 && rules.length === 1 && rules[0] === 'paper' ? null : { seeds: Array.from({ length: n }, (_, i) => i + 1), rules };
+    };
     const runBtn = h('button', { type: 'button', class: 'primary', text: 'Run the paper’s study' });
     const cancelBtn = h('button', { type: 'button', text: 'Cancel', props: { hidden: true } });
     const csvBtn = h('button', { type: 'button', class: 'small', text: 'Comparison CSV', props: { disabled: true } });
@@ -76,7 +111,24 @@ export const paperView = {
     });
     replace(
       el,
-      h('div', { class: 'view-intro' }, intro, h('div', { class: 'toolbar' }, length, runBtn, cancelBtn, bar, status, h('span', { class: 'spacer' }), csvBtn)),
+      h(
+        'div',
+        { class: 'view-intro' },
+        intro,
+        h(
+          'div',
+          { class: 'toolbar' },
+          length,
+          h('label', { text: 'Seeds ' }, seedsInput),
+          rulesSelect,
+          runBtn,
+          cancelBtn,
+          bar,
+          status,
+          h('span', { class: 'spacer' }),
+          csvBtn,
+        ),
+      ),
       out,
     );
 
@@ -173,6 +225,8 @@ export const paperView = {
         }
         if (claims.length) sections.push(claimsTable(claims));
       }
+
+      if (store.seedsStudy) sections.push(...seedsSections(store.seedsStudy, MECHS, ref, rows));
 
       // Tables 4 and 5
       for (const sw of ref.sweeps) {
@@ -281,12 +335,32 @@ export const paperView = {
     const setRunning = (on) => {
       runBtn.disabled = on;
       length.disabled = on;
+      seedsInput.disabled = on;
+      rulesSelect.disabled = on;
       cancelBtn.hidden = !on;
       bar.hidden = !on;
     };
     runBtn.addEventListener('click', async () => {
       setRunning(true);
       el.dataset.study = 'running';
+      store.seedsStudy = null;
+      const seeded = seedOptions();
+      // The core splits the study into seeded scenarios and aggregates the
+      // runs (src/study/seeds.rs); this worker only does those two calls.
+      const aux = seeded ? new WasmWorker('mbkf-seeds') : null;
+      if (seeded) {
+        const short = (sc) => (store.quick ? { ...sc, duration: 30, warmup: 5 } : sc);
+        try {
+          const scenarios = await aux.call('seededScenarios', { base: ctx.meta.paperScenarios.map(clone).map(short), ...seeded });
+          jobs = paperJobs(ctx.meta, store.quick, { scenarios, ...seeded });
+        } catch (e) {
+          aux.terminate();
+          status.textContent = `Failed: ${e.message}`;
+          setRunning(false);
+          el.dataset.study = 'failed';
+          return;
+        }
+      } else jobs = paperJobs(ctx.meta, store.quick);
       store.results = jobs.map((j) => ({ key: j.key }));
       store.ranQuick = !!store.quick;
       const t0 = performance.now();
@@ -310,11 +384,16 @@ export const paperView = {
       let end = 'done';
       try {
         await pool.done;
+        if (seeded) {
+          const runs = store.results.filter((r) => r.key.seeded).map((r) => r.value);
+          store.seedsStudy = await aux.call('seedsStudy', { seeds: seeded.seeds, runs });
+        }
         status.textContent = `Done: ${jobs.length} jobs in ${seconds((performance.now() - t0) / 1000)}.`;
       } catch (e) {
         end = e instanceof CancelledError ? 'cancelled' : 'failed';
         status.textContent = e instanceof CancelledError ? 'Cancelled; the runs that finished are shown.' : `Failed: ${e.message}`;
       } finally {
+        aux?.terminate();
         clearTimeout(timer);
         setRunning(false);
         draw();
@@ -336,11 +415,11 @@ export const paperView = {
 
 const pair = (ours, theirs) => h('td', { class: 'num' }, h('div', { class: 'ours', text: ours }), h('div', { class: 'theirs', text: `paper ${theirs}` }));
 
-function claimsTable(claims) {
+function claimsTable(claims, caption = 'The paper’s statements, checked on these runs') {
   return h(
     'table',
     { class: 'data claims' },
-    h('caption', { text: 'The paper’s statements, checked on these runs' }),
+    h('caption', { text: caption }),
     h(
       'tbody',
       {},
@@ -355,4 +434,110 @@ function claimsTable(claims) {
       ),
     ),
   );
+}
+
+const RULE_ROW = (r) => (r.shapingRule ? `${r.method} (${r.shapingRule})` : r.method);
+const meanStd = (st) => `${num(st.mean)} ± ${num(st.std)}`;
+
+/**
+ * The study over seeds (the core's seedsStudy): per mechanism the RMSE as
+ * mean ± std, and the paper's claims checked on the means for every rule.
+ */
+function seedsSections(study, mechs, ref, rows) {
+  const out = [];
+  const n = study.seeds.length;
+  const rules = [...new Set(study.rows.map((r) => r.shapingRule).filter(Boolean))];
+  for (const mechanism of mechs) {
+    const mrows = study.rows.filter((r) => r.mechanism === mechanism);
+    if (!mrows.length) continue;
+    const dofs = mrows[0].dofs;
+    const cols = LEVELS.flatMap((level) => dofs.map((dof, i) => ({ level, dof, i })));
+    out.push(
+      h('h3', { text: `${mechanism}: RMSE over ${n} seed${n > 1 ? 's' : ''} (mean ± std)` }),
+      // Wide for the five-bar (two DOFs per level): scrolls on its own.
+      h(
+        'div',
+        { class: 'paper-wide' },
+        h(
+          'table',
+          { class: 'data paper-table', 'data-testid': `paper-seeds-${mechanism}` },
+          h(
+            'thead',
+            {},
+            h(
+              'tr',
+              {},
+              h('th', { text: 'sensors' }),
+              h('th', { text: 'method' }),
+              cols.map((c) => h('th', { text: dofs.length > 1 ? `${c.level.label} ${c.dof} (${c.level.unit})` : `${c.level.label} (${c.level.unit})` })),
+            ),
+          ),
+          h(
+            'tbody',
+            {},
+            mrows.map((r) => {
+              cols.forEach((c) =>
+                rows.push([
+                  'seeds',
+                  mechanism,
+                  r.sensors,
+                  `${c.level.key} ${c.dof} (${c.level.unit}) mean ± std over ${n} seeds${r.shapingRule ? `, ${r.shapingRule} rule` : ''}`,
+                  // In the method's column of the CSV.
+                  ...['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'].map((m) => (m === r.method ? meanStd(r.rmse[c.level.key][c.i]) : '')),
+                  '',
+                ]),
+              );
+              return h(
+                'tr',
+                {},
+                h('td', { text: r.sensors }),
+                h('th', { scope: 'row', text: RULE_ROW(r) }),
+                cols.map((c) => h('td', { class: 'num', 'data-mean': String(r.rmse[c.level.key][c.i].mean), text: meanStd(r.rmse[c.level.key][c.i]) })),
+              );
+            }),
+          ),
+        ),
+      ),
+    );
+    const claims = [];
+    const enc = mrows.filter((r) => r.sensors === 'encoder');
+    if (enc.length) {
+      const worst = Math.max(...enc.flatMap((r) => r.rmse.position.map((st) => st.mean)));
+      claims.push([
+        `Position RMSE with the encoder is below the encoder’s own noise (${ref.encoderStd} rad), mean over seeds`,
+        `largest: ${num(worst)} rad`,
+        worst < ref.encoderStd,
+      ]);
+    }
+    for (const rule of rules) {
+      const sh = mrows.filter((r) => r.method === 'AerrorEKF_SH' && r.shapingRule === rule);
+      let wins = 0,
+        cases = 0;
+      const toE = [];
+      for (const r of sh) {
+        const a = r.ratios.find((x) => x.to === 'AerrorEKF');
+        const e = r.ratios.find((x) => x.to === 'errorEKF');
+        for (const level of LEVELS)
+          dofs.forEach((_, i) => {
+            if (a) {
+              cases++;
+              if (a.rmse[level.key][i].mean < 1) wins++;
+            }
+            if (e) toE.push(e.rmse[level.key][i].mean);
+          });
+      }
+      if (cases)
+        claims.push([`AerrorEKF_SH (${rule}) beats AerrorEKF in most cases`, `${wins} of ${cases} with a mean per-seed RMSE ratio below 1`, wins > cases / 2]);
+      if (toE.length) {
+        const med = [...toE].sort((x, y) => x - y)[Math.floor(toE.length / 2)];
+        claims.push([
+          `AerrorEKF_SH (${rule}) reaches about the errorEKF’s (hand-tuned) accuracy`,
+          `median of the mean per-seed RMSE ratios to errorEKF: ${fixed(med, 2)}`,
+          med < 1.5,
+        ]);
+      }
+    }
+    if (claims.length) out.push(claimsTable(claims, `The paper’s statements, checked on the means over ${n} seeds`));
+  }
+  return out;
 }

@@ -1,0 +1,85 @@
+// The Paper view over seeds (issue 10, item 4): 2 seeds and both shaping
+// rules on the quick (30 s) length. The scenarios and the statistics come
+// from the core (seededScenarios, seedsStudy in the worker); here the
+// tables must hold a row per set, method and rule, with a spread over the
+// seeds, and the claims are checked for both rules.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { buildSite, startServer, launch, openPage, waitForRuns, nodeApi, screenshot } from './helpers.mjs';
+
+const b64 = (obj) => Buffer.from(JSON.stringify(obj)).toString('base64url');
+
+let server;
+let browser;
+let api;
+
+before(
+  async () => {
+    buildSite();
+    server = await startServer();
+    browser = await launch();
+    api = await nodeApi();
+  },
+  { timeout: 900_000 },
+);
+
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+test('paper view over 2 seeds and both rules: mean ± std from the core, claims per rule', { timeout: 900_000 }, async () => {
+  const page = await openPage(browser.context, `${server.url}#s=${b64({ duration: 10, warmup: 2 })}&view=paper`);
+  await waitForRuns(page, 1);
+  await page.selectOption('#paper-length', 'quick');
+  await page.fill('#paper-seeds', '2');
+  await page.selectOption('#paper-rules', 'paper,robust');
+  await page.click('#view-paper button.primary');
+  await page.waitForSelector('#view-paper[data-study="running"]', { state: 'attached' });
+  await page.waitForSelector('#view-paper[data-study="done"]', { state: 'attached', timeout: 880_000 });
+  assert.match(await page.textContent('#view-paper .status-text'), /Done/);
+
+  const base = api.paperScenarios();
+  const seeded = api.seededScenarios(base, [1, 2], ['paper', 'robust']);
+  // Per seed: every scenario, and AerrorEKF_SH alone with the robust rule.
+  assert.equal(seeded.length, 2 * 2 * base.length);
+  for (const mech of [...new Set(base.map((s) => s.mechanism))]) {
+    const sets = base.filter((s) => s.mechanism === mech).length;
+    const rows = await page.$$eval(`[data-testid="paper-seeds-${mech}"] tbody tr`, (trs) =>
+      trs.map((tr) => ({
+        method: tr.querySelector('th').textContent,
+        cells: [...tr.querySelectorAll('td[data-mean]')].map((td) => ({ mean: Number(td.dataset.mean), text: td.textContent })),
+      })),
+    );
+    // errorEKF, AerrorEKF and AerrorEKF_SH with each rule, per sensor set.
+    assert.equal(rows.length, 4 * sets, mech);
+    assert.equal(rows.filter((r) => r.method === 'AerrorEKF_SH (robust)').length, sets);
+    assert.equal(rows.filter((r) => r.method === 'AerrorEKF_SH (paper)').length, sets);
+    for (const r of rows) {
+      assert.ok(r.cells.length >= 4);
+      for (const c of r.cells) {
+        assert.ok(Number.isFinite(c.mean) && c.mean > 0, `${mech} ${r.method}: ${c.text}`);
+        assert.match(c.text, /^\S+ ± \S+$/);
+      }
+    }
+    // Two noise seeds give different RMSEs: some spread is shown.
+    assert.ok(
+      rows.some((r) => r.cells.some((c) => !/± 0(\.0+)?$/.test(c.text))),
+      `${mech}: every std is 0`,
+    );
+  }
+  const claims = await page.$$eval('#view-paper table.claims th', (ths) => ths.map((t) => t.textContent));
+  for (const rule of ['paper', 'robust']) {
+    assert.ok(
+      claims.some((c) => c.startsWith(`AerrorEKF_SH (${rule}) beats AerrorEKF`)),
+      rule,
+    );
+    assert.ok(
+      claims.some((c) => c.startsWith(`AerrorEKF_SH (${rule}) reaches`)),
+      rule,
+    );
+  }
+  await screenshot(page, 'view-paper-seeds');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
