@@ -81,20 +81,29 @@ pub fn run_scenario_with_clock(
 ) -> Result<JsValue, JsValue> {
     hook();
     let mut monitor = JsMonitor::with_clock(on_progress, clock)?;
-    let options = read_optional::<RunOptions>(options.map(Into::into), "options")?;
-    let max_points = options.max_points.unwrap_or(MAX_HISTORY_POINTS);
-    if !(2..=MAX_HISTORY_POINTS).contains(&max_points) {
-        let fe = FieldError::new(
-            "options.maxPoints",
-            format!("must be between 2 and {MAX_HISTORY_POINTS} (got {max_points})"),
-        );
-        return Err(js_error(&fe.to_string(), "invalid", Some(&[fe])));
-    }
+    let max_points = RunOptions::max_points(options)?;
     let (scenario, _) = scenario_and_setup(&scenario)?;
     let result = run::run(&scenario, max_points, &mut monitor).map_err(|e| monitor.error(&e))?;
     let out = run_result_to_js(&result)?;
     monitor.done();
     Ok(out)
+}
+
+impl RunOptions {
+    /// The validated `options.maxPoints` of `runScenario`/`observeReadings`
+    /// (default: every history point the core keeps).
+    pub(crate) fn max_points(options: Option<RunOptionsArg>) -> Result<usize, JsValue> {
+        let options = read_optional::<RunOptions>(options.map(Into::into), "options")?;
+        let max_points = options.max_points.unwrap_or(MAX_HISTORY_POINTS);
+        if !(2..=MAX_HISTORY_POINTS).contains(&max_points) {
+            let fe = FieldError::new(
+                "options.maxPoints",
+                format!("must be between 2 and {MAX_HISTORY_POINTS} (got {max_points})"),
+            );
+            return Err(js_error(&fe.to_string(), "invalid", Some(&[fe])));
+        }
+        Ok(max_points)
+    }
 }
 
 /// Options of `runScenario`.

@@ -5,13 +5,13 @@
 
 use super::api::RunOptions;
 use super::convert::{
-    hook, js_error, read_optional, run_result_to_js, scenario_and_setup, set, to_js,
-    ProgressCallback, RunOptionsArg,
+    hook, js_error, run_result_to_js, scenario_and_setup, set, to_js, ProgressCallback,
+    RunOptionsArg,
 };
 use super::progress::JsMonitor;
 use crate::error::FieldError;
 use crate::experiment::readings;
-use crate::experiment::run::{ThreeSimulations, MAX_HISTORY_POINTS};
+use crate::experiment::run::ThreeSimulations;
 use js_sys::JsString;
 use std::io::{BufReader, Read};
 use wasm_bindgen::prelude::*;
@@ -90,15 +90,7 @@ pub fn observe_readings(
 ) -> Result<JsValue, JsValue> {
     hook();
     let mut monitor = JsMonitor::new(on_progress)?;
-    let options = read_optional::<RunOptions>(options.map(Into::into), "options")?;
-    let max_points = options.max_points.unwrap_or(MAX_HISTORY_POINTS);
-    if !(2..=MAX_HISTORY_POINTS).contains(&max_points) {
-        let fe = FieldError::new(
-            "options.maxPoints",
-            format!("must be between 2 and {MAX_HISTORY_POINTS} (got {max_points})"),
-        );
-        return Err(js_error(&fe.to_string(), "invalid", Some(&[fe])));
-    }
+    let max_points = RunOptions::max_points(options)?;
     let text = csv_text(&csv)?;
     let (scenario, _) = scenario_and_setup(&scenario)?;
     let size = u64::from(text.length());
