@@ -182,7 +182,10 @@ fn a_nan_reading_leaves_that_sensor_out() {
 /// A hook that doubles the plant noise before every prediction: the filter
 /// then equals the textbook filter with Q doubled step by step.
 #[derive(Clone)]
-struct Doubling;
+struct Doubling {
+    /// The model's state when the hook last ran (after the absorption).
+    absorbed: DVector<f64>,
+}
 
 impl Hook<Linear> for Doubling {
     fn before_prediction(&mut self, _m: &mut Linear, q: &mut [f64]) {
@@ -190,11 +193,14 @@ impl Hook<Linear> for Doubling {
             *v *= 2.0;
         }
     }
-    fn after_correction(&mut self, _m: &mut Linear, c: &Correction<'_>, _q: &mut [f64]) {
-        // x+ = x- + K y, and the posterior is what the model absorbed.
+    /// The hook sees this step's gain and innovation: its correction is
+    /// `K y` of them (recomputed here), and the model has absorbed it.
+    fn after_correction(&mut self, m: &mut Linear, c: &Correction<'_>, _q: &mut [f64]) {
+        let ky = c.gain * DVector::from_column_slice(c.innovation);
         for i in 0..c.x.len() {
-            assert_eq!(c.x[i], c.x_prior[i] + c.correction[i]);
+            assert!((ky[i] - c.correction[i]).abs() <= 1e-12 * (1.0 + ky[i].abs()));
         }
+        self.absorbed = m.xhat.clone();
     }
 }
 
@@ -211,7 +217,10 @@ fn hooks_run_at_their_points() {
         xhat: x0.clone(),
         noise: 2..3,
     };
-    let mut filter = KalmanFilter::new(model, Doubling, p0.clone(), vec![1e-3]);
+    let hook = Doubling {
+        absorbed: DVector::zeros(3),
+    };
+    let mut filter = KalmanFilter::new(model, hook, p0.clone(), vec![1e-3]);
     let mut book = Textbook {
         a,
         c,
@@ -228,6 +237,8 @@ fn hooks_run_at_their_points() {
         close(filter.model.xhat.as_slice(), book.x.as_slice(), "x", k);
         close(filter.covariance().as_slice(), book.p.as_slice(), "P", k);
         assert_eq!(filter.plant_noise(), &[1e-3 * 2f64.powi(k as i32)]);
+        // after_correction runs after the absorption, not before it.
+        assert_eq!(filter.hooks.absorbed, filter.model.xhat);
     }
 }
 
