@@ -2,6 +2,7 @@
 //! section 3, paper Eqs. 1-4).
 
 use super::kinematics::{mul_r, Kinematics, MotionState};
+use super::predictor::MissHistory;
 use super::Linkage;
 use crate::linalg::{mul_into, mul_tr_into, Cholesky, Lu};
 use nalgebra::{DMatrix, DVector};
@@ -23,6 +24,15 @@ pub struct Dynamics {
     /// `Mbar = R^T M R` (g x g) at the last evaluated point.
     pub mbar: DMatrix<f64>,
     chol: Cholesky,
+    /// The positions of the last evaluation of `R` and `Mbar`, and the
+    /// kinematics' stamp then: an evaluation at the same positions with the
+    /// same factorization is skipped (the observer evaluates each state
+    /// more than once: the prediction, its readings, the correction and the
+    /// next step's Jacobians).
+    evaluated_q: Vec<f64>,
+    evaluated_stamp: Option<u64>,
+    /// Whether `chol` holds the factorization of the current `Mbar`.
+    mass_factored: bool,
     w: DVector<f64>,
     qbar: DVector<f64>,
     zd: Vec<f64>,
@@ -45,6 +55,10 @@ pub struct Dynamics {
     newton_scratch: Vec<f64>,
     step_residual: Vec<f64>,
     linearization: Linearization,
+    /// The linearized predictor's first iterate of the current step and the
+    /// misses of the last steps (src/model/linkage/predictor.rs).
+    first_iterate: Vec<f64>,
+    misses: MissHistory,
 }
 
 /// The dynamics linearized at the state of the last
@@ -70,6 +84,9 @@ impl Dynamics {
             mr: DMatrix::zeros(n, g),
             mbar: DMatrix::zeros(g, g),
             chol: Cholesky::new(g),
+            evaluated_q: vec![0.0; n],
+            evaluated_stamp: None,
+            mass_factored: false,
             w: DVector::zeros(n),
             qbar: DVector::zeros(g),
             zd: vec![0.0; g],
@@ -87,6 +104,8 @@ impl Dynamics {
             newton_lu: Lu::new(g),
             newton_scratch: vec![0.0; g],
             step_residual: vec![0.0; g],
+            first_iterate: vec![0.0; g],
+            misses: MissHistory::new(g),
             linearization: Linearization {
                 valid: false,
                 q: vec![0.0; n],
@@ -108,12 +127,24 @@ impl Dynamics {
         zd: &[f64],
         s: &mut MotionState,
     ) -> Result<(), String> {
-        self.kin.factor(l, &s.q)?;
-        self.kin.velocity_matrix(&mut self.r);
+        let fresh = self.evaluated_stamp == Some(self.kin.stamp())
+            && self
+                .evaluated_q
+                .iter()
+                .zip(&s.q)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        if !fresh {
+            self.evaluated_stamp = None;
+            self.mass_factored = false;
+            self.kin.factor(l, &s.q)?;
+            self.kin.velocity_matrix(&mut self.r);
+            mul_into(&mut self.mr, 1.0, &l.mass, &self.r);
+            mul_tr_into(&mut self.mbar, &self.r, &self.mr);
+            self.evaluated_q.copy_from_slice(&s.q);
+            self.evaluated_stamp = Some(self.kin.stamp());
+        }
         mul_r(&self.r, zd, &mut s.qd);
         self.kin.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
-        mul_into(&mut self.mr, 1.0, &l.mass, &self.r);
-        mul_tr_into(&mut self.mbar, &self.r, &self.mr);
         Ok(())
     }
 
@@ -168,9 +199,14 @@ impl Dynamics {
     }
 
     fn factor_mass(&mut self) -> Result<(), String> {
+        if self.mass_factored {
+            return Ok(());
+        }
         self.chol
             .factor(&self.mbar)
-            .map_err(|_| "the reduced mass matrix R^T M R is not positive definite".to_string())
+            .map_err(|_| "the reduced mass matrix R^T M R is not positive definite".to_string())?;
+        self.mass_factored = true;
+        Ok(())
     }
 
     /// [`Dynamics::accelerations`] for new velocities at the positions of the
@@ -229,7 +265,7 @@ impl Dynamics {
         for i in 0..n {
             to.q[i] = from.q[i] + dt * from.qd[i] + 0.5 * dt * dt * from.qdd[i];
         }
-        self.predict(l, from, external, dt);
+        let linear = self.predict(l, from, external, dt);
         let h2 = 0.25 * dt * dt;
         let mut last = f64::INFINITY;
         let mut last_refresh = f64::INFINITY;
@@ -302,6 +338,11 @@ impl Dynamics {
                 "the trapezoidal iteration did not converge in {MAX_ITERATIONS} iterations"
             ))
         })();
+        if result.is_ok() && linear {
+            self.misses.record(&self.zdd_next, &self.first_iterate);
+        } else {
+            self.misses.clear();
+        }
         if result.is_ok() {
             // For the next step if it starts here (a simulation): the
             // dynamics linearized at `to`, with the A, B of this step's
@@ -324,14 +365,16 @@ impl Dynamics {
     /// [`Dynamics::state_jacobians`] was last called at `from` with the same
     /// force or the last step ended there, the solution of the trapezoidal
     /// equations for the dynamics linearized there, `f(z1, zd1) ~ f0 + A (z1 - z) + B (zd1 - zd)`:
-    /// `(I - h2 A - dt/2 B) x = f0 + A (dt zd + h2 a0) + dt/2 B a0`.
-    fn predict(&mut self, l: &Linkage, from: &MotionState, external: &[f64], dt: f64) {
+    /// `(I - h2 A - dt/2 B) x = f0 + A (dt zd + h2 a0) + dt/2 B a0`, plus
+    /// the extrapolated miss of that linearization ([`MissHistory`]).
+    /// Returns whether the linearization was used.
+    fn predict(&mut self, l: &Linkage, from: &MotionState, external: &[f64], dt: f64) -> bool {
         let (nd, g) = (l.n_dependent(), l.g());
         let a0 = &from.qdd[nd..];
         self.zdd_next.copy_from_slice(a0);
         let c = &self.linearization;
         if !(c.valid && c.q == from.q && c.zd == from.qd[nd..] && c.external == external) {
-            return;
+            return false;
         }
         let h2 = 0.25 * dt * dt;
         for i in 0..g {
@@ -343,13 +386,18 @@ impl Dynamics {
             }
             self.step_residual[i] = v;
         }
-        if self.newton_lu.factor(&self.newton).is_ok() {
-            self.newton_lu
-                .solve_in_place(&mut self.step_residual, &mut self.newton_scratch);
-            if self.step_residual.iter().all(|v| v.is_finite()) {
-                self.zdd_next.copy_from_slice(&self.step_residual);
-            }
+        if self.newton_lu.factor(&self.newton).is_err() {
+            return false;
         }
+        self.newton_lu
+            .solve_in_place(&mut self.step_residual, &mut self.newton_scratch);
+        if !self.step_residual.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        self.first_iterate.copy_from_slice(&self.step_residual);
+        self.zdd_next.copy_from_slice(&self.step_residual);
+        self.misses.correct(&mut self.zdd_next);
+        true
     }
 
     /// `d zdd / dz` (A) and `d zdd / d zd` (B), g x g each, of the dynamics

@@ -51,6 +51,9 @@ pub struct Kinematics {
     lu: Lu,
     /// Whether `lu` holds a factorization (of some recent point).
     factored: bool,
+    /// Counts factorizations, so that callers can tell whether `lu` still
+    /// belongs to the point they evaluated ([`Kinematics::stamp`]).
+    stamp: u64,
     phi: Vec<f64>,
     rhs: Vec<f64>,
     scratch: Vec<f64>,
@@ -72,6 +75,7 @@ impl Kinematics {
             jac: DMatrix::zeros(nd, nd + g),
             lu: Lu::new(nd),
             factored: false,
+            stamp: 0,
             phi: vec![0.0; nd],
             rhs: vec![0.0; nd],
             scratch: vec![0.0; nd],
@@ -267,12 +271,19 @@ impl Kinematics {
     pub fn factor(&mut self, l: &Linkage, q: &[f64]) -> Result<(), String> {
         self.jacobian(l, q);
         self.factored = false;
+        self.stamp += 1;
         self.lu.factor_leading(&self.jac).map_err(|_| {
             "singular constraint Jacobian (the linkage is at a singular or locked position)"
                 .to_string()
         })?;
         self.factored = true;
         Ok(())
+    }
+
+    /// Changes whenever the factorization (and the cached trigonometry)
+    /// changes.
+    pub fn stamp(&self) -> u64 {
+        self.stamp
     }
 
     /// Position problem: Newton-Raphson on the dependent coordinates of `q`

@@ -13,6 +13,7 @@
 
 mod dynamics;
 mod kinematics;
+mod predictor;
 pub mod presets;
 
 pub use dynamics::Dynamics;
