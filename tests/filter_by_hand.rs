@@ -184,6 +184,11 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
         sensors.stds.iter().map(|s| s * s),
     ));
     let mut worst = 0.0_f64;
+    // One dynamics workspace for the whole run, like the filter's model:
+    // the integrator's first iterate depends on the last steps
+    // (src/model/linkage/predictor.rs), and a fresh workspace would stop
+    // at another point within the step's round-off tolerance.
+    let mut dy = Dynamics::new(l);
 
     for k in 1..=STEPS {
         let before = kf.model.clone();
@@ -206,7 +211,6 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
             .collect();
         let mine: Vec<f64> = (0..g).map(|i| force[i] * psi[2 * g + i]).collect();
         worst = worst.max(close("carried force", k, &carried, &mine, 1e-9));
-        let mut dy = Dynamics::new(l);
         let mut work = MotionState::zeros(l.n());
         let (mut a, mut b) = (DMatrix::zeros(g, g), DMatrix::zeros(g, g));
         dy.state_jacobians(l, before.state(), &carried, &mut work, &mut a, &mut b)
