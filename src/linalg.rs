@@ -49,18 +49,39 @@ impl Lu {
 
     /// Factors the leading `n x n` block of `a` (n rows, at least n columns).
     pub fn factor_leading(&mut self, a: &DMatrix<f64>) -> Result<(), Singular> {
-        let n = self.n;
-        debug_assert!(a.nrows() == n && a.ncols() >= n);
-        let lu = &mut self.lu;
+        debug_assert!(a.nrows() == self.n && a.ncols() >= self.n);
+        // As in `solve_in_place`: the presets' sizes known at compile time.
+        match self.n {
+            1 => self.factor_fixed::<1>(a),
+            2 => self.factor_fixed::<2>(a),
+            3 => self.factor_fixed::<3>(a),
+            4 => self.factor_fixed::<4>(a),
+            6 => self.factor_fixed::<6>(a),
+            n => self.factor_any(a, n),
+        }
+    }
+
+    #[inline(always)]
+    fn factor_fixed<const N: usize>(&mut self, a: &DMatrix<f64>) -> Result<(), Singular> {
+        self.factor_any(a, N)
+    }
+
+    /// The factorization for `n = self.n`; inlined with `n` a constant by
+    /// [`Lu::factor_fixed`].
+    #[inline(always)]
+    fn factor_any(&mut self, a: &DMatrix<f64>, n: usize) -> Result<(), Singular> {
+        let src = &a.as_slice()[..n * n];
+        let lu = &mut self.lu[..n * n];
         let mut scale = f64::MIN_POSITIVE;
         for r in 0..n {
             for c in 0..n {
-                let v = a[(r, c)];
+                let v = src[c * n + r];
                 lu[r * n + c] = v;
                 scale = scale.max(v.abs());
             }
         }
-        for (i, p) in self.perm.iter_mut().enumerate() {
+        let perm = &mut self.perm[..n];
+        for (i, p) in perm.iter_mut().enumerate() {
             *p = i;
         }
         for k in 0..n {
@@ -80,7 +101,7 @@ impl Lu {
                 for c in 0..n {
                     lu.swap(k * n + c, piv * n + c);
                 }
-                self.perm.swap(k, piv);
+                perm.swap(k, piv);
             }
             let (top, rest) = lu.split_at_mut((k + 1) * n);
             let pivot_row = &top[k * n..];
@@ -100,6 +121,45 @@ impl Lu {
 
     /// Solves `a x = b` in place (`b` becomes `x`) using `scratch` (length n).
     pub fn solve_in_place(&self, b: &mut [f64], scratch: &mut [f64]) {
+        // The presets' sizes (4 and 6 dependent coordinates, 1 and 2 DOFs)
+        // with the size known to the compiler: the loops unroll and the
+        // bounds checks go (a third of the instructions of a 6 x 6 solve).
+        match self.n {
+            1 => self.solve_fixed::<1>(b),
+            2 => self.solve_fixed::<2>(b),
+            3 => self.solve_fixed::<3>(b),
+            4 => self.solve_fixed::<4>(b),
+            6 => self.solve_fixed::<6>(b),
+            _ => self.solve_any(b, scratch),
+        }
+    }
+
+    #[inline(always)]
+    fn solve_fixed<const N: usize>(&self, b: &mut [f64]) {
+        let (lu, perm) = (&self.lu[..N * N], &self.perm[..N]);
+        let b = &mut b[..N];
+        let mut x = [0.0; N];
+        for (xi, &p) in x.iter_mut().zip(perm) {
+            *xi = b[p];
+        }
+        for i in 0..N {
+            let mut s = 0.0;
+            for k in 0..i {
+                s += lu[i * N + k] * x[k];
+            }
+            x[i] -= s;
+        }
+        for i in (0..N).rev() {
+            let mut s = 0.0;
+            for k in i + 1..N {
+                s += lu[i * N + k] * x[k];
+            }
+            x[i] = (x[i] - s) / lu[i * N + i];
+        }
+        b.copy_from_slice(&x);
+    }
+
+    fn solve_any(&self, b: &mut [f64], scratch: &mut [f64]) {
         let n = self.n;
         let (b, x) = (&mut b[..n], &mut scratch[..n]);
         for (xi, &p) in x.iter_mut().zip(&self.perm) {
@@ -218,6 +278,65 @@ impl Cholesky {
     }
 }
 
+/// A sparse matrix by rows (compressed sparse rows). A linkage's mass
+/// matrix in natural coordinates has 2-4 non-zeros per row of a point's
+/// coordinate and none in the DOF angles' rows (src/model/linkage/mod.rs),
+/// and every step multiplies by it some ten times.
+#[derive(Debug, Clone)]
+pub struct SparseRows {
+    /// Row `i`'s entries are `start[i]..start[i + 1]` of `col` and `val`.
+    start: Vec<usize>,
+    col: Vec<usize>,
+    val: Vec<f64>,
+    ncols: usize,
+}
+
+impl SparseRows {
+    /// The non-zero entries of `a`, each row in ascending column order.
+    pub fn from_dense(a: &DMatrix<f64>) -> Self {
+        let mut m = Self {
+            start: vec![0],
+            col: Vec::new(),
+            val: Vec::new(),
+            ncols: a.ncols(),
+        };
+        for i in 0..a.nrows() {
+            for j in 0..a.ncols() {
+                if a[(i, j)] != 0.0 {
+                    m.col.push(j);
+                    m.val.push(a[(i, j)]);
+                }
+            }
+            m.start.push(m.col.len());
+        }
+        m
+    }
+
+    /// `out = a x`; each sum in ascending column order, as the dense
+    /// product's (the zeros it skips add nothing).
+    pub fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
+        debug_assert_eq!(x.len(), self.ncols);
+        for (i, o) in out[..self.start.len() - 1].iter_mut().enumerate() {
+            let (lo, hi) = (self.start[i], self.start[i + 1]);
+            let mut s = 0.0;
+            for (j, v) in self.col[lo..hi].iter().zip(&self.val[lo..hi]) {
+                s += v * x[*j];
+            }
+            *o = s;
+        }
+    }
+
+    /// `out = a b`, column by column.
+    pub fn mul_into(&self, out: &mut DMatrix<f64>, b: &DMatrix<f64>) {
+        let (n, k) = (self.start.len() - 1, self.ncols);
+        debug_assert_eq!((b.nrows(), out.nrows(), out.ncols()), (k, n, b.ncols()));
+        let (b, o) = (b.as_slice(), out.as_mut_slice());
+        for (bj, oj) in b.chunks_exact(k).zip(o.chunks_exact_mut(n)) {
+            self.mul_vec(bj, oj);
+        }
+    }
+}
+
 /// `out = alpha * a * b`. A plain triple loop: at these sizes it beats a
 /// blocked kernel, and it never fuses multiply-adds, so native and
 /// WebAssembly builds round identically.
@@ -278,6 +397,29 @@ mod tests {
         let mut out = DMatrix::zeros(3, 4);
         mul_tr_into(&mut out, &a, &c);
         assert!((out - a.transpose() * &c).amax() < 1e-12);
+    }
+
+    #[test]
+    fn sparse_rows_multiply_like_the_dense_matrix() {
+        let mut a = sample(5, 7).resize(5, 4, 0.0);
+        a[(1, 2)] = 0.0;
+        a[(3, 0)] = 0.0;
+        for j in 0..4 {
+            a[(4, j)] = 0.0;
+        }
+        let sparse = SparseRows::from_dense(&a);
+        let b = sample(4, 3).resize(4, 3, 0.25);
+        let mut out = DMatrix::from_element(5, 3, f64::NAN);
+        sparse.mul_into(&mut out, &b);
+        assert!((&out - &a * &b).amax() < 1e-12, "{out}");
+        let x = [1.0, -2.0, 0.5, 3.0];
+        let mut y = [f64::NAN; 5];
+        sparse.mul_vec(&x, &mut y);
+        let dense = &a * DVector::from_column_slice(&x);
+        for i in 0..5 {
+            assert!((y[i] - dense[i]).abs() < 1e-12);
+        }
+        assert_eq!(y[4], 0.0, "an empty row");
     }
 
     #[test]

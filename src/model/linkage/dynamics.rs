@@ -4,7 +4,7 @@
 use super::kinematics::{mul_r, Kinematics, MotionState};
 use super::predictor::MissHistory;
 use super::Linkage;
-use crate::linalg::{mul_into, mul_tr_into, Cholesky, Lu};
+use crate::linalg::{mul_tr_into, Cholesky, Lu};
 use nalgebra::{DMatrix, DVector};
 
 /// Newton iterations allowed per integrator step.
@@ -138,7 +138,7 @@ impl Dynamics {
             self.mass_factored = false;
             self.kin.factor(l, &s.q)?;
             self.kin.velocity_matrix(&mut self.r);
-            mul_into(&mut self.mr, 1.0, &l.mass, &self.r);
+            l.mass_rows().mul_into(&mut self.mr, &self.r);
             mul_tr_into(&mut self.mbar, &self.r, &self.mr);
             self.evaluated_q.copy_from_slice(&s.q);
             self.evaluated_stamp = Some(self.kin.stamp());
@@ -160,12 +160,10 @@ impl Dynamics {
     ) -> &[f64] {
         let nd = l.n_dependent();
         self.w.copy_from(&l.gravity_force);
-        for i in 0..l.n() {
-            let mut mb = 0.0;
-            for j in 0..nd {
-                mb += l.mass[(i, j)] * s.qdd[j];
-            }
-            self.w[i] -= mb;
+        // s.qdd = Rdot zd is zero at the DOFs, which carry no mass anyway.
+        l.mass_rows().mul_vec(&s.qdd, &mut self.mu);
+        for (w, mb) in self.w.iter_mut().zip(&self.mu) {
+            *w -= mb;
         }
         for (k, d) in l.dofs.iter().enumerate() {
             self.w[nd + k] += d.torque - d.damping * zd[k] + external[k];
@@ -454,18 +452,15 @@ impl Dynamics {
         a: &mut DMatrix<f64>,
         b: &mut DMatrix<f64>,
     ) {
-        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
+        let (nd, g) = (l.n_dependent(), l.g());
         // Q and the residual M qdd - Q.
         self.w.copy_from(&l.gravity_force);
         for (k, d) in l.dofs.iter().enumerate() {
             self.w[nd + k] += d.torque - d.damping * s.qd[nd + k] + external[k];
         }
-        for i in 0..n {
-            let mut v = -self.w[i];
-            for j in 0..n {
-                v += l.mass[(i, j)] * s.qdd[j];
-            }
-            self.residual[i] = v;
+        l.mass_rows().mul_vec(&s.qdd, &mut self.residual);
+        for (r, w) in self.residual.iter_mut().zip(self.w.iter()) {
+            *r -= w;
         }
         self.nu.copy_from_slice(&self.residual[..nd]);
         self.kin.solve_dependent_transpose(&mut self.nu);
@@ -510,13 +505,7 @@ impl Dynamics {
     fn reduced_change(&mut self, l: &Linkage, moved: bool, damped: Option<usize>) {
         let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
         // u = dqdd - R dzdd with dzdd = 0: the tangent's acceleration.
-        for i in 0..n {
-            let mut v = 0.0;
-            for j in 0..n {
-                v += l.mass[(i, j)] * self.tangent.qdd[j];
-            }
-            self.mu[i] = v;
-        }
+        l.mass_rows().mul_vec(&self.tangent.qdd, &mut self.mu);
         for k in 0..g {
             let rk = &self.r.as_slice()[k * n..(k + 1) * n];
             let mut v = -rk.iter().zip(&self.mu).map(|(r, m)| r * m).sum::<f64>();

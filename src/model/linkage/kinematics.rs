@@ -380,10 +380,12 @@ impl Kinematics {
 /// `out = R x`.
 #[inline]
 pub fn mul_r(r: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
+    let n = r.nrows();
+    let r = &r.as_slice()[..n * x.len()];
+    for (i, o) in out[..n].iter_mut().enumerate() {
         let mut s = 0.0;
         for (k, xk) in x.iter().enumerate() {
-            s += r[(i, k)] * xk;
+            s += r[k * n + i] * xk;
         }
         *o = s;
     }

@@ -20,6 +20,7 @@ pub use dynamics::Dynamics;
 pub use kinematics::{mul_r, Kinematics, MotionState};
 
 use crate::error::{Problems, Result};
+use crate::linalg::SparseRows;
 use limits::*;
 use nalgebra::{DMatrix, DVector};
 use schemars::JsonSchema;
@@ -230,7 +231,9 @@ pub struct Linkage {
     /// Number of moving points K.
     pub moving: usize,
     /// Constant mass matrix (n x n) in natural coordinates.
-    pub mass: DMatrix<f64>,
+    mass: DMatrix<f64>,
+    /// The same, by its non-zeros (the products in the dynamics).
+    mass_rows: SparseRows,
     /// Constant generalized gravity force (n).
     pub gravity_force: DVector<f64>,
     /// The initial angles and velocities of the DOFs.
@@ -484,6 +487,7 @@ impl Linkage {
             dofs,
             gravity: d.gravity,
             moving,
+            mass_rows: SparseRows::from_dense(&mass),
             mass,
             gravity_force,
             initial_angles,
@@ -533,6 +537,17 @@ impl Linkage {
             .map(|b| b.name.as_str())
             .collect::<Vec<_>>()
             .join(", ")
+    }
+
+    /// The constant mass matrix `M` (n x n) in natural coordinates; the
+    /// DOF angles carry no mass (their rows and columns are zero).
+    pub fn mass(&self) -> &DMatrix<f64> {
+        &self.mass
+    }
+
+    /// `M` by rows of its non-zeros.
+    pub fn mass_rows(&self) -> &SparseRows {
+        &self.mass_rows
     }
 
     /// Mechanical energy: kinetic `qd^T M qd / 2` plus the gravity potential
