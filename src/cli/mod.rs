@@ -334,12 +334,11 @@ pub fn main() -> ExitCode {
 }
 
 fn cmd_schema() -> Res<()> {
-    let schema = mbkf::experiment::scenario::json_schema();
-    let stdout = io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    serde_json::to_writer_pretty(&mut out, &schema).map_err(|e| output_error(e.into()))?;
-    writeln!(out).map_err(output_error)?;
-    out.flush().map_err(output_error)
+    print(
+        true,
+        &mbkf::experiment::scenario::json_schema(),
+        String::new,
+    )
 }
 
 fn cmd_completions(shell: clap_complete::Shell) -> Res<()> {
@@ -748,14 +747,18 @@ fn cmd_run(a: RunArgs) -> Res<()> {
     if let (Some(file), Some(path)) = (readings_out.as_mut(), &a.readings_out) {
         observe::write_run_readings(file, path, &result.scenario)?;
     }
+    print(a.json, &result, || run_table(&result))
+}
+
+/// Prints `value` as JSON (`--json`), or else the text `table` makes.
+fn print(json: bool, value: &impl Serialize, table: impl FnOnce() -> String) -> Res<()> {
     let stdout = io::stdout();
     let mut out = BufWriter::new(stdout.lock());
-    if a.json {
-        serde_json::to_writer_pretty(&mut out, &result).map_err(|e| output_error(e.into()))?;
+    if json {
+        serde_json::to_writer_pretty(&mut out, value).map_err(|e| output_error(e.into()))?;
         writeln!(out).map_err(output_error)?;
     } else {
-        out.write_all(run_table(&result).as_bytes())
-            .map_err(output_error)?;
+        out.write_all(table().as_bytes()).map_err(output_error)?;
     }
     out.flush().map_err(output_error)
 }
@@ -772,6 +775,15 @@ fn run_table(r: &RunResult) -> String {
         sc.warmup,
         sc.seed
     );
+    out.push_str(&rmse_table(r));
+    out.push_str(&whiteness_and_cost_tables(r));
+    out
+}
+
+/// The RMSE of every method and DOF (`run`'s table, and `observe`'s with
+/// truth columns).
+fn rmse_table(r: &RunResult) -> String {
+    let mut out = String::new();
     let header: Vec<String> = [
         "method",
         "DOF",
@@ -799,6 +811,12 @@ fn run_table(r: &RunResult) -> String {
     }
     out.push_str("RMSE\n\n");
     out.push_str(&markdown_table(&header, &body));
+    out
+}
+
+/// The innovation whiteness and the cost of every method.
+fn whiteness_and_cost_tables(r: &RunResult) -> String {
+    let mut out = String::new();
     let header: Vec<String> = [
         "method",
         "sensor",
@@ -1009,23 +1027,11 @@ fn cmd_paper(a: PaperArgs) -> Res<()> {
         started.elapsed().as_secs_f64(),
         rayon::current_num_threads()
     );
-    let stdout = io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    if a.json {
-        serde_json::to_writer_pretty(
-            &mut out,
-            &PaperOutput {
-                study: &study,
-                paper_reference: study::paper_reference(),
-            },
-        )
-        .map_err(|e| output_error(e.into()))?;
-        writeln!(out).map_err(output_error)?;
-    } else {
-        out.write_all(study::paper_markdown(&study).as_bytes())
-            .map_err(output_error)?;
-    }
-    out.flush().map_err(output_error)
+    let output = PaperOutput {
+        study: &study,
+        paper_reference: study::paper_reference(),
+    };
+    print(a.json, &output, || study::paper_markdown(&study))
 }
 
 fn paper_seeds(a: &PaperArgs, base: &[Scenario], seeds: &[u32], rules: &[ShapingRule]) -> Res<()> {
@@ -1052,16 +1058,7 @@ fn paper_seeds(a: &PaperArgs, base: &[Scenario], seeds: &[u32], rules: &[Shaping
         started.elapsed().as_secs_f64(),
         rayon::current_num_threads()
     );
-    let stdout = io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    if a.json {
-        serde_json::to_writer_pretty(&mut out, &study).map_err(|e| output_error(e.into()))?;
-        writeln!(out).map_err(output_error)?;
-    } else {
-        out.write_all(seeds::seeds_markdown(&study).as_bytes())
-            .map_err(output_error)?;
-    }
-    out.flush().map_err(output_error)
+    print(a.json, &study, || seeds::seeds_markdown(&study))
 }
 
 // -- sweep ---------------------------------------------------------------
@@ -1149,26 +1146,13 @@ fn cmd_sweep(a: SweepArgs) -> Res<()> {
         started.elapsed().as_secs_f64(),
         rayon::current_num_threads()
     );
-    let stdout = io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    if a.json {
-        let paper_reference = study::paper_reference()
+    let output = SweepOutput {
+        sweep: &sweep,
+        paper_reference: study::paper_reference()
             .sweep(&a.mechanism, &a.sensors)
-            .cloned();
-        serde_json::to_writer_pretty(
-            &mut out,
-            &SweepOutput {
-                sweep: &sweep,
-                paper_reference,
-            },
-        )
-        .map_err(|e| output_error(e.into()))?;
-        writeln!(out).map_err(output_error)?;
-    } else {
-        out.write_all(study::sweep_markdown(&sweep).as_bytes())
-            .map_err(output_error)?;
-    }
-    out.flush().map_err(output_error)
+            .cloned(),
+    };
+    print(a.json, &output, || study::sweep_markdown(&sweep))
 }
 
 /// The window study once per seed (the cells of all seeds in parallel),
@@ -1246,14 +1230,5 @@ fn sweep_seeds(
         started.elapsed().as_secs_f64(),
         rayon::current_num_threads()
     );
-    let stdout = io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    if a.json {
-        serde_json::to_writer_pretty(&mut out, &study).map_err(|e| output_error(e.into()))?;
-        writeln!(out).map_err(output_error)?;
-    } else {
-        out.write_all(seeds::seeds_sweep_markdown(&study).as_bytes())
-            .map_err(output_error)?;
-    }
-    out.flush().map_err(output_error)
+    print(a.json, &study, || seeds::seeds_sweep_markdown(&study))
 }

@@ -3,7 +3,9 @@
 //! `mbkf run --readings-out FILE.csv`, which writes a run's readings in
 //! that format.
 
-use super::{output_error, read_text, run_table, write_csv, Failure, Progress, Res};
+use super::{
+    print, read_text, rmse_table, whiteness_and_cost_tables, write_csv, Failure, Progress, Res,
+};
 use clap::Args;
 use mbkf::experiment::columns::history_columns;
 use mbkf::experiment::readings::{self, ObservedRun, Readings};
@@ -96,16 +98,7 @@ pub fn cmd_observe(a: ObserveArgs) -> Res<()> {
         write_history(file, &result, &data).map_err(fail)?;
         file.flush().map_err(fail)?;
     }
-    let stdout = io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    if a.json {
-        serde_json::to_writer_pretty(&mut out, &result).map_err(|e| output_error(e.into()))?;
-        writeln!(out).map_err(output_error)?;
-    } else {
-        out.write_all(table(&result).as_bytes())
-            .map_err(output_error)?;
-    }
-    out.flush().map_err(output_error)
+    print(a.json, &result, || table(&result))
 }
 
 /// `run`'s table with a header about the readings, the RMSE only where
@@ -129,24 +122,16 @@ fn table(r: &ObservedRun) -> String {
         counts.join(", "),
         sc.warmup
     );
-    let full = run_table(run);
-    let rmse = full.find("RMSE\n");
-    let whiteness = full.find("\nInnovation whiteness\n");
-    match (rmse, whiteness) {
-        (Some(a), Some(b)) if !info.truth_columns.is_empty() => {
-            out.push_str(&format!(
-                "truth columns: {} (RMSE NaN where a series has none)\n\n",
-                info.truth_columns.join(", ")
-            ));
-            out.push_str(&full[a..b]);
-            out.push_str(&full[b..]);
-        }
-        (_, Some(b)) => {
-            out.push_str("no truth columns: no RMSE\n");
-            out.push_str(&full[b..]);
-        }
-        _ => out.push_str(&full),
+    if info.truth_columns.is_empty() {
+        out.push_str("no truth columns: no RMSE\n");
+    } else {
+        out.push_str(&format!(
+            "truth columns: {} (RMSE NaN where a series has none)\n\n",
+            info.truth_columns.join(", ")
+        ));
+        out.push_str(&rmse_table(run));
     }
+    out.push_str(&whiteness_and_cost_tables(run));
     out
 }
 
