@@ -6,7 +6,6 @@
 
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use mbkf::error::FieldError;
 use mbkf::experiment::columns::history_columns;
 use mbkf::experiment::run::{run, History, Monitor, RunResult};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
@@ -28,7 +27,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+mod flags;
 mod observe;
+#[cfg(test)]
+mod tests;
+
+use flags::{FieldFlag, Given, MethodArg, SeedsArg, Timing, METHOD, TIMING};
 
 // A macro, not a const: `mbkf run --help` shows it after the examples (concat!).
 macro_rules! history_columns {
@@ -185,6 +189,49 @@ struct SimulateArgs {
     linkage: Option<PathBuf>,
 }
 
+/// `simulate`'s field flags; the rest of its scenario is placeholders.
+const SIMULATE: &[FieldFlag<SimulateArgs>] = &[
+    FieldFlag {
+        flag: "--duration",
+        field: "duration",
+        apply: |a, sc| {
+            sc.duration = a.duration;
+            Ok(true)
+        },
+    },
+    FieldFlag {
+        flag: "--dt",
+        field: "dt",
+        apply: |a, sc| {
+            sc.dt = a.dt;
+            Ok(true)
+        },
+    },
+    FieldFlag {
+        flag: "--mechanism",
+        field: "mechanism",
+        apply: |a, sc| {
+            if a.linkage.is_some() {
+                return Ok(false);
+            }
+            check_mechanism("--mechanism", &a.mechanism)?;
+            sc.mechanism = Mechanism::Preset(a.mechanism.clone());
+            Ok(true)
+        },
+    },
+    FieldFlag {
+        flag: "--linkage",
+        field: "mechanism",
+        apply: |a, sc| {
+            let Some(path) = &a.linkage else {
+                return Ok(false);
+            };
+            sc.mechanism = Mechanism::Custom(Box::new(read_linkage(path)?));
+            Ok(true)
+        },
+    },
+];
+
 #[derive(Args)]
 struct RunArgs {
     /// A scenario (JSON, camelCase keys; see --print-default-scenario); `-`: standard input. Flags override it.
@@ -196,15 +243,10 @@ struct RunArgs {
     /// Named sensor set: encoder, gyro-crank, gyro-coupler or accelerometers.
     #[arg(long, value_name = "S")]
     sensors: Option<String>,
-    /// errorEKF, AerrorEKF, AerrorEKF_SH, a comma-separated list of them, or all.
-    #[arg(long)]
-    method: Option<String>,
-    /// Simulated time (s).
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
-    duration: Option<f64>,
-    /// Statistics use t >= warmup (s); must be below the duration.
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
-    warmup: Option<f64>,
+    #[command(flatten)]
+    method: MethodArg,
+    #[command(flatten)]
+    timing: Timing,
     /// ML window N (corrections) of AerrorEKF and AerrorEKF_SH.
     #[arg(long, value_name = "N")]
     ml_window: Option<usize>,
@@ -228,31 +270,78 @@ struct RunArgs {
     readings_out: Option<PathBuf>,
 }
 
+/// `run`'s own field flags (`--method`, `--duration`, `--warmup`: the groups').
+const RUN: &[FieldFlag<RunArgs>] = &[
+    FieldFlag {
+        flag: "--mechanism",
+        field: "mechanism",
+        apply: |a, sc| {
+            let Some(m) = &a.mechanism else {
+                return Ok(false);
+            };
+            check_mechanism("--mechanism", m)?;
+            sc.mechanism = Mechanism::Preset(m.clone());
+            Ok(true)
+        },
+    },
+    FieldFlag {
+        flag: "--sensors",
+        field: "sensors",
+        apply: |a, sc| {
+            let Some(s) = &a.sensors else {
+                return Ok(false);
+            };
+            check_sensors("--sensors", s)?;
+            sc.sensors = Sensors::Named(s.clone());
+            Ok(true)
+        },
+    },
+    FieldFlag {
+        flag: "--ml-window",
+        field: "filter.mlWindow",
+        apply: |a, sc| Ok(a.ml_window.map(|n| sc.filter.ml_window = n).is_some()),
+    },
+    FieldFlag {
+        flag: "--sh-window",
+        field: "filter.shWindow",
+        apply: |a, sc| Ok(a.sh_window.map(|n| sc.filter.sh_window = n).is_some()),
+    },
+    FieldFlag {
+        flag: "--seed",
+        field: "seed",
+        apply: |a, sc| Ok(a.seed.map(|k| sc.seed = k).is_some()),
+    },
+];
+
 #[derive(Args)]
 struct PaperArgs {
     /// Print JSON {rows: [{mechanism, sensors, method, dofs, sensorLabels, summary}], paperReference}.
     #[arg(long)]
     json: bool,
-    /// Simulated time of every run (s) [default: 180, the paper's].
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
-    duration: Option<f64>,
-    /// Warm-up of every run (s) [default: 20, the paper's].
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
-    warmup: Option<f64>,
-    /// Run every set with several noise seeds: N (seeds 1..N) or a list (3,7,11); every RMSE
-    /// and lag-1 becomes mean ± std over the seeds, with the per-seed ratios between methods
-    /// (JSON: {"mean", "std", "seeds": [...]}).
-    #[arg(long, value_name = "N|LIST")]
-    seeds: Option<String>,
+    #[command(flatten)]
+    timing: Timing,
+    #[command(flatten)]
+    seeds: SeedsArg,
     /// Shaping rule of AerrorEKF_SH: paper (default) or robust; with --seeds also a list
     /// (paper,robust: AerrorEKF_SH once per rule).
     #[arg(long, value_name = "RULE")]
     shaping_rule: Option<String>,
-    /// A method (errorEKF, AerrorEKF, AerrorEKF_SH, errorEKF_SHaug, AerrorEKF_SHaug), a
-    /// comma-separated list, all (every method) or paper [default: paper, the paper's three].
-    #[arg(long)]
-    method: Option<String>,
+    #[command(flatten)]
+    method: MethodArg,
 }
+
+/// `paper`'s own field flag: the first rule (a list runs once per rule).
+const PAPER: &[FieldFlag<PaperArgs>] = &[FieldFlag {
+    flag: "--shaping-rule",
+    field: "filter.shapingRule",
+    apply: |a, sc| {
+        let Some(t) = &a.shaping_rule else {
+            return Ok(false);
+        };
+        sc.filter.shaping_rule = parse_rules(t)?[0];
+        Ok(true)
+    },
+}];
 
 #[derive(Args)]
 struct SweepArgs {
@@ -265,20 +354,53 @@ struct SweepArgs {
     /// Print JSON {scenario, dofs, sensorLabels, shWindows, mlWindows, cells, errorEkf, paperReference}.
     #[arg(long)]
     json: bool,
-    /// Simulated time (s) [default: 180, the paper's].
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
-    duration: Option<f64>,
-    /// Warm-up (s) [default: 20, the paper's].
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
-    warmup: Option<f64>,
-    /// Run the study with several noise seeds: N (seeds 1..N) or a list (3,7,11); every RMSE
-    /// and lag-1 becomes mean ± std (JSON: {"mean", "std", "seeds": [...]}).
-    #[arg(long, value_name = "N|LIST")]
-    seeds: Option<String>,
+    #[command(flatten)]
+    timing: Timing,
+    #[command(flatten)]
+    seeds: SeedsArg,
     /// Shaping rule of AerrorEKF_SH: paper (default) or robust.
     #[arg(long, value_name = "RULE")]
     shaping_rule: Option<String>,
 }
+
+/// `sweep`'s own field flags (its windows are the study's, not flags).
+const SWEEP: &[FieldFlag<SweepArgs>] = &[
+    FieldFlag {
+        flag: "--mechanism",
+        field: "mechanism",
+        apply: |a, sc| {
+            check_mechanism("--mechanism", &a.mechanism)?;
+            sc.mechanism = Mechanism::Preset(a.mechanism.clone());
+            Ok(true)
+        },
+    },
+    FieldFlag {
+        flag: "--sensors",
+        field: "sensors",
+        apply: |a, sc| {
+            check_sensors("--sensors", &a.sensors)?;
+            sc.sensors = Sensors::Named(a.sensors.clone());
+            Ok(true)
+        },
+    },
+    FieldFlag {
+        flag: "--shaping-rule",
+        field: "filter.shapingRule",
+        apply: |a, sc| {
+            let Some(t) = &a.shaping_rule else {
+                return Ok(false);
+            };
+            let rules = parse_rules(t)?;
+            if rules.len() > 1 {
+                return Err(Failure::Input(
+                    "--shaping-rule: give one rule for a sweep".into(),
+                ));
+            }
+            sc.filter.shaping_rule = rules[0];
+            Ok(true)
+        },
+    },
+];
 
 /// Why the tool stops: bad input (exit 2) or a failure (exit 1).
 enum Failure {
@@ -418,35 +540,6 @@ fn read_text(path: &Path, what: &str) -> Res<String> {
     }
 }
 
-/// Renames the paths of field errors (a scenario field set by a flag is
-/// reported under the flag's name, the field in parentheses).
-fn rename(e: mbkf::Error, renames: &[(&str, String)], drop: &[&str]) -> Failure {
-    match e {
-        mbkf::Error::Invalid(list) => {
-            let list: Vec<FieldError> = list
-                .into_iter()
-                .filter(|f| {
-                    !drop
-                        .iter()
-                        .any(|d| f.path == *d || f.path.starts_with(&format!("{d}.")))
-                })
-                .map(|mut f| {
-                    for (from, to) in renames {
-                        if f.path == *from {
-                            f.path = to.clone();
-                        } else if let Some(rest) = f.path.strip_prefix(&format!("{from}.")) {
-                            f.path = format!("{to}: {rest}");
-                        }
-                    }
-                    f
-                })
-                .collect();
-            Failure::from(mbkf::Error::Invalid(list))
-        }
-        other => Failure::from(other),
-    }
-}
-
 // -- progress ------------------------------------------------------------
 
 /// A progress bar on stderr, shown once the work has taken a second
@@ -531,57 +624,46 @@ impl Serialize for Columns<'_> {
     }
 }
 
-fn cmd_simulate(a: SimulateArgs) -> Res<()> {
-    let mechanism = match &a.linkage {
-        Some(path) => {
-            let text = read_text(path, "--linkage")?;
-            let de = &mut serde_json::Deserializer::from_str(&text);
-            let d: LinkageDescription = serde_path_to_error::deserialize(de).map_err(|e| {
-                let p = e.path().to_string();
-                let inner = e.into_inner();
-                if p == "." {
-                    Failure::Input(format!("--linkage {}: {inner}", shown(path)))
-                } else {
-                    Failure::Input(format!("--linkage {}: {p}: {inner}", shown(path)))
-                }
-            })?;
-            Mechanism::Custom(Box::new(d))
+/// A linkage description file (`--linkage`), its problems located in it.
+fn read_linkage(path: &Path) -> Res<LinkageDescription> {
+    let text = read_text(path, "--linkage")?;
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let p = e.path().to_string();
+        let inner = e.into_inner();
+        if p == "." {
+            Failure::Input(format!("--linkage {}: {inner}", shown(path)))
+        } else {
+            Failure::Input(format!("--linkage {}: {p}: {inner}", shown(path)))
         }
-        None => {
-            check_mechanism("--mechanism", &a.mechanism)?;
-            Mechanism::Preset(a.mechanism.clone())
-        }
-    };
-    let custom = a.linkage.is_some();
-    // The scenario only carries the mechanism, the default model errors,
-    // dt and the duration; the filter fields are placeholders.
+    })
+}
+
+/// The scenario `simulate` validates and builds its linkages from: the
+/// mechanism, the default model errors, dt and the duration; the filter
+/// fields are placeholders.
+fn simulate_scenario(a: &SimulateArgs) -> Res<(Scenario, Given)> {
     let mut sc = Scenario {
-        mechanism,
-        duration: a.duration,
-        dt: a.dt,
         warmup: 0.0,
         ..Scenario::default()
     };
+    let mut given = Given::default();
+    given.apply(SIMULATE, a, &mut sc)?;
     sc.sensors = Sensors::Custom(vec![SensorSpec::Encoder {
         dof: 0,
         std: ENCODER_STD,
     }]);
     sc.filter.ml_window = 2;
     sc.filter.sh_window = 2;
-    if custom {
+    if matches!(sc.mechanism, Mechanism::Custom(_)) {
         sc.filter.plant_noise = Some(1.0);
     }
-    let linkage_flag = match &a.linkage {
-        Some(p) => format!("--linkage {}", shown(p)),
-        None => "--mechanism".into(),
-    };
-    let renames = [
-        ("duration", "--duration".to_string()),
-        ("dt", "--dt".to_string()),
-        ("mechanism", linkage_flag),
-    ];
-    let setup = Setup::new(&sc)
-        .map_err(|e| rename(e, &renames, &["filter", "warmup", "sensors", "modelErrors"]))?;
+    Ok((sc, given))
+}
+
+fn cmd_simulate(a: SimulateArgs) -> Res<()> {
+    let (sc, given) = simulate_scenario(&a)?;
+    let setup = Setup::new(&sc).map_err(|e| given.failure(given.only_flagged(e)))?;
     let (linkage, context) = match a.model {
         ModelKind::Gt => (&setup.truth, "ground truth"),
         ModelKind::Bad => (&setup.model, "model with errors"),
@@ -670,11 +752,8 @@ fn write_csv(out: &mut dyn Write, cols: &[(String, &[f64])], rows: usize) -> io:
 
 // -- run -----------------------------------------------------------------
 
-fn cmd_run(a: RunArgs) -> Res<()> {
-    if a.print_default_scenario {
-        println!("{}", Scenario::default().to_json());
-        return Ok(());
-    }
+/// The scenario of `run`: the file's (or the default) with the flags applied.
+fn run_scenario(a: &RunArgs) -> Res<(Scenario, Given)> {
     let mut sc = match &a.scenario {
         Some(path) => {
             let text = read_text(path, "scenario")?;
@@ -683,43 +762,22 @@ fn cmd_run(a: RunArgs) -> Res<()> {
         }
         None => Scenario::default(),
     };
-    let mut renames: Vec<(&str, String)> = Vec::new();
-    if let Some(m) = &a.mechanism {
-        check_mechanism("--mechanism", m)?;
-        sc.mechanism = Mechanism::Preset(m.clone());
+    let mut given = Given::default();
+    given.apply(RUN, a, &mut sc)?;
+    given.apply(METHOD, &a.method, &mut sc)?;
+    given.apply(TIMING, &a.timing, &mut sc)?;
+    Ok((sc, given))
+}
+
+fn cmd_run(a: RunArgs) -> Res<()> {
+    if a.print_default_scenario {
+        println!("{}", Scenario::default().to_json());
+        return Ok(());
     }
-    if let Some(s) = &a.sensors {
-        check_sensors("--sensors", s)?;
-        sc.sensors = Sensors::Named(s.clone());
-    }
-    if let Some(m) = &a.method {
-        sc.methods = parse_methods(m)?;
-    }
-    if let Some(d) = a.duration {
-        sc.duration = d;
-        renames.push(("duration", "--duration (duration)".into()));
-    }
-    if let Some(w) = a.warmup {
-        sc.warmup = w;
-        renames.push(("warmup", "--warmup (warmup)".into()));
-    } else if a.duration.is_some() {
-        // The default 20 s warm-up must stay below a shortened run.
-        renames.push(("warmup", "warmup (set it with --warmup)".into()));
-    }
-    if let Some(n) = a.ml_window {
-        sc.filter.ml_window = n;
-        renames.push(("filter.mlWindow", "--ml-window (filter.mlWindow)".into()));
-    }
-    if let Some(n) = a.sh_window {
-        sc.filter.sh_window = n;
-        renames.push(("filter.shWindow", "--sh-window (filter.shWindow)".into()));
-    }
-    if let Some(k) = a.seed {
-        sc.seed = k;
-    }
+    let (sc, given) = run_scenario(&a)?;
     // Validate first (all problems at once) so that the history file is
     // not created for a bad scenario.
-    Setup::new(&sc).map_err(|e| rename(e, &renames, &[]))?;
+    Setup::new(&sc).map_err(|e| given.failure(e))?;
     let mut history_file = match &a.history {
         Some(path) => Some(BufWriter::new(std::fs::File::create(path).map_err(
             |e| Failure::Input(format!("--history {}: cannot create: {e}", path.display())),
@@ -738,7 +796,7 @@ fn cmd_run(a: RunArgs) -> Res<()> {
     };
     let result = run(&sc, max_points, &mut progress.piece());
     progress.finish();
-    let result = result.map_err(|e| rename(e, &renames, &[]))?;
+    let result = result.map_err(|e| given.failure(e))?;
     if let (Some(file), Some(path)) = (history_file.as_mut(), &a.history) {
         let fail = |e: io::Error| Failure::Numerical(format!("--history {}: {e}", path.display()));
         write_history(file, &result, &fail)?;
@@ -975,41 +1033,35 @@ fn parse_rules(text: &str) -> Res<Vec<ShapingRule>> {
     Ok(rules)
 }
 
-fn cmd_paper(a: PaperArgs) -> Res<()> {
+/// The paper's scenarios with the flags applied.
+fn paper_scenarios(a: &PaperArgs) -> Res<(Vec<Scenario>, Given)> {
     let mut scenarios = study::paper_scenarios();
+    let mut given = Given::default();
+    for sc in &mut scenarios {
+        given.apply(PAPER, a, sc)?;
+        given.apply(METHOD, &a.method, sc)?;
+        given.apply(TIMING, &a.timing, sc)?;
+    }
+    Ok((scenarios, given))
+}
+
+fn cmd_paper(a: PaperArgs) -> Res<()> {
+    let (scenarios, given) = paper_scenarios(&a)?;
     let rules = match &a.shaping_rule {
         Some(t) => parse_rules(t)?,
         None => vec![ShapingRule::PAPER],
     };
-    let methods = a.method.as_deref().map(parse_methods).transpose()?;
-    for sc in &mut scenarios {
-        if let Some(d) = a.duration {
-            sc.duration = d;
-        }
-        if let Some(w) = a.warmup {
-            sc.warmup = w;
-        }
-        sc.filter.shaping_rule = rules[0];
-        if let Some(m) = &methods {
-            sc.methods = m.clone();
-        }
-    }
-    if let Some(text) = &a.seeds {
-        let seeds = seeds::parse_seeds(text)
-            .map_err(|e| rename(e, &[("seeds", "--seeds".to_string())], &[]))?;
-        return paper_seeds(&a, &scenarios, &seeds, &rules);
-    }
-    if rules.len() > 1 {
+    let seeds = a.seeds.parse()?;
+    if seeds.is_none() && rules.len() > 1 {
         return Err(Failure::Input(
             "--shaping-rule: a list of rules needs --seeds (the rows name their rule there)".into(),
         ));
     }
-    let renames = [
-        ("duration", "--duration (duration)".to_string()),
-        ("warmup", "--warmup (warmup)".to_string()),
-    ];
     for sc in &scenarios {
-        Setup::new(sc).map_err(|e| rename(e, &renames, &[]))?;
+        Setup::new(sc).map_err(|e| given.failure(e))?;
+    }
+    if let Some(seeds) = seeds {
+        return paper_seeds(&a, &scenarios, &seeds, &rules);
     }
     let started = Instant::now();
     let progress = Progress::new(scenarios.len(), "paper");
@@ -1034,14 +1086,8 @@ fn cmd_paper(a: PaperArgs) -> Res<()> {
     print(a.json, &output, || study::paper_markdown(&study))
 }
 
+/// `paper --seeds`: the (validated) scenarios once per seed and rule.
 fn paper_seeds(a: &PaperArgs, base: &[Scenario], seeds: &[u32], rules: &[ShapingRule]) -> Res<()> {
-    let renames = [
-        ("duration", "--duration (duration)".to_string()),
-        ("warmup", "--warmup (warmup)".to_string()),
-    ];
-    for sc in base {
-        Setup::new(sc).map_err(|e| rename(e, &renames, &[]))?;
-    }
     let scenarios = seeds::seeded_scenarios(base, seeds, rules);
     let started = Instant::now();
     let progress = Progress::new(scenarios.len(), "paper");
@@ -1071,33 +1117,19 @@ struct SweepOutput<'a> {
     paper_reference: Option<ReferenceSweep>,
 }
 
-fn cmd_sweep(a: SweepArgs) -> Res<()> {
-    check_mechanism("--mechanism", &a.mechanism)?;
-    check_sensors("--sensors", &a.sensors)?;
+/// The window study's scenario with the flags applied.
+fn sweep_scenario(a: &SweepArgs) -> Res<(Scenario, Given)> {
     let mut sc = study::sweep_scenario(&a.mechanism, &a.sensors);
-    if let Some(d) = a.duration {
-        sc.duration = d;
-    }
-    if let Some(w) = a.warmup {
-        sc.warmup = w;
-    }
-    if let Some(t) = &a.shaping_rule {
-        let rules = parse_rules(t)?;
-        if rules.len() > 1 {
-            return Err(Failure::Input(
-                "--shaping-rule: give one rule for a sweep".into(),
-            ));
-        }
-        sc.filter.shaping_rule = rules[0];
-    }
-    let renames = [
-        ("duration", "--duration (duration)".to_string()),
-        ("warmup", "--warmup (warmup)".to_string()),
-    ];
-    if let Some(text) = &a.seeds {
-        let seeds = seeds::parse_seeds(text)
-            .map_err(|e| rename(e, &[("seeds", "--seeds".to_string())], &[]))?;
-        return sweep_seeds(&a, &sc, &seeds, &renames);
+    let mut given = Given::default();
+    given.apply(SWEEP, a, &mut sc)?;
+    given.apply(TIMING, &a.timing, &mut sc)?;
+    Ok((sc, given))
+}
+
+fn cmd_sweep(a: SweepArgs) -> Res<()> {
+    let (sc, given) = sweep_scenario(&a)?;
+    if let Some(seeds) = a.seeds.parse()? {
+        return sweep_seeds(&a, &sc, &seeds, &given);
     }
     let started = Instant::now();
     let cells: Vec<(usize, usize)> = SWEEP_SH
@@ -1107,10 +1139,10 @@ fn cmd_sweep(a: SweepArgs) -> Res<()> {
     // Pieces: the shared simulations (about one observer run's worth),
     // the errorEKF and every cell.
     let progress = Progress::new(cells.len() + 2, "sweep");
-    let sims = study::sweep_simulations(&sc, &mut progress.piece())
-        .map_err(|e| rename(e, &renames, &[]))?;
+    let sims =
+        study::sweep_simulations(&sc, &mut progress.piece()).map_err(|e| given.failure(e))?;
     for &(sh, ml) in &cells {
-        study::check_windows(&sims, sh, ml).map_err(|e| rename(e, &renames, &[]))?;
+        study::check_windows(&sims, sh, ml).map_err(|e| given.failure(e))?;
     }
     enum Piece {
         Reference(mbkf::experiment::run::MethodSummary),
@@ -1157,12 +1189,7 @@ fn cmd_sweep(a: SweepArgs) -> Res<()> {
 
 /// The window study once per seed (the cells of all seeds in parallel),
 /// reported as mean ± std over the seeds.
-fn sweep_seeds(
-    a: &SweepArgs,
-    base: &Scenario,
-    seeds: &[u32],
-    renames: &[(&str, String)],
-) -> Res<()> {
+fn sweep_seeds(a: &SweepArgs, base: &Scenario, seeds: &[u32], given: &Given) -> Res<()> {
     let started = Instant::now();
     let cells: Vec<(usize, usize)> = SWEEP_SH
         .iter()
@@ -1177,10 +1204,10 @@ fn sweep_seeds(
             study::sweep_simulations(&sc, &mut progress.piece())
         })
         .collect();
-    let sims = sims.map_err(|e| rename(e, renames, &[]))?;
+    let sims = sims.map_err(|e| given.failure(e))?;
     for s in &sims {
         for &(sh, ml) in &cells {
-            study::check_windows(s, sh, ml).map_err(|e| rename(e, renames, &[]))?;
+            study::check_windows(s, sh, ml).map_err(|e| given.failure(e))?;
         }
     }
     // Task (seed index, None: errorEKF | Some(cell)).
