@@ -268,6 +268,8 @@ fn run_flags_override_the_scenario_file() {
         "200",
         "--seed",
         "3",
+        "--dt",
+        "0.01",
         "--json",
     ]))
     .unwrap();
@@ -280,9 +282,10 @@ fn run_flags_override_the_scenario_file() {
         (
             s["duration"].as_f64(),
             s["warmup"].as_f64(),
-            s["seed"].as_u64()
+            s["seed"].as_u64(),
+            s["dt"].as_f64()
         ),
-        (Some(8.0), Some(1.0), Some(3))
+        (Some(8.0), Some(1.0), Some(3), Some(0.01))
     );
     assert_eq!(
         (
@@ -401,6 +404,11 @@ fn bad_input_names_the_field() {
         &["run", "/nonexistent/scenario.json"],
         2,
         &["/nonexistent/scenario.json"],
+    );
+    fails(
+        &["run", "--dt", "0"],
+        2,
+        &["--dt (dt): must be in (0, 0.05]"],
     );
     fails(&["simulate", "--duration", "0"], 2, &["--duration"]);
     fails(&["simulate", "--duration", "1", "--dt", "1"], 2, &["--dt"]);

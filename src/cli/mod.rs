@@ -247,6 +247,10 @@ struct RunArgs {
     method: MethodArg,
     #[command(flatten)]
     timing: Timing,
+    /// Integration step of the simulations and the observers (s) [default: 0.005, the paper's;
+    /// `run SCENARIO.json`: the file's].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    dt: Option<f64>,
     /// ML window N (corrections) of AerrorEKF and AerrorEKF_SH.
     #[arg(long, value_name = "N")]
     ml_window: Option<usize>,
@@ -295,6 +299,11 @@ const RUN: &[FieldFlag<RunArgs>] = &[
             sc.sensors = Sensors::Named(s.clone());
             Ok(true)
         },
+    },
+    FieldFlag {
+        flag: "--dt",
+        field: "dt",
+        apply: |a, sc| Ok(a.dt.map(|dt| sc.dt = dt).is_some()),
     },
     FieldFlag {
         flag: "--ml-window",

@@ -47,6 +47,7 @@ const BAD: &[(&str, &str, &str)] = &[
     ("run", "--method", "EKF"),
     ("run", "--duration", "-3"),
     ("run", "--warmup", "-1"),
+    ("run", "--dt", "0"),
     ("run", "--ml-window", "1"),
     ("run", "--sh-window", "1"),
     // Every u32 is a seed: only clap can refuse one.
@@ -164,7 +165,7 @@ fn every_field_flag_reports_its_bad_value_under_its_name() {
 
 #[test]
 fn a_bad_flag_says_which_and_why() {
-    let (_, r) = check(&["mbkf", "simulate", "--duration", "1", "--dt", "0"]);
+    let (_, r) = check(&["mbkf", "run", "--dt", "0"]);
     assert_eq!(
         r,
         Err("--dt (dt): must be in (0, 0.05] s (got 0)".to_string())
