@@ -59,9 +59,10 @@ impl Given {
     /// The failure of `e`. A problem of a field set by a given flag is
     /// named by the flag, the field in parentheses (`--dt (dt): must be in
     /// (0, 0.05] s (got 0)`), or a place inside the field as the flag's
-    /// value names it (`--linkage: bars[0].mass: ...`); when flags were given, a problem of a field that a flag
-    /// not given sets says which (`warmup (set it with --warmup): ...`: the
-    /// paper's 20 s warm-up after `--duration 10`).
+    /// value names it (`--linkage: bars[0].mass: ...`). When flags were
+    /// given, a problem of a field that a flag not given sets says which
+    /// (`warmup (set it with --warmup): ...`: the paper's 20 s warm-up
+    /// after `--duration 10`).
     pub fn failure(&self, e: mbkf::Error) -> Failure {
         let mbkf::Error::Invalid(list) = &e else {
             return Failure::from(e);
