@@ -341,16 +341,30 @@ impl SparseRows {
 /// blocked kernel, and it never fuses multiply-adds, so native and
 /// WebAssembly builds round identically.
 pub fn mul_into(out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
-    let (n, k, m) = (a.nrows(), a.ncols(), b.ncols());
-    debug_assert_eq!((b.nrows(), out.nrows(), out.ncols()), (k, n, m));
-    let (a, b, o) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
-    for j in 0..m {
-        let col = &mut o[j * n..(j + 1) * n];
+    // The filters' state lengths (3g: 3 and 6 for the presets) known at
+    // compile time, as in `Lu::solve_in_place`.
+    match a.nrows() {
+        3 => mul_columns(3, out, alpha, a, b),
+        6 => mul_columns(6, out, alpha, a, b),
+        n => mul_columns(n, out, alpha, a, b),
+    }
+}
+
+#[inline(always)]
+fn mul_columns(n: usize, out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    let (k, m) = (a.ncols(), b.ncols());
+    debug_assert_eq!((a.nrows(), b.nrows(), out.nrows(), out.ncols()), (n, k, n, m));
+    let (a, b, o) = (
+        &a.as_slice()[..n * k],
+        &b.as_slice()[..k * m],
+        &mut out.as_mut_slice()[..n * m],
+    );
+    for (col, bj) in o.chunks_exact_mut(n).zip(b.chunks_exact(k)) {
         col.fill(0.0);
-        for p in 0..k {
-            let f = alpha * b[j * k + p];
+        for (ap, &bp) in a.chunks_exact(n).zip(bj) {
+            let f = alpha * bp;
             if f != 0.0 {
-                for (c, x) in col.iter_mut().zip(&a[p * n..(p + 1) * n]) {
+                for (c, x) in col.iter_mut().zip(ap) {
                     *c += f * x;
                 }
             }
@@ -386,13 +400,20 @@ mod tests {
 
     #[test]
     fn products_match_nalgebra() {
+        // 3 and 6 rows take the fixed-size paths.
+        for n in [3, 5, 6] {
+            let (a, b) = (
+                sample(n, 1).resize(n, 3, 0.5),
+                sample(3, 2).resize(3, 4, -1.0),
+            );
+            let mut out = DMatrix::from_element(n, 4, f64::NAN);
+            mul_into(&mut out, -2.0, &a, &b);
+            assert!((out - (&a * &b) * -2.0).amax() < 1e-12, "n = {n}");
+        }
         let (a, b) = (
             sample(5, 1).resize(5, 3, 0.5),
             sample(3, 2).resize(3, 4, -1.0),
         );
-        let mut out = DMatrix::zeros(5, 4);
-        mul_into(&mut out, -2.0, &a, &b);
-        assert!((out - (&a * &b) * -2.0).amax() < 1e-12);
         let c = sample(5, 4).resize(5, 4, 2.0);
         let mut out = DMatrix::zeros(3, 4);
         mul_tr_into(&mut out, &a, &c);

@@ -144,7 +144,7 @@ impl Dynamics {
             self.evaluated_stamp = Some(self.kin.stamp());
         }
         mul_r(&self.r, zd, &mut s.qd);
-        self.kin.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
+        self.kin.acceleration_bias(l, &s.qd, &mut s.qdd);
         Ok(())
     }
 
@@ -217,7 +217,7 @@ impl Dynamics {
         s: &mut MotionState,
     ) {
         mul_r(&self.r, zd, &mut s.qd);
-        self.kin.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
+        self.kin.acceleration_bias(l, &s.qd, &mut s.qdd);
         self.reduced_force(l, zd, external, s);
         self.chol.solve_in_place(self.qbar.as_mut_slice());
         for i in 0..l.n() {

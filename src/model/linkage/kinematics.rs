@@ -61,6 +61,11 @@ pub struct Kinematics {
     /// of its row in `dPhi_q[v] w` (`v_theta w_theta` times `L sin` in the y
     /// form, `L cos` in the x form) and that coefficient's theta-derivative.
     curvature: Vec<[f64; 2]>,
+    /// Per DOF: the last angle and its sine and cosine. The position
+    /// problem holds the DOF angles fixed, so its iterations and the
+    /// factorization at its solution share them (the trigonometry was 8 %
+    /// of a step's instructions).
+    trig: Vec<[f64; 3]>,
     /// Position tolerance on |Phi|_inf (m^2 for bars).
     tol: f64,
 }
@@ -80,12 +85,33 @@ impl Kinematics {
             rhs: vec![0.0; nd],
             scratch: vec![0.0; nd],
             curvature: vec![[0.0; 2]; g],
+            trig: vec![[f64::NAN; 3]; g],
             tol: 1e-12 * scale * scale,
         }
     }
 
     /// Constraint residuals `Phi(q)` (nd values).
     pub fn constraints(l: &Linkage, q: &[f64], phi: &mut [f64]) {
+        Self::constraints_with(l, q, phi, |_, theta| (libm::sin(theta), libm::cos(theta)));
+    }
+
+    /// sin and cos of DOF `k`'s angle `theta`, from the cache if it is the
+    /// last angle seen.
+    #[inline]
+    fn dof_trig(trig: &mut [[f64; 3]], k: usize, theta: f64) -> (f64, f64) {
+        let c = &mut trig[k];
+        if c[0].to_bits() != theta.to_bits() {
+            *c = [theta, libm::sin(theta), libm::cos(theta)];
+        }
+        (c[1], c[2])
+    }
+
+    fn constraints_with(
+        l: &Linkage,
+        q: &[f64],
+        phi: &mut [f64],
+        mut trig: impl FnMut(usize, f64) -> (f64, f64),
+    ) {
         for (r, b) in l.bars.iter().enumerate() {
             let (pi, pj) = (b.from.get(q, true), b.to.get(q, true));
             let (dx, dy) = (pi[0] - pj[0], pi[1] - pj[1]);
@@ -94,12 +120,11 @@ impl Kinematics {
         let nb = l.bars.len();
         let nd = l.n_dependent();
         for (k, d) in l.dofs.iter().enumerate() {
-            let theta = q[nd + k];
-            let sin = libm::sin(theta);
+            let (sin, cos) = trig(k, q[nd + k]);
             phi[nb + k] = if y_form(sin) {
                 q[d.tip + 1] - d.pivot[1] - d.length * sin
             } else {
-                q[d.tip] - d.pivot[0] - d.length * libm::cos(theta)
+                q[d.tip] - d.pivot[0] - d.length * cos
             };
         }
     }
@@ -122,9 +147,7 @@ impl Kinematics {
         let nb = l.bars.len();
         for (k, d) in l.dofs.iter().enumerate() {
             let c = self.nd + k;
-            let theta = q[c];
-            let sin = libm::sin(theta);
-            let cos = libm::cos(theta);
+            let (sin, cos) = Self::dof_trig(&mut self.trig, k, q[c]);
             if y_form(sin) {
                 self.jac[(nb + k, d.tip + 1)] = 1.0;
                 self.jac[(nb + k, c)] = -d.length * cos;
@@ -296,7 +319,10 @@ impl Kinematics {
     pub fn assemble(&mut self, l: &Linkage, q: &mut [f64]) -> Result<usize, String> {
         let mut last = f64::INFINITY;
         for it in 0..=MAX_NEWTON {
-            Self::constraints(l, q, &mut self.phi);
+            let trig = &mut self.trig;
+            Self::constraints_with(l, q, &mut self.phi, |k, theta| {
+                Self::dof_trig(trig, k, theta)
+            });
             // `f64::max` drops NaN, so non-finite values are checked apart.
             let res = self.phi.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             if !res.is_finite()
@@ -346,8 +372,10 @@ impl Kinematics {
 
     /// `Rdot zd` (n values): the acceleration-problem solution for `zdd = 0`
     /// at the last factored point, with velocities `qd`.
-    pub fn acceleration_bias(&mut self, l: &Linkage, q: &[f64], qd: &[f64], out: &mut [f64]) {
-        Self::jacobian_dot_qd(l, q, qd, &mut self.rhs);
+    pub fn acceleration_bias(&mut self, l: &Linkage, qd: &[f64], out: &mut [f64]) {
+        // (dPhi_q[qd]) qd with the factored point's cached trigonometry:
+        // `jacobian_dot_qd` there.
+        self.jacobian_derivative_here(l, qd, qd);
         for v in self.rhs.iter_mut() {
             *v = -*v;
         }
@@ -368,7 +396,7 @@ impl Kinematics {
         s: &mut MotionState,
     ) {
         mul_r(r, zd, &mut s.qd);
-        self.acceleration_bias(l, &s.q, &s.qd, &mut s.qdd);
+        self.acceleration_bias(l, &s.qd, &mut s.qdd);
         for (i, v) in s.qdd.iter_mut().enumerate() {
             for k in 0..self.g {
                 *v += r[(i, k)] * zdd[k];
@@ -377,16 +405,18 @@ impl Kinematics {
     }
 }
 
-/// `out = R x`.
+/// `out = R x`, column by column, skipping the zeros of `x` (the
+/// Jacobians' directions are unit vectors).
 #[inline]
 pub fn mul_r(r: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
     let n = r.nrows();
-    let r = &r.as_slice()[..n * x.len()];
-    for (i, o) in out[..n].iter_mut().enumerate() {
-        let mut s = 0.0;
-        for (k, xk) in x.iter().enumerate() {
-            s += r[k * n + i] * xk;
+    let out = &mut out[..n];
+    out.fill(0.0);
+    for (col, &xk) in r.as_slice().chunks_exact(n).zip(x) {
+        if xk != 0.0 {
+            for (o, rik) in out.iter_mut().zip(col) {
+                *o += rik * xk;
+            }
         }
-        *o = s;
     }
 }
