@@ -23,6 +23,9 @@ pub struct Lu {
     n: usize,
     /// Row-major L\U factors.
     lu: Vec<f64>,
+    /// `1 / U_ii`: the solves multiply (a division costs some 15 cycles,
+    /// and a 4 x 4 solve has four in its chain of dependencies).
+    inverse_pivots: Vec<f64>,
     perm: Vec<usize>,
 }
 
@@ -32,6 +35,7 @@ impl Lu {
         Self {
             n,
             lu: vec![0.0; n * n],
+            inverse_pivots: vec![0.0; n],
             perm: (0..n).collect(),
         }
     }
@@ -105,9 +109,10 @@ impl Lu {
             }
             let (top, rest) = lu.split_at_mut((k + 1) * n);
             let pivot_row = &top[k * n..];
-            let d = pivot_row[k];
+            let inverse = 1.0 / pivot_row[k];
+            self.inverse_pivots[k] = inverse;
             for row in rest.chunks_exact_mut(n) {
-                let f = row[k] / d;
+                let f = row[k] * inverse;
                 row[k] = f;
                 if f != 0.0 {
                     for (x, p) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
@@ -136,7 +141,11 @@ impl Lu {
 
     #[inline(always)]
     fn solve_fixed<const N: usize>(&self, b: &mut [f64]) {
-        let (lu, perm) = (&self.lu[..N * N], &self.perm[..N]);
+        let (lu, perm, inv) = (
+            &self.lu[..N * N],
+            &self.perm[..N],
+            &self.inverse_pivots[..N],
+        );
         let b = &mut b[..N];
         let mut x = [0.0; N];
         for (xi, &p) in x.iter_mut().zip(perm) {
@@ -154,7 +163,7 @@ impl Lu {
             for k in i + 1..N {
                 s += lu[i * N + k] * x[k];
             }
-            x[i] = (x[i] - s) / lu[i * N + i];
+            x[i] = (x[i] - s) * inv[i];
         }
         b.copy_from_slice(&x);
     }
@@ -177,7 +186,7 @@ impl Lu {
                 .zip(&x[i + 1..])
                 .map(|(u, v)| u * v)
                 .sum();
-            x[i] = (x[i] - s) / row[i];
+            x[i] = (x[i] - s) * self.inverse_pivots[i];
         }
         b.copy_from_slice(x);
     }
@@ -193,7 +202,7 @@ impl Lu {
             for k in 0..i {
                 s -= self.lu[k * n + i] * w[k];
             }
-            w[i] = s / self.lu[i * n + i];
+            w[i] = s * self.inverse_pivots[i];
         }
         for i in (0..n).rev() {
             let mut s = w[i];

@@ -37,8 +37,13 @@ type Filter = KalmanFilter<LinkageModel, (Option<MlPlantNoise>, Option<PsiShapin
 const SH_WINDOW: usize = 3;
 /// Steps checked per case.
 const STEPS: usize = 14;
-/// Relative agreement required of every recomputed quantity.
-const TOL: f64 = 1e-12;
+/// Relative agreement required of every recomputed quantity. The test's
+/// P and the filter's are accumulated over 14 steps by different product
+/// orders; with ML window 1 the plant noise is one correction squared,
+/// which doubles their rounding: 1.1e-12 measured there (four-bar
+/// gyro-crank), at most 6e-13 in every other case. A wrong term moves the
+/// numbers by 1e-6 or more (docs/MUTATIONS.md).
+const TOL: f64 = 2e-12;
 
 /// The scenario: AerrorEKF_SH with ML window `ml`, shaping window 3 and a
 /// threshold low enough (0.5 / sqrt(3)) that some autocorrelations pass the
