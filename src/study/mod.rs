@@ -614,7 +614,8 @@ const LEVELS: [(&str, &str); 4] = [
     ("force", "N m"),
 ];
 
-fn level(r: &Rmse, i: usize) -> &[f64] {
+/// The RMSE of level `i` (position, velocity, acceleration, force), per DOF.
+pub(crate) fn rmse_level(r: &Rmse, i: usize) -> &[f64] {
     match i {
         0 => &r.position,
         1 => &r.velocity,
@@ -659,7 +660,7 @@ pub fn paper_markdown(study: &PaperStudy) -> String {
             .map(|r| {
                 let mut cells = vec![r.sensors.clone(), r.method.name().to_string()];
                 for i in 0..4 {
-                    cells.extend(level(&r.summary.rmse, i).iter().map(|&x| sig3(x)));
+                    cells.extend(rmse_level(&r.summary.rmse, i).iter().map(|&x| sig3(x)));
                 }
                 cells
             })
@@ -854,8 +855,8 @@ pub fn sweep_markdown(sweep: &Sweep) -> String {
                 out,
                 "### {mech}, {sensors}: RMSE of {name} of {dof} ({unit})\n"
             );
-            let cell = |c: &SweepCell| sig3(level(&c.rmse, i)[d]);
-            out.push_str(&table(&cell, sig3(level(&sweep.error_ekf.rmse, i)[d])));
+            let cell = |c: &SweepCell| sig3(rmse_level(&c.rmse, i)[d]);
+            out.push_str(&table(&cell, sig3(rmse_level(&sweep.error_ekf.rmse, i)[d])));
             out.push('\n');
         }
     }

@@ -11,7 +11,7 @@ use crate::error::{Error, Problems, Result};
 use crate::experiment::run::{MethodSummary, Rmse, RunResult, Whiteness};
 use crate::experiment::scenario::Scenario;
 use crate::filter::{Method, ShapingRule};
-use crate::study::{markdown_table, mechanism_name, sensors_name, sig3, Sweep};
+use crate::study::{markdown_table, mechanism_name, rmse_level, sensors_name, sig3, Sweep};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -145,14 +145,10 @@ impl RmseStats {
     }
 }
 
-fn rmse_at(s: &MethodSummary, level: usize, dof: usize) -> f64 {
-    let r = &s.rmse;
-    match level {
-        0 => r.position[dof],
-        1 => r.velocity[dof],
-        2 => r.acceleration[dof],
-        _ => r.force[dof],
-    }
+/// The RMSE of `level` and `dof` (one function for runs, sweep cells and
+/// the errorEKF column: all carry an [`Rmse`]).
+fn rmse_of(r: &Rmse, level: usize, dof: usize) -> f64 {
+    rmse_level(r, level)[dof]
 }
 
 /// The per-seed ratio of a row's RMSE to another method's on the same set.
@@ -288,7 +284,7 @@ impl SeedsStudy {
                     to: o.2,
                     to_rule: o.3,
                     rmse: RmseStats::build(n, dofs, |s, l, d| {
-                        rmse_at(&runs[s], l, d) / rmse_at(&full[oi][s], l, d)
+                        rmse_of(&runs[s].rmse, l, d) / rmse_of(&full[oi][s].rmse, l, d)
                     }),
                 })
                 .collect();
@@ -304,7 +300,7 @@ impl SeedsStudy {
                 shaping_rule: k.3,
                 dofs: g.0.clone(),
                 sensor_labels: g.1.clone(),
-                rmse: RmseStats::build(n, dofs, |s, l, d| rmse_at(&runs[s], l, d)),
+                rmse: RmseStats::build(n, dofs, |s, l, d| rmse_of(&runs[s].rmse, l, d)),
                 lag1_autocorrelation: per_sensor(&|r, c| r.innovation.lag1_autocorrelation[c]),
                 ks_distance: per_sensor(&|r, c| r.innovation.ks_distance[c]),
                 samples: runs.first().map_or(0, |r| r.innovation.samples),
@@ -476,15 +472,6 @@ pub fn seeds_markdown(study: &SeedsStudy) -> String {
 // ---------------------------------------------------------------------------
 // The window study over seeds
 // ---------------------------------------------------------------------------
-
-fn rmse_of(r: &Rmse, level: usize, dof: usize) -> f64 {
-    match level {
-        0 => r.position[dof],
-        1 => r.velocity[dof],
-        2 => r.acceleration[dof],
-        _ => r.force[dof],
-    }
-}
 
 /// One cell of the window study (or the errorEKF column) over seeds.
 #[derive(Debug, Clone, PartialEq, Serialize)]
