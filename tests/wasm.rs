@@ -1249,3 +1249,238 @@ fn seeds_study_is_the_cores_on_a_tiny_case() {
         message(&e)
     );
 }
+
+// ---------------------------------------------------------------------------
+// The Paper view's tables (src/wasm/tables.rs against src/study/tables.rs)
+
+#[wasm_bindgen_test]
+fn paper_tables_are_the_cores_for_the_same_runs() {
+    use mbkf::experiment::run::{Monitor, RunResult};
+    use mbkf::experiment::scenario::Scenario;
+    use mbkf::filter::{Method, ShapingRule};
+    use mbkf::study::seeds::{seeded_scenarios, SeedsStudy};
+    use mbkf::study::tables::{paper_tables, Cell};
+    use mbkf::study::{run_sweep, sweep_scenario, Sweep};
+    // A clock that moves on each reading, so that the runs have observer
+    // times and cost ratios (the same runs on both sides: no timing compared).
+    struct Ticking(std::cell::Cell<f64>);
+    impl Monitor for Ticking {
+        fn now(&self) -> f64 {
+            self.0.set(self.0.get() + 1e-3);
+            self.0.get()
+        }
+    }
+    fn clock() -> Ticking {
+        Ticking(std::cell::Cell::new(0.0))
+    }
+    let short = |mech: &str, sensors: &str| {
+        Scenario::parse(&format!(
+            r#"{{"mechanism": "{mech}", "sensors": "{sensors}", "duration": 2, "warmup": 0.5,
+                "filter": {{"mlWindow": 50, "shWindow": 50}}}}"#
+        ))
+        .unwrap()
+    };
+    // Part of the comparison (the page draws while runs are missing).
+    let scenarios = [
+        short("four-bar", "encoder"),
+        short("four-bar", "gyro-crank"),
+        short("five-bar", "gyro-crank"),
+    ];
+    let runs: Vec<RunResult> = scenarios
+        .iter()
+        .map(|s| mbkf::experiment::run::run(s, 2, &mut clock()).unwrap())
+        .collect();
+    // Table 4's configuration on two of its cells, in two parts as the
+    // page's workers give them.
+    let mut sc = sweep_scenario("four-bar", "encoder");
+    sc.duration = 3.0;
+    sc.warmup = 0.5;
+    let whole = run_sweep(&sc, &[50], &[50, 250], &mut clock()).unwrap();
+    let parts: Vec<Sweep> = whole
+        .cells
+        .iter()
+        .map(|c| Sweep {
+            ml_windows: vec![c.ml_window],
+            cells: vec![c.clone()],
+            ..whole.clone()
+        })
+        .collect();
+    let seeds = [1u32, 2];
+    let seeded_sc = seeded_scenarios(
+        &[short("four-bar", "encoder")],
+        &seeds,
+        &[ShapingRule::PAPER, ShapingRule::ROBUST],
+    );
+    let seeded_runs: Vec<RunResult> = seeded_sc
+        .iter()
+        .map(|s| mbkf::experiment::run::run(s, 2, &mut clock()).unwrap())
+        .collect();
+    let study = SeedsStudy::from_runs(&seeds, &seeded_runs).unwrap();
+    let native = paper_tables(&runs, &parts, Some(&study));
+
+    // The same runs as runScenario and runSweep hand them to the page.
+    let ser = serde_wasm_bindgen::Serializer::json_compatible();
+    let arr = |v: &[RunResult]| {
+        let a = js_sys::Array::new();
+        for r in v {
+            a.push(&wasm::run_result_to_js(r).unwrap());
+        }
+        JsValue::from(a)
+    };
+    let js_sweeps = js_sys::Array::new();
+    for p in &parts {
+        js_sweeps.push(&serde::Serialize::serialize(p, &ser).unwrap());
+    }
+    let seeded = js_sys::Object::new();
+    Reflect::set(&seeded, &"seeds".into(), &js("[1, 2]")).unwrap();
+    Reflect::set(&seeded, &"runs".into(), &arr(&seeded_runs)).unwrap();
+    let ours = wasm::paper_tables(arr(&runs), js_sweeps.clone().into(), seeded.clone().into())
+        .unwrap_or_else(|e| panic!("{}", message(&e)));
+    let native_js = to_json(&js(&serde_json::to_string(&native).unwrap()));
+    assert_eq!(to_json(&ours), native_js);
+
+    // Pinned independently of the core's code: the four-bar's claims.
+    let four = &native.accuracy[0];
+    assert_eq!(four.mechanism, "four-bar");
+    let (mut wins, mut cases, mut ratios) = (0, 0, Vec::new());
+    for r in &runs[..2] {
+        let m = |name: Method| r.methods.iter().find(|s| s.method == name).unwrap();
+        let (e, a, sh) = (
+            m(Method::ERROR_EKF),
+            m(Method::AERROR_EKF),
+            m(Method::AERROR_EKF_SH),
+        );
+        let levels = |s: &mbkf::experiment::run::MethodSummary| {
+            let x = &s.rmse;
+            [x.position[0], x.velocity[0], x.acceleration[0], x.force[0]]
+        };
+        for ((e, a), sh) in levels(e).iter().zip(levels(a)).zip(levels(sh)) {
+            cases += 1;
+            wins += usize::from(sh < a);
+            ratios.push(sh / e);
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    let claims = &four.claims.claims;
+    assert_eq!(claims.len(), 3, "encoder, beats, reaches");
+    let detail = to_json(&js(&serde_json::to_string(&claims[1].detail).unwrap()));
+    assert_eq!(
+        detail,
+        json!([{ "text": format!("{wins} of {cases} (sensor set × level × DOF)") }])
+    );
+    assert_eq!(claims[1].holds, 2 * wins > cases);
+    let median = ratios[ratios.len() / 2];
+    assert_eq!(
+        to_json(&js(&serde_json::to_string(&claims[2].detail[1]).unwrap()))["value"],
+        json!(median)
+    );
+    assert_eq!(claims[2].holds, median < 1.5);
+    let worst = runs[0]
+        .methods
+        .iter()
+        .map(|m| m.rmse.position[0])
+        .fold(0.0, f64::max);
+    assert_eq!(claims[0].holds, worst < 1.745e-2);
+    // The five-bar ran one set: the chart has the missing sets as null.
+    let five = &native.accuracy[1];
+    assert_eq!(five.categories.len(), 4 * 2);
+    let enc = five.charts[0].values[0][0];
+    assert!(enc.is_none(), "no five-bar encoder run, got {enc:?}");
+    assert_eq!(
+        five.charts[3].values[1][2],
+        Some(runs[2].methods[1].rmse.force[0]),
+        "AerrorEKF's force of the first DOF on gyro-crank"
+    );
+
+    // Table 4: ours over the paper's at the cells that ran; errorEKF from
+    // the first part.
+    let t4 = native
+        .groups
+        .iter()
+        .flat_map(|g| &g.tables)
+        .find(|t| t.id == "paper-table4")
+        .expect("Table 4");
+    let pair = |row: usize, col: usize| match &t4.rows[row][col] {
+        Cell::Pair { value, paper, .. } => (*value, *paper),
+        c => panic!("not a pair: {c:?}"),
+    };
+    let lag1 = |c: &mbkf::study::SweepCell| c.innovation.lag1_autocorrelation[0];
+    assert_eq!(pair(0, 1), (Some(lag1(&whole.cells[0])), Some(0.0566)));
+    assert_eq!(pair(0, 2), (Some(lag1(&whole.cells[1])), Some(0.0038)));
+    assert_eq!(pair(1, 1), (None, Some(0.0567)), "SH 250 did not run");
+    assert_eq!(
+        pair(0, 4),
+        (
+            Some(whole.error_ekf.innovation.lag1_autocorrelation[0]),
+            Some(0.0034)
+        )
+    );
+    // The cost: the mean of the runs' ratios over the sets that ran.
+    let cost = native.groups.last().unwrap();
+    let Cell::Pair { value, paper, .. } = &cost.tables[0].rows[0][1] else {
+        panic!("cost cell")
+    };
+    let ratio = |r: &RunResult| r.methods[1].cost_ratio.unwrap();
+    assert_eq!(*value, Some((ratio(&runs[0]) + ratio(&runs[1])) / 2.0));
+    assert_eq!(*paper, Some(1.82));
+    // Over seeds: a row per method and rule, claims per rule.
+    let seeds_table = native
+        .groups
+        .iter()
+        .flat_map(|g| &g.tables)
+        .find(|t| t.id == "paper-seeds-four-bar")
+        .expect("seeds table");
+    assert_eq!(seeds_table.rows.len(), 4);
+    let robust = study
+        .row(
+            "four-bar",
+            "encoder",
+            Method::AERROR_EKF_SH,
+            Some(ShapingRule::ROBUST),
+        )
+        .unwrap()
+        .ratio_to(Method::AERROR_EKF, None)
+        .unwrap();
+    let r = &robust.rmse;
+    let robust_wins = [&r.position, &r.velocity, &r.acceleration, &r.force]
+        .iter()
+        .filter(|l| l[0].mean < 1.0)
+        .count();
+    let group = native
+        .groups
+        .iter()
+        .find(|g| g.tables[0].id == "paper-seeds-four-bar")
+        .unwrap();
+    let c = group
+        .claims
+        .as_ref()
+        .unwrap()
+        .claims
+        .iter()
+        .find(|c| c.statement.starts_with("AerrorEKF_SH (robust) beats"))
+        .unwrap();
+    assert_eq!(c.holds, 2 * robust_wins > 4);
+
+    // Bad input names its field; an incomplete study over seeds is an error.
+    Reflect::set(&seeded, &"seeds".into(), &js("[1, 2, 3]")).unwrap();
+    let e = wasm::paper_tables(arr(&runs), js_sweeps.clone().into(), seeded.into()).unwrap_err();
+    assert!(message(&e).contains("a seed is missing"), "{}", message(&e));
+    let e = wasm::paper_tables(arr(&runs), js("[{}]"), JsValue::NULL).unwrap_err();
+    let p = at(&get(&e, "problems"), 0);
+    assert!(
+        get(&p, "path")
+            .as_string()
+            .unwrap()
+            .starts_with("sweeps[0]"),
+        "{}",
+        message(&e)
+    );
+    // Nothing ran yet: empty charts, no claims, no panic.
+    let empty = to_json(&wasm::paper_tables(js("[]"), js("[]"), JsValue::UNDEFINED).unwrap());
+    assert_eq!(empty["accuracy"][0]["claims"]["claims"], json!([]));
+    assert_eq!(
+        empty["csv"].as_array().map(Vec::len),
+        Some(2),
+        "the cost rows"
+    );
+}

@@ -16,6 +16,7 @@
 //! [`ThreeSimulations`].
 
 pub mod seeds;
+pub mod tables;
 
 use crate::error::{Problems, Result};
 use crate::experiment::run::{
@@ -171,7 +172,7 @@ pub fn run_paper(monitor: &mut dyn Monitor) -> Result<PaperStudy> {
 
 /// One cell of the window study: AerrorEKF_SH with shaping window
 /// `sh_window` and ML window `ml_window`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct SweepCell {
     pub sh_window: usize,

@@ -24,11 +24,13 @@ mod presets;
 mod progress;
 mod seeds;
 mod session;
+mod tables;
 
 pub use api::*;
 pub use convert::{run_result_to_js, MethodNameArg, ProgressCallback, RunOptionsArg, SweepGridArg};
 pub use seeds::{seeded_scenarios, seeds_study};
 pub use session::Session;
+pub use tables::paper_tables;
 
 // The TypeScript definitions of the structured values (appended to
 // mbkf.d.ts; tests/npm type-checks them with tsc).

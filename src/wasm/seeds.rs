@@ -12,27 +12,27 @@ use crate::study::seeds::{seeded_scenarios as core_seeded, SeedsStudy, MAX_SEEDS
 use serde::de::DeserializeOwned;
 use wasm_bindgen::prelude::*;
 
-fn invalid(fe: FieldError) -> JsValue {
+pub(super) fn invalid(fe: FieldError) -> JsValue {
     parse_error_to_js(&fe)
 }
 
-fn list(v: &JsValue, name: &str) -> Result<Vec<JsValue>, JsValue> {
+pub(super) fn list(v: &JsValue, name: &str) -> Result<Vec<JsValue>, JsValue> {
     if !js_sys::Array::is_array(v) {
         return Err(invalid(FieldError::new(name, "expected an array")));
     }
     Ok(js_sys::Array::from(v).iter().collect())
 }
 
-fn value<T: DeserializeOwned>(v: JsValue, path: &str) -> Result<T, JsValue> {
+pub(super) fn value<T: DeserializeOwned>(v: JsValue, path: &str) -> Result<T, JsValue> {
     serde_wasm_bindgen::from_value(v).map_err(|e| invalid(FieldError::new(path, e.to_string())))
 }
 
-fn field(v: &JsValue, key: &str) -> JsValue {
+pub(super) fn field(v: &JsValue, key: &str) -> JsValue {
     js_sys::Reflect::get(v, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
 }
 
 /// The seeds: 1..=MAX_SEEDS distinct whole numbers.
-fn read_seeds(v: JsValue) -> Result<Vec<u32>, JsValue> {
+pub(super) fn read_seeds(v: JsValue) -> Result<Vec<u32>, JsValue> {
     let seeds: Vec<u32> = value(v, "seeds")?;
     let bad = |m: String| Err(invalid(FieldError::new("seeds", m)));
     if seeds.is_empty() || seeds.len() > MAX_SEEDS {
@@ -58,16 +58,7 @@ pub fn seeded_scenarios(
     let base: Vec<Scenario> = list(&base, "base")?
         .iter()
         .enumerate()
-        .map(|(i, s)| {
-            read_scenario(s).map_err(|e| {
-                let path = if e.path.is_empty() {
-                    format!("base[{i}]")
-                } else {
-                    format!("base[{i}].{}", e.path)
-                };
-                invalid(FieldError::new(path, e.message))
-            })
-        })
+        .map(|(i, s)| read_scenario(s).map_err(|e| invalid(within(&format!("base[{i}]"), e))))
         .collect::<Result<_, _>>()?;
     let seeds = read_seeds(seeds)?;
     let rules: Vec<ShapingRule> = value(rules, "rules")?;
@@ -77,60 +68,27 @@ pub fn seeded_scenarios(
     to_js(&core_seeded(&base, &seeds, &rules))
 }
 
-/// The statistics over seeds (`SeedsStudy::from_runs`) of runs given as
-/// `{scenario, labels, methods}` (a `RunResult` or `runScenario`'s
-/// summary part), in any order.
-#[wasm_bindgen(js_name = seedsStudy, unchecked_return_type = "SeedsStudy")]
-pub fn seeds_study(
-    #[wasm_bindgen(unchecked_param_type = "number[]")] seeds: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "RunSummary[]")] runs: JsValue,
-) -> Result<JsValue, JsValue> {
-    hook();
-    let seeds = read_seeds(seeds)?;
+/// Reads runs given as `{scenario, labels, methods}` (a `RunResult` or
+/// `runScenario`'s summary part); `name` is the argument's name in errors.
+pub(super) fn read_runs(runs: &JsValue, name: &str) -> Result<Vec<RunResult>, JsValue> {
     let mut results = Vec::new();
-    for (i, r) in list(&runs, "runs")?.iter().enumerate() {
+    for (i, r) in list(runs, name)?.iter().enumerate() {
         if !r.is_object() {
             return Err(js_error(
-                &format!("runs[{i}]: expected an object"),
+                &format!("{name}[{i}]: expected an object"),
                 "invalid",
                 None,
             ));
         }
-        let scenario = read_scenario(&field(r, "scenario")).map_err(|e| {
-            invalid(FieldError::new(
-                format!(
-                    "runs[{i}].scenario{}",
-                    if e.path.is_empty() {
-                        String::new()
-                    } else {
-                        format!(".{}", e.path)
-                    }
-                ),
-                e.message,
-            ))
-        })?;
-        let labels: Labels = value(field(r, "labels"), &format!("runs[{i}].labels"))?;
+        let scenario = read_scenario(&field(r, "scenario"))
+            .map_err(|e| invalid(within(&format!("{name}[{i}].scenario"), e)))?;
+        let labels: Labels = value(field(r, "labels"), &format!("{name}[{i}].labels"))?;
         let methods: Vec<MethodSummary> =
-            value(field(r, "methods"), &format!("runs[{i}].methods"))?;
+            value(field(r, "methods"), &format!("{name}[{i}].methods"))?;
         // The core indexes the summaries by DOF and sensor: check their
         // lengths here so that bad input is an error, not a panic.
         for (j, m) in methods.iter().enumerate() {
-            let (d, c) = (labels.dofs.len(), labels.sensors.len());
-            let r = &m.rmse;
-            let w = &m.innovation;
-            let ok = [&r.position, &r.velocity, &r.acceleration, &r.force]
-                .iter()
-                .all(|v| v.len() == d)
-                && w.lag1_autocorrelation.len() == c
-                && w.ks_distance.len() == c;
-            if !ok {
-                return Err(invalid(FieldError::new(
-                    format!("runs[{i}].methods[{j}]"),
-                    format!(
-                        "expected {d} values per RMSE level and {c} per innovation figure (labels)"
-                    ),
-                )));
-            }
+            check_lengths(m, &labels, &format!("{name}[{i}].methods[{j}]"))?;
         }
         results.push(RunResult {
             scenario,
@@ -146,6 +104,51 @@ pub fn seeds_study(
             },
         });
     }
+    Ok(results)
+}
+
+/// A field error of a nested value, under `prefix`.
+pub(super) fn within(prefix: &str, e: FieldError) -> FieldError {
+    let path = if e.path.is_empty() {
+        prefix.to_string()
+    } else {
+        format!("{prefix}.{}", e.path)
+    };
+    FieldError::new(path, e.message)
+}
+
+/// A summary has one value per DOF in every RMSE level and one per sensor
+/// in every innovation figure.
+pub(super) fn check_lengths(m: &MethodSummary, labels: &Labels, path: &str) -> Result<(), JsValue> {
+    let (d, c) = (labels.dofs.len(), labels.sensors.len());
+    let r = &m.rmse;
+    let w = &m.innovation;
+    let ok = [&r.position, &r.velocity, &r.acceleration, &r.force]
+        .iter()
+        .all(|v| v.len() == d)
+        && w.lag1_autocorrelation.len() == c
+        && w.ks_distance.len() == c;
+    if ok {
+        Ok(())
+    } else {
+        Err(invalid(FieldError::new(
+            path,
+            format!("expected {d} values per RMSE level and {c} per innovation figure (labels)"),
+        )))
+    }
+}
+
+/// The statistics over seeds (`SeedsStudy::from_runs`) of runs given as
+/// `{scenario, labels, methods}` (a `RunResult` or `runScenario`'s
+/// summary part), in any order.
+#[wasm_bindgen(js_name = seedsStudy, unchecked_return_type = "SeedsStudy")]
+pub fn seeds_study(
+    #[wasm_bindgen(unchecked_param_type = "number[]")] seeds: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunSummary[]")] runs: JsValue,
+) -> Result<JsValue, JsValue> {
+    hook();
+    let seeds = read_seeds(seeds)?;
+    let results = read_runs(&runs, "runs")?;
     let study = SeedsStudy::from_runs(&seeds, &results).map_err(|e| error_to_js(&e))?;
     to_js(&study)
 }

@@ -482,3 +482,74 @@ export interface SeedsStudy {
   seeds: number[];
   rows: SeedsRow[];
 }
+/** How the page writes a number of the Paper view's tables (src/study/tables.rs). */
+export type TableFormat =
+  | { kind: "sig3" }
+  | { kind: "fixed"; decimals: number; suffix: string }
+  | { kind: "decimals"; decimals: number };
+/** A piece of a claim's detail: text, or a number in its format. */
+export type ClaimPiece = { text: string } | { value: number; format: TableFormat };
+/** One of the paper's statements checked on the runs. */
+export interface Claim {
+  statement: string;
+  detail: ClaimPiece[];
+  holds: boolean;
+}
+export interface Claims {
+  caption: string;
+  claims: Claim[];
+}
+export interface TableHeaderCell {
+  text: string;
+  colspan: number;
+  rowspan: number;
+}
+/** A body cell: the row's header, text, a value (`mean ± std` with `std`), or ours over the paper's. */
+export type TableCell =
+  | { kind: "head"; text: string }
+  | { kind: "text"; text: string }
+  | { kind: "value"; value: number | null; std: number | null }
+  | { kind: "pair"; value: number | null; paper: number | null; rowspan: number };
+export interface PaperTable {
+  /** Names the table (the page's data-testid). */
+  id: string;
+  caption: string | null;
+  header: TableHeaderCell[][];
+  rows: TableCell[][];
+  format: TableFormat;
+}
+export interface TableGroup {
+  title: string;
+  note: string | null;
+  /** Wider than a page: scrolls on its own. */
+  wide: boolean;
+  tables: PaperTable[];
+  claims: Claims | null;
+}
+/** One bar chart of the accuracy section: `values[method][category]`. */
+export interface LevelChart {
+  level: "position" | "velocity" | "acceleration" | "force";
+  label: string;
+  unit: string;
+  values: (number | null)[][];
+}
+/** The accuracy of one mechanism over the sensor sets (the paper's Figures 10 and 15). */
+export interface AccuracySection {
+  mechanism: string;
+  title: string;
+  dofs: string[];
+  categories: { sensors: string; dof: string }[];
+  methods: MethodName[];
+  charts: LevelChart[];
+  claims: Claims;
+}
+/** A cell of the comparison CSV (`{mean, std}`: a figure over seeds). */
+export type CsvCell = null | string | number | { mean: number; std: number };
+/** The Paper view's tables (paperTables, src/study/tables.rs). */
+export interface PaperTables {
+  accuracy: AccuracySection[];
+  /** Over seeds (per mechanism), the window tables (Tables 4-5), the cost (Figure 16). */
+  groups: TableGroup[];
+  csvHeader: string[];
+  csv: CsvCell[][];
+}
