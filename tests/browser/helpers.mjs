@@ -6,6 +6,7 @@ import { mkdtempSync, mkdirSync, rmSync, existsSync, statSync, readdirSync, cpSy
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
 export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -27,6 +28,50 @@ export function buildSite() {
   cpSync(join(ROOT, 'dist'), snapshot, { recursive: true });
   process.once('exit', () => rmSync(snapshot, { recursive: true, force: true }));
   return snapshot;
+}
+
+/** A scenario as the page's `#s=` value (JSON, base64url). */
+export const b64 = (obj) => Buffer.from(JSON.stringify(obj)).toString('base64url');
+
+/**
+ * The set-up every browser test file shares, as node:test hooks of the
+ * file: before its tests build and snapshot dist/, serve it, launch
+ * Chromium (and, with `api`, load the wasm API under Node); after them
+ * close and stop everything, then call `onClose`. Returns the handles
+ * (filled in once the hooks ran) and `open(path)`, a page at the served
+ * site's `path` (for example `#view=paper`).
+ */
+export function playground({ api = false, onClose } = {}) {
+  const env = {
+    server: null,
+    browser: null,
+    api: null,
+    get url() {
+      return env.server.url;
+    },
+    open: (path = '') => openPage(env.browser.context, `${env.server.url}${path}`),
+  };
+  before(
+    async () => {
+      buildSite();
+      env.server = await startServer();
+      env.browser = await launch();
+      if (api) env.api = await nodeApi();
+    },
+    { timeout: 900_000 },
+  );
+  after(async () => {
+    await env.browser?.close();
+    await env.server?.stop();
+    await onClose?.();
+  });
+  return env;
+}
+
+/** Shows a view by its tab and waits until it has drawn. */
+export async function showView(page, id) {
+  await page.click(`#tab-${id}`);
+  await page.waitForSelector(`#view-${id}:not([hidden])[data-drawn="1"]`);
 }
 
 /** Starts scripts/serve.mjs on a free port; resolves {url, stop}. */

@@ -1,35 +1,17 @@
 // The Paper view over seeds (issue 10, item 4): 2 seeds and both shaping
-// rules on the quick (30 s) length. The scenarios and the statistics come
-// from the core (seededScenarios, seedsStudy in the worker); here the
-// tables must hold a row per set, method and rule, with a spread over the
-// seeds, and the claims are checked for both rules.
-import { test, before, after } from 'node:test';
+// rules on the quick (30 s) length. The scenarios and the tables come from
+// the core (seededScenarios, paperTables in a worker); here the tables
+// must hold a row per set, method and rule, with a spread over the seeds,
+// a shown figure must equal its mean ± std recomputed here from runs under
+// Node, and the claims are checked for both rules.
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { buildSite, startServer, launch, openPage, waitForRuns, nodeApi, screenshot } from './helpers.mjs';
+import { playground, b64, shown3, waitForRuns, screenshot } from './helpers.mjs';
 
-const b64 = (obj) => Buffer.from(JSON.stringify(obj)).toString('base64url');
-
-let server;
-let browser;
-let api;
-
-before(
-  async () => {
-    buildSite();
-    server = await startServer();
-    browser = await launch();
-    api = await nodeApi();
-  },
-  { timeout: 900_000 },
-);
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const env = playground({ api: true });
 
 test('paper view over 2 seeds and both rules: mean ± std from the core, claims per rule', { timeout: 900_000 }, async () => {
-  const page = await openPage(browser.context, `${server.url}#s=${b64({ duration: 10, warmup: 2 })}&view=paper`);
+  const page = await env.open(`#s=${b64({ duration: 10, warmup: 2 })}&view=paper`);
   await waitForRuns(page, 1);
   await page.selectOption('#paper-length', 'quick');
   await page.fill('#paper-seeds', '2');
@@ -39,14 +21,15 @@ test('paper view over 2 seeds and both rules: mean ± std from the core, claims 
   await page.waitForSelector('#view-paper[data-study="done"]', { state: 'attached', timeout: 880_000 });
   assert.match(await page.textContent('#view-paper .status-text'), /Done/);
 
-  const base = api.paperScenarios();
-  const seeded = api.seededScenarios(base, [1, 2], ['paper', 'robust']);
+  const base = env.api.paperScenarios();
+  const seeded = env.api.seededScenarios(base, [1, 2], ['paper', 'robust']);
   // Per seed: every scenario, and AerrorEKF_SH alone with the robust rule.
   assert.equal(seeded.length, 2 * 2 * base.length);
   for (const mech of [...new Set(base.map((s) => s.mechanism))]) {
     const sets = base.filter((s) => s.mechanism === mech).length;
     const rows = await page.$$eval(`[data-testid="paper-seeds-${mech}"] tbody tr`, (trs) =>
       trs.map((tr) => ({
+        sensors: tr.querySelector('td').textContent,
         method: tr.querySelector('th').textContent,
         cells: [...tr.querySelectorAll('td[data-mean]')].map((td) => ({ mean: Number(td.dataset.mean), text: td.textContent })),
       })),
@@ -62,6 +45,20 @@ test('paper view over 2 seeds and both rules: mean ± std from the core, claims 
         assert.match(c.text, /^\S+ ± \S+$/);
       }
     }
+    // One figure recomputed here: the errorEKF's position RMSE with the
+    // encoder over the two seeds' runs (the page's quick length), as mean
+    // and sample standard deviation.
+    const short = seeded.filter((x) => x.mechanism === mech && x.sensors === 'encoder' && x.methods.includes('errorEKF'));
+    assert.equal(short.length, 2);
+    const rmse = short.map((x) => {
+      const r = env.api.runScenario({ ...x, duration: 30, warmup: 5 }, undefined, { maxPoints: 2 });
+      return r.methods.find((m) => m.method === 'errorEKF').rmse.position[0];
+    });
+    const mean = (rmse[0] + rmse[1]) / 2;
+    const std = Math.abs(rmse[0] - rmse[1]) / Math.SQRT2;
+    const shown = rows.find((r) => r.sensors === 'encoder' && r.method === 'errorEKF').cells[0];
+    assert.equal(shown.text, `${shown3(mean)} ± ${shown3(std)}`, mech);
+    assert.ok(Math.abs(shown.mean - mean) <= 1e-12 * mean, `${mech}: ${shown.mean} vs ${mean}`);
     // Two noise seeds give different RMSEs: some spread is shown.
     assert.ok(
       rows.some((r) => r.cells.some((c) => !/± 0(\.0+)?$/.test(c.text))),

@@ -2,7 +2,7 @@
 // Debian's /usr/bin/chromium). Run: node --test tests/browser/
 // Screenshots of every view go to artifacts/screenshots/, measurements to
 // artifacts/playground-perf.json (see docs/PLAYGROUND.md).
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { writeFileSync, mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -11,11 +11,11 @@ import { execFileSync } from 'node:child_process';
 import {
   ROOT,
   cli,
-  nodeApi,
   shown3,
-  buildSite,
+  playground,
+  b64,
+  showView,
   startServer,
-  launch,
   openPage,
   waitForRuns,
   waitForState,
@@ -28,39 +28,21 @@ import {
 
 const METHODS = ['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'];
 const LEVELS = ['position', 'velocity', 'acceleration', 'force'];
-const b64 = (obj) => Buffer.from(JSON.stringify(obj)).toString('base64url');
 const SHORT = b64({ duration: 20, warmup: 5 });
 
-let server;
-let browser;
 const perf = {};
-
-before(
-  async () => {
-    buildSite();
-    server = await startServer();
-    browser = await launch();
+const env = playground({
+  api: true,
+  onClose: () => {
+    mkdirSync(join(ROOT, 'artifacts'), { recursive: true });
+    writeFileSync(join(ROOT, 'artifacts', 'playground-perf.json'), `${JSON.stringify(perf, null, 2)}\n`);
   },
-  { timeout: 900_000 },
-);
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-  mkdirSync(join(ROOT, 'artifacts'), { recursive: true });
-  writeFileSync(join(ROOT, 'artifacts', 'playground-perf.json'), `${JSON.stringify(perf, null, 2)}\n`);
 });
 
 const page_summary = (page) => page.evaluate(() => window.__mbkf.lastSummary);
 
-/** Shows a view by its tab and waits until it has drawn. */
-async function showView(page, id) {
-  await page.click(`#tab-${id}`);
-  await page.waitForSelector(`#view-${id}:not([hidden])[data-drawn="1"]`);
-}
-
 test('loads without console errors, runs the paper default and shows finite RMSE for the three methods', { timeout: 120_000 }, async () => {
-  const page = await openPage(browser.context, server.url);
+  const page = await env.open();
   await waitReady(page);
   await waitForRuns(page, 1, 90_000);
   const s = await summary(page);
@@ -142,7 +124,7 @@ test('loads without console errors, runs the paper default and shows finite RMSE
 });
 
 test('changing the sensor set and the methods reruns; an invalid field shows its error and keeps the results', { timeout: 120_000 }, async () => {
-  const page = await openPage(browser.context, `${server.url}#s=${SHORT}`);
+  const page = await env.open(`#s=${SHORT}`);
   await waitForRuns(page, 1);
   const before = await summary(page);
   assert.deepEqual(Object.keys(before), METHODS);
@@ -202,7 +184,7 @@ test('changing the sensor set and the methods reruns; an invalid field shows its
   const url = page.url();
   assert.match(url, /#s=/);
   const shared = await page.evaluate(() => ({ scenario: window.__mbkf.lastScenario, summary: window.__mbkf.lastSummary }));
-  const page2 = await openPage(browser.context, url);
+  const page2 = await openPage(env.browser.context, url);
   await waitForRuns(page2, 1);
   const again = await page2.evaluate(() => ({ scenario: window.__mbkf.lastScenario, summary: window.__mbkf.lastSummary }));
   assert.deepEqual(again.scenario, shared.scenario);
@@ -213,10 +195,10 @@ test('changing the sensor set and the methods reruns; an invalid field shows its
 });
 
 test('every method of the core’s table is selectable: an augmented one runs and shows its weights', { timeout: 120_000 }, async () => {
-  const page = await openPage(browser.context, `${server.url}#s=${SHORT}&view=adaptation`);
+  const page = await env.open(`#s=${SHORT}&view=adaptation`);
   await waitForRuns(page, 1);
   const listed = await page.$$eval('#controls-form .methods input[type=checkbox]', (cbs) => cbs.map((c) => c.value));
-  const api = await nodeApi();
+  const api = env.api;
   assert.deepEqual(
     listed,
     api.presets().methodDetails.map((m) => m.name),
@@ -233,7 +215,7 @@ test('every method of the core’s table is selectable: an augmented one runs an
 });
 
 test('a malformed link falls back to the defaults with a notice, and URL text is never HTML', { timeout: 60_000 }, async () => {
-  const page = await openPage(browser.context, `${server.url}#s=%%%not-base64`);
+  const page = await env.open(`#s=%%%not-base64`);
   await waitReady(page);
   await page.waitForSelector('.notice.warn');
   assert.match(await page.textContent('#notices'), /could not be used.*default/);
@@ -241,7 +223,7 @@ test('a malformed link falls back to the defaults with a notice, and URL text is
   await page.close();
 
   const evil = b64({ mechanism: '<img src=x onerror="window.__xss=1">', duration: 10 });
-  const p2 = await openPage(browser.context, `${server.url}#s=${evil}`);
+  const p2 = await env.open(`#s=${evil}`);
   await waitReady(p2);
   await p2.waitForSelector('.notice.warn');
   const text = await p2.textContent('#notices');
@@ -257,7 +239,7 @@ test('a malformed link falls back to the defaults with a notice, and URL text is
 });
 
 test('embed mode shows one view and a run button', { timeout: 60_000 }, async () => {
-  const page = await openPage(browser.context, `${server.url}?embed=1&view=accuracy#s=${SHORT}`);
+  const page = await env.open(`?embed=1&view=accuracy#s=${SHORT}`);
   await page.setViewportSize({ width: 820, height: 640 });
   await waitForRuns(page, 1);
   assert.equal(await page.isVisible('.sidebar'), false);
@@ -275,7 +257,7 @@ test('embed mode shows one view and a run button', { timeout: 60_000 }, async ()
 test('a host that serves the wasm with a wrong MIME type still works (instantiate fallback)', { timeout: 60_000 }, async () => {
   const wrong = await startServer(undefined, { SERVE_WASM_TYPE: 'application/octet-stream' });
   try {
-    const page = await openPage(browser.context, `${wrong.url}?embed=1&view=cost#s=${b64({ duration: 5, warmup: 1 })}`);
+    const page = await openPage(env.browser.context, `${wrong.url}?embed=1&view=cost#s=${b64({ duration: 5, warmup: 1 })}`);
     const warnings = [];
     page.on('console', (m) => m.type() === 'warning' && warnings.push(m.text()));
     await waitForRuns(page, 1);
@@ -289,7 +271,7 @@ test('a host that serves the wasm with a wrong MIME type still works (instantiat
 });
 
 test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduces it); results JSON, CSVs and PNGs download', { timeout: 900_000 }, async () => {
-  const page = await openPage(browser.context, `${server.url}#s=${SHORT}&view=accuracy`);
+  const page = await env.open(`#s=${SHORT}&view=accuracy`);
   await waitForRuns(page, 1);
   const scenario = await page.evaluate(() => window.__mbkf.lastScenario);
   const get = async (sel) => {
@@ -349,9 +331,9 @@ test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduce
 test('what the page shows is the result: summary and tables as formatted text, a chart’s data, the mechanism’s joints (the run again under Node)', {
   timeout: 180_000,
 }, async () => {
-  const page = await openPage(browser.context, `${server.url}#s=${SHORT}`);
+  const page = await env.open(`#s=${SHORT}`);
   await waitForRuns(page, 1);
-  const api = await nodeApi();
+  const api = env.api;
   const r = api.runScenario({ duration: 20, warmup: 5 });
   const dofs = r.labels.dofs;
 
@@ -439,7 +421,7 @@ test('what the page shows is the result: summary and tables as formatted text, a
 });
 
 test('window study runs its cells over several workers and draws heatmaps', { timeout: 120_000 }, async () => {
-  const page = await openPage(browser.context, `${server.url}#s=${SHORT}&view=sweep`);
+  const page = await env.open(`#s=${SHORT}&view=sweep`);
   await waitForRuns(page, 1);
   await typeInto(page, '#sweep-duration', '12');
   await page.click('#view-sweep button.primary');
@@ -456,7 +438,7 @@ test('window study runs its cells over several workers and draws heatmaps', { ti
 });
 
 test('paper view runs the whole study (quick length) and puts the paper’s values alongside', { timeout: 180_000 }, async () => {
-  const page = await openPage(browser.context, `${server.url}#s=${b64({ duration: 10, warmup: 2 })}&view=paper`);
+  const page = await env.open(`#s=${b64({ duration: 10, warmup: 2 })}&view=paper`);
   await waitForRuns(page, 1);
   await page.selectOption('#paper-length', 'quick');
   const t0 = Date.now();
@@ -475,6 +457,26 @@ test('paper view runs the whole study (quick length) and puts the paper’s valu
   assert.equal(await page.locator('[data-testid="paper-table5"]').count(), 2);
   assert.match(await page.locator('[data-testid="paper-table5"]').first().textContent(), /paper 0\.824/);
   assert.match(await page.textContent('[data-testid="paper-cost"]'), /1\.82×/);
+  // The four-bar's claims recounted here from its four runs under Node
+  // (the page's quick length): how often AerrorEKF_SH beats AerrorEKF, and
+  // the median ratio to errorEKF.
+  const claims = await page.$$eval('#view-paper table.claims tr', (trs) =>
+    trs.map((tr) => [tr.querySelector('th').textContent, tr.querySelector('td:last-child').textContent]),
+  );
+  let wins = 0;
+  const ratios = [];
+  for (const sc of env.api.paperScenarios().filter((x) => x.mechanism === 'four-bar')) {
+    const r = env.api.runScenario({ ...sc, duration: 30, warmup: 5 }, undefined, { maxPoints: 2 });
+    const m = (name) => r.methods.find((x) => x.method === name).rmse;
+    for (const level of LEVELS) {
+      if (m('AerrorEKF_SH')[level][0] < m('AerrorEKF')[level][0]) wins++;
+      ratios.push(m('AerrorEKF_SH')[level][0] / m('errorEKF')[level][0]);
+    }
+  }
+  ratios.sort((x, y) => x - y);
+  const detail = (start) => claims.find(([c]) => c.startsWith(start))?.[1];
+  assert.equal(detail('AerrorEKF_SH beats AerrorEKF'), `${wins} of 16 (sensor set × level × DOF)`);
+  assert.equal(detail('AerrorEKF_SH reaches'), `median RMSE ratio AerrorEKF_SH / errorEKF: ${ratios[8].toFixed(2)}`);
   const px = await coloredPixels(page, '#view-paper');
   assert.ok(px.filter((n) => n > 40).length >= 8, px.join());
   await screenshot(page, 'view-paper');

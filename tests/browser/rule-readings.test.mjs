@@ -1,46 +1,23 @@
 // The shaping-rule select (filter.shapingRule) and "Your readings..."
 // (issue 12: observeReadings in the worker) in headless Chromium. The
 // page's numbers are checked against the same wasm API under Node.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { buildSite, startServer, launch, openPage, waitForRuns, waitForState, summary, coloredPixels, screenshot, nodeApi } from './helpers.mjs';
+import { playground, b64, showView, openPage, waitForRuns, waitForState, summary, coloredPixels, screenshot } from './helpers.mjs';
 
-const b64 = (obj) => Buffer.from(JSON.stringify(obj)).toString('base64url');
 const fromB64 = (s) => JSON.parse(Buffer.from(s, 'base64url').toString('utf8'));
 const hashScenario = (url) => fromB64(new URLSearchParams(new URL(url).hash.slice(1)).get('s') ?? b64({}));
 
-let server;
-let browser;
-let api;
-
-before(
-  async () => {
-    buildSite();
-    server = await startServer();
-    browser = await launch();
-    api = await nodeApi();
-  },
-  { timeout: 900_000 },
-);
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
-
-async function showView(page, id) {
-  await page.click(`#tab-${id}`);
-  await page.waitForSelector(`#view-${id}:not([hidden])[data-drawn="1"]`);
-}
+const env = playground({ api: true });
 
 test('the shaping rule is a select from presets().shapingRules, reaches the run, round-trips through the URL and titles the psi plot', {
   timeout: 180_000,
 }, async () => {
   const base = { duration: 20, warmup: 5, methods: ['errorEKF', 'AerrorEKF_SH'] };
-  const rules = api.presets().shapingRules;
+  const rules = env.api.presets().shapingRules;
   assert.ok(rules.length >= 2, 'at least paper and robust');
-  const page = await openPage(browser.context, `${server.url}#view=adaptation&s=${b64(base)}`);
+  const page = await env.open(`#view=adaptation&s=${b64(base)}`);
   await waitForRuns(page, 1);
   const sel = '#f-filter-shapingRule';
   assert.deepEqual(
@@ -65,7 +42,7 @@ test('the shaping rule is a select from presets().shapingRules, reaches the run,
   await screenshot(page, 'shaping-rule-robust');
   // The worker ran the robust rule: the page's numbers are Node's for it, not the paper rule's.
   const robust = await summary(page);
-  const node = api.runScenario({ ...base, filter: { shapingRule: 'robust' } }, undefined, { maxPoints: 2 });
+  const node = env.api.runScenario({ ...base, filter: { shapingRule: 'robust' } }, undefined, { maxPoints: 2 });
   const sh = node.methods.find((m) => m.method === 'AerrorEKF_SH');
   assert.equal(robust.AerrorEKF_SH.position, sh.rmse.position[0]);
   assert.equal(robust.AerrorEKF_SH.force, sh.rmse.force[0]);
@@ -75,7 +52,7 @@ test('the shaping rule is a select from presets().shapingRules, reaches the run,
   // The link holds the rule; a new page opened with it restores the select and the run.
   const url = page.url();
   assert.equal(hashScenario(url).filter?.shapingRule, 'robust');
-  const again = await openPage(browser.context, url);
+  const again = await openPage(env.browser.context, url);
   await waitForRuns(again, 1);
   assert.equal(await again.inputValue(sel), 'robust');
   assert.deepEqual(await summary(again), robust);
@@ -94,16 +71,16 @@ test('"Your readings...": a readings CSV without truth is observed in the worker
 }, async () => {
   const scenario = { duration: 12, warmup: 2, methods: ['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'] };
   // The run's own readings (npm package readingsCsv) with the truth columns dropped.
-  const full = api.readingsCsv(scenario).trimEnd().split('\n');
+  const full = env.api.readingsCsv(scenario).trimEnd().split('\n');
   const keep = full[0]
     .split(',')
     .map((c, i) => (c === 't' || c.startsWith('reading.') ? i : -1))
     .filter((i) => i >= 0);
   const csv = `${full.map((l) => keep.map((i) => l.split(',')[i]).join(',')).join('\n')}\n`;
   assert.match(csv.split('\n')[0], /^t,reading\.0$/);
-  const node = api.observeReadings(scenario, csv);
+  const node = env.api.observeReadings(scenario, csv);
 
-  const page = await openPage(browser.context, `${server.url}#s=${b64(scenario)}`);
+  const page = await env.open(`#s=${b64(scenario)}`);
   await waitForRuns(page, 1);
   const linkBefore = hashScenario(page.url());
   await page.setInputFiles('#import-readings', { name: 'lab.csv', mimeType: 'text/csv', buffer: Buffer.from(csv) });

@@ -36,6 +36,10 @@ const ops = {
   seedsStudy({ seeds, runs }) {
     return mbkf.seedsStudy(seeds, runs);
   },
+  /** The Paper view's tables of the runs so far (the core's paperTables). */
+  paperTables({ runs, sweeps, seeded }) {
+    return mbkf.paperTables(runs, sweeps, seeded);
+  },
   validate({ scenario }) {
     return mbkf.validateScenario(scenario);
   },

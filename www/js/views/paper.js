@@ -4,11 +4,9 @@
 import { h, replace, download } from '../dom.js';
 import { runPool, poolSize, CancelledError, WasmWorker } from '../api.js';
 import { card, barChart, ChartSet, methodColor, settled } from '../plot.js';
-import { paperCost } from '../meta.js';
 import { clone } from '../scenario.js';
 import { num, fixed, seconds } from '../format.js';
-import { LEVELS } from './common.js';
-import { sweepJobs, mergeSweeps } from './sweep.js';
+import { sweepJobs } from './sweep.js';
 
 const SHORT_SET = { encoder: 'encoder', 'gyro-crank': 'gyro crank', 'gyro-coupler': 'gyro coupler', accelerometers: 'accel.' };
 const TINY_SET = { encoder: 'enc.', 'gyro-crank': 'gyro cr.', 'gyro-coupler': 'gyro cp.', accelerometers: 'acc.' };
@@ -57,12 +55,10 @@ export const paperView = {
   needsResult: false,
   render(el, ctx) {
     // The view's own state (drawn once, kept for the page's life): the
-    // study's length, its results and its CSV rows.
-    const store = { quick: false, results: null, ranQuick: false, rows: null, cancel: null, seedsStudy: null };
+    // study's length, its results and the core's tables of them.
+    const store = { quick: false, results: null, ranQuick: false, tables: null, cancel: null };
     const charts = new ChartSet();
     const ref = ctx.meta.paperReference;
-    // The mechanisms of the comparison, in the API's order.
-    const MECHS = [...new Set(ctx.meta.paperScenarios.map((s) => s.mechanism))];
     let jobs = paperJobs(ctx.meta, store.quick);
     const length = h(
       'select',
@@ -132,203 +128,73 @@ export const paperView = {
       out,
     );
 
+    // The tables come from the core (paperTables, src/study/tables.rs): the
+    // view hands over the finished runs and renders what comes back.
+    const tablesInput = (seeded) => ({
+      runs: store.results.filter((r) => r.key.kind === 'accuracy' && r.value).map((r) => r.value),
+      sweeps: store.results.filter((r) => r.key.kind === 'sweep' && r.value).map((r) => r.value),
+      seeded: seeded ? { seeds: seeded.seeds, runs: store.results.filter((r) => r.key.seeded).map((r) => r.value) } : null,
+    });
+    let asked = 0;
+    /** Asks `worker` for the tables of the results so far; the last answer asked for wins. */
+    const refresh = async (worker, seeded = null) => {
+      const mine = ++asked;
+      const tables = await worker.call('paperTables', tablesInput(seeded));
+      if (mine === asked) {
+        store.tables = tables;
+        draw();
+      }
+    };
+
     const draw = () => {
       charts.clear();
-      if (!store.results) {
+      if (!store.tables) {
         replace(out, h('p', { class: 'empty-view', text: 'Press “Run the paper’s study” to compute every figure and table of Section 3.' }));
         return;
       }
-      const rows = [];
       const sections = [];
       if (store.ranQuick)
         sections.push(h('p', { class: 'notice warn', text: 'These are 30 s runs (statistics over 5–30 s): a quick look, not the paper’s 180 s set-up.' }));
-      const acc = (mechanism, sensors) =>
-        store.results.find((r) => r.key.kind === 'accuracy' && r.key.mechanism === mechanism && r.key.sensors === sensors)?.value;
-      const sets = ctx.meta.sensorSets.map((s) => s.name);
       const pending = [];
-
       // Accuracy (Figures 10 and 15)
-      for (const mechanism of MECHS) {
+      for (const sec of store.tables.accuracy) {
         const grid = h('div', { class: 'plot-grid two' });
-        const first = sets.map((s) => acc(mechanism, s)).find(Boolean);
-        const dofs = first?.labels.dofs ?? [];
-        const cats = sets.flatMap((s) => dofs.map((d) => category(s, d, dofs.length > 1)));
-        const methods = first?.methods.map((m) => m.method) ?? [];
-        for (const level of LEVELS) {
-          const title = `${mechanism}: ${level.label} RMSE`;
-          const { card: c, body, setPng } = card(title, { subtitle: `${level.unit}, log scale` });
+        const many = sec.dofs.length > 1;
+        const cats = sec.categories.map((c) => category(c.sensors, c.dof, many));
+        for (const chart of sec.charts) {
+          const title = `${sec.mechanism}: ${chart.label} RMSE`;
+          const { card: c, body, setPng } = card(title, { subtitle: `${chart.unit}, log scale` });
           grid.append(c);
-          if (!first) continue;
-          const values = methods.map((m) =>
-            sets.flatMap((s) => dofs.map((_, i) => acc(mechanism, s)?.methods.find((x) => x.method === m)?.rmse[level.key]?.[i])),
-          );
+          if (!sec.methods.length) continue;
           pending.push(() =>
             charts.add(body, () => {
-              const chart = barChart(body, {
+              const bars = barChart(body, {
                 categories: cats,
-                series: methods.map((m) => ({ label: m, color: methodColor(m) })),
-                values,
-                yLabel: `RMSE (${level.unit})`,
+                series: sec.methods.map((m) => ({ label: m, color: methodColor(m) })),
+                values: chart.values,
+                yLabel: `RMSE (${chart.unit})`,
                 height: 250,
                 title,
                 log: true,
               });
-              setPng(() => chart.png(`mbkf-paper-${mechanism}-rmse-${level.key}`, title));
-              return chart;
+              setPng(() => bars.png(`mbkf-paper-${sec.mechanism}-rmse-${chart.level}`, title));
+              return bars;
             }),
           );
         }
-        sections.push(h('h3', { text: `Accuracy, ${mechanism} (paper Figure ${mechanism === 'four-bar' ? 10 : 15})` }), grid);
-        const claims = [];
-        let wins = 0,
-          cases = 0;
-        const ratios = [];
-        for (const s of sets) {
-          const r = acc(mechanism, s);
-          if (!r) continue;
-          const get = (m) => r.methods.find((x) => x.method === m);
-          const [e, a, sh] = [get('errorEKF'), get('AerrorEKF'), get('AerrorEKF_SH')];
-          for (const level of LEVELS)
-            r.labels.dofs.forEach((dof, i) => {
-              if (a && sh) {
-                cases++;
-                if (sh.rmse[level.key][i] < a.rmse[level.key][i]) wins++;
-              }
-              if (e && sh) ratios.push(sh.rmse[level.key][i] / e.rmse[level.key][i]);
-              rows.push([
-                'rmse',
-                mechanism,
-                s,
-                `${level.key} ${dof} (${level.unit})`,
-                ...['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'].map((m) => get(m)?.rmse[level.key][i]),
-                '',
-              ]);
-            });
-        }
-        const enc = acc(mechanism, 'encoder');
-        if (enc) {
-          const worst = Math.max(...enc.methods.flatMap((m) => m.rmse.position));
-          claims.push([
-            `Position RMSE with the encoder is below the encoder’s own noise (${ref.encoderStd} rad)`,
-            `largest: ${num(worst)} rad`,
-            worst < ref.encoderStd,
-          ]);
-        }
-        if (cases) claims.push(['AerrorEKF_SH beats AerrorEKF in most cases', `${wins} of ${cases} (sensor set × level × DOF)`, wins > cases / 2]);
-        if (ratios.length) {
-          const med = [...ratios].sort((x, y) => x - y)[Math.floor(ratios.length / 2)];
-          claims.push([
-            'AerrorEKF_SH reaches about the errorEKF’s (hand-tuned) accuracy',
-            `median RMSE ratio AerrorEKF_SH / errorEKF: ${fixed(med, 2)}`,
-            med < 1.5,
-          ]);
-        }
-        if (claims.length) sections.push(claimsTable(claims));
+        sections.push(h('h3', { text: sec.title }), grid);
+        if (sec.claims.claims.length) sections.push(claimsTable(sec.claims));
       }
-
-      if (store.seedsStudy) sections.push(...seedsSections(store.seedsStudy, MECHS, ref, rows));
-
-      // Tables 4 and 5
-      for (const sw of ref.sweeps) {
-        const merged = mergeSweeps(store.results.filter((r) => r.key.kind === 'sweep' && r.key.table === sw.table).map((r) => r.value));
-        const e = merged?.errorEkf ?? acc(sw.mechanism, sw.sensors)?.methods.find((m) => m.method === 'errorEKF');
-        const fmt = (v) => (Number.isFinite(v) ? v.toFixed(sw.decimals) : '…');
-        const tables = sw.errorEkfLag1.map((paperE, j) => {
-          const body = sw.shWindows.map((sh, a) =>
-            h(
-              'tr',
-              {},
-              h('th', { scope: 'row', text: String(sh) }),
-              sw.mlWindows.map((ml, b) => {
-                const c = merged?.cell(sh, ml);
-                const ours = c?.innovation.lag1Autocorrelation[j];
-                const theirs = sw.lag1[j]?.[a]?.[b];
-                if (c) rows.push([sw.table, sw.mechanism, sw.sensors, `sensor ${j + 1} SH ${sh} ML ${ml}`, '', '', ours, theirs]);
-                return pair(fmt(ours), fmt(theirs));
-              }),
-              a === 0
-                ? h(
-                    'td',
-                    { class: 'num ref-col', rowspan: sw.shWindows.length },
-                    h('div', { class: 'ours', text: fmt(e?.innovation.lag1Autocorrelation[j]) }),
-                    h('div', { class: 'theirs', text: `paper ${fmt(paperE)}` }),
-                  )
-                : null,
-            ),
-          );
-          if (e) rows.push([sw.table, sw.mechanism, sw.sensors, `sensor ${j + 1} errorEKF`, e.innovation.lag1Autocorrelation[j], '', '', paperE]);
-          const label = (acc(sw.mechanism, sw.sensors)?.labels.sensors ?? [])[j] ?? `sensor ${j + 1}`;
-          return h(
-            'table',
-            { class: 'data paper-table', 'data-testid': `paper-${sw.table.replace(/\s+/g, '').toLowerCase()}` },
-            h('caption', { text: sw.errorEkfLag1.length > 1 ? `(${'ab'[j]}) ${label}` : label }),
-            h(
-              'thead',
-              {},
-              h(
-                'tr',
-                {},
-                h('th', { rowspan: 2, text: 'SH ↓' }),
-                h('th', { colspan: sw.mlWindows.length, class: 'center', text: 'AerrorEKF_SH, ML →' }),
-                h('th', { rowspan: 2, text: 'errorEKF' }),
-              ),
-              h(
-                'tr',
-                {},
-                sw.mlWindows.map((ml) => h('th', { text: String(ml) })),
-              ),
-            ),
-            h('tbody', {}, body),
-          );
-        });
-        sections.push(
-          h('h3', { text: `Lag-1 autocorrelation of the innovation, ${sw.mechanism} with ${sw.sensors} (paper ${sw.table})` }),
-          h('p', { class: 'note', text: 'Ours in bold, the paper’s below, with the paper’s decimals.' }),
-          h('div', { class: 'paper-tables' }, tables),
-        );
-      }
-
-      // Cost (Figure 16)
-      {
-        const lines = MECHS.map((mechanism) => {
-          const runs = sets.map((s) => acc(mechanism, s)).filter(Boolean);
-          // Each run's ratios are the API's (one worker, the methods in sequence).
-          const mean = (m) => {
-            const xs = runs.map((r) => r.methods.find((x) => x.method === m)?.costRatio).filter(Number.isFinite);
-            return xs.length ? xs.reduce((a, b) => a + b, 0) / xs.length : NaN;
-          };
-          return [mechanism, ['AerrorEKF', 'AerrorEKF_SH'].map(mean), ['AerrorEKF', 'AerrorEKF_SH'].map((m) => paperCost(ctx.meta, mechanism, m))];
-        });
-        for (const [mech, ours, theirs] of lines)
-          rows.push(['cost', mech, 'mean of the four sets', 'ratio to errorEKF: AerrorEKF, AerrorEKF_SH', '', ours[0], ours[1], `${theirs[0]} / ${theirs[1]}`]);
-        sections.push(
-          h('h3', { text: 'Cost relative to errorEKF (paper Figure 16; ours: mean over the four sensor sets)' }),
-          h(
-            'table',
-            { class: 'data paper-table', 'data-testid': 'paper-cost' },
-            h('thead', {}, h('tr', {}, h('th', { text: '' }), h('th', { text: 'AerrorEKF' }), h('th', { text: 'AerrorEKF_SH' }))),
-            h(
-              'tbody',
-              {},
-              lines.map(([mech, ours, theirs]) =>
-                h(
-                  'tr',
-                  {},
-                  h('th', { scope: 'row', text: mech }),
-                  [0, 1].map((j) => pair(Number.isFinite(ours[j]) ? `${fixed(ours[j], 2)}×` : '…', theirs[j] != null ? `${fixed(theirs[j], 2)}×` : '–')),
-                ),
-              ),
-            ),
-          ),
-          h('p', {
-            class: 'note',
-            text: 'Ours: WebAssembly, each run on one worker (several runs at once share the cores). The paper’s: MATLAB, whose windows are recomputed every step; here they are kept with running sums.',
-          }),
-        );
+      // Over seeds, Tables 4 and 5, the cost (Figure 16)
+      for (const g of store.tables.groups) {
+        sections.push(h('h3', { text: g.title }));
+        if (g.note) sections.push(h('p', { class: 'note', text: g.note }));
+        // Wide tables (the five-bar over seeds: two DOFs per level) scroll on their own.
+        sections.push(g.wide ? g.tables.map((t) => h('div', { class: 'paper-wide' }, tableOf(t))) : h('div', { class: 'paper-tables' }, g.tables.map(tableOf)));
+        if (g.claims) sections.push(claimsTable(g.claims));
       }
       replace(out, sections);
       for (const f of pending) f();
-      store.rows = rows;
       csvBtn.disabled = false;
     };
 
@@ -343,11 +209,11 @@ export const paperView = {
     runBtn.addEventListener('click', async () => {
       setRunning(true);
       el.dataset.study = 'running';
-      store.seedsStudy = null;
       const seeded = seedOptions();
-      // The core splits the study into seeded scenarios and aggregates the
-      // runs (src/study/seeds.rs); this worker only does those two calls.
-      const aux = seeded ? new WasmWorker('mbkf-seeds') : null;
+      // The core splits the study into seeded scenarios (src/study/seeds.rs)
+      // and makes the tables of the runs (src/study/tables.rs); this worker
+      // only does those calls.
+      const aux = new WasmWorker('mbkf-tables');
       if (seeded) {
         const short = (sc) => (store.quick ? { ...sc, duration: 30, warmup: 5 } : sc);
         try {
@@ -376,7 +242,8 @@ export const paperView = {
           if (!timer)
             timer = setTimeout(() => {
               timer = 0;
-              draw();
+              // A draw of the runs so far (a later one replaces it).
+              refresh(aux).catch(() => {});
             }, 600);
         },
       });
@@ -384,28 +251,32 @@ export const paperView = {
       let end = 'done';
       try {
         await pool.done;
-        if (seeded) {
-          const runs = store.results.filter((r) => r.key.seeded).map((r) => r.value);
-          store.seedsStudy = await aux.call('seedsStudy', { seeds: seeded.seeds, runs });
-        }
+        clearTimeout(timer);
+        // With the statistics over seeds (the core's SeedsStudy) once every run is in.
+        await refresh(aux, seeded);
         status.textContent = `Done: ${jobs.length} jobs in ${seconds((performance.now() - t0) / 1000)}.`;
       } catch (e) {
         end = e instanceof CancelledError ? 'cancelled' : 'failed';
         status.textContent = e instanceof CancelledError ? 'Cancelled; the runs that finished are shown.' : `Failed: ${e.message}`;
-      } finally {
-        aux?.terminate();
         clearTimeout(timer);
+        // The runs that finished, without the statistics over seeds.
+        await refresh(aux).catch((err) => {
+          status.textContent = `Failed: ${err.message}`;
+        });
+      } finally {
+        aux.terminate();
         setRunning(false);
-        draw();
         // For tests and the eye: the study's end, once its charts are drawn.
         settled().then(() => (el.dataset.study = end));
       }
     });
     cancelBtn.addEventListener('click', () => store.cancel?.());
     csvBtn.addEventListener('click', () => {
-      const head = ['section', 'mechanism', 'sensors', 'item', 'errorEKF', 'AerrorEKF', 'AerrorEKF_SH', 'paper'];
+      // The core's rows; a figure over seeds is written as the tables show it.
+      const cell = (v) => (v != null && typeof v === 'object' ? `${num(v.mean)} ± ${num(v.std)}` : v);
       const esc = (v) => (v == null ? '' : /[",\n]/.test(String(v)) ? `"${String(v).replace(/"/g, '""')}"` : String(v));
-      const text = `${[head, ...(store.rows ?? [])].map((r) => r.map(esc).join(',')).join('\n')}\n`;
+      const t = store.tables;
+      const text = `${[t.csvHeader, ...t.csv].map((r) => r.map((v) => esc(cell(v))).join(',')).join('\n')}\n`;
       download(new Blob([text], { type: 'text/csv' }), 'mbkf-paper-comparison.csv');
     });
     draw();
@@ -413,9 +284,65 @@ export const paperView = {
   },
 };
 
-const pair = (ours, theirs) => h('td', { class: 'num' }, h('div', { class: 'ours', text: ours }), h('div', { class: 'theirs', text: `paper ${theirs}` }));
+/** A number in a table's or claim's format (src/study/tables.rs `Format`). */
+function formatter(f) {
+  if (f.kind === 'sig3') return (v) => num(v);
+  if (f.kind === 'fixed') return (v) => (Number.isFinite(v) ? `${fixed(v, f.decimals)}${f.suffix}` : '…');
+  // The paper's own decimals, as it prints them.
+  return (v) => (Number.isFinite(v) ? v.toFixed(f.decimals) : '…');
+}
 
-function claimsTable(claims, caption = 'The paper’s statements, checked on these runs') {
+/** One of the core's tables (rows of header, text, value and ours/paper cells). */
+function tableOf(t) {
+  const fmt = formatter(t.format);
+  const cell = (c) => {
+    if (c.kind === 'head') return h('th', { scope: 'row', text: c.text });
+    if (c.kind === 'text') return h('td', { text: c.text });
+    if (c.kind === 'value')
+      return c.std == null
+        ? h('td', { class: 'num', text: fmt(c.value) })
+        : h('td', { class: 'num', 'data-mean': String(c.value), text: `${fmt(c.value)} ± ${fmt(c.std)}` });
+    // ours over the paper's
+    return h(
+      'td',
+      { class: c.rowspan > 1 ? 'num ref-col' : 'num', rowspan: c.rowspan > 1 ? c.rowspan : null },
+      h('div', { class: 'ours', text: fmt(c.value) }),
+      h('div', { class: 'theirs', text: `paper ${c.paper == null ? '–' : fmt(c.paper)}` }),
+    );
+  };
+  return h(
+    'table',
+    { class: 'data paper-table', 'data-testid': t.id },
+    t.caption ? h('caption', { text: t.caption }) : null,
+    h(
+      'thead',
+      {},
+      t.header.map((row) =>
+        h(
+          'tr',
+          {},
+          row.map((c) =>
+            h('th', {
+              text: c.text,
+              colspan: c.colspan > 1 ? c.colspan : null,
+              rowspan: c.rowspan > 1 ? c.rowspan : null,
+              class: c.colspan > 1 ? 'center' : null,
+            }),
+          ),
+        ),
+      ),
+    ),
+    h(
+      'tbody',
+      {},
+      t.rows.map((row) => h('tr', {}, row.map(cell))),
+    ),
+  );
+}
+
+/** The paper's statements with the core's verdicts. */
+function claimsTable({ caption, claims }) {
+  const detail = (pieces) => pieces.map((p) => (p.text != null ? p.text : formatter(p.format)(p.value))).join('');
   return h(
     'table',
     { class: 'data claims' },
@@ -423,121 +350,15 @@ function claimsTable(claims, caption = 'The paper’s statements, checked on the
     h(
       'tbody',
       {},
-      claims.map(([claim, detail, ok]) =>
+      claims.map((c) =>
         h(
           'tr',
           {},
-          h('td', { class: ok ? 'ok' : 'bad', text: ok ? '✓' : '✗', title: ok ? 'holds' : 'does not hold' }),
-          h('th', { scope: 'row', text: claim }),
-          h('td', { text: detail }),
+          h('td', { class: c.holds ? 'ok' : 'bad', text: c.holds ? '✓' : '✗', title: c.holds ? 'holds' : 'does not hold' }),
+          h('th', { scope: 'row', text: c.statement }),
+          h('td', { text: detail(c.detail) }),
         ),
       ),
     ),
   );
-}
-
-const RULE_ROW = (r) => (r.shapingRule ? `${r.method} (${r.shapingRule})` : r.method);
-const meanStd = (st) => `${num(st.mean)} ± ${num(st.std)}`;
-
-/**
- * The study over seeds (the core's seedsStudy): per mechanism the RMSE as
- * mean ± std, and the paper's claims checked on the means for every rule.
- */
-function seedsSections(study, mechs, ref, rows) {
-  const out = [];
-  const n = study.seeds.length;
-  const rules = [...new Set(study.rows.map((r) => r.shapingRule).filter(Boolean))];
-  for (const mechanism of mechs) {
-    const mrows = study.rows.filter((r) => r.mechanism === mechanism);
-    if (!mrows.length) continue;
-    const dofs = mrows[0].dofs;
-    const cols = LEVELS.flatMap((level) => dofs.map((dof, i) => ({ level, dof, i })));
-    out.push(
-      h('h3', { text: `${mechanism}: RMSE over ${n} seed${n > 1 ? 's' : ''} (mean ± std)` }),
-      // Wide for the five-bar (two DOFs per level): scrolls on its own.
-      h(
-        'div',
-        { class: 'paper-wide' },
-        h(
-          'table',
-          { class: 'data paper-table', 'data-testid': `paper-seeds-${mechanism}` },
-          h(
-            'thead',
-            {},
-            h(
-              'tr',
-              {},
-              h('th', { text: 'sensors' }),
-              h('th', { text: 'method' }),
-              cols.map((c) => h('th', { text: dofs.length > 1 ? `${c.level.label} ${c.dof} (${c.level.unit})` : `${c.level.label} (${c.level.unit})` })),
-            ),
-          ),
-          h(
-            'tbody',
-            {},
-            mrows.map((r) => {
-              cols.forEach((c) =>
-                rows.push([
-                  'seeds',
-                  mechanism,
-                  r.sensors,
-                  `${c.level.key} ${c.dof} (${c.level.unit}) mean ± std over ${n} seeds${r.shapingRule ? `, ${r.shapingRule} rule` : ''}`,
-                  // In the method's column of the CSV.
-                  ...['errorEKF', 'AerrorEKF', 'AerrorEKF_SH'].map((m) => (m === r.method ? meanStd(r.rmse[c.level.key][c.i]) : '')),
-                  '',
-                ]),
-              );
-              return h(
-                'tr',
-                {},
-                h('td', { text: r.sensors }),
-                h('th', { scope: 'row', text: RULE_ROW(r) }),
-                cols.map((c) => h('td', { class: 'num', 'data-mean': String(r.rmse[c.level.key][c.i].mean), text: meanStd(r.rmse[c.level.key][c.i]) })),
-              );
-            }),
-          ),
-        ),
-      ),
-    );
-    const claims = [];
-    const enc = mrows.filter((r) => r.sensors === 'encoder');
-    if (enc.length) {
-      const worst = Math.max(...enc.flatMap((r) => r.rmse.position.map((st) => st.mean)));
-      claims.push([
-        `Position RMSE with the encoder is below the encoder’s own noise (${ref.encoderStd} rad), mean over seeds`,
-        `largest: ${num(worst)} rad`,
-        worst < ref.encoderStd,
-      ]);
-    }
-    for (const rule of rules) {
-      const sh = mrows.filter((r) => r.method === 'AerrorEKF_SH' && r.shapingRule === rule);
-      let wins = 0,
-        cases = 0;
-      const toE = [];
-      for (const r of sh) {
-        const a = r.ratios.find((x) => x.to === 'AerrorEKF');
-        const e = r.ratios.find((x) => x.to === 'errorEKF');
-        for (const level of LEVELS)
-          dofs.forEach((_, i) => {
-            if (a) {
-              cases++;
-              if (a.rmse[level.key][i].mean < 1) wins++;
-            }
-            if (e) toE.push(e.rmse[level.key][i].mean);
-          });
-      }
-      if (cases)
-        claims.push([`AerrorEKF_SH (${rule}) beats AerrorEKF in most cases`, `${wins} of ${cases} with a mean per-seed RMSE ratio below 1`, wins > cases / 2]);
-      if (toE.length) {
-        const med = [...toE].sort((x, y) => x - y)[Math.floor(toE.length / 2)];
-        claims.push([
-          `AerrorEKF_SH (${rule}) reaches about the errorEKF’s (hand-tuned) accuracy`,
-          `median of the mean per-seed RMSE ratios to errorEKF: ${fixed(med, 2)}`,
-          med < 1.5,
-        ]);
-      }
-    }
-    if (claims.length) out.push(claimsTable(claims, `The paper’s statements, checked on the means over ${n} seeds`));
-  }
-  return out;
 }
