@@ -3,12 +3,67 @@
 // the core (seededScenarios, paperTables in a worker); here the tables
 // must hold a row per set, method and rule, with a spread over the seeds,
 // a shown figure must equal its mean ± std recomputed here from runs under
-// Node, and the claims are checked for both rules.
+// Node, and the claims are checked for both rules. Seeds and Rules are
+// kept in the page's URL (a link reproduces the study).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { playground, b64, shown3, waitForRuns, screenshot } from './helpers.mjs';
+import { playground, b64, shown3, waitForRuns, waitReady, screenshot } from './helpers.mjs';
 
 const env = playground({ api: true });
+const hashOf = (page) => new URLSearchParams(new URL(page.url()).hash.slice(1));
+
+test('Seeds and Rules are kept in the URL: a link restores them; bad values are named and the rest of the link is used', { timeout: 180_000 }, async () => {
+  const s = b64({ duration: 10, warmup: 2 });
+  const page = await env.open(`#s=${s}&view=paper&seeds=3&rules=paper,robust`);
+  await waitForRuns(page, 1);
+  assert.equal(await page.inputValue('#paper-seeds'), '3');
+  assert.equal(await page.inputValue('#paper-rules'), 'paper,robust');
+  assert.equal(await page.locator('.notice.warn').count(), 0);
+  await page.fill('#paper-seeds', '4');
+  await page.locator('#paper-seeds').blur();
+  await page.selectOption('#paper-rules', 'robust');
+  let hash = hashOf(page);
+  assert.deepEqual([hash.get('seeds'), hash.get('rules'), hash.get('s'), hash.get('view')], ['4', 'robust', s, 'paper']);
+  // The page's links carry them too.
+  const full = new URLSearchParams(new URL(await page.getAttribute('#open-full', 'href')).hash.slice(1));
+  assert.deepEqual([full.get('seeds'), full.get('rules')], ['4', 'robust']);
+  // A shared link reproduces them.
+  const again = await env.open(new URL(page.url()).hash);
+  await waitReady(again);
+  assert.equal(await again.inputValue('#paper-seeds'), '4');
+  assert.equal(await again.inputValue('#paper-rules'), 'robust');
+  await again.close();
+  // The single study (1 seed, the paper's rule) needs no parameters.
+  await page.fill('#paper-seeds', '1');
+  await page.locator('#paper-seeds').blur();
+  await page.selectOption('#paper-rules', 'paper');
+  hash = hashOf(page);
+  assert.deepEqual([hash.has('seeds'), hash.has('rules'), hash.get('s')], [false, false, s]);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+
+  for (const [params, seeds, rules, bad] of [
+    ['seeds=0&rules=robust', '1', 'robust', /seeds=0 is not a number of seeds/],
+    ['seeds=2&rules=bogus', '2', 'paper', /rules=bogus is not one of paper, robust, paper,robust/],
+    ['seeds=2x&rules=', '1', 'paper', /seeds=2x .*; rules= is not one of/],
+  ]) {
+    const p = await env.open(`#s=${s}&view=paper&${params}`);
+    await waitForRuns(p, 1);
+    assert.match(await p.textContent('#notices'), bad, params);
+    assert.match(await p.textContent('#notices'), /The rest of the link was used/);
+    assert.equal(await p.inputValue('#paper-seeds'), seeds, params);
+    assert.equal(await p.inputValue('#paper-rules'), rules, params);
+    // The rest of the link: the view and the scenario.
+    assert.equal(await p.isVisible('#view-paper'), true);
+    assert.equal(await p.evaluate(() => window.__mbkf.lastScenario.duration), 10);
+    // The bad value is dropped from the URL, the good ones stay.
+    const h = hashOf(p);
+    assert.equal(h.get('s'), s);
+    assert.equal(h.get('seeds'), seeds === '1' ? null : seeds, params);
+    assert.equal(h.get('rules'), rules === 'paper' ? null : rules, params);
+    await p.close();
+  }
+});
 
 test('paper view over 2 seeds and both rules: mean ± std from the core, claims per rule', { timeout: 900_000 }, async () => {
   const page = await env.open(`#s=${b64({ duration: 10, warmup: 2 })}&view=paper`);

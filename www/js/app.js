@@ -61,6 +61,9 @@ let state = Object.freeze({
   runToken: 0,
   view: DEFAULT_VIEW,
   views: new Map(), // id -> {panel, tab, instance, renderedFor, saved}
+  // The views' own URL parameters (a view's `params`), as in the URL:
+  // kept in every URL the page writes so that a link reproduces them.
+  viewParams: Object.freeze({}),
 });
 
 /** Replaces the fields of `patch` in the page's state. */
@@ -91,6 +94,9 @@ async function boot() {
   const hash = readParams(location.hash);
   const view = query.get('view') ?? hash.get('view');
   if (view && VIEWS.some((v) => v.id === view)) update({ view });
+  // Each view checks its own parameters when it is drawn (ctx.params).
+  const owned = VIEWS.flatMap((v) => v.params ?? []);
+  update({ viewParams: Object.freeze(Object.fromEntries(owned.filter((k) => hash.has(k)).map((k) => [k, hash.get(k)]))) });
 
   let scenario = clone(meta.defaults);
   const s = hash.get('s');
@@ -332,6 +338,9 @@ function renderView(id) {
   v.renderedFor = state.result;
 }
 
+/** The view definition of view entry `v`. */
+const def = (v) => VIEWS.find((d) => state.views.get(d.id) === v);
+
 /** The ViewContext (views/common.js) of view entry `v`. */
 function context(v) {
   return {
@@ -347,6 +356,19 @@ function context(v) {
     submitted: state.submitted,
     isCurrent: (r) => r === state.result,
     validate,
+    params: () => Object.fromEntries((def(v).params ?? []).filter((k) => k in state.viewParams).map((k) => [k, state.viewParams[k]])),
+    setParams: (patch) => {
+      const next = { ...state.viewParams };
+      for (const [k, val] of Object.entries(patch)) {
+        if (!(def(v).params ?? []).includes(k)) throw new Error(`view ${def(v).id} does not own the URL parameter ${k}`);
+        if (val == null) delete next[k];
+        else next[k] = String(val);
+      }
+      update({ viewParams: Object.freeze(next) });
+      updateUrl();
+      $('#open-full').href = fullUrl();
+    },
+    notice,
     /** A run of every method in sequence on one worker (clean timings); summaries only. */
     runOnOneWorker: (scenario) => {
       if (state.running) return Promise.reject(new Error('a run is going on'));
@@ -447,6 +469,7 @@ function updateUrl() {
   const ok = !state.problems.length && !state.local.length;
   const s = ok ? encodeScenario(controls.scenario, state.meta.defaults) : readParams(location.hash).get('s');
   if (s) params.set('s', s);
+  for (const [k, v] of Object.entries(state.viewParams)) params.set(k, v);
   const hash = params.toString();
   const url = `${location.pathname}${location.search}${hash ? `#${hash}` : ''}`;
   if (url !== `${location.pathname}${location.search}${location.hash}`) history.replaceState(null, '', url);
@@ -459,6 +482,7 @@ function shareUrl({ embed = false, view = state.view } = {}) {
   const hash = new URLSearchParams();
   if (!embed && view !== DEFAULT_VIEW) hash.set('view', view);
   if (s) hash.set('s', s);
+  for (const [k, v] of Object.entries(state.viewParams)) hash.set(k, v);
   if (embed) {
     base.search = `?embed=1&view=${encodeURIComponent(view)}`;
   }

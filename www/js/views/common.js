@@ -6,6 +6,8 @@ import { h } from '../dom.js';
  * @typedef {object} View
  * @property {string} id the tab's id, also `?view=` in the URL
  * @property {string} title the tab's text
+ * @property {string[]} [params] the URL parameters (in the hash) the view
+ *   owns, besides `view` and `s`
  * @property {boolean} [needsResult] false: drawn once at start, without a
  *   result (the studies); otherwise drawn for each new result
  * @property {(el: HTMLElement, ctx: ViewContext) => ViewInstance} render
@@ -41,6 +43,13 @@ import { h } from '../dom.js';
  * @property {object} saved what this view saved last (frozen; {} at first)
  * @property {(patch: object) => void} save keeps `patch` for the view's
  *   next render (preferences that outlive a result)
+ * @property {() => Record<string, string>} params the view's URL parameters
+ *   (those its `params` names) as the page's URL has them, unchecked
+ * @property {(patch: Record<string, string | null>) => void} setParams sets
+ *   (null: removes) the view's URL parameters; every URL the page writes
+ *   (its own, the share links) keeps them
+ * @property {(text: string, kind?: 'info' | 'warn' | 'error') => void} notice
+ *   a message at the top of the page
  */
 
 export const LEVELS = [

@@ -49,10 +49,33 @@ export function paperJobs(meta, quick = false, seeded = null) {
   return jobs;
 }
 
+/** The Rules choices (the value of #paper-rules and of the URL's `rules`). */
+const RULE_CHOICES = ['paper', 'robust', 'paper,robust'];
+const MAX_SEEDS = 50;
+
+/**
+ * The Seeds and Rules of a link (`#seeds=N&rules=...`): the values to
+ * use, and what could not be used, each with what is used instead.
+ */
+export function readStudyParams({ seeds, rules }) {
+  const out = { seeds: 1, rules: 'paper', problems: [] };
+  if (seeds != null) {
+    if (/^\s*\d+\s*$/.test(seeds) && Number(seeds) >= 1 && Number(seeds) <= MAX_SEEDS) out.seeds = Number(seeds);
+    else out.problems.push(`seeds=${seeds} is not a number of seeds (a whole number 1 to ${MAX_SEEDS}): using 1 seed`);
+  }
+  if (rules != null) {
+    if (RULE_CHOICES.includes(rules)) out.rules = rules;
+    else out.problems.push(`rules=${rules} is not one of ${RULE_CHOICES.join(', ')}: using the paper’s rule`);
+  }
+  return out;
+}
+
 export const paperView = {
   id: 'paper',
   title: 'Paper',
   needsResult: false,
+  // Seeds and Rules, kept in the page's URL (a shared link reproduces the study).
+  params: ['seeds', 'rules'],
   render(el, ctx) {
     // The view's own state (drawn once, kept for the page's life): the
     // study's length, its results and the core's tables of them.
@@ -72,7 +95,7 @@ export const paperView = {
       id: 'paper-seeds',
       type: 'number',
       min: '1',
-      max: '50',
+      max: String(MAX_SEEDS),
       step: '1',
       value: '1',
       'aria-label': 'Noise seeds',
@@ -85,8 +108,20 @@ export const paperView = {
       h('option', { value: 'robust', text: 'robust rule' }),
       h('option', { value: 'paper,robust', text: 'both rules' }),
     );
+    const seedCount = () => Math.max(1, Math.min(MAX_SEEDS, Math.round(Number(seedsInput.value)) || 1));
+    // The link's settings; what cannot be used is said, the rest of the link is kept.
+    const linked = readStudyParams(ctx.params());
+    seedsInput.value = String(linked.seeds);
+    rulesSelect.value = linked.rules;
+    if (linked.problems.length)
+      ctx.notice(`This link’s Paper settings could not all be used: ${linked.problems.join('; ')}. The rest of the link was used.`, 'warn');
+    const keepInUrl = () =>
+      ctx.setParams({ seeds: seedCount() === 1 ? null : String(seedCount()), rules: rulesSelect.value === 'paper' ? null : rulesSelect.value });
+    keepInUrl();
+    seedsInput.addEventListener('change', keepInUrl);
+    rulesSelect.addEventListener('change', keepInUrl);
     const seedOptions = () => {
-      const n = Math.max(1, Math.min(50, Math.round(Number(seedsInput.value)) || 1));
+      const n = seedCount();
       const rules = rulesSelect.value.split(',');
       return n === 1 && rules.length === 1 && rules[0] === 'paper' ? null : { seeds: Array.from({ length: n }, (_, i) => i + 1), rules };
     };
