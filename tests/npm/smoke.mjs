@@ -7,7 +7,7 @@ import { createRequire } from "node:module";
 import init, {
   defaultScenario, presets, validateScenario, runScenario, runSweep, sweepGrid,
   paperScenarios, paperReference, Session, randomSeed, version,
-  observeReadings, readingsCsv,
+  observeReadings, readingsCsv, paperTables,
 } from "mbkf";
 
 const require = createRequire(import.meta.url);
@@ -69,6 +69,16 @@ assert.equal(paperReference().sweeps[0].table, "Table 4");
 const sweep = runSweep({ ...short }, undefined, { shWindows: [50, 100], mlWindows: [50] });
 assert.equal(sweep.cells.length, 2);
 assert.ok(sweep.markdown.includes("|"));
+// The Paper view's tables of the runs there are: the four-bar encoder run
+// gives the encoder claim, the rest waits (null), the paper's values are in.
+{
+  const run = runScenario({ ...short, methods: ["errorEKF", "AerrorEKF", "AerrorEKF_SH"] }, undefined, { maxPoints: 2 });
+  const t = paperTables([run], [], null);
+  assert.equal(t.accuracy[0].claims.claims[0].holds, Math.max(...run.methods.map((m) => m.rmse.position[0])) < paperReference().encoderStd);
+  const t4 = t.groups.find((g) => g.tables[0].id === "paper-table4").tables[0];
+  assert.deepEqual([t4.rows[0][1].value, t4.rows[0][1].paper], [null, 0.0566]);
+  assert.deepEqual(t.csvHeader.slice(4, 7), ["errorEKF", "AerrorEKF", "AerrorEKF_SH"]);
+}
 const session = new Session({ ...short, mechanism: "five-bar", sensors: "gyro-crank" }, "AerrorEKF_SH");
 assert.equal(session.stepMany(100), 100);
 assert.equal(session.stepIndex, 100);

@@ -3,12 +3,12 @@
 import init, {
   defaultScenario, presets, validateScenario, runScenario, runSweep, runPaper,
   sweepGrid, sweepScenario, paperScenarios, paperReference, Session, randomSeed, version,
-  observeReadings, readingsCsv,
+  observeReadings, readingsCsv, paperTables,
 } from "mbkf";
 import type {
   Scenario, Presets, RunResult, FieldError, MbkfError, Motion, Sweep, PaperStudy,
   PaperReference, SessionState, ProgressCallback, MethodName, ParameterInfo,
-  ObservedRun, ReadingsInfo,
+  ObservedRun, ReadingsInfo, PaperTables, TableCell,
 } from "mbkf";
 
 export async function main(): Promise<void> {
@@ -65,6 +65,11 @@ export async function main(): Promise<void> {
     console.log(err.kind, err.message, paths);
   }
   console.log(problems, fromText, position, truth, lag1, ratio, param, max, x, m, sw, paper, ref, all, k, state, t, force, reading, seed, v, other);
+
+  // The Paper view's tables of a run (any subset of the paper's runs).
+  const tables: PaperTables = paperTables([r], [sw], null);
+  const cell: TableCell = tables.groups[0].tables[0].rows[0][1];
+  if (cell.kind === "pair") console.log(cell.value ?? "…", cell.paper, tables.csv.length);
 
   // The typings are precise, not `any`:
   // @ts-expect-error dt is a number

@@ -32,10 +32,6 @@ const ops = {
   seededScenarios({ base, seeds, rules }) {
     return mbkf.seededScenarios(base, seeds, rules);
   },
-  /** Mean, std and per-seed values of the seeded runs' summaries (the core's seedsStudy). */
-  seedsStudy({ seeds, runs }) {
-    return mbkf.seedsStudy(seeds, runs);
-  },
   /** The Paper view's tables of the runs so far (the core's paperTables). */
   paperTables({ runs, sweeps, seeded }) {
     return mbkf.paperTables(runs, sweeps, seeded);
