@@ -16,6 +16,7 @@
 //! [`ThreeSimulations`].
 
 pub mod seeds;
+pub mod tables;
 
 use crate::error::{Problems, Result};
 use crate::experiment::run::{
@@ -171,7 +172,7 @@ pub fn run_paper(monitor: &mut dyn Monitor) -> Result<PaperStudy> {
 
 /// One cell of the window study: AerrorEKF_SH with shaping window
 /// `sh_window` and ML window `ml_window`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct SweepCell {
     pub sh_window: usize,
@@ -614,7 +615,8 @@ const LEVELS: [(&str, &str); 4] = [
     ("force", "N m"),
 ];
 
-fn level(r: &Rmse, i: usize) -> &[f64] {
+/// The RMSE of level `i` (position, velocity, acceleration, force), per DOF.
+pub(crate) fn rmse_level(r: &Rmse, i: usize) -> &[f64] {
     match i {
         0 => &r.position,
         1 => &r.velocity,
@@ -659,7 +661,7 @@ pub fn paper_markdown(study: &PaperStudy) -> String {
             .map(|r| {
                 let mut cells = vec![r.sensors.clone(), r.method.name().to_string()];
                 for i in 0..4 {
-                    cells.extend(level(&r.summary.rmse, i).iter().map(|&x| sig3(x)));
+                    cells.extend(rmse_level(&r.summary.rmse, i).iter().map(|&x| sig3(x)));
                 }
                 cells
             })
@@ -854,8 +856,8 @@ pub fn sweep_markdown(sweep: &Sweep) -> String {
                 out,
                 "### {mech}, {sensors}: RMSE of {name} of {dof} ({unit})\n"
             );
-            let cell = |c: &SweepCell| sig3(level(&c.rmse, i)[d]);
-            out.push_str(&table(&cell, sig3(level(&sweep.error_ekf.rmse, i)[d])));
+            let cell = |c: &SweepCell| sig3(rmse_level(&c.rmse, i)[d]);
+            out.push_str(&table(&cell, sig3(rmse_level(&sweep.error_ekf.rmse, i)[d])));
             out.push('\n');
         }
     }
