@@ -222,12 +222,15 @@ impl Lu {
 #[derive(Debug, Clone)]
 pub struct Cholesky {
     l: DMatrix<f64>,
+    /// `1 / L_ii`, so that the solves multiply (as `Lu`'s).
+    inverse_diagonal: Vec<f64>,
 }
 
 impl Cholesky {
     pub fn new(n: usize) -> Self {
         Self {
             l: DMatrix::zeros(n, n),
+            inverse_diagonal: vec![0.0; n],
         }
     }
 
@@ -248,13 +251,15 @@ impl Cholesky {
                 return Err(Singular::NotPositiveDefinite(j));
             }
             let d = d.sqrt();
+            let inverse = 1.0 / d;
             self.l[(j, j)] = d;
+            self.inverse_diagonal[j] = inverse;
             for i in j + 1..n {
                 let mut s = a[(i, j)];
                 for k in 0..j {
                     s -= self.l[(i, k)] * self.l[(j, k)];
                 }
-                self.l[(i, j)] = s / d;
+                self.l[(i, j)] = s * inverse;
             }
         }
         Ok(())
@@ -263,19 +268,21 @@ impl Cholesky {
     /// Solves `a x = b` in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let n = self.dim();
+        let (l, inv) = (self.l.as_slice(), &self.inverse_diagonal);
+        // Column-major: L_ik at k * n + i.
         for i in 0..n {
             let mut s = b[i];
             for k in 0..i {
-                s -= self.l[(i, k)] * b[k];
+                s -= l[k * n + i] * b[k];
             }
-            b[i] = s / self.l[(i, i)];
+            b[i] = s * inv[i];
         }
         for i in (0..n).rev() {
             let mut s = b[i];
             for k in i + 1..n {
-                s -= self.l[(k, i)] * b[k];
+                s -= l[i * n + k] * b[k];
             }
-            b[i] = s / self.l[(i, i)];
+            b[i] = s * inv[i];
         }
     }
 
@@ -293,10 +300,10 @@ impl Cholesky {
 /// and every step multiplies by it some ten times.
 #[derive(Debug, Clone)]
 pub struct SparseRows {
-    /// Row `i`'s entries are `start[i]..start[i + 1]` of `col` and `val`.
+    /// Row `i`'s entries (column, value) are `start[i]..start[i + 1]` of
+    /// `entries`.
     start: Vec<usize>,
-    col: Vec<usize>,
-    val: Vec<f64>,
+    entries: Vec<(usize, f64)>,
     ncols: usize,
 }
 
@@ -305,18 +312,16 @@ impl SparseRows {
     pub fn from_dense(a: &DMatrix<f64>) -> Self {
         let mut m = Self {
             start: vec![0],
-            col: Vec::new(),
-            val: Vec::new(),
+            entries: Vec::new(),
             ncols: a.ncols(),
         };
         for i in 0..a.nrows() {
             for j in 0..a.ncols() {
                 if a[(i, j)] != 0.0 {
-                    m.col.push(j);
-                    m.val.push(a[(i, j)]);
+                    m.entries.push((j, a[(i, j)]));
                 }
             }
-            m.start.push(m.col.len());
+            m.start.push(m.entries.len());
         }
         m
     }
@@ -324,12 +329,12 @@ impl SparseRows {
     /// `out = a x`; each sum in ascending column order, as the dense
     /// product's (the zeros it skips add nothing).
     pub fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
-        debug_assert_eq!(x.len(), self.ncols);
-        for (i, o) in out[..self.start.len() - 1].iter_mut().enumerate() {
-            let (lo, hi) = (self.start[i], self.start[i + 1]);
+        debug_assert!(x.len() == self.ncols && out.len() + 1 >= self.start.len());
+        let x = &x[..self.ncols];
+        for (o, w) in out.iter_mut().zip(self.start.windows(2)) {
             let mut s = 0.0;
-            for (j, v) in self.col[lo..hi].iter().zip(&self.val[lo..hi]) {
-                s += v * x[*j];
+            for &(j, v) in &self.entries[w[0]..w[1]] {
+                s += v * x[j];
             }
             *o = s;
         }
@@ -362,7 +367,10 @@ pub fn mul_into(out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatri
 #[inline(always)]
 fn mul_columns(n: usize, out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
     let (k, m) = (a.ncols(), b.ncols());
-    debug_assert_eq!((a.nrows(), b.nrows(), out.nrows(), out.ncols()), (n, k, n, m));
+    debug_assert_eq!(
+        (a.nrows(), b.nrows(), out.nrows(), out.ncols()),
+        (n, k, n, m)
+    );
     let (a, b, o) = (
         &a.as_slice()[..n * k],
         &b.as_slice()[..k * m],

@@ -9,6 +9,7 @@ use crate::model::linkage::{
     Dynamics, Kinematics, Linkage, LinkageDescription, MotionState, Ranged,
 };
 use crate::model::sensors::SensorSet;
+use nalgebra::DMatrix;
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -527,11 +528,12 @@ pub fn readings(
     for k in (sample_every..=steps).step_by(sample_every) {
         // Rebuild the full state from the DOFs (the trajectory keeps z only),
         // from the last reading's positions.
-        s.q[nd..].copy_from_slice(&truth.z[k * g..(k + 1) * g]);
         let fail = |c: String| Error::numerical("readings", k as f64 * dt, c);
         if k == sample_every {
+            s.q[nd..].copy_from_slice(&truth.z[k * g..(k + 1) * g]);
             assemble_from_guess(l, &mut dy.kin, &mut s.q).map_err(fail)?;
         } else {
+            move_dofs(l, &dy.r, &truth.z[k * g..(k + 1) * g], &mut s.q);
             dy.kin.assemble(l, &mut s.q).map_err(fail)?;
         }
         let zd = &truth.zd[k * g..(k + 1) * g];
@@ -550,6 +552,21 @@ pub fn readings(
     Ok(out)
 }
 
+/// Sets the DOF angles of `q` to `z`, moving the dependent coordinates to
+/// first order along `r` (`R` at `q`), so that the position problem starts
+/// O(dz^2) off the constraints instead of O(dz) (one chord step instead of
+/// a few with refactorizations).
+fn move_dofs(l: &Linkage, r: &DMatrix<f64>, z: &[f64], q: &mut [f64]) {
+    let nd = l.n_dependent();
+    for (k, &zk) in z.iter().enumerate() {
+        let dz = zk - q[nd + k];
+        for (i, qi) in q[..nd].iter_mut().enumerate() {
+            *qi += r[(i, k)] * dz;
+        }
+        q[nd + k] = zk;
+    }
+}
+
 /// The force at the DOFs the model needs to follow the ground truth:
 /// `dQ_ref = Mbar_model(q) zdd_gt - Qbar_model(q, qd)` at the truth's
 /// independent coordinates (docs/ALGORITHMS.md section 9), per step (steps+1 x g).
@@ -563,11 +580,12 @@ pub fn reference_force(model: &Linkage, truth: &Trajectory, dt: f64) -> Result<V
     let mut qbar = vec![0.0; g];
     let mut out = Vec::with_capacity(truth.z.len());
     for k in 0..truth.len() {
-        s.q[nd..].copy_from_slice(&truth.z[k * g..(k + 1) * g]);
         let fail = |c: String| Error::numerical("reference force", k as f64 * dt, c);
         if k == 0 {
+            s.q[nd..].copy_from_slice(&truth.z[k * g..(k + 1) * g]);
             assemble_from_guess(l, &mut dy.kin, &mut s.q).map_err(fail)?;
         } else {
+            move_dofs(l, &dy.r, &truth.z[k * g..(k + 1) * g], &mut s.q);
             dy.kin.assemble(l, &mut s.q).map_err(fail)?;
         }
         let zd = &truth.zd[k * g..(k + 1) * g];
