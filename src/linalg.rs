@@ -427,10 +427,7 @@ mod tests {
             mul_into(&mut out, -2.0, &a, &b);
             assert!((out - (&a * &b) * -2.0).amax() < 1e-12, "n = {n}");
         }
-        let (a, b) = (
-            sample(5, 1).resize(5, 3, 0.5),
-            sample(3, 2).resize(3, 4, -1.0),
-        );
+        let a = sample(5, 1).resize(5, 3, 0.5);
         let c = sample(5, 4).resize(5, 4, 2.0);
         let mut out = DMatrix::zeros(3, 4);
         mul_tr_into(&mut out, &a, &c);
