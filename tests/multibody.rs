@@ -955,3 +955,37 @@ fn the_integrator_solves_the_trapezoidal_scheme_to_round_off() {
     eprintln!("largest crank-angle difference over 20 s: {worst:.2e} rad");
     assert!(worst < 1e-7, "largest difference {worst} rad");
 }
+
+/// `kinematics_at` reuses `R` and `Mbar` at the positions of its last call,
+/// but not once the factorization has moved elsewhere (a position problem
+/// in between): every value equals a fresh workspace's, bit for bit.
+#[test]
+fn a_repeated_evaluation_equals_a_fresh_one() {
+    for l in presets_linkages() {
+        let mut dy = Dynamics::new(&l);
+        let states = run(&l, 0.005, 40);
+        let (a, b) = (&states[10], &states[30]);
+        let zd_a = a.qd[l.n_dependent()..].to_vec();
+        let fresh = |s: &MotionState| {
+            let mut d = Dynamics::new(&l);
+            let mut w = s.clone();
+            d.kinematics_at(&l, &s.qd[l.n_dependent()..], &mut w).unwrap();
+            (w, d.r.clone(), d.mbar.clone())
+        };
+        let (want, want_r, want_mbar) = fresh(a);
+        let mut w = a.clone();
+        dy.kinematics_at(&l, &zd_a, &mut w).unwrap();
+        // Again at the same point: reused.
+        let mut again = a.clone();
+        dy.kinematics_at(&l, &zd_a, &mut again).unwrap();
+        assert_eq!((&again, &dy.r, &dy.mbar), (&want, &want_r, &want_mbar));
+        // The factorization moves to b's positions; back at a's it must be
+        // redone (the acceleration bias solves with it).
+        let mut qb = b.q.clone();
+        dy.kin.factor(&l, &qb).unwrap();
+        dy.kin.assemble(&l, &mut qb).unwrap();
+        let mut back = a.clone();
+        dy.kinematics_at(&l, &zd_a, &mut back).unwrap();
+        assert_eq!((&back, &dy.r, &dy.mbar), (&want, &want_r, &want_mbar));
+    }
+}
