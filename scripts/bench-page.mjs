@@ -117,7 +117,7 @@ function recordWorkers() {
   };
 }
 
-/** Opens `path` and waits until the page's automatic first run is drawn. */
+/** Opens `url` and waits until the page's automatic first run is drawn. */
 async function openSettled(context, url) {
   const page = await context.newPage();
   const errors = [];
@@ -247,8 +247,14 @@ try {
     const browser = await launch();
     version = browser.version;
     try {
-      samples.default.push(await defaultRun(browser.context, server.url));
-      samples.paper.push(await paperStudy(browser.context, server.url));
+      // The 1-minute load average around each measurement (the machine is shared).
+      const timed = async (measure) => {
+        const before = loadavg()[0];
+        const r = await measure();
+        return { ...r, load: [before, loadavg()[0]] };
+      };
+      samples.default.push(await timed(() => defaultRun(browser.context, server.url)));
+      samples.paper.push(await timed(() => paperStudy(browser.context, server.url)));
     } finally {
       await browser.close();
     }
@@ -306,11 +312,11 @@ if (asJson) {
   console.log(`\nScenario (a): ${d.scenario}. navigator.hardwareConcurrency ${p.cores}.`);
   for (const [i, r] of d.runs.entries())
     console.log(
-      `(a) repeat ${i + 1}: click to workers started ${s(r.beforeWorkersMs)} s; each run worker's call ${list(r.workerRunMs)} s, of which observer loops ${list(r.workerObserverMs)} s`,
+      `(a) repeat ${i + 1} (load ${r.load.map((x) => x.toFixed(2)).join(' to ')}): click to workers started ${s(r.beforeWorkersMs)} s; each run worker's call ${list(r.workerRunMs)} s, of which observer loops ${list(r.workerObserverMs)} s`,
     );
   for (const [i, r] of p.runs.entries())
     console.log(
-      `(b) repeat ${i + 1}: pool workers' start-up (to first progress) ${list(r.startupMs)} s; busy ${list(r.busyMs)} s of ${s(r.poolMs)}, of which observer loops ${list(r.observerMs)} s; final paperTables ${s(r.tablesMs)} s (${r.interimTables} interim); page: "${r.status}"`,
+      `(b) repeat ${i + 1} (load ${r.load.map((x) => x.toFixed(2)).join(' to ')}): pool workers' start-up (to first progress) ${list(r.startupMs)} s; busy ${list(r.busyMs)} s of ${s(r.poolMs)}, of which observer loops ${list(r.observerMs)} s; final paperTables ${s(r.tablesMs)} s (${r.interimTables} interim); page: "${r.status}"`,
     );
   const l = (a) => a.map((x) => x.toFixed(2)).join(' ');
   console.log(`\nLoad average (1, 5, 15 min): before ${l(load.before)}, after ${l(load.after)}.`);
