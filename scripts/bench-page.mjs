@@ -93,7 +93,13 @@ function recordWorkers() {
       log.workers.push(rec);
       const post = this.postMessage.bind(this);
       this.postMessage = (msg, transfer) => {
-        if (msg?.id != null) rec.calls[msg.id] = { op: msg.op, sent: performance.now(), progress: null, back: null };
+        if (msg?.id != null) {
+          const sc = msg.scenario;
+          const what = sc
+            ? `${sc.mechanism} ${sc.sensors} ${sc.duration} s${msg.grid ? ` grid ${msg.grid.shWindows?.length}x${msg.grid.mlWindows?.length}` : ''}`
+            : '';
+          rec.calls[msg.id] = { op: msg.op, what, sent: performance.now(), progress: null, back: null };
+        }
         return post(msg, transfer);
       };
       this.addEventListener('message', ({ data }) => {
@@ -227,6 +233,7 @@ async function paperStudy(context, url) {
     // The tables of the finished study (the core's paperTables) and their drawing.
     tablesMs: lastTables.length ? lastTables[0].back - lastTables[0].sent : Number.NaN,
     afterPoolMs: click.t0 + click.ms - lastJob,
+    jobList: jobs.map((c) => ({ worker: c.worker, op: c.op, what: c.what, ms: c.back - c.sent, observerMs: c.observerMs })),
     interimTables: tables.length - lastTables.length,
   };
 }
