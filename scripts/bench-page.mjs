@@ -17,7 +17,9 @@
 // Prints best and median of the repeats, and where the time went, from a
 // wrapper around the page's Worker (each call's round trip, each worker's
 // start to its first progress message, which includes fetching and
-// instantiating the wasm). CHROMIUM overrides /usr/bin/chromium.
+// instantiating the wasm). CHROMIUM overrides /usr/bin/chromium;
+// CHROMIUM_ARGS adds switches (space-separated), e.g. CHROMIUM_ARGS=--js-flags=--no-wasm-dynamic-tiering
+// to see what V8's baseline-then-optimized wasm tiers cost.
 import { spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { loadavg, tmpdir } from 'node:os';
@@ -35,6 +37,7 @@ const repeat = Number(option('repeat', '3'));
 const dir = option('dir', join(ROOT, 'dist'));
 const asJson = argv.includes('--json');
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+const EXTRA_ARGS = (process.env.CHROMIUM_ARGS ?? '').split(/\s+/).filter(Boolean);
 const TIMEOUT_MS = 900_000;
 
 if (!Number.isInteger(repeat) || repeat < 1) {
@@ -67,7 +70,7 @@ async function launch() {
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: CHROMIUM,
     headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+    args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', ...EXTRA_ARGS],
     viewport: { width: 1400, height: 1000 },
     deviceScaleFactor: 1,
   });
@@ -275,6 +278,7 @@ load.after = loadavg();
 const pick = (list, f) => stats(list.map(f));
 const report = {
   chromium: version,
+  chromiumArgs: EXTRA_ARGS,
   node: process.version,
   repeat,
   load,
@@ -306,7 +310,9 @@ if (asJson) {
   const list = (xs) => xs.map((x) => s(x)).join(' / ');
   const d = report.default;
   const p = report.paper;
-  console.log(`Page timings in headless Chromium ${version}, ${repeat} repeat(s), seconds (page clock):\n`);
+  console.log(
+    `Page timings in headless Chromium ${version}${EXTRA_ARGS.length ? ` (${EXTRA_ARGS.join(' ')})` : ''}, ${repeat} repeat(s), seconds (page clock):\n`,
+  );
   console.log('| measurement | best | median | all |');
   console.log('| --- | ---: | ---: | --- |');
   console.log(row(`(a) default run, click on Run to drawn (${d.workers} workers)`, d.clickToDrawnMs));
