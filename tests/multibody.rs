@@ -969,7 +969,8 @@ fn a_repeated_evaluation_equals_a_fresh_one() {
         let fresh = |s: &MotionState| {
             let mut d = Dynamics::new(&l);
             let mut w = s.clone();
-            d.kinematics_at(&l, &s.qd[l.n_dependent()..], &mut w).unwrap();
+            d.kinematics_at(&l, &s.qd[l.n_dependent()..], &mut w)
+                .unwrap();
             (w, d.r.clone(), d.mbar.clone())
         };
         let (want, want_r, want_mbar) = fresh(a);
