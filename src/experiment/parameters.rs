@@ -1,7 +1,8 @@
 //! The one table of the scenario's scalar fields: path, label, unit,
-//! default, valid range, help. `Scenario::check_ranges` checks the fixed
-//! ranges from it, and the wasm API's `presets().parameters` is this table
-//! (the page builds its controls from it), so a range is written once.
+//! default, valid range, help. `Scenario::check_ranges` (below the table)
+//! checks the fixed ranges from it, and the wasm API's
+//! `presets().parameters` is this table (the page builds its controls from
+//! it), so a range is written once.
 //!
 //! A row whose bound depends on other fields (`maxField`: the duration or
 //! the number of readings) or whose message says more than its range
@@ -10,12 +11,13 @@
 //! `parameter_ranges_are_the_validated_ones` holds every row to the
 //! validation at both bounds.
 
-use crate::error::Problems;
+use crate::error::{show, Problems};
 use crate::experiment::scenario::{
-    BarError, Scenario, MAX_ANGLE_ERROR, MAX_DT, MAX_SCALE, MAX_SH_THRESHOLD, MAX_STEPS,
-    MAX_VARIANCE,
+    method_names, BarError, Mechanism, Scenario, MAX_ANGLE_ERROR, MAX_DT, MAX_SCALE,
+    MAX_SH_THRESHOLD, MAX_STEPS, MAX_VARIANCE, MIN_STEPS,
 };
-use crate::model::linkage::limits::{MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
+use crate::filter::METHODS;
+use crate::model::linkage::limits::{MAX_BARS, MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use serde::Serialize;
 
 /// How `check_ranges` checks a row.
@@ -219,6 +221,142 @@ pub fn bar_error_parameters() -> Vec<Parameter> {
         .max(MAX_SCALE, false)
         .of_bar(|b| b.length_scale),
     ]
+}
+
+// The range checks live beside the table they complete, so that the table
+// depends on the scenario's types and not the other way round.
+impl Scenario {
+    /// Checks the scalar fields (the linkage and sensors are checked when
+    /// they are built). All problems at once.
+    pub fn check_ranges(&self, p: &mut Problems) {
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= MAX_DT) {
+            p.push(
+                "dt",
+                format!("must be in (0, {MAX_DT}] s (got {})", show(self.dt)),
+            );
+        }
+        p.positive("duration", self.duration);
+        // The step count is known only for a valid dt and duration.
+        let steps = p.is_empty().then(|| self.steps());
+        if let Some(steps) = steps {
+            if steps > MAX_STEPS {
+                p.push("duration", format!("{steps} steps of dt exceed the limit of {MAX_STEPS}: shorten the run or enlarge dt"));
+            } else if steps < MIN_STEPS {
+                p.push(
+                    "duration",
+                    format!("must be at least {MIN_STEPS} steps of dt"),
+                );
+            }
+        }
+        if !(self.warmup.is_finite() && self.warmup >= 0.0 && self.warmup < self.duration) {
+            p.push(
+                "warmup",
+                format!(
+                    "must be >= 0 and < duration ({} s) (got {})",
+                    show(self.duration),
+                    show(self.warmup)
+                ),
+            );
+        } else if let Some(steps) = steps.filter(|&s| self.warmup_step() > s) {
+            p.push(
+                "warmup",
+                format!(
+                    "leaves no step of dt for the statistics: must be at most {} s, the time of the last step (got {})",
+                    show(steps as f64 * self.dt),
+                    show(self.warmup)
+                ),
+            );
+        }
+        if self.sample_every == 0 {
+            p.push("sampleEvery", "must be >= 1");
+        } else if let Some(steps) = steps.filter(|&s| self.sample_every > s) {
+            p.push(
+                "sampleEvery",
+                format!(
+                    "must not exceed the number of steps ({steps}): the run would have no reading"
+                ),
+            );
+        }
+        if self.methods.is_empty() {
+            p.push(
+                "methods",
+                format!("choose at least one of {}", method_names()),
+            );
+        }
+        if self.methods.len() > METHODS.len() {
+            p.push(
+                "methods",
+                format!(
+                    "lists {} methods: each of {} at most once",
+                    self.methods.len(),
+                    method_names()
+                ),
+            );
+        } else {
+            for (i, m) in self.methods.iter().enumerate() {
+                if self.methods[..i].contains(m) {
+                    p.push(
+                        format!("methods[{i}]"),
+                        format!("{} is listed twice", m.name()),
+                    );
+                }
+            }
+        }
+        let f = &self.filter;
+        // The fixed ranges: the parameter table's (experiment/parameters.rs).
+        check_table(self, p);
+        if f.plant_noise.is_none() && matches!(self.mechanism, Mechanism::Custom(_)) {
+            p.push(
+                "filter.plantNoise",
+                "required for a custom linkage (the errorEKF's hand-tuned value)",
+            );
+        }
+        self.check_window(p, "filter.mlWindow", f.ml_window);
+        self.check_window(p, "filter.shWindow", f.sh_window);
+        if let Some(noise) = &f.sh_aug_noise {
+            if noise.len() > crate::model::linkage::limits::MAX_DOFS {
+                p.push(
+                    "filter.shAugNoise",
+                    format!("lists {} values, one per DOF", noise.len()),
+                );
+            } else {
+                for (i, &v) in noise.iter().enumerate() {
+                    p.non_negative_at_most(format!("filter.shAugNoise[{i}]"), v, MAX_VARIANCE);
+                }
+            }
+        }
+        let e = &self.model_errors;
+        if e.bars.len() > MAX_BARS {
+            p.push(
+                "modelErrors.bars",
+                format!(
+                    "at most {MAX_BARS} entries are supported (got {})",
+                    e.bars.len()
+                ),
+            );
+        } else {
+            for (i, b) in e.bars.iter().enumerate() {
+                if e.bars[..i].iter().any(|o| o.bar == b.bar) {
+                    p.push(
+                        format!("modelErrors.bars[{i}].bar"),
+                        format!("bar \"{}\" is listed twice", b.bar),
+                    );
+                }
+            }
+        }
+        if let Some(o) = &e.onset {
+            if !(o.time.is_finite() && o.time >= 0.0 && o.time <= self.duration) {
+                p.push(
+                    "modelErrors.onset.time",
+                    format!(
+                        "must be between 0 and duration ({} s) (got {})",
+                        show(self.duration),
+                        show(o.time)
+                    ),
+                );
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -3,8 +3,8 @@
 //! four-bar, encoder on the crank, the three methods, 180 s at 200 Hz with
 //! 20 s of warm-up, gravity error 1 m/s^2 and initial-angle error pi/16.
 
-use crate::error::{show, Error, FieldError, Problems, Result};
-use crate::filter::{Method, ShapingRule, METHODS, PAPER_METHODS};
+use crate::error::{Error, FieldError, Problems, Result};
+use crate::filter::{Method, ShapingRule, PAPER_METHODS};
 use crate::model::linkage::limits::{MAX_BARS, MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use crate::model::linkage::{presets, LinkageDescription};
 use crate::model::sensors::{self, SensorSpec};
@@ -326,138 +326,6 @@ impl Scenario {
         (self.warmup / self.dt - 1e-9).ceil().max(1.0) as usize
     }
 
-    /// Checks the scalar fields (the linkage and sensors are checked when
-    /// they are built). All problems at once.
-    pub fn check_ranges(&self, p: &mut Problems) {
-        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= MAX_DT) {
-            p.push(
-                "dt",
-                format!("must be in (0, {MAX_DT}] s (got {})", show(self.dt)),
-            );
-        }
-        p.positive("duration", self.duration);
-        // The step count is known only for a valid dt and duration.
-        let steps = p.is_empty().then(|| self.steps());
-        if let Some(steps) = steps {
-            if steps > MAX_STEPS {
-                p.push("duration", format!("{steps} steps of dt exceed the limit of {MAX_STEPS}: shorten the run or enlarge dt"));
-            } else if steps < MIN_STEPS {
-                p.push(
-                    "duration",
-                    format!("must be at least {MIN_STEPS} steps of dt"),
-                );
-            }
-        }
-        if !(self.warmup.is_finite() && self.warmup >= 0.0 && self.warmup < self.duration) {
-            p.push(
-                "warmup",
-                format!(
-                    "must be >= 0 and < duration ({} s) (got {})",
-                    show(self.duration),
-                    show(self.warmup)
-                ),
-            );
-        } else if let Some(steps) = steps.filter(|&s| self.warmup_step() > s) {
-            p.push(
-                "warmup",
-                format!(
-                    "leaves no step of dt for the statistics: must be at most {} s, the time of the last step (got {})",
-                    show(steps as f64 * self.dt),
-                    show(self.warmup)
-                ),
-            );
-        }
-        if self.sample_every == 0 {
-            p.push("sampleEvery", "must be >= 1");
-        } else if let Some(steps) = steps.filter(|&s| self.sample_every > s) {
-            p.push(
-                "sampleEvery",
-                format!(
-                    "must not exceed the number of steps ({steps}): the run would have no reading"
-                ),
-            );
-        }
-        if self.methods.is_empty() {
-            p.push(
-                "methods",
-                format!("choose at least one of {}", method_names()),
-            );
-        }
-        if self.methods.len() > METHODS.len() {
-            p.push(
-                "methods",
-                format!(
-                    "lists {} methods: each of {} at most once",
-                    self.methods.len(),
-                    method_names()
-                ),
-            );
-        } else {
-            for (i, m) in self.methods.iter().enumerate() {
-                if self.methods[..i].contains(m) {
-                    p.push(
-                        format!("methods[{i}]"),
-                        format!("{} is listed twice", m.name()),
-                    );
-                }
-            }
-        }
-        let f = &self.filter;
-        // The fixed ranges: the parameter table's (experiment/parameters.rs).
-        crate::experiment::parameters::check_table(self, p);
-        if f.plant_noise.is_none() && matches!(self.mechanism, Mechanism::Custom(_)) {
-            p.push(
-                "filter.plantNoise",
-                "required for a custom linkage (the errorEKF's hand-tuned value)",
-            );
-        }
-        self.check_window(p, "filter.mlWindow", f.ml_window);
-        self.check_window(p, "filter.shWindow", f.sh_window);
-        if let Some(noise) = &f.sh_aug_noise {
-            if noise.len() > crate::model::linkage::limits::MAX_DOFS {
-                p.push(
-                    "filter.shAugNoise",
-                    format!("lists {} values, one per DOF", noise.len()),
-                );
-            } else {
-                for (i, &v) in noise.iter().enumerate() {
-                    p.non_negative_at_most(format!("filter.shAugNoise[{i}]"), v, MAX_VARIANCE);
-                }
-            }
-        }
-        let e = &self.model_errors;
-        if e.bars.len() > MAX_BARS {
-            p.push(
-                "modelErrors.bars",
-                format!(
-                    "at most {MAX_BARS} entries are supported (got {})",
-                    e.bars.len()
-                ),
-            );
-        } else {
-            for (i, b) in e.bars.iter().enumerate() {
-                if e.bars[..i].iter().any(|o| o.bar == b.bar) {
-                    p.push(
-                        format!("modelErrors.bars[{i}].bar"),
-                        format!("bar \"{}\" is listed twice", b.bar),
-                    );
-                }
-            }
-        }
-        if let Some(o) = &e.onset {
-            if !(o.time.is_finite() && o.time >= 0.0 && o.time <= self.duration) {
-                p.push(
-                    "modelErrors.onset.time",
-                    format!(
-                        "must be between 0 and duration ({} s) (got {})",
-                        show(self.duration),
-                        show(o.time)
-                    ),
-                );
-            }
-        }
-    }
-
     /// The number of readings of the run, when dt, duration and
     /// sampleEvery are valid (as check_ranges' step count).
     fn readings(&self) -> Option<usize> {
@@ -580,7 +448,7 @@ fn rule_name_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
     schemars::json_schema!({"type": "string", "enum": names})
 }
 
-fn method_names() -> String {
+pub(crate) fn method_names() -> String {
     Method::names()
 }
 
