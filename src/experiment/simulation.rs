@@ -9,7 +9,6 @@ use crate::model::linkage::{
     Dynamics, Kinematics, Linkage, LinkageDescription, MotionState, Ranged,
 };
 use crate::model::sensors::SensorSet;
-use nalgebra::DMatrix;
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -533,7 +532,7 @@ pub fn readings(
             s.q[nd..].copy_from_slice(&truth.z[k * g..(k + 1) * g]);
             assemble_from_guess(l, &mut dy.kin, &mut s.q).map_err(fail)?;
         } else {
-            move_dofs(l, &dy.r, &truth.z[k * g..(k + 1) * g], &mut s.q);
+            dy.move_dofs(l, &truth.z[k * g..(k + 1) * g], &mut s.q);
             dy.kin.assemble(l, &mut s.q).map_err(fail)?;
         }
         let zd = &truth.zd[k * g..(k + 1) * g];
@@ -550,21 +549,6 @@ pub fn readings(
         }
     }
     Ok(out)
-}
-
-/// Sets the DOF angles of `q` to `z`, moving the dependent coordinates to
-/// first order along `r` (`R` at `q`), so that the position problem starts
-/// O(dz^2) off the constraints instead of O(dz) (one chord step instead of
-/// a few with refactorizations).
-fn move_dofs(l: &Linkage, r: &DMatrix<f64>, z: &[f64], q: &mut [f64]) {
-    let nd = l.n_dependent();
-    for (k, &zk) in z.iter().enumerate() {
-        let dz = zk - q[nd + k];
-        for (i, qi) in q[..nd].iter_mut().enumerate() {
-            *qi += r[(i, k)] * dz;
-        }
-        q[nd + k] = zk;
-    }
 }
 
 /// The force at the DOFs the model needs to follow the ground truth:
@@ -585,7 +569,7 @@ pub fn reference_force(model: &Linkage, truth: &Trajectory, dt: f64) -> Result<V
             s.q[nd..].copy_from_slice(&truth.z[k * g..(k + 1) * g]);
             assemble_from_guess(l, &mut dy.kin, &mut s.q).map_err(fail)?;
         } else {
-            move_dofs(l, &dy.r, &truth.z[k * g..(k + 1) * g], &mut s.q);
+            dy.move_dofs(l, &truth.z[k * g..(k + 1) * g], &mut s.q);
             dy.kin.assemble(l, &mut s.q).map_err(fail)?;
         }
         let zd = &truth.zd[k * g..(k + 1) * g];

@@ -36,6 +36,7 @@ pub struct Dynamics {
     w: DVector<f64>,
     qbar: DVector<f64>,
     zd: Vec<f64>,
+    z1: Vec<f64>,
     zdd_next: Vec<f64>,
     /// Tangent of the motion along one direction (exact Jacobians).
     tangent: MotionState,
@@ -90,6 +91,7 @@ impl Dynamics {
             w: DVector::zeros(n),
             qbar: DVector::zeros(g),
             zd: vec![0.0; g],
+            z1: vec![0.0; g],
             zdd_next: vec![0.0; g],
             tangent: MotionState::zeros(n),
             residual: vec![0.0; n],
@@ -146,6 +148,22 @@ impl Dynamics {
         mul_r(&self.r, zd, &mut s.qd);
         self.kin.acceleration_bias(l, &s.qd, &mut s.qdd);
         Ok(())
+    }
+
+    /// Sets the DOF angles of `q` to `z`, moving the dependent coordinates
+    /// to first order along `R` of the last evaluation (which must be at
+    /// `q`), so that the position problem starts O(dz^2) off the
+    /// constraints instead of O(dz): one chord step instead of a few with
+    /// refactorizations.
+    pub fn move_dofs(&self, l: &Linkage, z: &[f64], q: &mut [f64]) {
+        let nd = l.n_dependent();
+        for (k, &zk) in z.iter().enumerate() {
+            let dz = zk - q[nd + k];
+            for (i, qi) in q[..nd].iter_mut().enumerate() {
+                *qi += self.r[(i, k)] * dz;
+            }
+            q[nd + k] = zk;
+        }
     }
 
     /// The reduced force `Qbar = R^T (Q - M Rdot zd)` (g values) after
@@ -273,17 +291,14 @@ impl Dynamics {
             for it in 1..=MAX_ITERATIONS {
                 for k in 0..g {
                     let a = from.qdd[nd + k] + self.zdd_next[k];
-                    let z1 = from.q[nd + k] + dt * from.qd[nd + k] + h2 * a;
-                    if it > 1 {
-                        // First order along R from the last solution, so
-                        // the position problem starts at O(dz^2).
-                        let dz = z1 - to.q[nd + k];
-                        for i in 0..nd {
-                            to.q[i] += self.r[(i, k)] * dz;
-                        }
-                    }
-                    to.q[nd + k] = z1;
+                    self.z1[k] = from.q[nd + k] + dt * from.qd[nd + k] + h2 * a;
                     self.zd[k] = from.qd[nd + k] + 0.5 * dt * a;
+                }
+                if it > 1 {
+                    // From the last solution, whose R this is.
+                    self.move_dofs(l, &self.z1, &mut to.q);
+                } else {
+                    to.q[nd..].copy_from_slice(&self.z1);
                 }
                 let zd = std::mem::take(&mut self.zd);
                 let result = self.settle(l, &zd, external, to);
