@@ -220,16 +220,7 @@ export function lineChart(
     },
     axes: [
       { label: xLabel, labelSize: 18, size: 36, stroke: '#333', grid: { stroke: '#e6e6e6' }, ticks: { stroke: '#ccc' } },
-      {
-        label: yLabel,
-        labelSize: 18,
-        size: 64,
-        stroke: '#333',
-        grid: { stroke: '#e6e6e6' },
-        ticks: { stroke: '#ccc' },
-        values: log ? logTicks : undefined,
-        splits: log ? logSplits : undefined,
-      },
+      valueAxis(yLabel, log ? logTicks : undefined, log),
     ],
     series: [
       { label: xLabel?.replace(/ \(.*\)$/, '') ?? 'x', value: (_u, v) => (v == null ? '–' : fmtTick(v)) },
@@ -299,6 +290,20 @@ export function lineChart(
 }
 
 /** Splits of a log axis: 1, 2, 5 per decade over a narrow range, decades otherwise. */
+/** The y axis of the line and bar charts: `values` formats its ticks. */
+function valueAxis(label, values, log) {
+  return {
+    label,
+    labelSize: 18,
+    size: 64,
+    stroke: '#333',
+    grid: { stroke: '#e6e6e6' },
+    ticks: { stroke: '#ccc' },
+    values,
+    splits: log ? logSplits : undefined,
+  };
+}
+
 function logSplits(_u, _axisIdx, min, max) {
   if (!(min > 0 && max > min)) return [];
   const lo = Math.floor(Math.log10(min)),
@@ -375,16 +380,7 @@ export function barChart(container, { categories, series, values, yLabel, height
         size: 22 + 14 * Math.max(...categories.map((c) => c.split('\n').length)),
         gap: 6,
       },
-      {
-        label: yLabel,
-        labelSize: 18,
-        size: 64,
-        stroke: '#333',
-        grid: { stroke: '#e6e6e6' },
-        ticks: { stroke: '#ccc' },
-        values: (_u, s) => s.map((v) => (v == null ? '' : fmtTick(v))),
-        splits: log ? logSplits : undefined,
-      },
+      valueAxis(yLabel, (_u, s) => s.map((v) => (v == null ? '' : fmtTick(v))), log),
     ],
     series: [
       { label: 'group', value: (_u, v) => (v == null ? '–' : (categories[Math.round(v)] ?? '')) },
