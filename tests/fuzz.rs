@@ -1887,6 +1887,36 @@ fn memory_per_simulated_second() {
     }
 }
 
+/// `PERIODOGRAM_F64_PER_SAMPLE` (the periodogram's share of the runs'
+/// memory estimates) against the measured peak of
+/// `cumulative_periodogram`: at the lengths where Bluestein's inner FFT is
+/// largest relative to `N` (just above a power of two, where the bound is
+/// tight) and at a power of two and a composite length.
+#[test]
+fn the_periodogram_stays_within_its_memory_bound() {
+    use mbkf::experiment::evaluation::{cumulative_periodogram, PERIODOGRAM_F64_PER_SAMPLE};
+    for n in [1025, 4097, 32_769, 4096, 36_000] {
+        let x: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1000) as f64 * 1e-3).collect();
+        let before = counting::live();
+        counting::reset_peak();
+        let p = cumulative_periodogram(&x).expect("a periodogram");
+        let peak = (counting::peak() - before) as usize;
+        drop(p);
+        let bound = n * PERIODOGRAM_F64_PER_SAMPLE * std::mem::size_of::<f64>();
+        println!(
+            "N = {n}: peak {peak} B, {:.1} f64 per sample",
+            peak as f64 / (8 * n) as f64
+        );
+        assert!(peak <= bound, "N = {n}: peak {peak} B > bound {bound} B");
+        if (n - 1).is_power_of_two() {
+            assert!(
+                10 * peak > 9 * bound,
+                "N = {n}: peak {peak} B, bound {bound} B: loose"
+            );
+        }
+    }
+}
+
 /// The paper's 1-hour, 200 Hz run with the three methods (720,000 steps):
 /// time and peak memory. Slow in the dev profile:
 /// `cargo test --release --test fuzz one_hour -- --ignored --nocapture`.

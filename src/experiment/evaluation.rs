@@ -9,8 +9,10 @@
 //!
 //! None of these functions panics.
 
-use rustfft::{num_complex::Complex, FftPlanner};
+use rustfft::algorithm::{BluesteinsAlgorithm, Radix4};
+use rustfft::{num_complex::Complex, Fft, FftDirection};
 use serde::Serialize;
+use std::sync::Arc;
 
 /// Root-mean-square error
 ///
@@ -156,10 +158,31 @@ fn periodogram(x: &[f64]) -> Vec<f64> {
         .iter()
         .map(|v| Complex::new(v - shift - mean, 0.0))
         .collect();
-    FftPlanner::new()
-        .plan_fft_forward(x.len())
-        .process(&mut buffer);
+    dft(x.len()).process(&mut buffer);
     buffer[1..=q].iter().map(Complex::norm_sqr).collect()
+}
+
+/// The most `f64`s [`cumulative_periodogram`] holds at once per sample
+/// of its sequence (for the memory estimates of a run): with
+/// `M = (2N - 1).next_power_of_two() < 4N`, Bluestein keeps the buffer and
+/// its twiddles (`2N` complex), its multiplier, the radix-4 twiddles and a
+/// scratch of `2M` (`4M` complex): `4N + 8M < 36N` values.
+pub const PERIODOGRAM_F64_PER_SAMPLE: usize = 36;
+
+/// The forward DFT of length `n`: radix-4 for a power of two, else
+/// Bluestein's algorithm over a radix-4 FFT of length `>= 2n - 1`.
+///
+/// Two of rustfft's algorithms instead of its planner: the planner links
+/// every butterfly and algorithm for arbitrary lengths, some 15 % of the
+/// wasm module (docs/PERFORMANCE.md, "Size"), for a transform that runs
+/// once per innovation sequence.
+fn dft(n: usize) -> Box<dyn Fft<f64>> {
+    if n.is_power_of_two() {
+        Box::new(Radix4::new(n, FftDirection::Forward))
+    } else {
+        let inner = Radix4::new((2 * n - 1).next_power_of_two(), FftDirection::Forward);
+        Box::new(BluesteinsAlgorithm::new(n, Arc::new(inner)))
+    }
 }
 
 /// `min(len, max_points)` evenly spaced indices into a series of length `len`,
@@ -307,9 +330,17 @@ mod tests {
         assert!(!is_white(&p));
     }
 
+    /// Every path of [`dft`]: powers of two (radix-4 with each base
+    /// butterfly), a prime and composite lengths (Bluestein), the smallest
+    /// with a cumulative periodogram (q = 2).
     #[test]
     fn fft_periodogram_matches_direct_dft() {
-        let n = 101;
+        for n in [5, 8, 16, 32, 64, 100, 101, 128, 243, 1000] {
+            fft_periodogram_matches_direct_dft_at(n);
+        }
+    }
+
+    fn fft_periodogram_matches_direct_dft_at(n: usize) {
         let x = ar1(4, n, 0.5);
         let mean = x.iter().sum::<f64>() / n as f64;
         let q = (n - 1) / 2;

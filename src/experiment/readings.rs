@@ -17,6 +17,7 @@
 //! column.
 
 use crate::error::{show, Error, FieldError, Result};
+use crate::experiment::evaluation::PERIODOGRAM_F64_PER_SAMPLE;
 use crate::experiment::run::{
     history_stride, new_observer, observe, observer_options, recorded_times, set_cost_ratios,
     trajectory_motion, History, Labels, Monitor, Motion, Observations, RunResult, ThreeSimulations,
@@ -188,7 +189,7 @@ pub fn memory_estimate(
     let recorded = steps / stride + 1;
     let model = ((steps + 1) * 3 * g + recorded * (n + 1)) * f;
     let innovations = 2 * rows * m * f;
-    let periodogram = rows * 23 * f;
+    let periodogram = rows * PERIODOGRAM_F64_PER_SAMPLE * f;
     let methods = setup.scenario.methods.len();
     let histories = recorded * f * (1 + 2 * (4 * g + n) + methods * (11 * g + n + m));
     parsed + model + innovations + periodogram + histories

@@ -4,6 +4,7 @@
 //! [`crate::experiment::run`].
 
 use crate::error::{Error, Problems, Result};
+use crate::experiment::evaluation::PERIODOGRAM_F64_PER_SAMPLE;
 use crate::experiment::scenario::{sensor_specs, ModelErrors, Onset, Scenario};
 use crate::model::linkage::{
     Dynamics, Kinematics, Linkage, LinkageDescription, MotionState, Ranged,
@@ -204,9 +205,7 @@ impl Setup {
         // The readings, and the innovations after the warm-up with the
         // growth of their buffers (run.rs preallocates only one of them).
         let readings_and_innovations = 5 * readings * m * f;
-        // The FFT of the innovations: about 6 values per sample, 23 when
-        // their number is a large prime (rustfft's Bluestein algorithm).
-        let periodogram = readings * 23 * f;
+        let periodogram = readings * PERIODOGRAM_F64_PER_SAMPLE * f;
         let histories = recorded * f * (1 + 2 * (4 * g + n) + methods * (11 * g + n + m));
         trajectories + reference_force + readings_and_innovations + periodogram + histories
     }

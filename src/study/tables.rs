@@ -596,7 +596,9 @@ fn window_groups(
             .or_else(|| parts.first().map(|p| &p.sensor_labels));
         let id = format!(
             "paper-{}",
-            sw.table.replace(char::is_whitespace, "").to_lowercase()
+            sw.table
+                .replace(char::is_whitespace, "")
+                .to_ascii_lowercase()
         );
         let many = sw.error_ekf_lag1.len() > 1;
         let tables = sw
