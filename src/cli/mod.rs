@@ -8,7 +8,7 @@ use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use mbkf::experiment::columns::history_columns;
 use mbkf::experiment::run::{run, History, Monitor, RunResult};
-use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
+use mbkf::experiment::scenario::{parse_located, Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::{readings, simulate, Setup};
 use mbkf::filter::{Method, ShapingRule, PAPER_METHODS};
 use mbkf::model::linkage::{presets, LinkageDescription};
@@ -636,16 +636,8 @@ impl Serialize for Columns<'_> {
 /// A linkage description file (`--linkage`), its problems located in it.
 fn read_linkage(path: &Path) -> Res<LinkageDescription> {
     let text = read_text(path, "--linkage")?;
-    let de = &mut serde_json::Deserializer::from_str(&text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let p = e.path().to_string();
-        let inner = e.into_inner();
-        if p == "." {
-            Failure::Input(format!("--linkage {}: {inner}", shown(path)))
-        } else {
-            Failure::Input(format!("--linkage {}: {p}: {inner}", shown(path)))
-        }
-    })
+    parse_located(&text, "after the linkage: ")
+        .map_err(|e| Failure::Input(format!("--linkage {}: {e}", shown(path))))
 }
 
 /// The scenario `simulate` validates and builds its linkages from: the

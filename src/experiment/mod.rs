@@ -4,6 +4,7 @@
 
 pub mod columns;
 pub mod evaluation;
+pub mod json_path;
 pub mod parameters;
 pub mod readings;
 pub mod run;

@@ -4,6 +4,7 @@
 //! 20 s of warm-up, gravity error 1 m/s^2 and initial-angle error pi/16.
 
 use crate::error::{Error, FieldError, Problems, Result};
+use crate::experiment::json_path;
 use crate::filter::{Method, ShapingRule, PAPER_METHODS};
 use crate::model::linkage::limits::{MAX_BARS, MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use crate::model::linkage::{presets, LinkageDescription};
@@ -353,35 +354,28 @@ impl Scenario {
     }
 }
 
-/// Parses `text` as a `T`; a failure is one problem at the path serde
-/// reports ("" for the whole text). Text after the value is an error whose
+/// Parses `text` as a `T`; a failure is one problem at the path of the
+/// value serde_json's error points at ("" for the whole text;
+/// `experiment/json_path.rs`). Text after the value is an error whose
 /// message starts with `trailing` (e.g. "after the scenario: ").
 pub fn parse_located<T: serde::de::DeserializeOwned>(
     text: &str,
     trailing: &str,
 ) -> std::result::Result<T, FieldError> {
     let de = &mut serde_json::Deserializer::from_str(text);
-    let value: T = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
-        let path = api_path(&e.path().to_string());
-        FieldError::new(path, e.into_inner().to_string())
+    let value = T::deserialize(&mut *de).map_err(|e| {
+        // A syntax error is placed just past the byte it could not read.
+        let back = usize::from(e.classify() != serde_json::error::Category::Data);
+        let path = json_path::offset_of(text, e.line(), e.column())
+            .map_or_else(String::new, |at| {
+                json_path::path_at(text, at.saturating_sub(back))
+            });
+        FieldError::new(path, e.to_string())
     })?;
     // `deserialize` stops after the value: reject trailing characters.
     de.end()
         .map_err(|e| FieldError::new("", format!("{trailing}{e}")))?;
     Ok(value)
-}
-
-/// A serde path as the API reports it: no leading dot, no unknown
-/// segments ("?" where serde cannot name the key), "" for the whole input.
-fn api_path(path: &str) -> String {
-    let mut p = path.trim_start_matches('.');
-    while let Some(rest) = p.strip_suffix(".?") {
-        p = rest;
-    }
-    if p == "?" {
-        p = "";
-    }
-    p.to_string()
 }
 
 /// The path of the first list where the scenario format has an object
@@ -529,11 +523,43 @@ impl<'de> Deserialize<'de> for Sensors {
                 seq: A,
             ) -> std::result::Result<Sensors, A::Error> {
                 let list =
-                    Vec::<SensorSpec>::deserialize(de::value::SeqAccessDeserializer::new(seq))?;
-                Ok(Sensors::Custom(list))
+                    Vec::<SensorEntry>::deserialize(de::value::SeqAccessDeserializer::new(seq))?;
+                Ok(Sensors::Custom(list.into_iter().map(|e| e.0).collect()))
             }
         }
         d.deserialize_any(V)
+    }
+}
+
+/// A sensor of a list, checked while its object is read: the sensor is an
+/// internally tagged enum, which serde reads whole before checking it, and
+/// serde_json then reports a problem after the list's next comma, where
+/// its path could not be told from the next sensor's (`json_path.rs`).
+/// Read as a map, the check fails before the object's end is passed.
+struct SensorEntry(SensorSpec);
+
+impl<'de> Deserialize<'de> for SensorEntry {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = SensorEntry;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("internally tagged enum SensorSpec")
+            }
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> std::result::Result<SensorEntry, A::Error> {
+                let mut fields = serde_json::Map::new();
+                while let Some((k, v)) = map.next_entry::<String, serde_json::Value>()? {
+                    fields.insert(k, v);
+                }
+                SensorSpec::deserialize(serde_json::Value::Object(fields))
+                    .map(SensorEntry)
+                    .map_err(de::Error::custom)
+            }
+        }
+        d.deserialize_map(V)
     }
 }
 

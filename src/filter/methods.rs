@@ -145,14 +145,7 @@ impl Serialize for Method {
 
 impl<'de> Deserialize<'de> for Method {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        let name = String::deserialize(d)?;
-        Method::from_name(&name).ok_or_else(|| {
-            let names = Method::all()
-                .map(|m| format!("`{}`", m.name()))
-                .collect::<Vec<_>>()
-                .join(", ");
-            serde::de::Error::custom(format!("unknown variant `{name}`, expected one of {names}"))
-        })
+        super::names::deserialize_name(d, Method::all().map(Method::name).collect()).map(Method)
     }
 }
 

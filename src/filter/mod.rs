@@ -22,6 +22,7 @@ pub mod augmented;
 pub mod hooks;
 pub mod kalman;
 pub mod methods;
+mod names;
 pub mod shaping;
 pub mod window;
 

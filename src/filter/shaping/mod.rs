@@ -155,14 +155,11 @@ impl serde::Serialize for ShapingRule {
 
 impl<'de> serde::Deserialize<'de> for ShapingRule {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let name = String::deserialize(d)?;
-        ShapingRule::from_name(&name).ok_or_else(|| {
-            let names = ShapingRule::all()
-                .map(|r| format!("`{}`", r.name()))
-                .collect::<Vec<_>>()
-                .join(", ");
-            serde::de::Error::custom(format!("unknown variant `{name}`, expected one of {names}"))
-        })
+        crate::filter::names::deserialize_name(
+            d,
+            ShapingRule::all().map(ShapingRule::name).collect(),
+        )
+        .map(ShapingRule)
     }
 }
 
