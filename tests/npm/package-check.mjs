@@ -1,11 +1,12 @@
 // Checks the npm package in PKG before it is published: the fields a
 // registry user expects in package.json, every "exports" target present
-// with its own types, and `npm publish --dry-run` (its --json report and
+// with its own types, the module within its size budget, and `npm publish --dry-run` (its --json report and
 // stderr, written by tests/npm/test.sh) clean, with exactly these files.
 //
 //   node tests/npm/package-check.mjs PKG PUBLISH.json PUBLISH.err
 import assert from 'node:assert/strict';
 import { existsSync, readFileSync } from 'node:fs';
+import { gzipSync } from 'node:zlib';
 import { join } from 'node:path';
 
 const [pkgDir, reportFile, errFile] = process.argv.slice(2);
@@ -39,6 +40,12 @@ for (const [where, file] of targets) assert.ok(existsSync(join(pkgDir, file)), `
 assert.ok(targets.some(([w, f]) => w === '..node.types' && f === './node.d.ts'), 'the node condition has its types');
 assert.ok(targets.some(([w, f]) => w === '..default.types' && f === './mbkf.d.ts'), 'the default condition has its types');
 
+// The size budget of the module (issue 11, docs/PERFORMANCE.md "Size"):
+// a property of the build, not a timing. gzip -9 as the docs measure it.
+const WASM_GZIP_BUDGET = 300_000;
+const gz = gzipSync(readFileSync(join(pkgDir, 'mbkf_bg.wasm')), { level: 9 }).length;
+assert.ok(gz <= WASM_GZIP_BUDGET, `mbkf_bg.wasm is ${gz} B gzipped, over its budget of ${WASM_GZIP_BUDGET} B`);
+
 // npm publish --dry-run: no warning, exactly the package's files.
 const stderr = readFileSync(errFile, 'utf8');
 // The one warning allowed: no npm login on this machine (a dry run needs none).
@@ -51,4 +58,4 @@ const expected = [
   'node.d.ts', 'node.js', 'package.json',
 ];
 assert.deepEqual(published, expected, 'the published files');
-console.log(`ok package.json fields, exports and npm publish --dry-run: ${published.length} files`);
+console.log(`ok package.json fields, exports, wasm ${gz} B gzipped and npm publish --dry-run: ${published.length} files`);
