@@ -1877,9 +1877,12 @@ fn memory_per_simulated_second() {
         let (peak, full_peak, kept) = (per(p1, p2), per(fp1, fp2), per(k1, k2));
         println!("| {mechanism}, {sensors} | {peak:.0} | {full_peak:.0} | {kept:.0} |");
         // Sized up front: a 1-hour run with a capped history stays small.
+        // The periodogram holds up to 36 f64 per reading at its end (radix-4
+        // and Bluestein: PERIODOGRAM_F64_PER_SAMPLE), some 80 of the 308 MB
+        // of the largest preset run (five-bar, accelerometers).
         let hour = p2 + peak * (3600.0 - t2);
         assert!(
-            hour < 256e6,
+            hour < 320e6,
             "{mechanism}/{sensors}: a 1-hour run would peak at {:.0} MB",
             hour / 1e6
         );

@@ -276,6 +276,79 @@ mod tests {
         assert!(errors > 2000, "{errors} errors");
     }
 
+    /// The sensors are read by the scenario's own `SensorEntry`, so the
+    /// reference above reads them the same way: here they are checked
+    /// against serde_path_to_error reading the list as the derived
+    /// `Vec<SensorSpec>`. Each node of each sensor list mutated as above,
+    /// and a key given twice: the same message, at `sensors` + its path.
+    /// Two differences: a `kind` that is not a string is "expected a
+    /// string" (serde: "expected variant identifier"); a key given twice
+    /// is placed at the key (serde: at the sensor).
+    #[test]
+    fn sensor_errors_are_located_as_for_the_derived_sensor_list() {
+        let strip = |m: &str| m.split(" at line ").next().unwrap().to_string();
+        let mut errors = 0;
+        for base in BASES {
+            let root: Value = serde_json::from_str(base).unwrap();
+            let Some(list @ Value::Array(_)) = root.get("sensors") else {
+                continue;
+            };
+            let mut at = Vec::new();
+            pointers(list, "", &mut at);
+            let mut lists = Vec::new();
+            // Each sensor and each of its fields (not the list itself).
+            for p in at.iter().filter(|p| !p.is_empty()) {
+                for w in [json!("x"), json!(3), json!([]), json!({}), Value::Null] {
+                    let mut v = list.clone();
+                    *v.pointer_mut(p).unwrap() = w;
+                    lists.push(v.to_string());
+                }
+            }
+            let text = list.to_string();
+            lists.push(text.replacen("\"kind\"", "\"zz\":1,\"kind\"", 1));
+            lists.push(text.replacen("\"kind\"", "\"kind\":\"encoder\",\"kind\"", 1));
+            lists.push(text.replacen("\"kind\":\"encoder\"", "\"kind\":\"lidar\"", 1));
+            for sensors in lists {
+                let de = &mut serde_json::Deserializer::from_str(&sensors);
+                let want = serde_path_to_error::deserialize::<
+                    _,
+                    Vec<crate::model::sensors::SensorSpec>,
+                >(de)
+                .err()
+                .map(|e| {
+                    (
+                        format!("sensors{}", e.path()),
+                        strip(&e.into_inner().to_string()),
+                    )
+                });
+                let mut scenario = root.clone();
+                scenario["sensors"] = json!("SENSORS");
+                let scenario = scenario.to_string().replace("\"SENSORS\"", &sensors);
+                let got = ours(&scenario).map(|(p, m)| (p, strip(&m)));
+                let kind_not_a_string = want.as_ref().is_some_and(|w| {
+                    w.0.ends_with(".kind") && w.1.contains("expected variant identifier")
+                });
+                errors += usize::from(got.is_some());
+                let twice = want
+                    .as_ref()
+                    .is_some_and(|w| w.1.starts_with("duplicate field"));
+                if twice {
+                    // The key given twice is placed at its second use, inside the sensor.
+                    let (got, want) = (got.unwrap(), want.unwrap());
+                    assert_eq!(got.0, format!("{}.kind", want.0), "{sensors}");
+                    assert_eq!(got.1, want.1);
+                } else if kind_not_a_string {
+                    let got = got.unwrap();
+                    assert_eq!(got.0, want.unwrap().0, "{sensors}");
+                    assert!(got.1.ends_with("expected a string"), "{got:?}");
+                } else {
+                    assert_eq!(got, want, "{sensors}");
+                }
+            }
+        }
+        assert!(errors > 30, "{errors} errors");
+    }
+
     #[test]
     fn offsets_of_lines_and_columns() {
         let text = "{\n  \"a\": 1,\n  \"b\": [2, \"x\"]\n}";

@@ -5,6 +5,7 @@
 
 use crate::error::{Error, FieldError, Problems, Result};
 use crate::experiment::json_path;
+use crate::filter::names::OneOf;
 use crate::filter::{Method, ShapingRule, PAPER_METHODS};
 use crate::model::linkage::limits::{MAX_BARS, MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use crate::model::linkage::{presets, LinkageDescription};
@@ -535,7 +536,8 @@ impl<'de> Deserialize<'de> for Sensors {
 /// internally tagged enum, which serde reads whole before checking it, and
 /// serde_json then reports a problem after the list's next comma, where
 /// its path could not be told from the next sensor's (`json_path.rs`).
-/// Read as a map, the check fails before the object's end is passed.
+/// Read as a map, the check fails before the object's end is passed, and
+/// an unknown kind right after the kind.
 struct SensorEntry(SensorSpec);
 
 impl<'de> Deserialize<'de> for SensorEntry {
@@ -551,15 +553,31 @@ impl<'de> Deserialize<'de> for SensorEntry {
                 mut map: A,
             ) -> std::result::Result<SensorEntry, A::Error> {
                 let mut fields = serde_json::Map::new();
-                while let Some((k, v)) = map.next_entry::<String, serde_json::Value>()? {
+                while let Some(k) = map.next_key::<String>()? {
+                    if fields.contains_key(&k) {
+                        return Err(de::Error::custom(format!("duplicate field `{k}`")));
+                    }
+                    let v = if k == "kind" {
+                        let kinds = sensors::SENSOR_KINDS.to_vec();
+                        serde_json::Value::from(map.next_value_seed(OneOf(kinds))?)
+                    } else {
+                        map.next_value()?
+                    };
                     fields.insert(k, v);
                 }
                 SensorSpec::deserialize(serde_json::Value::Object(fields))
                     .map(SensorEntry)
                     .map_err(de::Error::custom)
             }
+            // serde also reads a tagged enum from a list (the tag first).
+            fn visit_seq<A: SeqAccess<'de>>(
+                self,
+                seq: A,
+            ) -> std::result::Result<SensorEntry, A::Error> {
+                SensorSpec::deserialize(de::value::SeqAccessDeserializer::new(seq)).map(SensorEntry)
+            }
         }
-        d.deserialize_map(V)
+        d.deserialize_any(V)
     }
 }
 

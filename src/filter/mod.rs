@@ -22,7 +22,7 @@ pub mod augmented;
 pub mod hooks;
 pub mod kalman;
 pub mod methods;
-mod names;
+pub(crate) mod names;
 pub mod shaping;
 pub mod window;
 

@@ -1,12 +1,13 @@
-//! A table's name (a method, a shaping rule) read from a JSON string: the
-//! one `Deserialize` of the handles that name a row of their table
-//! (`methods.rs`, `shaping/mod.rs`).
+//! A table's name (a method, a shaping rule, a sensor's kind) read from a
+//! JSON string: the one `Deserialize` of the handles that name a row of
+//! their table (`methods.rs`, `shaping/mod.rs`) and the check of a
+//! sensor's `kind` (`experiment/scenario.rs`).
 //!
 //! The name is looked up while the string is read (a visitor, not a
 //! `String` first): serde_json then places an unknown name's error right
 //! after that string, where `experiment/json_path.rs` finds its path.
 
-use serde::de::{self, Deserializer, Visitor};
+use serde::de::{self, DeserializeSeed, Deserializer, Visitor};
 use std::fmt;
 
 /// The name in `names` that the string equals; otherwise the error
@@ -18,7 +19,16 @@ pub(crate) fn deserialize_name<'de, D: Deserializer<'de>>(
     d.deserialize_str(OneOf(names))
 }
 
-struct OneOf(Vec<&'static str>);
+/// One of the names, as a seed (for a value read from a map).
+pub(crate) struct OneOf(pub(crate) Vec<&'static str>);
+
+impl<'de> DeserializeSeed<'de> for OneOf {
+    type Value = &'static str;
+
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<&'static str, D::Error> {
+        d.deserialize_str(self)
+    }
+}
 
 impl Visitor<'_> for OneOf {
     type Value = &'static str;

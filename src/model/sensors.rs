@@ -24,6 +24,11 @@ pub const MAX_STD: f64 = 1e6;
 /// Largest |axisAngle| of an accelerometer (rad).
 pub const MAX_AXIS_ANGLE: f64 = 1e3;
 
+/// The `kind` of each [`SensorSpec`] variant, in their order (the scenario
+/// parser checks it as it reads it: `SensorEntry` in
+/// `experiment/scenario.rs`).
+pub const SENSOR_KINDS: [&str; 3] = ["encoder", "gyroscope", "accelerometer"];
+
 /// One sensor as a user describes it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(
@@ -488,5 +493,38 @@ impl MeasurementJacobian {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod kinds {
+    use super::*;
+
+    /// [`SENSOR_KINDS`] are the variants' tags, as serde writes them.
+    #[test]
+    fn sensor_kinds_are_the_variants_tags() {
+        let one_of_each = [
+            SensorSpec::Encoder { dof: 0, std: 1.0 },
+            SensorSpec::Gyroscope {
+                bar: "b".into(),
+                std: 1.0,
+            },
+            SensorSpec::Accelerometer {
+                bar: "b".into(),
+                distance: 0.0,
+                axis_angle: 0.0,
+                std: 1.0,
+            },
+        ];
+        let tags: Vec<String> = one_of_each
+            .iter()
+            .map(|s| {
+                serde_json::to_value(s).unwrap()["kind"]
+                    .as_str()
+                    .unwrap()
+                    .to_string()
+            })
+            .collect();
+        assert_eq!(tags, SENSOR_KINDS);
     }
 }
