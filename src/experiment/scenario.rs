@@ -572,9 +572,15 @@ impl<'de> Deserialize<'de> for SensorEntry {
             // serde also reads a tagged enum from a list (the tag first).
             fn visit_seq<A: SeqAccess<'de>>(
                 self,
-                seq: A,
+                mut seq: A,
             ) -> std::result::Result<SensorEntry, A::Error> {
-                SensorSpec::deserialize(de::value::SeqAccessDeserializer::new(seq)).map(SensorEntry)
+                let mut items = Vec::new();
+                while let Some(v) = seq.next_element::<serde_json::Value>()? {
+                    items.push(v);
+                }
+                SensorSpec::deserialize(serde_json::Value::Array(items))
+                    .map(SensorEntry)
+                    .map_err(de::Error::custom)
             }
         }
         d.deserialize_any(V)
