@@ -211,3 +211,31 @@ fn a_scenario_file_error_names_the_field() {
     assert_eq!(r, Ok(()));
     std::fs::remove_file(&path).ok();
 }
+
+/// Every `--method` and `--shaping-rule` help names every method and rule
+/// of their tables (the text is written by hand: a new row must be added).
+#[test]
+fn the_method_and_rule_helps_name_every_row() {
+    let cmd = Cli::command();
+    let mut seen = 0;
+    for c in cmd.get_subcommands() {
+        for a in c.get_arguments() {
+            let help = a.get_help().map(ToString::to_string).unwrap_or_default();
+            let names: Vec<&str> = match a.get_long() {
+                Some("method") => Method::all().map(Method::name).collect(),
+                Some("shaping-rule") => ShapingRule::all().map(ShapingRule::name).collect(),
+                _ => continue,
+            };
+            seen += 1;
+            for n in names {
+                assert!(
+                    help.contains(n),
+                    "{} --{}: {n}",
+                    c.get_name(),
+                    a.get_long().unwrap()
+                );
+            }
+        }
+    }
+    assert!(seen >= 4, "{seen} helps checked");
+}
