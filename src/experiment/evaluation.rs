@@ -9,6 +9,7 @@
 //!
 //! None of these functions panics.
 
+use rustfft::algorithm::butterflies::{Butterfly16, Butterfly32};
 use rustfft::algorithm::{BluesteinsAlgorithm, Radix4};
 use rustfft::{num_complex::Complex, Fft, FftDirection};
 use serde::Serialize;
@@ -169,20 +170,33 @@ fn periodogram(x: &[f64]) -> Vec<f64> {
 /// scratch of `2M` (`4M` complex): `4N + 8M < 36N` values.
 pub const PERIODOGRAM_F64_PER_SAMPLE: usize = 36;
 
-/// The forward DFT of length `n`: radix-4 for a power of two, else
-/// Bluestein's algorithm over a radix-4 FFT of length `>= 2n - 1`.
+/// The forward DFT of length `n`: radix-4 for a power of two from 16 on,
+/// else Bluestein's algorithm over a radix-4 FFT of the power of two
+/// `>= 2n - 1`.
 ///
 /// Two of rustfft's algorithms instead of its planner: the planner links
 /// every butterfly and algorithm for arbitrary lengths, some 15 % of the
 /// wasm module (docs/PERFORMANCE.md, "Size"), for a transform that runs
-/// once per innovation sequence.
+/// once per innovation sequence. The radix-4 FFTs start from the 16- or
+/// 32-point butterfly (`Radix4::new` would link the smaller ones too).
 fn dft(n: usize) -> Box<dyn Fft<f64>> {
-    if n.is_power_of_two() {
-        Box::new(Radix4::new(n, FftDirection::Forward))
+    if n.is_power_of_two() && n >= 16 {
+        Box::new(radix4(n))
     } else {
-        let inner = Radix4::new((2 * n - 1).next_power_of_two(), FftDirection::Forward);
+        let inner = radix4((2 * n - 1).next_power_of_two().max(16));
         Box::new(BluesteinsAlgorithm::new(n, Arc::new(inner)))
     }
+}
+
+/// The forward radix-4 FFT of a power of two `len >= 16`.
+fn radix4(len: usize) -> Radix4<f64> {
+    let exponent = len.trailing_zeros();
+    let base: Arc<dyn Fft<f64>> = if exponent % 2 == 0 {
+        Arc::new(Butterfly16::new(FftDirection::Forward))
+    } else {
+        Arc::new(Butterfly32::new(FftDirection::Forward))
+    };
+    Radix4::new_with_base((exponent - base.len().trailing_zeros()) / 2, base)
 }
 
 /// `min(len, max_points)` evenly spaced indices into a series of length `len`,

@@ -281,11 +281,28 @@ pub fn assemble_sweep(
     sims: &ThreeSimulations,
     sh_windows: &[usize],
     ml_windows: &[usize],
-    mut cells: Vec<SweepCell>,
+    cells: Vec<SweepCell>,
     error_ekf: MethodSummary,
 ) -> Sweep {
     let pos = |v: &[usize], w: usize| v.iter().position(|&x| x == w).unwrap_or(usize::MAX);
-    cells.sort_by_key(|c| (pos(sh_windows, c.sh_window), pos(ml_windows, c.ml_window)));
+    // In the grid's order; cells of equal windows keep their order (the
+    // index in the key makes the unstable sort stable).
+    let mut keyed: Vec<_> = cells
+        .into_iter()
+        .enumerate()
+        .map(|(i, c)| {
+            (
+                (
+                    pos(sh_windows, c.sh_window),
+                    pos(ml_windows, c.ml_window),
+                    i,
+                ),
+                c,
+            )
+        })
+        .collect();
+    keyed.sort_unstable_by_key(|(key, _)| *key);
+    let cells: Vec<SweepCell> = keyed.into_iter().map(|(_, c)| c).collect();
     let setup = &sims.setup;
     Sweep {
         scenario: setup.scenario.clone(),

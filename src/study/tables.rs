@@ -248,8 +248,8 @@ fn at(r: &Rmse, level: usize, dof: usize) -> Option<f64> {
 
 /// The element at `floor(n / 2)` of the sorted values (the page's median).
 fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+    let mid = v.len() / 2;
+    *v.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
 fn encoder_claim(reference: &PaperReference, worst: f64, suffix: &str) -> Claim {
