@@ -254,6 +254,7 @@ fn readings_every_three_steps_carry_the_noise_at_their_steps() {
     let sims = mbkf::experiment::run::ThreeSimulations::new(
         Setup::new(&s).unwrap(),
         1,
+        mbkf::experiment::run::OpenLoop::Skip,
         &mut NativeClock::default(),
     )
     .unwrap();
@@ -385,4 +386,32 @@ fn the_observers_follow_a_linkage_with_three_dofs() {
             );
         }
     }
+}
+
+/// Skipping the model's open-loop simulation changes nothing but its
+/// history: every method's results are bit for bit those of the full run
+/// (the truth, readings and reference force do not depend on it), and the
+/// model's series are empty.
+#[test]
+fn a_run_without_the_open_loop_model_differs_only_in_its_history() {
+    use mbkf::experiment::run::{run, run_with, OpenLoop};
+    let text = json!({"mechanism": "five-bar", "sensors": "accelerometers", "duration": 6, "warmup": 1,
+                      "modelErrors": {"onset": {"time": 2, "torque": 1.5}}});
+    let s = Scenario::from_json(&text.to_string()).unwrap();
+    let full = run(&s, 500, &mut NativeClock::default()).unwrap();
+    let skipped = run_with(&s, 500, OpenLoop::Skip, &mut NativeClock::default()).unwrap();
+    assert!(!full.history.model.position[0].is_empty());
+    assert!(skipped.history.model.position.iter().all(Vec::is_empty));
+    assert!(skipped.history.model.coordinates.iter().all(Vec::is_empty));
+    let without_time = |r: &mbkf::experiment::run::RunResult| {
+        let mut methods = serde_json::to_value(&r.methods).unwrap();
+        for m in methods.as_array_mut().unwrap() {
+            m.as_object_mut().unwrap().remove("observerSeconds");
+            m.as_object_mut().unwrap().remove("costRatio");
+        }
+        let h = &r.history;
+        let histories = serde_json::to_value((&h.time, &h.truth, &h.methods)).unwrap();
+        (methods, histories)
+    };
+    assert_eq!(without_time(&skipped), without_time(&full));
 }

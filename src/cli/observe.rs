@@ -9,7 +9,7 @@ use super::{
 use clap::Args;
 use mbkf::experiment::columns::history_columns;
 use mbkf::experiment::readings::{self, ObservedRun, Readings};
-use mbkf::experiment::run::{Monitor, Observations, ThreeSimulations};
+use mbkf::experiment::run::{Monitor, Observations, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
 use mbkf::experiment::simulation::Setup;
 use std::fs::File;
@@ -176,6 +176,7 @@ pub fn write_run_readings(file: &mut BufWriter<File>, path: &Path, scenario: &Sc
     let sims = ThreeSimulations::new(
         setup,
         steps,
+        OpenLoop::Skip,
         &mut mbkf::experiment::run::NativeClock::default(),
     )?;
     let fail = |e: io::Error| Failure::Numerical(format!("--readings-out {}: {e}", path.display()));

@@ -78,6 +78,7 @@ pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
 pub struct ThreeSimulations {
     pub setup: Setup,
     pub truth: Trajectory,
+    /// Empty when the run skips it ([`OpenLoop::Skip`]).
     pub model: Trajectory,
     /// readings x m, row-major (see [`readings`]).
     pub readings: Vec<f64>,
@@ -86,11 +87,27 @@ pub struct ThreeSimulations {
     pub model_initial: MotionState,
 }
 
+/// Whether a run simulates the model with errors on its own (open loop).
+/// Its trajectory is only shown (`history.model`, the page's "model"
+/// curves): runs that keep no history skip it (the paper study, the page's
+/// second worker of a split run); the methods' results are the same.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OpenLoop {
+    Simulate,
+    /// `ThreeSimulations::model` is left empty.
+    Skip,
+}
+
 impl ThreeSimulations {
-    /// Simulates the ground truth and the model, draws the readings and
-    /// computes the reference force. `stride`: recording stride of the
-    /// positions of all coordinates.
-    pub fn new(setup: Setup, stride: usize, monitor: &mut dyn Monitor) -> Result<Self> {
+    /// Simulates the ground truth and (unless skipped) the model, draws the
+    /// readings and computes the reference force. `stride`: recording
+    /// stride of the positions of all coordinates.
+    pub fn new(
+        setup: Setup,
+        stride: usize,
+        open_loop: OpenLoop,
+        monitor: &mut dyn Monitor,
+    ) -> Result<Self> {
         let sc = &setup.scenario;
         let (dt, steps) = (sc.dt, setup.steps);
         let onset = sc.model_errors.onset.as_ref();
@@ -104,15 +121,18 @@ impl ThreeSimulations {
             "ground truth",
             &mut |k| monitor.progress(0.1 * k as f64 / total, "ground truth"),
         )?;
-        let model = simulate(
-            &setup.model,
-            dt,
-            steps,
-            stride,
-            None,
-            "model with errors",
-            &mut |k| monitor.progress(0.1 + 0.1 * k as f64 / total, "model with errors"),
-        )?;
+        let model = match open_loop {
+            OpenLoop::Simulate => simulate(
+                &setup.model,
+                dt,
+                steps,
+                stride,
+                None,
+                "model with errors",
+                &mut |k| monitor.progress(0.1 + 0.1 * k as f64 / total, "model with errors"),
+            )?,
+            OpenLoop::Skip => Trajectory::empty(&setup.model, stride),
+        };
         let readings = readings(
             &setup.truth,
             &truth,
@@ -391,9 +411,20 @@ pub fn trajectory_motion(t: &Trajectory, force: Option<&[f64]>) -> Motion {
 /// Runs `scenario`: validation, the three simulations, every method, the
 /// evaluation. Histories keep at most `max_points` samples per series.
 pub fn run(scenario: &Scenario, max_points: usize, monitor: &mut dyn Monitor) -> Result<RunResult> {
+    run_with(scenario, max_points, OpenLoop::Simulate, monitor)
+}
+
+/// [`run`], the model's open-loop simulation as asked (skipped: the
+/// history's `model` series are empty; everything else is the same).
+pub fn run_with(
+    scenario: &Scenario,
+    max_points: usize,
+    open_loop: OpenLoop,
+    monitor: &mut dyn Monitor,
+) -> Result<RunResult> {
     let setup = Setup::with_history(scenario, max_points)?;
     let stride = stride_for(setup.steps, max_points);
-    let sims = ThreeSimulations::new(setup, stride, monitor)?;
+    let sims = ThreeSimulations::new(setup, stride, open_loop, monitor)?;
     let sc = &sims.setup.scenario;
     let methods = sc.methods.clone();
     let mut summaries = Vec::new();

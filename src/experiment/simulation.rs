@@ -391,6 +391,20 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// A trajectory of `l` with no samples (a simulation not run).
+    pub fn empty(l: &Linkage, stride: usize) -> Self {
+        Self {
+            g: l.g(),
+            n: l.n(),
+            stride,
+            z: Vec::new(),
+            zd: Vec::new(),
+            zdd: Vec::new(),
+            q: Vec::new(),
+            energy: Vec::new(),
+        }
+    }
+
     fn with_capacity(l: &Linkage, steps: usize, stride: usize) -> Self {
         let (g, n) = (l.g(), l.n());
         let rec = steps / stride + 1;

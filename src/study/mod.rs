@@ -20,8 +20,8 @@ pub mod tables;
 
 use crate::error::{Problems, Result};
 use crate::experiment::run::{
-    observer_options, run, run_method, run_observer, sensor_label, MethodSummary, Monitor, Rmse,
-    RunResult, ThreeSimulations, Whiteness,
+    observer_options, run_method, run_observer, run_with, sensor_label, MethodSummary, Monitor,
+    OpenLoop, Rmse, RunResult, ThreeSimulations, Whiteness,
 };
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
 use crate::experiment::simulation::Setup;
@@ -79,9 +79,10 @@ pub fn paper_scenarios() -> Vec<Scenario> {
 }
 
 /// Runs one scenario of the paper study (summaries only: the histories are
-/// reduced to [`PAPER_HISTORY_POINTS`] points).
+/// reduced to [`PAPER_HISTORY_POINTS`] points, without the model's
+/// open-loop simulation).
 pub fn run_paper_scenario(scenario: &Scenario, monitor: &mut dyn Monitor) -> Result<RunResult> {
-    run(scenario, PAPER_HISTORY_POINTS, monitor)
+    run_with(scenario, PAPER_HISTORY_POINTS, OpenLoop::Skip, monitor)
 }
 
 /// One method on one scenario of the comparison.
@@ -227,9 +228,10 @@ pub fn sweep_simulations(
     monitor: &mut dyn Monitor,
 ) -> Result<ThreeSimulations> {
     let setup = Setup::new(scenario)?;
-    // Positions of all coordinates are only kept for drawing: two samples.
+    // Positions of all coordinates are only kept for drawing: two samples;
+    // the model's open-loop trajectory is not shown.
     let stride = setup.steps.max(1);
-    ThreeSimulations::new(setup, stride, monitor)
+    ThreeSimulations::new(setup, stride, OpenLoop::Skip, monitor)
 }
 
 /// Checks that a shaping window `sh` and an ML window `ml` are valid for

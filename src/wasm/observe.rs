@@ -11,7 +11,7 @@ use super::convert::{
 use super::progress::JsMonitor;
 use crate::error::FieldError;
 use crate::experiment::readings;
-use crate::experiment::run::ThreeSimulations;
+use crate::experiment::run::{OpenLoop, ThreeSimulations};
 use js_sys::JsString;
 use std::io::{BufReader, Read};
 use wasm_bindgen::prelude::*;
@@ -115,7 +115,8 @@ pub fn readings_csv(
     let mut monitor = JsMonitor::new(on_progress)?;
     let (_, setup) = scenario_and_setup(&scenario)?;
     let stride = setup.steps.max(1);
-    let sims = ThreeSimulations::new(setup, stride, &mut monitor).map_err(|e| monitor.error(&e))?;
+    let sims = ThreeSimulations::new(setup, stride, OpenLoop::Skip, &mut monitor)
+        .map_err(|e| monitor.error(&e))?;
     let mut out = Vec::new();
     readings::write_readings(&mut out, &sims, true)
         .map_err(|e| js_error(&format!("internal: {e}"), "internal", None))?;

@@ -7,7 +7,7 @@ use super::convert::{
 };
 use super::progress::JsMonitor;
 use crate::error::{Error, FieldError};
-use crate::experiment::run::{self, ThreeSimulations};
+use crate::experiment::run::{self, OpenLoop, ThreeSimulations};
 use crate::experiment::scenario::Scenario;
 use crate::filter::Method;
 use crate::model::observed::LinkageObserver;
@@ -62,7 +62,8 @@ impl Session {
         let mut monitor = JsMonitor::new(on_progress)?;
         let (scenario, setup) = scenario_and_setup(&scenario)?;
         let method = method_from_js(&method.map_or(JsValue::UNDEFINED, Into::into), &scenario)?;
-        let sims = ThreeSimulations::new(setup, 1, &mut monitor).map_err(|e| monitor.error(&e))?;
+        let sims = ThreeSimulations::new(setup, 1, OpenLoop::Simulate, &mut monitor)
+            .map_err(|e| monitor.error(&e))?;
         let observer = sims.observer(method);
         let p_diag = vec![0.0; 3 * sims.setup.model.g()];
         monitor.done();
