@@ -956,23 +956,25 @@ fn the_integrator_solves_the_trapezoidal_scheme_to_round_off() {
     assert!(worst < 1e-7, "largest difference {worst} rad");
 }
 
-/// `kinematics_at` reuses `R` and `Mbar` at the positions of its last call,
-/// but not once the factorization has moved elsewhere (a position problem
-/// in between): every value equals a fresh workspace's, bit for bit.
+/// `kinematics_at` reuses `R` and `Mbar` at the positions of its last call
+/// (and `R zd`, `Rdot zd` for the same `zd`), but not once the
+/// factorization has moved elsewhere (a position problem in between) or
+/// `zd` changed: every value equals a fresh workspace's, bit for bit.
 #[test]
 fn a_repeated_evaluation_equals_a_fresh_one() {
     for l in presets_linkages() {
         let mut dy = Dynamics::new(&l);
         let states = run(&l, 0.005, 40);
         let (a, b) = (&states[10], &states[30]);
-        let zd_a = a.qd[l.n_dependent()..].to_vec();
-        let fresh = |s: &MotionState| {
+        let nd = l.n_dependent();
+        let (zd_a, zd_b) = (a.qd[nd..].to_vec(), b.qd[nd..].to_vec());
+        let fresh_with = |s: &MotionState, zd: &[f64]| {
             let mut d = Dynamics::new(&l);
             let mut w = s.clone();
-            d.kinematics_at(&l, &s.qd[l.n_dependent()..], &mut w)
-                .unwrap();
+            d.kinematics_at(&l, zd, &mut w).unwrap();
             (w, d.r.clone(), d.mbar.clone())
         };
+        let fresh = |s: &MotionState| fresh_with(s, &s.qd[nd..]);
         let (want, want_r, want_mbar) = fresh(a);
         let mut w = a.clone();
         dy.kinematics_at(&l, &zd_a, &mut w).unwrap();
@@ -980,6 +982,23 @@ fn a_repeated_evaluation_equals_a_fresh_one() {
         let mut again = a.clone();
         dy.kinematics_at(&l, &zd_a, &mut again).unwrap();
         assert_eq!((&again, &dy.r, &dy.mbar), (&want, &want_r, &want_mbar));
+        // The same positions with other velocities: R reused, R zd and the
+        // bias Rdot zd not.
+        let mut other = a.clone();
+        dy.kinematics_at(&l, &zd_b, &mut other).unwrap();
+        assert_eq!(
+            (&other, &dy.r, &dy.mbar),
+            (&fresh_with(a, &zd_b).0, &want_r, &want_mbar)
+        );
+        // And the accelerations there equal a fresh workspace's.
+        let ext = vec![0.0; l.g()];
+        let mut acc = a.clone();
+        dy.accelerations(&l, &zd_a, &ext, &mut acc).unwrap();
+        let mut acc_fresh = a.clone();
+        Dynamics::new(&l)
+            .accelerations(&l, &zd_a, &ext, &mut acc_fresh)
+            .unwrap();
+        assert_eq!(acc, acc_fresh);
         // The factorization moves to b's positions; back at a's it must be
         // redone (the acceleration bias solves with it).
         let mut qb = b.q.clone();

@@ -204,11 +204,9 @@ impl ErrorStateModel for LinkageModel {
     /// acceleration block.
     fn carried_response(&mut self, out: &mut DMatrix<f64>) -> Result<bool, String> {
         let l = &self.linkage;
-        let (nd, g) = (l.n_dependent(), l.g());
+        let g = l.g();
         if !self.mbar_fresh {
-            self.zd.copy_from_slice(&self.state.qd[nd..]);
-            self.work.copy_from(&self.state);
-            self.dy.kinematics_at(l, &self.zd, &mut self.work)?;
+            self.dy.evaluate(l, &self.state.q)?;
             self.mbar_state.copy_from(&self.dy.mbar);
             self.mbar_fresh = true;
         }

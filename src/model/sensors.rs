@@ -428,7 +428,6 @@ impl SensorSet {
 #[derive(Debug, Clone)]
 pub struct MeasurementJacobian {
     r0: DMatrix<f64>,
-    work: MotionState,
     tangent: MotionState,
     column: Vec<f64>,
     unit: Vec<f64>,
@@ -439,7 +438,6 @@ impl MeasurementJacobian {
     pub fn new(l: &Linkage, m: usize) -> Self {
         Self {
             r0: DMatrix::zeros(l.n(), l.g()),
-            work: MotionState::zeros(l.n()),
             tangent: MotionState::zeros(l.n()),
             column: vec![0.0; m],
             unit: vec![0.0; l.g()],
@@ -465,9 +463,8 @@ impl MeasurementJacobian {
         s: &MotionState,
         h: &mut DMatrix<f64>,
     ) -> Result<(), String> {
-        let (nd, g) = (l.n_dependent(), l.g());
-        self.work.copy_from(s);
-        dy.kinematics_at(l, &s.qd[nd..], &mut self.work)?;
+        let g = l.g();
+        dy.evaluate(l, &s.q)?;
         self.r0.copy_from(&dy.r);
         for block in 0..3 {
             for j in 0..g {

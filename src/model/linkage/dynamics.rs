@@ -31,6 +31,7 @@ pub struct Dynamics {
     /// next step's Jacobians).
     evaluated_q: Vec<f64>,
     evaluated_stamp: Option<u64>,
+    bias: BiasCache,
     /// Whether `chol` holds the factorization of the current `Mbar`.
     mass_factored: bool,
     w: DVector<f64>,
@@ -62,6 +63,16 @@ pub struct Dynamics {
     misses: MissHistory,
 }
 
+/// `qd = R zd` and `Rdot zd` of the last [`Dynamics::kinematics_at`] or
+/// acceleration evaluation: the factorization's stamp and `zd` they belong to.
+#[derive(Debug, Clone)]
+struct BiasCache {
+    stamp: Option<u64>,
+    zd: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+}
+
 /// The dynamics linearized at the state of the last
 /// [`Dynamics::state_jacobians`]: the key (positions, velocities, force)
 /// and `f0`, `A`, `B` there.
@@ -87,6 +98,12 @@ impl Dynamics {
             chol: Cholesky::new(g),
             evaluated_q: vec![0.0; n],
             evaluated_stamp: None,
+            bias: BiasCache {
+                stamp: None,
+                zd: vec![0.0; g],
+                qd: vec![0.0; n],
+                qdd: vec![0.0; n],
+            },
             mass_factored: false,
             w: DVector::zeros(n),
             qbar: DVector::zeros(g),
@@ -129,25 +146,51 @@ impl Dynamics {
         zd: &[f64],
         s: &mut MotionState,
     ) -> Result<(), String> {
+        self.evaluate(l, &s.q)?;
+        self.velocities_and_bias(l, zd, s);
+        Ok(())
+    }
+
+    /// The factorization of `Phi_d`, `R` and `Mbar` at the assembled
+    /// positions `q`, skipped when they are those of the last evaluation
+    /// with the kinematics' factorization unchanged. For callers that need
+    /// `R` (or `Mbar`) alone: `H` and the carried force's response.
+    pub fn evaluate(&mut self, l: &Linkage, q: &[f64]) -> Result<(), String> {
         let fresh = self.evaluated_stamp == Some(self.kin.stamp())
             && self
                 .evaluated_q
                 .iter()
-                .zip(&s.q)
+                .zip(q)
                 .all(|(a, b)| a.to_bits() == b.to_bits());
         if !fresh {
             self.evaluated_stamp = None;
             self.mass_factored = false;
-            self.kin.factor(l, &s.q)?;
+            self.kin.factor(l, q)?;
             self.kin.velocity_matrix(&mut self.r);
             l.mass_rows().mul_into(&mut self.mr, &self.r);
             mul_tr_into(&mut self.mbar, &self.r, &self.mr);
-            self.evaluated_q.copy_from_slice(&s.q);
+            self.evaluated_q.copy_from_slice(q);
             self.evaluated_stamp = Some(self.kin.stamp());
         }
-        mul_r(&self.r, zd, &mut s.qd);
-        self.kin.acceleration_bias(l, &s.qd, &mut s.qdd);
         Ok(())
+    }
+
+    /// `s.qd = R zd` and `s.qdd = Rdot zd` at the evaluated positions,
+    /// from the last call's if it had the same factorization and `zd` (bit
+    /// for bit): the observer's correction computes them at the corrected
+    /// state, and the next prediction's Jacobians again.
+    fn velocities_and_bias(&mut self, l: &Linkage, zd: &[f64], s: &mut MotionState) {
+        let b = &mut self.bias;
+        let same = b.stamp == Some(self.kin.stamp())
+            && b.zd.iter().zip(zd).all(|(a, c)| a.to_bits() == c.to_bits());
+        if !same {
+            mul_r(&self.r, zd, &mut b.qd);
+            self.kin.acceleration_bias(l, &b.qd, &mut b.qdd);
+            b.zd.copy_from_slice(zd);
+            b.stamp = Some(self.kin.stamp());
+        }
+        s.qd.copy_from_slice(&b.qd);
+        s.qdd.copy_from_slice(&b.qdd);
     }
 
     /// Sets the DOF angles of `q` to `z`, moving the dependent coordinates
@@ -208,7 +251,7 @@ impl Dynamics {
         external: &[f64],
         s: &mut MotionState,
     ) -> Result<(), String> {
-        self.kinematics_at(l, zd, s)?;
+        self.evaluate(l, &s.q)?;
         self.factor_mass()?;
         self.accelerations_at_factored(l, zd, external, s);
         Ok(())
@@ -234,8 +277,7 @@ impl Dynamics {
         external: &[f64],
         s: &mut MotionState,
     ) {
-        mul_r(&self.r, zd, &mut s.qd);
-        self.kin.acceleration_bias(l, &s.qd, &mut s.qdd);
+        self.velocities_and_bias(l, zd, s);
         self.reduced_force(l, zd, external, s);
         self.chol.solve_in_place(self.qbar.as_mut_slice());
         for i in 0..l.n() {
