@@ -130,7 +130,10 @@ impl ErrorStateModel for LinkageModel {
         )?;
         self.dy
             .step(l, &self.state, &self.force, dt, &mut self.predicted)?;
-        f.fill_with_identity();
+        f.as_mut_slice().fill(0.0);
+        for i in 0..f.nrows() {
+            f[(i, i)] = 1.0;
+        }
         let h2 = 0.5 * dt * dt;
         for i in 0..g {
             f[(i, g + i)] += dt;
@@ -150,7 +153,9 @@ impl ErrorStateModel for LinkageModel {
         let l = &self.linkage;
         self.hjac
             .compute(&self.sensors, l, &mut self.dy, &self.predicted, h)?;
-        self.r_predicted.copy_from(self.hjac.r());
+        self.r_predicted
+            .as_mut_slice()
+            .copy_from_slice(self.hjac.r().as_slice());
         self.sensors.measure(&self.predicted, expected);
         Ok(())
     }
@@ -177,7 +182,9 @@ impl ErrorStateModel for LinkageModel {
         // R and Mbar at the corrected positions; Rdot zd left in qdd.
         self.dy.kinematics_at(l, &self.zd, &mut self.state)?;
         let (r, mbar) = (&self.dy.r, &self.dy.mbar);
-        self.mbar_state.copy_from(mbar);
+        self.mbar_state
+            .as_mut_slice()
+            .copy_from_slice(mbar.as_slice());
         self.mbar_fresh = true;
         for i in 0..g {
             for k in 0..g {
@@ -207,13 +214,15 @@ impl ErrorStateModel for LinkageModel {
         let g = l.g();
         if !self.mbar_fresh {
             self.dy.evaluate(l, &self.state.q)?;
-            self.mbar_state.copy_from(&self.dy.mbar);
+            self.mbar_state
+                .as_mut_slice()
+                .copy_from_slice(self.dy.mbar.as_slice());
             self.mbar_fresh = true;
         }
         self.mbar_chol
             .factor(&self.mbar_state)
             .map_err(|_| "the reduced mass matrix R^T M R is not positive definite".to_string())?;
-        out.fill(0.0);
+        out.as_mut_slice().fill(0.0);
         for j in 0..g {
             self.column.fill(0.0);
             self.column[j] = 1.0;

@@ -465,7 +465,7 @@ impl MeasurementJacobian {
     ) -> Result<(), String> {
         let g = l.g();
         dy.evaluate(l, &s.q)?;
-        self.r0.copy_from(&dy.r);
+        self.r0.as_mut_slice().copy_from_slice(dy.r.as_slice());
         for block in 0..3 {
             for j in 0..g {
                 self.unit.fill(0.0);

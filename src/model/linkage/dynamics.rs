@@ -220,7 +220,9 @@ impl Dynamics {
         s: &MotionState,
     ) -> &[f64] {
         let nd = l.n_dependent();
-        self.w.copy_from(&l.gravity_force);
+        self.w
+            .as_mut_slice()
+            .copy_from_slice(l.gravity_force.as_slice());
         // s.qdd = Rdot zd is zero at the DOFs, which carry no mass anyway.
         l.mass_rows().mul_vec(&s.qdd, &mut self.mu);
         for (w, mb) in self.w.iter_mut().zip(&self.mu) {
@@ -407,8 +409,8 @@ impl Dynamics {
             c.zd.copy_from_slice(&to.qd[nd..]);
             c.external.copy_from_slice(external);
             c.zdd.copy_from_slice(&to.qdd[nd..]);
-            c.a.copy_from(&na);
-            c.b.copy_from(&nb);
+            c.a.as_mut_slice().copy_from_slice(na.as_slice());
+            c.b.as_mut_slice().copy_from_slice(nb.as_slice());
             c.valid = true;
         }
         self.na = na;
@@ -492,8 +494,8 @@ impl Dynamics {
         c.zd.copy_from_slice(&s.qd[nd..]);
         c.external.copy_from_slice(external);
         c.zdd.copy_from_slice(&work.qdd[nd..]);
-        c.a.copy_from(a);
-        c.b.copy_from(b);
+        c.a.as_mut_slice().copy_from_slice(a.as_slice());
+        c.b.as_mut_slice().copy_from_slice(b.as_slice());
         c.valid = true;
         Ok(())
     }
@@ -511,7 +513,9 @@ impl Dynamics {
     ) {
         let (nd, g) = (l.n_dependent(), l.g());
         // Q and the residual M qdd - Q.
-        self.w.copy_from(&l.gravity_force);
+        self.w
+            .as_mut_slice()
+            .copy_from_slice(l.gravity_force.as_slice());
         for (k, d) in l.dofs.iter().enumerate() {
             self.w[nd + k] += d.torque - d.damping * s.qd[nd + k] + external[k];
         }

@@ -131,7 +131,9 @@ impl Kinematics {
 
     /// Fills `self.jac` with `Phi_q(q)`.
     pub fn jacobian(&mut self, l: &Linkage, q: &[f64]) {
-        self.jac.fill(0.0);
+        // The slice's fill is a memset; nalgebra's element iterator costs
+        // some ten instructions per entry.
+        self.jac.as_mut_slice().fill(0.0);
         for (r, b) in l.bars.iter().enumerate() {
             let (pi, pj) = (b.from.get(q, true), b.to.get(q, true));
             let (dx, dy) = (2.0 * (pi[0] - pj[0]), 2.0 * (pi[1] - pj[1]));
@@ -357,7 +359,7 @@ impl Kinematics {
     /// `R` (n x g) at the last factored point: column k is the velocity of
     /// every coordinate for `zd = e_k` (Eq. 2).
     pub fn velocity_matrix(&mut self, r: &mut DMatrix<f64>) {
-        r.fill(0.0);
+        r.as_mut_slice().fill(0.0);
         for k in 0..self.g {
             for i in 0..self.nd {
                 self.rhs[i] = -self.jac[(i, self.nd + k)];
