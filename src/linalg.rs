@@ -462,16 +462,27 @@ impl SparseRows {
 pub fn mul_into(out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
     // The filters' state lengths (3g: 3 and 6 for the presets) known at
     // compile time, as in `Lu::solve_in_place`.
-    match a.nrows() {
-        3 => mul_columns(3, out, alpha, a, b),
-        6 => mul_columns(6, out, alpha, a, b),
-        n => mul_columns(n, out, alpha, a, b),
+    // The square products of the covariance update (3g x 3g by 3g x 3g)
+    // with all three sizes known.
+    match (a.nrows(), a.ncols(), b.ncols()) {
+        (3, 3, 3) => mul_columns(3, 3, 3, out, alpha, a, b),
+        (6, 6, 6) => mul_columns(6, 6, 6, out, alpha, a, b),
+        (3, k, m) => mul_columns(3, k, m, out, alpha, a, b),
+        (6, k, m) => mul_columns(6, k, m, out, alpha, a, b),
+        (n, k, m) => mul_columns(n, k, m, out, alpha, a, b),
     }
 }
 
 #[inline(always)]
-fn mul_columns(n: usize, out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
-    let (k, m) = (a.ncols(), b.ncols());
+fn mul_columns(
+    n: usize,
+    k: usize,
+    m: usize,
+    out: &mut DMatrix<f64>,
+    alpha: f64,
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+) {
     debug_assert_eq!(
         (a.nrows(), b.nrows(), out.nrows(), out.ncols()),
         (n, k, n, m)

@@ -5,7 +5,7 @@ use super::kinematics::{mul_r, Kinematics, MotionState};
 use super::predictor::MissHistory;
 use super::Linkage;
 use crate::linalg::{mul_tr_into, Cholesky, Lu};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 /// Newton iterations allowed per integrator step.
 const MAX_ITERATIONS: usize = 50;
@@ -34,8 +34,8 @@ pub struct Dynamics {
     bias: BiasCache,
     /// Whether `chol` holds the factorization of the current `Mbar`.
     mass_factored: bool,
-    w: DVector<f64>,
-    qbar: DVector<f64>,
+    w: Vec<f64>,
+    qbar: Vec<f64>,
     zd: Vec<f64>,
     z1: Vec<f64>,
     zdd_next: Vec<f64>,
@@ -105,8 +105,8 @@ impl Dynamics {
                 qdd: vec![0.0; n],
             },
             mass_factored: false,
-            w: DVector::zeros(n),
-            qbar: DVector::zeros(g),
+            w: vec![0.0; n],
+            qbar: vec![0.0; g],
             zd: vec![0.0; g],
             z1: vec![0.0; g],
             zdd_next: vec![0.0; g],
@@ -225,17 +225,20 @@ impl Dynamics {
             .copy_from_slice(l.gravity_force.as_slice());
         // s.qdd = Rdot zd is zero at the DOFs, which carry no mass anyway.
         l.mass_rows().mul_vec(&s.qdd, &mut self.mu);
-        for (w, mb) in self.w.iter_mut().zip(&self.mu) {
+        // On slices: nalgebra's vector iterators cost several instructions
+        // an entry.
+        let w = self.w.as_mut_slice();
+        for (w, mb) in w.iter_mut().zip(&self.mu) {
             *w -= mb;
         }
         for (k, d) in l.dofs.iter().enumerate() {
-            self.w[nd + k] += d.torque - d.damping * zd[k] + external[k];
+            w[nd + k] += d.torque - d.damping * zd[k] + external[k];
         }
         let n = l.n();
-        for (k, v) in self.qbar.iter_mut().enumerate() {
+        for (k, v) in self.qbar.as_mut_slice().iter_mut().enumerate() {
             *v = self.r.as_slice()[k * n..(k + 1) * n]
                 .iter()
-                .zip(self.w.iter())
+                .zip(w.iter())
                 .map(|(r, w)| r * w)
                 .sum();
         }
@@ -520,7 +523,7 @@ impl Dynamics {
             self.w[nd + k] += d.torque - d.damping * s.qd[nd + k] + external[k];
         }
         l.mass_rows().mul_vec(&s.qdd, &mut self.residual);
-        for (r, w) in self.residual.iter_mut().zip(self.w.iter()) {
+        for (r, w) in self.residual.iter_mut().zip(self.w.as_slice()) {
             *r -= w;
         }
         self.nu.copy_from_slice(&self.residual[..nd]);
