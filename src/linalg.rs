@@ -542,6 +542,11 @@ mod tests {
             let mut out = DMatrix::from_element(n, 4, f64::NAN);
             mul_into(&mut out, -2.0, &a, &b);
             assert!((out - (&a * &b) * -2.0).amax() < 1e-12, "n = {n}");
+            // Square: the sizes of the covariance update.
+            let (a, b) = (sample(n, 5), sample(n, 6));
+            let mut out = DMatrix::from_element(n, n, f64::NAN);
+            mul_into(&mut out, 1.0, &a, &b);
+            assert!((out - &a * &b).amax() < 1e-12, "n = {n}");
         }
         let a = sample(5, 1).resize(5, 3, 0.5);
         let c = sample(5, 4).resize(5, 4, 2.0);

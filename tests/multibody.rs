@@ -849,6 +849,43 @@ mod exact_jacobians {
             eprintln!("{name}: H worst relative error {worst:.1e}");
         }
     }
+
+    /// `H` follows the motion's tangent only as far as the sensors read it
+    /// (positions for encoders, velocities for gyroscopes): each sensor's
+    /// row alone, bit for bit, equals its row among every kind of sensor.
+    #[test]
+    fn a_sensor_s_jacobian_row_does_not_depend_on_the_other_sensors() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for l in linkages() {
+            let g = l.g();
+            let set = all_sensors(&l, &mut rng);
+            let m = set.len();
+            for (s, _) in random_states(&l, &mut rng, 2) {
+                let mut h = DMatrix::zeros(m, 3 * g);
+                MeasurementJacobian::new(&l, m)
+                    .compute(&set, &l, &mut Dynamics::new(&l), &s, &mut h)
+                    .unwrap();
+                for (i, spec) in set.specs.iter().enumerate() {
+                    let alone = SensorSet::new(std::slice::from_ref(spec), &l, l.gravity).unwrap();
+                    let mut dy = Dynamics::new(&l);
+                    let mut row = DMatrix::from_element(1, 3 * g, f64::NAN);
+                    MeasurementJacobian::new(&l, 1)
+                        .compute(&alone, &l, &mut dy, &s, &mut row)
+                        .unwrap();
+                    for c in 0..3 * g {
+                        assert_eq!(
+                            row[(0, c)].to_bits(),
+                            h[(i, c)].to_bits(),
+                            "{}: sensor {i} ({spec:?}), column {c}: {} vs {}",
+                            l.description.name,
+                            row[(0, c)],
+                            h[(i, c)]
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// The preset four-bar's equation of motion in its crank angle, written

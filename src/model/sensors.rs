@@ -299,6 +299,20 @@ impl SensorSet {
         })
     }
 
+    /// The highest time derivative of the coordinates the readings depend
+    /// on: 0 (encoders only), 1 (gyroscopes), 2 (accelerometers).
+    pub fn derivative_order(&self) -> usize {
+        self.kinds
+            .iter()
+            .map(|k| match k {
+                Kind::Encoder { .. } => 0,
+                Kind::Gyroscope { .. } => 1,
+                Kind::Accelerometer { .. } => 2,
+            })
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Number of readings m.
     pub fn len(&self) -> usize {
         self.kinds.len()
@@ -464,6 +478,8 @@ impl MeasurementJacobian {
         h: &mut DMatrix<f64>,
     ) -> Result<(), String> {
         let g = l.g();
+        // Only the tangent's derivatives the sensors read.
+        let order = sensors.derivative_order();
         dy.evaluate(l, &s.q)?;
         self.r0.as_mut_slice().copy_from_slice(dy.r.as_slice());
         for block in 0..3 {
@@ -477,7 +493,7 @@ impl MeasurementJacobian {
                     _ => (z, z, u),
                 };
                 dy.kin
-                    .tangent(l, &self.r0, s, dz, dzd, dzdd, &mut self.tangent);
+                    .tangent_up_to(l, &self.r0, s, dz, dzd, dzdd, order, &mut self.tangent);
                 sensors.measure_tangent(s, &self.tangent, &mut self.column);
                 for i in 0..sensors.len() {
                     h[(i, block * g + j)] = self.column[i];

@@ -209,21 +209,46 @@ impl Kinematics {
         dzdd: &[f64],
         out: &mut MotionState,
     ) {
+        self.tangent_up_to(l, r, s, dz, dzd, dzdd, 2, out);
+    }
+
+    /// [`Kinematics::tangent`] up to the derivative `order`: `out.q` alone
+    /// (0), also `out.qd` (1, one solve fewer), or all three (2); the
+    /// others are left as they were. The measurement Jacobian asks for what
+    /// its sensors read (encoders positions, gyroscopes velocities).
+    #[allow(clippy::too_many_arguments)]
+    pub fn tangent_up_to(
+        &mut self,
+        l: &Linkage,
+        r: &DMatrix<f64>,
+        s: &MotionState,
+        dz: &[f64],
+        dzd: &[f64],
+        dzdd: &[f64],
+        order: usize,
+        out: &mut MotionState,
+    ) {
         let nd = self.nd;
         mul_r(r, dz, &mut out.q);
-        mul_r(r, dzd, &mut out.qd);
-        mul_r(r, dzdd, &mut out.qdd);
-        let moves = dz.iter().any(|v| *v != 0.0);
-        if !moves && dzd.iter().all(|v| *v == 0.0) {
-            // Only the accelerations change: dqdd = R dzdd.
+        if order == 0 {
             return;
         }
+        mul_r(r, dzd, &mut out.qd);
+        let moves = dz.iter().any(|v| *v != 0.0);
         if moves {
             self.jacobian_derivative_here(l, &out.q, &s.qd);
             self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
             for (o, v) in out.qd[..nd].iter_mut().zip(&self.rhs) {
                 *o -= v;
             }
+        }
+        if order == 1 {
+            return;
+        }
+        mul_r(r, dzdd, &mut out.qdd);
+        if !moves && dzd.iter().all(|v| *v == 0.0) {
+            // Only the accelerations change: dqdd = R dzdd.
+            return;
         }
         // 2 dPhi_q[qd] dqd (+ dPhi_q[dq] qdd + d/dq((dPhi_q[qd]) qd) dq).
         for (row, b) in l.bars.iter().enumerate() {
