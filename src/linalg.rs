@@ -355,8 +355,11 @@ pub struct SparseRows {
     /// in the plane: the x and y rows of a point have the same entries, in
     /// the x and y columns): pair `i`'s entries (point, value) are
     /// `start[i]..start[i + 1]`. Each pair of sums in the order of the rows'.
-    pairs: Option<(Vec<usize>, Vec<(usize, f64)>)>,
+    pairs: Option<Rows>,
 }
+
+/// Row starts and (column, value) entries of compressed sparse rows.
+type Rows = (Vec<usize>, Vec<(usize, f64)>);
 
 impl SparseRows {
     /// The non-zero entries of `a`, each row in ascending column order.
@@ -380,7 +383,7 @@ impl SparseRows {
 
     /// `a` by pairs of rows, if it is `P ⊗ I_2` on a leading block and
     /// zero outside it.
-    fn pairs_of(a: &DMatrix<f64>) -> Option<(Vec<usize>, Vec<(usize, f64)>)> {
+    fn pairs_of(a: &DMatrix<f64>) -> Option<Rows> {
         let n = a.nrows();
         if a.ncols() != n {
             return None;
@@ -391,9 +394,7 @@ impl SparseRows {
         for i in 0..n {
             for j in 0..n {
                 let v = a[(i, j)];
-                let ok = if !inside(i) || !inside(j) {
-                    v == 0.0
-                } else if i % 2 != j % 2 {
+                let ok = if !inside(i) || !inside(j) || i % 2 != j % 2 {
                     v == 0.0
                 } else {
                     v.to_bits() == a[(i - i % 2, j - j % 2)].to_bits()
