@@ -194,24 +194,38 @@ impl Lu {
     /// Solves `a^T x = b` in place (`b` becomes `x`) using `scratch`
     /// (length n): `P a = L U`, so `U^T L^T (P x) = b`.
     pub fn solve_transpose_in_place(&self, b: &mut [f64], scratch: &mut [f64]) {
-        let n = self.n;
+        // The sizes of `solve_in_place`, known at compile time.
+        match self.n {
+            4 => self.solve_transpose_any(b, scratch, 4),
+            6 => self.solve_transpose_any(b, scratch, 6),
+            n => self.solve_transpose_any(b, scratch, n),
+        }
+    }
+
+    #[inline(always)]
+    fn solve_transpose_any(&self, b: &mut [f64], scratch: &mut [f64], n: usize) {
         let (b, w) = (&mut b[..n], &mut scratch[..n]);
+        let (lu, inv, perm) = (
+            &self.lu[..n * n],
+            &self.inverse_pivots[..n],
+            &self.perm[..n],
+        );
         // U^T y = b (forward), then L^T w = y (backward, unit diagonal).
         for i in 0..n {
             let mut s = b[i];
             for k in 0..i {
-                s -= self.lu[k * n + i] * w[k];
+                s -= lu[k * n + i] * w[k];
             }
-            w[i] = s * self.inverse_pivots[i];
+            w[i] = s * inv[i];
         }
         for i in (0..n).rev() {
             let mut s = w[i];
             for k in i + 1..n {
-                s -= self.lu[k * n + i] * w[k];
+                s -= lu[k * n + i] * w[k];
             }
             w[i] = s;
         }
-        for (i, &p) in self.perm.iter().enumerate() {
+        for (i, &p) in perm.iter().enumerate() {
             b[p] = w[i];
         }
     }
@@ -221,7 +235,10 @@ impl Lu {
 /// matrix, kept in a reusable workspace.
 #[derive(Debug, Clone)]
 pub struct Cholesky {
-    l: DMatrix<f64>,
+    n: usize,
+    /// `L`, column-major (`L_ik` at `k * n + i`); only the lower triangle
+    /// is written or read.
+    l: Vec<f64>,
     /// `1 / L_ii`, so that the solves multiply (as `Lu`'s).
     inverse_diagonal: Vec<f64>,
 }
@@ -229,37 +246,57 @@ pub struct Cholesky {
 impl Cholesky {
     pub fn new(n: usize) -> Self {
         Self {
-            l: DMatrix::zeros(n, n),
+            n,
+            l: vec![0.0; n * n],
             inverse_diagonal: vec![0.0; n],
         }
     }
 
     pub fn dim(&self) -> usize {
-        self.l.nrows()
+        self.n
     }
 
     /// Factors the symmetric matrix `a` (only its lower triangle is read).
     pub fn factor(&mut self, a: &DMatrix<f64>) -> Result<(), Singular> {
-        let n = self.dim();
-        self.l.fill(0.0);
+        debug_assert_eq!(a.shape(), (self.n, self.n));
+        // As `Lu`'s: the sizes of the presets' `Mbar` (g = 1, 2) and of
+        // small innovation covariances known at compile time.
+        match self.n {
+            1 => self.factor_fixed::<1>(a),
+            2 => self.factor_fixed::<2>(a),
+            3 => self.factor_fixed::<3>(a),
+            n => self.factor_any(a, n),
+        }
+    }
+
+    #[inline(always)]
+    fn factor_fixed<const N: usize>(&mut self, a: &DMatrix<f64>) -> Result<(), Singular> {
+        self.factor_any(a, N)
+    }
+
+    #[inline(always)]
+    fn factor_any(&mut self, a: &DMatrix<f64>, n: usize) -> Result<(), Singular> {
+        let lda = a.nrows();
+        let a = a.as_slice();
+        let (l, inv) = (&mut self.l[..n * n], &mut self.inverse_diagonal[..n]);
         for j in 0..n {
-            let mut d = a[(j, j)];
+            let mut d = a[j * lda + j];
             for k in 0..j {
-                d -= self.l[(j, k)] * self.l[(j, k)];
+                d -= l[k * n + j] * l[k * n + j];
             }
             if !(d > 0.0) || !d.is_finite() {
                 return Err(Singular::NotPositiveDefinite(j));
             }
             let d = d.sqrt();
             let inverse = 1.0 / d;
-            self.l[(j, j)] = d;
-            self.inverse_diagonal[j] = inverse;
+            l[j * n + j] = d;
+            inv[j] = inverse;
             for i in j + 1..n {
-                let mut s = a[(i, j)];
+                let mut s = a[j * lda + i];
                 for k in 0..j {
-                    s -= self.l[(i, k)] * self.l[(j, k)];
+                    s -= l[k * n + i] * l[k * n + j];
                 }
-                self.l[(i, j)] = s * inverse;
+                l[j * n + i] = s * inverse;
             }
         }
         Ok(())
@@ -267,8 +304,17 @@ impl Cholesky {
 
     /// Solves `a x = b` in place.
     pub fn solve_in_place(&self, b: &mut [f64]) {
-        let n = self.dim();
-        let (l, inv) = (self.l.as_slice(), &self.inverse_diagonal);
+        match self.n {
+            1 => self.solve_any(b, 1),
+            2 => self.solve_any(b, 2),
+            3 => self.solve_any(b, 3),
+            n => self.solve_any(b, n),
+        }
+    }
+
+    #[inline(always)]
+    fn solve_any(&self, b: &mut [f64], n: usize) {
+        let (l, inv, b) = (&self.l[..n * n], &self.inverse_diagonal[..n], &mut b[..n]);
         // Column-major: L_ik at k * n + i.
         for i in 0..n {
             let mut s = b[i];
@@ -288,9 +334,8 @@ impl Cholesky {
 
     /// log det(a) = 2 sum log L_ii.
     pub fn log_det(&self) -> f64 {
-        (0..self.dim())
-            .map(|i| 2.0 * libm::log(self.l[(i, i)]))
-            .sum()
+        let n = self.n;
+        (0..n).map(|i| 2.0 * libm::log(self.l[i * n + i])).sum()
     }
 }
 
@@ -305,7 +350,16 @@ pub struct SparseRows {
     start: Vec<usize>,
     entries: Vec<(usize, f64)>,
     ncols: usize,
+    /// The same matrix by pairs of rows, when it is `P ⊗ I_2` on its
+    /// leading `2p x 2p` block and zero elsewhere (a mass matrix of points
+    /// in the plane: the x and y rows of a point have the same entries, in
+    /// the x and y columns): pair `i`'s entries (point, value) are
+    /// `start[i]..start[i + 1]`. Each pair of sums in the order of the rows'.
+    pairs: Option<Rows>,
 }
+
+/// Row starts and (column, value) entries of compressed sparse rows.
+type Rows = (Vec<usize>, Vec<(usize, f64)>);
 
 impl SparseRows {
     /// The non-zero entries of `a`, each row in ascending column order.
@@ -314,6 +368,7 @@ impl SparseRows {
             start: vec![0],
             entries: Vec::new(),
             ncols: a.ncols(),
+            pairs: Self::pairs_of(a),
         };
         for i in 0..a.nrows() {
             for j in 0..a.ncols() {
@@ -326,11 +381,62 @@ impl SparseRows {
         m
     }
 
+    /// `a` by pairs of rows, if it is `P ⊗ I_2` on a leading block and
+    /// zero outside it.
+    fn pairs_of(a: &DMatrix<f64>) -> Option<Rows> {
+        let n = a.nrows();
+        if a.ncols() != n {
+            return None;
+        }
+        let p = n / 2;
+        let inside = |i: usize| i < 2 * p;
+        let (mut start, mut entries) = (vec![0], Vec::new());
+        for i in 0..n {
+            for j in 0..n {
+                let v = a[(i, j)];
+                let ok = if !inside(i) || !inside(j) || i % 2 != j % 2 {
+                    v == 0.0
+                } else {
+                    v.to_bits() == a[(i - i % 2, j - j % 2)].to_bits()
+                };
+                if !ok {
+                    return None;
+                }
+            }
+        }
+        for i in 0..p {
+            for j in 0..p {
+                let v = a[(2 * i, 2 * j)];
+                if v != 0.0 {
+                    entries.push((j, v));
+                }
+            }
+            start.push(entries.len());
+        }
+        Some((start, entries))
+    }
+
     /// `out = a x`; each sum in ascending column order, as the dense
     /// product's (the zeros it skips add nothing).
     pub fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
         debug_assert!(x.len() == self.ncols && out.len() + 1 >= self.start.len());
         let x = &x[..self.ncols];
+        if let Some((start, entries)) = &self.pairs {
+            let n = self.start.len() - 1;
+            let out = &mut out[..n];
+            let (paired, rest) = out.split_at_mut(2 * (start.len() - 1));
+            for (o, w) in paired.chunks_exact_mut(2).zip(start.windows(2)) {
+                let (mut sx, mut sy) = (0.0, 0.0);
+                for &(j, v) in &entries[w[0]..w[1]] {
+                    sx += v * x[2 * j];
+                    sy += v * x[2 * j + 1];
+                }
+                o[0] = sx;
+                o[1] = sy;
+            }
+            rest.fill(0.0);
+            return;
+        }
         for (o, w) in out.iter_mut().zip(self.start.windows(2)) {
             let mut s = 0.0;
             for &(j, v) in &self.entries[w[0]..w[1]] {
@@ -357,16 +463,27 @@ impl SparseRows {
 pub fn mul_into(out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
     // The filters' state lengths (3g: 3 and 6 for the presets) known at
     // compile time, as in `Lu::solve_in_place`.
-    match a.nrows() {
-        3 => mul_columns(3, out, alpha, a, b),
-        6 => mul_columns(6, out, alpha, a, b),
-        n => mul_columns(n, out, alpha, a, b),
+    // The square products of the covariance update (3g x 3g by 3g x 3g)
+    // with all three sizes known.
+    match (a.nrows(), a.ncols(), b.ncols()) {
+        (3, 3, 3) => mul_columns(3, 3, 3, out, alpha, a, b),
+        (6, 6, 6) => mul_columns(6, 6, 6, out, alpha, a, b),
+        (3, k, m) => mul_columns(3, k, m, out, alpha, a, b),
+        (6, k, m) => mul_columns(6, k, m, out, alpha, a, b),
+        (n, k, m) => mul_columns(n, k, m, out, alpha, a, b),
     }
 }
 
 #[inline(always)]
-fn mul_columns(n: usize, out: &mut DMatrix<f64>, alpha: f64, a: &DMatrix<f64>, b: &DMatrix<f64>) {
-    let (k, m) = (a.ncols(), b.ncols());
+fn mul_columns(
+    n: usize,
+    k: usize,
+    m: usize,
+    out: &mut DMatrix<f64>,
+    alpha: f64,
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+) {
     debug_assert_eq!(
         (a.nrows(), b.nrows(), out.nrows(), out.ncols()),
         (n, k, n, m)
@@ -426,6 +543,11 @@ mod tests {
             let mut out = DMatrix::from_element(n, 4, f64::NAN);
             mul_into(&mut out, -2.0, &a, &b);
             assert!((out - (&a * &b) * -2.0).amax() < 1e-12, "n = {n}");
+            // Square: the sizes of the covariance update.
+            let (a, b) = (sample(n, 5), sample(n, 6));
+            let mut out = DMatrix::from_element(n, n, f64::NAN);
+            mul_into(&mut out, 1.0, &a, &b);
+            assert!((out - &a * &b).amax() < 1e-12, "n = {n}");
         }
         let a = sample(5, 1).resize(5, 3, 0.5);
         let c = sample(5, 4).resize(5, 4, 2.0);
@@ -455,6 +577,33 @@ mod tests {
             assert!((y[i] - dense[i]).abs() < 1e-12);
         }
         assert_eq!(y[4], 0.0, "an empty row");
+        assert!(sparse.pairs.is_none());
+        // A mass matrix of two points (P ⊗ I_2) and an angle without mass
+        // takes the paired rows.
+        let p = DMatrix::from_row_slice(2, 2, &[2.0, 0.5, 0.5, 3.0]);
+        let mut m = DMatrix::zeros(5, 5);
+        for i in 0..2 {
+            for j in 0..2 {
+                for axis in 0..2 {
+                    m[(2 * i + axis, 2 * j + axis)] = p[(i, j)];
+                }
+            }
+        }
+        let sparse = SparseRows::from_dense(&m);
+        assert!(sparse.pairs.is_some());
+        let x = [1.0, -2.0, 0.5, 3.0, 7.0];
+        let mut y = [f64::NAN; 5];
+        sparse.mul_vec(&x, &mut y);
+        let dense = &m * DVector::from_column_slice(&x);
+        assert_eq!(y.as_slice(), dense.as_slice());
+        // Not paired: the y rows differ from the x rows.
+        m[(1, 3)] = 0.25;
+        m[(3, 1)] = 0.25;
+        let sparse = SparseRows::from_dense(&m);
+        assert!(sparse.pairs.is_none());
+        sparse.mul_vec(&x, &mut y);
+        let dense = &m * DVector::from_column_slice(&x);
+        assert_eq!(y.as_slice(), dense.as_slice());
     }
 
     #[test]
@@ -512,19 +661,23 @@ mod tests {
 
     #[test]
     fn cholesky_solves_and_rejects_indefinite() {
-        let n = 4;
-        let b0 = sample(n, 3);
-        let a = &b0 * b0.transpose() + DMatrix::identity(n, n);
-        let rhs = DVector::from_fn(n, |i, _| 1.0 + i as f64);
-        let expected = a.clone().lu().solve(&rhs).unwrap();
-        let mut ch = Cholesky::new(n);
-        ch.factor(&a).unwrap();
-        let mut x = rhs.as_slice().to_vec();
-        ch.solve_in_place(&mut x);
-        for i in 0..n {
-            assert!((x[i] - expected[i]).abs() < 1e-12);
+        // 1-3 take the fixed-size paths.
+        for n in 1..6 {
+            let b0 = sample(n, 3);
+            let a = &b0 * b0.transpose() + DMatrix::identity(n, n);
+            let rhs = DVector::from_fn(n, |i, _| 1.0 + i as f64);
+            let expected = a.clone().lu().solve(&rhs).unwrap();
+            let mut ch = Cholesky::new(n);
+            ch.factor(&a).unwrap();
+            let mut x = rhs.as_slice().to_vec();
+            ch.solve_in_place(&mut x);
+            for i in 0..n {
+                assert!((x[i] - expected[i]).abs() < 1e-12, "n={n} i={i}");
+            }
+            assert!((ch.log_det() - a.determinant().ln()).abs() < 1e-10);
         }
-        assert!((ch.log_det() - a.determinant().ln()).abs() < 1e-10);
+        let n = 4;
+        let mut ch = Cholesky::new(n);
         let bad = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
         assert!(ch.factor(&bad.clone().resize(4, 4, 0.0)).is_err());
         let mut c2 = Cholesky::new(2);

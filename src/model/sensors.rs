@@ -304,6 +304,20 @@ impl SensorSet {
         })
     }
 
+    /// The highest time derivative of the coordinates the readings depend
+    /// on: 0 (encoders only), 1 (gyroscopes), 2 (accelerometers).
+    pub fn derivative_order(&self) -> usize {
+        self.kinds
+            .iter()
+            .map(|k| match k {
+                Kind::Encoder { .. } => 0,
+                Kind::Gyroscope { .. } => 1,
+                Kind::Accelerometer { .. } => 2,
+            })
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Number of readings m.
     pub fn len(&self) -> usize {
         self.kinds.len()
@@ -433,7 +447,6 @@ impl SensorSet {
 #[derive(Debug, Clone)]
 pub struct MeasurementJacobian {
     r0: DMatrix<f64>,
-    work: MotionState,
     tangent: MotionState,
     column: Vec<f64>,
     unit: Vec<f64>,
@@ -444,7 +457,6 @@ impl MeasurementJacobian {
     pub fn new(l: &Linkage, m: usize) -> Self {
         Self {
             r0: DMatrix::zeros(l.n(), l.g()),
-            work: MotionState::zeros(l.n()),
             tangent: MotionState::zeros(l.n()),
             column: vec![0.0; m],
             unit: vec![0.0; l.g()],
@@ -470,10 +482,11 @@ impl MeasurementJacobian {
         s: &MotionState,
         h: &mut DMatrix<f64>,
     ) -> Result<(), String> {
-        let (nd, g) = (l.n_dependent(), l.g());
-        self.work.copy_from(s);
-        dy.kinematics_at(l, &s.qd[nd..], &mut self.work)?;
-        self.r0.copy_from(&dy.r);
+        let g = l.g();
+        // Only the tangent's derivatives the sensors read.
+        let order = sensors.derivative_order();
+        dy.evaluate(l, &s.q)?;
+        self.r0.as_mut_slice().copy_from_slice(dy.r.as_slice());
         for block in 0..3 {
             for j in 0..g {
                 self.unit.fill(0.0);
@@ -485,7 +498,7 @@ impl MeasurementJacobian {
                     _ => (z, z, u),
                 };
                 dy.kin
-                    .tangent(l, &self.r0, s, dz, dzd, dzdd, &mut self.tangent);
+                    .tangent_up_to(l, &self.r0, s, dz, dzd, dzdd, order, &mut self.tangent);
                 sensors.measure_tangent(s, &self.tangent, &mut self.column);
                 for i in 0..sensors.len() {
                     h[(i, block * g + j)] = self.column[i];
