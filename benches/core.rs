@@ -2,7 +2,7 @@
 //! `cargo bench`; figures in docs/PERFORMANCE.md).
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use mbkf::experiment::run::{NativeClock, ThreeSimulations};
+use mbkf::experiment::run::{NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::{Mechanism, Scenario};
 use mbkf::experiment::simulation::{simulate, Setup};
 use mbkf::model::linkage::{presets, Dynamics, Linkage};
@@ -102,6 +102,7 @@ fn observers(c: &mut Criterion) {
         let sims = ThreeSimulations::new(
             Setup::new(&scenario).unwrap(),
             1000,
+            OpenLoop::Skip,
             &mut NativeClock::default(),
         )
         .unwrap();

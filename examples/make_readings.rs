@@ -9,7 +9,7 @@
 //!
 //! `cargo run --release --example make_readings > examples/readings/four-bar-friction.csv`
 
-use mbkf::experiment::run::{NativeClock, ThreeSimulations};
+use mbkf::experiment::run::{NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::{Mechanism, Scenario};
 use mbkf::experiment::simulation::{Gaussian, Setup};
 use mbkf::model::linkage::presets;
@@ -41,7 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let setup = Setup::new(&rig())?;
     let steps = setup.steps;
     let dt = setup.scenario.dt;
-    let sims = ThreeSimulations::new(setup, steps, &mut NativeClock::default())?;
+    let sims = ThreeSimulations::new(setup, steps, OpenLoop::Skip, &mut NativeClock::default())?;
     // Dropouts from their own seeded stream: |N(0,1)| > 2.326 has probability 2 %.
     let mut drop = Gaussian::new(99);
     let out = std::io::stdout();

@@ -20,7 +20,7 @@
 //! fed to the nonlinear pieces, are the filter's (equal to the test's to
 //! rounding, which those pieces would amplify beyond 1e-12).
 
-use mbkf::experiment::run::{observer_options, NativeClock, ThreeSimulations};
+use mbkf::experiment::run::{observer_options, NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
 use mbkf::experiment::simulation::Setup;
 use mbkf::filter::adaptation::MlPlantNoise;
@@ -158,7 +158,8 @@ struct Coverage {
 fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage) -> f64 {
     let sc = scenario(mechanism, sensors, ml);
     let setup = Setup::new(&sc).expect("assembles");
-    let sims = ThreeSimulations::new(setup, 1, &mut NativeClock::default()).expect("simulates");
+    let sims = ThreeSimulations::new(setup, 1, OpenLoop::Simulate, &mut NativeClock::default())
+        .expect("simulates");
     let mut options = observer_options(&sims.setup, Method::AERROR_EKF_SH);
     options.adaptation = Some(ml);
     let shaping = options.shaping.expect("AerrorEKF_SH shapes");

@@ -35,9 +35,13 @@ fn observe_text(sc: &Scenario, text: &str) -> mbkf::Result<ObservedRun> {
 fn readings_of(sc: &Scenario) -> String {
     let setup = Setup::new(sc).unwrap();
     let steps = setup.steps;
-    let sims =
-        mbkf::experiment::run::ThreeSimulations::new(setup, steps, &mut NativeClock::default())
-            .unwrap();
+    let sims = mbkf::experiment::run::ThreeSimulations::new(
+        setup,
+        steps,
+        mbkf::experiment::run::OpenLoop::Simulate,
+        &mut NativeClock::default(),
+    )
+    .unwrap();
     let mut out = Vec::new();
     readings::write_readings(&mut out, &sims, true).unwrap();
     String::from_utf8(out).unwrap()

@@ -2,7 +2,7 @@
 //! rule's mechanics; the multi-seed aggregation. Statistics of the rules
 //! live in docs/RESULTS.md section 6, not here.
 
-use mbkf::experiment::run::{run, NativeClock, ThreeSimulations};
+use mbkf::experiment::run::{run, NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::Setup;
 use mbkf::filter::{Method, ObserverOptions, Shaping, ShapingRule};
@@ -21,7 +21,13 @@ fn scenario(mechanism: &str, sensors: &str, duration: f64) -> Scenario {
 fn sims(sc: &Scenario) -> ThreeSimulations {
     let setup = Setup::new(sc).unwrap();
     let stride = setup.steps;
-    ThreeSimulations::new(setup, stride, &mut NativeClock::default()).unwrap()
+    ThreeSimulations::new(
+        setup,
+        stride,
+        OpenLoop::Simulate,
+        &mut NativeClock::default(),
+    )
+    .unwrap()
 }
 
 fn options(sims: &ThreeSimulations, rule: Option<ShapingRule>) -> ObserverOptions {
