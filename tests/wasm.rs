@@ -975,6 +975,54 @@ fn bad_grids_and_options_name_the_field() {
     assert!(floats(&get(&get(&r, "history"), "time")).len() <= 10);
 }
 
+/// `{openLoop: false}`: the model's series are empty, the methods' results
+/// (and the truth) those of the full run; a value that is not a boolean is
+/// rejected at its field.
+#[wasm_bindgen_test]
+fn a_run_without_the_open_loop_model_keeps_the_methods_results() {
+    let opts = |t: &str| Some(js(t).unchecked_into());
+    let full = wasm::run_scenario(js(SHORT), None, opts(r#"{"maxPoints": 50}"#)).unwrap();
+    let skipped = wasm::run_scenario(
+        js(SHORT),
+        None,
+        opts(r#"{"maxPoints": 50, "openLoop": false}"#),
+    )
+    .unwrap();
+    let series = |r: &JsValue, part: &str| -> Vec<Vec<f64>> {
+        list(&get(&get(&get(r, "history"), part), "position"))
+            .iter()
+            .map(floats)
+            .collect()
+    };
+    assert!(series(&full, "model").iter().all(|s| !s.is_empty()));
+    assert!(series(&skipped, "model").iter().all(Vec::is_empty));
+    assert_eq!(series(&skipped, "truth"), series(&full, "truth"));
+    let methods = |r: &JsValue| {
+        let estimates: Vec<Vec<f64>> = list(&get(&get(r, "history"), "methods"))
+            .iter()
+            .flat_map(|m| {
+                list(&get(&get(m, "motion"), "position"))
+                    .iter()
+                    .map(floats)
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        let mut summaries = to_json(&get(r, "methods"));
+        for m in summaries.as_array_mut().unwrap() {
+            m.as_object_mut().unwrap().remove("observerSeconds");
+            m.as_object_mut().unwrap().remove("costRatio");
+        }
+        (summaries, estimates)
+    };
+    assert_eq!(methods(&skipped), methods(&full));
+    let e = wasm::run_scenario(js(SHORT), None, opts(r#"{"openLoop": "no"}"#)).unwrap_err();
+    assert!(
+        message(&e).starts_with("options.openLoop:"),
+        "{}",
+        message(&e)
+    );
+}
+
 #[wasm_bindgen_test]
 fn run_paper_reports_progress_and_cancels() {
     let calls = std::rc::Rc::new(std::cell::RefCell::new(Vec::<(f64, String)>::new()));

@@ -81,19 +81,35 @@ pub fn run_scenario_with_clock(
 ) -> Result<JsValue, JsValue> {
     hook();
     let mut monitor = JsMonitor::with_clock(on_progress, clock)?;
-    let max_points = RunOptions::max_points(options)?;
+    let options = RunOptions::read(options)?;
     let (scenario, _) = scenario_and_setup(&scenario)?;
-    let result = run::run(&scenario, max_points, &mut monitor).map_err(|e| monitor.error(&e))?;
+    let result = run::run_with(
+        &scenario,
+        options.max_points,
+        options.open_loop,
+        &mut monitor,
+    )
+    .map_err(|e| monitor.error(&e))?;
     let out = run_result_to_js(&result)?;
     monitor.done();
     Ok(out)
 }
 
+/// The validated options of `runScenario`/`observeReadings`.
+pub(crate) struct Validated {
+    pub(crate) max_points: usize,
+    pub(crate) open_loop: run::OpenLoop,
+}
+
 impl RunOptions {
-    /// The validated `options.maxPoints` of `runScenario`/`observeReadings`
-    /// (default: every history point the core keeps).
-    pub(crate) fn max_points(options: Option<RunOptionsArg>) -> Result<usize, JsValue> {
+    /// The validated options: `maxPoints` (default: every history point the
+    /// core keeps), `openLoop` (default: simulated).
+    pub(crate) fn read(options: Option<RunOptionsArg>) -> Result<Validated, JsValue> {
         let options = read_optional::<RunOptions>(options.map(Into::into), "options")?;
+        let open_loop = match options.open_loop {
+            Some(false) => run::OpenLoop::Skip,
+            _ => run::OpenLoop::Simulate,
+        };
         let max_points = options.max_points.unwrap_or(MAX_HISTORY_POINTS);
         if !(2..=MAX_HISTORY_POINTS).contains(&max_points) {
             let fe = FieldError::new(
@@ -102,7 +118,10 @@ impl RunOptions {
             );
             return Err(js_error(&fe.to_string(), "invalid", Some(&[fe])));
         }
-        Ok(max_points)
+        Ok(Validated {
+            max_points,
+            open_loop,
+        })
     }
 }
 
@@ -112,6 +131,9 @@ impl RunOptions {
 pub(crate) struct RunOptions {
     /// Samples kept per history series (2 ..= MAX_HISTORY_POINTS).
     pub(crate) max_points: Option<usize>,
+    /// `false`: skip the model's open-loop simulation (`history.model`
+    /// empty; runScenario only).
+    pub(crate) open_loop: Option<bool>,
 }
 
 /// A random u32 for a "new seed" button (the noise itself always comes

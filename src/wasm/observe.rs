@@ -90,7 +90,7 @@ pub fn observe_readings(
 ) -> Result<JsValue, JsValue> {
     hook();
     let mut monitor = JsMonitor::new(on_progress)?;
-    let max_points = RunOptions::max_points(options)?;
+    let max_points = RunOptions::read(options)?.max_points;
     let text = csv_text(&csv)?;
     let (scenario, _) = scenario_and_setup(&scenario)?;
     let size = u64::from(text.length());

@@ -237,6 +237,12 @@ export interface ObservedRun extends RunResult {
 export interface RunOptions {
   /** Samples kept per history series, 2 ..= limits.maxHistoryPoints (default the maximum). */
   maxPoints?: number;
+  /**
+   * runScenario: `false` skips the model's open-loop simulation (its only
+   * use is `history.model`, then empty series); the methods' results are the
+   * same. Default true.
+   */
+  openLoop?: boolean;
 }
 
 /** The window grid of a sweep (default: sweepGrid()). */

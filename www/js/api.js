@@ -132,20 +132,22 @@ export const runWorkerCount = () => Math.max(1, Math.min(3, navigator.hardwareCo
 
 /**
  * Runs `scenario` with its methods spread over `workers` (each runs the
- * ground truth and the model itself, then its share of the methods: the
- * readings come from the seed, so the numbers are those of one run with
- * every method). Merges the results in the scenario's method order, with
- * the cost ratios of the merged summaries from the API (costRatios). A failure anywhere
- * stops the others and rethrows.
+ * ground truth itself, then its share of the methods: the readings come
+ * from the seed, so the numbers are those of one run with every method).
+ * Only the first worker simulates the model open loop (the history's
+ * "model" curves), so it takes the fewest methods. Merges the results in
+ * the scenario's method order, with the cost ratios of the merged
+ * summaries from the API (costRatios). A failure anywhere stops the
+ * others and rethrows.
  */
 export async function runSplit(workers, scenario, onProgress) {
   const methods = scenario.methods ?? [];
   const w = Math.min(workers.length, methods.length);
   if (w <= 1) return workers[0].call('run', { scenario }, { onProgress });
-  const groups = Array.from({ length: w }, () => []);
-  methods.forEach((m, i) => groups[i % w].push(m));
-  // The two simulations cost about as much as one method.
-  const weight = groups.map((g) => 1 + g.length);
+  // Each simulation costs about half a method (four-bar, 180 s): the first
+  // worker's two count as one method, the others' truth as half of one.
+  const groups = splitMethods(methods, w);
+  const weight = groups.map((g, i) => (i === 0 ? 1 : 0.5) + g.length);
   const total = weight.reduce((a, b) => a + b, 0);
   const fractions = new Array(w).fill(0);
   let results;
@@ -154,7 +156,7 @@ export async function runSplit(workers, scenario, onProgress) {
       groups.map((g, i) =>
         workers[i].call(
           'run',
-          { scenario: { ...scenario, methods: g } },
+          { scenario: { ...scenario, methods: g }, openLoop: i === 0 },
           {
             onProgress: (f, stage) => {
               fractions[i] = f;
@@ -186,4 +188,21 @@ export async function runSplit(workers, scenario, onProgress) {
     history: { ...base.history, methods: methods.map((m) => by.get(m).history) },
     workers: w,
   };
+}
+
+/**
+ * `methods` in `w` groups of consecutive methods: the first worker (which
+ * also simulates the model) gets `floor(n / w)` of them, the others share
+ * the rest as evenly as they can (3 methods on 2 workers: 1 and 2).
+ */
+export function splitMethods(methods, w) {
+  const first = Math.floor(methods.length / w);
+  const rest = methods.length - first;
+  const groups = [methods.slice(0, first)];
+  for (let i = 1, at = first; i < w; i++) {
+    const size = Math.ceil((rest - (at - first)) / (w - i));
+    groups.push(methods.slice(at, at + size));
+    at += size;
+  }
+  return groups;
 }

@@ -42,8 +42,8 @@ const ops = {
   randomSeed() {
     return mbkf.randomSeed();
   },
-  run({ scenario }, progress) {
-    return mbkf.runScenario(scenario, progress);
+  run({ scenario, openLoop = true }, progress) {
+    return mbkf.runScenario(scenario, progress, { openLoop });
   },
   /** The observers on recorded readings (a CSV text; docs/READINGS.md). */
   observe({ scenario, csv }, progress) {
