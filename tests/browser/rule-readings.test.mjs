@@ -163,6 +163,10 @@ test('"Your readings...": a readings CSV without truth is observed in the worker
     dt.items.add(new File([text], 'dropped.csv', { type: 'text/csv' }));
     document.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
   }, csv);
+  // The page is still in the bad file's "failed" state until it has read
+  // the dropped file (File.text() is asynchronous): waitForRuns would take
+  // that state for this run's failure.
+  await page.waitForFunction(() => document.body.dataset.state !== 'failed', null, { polling: 50 });
   await waitForRuns(page, 3);
   assert.match(await page.textContent('#readings-info'), /dropped\.csv/);
   assert.equal(await page.isHidden('#run-error'), true);
