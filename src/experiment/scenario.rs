@@ -540,6 +540,16 @@ impl<'de> Deserialize<'de> for Sensors {
 /// an unknown kind right after the kind.
 struct SensorEntry(SensorSpec);
 
+impl SensorEntry {
+    /// The sensor the derived `SensorSpec` reads from `v` (its problem as
+    /// the reader's error, placed where the reader is).
+    fn from_value<E: de::Error>(v: serde_json::Value) -> std::result::Result<Self, E> {
+        SensorSpec::deserialize(v)
+            .map(SensorEntry)
+            .map_err(E::custom)
+    }
+}
+
 impl<'de> Deserialize<'de> for SensorEntry {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
         struct V;
@@ -565,9 +575,7 @@ impl<'de> Deserialize<'de> for SensorEntry {
                     };
                     fields.insert(k, v);
                 }
-                SensorSpec::deserialize(serde_json::Value::Object(fields))
-                    .map(SensorEntry)
-                    .map_err(de::Error::custom)
+                SensorEntry::from_value(serde_json::Value::Object(fields))
             }
             // serde also reads a tagged enum from a list (the tag first).
             fn visit_seq<A: SeqAccess<'de>>(
@@ -578,9 +586,7 @@ impl<'de> Deserialize<'de> for SensorEntry {
                 while let Some(v) = seq.next_element::<serde_json::Value>()? {
                     items.push(v);
                 }
-                SensorSpec::deserialize(serde_json::Value::Array(items))
-                    .map(SensorEntry)
-                    .map_err(de::Error::custom)
+                SensorEntry::from_value(serde_json::Value::Array(items))
             }
         }
         d.deserialize_any(V)

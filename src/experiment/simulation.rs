@@ -397,11 +397,7 @@ impl Trajectory {
             g: l.g(),
             n: l.n(),
             stride,
-            z: Vec::new(),
-            zd: Vec::new(),
-            zdd: Vec::new(),
-            q: Vec::new(),
-            energy: Vec::new(),
+            ..Self::default()
         }
     }
 
