@@ -130,63 +130,42 @@ impl Lu {
         // with the size known to the compiler: the loops unroll and the
         // bounds checks go (a third of the instructions of a 6 x 6 solve).
         match self.n {
-            1 => self.solve_fixed::<1>(b),
-            2 => self.solve_fixed::<2>(b),
-            3 => self.solve_fixed::<3>(b),
-            4 => self.solve_fixed::<4>(b),
-            6 => self.solve_fixed::<6>(b),
-            _ => self.solve_any(b, scratch),
+            1 => self.solve_sized(b, &mut [0.0; 1], 1),
+            2 => self.solve_sized(b, &mut [0.0; 2], 2),
+            3 => self.solve_sized(b, &mut [0.0; 3], 3),
+            4 => self.solve_sized(b, &mut [0.0; 4], 4),
+            6 => self.solve_sized(b, &mut [0.0; 6], 6),
+            n => self.solve_sized(b, scratch, n),
         }
     }
 
+    /// The solve for `n = self.n` with `x` (length at least n) for the
+    /// permuted right-hand side; inlined with `n` a constant and `x` on the
+    /// stack for the presets' sizes.
     #[inline(always)]
-    fn solve_fixed<const N: usize>(&self, b: &mut [f64]) {
+    fn solve_sized(&self, b: &mut [f64], x: &mut [f64], n: usize) {
         let (lu, perm, inv) = (
-            &self.lu[..N * N],
-            &self.perm[..N],
-            &self.inverse_pivots[..N],
+            &self.lu[..n * n],
+            &self.perm[..n],
+            &self.inverse_pivots[..n],
         );
-        let b = &mut b[..N];
-        let mut x = [0.0; N];
+        let (b, x) = (&mut b[..n], &mut x[..n]);
         for (xi, &p) in x.iter_mut().zip(perm) {
             *xi = b[p];
         }
-        for i in 0..N {
+        for i in 0..n {
             let mut s = 0.0;
             for k in 0..i {
-                s += lu[i * N + k] * x[k];
+                s += lu[i * n + k] * x[k];
             }
-            x[i] -= s;
-        }
-        for i in (0..N).rev() {
-            let mut s = 0.0;
-            for k in i + 1..N {
-                s += lu[i * N + k] * x[k];
-            }
-            x[i] = (x[i] - s) * inv[i];
-        }
-        b.copy_from_slice(&x);
-    }
-
-    fn solve_any(&self, b: &mut [f64], scratch: &mut [f64]) {
-        let n = self.n;
-        let (b, x) = (&mut b[..n], &mut scratch[..n]);
-        for (xi, &p) in x.iter_mut().zip(&self.perm) {
-            *xi = b[p];
-        }
-        for i in 0..n {
-            let row = &self.lu[i * n..i * n + i];
-            let s: f64 = row.iter().zip(&x[..i]).map(|(l, v)| l * v).sum();
             x[i] -= s;
         }
         for i in (0..n).rev() {
-            let row = &self.lu[i * n..(i + 1) * n];
-            let s: f64 = row[i + 1..]
-                .iter()
-                .zip(&x[i + 1..])
-                .map(|(u, v)| u * v)
-                .sum();
-            x[i] = (x[i] - s) * self.inverse_pivots[i];
+            let mut s = 0.0;
+            for k in i + 1..n {
+                s += lu[i * n + k] * x[k];
+            }
+            x[i] = (x[i] - s) * inv[i];
         }
         b.copy_from_slice(x);
     }
