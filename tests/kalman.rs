@@ -20,6 +20,19 @@ struct Linear {
     noise: Range<usize>,
 }
 
+impl Linear {
+    /// The system of [`system`] from `xhat`, plant noise on the last state.
+    fn new(a: &DMatrix<f64>, c: &DMatrix<f64>, std: &[f64], xhat: DVector<f64>) -> Self {
+        Linear {
+            a: a.clone(),
+            c: c.clone(),
+            std: std.to_vec(),
+            xhat,
+            noise: 2..3,
+        }
+    }
+}
+
 impl ErrorStateModel for Linear {
     fn state_len(&self) -> usize {
         self.a.nrows()
@@ -128,13 +141,7 @@ fn run_against_textbook(q: Vec<f64>, readings: impl Fn(usize) -> Option<Vec<f64>
     let (a, c, std) = system(dt);
     let x0 = DVector::from_column_slice(&[0.3, -0.2, 0.1]);
     let p0 = DMatrix::from_diagonal(&DVector::from_column_slice(&[0.5, 0.2, 0.1]));
-    let model = Linear {
-        a: a.clone(),
-        c: c.clone(),
-        std: std.clone(),
-        xhat: x0.clone(),
-        noise: 2..3,
-    };
+    let model = Linear::new(&a, &c, &std, x0.clone());
     let mut filter = KalmanFilter::new(model, (), p0.clone(), q.clone());
     let mut qm = DMatrix::zeros(3, 3);
     qm[(2, 2)] = q[0];
@@ -210,13 +217,7 @@ fn hooks_run_at_their_points() {
     let (a, c, std) = system(dt);
     let x0 = DVector::zeros(3);
     let p0 = DMatrix::identity(3, 3);
-    let model = Linear {
-        a: a.clone(),
-        c: c.clone(),
-        std: std.clone(),
-        xhat: x0.clone(),
-        noise: 2..3,
-    };
+    let model = Linear::new(&a, &c, &std, x0.clone());
     let hook = Doubling {
         absorbed: DVector::zeros(3),
     };
@@ -258,13 +259,7 @@ fn the_augmented_model_is_a_textbook_filter_on_the_augmented_system() {
         noise: vec![0.3],
         initial_noise_covariance: 1e-3,
     };
-    let inner = Linear {
-        a: a.clone(),
-        c: c.clone(),
-        std: std.clone(),
-        xhat: DVector::zeros(3),
-        noise: 2..3,
-    };
+    let inner = Linear::new(&a, &c, &std, DVector::zeros(3));
     let model = AugmentedModel::new(inner, &params);
     let p0 = model.initial_covariance(0.5, &params);
     let mut filter = KalmanFilter::new(model, (), p0.clone(), params.noise.clone());
