@@ -24,7 +24,7 @@ const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const argv = process.argv.slice(2);
 const at = argv.indexOf('--repeat');
 const repeat = at >= 0 ? Number(argv[at + 1]) : 3;
-const dirs = argv.filter((_, i) => i !== at && i !== at + 1);
+const dirs = at >= 0 ? argv.filter((_, i) => i !== at && i !== at + 1) : argv;
 if (dirs.length !== 2 || !Number.isInteger(repeat) || repeat < 1) {
   console.error('usage: node scripts/bench-page-vs.mjs [--repeat N] OLD_DIST NEW_DIST');
   process.exit(2);

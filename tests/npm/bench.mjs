@@ -40,8 +40,13 @@ const native = !argv.includes('--no-native');
 const pkgs = argv.flatMap((a, i) => (argv[i - 1] === '--pkg' ? [resolve(a)] : []));
 if (pkgs.length === 0) pkgs.push(join(root, 'pkg'));
 const bin = process.env.MBKF_BIN ?? join(root, 'target/release/mbkf');
-for (const p of pkgs) if (!existsSync(join(p, 'mbkf_bg.wasm'))) throw new Error(`${p} has no mbkf_bg.wasm: scripts/build-pkg.sh ${p}`);
-if (native && !existsSync(bin)) throw new Error(`no native binary at ${bin}: cargo build --release --bin mbkf (or --no-native)`);
+const fail = (message) => {
+  console.error(`bench: ${message}`);
+  process.exit(2);
+};
+if (!(duration > 0) || !Number.isInteger(repeat) || repeat < 1) fail('--duration must be positive and --repeat a whole number >= 1');
+for (const p of pkgs) if (!existsSync(join(p, 'mbkf_bg.wasm'))) fail(`${p} has no mbkf_bg.wasm: scripts/build-pkg.sh ${p}`);
+if (native && !existsSync(bin)) fail(`no native binary at ${bin}: cargo build --release --bin mbkf (or --no-native)`);
 
 const dir = mkdtempSync(join(tmpdir(), 'mbkf-bench-'));
 const sides = browser ? await inChromium(pkgs, dir) : await inNode(pkgs);
@@ -53,9 +58,11 @@ const cases = [
 ];
 const load = [loadavg()[0]];
 const rows = [];
+let dt = 0.005;
 for (const [mechanism, sensors] of cases) {
   const scenario = { ...(await sides.defaultScenario()), mechanism, sensors, duration, warmup: Math.min(20, duration / 4) };
-  const steps = Math.round(duration / scenario.dt);
+  dt = scenario.dt;
+  const steps = Math.round(duration / dt);
   const file = join(dir, `${mechanism}-${sensors}.json`);
   writeFileSync(file, JSON.stringify(scenario));
   const names = [...pkgs.map((_, i) => `wasm${i}`), ...(native ? ['native'] : [])];
@@ -75,7 +82,7 @@ rmSync(dir, { recursive: true, force: true });
 
 const where = browser ? `Chromium ${sides.version}` : `Node ${process.version}`;
 console.log(
-  `Observer loop, µs per step, best of ${repeat} alternating runs of ${duration} s (${Math.round(duration / 0.005)} steps); wasm in ${where}; load ${Math.min(...load).toFixed(1)}-${Math.max(...load).toFixed(1)}`,
+  `Observer loop, µs per step, best of ${repeat} alternating runs of ${duration} s (${Math.round(duration / dt)} steps); wasm in ${where}; load ${Math.min(...load).toFixed(1)}-${Math.max(...load).toFixed(1)}`,
 );
 pkgs.forEach((p, i) => console.log(`  wasm${i}: ${p}`));
 console.log('');
