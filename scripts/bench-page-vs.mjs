@@ -13,14 +13,12 @@
 // profile, so that a slow spell of this shared machine falls on both; the
 // ratio of the medians is printed. Build an old site with
 // `git worktree add /tmp/old COMMIT && (cd /tmp/old && ./scripts/setup.sh && ./scripts/build-site.sh)`.
-import { spawn } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { serveInChild } from './serve-child.mjs';
 
-const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const argv = process.argv.slice(2);
 const at = argv.indexOf('--repeat');
 const repeat = at >= 0 ? Number(argv[at + 1]) : 3;
@@ -30,20 +28,6 @@ if (dirs.length !== 2 || !Number.isInteger(repeat) || repeat < 1) {
   process.exit(2);
 }
 const TIMEOUT_MS = 900_000;
-
-/** scripts/serve.mjs on a free port. */
-function serve(root) {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [join(ROOT, 'scripts', 'serve.mjs'), '0', root], { stdio: ['ignore', 'pipe', 'ignore'] });
-    let out = '';
-    child.stdout.on('data', (d) => {
-      out += d;
-      const m = /http:\/\/127\.0\.0\.1:\d+\//.exec(out);
-      if (m) resolve({ url: m[0], child });
-    });
-    child.once('exit', (code) => reject(new Error(`serve.mjs ${root} exited (${code})`)));
-  });
-}
 
 /** Clicks `button` and resolves the milliseconds until `scope`'s text matches `pattern` and differs from `before`. */
 function timeClick(page, button, scope, pattern, before) {
@@ -96,7 +80,7 @@ async function measure(url) {
   }
 }
 
-const servers = await Promise.all(dirs.map(serve));
+const servers = await Promise.all(dirs.map((d) => serveInChild(d)));
 const results = dirs.map(() => ({ run: [], paper: [] }));
 const load = [loadavg()[0]];
 try {
@@ -110,7 +94,7 @@ try {
     }
   }
 } finally {
-  for (const s of servers) s.child.kill('SIGTERM');
+  await Promise.all(servers.map((s) => s.stop()));
 }
 const median = (a) => {
   const s = [...a].sort((x, y) => x - y);

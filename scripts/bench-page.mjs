@@ -20,12 +20,12 @@
 // instantiating the wasm). CHROMIUM overrides /usr/bin/chromium;
 // CHROMIUM_ARGS adds switches (space-separated), e.g. CHROMIUM_ARGS=--js-flags=--no-wasm-dynamic-tiering
 // to see what V8's baseline-then-optimized wasm tiers cost.
-import { spawn } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { serveInChild } from './serve-child.mjs';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const argv = process.argv.slice(2);
@@ -47,21 +47,6 @@ if (!Number.isInteger(repeat) || repeat < 1) {
 if (!existsSync(join(dir, 'pkg', 'mbkf_bg.wasm'))) {
   console.error(`bench-page: ${dir} has no pkg/mbkf_bg.wasm: build the site with ./scripts/build-site.sh`);
   process.exit(1);
-}
-
-/** scripts/serve.mjs on a free port; resolves {url, stop}. */
-function serve(root) {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [join(ROOT, 'scripts', 'serve.mjs'), '0', root], { stdio: ['ignore', 'pipe', 'pipe'] });
-    let out = '';
-    child.stdout.on('data', (d) => {
-      out += d;
-      const m = /http:\/\/127\.0\.0\.1:\d+\//.exec(out);
-      if (m) resolve({ url: m[0], stop: () => new Promise((r) => child.once('exit', r).kill('SIGTERM')) });
-    });
-    child.stderr.on('data', (d) => (out += d));
-    child.once('exit', (code) => reject(new Error(`serve.mjs exited (${code}): ${out}`)));
-  });
 }
 
 /** Chromium as the browser tests launch it (tests/browser/helpers.mjs), on a fresh profile. */
@@ -248,7 +233,7 @@ const median = (xs) => {
 };
 const stats = (xs) => ({ best: Math.min(...xs), median: median(xs), all: xs });
 
-const server = await serve(dir);
+const server = await serveInChild(dir);
 const load = { before: loadavg() };
 const samples = { default: [], paper: [] };
 let version = null;

@@ -1,13 +1,14 @@
 // Shared set-up of the browser tests: build dist/ (fast when up to date),
 // serve it with scripts/serve.mjs on a free port, drive Debian's Chromium
 // with playwright-core, and collect console errors per page.
-import { spawn, execFileSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { mkdtempSync, mkdirSync, rmSync, existsSync, statSync, readdirSync, cpSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
+import { serveInChild } from '../../scripts/serve-child.mjs';
 
 export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const SHOTS = join(ROOT, 'artifacts', 'screenshots');
@@ -76,34 +77,7 @@ export async function showView(page, id) {
 
 /** Starts scripts/serve.mjs on a free port; resolves {url, stop}. */
 export function startServer(dir = snapshot ?? join(ROOT, 'dist'), env = {}) {
-  return new Promise((resolve, reject) => {
-    const child = spawn(process.execPath, [join(ROOT, 'scripts', 'serve.mjs'), '0', dir], {
-      stdio: ['ignore', 'pipe', 'pipe'],
-      env: { ...process.env, ...env },
-    });
-    let out = '';
-    const timer = setTimeout(() => reject(new Error(`serve.mjs did not start: ${out}`)), 10_000);
-    child.stdout.on('data', (d) => {
-      out += d;
-      const m = /http:\/\/127\.0\.0\.1:(\d+)\//.exec(out);
-      if (m) {
-        clearTimeout(timer);
-        resolve({
-          url: m[0],
-          stop: () =>
-            new Promise((r) => {
-              child.once('exit', r);
-              child.kill('SIGTERM');
-            }),
-        });
-      }
-    });
-    child.stderr.on('data', (d) => (out += d));
-    child.once('exit', (code) => {
-      clearTimeout(timer);
-      reject(new Error(`serve.mjs exited (${code}): ${out}`));
-    });
-  });
+  return serveInChild(dir, env);
 }
 
 export async function launch() {

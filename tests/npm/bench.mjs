@@ -21,11 +21,12 @@
 //                about 1 % (the same package twice).
 //   --no-native  only the packages.
 // MBKF_BIN: the native binary (default target/release/mbkf).
-import { execFileSync, spawn } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { cpSync, existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { loadavg, tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { serveInChild } from '../../scripts/serve-child.mjs';
 
 const root = fileURLToPath(new URL('../..', import.meta.url));
 const argv = process.argv.slice(2);
@@ -114,16 +115,8 @@ async function inChromium(dirs, tmp) {
   const site = join(tmp, 'site');
   dirs.forEach((d, i) => cpSync(d, join(site, `p${i}`), { recursive: true }));
   writeFileSync(join(site, 'index.html'), '<!doctype html><meta charset="utf-8"><title>bench</title>');
-  const server = spawn(process.execPath, [join(root, 'scripts', 'serve.mjs'), '0', site], { stdio: ['ignore', 'pipe', 'ignore'] });
-  const url = await new Promise((ok, fail) => {
-    let out = '';
-    server.stdout.on('data', (d) => {
-      out += d;
-      const m = /http:\/\/127\.0\.0\.1:\d+\//.exec(out);
-      if (m) ok(m[0]);
-    });
-    server.once('exit', (code) => fail(new Error(`serve.mjs exited (${code})`)));
-  });
+  const server = await serveInChild(site);
+  const url = server.url;
   const profile = mkdtempSync(join(tmpdir(), 'mbkf-bench-chromium-'));
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
@@ -152,7 +145,7 @@ async function inChromium(dirs, tmp) {
     close: async () => {
       await context.close();
       rmSync(profile, { recursive: true, force: true });
-      server.kill('SIGTERM');
+      await server.stop();
     },
   };
 }
