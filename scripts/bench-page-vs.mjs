@@ -13,11 +13,8 @@
 // profile, so that a slow spell of this shared machine falls on both; the
 // ratio of the medians is printed. Build an old site with
 // `git worktree add /tmp/old COMMIT && (cd /tmp/old && ./scripts/setup.sh && ./scripts/build-site.sh)`.
-import { mkdtempSync, rmSync } from 'node:fs';
-import { loadavg, tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { chromium } from 'playwright-core';
-import { serveInChild } from './serve-child.mjs';
+import { loadavg } from 'node:os';
+import { launchChromium, serveInChild } from './browser-harness.mjs';
 
 const argv = process.argv.slice(2);
 const at = argv.indexOf('--repeat');
@@ -29,13 +26,18 @@ if (dirs.length !== 2 || !Number.isInteger(repeat) || repeat < 1) {
 }
 const TIMEOUT_MS = 900_000;
 
-/** Clicks `button` and resolves the milliseconds until `scope`'s text matches `pattern` and differs from `before`. */
-function timeClick(page, button, scope, pattern, before) {
+/**
+ * Clicks the first of `buttons` (a selector) whose text matches `label`
+ * and resolves the milliseconds until `scope`'s text matches `pattern` and
+ * differs from what it was at the click.
+ */
+function timeClick(page, buttons, label, scope, pattern) {
   return page.evaluate(
-    ([button, scope, pattern, before]) =>
+    ([buttons, label, scope, pattern]) =>
       new Promise((resolve) => {
         const el = document.querySelector(scope);
         const re = new RegExp(pattern);
+        const before = el.textContent;
         const t0 = performance.now();
         const watch = new MutationObserver(() => {
           if (re.test(el.textContent) && el.textContent !== before) {
@@ -44,39 +46,26 @@ function timeClick(page, button, scope, pattern, before) {
           }
         });
         watch.observe(el, { childList: true, subtree: true, characterData: true });
-        document.querySelector(button).click();
+        [...document.querySelectorAll(buttons)].find((b) => new RegExp(label).test(b.textContent)).click();
       }),
-    [button, scope, pattern, before],
+    [buttons, label, scope, pattern],
   );
 }
 
 async function measure(url) {
-  const profile = mkdtempSync(join(tmpdir(), 'mbkf-bench-vs-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
+  const browser = await launchChromium();
   try {
-    const page = await context.newPage();
+    const page = await browser.context.newPage();
     await page.goto(url);
-    const done = () => /^Done in/.test(document.querySelector('#status')?.textContent ?? '');
-    await page.waitForFunction(done, null, { timeout: TIMEOUT_MS });
-    const before = await page.evaluate(() => document.querySelector('#status').textContent);
-    const run = await timeClick(page, '#run', '#status', '^Done in', before);
+    await page.waitForFunction(() => /^Done in/.test(document.querySelector('#status')?.textContent ?? ''), null, { timeout: TIMEOUT_MS });
+    const run = await timeClick(page, '#run', '', '#status', '^Done in');
     await page.goto(`${url}?view=paper`);
-    const paperButton = () => [...document.querySelectorAll('#view-paper button')].find((b) => /Run the paper/.test(b.textContent) && !b.disabled);
-    await page.waitForFunction(paperButton, null, { timeout: TIMEOUT_MS });
-    await page.evaluate(() => {
-      const b = [...document.querySelectorAll('#view-paper button')].find((b) => /Run the paper/.test(b.textContent));
-      b.id ||= 'bench-paper-run';
-    });
-    const id = await page.evaluate(() => `#${[...document.querySelectorAll('#view-paper button')].find((b) => /Run the paper/.test(b.textContent)).id}`);
-    const paper = await timeClick(page, id, '#view-paper', 'Done: \\d+ jobs', '');
+    const ready = () => [...document.querySelectorAll('#view-paper button')].some((b) => /Run the paper/.test(b.textContent) && !b.disabled);
+    await page.waitForFunction(ready, null, { timeout: TIMEOUT_MS });
+    const paper = await timeClick(page, '#view-paper button', 'Run the paper', '#view-paper', 'Done: \\d+ jobs');
     return { run: run / 1000, paper: paper / 1000 };
   } finally {
-    await context.close();
-    rmSync(profile, { recursive: true, force: true });
+    await browser.close();
   }
 }
 

@@ -20,12 +20,11 @@
 // instantiating the wasm). CHROMIUM overrides /usr/bin/chromium;
 // CHROMIUM_ARGS adds switches (space-separated), e.g. CHROMIUM_ARGS=--js-flags=--no-wasm-dynamic-tiering
 // to see what V8's baseline-then-optimized wasm tiers cost.
-import { existsSync, mkdtempSync, rmSync } from 'node:fs';
-import { loadavg, tmpdir } from 'node:os';
+import { existsSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { serveInChild } from './serve-child.mjs';
+import { launchChromium, serveInChild } from './browser-harness.mjs';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const argv = process.argv.slice(2);
@@ -36,7 +35,6 @@ const option = (name, fallback) => {
 const repeat = Number(option('repeat', '3'));
 const dir = option('dir', join(ROOT, 'dist'));
 const asJson = argv.includes('--json');
-const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const EXTRA_ARGS = (process.env.CHROMIUM_ARGS ?? '').split(/\s+/).filter(Boolean);
 const TIMEOUT_MS = 900_000;
 
@@ -47,26 +45,6 @@ if (!Number.isInteger(repeat) || repeat < 1) {
 if (!existsSync(join(dir, 'pkg', 'mbkf_bg.wasm'))) {
   console.error(`bench-page: ${dir} has no pkg/mbkf_bg.wasm: build the site with ./scripts/build-site.sh`);
   process.exit(1);
-}
-
-/** Chromium as the browser tests launch it (tests/browser/helpers.mjs), on a fresh profile. */
-async function launch() {
-  const profile = mkdtempSync(join(tmpdir(), 'mbkf-bench-chromium-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', ...EXTRA_ARGS],
-    viewport: { width: 1400, height: 1000 },
-    deviceScaleFactor: 1,
-  });
-  return {
-    context,
-    version: context.browser()?.version() ?? null,
-    close: async () => {
-      await context.close();
-      rmSync(profile, { recursive: true, force: true });
-    },
-  };
 }
 
 // Runs in the page before its scripts: records every worker's creation,
@@ -239,7 +217,7 @@ const samples = { default: [], paper: [] };
 let version = null;
 try {
   for (let k = 0; k < repeat; k++) {
-    const browser = await launch();
+    const browser = await launchChromium({ args: EXTRA_ARGS });
     version = browser.version;
     try {
       // The 1-minute load average around each measurement (the machine is shared).

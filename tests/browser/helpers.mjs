@@ -7,12 +7,10 @@ import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { before, after } from 'node:test';
-import { chromium } from 'playwright-core';
-import { serveInChild } from '../../scripts/serve-child.mjs';
+import { launchChromium, serveInChild } from '../../scripts/browser-harness.mjs';
 
 export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const SHOTS = join(ROOT, 'artifacts', 'screenshots');
-const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 
 let snapshot = null;
 
@@ -80,32 +78,9 @@ export function startServer(dir = snapshot ?? join(ROOT, 'dist'), env = {}) {
   return serveInChild(dir, env);
 }
 
-export async function launch() {
-  const profile = mkdtempSync(join(tmpdir(), 'mbkf-chromium-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: [
-      '--headless',
-      '--no-sandbox',
-      '--disable-gpu',
-      '--disable-quic',
-      '--no-first-run',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-    ],
-    viewport: { width: 1400, height: 1000 },
-    deviceScaleFactor: 1,
-    acceptDownloads: true,
-  });
-  return {
-    context,
-    async close() {
-      await context.close();
-      rmSync(profile, { recursive: true, force: true });
-    },
-  };
+/** Chromium as every browser test uses it (downloads accepted, for the export tests). */
+export function launch() {
+  return launchChromium({ acceptDownloads: true });
 }
 
 /** A new page that records console errors, page errors and failed requests. */

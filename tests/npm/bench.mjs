@@ -26,7 +26,7 @@ import { cpSync, existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs'
 import { loadavg, tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { serveInChild } from '../../scripts/serve-child.mjs';
+import { launchChromium, serveInChild } from '../../scripts/browser-harness.mjs';
 
 const root = fileURLToPath(new URL('../..', import.meta.url));
 const argv = process.argv.slice(2);
@@ -59,10 +59,10 @@ const cases = [
 ];
 const load = [loadavg()[0]];
 const rows = [];
-let dt = 0.005;
+const base = await sides.defaultScenario();
+const dt = base.dt;
 for (const [mechanism, sensors] of cases) {
-  const scenario = { ...(await sides.defaultScenario()), mechanism, sensors, duration, warmup: Math.min(20, duration / 4) };
-  dt = scenario.dt;
+  const scenario = { ...base, mechanism, sensors, duration, warmup: Math.min(20, duration / 4) };
   const steps = Math.round(duration / dt);
   const file = join(dir, `${mechanism}-${sensors}.json`);
   writeFileSync(file, JSON.stringify(scenario));
@@ -111,20 +111,13 @@ async function inNode(dirs) {
 
 /** The packages served to one headless Chromium page, each under /p<i>/. */
 async function inChromium(dirs, tmp) {
-  const { chromium } = await import('playwright-core');
   const site = join(tmp, 'site');
   dirs.forEach((d, i) => cpSync(d, join(site, `p${i}`), { recursive: true }));
   writeFileSync(join(site, 'index.html'), '<!doctype html><meta charset="utf-8"><title>bench</title>');
   const server = await serveInChild(site);
-  const url = server.url;
-  const profile = mkdtempSync(join(tmpdir(), 'mbkf-bench-chromium-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
-  const page = await context.newPage();
-  await page.goto(url);
+  const browser = await launchChromium();
+  const page = await browser.context.newPage();
+  await page.goto(server.url);
   await page.evaluate(async (n) => {
     window.mbkf = [];
     for (let i = 0; i < n; i++) {
@@ -134,7 +127,7 @@ async function inChromium(dirs, tmp) {
     }
   }, dirs.length);
   return {
-    version: context.browser()?.version() ?? (await page.evaluate(() => navigator.userAgent)),
+    version: browser.version,
     defaultScenario: () => page.evaluate(() => window.mbkf[0].defaultScenario()),
     run: (i, s) =>
       page.evaluate(
@@ -143,8 +136,7 @@ async function inChromium(dirs, tmp) {
         [i, s],
       ),
     close: async () => {
-      await context.close();
-      rmSync(profile, { recursive: true, force: true });
+      await browser.close();
       await server.stop();
     },
   };
