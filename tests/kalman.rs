@@ -21,7 +21,8 @@ struct Linear {
 }
 
 impl Linear {
-    /// The system of [`system`] from `xhat`, plant noise on the last state.
+    /// `x' = A x`, `y = C x` with reading noise `std`, from `xhat`; the plant
+    /// noise acts on the last state (the shape of [`system`]'s).
     fn new(a: &DMatrix<f64>, c: &DMatrix<f64>, std: &[f64], xhat: DVector<f64>) -> Self {
         Linear {
             a: a.clone(),
