@@ -8,7 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-stage() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
+# Each stage's heading says how long the stages before it took (seconds since
+# the start), so a CI log shows where the time goes.
+stage() { printf '\n\033[1m== %s\033[0m (at %ds)\n' "$*" "$SECONDS"; }
 
 stage "setup"
 ./scripts/setup.sh

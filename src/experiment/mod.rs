@@ -5,6 +5,7 @@
 pub mod columns;
 pub mod evaluation;
 pub mod json_path;
+pub mod levels;
 pub mod parameters;
 pub mod readings;
 pub mod run;

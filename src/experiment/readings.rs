@@ -20,8 +20,8 @@ use crate::error::{show, Error, FieldError, Result};
 use crate::experiment::evaluation::PERIODOGRAM_F64_PER_SAMPLE;
 use crate::experiment::run::{
     history_stride, new_observer, observe, observer_options, recorded_times, set_cost_ratios,
-    trajectory_motion, History, Labels, Monitor, Motion, Observations, RunResult, ThreeSimulations,
-    MAX_HISTORY_POINTS,
+    trajectory_motion, History, Labels, Monitor, Motion, Observations, RunResult, Scaled,
+    ThreeSimulations, MAX_HISTORY_POINTS,
 };
 use crate::experiment::scenario::{Scenario, MAX_STEPS};
 use crate::experiment::simulation::{simulate, Setup, MAX_RUN_BYTES};
@@ -735,24 +735,6 @@ pub fn run_readings(
     })
 }
 
-/// A monitor reporting `start + span * fraction` to another.
-pub struct Scaled<'a> {
-    pub monitor: &'a mut dyn Monitor,
-    pub start: f64,
-    pub span: f64,
-}
-
-impl Monitor for Scaled<'_> {
-    fn progress(&mut self, fraction: f64, stage: &str) -> bool {
-        self.monitor
-            .progress(self.start + self.span * fraction, stage)
-    }
-
-    fn now(&self) -> f64 {
-        self.monitor.now()
-    }
-}
-
 /// [`read`] then [`run_readings`]; progress: reading the `size` bytes of
 /// `input` (when known) the first tenth, the run the rest.
 pub fn observe_readings<R: BufRead>(
@@ -773,7 +755,7 @@ pub fn observe_readings<R: BufRead>(
         monitor.progress(0.1 * fraction, "reading")
     })?;
     let mut rest = Scaled {
-        monitor,
+        inner: monitor,
         start: 0.1,
         span: 0.9,
     };

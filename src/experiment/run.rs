@@ -30,6 +30,25 @@ pub trait Monitor {
     fn now(&self) -> f64;
 }
 
+/// A monitor that maps `[0, 1]` onto `[start, start + span]` of another
+/// (to run several pieces under one progress bar).
+pub struct Scaled<'a> {
+    pub inner: &'a mut dyn Monitor,
+    pub start: f64,
+    pub span: f64,
+}
+
+impl Monitor for Scaled<'_> {
+    fn progress(&mut self, fraction: f64, stage: &str) -> bool {
+        self.inner
+            .progress(self.start + self.span * fraction, stage)
+    }
+
+    fn now(&self) -> f64 {
+        self.inner.now()
+    }
+}
+
 /// A monitor with the native clock and no progress reports.
 #[cfg(not(target_arch = "wasm32"))]
 pub struct NativeClock(std::time::Instant);

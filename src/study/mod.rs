@@ -21,7 +21,7 @@ pub mod tables;
 use crate::error::{Problems, Result};
 use crate::experiment::run::{
     observer_options, run_method, run_observer, run_with, sensor_label, MethodSummary, Monitor,
-    OpenLoop, Rmse, RunResult, ThreeSimulations, Whiteness,
+    OpenLoop, Rmse, RunResult, Scaled, ThreeSimulations, Whiteness,
 };
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
 use crate::experiment::simulation::Setup;
@@ -38,24 +38,6 @@ pub const SWEEP_ML: [usize; 3] = [50, 250, 500];
 pub const PAPER_MECHANISMS: [&str; 2] = ["four-bar", "five-bar"];
 /// Histories kept per series by the paper runs (they only need summaries).
 pub const PAPER_HISTORY_POINTS: usize = 2;
-
-/// A progress monitor that maps `[0, 1]` onto `[start, start + span]` of
-/// another monitor (to run several pieces under one progress bar).
-pub struct Scaled<'a> {
-    pub inner: &'a mut dyn Monitor,
-    pub start: f64,
-    pub span: f64,
-}
-
-impl Monitor for Scaled<'_> {
-    fn progress(&mut self, fraction: f64, stage: &str) -> bool {
-        self.inner
-            .progress(self.start + self.span * fraction, stage)
-    }
-    fn now(&self) -> f64 {
-        self.inner.now()
-    }
-}
 
 // ---------------------------------------------------------------------------
 // Section 3.2: the comparison

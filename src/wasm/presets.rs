@@ -2,6 +2,7 @@
 //! core's tables (mechanisms, named sensor sets, methods, the parameter
 //! table of experiment/parameters.rs, model-error kinds, limits).
 
+use crate::experiment::levels::{level_infos, LevelInfo};
 use crate::experiment::parameters::{bar_error_parameters, parameters, Parameter};
 use crate::experiment::run::MAX_HISTORY_POINTS;
 use crate::experiment::scenario::{MAX_STEPS, MIN_STEPS};
@@ -22,6 +23,7 @@ pub(crate) struct PresetsValue {
     method_details: Vec<MethodInfo>,
     shaping_rules: Vec<RuleInfo>,
     parameters: Vec<Parameter>,
+    levels: Vec<LevelInfo>,
     bar_error_parameters: Vec<Parameter>,
     model_error_kinds: Vec<ModelErrorKind>,
     limits: Limits,
@@ -270,6 +272,7 @@ pub(crate) fn presets_value() -> PresetsValue {
             })
             .collect(),
         parameters: parameters(),
+        levels: level_infos(),
         bar_error_parameters: bar_error_parameters(),
         model_error_kinds: vec![
             ModelErrorKind { name: "gravity", label: "Gravity", help: "The model's gravity differs from the true one.", parameters: vec!["modelErrors.gravity"] },

@@ -432,10 +432,20 @@ export interface Presets {
   /** The shaping rules of AerrorEKF_SH (filter.shapingRule), the default first. */
   shapingRules: { name: "paper" | "robust"; description: string }[];
   parameters: ParameterInfo[];
+  /** The levels of the evaluation, in the tables' order: the keys of Rmse. */
+  levels: LevelInfo[];
   /** Fields of an entry of modelErrors.bars (paths relative to it). */
   barErrorParameters: ParameterInfo[];
   modelErrorKinds: ModelErrorKind[];
   limits: { maxSteps: number; minSteps: number; maxHistoryPoints: number };
+}
+/** A level of the evaluation (src/experiment/levels.rs). */
+export interface LevelInfo {
+  key: "position" | "velocity" | "acceleration" | "force";
+  /** As a heading, e.g. "Position". */
+  label: string;
+  /** The unit of its RMSE, e.g. "rad/s²". */
+  unit: string;
 }
 /** A column of `mbkf run --history` (historyColumns). */
 export interface HistoryColumn {
