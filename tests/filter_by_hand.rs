@@ -3,7 +3,7 @@
 //! steps with the run's readings. Every quantity of the step is recomputed
 //! here with plain nalgebra from the model's public pieces (the dynamics'
 //! `A`, `B`, the trapezoidal step, the measurement Jacobian) and the
-//! equations of docs/ALGORITHMS.md sections 6-8, written out again:
+//! equations of docs/ALGORITHMS.md ("errorEKF with force estimation" to "AerrorEKF_SH"), written out again:
 //!
 //! - `F` from `A`, `B` (section 6.2), `P- = F P F^T + diag(0, 0, q)`;
 //! - `S = H P- H^T + R`, `K = P- H^T S^-1`, `x+ = K y`;

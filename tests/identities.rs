@@ -3,7 +3,7 @@
 //!
 //! - the reference force of a pure model error (gravity and angle errors
 //!   zero): the torque for a torque error, `-c zd` for a damping error,
-//!   0 before an onset and its torque after (docs/ALGORITHMS.md section 9);
+//!   0 before an onset and its torque after (docs/ALGORITHMS.md, "Evaluation");
 //! - every method's force RMSE well below the reference force's RMS;
 //! - `simulate --model bad` is `simulate --linkage` of the description
 //!   edited by hand with the default errors;
@@ -128,7 +128,7 @@ fn every_method_estimates_the_force_well_below_its_size() {
         // Measured (30 s): five-bar gyro-crank 0.05-0.15; four-bar encoder
         // 0.75 for errorEKF and AerrorEKF, 0.99 for AerrorEKF_SH, whose
         // paper rule lets psi_a fall and forget the force
-        // (docs/ALGORITHMS.md section 8): no bound for that one.
+        // (docs/ALGORITHMS.md, "AerrorEKF_SH"): no bound for that one.
         let bound = if what.starts_with("five-bar") {
             0.25
         } else if what.contains("AerrorEKF_SH") {

@@ -201,7 +201,7 @@ fn native_results_match_the_fixture() {
 }
 
 /// The stored fixture's numbers that follow from the equations and the
-/// specification's constants (docs/ALGORITHMS.md sections 6-9), whatever
+/// specification's constants (docs/ALGORITHMS.md, "errorEKF with force estimation" to "Evaluation"), whatever
 /// the code computes: a fixture regenerated after a wrong change of these
 /// fails here.
 #[test]

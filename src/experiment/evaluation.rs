@@ -1,4 +1,4 @@
-//! Accuracy and whiteness metrics (paper Section 3, docs/ALGORITHMS.md section 9).
+//! Accuracy and whiteness metrics (paper Section 3, docs/ALGORITHMS.md, "Evaluation").
 //!
 //! * [`rmse`]: root-mean-square error of an estimate against ground truth.
 //! * [`lag1_autocorrelation`]: lag-1 autocorrelation of an innovation

@@ -122,7 +122,7 @@ impl Default for ModelErrors {
     }
 }
 
-/// Filter parameters (docs/ALGORITHMS.md sections 6-8).
+/// Filter parameters (docs/ALGORITHMS.md, "errorEKF with force estimation" to "AerrorEKF_SH").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
 pub struct FilterParams {

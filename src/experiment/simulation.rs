@@ -1,4 +1,4 @@
-//! The three-simulation method (paper Section 2, docs/ALGORITHMS.md section 4):
+//! The three-simulation method (paper Section 2, docs/ALGORITHMS.md, "The three-simulation method"):
 //! the ground truth, the model with errors, and seeded noisy readings of
 //! the ground truth. The third simulation, the observer, runs in
 //! [`crate::experiment::run`].
@@ -562,7 +562,7 @@ pub fn readings(
 
 /// The force at the DOFs the model needs to follow the ground truth:
 /// `dQ_ref = Mbar_model(q) zdd_gt - Qbar_model(q, qd)` at the truth's
-/// independent coordinates (docs/ALGORITHMS.md section 9), per step (steps+1 x g).
+/// independent coordinates (docs/ALGORITHMS.md, "Evaluation"), per step (steps+1 x g).
 pub fn reference_force(model: &Linkage, truth: &Trajectory, dt: f64) -> Result<Vec<f64>> {
     let l = model;
     let (g, nd) = (l.g(), l.n_dependent());

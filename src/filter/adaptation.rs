@@ -1,12 +1,12 @@
 //! AerrorEKF's add-on: the plant noise by maximum likelihood over a sliding
-//! window of `N` corrections (docs/ALGORITHMS.md section 7, paper Eq. 18):
+//! window of `N` corrections (docs/ALGORITHMS.md, "AerrorEKF"; paper Eq. 18):
 //!
 //! ```text
 //! Sigma^P_i = | mean over the window of ( dx_i^2 + P+_ii - (F P+_prev F^T)_ii ) |
 //! ```
 //!
 //! for every noise state `i` of the model (`dx = K y`, the correction), the
-//! absolute value keeping the variance positive (docs/ALGORITHMS.md 7).
+//! absolute value keeping the variance positive (docs/ALGORITHMS.md, "AerrorEKF").
 
 use super::hooks::Correction;
 use super::hooks::Hook;

@@ -1,5 +1,5 @@
 //! The earlier shaping filter the paper compares itself with (its reference
-//! \[13\]; docs/ALGORITHMS.md section 8.2):
+//! \[13\]; docs/ALGORITHMS.md, "The earlier shaping filter by state augmentation"):
 //! the error state `x` (3g, blocks position, velocity, acceleration) is
 //! augmented with coloured-noise states `w` (3g),
 //!

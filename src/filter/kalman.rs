@@ -1,4 +1,4 @@
-//! The error-state Kalman step (docs/ALGORITHMS.md section 6, paper
+//! The error-state Kalman step (docs/ALGORITHMS.md, "errorEKF with force estimation"; paper
 //! Eqs. 5-11), generic over the model and its add-ons.
 //!
 //! ```text

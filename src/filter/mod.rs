@@ -6,7 +6,7 @@
 //!   sensors implements it once (`crate::model::observed`); a linear model in
 //!   `tests/kalman.rs` implements it in a few lines.
 //! - [`KalmanFilter`] (`kalman.rs`): the error-state Kalman step (prediction,
-//!   gain, Joseph update, checks; docs/ALGORITHMS.md section 6), generic over
+//!   gain, Joseph update, checks; docs/ALGORITHMS.md, "errorEKF with force estimation"), generic over
 //!   the model and over its add-ons.
 //! - [`Hook`] (`hooks.rs`): the add-ons, called at fixed points of the step,
 //!   with a no-op `impl for ()`: the ML plant noise (`adaptation.rs`,

@@ -1,6 +1,6 @@
 //! Sliding-window statistics over vector sequences, O(1) per push.
 //!
-//! The adaptive observers (docs/ALGORITHMS.md sections 7 and 8) need, at every
+//! The adaptive observers (docs/ALGORITHMS.md, "AerrorEKF" and "AerrorEKF_SH") need, at every
 //! step with a reading,
 //!
 //! * the mean of the last `N` plant-noise samples (`AerrorEKF`, Eq. 18):
@@ -184,7 +184,7 @@ impl SlidingMean {
 }
 
 /// Per-component lag-1 autocorrelation of a vector sequence over the last
-/// `capacity` samples (docs/ALGORITHMS.md section 8, paper Eq. 21).
+/// `capacity` samples (docs/ALGORITHMS.md, "AerrorEKF_SH"; paper Eq. 21).
 ///
 /// For one component with window values `y_1..y_n` (oldest first,
 /// `n = min(pushes, capacity)`) and mean `ybar`,

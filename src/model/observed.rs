@@ -1,7 +1,7 @@
 //! The linkage with its sensors as the filter's model
 //! ([`ErrorStateModel`]): the error state is `x = [dz, dzd, dzdd]` of the
 //! model's DOFs (3g), the nominal state the corrected motion and the force
-//! estimate `Qm` at the DOFs (docs/ALGORITHMS.md section 6).
+//! estimate `Qm` at the DOFs (docs/ALGORITHMS.md, "errorEKF with force estimation").
 //!
 //! Everything the step needs is evaluated here, on this model's own
 //! workspaces, and named for the state it belongs to.
@@ -164,7 +164,7 @@ impl ErrorStateModel for LinkageModel {
     /// onto the constraints; velocities `zd- + dzd` through `R` at the
     /// corrected positions; the force correction `Mbar dzdd` (Eq. 13) and the
     /// accelerations `R (zdd- + dzdd) + Rdot zd` with `Mbar`, `R` at the
-    /// corrected positions (docs/ALGORITHMS.md section 6.4).
+    /// corrected positions (docs/ALGORITHMS.md, "Absorbing the correction into the model").
     fn absorb(&mut self, x: &[f64]) -> Result<(), String> {
         let l = &self.linkage;
         let (nd, g) = (l.n_dependent(), l.g());

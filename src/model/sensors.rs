@@ -1,4 +1,4 @@
-//! Encoders, gyroscopes and accelerometers (docs/ALGORITHMS.md section 5):
+//! Encoders, gyroscopes and accelerometers (docs/ALGORITHMS.md, "Sensors"):
 //! the measurement `h(q, qd, qdd)` and its Jacobian with respect to the
 //! filter state `[z, zd, zdd]`.
 

@@ -1,5 +1,5 @@
-//! AerrorEKF_SH's add-on: the shaping weights `psi` (docs/ALGORITHMS.md
-//! section 8, paper Eqs. 19-23). Before each prediction the model carries
+//! AerrorEKF_SH's add-on: the shaping weights `psi` (docs/ALGORITHMS.md,
+//! "AerrorEKF_SH"; paper Eqs. 19-23). Before each prediction the model carries
 //! over only the fraction `psi` of its force estimate (Eq. 20, through
 //! [`ErrorStateModel::weight_carried`]); after each correction the lag-1
 //! autocorrelation `rho` of every innovation component over a window of `n`

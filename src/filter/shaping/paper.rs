@@ -1,4 +1,4 @@
-//! The paper's psi update, as specified (docs/ALGORITHMS.md section 8,
+//! The paper's psi update, as specified (docs/ALGORITHMS.md, "The paper's rule";
 //! paper Eqs. 21-23): components with `|rho_j| < threshold / sqrt(samples)`
 //! count as white; every other component moves psi along its unit gain
 //! column, `psi += K_j / |K_j| * rho_j / n`; psi is clamped to [0, 1].

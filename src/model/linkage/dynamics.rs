@@ -1,5 +1,5 @@
-//! Matrix-R dynamics and the trapezoidal integrator (docs/ALGORITHMS.md
-//! section 3, paper Eqs. 1-4).
+//! Matrix-R dynamics and the trapezoidal integrator (docs/ALGORITHMS.md,
+//! "Dynamics", paper Eqs. 1-4).
 
 use super::kinematics::{mul_r, Kinematics, MotionState};
 use super::predictor::MissHistory;
@@ -307,7 +307,7 @@ impl Dynamics {
 
     /// One step of `dt` (s) of the trapezoidal rule on the independent
     /// coordinates, from the consistent state `from` to `to`
-    /// (docs/ALGORITHMS.md section 3):
+    /// (docs/ALGORITHMS.md, "Dynamics"):
     ///
     /// `z1 = z + dt zd + dt^2/4 (zdd + zdd1)`, `zd1 = zd + dt/2 (zdd + zdd1)`,
     /// `zdd1 = f(z1, zd1)` (the position, velocity and acceleration
@@ -470,7 +470,7 @@ impl Dynamics {
     /// with `u` the acceleration change at `dzdd = 0` from
     /// [`Kinematics::tangent`]. `M qdd - Q = Phi_q^T nu` (constraint forces),
     /// so `(dR^T (M qdd - Q))_k = -nu . (dPhi_q[dq] r_k)`: one transposed
-    /// solve for `nu` serves every column. docs/ALGORITHMS.md section 3.
+    /// solve for `nu` serves every column. docs/ALGORITHMS.md, "Dynamics".
     pub fn state_jacobians(
         &mut self,
         l: &Linkage,

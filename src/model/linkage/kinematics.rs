@@ -1,5 +1,5 @@
 //! Constraints, their Jacobian and the position, velocity and acceleration
-//! problems (docs/ALGORITHMS.md section 2).
+//! problems (docs/ALGORITHMS.md, "Kinematics").
 
 use super::{Linkage, PointRef};
 use crate::linalg::Lu;

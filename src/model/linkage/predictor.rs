@@ -1,4 +1,4 @@
-//! The first iterate of the trapezoidal step (docs/ALGORITHMS.md section 3,
+//! The first iterate of the trapezoidal step (docs/ALGORITHMS.md, "Dynamics";
 //! docs/PERFORMANCE.md): the trapezoidal equations solved for the dynamics
 //! linearized at the step's start leave out the second-order terms of the
 //! motion, a "miss" of about 1e-4 of the accelerations at dt = 5 ms. The

@@ -93,7 +93,7 @@ pub fn by_name(name: &str) -> Option<LinkageDescription> {
 
 /// The hand-tuned errorEKF plant noise (variance of the acceleration
 /// noise, rad^2/s^4) of a preset: the same for every sensor set of a
-/// mechanism (docs/ALGORITHMS.md section 6).
+/// mechanism (docs/ALGORITHMS.md, "Tuning constants").
 pub fn tuned_plant_noise(name: &str) -> Option<f64> {
     match name {
         "four-bar" => Some(2.2907e-3),
@@ -104,7 +104,7 @@ pub fn tuned_plant_noise(name: &str) -> Option<f64> {
 
 /// The plant noise `S` of the augmented shaping filter on each DOF's
 /// acceleration noise state (rad^2/s^4) for a preset, the values used with
-/// the paper's mechanisms (docs/ALGORITHMS.md section 8.2).
+/// the paper's mechanisms (docs/ALGORITHMS.md, "The earlier shaping filter by state augmentation").
 pub fn augmented_noise(name: &str) -> Option<Vec<f64>> {
     match name {
         "four-bar" => Some(vec![2.3428e-6]),
