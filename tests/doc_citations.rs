@@ -181,10 +181,15 @@ fn every_cited_heading_exists() {
             ("an issue number", "issue 2"),
         ] {
             if text.contains(pattern) {
-                problems.push(format!("{name}: cites {what} (`{pattern}`): cite a heading"));
+                problems.push(format!(
+                    "{name}: cites {what} (`{pattern}`): cite a heading"
+                ));
             }
         }
     }
-    assert!(checked > 20, "only {checked} citations found: is the parser blind?");
+    assert!(
+        checked > 20,
+        "only {checked} citations found: is the parser blind?"
+    );
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }

@@ -5,13 +5,13 @@
 //! `A`, `B`, the trapezoidal step, the measurement Jacobian) and the
 //! equations of docs/ALGORITHMS.md ("errorEKF with force estimation" to "AerrorEKF_SH"), written out again:
 //!
-//! - `F` from `A`, `B` (section 6.2), `P- = F P F^T + diag(0, 0, q)`;
+//! - `F` from `A`, `B` ("Transition and covariance prediction"), `P- = F P F^T + diag(0, 0, q)`;
 //! - `S = H P- H^T + R`, `K = P- H^T S^-1`, `x+ = K y`;
 //! - `P+` in the Joseph form, symmetric, and close to `(I - K H) P-`;
 //! - the ML sample `x+_i^2 + P+_ii - (F P F^T)_ii` over the last `N`
-//!   corrections, its absolute value (section 7);
+//!   corrections, its absolute value ("AerrorEKF");
 //! - `rho` over the last 3 innovations, the dead band, `psi += K_j / |K_j|
-//!   rho_j / n`, the clamp to [0, 1] (section 8);
+//!   rho_j / n`, the clamp to [0, 1] ("The paper's rule");
 //! - the force carried as `psi_a Qm` and corrected by `Mbar dzdd` (Eq. 13),
 //!   the DOF coordinates moved by `dz`, `dzd`, `dzdd`.
 //!
@@ -31,20 +31,16 @@ use mbkf::model::observed::LinkageModel;
 use mbkf::model::sensors::MeasurementJacobian;
 use nalgebra::{DMatrix, DVector};
 
+#[path = "common/by_hand.rs"]
+mod by_hand;
+use by_hand::{close, close_matrix, transition};
+
 type Filter = KalmanFilter<LinkageModel, (Option<MlPlantNoise>, Option<PsiShaping>)>;
 
 /// The shaping window of every case.
 const SH_WINDOW: usize = 3;
 /// Steps checked per case.
 const STEPS: usize = 14;
-/// Relative agreement required of every recomputed quantity. The test's
-/// P and the filter's are accumulated over 14 steps by different product
-/// orders; with ML window 1 the plant noise is one correction squared,
-/// which doubles their rounding: 1.1e-12 measured there (four-bar
-/// gyro-crank), at most 6e-13 in every other case. A wrong term moves the
-/// numbers by 1e-6 or more (docs/MUTATIONS.md).
-const TOL: f64 = 2e-12;
-
 /// The scenario: AerrorEKF_SH with ML window `ml`, shaping window 3 and a
 /// threshold low enough (0.5 / sqrt(3)) that some autocorrelations pass the
 /// dead band and some do not; psi starts inside (0, 1).
@@ -58,72 +54,6 @@ fn scenario(mechanism: &str, sensors: &str, ml: usize) -> Scenario {
         ml.max(2)
     );
     Scenario::from_json(&text).expect("a valid scenario")
-}
-
-/// `|a - b| <= TOL * scale` entrywise, with `scale` the larger magnitude
-/// of the two entries or `floor`, whichever is larger.
-fn close(what: &str, k: usize, a: &[f64], b: &[f64], floor: f64) -> f64 {
-    assert_eq!(a.len(), b.len(), "{what}");
-    let mut worst = 0.0_f64;
-    for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        let scale = x.abs().max(y.abs()).max(floor);
-        let r = (x - y).abs() / scale;
-        assert!(
-            r <= TOL,
-            "step {k}, {what}[{i}]: filter {x:e}, by hand {y:e} (relative {r:e})"
-        );
-        worst = worst.max(r);
-    }
-    worst
-}
-
-/// Entrywise closeness of matrices, the floor relative to the largest
-/// entry of the row and the column (so that small blocks of P are compared
-/// at their own scale, not at that of the acceleration block).
-fn close_matrix(what: &str, k: usize, a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
-    assert_eq!(a.shape(), b.shape(), "{what}");
-    let mut worst = 0.0_f64;
-    for i in 0..a.nrows() {
-        for j in 0..a.ncols() {
-            let diag = (b[(i, i.min(b.ncols() - 1))].abs() * b[(j.min(b.nrows() - 1), j)].abs())
-                .sqrt()
-                .max(1e-300);
-            let floor = if a.is_square() {
-                diag
-            } else {
-                b.row(i).amax().max(1e-300)
-            };
-            let r = (a[(i, j)] - b[(i, j)]).abs() / a[(i, j)].abs().max(b[(i, j)].abs()).max(floor);
-            assert!(
-                r <= TOL,
-                "step {k}, {what}[{i},{j}]: filter {:e}, by hand {:e} (relative {r:e})",
-                a[(i, j)],
-                b[(i, j)]
-            );
-            worst = worst.max(r);
-        }
-    }
-    worst
-}
-
-/// `F` of section 6.2, block by block:
-/// `[[I + dt^2/2 A, dt I + dt^2/2 B, dt^2/2 I], [dt A, I + dt B, dt I], [0, 0, I]]`.
-fn transition(a: &DMatrix<f64>, b: &DMatrix<f64>, dt: f64) -> DMatrix<f64> {
-    let g = a.nrows();
-    let i = DMatrix::<f64>::identity(g, g);
-    let h2 = 0.5 * dt * dt;
-    let blocks = [
-        [&i + a * h2, &i * dt + b * h2, &i * h2],
-        [a * dt, &i + b * dt, &i * dt],
-        [DMatrix::zeros(g, g), DMatrix::zeros(g, g), i.clone()],
-    ];
-    let mut f = DMatrix::zeros(3 * g, 3 * g);
-    for (r, row) in blocks.iter().enumerate() {
-        for (c, block) in row.iter().enumerate() {
-            f.view_mut((r * g, c * g), (g, g)).copy_from(block);
-        }
-    }
-    f
 }
 
 /// Lag-1 autocorrelation of `y` (Eq. 21), 0 below 3 values or without
@@ -275,7 +205,7 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
             assert!(pk[(i, i)] <= p_minus[(i, i)], "step {k}: P+[{i},{i}]");
         }
 
-        // Section 7: the ML sample over the last `ml` corrections, |mean|.
+        // AerrorEKF: the ML sample over the last `ml` corrections, |mean|.
         let sample: Vec<f64> = (0..g)
             .map(|i| {
                 let s = 2 * g + i;
@@ -291,7 +221,7 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
         }
         worst = worst.max(close("plant noise", k, kf.plant_noise(), &q, 1e-300));
 
-        // Section 8: rho over the last n innovations, the dead band, the
+        // The paper's rule: rho over the last n innovations, the dead band, the
         // step along each unit gain column, the clamp.
         innovations.push(y.iter().copied().collect());
         let recent = &innovations[innovations.len().saturating_sub(SH_WINDOW)..];
@@ -318,7 +248,7 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
         }
         worst = worst.max(close("psi", k, kf.weights(), &psi, 1.0));
 
-        // Section 6.4: the DOF coordinates moved by the correction, the
+        // Absorbing the correction: the DOF coordinates moved by the correction, the
         // force by Mbar dzdd at the corrected positions.
         let st = kf.model.state();
         for i in 0..g {
@@ -365,7 +295,7 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
 }
 
 #[test]
-fn the_adaptive_shaping_step_is_the_equations_of_sections_6_to_8() {
+fn the_adaptive_shaping_step_with_the_paper_rule_is_its_equations() {
     let mut coverage = Coverage::default();
     // The four-bar with each sensor set; the five-bar (two DOFs: the
     // off-diagonal blocks of A, B and Mbar act) with two.
