@@ -175,14 +175,14 @@ fn check_case(mechanism: &str, sensors: &str, steps: usize, coverage: &mut Cover
         corrections += 1;
         let gamma = 1.0 / corrections.min(MEMORY) as f64;
         let s_inv_y = &s_inv * &y;
-        for j in 0..g {
+        for (j, r_j) in r_gn.iter_mut().enumerate() {
             let phi = &h * xi.column(j);
             let info = phi.dot(&(&s_inv * &phi));
             let grad = phi.dot(&s_inv_y);
-            r_gn[j] += gamma * (info - r_gn[j]);
-            if r_gn[j] > 0.0 {
+            *r_j += gamma * (info - *r_j);
+            if *r_j > 0.0 {
                 let i = 2 * g + j;
-                let moved = psi[i] + gamma * (grad / r_gn[j] + margin);
+                let moved = psi[i] + gamma * (grad / *r_j + margin);
                 coverage.down += usize::from(moved < psi[i]);
                 coverage.up += usize::from(moved > psi[i]);
                 coverage.clamped_at_one += usize::from(moved > 1.0);
