@@ -23,19 +23,13 @@
 use mbkf::experiment::run::{observer_options, NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
 use mbkf::experiment::simulation::Setup;
-use mbkf::filter::adaptation::MlPlantNoise;
-use mbkf::filter::shaping::PsiShaping;
-use mbkf::filter::{ErrorStateModel, KalmanFilter, Method};
-use mbkf::model::linkage::{Dynamics, Kinematics, MotionState};
-use mbkf::model::observed::LinkageModel;
-use mbkf::model::sensors::MeasurementJacobian;
+use mbkf::filter::Method;
+use mbkf::model::linkage::{Dynamics, Kinematics};
 use nalgebra::{DMatrix, DVector};
 
 #[path = "common/by_hand.rs"]
 mod by_hand;
-use by_hand::{close, close_matrix, transition};
-
-type Filter = KalmanFilter<LinkageModel, (Option<MlPlantNoise>, Option<PsiShaping>)>;
+use by_hand::{adaptive_shaping_filter, close, close_matrix, predict, Prediction};
 
 /// The shaping window of every case.
 const SH_WINDOW: usize = 3;
@@ -98,18 +92,10 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
     let (g, m, nd) = (l.g(), sensors.len(), l.n_dependent());
     let n = 3 * g;
 
-    let model = LinkageModel::new(l.clone(), sensors.clone(), sims.model_initial.clone(), dt);
-    let hooks = (
-        Some(MlPlantNoise::new(model.noise_states(), ml)),
-        Some(PsiShaping::new(shaping, n, g, m)),
-    );
-    let p0 = DMatrix::identity(n, n) * options.initial_covariance;
-    let mut kf: Filter = KalmanFilter::new(model, hooks, p0.clone(), vec![options.plant_noise; g]);
-    // The method as the run builds it: the same numbers, bit for bit.
-    let mut observer = sims.observer_with(options.clone());
+    let (mut kf, mut observer) = adaptive_shaping_filter(&sims, &options);
 
     // What the test carries itself.
-    let mut p = p0;
+    let mut p = kf.covariance().clone();
     let mut q = vec![options.plant_noise; g];
     let mut psi = vec![shaping.initial_psi; n];
     let mut force = vec![0.0; g];
@@ -120,10 +106,7 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
         sensors.stds.iter().map(|s| s * s),
     ));
     let mut worst = 0.0_f64;
-    // One dynamics workspace for the whole run, like the filter's model:
-    // the integrator's first iterate depends on the last steps
-    // (src/model/linkage/predictor.rs), and a fresh workspace would stop
-    // at another point within the step's round-off tolerance.
+    // One dynamics workspace for the run (`by_hand::predict`).
     let mut dy = Dynamics::new(l);
 
     for k in 1..=STEPS {
@@ -147,20 +130,12 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
             .collect();
         let mine: Vec<f64> = (0..g).map(|i| force[i] * psi[2 * g + i]).collect();
         worst = worst.max(close("carried force", k, &carried, &mine, 1e-9));
-        let mut work = MotionState::zeros(l.n());
-        let (mut a, mut b) = (DMatrix::zeros(g, g), DMatrix::zeros(g, g));
-        dy.state_jacobians(l, before.state(), &carried, &mut work, &mut a, &mut b)
-            .expect("Jacobians");
-        let f = transition(&a, &b, dt);
-        let mut predicted = MotionState::zeros(l.n());
-        dy.step(l, before.state(), &carried, dt, &mut predicted)
-            .expect("step");
-        let mut h = DMatrix::zeros(m, n);
-        MeasurementJacobian::new(l, m)
-            .compute(sensors, l, &mut dy, &predicted, &mut h)
-            .expect("H");
-        let mut expected = vec![0.0; m];
-        sensors.measure(&predicted, &mut expected);
+        let Prediction {
+            f,
+            predicted,
+            h,
+            expected,
+        } = predict(l, sensors, &mut dy, before.state(), &carried, dt);
 
         let propagated = &f * &p * f.transpose();
         let mut p_minus = propagated.clone();

@@ -22,19 +22,13 @@
 use mbkf::experiment::run::{observer_options, NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
 use mbkf::experiment::simulation::Setup;
-use mbkf::filter::adaptation::MlPlantNoise;
-use mbkf::filter::shaping::PsiShaping;
-use mbkf::filter::{ErrorStateModel, KalmanFilter, Method};
-use mbkf::model::linkage::{Dynamics, MotionState};
-use mbkf::model::observed::LinkageModel;
-use mbkf::model::sensors::MeasurementJacobian;
+use mbkf::filter::Method;
+use mbkf::model::linkage::Dynamics;
 use nalgebra::{DMatrix, DVector};
 
 #[path = "common/by_hand.rs"]
 mod by_hand;
-use by_hand::{close, close_matrix, transition};
-
-type Filter = KalmanFilter<LinkageModel, (Option<MlPlantNoise>, Option<PsiShaping>)>;
+use by_hand::{adaptive_shaping_filter, close, close_matrix, predict, Prediction};
 
 /// docs/ALGORITHMS.md, "The `robust` rule": the shortest time constant of
 /// the carried force (s), the margin toward 1 as a time constant (s), and
@@ -77,8 +71,6 @@ fn check_case(mechanism: &str, sensors: &str, steps: usize, coverage: &mut Cover
     let sims = ThreeSimulations::new(setup, 1, OpenLoop::Skip, &mut NativeClock::default())
         .expect("simulates");
     let options = observer_options(&sims.setup, Method::AERROR_EKF_SH);
-    let shaping = options.shaping.expect("AerrorEKF_SH shapes");
-    let ml = options.adaptation.expect("AerrorEKF_SH adapts");
     let (l, sensors) = (&sims.setup.model, &sims.setup.model_sensors);
     let dt = sc.dt;
     let (g, m, nd) = (l.g(), sensors.len(), l.n_dependent());
@@ -86,15 +78,7 @@ fn check_case(mechanism: &str, sensors: &str, steps: usize, coverage: &mut Cover
     let psi_min = 1.0 - dt / TAU_MIN;
     let margin = dt / TAU_MARGIN;
 
-    let model = LinkageModel::new(l.clone(), sensors.clone(), sims.model_initial.clone(), dt);
-    let hooks = (
-        Some(MlPlantNoise::new(model.noise_states(), ml)),
-        Some(PsiShaping::new(shaping, n, g, m)),
-    );
-    let p0 = DMatrix::identity(n, n) * options.initial_covariance;
-    let mut kf: Filter = KalmanFilter::new(model, hooks, p0, vec![options.plant_noise; g]);
-    // The method as the run builds it: the same numbers, bit for bit.
-    let mut observer = sims.observer_with(options.clone());
+    let (mut kf, mut observer) = adaptive_shaping_filter(&sims, &options);
 
     // The rule's state, carried by the test.
     let mut xi = DMatrix::<f64>::zeros(n, g);
@@ -107,8 +91,7 @@ fn check_case(mechanism: &str, sensors: &str, steps: usize, coverage: &mut Cover
         sensors.stds.iter().map(|s| s * s),
     ));
     let mut worst = 0.0_f64;
-    // One workspace for the run, as the filter's model has (the
-    // integrator's first iterate depends on its last steps).
+    // One dynamics workspace for the run (`by_hand::predict`).
     let mut dy = Dynamics::new(l);
     let mut dy_mbar = Dynamics::new(l);
 
@@ -123,20 +106,8 @@ fn check_case(mechanism: &str, sensors: &str, steps: usize, coverage: &mut Cover
         let carried: Vec<f64> = (0..g)
             .map(|i| before.force()[i] * kf.weights()[2 * g + i])
             .collect();
-        let mut work = MotionState::zeros(l.n());
-        let (mut a, mut b) = (DMatrix::zeros(g, g), DMatrix::zeros(g, g));
-        dy.state_jacobians(l, before.state(), &carried, &mut work, &mut a, &mut b)
-            .expect("Jacobians");
-        let f = transition(&a, &b, dt);
-        let mut predicted = MotionState::zeros(l.n());
-        dy.step(l, before.state(), &carried, dt, &mut predicted)
-            .expect("step");
-        let mut h = DMatrix::zeros(m, n);
-        MeasurementJacobian::new(l, m)
-            .compute(sensors, l, &mut dy, &predicted, &mut h)
-            .expect("H");
-        let mut expected = vec![0.0; m];
-        sensors.measure(&predicted, &mut expected);
+        let Prediction { f, h, expected, .. } =
+            predict(l, sensors, &mut dy, before.state(), &carried, dt);
 
         // The rule before the transition: the carried force's response
         // Mbar^-1 e_j Qm_j at the corrected state, then F.

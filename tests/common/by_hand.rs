@@ -3,7 +3,85 @@
 //! blocks, and entrywise comparisons at a stated tolerance.
 #![allow(dead_code)]
 
+use mbkf::experiment::run::ThreeSimulations;
+use mbkf::filter::adaptation::MlPlantNoise;
+use mbkf::filter::shaping::PsiShaping;
+use mbkf::filter::{ErrorStateModel, KalmanFilter, ObserverOptions};
+use mbkf::model::linkage::{Dynamics, Linkage, MotionState};
+use mbkf::model::observed::{LinkageModel, LinkageObserver};
+use mbkf::model::sensors::{MeasurementJacobian, SensorSet};
 use nalgebra::DMatrix;
+
+/// AerrorEKF_SH as a plain generic filter over the linkage model, its
+/// add-ons visible.
+pub type Filter = KalmanFilter<LinkageModel, (Option<MlPlantNoise>, Option<PsiShaping>)>;
+
+/// AerrorEKF_SH with `options` (ML window and shaping set) on the run's
+/// model, built from its pieces, and the same method as the run builds it
+/// (which must give the same numbers, bit for bit).
+pub fn adaptive_shaping_filter(
+    sims: &ThreeSimulations,
+    options: &ObserverOptions,
+) -> (Filter, LinkageObserver) {
+    let (l, sensors) = (&sims.setup.model, &sims.setup.model_sensors);
+    let (g, m, n) = (l.g(), sensors.len(), 3 * l.g());
+    let dt = sims.setup.scenario.dt;
+    let ml = options.adaptation.expect("an adaptive method");
+    let shaping = options.shaping.expect("a shaping method");
+    let model = LinkageModel::new(l.clone(), sensors.clone(), sims.model_initial.clone(), dt);
+    let hooks = (
+        Some(MlPlantNoise::new(model.noise_states(), ml)),
+        Some(PsiShaping::new(shaping, n, g, m)),
+    );
+    let p0 = DMatrix::identity(n, n) * options.initial_covariance;
+    let kf = KalmanFilter::new(model, hooks, p0, vec![options.plant_noise; g]);
+    (kf, sims.observer_with(options.clone()))
+}
+
+/// One prediction of the linkage model recomputed from the model's public
+/// pieces: `F` from `A`, `B` at `state` with the `carried` force, the
+/// integrator's step, `H` and the predicted readings there.
+pub struct Prediction {
+    pub f: DMatrix<f64>,
+    pub predicted: MotionState,
+    pub h: DMatrix<f64>,
+    pub expected: Vec<f64>,
+}
+
+/// `dy` is the run's one dynamics workspace: the integrator's first
+/// iterate depends on its last steps (src/model/linkage/predictor.rs), and
+/// a fresh workspace would stop at another point within the step's
+/// round-off tolerance.
+pub fn predict(
+    l: &Linkage,
+    sensors: &SensorSet,
+    dy: &mut Dynamics,
+    state: &MotionState,
+    carried: &[f64],
+    dt: f64,
+) -> Prediction {
+    let (g, m) = (l.g(), sensors.len());
+    let mut work = MotionState::zeros(l.n());
+    let (mut a, mut b) = (DMatrix::zeros(g, g), DMatrix::zeros(g, g));
+    dy.state_jacobians(l, state, carried, &mut work, &mut a, &mut b)
+        .expect("Jacobians");
+    let f = transition(&a, &b, dt);
+    let mut predicted = MotionState::zeros(l.n());
+    dy.step(l, state, carried, dt, &mut predicted)
+        .expect("step");
+    let mut h = DMatrix::zeros(m, 3 * g);
+    MeasurementJacobian::new(l, m)
+        .compute(sensors, l, dy, &predicted, &mut h)
+        .expect("H");
+    let mut expected = vec![0.0; m];
+    sensors.measure(&predicted, &mut expected);
+    Prediction {
+        f,
+        predicted,
+        h,
+        expected,
+    }
+}
 
 /// Relative agreement required of every recomputed quantity. The test's
 /// P and the filter's are accumulated over 14 steps by different product
