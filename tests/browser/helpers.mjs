@@ -103,7 +103,7 @@ export async function openPage(context, url) {
 /**
  * Waits until the page has finished `n` runs (perf.runs.length >= n), or
  * has settled on a failure: body[data-state] failed or fatal with no form
- * check going on and no automatic run scheduled (www/js/app.js
+ * check going on and no automatic run scheduled (www/js/state.js
  * setPageState), so that the failure of an earlier run does not count.
  */
 export async function waitForRuns(page, n = 1, timeout = 90_000) {
@@ -121,7 +121,7 @@ export async function waitForRuns(page, n = 1, timeout = 90_000) {
   throw new Error(`the run failed: ${text}`);
 }
 
-/** Waits for body[data-state] to be `state` (www/js/app.js setPageState). */
+/** Waits for body[data-state] to be `state` (www/js/state.js setPageState). */
 export async function waitForState(page, state, timeout = 90_000) {
   await page.waitForSelector(`body[data-state="${state}"]`, { state: 'attached', timeout });
 }

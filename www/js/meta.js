@@ -1,6 +1,7 @@
 // What the page knows about the API, in one shape: the wasm API's
 // presets() (mechanisms with their drawing and named sensor sets, sensor
-// kinds, methods with their add-ons, the parameter table), the default
+// kinds, methods with their add-ons, the parameter table, the
+// evaluation's levels with their labels and units), the default
 // scenario and the paper's reference values. Everything comes from the
 // core (src/wasm/presets.rs); the page re-implements none of it.
 
@@ -48,6 +49,8 @@ export function normalizeMeta(raw) {
     // AerrorEKF_SH's rules for psi (filter.shapingRule), the default first.
     shapingRules: (p.shapingRules ?? []).map((r) => ({ name: r.name, text: r.description })),
     parameters: p.parameters,
+    // The evaluation's levels in the tables' order: {key, label, unit}, `key` as in a result's rmse.
+    levels: p.levels,
     barErrorParameters: p.barErrorParameters,
     limits: p.limits,
     sweepGrid: raw.sweepGrid,

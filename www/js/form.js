@@ -1,0 +1,154 @@
+// The form's life: examples and reset, the API's validation of every edit
+// (the problems at their fields, the run button's reason), the automatic
+// run after an edit, and whether the shown result is stale.
+import { h, $, replace } from './dom.js';
+import { clone, merge, canonical } from './scenario.js';
+import { EMBED, controls, metaWorker, setAutorun, setFormState, state, update } from './state.js';
+import { updateUrl } from './url.js';
+import { run } from './runs.js';
+
+const VALIDATE_DELAY_MS = 120;
+const AUTORUN_DELAY_MS = 500;
+
+let validateTimer = 0;
+let autorunTimer = 0;
+let validateSeq = 0;
+
+/** Wires the examples, Reset, the run button's reason and the automatic-run switch. */
+export function wireForm() {
+  const meta = state.meta;
+  const ex = $('#examples');
+  const examples = exampleScenarios(meta);
+  replace(
+    ex,
+    h('option', { value: '', text: 'Examples…' }),
+    examples.map((e, i) => h('option', { value: String(i), text: e.label })),
+  );
+  ex.addEventListener('change', () => {
+    const e = examples[Number(ex.value)];
+    ex.value = '';
+    if (!e) return;
+    controls.setScenario(merge(meta.defaults, e.patch));
+    formChanged(controls.scenario, [], { immediate: true });
+  });
+  $('#reset').addEventListener('click', () => {
+    controls.setScenario(meta.defaults);
+    formChanged(controls.scenario, [], { immediate: true });
+  });
+  $('#controls-form').addEventListener('submit', (e) => e.preventDefault());
+  $('#run-reason').addEventListener('click', () => {
+    const p = firstIssue();
+    if (p) controls.focusField(p.path);
+  });
+  $('#auto-run').checked = !EMBED && localStorage.getItem('mbkf.autorun') !== '0';
+  $('#auto-run').addEventListener('change', (e) => localStorage.setItem('mbkf.autorun', e.target.checked ? '1' : '0'));
+}
+
+function exampleScenarios(meta) {
+  const has = (set) => meta.sensorSets.some((s) => s.name === set);
+  const list = [
+    { label: 'Paper default: four-bar, encoder on the crank', patch: {} },
+    { label: 'Four-bar, accelerometers at the crank tip (Figure 13)', patch: { sensors: 'accelerometers' }, need: 'accelerometers' },
+    { label: 'Four-bar, gyroscope on the coupler', patch: { sensors: 'gyro-coupler' }, need: 'gyro-coupler' },
+    { label: 'Five-bar, gyroscopes on the cranks (Table 5)', patch: { mechanism: 'five-bar', sensors: 'gyro-crank' }, need: 'gyro-crank' },
+    {
+      label: 'A fault at 60 s: 5 N m torque appears (adaptation)',
+      patch: { duration: 120, sensors: 'gyro-crank', modelErrors: { onset: { time: 60, damping: 0, torque: 5 } } },
+      need: 'gyro-crank',
+    },
+    { label: 'Heavier coupler in the model (mass +20 %)', patch: { modelErrors: { bars: [{ bar: 'coupler', massScale: 1.2, lengthScale: 1 }] } } },
+    { label: 'Quick look: 30 s', patch: { duration: 30, warmup: 5 } },
+  ];
+  return list.filter((e) => !e.need || has(e.need));
+}
+
+/** The form's first problem (unparsable fields first), or undefined when it can run. */
+export const firstIssue = () => [...state.local, ...state.problems][0];
+
+/**
+ * After an edit (`local`: the fields that do not parse): the check after a
+ * short delay, then the automatic run if it is on and the form is valid.
+ */
+export function formChanged(_scenario, local, { immediate = false } = {}) {
+  update({ local });
+  updateRunButton();
+  setFormState('checking');
+  clearTimeout(validateTimer);
+  validateTimer = setTimeout(
+    async () => {
+      const ok = await checkForm();
+      if (ok && $('#auto-run').checked) {
+        clearTimeout(autorunTimer);
+        setAutorun(true);
+        autorunTimer = setTimeout(() => run('auto'), immediate ? 0 : AUTORUN_DELAY_MS);
+      }
+    },
+    immediate ? 0 : VALIDATE_DELAY_MS,
+  );
+}
+
+/** Drops a scheduled automatic run (a run starts now). */
+export function cancelAutorun() {
+  clearTimeout(autorunTimer);
+  setAutorun(false);
+}
+
+/** Validates the form's scenario; shows the problems; true when it can run. */
+export async function checkForm() {
+  const seq = ++validateSeq;
+  const scenario = clone(controls.scenario);
+  setFormState('checking');
+  const problems = state.local.length ? [] : await validate(scenario);
+  if (seq !== validateSeq) return false;
+  update({ problems });
+  const unplaced = controls.showProblems(problems);
+  const general = $('#form-problems');
+  replace(
+    general,
+    unplaced.map((p) => h('li', { text: p.path ? `${p.path}: ${p.message}` : p.message })),
+  );
+  general.hidden = !unplaced.length;
+  updateRunButton();
+  if (!problems.length && !state.local.length) updateUrl();
+  markStale();
+  const ok = !problems.length && !state.local.length;
+  // A later edit is checked again: only the last check sets the state.
+  if (seq === validateSeq) setFormState(ok ? 'valid' : 'invalid');
+  return ok;
+}
+
+/**
+ * The API's problems of a scenario (validateScenario never throws for a
+ * bad one: a failure here is the worker's, reported as one problem).
+ */
+export async function validate(scenario) {
+  try {
+    return await metaWorker.call('validate', { scenario });
+  } catch (e) {
+    return [{ path: '', message: e.message }];
+  }
+}
+
+function updateRunButton() {
+  const issues = [...state.local, ...state.problems];
+  const btn = $('#run');
+  const reason = $('#run-reason');
+  btn.disabled = issues.length > 0;
+  if (issues.length) {
+    const first = issues[0];
+    reason.textContent = `Can’t run: ${issues.length === 1 ? '' : `${issues.length} problems, first: `}${controls.labelFor(first.path)} — ${first.message}`;
+    reason.hidden = false;
+    btn.title = reason.textContent;
+  } else {
+    reason.textContent = '';
+    reason.hidden = true;
+    btn.title = 'Run this scenario (Ctrl+Enter)';
+  }
+}
+
+/** Shows "stale" when the valid form differs from the shown result's scenario (not during a run). */
+export function markStale() {
+  const valid = !state.problems.length && !state.local.length;
+  const stale = valid && state.result && state.submitted && canonical(state.submitted) !== canonical(controls.scenario);
+  $('#stale').hidden = !stale || state.running;
+}

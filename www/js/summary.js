@@ -1,0 +1,62 @@
+// The summary strip above the views: each method's RMSE per level and DOF
+// (the levels and their units from the core, presets().levels) and the
+// observer's time.
+import { h, $, replace } from './dom.js';
+import { num, seconds } from './format.js';
+import { state } from './state.js';
+
+export function renderSummary() {
+  const r = state.result;
+  const strip = $('#summary');
+  const dofs = r.labels.dofs;
+  const many = dofs.length > 1;
+  strip.classList.toggle('many', many);
+  const parallel = (r.workers ?? 1) > 1;
+  replace(
+    strip,
+    r.methods.map((m) =>
+      h(
+        'div',
+        { class: `method-card method-${m.method}`, 'data-method': m.method },
+        h('div', { class: 'method-name' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
+        h(
+          'table',
+          { class: 'card-table' },
+          many
+            ? h(
+                'thead',
+                {},
+                h(
+                  'tr',
+                  {},
+                  h('th', { text: '' }),
+                  dofs.map((d) => h('th', { text: d.replace(/-crank$/, '') })),
+                  h('th', { text: '' }),
+                ),
+              )
+            : null,
+          h(
+            'tbody',
+            {},
+            state.meta.levels.map(({ key, unit }) =>
+              h(
+                'tr',
+                {},
+                h('th', { scope: 'row', text: key }),
+                dofs.map((_, i) =>
+                  h('td', { class: 'num', 'data-testid': i === 0 ? `rmse-${key}` : null, 'data-value': String(m.rmse[key][i]), text: num(m.rmse[key][i], 3) }),
+                ),
+                h('td', { class: 'unit', text: unit }),
+              ),
+            ),
+          ),
+        ),
+        h('div', {
+          class: 'method-cost',
+          text: `observer ${seconds(m.observerSeconds)}${!parallel && m.costRatio != null && m.method !== 'errorEKF' ? ` (${num(m.costRatio, 3)}× errorEKF)` : ''}`,
+        }),
+      ),
+    ),
+  );
+  strip.prepend(h('div', { class: 'summary-head' }, h('span', { text: `RMSE after warm-up (t ≥ ${r.scenario.warmup} s)` })));
+}
