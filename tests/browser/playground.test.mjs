@@ -299,7 +299,9 @@ test('exports: the scenario JSON is the run’s scenario (and mbkf run reproduce
   assert.equal(results.history.time.length, results.history.truth.position[0].length);
   const summaryCsv = (await get('#export-summary')).toString();
   assert.match(summaryCsv.split('\n')[0], /^section,method,item,quantity,value,unit$/);
-  assert.match(summaryCsv, /rmse,AerrorEKF_SH,crank,position,[0-9.e-]+,rad/);
+  assert.match(summaryCsv, /rmse,AerrorEKF_SH,crank,position,[0-9.e-]+,rad$/m);
+  // The units are the core's (presets().levels), as the summary strip shows them.
+  assert.match(summaryCsv, /rmse,AerrorEKF_SH,crank,acceleration,[0-9.e-]+,rad\/s²$/m);
   // The Histories CSV has the CLI's --history columns (without its
   // readings, which the page does not hold), one row per recorded step.
   const hist = (await get('#export-history')).toString();

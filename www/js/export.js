@@ -1,13 +1,6 @@
 // Results as files: CSV (histories, summary) and JSON. Pure functions with
 // no DOM, so that the worker can format large files off the main thread.
 
-const LEVELS = [
-  ['position', 'rad'],
-  ['velocity', 'rad/s'],
-  ['acceleration', 'rad/s^2'],
-  ['force', 'N m'],
-];
-
 const csvCell = (v) => {
   if (typeof v === 'number') return Number.isFinite(v) ? String(v) : '';
   const s = String(v ?? '');
@@ -33,13 +26,16 @@ export function historyCsv(result, columns) {
   return `${rows.join('\n')}\n`;
 }
 
-/** RMSE, whiteness and cost of each method, long format. */
-export function summaryCsv(result) {
+/**
+ * RMSE, whiteness and cost of each method, long format. `levels`: the
+ * API's presets().levels, each {key, unit}, in the tables' order.
+ */
+export function summaryCsv(result, levels) {
   const { labels, methods } = result;
   const rows = [csvRow(['section', 'method', 'item', 'quantity', 'value', 'unit'])];
   for (const m of methods) {
-    for (const [level, u] of LEVELS) {
-      (m.rmse[level] ?? []).forEach((v, i) => rows.push(csvRow(['rmse', m.method, labels.dofs[i], level, v, u])));
+    for (const { key, unit } of levels) {
+      (m.rmse[key] ?? []).forEach((v, i) => rows.push(csvRow(['rmse', m.method, labels.dofs[i], key, v, unit])));
     }
     labels.sensors.forEach((s, j) => {
       rows.push(csvRow(['innovation', m.method, s, 'lag-1 autocorrelation', m.innovation.lag1Autocorrelation[j], '']));

@@ -62,7 +62,7 @@ const ops = {
   },
   exportFile({ kind, result }) {
     if (kind === 'history-csv') return historyCsv(result, mbkf.historyColumns({ labels: result.labels, methods: result.history.methods.map((m) => m.method) }));
-    if (kind === 'summary-csv') return summaryCsv(result);
+    if (kind === 'summary-csv') return summaryCsv(result, mbkf.presets().levels);
     if (kind === 'json') return resultJson(result);
     throw new Error(`unknown export kind ${kind}`);
   },

@@ -3,7 +3,7 @@
 import { h, replace } from '../dom.js';
 import { card, barChart, ChartSet, methodColor } from '../plot.js';
 import { num } from '../format.js';
-import { LEVELS, segmented } from './common.js';
+import { segmented } from './common.js';
 import { sensorUnit } from '../meta.js';
 import { unit as fmtUnit } from '../format.js';
 
@@ -49,12 +49,12 @@ export const accuracyView = {
         ),
       ),
       grid,
-      rmseTable(result),
+      rmseTable(result, ctx.meta.levels),
     );
     function build() {
       charts.clear();
       grid.replaceChildren();
-      for (const level of LEVELS) {
+      for (const level of ctx.meta.levels) {
         const title = `${level.label} RMSE`;
         const { card: c, body, setPng } = card(title, { subtitle: level.unit });
         grid.append(c);
@@ -86,9 +86,9 @@ function noiseNote({ result, meta }) {
 }
 
 /** RMSE table: methods in rows, level x DOF in columns; the best of each column in bold. */
-export function rmseTable(result) {
+export function rmseTable(result, levels) {
   const dofs = result.labels.dofs;
-  const cols = LEVELS.flatMap((l) => dofs.map((d, i) => ({ l, d, i })));
+  const cols = levels.flatMap((l) => dofs.map((d, i) => ({ l, d, i })));
   const best = cols.map(({ l, i }) => Math.min(...result.methods.map((m) => m.rmse[l.key]?.[i]).filter(Number.isFinite)));
   return h(
     'table',
@@ -101,7 +101,7 @@ export function rmseTable(result) {
         'tr',
         {},
         h('th', { rowspan: dofs.length > 1 ? 2 : 1, text: 'method' }),
-        LEVELS.map((l) => h('th', { colspan: dofs.length, text: `${l.label} (${l.unit})` })),
+        levels.map((l) => h('th', { colspan: dofs.length, text: `${l.label} (${l.unit})` })),
       ),
       dofs.length > 1
         ? h(

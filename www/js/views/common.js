@@ -2,7 +2,7 @@
 import { h } from '../dom.js';
 
 /**
- * What a view module exports (one object, listed in app.js VIEWS).
+ * What a view module exports (one object, listed in tabs.js VIEWS).
  * @typedef {object} View
  * @property {string} id the tab's id, also `?view=` in the URL
  * @property {string} title the tab's text
@@ -12,12 +12,12 @@ import { h } from '../dom.js';
  *   result (the studies); otherwise drawn for each new result
  * @property {(el: HTMLElement, ctx: ViewContext) => ViewInstance} render
  *   fills `el` (the view's panel); charts are created in later tasks
- *   (plot.js ChartSet), and app.js sets `el.dataset.drawn = '1'` once the
+ *   (plot.js ChartSet), and tabs.js sets `el.dataset.drawn = '1'` once the
  *   last of them is drawn
  */
 
 /**
- * What `render` returns: the hooks app.js calls.
+ * What `render` returns: the hooks the page calls (tabs.js, runs.js).
  * @typedef {object} ViewInstance
  * @property {() => void} [destroy] before the view is drawn for another
  *   result: free charts, stop timers
@@ -26,7 +26,7 @@ import { h } from '../dom.js';
  */
 
 /**
- * What app.js gives a view. Read-only: a view changes the page only
+ * What tabs.js gives a view. Read-only: a view changes the page only
  * through the functions here.
  * @typedef {object} ViewContext
  * @property {object} result the displayed RunResult (null for views with
@@ -51,13 +51,6 @@ import { h } from '../dom.js';
  * @property {(text: string, kind?: 'info' | 'warn' | 'error') => void} notice
  *   a message at the top of the page
  */
-
-export const LEVELS = [
-  { key: 'position', label: 'Position', unit: 'rad' },
-  { key: 'velocity', label: 'Velocity', unit: 'rad/s' },
-  { key: 'acceleration', label: 'Acceleration', unit: 'rad/s²' },
-  { key: 'force', label: 'Force', unit: 'N m' },
-];
 
 /** A draw hook that shades the warm-up and marks the onset of a fault. */
 export function timeDecor(scenario) {

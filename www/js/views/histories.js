@@ -4,7 +4,7 @@
 // double-click to reset; cursors are synchronized.
 import { h, replace } from '../dom.js';
 import { card, lineChart, ChartSet, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
-import { LEVELS, timeDecor, segmented, emptyNote } from './common.js';
+import { timeDecor, segmented, emptyNote } from './common.js';
 
 export const historiesView = {
   id: 'histories',
@@ -84,7 +84,7 @@ export const historiesView = {
       const missing = [];
       dofs.forEach((dof, i) => {
         if (dofs.length > 1) grid.append(h('h3', { class: 'grid-heading', text: `DOF ${i + 1}: ${dof} angle` }));
-        for (const level of LEVELS) {
+        for (const level of ctx.meta.levels) {
           // Recorded readings may give no truth at this level (observeReadings: empty arrays).
           const truth = hist.truth[level.key]?.[i]?.length ? hist.truth[level.key][i] : null;
           const errors = mode === 'errors';

@@ -8,7 +8,6 @@ import { settled } from '../plot.js';
 import { heatmap, heatmapCanvas } from '../heatmap.js';
 import { clone } from '../scenario.js';
 import { seconds } from '../format.js';
-import { LEVELS } from './common.js';
 
 /** The paper's window grid (the API's sweepGrid()). */
 export function sweepWindows(meta) {
@@ -130,7 +129,7 @@ export const sweepView = {
       const maps = [];
       const dofs = sw?.dofs ?? ['DOF'];
       const sensorLabels = sw?.sensorLabels ?? [];
-      for (const level of LEVELS)
+      for (const level of ctx.meta.levels)
         dofs.forEach((d, i) =>
           maps.push(
             heatmap({
