@@ -1,4 +1,4 @@
-// The Paper view over seeds (issue 10, item 4): 2 seeds and both shaping
+// The Paper view over seeds: 2 seeds and both shaping
 // rules on the quick (30 s) length. The scenarios and the tables come from
 // the core (seededScenarios, paperTables in a worker); here the tables
 // must hold a row per set, method and rule, with a spread over the seeds,

@@ -1,5 +1,5 @@
 // The shaping-rule select (filter.shapingRule) and "Your readings..."
-// (issue 12: observeReadings in the worker) in headless Chromium. The
+// (observeReadings in the worker, docs/READINGS.md) in headless Chromium. The
 // page's numbers are checked against the same wasm API under Node.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
