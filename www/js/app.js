@@ -56,7 +56,7 @@ async function boot() {
   }
 
   const controls = new Controls($('#controls-form'), meta, {
-    onChange: (sc, local) => formChanged(sc, local),
+    onChange: (_scenario, local) => formChanged(local),
     onRandomSeed: () => metaWorker.call('randomSeed').catch(() => Math.floor(Math.random() * 2 ** 32)),
     expandSensors: (scenario) => metaWorker.call('sensorSpecs', { scenario }),
   });

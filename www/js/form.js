@@ -27,14 +27,9 @@ export function wireForm() {
   ex.addEventListener('change', () => {
     const e = examples[Number(ex.value)];
     ex.value = '';
-    if (!e) return;
-    controls.setScenario(merge(meta.defaults, e.patch));
-    formChanged(controls.scenario, [], { immediate: true });
+    if (e) loadScenario(merge(meta.defaults, e.patch));
   });
-  $('#reset').addEventListener('click', () => {
-    controls.setScenario(meta.defaults);
-    formChanged(controls.scenario, [], { immediate: true });
-  });
+  $('#reset').addEventListener('click', () => loadScenario(meta.defaults));
   $('#controls-form').addEventListener('submit', (e) => e.preventDefault());
   $('#run-reason').addEventListener('click', () => {
     const p = firstIssue();
@@ -62,14 +57,26 @@ function exampleScenarios(meta) {
   return list.filter((e) => !e.need || has(e.need));
 }
 
-/** The form's first problem (unparsable fields first), or undefined when it can run. */
-export const firstIssue = () => [...state.local, ...state.problems][0];
+/** The form's problems: the fields that do not parse, then the API's. */
+const formIssues = () => [...state.local, ...state.problems];
+
+/** The form's first problem, or undefined when it can run. */
+export const firstIssue = () => formIssues()[0];
+
+/** Whether the form's scenario can run (as last checked). */
+export const formValid = () => formIssues().length === 0;
+
+/** Puts `scenario` (an example, the defaults, a file, a link) in the form and checks it now. */
+export function loadScenario(scenario) {
+  controls.setScenario(scenario);
+  formChanged([], { immediate: true });
+}
 
 /**
  * After an edit (`local`: the fields that do not parse): the check after a
  * short delay, then the automatic run if it is on and the form is valid.
  */
-export function formChanged(_scenario, local, { immediate = false } = {}) {
+export function formChanged(local, { immediate = false } = {}) {
   update({ local });
   updateRunButton();
   setFormState('checking');
@@ -109,9 +116,9 @@ export async function checkForm() {
   );
   general.hidden = !unplaced.length;
   updateRunButton();
-  if (!problems.length && !state.local.length) updateUrl();
+  const ok = formValid();
+  if (ok) updateUrl();
   markStale();
-  const ok = !problems.length && !state.local.length;
   // A later edit is checked again: only the last check sets the state.
   if (seq === validateSeq) setFormState(ok ? 'valid' : 'invalid');
   return ok;
@@ -130,7 +137,7 @@ export async function validate(scenario) {
 }
 
 function updateRunButton() {
-  const issues = [...state.local, ...state.problems];
+  const issues = formIssues();
   const btn = $('#run');
   const reason = $('#run-reason');
   btn.disabled = issues.length > 0;
@@ -148,7 +155,6 @@ function updateRunButton() {
 
 /** Shows "stale" when the valid form differs from the shown result's scenario (not during a run). */
 export function markStale() {
-  const valid = !state.problems.length && !state.local.length;
-  const stale = valid && state.result && state.submitted && canonical(state.submitted) !== canonical(controls.scenario);
+  const stale = formValid() && state.result && state.submitted && canonical(state.submitted) !== canonical(controls.scenario);
   $('#stale').hidden = !stale || state.running;
 }

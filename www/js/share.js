@@ -6,7 +6,7 @@ import { isObject, merge } from './scenario.js';
 import { controls, metaWorker, state } from './state.js';
 import { VIEWS } from './tabs.js';
 import { shareUrl } from './url.js';
-import { formChanged } from './form.js';
+import { loadScenario } from './form.js';
 import { notice } from './notices.js';
 
 /** Wires Share, the dialog's copy buttons, the scenario's export and import, and the result's downloads. */
@@ -73,9 +73,7 @@ export async function importScenario(file) {
     if (file.size > 1 << 20) throw new Error('the file is larger than 1 MB');
     const parsed = JSON.parse(await file.text());
     if (!isObject(parsed)) throw new Error('it is not a JSON object');
-    const sc = merge(state.meta.defaults, parsed);
-    controls.setScenario(sc);
-    formChanged(controls.scenario, [], { immediate: true });
+    loadScenario(merge(state.meta.defaults, parsed));
     notice(`Loaded ${file.name}.`, 'info');
   } catch (err) {
     notice(`Could not open ${file.name}: ${err.message}.`, 'error');

@@ -5,7 +5,7 @@ import { $ } from './dom.js';
 import { clone, encodeScenario, decodeScenario, readParams } from './scenario.js';
 import { EMBED, controls, state } from './state.js';
 import { DEFAULT_VIEW, isView, showView } from './tabs.js';
-import { formChanged, validate } from './form.js';
+import { formValid, loadScenario, validate } from './form.js';
 import { notice } from './notices.js';
 
 /** Writes the view, the form's scenario (when valid) and the views' parameters into the URL's hash. */
@@ -13,8 +13,7 @@ export function updateUrl() {
   if (EMBED || !state.meta) return;
   const params = new URLSearchParams();
   if (state.view !== DEFAULT_VIEW) params.set('view', state.view);
-  const ok = !state.problems.length && !state.local.length;
-  const s = ok ? encodeScenario(controls.scenario, state.meta.defaults) : readParams(location.hash).get('s');
+  const s = formValid() ? encodeScenario(controls.scenario, state.meta.defaults) : readParams(location.hash).get('s');
   if (s) params.set('s', s);
   for (const [k, v] of Object.entries(state.viewParams)) params.set(k, v);
   const hash = params.toString();
@@ -61,8 +60,7 @@ export function followHash() {
       const sc = s ? decodeScenario(s, state.meta.defaults) : clone(state.meta.defaults);
       const problems = await validate(sc);
       if (problems.length) throw new Error(`its scenario is invalid (${problems[0].path}: ${problems[0].message})`);
-      controls.setScenario(sc);
-      formChanged(controls.scenario, [], { immediate: true });
+      loadScenario(sc);
     } catch (e) {
       notice(`This link could not be used: ${e.message}. The scenario was left as it was.`, 'warn');
     }
