@@ -4,9 +4,9 @@
 // artifacts/playground-perf.json (see docs/PLAYGROUND.md).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { writeFileSync, mkdirSync, readFileSync } from 'node:fs';
+import { writeFileSync, mkdirSync, mkdtempSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { loadavg, cpus } from 'node:os';
+import { loadavg, cpus, tmpdir } from 'node:os';
 import { execFileSync } from 'node:child_process';
 import {
   ROOT,
@@ -236,6 +236,28 @@ test('a malformed link falls back to the defaults with a notice, and URL text is
   assert.equal(await p2.evaluate(() => document.querySelectorAll('script:not([src])').length), 0);
   await screenshot(p2, 'malformed-link');
   await p2.close();
+});
+
+test('an example, a link edited by hand, a scenario file and Reset each put their scenario in the form and rerun', { timeout: 120_000 }, async () => {
+  const page = await env.open(`#s=${SHORT}`);
+  await waitForRuns(page, 1);
+  const ran = async (n) => {
+    await waitForRuns(page, n);
+    return page.evaluate(() => window.__mbkf.lastScenario);
+  };
+  await page.selectOption('#examples', { label: 'Quick look: 30 s' });
+  assert.equal((await ran(2)).duration, 30);
+  await page.evaluate((s) => (location.hash = `s=${s}`), b64({ duration: 10, warmup: 2 }));
+  assert.equal((await ran(3)).duration, 10);
+  const file = join(mkdtempSync(join(tmpdir(), 'mbkf-scenario-')), 'short.json');
+  writeFileSync(file, JSON.stringify({ duration: 15, warmup: 2 }));
+  await page.setInputFiles('#import-scenario', file);
+  assert.equal((await ran(4)).duration, 15);
+  assert.match(await page.textContent('#notices'), /Loaded short\.json\./);
+  await page.click('#reset');
+  await page.waitForFunction(() => document.querySelector('#f-duration').value === '180' && location.hash === '');
+  assert.deepEqual(page.errors, []);
+  await page.close();
 });
 
 test('embed mode shows one view and a run button', { timeout: 60_000 }, async () => {
