@@ -8,7 +8,7 @@
 // launches Debian's Chromium (playwright-core, headless, --no-sandbox, a
 // fresh profile) and measures, in the page's own clock:
 //  (a) the default run: from the click on Run to body[data-state="done"]
-//      (www/js/app.js sets it once the results are drawn), after the
+//      (www/js/runs.js sets it once the results are drawn), after the
 //      page's automatic first run has finished;
 //  (b) the Paper view's study as the page starts it (180 s runs, 1 seed,
 //      the paper's rule, its default number of workers): from the click on
