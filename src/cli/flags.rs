@@ -3,11 +3,15 @@
 //! `filter.mlWindow`; docs/scenario.schema.json) and how it sets it. Both
 //! applying the flags and naming a field's problems by its flag read these
 //! rows ([`Given`]), so there is no separate list of renames to keep in
-//! step. Also the flag groups that `run`, `paper` and `sweep` share.
+//! step. Also the flag groups that `run`, `paper` and `sweep` share, and
+//! the values the tool parses itself (names and lists of names).
 
-use super::{parse_methods, Failure, Res};
+use super::failure::{Failure, Res};
 use clap::Args;
-use mbkf::experiment::scenario::Scenario;
+use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
+use mbkf::filter::{Method, ShapingRule, PAPER_METHODS};
+use mbkf::model::linkage::presets;
+use mbkf::model::sensors::SET_NAMES;
 
 /// A flag that sets one field of the scenario.
 pub struct FieldFlag<A> {
@@ -205,4 +209,76 @@ impl SeedsArg {
                 }
             })
     }
+}
+
+/// Sets the preset mechanism `name` (`--mechanism`); `Ok(false)`: none given.
+pub fn set_mechanism(sc: &mut Scenario, name: Option<&str>) -> Res<bool> {
+    let Some(name) = name else {
+        return Ok(false);
+    };
+    if !presets::NAMES.contains(&name) {
+        return Err(Failure::Input(format!(
+            "--mechanism: unknown mechanism \"{name}\"; presets are {}",
+            presets::NAMES.join(", ")
+        )));
+    }
+    sc.mechanism = Mechanism::Preset(name.to_string());
+    Ok(true)
+}
+
+/// Sets the named sensor set `name` (`--sensors`); `Ok(false)`: none given.
+pub fn set_sensors(sc: &mut Scenario, name: Option<&str>) -> Res<bool> {
+    let Some(name) = name else {
+        return Ok(false);
+    };
+    if !SET_NAMES.contains(&name) {
+        return Err(Failure::Input(format!(
+            "--sensors: unknown sensor set \"{name}\"; sets are {}",
+            SET_NAMES.join(", ")
+        )));
+    }
+    sc.sensors = Sensors::Named(name.to_string());
+    Ok(true)
+}
+
+/// `--method`: a method, a comma-separated list, `all` or `paper`.
+fn parse_methods(text: &str) -> Res<Vec<Method>> {
+    if text == "all" {
+        return Ok(Method::all().collect());
+    }
+    if text == "paper" {
+        return Ok(PAPER_METHODS.to_vec());
+    }
+    text.split(',')
+        .map(|s| {
+            Method::from_name(s.trim()).ok_or_else(|| {
+                Failure::Input(format!(
+                    "--method: unknown method \"{}\"; methods are {} (or all, or paper)",
+                    s.trim(),
+                    Method::names()
+                ))
+            })
+        })
+        .collect()
+}
+
+/// `--shaping-rule`: a rule or a comma-separated list, each rule once.
+pub fn parse_rules(text: &str) -> Res<Vec<ShapingRule>> {
+    let mut rules = Vec::new();
+    for part in text.split(',') {
+        let rule = ShapingRule::from_name(part.trim()).ok_or_else(|| {
+            Failure::Input(format!(
+                "--shaping-rule: unknown rule \"{}\"; rules are paper, robust",
+                part.trim()
+            ))
+        })?;
+        if rules.contains(&rule) {
+            return Err(Failure::Input(format!(
+                "--shaping-rule: \"{}\" is listed twice",
+                rule.name()
+            )));
+        }
+        rules.push(rule);
+    }
+    Ok(rules)
 }

@@ -1,20 +1,21 @@
 //! `mbkf observe SCENARIO.json --readings FILE.csv`: the scenario's methods
-//! on recorded readings (src/experiment/readings.rs, docs/READINGS.md), and
-//! `mbkf run --readings-out FILE.csv`, which writes a run's readings in
-//! that format.
+//! on recorded readings (src/experiment/readings.rs, docs/READINGS.md);
+//! `mbkf run --readings-out FILE.csv` writes a run's readings in that
+//! format.
 
-use super::{
-    print, read_text, rmse_table, whiteness_and_cost_tables, write_csv, Failure, Progress, Res,
-};
+use super::failure::{Failure, Res};
+use super::history::{max_points, write_observed_history};
+use super::input::read_text;
+use super::output::{create, print};
+use super::progress::Progress;
+use super::run::{rmse_table, whiteness_and_cost_tables};
 use clap::Args;
-use mbkf::experiment::columns::history_columns;
-use mbkf::experiment::readings::{self, ObservedRun, Readings};
-use mbkf::experiment::run::{Monitor, Observations, OpenLoop, ThreeSimulations};
+use mbkf::experiment::readings::{self, ObservedRun};
+use mbkf::experiment::run::Monitor;
 use mbkf::experiment::scenario::Scenario;
-use mbkf::experiment::simulation::Setup;
 use std::fs::File;
-use std::io::{self, BufReader, BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::io::{self, BufReader, Write};
+use std::path::PathBuf;
 
 pub const READINGS_FORMAT: &str = "\
 Readings CSV (--readings FILE.csv; docs/READINGS.md): a header, then one row per step with a reading.
@@ -44,13 +45,7 @@ pub struct ObserveArgs {
     history: Option<PathBuf>,
 }
 
-fn create(path: &Path, flag: &str) -> Res<BufWriter<File>> {
-    File::create(path)
-        .map(BufWriter::new)
-        .map_err(|e| Failure::Input(format!("{flag} {}: cannot create: {e}", path.display())))
-}
-
-pub fn cmd_observe(a: ObserveArgs) -> Res<()> {
+pub fn execute(a: ObserveArgs) -> Res<()> {
     let text = read_text(&a.scenario, "scenario")?;
     let scenario = Scenario::from_json(&text)
         .map_err(|e| Failure::Input(format!("{}: {e}", a.scenario.display())))?;
@@ -85,17 +80,13 @@ pub fn cmd_observe(a: ObserveArgs) -> Res<()> {
         Some(path) => Some(create(path, "--history")?),
         None => None,
     };
-    let max_points = if a.history.is_some() {
-        usize::MAX
-    } else {
-        mbkf::experiment::run::MAX_HISTORY_POINTS
-    };
-    let result = readings::run_readings(&setup, &data, max_points, &mut progress.piece());
+    let points = max_points(a.history.is_some());
+    let result = readings::run_readings(&setup, &data, points, &mut progress.piece());
     progress.finish();
     let result = result?;
     if let (Some(file), Some(path)) = (history_file.as_mut(), &a.history) {
         let fail = |e: io::Error| Failure::Numerical(format!("--history {}: {e}", path.display()));
-        write_history(file, &result, &data).map_err(fail)?;
+        write_observed_history(file, &result, &data).map_err(fail)?;
         file.flush().map_err(fail)?;
     }
     print(a.json, &result, || table(&result))
@@ -133,53 +124,4 @@ fn table(r: &ObservedRun) -> String {
     }
     out.push_str(&whiteness_and_cost_tables(run));
     out
-}
-
-/// The observe history: `run --history`'s columns (experiment/columns.rs),
-/// the truth only for the truth columns given, the readings from the file.
-fn write_history(out: &mut dyn Write, r: &ObservedRun, data: &Readings) -> io::Result<()> {
-    let run = &r.run;
-    let h = &run.history;
-    let rows = h.time.len();
-    let m = run.labels.sensors.len();
-    let reading: Vec<Vec<f64>> = (0..m)
-        .map(|j| {
-            (0..rows)
-                .map(|k| data.reading(k).map_or(f64::NAN, |r| r[j]))
-                .collect()
-        })
-        .collect();
-    let methods: Vec<_> = h.methods.iter().map(|mh| mh.method).collect();
-    // Series the file does not give (truth columns left out) are absent.
-    let cols: Vec<(String, &[f64])> = history_columns(&run.labels, &methods, m)
-        .into_iter()
-        .filter_map(|c| {
-            let v = c.series.values(h, &reading)?;
-            (v.len() == rows).then_some((c.name, v))
-        })
-        .collect();
-    write_csv(out, &cols, rows)
-}
-
-/// The file of `run --readings-out`, created before the run so that a bad
-/// path fails at once.
-pub fn create_readings_out(path: &Path) -> Res<BufWriter<File>> {
-    create(path, "--readings-out")
-}
-
-/// Writes the readings of `scenario`'s three simulations with their truth
-/// columns: the same seeded draw on the same ground truth as the run, so
-/// the same numbers.
-pub fn write_run_readings(file: &mut BufWriter<File>, path: &Path, scenario: &Scenario) -> Res<()> {
-    let setup = Setup::new(scenario)?;
-    let steps = setup.steps.max(1);
-    let sims = ThreeSimulations::new(
-        setup,
-        steps,
-        OpenLoop::Skip,
-        &mut mbkf::experiment::run::NativeClock::default(),
-    )?;
-    let fail = |e: io::Error| Failure::Numerical(format!("--readings-out {}: {e}", path.display()));
-    readings::write_readings(file, &sims, true).map_err(fail)?;
-    file.flush().map_err(fail)
 }

@@ -1,7 +1,13 @@
 //! The field flags (flags.rs): every flag is declared as setting a field or
 //! not, and every field flag's bad value is reported under the flag.
 
-use super::*;
+use super::failure::Failure;
+use super::flags::Given;
+use super::{paper, run, simulate, sweep, Cli, Command};
+use clap::{CommandFactory, Parser};
+use mbkf::experiment::simulation::Setup;
+use mbkf::filter::{Method, ShapingRule};
+use mbkf::model::linkage::presets;
 
 /// Flags that set no scenario field: outputs, files, the seeds list,
 /// clap's own.
@@ -79,10 +85,10 @@ fn check(args: &[&str]) -> (Given, Result<(), String>) {
         Err(e) => return (Given::default(), Err(e.to_string())),
     };
     let built = match &cli.command {
-        Command::Simulate(a) => simulate_scenario(a).map(|(sc, g)| (vec![sc], g)),
-        Command::Run(a) => run_scenario(a).map(|(sc, g)| (vec![sc], g)),
-        Command::Paper(a) => paper_scenarios(a),
-        Command::Sweep(a) => sweep_scenario(a).map(|(sc, g)| (vec![sc], g)),
+        Command::Simulate(a) => simulate::scenario(a).map(|(sc, g)| (vec![sc], g)),
+        Command::Run(a) => run::scenario(a).map(|(sc, g)| (vec![sc], g)),
+        Command::Paper(a) => paper::scenarios(a),
+        Command::Sweep(a) => sweep::scenario(a).map(|(sc, g)| (vec![sc], g)),
         _ => panic!("not a command with field flags: {args:?}"),
     };
     let (scenarios, given) = match built {

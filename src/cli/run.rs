@@ -1,0 +1,298 @@
+//! `mbkf run`: the observers on one scenario (the default, a file or
+//! standard input, with flags over it), as tables or JSON; optionally its
+//! whole history and its readings as CSV files.
+
+use super::failure::{Failure, Res};
+use super::flags::{set_mechanism, set_sensors, FieldFlag, Given, MethodArg, Timing};
+use super::flags::{METHOD, TIMING};
+use super::history::{max_points, write_run_history};
+use super::input::read_scenario;
+use super::output::{create, print};
+use super::progress::Progress;
+use clap::Args;
+use mbkf::experiment::levels::Level;
+use mbkf::experiment::readings::write_readings;
+use mbkf::experiment::run::{run, NativeClock, OpenLoop, RunResult, ThreeSimulations};
+use mbkf::experiment::scenario::Scenario;
+use mbkf::experiment::simulation::Setup;
+use mbkf::study::{self, corr4, markdown_table, sig3};
+use std::io::{self, Write};
+use std::path::PathBuf;
+
+// Macros, not consts: `mbkf run --help` shows the history columns after
+// the examples (concat!).
+macro_rules! examples {
+    () => {
+        "Examples:
+  mbkf run                                        the paper's default scenario
+  mbkf run --mechanism five-bar --sensors gyro-crank --method AerrorEKF_SH --json
+  mbkf run --print-default-scenario > s.json      edit it, then: mbkf run s.json
+  mbkf run - --duration 30 --warmup 5 < s.json    the scenario from standard input"
+    };
+}
+
+macro_rules! history_columns {
+    () => {
+        "\
+History CSV (--history FILE.csv): one row per integration step (t = 0, dt, 2 dt, ...), every \
+series at every step, 'NaN' where a series has no value at a step (readings and innovations at \
+steps without a reading, e.g. t = 0). Columns, in this order:
+  t                               time (s)
+  gt.<dof>.position               ground truth DOF angle (rad)
+  gt.<dof>.velocity               ground truth DOF angular velocity (rad/s)
+  gt.<dof>.acceleration           ground truth DOF angular acceleration (rad/s^2)
+  gt.<dof>.force                  reference force: the DOF torque the bad model needs to follow the ground truth (N m)
+  gt.q.<coordinate>               every natural coordinate of the ground truth (<point>.x, <point>.y in m; <dof>.angle in rad)
+  model.<dof>.position|velocity|acceleration   the model with errors, without observer
+  model.q.<coordinate>            every natural coordinate of the model with errors
+  reading.<j>                     the noisy reading of sensor j (0-based index in the sensor list; rad, rad/s or m/s^2)
+then for each method run (<method> = errorEKF, AerrorEKF, AerrorEKF_SH):
+  <method>.<dof>.position|velocity|acceleration   the observer's estimate
+  <method>.<dof>.force            the estimated DOF force Qm (N m)
+  <method>.q.<coordinate>         the observer's natural coordinates
+  <method>.innovation.<j>         innovation (reading minus prediction) of sensor j
+  <method>.plantNoise.<dof>       plant-noise variance of the DOF acceleration (rad^2/s^4)
+  <method>.psi.<dof>.<level>      shaping weight psi of the state <level> (position, velocity, acceleration) of <dof>
+  <method>.P.<dof>.<level>        diagonal of the state covariance P for that state
+<dof> is the name of the DOF's bar (crank; left-crank, right-crank for the five-bar)."
+    };
+}
+
+pub const EXAMPLES: &str = examples!();
+pub const LONG_HELP: &str = concat!(examples!(), "\n\n", history_columns!());
+
+#[derive(Args)]
+pub struct RunArgs {
+    /// A scenario (JSON, camelCase keys; see --print-default-scenario); `-`: standard input. Flags override it.
+    #[arg(value_name = "SCENARIO.json")]
+    scenario: Option<PathBuf>,
+    /// Preset mechanism: four-bar or five-bar.
+    #[arg(long, value_name = "M")]
+    mechanism: Option<String>,
+    /// Named sensor set: encoder, gyro-crank, gyro-coupler or accelerometers.
+    #[arg(long, value_name = "S")]
+    sensors: Option<String>,
+    #[command(flatten)]
+    method: MethodArg,
+    #[command(flatten)]
+    timing: Timing,
+    /// Integration step of the simulations and the observers (s) [default: 0.005, the paper's;
+    /// `run SCENARIO.json`: the file's].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    dt: Option<f64>,
+    /// ML window N (corrections) of AerrorEKF and AerrorEKF_SH.
+    #[arg(long, value_name = "N")]
+    ml_window: Option<usize>,
+    /// Shaping-filter window n (innovations) of AerrorEKF_SH.
+    #[arg(long, value_name = "n")]
+    sh_window: Option<usize>,
+    /// Seed of the sensor noise.
+    #[arg(long, value_name = "K")]
+    seed: Option<u32>,
+    /// Print one JSON object {scenario, labels, methods: [{method, rmse, innovation, observerSeconds, ...}]}.
+    #[arg(long)]
+    json: bool,
+    /// Write every history, every step, as CSV (columns: see `mbkf run --help`).
+    #[arg(long, value_name = "FILE.csv")]
+    history: Option<PathBuf>,
+    /// Print the default scenario (JSON) and exit.
+    #[arg(long)]
+    print_default_scenario: bool,
+    /// Write the run's readings as a readings CSV with its truth columns (input of `mbkf observe`).
+    #[arg(long, value_name = "FILE.csv")]
+    readings_out: Option<PathBuf>,
+}
+
+/// `run`'s own field flags (`--method`, `--duration`, `--warmup`: the groups').
+const RUN: &[FieldFlag<RunArgs>] = &[
+    FieldFlag {
+        flag: "--mechanism",
+        field: "mechanism",
+        apply: |a, sc| set_mechanism(sc, a.mechanism.as_deref()),
+    },
+    FieldFlag {
+        flag: "--sensors",
+        field: "sensors",
+        apply: |a, sc| set_sensors(sc, a.sensors.as_deref()),
+    },
+    FieldFlag {
+        flag: "--dt",
+        field: "dt",
+        apply: |a, sc| Ok(a.dt.map(|dt| sc.dt = dt).is_some()),
+    },
+    FieldFlag {
+        flag: "--ml-window",
+        field: "filter.mlWindow",
+        apply: |a, sc| Ok(a.ml_window.map(|n| sc.filter.ml_window = n).is_some()),
+    },
+    FieldFlag {
+        flag: "--sh-window",
+        field: "filter.shWindow",
+        apply: |a, sc| Ok(a.sh_window.map(|n| sc.filter.sh_window = n).is_some()),
+    },
+    FieldFlag {
+        flag: "--seed",
+        field: "seed",
+        apply: |a, sc| Ok(a.seed.map(|k| sc.seed = k).is_some()),
+    },
+];
+
+/// The scenario of `run`: the file's (or the default) with the flags applied.
+pub fn scenario(a: &RunArgs) -> Res<(Scenario, Given)> {
+    let mut sc = match &a.scenario {
+        Some(path) => read_scenario(path)?,
+        None => Scenario::default(),
+    };
+    let mut given = Given::default();
+    given.apply(RUN, a, &mut sc)?;
+    given.apply(METHOD, &a.method, &mut sc)?;
+    given.apply(TIMING, &a.timing, &mut sc)?;
+    Ok((sc, given))
+}
+
+pub fn execute(a: RunArgs) -> Res<()> {
+    if a.print_default_scenario {
+        println!("{}", Scenario::default().to_json());
+        return Ok(());
+    }
+    let (sc, given) = scenario(&a)?;
+    // Validate first (all problems at once) so that no file is created
+    // for a bad scenario.
+    Setup::new(&sc).map_err(|e| given.failure(e))?;
+    let mut history_file = match &a.history {
+        Some(path) => Some(create(path, "--history")?),
+        None => None,
+    };
+    let mut readings_file = match &a.readings_out {
+        Some(path) => Some(create(path, "--readings-out")?),
+        None => None,
+    };
+    let progress = Progress::new(1, "run");
+    let result = run(&sc, max_points(a.history.is_some()), &mut progress.piece());
+    progress.finish();
+    let result = result.map_err(|e| given.failure(e))?;
+    if history_file.is_some() || readings_file.is_some() {
+        let sims = simulations(&result.scenario)?;
+        if let (Some(file), Some(path)) = (history_file.as_mut(), &a.history) {
+            let fail =
+                |e: io::Error| Failure::Numerical(format!("--history {}: {e}", path.display()));
+            write_run_history(file, &result, &sims, &fail)?;
+            file.flush().map_err(fail)?;
+        }
+        if let (Some(file), Some(path)) = (readings_file.as_mut(), &a.readings_out) {
+            let fail = |e: io::Error| {
+                Failure::Numerical(format!("--readings-out {}: {e}", path.display()))
+            };
+            write_readings(file, &sims, true).map_err(fail)?;
+            file.flush().map_err(fail)?;
+        }
+    }
+    print(a.json, &result, || table(&result))
+}
+
+/// The run's ground truth and readings once more (the core's history does
+/// not keep the readings): the same seeded draw on the same ground truth,
+/// so the same numbers.
+fn simulations(scenario: &Scenario) -> Res<ThreeSimulations> {
+    let setup = Setup::new(scenario)?;
+    let stride = setup.steps.max(1);
+    Ok(ThreeSimulations::new(
+        setup,
+        stride,
+        OpenLoop::Skip,
+        &mut NativeClock::default(),
+    )?)
+}
+
+fn table(r: &RunResult) -> String {
+    let sc = &r.scenario;
+    let mut out = format!(
+        "{} with sensors {} ({}), {} s at dt = {} s, statistics over t >= {} s, seed {}\n\n",
+        study::mechanism_name(sc),
+        study::sensors_name(sc),
+        r.labels.sensors.join(", "),
+        sc.duration,
+        sc.dt,
+        sc.warmup,
+        sc.seed
+    );
+    out.push_str(&rmse_table(r));
+    out.push_str(&whiteness_and_cost_tables(r));
+    out
+}
+
+/// The RMSE of every method and DOF at every level (`run`'s table, and
+/// `observe`'s with truth columns).
+pub fn rmse_table(r: &RunResult) -> String {
+    let mut header: Vec<String> = vec!["method".into(), "DOF".into()];
+    header.extend(
+        Level::ALL
+            .iter()
+            .map(|l| format!("{} ({})", l.key(), l.unit())),
+    );
+    let mut body = Vec::new();
+    for m in &r.methods {
+        for (i, d) in r.labels.dofs.iter().enumerate() {
+            let mut row = vec![m.method.name().to_string(), d.clone()];
+            row.extend(Level::ALL.iter().map(|l| sig3(l.of(&m.rmse)[i])));
+            body.push(row);
+        }
+    }
+    let mut out = String::from("RMSE\n\n");
+    out.push_str(&markdown_table(&header, &body));
+    out
+}
+
+/// The innovation whiteness and the cost of every method.
+pub fn whiteness_and_cost_tables(r: &RunResult) -> String {
+    let mut out = String::new();
+    let header: Vec<String> = [
+        "method",
+        "sensor",
+        "lag-1 autocorrelation",
+        "KS distance",
+        "95% band",
+        "white?",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let mut body = Vec::new();
+    for m in &r.methods {
+        let w = &m.innovation;
+        for (j, s) in r.labels.sensors.iter().enumerate() {
+            body.push(vec![
+                m.method.name().into(),
+                s.clone(),
+                corr4(w.lag1_autocorrelation[j]),
+                sig3(w.ks_distance[j]),
+                sig3(w.band[j]),
+                if w.ks_distance[j] <= w.band[j] {
+                    "yes".into()
+                } else {
+                    "no".into()
+                },
+            ]);
+        }
+    }
+    out.push_str("\nInnovation whiteness\n\n");
+    out.push_str(&markdown_table(&header, &body));
+    let header: Vec<String> = ["method", "observer time (s)", "ratio to errorEKF"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let body: Vec<Vec<String>> = r
+        .methods
+        .iter()
+        .map(|m| {
+            vec![
+                m.method.name().into(),
+                format!("{:.3}", m.observer_seconds),
+                m.cost_ratio.map_or("—".into(), |x| format!("{x:.2}")),
+            ]
+        })
+        .collect();
+    out.push_str("\nCost\n\n");
+    out.push_str(&markdown_table(&header, &body));
+    out
+}
