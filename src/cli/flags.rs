@@ -267,9 +267,11 @@ pub fn parse_rules(text: &str) -> Res<Vec<ShapingRule>> {
     let mut rules = Vec::new();
     for part in text.split(',') {
         let rule = ShapingRule::from_name(part.trim()).ok_or_else(|| {
+            let names: Vec<&str> = ShapingRule::all().map(ShapingRule::name).collect();
             Failure::Input(format!(
-                "--shaping-rule: unknown rule \"{}\"; rules are paper, robust",
-                part.trim()
+                "--shaping-rule: unknown rule \"{}\"; rules are {}",
+                part.trim(),
+                names.join(", ")
             ))
         })?;
         if rules.contains(&rule) {
