@@ -3,8 +3,7 @@
 //! `--seeds`, every scenario once per seed (and rule).
 
 use super::failure::{Failure, Res};
-use super::flags::{parse_rules, FieldFlag, Given, MethodArg, SeedsArg, Timing};
-use super::flags::{METHOD, TIMING};
+use super::flags::{parse_rules, FieldFlag, Given, MethodArg, SeedsArg, Timing, METHOD, TIMING};
 use super::output::print;
 use super::progress::Progress;
 use clap::Args;

@@ -3,8 +3,9 @@
 //! whole history and its readings as CSV files.
 
 use super::failure::{Failure, Res};
-use super::flags::{set_mechanism, set_sensors, FieldFlag, Given, MethodArg, Timing};
-use super::flags::{METHOD, TIMING};
+use super::flags::{
+    set_mechanism, set_sensors, FieldFlag, Given, MethodArg, Timing, METHOD, TIMING,
+};
 use super::history::{max_points, write_run_history};
 use super::input::read_scenario;
 use super::output::{create, print};

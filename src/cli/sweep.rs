@@ -3,8 +3,9 @@
 //! `--seeds`, once per seed.
 
 use super::failure::{Failure, Res};
-use super::flags::TIMING;
-use super::flags::{parse_rules, set_mechanism, set_sensors, FieldFlag, Given, SeedsArg, Timing};
+use super::flags::{
+    parse_rules, set_mechanism, set_sensors, FieldFlag, Given, SeedsArg, Timing, TIMING,
+};
 use super::output::print;
 use super::progress::Progress;
 use clap::Args;
