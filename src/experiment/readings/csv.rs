@@ -1,0 +1,384 @@
+//! The readings CSV text (docs/READINGS.md, "The format"): the parser,
+//! which reads line by line from any [`BufRead`] into columns of numbers
+//! (the text is never held whole) and stops at the first problem, naming
+//! its row (the line of the file, the header being row 1) and column; and
+//! the writer of a three-simulation run's readings.
+
+use super::layout::{columns_of, Column, Layout};
+use super::{max_steps, Readings};
+use crate::error::{show, Error, Result};
+use crate::experiment::run::{Observations, ThreeSimulations};
+use crate::experiment::scenario::MAX_STEPS;
+use crate::experiment::simulation::{Setup, MAX_RUN_BYTES};
+use std::io::{self, BufRead, Read, Write};
+
+/// Longest line of a readings file (bytes).
+pub const MAX_LINE_BYTES: usize = 1 << 16;
+/// A time is on the grid when it is within this fraction of dt of a step.
+pub const GRID_TOLERANCE: f64 = 1e-3;
+
+/// One line (without its end) into `buf`; false at the end of the input.
+fn next_line<R: BufRead>(input: &mut R, buf: &mut Vec<u8>, row: usize) -> Result<bool> {
+    buf.clear();
+    let read = input
+        .by_ref()
+        .take(MAX_LINE_BYTES as u64 + 1)
+        .read_until(b'\n', buf)
+        .map_err(|e| Error::field(format!("row {row}"), format!("cannot be read: {e}")))?;
+    if read == 0 {
+        return Ok(false);
+    }
+    if buf.last() == Some(&b'\n') {
+        buf.pop();
+    } else if buf.len() > MAX_LINE_BYTES {
+        return Err(Error::field(
+            format!("row {row}"),
+            format!("is longer than {MAX_LINE_BYTES} bytes (is the file CSV text?)"),
+        ));
+    }
+    if buf.last() == Some(&b'\r') {
+        buf.pop();
+    }
+    Ok(true)
+}
+
+/// The cells of a header line: comma-separated, optionally in double
+/// quotes (`""` inside quotes is a quote), spaces around them trimmed.
+fn header_cells(line: &str) -> std::result::Result<Vec<String>, String> {
+    let mut cells = Vec::new();
+    let mut chars = line.chars().peekable();
+    loop {
+        while chars.peek().is_some_and(|c| *c == ' ' || *c == '\t') {
+            chars.next();
+        }
+        let mut cell = String::new();
+        if chars.peek() == Some(&'"') {
+            chars.next();
+            loop {
+                match chars.next() {
+                    None => return Err(format!("column {}: unclosed quote", cells.len() + 1)),
+                    Some('"') if chars.peek() == Some(&'"') => {
+                        chars.next();
+                        cell.push('"');
+                    }
+                    Some('"') => break,
+                    Some(c) => cell.push(c),
+                }
+            }
+            while chars.peek().is_some_and(|c| *c == ' ' || *c == '\t') {
+                chars.next();
+            }
+            match chars.peek() {
+                None | Some(',') => {}
+                Some(_) => {
+                    return Err(format!(
+                        "column {}: text after the closing quote",
+                        cells.len() + 1
+                    ))
+                }
+            }
+        } else {
+            while let Some(&c) = chars.peek() {
+                if c == ',' {
+                    break;
+                }
+                cell.push(c);
+                chars.next();
+            }
+            cell = cell.trim_end().to_string();
+        }
+        cells.push(cell);
+        match chars.next() {
+            Some(',') => continue,
+            _ => return Ok(cells),
+        }
+    }
+}
+
+/// A header label written so that [`header_cells`] reads it back.
+fn quoted(label: &str) -> String {
+    if label.contains([',', '"']) || label.trim() != label {
+        format!("\"{}\"", label.replace('"', "\"\""))
+    } else {
+        label.to_string()
+    }
+}
+
+/// A number of a cell; `None` for an empty cell.
+fn number(cell: &[u8], path: impl Fn() -> String) -> Result<Option<f64>> {
+    let text = std::str::from_utf8(cell)
+        .map_err(|_| Error::field(path(), "is not text (not UTF-8)"))?
+        .trim();
+    if text.is_empty() {
+        return Ok(None);
+    }
+    let shown = || {
+        let mut s: String = text.chars().take(40).collect();
+        if s.len() < text.len() {
+            s.push('…');
+        }
+        s
+    };
+    let v: f64 = text
+        .parse()
+        .map_err(|_| Error::field(path(), format!("\"{}\" is not a number", shown())))?;
+    if v.is_nan() {
+        return Err(Error::field(
+            path(),
+            format!(
+                "\"{}\" is not a reading: leave the cell empty where there is none",
+                shown()
+            ),
+        ));
+    }
+    if v.is_infinite() {
+        return Err(Error::field(
+            path(),
+            format!("\"{}\" is not finite", shown()),
+        ));
+    }
+    Ok(Some(v))
+}
+
+/// Reads a readings file for `setup` (see the module documentation).
+/// `progress(bytes)` is called every few thousand rows with the bytes
+/// read so far; false cancels.
+pub fn parse<R: BufRead>(
+    mut input: R,
+    setup: &Setup,
+    progress: &mut dyn FnMut(u64) -> bool,
+) -> Result<Readings> {
+    let layout = Layout::new(setup);
+    let m = layout.sensors.len();
+    let mut line = Vec::new();
+    let mut row = 1;
+    if !next_line(&mut input, &mut line, row)? {
+        return Err(Error::field(
+            "readings",
+            format!(
+                "the file is empty: expected a header row with the columns {}",
+                layout.described()
+            ),
+        ));
+    }
+    let mut bytes = line.len() as u64 + 1;
+    // A UTF-8 byte-order mark (spreadsheets write one).
+    let text = line.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&line);
+    let text = std::str::from_utf8(text)
+        .map_err(|_| Error::field("row 1", "the header is not text (not UTF-8)"))?;
+    let header = header_cells(text).map_err(|e| Error::field("row 1", e))?;
+    let columns = columns_of(&header, &layout)?;
+    let truth_columns: Vec<(String, usize, usize)> = columns
+        .iter()
+        .filter_map(|c| match c {
+            Column::Truth(t) => Some(layout.truth[*t].clone()),
+            _ => None,
+        })
+        .collect();
+    let tc = truth_columns.len();
+    let g = setup.model.g();
+    let mut truth_index: [Vec<Option<usize>>; 4] = Default::default();
+    for v in &mut truth_index {
+        *v = vec![None; g];
+    }
+    for (i, (_, q, dof)) in truth_columns.iter().enumerate() {
+        truth_index[*q][*dof] = Some(i);
+    }
+    // Where each cell of a row goes: the time, a sensor or a truth column.
+    let target: Vec<Column> = {
+        let mut next_truth = 0;
+        columns
+            .iter()
+            .map(|c| match c {
+                Column::Truth(_) => {
+                    next_truth += 1;
+                    Column::Truth(next_truth - 1)
+                }
+                other => *other,
+            })
+            .collect()
+    };
+    let dt = layout.dt;
+    let limit = max_steps(setup, tc);
+    let mut out = Readings {
+        m,
+        step: Vec::new(),
+        values: Vec::new(),
+        truth_columns,
+        truth: Vec::new(),
+        truth_index,
+        counts: vec![0; m],
+    };
+    let mut cells = vec![f64::NAN; columns.len()];
+    let mut previous: Option<(f64, usize)> = None;
+    loop {
+        row += 1;
+        if !next_line(&mut input, &mut line, row)? {
+            break;
+        }
+        bytes += line.len() as u64 + 1;
+        if line.iter().all(|b| b.is_ascii_whitespace()) {
+            continue;
+        }
+        let count = line.split(|&b| b == b',').count();
+        if count != columns.len() {
+            return Err(Error::field(
+                format!("row {row}"),
+                format!(
+                    "has {count} cell(s), the header has {} column(s)",
+                    columns.len()
+                ),
+            ));
+        }
+        for (c, cell) in line.split(|&b| b == b',').enumerate() {
+            let path = || format!("row {row}, column {}", header[c]);
+            cells[c] = number(cell, path)?.unwrap_or(f64::NAN);
+        }
+        let t = cells[0];
+        let at_t = || format!("row {row}, column t");
+        if t.is_nan() {
+            return Err(Error::field(
+                at_t(),
+                "is empty: every row needs its time (s)",
+            ));
+        }
+        let k = (t / dt).round();
+        if (t / dt - k).abs() > GRID_TOLERANCE {
+            return Err(Error::field(
+                at_t(),
+                format!(
+                    "{} s is not on the grid of the scenario's dt = {} s (the nearest step is t = {} s)",
+                    show(t),
+                    show(dt),
+                    show(k * dt)
+                ),
+            ));
+        }
+        if k < 1.0 {
+            return Err(Error::field(
+                at_t(),
+                format!(
+                    "{} s: readings start at t = dt = {} s (t = 0 is the observer's initial state)",
+                    show(t),
+                    show(dt)
+                ),
+            ));
+        }
+        if k > limit as f64 {
+            return Err(Error::field(
+                at_t(),
+                format!(
+                    "{} s is step {} of dt: at most {limit} steps ({} s) of readings are allowed{}",
+                    show(t),
+                    show(k),
+                    show(limit as f64 * dt),
+                    if limit < MAX_STEPS {
+                        format!(
+                            " with these columns (the memory limit of {} MB)",
+                            MAX_RUN_BYTES >> 20
+                        )
+                    } else {
+                        " (the scenario's step limit)".into()
+                    }
+                ),
+            ));
+        }
+        let k = k as usize;
+        if let Some((t0, k0)) = previous {
+            if k <= k0 {
+                return Err(Error::field(
+                    at_t(),
+                    format!(
+                        "{} s is not after the previous row's {} s: times must increase",
+                        show(t),
+                        show(t0)
+                    ),
+                ));
+            }
+        }
+        previous = Some((t, k));
+        out.step.push(k as u32);
+        let base = out.values.len();
+        out.values.resize(base + m, f64::NAN);
+        let tbase = out.truth.len();
+        out.truth.resize(tbase + tc, f64::NAN);
+        for (c, target) in target.iter().enumerate() {
+            match *target {
+                Column::Time => {}
+                Column::Sensor(j) => {
+                    out.values[base + j] = cells[c];
+                    if !cells[c].is_nan() {
+                        out.counts[j] += 1;
+                    }
+                }
+                Column::Truth(i) => out.truth[tbase + i] = cells[c],
+            }
+        }
+        if out.step.len() % 4096 == 0 && !progress(bytes) {
+            return Err(Error::Cancelled);
+        }
+    }
+    if out.step.is_empty() {
+        return Err(Error::field(
+            "readings",
+            "the file has a header but no rows: expected one row per step with readings",
+        ));
+    }
+    if out.counts.iter().all(|&c| c == 0) {
+        return Err(Error::field(
+            "readings",
+            "no row has a reading: every sensor cell is empty",
+        ));
+    }
+    progress(bytes);
+    Ok(out)
+}
+
+/// Decimals that write every multiple of `dt` on its grid exactly enough.
+fn time_decimals(dt: f64) -> usize {
+    let text = format!("{dt}");
+    text.split_once('.').map_or(0, |(_, d)| d.len()).min(17)
+}
+
+/// Writes the readings of a three-simulation run in the readings format:
+/// a row per step with a reading, and with `truth`, a row per step (empty
+/// reading cells between readings) with the truth columns of every DOF
+/// (the reference force as the force), so that `observe` on it reproduces
+/// the run and its RMSE.
+pub fn write_readings(out: &mut dyn Write, sims: &ThreeSimulations, truth: bool) -> io::Result<()> {
+    let layout = Layout::new(&sims.setup);
+    let m = layout.sensors.len();
+    let mut header: Vec<String> = vec!["t".into()];
+    header.extend(layout.sensors.iter().map(|s| quoted(s)));
+    if truth {
+        header.extend(layout.truth.iter().map(|(s, _, _)| quoted(s)));
+    }
+    writeln!(out, "{}", header.join(","))?;
+    let dt = sims.setup.scenario.dt;
+    let decimals = time_decimals(dt);
+    let mut line = String::new();
+    use std::fmt::Write as _;
+    for k in 1..=sims.setup.steps {
+        let reading = sims.reading(k);
+        if reading.is_none() && !truth {
+            continue;
+        }
+        line.clear();
+        let _ = write!(line, "{:.*}", decimals, k as f64 * dt);
+        for j in 0..m {
+            line.push(',');
+            if let Some(r) = reading {
+                // Rust writes the shortest text that reads back exactly.
+                let _ = write!(line, "{}", r[j]);
+            }
+        }
+        if truth {
+            for (_, q, dof) in &layout.truth {
+                let _ = write!(line, ",{}", Observations::truth(sims, k, *q, *dof));
+            }
+        }
+        line.push('\n');
+        out.write_all(line.as_bytes())?;
+    }
+    Ok(())
+}
