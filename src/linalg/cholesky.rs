@@ -1,0 +1,144 @@
+//! Cholesky `L L^T` on a reusable workspace.
+
+use super::Singular;
+use nalgebra::DMatrix;
+
+/// A Cholesky factorization `a = L L^T` of a symmetric positive-definite
+/// matrix, kept in a reusable workspace.
+#[derive(Debug, Clone)]
+pub struct Cholesky {
+    n: usize,
+    /// `L`, column-major (`L_ik` at `k * n + i`); only the lower triangle
+    /// is written or read.
+    l: Vec<f64>,
+    /// `1 / L_ii`, so that the solves multiply (as `Lu`'s).
+    inverse_diagonal: Vec<f64>,
+}
+
+impl Cholesky {
+    pub fn new(n: usize) -> Self {
+        Self {
+            n,
+            l: vec![0.0; n * n],
+            inverse_diagonal: vec![0.0; n],
+        }
+    }
+
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Factors the symmetric matrix `a` (only its lower triangle is read).
+    pub fn factor(&mut self, a: &DMatrix<f64>) -> Result<(), Singular> {
+        debug_assert_eq!(a.shape(), (self.n, self.n));
+        // As `Lu`'s: the sizes of the presets' `Mbar` (g = 1, 2) and of
+        // small innovation covariances known at compile time.
+        match self.n {
+            1 => self.factor_fixed::<1>(a),
+            2 => self.factor_fixed::<2>(a),
+            3 => self.factor_fixed::<3>(a),
+            n => self.factor_any(a, n),
+        }
+    }
+
+    #[inline(always)]
+    fn factor_fixed<const N: usize>(&mut self, a: &DMatrix<f64>) -> Result<(), Singular> {
+        self.factor_any(a, N)
+    }
+
+    #[inline(always)]
+    fn factor_any(&mut self, a: &DMatrix<f64>, n: usize) -> Result<(), Singular> {
+        let lda = a.nrows();
+        let a = a.as_slice();
+        let (l, inv) = (&mut self.l[..n * n], &mut self.inverse_diagonal[..n]);
+        for j in 0..n {
+            let mut d = a[j * lda + j];
+            for k in 0..j {
+                d -= l[k * n + j] * l[k * n + j];
+            }
+            if !(d > 0.0) || !d.is_finite() {
+                return Err(Singular::NotPositiveDefinite(j));
+            }
+            let d = d.sqrt();
+            let inverse = 1.0 / d;
+            l[j * n + j] = d;
+            inv[j] = inverse;
+            for i in j + 1..n {
+                let mut s = a[j * lda + i];
+                for k in 0..j {
+                    s -= l[k * n + i] * l[k * n + j];
+                }
+                l[j * n + i] = s * inverse;
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves `a x = b` in place.
+    pub fn solve_in_place(&self, b: &mut [f64]) {
+        match self.n {
+            1 => self.solve_any(b, 1),
+            2 => self.solve_any(b, 2),
+            3 => self.solve_any(b, 3),
+            n => self.solve_any(b, n),
+        }
+    }
+
+    #[inline(always)]
+    fn solve_any(&self, b: &mut [f64], n: usize) {
+        let (l, inv, b) = (&self.l[..n * n], &self.inverse_diagonal[..n], &mut b[..n]);
+        // Column-major: L_ik at k * n + i.
+        for i in 0..n {
+            let mut s = b[i];
+            for k in 0..i {
+                s -= l[k * n + i] * b[k];
+            }
+            b[i] = s * inv[i];
+        }
+        for i in (0..n).rev() {
+            let mut s = b[i];
+            for k in i + 1..n {
+                s -= l[i * n + k] * b[k];
+            }
+            b[i] = s * inv[i];
+        }
+    }
+
+    /// log det(a) = 2 sum log L_ii.
+    pub fn log_det(&self) -> f64 {
+        let n = self.n;
+        (0..n).map(|i| 2.0 * libm::log(self.l[i * n + i])).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::sample;
+    use nalgebra::DVector;
+
+    #[test]
+    fn cholesky_solves_and_rejects_indefinite() {
+        // 1-3 take the fixed-size paths.
+        for n in 1..6 {
+            let b0 = sample(n, 3);
+            let a = &b0 * b0.transpose() + DMatrix::identity(n, n);
+            let rhs = DVector::from_fn(n, |i, _| 1.0 + i as f64);
+            let expected = a.clone().lu().solve(&rhs).unwrap();
+            let mut ch = Cholesky::new(n);
+            ch.factor(&a).unwrap();
+            let mut x = rhs.as_slice().to_vec();
+            ch.solve_in_place(&mut x);
+            for i in 0..n {
+                assert!((x[i] - expected[i]).abs() < 1e-12, "n={n} i={i}");
+            }
+            assert!((ch.log_det() - a.determinant().ln()).abs() < 1e-10);
+        }
+        let n = 4;
+        let mut ch = Cholesky::new(n);
+        let bad = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        assert!(ch.factor(&bad.clone().resize(4, 4, 0.0)).is_err());
+        let mut c2 = Cholesky::new(2);
+        assert_eq!(c2.factor(&bad), Err(Singular::NotPositiveDefinite(1)));
+    }
+}
