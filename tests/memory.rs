@@ -1,0 +1,208 @@
+//! Memory: the runs' and the periodogram's peak allocations, measured
+//! with a counting allocator, against their estimates
+//! (docs/RELIABILITY.md, "Memory").
+
+use mbkf::experiment::run::{run, NativeClock};
+use mbkf::experiment::scenario::Scenario;
+use mbkf::experiment::simulation::Setup;
+use serde_json::json;
+
+#[path = "common/results.rs"]
+mod results;
+use results::check_result;
+
+// A counting allocator (per thread, so parallel tests do not mix).
+mod counting {
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::cell::Cell;
+
+    pub struct Counting;
+
+    thread_local! {
+        static LIVE: Cell<isize> = const { Cell::new(0) };
+        static PEAK: Cell<isize> = const { Cell::new(0) };
+    }
+
+    fn note(delta: isize) {
+        let _ = LIVE.try_with(|live| {
+            let v = live.get() + delta;
+            live.set(v);
+            let _ = PEAK.try_with(|p| p.set(p.get().max(v)));
+        });
+    }
+
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+            let p = System.alloc(l);
+            if !p.is_null() {
+                note(l.size() as isize);
+            }
+            p
+        }
+        unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
+            let p = System.alloc_zeroed(l);
+            if !p.is_null() {
+                note(l.size() as isize);
+            }
+            p
+        }
+        unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+            System.dealloc(p, l);
+            note(-(l.size() as isize));
+        }
+        unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
+            let q = System.realloc(p, l, new);
+            if !q.is_null() {
+                note(new as isize - l.size() as isize);
+            }
+            q
+        }
+    }
+
+    /// Bytes allocated on this thread and not freed.
+    pub fn live() -> isize {
+        LIVE.with(Cell::get)
+    }
+
+    /// Restarts the peak at the current live bytes.
+    pub fn reset_peak() {
+        PEAK.with(|p| p.set(live()));
+    }
+
+    pub fn peak() -> isize {
+        PEAK.with(Cell::get)
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: counting::Counting = counting::Counting;
+
+/// Peak bytes during `run` above what was live before, and bytes the
+/// `RunResult` keeps.
+fn measure(s: &Scenario, max_points: usize) -> (f64, f64) {
+    let before = counting::live();
+    counting::reset_peak();
+    let r = run(s, max_points, &mut NativeClock::default()).unwrap();
+    let peak = (counting::peak() - before) as f64;
+    let kept = (counting::live() - before) as f64;
+    drop(r);
+    (peak, kept)
+}
+
+fn scenario(mechanism: &str, sensors: &str, duration: f64) -> Scenario {
+    Scenario::from_json(
+        &json!({"mechanism": mechanism, "sensors": sensors, "duration": duration, "warmup": 1.0})
+            .to_string(),
+    )
+    .unwrap()
+}
+
+/// Memory per simulated second at 200 Hz with all three methods, for each
+/// mechanism: the slope between a 10 s and a 20 s run, the history kept
+/// small (the intermediate trajectories and statistics) and full (every
+/// step recorded, as for runs up to 200 s with the default 40,000 points).
+/// `--nocapture` prints the table of docs/RELIABILITY.md.
+#[test]
+fn memory_per_simulated_second() {
+    println!("| mechanism, sensors | peak, history capped (bytes/s) | peak, full history (bytes/s) | kept, full history (bytes/s) |");
+    for (mechanism, sensors) in [
+        ("four-bar", "encoder"),
+        ("four-bar", "accelerometers"),
+        ("five-bar", "encoder"),
+        ("five-bar", "accelerometers"),
+    ] {
+        let (t1, t2) = (10.0, 20.0);
+        let capped = |t| measure(&scenario(mechanism, sensors, t), 100);
+        let full = |t| measure(&scenario(mechanism, sensors, t), 1_000_000);
+        let ((p1, _), (p2, _)) = (capped(t1), capped(t2));
+        let ((fp1, k1), (fp2, k2)) = (full(t1), full(t2));
+        for (max_points, measured) in [(100, p2), (1_000_000, fp2)] {
+            let estimate = Setup::new(&scenario(mechanism, sensors, t2))
+                .unwrap()
+                .memory_estimate(max_points) as f64;
+            println!("  estimate {estimate:.0} B, measured {measured:.0} B ({mechanism}, {sensors}, {t2} s, {max_points} points)");
+            assert!(
+                measured <= estimate && estimate <= 2.5 * measured,
+                "estimate {estimate} vs measured {measured}"
+            );
+        }
+        let per = |a: f64, b: f64| (b - a) / (t2 - t1);
+        let (peak, full_peak, kept) = (per(p1, p2), per(fp1, fp2), per(k1, k2));
+        println!("| {mechanism}, {sensors} | {peak:.0} | {full_peak:.0} | {kept:.0} |");
+        // Sized up front: a 1-hour run with a capped history stays small.
+        // The periodogram holds up to 36 f64 per reading at its end (radix-4
+        // and Bluestein: PERIODOGRAM_F64_PER_SAMPLE), some 80 of the 308 MB
+        // of the largest preset run (five-bar, accelerometers).
+        let hour = p2 + peak * (3600.0 - t2);
+        assert!(
+            hour < 320e6,
+            "{mechanism}/{sensors}: a 1-hour run would peak at {:.0} MB",
+            hour / 1e6
+        );
+        assert!(peak > 0.0 && full_peak >= peak && kept > 0.0);
+    }
+}
+
+/// `PERIODOGRAM_F64_PER_SAMPLE` (the periodogram's share of the runs'
+/// memory estimates) against the measured peak of
+/// `cumulative_periodogram`: at the lengths where Bluestein's inner FFT is
+/// largest relative to `N` (just above a power of two, where the bound is
+/// tight) and at a power of two and a composite length.
+#[test]
+fn the_periodogram_stays_within_its_memory_bound() {
+    use mbkf::experiment::evaluation::{cumulative_periodogram, PERIODOGRAM_F64_PER_SAMPLE};
+    for n in [1025, 4097, 32_769, 4096, 36_000] {
+        let x: Vec<f64> = (0..n).map(|i| ((i * 7919) % 1000) as f64 * 1e-3).collect();
+        let before = counting::live();
+        counting::reset_peak();
+        let p = cumulative_periodogram(&x).expect("a periodogram");
+        let peak = (counting::peak() - before) as usize;
+        drop(p);
+        let bound = n * PERIODOGRAM_F64_PER_SAMPLE * std::mem::size_of::<f64>();
+        println!(
+            "N = {n}: peak {peak} B, {:.1} f64 per sample",
+            peak as f64 / (8 * n) as f64
+        );
+        assert!(peak <= bound, "N = {n}: peak {peak} B > bound {bound} B");
+        if (n - 1).is_power_of_two() {
+            assert!(
+                10 * peak > 9 * bound,
+                "N = {n}: peak {peak} B, bound {bound} B: loose"
+            );
+        }
+    }
+}
+
+/// The paper's 1-hour, 200 Hz run with the three methods (720,000 steps):
+/// time and peak memory. Slow in the dev profile:
+/// `cargo test --release --test memory one_hour -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn one_hour_three_methods() {
+    for mechanism in ["four-bar", "five-bar"] {
+        let s = scenario(mechanism, "encoder", 3600.0);
+        let t = std::time::Instant::now();
+        let before = counting::live();
+        counting::reset_peak();
+        let r = run(
+            &s,
+            mbkf::experiment::run::MAX_HISTORY_POINTS,
+            &mut NativeClock::default(),
+        )
+        .unwrap();
+        let peak = counting::peak() - before;
+        let kept = counting::live() - before;
+        check_result(&r).unwrap();
+        let estimate = Setup::new(&s)
+            .unwrap()
+            .memory_estimate(mbkf::experiment::run::MAX_HISTORY_POINTS);
+        println!(
+            "{mechanism}, encoder, 3600 s at 200 Hz, 3 methods: {:.1} s, peak {:.1} MB (estimate {:.1} MB), result {:.1} MB",
+            t.elapsed().as_secs_f64(),
+            peak as f64 / 1e6,
+            estimate as f64 / 1e6,
+            kept as f64 / 1e6
+        );
+        assert!(peak as usize <= estimate, "the estimate is an upper bound");
+    }
+}
