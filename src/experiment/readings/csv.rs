@@ -140,7 +140,7 @@ fn number(cell: &[u8], path: impl Fn() -> String) -> Result<Option<f64>> {
     Ok(Some(v))
 }
 
-/// Reads a readings file for `setup` (see the module documentation).
+/// Reads a readings file for `setup` (docs/READINGS.md, "The format").
 /// `progress(bytes)` is called every few thousand rows with the bytes
 /// read so far; false cancels.
 pub fn parse<R: BufRead>(
