@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Checksums of every history a set of runs writes (`mbkf run --history`:
+# every series at every step): the two presets with each of the paper's
+# sensor sets, every method, plus the example scenarios and the recorded
+# readings example (`mbkf observe`). Two builds that print the same lines
+# compute the same numbers, bit for bit, so this is the check that a
+# refactoring kept every result:
+#
+#   scripts/history-checksums.sh OLD/mbkf > old.txt
+#   scripts/history-checksums.sh target/release/mbkf > new.txt
+#   diff old.txt new.txt
+#
+# MBKF (or the first argument) is the binary; default target/release/mbkf.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin="${1:-${MBKF:-target/release/mbkf}}"
+[ -x "$bin" ] || { echo "history-checksums: no executable $bin (cargo build --release)" >&2; exit 2; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+sum() { sha256sum "$1" | cut -c1-16; }
+
+for mechanism in four-bar five-bar; do
+  for sensors in encoder gyro-crank gyro-coupler accelerometers; do
+    "$bin" run --mechanism "$mechanism" --sensors "$sensors" --method all \
+      --history "$tmp/h.csv" > /dev/null
+    echo "$(sum "$tmp/h.csv") $mechanism $sensors"
+  done
+done
+for scenario in examples/scenarios/*.json; do
+  "$bin" run "$scenario" --method all --history "$tmp/h.csv" > /dev/null
+  echo "$(sum "$tmp/h.csv") $scenario"
+done
+"$bin" observe examples/readings/four-bar-friction.json \
+  --readings examples/readings/four-bar-friction.csv --history "$tmp/h.csv" > /dev/null
+echo "$(sum "$tmp/h.csv") examples/readings/four-bar-friction"
