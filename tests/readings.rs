@@ -1,4 +1,4 @@
-//! Recorded readings (src/experiment/readings.rs): the readings of a
+//! Recorded readings (src/experiment/readings/): the readings of a
 //! three-simulation run written with `--readings-out` and observed again
 //! reproduce the run bit for bit; a dropped reading is a step without
 //! that sensor; every bad file is an error naming its row and column.

@@ -1,5 +1,5 @@
 //! `mbkf observe SCENARIO.json --readings FILE.csv`: the scenario's methods
-//! on recorded readings (src/experiment/readings.rs, docs/READINGS.md);
+//! on recorded readings (src/experiment/readings/, docs/READINGS.md);
 //! `mbkf run --readings-out FILE.csv` writes a run's readings in that
 //! format.
 

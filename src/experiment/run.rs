@@ -227,7 +227,7 @@ pub fn new_observer(
 
 /// What an observer runs on, step by step: the readings and, where known,
 /// the truth its estimates are compared with. The three simulations are one
-/// source; recorded readings (`readings.rs`) are the other.
+/// source; recorded readings (`experiment/readings/`) are the other.
 pub trait Observations {
     /// The reading at step `k` (1-based): `None` when no sensor read at
     /// that step, NaN for one sensor without a reading.

@@ -191,7 +191,7 @@ impl Setup {
     /// when its histories keep at most `max_points` samples per series: the
     /// two trajectories, the reference force, the readings, one method's
     /// innovations and periodogram work space, and every history
-    /// (tests/fuzz.rs checks it against a counting allocator: within 2.5x).
+    /// (tests/memory.rs checks it against a counting allocator: within 2.5x).
     pub fn memory_estimate(&self, max_points: usize) -> usize {
         let (g, n, m) = (self.truth.g(), self.truth.n(), self.truth_sensors.len());
         let steps = self.steps;

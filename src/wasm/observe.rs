@@ -1,4 +1,4 @@
-//! Recorded readings from JavaScript (src/experiment/readings.rs,
+//! Recorded readings from JavaScript (src/experiment/readings/,
 //! docs/READINGS.md): `observeReadings` runs a scenario's methods on a
 //! readings CSV, `readingsCsv` writes a simulated run's readings in that
 //! format.
