@@ -1,19 +1,22 @@
-//! Multi-seed statistics of the paper's comparison (issue 10, item 4): the
-//! same scenarios run with several noise seeds, every RMSE and lag-1
+//! Statistics over noise seeds of the paper's comparison and window study:
+//! the same scenarios run with several seeds, every RMSE and lag-1
 //! reported as mean, standard deviation and the per-seed values, with the
-//! per-seed ratios between the methods of a sensor set.
+//! per-seed ratios between the methods of a sensor set. Their Markdown is
+//! in [`crate::study::markdown`] (re-exported here).
 //!
 //! Like the rest of [`crate::study`], nothing here runs threads: the CLI
 //! runs the scenarios of [`seeded_scenarios`] in parallel and hands the
 //! results to [`SeedsStudy::from_runs`].
 
 use crate::error::{Error, Problems, Result};
+use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::run::{MethodSummary, Rmse, RunResult, Whiteness};
 use crate::experiment::scenario::Scenario;
 use crate::filter::{Method, ShapingRule};
-use crate::study::{markdown_table, mechanism_name, rmse_level, sensors_name, sig3, Sweep};
+use crate::study::{mechanism_name, sensors_name, Sweep};
 use serde::Serialize;
-use std::fmt::Write as _;
+
+pub use crate::study::markdown::{seeds_markdown, seeds_sweep_markdown};
 
 /// Most seeds of one study.
 pub const MAX_SEEDS: usize = 1000;
@@ -41,11 +44,6 @@ impl Stat {
             std,
             seeds: values,
         }
-    }
-
-    /// `mean ± std` with 3 significant digits.
-    pub fn show(&self) -> String {
-        format!("{} ± {}", sig3(self.mean), sig3(self.std))
     }
 }
 
@@ -128,27 +126,38 @@ pub struct RmseStats {
     pub force: Vec<Stat>,
 }
 
+impl PerLevel<Stat> for RmseStats {
+    fn level(&self, level: Level) -> &[Stat] {
+        match level {
+            Level::Position => &self.position,
+            Level::Velocity => &self.velocity,
+            Level::Acceleration => &self.acceleration,
+            Level::Force => &self.force,
+        }
+    }
+}
+
 impl RmseStats {
     /// From per-seed values `f(seed index, level, dof)`.
-    fn build(seeds: usize, dofs: usize, f: impl Fn(usize, usize, usize) -> f64) -> Self {
-        let level = |l: usize| {
+    fn build(seeds: usize, dofs: usize, f: impl Fn(usize, Level, usize) -> f64) -> Self {
+        let level = |l: Level| {
             (0..dofs)
                 .map(|d| Stat::of((0..seeds).map(|s| f(s, l, d)).collect()))
                 .collect()
         };
         Self {
-            position: level(0),
-            velocity: level(1),
-            acceleration: level(2),
-            force: level(3),
+            position: level(Level::Position),
+            velocity: level(Level::Velocity),
+            acceleration: level(Level::Acceleration),
+            force: level(Level::Force),
         }
     }
 }
 
 /// The RMSE of `level` and `dof` (one function for runs, sweep cells and
 /// the errorEKF column: all carry an [`Rmse`]).
-fn rmse_of(r: &Rmse, level: usize, dof: usize) -> f64 {
-    rmse_level(r, level)[dof]
+fn rmse_of(r: &Rmse, level: Level, dof: usize) -> f64 {
+    r.level(level)[dof]
 }
 
 /// The per-seed ratio of a row's RMSE to another method's on the same set.
@@ -329,150 +338,6 @@ impl SeedsStudy {
     }
 }
 
-fn seeds_text(seeds: &[u32]) -> String {
-    let contiguous = seeds
-        .iter()
-        .enumerate()
-        .all(|(i, &s)| s == seeds[0] + i as u32);
-    match (seeds.first(), seeds.last()) {
-        (Some(a), Some(b)) if contiguous && seeds.len() > 2 => format!("seeds {a}-{b}"),
-        _ => format!(
-            "seeds {}",
-            seeds
-                .iter()
-                .map(u32::to_string)
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-    }
-}
-
-const LEVEL_NAMES: [(&str, &str); 4] = [
-    ("position", "rad"),
-    ("velocity", "rad/s"),
-    ("acceleration", "rad/s²"),
-    ("force", "N m"),
-];
-
-fn level(r: &RmseStats, l: usize) -> &[Stat] {
-    match l {
-        0 => &r.position,
-        1 => &r.velocity,
-        2 => &r.acceleration,
-        _ => &r.force,
-    }
-}
-
-/// The study as Markdown: per mechanism the RMSE (mean ± std), the ratios
-/// to AerrorEKF (mean ± std over the per-seed ratios, with min and max) and
-/// the lag-1 autocorrelations.
-pub fn seeds_markdown(study: &SeedsStudy) -> String {
-    let mut out = String::new();
-    let mut mechanisms: Vec<&str> = Vec::new();
-    for r in &study.rows {
-        if !mechanisms.contains(&r.mechanism.as_str()) {
-            mechanisms.push(&r.mechanism);
-        }
-    }
-    let what = seeds_text(&study.seeds);
-    for mech in mechanisms {
-        let rows: Vec<&SeedsRow> = study.rows.iter().filter(|r| r.mechanism == mech).collect();
-        let Some(first) = rows.first() else { continue };
-        let multi = first.dofs.len() > 1;
-        let dof_name = |name: &str, d: &str, unit: &str| {
-            if multi {
-                format!("{name} {d} ({unit})")
-            } else {
-                format!("{name} ({unit})")
-            }
-        };
-        let _ = writeln!(
-            out,
-            "### {mech}: RMSE after the warm-up, mean ± std over {what}\n"
-        );
-        let mut header = vec!["sensors".to_string(), "method".to_string()];
-        for (name, unit) in LEVEL_NAMES {
-            for d in &first.dofs {
-                header.push(dof_name(name, d, unit));
-            }
-        }
-        let body: Vec<Vec<String>> = rows
-            .iter()
-            .map(|r| {
-                let mut c = vec![r.sensors.clone(), r.label()];
-                for l in 0..4 {
-                    c.extend(level(&r.rmse, l).iter().map(Stat::show));
-                }
-                c
-            })
-            .collect();
-        out.push_str(&markdown_table(&header, &body));
-        let _ = writeln!(
-            out,
-            "\n### {mech}: RMSE over AerrorEKF's, per seed (mean ± std [min, max]) over {what}\n"
-        );
-        let mut header = vec!["sensors".to_string(), "method".to_string()];
-        for (name, _) in LEVEL_NAMES {
-            for d in &first.dofs {
-                header.push(if multi {
-                    format!("{name} {d}")
-                } else {
-                    name.to_string()
-                });
-            }
-        }
-        let ratio_cell = |s: &Stat| {
-            let lo = s.seeds.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = s.seeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            format!("{:.3} ± {:.3} [{lo:.3}, {hi:.3}]", s.mean, s.std)
-        };
-        let body: Vec<Vec<String>> = rows
-            .iter()
-            .filter_map(|r| {
-                let q = r.ratio_to(Method::AERROR_EKF, None)?;
-                let mut c = vec![r.sensors.clone(), r.label()];
-                for l in 0..4 {
-                    c.extend(level(&q.rmse, l).iter().map(ratio_cell));
-                }
-                Some(c)
-            })
-            .collect();
-        if body.is_empty() {
-            out.push_str("(AerrorEKF did not run: no ratios.)\n");
-        } else {
-            out.push_str(&markdown_table(&header, &body));
-        }
-        let _ = writeln!(
-            out,
-            "\n### {mech}: innovation lag-1 autocorrelation, mean ± std over {what}\n"
-        );
-        let header: Vec<String> = ["sensors", "method", "sensor", "lag-1", "95% band"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        let mut body = Vec::new();
-        for r in &rows {
-            for (c, name) in r.sensor_labels.iter().enumerate() {
-                let s = &r.lag1_autocorrelation[c];
-                body.push(vec![
-                    r.sensors.clone(),
-                    r.label(),
-                    name.clone(),
-                    format!("{:.4} ± {:.4}", s.mean, s.std),
-                    format!("{:.4}", 1.96 / (r.samples.max(1) as f64).sqrt()),
-                ]);
-            }
-        }
-        out.push_str(&markdown_table(&header, &body));
-        out.push('\n');
-    }
-    out
-}
-
-// ---------------------------------------------------------------------------
-// The window study over seeds
-// ---------------------------------------------------------------------------
-
 /// One cell of the window study (or the errorEKF column) over seeds.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -569,55 +434,4 @@ impl SeedsSweep {
             .iter()
             .find(|c| c.sh_window == Some(sh) && c.ml_window == Some(ml))
     }
-}
-
-/// The window study over seeds as Markdown: per sensor the lag-1, per DOF
-/// the RMSE of each level, as mean ± std (rows SH windows, columns ML
-/// windows, errorEKF in the last column).
-pub fn seeds_sweep_markdown(sw: &SeedsSweep) -> String {
-    let mut out = String::new();
-    let mech = mechanism_name(&sw.scenario);
-    let sens = sensors_name(&sw.scenario);
-    let what = seeds_text(&sw.seeds);
-    let rule = sw.scenario.filter.shaping_rule.name();
-    let mut header = vec!["SH \\ ML".to_string()];
-    header.extend(sw.ml_windows.iter().map(|m| m.to_string()));
-    header.push("errorEKF".into());
-    let table = |f: &dyn Fn(&SeedsSweepCell) -> String| -> String {
-        let body: Vec<Vec<String>> = sw
-            .sh_windows
-            .iter()
-            .map(|&sh| {
-                let mut row = vec![sh.to_string()];
-                for &ml in &sw.ml_windows {
-                    row.push(sw.cell(sh, ml).map_or_else(String::new, f));
-                }
-                row.push(f(&sw.error_ekf));
-                row
-            })
-            .collect();
-        markdown_table(&header, &body)
-    };
-    for (c, name) in sw.sensor_labels.iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "### {mech}, {sens} ({rule} rule): lag-1 autocorrelation of {name}, mean ± std over {what}\n"
-        );
-        out.push_str(&table(&|cell| {
-            let s = &cell.lag1_autocorrelation[c];
-            format!("{:.4} ± {:.4}", s.mean, s.std)
-        }));
-        out.push('\n');
-    }
-    for (l, (level_name, unit)) in LEVEL_NAMES.iter().enumerate() {
-        for (d, dof) in sw.dofs.iter().enumerate() {
-            let _ = writeln!(
-                out,
-                "### {mech}, {sens} ({rule} rule): RMSE of {level_name} of {dof} ({unit}), mean ± std over {what}\n"
-            );
-            out.push_str(&table(&|cell| level(&cell.rmse, l)[d].show()));
-            out.push('\n');
-        }
-    }
-    out
 }

@@ -1,4 +1,4 @@
-//! Multi-seed statistics for the page (issue 10, item 4): the seeded
+//! Multi-seed statistics for the page: the seeded
 //! scenarios of `mbkf paper --seeds N --shaping-rule ...` and their
 //! aggregation, both by `crate::study::seeds` (the page only runs the
 //! scenarios on its workers).
