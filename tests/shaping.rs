@@ -1,6 +1,7 @@
-//! The shaping rules (issue 10): `paper` stays the default and the robust
-//! rule's mechanics; the multi-seed aggregation. Statistics of the rules
-//! live in docs/RESULTS.md section 6, not here.
+//! The shaping rules: `paper` stays the default and the robust rule's
+//! mechanics; the multi-seed aggregation. Statistics of the rules live in
+//! docs/RESULTS.md, "A shaping rule that keeps the paper's promise", not
+//! here.
 
 use mbkf::experiment::run::{run, NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};

@@ -1,5 +1,6 @@
 //! The paper's studies: scenarios, the window sweep on shared simulations,
-//! the reference values and the Markdown tables.
+//! the reference values against the rendered tables, and the Markdown
+//! tables. (How numbers are written: `src/study/table.rs`'s tests.)
 
 use mbkf::experiment::run::{run, run_method, Monitor, NativeClock, MAX_HISTORY_POINTS};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
@@ -215,38 +216,91 @@ fn a_cell_can_be_cancelled() {
     assert_eq!(e, Error::Cancelled);
 }
 
+/// A handful of the reference table's values, read off the paper's text
+/// by a reader (Table 3: the encoder's noise; Tables 4 and 5; the cost
+/// ratios of the discussion of Figure 16). The rest of the table is held
+/// to what the rendered tables print, below.
 #[test]
-fn the_paper_reference_holds_tables_4_and_5_and_the_cost_ratios() {
+fn the_paper_reference_spot_checked_against_the_papers_text() {
     let r = study::paper_reference();
     let t4 = r.sweep("four-bar", "encoder").unwrap();
     assert_eq!(t4.table, "Table 4");
-    assert_eq!(t4.error_ekf_lag1, vec![0.0034]);
     assert_eq!(t4.lag1_at(50, 50), Some(vec![0.0566]));
-    assert_eq!(t4.lag1_at(250, 500), Some(vec![0.0080]));
-    assert_eq!(t4.lag1_at(750, 250), Some(vec![0.0038]));
+    assert_eq!(t4.error_ekf_lag1, vec![0.0034]);
     let t5 = r.sweep("five-bar", "gyro-crank").unwrap();
-    assert_eq!(t5.error_ekf_lag1, vec![0.824, 0.443]);
+    assert_eq!(t5.table, "Table 5");
     assert_eq!(t5.lag1_at(50, 50), Some(vec![0.628, 0.187]));
-    assert_eq!(t5.lag1_at(500, 500), Some(vec![0.110, 0.059]));
-    assert_eq!(t5.lag1_at(250, 250), Some(vec![0.126, 0.067]));
-    assert_eq!(t5.lag1_at(100, 500), None);
-    assert!(r.sweep("five-bar", "encoder").is_none());
-    // Section 3.2 uses windows 500/500.
+    assert_eq!(t5.error_ekf_lag1, vec![0.824, 0.443]);
+    assert_eq!(r.cost_ratio("five-bar", Method::AERROR_EKF_SH), Some(2.62));
+    assert_eq!(r.encoder_std, 1.745e-2);
+    // Section 3.2 runs at the (500, 500) cell; errorEKF is the cost's unit.
     assert_eq!(
         r.lag1("five-bar", "gyro-crank", Method::AERROR_EKF_SH),
-        Some(vec![0.110, 0.059])
-    );
-    assert_eq!(
-        r.lag1("four-bar", "encoder", Method::ERROR_EKF),
-        Some(vec![0.0034])
+        t5.lag1_at(500, 500)
     );
     assert_eq!(r.lag1("four-bar", "encoder", Method::AERROR_EKF), None);
-    assert_eq!(r.cost_ratio("four-bar", Method::AERROR_EKF), Some(1.82));
-    assert_eq!(r.cost_ratio("five-bar", Method::AERROR_EKF), Some(1.92));
-    assert_eq!(r.cost_ratio("four-bar", Method::AERROR_EKF_SH), Some(2.41));
-    assert_eq!(r.cost_ratio("five-bar", Method::AERROR_EKF_SH), Some(2.62));
     assert_eq!(r.cost_ratio("five-bar", Method::ERROR_EKF), Some(1.0));
-    assert_eq!(r.encoder_std, 1.745e-2);
+    assert!(r.sweep("five-bar", "encoder").is_none());
+}
+
+/// Every value of the reference table is the one the page's tables show
+/// (before any run: the paper's side only) and the comparison CSV holds.
+#[test]
+fn the_page_tables_show_every_value_of_the_reference_table() {
+    use mbkf::study::tables::{paper_tables, Cell};
+    let r = study::paper_reference();
+    let t = paper_tables(&[], &[], None);
+    let paper_of = |c: &Cell| match c {
+        Cell::Pair { paper, .. } => *paper,
+        c => panic!("not ours over the paper's: {c:?}"),
+    };
+    // The window groups follow the reference's tables, one table per sensor.
+    for (sw, group) in r.sweeps.iter().zip(&t.groups) {
+        assert!(group.title.contains(&sw.table), "{}", group.title);
+        assert_eq!(group.tables.len(), sw.error_ekf_lag1.len());
+        for (j, table) in group.tables.iter().enumerate() {
+            assert_eq!(table.rows.len(), sw.sh_windows.len());
+            for (a, row) in table.rows.iter().enumerate() {
+                for (b, cell) in row[1..=sw.ml_windows.len()].iter().enumerate() {
+                    assert_eq!(
+                        paper_of(cell),
+                        Some(sw.lag1[j][a][b]),
+                        "{} ({a}, {b})",
+                        sw.table
+                    );
+                }
+            }
+            assert_eq!(
+                paper_of(&table.rows[0][sw.ml_windows.len() + 1]),
+                Some(sw.error_ekf_lag1[j])
+            );
+        }
+    }
+    let cost = &t.groups[r.sweeps.len()].tables[0];
+    for row in &cost.rows {
+        let Cell::Head { text: mechanism } = &row[0] else {
+            panic!("{row:?}")
+        };
+        for (cell, m) in row[1..]
+            .iter()
+            .zip([Method::AERROR_EKF, Method::AERROR_EKF_SH])
+        {
+            assert_eq!(paper_of(cell), r.cost_ratio(mechanism, m), "{mechanism}");
+        }
+    }
+    // The comparison CSV's cost rows name the same ratios.
+    let json = serde_json::to_value(&t).unwrap();
+    for (row, mechanism) in json["csv"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(["four-bar", "five-bar"])
+    {
+        let paper = [Method::AERROR_EKF, Method::AERROR_EKF_SH]
+            .map(|m| r.cost_ratio(mechanism, m).unwrap().to_string())
+            .join(" / ");
+        assert_eq!(row[7], serde_json::json!(paper));
+    }
 }
 
 fn two_short_runs() -> PaperStudy {
@@ -275,17 +329,26 @@ fn the_paper_tables_show_our_values_next_to_the_papers() {
     assert_eq!(row.summary.rmse.position.len(), 2);
     assert_eq!(row.sensor_labels.len(), 2);
     let md = study::paper_markdown(&st);
-    for needle in [
-        "### four-bar: RMSE",
-        "### five-bar: innovation whiteness",
-        "| 0.824",
-        "| 0.443",
-        "| 0.0034",
-        "| 0.110 ",
-        "| 2.62",
-        "| 1.82",
-    ] {
+    for needle in ["### four-bar: RMSE", "### five-bar: innovation whiteness"] {
         assert!(md.contains(needle), "missing {needle:?} in\n{md}");
+    }
+    // The reference's lag-1 values of the runs' configurations and its
+    // cost ratios, as the tables print them.
+    let r = study::paper_reference();
+    let mut needles = Vec::new();
+    for sw in &r.sweeps {
+        for m in [Method::ERROR_EKF, Method::AERROR_EKF_SH] {
+            for x in r.lag1(&sw.mechanism, &sw.sensors, m).unwrap() {
+                needles.push(format!("| {} ", sw.format(x)));
+            }
+        }
+    }
+    for c in &r.cost_ratios {
+        needles.push(format!("| {:.2} ", c.ratio));
+    }
+    assert_eq!(needles.len(), 2 * (1 + 2) + 4);
+    for needle in needles {
+        assert!(md.contains(&needle), "missing {needle:?} in\n{md}");
     }
     // Our lag-1 of the five-bar errorEKF, first gyro, in the table.
     let ours = study::corr4(row.summary.innovation.lag1_autocorrelation[0]);
@@ -322,10 +385,12 @@ fn the_sweep_tables_have_the_layout_of_tables_4_and_5() {
     let sweep = study::run_sweep(&sc, &SWEEP_SH, &SWEEP_ML, &mut NativeClock::default()).unwrap();
     let md = study::sweep_markdown(&sweep);
     assert!(md.contains("| SH \\ ML | 50 "), "{md}");
-    assert!(
-        md.contains("(0.628)") && md.contains("(0.187)") && md.contains("(0.824)"),
-        "{md}"
-    );
+    // Every value of Table 5, in parentheses after ours.
+    let t5 = study::paper_reference();
+    let t5 = t5.sweep("five-bar", "gyro-crank").unwrap();
+    for x in t5.lag1.iter().flatten().flatten().chain(&t5.error_ekf_lag1) {
+        assert!(md.contains(&format!(" ({})", t5.format(*x))), "{x} in {md}");
+    }
     // 2 lag-1 tables + 4 levels x 2 DOFs of RMSE.
     assert_eq!(md.matches("### ").count(), 2 + 8);
     let first_table = md.split("\n\n").find(|b| b.starts_with('|')).unwrap();
@@ -338,14 +403,4 @@ fn the_sweep_tables_have_the_layout_of_tables_4_and_5() {
     assert!(
         value["cells"][0].get("shWindow").is_some() && value["cells"][0].get("mlWindow").is_some()
     );
-}
-
-#[test]
-fn numbers_are_formatted_for_the_tables() {
-    assert_eq!(study::sig3(0.004920955), "0.00492");
-    assert_eq!(study::sig3(7.717171), "7.72");
-    assert_eq!(study::sig3(123.456), "123");
-    assert_eq!(study::sig3(6.1e-4), "6.10e-4");
-    assert_eq!(study::sig3(0.0), "0");
-    assert_eq!(study::corr4(-0.29071), "-0.2907");
 }
