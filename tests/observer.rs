@@ -59,7 +59,7 @@ fn every_method_corrects_the_bad_model_by_orders_of_magnitude() {
                 );
                 // The paper: better than the encoder's own noise.
                 assert!(
-                    *est < mbkf::model::sensors::ENCODER_STD,
+                    *est < mbkf::study::paper_reference().encoder_std,
                     "{mechanism} {}: {est}",
                     m.method.name()
                 );
@@ -111,7 +111,7 @@ fn shaping_whitens_the_five_bar_gyroscope_innovations() {
             e[i]
         );
     }
-    // The run is exactly Table 5's (500, 500) cell (paper 0.110 / 0.059):
+    // The run is exactly Table 5's (500, 500) cell of the reference table:
     // the agreement we have, per sensor.
     assert_eq!((s.filter.ml_window, s.filter.sh_window), (500, 500));
     let paper = mbkf::study::paper_reference();

@@ -5,6 +5,7 @@
 
 use super::convert::{error_to_js, hook, js_error, parse_error_to_js, read_scenario, to_js};
 use crate::error::FieldError;
+use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::run::{History, Labels, MethodSummary, Motion, RunResult};
 use crate::experiment::scenario::Scenario;
 use crate::filter::ShapingRule;
@@ -123,9 +124,7 @@ pub(super) fn check_lengths(m: &MethodSummary, labels: &Labels, path: &str) -> R
     let (d, c) = (labels.dofs.len(), labels.sensors.len());
     let r = &m.rmse;
     let w = &m.innovation;
-    let ok = [&r.position, &r.velocity, &r.acceleration, &r.force]
-        .iter()
-        .all(|v| v.len() == d)
+    let ok = Level::ALL.iter().all(|&l| r.level(l).len() == d)
         && w.lag1_autocorrelation.len() == c
         && w.ks_distance.len() == c;
     if ok {
