@@ -1,7 +1,7 @@
 //! The `robust` shaping rule recomputed by hand: AerrorEKF_SH with
 //! `shapingRule: "robust"` on the four-bar and the five-bar, step by step
 //! with the run's readings, against the rule as docs/ALGORITHMS.md, "The
-//! `robust` rule", writes it:
+//! robust rule", writes it:
 //!
 //! - before the transition, per DOF `j`: `xi_j[acc] <- psi_a xi_j[acc] +
 //!   Mbar^-1 e_j Qm_j` (the carried force's response, at the corrected
@@ -30,7 +30,7 @@ use nalgebra::{DMatrix, DVector};
 mod by_hand;
 use by_hand::{adaptive_shaping_filter, close, close_matrix, predict, Prediction};
 
-/// docs/ALGORITHMS.md, "The `robust` rule": the shortest time constant of
+/// docs/ALGORITHMS.md, "The robust rule": the shortest time constant of
 /// the carried force (s), the margin toward 1 as a time constant (s), and
 /// the corrections after which the gain stays `1 / MEMORY`.
 const TAU_MIN: f64 = 0.25;

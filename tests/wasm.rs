@@ -1299,7 +1299,7 @@ fn seeds_study_is_the_cores_on_a_tiny_case() {
 }
 
 // ---------------------------------------------------------------------------
-// The Paper view's tables (src/wasm/tables.rs against src/study/tables.rs)
+// The Paper view's tables (src/wasm/tables.rs against src/study/tables/)
 
 #[wasm_bindgen_test]
 fn paper_tables_are_the_cores_for_the_same_runs() {

@@ -498,7 +498,7 @@ export interface SeedsStudy {
   seeds: number[];
   rows: SeedsRow[];
 }
-/** How the page writes a number of the Paper view's tables (src/study/tables.rs). */
+/** How the page writes a number of the Paper view's tables (src/study/table.rs `NumberFormat`). */
 export type TableFormat =
   | { kind: "sig3" }
   | { kind: "fixed"; decimals: number; suffix: string }
@@ -561,7 +561,7 @@ export interface AccuracySection {
 }
 /** A cell of the comparison CSV (`{mean, std}`: a figure over seeds). */
 export type CsvCell = null | string | number | { mean: number; std: number };
-/** The Paper view's tables (paperTables, src/study/tables.rs). */
+/** The Paper view's tables (paperTables, src/study/tables/). */
 export interface PaperTables {
   accuracy: AccuracySection[];
   /** Over seeds (per mechanism), the window tables (Tables 4-5), the cost (Figure 16). */

@@ -1,7 +1,7 @@
 //! The summary statistics recomputed from stride-1 histories, written
 //! again here (not with the code under test): the RMSE over the steps from
 //! the warm-up step on, the lag-1 autocorrelation of the innovations there
-//! (docs/ALGORITHMS.md section 9). Shared by `tests/identities.rs` and
+//! (docs/ALGORITHMS.md, "Evaluation"). Shared by `tests/identities.rs` and
 //! `tests/study.rs`.
 #![allow(dead_code)]
 

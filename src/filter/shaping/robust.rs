@@ -2,10 +2,12 @@
 //!
 //! The paper's rule (Eqs. 21-23, `shapingRule: "paper"`) moves psi by the
 //! innovation's lag-1 autocorrelation projected on the gain. Measured on
-//! the paper's eight sets (docs/RESULTS.md sections 2 and 6) its noise and
-//! its clamp drive psi_a far below the useful range [0.99, 1], and the
-//! lag-1 of AerrorEKF's innovation is inside the white-noise band on the
-//! sets where a psi_a below 1 helps, so it carries no signal there.
+//! the paper's eight sets (docs/RESULTS.md, "Why the paper's rule is less
+//! accurate than AerrorEKF in 5 of the 8 sets" and "The shaping rules:
+//! paper and robust") its noise and its clamp drive psi_a far below the
+//! useful range [0.99, 1], and the lag-1 of AerrorEKF's innovation is
+//! inside the white-noise band on the sets where a psi_a below 1 helps, so
+//! it carries no signal there.
 //!
 //! This rule keeps the paper's model (the carried force is an AR(1) process,
 //! `Qm <- psi_a Qm` before each step, Eq. 20) but estimates psi_a by a
@@ -45,7 +47,7 @@ use nalgebra::DMatrix;
 pub const TAU_MIN: f64 = 0.25;
 /// The margin toward 1, as a time constant (s): psi_a settles at the
 /// likelihood's value plus dt / TAU_MARGIN (0.005 at dt = 5 ms). Measured
-/// in docs/RESULTS.md section 6: without it the likelihood's psi_a on the
+/// in docs/RESULTS.md, "Every idea tried": without it the likelihood's psi_a on the
 /// gyro-coupler sets (0.992-0.996) costs 2-5 % of force RMSE.
 pub const TAU_MARGIN: f64 = 1.0;
 /// Memory of the Gauss-Newton recursion in corrections: the gain is `1 / k`

@@ -1,6 +1,6 @@
 // Paper: one button runs the paper's whole study (both mechanisms, the four
 // sensor sets, the three methods, and the window grids of Tables 4-5) and
-// puts our values next to the paper's (ALGORITHMS.md section 10).
+// puts our values next to the paper's (docs/ALGORITHMS.md, "What the paper reports").
 import { h, replace, download } from '../dom.js';
 import { runPool, poolSize, CancelledError, WasmWorker } from '../api.js';
 import { card, barChart, ChartSet, methodColor, settled } from '../plot.js';
@@ -163,7 +163,7 @@ export const paperView = {
       out,
     );
 
-    // The tables come from the core (paperTables, src/study/tables.rs): the
+    // The tables come from the core (paperTables, src/study/tables/): the
     // view hands over the finished runs and renders what comes back.
     const tablesInput = (seeded) => ({
       runs: store.results.filter((r) => r.key.kind === 'accuracy' && r.value).map((r) => r.value),
@@ -246,7 +246,7 @@ export const paperView = {
       el.dataset.study = 'running';
       const seeded = seedOptions();
       // The core splits the study into seeded scenarios (src/study/seeds.rs)
-      // and makes the tables of the runs (src/study/tables.rs); this worker
+      // and makes the tables of the runs (src/study/tables/); this worker
       // only does those calls.
       const aux = new WasmWorker('mbkf-tables');
       if (seeded) {
@@ -319,7 +319,7 @@ export const paperView = {
   },
 };
 
-/** A number in a table's or claim's format (src/study/tables.rs `Format`). */
+/** A number in a table's or claim's format (src/study/table.rs `NumberFormat`). */
 function formatter(f) {
   if (f.kind === 'sig3') return (v) => num(v);
   if (f.kind === 'fixed') return (v) => (Number.isFinite(v) ? `${fixed(v, f.decimals)}${f.suffix}` : '…');
