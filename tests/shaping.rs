@@ -1,6 +1,6 @@
 //! The shaping rules: `paper` stays the default and the robust rule's
 //! mechanics; the multi-seed aggregation. Statistics of the rules live in
-//! docs/RESULTS.md, "A shaping rule that keeps the paper's promise", not
+//! docs/RESULTS.md, "The shaping rules: paper and robust", not
 //! here.
 
 use mbkf::experiment::run::{run, NativeClock, OpenLoop, ThreeSimulations};

@@ -4,7 +4,7 @@
 //! tables, the study tables, the exports and the page (wasm
 //! `presets().levels`) read it.
 
-use crate::experiment::run::Rmse;
+use crate::experiment::result::Rmse;
 use serde::Serialize;
 
 /// One level of the evaluation.

@@ -12,60 +12,16 @@ use crate::filter::methods::ShapingAddOn;
 use crate::filter::{Method, ObserverOptions, Shaping};
 use crate::model::linkage::MotionState;
 use crate::model::observed::{LinkageModel, LinkageObserver};
-use crate::model::sensors::SensorSpec;
-use serde::Serialize;
 
+#[cfg(not(target_arch = "wasm32"))]
+pub use super::monitor::NativeClock;
+pub use super::monitor::{Monitor, Scaled};
+pub use super::result::{
+    History, Labels, MethodHistory, MethodSummary, Motion, Periodogram, Rmse, RunResult, Whiteness,
+};
 pub use super::simulation::MAX_HISTORY_POINTS;
 /// Plotted periodograms keep at most this many frequencies.
 pub const MAX_PERIODOGRAM_POINTS: usize = 2_000;
-
-/// What a run reports to its caller and asks of it: progress (return
-/// false to cancel) and a wall clock (the core has none of its own, so it
-/// runs the same natively and in WebAssembly).
-pub trait Monitor {
-    fn progress(&mut self, _fraction: f64, _stage: &str) -> bool {
-        true
-    }
-    /// Seconds from any fixed origin.
-    fn now(&self) -> f64;
-}
-
-/// A monitor that maps `[0, 1]` onto `[start, start + span]` of another
-/// (to run several pieces under one progress bar).
-pub struct Scaled<'a> {
-    pub inner: &'a mut dyn Monitor,
-    pub start: f64,
-    pub span: f64,
-}
-
-impl Monitor for Scaled<'_> {
-    fn progress(&mut self, fraction: f64, stage: &str) -> bool {
-        self.inner
-            .progress(self.start + self.span * fraction, stage)
-    }
-
-    fn now(&self) -> f64 {
-        self.inner.now()
-    }
-}
-
-/// A monitor with the native clock and no progress reports.
-#[cfg(not(target_arch = "wasm32"))]
-pub struct NativeClock(std::time::Instant);
-
-#[cfg(not(target_arch = "wasm32"))]
-impl Default for NativeClock {
-    fn default() -> Self {
-        Self(std::time::Instant::now())
-    }
-}
-
-#[cfg(not(target_arch = "wasm32"))]
-impl Monitor for NativeClock {
-    fn now(&self) -> f64 {
-        self.0.elapsed().as_secs_f64()
-    }
-}
 
 /// The observer configuration of `method` in `setup`.
 pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
@@ -259,139 +215,6 @@ impl Observations for ThreeSimulations {
     fn readings_from(&self, from: usize) -> usize {
         (self.setup.steps + 1).saturating_sub(from) / self.setup.scenario.sample_every + 1
     }
-}
-
-/// Names of the DOFs, sensors and coordinates, for tables and plots.
-#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub struct Labels {
-    pub dofs: Vec<String>,
-    pub sensors: Vec<String>,
-    pub sensor_units: Vec<String>,
-    pub coordinates: Vec<String>,
-}
-
-impl Labels {
-    /// The labels of a set-up: the DOF bars, the sensors and the
-    /// coordinates of the real mechanism.
-    pub fn of(setup: &Setup) -> Self {
-        let t = &setup.truth;
-        let specs = &setup.truth_sensors.specs;
-        Labels {
-            dofs: t.dofs.iter().map(|d| t.bars[d.bar].name.clone()).collect(),
-            sensors: specs.iter().map(sensor_label).collect(),
-            sensor_units: specs.iter().map(|s| s.unit().to_string()).collect(),
-            coordinates: t.coordinate_labels(),
-        }
-    }
-}
-
-/// RMSE per DOF over t >= warmup.
-#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub struct Rmse {
-    /// rad
-    pub position: Vec<f64>,
-    /// rad/s
-    pub velocity: Vec<f64>,
-    /// rad/s^2
-    pub acceleration: Vec<f64>,
-    /// N m (estimated force against the reference force)
-    pub force: Vec<f64>,
-}
-
-/// Whiteness of each innovation component over t >= warmup.
-#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub struct Whiteness {
-    pub lag1_autocorrelation: Vec<f64>,
-    /// Kolmogorov-Smirnov distance of the cumulative periodogram from the
-    /// white-noise line.
-    pub ks_distance: Vec<f64>,
-    /// The 95% band of the KS distance, 1.36 / sqrt(q).
-    pub band: Vec<f64>,
-    pub samples: usize,
-}
-
-/// The summary of one method.
-#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub struct MethodSummary {
-    pub method: Method,
-    pub rmse: Rmse,
-    pub innovation: Whiteness,
-    /// Wall time of the observer loop alone (s).
-    pub observer_seconds: f64,
-    /// Observer time relative to errorEKF's (when errorEKF ran).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cost_ratio: Option<f64>,
-}
-
-/// Per-DOF series (one Vec per DOF) at the recorded steps.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct Motion {
-    pub position: Vec<Vec<f64>>,
-    pub velocity: Vec<Vec<f64>>,
-    pub acceleration: Vec<Vec<f64>>,
-    /// Truth: the reference force; a method: its estimate; model: empty.
-    pub force: Vec<Vec<f64>>,
-    /// Every coordinate of q (one Vec per coordinate), for drawing.
-    pub coordinates: Vec<Vec<f64>>,
-}
-
-/// A plotted cumulative periodogram.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct Periodogram {
-    /// cycles per sample
-    pub frequencies: Vec<f64>,
-    pub values: Vec<f64>,
-    pub band: f64,
-    pub ks_distance: f64,
-}
-
-/// The histories of one method.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct MethodHistory {
-    pub method: Method,
-    pub motion: Motion,
-    /// Per sensor; NaN at steps without a reading.
-    pub innovation: Vec<Vec<f64>>,
-    /// Plant-noise variance per DOF.
-    pub plant_noise: Vec<Vec<f64>>,
-    /// psi per state (3g).
-    pub psi: Vec<Vec<f64>>,
-    /// Diagonal of P per state (3g).
-    pub covariance: Vec<Vec<f64>>,
-    /// Per sensor.
-    pub periodograms: Vec<Option<Periodogram>>,
-}
-
-/// Everything recorded, every `stride` steps.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct History {
-    pub stride: usize,
-    pub time: Vec<f64>,
-    pub truth: Motion,
-    pub model: Motion,
-    pub methods: Vec<MethodHistory>,
-}
-
-/// The result of a run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct RunResult {
-    pub scenario: Scenario,
-    pub labels: Labels,
-    pub methods: Vec<MethodSummary>,
-    /// The sensors read (a named set expanded by the core), for drawing.
-    #[serde(skip)]
-    pub sensors: Vec<SensorSpec>,
-    #[serde(skip)]
-    pub history: History,
 }
 
 /// `count` empty series, each with room for `capacity` values.

@@ -40,7 +40,7 @@ for (const [where, file] of targets) assert.ok(existsSync(join(pkgDir, file)), `
 assert.ok(targets.some(([w, f]) => w === '..node.types' && f === './node.d.ts'), 'the node condition has its types');
 assert.ok(targets.some(([w, f]) => w === '..default.types' && f === './mbkf.d.ts'), 'the default condition has its types');
 
-// The size budget of the module (issue 11, docs/PERFORMANCE.md "Size"):
+// The size budget of the module (docs/PERFORMANCE.md, "Size"):
 // a property of the build, not a timing. gzip -9 as the docs measure it.
 const WASM_GZIP_BUDGET = 300_000;
 const gz = gzipSync(readFileSync(join(pkgDir, 'mbkf_bg.wasm')), { level: 9 }).length;
