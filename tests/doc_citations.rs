@@ -6,8 +6,15 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-const ROOTS: [&str; 5] = ["src", "tests", "www/js", "scripts", "benches"];
-const SOURCE_EXTENSIONS: [&str; 6] = ["rs", "js", "mjs", "sh", "ts", "html"];
+const ROOTS: [&str; 6] = ["src", "tests", "www/js", "scripts", "benches", "docs"];
+const SOURCE_EXTENSIONS: [&str; 7] = ["rs", "js", "mjs", "sh", "ts", "html", "md"];
+/// The documents at the top, which cite the others too.
+const TOP_DOCUMENTS: [&str; 4] = [
+    "README.md",
+    "ARCHITECTURE.md",
+    "CHANGELOG.md",
+    "npm/README.md",
+];
 
 fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
     let Ok(entries) = fs::read_dir(dir) else {
@@ -151,6 +158,7 @@ fn every_cited_heading_exists() {
     for root in ROOTS {
         sources(&top.join(root), &mut files);
     }
+    files.extend(TOP_DOCUMENTS.iter().map(|d| top.join(d)));
     files.sort();
     assert!(files.len() > 50, "found only {} source files", files.len());
     let mut problems = Vec::new();
