@@ -113,6 +113,15 @@ fn headings(markdown: &str) -> Vec<String> {
     out
 }
 
+/// The first "issue" followed by a number in `text`, if any.
+fn issue_number(text: &str) -> Option<&str> {
+    text.match_indices("issue ").find_map(|(i, w)| {
+        let after = &text[i + w.len()..];
+        let digits = after.len() - after.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+        (digits > 0).then(|| &text[i..i + w.len() + digits])
+    })
+}
+
 /// The document a citation names, from the repository's top.
 fn document_path(top: &Path, cited: &str) -> Option<PathBuf> {
     let name = cited.trim_start_matches("../");
@@ -145,6 +154,9 @@ fn citations_are_found_in_text() {
             },
         ]
     );
+    let cited = format!("see {} 7, and", "issue");
+    assert_eq!(issue_number(&cited), Some(&cited[4..11]));
+    assert_eq!(issue_number("an issue with 7"), None);
     assert_eq!(
         headings("# T\n```\n# not a heading\n```\n### 6.4 Absorbing it\n## 10. What"),
         vec!["T", "Absorbing it", "What"]
@@ -182,17 +194,17 @@ fn every_cited_heading_exists() {
                 }
             }
         }
-        for (what, pattern) in [
-            ("a section number", ".md section "),
-            ("a section number", ".md sections "),
-            ("an issue number", "issue 1"),
-            ("an issue number", "issue 2"),
-        ] {
+        for pattern in [".md section ", ".md sections "] {
             if text.contains(pattern) {
                 problems.push(format!(
-                    "{name}: cites {what} (`{pattern}`): cite a heading"
+                    "{name}: cites a section number (`{pattern}`): cite a heading"
                 ));
             }
+        }
+        if let Some(at) = issue_number(&text) {
+            problems.push(format!(
+                "{name}: cites an issue number (`{at}`): say what is"
+            ));
         }
     }
     assert!(
