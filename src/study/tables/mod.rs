@@ -74,7 +74,7 @@ pub struct AccuracySection {
 }
 
 /// The header of the comparison CSV: one column per method of
-/// [`PAPER_METHODS`] between the item and the paper's value.
+/// [`PAPER_METHODS`](crate::filter::PAPER_METHODS) between the item and the paper's value.
 pub const CSV_HEADER: [&str; 8] = [
     "section",
     "mechanism",
