@@ -10,7 +10,7 @@
 //! path of the innermost value being read. Two kinds of value are read
 //! whole before they are checked, and their checks must fail inside
 //! serde_json's reading for this to hold: names (`filter/names.rs`) and
-//! sensors (`SensorEntry` in `scenario.rs`).
+//! sensors (`SensorEntry` in `scenario/forms.rs`).
 //!
 //! Computed from the text instead of tracking the path while deserializing
 //! (serde_path_to_error): that wraps every type's deserializer once more,

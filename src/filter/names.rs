@@ -1,7 +1,7 @@
 //! A table's name (a method, a shaping rule, a sensor's kind) read from a
 //! JSON string: the one `Deserialize` of the handles that name a row of
 //! their table (`methods.rs`, `shaping/mod.rs`) and the check of a
-//! sensor's `kind` (`experiment/scenario.rs`).
+//! sensor's `kind` (`experiment/scenario/forms.rs`).
 //!
 //! The name is looked up while the string is read (a visitor, not a
 //! `String` first): serde_json then places an unknown name's error right

@@ -26,7 +26,7 @@ pub const MAX_AXIS_ANGLE: f64 = 1e3;
 
 /// The `kind` of each [`SensorSpec`] variant, in their order (the scenario
 /// parser checks it as it reads it: `SensorEntry` in
-/// `experiment/scenario.rs`).
+/// `experiment/scenario/forms.rs`).
 pub const SENSOR_KINDS: [&str; 3] = ["encoder", "gyroscope", "accelerometer"];
 
 /// One sensor as a user describes it.
