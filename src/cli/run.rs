@@ -11,7 +11,7 @@ use super::input::read_scenario;
 use super::output::{create, print};
 use super::progress::Progress;
 use clap::Args;
-use mbkf::experiment::levels::Level;
+use mbkf::experiment::levels::{Level, PerLevel};
 use mbkf::experiment::readings::write_readings;
 use mbkf::experiment::run::{run, NativeClock, OpenLoop, RunResult, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
@@ -235,7 +235,7 @@ pub fn rmse_table(r: &RunResult) -> String {
     for m in &r.methods {
         for (i, d) in r.labels.dofs.iter().enumerate() {
             let mut row = vec![m.method.name().to_string(), d.clone()];
-            row.extend(Level::ALL.iter().map(|l| sig3(l.of(&m.rmse)[i])));
+            row.extend(Level::ALL.iter().map(|&l| sig3(m.rmse.level(l)[i])));
             body.push(row);
         }
     }

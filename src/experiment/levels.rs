@@ -56,11 +56,6 @@ impl Level {
             Level::Force => "N m",
         }
     }
-
-    /// The level's values of one summary, per DOF.
-    pub fn of<T>(self, per_level: &impl PerLevel<T>) -> &[T] {
-        per_level.level(self)
-    }
 }
 
 /// A record with one vector per level (an RMSE, its statistics over seeds).
@@ -114,7 +109,7 @@ mod tests {
         let json = serde_json::to_value(&rmse).unwrap();
         for (i, l) in Level::ALL.iter().enumerate() {
             assert_eq!(json[l.key()][0], (i + 1) as f64, "{}", l.key());
-            assert_eq!(l.of(&rmse), &[(i + 1) as f64]);
+            assert_eq!(rmse.level(*l), &[(i + 1) as f64]);
         }
     }
 }
