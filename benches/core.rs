@@ -106,10 +106,10 @@ fn observers(c: &mut Criterion) {
             &mut NativeClock::default(),
         )
         .unwrap();
-        for method in mbkf::filter::PAPER_METHODS {
+        for method in mbkf::observers::PAPER_METHODS {
             group.bench_function(format!("{mechanism} {}", method.name()), |b| {
                 b.iter_batched(
-                    || sims.observer(method),
+                    || sims.observer(method).unwrap(),
                     |mut obs| {
                         for k in 1..=STEPS {
                             obs.step(sims.reading(k), method.name()).unwrap();

@@ -11,24 +11,27 @@
 #   diff old.txt new.txt
 #
 # MBKF (or the first argument) is the binary; default target/release/mbkf.
+# METHODS (default all) is the --method list: a build with more methods
+# is compared with an older one on the older one's list.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin="${1:-${MBKF:-target/release/mbkf}}"
 [ -x "$bin" ] || { echo "history-checksums: no executable $bin (cargo build --release)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+methods="${METHODS:-all}"
 
 sum() { sha256sum "$1" | cut -c1-16; }
 
 for mechanism in four-bar five-bar; do
   for sensors in encoder gyro-crank gyro-coupler accelerometers; do
-    "$bin" run --mechanism "$mechanism" --sensors "$sensors" --method all \
+    "$bin" run --mechanism "$mechanism" --sensors "$sensors" --method "$methods" \
       --history "$tmp/h.csv" > /dev/null
     echo "$(sum "$tmp/h.csv") $mechanism $sensors"
   done
 done
 for scenario in examples/scenarios/*.json; do
-  "$bin" run "$scenario" --method all --history "$tmp/h.csv" > /dev/null
+  "$bin" run "$scenario" --method "$methods" --history "$tmp/h.csv" > /dev/null
   echo "$(sum "$tmp/h.csv") $scenario"
 done
 "$bin" observe examples/readings/four-bar-friction.json \

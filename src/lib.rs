@@ -29,6 +29,7 @@ pub mod experiment;
 pub mod filter;
 pub mod linalg;
 pub mod model;
+pub mod observers;
 pub mod study;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

@@ -23,8 +23,8 @@
 use mbkf::experiment::run::{observer_options, NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
 use mbkf::experiment::simulation::Setup;
-use mbkf::filter::Method;
 use mbkf::model::linkage::{Dynamics, Kinematics};
+use mbkf::observers::Method;
 use nalgebra::{DMatrix, DVector};
 
 #[path = "common/by_hand.rs"]
@@ -257,8 +257,8 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
         assert_eq!(observer.innovation(), kf.innovation(), "step {k}");
         assert_eq!(observer.plant_noise(), kf.plant_noise(), "step {k}");
         assert_eq!(observer.psi(), kf.weights(), "step {k}");
-        assert_eq!(observer.model().force(), kf.model.force(), "step {k}");
-        assert_eq!(observer.model().state(), kf.model.state(), "step {k}");
+        assert_eq!(observer.force().unwrap(), kf.model.force(), "step {k}");
+        assert_eq!(observer.state(), kf.model.state(), "step {k}");
         let mut diag = vec![0.0; n];
         observer.covariance_diagonal(&mut diag);
         let kd: Vec<f64> = (0..n).map(|i| kf.covariance()[(i, i)]).collect();

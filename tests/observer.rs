@@ -3,8 +3,8 @@
 use mbkf::experiment::run::{run, NativeClock, RunResult, MAX_HISTORY_POINTS};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::Setup;
-use mbkf::filter::Method;
 use mbkf::model::linkage::{Dynamics, MotionState};
+use mbkf::observers::Method;
 
 fn scenario(mechanism: &str, sensors: &str, duration: f64) -> Scenario {
     Scenario {

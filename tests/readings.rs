@@ -182,8 +182,8 @@ fn an_empty_cell_is_that_sensor_absent_and_columns_go_in_any_order() {
     single.sensors =
         mbkf::experiment::scenario::Sensors::Custom(vec![setup.truth_sensors.specs[0].clone()]);
     for m in [
-        mbkf::filter::Method::ERROR_EKF,
-        mbkf::filter::Method::AERROR_EKF,
+        mbkf::observers::Method::ERROR_EKF,
+        mbkf::observers::Method::AERROR_EKF,
     ] {
         let (mut a, mut b) = (sc.clone(), single.clone());
         a.methods = vec![m];

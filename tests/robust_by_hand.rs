@@ -22,8 +22,8 @@
 use mbkf::experiment::run::{observer_options, NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
 use mbkf::experiment::simulation::Setup;
-use mbkf::filter::Method;
 use mbkf::model::linkage::Dynamics;
+use mbkf::observers::Method;
 use nalgebra::{DMatrix, DVector};
 
 #[path = "common/by_hand.rs"]
@@ -169,7 +169,7 @@ fn check_case(mechanism: &str, sensors: &str, steps: usize, coverage: &mut Cover
 
         // The run's observer: the same step.
         assert_eq!(observer.psi(), kf.weights(), "step {k}");
-        assert_eq!(observer.model().force(), kf.model.force(), "step {k}");
+        assert_eq!(observer.force().unwrap(), kf.model.force(), "step {k}");
     }
     worst
 }

@@ -6,7 +6,8 @@
 use mbkf::experiment::run::{run, NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::Setup;
-use mbkf::filter::{Method, ObserverOptions, Shaping, ShapingRule};
+use mbkf::filter::{Shaping, ShapingRule};
+use mbkf::observers::{Method, ObserverOptions};
 use mbkf::study::seeds::{parse_seeds, seeded_scenarios, SeedsStudy, Stat};
 
 fn scenario(mechanism: &str, sensors: &str, duration: f64) -> Scenario {
@@ -76,25 +77,33 @@ fn the_default_rule_is_the_papers_and_an_unknown_rule_names_the_field() {
 fn a_frozen_robust_rule_is_aerrorekf_and_a_free_one_moves_only_psi_a() {
     for (mechanism, sensors) in [("four-bar", "encoder"), ("five-bar", "gyro-coupler")] {
         let s = sims(&scenario(mechanism, sensors, 6.0));
-        let mut a = s.observer_with(options(&s, None));
-        let mut frozen = s.observer_with(options_frozen(&s, Some(ShapingRule::ROBUST), true));
-        let mut free = s.observer_with(options(&s, Some(ShapingRule::ROBUST)));
+        let mut a = s
+            .observer_with(Method::AERROR_EKF_SH, options(&s, None))
+            .unwrap();
+        let mut frozen = s
+            .observer_with(
+                Method::AERROR_EKF_SH,
+                options_frozen(&s, Some(ShapingRule::ROBUST), true),
+            )
+            .unwrap();
+        let mut free = s
+            .observer_with(
+                Method::AERROR_EKF_SH,
+                options(&s, Some(ShapingRule::ROBUST)),
+            )
+            .unwrap();
         assert!(free.psi().iter().all(|&p| p == 1.0));
-        let g = free.model().linkage().g();
+        let g = s.setup.model.g();
         let mut moved = false;
         for k in 1..=s.setup.steps {
             let o = s.reading(k);
             a.step(o, "AerrorEKF").unwrap();
             frozen.step(o, "frozen").unwrap();
             free.step(o, "robust").unwrap();
+            assert_eq!(a.state().q, frozen.state().q, "{mechanism} step {k}");
             assert_eq!(
-                a.model().state().q,
-                frozen.model().state().q,
-                "{mechanism} step {k}"
-            );
-            assert_eq!(
-                a.model().force(),
-                frozen.model().force(),
+                a.force().unwrap(),
+                frozen.force().unwrap(),
                 "{mechanism} step {k}"
             );
             for (i, &p) in free.psi().iter().enumerate() {
@@ -107,7 +116,7 @@ fn a_frozen_robust_rule_is_aerrorekf_and_a_free_one_moves_only_psi_a() {
             }
         }
         assert!(moved, "{mechanism} {sensors}: psi_a never left 1");
-        assert_ne!(a.model().force(), free.model().force());
+        assert_ne!(a.force().unwrap(), free.force().unwrap());
     }
 }
 
@@ -120,7 +129,10 @@ fn the_two_rules_are_different_observers() {
     let s = sims(&scenario("four-bar", "gyro-crank", 4.0));
     let mut obs: Vec<_> = [None, Some(ShapingRule::PAPER), Some(ShapingRule::ROBUST)]
         .into_iter()
-        .map(|r| s.observer_with(options(&s, r)))
+        .map(|r| {
+            s.observer_with(Method::AERROR_EKF_SH, options(&s, r))
+                .unwrap()
+        })
         .collect();
     for k in 1..=s.setup.steps {
         for o in &mut obs {
@@ -129,11 +141,11 @@ fn the_two_rules_are_different_observers() {
     }
     // The paper's rule starts at psi = 0 (initialPsi): the force is gone
     // after one step, and psi_a is far from the robust rule's.
-    let psi_a = |o: &mbkf::model::observed::LinkageObserver| o.psi()[2];
+    let psi_a = |o: &mbkf::observers::Observer| o.psi()[2];
     assert!(psi_a(&obs[1]) < 0.9, "{}", psi_a(&obs[1]));
     assert!(psi_a(&obs[2]) > 0.97, "{}", psi_a(&obs[2]));
-    assert_ne!(obs[0].model().force(), obs[1].model().force());
-    assert_ne!(obs[1].model().force(), obs[2].model().force());
+    assert_ne!(obs[0].force().unwrap(), obs[1].force().unwrap());
+    assert_ne!(obs[1].force().unwrap(), obs[2].force().unwrap());
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use mbkf::experiment::run::{run, run_method, Monitor, NativeClock, MAX_HISTORY_POINTS};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::Setup;
-use mbkf::filter::Method;
+use mbkf::observers::Method;
 use mbkf::study::{self, PaperStudy, SWEEP_ML, SWEEP_SH};
 use mbkf::Error;
 
@@ -27,7 +27,7 @@ fn paper_scenarios_are_the_eight_of_section_3_2() {
         for b in &all[..i] {
             assert_ne!(a, b, "scenarios must be distinct");
         }
-        assert_eq!(a.methods, mbkf::filter::PAPER_METHODS.to_vec());
+        assert_eq!(a.methods, mbkf::observers::PAPER_METHODS.to_vec());
         assert_eq!((a.duration, a.warmup, a.dt), (180.0, 20.0, 0.005));
         assert_eq!((a.filter.ml_window, a.filter.sh_window), (500, 500));
         assert_eq!(a.model_errors, Scenario::default().model_errors);
@@ -166,7 +166,7 @@ fn summarize_gives_the_statistics_of_the_histories() {
         levels: [&levels[0], &levels[1], &levels[2], &levels[3]],
     };
     let w = recompute::warmup_step(sc.warmup, sc.dt);
-    for m in mbkf::filter::PAPER_METHODS {
+    for m in mbkf::observers::PAPER_METHODS {
         // Stride 1: the whole history, from which the test recomputes.
         let (_, history) = run_method(&sims, m, 1, &mut clock, (0.0, 1.0)).unwrap();
         let ours =

@@ -1221,7 +1221,8 @@ fn bad_readings_throw_errors_naming_row_and_column() {
 fn seeds_study_is_the_cores_on_a_tiny_case() {
     use mbkf::experiment::run::{Monitor, RunResult};
     use mbkf::experiment::scenario::Scenario;
-    use mbkf::filter::{Method, ShapingRule};
+    use mbkf::filter::ShapingRule;
+    use mbkf::observers::Method;
     use mbkf::study::seeds::{seeded_scenarios, SeedsStudy};
     struct Still;
     impl Monitor for Still {
@@ -1305,7 +1306,8 @@ fn seeds_study_is_the_cores_on_a_tiny_case() {
 fn paper_tables_are_the_cores_for_the_same_runs() {
     use mbkf::experiment::run::{Monitor, RunResult};
     use mbkf::experiment::scenario::Scenario;
-    use mbkf::filter::{Method, ShapingRule};
+    use mbkf::filter::ShapingRule;
+    use mbkf::observers::Method;
     use mbkf::study::seeds::{seeded_scenarios, SeedsStudy};
     use mbkf::study::tables::{paper_tables, Cell};
     use mbkf::study::{run_sweep, sweep_scenario, Sweep};

@@ -9,9 +9,10 @@
 use super::failure::{Failure, Res};
 use clap::Args;
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
-use mbkf::filter::{Method, ShapingRule, PAPER_METHODS};
+use mbkf::filter::ShapingRule;
 use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
+use mbkf::observers::{Method, PAPER_METHODS};
 
 /// A flag that sets one field of the scenario.
 pub struct FieldFlag<A> {

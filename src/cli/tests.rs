@@ -6,8 +6,9 @@ use super::flags::Given;
 use super::{paper, run, simulate, sweep, Cli, Command};
 use clap::{CommandFactory, Parser};
 use mbkf::experiment::simulation::Setup;
-use mbkf::filter::{Method, ShapingRule};
+use mbkf::filter::ShapingRule;
 use mbkf::model::linkage::presets;
+use mbkf::observers::Method;
 
 /// Flags that set no scenario field: outputs, files, the seeds list,
 /// clap's own.

@@ -5,7 +5,7 @@
 //! Histories CSV.
 
 use crate::experiment::run::{History, Labels};
-use crate::filter::Method;
+use crate::observers::Method;
 
 /// Which recorded quantity a column holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

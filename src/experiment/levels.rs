@@ -105,6 +105,7 @@ mod tests {
             velocity: vec![2.0],
             acceleration: vec![3.0],
             force: vec![4.0],
+            not_estimated: vec![],
         };
         let json = serde_json::to_value(&rmse).unwrap();
         for (i, l) in Level::ALL.iter().enumerate() {

@@ -16,8 +16,8 @@ use crate::experiment::scenario::{
     method_names, BarError, Mechanism, Scenario, MAX_ANGLE_ERROR, MAX_DT, MAX_SCALE,
     MAX_SH_THRESHOLD, MAX_STEPS, MAX_VARIANCE, MIN_STEPS,
 };
-use crate::filter::METHODS;
 use crate::model::linkage::limits::{MAX_BARS, MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
+use crate::observers::METHODS;
 use serde::Serialize;
 
 /// How `check_ranges` checks a row.

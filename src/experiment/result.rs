@@ -3,11 +3,12 @@
 //! histories for plots. The CLI's tables and JSON, the wasm API and the
 //! page read these types; `experiment/run.rs` fills them.
 
+use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::run::sensor_label;
 use crate::experiment::scenario::Scenario;
 use crate::experiment::simulation::Setup;
-use crate::filter::Method;
 use crate::model::sensors::SensorSpec;
+use crate::observers::Method;
 use serde::Serialize;
 
 /// Names of the DOFs, sensors and coordinates, for tables and plots.
@@ -36,8 +37,13 @@ impl Labels {
 }
 
 /// RMSE per DOF over t >= warmup.
-#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "camelCase")]
+///
+/// A level the method does not estimate (the force of a filter without
+/// force states) is listed in `not_estimated`; its values are NaN here and
+/// it is written as the marker [`NOT_ESTIMATED`] in JSON and for
+/// JavaScript, never as a number (docs/API.md, "Levels a method does not
+/// estimate").
+#[derive(Debug, Clone, PartialEq)]
 pub struct Rmse {
     /// rad
     pub position: Vec<f64>,
@@ -47,6 +53,78 @@ pub struct Rmse {
     pub acceleration: Vec<f64>,
     /// N m (estimated force against the reference force)
     pub force: Vec<f64>,
+    /// The levels the method does not estimate.
+    pub not_estimated: Vec<Level>,
+}
+
+/// What a level the method does not estimate is written as.
+pub const NOT_ESTIMATED: &str = "not estimated";
+
+impl Rmse {
+    /// Whether the method estimates `level`.
+    pub fn estimates(&self, level: Level) -> bool {
+        !self.not_estimated.contains(&level)
+    }
+}
+
+impl Serialize for Rmse {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("Rmse", 4)?;
+        for level in Level::ALL {
+            if self.estimates(level) {
+                st.serialize_field(level.key(), self.level(level))?;
+            } else {
+                st.serialize_field(level.key(), NOT_ESTIMATED)?;
+            }
+        }
+        st.end()
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Rmse {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(serde::Deserialize)]
+        #[serde(untagged)]
+        enum Value {
+            Values(Vec<f64>),
+            Marker(String),
+        }
+        #[derive(serde::Deserialize)]
+        struct Fields {
+            position: Value,
+            velocity: Value,
+            acceleration: Value,
+            force: Value,
+        }
+        let f = Fields::deserialize(d)?;
+        let g = [&f.position, &f.velocity, &f.acceleration, &f.force]
+            .iter()
+            .find_map(|v| match v {
+                Value::Values(v) => Some(v.len()),
+                Value::Marker(_) => None,
+            })
+            .unwrap_or(0);
+        let mut not_estimated = Vec::new();
+        let mut take = |level: Level, v: Value| match v {
+            Value::Values(v) => Ok(v),
+            Value::Marker(m) if m == NOT_ESTIMATED => {
+                not_estimated.push(level);
+                Ok(vec![f64::NAN; g])
+            }
+            Value::Marker(m) => Err(serde::de::Error::custom(format!(
+                "rmse.{}: expected numbers or \"{NOT_ESTIMATED}\", got \"{m}\"",
+                level.key()
+            ))),
+        };
+        Ok(Rmse {
+            position: take(Level::Position, f.position)?,
+            velocity: take(Level::Velocity, f.velocity)?,
+            acceleration: take(Level::Acceleration, f.acceleration)?,
+            force: take(Level::Force, f.force)?,
+            not_estimated,
+        })
+    }
 }
 
 /// Whiteness of each innovation component over t >= warmup.

@@ -5,13 +5,15 @@ use crate::error::{Error, Result};
 use crate::experiment::evaluation::{
     cumulative_periodogram, decimate_indices, lag1_autocorrelation,
 };
+use crate::experiment::levels::Level;
 use crate::experiment::scenario::Scenario;
 use crate::experiment::simulation::{readings, reference_force, simulate, Setup, Trajectory};
 use crate::filter::augmented::AugmentedShaping;
-use crate::filter::methods::ShapingAddOn;
-use crate::filter::{Method, ObserverOptions, Shaping};
+use crate::filter::Shaping;
 use crate::model::linkage::MotionState;
-use crate::model::observed::{LinkageModel, LinkageObserver};
+use crate::observers::methods::ShapingAddOn;
+use crate::observers::{Method, ObserverOptions};
+use crate::observers::{Observer, ObserverInput};
 
 #[cfg(not(target_arch = "wasm32"))]
 pub use super::monitor::NativeClock;
@@ -28,7 +30,7 @@ pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
     let f = &setup.scenario.filter;
     let shaping = method.spec().shaping;
     ObserverOptions {
-        plant_noise: setup.plant_noise,
+        plant_noise: setup.plant_noise_of(method),
         initial_covariance: f.initial_covariance,
         adaptation: method.adapts().then_some(f.ml_window),
         shaping: (shaping == ShapingAddOn::Weights).then_some(Shaping {
@@ -129,13 +131,13 @@ impl ThreeSimulations {
     }
 
     /// A fresh observer of `method` at time 0.
-    pub fn observer(&self, method: Method) -> LinkageObserver {
-        self.observer_with(observer_options(&self.setup, method))
+    pub fn observer(&self, method: Method) -> Result<Observer> {
+        self.observer_with(method, observer_options(&self.setup, method))
     }
 
-    /// A fresh observer with explicit options at time 0.
-    pub fn observer_with(&self, options: ObserverOptions) -> LinkageObserver {
-        new_observer(&self.setup, &self.model_initial, &options)
+    /// A fresh observer of `method` with explicit options at time 0.
+    pub fn observer_with(&self, method: Method, options: ObserverOptions) -> Result<Observer> {
+        new_observer(&self.setup, method, &self.model_initial, &options)
     }
 
     /// The reading at step `k` (1-based), if one is taken then.
@@ -165,20 +167,24 @@ pub fn cost_ratios(timed: &[(Method, f64)]) -> Vec<Option<f64>> {
         .collect()
 }
 
-/// A fresh observer of the model with errors of `setup`, from `initial`
-/// at time 0.
+/// A fresh observer of `method` on the model with errors of `setup`, from
+/// `initial` at time 0.
 pub fn new_observer(
     setup: &Setup,
+    method: Method,
     initial: &MotionState,
     options: &ObserverOptions,
-) -> LinkageObserver {
-    let model = LinkageModel::new(
-        setup.model.clone(),
-        setup.model_sensors.clone(),
-        initial.clone(),
-        setup.scenario.dt,
-    );
-    LinkageObserver::new(model, setup.scenario.dt, options)
+) -> Result<Observer> {
+    Observer::new(
+        method,
+        &ObserverInput {
+            linkage: &setup.model,
+            sensors: &setup.model_sensors,
+            initial,
+            dt: setup.scenario.dt,
+            options,
+        },
+    )
 }
 
 /// What an observer runs on, step by step: the readings and, where known,
@@ -359,7 +365,7 @@ pub fn run_observer(
     monitor: &mut dyn Monitor,
     range: (f64, f64),
 ) -> Result<(MethodSummary, MethodHistory)> {
-    let observer = sims.observer_with(options);
+    let observer = sims.observer_with(method, options)?;
     observe(sims, &sims.setup, observer, method, stride, monitor, range)
 }
 
@@ -370,7 +376,7 @@ pub fn run_observer(
 pub fn observe<O: Observations + ?Sized>(
     data: &O,
     setup: &Setup,
-    mut obs: LinkageObserver,
+    mut obs: Observer,
     method: Method,
     stride: usize,
     monitor: &mut dyn Monitor,
@@ -394,6 +400,9 @@ pub fn observe<O: Observations + ?Sized>(
         force: series(g),
         coordinates: series(n),
     };
+    if obs.force().is_none() {
+        motion.force.clear();
+    }
     let (mut innovation, mut plant_noise, mut psi, mut covariance) =
         (series(m), series(g), series(3 * g), series(3 * g));
     let mut p_diag = vec![0.0; 3 * g];
@@ -404,14 +413,19 @@ pub fn observe<O: Observations + ?Sized>(
     let mut counted = [vec![0usize; g], vec![0; g], vec![0; g], vec![0; g]];
     let mut evaluated = series_of(data.readings_from(warmup_step), m);
     let mut elapsed = 0.0;
-    let mut record = |obs: &LinkageObserver, k: usize, reading: Option<&[f64]>| {
-        let s = obs.model().state();
+    let mut record = |obs: &Observer, k: usize, reading: Option<&[f64]>| {
+        let s = obs.state();
         for i in 0..g {
             motion.position[i].push(s.q[nd + i]);
             motion.velocity[i].push(s.qd[nd + i]);
             motion.acceleration[i].push(s.qdd[nd + i]);
-            motion.force[i].push(obs.model().force()[i]);
             plant_noise[i].push(obs.plant_noise()[i]);
+        }
+        // A force the method does not estimate has no series.
+        if let Some(f) = obs.force() {
+            for (series, v) in motion.force.iter_mut().zip(f) {
+                series.push(*v);
+            }
         }
         for (c, v) in motion.coordinates.iter_mut().zip(&s.q) {
             c.push(*v);
@@ -438,13 +452,14 @@ pub fn observe<O: Observations + ?Sized>(
             let reading = data.reading(step);
             obs.step(reading, method.name())?;
             if step >= warmup_step {
-                let s = obs.model().state();
+                let s = obs.state();
+                let force = obs.force();
                 for i in 0..g {
                     let estimate = [
                         s.q[nd + i],
                         s.qd[nd + i],
                         s.qdd[nd + i],
-                        obs.model().force()[i],
+                        force.map_or(f64::NAN, |f| f[i]),
                     ];
                     for (quantity, x) in estimate.into_iter().enumerate() {
                         let truth = data.truth(step, quantity, i);
@@ -519,6 +534,11 @@ pub fn observe<O: Observations + ?Sized>(
             velocity: rms(1),
             acceleration: rms(2),
             force: rms(3),
+            not_estimated: if method.spec().estimates_force {
+                vec![]
+            } else {
+                vec![Level::Force]
+            },
         },
         innovation: Whiteness {
             lag1_autocorrelation: lag1,

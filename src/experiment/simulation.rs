@@ -5,11 +5,13 @@
 
 use crate::error::{Error, Problems, Result};
 use crate::experiment::evaluation::PERIODOGRAM_F64_PER_SAMPLE;
-use crate::experiment::scenario::{sensor_specs, ModelErrors, Onset, Scenario};
+use crate::experiment::scenario::{sensor_specs, Mechanism, ModelErrors, Onset, Scenario};
+use crate::model::linkage::presets;
 use crate::model::linkage::{
     Dynamics, Kinematics, Linkage, LinkageDescription, MotionState, Ranged,
 };
 use crate::model::sensors::SensorSet;
+use crate::observers::{Method, METHODS};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -40,6 +42,24 @@ pub struct Setup {
 }
 
 impl Setup {
+    /// The plant noise `method` runs with: `filter.plantNoise` when given;
+    /// else the preset's value for the method's family (the errorEKF
+    /// family's hand-tuned variance, or the force-free filters' intensity
+    /// chosen by `mbkf tune`, `model/linkage/presets.rs`).
+    pub fn plant_noise_of(&self, method: Method) -> f64 {
+        if method.spec().plant_noise_unit == METHODS[0].plant_noise_unit {
+            return self.plant_noise;
+        }
+        let sc = &self.scenario;
+        sc.filter
+            .plant_noise
+            .or(match &sc.mechanism {
+                Mechanism::Preset(name) => presets::tuned_intensity(name, method.name()),
+                Mechanism::Custom(_) => None,
+            })
+            .unwrap_or(self.plant_noise)
+    }
+
     /// Validates every field of `scenario` (all problems at once) and builds
     /// both linkages and sensor sets, for a run whose histories keep
     /// [`MAX_HISTORY_POINTS`] samples per series.

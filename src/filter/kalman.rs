@@ -117,10 +117,7 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
         mul_into(&mut self.fp, 1.0, &self.f, &self.p);
         mul_into(&mut self.fpf, 1.0, &self.fp, &self.ft);
         self.p.as_mut_slice().copy_from_slice(self.fpf.as_slice());
-        let noise = self.model.noise_states();
-        for (i, q) in noise.zip(&self.plant_noise) {
-            self.p[(i, i)] += q;
-        }
+        self.model.add_plant_noise(&self.plant_noise, &mut self.p);
     }
 
     fn correct(&mut self, o: &[f64]) -> Result<(), String> {

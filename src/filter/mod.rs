@@ -13,15 +13,14 @@
 //!   AerrorEKF), the shaping weights psi (`shaping/`, AerrorEKF_SH, one file
 //!   per rule), the augmented shaping filter of the earlier work
 //!   (`augmented.rs`).
-//! - [`methods`]: the table of methods (name, add-ons, description) that the
-//!   CLI, the wasm API, the page and the docs read, and [`Observer`], the
-//!   object a method builds.
+//!
+//! The multibody observers built from these pieces, and the table of
+//! methods, are in `crate::observers`.
 
 pub mod adaptation;
 pub mod augmented;
 pub mod hooks;
 pub mod kalman;
-pub mod methods;
 pub(crate) mod names;
 pub mod shaping;
 pub mod window;
@@ -31,7 +30,6 @@ use std::ops::Range;
 
 pub use hooks::{Correction, Hook};
 pub use kalman::KalmanFilter;
-pub use methods::{Method, MethodSpec, Observer, ObserverOptions, METHODS, PAPER_METHODS};
 pub use shaping::{PsiRule, Shaping, ShapingRule, SHAPING_RULES};
 
 /// A model observed by an error-state Kalman filter.
@@ -49,9 +47,19 @@ pub trait ErrorStateModel {
     fn state_len(&self) -> usize;
     /// Number `m` of readings of a step.
     fn reading_len(&self) -> usize;
-    /// The entries of `x` that receive plant noise: `P- = F P F^T + Q`, with
-    /// `Q` diagonal on these entries (the filter's plant-noise vector).
+    /// The entries of `x` whose plant noise the filter carries (one value
+    /// each in the plant-noise vector, which the add-ons adapt).
     fn noise_states(&self) -> Range<usize>;
+    /// Adds the plant noise `Q` to the propagated covariance:
+    /// `P- = F P F^T + Q`. The default puts `plant_noise` on the diagonal
+    /// at [`noise_states`](Self::noise_states); a model whose noise has
+    /// off-diagonal terms (the Van Loan blocks of a white acceleration
+    /// noise on positions and velocities) writes its full matrix.
+    fn add_plant_noise(&self, plant_noise: &[f64], p: &mut DMatrix<f64>) {
+        for (i, q) in self.noise_states().zip(plant_noise) {
+            p[(i, i)] += q;
+        }
+    }
     /// Standard deviations of the readings' noise (`m`), `R = diag(std^2)`.
     fn reading_std(&self) -> &[f64];
     /// Weights the part of the nominal state that carries over between

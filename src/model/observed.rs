@@ -9,7 +9,6 @@
 use super::linkage::{Dynamics, Linkage, MotionState};
 use super::sensors::{MeasurementJacobian, SensorSet};
 use crate::filter::ErrorStateModel;
-use crate::filter::Observer;
 use crate::linalg::Cholesky;
 use nalgebra::DMatrix;
 use std::ops::Range;
@@ -234,6 +233,3 @@ impl ErrorStateModel for LinkageModel {
         Ok(true)
     }
 }
-
-/// An observer of a linkage.
-pub type LinkageObserver = Observer<LinkageModel>;

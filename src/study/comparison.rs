@@ -4,8 +4,8 @@
 use crate::error::Result;
 use crate::experiment::run::{run_with, MethodSummary, Monitor, OpenLoop, RunResult, Scaled};
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
-use crate::filter::{Method, PAPER_METHODS};
 use crate::model::sensors::SET_NAMES;
+use crate::observers::{Method, PAPER_METHODS};
 use crate::study::{mechanism_name, sensors_name, PAPER_HISTORY_POINTS, PAPER_MECHANISMS};
 use serde::Serialize;
 

@@ -3,7 +3,7 @@
 //! headed by a `###` line.
 
 use crate::experiment::levels::{Level, PerLevel};
-use crate::filter::Method;
+use crate::observers::Method;
 use crate::study::comparison::{PaperRow, PaperStudy};
 use crate::study::reference::paper_reference;
 use crate::study::seeds::{SeedsRow, SeedsStudy, SeedsSweep, SeedsSweepCell, Stat};

@@ -4,8 +4,8 @@
 //! the lag-1 autocorrelations of Tables 4 and 5, the cost ratios of
 //! Figure 16 and the encoder's noise, which its position RMSE beats.
 
-use crate::filter::Method;
 use crate::model::sensors::ENCODER_STD;
+use crate::observers::Method;
 use crate::study::table::NumberFormat;
 use crate::study::{PAPER_MECHANISMS, SWEEP_ML, SWEEP_SH};
 use serde::Serialize;

@@ -12,7 +12,8 @@ use crate::error::{Error, Problems, Result};
 use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::run::{MethodSummary, Rmse, RunResult, Whiteness};
 use crate::experiment::scenario::Scenario;
-use crate::filter::{Method, ShapingRule};
+use crate::filter::ShapingRule;
+use crate::observers::Method;
 use crate::study::{mechanism_name, sensors_name, Sweep};
 use serde::Serialize;
 

@@ -14,7 +14,7 @@ use crate::experiment::run::{
 };
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
 use crate::experiment::simulation::Setup;
-use crate::filter::{Method, ObserverOptions};
+use crate::observers::{Method, ObserverOptions};
 use serde::Serialize;
 
 /// One cell of the window study: AerrorEKF_SH with shaping window

@@ -7,10 +7,10 @@ use crate::experiment::parameters::{bar_error_parameters, parameters, Parameter}
 use crate::experiment::run::MAX_HISTORY_POINTS;
 use crate::experiment::scenario::{MAX_STEPS, MIN_STEPS};
 use crate::experiment::simulation::Setup;
-use crate::filter::methods::ShapingAddOn;
-use crate::filter::{Method, PAPER_METHODS};
 use crate::model::linkage::{presets, Linkage, PointRef};
 use crate::model::sensors::{self, SensorSpec};
+use crate::observers::methods::ShapingAddOn;
+use crate::observers::{Method, PAPER_METHODS};
 use serde::Serialize;
 
 #[derive(Serialize)]

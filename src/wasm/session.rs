@@ -7,10 +7,10 @@ use super::convert::{
 };
 use super::progress::JsMonitor;
 use crate::error::{Error, FieldError};
+use crate::experiment::result::NOT_ESTIMATED;
 use crate::experiment::run::{self, OpenLoop, ThreeSimulations};
 use crate::experiment::scenario::Scenario;
-use crate::filter::Method;
-use crate::model::observed::LinkageObserver;
+use crate::observers::{Method, Observer};
 use wasm_bindgen::prelude::*;
 
 fn method_from_js(method: &JsValue, scenario: &Scenario) -> Result<Method, JsValue> {
@@ -41,7 +41,7 @@ fn method_from_js(method: &JsValue, scenario: &Scenario) -> Result<Method, JsVal
 #[wasm_bindgen]
 pub struct Session {
     sims: ThreeSimulations,
-    observer: LinkageObserver,
+    observer: Observer,
     method: Method,
     k: usize,
     failed: Option<Error>,
@@ -64,7 +64,7 @@ impl Session {
         let method = method_from_js(&method.map_or(JsValue::UNDEFINED, Into::into), &scenario)?;
         let sims = ThreeSimulations::new(setup, 1, OpenLoop::Simulate, &mut monitor)
             .map_err(|e| monitor.error(&e))?;
-        let observer = sims.observer(method);
+        let observer = sims.observer(method).map_err(|e| monitor.error(&e))?;
         let p_diag = vec![0.0; 3 * sims.setup.model.g()];
         monitor.done();
         Ok(Session {
@@ -105,10 +105,14 @@ impl Session {
     }
 
     /// Back to time 0 (the same readings).
-    pub fn reset(&mut self) {
-        self.observer = self.sims.observer(self.method);
+    pub fn reset(&mut self) -> Result<(), JsValue> {
+        self.observer = self
+            .sims
+            .observer(self.method)
+            .map_err(|e| error_to_js(&e))?;
         self.k = 0;
         self.failed = None;
+        Ok(())
     }
 
     /// Time of the current step (s).
@@ -167,8 +171,8 @@ impl Session {
     #[wasm_bindgen(unchecked_return_type = "SessionState")]
     pub fn state(&mut self) -> JsValue {
         let o = &self.observer;
-        let s = o.model().state();
-        let nd = o.model().linkage().n_dependent();
+        let s = o.state();
+        let nd = self.sims.setup.model.n_dependent();
         let innovation: Vec<f64> = if self.k > 0 && self.has_reading() {
             o.innovation().to_vec()
         } else {
@@ -179,7 +183,11 @@ impl Session {
             .with("position", f64_array(&s.q[nd..]))
             .with("velocity", f64_array(&s.qd[nd..]))
             .with("acceleration", f64_array(&s.qdd[nd..]))
-            .with("force", f64_array(o.model().force()))
+            .with(
+                "force",
+                o.force()
+                    .map_or_else(|| JsValue::from_str(NOT_ESTIMATED), f64_array),
+            )
             .with("coordinates", f64_array(&s.q))
             .with("innovation", f64_array(&innovation))
             .with("psi", f64_array(o.psi()))

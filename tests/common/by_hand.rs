@@ -6,10 +6,12 @@
 use mbkf::experiment::run::ThreeSimulations;
 use mbkf::filter::adaptation::MlPlantNoise;
 use mbkf::filter::shaping::PsiShaping;
-use mbkf::filter::{ErrorStateModel, KalmanFilter, ObserverOptions};
+use mbkf::filter::{ErrorStateModel, KalmanFilter};
 use mbkf::model::linkage::{Dynamics, Linkage, MotionState};
-use mbkf::model::observed::{LinkageModel, LinkageObserver};
+use mbkf::model::observed::LinkageModel;
 use mbkf::model::sensors::{MeasurementJacobian, SensorSet};
+use mbkf::observers::ObserverOptions;
+use mbkf::observers::{Method, Observer};
 use nalgebra::DMatrix;
 
 /// AerrorEKF_SH as a plain generic filter over the linkage model, its
@@ -22,7 +24,7 @@ pub type Filter = KalmanFilter<LinkageModel, (Option<MlPlantNoise>, Option<PsiSh
 pub fn adaptive_shaping_filter(
     sims: &ThreeSimulations,
     options: &ObserverOptions,
-) -> (Filter, LinkageObserver) {
+) -> (Filter, Observer) {
     let (l, sensors) = (&sims.setup.model, &sims.setup.model_sensors);
     let (g, m, n) = (l.g(), sensors.len(), 3 * l.g());
     let dt = sims.setup.scenario.dt;
@@ -35,7 +37,11 @@ pub fn adaptive_shaping_filter(
     );
     let p0 = DMatrix::identity(n, n) * options.initial_covariance;
     let kf = KalmanFilter::new(model, hooks, p0, vec![options.plant_noise; g]);
-    (kf, sims.observer_with(options.clone()))
+    (
+        kf,
+        sims.observer_with(Method::AERROR_EKF_SH, options.clone())
+            .unwrap(),
+    )
 }
 
 /// One prediction of the linkage model recomputed from the model's public

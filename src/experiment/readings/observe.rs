@@ -96,7 +96,7 @@ pub fn run_readings(
     let mut histories = Vec::new();
     for (i, &method) in methods.iter().enumerate() {
         let span = 0.9 / methods.len() as f64;
-        let observer = new_observer(setup, &initial, &observer_options(setup, method));
+        let observer = new_observer(setup, method, &initial, &observer_options(setup, method))?;
         let (summary, history) = observe(
             readings,
             setup,

@@ -5,10 +5,11 @@
 
 use crate::error::{Error, FieldError, Problems, Result};
 use crate::experiment::json_path;
-use crate::filter::{Method, ShapingRule, PAPER_METHODS};
+use crate::filter::ShapingRule;
 use crate::model::linkage::limits::{MAX_BARS, MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
 use crate::model::linkage::{presets, LinkageDescription};
 use crate::model::sensors::{self, SensorSpec};
+use crate::observers::{Method, PAPER_METHODS};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;

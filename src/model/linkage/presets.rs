@@ -102,6 +102,25 @@ pub fn tuned_plant_noise(name: &str) -> Option<f64> {
     }
 }
 
+/// The plant-noise intensity (rad^2/s^3, a white acceleration noise per
+/// DOF) of a force-free filter on a preset: the grid point `mbkf tune`
+/// chooses on seed 1 of the preset's paper scenario (docs/RESULTS.md,
+/// "Which observer").
+pub fn tuned_intensity(preset: &str, method: &str) -> Option<f64> {
+    let row = TUNED_INTENSITIES
+        .iter()
+        .find(|(p, m, _)| *p == preset && *m == method)?;
+    Some(row.2)
+}
+
+/// (preset, method, intensity): `mbkf tune`'s choices.
+pub const TUNED_INTENSITIES: &[(&str, &str, f64)] = &[
+    ("four-bar", "errorEKF_CF", 1.0),
+    ("four-bar", "errorEKF_EJ", 1.0),
+    ("five-bar", "errorEKF_CF", 1.0),
+    ("five-bar", "errorEKF_EJ", 1.0),
+];
+
 /// The plant noise `S` of the augmented shaping filter on each DOF's
 /// acceleration noise state (rad^2/s^4) for a preset, the values used with
 /// the paper's mechanisms (docs/ALGORITHMS.md, "The earlier shaping filter by state augmentation").

@@ -4,8 +4,8 @@
 use super::{at, AccuracySection, Category, LevelChart, Runs};
 use crate::experiment::levels::Level;
 use crate::experiment::run::MethodSummary;
-use crate::filter::{Method, PAPER_METHODS};
 use crate::model::sensors::SET_NAMES;
+use crate::observers::{Method, PAPER_METHODS};
 use crate::study::claims::{encoder_claim, majority_claim, median, median_claim, Claims};
 use crate::study::level_column;
 use crate::study::reference::PaperReference;

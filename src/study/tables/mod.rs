@@ -16,8 +16,8 @@ mod windows;
 
 use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::run::{MethodSummary, Rmse, RunResult};
-use crate::filter::Method;
 use crate::model::sensors::SET_NAMES;
+use crate::observers::Method;
 use crate::study::claims::Claims;
 use crate::study::reference::PaperReference;
 use crate::study::seeds::SeedsStudy;
@@ -74,7 +74,7 @@ pub struct AccuracySection {
 }
 
 /// The header of the comparison CSV: one column per method of
-/// [`PAPER_METHODS`](crate::filter::PAPER_METHODS) between the item and the paper's value.
+/// [`PAPER_METHODS`](crate::observers::PAPER_METHODS) between the item and the paper's value.
 pub const CSV_HEADER: [&str; 8] = [
     "section",
     "mechanism",

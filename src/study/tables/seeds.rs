@@ -3,7 +3,7 @@
 
 use super::TableGroup;
 use crate::experiment::levels::{Level, PerLevel};
-use crate::filter::{Method, PAPER_METHODS};
+use crate::observers::{Method, PAPER_METHODS};
 use crate::study::claims::{encoder_claim, majority_claim, median, median_claim, Claims};
 use crate::study::reference::PaperReference;
 use crate::study::seeds::SeedsStudy;

@@ -2,7 +2,7 @@
 //! the CSV's rows of them.
 
 use super::{Runs, TableGroup};
-use crate::filter::Method;
+use crate::observers::Method;
 use crate::study::reference::PaperReference;
 use crate::study::table::{th, Cell, HeaderCell, Table};
 use crate::study::window::{Sweep, SweepCell};

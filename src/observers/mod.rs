@@ -1,0 +1,189 @@
+//! The multibody observers: every method that estimates a linkage's motion
+//! from its sensors, behind one interface.
+//!
+//! - [`Estimator`]: what the experiment reads of a running observer,
+//!   whatever its filter: one step on a reading, the estimated motion of
+//!   every coordinate, the force where the method estimates it, the
+//!   innovation, the plant noise, the covariance. Object-safe: a method
+//!   picked by name is one type, `Box<dyn Estimator>`.
+//! - [`methods`]: the table [`METHODS`], one row per method with its
+//!   constructor, read by the CLI, the wasm API, the page and the docs.
+//! - One file per family of methods: [`error_state`] (errorEKF,
+//!   AerrorEKF, AerrorEKF_SH and the augmented shaping filters, on
+//!   `filter::KalmanFilter`), [`force_free`] (errorEKF_CF, errorEKF_EJ).
+//!
+//! Adding a method is one file (its filter on the linkage) and one row of
+//! [`METHODS`] (docs/ALGORITHMS.md, "The observer family").
+
+pub mod error_state;
+pub mod force_free;
+pub mod methods;
+
+use crate::error::{Error, Result};
+use crate::model::linkage::{Linkage, MotionState};
+use crate::model::sensors::SensorSet;
+use nalgebra::DMatrix;
+
+pub use methods::{Method, MethodSpec, ObserverOptions, ShapingAddOn, METHODS, PAPER_METHODS};
+
+/// What any observer gives the experiment, step by step.
+///
+/// States are reported in the linkage's natural coordinates, consistent
+/// with its constraints as far as the filter makes them so (SCKF reports
+/// what its constraint passes leave, [`Estimator::constraint_residual`]).
+pub trait Estimator: Send {
+    /// One step of `dt`: predict, then correct with `reading` if there is
+    /// one (NaN for a sensor without a reading). Errors are messages; the
+    /// [`Observer`] adds the method and the time.
+    fn step(&mut self, reading: Option<&[f64]>) -> std::result::Result<(), String>;
+    /// The estimated motion of every coordinate (positions, velocities,
+    /// accelerations).
+    fn state(&self) -> &MotionState;
+    /// The estimated force at the DOFs (N m), or `None` when the method
+    /// does not estimate it.
+    fn force(&self) -> Option<&[f64]>;
+    /// The last innovation `o - h` (one per reading).
+    fn innovation(&self) -> &[f64];
+    /// The plant noise in force, per DOF (its meaning is the method's: see
+    /// [`MethodSpec::plant_noise_unit`]).
+    fn plant_noise(&self) -> &[f64];
+    /// The shaping weights psi, 3g (position, velocity, acceleration
+    /// blocks); ones for a method without shaping.
+    fn weights(&self) -> &[f64];
+    /// The diagonal of the covariance on the blocks position, velocity,
+    /// acceleration of the DOFs (3g entries of `out`); NaN on a block the
+    /// filter has no state for.
+    fn covariance_diagonal(&self, out: &mut [f64]);
+    /// The constraints' residual after the last correction, for the
+    /// methods that enforce them as measurements (SCKF).
+    fn constraint_residual(&self) -> Option<ConstraintResidual> {
+        None
+    }
+    fn clone_box(&self) -> Box<dyn Estimator>;
+}
+
+/// What a constrained filter leaves of the constraints after a correction.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ConstraintResidual {
+    /// `max |Phi(q)|` (m^2 for a bar, m for a DOF's angle).
+    pub position: f64,
+    /// `max |Phi_q q_dot|`.
+    pub velocity: f64,
+}
+
+/// What a method's constructor receives: the model with errors, its
+/// sensors, the consistent initial state, the step and the options.
+#[derive(Debug, Clone, Copy)]
+pub struct ObserverInput<'a> {
+    pub linkage: &'a Linkage,
+    pub sensors: &'a SensorSet,
+    pub initial: &'a MotionState,
+    /// s
+    pub dt: f64,
+    pub options: &'a ObserverOptions,
+}
+
+/// A running observer: a method's filter on a linkage, stepping by `dt`.
+pub struct Observer {
+    filter: Box<dyn Estimator>,
+    dt: f64,
+    time: f64,
+}
+
+impl Clone for Observer {
+    fn clone(&self) -> Self {
+        Self {
+            filter: self.filter.clone_box(),
+            dt: self.dt,
+            time: self.time,
+        }
+    }
+}
+
+impl std::fmt::Debug for Observer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Observer")
+            .field("dt", &self.dt)
+            .field("time", &self.time)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Observer {
+    /// The filter of `method` on `input` at time 0. A parameter the filter
+    /// rejects is an error naming the method.
+    pub fn new(method: Method, input: &ObserverInput) -> Result<Self> {
+        let filter = (method.spec().build)(input)
+            .map_err(|cause| Error::numerical(method.name(), 0.0, cause))?;
+        Ok(Self::from_estimator(filter, input.dt))
+    }
+
+    /// An observer around any estimator (a filter built outside the table).
+    pub fn from_estimator(filter: Box<dyn Estimator>, dt: f64) -> Self {
+        Self {
+            filter,
+            dt,
+            time: 0.0,
+        }
+    }
+
+    /// One step: predict with the model, correct with `reading` (if any;
+    /// NaN for a sensor without a reading). `context` names the method in
+    /// errors.
+    pub fn step(&mut self, reading: Option<&[f64]>, context: &str) -> Result<()> {
+        let t = self.time + self.dt;
+        self.filter
+            .step(reading)
+            .map_err(|cause| Error::numerical(context, t, cause))?;
+        self.time = t;
+        Ok(())
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The estimated motion of every coordinate.
+    pub fn state(&self) -> &MotionState {
+        self.filter.state()
+    }
+
+    /// The estimated force at the DOFs, `None` when not estimated.
+    pub fn force(&self) -> Option<&[f64]> {
+        self.filter.force()
+    }
+
+    /// The last innovation `o - h` (one per reading).
+    pub fn innovation(&self) -> &[f64] {
+        self.filter.innovation()
+    }
+
+    /// The plant noise in force, per DOF.
+    pub fn plant_noise(&self) -> &[f64] {
+        self.filter.plant_noise()
+    }
+
+    /// The shaping weights (3g; ones without shaping).
+    pub fn psi(&self) -> &[f64] {
+        self.filter.weights()
+    }
+
+    /// The first `out.len()` (at most 3g) entries of the diagonal of the
+    /// covariance on the DOFs' position, velocity, acceleration blocks.
+    pub fn covariance_diagonal(&self, out: &mut [f64]) {
+        self.filter.covariance_diagonal(out)
+    }
+
+    /// The constraints' residual after the last correction (SCKF).
+    pub fn constraint_residual(&self) -> Option<ConstraintResidual> {
+        self.filter.constraint_residual()
+    }
+}
+
+/// The diagonal of `p` on its first `out.len()` entries (a filter whose
+/// state is the DOFs' three blocks in order).
+pub(crate) fn leading_diagonal(p: &DMatrix<f64>, out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = if i < p.nrows() { p[(i, i)] } else { f64::NAN };
+    }
+}
