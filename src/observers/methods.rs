@@ -217,3 +217,26 @@ pub struct ObserverOptions {
     /// The augmented shaping filter (…_SHaug).
     pub augmented: Option<AugmentedShaping>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The TypeScript union of method names is the table's names: the npm
+    /// package's types cannot fall behind a new row.
+    #[test]
+    fn the_typescript_method_names_are_the_tables() {
+        let types = include_str!("../wasm/types.d.ts");
+        let line = types
+            .lines()
+            .find(|l| l.starts_with("export type MethodName ="))
+            .expect("types.d.ts declares MethodName");
+        let names: Vec<&str> = line
+            .split('"')
+            .skip(1)
+            .step_by(2)
+            .collect();
+        let table: Vec<&str> = METHODS.iter().map(|m| m.name).collect();
+        assert_eq!(names, table);
+    }
+}

@@ -122,6 +122,10 @@ struct MethodInfo {
     shapes: bool,
     augmented: bool,
     in_paper: bool,
+    /// Whether it estimates the force (else its rmse.force is "not estimated").
+    estimates_force: bool,
+    /// What its `filter.plantNoise` means (rad²/s⁴ or rad²/s³).
+    plant_noise_unit: &'static str,
 }
 
 #[derive(Serialize)]
@@ -261,6 +265,8 @@ pub(crate) fn presets_value() -> PresetsValue {
                     shapes: spec.shaping != ShapingAddOn::None,
                     augmented: spec.shaping == ShapingAddOn::Augmented,
                     in_paper: m.in_paper(),
+                    estimates_force: spec.estimates_force,
+                    plant_noise_unit: spec.plant_noise_unit,
                 }
             })
             .collect(),

@@ -1,7 +1,9 @@
 // TypeScript definitions of the structured values of the wasm API,
 // appended to mbkf.d.ts (src/wasm/mod.rs includes this file).
 /** The paper's methods. */
-export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH" | "errorEKF_SHaug" | "AerrorEKF_SHaug";
+export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH" | "errorEKF_SHaug" | "AerrorEKF_SHaug" | "errorEKF_CF" | "errorEKF_EJ";
+/** A level the method does not estimate (docs/API.md, "Levels a method does not estimate"). */
+export type NotEstimated = "not estimated";
 /** The preset mechanisms. */
 export type MechanismName = "four-bar" | "five-bar";
 /** The paper's named sensor sets, defined for any linkage from its DOF bars. */
@@ -147,8 +149,8 @@ export interface Rmse {
   velocity: number[];
   /** rad/s^2 */
   acceleration: number[];
-  /** N m */
-  force: number[];
+  /** N m; "not estimated" for a method without force states */
+  force: number[] | NotEstimated;
 }
 export interface Whiteness {
   lag1Autocorrelation: number[];
@@ -318,7 +320,8 @@ export interface SessionState {
   position: Float64Array;
   velocity: Float64Array;
   acceleration: Float64Array;
-  force: Float64Array;
+  /** "not estimated" for a method without force states. */
+  force: Float64Array | NotEstimated;
   coordinates: Float64Array;
   /** NaN where no reading was taken at this step. */
   innovation: Float64Array;
@@ -396,6 +399,10 @@ export interface MethodInfo {
   augmented: boolean;
   /** One of the paper's three methods (the default scenario's). */
   inPaper: boolean;
+  /** Whether it estimates the force; if not, its `rmse.force` is "not estimated". */
+  estimatesForce: boolean;
+  /** The unit of its `filter.plantNoise` (the errorEKF family's random-walk variance rad²/s⁴, the force-free filters' intensity rad²/s³). */
+  plantNoiseUnit: string;
 }
 /** A scalar field of the scenario with its default and valid range. */
 export interface ParameterInfo {
