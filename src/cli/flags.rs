@@ -158,11 +158,17 @@ pub const TIMING: &[FieldFlag<Timing>] = &[
 /// `--method` (run, paper).
 #[derive(Args)]
 pub struct MethodArg {
-    /// A method (errorEKF, AerrorEKF, AerrorEKF_SH, errorEKF_SHaug, AerrorEKF_SHaug), a
-    /// comma-separated list, all (every method) or paper (the paper's three) [default: paper;
-    /// `run SCENARIO.json`: the file's].
-    #[arg(long)]
+    #[arg(long, help = method_help())]
     pub method: Option<String>,
+}
+
+/// `--method`'s help, with the methods table's names.
+fn method_help() -> String {
+    format!(
+        "A method ({}), a comma-separated list, all (every method) or paper (the paper's three) \
+         [default: paper; `run SCENARIO.json`: the file's]",
+        Method::names()
+    )
 }
 
 pub const METHOD: &[FieldFlag<MethodArg>] = &[FieldFlag {
@@ -243,7 +249,7 @@ pub fn set_sensors(sc: &mut Scenario, name: Option<&str>) -> Res<bool> {
 }
 
 /// `--method`: a method, a comma-separated list, `all` or `paper`.
-fn parse_methods(text: &str) -> Res<Vec<Method>> {
+pub fn parse_methods(text: &str) -> Res<Vec<Method>> {
     if text == "all" {
         return Ok(Method::all().collect());
     }

@@ -11,6 +11,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod compare;
 mod completions;
 mod failure;
 mod flags;
@@ -26,6 +27,7 @@ mod simulate;
 mod sweep;
 #[cfg(test)]
 mod tests;
+mod tune;
 
 #[derive(Parser)]
 #[command(
@@ -61,6 +63,12 @@ enum Command {
     /// The window study of the paper's Section 3.1 (Tables 4-5): SH {50,250,500,750} x ML {50,250,500}.
     #[command(after_help = sweep::EXAMPLES)]
     Sweep(sweep::SweepArgs),
+    /// Which observer: every method on both presets and the paper's four sensor sets, over seeds.
+    #[command(after_help = compare::EXAMPLES)]
+    Compare(compare::CompareArgs),
+    /// The plant-noise search of a method on a preset (its default's origin).
+    #[command(after_help = tune::EXAMPLES)]
+    Tune(tune::TuneArgs),
     /// Run the scenario's methods on recorded readings (CSV): a real mechanism's sensors.
     #[command(after_long_help = observe::READINGS_FORMAT)]
     Observe(observe::ObserveArgs),
@@ -78,6 +86,8 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::execute(a),
         Command::Paper(a) => paper::execute(a),
         Command::Sweep(a) => sweep::execute(a),
+        Command::Compare(a) => compare::execute(a),
+        Command::Tune(a) => tune::execute(a),
         Command::Observe(a) => observe::execute(a),
         Command::Schema => schema::execute(),
         Command::Completions(a) => completions::execute(a),

@@ -235,14 +235,28 @@ pub fn rmse_table(r: &RunResult) -> String {
     for m in &r.methods {
         for (i, d) in r.labels.dofs.iter().enumerate() {
             let mut row = vec![m.method.name().to_string(), d.clone()];
-            row.extend(Level::ALL.iter().map(|&l| sig3(m.rmse.level(l)[i])));
+            row.extend(Level::ALL.iter().map(|&l| {
+                if m.rmse.estimates(l) {
+                    sig3(m.rmse.level(l)[i])
+                } else {
+                    NOT_ESTIMATED_CELL.to_string()
+                }
+            }));
             body.push(row);
         }
     }
     let mut out = String::from("RMSE\n\n");
     out.push_str(&markdown_table(&header, &body));
+    if r.methods.iter().any(|m| !m.rmse.not_estimated.is_empty()) {
+        out.push_str(&format!(
+            "\n{NOT_ESTIMATED_CELL}: not estimated by the method (no force states)\n"
+        ));
+    }
     out
 }
+
+/// A table's cell for a level the method does not estimate.
+pub const NOT_ESTIMATED_CELL: &str = "—";
 
 /// The innovation whiteness and the cost of every method.
 pub fn whiteness_and_cost_tables(r: &RunResult) -> String {

@@ -231,11 +231,7 @@ mod tests {
             .lines()
             .find(|l| l.starts_with("export type MethodName ="))
             .expect("types.d.ts declares MethodName");
-        let names: Vec<&str> = line
-            .split('"')
-            .skip(1)
-            .step_by(2)
-            .collect();
+        let names: Vec<&str> = line.split('"').skip(1).step_by(2).collect();
         let table: Vec<&str> = METHODS.iter().map(|m| m.name).collect();
         assert_eq!(names, table);
     }

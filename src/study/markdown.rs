@@ -7,7 +7,7 @@ use crate::observers::Method;
 use crate::study::comparison::{PaperRow, PaperStudy};
 use crate::study::reference::paper_reference;
 use crate::study::seeds::{SeedsRow, SeedsStudy, SeedsSweep, SeedsSweepCell, Stat};
-use crate::study::table::{sig3, Cell, NumberFormat, Table};
+use crate::study::table::{markdown_table, sig3, Cell, NumberFormat, Table};
 use crate::study::window::{Sweep, SweepCell};
 use crate::study::{level_column, mechanism_name, sensors_name};
 use std::fmt::Write as _;
@@ -434,6 +434,109 @@ pub fn seeds_sweep_markdown(sw: &SeedsSweep) -> String {
             }));
             out.push('\n');
         }
+    }
+    out
+}
+
+/// The observers' comparison (`mbkf compare`): one table per mechanism and
+/// sensor set, a row per method and DOF, then the failures.
+pub fn compare_markdown(c: &crate::study::observers::ObserverComparison) -> String {
+    use crate::experiment::levels::Level;
+    let cell = |s: &Stat, seeds: usize| {
+        if seeds > 1 {
+            format!("{} ± {}", sig3(s.mean), sig3(s.std))
+        } else {
+            sig3(s.mean)
+        }
+    };
+    let mut out = String::from("# Which observer\n");
+    let mut groups: Vec<(&str, &str)> = Vec::new();
+    for r in &c.rows {
+        if !groups.contains(&(r.mechanism.as_str(), r.sensors.as_str())) {
+            groups.push((&r.mechanism, &r.sensors));
+        }
+    }
+    for (mechanism, sensors) in groups {
+        out.push_str(&format!("\n## {mechanism}, {sensors}\n\n"));
+        let mut header: Vec<String> = vec!["method".into(), "DOF".into()];
+        header.extend(
+            Level::ALL
+                .iter()
+                .map(|l| format!("{} ({})", l.key(), l.unit())),
+        );
+        header.extend(
+            ["lag-1", "KS", "µs/step", "× errorEKF", "seeds"]
+                .iter()
+                .map(|h| h.to_string()),
+        );
+        let mut body = Vec::new();
+        for r in c
+            .rows
+            .iter()
+            .filter(|r| r.mechanism == mechanism && r.sensors == sensors)
+        {
+            let n = r.seeds.len();
+            for (d, dof) in r.dofs.iter().enumerate() {
+                let mut row = vec![r.method.name().to_string(), dof.clone()];
+                for &l in &Level::ALL {
+                    row.push(match r.rmse.level(l) {
+                        _ if n == 0 => "failed".into(),
+                        Some(v) => cell(&v[d], n),
+                        None => "—".into(),
+                    });
+                }
+                let first = |v: &[Stat]| match v.first() {
+                    Some(s) if d == 0 && n > 0 => cell(s, n),
+                    _ => String::new(),
+                };
+                row.push(first(&r.lag1_autocorrelation));
+                row.push(first(&r.ks_distance));
+                row.push(if d == 0 && n > 0 {
+                    cell(&r.microseconds_per_step, n)
+                } else {
+                    String::new()
+                });
+                row.push(match (&r.cost_ratio, d) {
+                    (Some(s), 0) => cell(s, n),
+                    _ => String::new(),
+                });
+                row.push(if d == 0 { n.to_string() } else { String::new() });
+                body.push(row);
+            }
+        }
+        out.push_str(&markdown_table(&header, &body));
+    }
+    out.push_str(
+        "\n—: not estimated by the method (no force states). lag-1 and KS: the first sensor's innovations. µs/step: the observer's time per step; × errorEKF: relative to errorEKF's on the same seed.\n",
+    );
+    if !c.failures.is_empty() {
+        out.push_str("\n## Failures\n\n");
+        let header: Vec<String> = [
+            "mechanism",
+            "sensors",
+            "method",
+            "seed",
+            "time (s)",
+            "reason",
+        ]
+        .iter()
+        .map(|h| h.to_string())
+        .collect();
+        let body: Vec<Vec<String>> = c
+            .failures
+            .iter()
+            .map(|f| {
+                vec![
+                    f.mechanism.clone(),
+                    f.sensors.clone(),
+                    f.method.name().to_string(),
+                    f.seed.to_string(),
+                    format!("{:.3}", f.time),
+                    f.reason.clone(),
+                ]
+            })
+            .collect();
+        out.push_str(&markdown_table(&header, &body));
     }
     out
 }

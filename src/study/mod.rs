@@ -5,6 +5,9 @@
 //! - `window.rs`: Section 3.1, the window study (Tables 4-5);
 //! - `reference.rs`: the values the paper reports, the one table of them;
 //! - `seeds.rs`: statistics of both studies over noise seeds;
+//! - `observers.rs`: which observer, every method compared on the same
+//!   scenarios (`mbkf compare`); `tuning.rs`: the plant-noise search
+//!   (`mbkf tune`);
 //! - `table.rs`: the one table model (columns, cells, number format),
 //!   written as Markdown, JSON and CSV;
 //! - `markdown.rs`: the studies as Markdown (the CLI, the wasm API,
@@ -22,10 +25,12 @@
 pub mod claims;
 pub mod comparison;
 pub mod markdown;
+pub mod observers;
 pub mod reference;
 pub mod seeds;
 pub mod table;
 pub mod tables;
+pub mod tuning;
 pub mod window;
 
 pub use comparison::{paper_scenarios, run_paper, run_paper_scenario, PaperRow, PaperStudy};

@@ -115,8 +115,8 @@ pub fn tuned_intensity(preset: &str, method: &str) -> Option<f64> {
 
 /// (preset, method, intensity): `mbkf tune`'s choices.
 pub const TUNED_INTENSITIES: &[(&str, &str, f64)] = &[
-    ("four-bar", "errorEKF_CF", 1.0),
-    ("four-bar", "errorEKF_EJ", 1.0),
+    ("four-bar", "errorEKF_CF", 3e-2),
+    ("four-bar", "errorEKF_EJ", 3e-2),
     ("five-bar", "errorEKF_CF", 1.0),
     ("five-bar", "errorEKF_EJ", 1.0),
 ];

@@ -1,0 +1,274 @@
+//! The plant-noise search that gives each force-free method its default per
+//! preset (`mbkf tune`; docs/RESULTS.md, "Which observer"), the same
+//! procedure for every method:
+//!
+//! 1. the preset's paper scenario (its default sensors, 180 s, seed 1) is
+//!    run with the method at every value of a grid of plant noises
+//!    (half-decades, [`TUNING_GRID`]);
+//! 2. each run is scored against errorEKF with its hand-tuned plant noise
+//!    on the same readings: the geometric mean over the DOFs and the
+//!    levels position, velocity, acceleration of `RMSE / RMSE_errorEKF`
+//!    (unit-free, each level weighted alike; lower is better); a run that
+//!    fails scores infinity;
+//! 3. the grid point with the lowest score is chosen, and judged on seeds
+//!    2-10 (its score there, mean and std): tuned on one seed, judged on
+//!    others.
+
+use crate::error::Result;
+use crate::experiment::levels::{Level, PerLevel};
+use crate::experiment::run::{Monitor, Rmse};
+use crate::experiment::scenario::{Mechanism, Scenario};
+use crate::observers::Method;
+use crate::study::observers::{run_compare_scenario, CompareRun};
+use crate::study::seeds::Stat;
+use serde::Serialize;
+
+/// The plant noises tried: 1e-4 to 1e4 in half-decades.
+pub const TUNING_GRID: [f64; 17] = [
+    1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1e3, 3e3, 1e4,
+];
+/// The seed the choice is made on.
+pub const TUNING_SEED: u32 = 1;
+/// The seeds the choice is judged on.
+pub const JUDGING_SEEDS: std::ops::RangeInclusive<u32> = 2..=10;
+
+/// What a search runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TuneSpec {
+    pub method: Method,
+    pub mechanism: String,
+    pub grid: Vec<f64>,
+    /// The preset's scenario (duration, warmup, sensors); mechanism,
+    /// methods, seed and plant noise are set per run.
+    pub base: Scenario,
+}
+
+impl TuneSpec {
+    /// The search of `method` on `mechanism`'s paper scenario.
+    pub fn new(method: Method, mechanism: &str) -> Self {
+        Self {
+            method,
+            mechanism: mechanism.into(),
+            grid: TUNING_GRID.to_vec(),
+            base: Scenario {
+                mechanism: Mechanism::Preset(mechanism.into()),
+                ..Scenario::default()
+            },
+        }
+    }
+
+    /// errorEKF (its own plant noise) on `seed`: the reference.
+    pub fn reference(&self, seed: u32) -> Scenario {
+        Scenario {
+            methods: vec![Method::ERROR_EKF],
+            seed,
+            ..self.base.clone()
+        }
+    }
+
+    /// The method with plant noise `q` on `seed`.
+    pub fn trial(&self, q: f64, seed: u32) -> Scenario {
+        let mut sc = Scenario {
+            methods: vec![self.method],
+            seed,
+            ..self.base.clone()
+        };
+        sc.filter.plant_noise = Some(q);
+        sc
+    }
+}
+
+/// One grid point on the tuning seed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct GridPoint {
+    pub plant_noise: f64,
+    /// `None` when the run failed.
+    pub score: Option<f64>,
+    pub rmse: Option<Rmse>,
+    pub failure: Option<String>,
+}
+
+/// The search's result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Tuning {
+    pub method: Method,
+    pub mechanism: String,
+    pub sensors: String,
+    pub unit: &'static str,
+    pub grid: Vec<GridPoint>,
+    /// The chosen plant noise (`None`: every grid point failed).
+    pub chosen: Option<f64>,
+    /// The chosen value's score on each judging seed (`None`: failed).
+    pub judged: Vec<(u32, Option<f64>)>,
+    /// Mean and std of the judged scores that completed.
+    pub judged_score: Option<Stat>,
+}
+
+/// A run's score against errorEKF's (see the module's step 2).
+pub fn score(method: &Rmse, reference: &Rmse) -> f64 {
+    let mut log_sum = 0.0;
+    let mut count = 0;
+    for level in [Level::Position, Level::Velocity, Level::Acceleration] {
+        for (m, r) in method.level(level).iter().zip(reference.level(level)) {
+            log_sum += (m / r).ln();
+            count += 1;
+        }
+    }
+    let s = (log_sum / count as f64).exp();
+    if s.is_finite() {
+        s
+    } else {
+        f64::INFINITY
+    }
+}
+
+fn rmse_of(run: &CompareRun) -> std::result::Result<Rmse, String> {
+    match &run.results[0] {
+        Ok(s) => Ok(s.rmse.clone()),
+        Err(f) => Err(format!("at t = {:.3} s: {}", f.time, f.reason)),
+    }
+}
+
+/// The search in sequence: `run` runs a list of scenarios (the CLI in
+/// parallel, [`run_in_sequence`] here).
+pub fn tune(
+    spec: &TuneSpec,
+    run: &mut dyn FnMut(&[Scenario]) -> Result<Vec<CompareRun>>,
+) -> Result<Tuning> {
+    // Phase 1: the references on every seed, the grid on the tuning seed.
+    let seeds: Vec<u32> = std::iter::once(TUNING_SEED).chain(JUDGING_SEEDS).collect();
+    let mut first: Vec<Scenario> = seeds.iter().map(|&s| spec.reference(s)).collect();
+    first.extend(spec.grid.iter().map(|&q| spec.trial(q, TUNING_SEED)));
+    let runs = run(&first)?;
+    let (references, trials) = runs.split_at(seeds.len());
+    let reference = |seed: u32| -> std::result::Result<Rmse, String> {
+        let i = seeds.iter().position(|&s| s == seed).expect("a seed run");
+        rmse_of(&references[i])
+    };
+    let tuning_reference = reference(TUNING_SEED)
+        .map_err(|e| crate::Error::numerical("errorEKF (the tuning's reference)", f64::NAN, e))?;
+    let grid: Vec<GridPoint> = spec
+        .grid
+        .iter()
+        .zip(trials)
+        .map(|(&q, r)| match rmse_of(r) {
+            Ok(rmse) => GridPoint {
+                plant_noise: q,
+                score: Some(score(&rmse, &tuning_reference)),
+                rmse: Some(rmse),
+                failure: None,
+            },
+            Err(e) => GridPoint {
+                plant_noise: q,
+                score: None,
+                rmse: None,
+                failure: Some(e),
+            },
+        })
+        .collect();
+    let chosen = grid
+        .iter()
+        .filter_map(|p| p.score.map(|s| (p.plant_noise, s)))
+        .filter(|(_, s)| s.is_finite())
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(q, _)| q);
+    // Phase 2: the choice on the judging seeds.
+    let mut judged = Vec::new();
+    if let Some(q) = chosen {
+        let second: Vec<Scenario> = JUDGING_SEEDS.map(|s| spec.trial(q, s)).collect();
+        let runs = run(&second)?;
+        for (seed, r) in JUDGING_SEEDS.zip(&runs) {
+            let s = match (rmse_of(r), reference(seed)) {
+                (Ok(m), Ok(e)) => Some(score(&m, &e)),
+                _ => None,
+            };
+            judged.push((seed, s));
+        }
+    }
+    let done: Vec<f64> = judged.iter().filter_map(|(_, s)| *s).collect();
+    Ok(Tuning {
+        method: spec.method,
+        mechanism: spec.mechanism.clone(),
+        sensors: crate::study::sensors_name(&spec.base),
+        unit: spec.method.spec().plant_noise_unit,
+        grid,
+        chosen,
+        judged,
+        judged_score: (!done.is_empty()).then(|| Stat::of(done)),
+    })
+}
+
+/// Runs scenarios one after the other (for WebAssembly and tests).
+pub fn run_in_sequence(
+    scenarios: &[Scenario],
+    monitor: &mut dyn Monitor,
+) -> Result<Vec<CompareRun>> {
+    scenarios
+        .iter()
+        .map(|sc| run_compare_scenario(sc, &mut *monitor))
+        .collect()
+}
+
+/// The search as Markdown: the grid, the choice and its judgement.
+pub fn tuning_markdown(t: &Tuning) -> String {
+    use crate::study::table::{markdown_table, sig3};
+    let mut out = format!(
+        "# Plant noise of {} on the {} ({} sensors)\n\nScore: geometric mean of RMSE / RMSE_errorEKF over the DOFs at position, velocity and acceleration, on seed {TUNING_SEED} (lower is better).\n\n",
+        t.method.name(),
+        t.mechanism,
+        t.sensors
+    );
+    let header: Vec<String> = [
+        format!("plant noise ({})", t.unit),
+        "score".into(),
+        "position (rad)".into(),
+        "velocity (rad/s)".into(),
+        "acceleration (rad/s²)".into(),
+        String::new(),
+    ]
+    .to_vec();
+    let body: Vec<Vec<String>> = t
+        .grid
+        .iter()
+        .map(|p| {
+            let first = |l: Level| {
+                p.rmse
+                    .as_ref()
+                    .map_or_else(|| "failed".into(), |r| sig3(r.level(l)[0]))
+            };
+            vec![
+                format!("{:e}", p.plant_noise),
+                p.score.map_or_else(|| "failed".into(), sig3),
+                first(Level::Position),
+                first(Level::Velocity),
+                first(Level::Acceleration),
+                if Some(p.plant_noise) == t.chosen {
+                    "chosen".into()
+                } else {
+                    p.failure.clone().unwrap_or_default()
+                },
+            ]
+        })
+        .collect();
+    out.push_str(&markdown_table(&header, &body));
+    match (t.chosen, &t.judged_score) {
+        (Some(q), Some(s)) => out.push_str(&format!(
+            "\nChosen: {q:e} {}. Judged on seeds {}-{}: score {} ± {} ({} of {} seeds completed).\n",
+            t.unit,
+            JUDGING_SEEDS.start(),
+            JUDGING_SEEDS.end(),
+            sig3(s.mean),
+            sig3(s.std),
+            s.seeds.len(),
+            t.judged.len()
+        )),
+        (Some(q), None) => out.push_str(&format!(
+            "\nChosen: {q:e} {}; it failed on every judging seed.\n",
+            t.unit
+        )),
+        _ => out.push_str("\nEvery grid point failed: no choice.\n"),
+    }
+    out
+}
