@@ -19,6 +19,7 @@
 
 pub mod adaptation;
 pub mod augmented;
+pub mod extended;
 pub mod hooks;
 pub mod kalman;
 pub mod methods;

@@ -1,0 +1,566 @@
+//! A total-state discrete extended Kalman filter, generic over a small model
+//! trait, with the constraint passes of the smoothly constrained Kalman
+//! filter (SCKF).
+//!
+//! The state `x` (n) is the whole state, not an error around a nominal one
+//! (contrast `kalman.rs`). The classic discrete EKF (Simon, "Optimal State
+//! Estimation", 2006, Section 13.2; Gelb, "Applied Optimal Estimation",
+//! 1974, Section 6.1):
+//!
+//! ```text
+//! x-, F  = f(x), df/dx at x                      model.predict
+//! P-     = F P F^T + Q                           Q full (n x n)
+//! h, H   = h(x-), dh/dx at x-                    model.measure
+//! y~     = y - h
+//! S      = H P- H^T + Rv,    Rv = diag(std^2)
+//! K      = P- H^T S^-1
+//! x+     = x- + K y~
+//! P+     = (I - K H) P- (I - K H)^T + K Rv K^T   (Joseph), symmetrized
+//! model.absorb(x)                                (the model may adjust x)
+//! ```
+//!
+//! then, when the model has constraints (`k > 0`) and the filter was built
+//! with [`SmoothConstraints`], the SCKF's passes (De Geeter, Van Brussel,
+//! De Schutter, Decreton, "A smoothly constrained Kalman filter", IEEE TPAMI
+//! 19 (1997); Teixeira, Chandrasekar, Palanthandalam-Madapusi, Tôrres,
+//! Aguirre, Bernstein, "Gain-constrained Kalman filtering for linear and
+//! nonlinear systems", Int. J. Control 82 (2009)): the constraints
+//! `c(x) = 0` (k) are taken as measurements of zero with a noise `Xi` that
+//! shrinks from pass to pass, relinearized at each pass:
+//!
+//! ```text
+//! C     = dc/dx at x,   Xi = a C P C^T           (once, from the P above)
+//! while max_i |c_i(x)| > tolerance, at most `passes` times:
+//!     K  = P C^T (C P C^T + Xi)^-1
+//!     x  = x - K c(x)
+//!     P  = (I - K C) P                           symmetrized
+//!     Xi = Xi exp(-b)
+//!     c, C at the new x
+//! ```
+//!
+//! With `Xi = 0` a single pass is the projection of the estimate onto a
+//! linear constraint (Simon and Chia, "Kalman filtering with state equality
+//! constraints", IEEE TAES 38 (2002)), which makes `P` singular in the
+//! constraint's directions; the shrinking `Xi` reaches it in a few passes,
+//! relinearizing a nonlinear constraint in between, while `C P C^T + Xi`
+//! stays positive definite. The residual of the constraints after the passes
+//! (`max |c|`, the RMS of `c` and the passes taken) is recorded each step:
+//! [`ExtendedFilter::constraint_residual`].
+//!
+//! A step without a reading (`step(None)`): the prior becomes the state, the
+//! model absorbs it, and the constraint passes run too, with `Xi` from `P-`.
+//! Forward Euler moves the estimate off the constraints at every prediction;
+//! without the passes it would stay off them for the whole gap between
+//! readings, and the next correction would start from there.
+//!
+//! A reading of NaN means "no reading of that sensor at this step": its row
+//! of `H` and its innovation are set to zero, which decouples it from `S`
+//! and makes its column of `K` exactly zero, so the step equals one without
+//! that sensor (as in `kalman.rs`). Nothing is allocated after
+//! [`ExtendedFilter::new`]; a covariance that stops being positive definite
+//! or a state that stops being finite is an `Err` naming it.
+
+use crate::linalg::{mul_into, Cholesky};
+use nalgebra::DMatrix;
+
+/// A model observed by [`ExtendedFilter`]: the discrete dynamics `f`, the
+/// readings `h`, and optionally the constraints `c`, each with its Jacobian.
+/// Errors are messages.
+pub trait DiscreteModel {
+    /// Dimension `n` of the state `x`.
+    fn state_len(&self) -> usize;
+    /// Number `m` of readings of a step.
+    fn reading_len(&self) -> usize;
+    /// Standard deviations of the readings' noise (`m`), `Rv = diag(std^2)`.
+    fn reading_std(&self) -> &[f64];
+    /// `x -> f(x)` in place; `F = df/dx` (`n x n`) at the `x` given.
+    fn predict(&mut self, x: &mut [f64], f: &mut DMatrix<f64>) -> Result<(), String>;
+    /// `h(x)` (`m`) and `H = dh/dx` (`m x n`) at `x`.
+    fn measure(&mut self, x: &[f64], y: &mut [f64], h: &mut DMatrix<f64>) -> Result<(), String>;
+    /// Adjusts the state after the correction, or after a step without one
+    /// (a DEKF's dependent coordinates). The default keeps it.
+    fn absorb(&mut self, _x: &mut [f64]) -> Result<(), String> {
+        Ok(())
+    }
+    /// Number `k` of constraints `c(x) = 0` (none by default).
+    fn constraint_len(&self) -> usize {
+        0
+    }
+    /// `c(x)` (`k`) and `C = dc/dx` (`k x n`) at `x`.
+    fn constraints(
+        &mut self,
+        _x: &[f64],
+        _c: &mut [f64],
+        _cj: &mut DMatrix<f64>,
+    ) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// The SCKF's constraint passes: `Xi = a C P C^T`, shrunk by `exp(-b)`
+/// after each pass, at most `passes` passes while `max |c| > tolerance`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmoothConstraints {
+    pub a: f64,
+    pub b: f64,
+    pub passes: usize,
+    pub tolerance: f64,
+}
+
+impl Default for SmoothConstraints {
+    /// `a = 0.1`, `b = 10`, 5 passes, tolerance `1e-3`.
+    fn default() -> Self {
+        Self {
+            a: 0.1,
+            b: 10.0,
+            passes: 5,
+            tolerance: 1e-3,
+        }
+    }
+}
+
+impl SmoothConstraints {
+    /// `a > 0`, `b >= 0`, `passes >= 1`, `tolerance > 0`, all finite.
+    pub fn check(&self) -> Result<(), String> {
+        if !(self.a > 0.0 && self.a.is_finite()) {
+            return Err(format!("a must be finite and > 0, got {}", self.a));
+        }
+        if !(self.b >= 0.0 && self.b.is_finite()) {
+            return Err(format!("b must be finite and >= 0, got {}", self.b));
+        }
+        if self.passes < 1 {
+            return Err(format!("passes must be >= 1, got {}", self.passes));
+        }
+        if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
+            return Err(format!(
+                "tolerance must be finite and > 0, got {}",
+                self.tolerance
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The constraints' residual after a step's passes (all zero for a model
+/// without constraints). Recorded whenever the model has constraints, with
+/// or without [`SmoothConstraints`] (then `passes` is 0).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ConstraintResidual {
+    /// `max_i |c_i(x)|`.
+    pub max: f64,
+    /// `sqrt(sum_i c_i(x)^2 / k)`.
+    pub rms: f64,
+    /// Passes taken this step.
+    pub passes: usize,
+}
+
+/// A total-state extended Kalman filter on `model`, optionally with the
+/// SCKF's constraint passes.
+#[derive(Debug, Clone)]
+pub struct ExtendedFilter<M> {
+    pub model: M,
+    constraints: Option<SmoothConstraints>,
+    q: DMatrix<f64>,
+    x: Vec<f64>,
+    p: DMatrix<f64>,
+    f: DMatrix<f64>,
+    ft: DMatrix<f64>,
+    fp: DMatrix<f64>,
+    h: DMatrix<f64>,
+    ht: DMatrix<f64>,
+    pht: DMatrix<f64>,
+    s: DMatrix<f64>,
+    k: DMatrix<f64>,
+    ikh: DMatrix<f64>,
+    ikht: DMatrix<f64>,
+    tmp: DMatrix<f64>,
+    chol: Cholesky,
+    expected: Vec<f64>,
+    innovation: Vec<f64>,
+    /// Reading noise std (the model's, taken once: `Rv` is constant).
+    std: Vec<f64>,
+    row: Vec<f64>,
+    // The constraint passes' workspaces (k = the model's constraint count).
+    c: Vec<f64>,
+    cj: DMatrix<f64>,
+    ct: DMatrix<f64>,
+    pct: DMatrix<f64>,
+    pctt: DMatrix<f64>,
+    w: DMatrix<f64>,
+    xi: DMatrix<f64>,
+    kc: DMatrix<f64>,
+    chol_c: Cholesky,
+    row_c: Vec<f64>,
+    residual: ConstraintResidual,
+}
+
+impl<M: DiscreteModel> ExtendedFilter<M> {
+    /// A filter from the state `x0` (n) with covariance `p0` (n x n) and the
+    /// plant noise `q` (n x n, full), with the constraint passes when
+    /// `constraints` is given.
+    pub fn new(
+        model: M,
+        x0: Vec<f64>,
+        p0: DMatrix<f64>,
+        q: DMatrix<f64>,
+        constraints: Option<SmoothConstraints>,
+    ) -> Result<Self, String> {
+        let (n, m, k) = (
+            model.state_len(),
+            model.reading_len(),
+            model.constraint_len(),
+        );
+        if x0.len() != n {
+            return Err(format!("x0 has {} values, expected {n}", x0.len()));
+        }
+        if let Some(i) = x0.iter().position(|v| !v.is_finite()) {
+            return Err(format!("x0[{i}] must be finite, got {}", x0[i]));
+        }
+        check_covariance("p0", &p0, n)?;
+        check_covariance("q", &q, n)?;
+        let std = model.reading_std().to_vec();
+        if std.len() != m {
+            return Err(format!(
+                "reading_std has {} values, expected {m}",
+                std.len()
+            ));
+        }
+        if let Some(i) = std.iter().position(|s| !(*s >= 0.0 && s.is_finite())) {
+            return Err(format!(
+                "reading_std[{i}] must be finite and >= 0, got {}",
+                std[i]
+            ));
+        }
+        if let Some(sc) = &constraints {
+            sc.check()?;
+        }
+        let z = |r, c| DMatrix::zeros(r, c);
+        Ok(Self {
+            constraints,
+            q,
+            x: x0,
+            p: p0,
+            f: z(n, n),
+            ft: z(n, n),
+            fp: z(n, n),
+            h: z(m, n),
+            ht: z(n, m),
+            pht: z(n, m),
+            s: z(m, m),
+            k: z(n, m),
+            ikh: z(n, n),
+            ikht: z(n, n),
+            tmp: z(n, n),
+            chol: Cholesky::new(m),
+            expected: vec![0.0; m],
+            innovation: vec![0.0; m],
+            std,
+            row: vec![0.0; m],
+            c: vec![0.0; k],
+            cj: z(k, n),
+            ct: z(n, k),
+            pct: z(n, k),
+            pctt: z(k, n),
+            w: z(k, k),
+            xi: z(k, k),
+            kc: z(n, k),
+            chol_c: Cholesky::new(k),
+            row_c: vec![0.0; k],
+            residual: ConstraintResidual::default(),
+            model,
+        })
+    }
+
+    /// One step: predict, then correct with `reading` (m values, NaN for a
+    /// sensor without a reading) if there is one, let the model absorb the
+    /// state, then run the constraint passes (with or without a reading).
+    pub fn step(&mut self, reading: Option<&[f64]>) -> Result<(), String> {
+        let n = self.x.len();
+        if self.q.shape() != (n, n) {
+            return Err(format!(
+                "the plant noise q is {} x {}, expected {n} x {n}",
+                self.q.nrows(),
+                self.q.ncols()
+            ));
+        }
+        // Checked before the model sees it, so a bad reading leaves the
+        // filter as it was.
+        if let Some(y) = reading {
+            let m = self.std.len();
+            if y.len() != m {
+                return Err(format!("a reading has {} values, expected {m}", y.len()));
+            }
+            if let Some(i) = y.iter().position(|v| v.is_infinite()) {
+                return Err(format!("reading[{i}] is not finite ({})", y[i]));
+            }
+        }
+        self.predict()?;
+        match reading {
+            Some(y) => self.correct(y)?,
+            None => self.innovation.fill(0.0),
+        }
+        self.model.absorb(&mut self.x)?;
+        check_state("the absorbed state", &self.x)?;
+        self.constrain()
+    }
+
+    /// `x- = f(x)`, `P- = F P F^T + Q`.
+    fn predict(&mut self) -> Result<(), String> {
+        self.model.predict(&mut self.x, &mut self.f)?;
+        check_state("the predicted state", &self.x)?;
+        self.f.transpose_to(&mut self.ft);
+        mul_into(&mut self.fp, 1.0, &self.f, &self.p);
+        mul_into(&mut self.p, 1.0, &self.fp, &self.ft);
+        self.p += &self.q;
+        symmetrize(&mut self.p);
+        check_covariance_diagonal("the predicted covariance P-", &self.p)
+    }
+
+    fn correct(&mut self, y: &[f64]) -> Result<(), String> {
+        let (n, m) = (self.x.len(), self.std.len());
+        self.model
+            .measure(&self.x, &mut self.expected, &mut self.h)?;
+        for i in 0..m {
+            if y[i].is_nan() {
+                self.innovation[i] = 0.0;
+                for c in 0..n {
+                    self.h[(i, c)] = 0.0;
+                }
+            } else {
+                self.innovation[i] = y[i] - self.expected[i];
+            }
+        }
+        if let Some(i) = self.innovation.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "the innovation is not finite (entry {i}: h = {})",
+                self.expected[i]
+            ));
+        }
+        self.h.transpose_to(&mut self.ht);
+        mul_into(&mut self.pht, 1.0, &self.p, &self.ht);
+        mul_into(&mut self.s, 1.0, &self.h, &self.pht);
+        for i in 0..m {
+            self.s[(i, i)] += self.std[i] * self.std[i];
+        }
+        self.chol
+            .factor(&self.s)
+            .map_err(|_| "the innovation covariance S is not positive definite".to_string())?;
+        // K = P- H^T S^-1, row by row: S k_i^T = (P- H^T)_i^T (S symmetric).
+        for i in 0..n {
+            for j in 0..m {
+                self.row[j] = self.pht[(i, j)];
+            }
+            self.chol.solve_in_place(&mut self.row);
+            for j in 0..m {
+                self.k[(i, j)] = self.row[j];
+            }
+        }
+        for i in 0..n {
+            self.x[i] += (0..m)
+                .map(|j| self.k[(i, j)] * self.innovation[j])
+                .sum::<f64>();
+        }
+        self.joseph_update();
+        check_state("the corrected state", &self.x)?;
+        check_covariance_diagonal("the corrected covariance P+", &self.p)
+    }
+
+    /// `P+ = (I - K H) P- (I - K H)^T + K Rv K^T`, symmetrized.
+    fn joseph_update(&mut self) {
+        let (n, m) = (self.p.nrows(), self.std.len());
+        mul_into(&mut self.ikh, -1.0, &self.k, &self.h);
+        for i in 0..n {
+            self.ikh[(i, i)] += 1.0;
+        }
+        self.ikh.transpose_to(&mut self.ikht);
+        mul_into(&mut self.tmp, 1.0, &self.ikh, &self.p);
+        mul_into(&mut self.p, 1.0, &self.tmp, &self.ikht);
+        for i in 0..n {
+            for j in 0..n {
+                let mut v = 0.0;
+                for c in 0..m {
+                    v += self.k[(i, c)] * self.std[c] * self.std[c] * self.k[(j, c)];
+                }
+                self.p[(i, j)] += v;
+            }
+        }
+        symmetrize(&mut self.p);
+    }
+
+    /// The constraint passes (see the module's doc), and the residual.
+    fn constrain(&mut self) -> Result<(), String> {
+        let k = self.c.len();
+        if k == 0 {
+            self.residual = ConstraintResidual::default();
+            return Ok(());
+        }
+        self.evaluate_constraints()?;
+        let mut passes = 0;
+        if let Some(sc) = self.constraints {
+            let shrink = libm::exp(-sc.b);
+            let n = self.x.len();
+            while passes < sc.passes && self.residual.max > sc.tolerance {
+                // P C^T and C P C^T at the current linearization.
+                self.cj.transpose_to(&mut self.ct);
+                mul_into(&mut self.pct, 1.0, &self.p, &self.ct);
+                mul_into(&mut self.w, 1.0, &self.cj, &self.pct);
+                symmetrize(&mut self.w);
+                if passes == 0 {
+                    self.xi.copy_from(&self.w);
+                    self.xi *= sc.a;
+                }
+                self.w += &self.xi;
+                self.chol_c.factor(&self.w).map_err(|_| {
+                    format!(
+                        "the constraint pass's matrix C P C^T + Xi is not positive definite \
+                         (pass {})",
+                        passes + 1
+                    )
+                })?;
+                // K = P C^T (C P C^T + Xi)^-1, row by row.
+                for i in 0..n {
+                    for j in 0..k {
+                        self.row_c[j] = self.pct[(i, j)];
+                    }
+                    self.chol_c.solve_in_place(&mut self.row_c);
+                    for j in 0..k {
+                        self.kc[(i, j)] = self.row_c[j];
+                    }
+                }
+                for i in 0..n {
+                    self.x[i] -= (0..k).map(|j| self.kc[(i, j)] * self.c[j]).sum::<f64>();
+                }
+                // P = (I - K C) P = P - K (P C^T)^T (P symmetric).
+                self.pct.transpose_to(&mut self.pctt);
+                mul_into(&mut self.tmp, 1.0, &self.kc, &self.pctt);
+                self.p -= &self.tmp;
+                symmetrize(&mut self.p);
+                self.xi *= shrink;
+                passes += 1;
+                check_state("the constrained state", &self.x)?;
+                check_covariance_diagonal("the constrained covariance", &self.p)?;
+                self.evaluate_constraints()?;
+            }
+        }
+        self.residual.passes = passes;
+        Ok(())
+    }
+
+    /// `c` and `C` at `x`, and the residual's max and RMS.
+    fn evaluate_constraints(&mut self) -> Result<(), String> {
+        self.model.constraints(&self.x, &mut self.c, &mut self.cj)?;
+        if let Some(i) = self.c.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "the constraint c[{i}] is not finite ({})",
+                self.c[i]
+            ));
+        }
+        let k = self.c.len() as f64;
+        self.residual.max = self.c.iter().fold(0.0, |a, v| a.max(v.abs()));
+        self.residual.rms = (self.c.iter().map(|v| v * v).sum::<f64>() / k).sqrt();
+        Ok(())
+    }
+
+    /// The state `x` (after the last step).
+    pub fn state(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// `P` (after the last step).
+    pub fn covariance(&self) -> &DMatrix<f64> {
+        &self.p
+    }
+
+    /// The last step's innovation `y - h(x-)` (m; zero for an absent
+    /// sensor, and all zeros after a step without a reading).
+    pub fn innovation(&self) -> &[f64] {
+        &self.innovation
+    }
+
+    /// The constraints' residual after the last step.
+    pub fn constraint_residual(&self) -> ConstraintResidual {
+        self.residual
+    }
+
+    /// The plant noise `Q` (n x n).
+    pub fn plant_noise(&self) -> &DMatrix<f64> {
+        &self.q
+    }
+
+    /// The plant noise, to set (checked for its shape at each step; a `Q`
+    /// that makes `P-` lose positive definiteness is an error then).
+    pub fn plant_noise_mut(&mut self) -> &mut DMatrix<f64> {
+        &mut self.q
+    }
+
+    /// The constraint passes' parameters, if any.
+    pub fn smooth_constraints(&self) -> Option<&SmoothConstraints> {
+        self.constraints.as_ref()
+    }
+}
+
+/// `a = (a + a^T) / 2`.
+fn symmetrize(a: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    for i in 0..n {
+        for j in 0..i {
+            let v = 0.5 * (a[(i, j)] + a[(j, i)]);
+            a[(i, j)] = v;
+            a[(j, i)] = v;
+        }
+    }
+}
+
+fn check_state(what: &str, x: &[f64]) -> Result<(), String> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(format!("{what} is not finite (x[{i}] = {})", x[i])),
+        None => Ok(()),
+    }
+}
+
+/// A variance of exactly 0 is a state known exactly (a projection's
+/// direction); a negative or non-finite one is a lost covariance.
+fn check_covariance_diagonal(what: &str, p: &DMatrix<f64>) -> Result<(), String> {
+    for i in 0..p.nrows() {
+        let v = p[(i, i)];
+        if !(v >= 0.0 && v.is_finite()) {
+            return Err(format!(
+                "{what} lost positive definiteness (P[{i},{i}] = {v})"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `name` is n x n, finite, symmetric (to round-off) with a diagonal >= 0.
+fn check_covariance(name: &str, a: &DMatrix<f64>, n: usize) -> Result<(), String> {
+    if a.shape() != (n, n) {
+        return Err(format!(
+            "{name} is {} x {}, expected {n} x {n}",
+            a.nrows(),
+            a.ncols()
+        ));
+    }
+    if let Some(v) = a.iter().find(|v| !v.is_finite()) {
+        return Err(format!("{name} must be finite, got an entry {v}"));
+    }
+    let scale = a.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    for i in 0..n {
+        if a[(i, i)] < 0.0 {
+            return Err(format!(
+                "{name} must have a diagonal >= 0, got {name}[{i},{i}] = {}",
+                a[(i, i)]
+            ));
+        }
+        for j in 0..i {
+            if (a[(i, j)] - a[(j, i)]).abs() > 1e-12 * scale {
+                return Err(format!(
+                    "{name} must be symmetric, got {name}[{i},{j}] = {} and {name}[{j},{i}] = {}",
+                    a[(i, j)],
+                    a[(j, i)]
+                ));
+            }
+        }
+    }
+    Ok(())
+}
