@@ -204,6 +204,7 @@ struct TextbookEkf {
     x: DVector<f64>,
     p: DMatrix<f64>,
     q: DMatrix<f64>,
+    innovation: Vec<f64>,
 }
 
 impl TextbookEkf {
@@ -212,7 +213,10 @@ impl TextbookEkf {
         let f = DMatrix::from_fn(2, 2, |i, j| fj[i][j]);
         self.x = DVector::from_column_slice(&fx);
         self.p = &f * &self.p * f.transpose() + &self.q;
-        let Some(y) = y else { return };
+        let Some(y) = y else {
+            self.innovation = vec![0.0; 2];
+            return;
+        };
         let rows: Vec<usize> = (0..y.len()).filter(|&i| !y[i].is_nan()).collect();
         let (hx, hj) = pendulum_h([self.x[0], self.x[1]]);
         let h = DMatrix::from_fn(rows.len(), 2, |r, j| hj[rows[r]][j]);
@@ -226,6 +230,10 @@ impl TextbookEkf {
         let innovation = DVector::from_fn(rows.len(), |r, _| y[rows[r]] - hx[rows[r]]);
         let s = &h * &self.p * h.transpose() + &r;
         let k = &self.p * h.transpose() * s.try_inverse().expect("S invertible");
+        self.innovation = vec![0.0; y.len()];
+        for (r, &i) in rows.iter().enumerate() {
+            self.innovation[i] = innovation[r];
+        }
         self.x += &k * innovation;
         let ikh = DMatrix::identity(2, 2) - &k * &h;
         self.p = &ikh * &self.p * ikh.transpose() + &k * &r * k.transpose();
@@ -265,6 +273,7 @@ fn the_pendulum_filter_is_the_textbook_ekf() {
         x: DVector::from_vec(x0),
         p: p0,
         q,
+        innovation: vec![],
     };
     let readings = pendulum_readings(1000, 7);
     let mut corrected = 0;
@@ -279,6 +288,13 @@ fn the_pendulum_filter_is_the_textbook_ekf() {
             book.p.as_slice(),
             1e-12,
             "P",
+            k,
+        );
+        close(
+            filter.innovation(),
+            &book.innovation,
+            1e-12,
+            "innovation",
             k,
         );
         let r = filter.constraint_residual();
@@ -305,6 +321,7 @@ fn the_plant_noise_can_be_set_between_steps() {
         x: DVector::from_vec(x0),
         p: p0,
         q: pendulum_q(0.5),
+        innovation: vec![],
     };
     for (k, y) in pendulum_readings(200, 3).iter().enumerate() {
         if k == 100 {
@@ -323,6 +340,76 @@ fn the_plant_noise_can_be_set_between_steps() {
         );
     }
     assert_eq!(filter.plant_noise(), &pendulum_q(20.0));
+}
+
+/// The pendulum whose `absorb` wraps the angle into [-pi, pi), counting
+/// its calls.
+#[derive(Clone)]
+struct Wrapping {
+    inner: Pendulum,
+    absorbed: usize,
+}
+
+impl DiscreteModel for Wrapping {
+    fn state_len(&self) -> usize {
+        2
+    }
+    fn reading_len(&self) -> usize {
+        self.inner.reading_len()
+    }
+    fn reading_std(&self) -> &[f64] {
+        self.inner.reading_std()
+    }
+    fn predict(&mut self, x: &mut [f64], f: &mut DMatrix<f64>) -> Result<(), String> {
+        self.inner.predict(x, f)
+    }
+    fn measure(&mut self, x: &[f64], y: &mut [f64], h: &mut DMatrix<f64>) -> Result<(), String> {
+        self.inner.measure(x, y, h)
+    }
+    fn absorb(&mut self, x: &mut [f64]) -> Result<(), String> {
+        use std::f64::consts::PI;
+        x[0] = (x[0] + PI).rem_euclid(2.0 * PI) - PI;
+        self.absorbed += 1;
+        Ok(())
+    }
+}
+
+#[test]
+fn the_model_absorbs_every_step() {
+    use std::f64::consts::PI;
+    // Spinning over the top: the angle wraps. The readings (periodic in the
+    // angle) do not see the wrap, so the wrapped filter equals the textbook
+    // filter with its angle wrapped after each step.
+    let (x0, p0, q) = (
+        vec![3.0, 8.0],
+        DMatrix::identity(2, 2) * 0.01,
+        pendulum_q(0.1),
+    );
+    let model = Wrapping {
+        inner: Pendulum::new(&[0, 1]),
+        absorbed: 0,
+    };
+    let mut filter = ExtendedFilter::new(model, x0.clone(), p0.clone(), q.clone(), None).unwrap();
+    let mut book = TextbookEkf {
+        x: DVector::from_vec(x0),
+        p: p0,
+        q,
+        innovation: vec![],
+    };
+    let mut wrapped = 0;
+    for k in 0..300 {
+        let (hx, _) = pendulum_h([book.x[0] + 0.01, book.x[1]]);
+        let y = (k % 3 != 0).then_some(hx);
+        filter.step(y.as_ref().map(|y| &y[..])).unwrap();
+        book.step(y.as_ref().map(|y| &y[..]));
+        if book.x[0] >= PI {
+            book.x[0] -= 2.0 * PI;
+            wrapped += 1;
+        }
+        close(filter.state(), book.x.as_slice(), 1e-12, "x", k);
+    }
+    assert!(wrapped > 0);
+    assert_eq!(filter.model.absorbed, 300);
 }
 
 #[test]
@@ -744,6 +831,22 @@ fn a_point_on_a_circle_stays_on_it() {
         assert!(r.max < sc.tolerance, "step {k}: {r:?}");
         assert!(r.rms <= r.max && r.passes <= sc.passes, "step {k}: {r:?}");
         passes[r.passes] += 1;
+        // The residual reported is c at the state reported.
+        let mut c = [0.0; 2];
+        let mut cj = DMatrix::zeros(2, 4);
+        filter
+            .model
+            .clone()
+            .constraints(filter.state(), &mut c, &mut cj)
+            .unwrap();
+        let (max, rms) = (
+            c[0].abs().max(c[1].abs()),
+            ((c[0] * c[0] + c[1] * c[1]) / 2.0).sqrt(),
+        );
+        assert!(
+            (r.max - max).abs() <= 1e-15 && (r.rms - rms).abs() <= 1e-15,
+            "step {k}: {r:?}"
+        );
         if k > 1000 {
             let t = circle_truth(k);
             sq_error += (filter.state()[0] - t[0]).powi(2) + (filter.state()[1] - t[1]).powi(2);
