@@ -30,6 +30,7 @@ pub mod window;
 use nalgebra::DMatrix;
 use std::ops::Range;
 
+pub use extended::{ConstraintResidual, DiscreteModel, ExtendedFilter, SmoothConstraints};
 pub use hooks::{Correction, Hook};
 pub use kalman::KalmanFilter;
 pub use methods::{Method, MethodSpec, Observer, ObserverOptions, METHODS, PAPER_METHODS};
