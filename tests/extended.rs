@@ -197,7 +197,7 @@ fn pendulum_readings(steps: usize, seed: u64) -> Vec<[f64; 2]> {
     out
 }
 
-/// The textbook EKF (Simon, "Optimal State Estimation", Section 13.2),
+/// The textbook EKF (Simon, "Optimal State Estimation", Chapter 13),
 /// plainly: x- = f(x), P- = F P F^T + Q, K = P- H^T S^-1, Joseph P+;
 /// absent sensors (NaN) are left out.
 struct TextbookEkf {

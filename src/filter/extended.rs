@@ -4,8 +4,8 @@
 //!
 //! The state `x` (n) is the whole state, not an error around a nominal one
 //! (contrast `kalman.rs`). The classic discrete EKF (Simon, "Optimal State
-//! Estimation", 2006, Section 13.2; Gelb, "Applied Optimal Estimation",
-//! 1974, Section 6.1):
+//! Estimation", 2006, Chapter 13; Gelb, "Applied Optimal Estimation", 1974,
+//! Chapter 6):
 //!
 //! ```text
 //! x-, F  = f(x), df/dx at x                      model.predict
@@ -22,9 +22,9 @@
 //! then, when the model has constraints (`k > 0`) and the filter was built
 //! with [`SmoothConstraints`], the SCKF's passes (De Geeter, Van Brussel,
 //! De Schutter, Decreton, "A smoothly constrained Kalman filter", IEEE TPAMI
-//! 19 (1997); Teixeira, Chandrasekar, Palanthandalam-Madapusi, Tôrres,
-//! Aguirre, Bernstein, "Gain-constrained Kalman filtering for linear and
-//! nonlinear systems", Int. J. Control 82 (2009)): the constraints
+//! 19 (1997); Teixeira, Chandrasekar, Tôrres, Aguirre, Bernstein, "State
+//! estimation for linear and non-linear equality-constrained systems",
+//! Int. J. Control 82 (2009)): the constraints
 //! `c(x) = 0` (k) are taken as measurements of zero with a noise `Xi` that
 //! shrinks from pass to pass, relinearized at each pass:
 //!
