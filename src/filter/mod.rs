@@ -19,6 +19,7 @@
 
 pub mod adaptation;
 pub mod augmented;
+pub mod extended;
 pub mod hooks;
 pub mod kalman;
 pub(crate) mod names;
@@ -28,6 +29,7 @@ pub mod window;
 use nalgebra::DMatrix;
 use std::ops::Range;
 
+pub use extended::{ConstraintResidual, DiscreteModel, ExtendedFilter, SmoothConstraints};
 pub use hooks::{Correction, Hook};
 pub use kalman::KalmanFilter;
 pub use shaping::{PsiRule, Shaping, ShapingRule, SHAPING_RULES};
