@@ -7,7 +7,7 @@
 //! Each row holds the method's constructor (`build`): a method is one file
 //! (its filter on the linkage, `observers/`) and one row here.
 
-use super::{error_state, force_free, Estimator, ObserverInput};
+use super::{dekf, error_state, force_free, Estimator, ObserverInput};
 use crate::filter::augmented::AugmentedShaping;
 use crate::filter::shaping::Shaping;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -125,7 +125,17 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: false,
         plant_noise_unit: INTENSITY,
         build: force_free::build_exact,
-        description: "error-state EKF on positions and velocities without force states, transition of the trapezoidal step from the dynamics' exact Jacobians",
+        description: "error-state EKF on positions and velocities without force states, transition F = I + dt [0, I; A, B] from the dynamics' exact Jacobians",
+    },
+    MethodSpec {
+        name: "DEKF",
+        label: "DEKF (discrete EKF, total state, Euler)",
+        adaptation: false,
+        shaping: ShapingAddOn::None,
+        estimates_force: false,
+        plant_noise_unit: INTENSITY,
+        build: dekf::build,
+        description: "the classic discrete EKF on the independent positions and velocities, forward-Euler prediction",
     },
 ];
 

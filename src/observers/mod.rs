@@ -10,11 +10,13 @@
 //!   constructor, read by the CLI, the wasm API, the page and the docs.
 //! - One file per family of methods: [`error_state`] (errorEKF,
 //!   AerrorEKF, AerrorEKF_SH and the augmented shaping filters, on
-//!   `filter::KalmanFilter`), [`force_free`] (errorEKF_CF, errorEKF_EJ).
+//!   `filter::KalmanFilter`), [`force_free`] (errorEKF_CF, errorEKF_EJ),
+//!   [`dekf`] (DEKF, on `filter::ExtendedFilter`).
 //!
 //! Adding a method is one file (its filter on the linkage) and one row of
 //! [`METHODS`] (docs/ALGORITHMS.md, "The observer family").
 
+pub mod dekf;
 pub mod error_state;
 pub mod force_free;
 pub mod methods;

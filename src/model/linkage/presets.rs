@@ -119,6 +119,8 @@ pub const TUNED_INTENSITIES: &[(&str, &str, f64)] = &[
     ("four-bar", "errorEKF_EJ", 3e-2),
     ("five-bar", "errorEKF_CF", 1.0),
     ("five-bar", "errorEKF_EJ", 1.0),
+    ("four-bar", "DEKF", 3e-2),
+    ("five-bar", "DEKF", 0.3),
 ];
 
 /// The plant noise `S` of the augmented shaping filter on each DOF's
