@@ -24,6 +24,7 @@ pub mod kalman;
 pub mod methods;
 pub(crate) mod names;
 pub mod shaping;
+pub mod unscented;
 pub mod window;
 
 use nalgebra::DMatrix;
@@ -33,6 +34,7 @@ pub use hooks::{Correction, Hook};
 pub use kalman::KalmanFilter;
 pub use methods::{Method, MethodSpec, Observer, ObserverOptions, METHODS, PAPER_METHODS};
 pub use shaping::{PsiRule, Shaping, ShapingRule, SHAPING_RULES};
+pub use unscented::{UnscentedFilter, UnscentedModel, UnscentedParameters};
 
 /// A model observed by an error-state Kalman filter.
 ///
