@@ -14,12 +14,23 @@
 //! P-         = sum Wc_i (X_i - x-)(X_i - x-)^T + Q            (Q full)
 //! Y_i        = model.measure(i, X_i)         (points not redrawn)
 //! y_mean     = sum Wm_i Y_i
-//! Pyy        = sum Wc_i (Y_i - y_mean)(Y_i - y_mean)^T + diag(std^2)
-//! Pxy        = sum Wc_i (X_i - x-)(Y_i - y_mean)^T
+//! P0         = P- - Q                 (the propagated points' covariance)
+//! Pxy0       = sum Wc_i (X_i - x-)(Y_i - y_mean)^T,   G = P0^-1 Pxy0
+//! Pyy        = sum Wc_i (Y_i - y_mean)(Y_i - y_mean)^T + G^T Q G + diag(std^2)
+//! Pxy        = Pxy0 + Q G
 //! K          = Pxy Pyy^-1
 //! x+         = x- + K (y - y_mean),   P+ = P- - K Pyy K^T  (symmetrized)
 //! model.absorb(x+)                           (may adjust the mean)
 //! ```
+//!
+//! The points are not redrawn after the prediction (a model keeps state per
+//! propagated point: its readings come from what it stored), so they do not
+//! carry the plant noise `Q` added to `P-`. Its share of `Pyy` and `Pxy` is
+//! added through the points' statistical linearization of the readings,
+//! `H = Pxy0^T P0^-1` (Lefebvre, Bruyninckx & De Schutter, IEEE TAC 47(8),
+//! 2002): `Pyy += H Q H^T`, `Pxy += Q H^T`. For linear readings `H` is their
+//! matrix and the step is the Kalman filter's; without it the gain would
+//! ignore `Q`. With `Q = 0` the term is skipped.
 //!
 //! The sums are formed from deviations from the propagated central point
 //! (see [`UnscentedFilter::step`]): with alpha = 1e-3, `Wm_0` is about -1e6,
@@ -170,6 +181,14 @@ pub struct UnscentedFilter<M> {
     dy: Vec<f64>,
     x_prior: Vec<f64>,
     p_prior: DMatrix<f64>,
+    /// `P0 = P- - Q`, its factorization, `G = P0^-1 Pxy0`, `Q G`, `G^T Q G`.
+    p_points: DMatrix<f64>,
+    chol_points: Cholesky,
+    g: DMatrix<f64>,
+    gt: DMatrix<f64>,
+    qg: DMatrix<f64>,
+    gqg: DMatrix<f64>,
+    column: Vec<f64>,
     x_new: Vec<f64>,
     p_new: DMatrix<f64>,
     sqrt_new: DMatrix<f64>,
@@ -247,6 +266,13 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
             dy: vec![0.0; m],
             x_prior: vec![0.0; l],
             p_prior: z(l, l),
+            p_points: z(l, l),
+            chol_points: Cholesky::new(l),
+            g: z(l, m),
+            gt: z(m, l),
+            qg: z(l, m),
+            gqg: z(m, m),
+            column: vec![0.0; l],
             x_new: vec![0.0; l],
             p_new: z(l, l),
             sqrt_new: z(l, l),
@@ -356,7 +382,7 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
             self.x_prior[r] = self.points[(r, 0)] + self.dm[r];
         }
         outer_sum(
-            &mut self.p_prior,
+            &mut self.p_points,
             self.w,
             &self.e,
             &self.e,
@@ -367,7 +393,8 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
         for r in 0..l {
             for c in 0..l {
                 // Q's symmetric part, so that P- stays exactly symmetric.
-                self.p_prior[(r, c)] += 0.5 * (self.q[(r, c)] + self.q[(c, r)]);
+                let q = 0.5 * (self.q[(r, c)] + self.q[(c, r)]);
+                self.p_prior[(r, c)] = self.p_points[(r, c)] + q;
             }
         }
     }
@@ -414,6 +441,9 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
             &self.dm,
             &self.dy,
         );
+        if self.q.iter().any(|&v| v != 0.0) {
+            self.add_plant_noise()?;
+        }
         for i in 0..m {
             if self.present[i] {
                 self.innovation[i] = y[i] - self.y_mean[i];
@@ -460,6 +490,48 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
             }
         }
         self.model.absorb(&mut self.x_new)
+    }
+
+    /// `G = P0^-1 Pxy0`, `Pxy += Q G`, `Pyy += G^T Q G` (Q's share, which
+    /// the points do not carry; see the module's doc).
+    fn add_plant_noise(&mut self) -> Result<(), String> {
+        let (l, m) = (self.x.len(), self.std.len());
+        self.chol_points.factor(&self.p_points).map_err(|_| {
+            "the propagated points' covariance P- - Q is not positive definite".to_string()
+        })?;
+        for j in 0..m {
+            for r in 0..l {
+                self.column[r] = self.pxy[(r, j)];
+            }
+            self.chol_points.solve_in_place(&mut self.column);
+            for r in 0..l {
+                self.g[(r, j)] = self.column[r];
+            }
+        }
+        // P0 is factored: its workspace now takes Q's symmetric part (as in P-).
+        for r in 0..l {
+            for c in 0..l {
+                self.p_points[(r, c)] = 0.5 * (self.q[(r, c)] + self.q[(c, r)]);
+            }
+        }
+        mul_into(&mut self.qg, 1.0, &self.p_points, &self.g);
+        self.g.transpose_to(&mut self.gt);
+        mul_into(&mut self.gqg, 1.0, &self.gt, &self.qg);
+        for r in 0..l {
+            for j in 0..m {
+                self.pxy[(r, j)] += self.qg[(r, j)];
+            }
+        }
+        for i in 0..m {
+            for j in 0..=i {
+                let v = 0.5 * (self.gqg[(i, j)] + self.gqg[(j, i)]);
+                self.pyy[(i, j)] += v;
+                if i != j {
+                    self.pyy[(j, i)] += v;
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The mean `x` (after the last step).
