@@ -591,8 +591,14 @@ fn plain_mean(v: &[f64], wm0: f64, w: f64) -> f64 {
 fn the_deviation_form_keeps_the_digits_the_plain_sums_lose_far_from_the_origin() {
     let offset = 1e6;
     let (alpha, beta, kappa) = (1e-3, 2.0, 0.0);
-    let (wm0, wc0, w) = textbook_weights(4, alpha, beta, kappa);
+    // The plain sums with the textbook's weights; the reference with the
+    // exact ones (L + lambda = alpha^2 (L + kappa) is formed without the
+    // cancellation of L + (alpha^2 (L + kappa) - L), which alone costs 10
+    // digits of the weights at alpha = 1e-3).
+    let (wm0, plain_wc0, plain_w) = textbook_weights(4, alpha, beta, kappa);
     assert!(wm0 < -9e5, "the central weight is about -1e6 ({wm0})");
+    let w = 1.0 / (2.0 * alpha * alpha * 4.0);
+    let wc0 = (1.0 - 8.0 * w) + 1.0 - alpha * alpha + beta;
     let mut model = Masses::new(&[0, 1, 2]);
     model.record = Some((vec![[0.0; 4]; 9], vec![[0.0; 3]; 9]));
     let q = masses_q();
@@ -617,7 +623,7 @@ fn the_deviation_form_keeps_the_digits_the_plain_sums_lose_far_from_the_origin()
     for r in 0..4 {
         let v: Vec<f64> = points.iter().map(|p| p[r]).collect();
         let exact = dd_mean(&v, w);
-        let naive = plain_mean(&v, wm0, w);
+        let naive = plain_mean(&v, wm0, plain_w);
         dev = dev.max(exact.from(prior.mean()[r]).abs());
         plain = plain.max(exact.from(naive).abs());
         for i in 0..9 {
@@ -634,7 +640,7 @@ fn the_deviation_form_keeps_the_digits_the_plain_sums_lose_far_from_the_origin()
 
     // The covariance: the exact mean's deviations (accurate, small) in the
     // plain sum are the reference.
-    let cov = |c: &[[f64; 4]]| {
+    let cov = |c: &[[f64; 4]], wc0: f64, w: f64| {
         let mut p = q.clone();
         for (i, v) in c.iter().enumerate() {
             let v = DVector::from_column_slice(v);
@@ -642,9 +648,10 @@ fn the_deviation_form_keeps_the_digits_the_plain_sums_lose_far_from_the_origin()
         }
         p
     };
-    let reference = cov(&centred);
+    let reference = cov(&centred, wc0, w);
     let e_dev = relative(prior.covariance().as_slice(), reference.as_slice());
-    let e_plain = relative(cov(&plain_centred).as_slice(), reference.as_slice());
+    let plain_p = cov(&plain_centred, plain_wc0, plain_w);
+    let e_plain = relative(plain_p.as_slice(), reference.as_slice());
     assert!(e_dev <= 1e-12, "deviation form: P error {e_dev:e}");
     assert!(
         e_plain >= 1e3 * e_dev.max(1e-16),
@@ -658,7 +665,7 @@ fn the_deviation_form_keeps_the_digits_the_plain_sums_lose_far_from_the_origin()
         let exact = dd_mean(&v, w);
         let innovation = exact.from(y[s]);
         dev = dev.max((posterior.innovation()[s] - innovation).abs());
-        plain = plain.max(((y[s] - plain_mean(&v, wm0, w)) - innovation).abs());
+        plain = plain.max(((y[s] - plain_mean(&v, wm0, plain_w)) - innovation).abs());
     }
     assert!(dev <= 2e-10, "deviation form: innovation error {dev:e}");
     assert!(
@@ -697,23 +704,34 @@ fn alpha_1e_3_far_from_the_origin_keeps_p_positive_definite_over_36000_steps() {
         }
         history
     };
-    let (far, near) = (run(1e6), run(0.0));
+    let near = run(0.0);
     // Far from the origin, the same filter up to the rounding of the points
-    // at 1e6 (6e-11, divided by alpha^2 in the mean's second difference):
-    // well within the states' standard deviations.
-    let mut worst = 0.0f64;
-    for (k, ((xf, pf), (xn, pn))) in far.iter().zip(&near).enumerate() {
-        for r in 0..4 {
-            let shift = if r < 2 { 1e6 } else { 0.0 };
-            let d = ((xf[r] - shift) - xn[r]).abs() / pn[(r, r)].sqrt();
-            worst = worst.max(d);
+    // at the offset (6e-11 at 1e6), which the mean's second difference
+    // divides by alpha^2: whatever the sums' form, an error proportional to
+    // the offset, here a tenth of a standard deviation at 1e6.
+    let worst = |offset: f64| {
+        let far = run(offset);
+        let mut worst = (0.0f64, 0.0f64);
+        for ((xf, pf), (xn, pn)) in far.iter().zip(&near) {
+            for r in 0..4 {
+                let shift = if r < 2 { offset } else { 0.0 };
+                let d = ((xf[r] - shift) - xn[r]).abs() / pn[(r, r)].sqrt();
+                worst.0 = worst.0.max(d);
+            }
+            worst.1 = worst.1.max(relative(pf.as_slice(), pn.as_slice()));
         }
-        let ep = relative(pf.as_slice(), pn.as_slice());
-        assert!(ep < 1e-2, "step {k}: P far vs near, relative {ep:e}");
-    }
+        worst
+    };
+    let (far, nearer) = (worst(1e6), worst(1e3));
     assert!(
-        worst < 0.05,
-        "far vs near: mean differs by {worst} standard deviations"
+        far.0 < 0.25 && far.1 < 1e-2,
+        "offset 1e6: the mean differs by {} standard deviations, P by {:e}",
+        far.0,
+        far.1
+    );
+    assert!(
+        nearer.0 < 1e-2 * far.0 && nearer.1 < 1e-2 * far.1,
+        "offset 1e3: {nearer:?} vs 1e6: {far:?}"
     );
 }
 
