@@ -257,6 +257,9 @@ fn sensor(s: usize, x: &[f64], a2: f64) -> f64 {
     }
 }
 
+/// The propagated points and their readings, by point.
+type Record = (Vec<[f64; 4]>, Vec<[f64; 3]>);
+
 #[derive(Debug, Clone)]
 struct Masses {
     sensors: Vec<usize>,
@@ -270,7 +273,7 @@ struct Masses {
     /// The order of the last propagation calls (preallocated).
     calls: Vec<usize>,
     /// Records the propagated points and their readings (9 each).
-    record: Option<(Vec<[f64; 4]>, Vec<[f64; 3]>)>,
+    record: Option<Record>,
     /// Puts the mean back on v1 + v2 = 0 after a correction.
     zero_momentum: bool,
 }
