@@ -206,3 +206,39 @@ fn one_hour_three_methods() {
         assert!(peak as usize <= estimate, "the estimate is an upper bound");
     }
 }
+
+/// Every method's step allocates nothing once the observer is built (the
+/// filters preallocate their workspaces): over 200 steps after a warm-up
+/// of 10, with readings and, every other step, without, the allocator's
+/// peak never rises above what was live before. A `Vec` made and dropped
+/// inside a step would raise it.
+#[test]
+fn no_method_allocates_in_a_step() {
+    use mbkf::experiment::run::{OpenLoop, ThreeSimulations};
+    use mbkf::experiment::simulation::Setup;
+    use mbkf::observers::Method;
+    for (mechanism, sensors) in [("four-bar", "accelerometers"), ("five-bar", "gyro-coupler")] {
+        let mut sc = scenario(mechanism, sensors, 2.0);
+        sc.sample_every = 2;
+        let setup = Setup::new(&sc).unwrap();
+        let sims =
+            ThreeSimulations::new(setup, 1, OpenLoop::Skip, &mut NativeClock::default()).unwrap();
+        for method in Method::all() {
+            let mut obs = sims.observer(method).unwrap();
+            for k in 1..=10 {
+                obs.step(sims.reading(k), method.name()).unwrap();
+            }
+            let before = counting::live();
+            counting::reset_peak();
+            for k in 11..=210 {
+                obs.step(sims.reading(k), method.name()).unwrap();
+            }
+            assert_eq!(
+                counting::peak(),
+                before,
+                "{} on {mechanism} {sensors} allocated in a step",
+                method.name()
+            );
+        }
+    }
+}

@@ -9,6 +9,7 @@ use crate::experiment::levels::Level;
 use crate::experiment::scenario::Scenario;
 use crate::experiment::simulation::{readings, reference_force, simulate, Setup, Trajectory};
 use crate::filter::augmented::AugmentedShaping;
+use crate::filter::UnscentedParameters;
 use crate::filter::Shaping;
 use crate::model::linkage::MotionState;
 use crate::observers::methods::ShapingAddOn;
@@ -47,6 +48,11 @@ pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
             noise: setup.sh_aug_noise.clone(),
             initial_noise_covariance: f.sh_aug_initial_covariance,
         }),
+        unscented: UnscentedParameters {
+            alpha: f.ukf_alpha,
+            beta: f.ukf_beta,
+            kappa: f.ukf_kappa,
+        },
     }
 }
 

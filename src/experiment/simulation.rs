@@ -151,6 +151,24 @@ impl Setup {
                 );
             }
         }
+        if let Some((_, model, _, _)) = &built {
+            // L + lambda = alpha^2 (L + kappa) with L = 2 g: the scaled
+            // transform needs it positive (docs/ALGORITHMS.md, "UKF").
+            let uses_ukf = scenario.methods.iter().any(|m| m.name() == "UKF");
+            let f = &scenario.filter;
+            let l = 2.0 * model.g() as f64;
+            if uses_ukf && f.ukf_alpha > 0.0 && !(l + f.ukf_kappa > 0.0) {
+                p.push(
+                    "filter.ukfKappa",
+                    format!(
+                        "kappa = {} makes L + lambda = alpha^2 (L + kappa) <= 0 for L = {l} (2 x {} DOFs): give kappa > {}",
+                        f.ukf_kappa,
+                        model.g(),
+                        -l
+                    ),
+                );
+            }
+        }
         let (truth, model, truth_sensors, model_sensors) = match built {
             Some(b) if p.is_empty() => b,
             _ => return Err(Error::Invalid(p.0)),

@@ -7,9 +7,10 @@
 //! Each row holds the method's constructor (`build`): a method is one file
 //! (its filter on the linkage, `observers/`) and one row here.
 
-use super::{dekf, error_state, force_free, Estimator, ObserverInput};
+use super::{dekf, error_state, force_free, ukf, Estimator, ObserverInput};
 use crate::filter::augmented::AugmentedShaping;
 use crate::filter::shaping::Shaping;
+use crate::filter::UnscentedParameters;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// How a method shapes the plant noise.
@@ -137,6 +138,16 @@ pub const METHODS: &[MethodSpec] = &[
         build: dekf::build,
         description: "the classic discrete EKF on the independent positions and velocities, forward-Euler prediction",
     },
+    MethodSpec {
+        name: "UKF",
+        label: "UKF (unscented, 4g + 1 multibody steps)",
+        adaptation: false,
+        shaping: ShapingAddOn::None,
+        estimates_force: false,
+        plant_noise_unit: INTENSITY,
+        build: ukf::build,
+        description: "the scaled unscented Kalman filter on the independent positions and velocities: sigma points propagated by the trapezoidal step, no Jacobians",
+    },
 ];
 
 /// The paper's three methods, in its order.
@@ -226,6 +237,8 @@ pub struct ObserverOptions {
     pub shaping: Option<Shaping>,
     /// The augmented shaping filter (…_SHaug).
     pub augmented: Option<AugmentedShaping>,
+    /// The UKF's alpha, beta, kappa.
+    pub unscented: UnscentedParameters,
 }
 
 #[cfg(test)]

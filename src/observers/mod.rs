@@ -11,7 +11,8 @@
 //! - One file per family of methods: [`error_state`] (errorEKF,
 //!   AerrorEKF, AerrorEKF_SH and the augmented shaping filters, on
 //!   `filter::KalmanFilter`), [`force_free`] (errorEKF_CF, errorEKF_EJ),
-//!   [`dekf`] (DEKF, on `filter::ExtendedFilter`).
+//!   [`dekf`] (DEKF, on `filter::ExtendedFilter`), [`ukf`] (UKF, on
+//!   `filter::UnscentedFilter`).
 //!
 //! Adding a method is one file (its filter on the linkage) and one row of
 //! [`METHODS`] (docs/ALGORITHMS.md, "The observer family").
@@ -20,6 +21,7 @@ pub mod dekf;
 pub mod error_state;
 pub mod force_free;
 pub mod methods;
+pub mod ukf;
 
 use crate::error::{Error, Result};
 use crate::model::linkage::{Linkage, MotionState};

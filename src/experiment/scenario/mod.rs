@@ -167,6 +167,16 @@ pub struct FilterParams {
     /// Its initial covariance of the noise states.
     #[schemars(range(max = MAX_VARIANCE), extend("exclusiveMinimum" = 0.0))]
     pub sh_aug_initial_covariance: f64,
+    /// The UKF's spread of the sigma points alpha (0 < alpha <= 1).
+    #[schemars(range(max = 1.0), extend("exclusiveMinimum" = 0.0))]
+    pub ukf_alpha: f64,
+    /// The UKF's prior-knowledge weight beta (2: Gaussian).
+    #[schemars(range(min = 0.0, max = 10.0))]
+    pub ukf_beta: f64,
+    /// The UKF's secondary scaling kappa; L + lambda = alpha^2 (L + kappa)
+    /// must be > 0, L = 2 g.
+    #[schemars(range(min = -10.0, max = 10.0))]
+    pub ukf_kappa: f64,
 }
 
 impl Default for FilterParams {
@@ -183,6 +193,9 @@ impl Default for FilterParams {
             sh_aug_initial_weight: 0.0,
             sh_aug_noise: None,
             sh_aug_initial_covariance: 1e-3,
+            ukf_alpha: 1e-3,
+            ukf_beta: 2.0,
+            ukf_kappa: 0.0,
         }
     }
 }
@@ -426,7 +439,7 @@ fn list_for_object(v: &serde_json::Value) -> Option<String> {
         .map(|(path, _)| path)
 }
 
-/// The schema of `methods`: names from the methods table (filter/methods.rs).
+/// The schema of `methods`: names from the methods table (observers/methods.rs).
 fn method_names_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
     let names: Vec<&str> = Method::all().map(Method::name).collect();
     schemars::json_schema!({
