@@ -19,6 +19,7 @@
 
 pub mod adaptation;
 pub mod augmented;
+pub mod continuous;
 pub mod hooks;
 pub mod kalman;
 pub mod methods;
@@ -29,6 +30,7 @@ pub mod window;
 use nalgebra::DMatrix;
 use std::ops::Range;
 
+pub use continuous::{ContinuousFilter, ContinuousModel, CovarianceRule};
 pub use hooks::{Correction, Hook};
 pub use kalman::KalmanFilter;
 pub use methods::{Method, MethodSpec, Observer, ObserverOptions, METHODS, PAPER_METHODS};

@@ -1,0 +1,590 @@
+//! The continuous-time extended Kalman filter (Kalman-Bucy, extended:
+//! Jazwinski, "Stochastic Processes and Filtering Theory", Ch. 9; Gelb,
+//! "Applied Optimal Estimation", Sec. 6.1), the CEKF that Cuadrado, Dopico,
+//! Barreiro and Delgado (J. Mech. Sci. Technol. 23, 2009) first ran on
+//! multibody models, generic over a small model trait
+//! ([`ContinuousModel`]).
+//!
+//! ```text
+//! x_dot = g(x, P) = f(x) + K (y - h(x)),     K = P H^T Rc^-1
+//! P_dot = F P + P F^T + Qc - P H^T Rc^-1 H P          (F = df/dx, H = dh/dx)
+//! ```
+//!
+//! `Qc` is the plant-noise intensity (full, symmetric, settable) and `Rc` the
+//! reading-noise intensity, diagonal, `Rc = diag(std^2)` with `std` the
+//! model's [`reading_std`](ContinuousModel::reading_std).
+//!
+//! **`Rc` is an intensity, not a variance.** A discrete filter sampling
+//! every `dt` a reading of variance `Rv` is the continuous filter with
+//! `Rc = Rv dt`: white noise of intensity `Rc`, averaged over `dt`, has
+//! variance `Rc / dt`. The multibody CEKF literature takes `Rc` = the
+//! sensors' variances as a tuning constant instead; with the same numbers a
+//! continuous filter then trusts its readings `1/dt` times less than a
+//! discrete filter given `R = Rv` (`K` scales with `Rc^-1`). Here `Rc` is
+//! whatever `reading_std` says, squared: convert before if the discrete
+//! meaning is wanted (`std = sqrt(Rv dt)`).
+//!
+//! **One step of `dt`.** The reading `y` of the step's end is held over the
+//! step (a zero-order hold of the readings: with a reading that varies
+//! smoothly in time this alone makes the state's global error first order
+//! in `dt`, whichever rule; `tests/continuous.rs` measures it). With
+//! `x0, P0` the step's start and `x1, P1` its end:
+//!
+//! ```text
+//! g0 = f(x0) + P0 H0^T W (y - h(x0)),   Pdot0 = Pdot(x0, P0)
+//! Euler (CEKF):        P1 = P0 + dt Pdot0
+//!                      g1 = f(x1) + P0 H1^T W (y - h(x1))       (P0 over the step)
+//! Trapezoidal (CEKF_TR): P1 = P0 + dt/2 (Pdot0 + Pdot(x1, P1))
+//!                      g1 = f(x1) + P1 H1^T W (y - h(x1))       (P1 at the end)
+//! x1 = x0 + dt/2 (g0 + g1)                                      (both rules)
+//! ```
+//!
+//! with `W = Rc^-1` restricted to the sensors with a reading. `x1` is solved
+//! by Newton's method on `r(x1) = x1 - x0 - dt/2 (g0 + g1)` with the
+//! Jacobian `J = I - dt/2 (F1 - K1 H1)` at the current iterate (the term of
+//! `dH/dx` times the innovation is left out, so Newton is exact for linear
+//! models and converges linearly, at a rate of order `dt`, otherwise). The
+//! iteration starts from the explicit Euler step `x0 + dt g0` (and, for the
+//! trapezoidal rule, `P0 + dt Pdot0`). For the trapezoidal rule each
+//! iteration also replaces `P1` by `P0 + dt/2 (Pdot0 + Pdot(x1, P1))` at the
+//! current `x1` (a fixed-point iteration, contracting by about
+//! `dt |F - K H|`), so `x1` and `P1` converge together. The step has
+//! converged when `max|r| <= tol (1 + max|x1|)` and, trapezoidal, the last
+//! change of `P1` is `<= tol (1 + max|P1|)`; after `max_iterations`
+//! evaluations without that, the step is an `Err` giving the residual.
+//! Defaults: `tol = 1e-12`, 50 iterations ([`ContinuousFilter::set_newton`]).
+//!
+//! - Between readings (`step(None)`) `W = 0`: no gain term, no
+//!   `P H^T Rc^-1 H P` term (the open-loop trapezoidal integration of `f`
+//!   and the Lyapunov equation of `P`); `h` is not evaluated.
+//! - A reading of NaN: that sensor is absent this step (its weight in `W`
+//!   and its innovation are zero), which equals the step of a model without
+//!   that sensor.
+//! - After the step, [`ContinuousModel::absorb`] may move `x1` (a linkage:
+//!   back onto its constraints); `P1` is symmetrized. A negative or
+//!   non-finite diagonal entry of `P1`, a non-finite entry of `P1` or of the
+//!   state, is an `Err`; on any `Err` the filter keeps the step's start
+//!   (the model may have been evaluated, and have absorbed, already).
+//! - The innovation reported is `y - h(x0)`, at the step's start: the
+//!   reading against the estimate it has not yet corrected, like a discrete
+//!   filter's innovation (zero for absent sensors, all zero after
+//!   `step(None)`).
+//!
+//! Nothing is allocated after [`ContinuousFilter::new`].
+
+use crate::linalg::{mul_into, Lu};
+use nalgebra::DMatrix;
+
+/// What the continuous-time filter needs of a model.
+pub trait ContinuousModel {
+    /// Dimension `n` of the state.
+    fn state_len(&self) -> usize;
+    /// Number `m` of readings.
+    fn reading_len(&self) -> usize;
+    /// The square roots of `Rc`'s diagonal (`m`, each > 0); read once, by
+    /// [`ContinuousFilter::new`].
+    fn reading_std(&self) -> &[f64];
+    /// `f(x)` (`n`) and `F = df/dx` (`n x n`) at `x`.
+    fn derivative(
+        &mut self,
+        x: &[f64],
+        f: &mut [f64],
+        jac: &mut DMatrix<f64>,
+    ) -> Result<(), String>;
+    /// `h(x)` (`m`) and `H = dh/dx` (`m x n`) at `x`.
+    fn measure(&mut self, x: &[f64], y: &mut [f64], h: &mut DMatrix<f64>) -> Result<(), String>;
+    /// After a step the model may adjust `x` (a linkage: back on its
+    /// constraints). No-op by default.
+    fn absorb(&mut self, _x: &mut [f64]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// How `P` is integrated over a step (the state always by the trapezoid).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CovarianceRule {
+    /// CEKF: `P1 = P0 + dt Pdot(x0, P0)`, and `P0` in the gain over the step.
+    Euler,
+    /// CEKF_TR: `P1 = P0 + dt/2 (Pdot(x0, P0) + Pdot(x1, P1))`, solved with
+    /// `x1`, and `P1` in the gain at the step's end.
+    Trapezoidal,
+}
+
+/// The model's values at one point of the step, and what follows from them.
+#[derive(Debug, Clone)]
+struct Point {
+    f: Vec<f64>,
+    jac: DMatrix<f64>,
+    h: Vec<f64>,
+    hm: DMatrix<f64>,
+    /// `y - h(x)`, zero for absent sensors.
+    dy: Vec<f64>,
+    /// `H^T W` (n x m).
+    htw: DMatrix<f64>,
+    /// `H^T W H` (n x n).
+    s: DMatrix<f64>,
+    /// `K = P H^T W` (n x m) for the `P` given to `drive`.
+    gain: DMatrix<f64>,
+    /// `P S = K H` (n x n).
+    ps: DMatrix<f64>,
+    /// `g = f + K dy`.
+    g: Vec<f64>,
+    /// `Pdot` at this point.
+    pdot: DMatrix<f64>,
+}
+
+impl Point {
+    fn new(n: usize, m: usize) -> Self {
+        let z = |r, c| DMatrix::zeros(r, c);
+        Self {
+            f: vec![0.0; n],
+            jac: z(n, n),
+            h: vec![0.0; m],
+            hm: z(m, n),
+            dy: vec![0.0; m],
+            htw: z(n, m),
+            s: z(n, n),
+            gain: z(n, m),
+            ps: z(n, n),
+            g: vec![0.0; n],
+            pdot: z(n, n),
+        }
+    }
+
+    /// The model at `x`: `f`, `F`, and with a reading (`w` its weights,
+    /// zero for absent sensors) `dy`, `H^T W`, `H^T W H`.
+    fn evaluate<M: ContinuousModel>(
+        &mut self,
+        model: &mut M,
+        x: &[f64],
+        reading: Option<&[f64]>,
+        w: &[f64],
+    ) -> Result<(), String> {
+        model.derivative(x, &mut self.f, &mut self.jac)?;
+        let Some(y) = reading else {
+            return Ok(());
+        };
+        model.measure(x, &mut self.h, &mut self.hm)?;
+        let (n, m) = (self.f.len(), self.h.len());
+        for i in 0..m {
+            // An absent sensor's `y - h` must be 0, not NaN: 0 * NaN is NaN.
+            self.dy[i] = if w[i] == 0.0 { 0.0 } else { y[i] - self.h[i] };
+            for c in 0..n {
+                self.htw[(c, i)] = self.hm[(i, c)] * w[i];
+            }
+        }
+        mul_into(&mut self.s, 1.0, &self.htw, &self.hm);
+        Ok(())
+    }
+
+    /// `K = P H^T W`, `P S` and `g = f + K (y - h)` for the gain's `p`.
+    fn drive(&mut self, p: &DMatrix<f64>, correcting: bool) {
+        self.g.copy_from_slice(&self.f);
+        if !correcting {
+            return;
+        }
+        mul_into(&mut self.gain, 1.0, p, &self.htw);
+        mul_into(&mut self.ps, 1.0, p, &self.s);
+        let (n, m) = (self.g.len(), self.dy.len());
+        for i in 0..n {
+            let mut v = 0.0;
+            for j in 0..m {
+                v += self.gain[(i, j)] * self.dy[j];
+            }
+            self.g[i] += v;
+        }
+    }
+
+    /// `Pdot = F P + P F^T + Qc - P S P` (`P` symmetric, so `P F^T` is
+    /// `(F P)^T`); `fp`, `psp` scratch. `drive(p, _)` must have set `ps`.
+    fn rate(
+        &mut self,
+        p: &DMatrix<f64>,
+        qc: &DMatrix<f64>,
+        correcting: bool,
+        fp: &mut DMatrix<f64>,
+        psp: &mut DMatrix<f64>,
+    ) {
+        let n = p.nrows();
+        mul_into(fp, 1.0, &self.jac, p);
+        if correcting {
+            mul_into(psp, 1.0, &self.ps, p);
+        }
+        for j in 0..n {
+            for i in 0..n {
+                let mut v = fp[(i, j)] + fp[(j, i)] + qc[(i, j)];
+                if correcting {
+                    v -= psp[(i, j)];
+                }
+                self.pdot[(i, j)] = v;
+            }
+        }
+    }
+}
+
+/// A continuous-time EKF on `model` (module doc for the equations).
+#[derive(Debug, Clone)]
+pub struct ContinuousFilter<M> {
+    pub model: M,
+    rule: CovarianceRule,
+    dt: f64,
+    tolerance: f64,
+    max_iterations: usize,
+    iterations: usize,
+    qc: DMatrix<f64>,
+    /// Reading std (the model's, taken once: `Rc` is constant).
+    std: Vec<f64>,
+    /// `Rc^-1`'s diagonal this step, zero for absent sensors.
+    w: Vec<f64>,
+    x: Vec<f64>,
+    p: DMatrix<f64>,
+    x1: Vec<f64>,
+    p1: DMatrix<f64>,
+    p_next: DMatrix<f64>,
+    start: Point,
+    end: Point,
+    fp: DMatrix<f64>,
+    psp: DMatrix<f64>,
+    newton: DMatrix<f64>,
+    lu: Lu,
+    residual: Vec<f64>,
+    scratch: Vec<f64>,
+    innovation: Vec<f64>,
+}
+
+/// `Err` unless `a` (`name`) is an `n x n` symmetric matrix (to round-off)
+/// with a non-negative, finite diagonal.
+fn check_symmetric(name: &str, a: &DMatrix<f64>, n: usize) -> Result<(), String> {
+    if a.shape() != (n, n) {
+        return Err(format!(
+            "{name} must be {n} x {n}, got {} x {}",
+            a.nrows(),
+            a.ncols()
+        ));
+    }
+    for i in 0..n {
+        let d = a[(i, i)];
+        if !(d >= 0.0 && d.is_finite()) {
+            return Err(format!("{name}[{i},{i}] must be >= 0 and finite, got {d}"));
+        }
+        for j in 0..i {
+            let (u, l) = (a[(j, i)], a[(i, j)]);
+            if !(u.is_finite() && l.is_finite())
+                || (u - l).abs() > 1e-12 * (u.abs() + l.abs() + f64::MIN_POSITIVE)
+            {
+                return Err(format!(
+                    "{name} must be symmetric and finite: {name}[{i},{j}] = {l}, {name}[{j},{i}] = {u}"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn symmetrize(a: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    for i in 0..n {
+        for j in 0..i {
+            let v = 0.5 * (a[(i, j)] + a[(j, i)]);
+            a[(i, j)] = v;
+            a[(j, i)] = v;
+        }
+    }
+}
+
+/// `max |v_i|`, NaN if any is (`f64::max` would drop a NaN).
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter()
+        .fold(0.0, |a: f64, &b| if b.abs() <= a { a } else { b.abs() })
+}
+
+impl<M: ContinuousModel> ContinuousFilter<M> {
+    /// A filter from the state `x0` (n) with covariance `p0` (n x n), the
+    /// plant-noise intensity `qc` (n x n), the step `dt` and the covariance
+    /// rule. `Err` naming the field for a bad input: `dt` not > 0 and
+    /// finite, `x0` of the wrong length or not finite, `p0` or `qc` not
+    /// square n x n, not symmetric (to 1e-12 relative) or with a negative
+    /// diagonal, a `reading_std` of the wrong length or not > 0.
+    pub fn new(
+        model: M,
+        x0: Vec<f64>,
+        p0: DMatrix<f64>,
+        qc: DMatrix<f64>,
+        dt: f64,
+        rule: CovarianceRule,
+    ) -> Result<Self, String> {
+        let (n, m) = (model.state_len(), model.reading_len());
+        if n == 0 {
+            return Err("the model's state_len must be > 0, got 0".into());
+        }
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(format!("dt must be > 0 and finite, got {dt}"));
+        }
+        if x0.len() != n {
+            return Err(format!("x0 has {} values, expected {n}", x0.len()));
+        }
+        if let Some(i) = x0.iter().position(|v| !v.is_finite()) {
+            return Err(format!("x0[{i}] must be finite, got {}", x0[i]));
+        }
+        check_symmetric("p0", &p0, n)?;
+        check_symmetric("qc", &qc, n)?;
+        let std = model.reading_std().to_vec();
+        if std.len() != m {
+            return Err(format!(
+                "reading_std has {} values, expected {m} (reading_len)",
+                std.len()
+            ));
+        }
+        if let Some(i) = std.iter().position(|s| !(*s > 0.0 && s.is_finite())) {
+            return Err(format!(
+                "reading_std[{i}] must be > 0 and finite (Rc = std^2), got {}",
+                std[i]
+            ));
+        }
+        let (mut p0, mut qc) = (p0, qc);
+        symmetrize(&mut p0);
+        symmetrize(&mut qc);
+        let z = |r, c| DMatrix::zeros(r, c);
+        Ok(Self {
+            model,
+            rule,
+            dt,
+            tolerance: 1e-12,
+            max_iterations: 50,
+            iterations: 0,
+            qc,
+            std,
+            w: vec![0.0; m],
+            x1: x0.clone(),
+            x: x0,
+            p1: p0.clone(),
+            p_next: z(n, n),
+            p: p0,
+            start: Point::new(n, m),
+            end: Point::new(n, m),
+            fp: z(n, n),
+            psp: z(n, n),
+            newton: z(n, n),
+            lu: Lu::new(n),
+            residual: vec![0.0; n],
+            scratch: vec![0.0; n],
+            innovation: vec![0.0; m],
+        })
+    }
+
+    /// The Newton iterations' tolerance (relative, > 0) and cap (>= 1).
+    pub fn set_newton(&mut self, tolerance: f64, max_iterations: usize) -> Result<(), String> {
+        if !(tolerance > 0.0 && tolerance.is_finite()) {
+            return Err(format!("tolerance must be > 0 and finite, got {tolerance}"));
+        }
+        if max_iterations == 0 {
+            return Err("max_iterations must be >= 1, got 0".into());
+        }
+        self.tolerance = tolerance;
+        self.max_iterations = max_iterations;
+        Ok(())
+    }
+
+    /// One step of `dt` with the reading of the step's end (`m` values,
+    /// NaN for a sensor without a reading), or none.
+    pub fn step(&mut self, reading: Option<&[f64]>) -> Result<(), String> {
+        let (n, m, dt) = (self.x.len(), self.w.len(), self.dt);
+        let reading = reading.filter(|_| m > 0);
+        if let Some(y) = reading {
+            if y.len() != m {
+                return Err(format!("a reading has {} values, expected {m}", y.len()));
+            }
+            for i in 0..m {
+                if y[i].is_infinite() {
+                    return Err(format!("reading[{i}] is not finite ({})", y[i]));
+                }
+                self.w[i] = if y[i].is_nan() {
+                    0.0
+                } else {
+                    1.0 / (self.std[i] * self.std[i])
+                };
+            }
+        }
+        let correcting = reading.is_some();
+        let trapezoidal = self.rule == CovarianceRule::Trapezoidal;
+
+        self.start
+            .evaluate(&mut self.model, &self.x, reading, &self.w)?;
+        self.start.drive(&self.p, correcting);
+        self.start
+            .rate(&self.p, &self.qc, correcting, &mut self.fp, &mut self.psp);
+        if correcting {
+            self.innovation.copy_from_slice(&self.start.dy);
+        } else {
+            self.innovation.fill(0.0);
+        }
+        if let Some(i) = self.start.g.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "the state derivative is not finite at the step's start (g[{i}] = {})",
+                self.start.g[i]
+            ));
+        }
+
+        // The explicit Euler step: the Euler rule's P1, the iterations' start.
+        for i in 0..n {
+            self.x1[i] = self.x[i] + dt * self.start.g[i];
+        }
+        for (p1, (p, pd)) in self
+            .p1
+            .as_mut_slice()
+            .iter_mut()
+            .zip(self.p.as_slice().iter().zip(self.start.pdot.as_slice()))
+        {
+            *p1 = p + dt * pd;
+        }
+        symmetrize(&mut self.p1);
+
+        let mut converged = false;
+        let (mut r_norm, mut p_change) = (f64::NAN, 0.0_f64);
+        self.iterations = 0;
+        while self.iterations < self.max_iterations {
+            self.iterations += 1;
+            self.end
+                .evaluate(&mut self.model, &self.x1, reading, &self.w)?;
+            let p_gain = if trapezoidal { &self.p1 } else { &self.p };
+            self.end.drive(p_gain, correcting);
+            for i in 0..n {
+                self.residual[i] =
+                    self.x1[i] - self.x[i] - 0.5 * dt * (self.start.g[i] + self.end.g[i]);
+            }
+            r_norm = max_abs(&self.residual);
+            if !r_norm.is_finite() {
+                return Err(format!(
+                    "the state is not finite in the step's iterations (residual {r_norm})"
+                ));
+            }
+            if trapezoidal {
+                self.end
+                    .rate(&self.p1, &self.qc, correcting, &mut self.fp, &mut self.psp);
+                p_change = 0.0;
+                for k in 0..n * n {
+                    let v = self.p.as_slice()[k]
+                        + 0.5 * dt * (self.start.pdot.as_slice()[k] + self.end.pdot.as_slice()[k]);
+                    let d = (v - self.p1.as_slice()[k]).abs();
+                    if !(d <= p_change) {
+                        p_change = d;
+                    }
+                    self.p_next.as_mut_slice()[k] = v;
+                }
+                symmetrize(&mut self.p_next);
+                std::mem::swap(&mut self.p1, &mut self.p_next);
+                if !p_change.is_finite() {
+                    return Err(format!(
+                        "the state covariance is not finite in the step's iterations (last change \
+                         of P {p_change}): the trapezoid's fixed point diverged, dt too long?"
+                    ));
+                }
+            }
+            let tol = self.tolerance;
+            if r_norm <= tol * (1.0 + max_abs(&self.x1))
+                && p_change <= tol * (1.0 + max_abs(self.p1.as_slice()))
+            {
+                converged = true;
+                break;
+            }
+            // J = I - dt/2 (F1 - K1 H1), K1 H1 = P S.
+            for j in 0..n {
+                for i in 0..n {
+                    let mut v = self.end.jac[(i, j)];
+                    if correcting {
+                        v -= self.end.ps[(i, j)];
+                    }
+                    self.newton[(i, j)] = if i == j { 1.0 } else { 0.0 } - 0.5 * dt * v;
+                }
+            }
+            self.lu
+                .factor(&self.newton)
+                .map_err(|e| format!("the Newton matrix I - dt/2 (F - K H) is singular ({e:?})"))?;
+            for r in self.residual.iter_mut() {
+                *r = -*r;
+            }
+            self.lu
+                .solve_in_place(&mut self.residual, &mut self.scratch);
+            for i in 0..n {
+                self.x1[i] += self.residual[i];
+            }
+        }
+        if !converged {
+            return Err(format!(
+                "the state equation did not converge in {} Newton iterations: residual {r_norm:e} \
+                 (tolerance {:e}), last change of P {p_change:e}",
+                self.max_iterations, self.tolerance
+            ));
+        }
+
+        self.model.absorb(&mut self.x1)?;
+        if let Some(i) = self.x1.iter().position(|v| !v.is_finite()) {
+            return Err(format!("the state is not finite (x[{i}] = {})", self.x1[i]));
+        }
+        if let Some(k) = self.p1.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "the state covariance is not finite (P[{},{}] = {})",
+                k % n,
+                k / n,
+                self.p1.as_slice()[k]
+            ));
+        }
+        for i in 0..n {
+            let d = self.p1[(i, i)];
+            if !(d >= 0.0) {
+                return Err(format!(
+                    "the state covariance lost positive definiteness (P[{i},{i}] = {d})"
+                ));
+            }
+        }
+        self.x.copy_from_slice(&self.x1);
+        self.p.copy_from(&self.p1);
+        Ok(())
+    }
+
+    /// The state at the end of the last step.
+    pub fn state(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// `P` at the end of the last step.
+    pub fn covariance(&self) -> &DMatrix<f64> {
+        &self.p
+    }
+
+    /// `y - h(x0)` of the last step (its start), zero for absent sensors.
+    pub fn innovation(&self) -> &[f64] {
+        &self.innovation
+    }
+
+    /// The plant-noise intensity `Qc`.
+    pub fn plant_noise(&self) -> &DMatrix<f64> {
+        &self.qc
+    }
+
+    /// `Qc`, to change in place (unchecked: keep it symmetric, n x n).
+    pub fn plant_noise_mut(&mut self) -> &mut DMatrix<f64> {
+        &mut self.qc
+    }
+
+    /// Replaces `Qc`, checked as in [`new`](Self::new).
+    pub fn set_plant_noise(&mut self, qc: DMatrix<f64>) -> Result<(), String> {
+        check_symmetric("qc", &qc, self.x.len())?;
+        self.qc = qc;
+        symmetrize(&mut self.qc);
+        Ok(())
+    }
+
+    /// Newton iterations of the last step (model evaluations at its end).
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    pub fn rule(&self) -> CovarianceRule {
+        self.rule
+    }
+}
