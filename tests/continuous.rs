@@ -607,7 +607,7 @@ fn lyapunov_trapezoid(f1: &DMatrix<f64>, dt: f64, c: &DMatrix<f64>) -> DMatrix<f
     lyapunov(&l, c)
 }
 
-/// Without readings: the open-loop trapezoid of `f` and the Lyapunov
+/// Without readings (after ten steps with readings): the open-loop trapezoid of `f` and the Lyapunov
 /// equation `P_dot = F P + P F^T + Qc` (Euler, or trapezoidal solved exactly
 /// by Kronecker), on the 4-state LTI system (the trapezoid in closed form,
 /// `(I - dt/2 A)^-1 (I + dt/2 A)`) and the pendulum (the trapezoid solved
@@ -623,9 +623,15 @@ fn step_without_a_reading_is_the_open_loop_trapezoid_and_the_lyapunov_equation()
     for rule in [Euler, Trapezoidal] {
         let x0 = vec![0.4, -0.2, 0.1, 0.3];
         let mut f =
-            ContinuousFilter::new(model.clone(), x0.clone(), p0.clone(), qc.clone(), dt, rule)
-                .unwrap();
-        let (mut x, mut p) = (DVector::from_vec(x0), p0.clone());
+            ContinuousFilter::new(model.clone(), x0, p0.clone(), qc.clone(), dt, rule).unwrap();
+        // Readings first, so nothing of a correction may linger.
+        for _ in 0..10 {
+            f.step(Some(&[0.3, -0.1])).unwrap();
+        }
+        let (mut x, mut p) = (
+            DVector::from_column_slice(f.state()),
+            f.covariance().clone(),
+        );
         for _ in 0..50 {
             f.step(None).unwrap();
             x = &phi * x;
@@ -649,7 +655,13 @@ fn step_without_a_reading_is_the_open_loop_trapezoid_and_the_lyapunov_equation()
         // The default tolerance (1e-12 relative on the residual) may leave
         // that much per step: tighter, to compare at 1e-12 after 50 steps.
         f.set_newton(1e-14, 50).unwrap();
-        let (mut x, mut p) = (DVector::from_column_slice(&PX0), pendulum_p0());
+        for _ in 0..10 {
+            f.step(Some(&[0.2, 0.1])).unwrap();
+        }
+        let (mut x, mut p) = (
+            DVector::from_column_slice(f.state()),
+            f.covariance().clone(),
+        );
         let qc = pendulum_qc();
         for _ in 0..50 {
             f.step(None).unwrap();
@@ -704,7 +716,10 @@ fn a_step_solves_the_trapezoid_with_each_rules_gain() {
             let r = DVector::from_column_slice(&x1)
                 - DVector::from_column_slice(&x0)
                 - (g0 + g1) * (dt / 2.0);
-            assert!(r.amax() < 1e-12, "{rule:?} step {k}: residual {r}");
+            // The filter's tolerance is 1e-12 (1 + max|x1|).
+            assert!(r.amax() < 1e-11, "{rule:?} step {k}: residual {r}");
+            // Symmetrized exactly.
+            assert_eq!(p1, p1.transpose(), "{rule:?} step {k}");
             let expected = match rule {
                 Euler => &p0 + pd0 * dt,
                 Trapezoidal => &p0 + (pd0 + pd1) * (dt / 2.0),
@@ -990,5 +1005,20 @@ fn a_step_allocates_nothing() {
             g.step(y).unwrap();
         }
         assert_eq!(counting::allocations() - before, 0, "{rule:?}");
+    }
+}
+
+/// Newton's Jacobian `I - dt/2 (F - K H)` is exact on a linear model: with
+/// the Euler rule (P fixed over the step) the first update solves the step,
+/// so every step takes two evaluations at its end (the second confirms).
+#[test]
+fn newton_takes_one_update_on_a_linear_model() {
+    let (model, qc, p0) = coupled();
+    let mut f = ContinuousFilter::new(model, vec![0.1; 4], p0, qc, 0.01, Euler).unwrap();
+    for k in 0..100 {
+        let y = [0.2 * k as f64, 0.1];
+        f.step(if k % 5 == 0 { None } else { Some(&y[..]) })
+            .unwrap();
+        assert_eq!(f.iterations(), 2, "step {k}");
     }
 }
