@@ -470,6 +470,8 @@ fn covariance_converges_to_the_care_solution() {
                     let y: Vec<f64> = (0..m).map(|i| (0.01 * (k + i) as f64).sin()).collect();
                     f.step(Some(&y)).unwrap();
                 }
+                // Symmetrized exactly after every step.
+                assert_eq!(f.covariance(), &f.covariance().transpose());
                 let e = rel(f.covariance(), &care);
                 assert!(e < 1e-9, "{name} {rule:?} dt {dt}: relative error {e:e}");
             }

@@ -1,9 +1,9 @@
 //! The continuous-time extended Kalman filter (the Kalman-Bucy filter,
 //! extended: Jazwinski, "Stochastic Processes and Filtering Theory", 1970;
 //! Gelb (ed.), "Applied Optimal Estimation", 1974, the continuous extended
-//! Kalman filter of its nonlinear-estimation chapter), the CEKF that Cuadrado, Dopico,
-//! Barreiro and Delgado (J. Mech. Sci. Technol. 23, 2009) first ran on
-//! multibody models, generic over a small model trait
+//! Kalman filter of its nonlinear-estimation chapter), the CEKF that
+//! Cuadrado, Dopico, Barreiro and Delgado (J. Mech. Sci. Technol. 23, 2009)
+//! first ran on multibody models, generic over a small model trait
 //! ([`ContinuousModel`]).
 //!
 //! ```text
