@@ -14,11 +14,17 @@
 //!   per rule), the augmented shaping filter of the earlier work
 //!   (`augmented.rs`).
 //!
+//! - `extended.rs` (the total-state discrete EKF with the SCKF's
+//!   constraint passes), `unscented.rs` (the scaled UKF), `continuous.rs`
+//!   (the continuous-time EKF, CEKF and CEKF_TR): the other observers'
+//!   filters, each generic over its own small model trait.
+//!
 //! The multibody observers built from these pieces, and the table of
 //! methods, are in `crate::observers`.
 
 pub mod adaptation;
 pub mod augmented;
+pub mod continuous;
 pub mod extended;
 pub mod hooks;
 pub mod kalman;
@@ -30,6 +36,7 @@ pub mod window;
 use nalgebra::DMatrix;
 use std::ops::Range;
 
+pub use continuous::{ContinuousFilter, ContinuousModel, CovarianceRule};
 pub use extended::{ConstraintResidual, DiscreteModel, ExtendedFilter, SmoothConstraints};
 pub use hooks::{Correction, Hook};
 pub use kalman::KalmanFilter;
