@@ -220,6 +220,8 @@ fn no_method_allocates_in_a_step() {
     for (mechanism, sensors) in [("four-bar", "accelerometers"), ("five-bar", "gyro-coupler")] {
         let mut sc = scenario(mechanism, sensors, 2.0);
         sc.sample_every = 2;
+        sc.filter.ml_window = 50;
+        sc.filter.sh_window = 50;
         let setup = Setup::new(&sc).unwrap();
         let sims =
             ThreeSimulations::new(setup, 1, OpenLoop::Skip, &mut NativeClock::default()).unwrap();

@@ -33,13 +33,19 @@ pub struct CompareArgs {
     /// Sensor sets, comma-separated [default: the paper's four].
     #[arg(long, value_name = "LIST")]
     sensors: Option<String>,
-    /// Methods, comma-separated, all or paper [default: all].
-    #[arg(long, value_name = "LIST")]
+    #[arg(long, value_name = "LIST", help = methods_help())]
     method: Option<String>,
     #[command(flatten)]
     seeds: SeedsArg,
     #[command(flatten)]
     timing: Timing,
+}
+
+fn methods_help() -> String {
+    format!(
+        "Methods ({}), comma-separated, all or paper [default: all]",
+        Method::names()
+    )
 }
 
 /// A comma-separated list of names from `known`.

@@ -19,6 +19,7 @@ const NOT_FIELDS: &[&str] = &[
     "--readings-out",
     "--readings",
     "--seeds",
+    "--grid",
     "--format",
     "--model",
     "--help",
@@ -125,6 +126,17 @@ fn every_flag_sets_a_declared_field_or_none() {
         let name = sub.get_name();
         let fields = match name {
             "simulate" | "run" | "paper" | "sweep" => rows(name),
+            // Lists of presets, sets and methods, and the timing flags of
+            // flags.rs TIMING.
+            "compare" | "tune" => [
+                "--mechanism",
+                "--sensors",
+                "--method",
+                "--duration",
+                "--warmup",
+            ]
+            .map(|f| (f, ""))
+            .to_vec(),
             _ => Vec::new(),
         };
         for arg in sub.get_arguments() {

@@ -20,8 +20,7 @@ pub const EXAMPLES: &str = "Examples:
 
 #[derive(Args)]
 pub struct TuneArgs {
-    /// The method to tune (one name of the methods table).
-    #[arg(long)]
+    #[arg(long, help = method_help())]
     method: String,
     /// The preset whose paper scenario it is tuned on.
     #[arg(long, value_name = "PRESET")]
@@ -34,6 +33,10 @@ pub struct TuneArgs {
     json: bool,
     #[command(flatten)]
     timing: Timing,
+}
+
+fn method_help() -> String {
+    format!("The method to tune ({})", Method::names())
 }
 
 pub fn execute(a: TuneArgs) -> Res<()> {

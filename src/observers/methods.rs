@@ -245,6 +245,22 @@ pub struct ObserverOptions {
 mod tests {
     use super::*;
 
+    /// Every method outside the errorEKF family has a tuned plant noise on
+    /// every preset (else it would run with the errorEKF's, in another
+    /// unit).
+    #[test]
+    fn every_intensity_method_is_tuned_on_every_preset() {
+        for m in METHODS.iter().filter(|m| m.plant_noise_unit == INTENSITY) {
+            for p in crate::model::linkage::presets::NAMES {
+                assert!(
+                    crate::model::linkage::presets::tuned_intensity(p, m.name).is_some(),
+                    "{} on {p}: run mbkf tune and add its row to TUNED_INTENSITIES",
+                    m.name
+                );
+            }
+        }
+    }
+
     /// The TypeScript union of method names is the table's names: the npm
     /// package's types cannot fall behind a new row.
     #[test]

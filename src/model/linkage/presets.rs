@@ -121,6 +121,8 @@ pub const TUNED_INTENSITIES: &[(&str, &str, f64)] = &[
     ("five-bar", "errorEKF_EJ", 1.0),
     ("four-bar", "DEKF", 3e-2),
     ("five-bar", "DEKF", 0.3),
+    ("four-bar", "UKF", 3e-2),
+    ("five-bar", "UKF", 1.0),
 ];
 
 /// The plant noise `S` of the augmented shaping filter on each DOF's
