@@ -1,6 +1,9 @@
 // Results as files: CSV (histories, summary) and JSON. Pure functions with
 // no DOM, so that the worker can format large files off the main thread.
 
+/** The marker of a level a method does not estimate (levels.js; no DOM import here). */
+const NOT_ESTIMATED = 'not estimated';
+
 const csvCell = (v) => {
   if (typeof v === 'number') return Number.isFinite(v) ? String(v) : '';
   const s = String(v ?? '');
@@ -17,12 +20,13 @@ const csvRow = (cells) => cells.map(csvCell).join(',');
  */
 export function historyCsv(result, columns) {
   const { history } = result;
-  const at = (path) => path.split('.').reduce((v, k) => v?.[k], history);
+  // A level a method does not estimate is the marker string, not a series.
+  const at = (path) => path.split('.').reduce((v, k) => (v === NOT_ESTIMATED ? v : v?.[k]), history);
   // Recorded readings without truth have empty truth series: no such columns.
   const cols = columns.map((c) => [c.name, at(c.path)]).filter((c) => c[1]?.length > 0);
   const rows = [csvRow(cols.map((c) => c[0]))];
   const n = history.time.length;
-  for (let k = 0; k < n; k++) rows.push(csvRow(cols.map((c) => c[1]?.[k])));
+  for (let k = 0; k < n; k++) rows.push(csvRow(cols.map((c) => (c[1] === NOT_ESTIMATED ? NOT_ESTIMATED : c[1]?.[k]))));
   return `${rows.join('\n')}\n`;
 }
 
@@ -35,7 +39,9 @@ export function summaryCsv(result, levels) {
   const rows = [csvRow(['section', 'method', 'item', 'quantity', 'value', 'unit'])];
   for (const m of methods) {
     for (const { key, unit } of levels) {
-      (m.rmse[key] ?? []).forEach((v, i) => rows.push(csvRow(['rmse', m.method, labels.dofs[i], key, v, unit])));
+      // A level the method does not estimate: "not estimated" for each DOF.
+      const values = m.rmse[key] === NOT_ESTIMATED ? labels.dofs.map(() => NOT_ESTIMATED) : (m.rmse[key] ?? []);
+      values.forEach((v, i) => rows.push(csvRow(['rmse', m.method, labels.dofs[i], key, v, unit])));
     }
     labels.sensors.forEach((s, j) => {
       rows.push(csvRow(['innovation', m.method, s, 'lag-1 autocorrelation', m.innovation.lag1Autocorrelation[j], '']));

@@ -14,6 +14,9 @@
  * @property {boolean} shapes a shaping filter (weights or augmented)
  * @property {boolean} augmented the augmented shaping filter
  * @property {boolean} inPaper one of the paper's three methods
+ * @property {boolean} estimatesForce whether it estimates the DOF force
+ *   (if not, its rmse.force is "not estimated")
+ * @property {string} plantNoiseUnit the unit of its filter.plantNoise
  */
 
 /** The page's view of `presets()` and the other metadata calls (worker.js `meta`). */
@@ -39,6 +42,8 @@ export function normalizeMeta(raw) {
     shapes: d.shapes,
     augmented: d.augmented,
     inPaper: d.inPaper,
+    estimatesForce: d.estimatesForce !== false,
+    plantNoiseUnit: d.plantNoiseUnit ?? '',
   }));
   return {
     defaults: raw.defaultScenario,

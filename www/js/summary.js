@@ -4,6 +4,7 @@
 import { h, $, replace } from './dom.js';
 import { num, seconds } from './format.js';
 import { state } from './state.js';
+import { levelValues, valueCell } from './levels.js';
 
 export function renderSummary() {
   const r = state.result;
@@ -44,7 +45,10 @@ export function renderSummary() {
                 {},
                 h('th', { scope: 'row', text: key }),
                 dofs.map((_, i) =>
-                  h('td', { class: 'num', 'data-testid': i === 0 ? `rmse-${key}` : null, 'data-value': String(m.rmse[key][i]), text: num(m.rmse[key][i], 3) }),
+                  valueCell(levelValues(m.rmse, key)?.[i], m.method, {
+                    estimated: levelValues(m.rmse, key) != null,
+                    attrs: { 'data-testid': i === 0 ? `rmse-${key}` : null },
+                  }),
                 ),
                 h('td', { class: 'unit', text: unit }),
               ),

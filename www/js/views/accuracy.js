@@ -6,6 +6,7 @@ import { num } from '../format.js';
 import { segmented } from './common.js';
 import { sensorUnit } from '../meta.js';
 import { unit as fmtUnit } from '../format.js';
+import { levelValues, notEstimatedBy, valueCell } from '../levels.js';
 
 export const accuracyView = {
   id: 'accuracy',
@@ -56,13 +57,20 @@ export const accuracyView = {
       grid.replaceChildren();
       for (const level of ctx.meta.levels) {
         const title = `${level.label} RMSE`;
-        const { card: c, body, setPng } = card(title, { subtitle: level.unit });
+        // The methods that estimate this level (a force-free observer has no force bar).
+        const shown = methods.filter((m) => levelValues(m.rmse, level.key) != null);
+        const missing = methods.filter((m) => levelValues(m.rmse, level.key) == null).map((m) => m.method);
+        const { card: c, body, setPng } = card(title, { subtitle: `${level.unit}${missing.length ? ` · ${notEstimatedBy(missing.join(', '))}` : ''}` });
         grid.append(c);
+        if (!shown.length) {
+          body.append(h('p', { class: 'empty-view', text: `${level.label}: ${notEstimatedBy(missing.join(', '))}.` }));
+          continue;
+        }
         charts.add(body, () => {
           const chart = barChart(body, {
             categories: dofs,
-            series: methods.map((m) => ({ label: m.method, color: methodColor(m.method) })),
-            values: methods.map((m) => dofs.map((_, i) => m.rmse[level.key]?.[i])),
+            series: shown.map((m) => ({ label: m.method, color: methodColor(m.method) })),
+            values: shown.map((m) => dofs.map((_, i) => levelValues(m.rmse, level.key)[i])),
             yLabel: `RMSE (${level.unit})`,
             height: 230,
             title,
@@ -89,7 +97,7 @@ function noiseNote({ result, meta }) {
 export function rmseTable(result, levels) {
   const dofs = result.labels.dofs;
   const cols = levels.flatMap((l) => dofs.map((d, i) => ({ l, d, i })));
-  const best = cols.map(({ l, i }) => Math.min(...result.methods.map((m) => m.rmse[l.key]?.[i]).filter(Number.isFinite)));
+  const best = cols.map(({ l, i }) => Math.min(...result.methods.map((m) => levelValues(m.rmse, l.key)?.[i]).filter(Number.isFinite)));
   return h(
     'table',
     { class: 'data rmse-table', 'data-testid': 'rmse-table' },
@@ -120,8 +128,9 @@ export function rmseTable(result, levels) {
           {},
           h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
           cols.map(({ l, i }, c) => {
-            const v = m.rmse[l.key]?.[i];
-            return h('td', { class: v === best[c] && result.methods.length > 1 ? 'best num' : 'num', 'data-value': String(v), text: num(v, 3) });
+            const values = levelValues(m.rmse, l.key);
+            const v = values?.[i];
+            return valueCell(v, m.method, { estimated: values != null, attrs: { class: v === best[c] && result.methods.length > 1 ? 'best num' : 'num' } });
           }),
         ),
       ),

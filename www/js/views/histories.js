@@ -5,6 +5,7 @@
 import { h, replace } from '../dom.js';
 import { card, lineChart, ChartSet, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
 import { timeDecor, segmented, emptyNote } from './common.js';
+import { levelValues } from '../levels.js';
 
 export const historiesView = {
   id: 'histories',
@@ -115,7 +116,8 @@ export const historiesView = {
           // Decreasing widths in drawing order: where the estimates agree,
           // each stays visible as a rim around the next.
           hist.methods.forEach((m, k) => {
-            const s = m.motion[level.key]?.[i];
+            // A level the method does not estimate: no curve (motion.force is "not estimated").
+            const s = levelValues(m.motion, level.key)?.[i];
             if (!s) return;
             series.push({ label: m.method, color: methodColor(m.method), width: Math.max(1, 2.3 - 0.6 * k) });
             cols.push(errors ? minus(s, truth) : s);
