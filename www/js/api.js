@@ -92,8 +92,14 @@ export const poolSize = () => Math.max(2, Math.min(6, (navigator.hardwareConcurr
  * Runs `jobs` ({op, args, weight}) on `size` workers, largest first; calls
  * `onCell(index, value)` as each finishes and `onProgress(fraction)` over
  * the whole. `done` resolves with the results in order; `cancel()` stops.
+ * With `onError(index, error)`, a job that fails is reported there (its
+ * result stays undefined) and the others go on; without it, the first
+ * failure rejects `done`. Cancelling rejects `done` with CancelledError
+ * either way. With `warmup` ({op, args}), each worker first runs that
+ * job and drops its result (a cold WebAssembly instance runs slower until
+ * the browser has optimized its code: timings after it compare).
  */
-export function runPool(jobs, { size = poolSize(), onCell, onProgress } = {}) {
+export function runPool(jobs, { size = poolSize(), onCell, onProgress, onError, warmup } = {}) {
   const workers = Array.from({ length: Math.min(size, jobs.length) }, (_, i) => new WasmWorker(`mbkf-pool-${i}`));
   const results = new Array(jobs.length);
   const partial = new Array(jobs.length).fill(0);
@@ -104,14 +110,29 @@ export function runPool(jobs, { size = poolSize(), onCell, onProgress } = {}) {
   let cancelled = false;
   const report = () => onProgress?.(partial.reduce((a, f, i) => a + f * weight[i], 0) / total);
   const loop = async (w) => {
+    if (warmup)
+      try {
+        await w.call(warmup.op, warmup.args);
+      } catch (e) {
+        // Its failure is the jobs' to report (or cancelling's).
+        if (cancelled || e instanceof CancelledError) throw e;
+      }
     while (!cancelled && next < order.length) {
       const i = order[next++];
-      results[i] = await w.call(jobs[i].op, jobs[i].args, {
-        onProgress: (f) => {
-          partial[i] = f;
-          report();
-        },
-      });
+      try {
+        results[i] = await w.call(jobs[i].op, jobs[i].args, {
+          onProgress: (f) => {
+            partial[i] = f;
+            report();
+          },
+        });
+      } catch (e) {
+        if (!onError || cancelled || e instanceof CancelledError) throw e;
+        partial[i] = 1;
+        report();
+        onError(i, e);
+        continue;
+      }
       partial[i] = 1;
       report();
       onCell?.(i, results[i]);

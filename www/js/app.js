@@ -14,6 +14,7 @@ import { followHash } from './url.js';
 import { wireReadings } from './readings.js';
 import { wireShare } from './share.js';
 import { fatal, notice, setStatus } from './notices.js';
+import { paintMethodColors } from './plot.js';
 
 setPageState('booting');
 setAutorun(false);
@@ -29,6 +30,7 @@ async function boot() {
   setStatus('Loading the WebAssembly module…');
   const raw = await metaWorker.call('meta');
   const meta = normalizeMeta(raw);
+  paintMethodColors(meta.methods.map((m) => m.name));
   const hash = readParams(location.hash);
   const view = query.get('view') ?? hash.get('view');
   update({ meta, view: view && isView(view) ? view : DEFAULT_VIEW });

@@ -8,16 +8,37 @@ export { uPlot };
 
 // Okabe-Ito: safe for the common colour-vision deficiencies.
 export const METHOD_COLORS = { errorEKF: '#0072B2', AerrorEKF: '#E69F00', AerrorEKF_SH: '#009E73', errorEKF_SHaug: '#CC79A7', AerrorEKF_SHaug: '#D55E00' };
-const SPARE = ['#56B4E9', '#F0E442'];
+// For the methods beyond these five, in presets().methodDetails order
+// (paintMethodColors): Okabe-Ito's sky blue, then Paul Tol's muted set
+// (yellow last: weak on white).
+const SPARE = ['#56B4E9', '#882255', '#44AA99', '#332288', '#999933', '#AA4499', '#117733', '#661100', '#F0E442'];
 export const TRUTH_COLOR = '#000000';
 export const MODEL_COLOR = '#8c8c8c';
 export const BAND_FILL = 'rgba(86, 180, 233, 0.22)';
 
+let spare = 0;
 export function methodColor(name) {
   if (METHOD_COLORS[name]) return METHOD_COLORS[name];
-  const i = Object.keys(METHOD_COLORS).length;
-  METHOD_COLORS[name] = SPARE[i % SPARE.length];
+  METHOD_COLORS[name] = SPARE[spare++ % SPARE.length];
   return METHOD_COLORS[name];
+}
+
+/**
+ * Gives every method of the API (`names`, presets().methodDetails order)
+ * its colour once at start-up, so that a method has the same colour in
+ * every chart whatever ran first, and adds the CSS rules of its swatches
+ * and summary card (through the CSSOM: the CSP forbids inline styles).
+ */
+export function paintMethodColors(names) {
+  const sheet = new CSSStyleSheet();
+  for (const name of names) {
+    const c = methodColor(name);
+    const sel = CSS.escape(`method-${name}`);
+    sheet.insertRule(`.swatch.${sel} { background: ${c}; }`, sheet.cssRules.length);
+    sheet.insertRule(`.method-card.${sel} { border-left-color: ${c}; }`, sheet.cssRules.length);
+    sheet.insertRule(`.line-swatch.${CSS.escape(`layer-${name}`)} { border-color: ${c}; }`, sheet.cssRules.length);
+  }
+  document.adoptedStyleSheets = [...document.adoptedStyleSheets, sheet];
 }
 
 // Work queued with later() runs one item per task (a MessageChannel
@@ -449,4 +470,96 @@ export function canvasWithLegend(u, title) {
     x += 28 * r + c.measureText(String(s.label)).width;
   }
   return out;
+}
+
+/**
+ * A log-log scatter: one mark per point, one legend entry each.
+ * `points`: [{label, color, x, y, detail}] (x, y > 0; others are left
+ * out); `detail` is the hover text's lines. Options: xLabel, yLabel,
+ * height, title. The chart's `marks` are the points it draws.
+ */
+export function scatterChart(container, { points, xLabel, yLabel, height: h0 = 260, title }) {
+  const height = embedded() ? Math.round(h0 * 0.8) : h0;
+  const width = Math.max(260, container.clientWidth || 400);
+  const marks = points.filter((p) => p.x > 0 && p.y > 0 && Number.isFinite(p.x) && Number.isFinite(p.y)).sort((a, b) => a.x - b.x);
+  // uPlot's x is one sorted column: each mark is a series with one value at its own x.
+  const xs = Float64Array.from(marks, (p) => p.x);
+  const data = [xs, ...marks.map((_, k) => marks.map((_p, j) => (j === k ? marks[k].y : null)))];
+  const span = (vals) => {
+    if (!vals.length) return [0.1, 10];
+    const lo = Math.min(...vals),
+      hi = Math.max(...vals);
+    return [lo / 1.8, hi * 1.8];
+  };
+  const [x0, x1] = span(marks.map((p) => p.x));
+  const [y0, y1] = span(marks.map((p) => p.y));
+  const tip = h('div', { class: 'scatter-tip', role: 'tooltip', props: { hidden: true } });
+  const hover = (u) => {
+    const { left, top } = u.cursor;
+    let best = null;
+    let bestD = 28;
+    marks.forEach((p) => {
+      const d = Math.hypot(u.valToPos(p.x, 'x') - left, u.valToPos(p.y, 'y') - top);
+      if (d < bestD) {
+        bestD = d;
+        best = p;
+      }
+    });
+    if (!best || left < 0) {
+      tip.hidden = true;
+      return;
+    }
+    tip.replaceChildren(h('strong', { text: best.label }), ...best.detail.map((t) => h('div', { text: t })));
+    tip.hidden = false;
+    const px = u.valToPos(best.x, 'x');
+    const py = u.valToPos(best.y, 'y');
+    // Left or right of the mark, whichever has room (CSSOM: no inline style attribute).
+    tip.style.left = `${px + 12}px`;
+    tip.style.top = `${Math.max(0, py - 10)}px`;
+    if (px > u.over.clientWidth * 0.6) tip.style.left = `${px - 12 - tip.offsetWidth}px`;
+  };
+  const opts = {
+    width,
+    height,
+    legend: { show: true, live: false },
+    cursor: { show: true, drag: { x: false, y: false }, points: { show: false }, x: false, y: false },
+    select: { show: false },
+    scales: {
+      x: { time: false, distr: 3, range: () => [x0, x1] },
+      y: { distr: 3, range: () => [y0, y1] },
+    },
+    axes: [
+      // Every split labelled (uPlot's log axes label only some by default).
+      { ...valueAxis(xLabel, (_u, s) => s.map((v) => (v == null ? '' : fmtTick(v))), true), size: 44, filter: (_u, s) => s },
+      { ...valueAxis(yLabel, (_u, s) => s.map((v) => (v == null ? '' : fmtTick(v))), true), filter: (_u, s) => s },
+    ],
+    series: [
+      { label: 'x' },
+      ...marks.map((p) => ({
+        label: p.label,
+        stroke: p.color,
+        fill: p.color,
+        width: 0,
+        paths: () => null,
+        points: { show: true, size: 12, width: 1.5, stroke: '#ffffff', fill: p.color },
+      })),
+    ],
+    hooks: { setCursor: [hover] },
+  };
+  const u = new uPlot(opts, data, container);
+  u.over.append(tip);
+  const ro = new ResizeObserver(() => {
+    const w = container.clientWidth;
+    if (w > 0 && Math.abs(w - u.width) > 2) u.setSize({ width: w, height });
+  });
+  ro.observe(container);
+  return {
+    u,
+    marks: marks.map((p) => ({ label: p.label, x: p.x, y: p.y, color: p.color })),
+    png: (name, heading) => downloadPng(u, name, heading ?? title),
+    destroy() {
+      ro.disconnect();
+      u.destroy();
+    },
+  };
 }

@@ -14,8 +14,9 @@ import { adaptationView } from './views/adaptation.js';
 import { sweepView } from './views/sweep.js';
 import { costView } from './views/cost.js';
 import { paperView } from './views/paper.js';
+import { observersView } from './views/observers.js';
 
-export const VIEWS = [mechanismView, historiesView, accuracyView, innovationView, adaptationView, sweepView, costView, paperView];
+export const VIEWS = [mechanismView, historiesView, accuracyView, innovationView, adaptationView, sweepView, costView, paperView, observersView];
 export const DEFAULT_VIEW = 'mechanism';
 
 /** Whether `id` names a view. */

@@ -1,0 +1,603 @@
+// Observers: every observer of the API (presets().methodDetails) on the
+// paper's sensor sets, over seeds: accuracy against cost as a log-log
+// scatter per sensor set, a table (RMSE at every level, whiteness of the
+// first sensor, time per step) and its CSV. One job per (sensor set,
+// method, seed) over the page's workers, as the Paper view does; a
+// method that fails in one scenario is shown as failed, the others stay.
+import { h, replace, download } from '../dom.js';
+import { runPool, poolSize, CancelledError, WasmWorker } from '../api.js';
+import { card, scatterChart, ChartSet, methodColor, settled } from '../plot.js';
+import { clone } from '../scenario.js';
+import { num, seconds } from '../format.js';
+import { segmented } from './common.js';
+import { NOT_ESTIMATED, isNotEstimated, notEstimatedBy, valueCell } from '../levels.js';
+
+const MAX_SEEDS = 20;
+const MIN_DURATION = 2;
+const MAX_DURATION = 600;
+
+/** Mean and sample standard deviation (0 for one value) of finite `xs`; null without any. */
+export function meanStd(xs) {
+  const v = xs.filter(Number.isFinite);
+  if (!v.length) return null;
+  const mean = v.reduce((a, b) => a + b, 0) / v.length;
+  const std = v.length > 1 ? Math.sqrt(v.reduce((a, b) => a + (b - mean) ** 2, 0) / (v.length - 1)) : 0;
+  return { mean, std, n: v.length };
+}
+
+/**
+ * The view's choices from the link's parameters: the values to use and
+ * what could not be used. `meta`: the page's metadata (the presets).
+ */
+export function readObserverParams(p, meta) {
+  const d = meta.defaults;
+  const sets = meta.sensorSets.map((s) => s.name);
+  const methods = meta.methods.map((m) => m.name);
+  const out = {
+    mechanism: typeof d.mechanism === 'string' ? d.mechanism : meta.mechanisms[0].name,
+    sets: [...sets],
+    methods: [...methods],
+    seeds: 1,
+    duration: d.duration,
+    level: meta.levels[0].key,
+    problems: [],
+  };
+  if (p['obs-mechanism'] != null) {
+    if (meta.mechanisms.some((m) => m.name === p['obs-mechanism'])) out.mechanism = p['obs-mechanism'];
+    else out.problems.push(`obs-mechanism=${p['obs-mechanism']} is not a mechanism: using ${out.mechanism}`);
+  }
+  const list = (key, known, what) => {
+    if (p[key] == null) return null;
+    const names = p[key].split(',').filter(Boolean);
+    const bad = names.filter((n) => !known.includes(n));
+    if (bad.length) out.problems.push(`${key}: ${bad.join(', ')} ${bad.length > 1 ? 'are not' : 'is not a'} ${what}`);
+    const good = known.filter((n) => names.includes(n));
+    return good.length ? good : null;
+  };
+  out.sets = list('obs-sets', sets, 'sensor set') ?? out.sets;
+  out.methods = list('obs-methods', methods, 'method') ?? out.methods;
+  if (p['obs-seeds'] != null) {
+    const n = Number(p['obs-seeds']);
+    if (/^\s*\d+\s*$/.test(p['obs-seeds']) && n >= 1 && n <= MAX_SEEDS) out.seeds = n;
+    else out.problems.push(`obs-seeds=${p['obs-seeds']} is not a number of seeds (1 to ${MAX_SEEDS}): using 1`);
+  }
+  if (p['obs-duration'] != null) {
+    const t = Number(p['obs-duration']);
+    if (Number.isFinite(t) && t >= MIN_DURATION && t <= MAX_DURATION) out.duration = t;
+    else out.problems.push(`obs-duration=${p['obs-duration']} is not a duration (${MIN_DURATION} to ${MAX_DURATION} s): using ${out.duration} s`);
+  }
+  if (p['obs-level'] != null) {
+    if (meta.levels.some((l) => l.key === p['obs-level'])) out.level = p['obs-level'];
+    else out.problems.push(`obs-level=${p['obs-level']} is not a level: using ${out.level}`);
+  }
+  return out;
+}
+
+/** The warm-up of a run of `duration` s: the default's, at most a fifth of the run. */
+export const warmupFor = (defaults, duration) => Math.min(defaults.warmup ?? 0, Math.floor(duration / 5));
+
+/** Every job ({op, args, weight, key}) of a choice: one per sensor set, seed and method. */
+export function observerJobs(meta, choice) {
+  const d = meta.defaults;
+  const jobs = [];
+  for (const set of choice.sets)
+    for (let seed = 1; seed <= choice.seeds; seed++)
+      for (const method of choice.methods)
+        jobs.push({
+          key: { set, seed, method },
+          op: 'summary',
+          args: {
+            scenario: {
+              ...clone(d),
+              mechanism: choice.mechanism,
+              sensors: set,
+              methods: [method],
+              seed,
+              duration: choice.duration,
+              warmup: warmupFor(d, choice.duration),
+            },
+          },
+          weight: (choice.mechanism === 'five-bar' ? 2 : 1) * choice.duration,
+        });
+  return jobs;
+}
+
+/**
+ * The figures of one (sensor set, method) over its seeds: per level the
+ * per-DOF mean ± std (or NOT_ESTIMATED), the first sensor's lag-1
+ * autocorrelation and KS distance, the time per step (µs), the ratio to
+ * errorEKF (when it ran), and the failures.
+ */
+export function aggregate(runs, failures) {
+  const ok = runs.filter(Boolean);
+  if (!ok.length) return { seeds: 0, failures, rmse: null };
+  const first = ok[0];
+  const dofs = first.labels.dofs;
+  const rmse = {};
+  for (const key of Object.keys(first.summary.rmse)) {
+    if (ok.some((r) => isNotEstimated(r.summary.rmse[key]))) rmse[key] = NOT_ESTIMATED;
+    else rmse[key] = dofs.map((_, i) => meanStd(ok.map((r) => r.summary.rmse[key][i])));
+  }
+  return {
+    seeds: ok.length,
+    failures,
+    dofs,
+    sensor: first.labels.sensors[0] ?? '',
+    rmse,
+    lag1: meanStd(ok.map((r) => r.summary.innovation.lag1Autocorrelation[0])),
+    ks: meanStd(ok.map((r) => r.summary.innovation.ksDistance[0])),
+    perStep: meanStd(ok.map((r) => (r.summary.observerSeconds / r.steps) * 1e6)),
+    ratio: meanStd(ok.map((r) => r.ratio)),
+  };
+}
+
+/** "m ± s" (the std only over several seeds). */
+const pm = (s, digits = 3) => (s == null ? '–' : s.n > 1 ? `${num(s.mean, digits)} ± ${num(s.std, 2)}` : num(s.mean, digits));
+
+export const observersView = {
+  id: 'observers',
+  title: 'Observers',
+  needsResult: false,
+  params: ['obs-mechanism', 'obs-sets', 'obs-methods', 'obs-seeds', 'obs-duration', 'obs-level'],
+  render(el, ctx) {
+    const { meta } = ctx;
+    const charts = new ChartSet();
+    const linked = readObserverParams(ctx.params(), meta);
+    if (linked.problems.length)
+      ctx.notice(`This link’s Observers settings could not all be used: ${linked.problems.join('; ')}. The rest of the link was used.`, 'warn');
+    // What ran (choice, cells) and what is chosen now (the form).
+    const store = { ran: null, cells: new Map(), cancel: null, xMode: 'time', level: linked.level, dof: 0 };
+    const setLabel = (name) => meta.sensorSets.find((s) => s.name === name)?.label ?? name;
+    const levelInfo = (key) => meta.levels.find((l) => l.key === key);
+
+    // The choices
+    const mechSelect = h(
+      'select',
+      { id: 'obs-mechanism', 'aria-label': 'Mechanism' },
+      meta.mechanisms.map((m) => h('option', { value: m.name, text: m.label, props: { selected: m.name === linked.mechanism } })),
+    );
+    const setBoxes = meta.sensorSets.map((s) =>
+      h(
+        'label',
+        { class: 'inline obs-check', title: s.text },
+        h('input', { type: 'checkbox', name: 'obs-set', value: s.name, props: { checked: linked.sets.includes(s.name) } }),
+        s.label,
+      ),
+    );
+    const methodBoxes = meta.methods.map((m) =>
+      h(
+        'label',
+        { class: 'inline obs-check', title: `${m.label}: ${m.text}${m.estimatesForce ? '' : ' (no force estimate)'}` },
+        h('input', { type: 'checkbox', name: 'obs-method', value: m.name, props: { checked: linked.methods.includes(m.name) } }),
+        h('span', { class: `swatch method-${m.name}`, 'aria-hidden': 'true' }),
+        m.name,
+      ),
+    );
+    const seedsInput = h('input', {
+      id: 'obs-seeds',
+      type: 'number',
+      min: '1',
+      max: String(MAX_SEEDS),
+      step: '1',
+      value: String(linked.seeds),
+      'aria-label': 'Noise seeds',
+      title: 'Noise seeds: runs with seeds 1..N, figures as mean ± std',
+    });
+    const durationInput = h('input', {
+      id: 'obs-duration',
+      type: 'number',
+      min: String(MIN_DURATION),
+      max: String(MAX_DURATION),
+      step: 'any',
+      value: String(linked.duration),
+      'aria-label': 'Duration (s)',
+      title: `Simulated time of each run (s); the paper’s is ${meta.defaults.duration} s`,
+    });
+    const checked = (boxes) =>
+      boxes
+        .map((b) => b.querySelector('input'))
+        .filter((i) => i.checked)
+        .map((i) => i.value);
+    const choice = () => ({
+      mechanism: mechSelect.value,
+      sets: checked(setBoxes),
+      methods: checked(methodBoxes),
+      seeds: Math.max(1, Math.min(MAX_SEEDS, Math.round(Number(seedsInput.value)) || 1)),
+      duration: Math.max(MIN_DURATION, Math.min(MAX_DURATION, Number(durationInput.value) || meta.defaults.duration)),
+    });
+    const keepInUrl = () => {
+      const c = choice();
+      const all = (list, names) => list.length === names.length;
+      ctx.setParams({
+        'obs-mechanism': c.mechanism === meta.defaults.mechanism ? null : c.mechanism,
+        'obs-sets': all(c.sets, meta.sensorSets) ? null : c.sets.join(','),
+        'obs-methods': all(c.methods, meta.methods) ? null : c.methods.join(','),
+        'obs-seeds': c.seeds === 1 ? null : String(c.seeds),
+        'obs-duration': c.duration === meta.defaults.duration ? null : String(c.duration),
+        'obs-level': store.level === meta.levels[0].key ? null : store.level,
+      });
+      const n = c.sets.length * c.methods.length * c.seeds;
+      runBtn.disabled = !n || !!store.cancel;
+      plan.textContent = n
+        ? `${n} run${n > 1 ? 's' : ''} (${c.sets.length} sensor set${c.sets.length > 1 ? 's' : ''} × ${c.methods.length} method${c.methods.length > 1 ? 's' : ''} × ${c.seeds} seed${c.seeds > 1 ? 's' : ''}) of ${c.duration} s on ${poolSize()} workers`
+        : 'Pick at least one sensor set and one method.';
+    };
+
+    const runBtn = h('button', { type: 'button', id: 'obs-run', class: 'primary', text: 'Run' });
+    const cancelBtn = h('button', { type: 'button', id: 'obs-cancel', text: 'Cancel', props: { hidden: true } });
+    const csvBtn = h('button', { type: 'button', id: 'obs-csv', class: 'small', text: 'Table CSV', props: { disabled: true } });
+    const allMethods = h('button', { type: 'button', class: 'small ghost', text: 'all' });
+    const noMethods = h('button', { type: 'button', class: 'small ghost', text: 'none' });
+    const status = h('span', { class: 'status-text', role: 'status' });
+    const plan = h('span', { class: 'note' });
+    const bar = h('progress', { max: '1', props: { value: 0, hidden: true } });
+    const out = h('div', { class: 'observers-out' });
+    const controls = [mechSelect, seedsInput, durationInput, ...setBoxes, ...methodBoxes].map((x) => (x.tagName === 'LABEL' ? x.querySelector('input') : x));
+    for (const c of controls) c.addEventListener('change', keepInUrl);
+    const setAll = (on) => {
+      for (const b of methodBoxes) b.querySelector('input').checked = on;
+      keepInUrl();
+    };
+    allMethods.addEventListener('click', () => setAll(true));
+    noMethods.addEventListener('click', () => setAll(false));
+
+    replace(
+      el,
+      h(
+        'div',
+        { class: 'view-intro' },
+        h('p', {
+          text: `Every observer of the library on the paper’s sensor sets: accuracy against cost. Each run is the paper’s default scenario (its model errors and filter settings) on the chosen mechanism and sensor set with one method, seeds 1..N; the statistics are over t ≥ the warm-up (${meta.defaults.warmup} s, at most a fifth of a shorter run). The time is the observer loop’s alone, per step, in this browser; the runs share the cores, so compare ratios rather than absolute times.`,
+        }),
+        h(
+          'div',
+          { class: 'obs-choices' },
+          h('div', { class: 'obs-row' }, h('span', { class: 'obs-key', text: 'Mechanism' }), mechSelect),
+          h('div', { class: 'obs-row' }, h('span', { class: 'obs-key', text: 'Sensor sets' }), setBoxes),
+          h('div', { class: 'obs-row' }, h('span', { class: 'obs-key', text: 'Methods' }), methodBoxes, allMethods, noMethods),
+          h(
+            'div',
+            { class: 'obs-row' },
+            h('span', { class: 'obs-key', text: 'Runs' }),
+            h('label', { class: 'inline', text: 'Seeds ' }, seedsInput),
+            h('label', { class: 'inline', text: 'Duration (s) ' }, durationInput),
+            plan,
+          ),
+        ),
+        h('div', { class: 'toolbar' }, runBtn, cancelBtn, bar, status, h('span', { class: 'spacer' }), csvBtn),
+      ),
+      out,
+    );
+    keepInUrl();
+
+    // The results
+    const cellOf = (set, method) => store.cells.get(`${set}|${method}`);
+    const figures = () => {
+      const c = store.ran;
+      return c.sets.map((set) => ({
+        set,
+        rows: c.methods.map((method) => {
+          const cell = cellOf(set, method);
+          return { method, ...aggregate(cell.runs, cell.failures) };
+        }),
+      }));
+    };
+
+    const draw = () => {
+      charts.clear();
+      if (!store.ran) {
+        replace(out, h('p', { class: 'empty-view', text: 'Choose the runs and press Run: a scatter of accuracy against cost per sensor set, and a table.' }));
+        return;
+      }
+      const figs = figures();
+      const level = levelInfo(store.level);
+      const anyEkf = figs.some((f) => f.rows.some((r) => r.method === 'errorEKF' && r.ratio));
+      if (!anyEkf && store.xMode === 'ratio') store.xMode = 'time';
+      const dofs = figs.flatMap((f) => f.rows).find((r) => r.dofs)?.dofs ?? [];
+      const dof = Math.min(store.dof, Math.max(0, dofs.length - 1));
+      const levelPick = segmented(
+        'Level',
+        meta.levels.map((l) => [l.key, l.label]),
+        store.level,
+        (v) => {
+          store.level = v;
+          keepInUrl();
+          draw();
+        },
+      );
+      const xPick = segmented(
+        'Cost axis',
+        [
+          ['time', 'time per step'],
+          ['ratio', 'ratio to errorEKF'],
+        ],
+        store.xMode,
+        (v) => {
+          store.xMode = v;
+          draw();
+        },
+      );
+      if (!anyEkf) for (const b of xPick.el.querySelectorAll('button')) if (b.textContent.startsWith('ratio')) b.disabled = true;
+      const dofPick =
+        dofs.length > 1
+          ? h(
+              'select',
+              {
+                'aria-label': 'DOF',
+                on: {
+                  change: (e) => {
+                    store.dof = Number(e.target.value);
+                    draw();
+                  },
+                },
+              },
+              dofs.map((d, i) => h('option', { value: String(i), text: d, props: { selected: i === dof } })),
+            )
+          : null;
+      const grid = h('div', { class: 'plot-grid two', 'data-testid': 'obs-scatters' });
+      const pending = [];
+      for (const f of figs) {
+        const skipped = f.rows.filter((r) => r.rmse && isNotEstimated(r.rmse[level.key])).map((r) => r.method);
+        const failed = f.rows.filter((r) => !r.rmse).map((r) => r.method);
+        const title = setLabel(f.set);
+        const notes = [
+          skipped.length ? `${level.label}: ${notEstimatedBy(skipped.join(', '))}.` : null,
+          failed.length ? `Failed: ${failed.join(', ')}.` : null,
+        ].filter(Boolean);
+        const {
+          card: c,
+          body,
+          setPng,
+        } = card(title, {
+          subtitle: `${level.label.toLowerCase()} RMSE${dofs.length > 1 ? ` (${dofs[dof]})` : ''} against cost · ${store.ran.mechanism}`,
+        });
+        c.dataset.sensors = f.set;
+        if (notes.length) c.append(h('p', { class: 'note obs-card-note', text: notes.join(' ') }));
+        grid.append(c);
+        const points = f.rows
+          .filter((r) => r.rmse && !isNotEstimated(r.rmse[level.key]) && r.rmse[level.key][dof])
+          .map((r) => {
+            const y = r.rmse[level.key][dof];
+            const x = store.xMode === 'ratio' ? r.ratio : r.perStep;
+            return {
+              label: r.method,
+              color: methodColor(r.method),
+              x: x?.mean,
+              y: y.mean,
+              detail: [
+                `${level.label} RMSE ${pm(y)} ${level.unit}`,
+                `${pm(r.perStep)} µs per step`,
+                r.ratio ? `${pm(r.ratio)}× errorEKF` : null,
+                r.seeds > 1 ? `${r.seeds} seeds` : null,
+              ].filter(Boolean),
+            };
+          });
+        pending.push(() =>
+          charts.add(body, () => {
+            const chart = scatterChart(body, {
+              points,
+              xLabel: store.xMode === 'ratio' ? 'observer time / errorEKF’s' : 'observer time per step (µs)',
+              yLabel: `${level.label} RMSE (${level.unit})`,
+              height: 270,
+              title,
+            });
+            setPng(() => chart.png(`mbkf-observers-${f.set}-${level.key}`, title));
+            return chart;
+          }),
+        );
+      }
+      replace(
+        out,
+        h(
+          'div',
+          { class: 'toolbar' },
+          h('span', { class: 'note', text: 'Plot' }),
+          levelPick.el,
+          dofPick,
+          h('span', { class: 'note', text: 'against' }),
+          xPick.el,
+        ),
+        grid,
+        h('div', { class: 'paper-wide' }, tableOf(figs)),
+      );
+      for (const p of pending) p();
+      csvBtn.disabled = false;
+    };
+
+    /** The table: method × sensor set, the four levels, whiteness, cost, failures. */
+    const tableOf = (figs) => {
+      const dofs = figs.flatMap((f) => f.rows).find((r) => r.dofs)?.dofs ?? [''];
+      const many = dofs.length > 1;
+      const sensorOf = (f) => f.rows.find((r) => r.sensor)?.sensor ?? 'first sensor';
+      const ncols = 1 + meta.levels.length * dofs.length + 5;
+      return h(
+        'table',
+        { class: 'data obs-table', 'data-testid': 'obs-table' },
+        h('caption', {
+          text: `RMSE over t ≥ ${warmupFor(meta.defaults, store.ran.duration)} s${store.ran.seeds > 1 ? `, mean ± std over ${store.ran.seeds} seeds` : ''}; lag-1 autocorrelation and KS distance of the innovation of the first sensor; observer time per step (${store.ran.mechanism}, ${store.ran.duration} s runs)`,
+        }),
+        h(
+          'thead',
+          {},
+          h(
+            'tr',
+            {},
+            h('th', { rowspan: many ? 2 : 1, text: 'method' }),
+            meta.levels.map((l) => h('th', { colspan: many ? dofs.length : null, class: many ? 'center' : null, text: `${l.label} (${l.unit})` })),
+            h('th', { rowspan: many ? 2 : 1, text: 'lag-1 autocorr.' }),
+            h('th', { rowspan: many ? 2 : 1, text: 'KS distance' }),
+            h('th', { rowspan: many ? 2 : 1, text: 'time per step (µs)' }),
+            h('th', { rowspan: many ? 2 : 1, text: '× errorEKF' }),
+            h('th', { rowspan: many ? 2 : 1, text: 'failures' }),
+          ),
+          many
+            ? h(
+                'tr',
+                {},
+                meta.levels.flatMap(() => dofs.map((d) => h('th', { text: d }))),
+              )
+            : null,
+        ),
+        figs.map((f) =>
+          h(
+            'tbody',
+            { 'data-sensors': f.set },
+            h('tr', { class: 'group-row' }, h('th', { colspan: ncols, scope: 'rowgroup', text: `${setLabel(f.set)} (whiteness of ${sensorOf(f)})` })),
+            f.rows.map((r) =>
+              h(
+                'tr',
+                { 'data-method': r.method, 'data-sensors': f.set, class: r.rmse ? null : 'failed-row' },
+                h('th', { scope: 'row' }, h('span', { class: `swatch method-${r.method}`, 'aria-hidden': 'true' }), r.method),
+                meta.levels.flatMap((l) =>
+                  dofs.map((_, i) => {
+                    const attrs = { 'data-level': l.key, 'data-dof': String(i) };
+                    if (!r.rmse) return h('td', { class: 'num failed', ...attrs, text: '–' });
+                    if (isNotEstimated(r.rmse[l.key])) return valueCell(null, r.method, { estimated: false, attrs: { ...attrs, class: 'num' } });
+                    const s = r.rmse[l.key][i];
+                    return h('td', { class: 'num', ...attrs, 'data-value': String(s?.mean), text: pm(s) });
+                  }),
+                ),
+                h('td', { class: 'num', 'data-col': 'lag1', text: pm(r.lag1) }),
+                h('td', { class: 'num', 'data-col': 'ks', text: pm(r.ks) }),
+                h('td', { class: 'num', 'data-col': 'per-step', text: pm(r.perStep) }),
+                h('td', { class: 'num', 'data-col': 'ratio', text: r.ratio ? pm(r.ratio) : '–' }),
+                h(
+                  'td',
+                  { class: r.failures.length ? 'failures bad' : 'failures', 'data-col': 'failures' },
+                  r.failures.length ? r.failures.map((x) => h('div', { text: `seed ${x.seed}: ${x.message}` })) : r.seeds ? 'none' : 'not run',
+                ),
+              ),
+            ),
+          ),
+        ),
+      );
+    };
+
+    /** The table as CSV: one row per sensor set and method, mean and std columns. */
+    const csvText = () => {
+      const figs = figures();
+      const dofs = figs.flatMap((f) => f.rows).find((r) => r.dofs)?.dofs ?? [];
+      const esc = (v) => (v == null ? '' : /[",\n\r]/.test(String(v)) ? `"${String(v).replace(/"/g, '""')}"` : String(v));
+      const header = ['mechanism', 'sensors', 'method', 'seeds', 'first sensor'];
+      for (const l of meta.levels) for (const d of dofs) header.push(`${l.key} RMSE ${d} mean (${l.unit})`, `${l.key} RMSE ${d} std (${l.unit})`);
+      header.push(
+        'lag-1 autocorrelation mean',
+        'lag-1 autocorrelation std',
+        'KS distance mean',
+        'KS distance std',
+        'observer time per step mean (us)',
+        'observer time per step std (us)',
+        'ratio to errorEKF mean',
+        'ratio to errorEKF std',
+        'failures',
+      );
+      const ms = (s) => (s ? [s.mean, s.std] : ['', '']);
+      const rows = [header];
+      for (const f of figs)
+        for (const r of f.rows) {
+          const row = [store.ran.mechanism, f.set, r.method, r.seeds, r.sensor ?? ''];
+          for (const l of meta.levels)
+            for (let i = 0; i < dofs.length; i++) {
+              if (!r.rmse) row.push('', '');
+              else if (isNotEstimated(r.rmse[l.key])) row.push(NOT_ESTIMATED, NOT_ESTIMATED);
+              else row.push(...ms(r.rmse[l.key][i]));
+            }
+          row.push(...ms(r.lag1), ...ms(r.ks), ...ms(r.perStep), ...ms(r.ratio), r.failures.map((x) => `seed ${x.seed}: ${x.message}`).join('; '));
+          rows.push(row);
+        }
+      return `${rows.map((r) => r.map(esc).join(',')).join('\n')}\n`;
+    };
+
+    /** The core's cost ratios (costRatios) of each (sensor set, seed): every method's time over errorEKF's. */
+    const ratios = async (worker) => {
+      const c = store.ran;
+      for (const set of c.sets)
+        for (let seed = 1; seed <= c.seeds; seed++) {
+          const got = c.methods.map((m) => ({ m, run: cellOf(set, m).runs[seed - 1] })).filter((x) => x.run);
+          if (!got.some((x) => x.m === 'errorEKF')) continue;
+          const rs = await worker.call('costRatios', { methods: got.map((x) => ({ method: x.m, observerSeconds: x.run.summary.observerSeconds })) });
+          got.forEach((x, i) => {
+            if (rs[i] != null) x.run.ratio = rs[i];
+          });
+        }
+    };
+
+    const setRunning = (on) => {
+      for (const c of controls) c.disabled = on;
+      allMethods.disabled = on;
+      noMethods.disabled = on;
+      runBtn.disabled = on;
+      cancelBtn.hidden = !on;
+      bar.hidden = !on;
+    };
+    runBtn.addEventListener('click', async () => {
+      const c = choice();
+      const jobs = observerJobs(meta, c);
+      if (!jobs.length) return;
+      store.ran = c;
+      store.cells = new Map();
+      for (const set of c.sets) for (const m of c.methods) store.cells.set(`${set}|${m}`, { runs: new Array(c.seeds), failures: [] });
+      setRunning(true);
+      el.dataset.study = 'running';
+      const t0 = performance.now();
+      status.textContent = `Running ${jobs.length} runs…`;
+      let timer = 0;
+      const soon = () => {
+        if (!timer)
+          timer = setTimeout(() => {
+            timer = 0;
+            draw();
+          }, 700);
+      };
+      const [first] = jobs;
+      const pool = runPool(jobs, {
+        // A short run of every chosen method on each worker first, so that no method's time is a cold start.
+        warmup: { op: 'summary', args: { scenario: { ...first.args.scenario, methods: c.methods, duration: 2, warmup: 0 } } },
+        onProgress: (f) => {
+          bar.value = f;
+          status.textContent = `Running ${jobs.length} runs… ${Math.round(f * 100)}%`;
+        },
+        onCell: (i, value) => {
+          const { set, seed, method } = jobs[i].key;
+          const sc = value.scenario;
+          const summary = value.methods.find((m) => m.method === method);
+          cellOf(set, method).runs[seed - 1] = { summary, labels: value.labels, steps: Math.round(sc.duration / sc.dt) };
+          soon();
+        },
+        onError: (i, e) => {
+          const { set, seed, method } = jobs[i].key;
+          cellOf(set, method).failures.push({ seed, message: e.message });
+          soon();
+        },
+      });
+      store.cancel = () => pool.cancel();
+      let end = 'done';
+      const aux = new WasmWorker('mbkf-observers');
+      try {
+        await pool.done;
+        const failed = [...store.cells.values()].reduce((a, x) => a + x.failures.length, 0);
+        status.textContent = `Done: ${jobs.length} runs in ${seconds((performance.now() - t0) / 1000)}${failed ? `; ${failed} failed (see the table)` : ''}.`;
+      } catch (e) {
+        end = e instanceof CancelledError ? 'cancelled' : 'failed';
+        status.textContent = e instanceof CancelledError ? 'Cancelled; the runs that finished are shown.' : `Failed: ${e.message}`;
+      } finally {
+        clearTimeout(timer);
+        timer = 0;
+        await ratios(aux).catch((err) => {
+          status.textContent += ` (no cost ratios: ${err.message})`;
+        });
+        aux.terminate();
+        store.cancel = null;
+        setRunning(false);
+        keepInUrl();
+        draw();
+        // For tests and the eye: the end, once the charts are drawn.
+        settled().then(() => (el.dataset.study = end));
+      }
+    });
+    cancelBtn.addEventListener('click', () => store.cancel?.());
+    csvBtn.addEventListener('click', () => download(new Blob([csvText()], { type: 'text/csv' }), `mbkf-observers-${store.ran.mechanism}.csv`));
+    draw();
+    return { destroy: () => charts.destroy() };
+  },
+};
