@@ -131,6 +131,17 @@ export function aggregate(runs, failures) {
   };
 }
 
+/** A table cell of a figure over seeds: the mean, and under it ± the std when there are several. */
+function statCell(s, attrs = {}) {
+  if (s == null) return h('td', { class: 'num', ...attrs, text: '–' });
+  return h(
+    'td',
+    { class: 'num', ...attrs, 'data-value': String(s.mean) },
+    h('div', { text: num(s.mean, 3) }),
+    s.n > 1 ? h('div', { class: 'std', text: `± ${num(s.std, 2)}` }) : null,
+  );
+}
+
 /** "m ± s" (the std only over several seeds). */
 const pm = (s, digits = 3) => (s == null ? '–' : s.n > 1 ? `${num(s.mean, digits)} ± ${num(s.std, 2)}` : num(s.mean, digits));
 
@@ -349,7 +360,7 @@ export const observersView = {
           body,
           setPng,
         } = card(title, {
-          subtitle: `${level.label.toLowerCase()} RMSE${dofs.length > 1 ? ` (${dofs[dof]})` : ''} against cost · ${store.ran.mechanism}`,
+          subtitle: `${level.label.toLowerCase()} RMSE${dofs.length > 1 ? ` (${dofs[dof]})` : ''} · ${store.ran.mechanism}`,
         });
         c.dataset.sensors = f.set;
         if (notes.length) c.append(h('p', { class: 'note obs-card-note', text: notes.join(' ') }));
@@ -399,6 +410,7 @@ export const observersView = {
         ),
         grid,
         h('div', { class: 'paper-wide' }, tableOf(figs)),
+        failureList(figs),
       );
       for (const p of pending) p();
       csvBtn.disabled = false;
@@ -453,24 +465,50 @@ export const observersView = {
                     const attrs = { 'data-level': l.key, 'data-dof': String(i) };
                     if (!r.rmse) return h('td', { class: 'num failed', ...attrs, text: '–' });
                     if (isNotEstimated(r.rmse[l.key])) return valueCell(null, r.method, { estimated: false, attrs: { ...attrs, class: 'num' } });
-                    const s = r.rmse[l.key][i];
-                    return h('td', { class: 'num', ...attrs, 'data-value': String(s?.mean), text: pm(s) });
+                    return statCell(r.rmse[l.key][i], attrs);
                   }),
                 ),
-                h('td', { class: 'num', 'data-col': 'lag1', text: pm(r.lag1) }),
-                h('td', { class: 'num', 'data-col': 'ks', text: pm(r.ks) }),
-                h('td', { class: 'num', 'data-col': 'per-step', text: pm(r.perStep) }),
-                h('td', { class: 'num', 'data-col': 'ratio', text: r.ratio ? pm(r.ratio) : '–' }),
-                h(
-                  'td',
-                  { class: r.failures.length ? 'failures bad' : 'failures', 'data-col': 'failures' },
-                  r.failures.length ? r.failures.map((x) => h('div', { text: `seed ${x.seed}: ${x.message}` })) : r.seeds ? 'none' : 'not run',
-                ),
+                statCell(r.lag1, { 'data-col': 'lag1' }),
+                statCell(r.ks, { 'data-col': 'ks' }),
+                statCell(r.perStep, { 'data-col': 'per-step' }),
+                statCell(r.ratio, { 'data-col': 'ratio' }),
+                h('td', {
+                  class: r.failures.length ? 'failures bad' : 'failures',
+                  'data-col': 'failures',
+                  title: r.failures.length ? r.failures.map((x) => `seed ${x.seed}: ${x.message}`).join('\n') : null,
+                  text: r.failures.length
+                    ? `${r.seeds ? '' : 'all: '}seed${r.failures.length > 1 ? 's' : ''} ${r.failures
+                        .map((x) => x.seed)
+                        .sort((a, b) => a - b)
+                        .join(', ')}`
+                    : r.seeds
+                      ? 'none'
+                      : 'not run',
+                }),
               ),
             ),
           ),
         ),
       );
+    };
+
+    /** Every failed run with its message, under the table. */
+    const failureList = (figs) => {
+      const items = figs.flatMap((f) =>
+        f.rows.flatMap((r) =>
+          [...r.failures]
+            .sort((a, b) => a.seed - b.seed)
+            .map((x) =>
+              h(
+                'li',
+                { 'data-method': r.method, 'data-sensors': f.set },
+                h('strong', { text: `${r.method}, ${setLabel(f.set).toLowerCase()}, seed ${x.seed}: ` }),
+                x.message,
+              ),
+            ),
+        ),
+      );
+      return items.length ? h('div', { class: 'obs-failures', role: 'note' }, h('h4', { text: `Failed runs (${items.length})` }), h('ul', {}, items)) : null;
     };
 
     /** The table as CSV: one row per sensor set and method, mean and std columns. */
