@@ -52,6 +52,9 @@ test('Observers: a short run of three methods gives a mark each, a table row eac
   assert.equal(await page.inputValue('#obs-duration'), '5');
   assert.equal(await page.inputValue('#obs-seeds'), '1');
 
+  // On one worker (the others below use the pool of several).
+  await page.check('#obs-one-worker');
+  assert.match(await page.textContent('#view-observers .obs-choices'), /3 runs \(1 sensor set × 3 methods × 1 seed\) of 5 s on 1 worker/);
   await page.click('#obs-run');
   await page.waitForSelector('#view-observers[data-study="done"]', { state: 'attached', timeout: 240_000 });
   assert.match(await page.textContent('#view-observers .status-text'), /Done: 3 runs/);

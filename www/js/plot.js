@@ -481,10 +481,16 @@ export function canvasWithLegend(u, title) {
 export function scatterChart(container, { points, xLabel, yLabel, height: h0 = 260, title }) {
   const height = embedded() ? Math.round(h0 * 0.8) : h0;
   const width = Math.max(260, container.clientWidth || 400);
-  const marks = points.filter((p) => p.x > 0 && p.y > 0 && Number.isFinite(p.x) && Number.isFinite(p.y)).sort((a, b) => a.x - b.x);
-  // uPlot's x is one sorted column: each mark is a series with one value at its own x.
-  const xs = Float64Array.from(marks, (p) => p.x);
-  const data = [xs, ...marks.map((_, k) => marks.map((_p, j) => (j === k ? marks[k].y : null)))];
+  // In the order given (the legend's), each mark a series with one value at its own x.
+  const marks = points.filter((p) => p.x > 0 && p.y > 0 && Number.isFinite(p.x) && Number.isFinite(p.y));
+  // uPlot's x is one sorted column: mark k sits at row at[k].
+  const rows = marks.map((_, k) => k).sort((a, b) => marks[a].x - marks[b].x);
+  const at = new Array(marks.length);
+  rows.forEach((k, r) => {
+    at[k] = r;
+  });
+  const xs = Float64Array.from(rows, (k) => marks[k].x);
+  const data = [xs, ...marks.map((p, k) => rows.map((_, r) => (r === at[k] ? p.y : null)))];
   const span = (vals) => {
     if (!vals.length) return [0.1, 10];
     const lo = Math.min(...vals),
@@ -516,7 +522,7 @@ export function scatterChart(container, { points, xLabel, yLabel, height: h0 = 2
     // Left or right of the mark, whichever has room (CSSOM: no inline style attribute).
     tip.style.left = `${px + 12}px`;
     tip.style.top = `${Math.max(0, py - 10)}px`;
-    if (px > u.over.clientWidth * 0.6) tip.style.left = `${px - 12 - tip.offsetWidth}px`;
+    if (px + 12 + tip.offsetWidth > u.over.clientWidth) tip.style.left = `${Math.max(0, px - 12 - tip.offsetWidth)}px`;
   };
   const opts = {
     width,

@@ -204,6 +204,7 @@ export const observersView = {
       'aria-label': 'Duration (s)',
       title: `Simulated time of each run (s); the paper’s is ${meta.defaults.duration} s`,
     });
+    const oneWorker = h('input', { type: 'checkbox', id: 'obs-one-worker' });
     const checked = (boxes) =>
       boxes
         .map((b) => b.querySelector('input'))
@@ -230,7 +231,7 @@ export const observersView = {
       const n = c.sets.length * c.methods.length * c.seeds;
       runBtn.disabled = !n || !!store.cancel;
       plan.textContent = n
-        ? `${n} run${n > 1 ? 's' : ''} (${c.sets.length} sensor set${c.sets.length > 1 ? 's' : ''} × ${c.methods.length} method${c.methods.length > 1 ? 's' : ''} × ${c.seeds} seed${c.seeds > 1 ? 's' : ''}) of ${c.duration} s on ${poolSize()} workers`
+        ? `${n} run${n > 1 ? 's' : ''} (${c.sets.length} sensor set${c.sets.length > 1 ? 's' : ''} × ${c.methods.length} method${c.methods.length > 1 ? 's' : ''} × ${c.seeds} seed${c.seeds > 1 ? 's' : ''}) of ${c.duration} s on ${oneWorker.checked ? 1 : poolSize()} worker${oneWorker.checked ? '' : 's'}`
         : 'Pick at least one sensor set and one method.';
     };
 
@@ -243,7 +244,9 @@ export const observersView = {
     const plan = h('span', { class: 'note' });
     const bar = h('progress', { max: '1', props: { value: 0, hidden: true } });
     const out = h('div', { class: 'observers-out' });
-    const controls = [mechSelect, seedsInput, durationInput, ...setBoxes, ...methodBoxes].map((x) => (x.tagName === 'LABEL' ? x.querySelector('input') : x));
+    const controls = [mechSelect, seedsInput, durationInput, oneWorker, ...setBoxes, ...methodBoxes].map((x) =>
+      x.tagName === 'LABEL' ? x.querySelector('input') : x,
+    );
     for (const c of controls) c.addEventListener('change', keepInUrl);
     const setAll = (on) => {
       for (const b of methodBoxes) b.querySelector('input').checked = on;
@@ -258,7 +261,7 @@ export const observersView = {
         'div',
         { class: 'view-intro' },
         h('p', {
-          text: `Every observer of the library on the paper’s sensor sets: accuracy against cost. Each run is the paper’s default scenario (its model errors and filter settings) on the chosen mechanism and sensor set with one method, seeds 1..N; the statistics are over t ≥ the warm-up (${meta.defaults.warmup} s, at most a fifth of a shorter run). The time is the observer loop’s alone, per step, in this browser; the runs share the cores, so compare ratios rather than absolute times.`,
+          text: `Every observer of the library on the paper’s sensor sets: accuracy against cost. Each run is the paper’s default scenario (its model errors and filter settings) on the chosen mechanism and sensor set with one method, seeds 1..N; the statistics are over t ≥ the warm-up (${meta.defaults.warmup} s, at most a fifth of a shorter run). The time is the observer loop’s alone, per step, in this browser; the runs share the cores (unless on one worker), so compare ratios rather than absolute times.`,
         }),
         h(
           'div',
@@ -272,6 +275,15 @@ export const observersView = {
             h('span', { class: 'obs-key', text: 'Runs' }),
             h('label', { class: 'inline', text: 'Seeds ' }, seedsInput),
             h('label', { class: 'inline', text: 'Duration (s) ' }, durationInput),
+            h(
+              'label',
+              {
+                class: 'inline obs-check',
+                title: 'The runs one after the other on a single worker: slower, but no two observers share the cores while they are timed',
+              },
+              oneWorker,
+              'one worker (cleaner timings)',
+            ),
             plan,
           ),
         ),
@@ -589,6 +601,7 @@ export const observersView = {
       };
       const [first] = jobs;
       const pool = runPool(jobs, {
+        size: oneWorker.checked ? 1 : poolSize(),
         // A short run of every chosen method on each worker first, so that no method's time is a cold start.
         warmup: { op: 'summary', args: { scenario: { ...first.args.scenario, methods: c.methods, duration: 2, warmup: 0 } } },
         onProgress: (f) => {
