@@ -138,6 +138,10 @@ test('Observers: a link with unknown names says so and uses the rest; cancel kee
   // All sets and all methods, 2 seeds: cancel once the first runs are in.
   for (const box of await page.$$('#view-observers input[name="obs-set"]')) await box.check();
   await page.click('#view-observers button:has-text("all")');
+  // Too short for the filter's 500-reading windows at 200 Hz: the field shows the shortest run allowed.
+  await page.fill('#obs-duration', '1');
+  await page.locator('#obs-duration').blur();
+  assert.equal(await page.inputValue('#obs-duration'), '3');
   await page.fill('#obs-duration', '20');
   await page.locator('#obs-duration').blur();
   await page.click('#obs-run');
@@ -234,16 +238,24 @@ test('a normal run with errorEKF_CF: the summary strip and the Accuracy table sh
   await showView(page, 'histories');
   const forceSeries = await page.evaluate(() => {
     const card = [...document.querySelectorAll('#view-histories .plot-card')].find((c) => /^Force/.test(c.querySelector('.plot-title').textContent));
-    return card.querySelector('.plot-body').chart.u.series.map((s) => s.label);
+    return { labels: card.querySelector('.plot-body').chart.u.series.map((s) => s.label), sub: card.querySelector('.plot-sub')?.textContent };
   });
-  assert.ok(forceSeries.includes('errorEKF') && !forceSeries.includes('errorEKF_CF'), forceSeries.join(', '));
+  assert.ok(forceSeries.labels.includes('errorEKF') && !forceSeries.labels.includes('errorEKF_CF'), forceSeries.labels.join(', '));
+  assert.equal(forceSeries.sub, 'not estimated by errorEKF_CF');
+  // The plant noise of errorEKF_CF (an intensity) is not drawn on the errorEKF's axis (a variance).
+  await showView(page, 'adaptation');
+  const noise = await page.$$eval('#view-adaptation .plot-title', (t) => t.map((x) => x.textContent).filter((x) => x.startsWith('Plant noise')));
+  assert.equal(noise.length, 2, noise.join(' | '));
   const summaryCsv = await download(page, '#export-summary');
   assert.match(summaryCsv, /^rmse,errorEKF_CF,crank,force,not estimated,/m);
   assert.match(summaryCsv, /^rmse,errorEKF,crank,force,[0-9.e-]+,/m);
   const hist = (await download(page, '#export-history')).split('\n');
   const cols = hist[0].split(',');
-  const i = cols.findIndex((c) => /errorEKF_CF/.test(c) && /force/.test(c));
-  if (i >= 0) assert.equal(hist[1].split(',')[i], 'not estimated');
+  const i = cols.indexOf('errorEKF_CF.crank.force');
+  assert.ok(i > 0, hist[0]);
+  assert.equal(hist[1].split(',')[i], 'not estimated');
+  assert.equal(hist[hist.length - 2].split(',')[i], 'not estimated');
+  assert.ok(Number.isFinite(Number(hist[1].split(',')[cols.indexOf('errorEKF.crank.force')])));
   await showView(page, 'mechanism');
   assert.deepEqual(page.errors, []);
   await page.close();

@@ -4,6 +4,7 @@
 import { h, replace } from '../dom.js';
 import { card, lineChart, ChartSet, SyncGroup, methodColor } from '../plot.js';
 import { methodMeta } from '../meta.js';
+import { unit as fmtUnit } from '../format.js';
 import { timeDecor, emptyNote } from './common.js';
 
 const DASHES = [undefined, [6, 3], [2, 3], [8, 3, 2, 3]];
@@ -73,34 +74,40 @@ export const adaptationView = {
             .join(', ')}): add one to the methods to see it.`,
         ),
       );
-    for (let i = 0; i < g; i++) {
-      const title = `Plant noise · ${dofs[i]}`;
-      const { card: c, body, setPng } = card(title, { subtitle: 'log scale' });
-      grid.append(c);
-      const series = [];
-      const cols = [hist.time];
-      for (const m of hist.methods) {
-        const s = m.plantNoise?.[i];
-        if (!s) continue;
-        series.push({ label: m.method, color: methodColor(m.method), width: 1.6 });
-        cols.push(positive(s));
-      }
-      charts.add(body, () => {
-        const chart = lineChart(body, {
-          columns: cols,
-          series,
-          xLabel: 'time (s)',
-          yLabel: 'variance (rad²/s⁴)',
-          height: 230,
-          group,
-          decorate,
-          log: true,
-          title,
+    // The plant noise of the errorEKF family is a random-walk variance, that
+    // of the force-free filters an intensity (presets().methodDetails
+    // plantNoiseUnit): one chart per unit, never two units on one axis.
+    const unitOf = (m) => methodMeta(ctx.meta, m.method)?.plantNoiseUnit || 'rad^2/s^4';
+    const units = [...new Set(hist.methods.map(unitOf))];
+    for (let i = 0; i < g; i++)
+      for (const u of units) {
+        const title = `Plant noise · ${dofs[i]}${units.length > 1 ? ` · ${fmtUnit(u)}` : ''}`;
+        const { card: c, body, setPng } = card(title, { subtitle: 'log scale' });
+        grid.append(c);
+        const series = [];
+        const cols = [hist.time];
+        for (const m of hist.methods) {
+          const s = m.plantNoise?.[i];
+          if (!s || unitOf(m) !== u) continue;
+          series.push({ label: m.method, color: methodColor(m.method), width: 1.6 });
+          cols.push(positive(s));
+        }
+        charts.add(body, () => {
+          const chart = lineChart(body, {
+            columns: cols,
+            series,
+            xLabel: 'time (s)',
+            yLabel: `plant noise (${fmtUnit(u)})`,
+            height: 230,
+            group,
+            decorate,
+            log: true,
+            title,
+          });
+          setPng(() => chart.png(`mbkf-plant-noise-${dofs[i]}${units.length > 1 ? `-${units.indexOf(u) + 1}` : ''}`, title));
+          return chart;
         });
-        setPng(() => chart.png(`mbkf-plant-noise-${dofs[i]}`, title));
-        return chart;
-      });
-    }
+      }
     return { destroy: () => charts.destroy() };
   },
 };

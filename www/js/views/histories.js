@@ -5,7 +5,7 @@
 import { h, replace } from '../dom.js';
 import { card, lineChart, ChartSet, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
 import { timeDecor, segmented, emptyNote } from './common.js';
-import { levelValues } from '../levels.js';
+import { levelValues, notEstimatedBy } from '../levels.js';
 
 export const historiesView = {
   id: 'histories',
@@ -123,7 +123,10 @@ export const historiesView = {
             cols.push(errors ? minus(s, truth) : s);
           });
           const title = `${level.label}${errors ? (isForce ? ' error (estimate − reference)' : ' error') : isForce ? ' (DOF force)' : ''} · ${dof}`;
-          const { card: c, body, setPng } = card(title);
+          // The methods without this level (a force-free observer's force: the
+          // marker, or no series) are named, not drawn.
+          const without = hist.methods.filter((m) => !levelValues(m.motion, level.key)?.[i]?.length).map((m) => m.method);
+          const { card: c, body, setPng } = card(title, { subtitle: without.length ? notEstimatedBy(without.join(', ')) : undefined });
           grid.append(c);
           charts.add(body, () => {
             const chart = lineChart(body, {

@@ -13,8 +13,17 @@ import { segmented } from './common.js';
 import { NOT_ESTIMATED, isNotEstimated, notEstimatedBy, valueCell } from '../levels.js';
 
 const MAX_SEEDS = 20;
-const MIN_DURATION = 2;
 const MAX_DURATION = 600;
+
+/**
+ * The shortest run the default filter allows: its ML and shaping windows
+ * must fit in the run's readings (validateScenario), whole seconds.
+ */
+export function minDuration(d) {
+  const f = d.filter ?? {};
+  const window = Math.max(f.mlWindow ?? 0, f.shWindow ?? 0, 1);
+  return Math.max(1, Math.ceil(window * d.dt * (d.sampleEvery ?? 1)));
+}
 
 /** Mean and sample standard deviation (0 for one value) of finite `xs`; null without any. */
 export function meanStd(xs) {
@@ -63,8 +72,8 @@ export function readObserverParams(p, meta) {
   }
   if (p['obs-duration'] != null) {
     const t = Number(p['obs-duration']);
-    if (Number.isFinite(t) && t >= MIN_DURATION && t <= MAX_DURATION) out.duration = t;
-    else out.problems.push(`obs-duration=${p['obs-duration']} is not a duration (${MIN_DURATION} to ${MAX_DURATION} s): using ${out.duration} s`);
+    if (Number.isFinite(t) && t >= minDuration(d) && t <= MAX_DURATION) out.duration = t;
+    else out.problems.push(`obs-duration=${p['obs-duration']} is not a duration (${minDuration(d)} to ${MAX_DURATION} s): using ${out.duration} s`);
   }
   if (p['obs-level'] != null) {
     if (meta.levels.some((l) => l.key === p['obs-level'])) out.level = p['obs-level'];
@@ -197,12 +206,12 @@ export const observersView = {
     const durationInput = h('input', {
       id: 'obs-duration',
       type: 'number',
-      min: String(MIN_DURATION),
+      min: String(minDuration(meta.defaults)),
       max: String(MAX_DURATION),
       step: 'any',
       value: String(linked.duration),
       'aria-label': 'Duration (s)',
-      title: `Simulated time of each run (s); the paper’s is ${meta.defaults.duration} s`,
+      title: `Simulated time of each run (s), ${minDuration(meta.defaults)} to ${MAX_DURATION}: the filter’s windows must fit in the readings; the paper’s is ${meta.defaults.duration} s`,
     });
     const oneWorker = h('input', { type: 'checkbox', id: 'obs-one-worker' });
     const checked = (boxes) =>
@@ -215,10 +224,13 @@ export const observersView = {
       sets: checked(setBoxes),
       methods: checked(methodBoxes),
       seeds: Math.max(1, Math.min(MAX_SEEDS, Math.round(Number(seedsInput.value)) || 1)),
-      duration: Math.max(MIN_DURATION, Math.min(MAX_DURATION, Number(durationInput.value) || meta.defaults.duration)),
+      duration: Math.max(minDuration(meta.defaults), Math.min(MAX_DURATION, Number(durationInput.value) || meta.defaults.duration)),
     });
     const keepInUrl = () => {
       const c = choice();
+      // What runs is what the fields show (out-of-range entries are clamped).
+      if (Number(durationInput.value) !== c.duration) durationInput.value = String(c.duration);
+      if (Number(seedsInput.value) !== c.seeds) seedsInput.value = String(c.seeds);
       const all = (list, names) => list.length === names.length;
       ctx.setParams({
         'obs-mechanism': c.mechanism === meta.defaults.mechanism ? null : c.mechanism,
@@ -603,7 +615,10 @@ export const observersView = {
       const pool = runPool(jobs, {
         size: oneWorker.checked ? 1 : poolSize(),
         // A short run of every chosen method on each worker first, so that no method's time is a cold start.
-        warmup: { op: 'summary', args: { scenario: { ...first.args.scenario, methods: c.methods, duration: 2, warmup: 0 } } },
+        warmup: {
+          op: 'summary',
+          args: { scenario: { ...first.args.scenario, methods: c.methods, duration: Math.min(c.duration, minDuration(meta.defaults) + 1), warmup: 0 } },
+        },
         onProgress: (f) => {
           bar.value = f;
           status.textContent = `Running ${jobs.length} runs… ${Math.round(f * 100)}%`;
