@@ -163,7 +163,9 @@ pub fn history_columns(labels: &Labels, methods: &[Method], readings: usize) -> 
     let g = labels.dofs.len();
     for (k, m) in methods.iter().enumerate() {
         let name = m.name();
-        motion(&mut cols, name, &|q, i| Series::Method(k, q, i), true);
+        // A method without force states has no force column.
+        let force = m.spec().estimates_force;
+        motion(&mut cols, name, &|q, i| Series::Method(k, q, i), force);
         for j in 0..labels.sensors.len() {
             cols.push(Column {
                 name: format!("{name}.innovation.{j}"),
