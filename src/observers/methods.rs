@@ -7,7 +7,7 @@
 //! Each row holds the method's constructor (`build`): a method is one file
 //! (its filter on the linkage, `observers/`) and one row here.
 
-use super::{dekf, error_state, force_free, ukf, Estimator, ObserverInput};
+use super::{cekf, dekf, error_state, force_free, ukf, Estimator, ObserverInput};
 use crate::filter::augmented::AugmentedShaping;
 use crate::filter::shaping::Shaping;
 use crate::filter::UnscentedParameters;
@@ -147,6 +147,26 @@ pub const METHODS: &[MethodSpec] = &[
         plant_noise_unit: INTENSITY,
         build: ukf::build,
         description: "the scaled unscented Kalman filter on the independent positions and velocities: sigma points propagated by the trapezoidal step, no Jacobians",
+    },
+    MethodSpec {
+        name: "CEKF",
+        label: "CEKF (continuous EKF, P by Euler)",
+        adaptation: false,
+        shaping: ShapingAddOn::None,
+        estimates_force: false,
+        plant_noise_unit: INTENSITY,
+        build: cekf::build_euler,
+        description: "the continuous-time EKF on the independent positions and velocities: the state by the trapezoidal rule with the gain term, the covariance by forward Euler",
+    },
+    MethodSpec {
+        name: "CEKF_TR",
+        label: "CEKF_TR (continuous EKF, P by the trapezoidal rule)",
+        adaptation: false,
+        shaping: ShapingAddOn::None,
+        estimates_force: false,
+        plant_noise_unit: INTENSITY,
+        build: cekf::build_trapezoidal,
+        description: "the continuous-time EKF with the covariance integrated by the trapezoidal rule inside the state's Newton loop",
     },
 ];
 

@@ -12,11 +12,13 @@
 //!   AerrorEKF, AerrorEKF_SH and the augmented shaping filters, on
 //!   `filter::KalmanFilter`), [`force_free`] (errorEKF_CF, errorEKF_EJ),
 //!   [`dekf`] (DEKF, on `filter::ExtendedFilter`), [`ukf`] (UKF, on
-//!   `filter::UnscentedFilter`).
+//!   `filter::UnscentedFilter`), [`cekf`] (CEKF, CEKF_TR, on
+//!   `filter::ContinuousFilter`).
 //!
 //! Adding a method is one file (its filter on the linkage) and one row of
 //! [`METHODS`] (docs/ALGORITHMS.md, "The observer family").
 
+pub mod cekf;
 pub mod dekf;
 pub mod error_state;
 pub mod force_free;

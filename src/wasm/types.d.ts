@@ -1,7 +1,7 @@
 // TypeScript definitions of the structured values of the wasm API,
 // appended to mbkf.d.ts (src/wasm/mod.rs includes this file).
 /** The paper's methods. */
-export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH" | "errorEKF_SHaug" | "AerrorEKF_SHaug" | "errorEKF_CF" | "errorEKF_EJ" | "DEKF" | "UKF";
+export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH" | "errorEKF_SHaug" | "AerrorEKF_SHaug" | "errorEKF_CF" | "errorEKF_EJ" | "DEKF" | "UKF" | "CEKF" | "CEKF_TR";
 /** A level the method does not estimate (docs/API.md, "Levels a method does not estimate"). */
 export type NotEstimated = "not estimated";
 /** The preset mechanisms. */

@@ -123,6 +123,10 @@ pub const TUNED_INTENSITIES: &[(&str, &str, f64)] = &[
     ("five-bar", "DEKF", 0.3),
     ("four-bar", "UKF", 3e-2),
     ("five-bar", "UKF", 1.0),
+    ("four-bar", "CEKF", 3.0),
+    ("five-bar", "CEKF", 100.0),
+    ("four-bar", "CEKF_TR", 3.0),
+    ("five-bar", "CEKF_TR", 100.0),
 ];
 
 /// The plant noise `S` of the augmented shaping filter on each DOF's
