@@ -55,6 +55,7 @@ fn options_frozen(
             frozen,
         }),
         augmented: None,
+        unscented: Default::default(),
     }
 }
 
