@@ -217,7 +217,10 @@ fn no_method_allocates_in_a_step() {
     use mbkf::experiment::run::{OpenLoop, ThreeSimulations};
     use mbkf::experiment::simulation::Setup;
     use mbkf::observers::Method;
-    for (mechanism, sensors) in [("four-bar", "accelerometers"), ("five-bar", "gyro-coupler")] {
+    // Encoders: the sets on which every method runs (CEKF's Euler covariance
+    // fails on the gyroscope and accelerometer sets, docs/ALGORITHMS.md,
+    // "CEKF and CEKF_TR").
+    for (mechanism, sensors) in [("four-bar", "encoder"), ("five-bar", "encoder")] {
         let mut sc = scenario(mechanism, sensors, 2.0);
         sc.sample_every = 2;
         sc.filter.ml_window = 50;

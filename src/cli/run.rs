@@ -188,7 +188,25 @@ pub fn execute(a: RunArgs) -> Res<()> {
             file.flush().map_err(fail)?;
         }
     }
-    print(a.json, &result, || table(&result))
+    print(a.json, &result, || table(&result))?;
+    // The others' results are printed; the exit code says one failed.
+    match result.failures.first() {
+        None => Ok(()),
+        Some(f) => Err(Failure::Numerical(format!(
+            "{} at t = {:.3} s: {}{}",
+            f.method.name(),
+            f.time,
+            f.reason,
+            if result.failures.len() > 1 {
+                format!(
+                    " (and {} more failures, listed above)",
+                    result.failures.len() - 1
+                )
+            } else {
+                String::new()
+            }
+        ))),
+    }
 }
 
 /// The run's ground truth and readings once more (the core's history does
@@ -219,6 +237,25 @@ fn table(r: &RunResult) -> String {
     );
     out.push_str(&rmse_table(r));
     out.push_str(&whiteness_and_cost_tables(r));
+    if !r.failures.is_empty() {
+        out.push_str("\nFailed (the other methods' results above are kept)\n\n");
+        let header: Vec<String> = ["method", "time (s)", "reason"]
+            .iter()
+            .map(|h| h.to_string())
+            .collect();
+        let body: Vec<Vec<String>> = r
+            .failures
+            .iter()
+            .map(|f| {
+                vec![
+                    f.method.name().to_string(),
+                    format!("{:.3}", f.time),
+                    f.reason.clone(),
+                ]
+            })
+            .collect();
+        out.push_str(&markdown_table(&header, &body));
+    }
     out
 }
 

@@ -152,6 +152,11 @@ pub struct MethodSummary {
     /// Observer time relative to errorEKF's (when errorEKF ran).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cost_ratio: Option<f64>,
+    /// The plant noise the method started with, per DOF (the scenario's
+    /// `filter.plantNoise` or the preset's value for the method), in the
+    /// method's unit (`MethodSpec::plant_noise_unit`).
+    #[serde(default)]
+    pub plant_noise: Vec<f64>,
 }
 
 /// Per-DOF series (one Vec per DOF) at the recorded steps.
@@ -207,13 +212,27 @@ pub struct History {
     pub methods: Vec<MethodHistory>,
 }
 
+/// A method that failed during a run: the others' results are kept.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct MethodFailure {
+    pub method: Method,
+    /// When it failed (s).
+    pub time: f64,
+    pub reason: String,
+}
+
 /// The result of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
 pub struct RunResult {
     pub scenario: Scenario,
     pub labels: Labels,
+    /// The methods that completed, in the scenario's order.
     pub methods: Vec<MethodSummary>,
+    /// The methods that failed (numerically), with when and why.
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub failures: Vec<MethodFailure>,
     /// The sensors read (a named set expanded by the core), for drawing.
     #[serde(skip)]
     pub sensors: Vec<SensorSpec>,

@@ -20,7 +20,8 @@ use crate::observers::{Observer, ObserverInput};
 pub use super::monitor::NativeClock;
 pub use super::monitor::{Monitor, Scaled};
 pub use super::result::{
-    History, Labels, MethodHistory, MethodSummary, Motion, Periodogram, Rmse, RunResult, Whiteness,
+    History, Labels, MethodFailure, MethodHistory, MethodSummary, Motion, Periodogram, Rmse,
+    RunResult, Whiteness,
 };
 pub use super::simulation::MAX_HISTORY_POINTS;
 /// Plotted periodograms keep at most this many frequencies.
@@ -283,12 +284,35 @@ pub fn run_with(
     let methods = sc.methods.clone();
     let mut summaries = Vec::new();
     let mut histories = Vec::new();
+    let mut failures = Vec::new();
+    let mut first_error = None;
     for (i, &method) in methods.iter().enumerate() {
         let base = 0.2 + 0.8 * i as f64 / methods.len() as f64;
         let span = 0.8 / methods.len() as f64;
-        let (summary, history) = run_method(&sims, method, stride, monitor, (base, span))?;
-        summaries.push(summary);
-        histories.push(history);
+        match run_method(&sims, method, stride, monitor, (base, span)) {
+            Ok((summary, history)) => {
+                summaries.push(summary);
+                histories.push(history);
+            }
+            // A method that diverges fails alone: the others' results are
+            // kept (a run where every method fails is that error).
+            Err(e @ Error::Numerical { .. }) => {
+                if let Error::Numerical { time, cause, .. } = &e {
+                    failures.push(MethodFailure {
+                        method,
+                        time: *time,
+                        reason: cause.clone(),
+                    });
+                }
+                first_error.get_or_insert(e);
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    if summaries.is_empty() {
+        if let Some(e) = first_error {
+            return Err(e);
+        }
     }
     set_cost_ratios(&mut summaries);
     let setup = &sims.setup;
@@ -296,6 +320,7 @@ pub fn run_with(
         scenario: sc.clone(),
         labels: Labels::of(setup),
         methods: summaries,
+        failures,
         sensors: setup.truth_sensors.specs.clone(),
         history: History {
             stride,
@@ -448,6 +473,7 @@ pub fn observe<O: Observations + ?Sized>(
             covariance[i].push(p_diag[i]);
         }
     };
+    let initial_plant_noise = obs.plant_noise()[..g].to_vec();
     record(&obs, 0, None);
     let chunk = 500;
     let mut k = 1;
@@ -555,6 +581,7 @@ pub fn observe<O: Observations + ?Sized>(
         },
         observer_seconds: elapsed,
         cost_ratio: None,
+        plant_noise: initial_plant_noise,
     };
     let history = MethodHistory {
         method,

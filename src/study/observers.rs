@@ -53,7 +53,7 @@ impl CompareSpec {
     }
 }
 
-/// A method that failed on one scenario.
+/// A method that failed on one scenario of the comparison.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
 pub struct MethodFailure {

@@ -243,6 +243,7 @@ pub fn run_result_to_js(r: &RunResult) -> Result<JsValue, JsValue> {
         .with("scenario", to_js(&r.scenario)?)
         .with("labels", to_js(&r.labels)?)
         .with("methods", to_js(&r.methods)?)
+        .with("failures", to_js(&r.failures)?)
         .with("sensors", to_js(&r.sensors)?)
         .with("history", history.into_js())
         .into_js())

@@ -95,6 +95,7 @@ pub(super) fn read_runs(runs: &JsValue, name: &str) -> Result<Vec<RunResult>, Js
             scenario,
             labels,
             methods,
+            failures: Vec::new(),
             sensors: Vec::new(),
             history: History {
                 stride: 1,

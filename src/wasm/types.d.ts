@@ -166,6 +166,8 @@ export interface MethodSummary {
   observerSeconds: number;
   /** Relative to errorEKF's, when errorEKF ran. */
   costRatio?: number;
+  /** The plant noise it started with, per DOF, in its unit (methodDetails' plantNoiseUnit). */
+  plantNoise: number[];
 }
 /** Per-DOF series (one Float64Array per DOF) at the recorded steps. */
 export interface Motion {
@@ -205,10 +207,20 @@ export interface History {
   model: Motion;
   methods: MethodHistory[];
 }
+/** A method that failed during a run (the others' results are kept). */
+export interface MethodFailure {
+  method: MethodName;
+  /** s */
+  time: number;
+  reason: string;
+}
 export interface RunResult {
   scenario: Scenario;
   labels: Labels;
+  /** The methods that completed. */
   methods: MethodSummary[];
+  /** The methods that failed numerically, with when and why. */
+  failures: MethodFailure[];
   /** The sensors read (a named set as the core expands it). */
   sensors: SensorSpec[];
   history: History;

@@ -23,18 +23,32 @@ fn series_finite(what: &str, s: &[Vec<f64>]) -> Result<(), String> {
 /// innovation at steps without a reading, the KS statistics of fewer than
 /// 5 innovations).
 pub fn check_result(r: &RunResult) -> Result<(), String> {
-    if r.methods.len() != r.scenario.methods.len() {
+    // Every method completed or is listed as failed (at a time, with a
+    // reason), in the scenario's order.
+    let mut listed: Vec<_> = r.methods.iter().map(|m| m.method).collect();
+    listed.extend(r.failures.iter().map(|f| f.method));
+    listed.sort_by_key(|m| r.scenario.methods.iter().position(|x| x == m));
+    if listed != r.scenario.methods {
         return Err("a method is missing from the result".into());
+    }
+    for f in &r.failures {
+        if !(f.time.is_finite() && f.time > 0.0) || f.reason.is_empty() {
+            return Err(format!(
+                "{} failed at {} with '{}'",
+                f.method.name(),
+                f.time,
+                f.reason
+            ));
+        }
     }
     for m in &r.methods {
         let name = m.method.name();
-        for (what, v) in [
-            ("position", &m.rmse.position),
-            ("velocity", &m.rmse.velocity),
-            ("acceleration", &m.rmse.acceleration),
-            ("force", &m.rmse.force),
-        ] {
-            all_finite(&format!("{name} rmse.{what}"), v)?;
+        for level in mbkf::experiment::levels::Level::ALL {
+            use mbkf::experiment::levels::PerLevel;
+            // A level the method does not estimate is NaN, and marked.
+            if m.rmse.estimates(level) {
+                all_finite(&format!("{name} rmse.{}", level.key()), m.rmse.level(level))?;
+            }
         }
         let w = &m.innovation;
         all_finite(&format!("{name} lag1"), &w.lag1_autocorrelation)?;

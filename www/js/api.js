@@ -14,11 +14,12 @@ export class CancelledError extends Error {
 
 /** An error from the wasm API, with its field problems when the input was invalid. */
 export class ApiError extends Error {
-  constructor({ message, problems, fatal }) {
+  constructor({ message, problems, fatal, kind }) {
     super(message);
     this.name = 'ApiError';
     this.problems = problems ?? [];
     this.fatal = !!fatal;
+    this.kind = kind;
   }
 }
 
@@ -175,38 +176,57 @@ export async function runSplit(workers, scenario, onProgress) {
   try {
     results = await Promise.all(
       groups.map((g, i) =>
-        workers[i].call(
-          'run',
-          { scenario: { ...scenario, methods: g }, openLoop: i === 0 },
-          {
-            onProgress: (f, stage) => {
-              fractions[i] = f;
-              onProgress?.(fractions.reduce((a, x, k) => a + x * weight[k], 0) / total, stage);
+        workers[i]
+          .call(
+            'run',
+            { scenario: { ...scenario, methods: g }, openLoop: i === 0 },
+            {
+              onProgress: (f, stage) => {
+                fractions[i] = f;
+                onProgress?.(fractions.reduce((a, x, k) => a + x * weight[k], 0) / total, stage);
+              },
             },
-          },
-        ),
+          )
+          // A group whose every method failed numerically is their failure;
+          // the other groups' results are kept (as the core keeps them).
+          .catch((e) => {
+            if (e instanceof CancelledError || e?.kind !== 'numerical') throw e;
+            return { error: e, methods: g };
+          }),
       ),
     );
   } catch (e) {
     for (const wk of workers.slice(0, w)) if (wk.busy) wk.restart();
     throw e;
   }
+  const done = results.filter((r) => !r.error);
+  if (done.length === 0) throw results[0].error;
   const by = new Map();
-  for (const r of results) r.methods.forEach((m, j) => by.set(m.method, { summary: m, history: r.history.methods[j] }));
-  const summaries = methods.map((m) => by.get(m).summary);
+  const failures = [];
+  for (const r of results) {
+    if (r.error) {
+      for (const m of r.methods) failures.push({ method: m, time: r.error.time ?? Number.NaN, reason: r.error.message });
+      continue;
+    }
+    r.methods.forEach((m, j) => by.set(m.method, { summary: m, history: r.history.methods[j] }));
+    failures.push(...(r.failures ?? []));
+  }
+  const kept = methods.filter((m) => by.has(m));
+  const summaries = kept.map((m) => by.get(m).summary);
   // The ratios to the errorEKF's time, by the core's rule (run.rs cost_ratios).
   const ratios = await workers[0].call('costRatios', { methods: summaries.map((s) => ({ method: s.method, observerSeconds: s.observerSeconds })) });
   summaries.forEach((s, i) => {
     if (ratios[i] == null) delete s.costRatio;
     else s.costRatio = ratios[i];
   });
-  const base = results[0];
+  const base = done[0];
   return {
     scenario: { ...base.scenario, methods },
     labels: base.labels,
     sensors: base.sensors,
     methods: summaries,
-    history: { ...base.history, methods: methods.map((m) => by.get(m).history) },
+    failures,
+    history: { ...base.history, methods: kept.map((m) => by.get(m).history) },
     workers: w,
   };
 }

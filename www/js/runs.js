@@ -109,6 +109,11 @@ export async function run(reason, readings = null) {
     perf.runs.push(record);
     perf.lastScenario = scenario;
     perf.lastSummary = result.methods.map((m) => ({ method: m.method, rmse: m.rmse, innovation: m.innovation }));
+    // A method that failed is named; the others' results are shown.
+    for (const f of result.failures ?? []) {
+      const at = Number.isFinite(f.time) ? ` at t = ${f.time.toFixed(3)} s` : '';
+      notice(`${f.method} failed${at}: ${f.reason}. The other methods' results are shown.`, 'warn');
+    }
     perf.lastLabels = result.labels;
     perf.lastReadings = result.readings ?? null;
     setPageState('done');

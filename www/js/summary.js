@@ -6,6 +6,11 @@ import { num, seconds } from './format.js';
 import { state } from './state.js';
 import { levelValues, valueCell } from './levels.js';
 
+/** The unit of a method's plant noise, from the core's methods table. */
+function unitOf(method) {
+  return state.meta.methods.find((d) => d.name === method)?.plantNoiseUnit ?? '';
+}
+
 export function renderSummary() {
   const r = state.result;
   const strip = $('#summary');
@@ -59,6 +64,14 @@ export function renderSummary() {
           class: 'method-cost',
           text: `observer ${seconds(m.observerSeconds)}${!parallel && m.costRatio != null && m.method !== 'errorEKF' ? ` (${num(m.costRatio, 3)}× errorEKF)` : ''}`,
         }),
+        // The plant noise in use: the field's, or the preset's for this method.
+        m.plantNoise?.length
+          ? h('div', {
+              class: 'method-cost',
+              'data-testid': 'plant-noise',
+              text: `plant noise ${num(m.plantNoise[0], 3)} ${unitOf(m.method)}`,
+            })
+          : null,
       ),
     ),
   );

@@ -1,7 +1,7 @@
 // A Web Worker holding one instance of the mbkf WebAssembly module. All
 // computation of the page happens in workers like this one, so the page
 // never freezes. Protocol: the page posts {id, op, ...}; the worker answers
-// {id, ok, value} or {id, ok: false, error: {message, problems, fatal}},
+// {id, ok, value} or {id, ok: false, error: {message, problems, fatal, kind}},
 // and {id, progress: [fraction, stage]} while a run goes on.
 import init, * as mbkf from '../pkg/mbkf.js';
 import { historyCsv, summaryCsv, resultJson } from './export.js';
@@ -95,7 +95,9 @@ function describe(e) {
   const problems = Array.isArray(e?.problems) ? e.problems.map((p) => ({ path: String(p.path ?? ''), message: String(p.message ?? '') })) : undefined;
   // A trap (Rust panic, out of memory) leaves the instance unusable.
   const fatal = e instanceof WebAssembly.RuntimeError || /unreachable|out of memory/i.test(message);
-  return { message: message || 'unknown error', problems, fatal };
+  // `kind` of the core's errors: "numerical" is one method's failure.
+  const kind = typeof e?.kind === 'string' ? e.kind : undefined;
+  return { message: message || 'unknown error', problems, fatal, kind };
 }
 
 /** The distinct ArrayBuffers of the typed arrays in `value` (moved, not copied, to the page). */

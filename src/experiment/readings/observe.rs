@@ -121,6 +121,7 @@ pub fn run_readings(
         scenario: sc.clone(),
         labels: Labels::of(setup),
         methods: summaries,
+        failures: Vec::new(),
         sensors: setup.truth_sensors.specs.clone(),
         history: History {
             stride,
