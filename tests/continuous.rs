@@ -17,44 +17,8 @@ use nalgebra::{DMatrix, DVector};
 
 use CovarianceRule::{Euler, Trapezoidal};
 
-// A counting allocator (per thread, so parallel tests do not mix).
-mod counting {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-
-    pub struct Counting;
-
-    thread_local! {
-        static COUNT: Cell<usize> = const { Cell::new(0) };
-    }
-
-    fn note() {
-        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-    }
-
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-            note();
-            System.alloc(l)
-        }
-        unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-            note();
-            System.alloc_zeroed(l)
-        }
-        unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-            System.dealloc(p, l)
-        }
-        unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
-            note();
-            System.realloc(p, l, new)
-        }
-    }
-
-    /// Allocations made on this thread so far.
-    pub fn allocations() -> usize {
-        COUNT.with(Cell::get)
-    }
-}
+#[path = "common/counting.rs"]
+mod counting;
 
 #[global_allocator]
 static ALLOCATOR: counting::Counting = counting::Counting;

@@ -14,45 +14,8 @@
 use mbkf::filter::extended::{DiscreteModel, ExtendedFilter, SmoothConstraints};
 use nalgebra::{DMatrix, DVector};
 
-// A counting allocator: allocations made on this thread (per thread, so
-// parallel tests do not mix), as in tests/memory.rs.
-mod counting {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-
-    pub struct Counting;
-
-    thread_local! {
-        static COUNT: Cell<usize> = const { Cell::new(0) };
-    }
-
-    fn note() {
-        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-    }
-
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-            note();
-            System.alloc(l)
-        }
-        unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-            note();
-            System.alloc_zeroed(l)
-        }
-        unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-            System.dealloc(p, l);
-        }
-        unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
-            note();
-            System.realloc(p, l, new)
-        }
-    }
-
-    /// Allocations made on this thread so far.
-    pub fn count() -> usize {
-        COUNT.with(Cell::get)
-    }
-}
+#[path = "common/counting.rs"]
+mod counting;
 
 #[global_allocator]
 static ALLOCATOR: counting::Counting = counting::Counting;
@@ -1139,11 +1102,11 @@ fn lost_positive_definiteness_is_an_error_not_a_nan() {
 
 fn allocations_over(steps: usize, mut step: impl FnMut(usize)) -> usize {
     step(0);
-    let before = counting::count();
+    let before = counting::allocations();
     for k in 1..=steps {
         step(k);
     }
-    counting::count() - before
+    counting::allocations() - before
 }
 
 #[test]

@@ -11,68 +11,8 @@ use serde_json::json;
 mod results;
 use results::check_result;
 
-// A counting allocator (per thread, so parallel tests do not mix).
-mod counting {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-
-    pub struct Counting;
-
-    thread_local! {
-        static LIVE: Cell<isize> = const { Cell::new(0) };
-        static PEAK: Cell<isize> = const { Cell::new(0) };
-    }
-
-    fn note(delta: isize) {
-        let _ = LIVE.try_with(|live| {
-            let v = live.get() + delta;
-            live.set(v);
-            let _ = PEAK.try_with(|p| p.set(p.get().max(v)));
-        });
-    }
-
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-            let p = System.alloc(l);
-            if !p.is_null() {
-                note(l.size() as isize);
-            }
-            p
-        }
-        unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-            let p = System.alloc_zeroed(l);
-            if !p.is_null() {
-                note(l.size() as isize);
-            }
-            p
-        }
-        unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-            System.dealloc(p, l);
-            note(-(l.size() as isize));
-        }
-        unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
-            let q = System.realloc(p, l, new);
-            if !q.is_null() {
-                note(new as isize - l.size() as isize);
-            }
-            q
-        }
-    }
-
-    /// Bytes allocated on this thread and not freed.
-    pub fn live() -> isize {
-        LIVE.with(Cell::get)
-    }
-
-    /// Restarts the peak at the current live bytes.
-    pub fn reset_peak() {
-        PEAK.with(|p| p.set(live()));
-    }
-
-    pub fn peak() -> isize {
-        PEAK.with(Cell::get)
-    }
-}
+#[path = "common/counting.rs"]
+mod counting;
 
 #[global_allocator]
 static ALLOCATOR: counting::Counting = counting::Counting;

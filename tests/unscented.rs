@@ -10,45 +10,8 @@
 use mbkf::filter::unscented::{UnscentedFilter, UnscentedModel, UnscentedParameters};
 use nalgebra::{DMatrix, DVector};
 
-// A counting allocator (per thread, so parallel tests do not mix), as in
-// tests/memory.rs, counting calls rather than bytes.
-mod counting {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-
-    pub struct Counting;
-
-    thread_local! {
-        static CALLS: Cell<u64> = const { Cell::new(0) };
-    }
-
-    fn note() {
-        let _ = CALLS.try_with(|c| c.set(c.get() + 1));
-    }
-
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-            note();
-            System.alloc(l)
-        }
-        unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-            note();
-            System.alloc_zeroed(l)
-        }
-        unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-            System.dealloc(p, l);
-        }
-        unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
-            note();
-            System.realloc(p, l, new)
-        }
-    }
-
-    /// Allocations (and reallocations) made on this thread so far.
-    pub fn allocations() -> u64 {
-        CALLS.with(Cell::get)
-    }
-}
+#[path = "common/counting.rs"]
+mod counting;
 
 #[global_allocator]
 static ALLOCATOR: counting::Counting = counting::Counting;
