@@ -21,6 +21,9 @@ use crate::model::at_state::LinkageAt;
 use crate::model::linkage::MotionState;
 use nalgebra::DMatrix;
 
+/// The relative residual at which the state's Newton iterations stop.
+const NEWTON_TOLERANCE: f64 = 1e-10;
+
 /// The CEKF row's constructor (`P` by forward Euler).
 pub fn build_euler(input: &ObserverInput) -> Result<Box<dyn Estimator>, String> {
     build(input, CovarianceRule::Euler)
@@ -51,9 +54,12 @@ fn build(input: &ObserverInput, rule: CovarianceRule) -> Result<Box<dyn Estimato
     for j in 0..g {
         qc[(g + j, g + j)] = input.options.plant_noise;
     }
-    Ok(Box::new(ContinuousFilter::new(
-        model, x0, p0, qc, input.dt, rule,
-    )?))
+    let mut filter = ContinuousFilter::new(model, x0, p0, qc, input.dt, rule)?;
+    // Each evaluation solves the position problem to its own tolerance
+    // (1e-12 of the bars' squared lengths): the state's residual stalls
+    // near 1e-12, so Newton stops at 1e-10.
+    filter.set_newton(NEWTON_TOLERANCE, 50)?;
+    Ok(Box::new(filter))
 }
 
 /// The linkage as the continuous filter's model.
