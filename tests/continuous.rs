@@ -912,14 +912,16 @@ fn divergence_is_an_error() {
         &["the state covariance lost positive definiteness", "P[0,0]"],
     );
     assert_eq!(f.covariance()[(0, 0)], 1.0);
-    // The trapezoidal rule's fixed point does not contract there
-    // (|dt P W| > 1): it runs away.
+    // The trapezoid for P1 has no real solution there (its quadratic
+    // 0.05 W P1^2 + P1 - (P0 - 0.05 W P0^2) has a negative discriminant):
+    // Newton cannot converge, and says so.
     let mut f =
         ContinuousFilter::new(lin, vec![0.0], one.clone(), zero.clone(), 0.1, Trapezoidal).unwrap();
     expect_err(
         f.step(Some(&[0.0])),
-        &["the state covariance is not finite", "fixed point diverged"],
+        &["did not converge", "last change of P"],
     );
+    assert_eq!(f.covariance()[(0, 0)], 1.0);
     // The open-loop blow-up: the trapezoid has no solution past the
     // singularity.
     for rule in [Euler, Trapezoidal] {

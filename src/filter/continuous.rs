@@ -46,10 +46,14 @@
 //! `dH/dx` times the innovation is left out, so Newton is exact for linear
 //! models and converges linearly, at a rate of order `dt`, otherwise). The
 //! iteration starts from the explicit Euler step `x0 + dt g0` (and, for the
-//! trapezoidal rule, `P0 + dt Pdot0`). For the trapezoidal rule each
-//! iteration also replaces `P1` by `P0 + dt/2 (Pdot0 + Pdot(x1, P1))` at the
-//! current `x1` (a fixed-point iteration, contracting by about
-//! `dt |F - K H|`), so `x1` and `P1` converge together. The step has
+//! trapezoidal rule, from `P1 = P0`). For the trapezoidal rule each
+//! iteration also takes one Newton step on `P1` at the current `x1`: the
+//! trapezoid `P1 = P0 + dt/2 (Pdot0 + Pdot(x1, P1))` is quadratic in `P1`,
+//! and its Newton step solves a Lyapunov equation
+//! (`ContinuousFilter::newton_on_covariance`), so `x1` and `P1` converge
+//! together, also where a fixed-point iteration on `P1` would not (it
+//! contracts only while `dt |P H^T W H|` < 1, which precise sensors break).
+//! The step has
 //! converged when `max|r| <= tol (1 + max|x1|)` and, trapezoidal, the last
 //! change of `P1` is `<= tol (1 + max|P1|)`; after `max_iterations`
 //! evaluations without that, the step is an `Err` giving the residual.
@@ -241,7 +245,14 @@ pub struct ContinuousFilter<M> {
     p: DMatrix<f64>,
     x1: Vec<f64>,
     p1: DMatrix<f64>,
-    p_next: DMatrix<f64>,
+    /// The trapezoidal covariance's Newton step: `A = I/2 - dt/2 (F1 - P1 S1)`,
+    /// the Kronecker form `I (x) A + A (x) I` (n^2 x n^2) of
+    /// `A D + D A^T`, its LU, the right-hand side and scratch (n^2).
+    riccati_a: DMatrix<f64>,
+    riccati: DMatrix<f64>,
+    riccati_lu: Lu,
+    riccati_rhs: Vec<f64>,
+    riccati_scratch: Vec<f64>,
     start: Point,
     end: Point,
     fp: DMatrix<f64>,
@@ -359,7 +370,11 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
             x1: x0.clone(),
             x: x0,
             p1: p0.clone(),
-            p_next: z(n, n),
+            riccati_a: z(n, n),
+            riccati: z(n * n, n * n),
+            riccati_lu: Lu::new(n * n),
+            riccati_rhs: vec![0.0; n * n],
+            riccati_scratch: vec![0.0; n * n],
             p: p0,
             start: Point::new(n, m),
             end: Point::new(n, m),
@@ -430,13 +445,20 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
         for i in 0..n {
             self.x1[i] = self.x[i] + dt * self.start.g[i];
         }
-        for (p1, (p, pd)) in self
-            .p1
-            .as_mut_slice()
-            .iter_mut()
-            .zip(self.p.as_slice().iter().zip(self.start.pdot.as_slice()))
-        {
-            *p1 = p + dt * pd;
+        if trapezoidal {
+            // Newton on P1 starts from P0: the explicit step may be far off
+            // (indefinite) when dt |P S| > 1, and the quadratic equation has
+            // other roots than the positive one.
+            self.p1.copy_from(&self.p);
+        } else {
+            for (p1, (p, pd)) in self
+                .p1
+                .as_mut_slice()
+                .iter_mut()
+                .zip(self.p.as_slice().iter().zip(self.start.pdot.as_slice()))
+            {
+                *p1 = p + dt * pd;
+            }
         }
         symmetrize(&mut self.p1);
 
@@ -460,24 +482,12 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
                 ));
             }
             if trapezoidal {
-                self.end
-                    .rate(&self.p1, &self.qc, correcting, &mut self.fp, &mut self.psp);
-                p_change = 0.0;
-                for k in 0..n * n {
-                    let v = self.p.as_slice()[k]
-                        + 0.5 * dt * (self.start.pdot.as_slice()[k] + self.end.pdot.as_slice()[k]);
-                    let d = (v - self.p1.as_slice()[k]).abs();
-                    if !(d <= p_change) {
-                        p_change = d;
-                    }
-                    self.p_next.as_mut_slice()[k] = v;
-                }
-                symmetrize(&mut self.p_next);
-                std::mem::swap(&mut self.p1, &mut self.p_next);
+                self.newton_on_covariance(dt, correcting)?;
+                p_change = max_abs(&self.riccati_rhs);
                 if !p_change.is_finite() {
                     return Err(format!(
                         "the state covariance is not finite in the step's iterations (last change \
-                         of P {p_change}): the trapezoid's fixed point diverged, dt too long?"
+                         of P {p_change})"
                     ));
                 }
             }
@@ -540,6 +550,57 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
         }
         self.x.copy_from_slice(&self.x1);
         self.p.copy_from(&self.p1);
+        Ok(())
+    }
+
+    /// One Newton step on the trapezoidal covariance at the current `x1`:
+    /// `G(P1) = P1 - P0 - dt/2 (Pdot0 + Pdot(x1, P1)) = 0` is quadratic in
+    /// `P1`; its derivative along `D` is `A D + D A^T` with
+    /// `A = I/2 - dt/2 (F1 - P1 S1)` (`S1 = H1^T W H1` symmetric), so the
+    /// step solves that Lyapunov equation, `A D + D A^T = -G`, by its
+    /// Kronecker form. A fixed point `P1 <- P0 + dt/2 (...)` would contract
+    /// only while `dt |P S|` < 1, which precise sensors break. Leaves the
+    /// change `D` in `riccati_rhs`. Needs `end.drive(p1, _)` done.
+    fn newton_on_covariance(&mut self, dt: f64, correcting: bool) -> Result<(), String> {
+        let n = self.p.nrows();
+        self.end
+            .rate(&self.p1, &self.qc, correcting, &mut self.fp, &mut self.psp);
+        for k in 0..n * n {
+            let g = self.p1.as_slice()[k]
+                - self.p.as_slice()[k]
+                - 0.5 * dt * (self.start.pdot.as_slice()[k] + self.end.pdot.as_slice()[k]);
+            self.riccati_rhs[k] = -g;
+        }
+        for j in 0..n {
+            for i in 0..n {
+                let mut v = self.end.jac[(i, j)];
+                if correcting {
+                    v -= self.end.ps[(i, j)];
+                }
+                self.riccati_a[(i, j)] = if i == j { 0.5 } else { 0.0 } - 0.5 * dt * v;
+            }
+        }
+        // Column-major vec(D): entry (i, c) at c n + i. (I (x) A) acts on
+        // each column of D, (A (x) I) mixes the columns: (D A^T)(i, r) =
+        // sum_s D(i, s) A(r, s).
+        self.riccati.as_mut_slice().fill(0.0);
+        for c in 0..n {
+            for i in 0..n {
+                for j in 0..n {
+                    self.riccati[(c * n + i, c * n + j)] += self.riccati_a[(i, j)];
+                    self.riccati[(c * n + i, j * n + i)] += self.riccati_a[(c, j)];
+                }
+            }
+        }
+        self.riccati_lu.factor(&self.riccati).map_err(|e| {
+            format!("the trapezoidal covariance's Newton matrix is singular ({e:?})")
+        })?;
+        self.riccati_lu
+            .solve_in_place(&mut self.riccati_rhs, &mut self.riccati_scratch);
+        for (p, d) in self.p1.as_mut_slice().iter_mut().zip(&self.riccati_rhs) {
+            *p += d;
+        }
+        symmetrize(&mut self.p1);
         Ok(())
     }
 
