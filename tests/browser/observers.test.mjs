@@ -251,10 +251,10 @@ test('a normal run with errorEKF_CF: the summary strip and the Accuracy table sh
   assert.match(summaryCsv, /^rmse,errorEKF,crank,force,[0-9.e-]+,/m);
   const hist = (await download(page, '#export-history')).split('\n');
   const cols = hist[0].split(',');
-  const i = cols.indexOf('errorEKF_CF.crank.force');
-  assert.ok(i > 0, hist[0]);
-  assert.equal(hist[1].split(',')[i], 'not estimated');
-  assert.equal(hist[hist.length - 2].split(',')[i], 'not estimated');
+  // The history has no force column for a method without force states
+  // (the core's historyColumns, as `mbkf run --history` writes it).
+  assert.equal(cols.indexOf('errorEKF_CF.crank.force'), -1, hist[0]);
+  assert.ok(cols.indexOf('errorEKF_CF.crank.position') > 0, hist[0]);
   assert.ok(Number.isFinite(Number(hist[1].split(',')[cols.indexOf('errorEKF.crank.force')])));
   await showView(page, 'mechanism');
   assert.deepEqual(page.errors, []);

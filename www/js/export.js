@@ -20,19 +20,14 @@ const csvRow = (cells) => cells.map(csvCell).join(',');
  */
 export function historyCsv(result, columns) {
   const { history } = result;
-  // A level a method does not estimate (its rmse has the marker): its
-  // column, listed by the core, says "not estimated" (its series is empty
-  // or the marker itself).
-  const marked = (path) => {
-    const m = /^methods\.(\d+)\.motion\.(\w+)\./.exec(path);
-    return m != null && result.methods?.[Number(m[1])]?.rmse?.[m[2]] === NOT_ESTIMATED;
-  };
-  const at = (path) => (marked(path) ? NOT_ESTIMATED : path.split('.').reduce((v, k) => (v === NOT_ESTIMATED ? v : v?.[k]), history));
+  // A method without force states has no force columns (the core does not
+  // list them).
+  const at = (path) => path.split('.').reduce((v, k) => v?.[k], history);
   // Recorded readings without truth have empty truth series: no such columns.
   const cols = columns.map((c) => [c.name, at(c.path)]).filter((c) => c[1]?.length > 0);
   const rows = [csvRow(cols.map((c) => c[0]))];
   const n = history.time.length;
-  for (let k = 0; k < n; k++) rows.push(csvRow(cols.map((c) => (c[1] === NOT_ESTIMATED ? NOT_ESTIMATED : c[1]?.[k]))));
+  for (let k = 0; k < n; k++) rows.push(csvRow(cols.map((c) => c[1]?.[k])));
   return `${rows.join('\n')}\n`;
 }
 
