@@ -43,14 +43,25 @@ pub fn build(input: &ObserverInput) -> Result<Box<dyn Estimator>, String> {
 }
 
 /// Van Loan's exact discretization over `dt` of a white acceleration of
-/// intensity `sigma2` on each of `g` DOFs, on `[z; zd]` (2g x 2g).
+/// intensity `sigma2` on one DOF's `(z, zd)`: `[zz, zzd, zdzd]` of the
+/// block `sigma2 [dt^3/3, dt^2/2; dt^2/2, dt]`.
+pub fn van_loan_block(sigma2: f64, dt: f64) -> [f64; 3] {
+    [
+        sigma2 * dt * dt * dt / 3.0,
+        sigma2 * dt * dt / 2.0,
+        sigma2 * dt,
+    ]
+}
+
+/// [`van_loan_block`] on each of `g` DOFs, on `[z; zd]` (2g x 2g).
 pub fn van_loan(sigma2: f64, g: usize, dt: f64) -> DMatrix<f64> {
     let mut q = DMatrix::zeros(2 * g, 2 * g);
+    let [zz, zzd, zdzd] = van_loan_block(sigma2, dt);
     for j in 0..g {
-        q[(j, j)] = sigma2 * dt * dt * dt / 3.0;
-        q[(j, g + j)] = sigma2 * dt * dt / 2.0;
-        q[(g + j, j)] = sigma2 * dt * dt / 2.0;
-        q[(g + j, g + j)] = sigma2 * dt;
+        q[(j, j)] = zz;
+        q[(j, g + j)] = zzd;
+        q[(g + j, j)] = zzd;
+        q[(g + j, g + j)] = zdzd;
     }
     q
 }

@@ -20,6 +20,7 @@
 //! The Kalman step itself is `filter::KalmanFilter` (gain, Joseph form,
 //! missing readings), with this model and no add-ons.
 
+use super::dekf::van_loan_block;
 use super::{leading_diagonal, Estimator, ObserverInput};
 use crate::filter::{ErrorStateModel, KalmanFilter};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
@@ -149,10 +150,11 @@ impl ErrorStateModel for ForceFreeModel {
     fn add_plant_noise(&self, plant_noise: &[f64], p: &mut DMatrix<f64>) {
         let (g, dt) = (self.linkage.g(), self.dt);
         for (j, &s) in plant_noise.iter().enumerate() {
-            p[(j, j)] += s * dt * dt * dt / 3.0;
-            p[(j, g + j)] += s * dt * dt / 2.0;
-            p[(g + j, j)] += s * dt * dt / 2.0;
-            p[(g + j, g + j)] += s * dt;
+            let [zz, zzd, zdzd] = van_loan_block(s, dt);
+            p[(j, j)] += zz;
+            p[(j, g + j)] += zzd;
+            p[(g + j, j)] += zzd;
+            p[(g + j, g + j)] += zdzd;
         }
     }
 

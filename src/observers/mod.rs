@@ -34,9 +34,8 @@ pub use methods::{Method, MethodSpec, ObserverOptions, ShapingAddOn, METHODS, PA
 
 /// What any observer gives the experiment, step by step.
 ///
-/// States are reported in the linkage's natural coordinates, consistent
-/// with its constraints as far as the filter makes them so (SCKF reports
-/// what its constraint passes leave, [`Estimator::constraint_residual`]).
+/// States are reported in the linkage's natural coordinates, on its
+/// constraints.
 pub trait Estimator: Send {
     /// One step of `dt`: predict, then correct with `reading` if there is
     /// one (NaN for a sensor without a reading). Errors are messages; the
@@ -60,21 +59,7 @@ pub trait Estimator: Send {
     /// acceleration of the DOFs (3g entries of `out`); NaN on a block the
     /// filter has no state for.
     fn covariance_diagonal(&self, out: &mut [f64]);
-    /// The constraints' residual after the last correction, for the
-    /// methods that enforce them as measurements (SCKF).
-    fn constraint_residual(&self) -> Option<ConstraintResidual> {
-        None
-    }
     fn clone_box(&self) -> Box<dyn Estimator>;
-}
-
-/// What a constrained filter leaves of the constraints after a correction.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ConstraintResidual {
-    /// `max |Phi(q)|` (m^2 for a bar, m for a DOF's angle).
-    pub position: f64,
-    /// `max |Phi_q q_dot|`.
-    pub velocity: f64,
 }
 
 /// What a method's constructor receives: the model with errors, its
@@ -178,11 +163,6 @@ impl Observer {
     /// covariance on the DOFs' position, velocity, acceleration blocks.
     pub fn covariance_diagonal(&self, out: &mut [f64]) {
         self.filter.covariance_diagonal(out)
-    }
-
-    /// The constraints' residual after the last correction (SCKF).
-    pub fn constraint_residual(&self) -> Option<ConstraintResidual> {
-        self.filter.constraint_residual()
     }
 }
 
