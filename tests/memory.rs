@@ -83,6 +83,57 @@ fn memory_per_simulated_second() {
     }
 }
 
+/// A smoothing run (the three paper methods, 20 s, every step recorded)
+/// peaks within its estimate, which now holds the smoother's record and
+/// the smoothed histories; the same run without smoothing holds less by
+/// at least the record of one method (`SmootherRecord::bytes`).
+#[test]
+fn a_smoothing_run_stays_within_its_estimate() {
+    use mbkf::filter::SmootherRecord;
+    for (mechanism, sensors) in [("four-bar", "encoder"), ("five-bar", "accelerometers")] {
+        let mut s = scenario(mechanism, sensors, 20.0);
+        s.smooth = true;
+        let (measured, _) = measure(&s, 1_000_000);
+        let setup = Setup::new(&s).unwrap();
+        let estimate = setup.memory_estimate(1_000_000) as f64;
+        println!("  smoothing: estimate {estimate:.0} B, measured {measured:.0} B ({mechanism}, {sensors})");
+        assert!(
+            measured <= estimate && estimate <= 2.5 * measured,
+            "{mechanism} {sensors}: estimate {estimate} vs measured {measured}"
+        );
+        s.smooth = false;
+        let (plain, _) = measure(&s, 1_000_000);
+        let (n, g) = (setup.model.n(), setup.model.g());
+        // The errorEKF's record: 3g error states, n + 3g nominal values.
+        let record = SmootherRecord::bytes(3 * g, n + 3 * g, setup.steps) as f64;
+        assert!(
+            measured - plain >= record,
+            "{mechanism} {sensors}: smoothing added {} B, its record alone is {record} B",
+            measured - plain
+        );
+    }
+}
+
+/// A 1-hour record at 200 Hz with the paper's three methods, smoothed:
+/// within the run's memory limit on both presets (the estimate says so
+/// before the run; `one_hour_three_methods` measures the unsmoothed run).
+#[test]
+fn an_hour_at_200_hz_smoothed_fits_the_limit() {
+    use mbkf::experiment::simulation::MAX_RUN_BYTES;
+    for mechanism in ["four-bar", "five-bar"] {
+        let mut s = scenario(mechanism, "accelerometers", 3600.0);
+        s.smooth = true;
+        let setup = Setup::new(&s).expect("fits the limit");
+        let estimate = setup.memory_estimate(mbkf::experiment::run::MAX_HISTORY_POINTS);
+        println!(
+            "{mechanism}, accelerometers, 3600 s smoothed: estimate {:.0} MB of {} MB",
+            estimate as f64 / 1e6,
+            MAX_RUN_BYTES >> 20
+        );
+        assert!(estimate <= MAX_RUN_BYTES);
+    }
+}
+
 /// `PERIODOGRAM_F64_PER_SAMPLE` (the periodogram's share of the runs'
 /// memory estimates) against the measured peak of
 /// `cumulative_periodogram`: at the lengths where Bluestein's inner FFT is
@@ -168,8 +219,14 @@ fn no_method_allocates_in_a_step() {
         let setup = Setup::new(&sc).unwrap();
         let sims =
             ThreeSimulations::new(setup, 1, OpenLoop::Skip, &mut NativeClock::default()).unwrap();
-        for method in Method::all() {
+        // Each method plain, and each smoothing method keeping its record
+        // (preallocated for the run's steps).
+        let smoothing = Method::all().filter(|m| m.smooths()).map(|m| (m, true));
+        for (method, smooth) in Method::all().map(|m| (m, false)).chain(smoothing) {
             let mut obs = sims.observer(method).unwrap();
+            if smooth {
+                obs.keep_for_smoothing(210, method.name()).unwrap();
+            }
             for k in 1..=10 {
                 obs.step(sims.reading(k), method.name()).unwrap();
             }
@@ -181,7 +238,7 @@ fn no_method_allocates_in_a_step() {
             assert_eq!(
                 counting::peak(),
                 before,
-                "{} on {mechanism} {sensors} allocated in a step",
+                "{} on {mechanism} {sensors} allocated in a step (keeping the smoother's record: {smooth})",
                 method.name()
             );
         }

@@ -51,7 +51,7 @@ pub fn write_run_history(
     let reading = reading_columns(m, rows, sims);
     let methods: Vec<_> = h.methods.iter().map(|mh| mh.method).collect();
     let mut cols: Vec<(String, &[f64])> = Vec::new();
-    for c in history_columns(&r.labels, &methods, m) {
+    for c in history_columns(&r.labels, &methods, m, r.scenario.smooth) {
         let Some(v) = c.series.values(h, &reading) else {
             return Err(Failure::Numerical(format!(
                 "history column {} is missing",
@@ -83,12 +83,13 @@ pub fn write_observed_history(
     let m = run.labels.sensors.len();
     let reading = reading_columns(m, rows, data);
     let methods: Vec<_> = h.methods.iter().map(|mh| mh.method).collect();
-    let cols: Vec<(String, &[f64])> = history_columns(&run.labels, &methods, m)
-        .into_iter()
-        .filter_map(|c| {
-            let v = c.series.values(h, &reading)?;
-            (v.len() == rows).then_some((c.name, v))
-        })
-        .collect();
+    let cols: Vec<(String, &[f64])> =
+        history_columns(&run.labels, &methods, m, run.scenario.smooth)
+            .into_iter()
+            .filter_map(|c| {
+                let v = c.series.values(h, &reading)?;
+                (v.len() == rows).then_some((c.name, v))
+            })
+            .collect();
     write_csv(out, &cols, rows)
 }

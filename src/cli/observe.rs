@@ -8,7 +8,7 @@ use super::history::{max_points, write_observed_history};
 use super::input::read_text;
 use super::output::{create, print};
 use super::progress::Progress;
-use super::run::{rmse_table, whiteness_and_cost_tables};
+use super::run::{rmse_table, smoothed_table, whiteness_and_cost_tables};
 use clap::Args;
 use mbkf::experiment::readings::{self, ObservedRun};
 use mbkf::experiment::run::Monitor;
@@ -36,6 +36,11 @@ pub struct ObserveArgs {
     /// The readings (CSV; the format: see `mbkf observe --help`).
     #[arg(long, value_name = "FILE.csv")]
     readings: PathBuf,
+    /// Also run the fixed-interval smoother of each method that has one over the whole record
+    /// (scenario field `smooth`): the smoothed estimates join the history and, with truth
+    /// columns, the RMSE.
+    #[arg(long)]
+    smooth: bool,
     /// Print one JSON object {scenario, labels, methods, readings: {rows, steps, duration, readings, truthColumns}}.
     #[arg(long)]
     json: bool,
@@ -47,8 +52,9 @@ pub struct ObserveArgs {
 
 pub fn execute(a: ObserveArgs) -> Res<()> {
     let text = read_text(&a.scenario, "scenario")?;
-    let scenario = Scenario::from_json(&text)
+    let mut scenario = Scenario::from_json(&text)
         .map_err(|e| Failure::Input(format!("{}: {e}", a.scenario.display())))?;
+    scenario.smooth |= a.smooth;
     let file = File::open(&a.readings).map_err(|e| {
         Failure::Input(format!(
             "--readings {}: cannot read: {e}",
@@ -121,6 +127,7 @@ fn table(r: &ObservedRun) -> String {
             info.truth_columns.join(", ")
         ));
         out.push_str(&rmse_table(run));
+        out.push_str(&smoothed_table(run));
     }
     out.push_str(&whiteness_and_cost_tables(run));
     out

@@ -55,6 +55,9 @@ then for each method run (<method> = errorEKF, AerrorEKF, AerrorEKF_SH):
   <method>.plantNoise.<dof>       plant-noise variance of the DOF acceleration (rad^2/s^4)
   <method>.psi.<dof>.<level>      shaping weight psi of the state <level> (position, velocity, acceleration) of <dof>
   <method>.P.<dof>.<level>        diagonal of the state covariance P for that state
+with --smooth, after them for each method that has a smoother:
+  <method>.smoothed.<dof>.position|velocity|acceleration|force   the fixed-interval smoother's estimate
+  <method>.smoothed.P.<dof>.<level>   diagonal of the smoothed covariance
 <dof> is the name of the DOF's bar (crank; left-crank, right-crank for the five-bar)."
     };
 }
@@ -90,7 +93,11 @@ pub struct RunArgs {
     /// Seed of the sensor noise.
     #[arg(long, value_name = "K")]
     seed: Option<u32>,
-    /// Print one JSON object {scenario, labels, methods: [{method, rmse, innovation, observerSeconds, ...}]}.
+    /// Also run the fixed-interval smoother of each method that has one (the error-state
+    /// filters) and evaluate its estimates beside the filtered ones (scenario field `smooth`).
+    #[arg(long)]
+    smooth: bool,
+    /// Print one JSON object {scenario, labels, methods: [{method, rmse, innovation, observerSeconds, smoothed?, ...}]}.
     #[arg(long)]
     json: bool,
     /// Write every history, every step, as CSV (columns: see `mbkf run --help`).
@@ -135,6 +142,11 @@ const RUN: &[FieldFlag<RunArgs>] = &[
         flag: "--seed",
         field: "seed",
         apply: |a, sc| Ok(a.seed.map(|k| sc.seed = k).is_some()),
+    },
+    FieldFlag {
+        flag: "--smooth",
+        field: "smooth",
+        apply: |a, sc| Ok(a.smooth.then(|| sc.smooth = true).is_some()),
     },
 ];
 
@@ -236,6 +248,7 @@ fn table(r: &RunResult) -> String {
         sc.seed
     );
     out.push_str(&rmse_table(r));
+    out.push_str(&smoothed_table(r));
     out.push_str(&whiteness_and_cost_tables(r));
     out.push_str(&constraint_residual_table(r));
     if !r.failures.is_empty() {
@@ -288,6 +301,60 @@ pub fn rmse_table(r: &RunResult) -> String {
     if r.methods.iter().any(|m| !m.rmse.not_estimated.is_empty()) {
         out.push_str(&format!(
             "\n{NOT_ESTIMATED_CELL}: not estimated by the method (no force states)\n"
+        ));
+    }
+    out
+}
+
+/// The smoothed estimates' RMSE and its ratio to the filtered one, per
+/// method, DOF and level, when the scenario smooths; which methods have no
+/// smoother. Empty otherwise.
+pub fn smoothed_table(r: &RunResult) -> String {
+    if !r.scenario.smooth {
+        return String::new();
+    }
+    let mut header: Vec<String> = vec!["method".into(), "DOF".into()];
+    header.extend(
+        Level::ALL
+            .iter()
+            .map(|l| format!("{} ({})", l.key(), l.unit())),
+    );
+    header.push("backward pass (s)".into());
+    let mut body = Vec::new();
+    for m in &r.methods {
+        let Some(s) = &m.smoothed else { continue };
+        for (i, d) in r.labels.dofs.iter().enumerate() {
+            let mut row = vec![m.method.name().to_string(), d.clone()];
+            row.extend(Level::ALL.iter().map(|&l| {
+                if s.rmse.estimates(l) {
+                    let (smoothed, filtered) = (s.rmse.level(l)[i], m.rmse.level(l)[i]);
+                    format!("{} ({:.2}x)", sig3(smoothed), smoothed / filtered)
+                } else {
+                    NOT_ESTIMATED_CELL.to_string()
+                }
+            }));
+            row.push(if i == 0 {
+                format!("{:.3}", s.seconds)
+            } else {
+                String::new()
+            });
+            body.push(row);
+        }
+    }
+    let mut out = String::from(
+        "\nSmoothed RMSE (fixed-interval smoother; in parentheses: smoothed / filtered)\n\n",
+    );
+    out.push_str(&markdown_table(&header, &body));
+    let without: Vec<&str> = r
+        .methods
+        .iter()
+        .filter(|m| m.smoothed.is_none())
+        .map(|m| m.method.name())
+        .collect();
+    if !without.is_empty() {
+        out.push_str(&format!(
+            "\nno smoother (filtered only): {}\n",
+            without.join(", ")
         ));
     }
     out

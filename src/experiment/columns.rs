@@ -49,6 +49,8 @@ pub enum Series {
     Model(Quantity, usize),
     /// The k-th method of the history.
     Method(usize, Quantity, usize),
+    /// The k-th method's smoothed series (motion and covariance).
+    Smoothed(usize, Quantity, usize),
 }
 
 /// One column: its name and its series.
@@ -89,6 +91,13 @@ impl Series {
                 };
                 list.get(i).map(Vec::as_slice)
             }
+            Series::Smoothed(k, q, i) => {
+                let sh = h.methods.get(k)?.smoothed.as_ref()?;
+                match q {
+                    Quantity::Covariance => sh.covariance.get(i).map(Vec::as_slice),
+                    _ => motion(&sh.motion, q, i),
+                }
+            }
         }
     }
 
@@ -109,13 +118,24 @@ impl Series {
             Series::Method(k, q, i) => {
                 Some(format!("methods.{k}.{}{}.{i}", motion_or(q), q.field()))
             }
+            Series::Smoothed(k, q, i) => Some(format!(
+                "methods.{k}.smoothed.{}{}.{i}",
+                motion_or(q),
+                q.field()
+            )),
         }
     }
 }
 
 /// The columns of a history with these labels and methods and `readings`
-/// sensors' readings, in the order of `mbkf run --history`.
-pub fn history_columns(labels: &Labels, methods: &[Method], readings: usize) -> Vec<Column> {
+/// sensors' readings, in the order of `mbkf run --history`; with `smooth`,
+/// each smoothing method's smoothed series after its own.
+pub fn history_columns(
+    labels: &Labels,
+    methods: &[Method],
+    readings: usize,
+    smooth: bool,
+) -> Vec<Column> {
     let mut cols = vec![Column {
         name: "t".into(),
         series: Series::Time,
@@ -183,6 +203,26 @@ pub fn history_columns(labels: &Labels, methods: &[Method], readings: usize) -> 
                 cols.push(Column {
                     name: format!("{name}.{tag}.{}.{}", labels.dofs[i % g], level[i / g]),
                     series: Series::Method(k, q, i),
+                });
+            }
+        }
+        if smooth && m.smooths() {
+            for (i, d) in labels.dofs.iter().enumerate() {
+                let quantities = levels
+                    .iter()
+                    .zip(level)
+                    .chain(force.then_some((&Quantity::Force, "force")).into_iter());
+                for (&q, tag) in quantities {
+                    cols.push(Column {
+                        name: format!("{name}.smoothed.{d}.{tag}"),
+                        series: Series::Smoothed(k, q, i),
+                    });
+                }
+            }
+            for i in 0..3 * g {
+                cols.push(Column {
+                    name: format!("{name}.smoothed.P.{}.{}", labels.dofs[i % g], level[i / g]),
+                    series: Series::Smoothed(k, Quantity::Covariance, i),
                 });
             }
         }

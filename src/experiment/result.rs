@@ -162,6 +162,33 @@ pub struct MethodSummary {
     /// absent for the others (their states are on the constraints).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub constraint_residual: Option<ConstraintResidualSummary>,
+    /// The smoother's results, when the scenario smooths and the method
+    /// has a smoother; absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smoothed: Option<SmoothedSummary>,
+}
+
+/// What the fixed-interval smoother gives of a run: the RMSE of its
+/// estimates over the same steps as the filter's, and the wall time of
+/// its backward pass.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SmoothedSummary {
+    pub rmse: Rmse,
+    /// Wall time of the backward pass (s).
+    pub seconds: f64,
+}
+
+/// The smoothed series of a method at the recorded steps.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SmoothedHistory {
+    /// Positions, velocities, accelerations and (where estimated) forces
+    /// of the DOFs; no coordinates.
+    pub motion: Motion,
+    /// Diagonal of the smoothed covariance per state (3g; NaN where the
+    /// filter has no state).
+    pub covariance: Vec<Vec<f64>>,
 }
 
 /// The constraints' residual after each step of a run (t >= warmup):
@@ -216,6 +243,8 @@ pub struct MethodHistory {
     pub covariance: Vec<Vec<f64>>,
     /// Per sensor.
     pub periodograms: Vec<Option<Periodogram>>,
+    /// The smoother's series, when the method smoothed.
+    pub smoothed: Option<SmoothedHistory>,
 }
 
 /// Everything recorded, every `stride` steps.

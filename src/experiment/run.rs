@@ -21,7 +21,7 @@ pub use super::monitor::NativeClock;
 pub use super::monitor::{Monitor, Scaled};
 pub use super::result::{
     ConstraintResidualSummary, History, Labels, MethodFailure, MethodHistory, MethodSummary,
-    Motion, Periodogram, Rmse, RunResult, Whiteness,
+    Motion, Periodogram, Rmse, RunResult, SmoothedHistory, SmoothedSummary, Whiteness,
 };
 pub use super::simulation::MAX_HISTORY_POINTS;
 /// Plotted periodograms keep at most this many frequencies.
@@ -439,10 +439,11 @@ pub fn observe<O: Observations + ?Sized>(
         (series(m), series(g), series(3 * g), series(3 * g));
     let mut p_diag = vec![0.0; 3 * g];
     let warmup_step = sc.warmup_step();
-    // Squared errors and their counts per quantity and DOF: a series the
-    // data never knows has a count of 0 and an RMSE of NaN.
-    let mut sq = [vec![0.0; g], vec![0.0; g], vec![0.0; g], vec![0.0; g]];
-    let mut counted = [vec![0usize; g], vec![0; g], vec![0; g], vec![0; g]];
+    let smooth = sc.smooth && method.smooths();
+    if smooth {
+        obs.keep_for_smoothing(steps, method.name())?;
+    }
+    let mut errors = ErrorSums::new(g);
     let mut evaluated = series_of(data.readings_from(warmup_step), m);
     let mut elapsed = 0.0;
     // The constraints' residual (SCKF): max, and sums of squares per step.
@@ -496,24 +497,7 @@ pub fn observe<O: Observations + ?Sized>(
                     r.velocity_rms += c.velocity_rms * c.velocity_rms;
                     residual_steps += 1;
                 }
-                let s = obs.state();
-                let force = obs.force();
-                for i in 0..g {
-                    let estimate = [
-                        s.q[nd + i],
-                        s.qd[nd + i],
-                        s.qdd[nd + i],
-                        force.map_or(f64::NAN, |f| f[i]),
-                    ];
-                    for (quantity, x) in estimate.into_iter().enumerate() {
-                        let truth = data.truth(step, quantity, i);
-                        if !truth.is_nan() {
-                            let e = x - truth;
-                            sq[quantity][i] += e * e;
-                            counted[quantity][i] += 1;
-                        }
-                    }
-                }
+                errors.add(data, step, obs.state(), obs.force(), nd);
                 if let Some(r) = reading {
                     // A sensor's whiteness is over its own readings.
                     for (j, v) in evaluated.iter_mut().enumerate() {
@@ -533,19 +517,6 @@ pub fn observe<O: Observations + ?Sized>(
         }
         k = end + 1;
     }
-    let rms = |q: usize| {
-        sq[q]
-            .iter()
-            .zip(&counted[q])
-            .map(|(s, &c)| {
-                if c > 0 {
-                    (s / c as f64).sqrt()
-                } else {
-                    f64::NAN
-                }
-            })
-            .collect::<Vec<_>>()
-    };
     if let Some(r) = residual.as_mut() {
         r.position_rms = (r.position_rms / residual_steps as f64).sqrt();
         r.velocity_rms = (r.velocity_rms / residual_steps as f64).sqrt();
@@ -575,19 +546,15 @@ pub fn observe<O: Observations + ?Sized>(
             }
         }
     }
+    let (smoothed, smoothed_history) = if smooth {
+        let (summary, history) = smooth_observer(data, setup, &mut obs, method, stride, monitor)?;
+        (Some(summary), Some(history))
+    } else {
+        (None, None)
+    };
     let summary = MethodSummary {
         method,
-        rmse: Rmse {
-            position: rms(0),
-            velocity: rms(1),
-            acceleration: rms(2),
-            force: rms(3),
-            not_estimated: if method.spec().estimates_force {
-                vec![]
-            } else {
-                vec![Level::Force]
-            },
-        },
+        rmse: errors.rmse(method),
         innovation: Whiteness {
             lag1_autocorrelation: lag1,
             ks_distance: ks,
@@ -599,6 +566,7 @@ pub fn observe<O: Observations + ?Sized>(
         cost_ratio: None,
         plant_noise: initial_plant_noise,
         constraint_residual: residual,
+        smoothed,
     };
     let history = MethodHistory {
         method,
@@ -608,6 +576,148 @@ pub fn observe<O: Observations + ?Sized>(
         psi,
         covariance,
         periodograms,
+        smoothed: smoothed_history,
     };
     Ok((summary, history))
+}
+
+/// Squared errors and their counts per quantity (position, velocity,
+/// acceleration, force) and DOF: a series the data never knows has a count
+/// of 0 and an RMSE of NaN.
+struct ErrorSums {
+    sq: [Vec<f64>; 4],
+    counted: [Vec<usize>; 4],
+}
+
+impl ErrorSums {
+    fn new(g: usize) -> Self {
+        Self {
+            sq: std::array::from_fn(|_| vec![0.0; g]),
+            counted: std::array::from_fn(|_| vec![0; g]),
+        }
+    }
+
+    /// The estimate of step `k` against the data's truth.
+    fn add<O: Observations + ?Sized>(
+        &mut self,
+        data: &O,
+        k: usize,
+        s: &MotionState,
+        force: Option<&[f64]>,
+        nd: usize,
+    ) {
+        for i in 0..self.sq[0].len() {
+            let estimate = [
+                s.q[nd + i],
+                s.qd[nd + i],
+                s.qdd[nd + i],
+                force.map_or(f64::NAN, |f| f[i]),
+            ];
+            for (quantity, x) in estimate.into_iter().enumerate() {
+                let truth = data.truth(k, quantity, i);
+                if !truth.is_nan() {
+                    let e = x - truth;
+                    self.sq[quantity][i] += e * e;
+                    self.counted[quantity][i] += 1;
+                }
+            }
+        }
+    }
+
+    fn rmse(&self, method: Method) -> Rmse {
+        let rms = |q: usize| -> Vec<f64> {
+            self.sq[q]
+                .iter()
+                .zip(&self.counted[q])
+                .map(|(s, &c)| {
+                    if c > 0 {
+                        (s / c as f64).sqrt()
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect()
+        };
+        Rmse {
+            position: rms(0),
+            velocity: rms(1),
+            acceleration: rms(2),
+            force: rms(3),
+            not_estimated: if method.spec().estimates_force {
+                vec![]
+            } else {
+                vec![Level::Force]
+            },
+        }
+    }
+}
+
+/// The backward pass of an observer that kept its record: the smoothed
+/// estimates' RMSE over the filter's statistics steps and their series at
+/// the recorded steps (docs/ALGORITHMS.md, "The fixed-interval smoother").
+fn smooth_observer<O: Observations + ?Sized>(
+    data: &O,
+    setup: &Setup,
+    obs: &mut Observer,
+    method: Method,
+    stride: usize,
+    monitor: &mut dyn Monitor,
+) -> Result<(SmoothedSummary, SmoothedHistory)> {
+    let (g, nd) = (setup.model.g(), setup.model.n_dependent());
+    let warmup_step = setup.scenario.warmup_step().max(1);
+    let rec = setup.steps / stride + 1;
+    let series = |w: usize| series_of(rec, w);
+    let mut motion = Motion {
+        position: series(g),
+        velocity: series(g),
+        acceleration: series(g),
+        force: if method.spec().estimates_force {
+            series(g)
+        } else {
+            Vec::new()
+        },
+        coordinates: Vec::new(),
+    };
+    let mut covariance = series(3 * g);
+    let mut errors = ErrorSums::new(g);
+    let t0 = monitor.now();
+    obs.smooth(method.name(), &mut |k, s, force, p| {
+        if k >= warmup_step {
+            errors.add(data, k, s, force, nd);
+        }
+        if k % stride == 0 {
+            for i in 0..g {
+                motion.position[i].push(s.q[nd + i]);
+                motion.velocity[i].push(s.qd[nd + i]);
+                motion.acceleration[i].push(s.qdd[nd + i]);
+            }
+            if let Some(f) = force {
+                for (series, v) in motion.force.iter_mut().zip(f) {
+                    series.push(*v);
+                }
+            }
+            for (series, v) in covariance.iter_mut().zip(p) {
+                series.push(*v);
+            }
+        }
+        Ok(())
+    })?;
+    let seconds = monitor.now() - t0;
+    // Visited from the last step back: the series run forward in time.
+    for s in [
+        &mut motion.position,
+        &mut motion.velocity,
+        &mut motion.acceleration,
+        &mut motion.force,
+        &mut covariance,
+    ] {
+        s.iter_mut().for_each(|v| v.reverse());
+    }
+    Ok((
+        SmoothedSummary {
+            rmse: errors.rmse(method),
+            seconds,
+        },
+        SmoothedHistory { motion, covariance },
+    ))
 }

@@ -267,7 +267,38 @@ impl Setup {
         let readings_and_innovations = 5 * readings * m * f;
         let periodogram = readings * PERIODOGRAM_F64_PER_SAMPLE * f;
         let histories = recorded * f * (1 + 2 * (4 * g + n) + methods * (11 * g + n + m));
-        trajectories + reference_force + readings_and_innovations + periodogram + histories
+        trajectories
+            + reference_force
+            + readings_and_innovations
+            + periodogram
+            + histories
+            + self.smoothing_bytes(steps, recorded)
+    }
+
+    /// What smoothing adds to a run of `steps` steps recording `recorded`
+    /// samples per series (0 without `smooth`): the largest smoother
+    /// record of its methods (one method's at a time) and the smoothed
+    /// histories (docs/ALGORITHMS.md, "The fixed-interval smoother").
+    pub fn smoothing_bytes(&self, steps: usize, recorded: usize) -> usize {
+        if !self.scenario.smooth {
+            return 0;
+        }
+        let (g, n) = (self.model.g(), self.model.n());
+        let sizes = self
+            .scenario
+            .methods
+            .iter()
+            .filter_map(|m| m.spec().smoother);
+        let record = sizes
+            .clone()
+            .map(|size| {
+                let (states, nominal) = size(n, g);
+                crate::filter::SmootherRecord::bytes(states, nominal, steps)
+            })
+            .max()
+            .unwrap_or(0);
+        let histories = recorded * sizes.count() * 7 * g * std::mem::size_of::<f64>();
+        record + histories
     }
 
     /// The consistent initial state of `l` (position problem at its

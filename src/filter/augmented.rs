@@ -159,6 +159,27 @@ impl<M: ErrorStateModel> ErrorStateModel for AugmentedModel<M> {
     fn skip_correction(&mut self, x_prior: &[f64]) -> Result<(), String> {
         self.absorb(x_prior)
     }
+
+    /// The inner model's, then the noise states `w`.
+    fn retained_mean(&self, out: &mut [f64]) {
+        let n = self.inner.state_len();
+        self.inner.retained_mean(&mut out[..n]);
+        out[n..].copy_from_slice(&self.w);
+    }
+
+    fn nominal_len(&self) -> usize {
+        self.inner.nominal_len()
+    }
+
+    fn save_nominal(&self, out: &mut [f64]) {
+        self.inner.save_nominal(out)
+    }
+
+    /// The inner model's composition with the error part of `dx`.
+    fn compose(&mut self, nominal: &[f64], dx: &[f64]) -> Result<(), String> {
+        let n = self.inner.state_len();
+        self.inner.compose(nominal, &dx[..n])
+    }
 }
 
 /// The weights `W_j` from the autocorrelation of the corrected acceleration

@@ -21,6 +21,7 @@
 //! that sensor. Nothing is allocated after [`KalmanFilter::new`].
 
 use super::hooks::{Correction, Hook};
+use super::smoother::SmootherRecord;
 use super::ErrorStateModel;
 use crate::linalg::{mul_into, Cholesky};
 use nalgebra::DMatrix;
@@ -57,6 +58,11 @@ pub struct KalmanFilter<M, H = ()> {
     row: Vec<f64>,
     /// Weights reported when no hook keeps any (all ones).
     ones: Vec<f64>,
+    /// What the smoother needs, when kept ([`Self::keep_for_smoothing`]).
+    record: Option<SmootherRecord>,
+    retained: Vec<f64>,
+    nominal: Vec<f64>,
+    steps_taken: usize,
 }
 
 impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
@@ -92,9 +98,53 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
             std: model.reading_std().to_vec(),
             row: vec![0.0; m],
             ones: vec![1.0; n],
+            record: None,
+            retained: vec![0.0; n],
+            nominal: Vec::new(),
+            steps_taken: 0,
             model,
             hooks,
         }
+    }
+
+    /// Keeps, from now on and for at most `steps` steps, what the
+    /// fixed-interval smoother needs ([`SmootherRecord`]); called before
+    /// the first step. An error for a model without a smoother.
+    pub fn keep_for_smoothing(&mut self, steps: usize) -> Result<(), String> {
+        let len = self.model.nominal_len();
+        if len == 0 {
+            return Err("this filter's model has no smoother".into());
+        }
+        if self.steps_taken > 0 {
+            return Err("the smoother's record starts before the first step".into());
+        }
+        let n = self.model.state_len();
+        let mut record = SmootherRecord::new(n, len, steps);
+        self.nominal = vec![0.0; len];
+        self.model.save_nominal(&mut self.nominal);
+        self.model.retained_mean(&mut self.retained);
+        record.push_posterior(&self.p, &self.retained, &self.retained, &self.nominal)?;
+        self.record = Some(record);
+        Ok(())
+    }
+
+    /// The backward pass over the kept steps (docs/ALGORITHMS.md, "The
+    /// fixed-interval smoother"): for k from the last step down to 0, the
+    /// model is set to step k's smoothed state ([`ErrorStateModel::compose`])
+    /// and `visit(k, model, Ps_k)` reads it. Consumes the record.
+    pub fn smooth(
+        &mut self,
+        visit: &mut dyn FnMut(usize, &M, &DMatrix<f64>) -> Result<(), String>,
+    ) -> Result<(), String> {
+        let record = self
+            .record
+            .take()
+            .ok_or("no smoother record: keep_for_smoothing was not called")?;
+        let model = &mut self.model;
+        record.backward(&mut |k, nominal, e, ps| {
+            model.compose(nominal, e)?;
+            visit(k, model, ps)
+        })
     }
 
     /// One step: predict, then correct with `reading` (m values, NaN for a
@@ -105,10 +155,22 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
         self.model.predict(&mut self.x_prior, &mut self.f)?;
         self.hooks.transition(&mut self.model, &mut self.f);
         self.propagate_covariance();
-        match reading {
-            Some(o) => self.correct(o),
-            None => self.model.skip_correction(&self.x_prior),
+        if let Some(r) = self.record.as_mut() {
+            r.push_prior(&self.f, &self.p, &self.x_prior);
         }
+        self.steps_taken += 1;
+        let corrected = reading.is_some();
+        match reading {
+            Some(o) => self.correct(o)?,
+            None => self.model.skip_correction(&self.x_prior)?,
+        }
+        if let Some(r) = self.record.as_mut() {
+            self.model.save_nominal(&mut self.nominal);
+            self.model.retained_mean(&mut self.retained);
+            let x = if corrected { &self.x } else { &self.x_prior };
+            r.push_posterior(&self.p, x, &self.retained, &self.nominal)?;
+        }
+        Ok(())
     }
 
     /// `P- = F P F^T + Q`.

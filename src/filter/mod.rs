@@ -30,6 +30,7 @@ pub mod hooks;
 pub mod kalman;
 pub(crate) mod names;
 pub mod shaping;
+pub mod smoother;
 pub mod unscented;
 pub mod window;
 
@@ -41,6 +42,7 @@ pub use extended::{ConstraintResidual, DiscreteModel, ExtendedFilter, SmoothCons
 pub use hooks::{Correction, Hook};
 pub use kalman::KalmanFilter;
 pub use shaping::{PsiRule, Shaping, ShapingRule, SHAPING_RULES};
+pub use smoother::SmootherRecord;
 pub use unscented::{UnscentedFilter, UnscentedModel, UnscentedParameters};
 
 /// A model observed by an error-state Kalman filter.
@@ -96,4 +98,30 @@ pub trait ErrorStateModel {
     /// No reading this step: the prior (mean `x_prior` around the
     /// prediction) becomes the state.
     fn skip_correction(&mut self, x_prior: &[f64]) -> Result<(), String>;
+
+    /// The mean of the error the model keeps after [`absorb`](Self::absorb)
+    /// or [`skip_correction`](Self::skip_correction) (`n`): zero for a model
+    /// that takes the whole correction into its nominal state (the
+    /// default); the augmented model keeps its noise states'.
+    fn retained_mean(&self, out: &mut [f64]) {
+        out.fill(0.0);
+    }
+
+    /// How many values [`save_nominal`](Self::save_nominal) writes: the
+    /// nominal state the smoother composes its estimate with
+    /// (`smoother.rs`); 0, the default, for a model without a smoother.
+    fn nominal_len(&self) -> usize {
+        0
+    }
+
+    /// The nominal state after the last correction (`nominal_len` values).
+    fn save_nominal(&self, _out: &mut [f64]) {}
+
+    /// Sets the model's state to `nominal` (from
+    /// [`save_nominal`](Self::save_nominal)) moved by the error `dx` (`n`),
+    /// the move [`absorb`](Self::absorb) makes from a prediction. The
+    /// smoother's last use of a model: its prediction is overwritten.
+    fn compose(&mut self, _nominal: &[f64], _dx: &[f64]) -> Result<(), String> {
+        Err("this model has no smoother".into())
+    }
 }

@@ -205,6 +205,41 @@ impl ErrorStateModel for LinkageModel {
         Ok(())
     }
 
+    /// The positions of every coordinate, the DOFs' velocities and
+    /// accelerations, the force `Qm`: `n + 3g`.
+    fn nominal_len(&self) -> usize {
+        self.linkage.n() + 3 * self.linkage.g()
+    }
+
+    fn save_nominal(&self, out: &mut [f64]) {
+        let (n, nd, g) = (
+            self.linkage.n(),
+            self.linkage.n_dependent(),
+            self.linkage.g(),
+        );
+        out[..n].copy_from_slice(&self.state.q);
+        out[n..n + g].copy_from_slice(&self.state.qd[nd..]);
+        out[n + g..n + 2 * g].copy_from_slice(&self.state.qdd[nd..]);
+        out[n + 2 * g..].copy_from_slice(&self.force);
+    }
+
+    /// [`absorb`](ErrorStateModel::absorb) from `nominal` in place of the
+    /// prediction, with `R` at its positions (docs/ALGORITHMS.md, "The
+    /// fixed-interval smoother").
+    fn compose(&mut self, nominal: &[f64], dx: &[f64]) -> Result<(), String> {
+        let l = &self.linkage;
+        let (n, nd, g) = (l.n(), l.n_dependent(), l.g());
+        self.predicted.q.copy_from_slice(&nominal[..n]);
+        self.predicted.qd[nd..].copy_from_slice(&nominal[n..n + g]);
+        self.predicted.qdd[nd..].copy_from_slice(&nominal[n + g..n + 2 * g]);
+        self.force.copy_from_slice(&nominal[n + 2 * g..]);
+        self.dy.evaluate(l, &self.predicted.q)?;
+        self.r_predicted
+            .as_mut_slice()
+            .copy_from_slice(self.dy.r.as_slice());
+        self.absorb(dx)
+    }
+
     /// A carried force `Qm_j` enters the accelerations through `Mbar^-1`
     /// at the corrected state: column `j` is `Mbar^-1 e_j Qm_j` on the
     /// acceleration block.

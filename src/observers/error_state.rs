@@ -5,7 +5,7 @@
 //! `filter/augmented.rs`); docs/ALGORITHMS.md, "errorEKF with force
 //! estimation".
 
-use super::{leading_diagonal, Estimator, ObserverInput};
+use super::{leading_diagonal, Estimator, ObserverInput, SmoothedVisit};
 use crate::filter::adaptation::MlPlantNoise;
 use crate::filter::augmented::{AugmentedModel, AugmentedWeights};
 use crate::filter::shaping::PsiShaping;
@@ -51,6 +51,18 @@ pub fn build(input: &ObserverInput) -> Result<Box<dyn Estimator>, String> {
     })
 }
 
+/// The errorEKF's smoother record: `x = [dz, dzd, dzdd]` and
+/// `LinkageModel`'s nominal state (positions, DOF velocities,
+/// accelerations, force).
+pub fn smoother_size(n: usize, g: usize) -> (usize, usize) {
+    (3 * g, n + 3 * g)
+}
+
+/// The augmented filters': twice the error state (the noise states).
+pub fn augmented_smoother_size(n: usize, g: usize) -> (usize, usize) {
+    (6 * g, n + 3 * g)
+}
+
 /// The linkage model a filter reports: its own, or the one inside an
 /// augmented model.
 pub trait Reported {
@@ -94,6 +106,17 @@ where
     }
     fn covariance_diagonal(&self, out: &mut [f64]) {
         leading_diagonal(KalmanFilter::covariance(self), out)
+    }
+    fn keep_for_smoothing(&mut self, steps: usize) -> Result<(), String> {
+        KalmanFilter::keep_for_smoothing(self, steps)
+    }
+    fn smooth(&mut self, visit: &mut SmoothedVisit) -> Result<(), String> {
+        let mut diagonal = vec![0.0; 3 * self.model.reported().linkage().g()];
+        KalmanFilter::smooth(self, &mut |k, model, ps| {
+            leading_diagonal(ps, &mut diagonal);
+            let m = model.reported();
+            visit(k, m.state(), Some(m.force()), &diagonal)
+        })
     }
     fn clone_box(&self) -> Box<dyn Estimator> {
         Box::new(self.clone())

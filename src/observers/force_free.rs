@@ -21,7 +21,7 @@
 //! missing readings), with this model and no add-ons.
 
 use super::dekf::van_loan_block;
-use super::{leading_diagonal, Estimator, ObserverInput};
+use super::{leading_diagonal, Estimator, ObserverInput, SmoothedVisit};
 use crate::filter::{ErrorStateModel, KalmanFilter};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
 use crate::model::sensors::{MeasurementJacobian, SensorSet};
@@ -60,6 +60,12 @@ fn build(input: &ObserverInput, transition: Transition) -> Result<Box<dyn Estima
     p0 *= input.options.initial_covariance;
     let q = vec![input.options.plant_noise; model.noise_states().len()];
     Ok(Box::new(KalmanFilter::new(model, (), p0, q)))
+}
+
+/// The smoother record of errorEKF_CF and errorEKF_EJ: `x = [dz, dzd]`
+/// and the nominal positions and DOF velocities.
+pub fn smoother_size(n: usize, g: usize) -> (usize, usize) {
+    (2 * g, n + g)
 }
 
 /// The linkage with its sensors as an error-state model without force
@@ -260,6 +266,31 @@ impl ErrorStateModel for ForceFreeModel {
         self.state.copy_from(&self.predicted);
         Ok(())
     }
+
+    /// The positions of every coordinate and the DOFs' velocities: `n + g`.
+    fn nominal_len(&self) -> usize {
+        self.linkage.n() + self.linkage.g()
+    }
+
+    fn save_nominal(&self, out: &mut [f64]) {
+        let (n, nd) = (self.linkage.n(), self.linkage.n_dependent());
+        out[..n].copy_from_slice(&self.state.q);
+        out[n..].copy_from_slice(&self.state.qd[nd..]);
+    }
+
+    /// [`absorb`](ErrorStateModel::absorb) from `nominal` in place of the
+    /// prediction, with `R` at its positions.
+    fn compose(&mut self, nominal: &[f64], dx: &[f64]) -> Result<(), String> {
+        let l = &self.linkage;
+        let (n, nd) = (l.n(), l.n_dependent());
+        self.predicted.q.copy_from_slice(&nominal[..n]);
+        self.predicted.qd[nd..].copy_from_slice(&nominal[n..]);
+        self.dy.evaluate(l, &self.predicted.q)?;
+        self.r_predicted
+            .as_mut_slice()
+            .copy_from_slice(self.dy.r.as_slice());
+        self.absorb(dx)
+    }
 }
 
 impl Estimator for KalmanFilter<ForceFreeModel, ()> {
@@ -283,6 +314,16 @@ impl Estimator for KalmanFilter<ForceFreeModel, ()> {
     }
     fn covariance_diagonal(&self, out: &mut [f64]) {
         leading_diagonal(KalmanFilter::covariance(self), out)
+    }
+    fn keep_for_smoothing(&mut self, steps: usize) -> Result<(), String> {
+        KalmanFilter::keep_for_smoothing(self, steps)
+    }
+    fn smooth(&mut self, visit: &mut SmoothedVisit) -> Result<(), String> {
+        let mut diagonal = vec![0.0; 3 * self.model.linkage.g()];
+        KalmanFilter::smooth(self, &mut |k, model, ps| {
+            leading_diagonal(ps, &mut diagonal);
+            visit(k, model.state(), None, &diagonal)
+        })
     }
     fn clone_box(&self) -> Box<dyn Estimator> {
         Box::new(self.clone())

@@ -29,6 +29,11 @@ pub enum ShapingAddOn {
 /// do not make one.
 pub type Build = fn(&ObserverInput) -> Result<Box<dyn Estimator>, String>;
 
+/// What a smoothing method keeps per step, for a linkage of `n`
+/// coordinates and `g` DOFs: `(error-state length, nominal-state length)`
+/// of its [`crate::filter::SmootherRecord`].
+pub type SmootherSize = fn(n: usize, g: usize) -> (usize, usize);
+
 /// One row of the methods table.
 #[derive(Debug)]
 pub struct MethodSpec {
@@ -47,6 +52,10 @@ pub struct MethodSpec {
     /// noise (rad^2/s^3), discretized by Van Loan.
     pub plant_noise_unit: &'static str,
     pub build: Build,
+    /// The fixed-interval smoother's record size, for the methods that
+    /// have one (the error-state filters; docs/ALGORITHMS.md, "The
+    /// fixed-interval smoother").
+    pub smoother: Option<SmootherSize>,
     /// One line for the docs, the CLI and the page.
     pub description: &'static str,
 }
@@ -66,6 +75,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: true,
         plant_noise_unit: RANDOM_WALK,
         build: error_state::build,
+        smoother: Some(error_state::smoother_size),
         description: "error-state EKF with force estimation, constant hand-tuned plant noise",
     },
     MethodSpec {
@@ -76,6 +86,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: true,
         plant_noise_unit: RANDOM_WALK,
         build: error_state::build,
+        smoother: Some(error_state::smoother_size),
         description: "errorEKF with the plant noise estimated by maximum likelihood over N corrections",
     },
     MethodSpec {
@@ -86,6 +97,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: true,
         plant_noise_unit: RANDOM_WALK,
         build: error_state::build,
+        smoother: Some(error_state::smoother_size),
         description: "AerrorEKF plus the paper's shaping filter: the carried force weighted by psi from the innovation's autocorrelation",
     },
     MethodSpec {
@@ -96,6 +108,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: true,
         plant_noise_unit: RANDOM_WALK,
         build: error_state::build,
+        smoother: Some(error_state::augmented_smoother_size),
         description: "the earlier shaping filter: state augmented with coloured-noise states, weights from the acceleration corrections' autocorrelation",
     },
     MethodSpec {
@@ -106,6 +119,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: true,
         plant_noise_unit: RANDOM_WALK,
         build: error_state::build,
+        smoother: Some(error_state::augmented_smoother_size),
         description: "errorEKF_SHaug with the noise states' plant noise estimated by maximum likelihood",
     },
     MethodSpec {
@@ -116,6 +130,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: false,
         plant_noise_unit: INTENSITY,
         build: force_free::build_constant,
+        smoother: Some(force_free::smoother_size),
         description: "error-state EKF on positions and velocities without force states, constant transition F = [I, dt I; 0, I]",
     },
     MethodSpec {
@@ -126,6 +141,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: false,
         plant_noise_unit: INTENSITY,
         build: force_free::build_exact,
+        smoother: Some(force_free::smoother_size),
         description: "error-state EKF on positions and velocities without force states, transition F = I + dt [0, I; A, B] from the dynamics' exact Jacobians",
     },
     MethodSpec {
@@ -136,6 +152,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: false,
         plant_noise_unit: INTENSITY,
         build: dekf::build,
+        smoother: None,
         description: "the classic discrete EKF on the independent positions and velocities, forward-Euler prediction",
     },
     MethodSpec {
@@ -146,6 +163,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: false,
         plant_noise_unit: INTENSITY,
         build: ukf::build,
+        smoother: None,
         description: "the scaled unscented Kalman filter on the independent positions and velocities: sigma points propagated by the trapezoidal step, no Jacobians",
     },
     MethodSpec {
@@ -156,6 +174,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: false,
         plant_noise_unit: INTENSITY,
         build: cekf::build_euler,
+        smoother: None,
         description: "the continuous-time EKF on the independent positions and velocities: the state by the trapezoidal rule with the gain term, the covariance by forward Euler",
     },
     MethodSpec {
@@ -166,6 +185,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: false,
         plant_noise_unit: INTENSITY,
         build: cekf::build_trapezoidal,
+        smoother: None,
         description: "the continuous-time EKF with the covariance integrated by the trapezoidal rule inside the state's Newton loop",
     },
     MethodSpec {
@@ -176,6 +196,7 @@ pub const METHODS: &[MethodSpec] = &[
         estimates_force: false,
         plant_noise_unit: INTENSITY,
         build: sckf::build,
+        smoother: None,
         description: "total-state EKF on every natural coordinate and velocity (forward Euler, DOF noise mapped through R), the constraints enforced by the smoothly constrained filter's passes",
     },
 ];
@@ -223,6 +244,11 @@ impl Method {
     /// Whether the scenario's `filter.shapingRule` moves its weights.
     pub fn uses_shaping_rule(self) -> bool {
         self.spec().shaping == ShapingAddOn::Weights
+    }
+
+    /// Whether it has the fixed-interval smoother.
+    pub fn smooths(self) -> bool {
+        self.spec().smoother.is_some()
     }
 
     /// Whether one of the paper's three.

@@ -67,8 +67,27 @@ pub trait Estimator: Send {
     fn constraint_residual(&self) -> Option<ConstraintResidual> {
         None
     }
+    /// Keeps what the fixed-interval smoother needs over the next `steps`
+    /// steps (docs/ALGORITHMS.md, "The fixed-interval smoother"); called
+    /// before the first step. An error for a method without a smoother
+    /// (the default; [`MethodSpec::smoother`] says which have one).
+    fn keep_for_smoothing(&mut self, _steps: usize) -> std::result::Result<(), String> {
+        Err("this method has no smoother".into())
+    }
+    /// The backward pass over the kept steps: `visit` receives each step's
+    /// smoothed estimate, from the last step down to step 0. It ends the
+    /// observer's use: its state is left at step 0's smoothed one.
+    fn smooth(&mut self, _visit: &mut SmoothedVisit) -> std::result::Result<(), String> {
+        Err("this method has no smoother".into())
+    }
     fn clone_box(&self) -> Box<dyn Estimator>;
 }
+
+/// What the smoother gives of step `k`: `visit(k, state, force, covariance)`,
+/// the force `None` when the method does not estimate it, the covariance's
+/// diagonal as [`Estimator::covariance_diagonal`]'s (3g).
+pub type SmoothedVisit<'a> =
+    dyn FnMut(usize, &MotionState, Option<&[f64]>, &[f64]) -> std::result::Result<(), String> + 'a;
 
 /// What a constrained filter leaves of the constraints after a step: the
 /// position constraints `Phi(q)` (m^2 for a bar, m for a DOF's angle) and
@@ -192,6 +211,27 @@ impl Observer {
     /// The constraints' residual after the last correction (SCKF).
     pub fn constraint_residual(&self) -> Option<ConstraintResidual> {
         self.filter.constraint_residual()
+    }
+
+    /// [`Estimator::keep_for_smoothing`]; `context` names the method in
+    /// errors.
+    pub fn keep_for_smoothing(&mut self, steps: usize, context: &str) -> Result<()> {
+        self.filter
+            .keep_for_smoothing(steps)
+            .map_err(|cause| Error::numerical(context, self.time, cause))
+    }
+
+    /// [`Estimator::smooth`]; an error names the method and the step's
+    /// time.
+    pub fn smooth(&mut self, context: &str, visit: &mut SmoothedVisit) -> Result<()> {
+        let mut at = self.time;
+        let dt = self.dt;
+        self.filter
+            .smooth(&mut |k, s, f, c| {
+                at = k as f64 * dt;
+                visit(k, s, f, c)
+            })
+            .map_err(|cause| Error::numerical(format!("{context} (smoother)"), at, cause))
     }
 }
 

@@ -260,6 +260,9 @@ fn with_markdown(value: JsValue, markdown: &str) -> JsValue {
 struct ColumnsOf {
     labels: Labels,
     methods: Vec<Method>,
+    /// Whether the run smoothed (its smoothing methods' smoothed columns).
+    #[serde(default)]
+    smooth: bool,
 }
 
 /// The columns of a run's history as `mbkf run --history` names them
@@ -268,14 +271,17 @@ struct ColumnsOf {
 /// `result.history` (`truth.position.0`, `methods.1.psi.2`).
 #[wasm_bindgen(js_name = historyColumns, unchecked_return_type = "HistoryColumn[]")]
 pub fn history_columns(
-    #[wasm_bindgen(unchecked_param_type = "{ labels: Labels; methods: MethodName[] }")] of: JsValue,
+    #[wasm_bindgen(
+        unchecked_param_type = "{ labels: Labels; methods: MethodName[]; smooth?: boolean }"
+    )]
+    of: JsValue,
 ) -> Result<JsValue, JsValue> {
     hook();
     let of = read_with(&of, "", "an object {labels, methods}", |t| {
         parse_located::<ColumnsOf>(t, "")
     })
     .map_err(|e| parse_error_to_js(&e))?;
-    let list: Vec<HistoryColumn> = columns::history_columns(&of.labels, &of.methods, 0)
+    let list: Vec<HistoryColumn> = columns::history_columns(&of.labels, &of.methods, 0, of.smooth)
         .into_iter()
         .filter_map(|c| {
             c.series

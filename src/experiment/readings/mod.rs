@@ -105,7 +105,7 @@ impl Observations for Readings {
 /// `steps` steps holds at its peak, in the manner of
 /// [`Setup::memory_estimate`]: the parsed columns (twice, for their
 /// growth), the model's trajectory, the innovations and their
-/// periodogram, every history.
+/// periodogram, every history, and the smoother's record when it smooths.
 pub fn memory_estimate(
     setup: &Setup,
     steps: usize,
@@ -123,7 +123,7 @@ pub fn memory_estimate(
     let periodogram = rows * PERIODOGRAM_F64_PER_SAMPLE * f;
     let methods = setup.scenario.methods.len();
     let histories = recorded * f * (1 + 2 * (4 * g + n) + methods * (11 * g + n + m));
-    parsed + model + innovations + periodogram + histories
+    parsed + model + innovations + periodogram + histories + setup.smoothing_bytes(steps, recorded)
 }
 
 /// The most steps of readings (one row per step) that fit in

@@ -238,6 +238,11 @@ pub struct Scenario {
     #[schemars(range(min = 1))]
     pub sample_every: usize,
     pub filter: FilterParams,
+    /// Also smooth: each method with a smoother (the error-state filters)
+    /// runs the fixed-interval smoother over the whole record after its
+    /// forward pass, and its smoothed estimates are evaluated beside the
+    /// filtered ones (docs/ALGORITHMS.md, "The fixed-interval smoother").
+    pub smooth: bool,
     /// The JSON Schema this file follows, for editors
     /// (`docs/scenario.schema.json`); ignored, and not written back.
     #[serde(rename = "$schema", skip_serializing)]
@@ -258,6 +263,7 @@ impl Default for Scenario {
             seed: 1,
             sample_every: 1,
             filter: FilterParams::default(),
+            smooth: false,
             schema: None,
         }
     }

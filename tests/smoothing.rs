@@ -1,0 +1,138 @@
+//! The fixed-interval smoother in the three-simulation test
+//! (docs/ALGORITHMS.md, "The fixed-interval smoother"): on both presets and
+//! the four sensor sets of the paper, every smoothing method's smoothed
+//! RMSE is at most its filtered RMSE at every level and DOF; the smoothed
+//! series run forward in time and end where the filter ends; a method
+//! without a smoother is filtered only. `--nocapture` prints the gains.
+
+use mbkf::experiment::levels::Level;
+use mbkf::experiment::run::{run, NativeClock, RunResult, MAX_HISTORY_POINTS};
+use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
+use mbkf::observers::Method;
+
+fn smoothing(mechanism: &str, sensors: &str, methods: Vec<Method>) -> Scenario {
+    Scenario {
+        mechanism: Mechanism::Preset(mechanism.into()),
+        sensors: Sensors::Named(sensors.into()),
+        methods,
+        duration: 60.0,
+        warmup: 10.0,
+        smooth: true,
+        ..Scenario::default()
+    }
+}
+
+fn go(s: &Scenario) -> RunResult {
+    run(s, MAX_HISTORY_POINTS, &mut NativeClock::default()).expect("the run")
+}
+
+#[test]
+fn the_smoothed_rmse_is_at_most_the_filtered_on_every_paper_scenario() {
+    let methods: Vec<Method> = Method::all().filter(|m| m.smooths()).collect();
+    let mut losses = Vec::new();
+    for mechanism in ["four-bar", "five-bar"] {
+        for sensors in ["encoder", "gyro-crank", "gyro-coupler", "accelerometers"] {
+            let r = go(&smoothing(mechanism, sensors, methods.clone()));
+            for m in &r.methods {
+                let s = m.smoothed.as_ref().expect("a smoothing method smooths");
+                let mut gains = Vec::new();
+                for level in Level::ALL {
+                    if !m.rmse.estimates(level) {
+                        continue;
+                    }
+                    for (dof, (&smoothed, &filtered)) in s
+                        .rmse
+                        .level(level)
+                        .iter()
+                        .zip(m.rmse.level(level))
+                        .enumerate()
+                    {
+                        gains.push(format!("{}[{dof}] {:.2}", level.key(), smoothed / filtered));
+                        if !(smoothed <= filtered) {
+                            losses.push(format!(
+                                "{mechanism} {sensors} {} {} dof {dof}: smoothed {smoothed} > filtered {filtered}",
+                                m.method.name(),
+                                level.key()
+                            ));
+                        }
+                    }
+                }
+                println!(
+                    "{mechanism} {sensors} {}: {}",
+                    m.method.name(),
+                    gains.join(", ")
+                );
+            }
+            for f in &r.failures {
+                losses.push(format!(
+                    "{mechanism} {sensors} {} failed: {}",
+                    f.method.name(),
+                    f.reason
+                ));
+            }
+        }
+    }
+    assert!(losses.is_empty(), "{}", losses.join("\n"));
+}
+
+/// The backward pass visits the steps from the last: the recorded series
+/// are put back in time order. At the last step the smoother is the
+/// filter (`e_N = m_N`); at the first it is not.
+#[test]
+fn the_smoothed_series_run_forward_and_end_at_the_filter() {
+    for mechanism in ["four-bar", "five-bar"] {
+        let r = go(&smoothing(
+            mechanism,
+            "encoder",
+            vec![Method::ERROR_EKF, Method::from_name("errorEKF_CF").unwrap()],
+        ));
+        for mh in &r.history.methods {
+            let sh = mh.smoothed.as_ref().expect("smoothed series");
+            let pairs = [
+                (&sh.motion.position, &mh.motion.position),
+                (&sh.motion.velocity, &mh.motion.velocity),
+                (&sh.motion.acceleration, &mh.motion.acceleration),
+                (&sh.motion.force, &mh.motion.force),
+            ];
+            for (smoothed, filtered) in pairs {
+                assert_eq!(smoothed.len(), filtered.len());
+                for (s, f) in smoothed.iter().zip(filtered) {
+                    assert_eq!(
+                        s.len(),
+                        f.len(),
+                        "{}: one sample per recorded step",
+                        mh.method.name()
+                    );
+                    let (last_s, last_f) = (s[s.len() - 1], f[f.len() - 1]);
+                    assert!(
+                        (last_s - last_f).abs() <= 1e-9 * last_f.abs().max(1.0),
+                        "{} at the last step: smoothed {last_s}, filtered {last_f}",
+                        mh.method.name()
+                    );
+                }
+            }
+            // A step after the start, where the filter has not yet
+            // converged and the smoother knows the whole record.
+            let k = 10;
+            let (s, f) = (sh.motion.position[0][k], mh.motion.position[0][k]);
+            assert!(
+                (s - f).abs() > 1e-6,
+                "{}: smoothed {s} = filtered {f} at step {k}",
+                mh.method.name()
+            );
+            assert_eq!(sh.covariance.len(), 3 * r.labels.dofs.len());
+        }
+    }
+}
+
+#[test]
+fn a_method_without_a_smoother_is_filtered_only() {
+    let r = go(&smoothing(
+        "four-bar",
+        "encoder",
+        vec![Method::ERROR_EKF, Method::from_name("UKF").unwrap()],
+    ));
+    let ukf = &r.methods[1];
+    assert!(ukf.smoothed.is_none() && r.history.methods[1].smoothed.is_none());
+    assert!(r.methods[0].smoothed.is_some());
+}
