@@ -521,6 +521,15 @@ pub fn observe<O: Observations + ?Sized>(
         r.position_rms = (r.position_rms / residual_steps as f64).sqrt();
         r.velocity_rms = (r.velocity_rms / residual_steps as f64).sqrt();
     }
+    // Before the periodograms: the smoother's record is freed when its
+    // pass ends, so the two never hold memory at once
+    // (`Setup::memory_estimate`).
+    let (smoothed, smoothed_history) = if smooth {
+        let (summary, history) = smooth_observer(data, setup, &mut obs, method, stride, monitor)?;
+        (Some(summary), Some(history))
+    } else {
+        (None, None)
+    };
     let mut lag1 = Vec::with_capacity(m);
     let mut ks = Vec::with_capacity(m);
     let mut band = Vec::with_capacity(m);
@@ -546,12 +555,6 @@ pub fn observe<O: Observations + ?Sized>(
             }
         }
     }
-    let (smoothed, smoothed_history) = if smooth {
-        let (summary, history) = smooth_observer(data, setup, &mut obs, method, stride, monitor)?;
-        (Some(summary), Some(history))
-    } else {
-        (None, None)
-    };
     let summary = MethodSummary {
         method,
         rmse: errors.rmse(method),

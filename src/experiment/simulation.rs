@@ -267,21 +267,25 @@ impl Setup {
         let readings_and_innovations = 5 * readings * m * f;
         let periodogram = readings * PERIODOGRAM_F64_PER_SAMPLE * f;
         let histories = recorded * f * (1 + 2 * (4 * g + n) + methods * (11 * g + n + m));
+        // The smoother's record is freed before the periodogram is made.
+        let (record, smoothed) = self.smoothing_bytes(steps, recorded);
         trajectories
             + reference_force
             + readings_and_innovations
-            + periodogram
+            + periodogram.max(record)
             + histories
-            + self.smoothing_bytes(steps, recorded)
+            + smoothed
     }
 
     /// What smoothing adds to a run of `steps` steps recording `recorded`
-    /// samples per series (0 without `smooth`): the largest smoother
-    /// record of its methods (one method's at a time) and the smoothed
-    /// histories (docs/ALGORITHMS.md, "The fixed-interval smoother").
-    pub fn smoothing_bytes(&self, steps: usize, recorded: usize) -> usize {
+    /// samples per series (zeros without `smooth`): the largest smoother
+    /// record of its methods (one method's at a time, freed at the end of
+    /// its backward pass, before that method's periodogram is made) and
+    /// the smoothed histories (docs/ALGORITHMS.md, "The fixed-interval
+    /// smoother").
+    pub fn smoothing_bytes(&self, steps: usize, recorded: usize) -> (usize, usize) {
         if !self.scenario.smooth {
-            return 0;
+            return (0, 0);
         }
         let (g, n) = (self.model.g(), self.model.n());
         let sizes = self
@@ -298,7 +302,7 @@ impl Setup {
             .max()
             .unwrap_or(0);
         let histories = recorded * sizes.count() * 7 * g * std::mem::size_of::<f64>();
-        record + histories
+        (record, histories)
     }
 
     /// The consistent initial state of `l` (position problem at its

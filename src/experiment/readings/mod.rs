@@ -123,7 +123,8 @@ pub fn memory_estimate(
     let periodogram = rows * PERIODOGRAM_F64_PER_SAMPLE * f;
     let methods = setup.scenario.methods.len();
     let histories = recorded * f * (1 + 2 * (4 * g + n) + methods * (11 * g + n + m));
-    parsed + model + innovations + periodogram + histories + setup.smoothing_bytes(steps, recorded)
+    let (record, smoothed) = setup.smoothing_bytes(steps, recorded);
+    parsed + model + innovations + periodogram.max(record) + histories + smoothed
 }
 
 /// The most steps of readings (one row per step) that fit in
