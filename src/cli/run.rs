@@ -328,7 +328,12 @@ pub fn smoothed_table(r: &RunResult) -> String {
             row.extend(Level::ALL.iter().map(|&l| {
                 if s.rmse.estimates(l) {
                     let (smoothed, filtered) = (s.rmse.level(l)[i], m.rmse.level(l)[i]);
-                    format!("{} ({:.2}x)", sig3(smoothed), smoothed / filtered)
+                    // NaN: the recorded readings have no truth for it.
+                    if smoothed.is_nan() || filtered.is_nan() {
+                        sig3(smoothed)
+                    } else {
+                        format!("{} ({:.2}x)", sig3(smoothed), smoothed / filtered)
+                    }
                 } else {
                     NOT_ESTIMATED_CELL.to_string()
                 }
