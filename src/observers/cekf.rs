@@ -17,9 +17,8 @@
 
 use super::{leading_diagonal, Estimator, ObserverInput};
 use crate::filter::{ContinuousFilter, ContinuousModel, CovarianceRule};
-use crate::model::at_state::LinkageAt;
-use crate::model::linkage::MotionState;
-use crate::model::sensors::SensorSpec;
+use crate::model::linkage::{Dynamics, Linkage, MotionState};
+use crate::model::sensors::{MeasurementJacobian, SensorSet, SensorSpec};
 use nalgebra::DMatrix;
 
 /// The literature's reading intensity `Rc = Rv` (Cuadrado et al. 2009), as
@@ -105,10 +104,19 @@ fn build(input: &ObserverInput, rule: CovarianceRule) -> Result<Box<dyn Estimato
     let (g, nd) = (l.g(), l.n_dependent());
     let mut x0 = input.initial.q[nd..].to_vec();
     x0.extend_from_slice(&input.initial.qd[nd..]);
+    let m = input.sensors.len();
     let model = CekfModel {
-        at: LinkageAt::new(l.clone(), input.sensors.clone()),
+        dy: Dynamics::new(l),
+        hjac: MeasurementJacobian::new(l, m),
+        work: MotionState::zeros(l.n()),
+        zeros: vec![0.0; g],
+        zd: vec![0.0; g],
+        h3: DMatrix::zeros(m, 3 * g),
+        linkage: l.clone(),
+        sensors: input.sensors.clone(),
         state: input.initial.clone(),
         completed_at: vec![f64::NAN; 2 * g],
+        jacobians_at: vec![f64::NAN; 2 * g],
         a: DMatrix::zeros(g, g),
         b: DMatrix::zeros(g, g),
         plant_noise: vec![input.options.plant_noise; g],
@@ -132,13 +140,26 @@ fn build(input: &ObserverInput, rule: CovarianceRule) -> Result<Box<dyn Estimato
     Ok(Box::new(filter))
 }
 
-/// The linkage as the continuous filter's model.
+/// The linkage as the continuous filter's model: what `LinkageAt` does
+/// for the other total-state filters (the same calls on one `Dynamics`),
+/// with `A`, `B` computed once per iterate for both `F` and an
+/// accelerometer's row of `H`.
 #[derive(Debug, Clone)]
 pub struct CekfModel {
-    at: LinkageAt,
+    linkage: Linkage,
+    sensors: SensorSet,
+    dy: Dynamics,
+    hjac: MeasurementJacobian,
+    work: MotionState,
+    zeros: Vec<f64>,
+    zd: Vec<f64>,
+    /// `dh/d(z, zd, zdd)` (m x 3g).
+    h3: DMatrix<f64>,
     /// The consistent motion at `completed_at`.
     state: MotionState,
     completed_at: Vec<f64>,
+    /// Where `a` and `b` were computed (NaN: nowhere yet).
+    jacobians_at: Vec<f64>,
     a: DMatrix<f64>,
     b: DMatrix<f64>,
     plant_noise: Vec<f64>,
@@ -147,33 +168,63 @@ pub struct CekfModel {
     intensity_stds: Vec<f64>,
 }
 
+/// `a` and `b` hold the same bits.
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits())
+}
+
 impl CekfModel {
+    fn g(&self) -> usize {
+        self.linkage.g()
+    }
+
     /// `state` at `x`, solved again only when `x` changed (Newton evaluates
-    /// `f` and `h` at the same iterate).
+    /// `f` and `h` at the same iterate): `LinkageAt::complete`.
     fn complete(&mut self, x: &[f64]) -> Result<(), String> {
-        if self
-            .completed_at
-            .iter()
-            .zip(x)
-            .all(|(a, b)| a.to_bits() == b.to_bits())
-        {
+        if same_bits(&self.completed_at, x) {
             return Ok(());
         }
-        let g = self.at.g();
+        let g = self.g();
+        let nd = self.linkage.n_dependent();
         self.completed_at.fill(f64::NAN);
-        self.at.complete(&x[..g], &x[g..], &mut self.state)?;
+        // `A`, `B` belong to this completion (the position problem starts
+        // from the last one's dependent coordinates).
+        self.jacobians_at.fill(f64::NAN);
+        self.state.q[nd..].copy_from_slice(&x[..g]);
+        self.zd.copy_from_slice(&x[g..]);
+        self.dy
+            .settle(&self.linkage, &self.zd, &self.zeros, &mut self.state)?;
         self.completed_at.copy_from_slice(x);
+        Ok(())
+    }
+
+    /// `A`, `B` at `x` (completed), computed again only when `x` changed:
+    /// `LinkageAt::jacobians`.
+    fn jacobians(&mut self, x: &[f64]) -> Result<(), String> {
+        if same_bits(&self.jacobians_at, x) {
+            return Ok(());
+        }
+        self.jacobians_at.fill(f64::NAN);
+        self.dy.state_jacobians(
+            &self.linkage,
+            &self.state,
+            &self.zeros,
+            &mut self.work,
+            &mut self.a,
+            &mut self.b,
+        )?;
+        self.jacobians_at.copy_from_slice(x);
         Ok(())
     }
 }
 
 impl ContinuousModel for CekfModel {
     fn state_len(&self) -> usize {
-        2 * self.at.g()
+        2 * self.g()
     }
 
     fn reading_len(&self) -> usize {
-        self.at.sensors.len()
+        self.sensors.len()
     }
 
     fn reading_std(&self) -> &[f64] {
@@ -187,9 +238,9 @@ impl ContinuousModel for CekfModel {
         jac: &mut DMatrix<f64>,
     ) -> Result<(), String> {
         self.complete(x)?;
-        let g = self.at.g();
-        let nd = self.at.linkage.n_dependent();
-        self.at.jacobians(&self.state, &mut self.a, &mut self.b)?;
+        self.jacobians(x)?;
+        let g = self.g();
+        let nd = self.linkage.n_dependent();
         f[..g].copy_from_slice(&x[g..]);
         f[g..].copy_from_slice(&self.state.qdd[nd..]);
         jac.as_mut_slice().fill(0.0);
@@ -203,10 +254,39 @@ impl ContinuousModel for CekfModel {
         Ok(())
     }
 
+    /// `h` and `H = dh/d(z, zd)`: `LinkageAt::readings` and
+    /// `LinkageAt::reading_jacobian`, an accelerometer's row through the
+    /// `A`, `B` of `derivative` at the same `x` (the filter evaluates both
+    /// at each iterate) instead of computing them again.
     fn measure(&mut self, x: &[f64], y: &mut [f64], h: &mut DMatrix<f64>) -> Result<(), String> {
         self.complete(x)?;
-        self.at.readings(&self.state, y);
-        self.at.reading_jacobian(&self.state, h)
+        self.sensors.measure(&self.state, y);
+        let accelerations = self.sensors.derivative_order() == 2;
+        if accelerations {
+            self.jacobians(x)?;
+        }
+        let g = self.g();
+        self.hjac.compute(
+            &self.sensors,
+            &self.linkage,
+            &mut self.dy,
+            &self.state,
+            &mut self.h3,
+        )?;
+        for i in 0..self.sensors.len() {
+            for j in 0..g {
+                let (mut hz, mut hzd) = (self.h3[(i, j)], self.h3[(i, g + j)]);
+                if accelerations {
+                    for k in 0..g {
+                        hz += self.h3[(i, 2 * g + k)] * self.a[(k, j)];
+                        hzd += self.h3[(i, 2 * g + k)] * self.b[(k, j)];
+                    }
+                }
+                h[(i, j)] = hz;
+                h[(i, g + j)] = hzd;
+            }
+        }
+        Ok(())
     }
 
     fn absorb(&mut self, x: &mut [f64]) -> Result<(), String> {
