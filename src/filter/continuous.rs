@@ -77,7 +77,7 @@
 //!
 //! Nothing is allocated after [`ContinuousFilter::new`].
 
-use crate::linalg::{mul_into, Lu};
+use crate::linalg::{mul_into, Lu, Lyapunov};
 use nalgebra::DMatrix;
 
 /// What the continuous-time filter needs of a model.
@@ -246,13 +246,12 @@ pub struct ContinuousFilter<M> {
     x1: Vec<f64>,
     p1: DMatrix<f64>,
     /// The trapezoidal covariance's Newton step: `A = I/2 - dt/2 (F1 - P1 S1)`,
-    /// the Kronecker form `I (x) A + A (x) I` (n^2 x n^2) of
-    /// `A D + D A^T`, its LU, the right-hand side and scratch (n^2).
+    /// the solver of `A D + D A^T = -G` on `D`'s lower triangle
+    /// (`linalg::Lyapunov`), `-G` (n^2) and the step `D` (n^2).
     riccati_a: DMatrix<f64>,
-    riccati: DMatrix<f64>,
-    riccati_lu: Lu,
+    riccati: Lyapunov,
     riccati_rhs: Vec<f64>,
-    riccati_scratch: Vec<f64>,
+    riccati_step: Vec<f64>,
     start: Point,
     end: Point,
     fp: DMatrix<f64>,
@@ -371,10 +370,9 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
             x: x0,
             p1: p0.clone(),
             riccati_a: z(n, n),
-            riccati: z(n * n, n * n),
-            riccati_lu: Lu::new(n * n),
+            riccati: Lyapunov::new(n),
             riccati_rhs: vec![0.0; n * n],
-            riccati_scratch: vec![0.0; n * n],
+            riccati_step: vec![0.0; n * n],
             p: p0,
             start: Point::new(n, m),
             end: Point::new(n, m),
@@ -483,7 +481,7 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
             }
             if trapezoidal {
                 self.newton_on_covariance(dt, correcting)?;
-                p_change = max_abs(&self.riccati_rhs);
+                p_change = max_abs(&self.riccati_step);
                 if !p_change.is_finite() {
                     return Err(format!(
                         "the state covariance is not finite in the step's iterations (last change \
@@ -557,10 +555,12 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
     /// `G(P1) = P1 - P0 - dt/2 (Pdot0 + Pdot(x1, P1)) = 0` is quadratic in
     /// `P1`; its derivative along `D` is `A D + D A^T` with
     /// `A = I/2 - dt/2 (F1 - P1 S1)` (`S1 = H1^T W H1` symmetric), so the
-    /// step solves that Lyapunov equation, `A D + D A^T = -G`, by its
-    /// Kronecker form. A fixed point `P1 <- P0 + dt/2 (...)` would contract
-    /// only while `dt |P S|` < 1, which precise sensors break. Leaves the
-    /// change `D` in `riccati_rhs`. Needs `end.drive(p1, _)` done.
+    /// step solves that Lyapunov equation, `A D + D A^T = -G`, for a
+    /// symmetric `D` on its lower triangle (`linalg::Lyapunov`: n(n+1)/2
+    /// unknowns; the Kronecker form's n^2 give the same `D` to round-off).
+    /// A fixed point `P1 <- P0 + dt/2 (...)` would contract only while
+    /// `dt |P S|` < 1, which precise sensors break. Leaves the change `D`
+    /// in `riccati_step`. Needs `end.drive(p1, _)` done.
     fn newton_on_covariance(&mut self, dt: f64, correcting: bool) -> Result<(), String> {
         let n = self.p.nrows();
         self.end
@@ -580,24 +580,14 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
                 self.riccati_a[(i, j)] = if i == j { 0.5 } else { 0.0 } - 0.5 * dt * v;
             }
         }
-        // Column-major vec(D): entry (i, c) at c n + i. (I (x) A) acts on
-        // each column of D, (A (x) I) mixes the columns: (D A^T)(i, r) =
-        // sum_s D(i, s) A(r, s).
-        self.riccati.as_mut_slice().fill(0.0);
-        for c in 0..n {
-            for i in 0..n {
-                for j in 0..n {
-                    self.riccati[(c * n + i, c * n + j)] += self.riccati_a[(i, j)];
-                    self.riccati[(c * n + i, j * n + i)] += self.riccati_a[(c, j)];
-                }
-            }
-        }
-        self.riccati_lu.factor(&self.riccati).map_err(|e| {
-            format!("the trapezoidal covariance's Newton matrix is singular ({e:?})")
-        })?;
-        self.riccati_lu
-            .solve_in_place(&mut self.riccati_rhs, &mut self.riccati_scratch);
-        for (p, d) in self.p1.as_mut_slice().iter_mut().zip(&self.riccati_rhs) {
+        // `G` is symmetric but for round-off (`P S P`); the solver takes its
+        // symmetric part, and `D` is symmetric.
+        self.riccati
+            .solve(&self.riccati_a, &self.riccati_rhs, &mut self.riccati_step)
+            .map_err(|e| {
+                format!("the trapezoidal covariance's Newton matrix is singular ({e:?})")
+            })?;
+        for (p, d) in self.p1.as_mut_slice().iter_mut().zip(&self.riccati_step) {
             *p += d;
         }
         symmetrize(&mut self.p1);

@@ -10,14 +10,18 @@
 //!   reduced mass matrix, the innovation covariances).
 //! - `sparse.rs`: compressed sparse rows (the mass matrix).
 //! - `products.rs`: the dense products `a b` and `a^T b`.
+//! - `lyapunov.rs`: `A D + D A^T = C` for a symmetric `D`, on its lower
+//!   triangle (the trapezoidal covariance's Newton step).
 
 mod cholesky;
 mod lu;
+mod lyapunov;
 mod products;
 mod sparse;
 
 pub use cholesky::Cholesky;
 pub use lu::Lu;
+pub use lyapunov::Lyapunov;
 pub use products::{mul_into, mul_tr_into};
 pub use sparse::SparseRows;
 

@@ -1,0 +1,123 @@
+//! The Lyapunov equation `A D + D A^T = C` for a symmetric `D` (and a
+//! symmetric `C`), solved on the half-vectorization `vech(D)`: the
+//! `n (n + 1) / 2` entries of `D`'s lower triangle, one equation per entry
+//! of `C`'s lower triangle, by LU with partial pivoting. The Kronecker
+//! form `(I (x) A + A (x) I) vec(D) = vec(C)` has `n^2` unknowns; for a
+//! symmetric `C` its solution is symmetric (the operator commutes with the
+//! transpose), so both give the same `D`, to round-off, and the half form
+//! factors a matrix of 10 rows instead of 16 at `n = 4` (a quarter of the
+//! work) and of 3 instead of 4 at `n = 2`.
+//!
+//! Row `(i, j)`, `i >= j`, of the system: `sum_k A_ik D_kj + sum_k A_jk
+//! D_ik = C_ij`, with `D_kj` and `D_ik` read from the lower triangle.
+
+use super::{Lu, Singular};
+use nalgebra::DMatrix;
+
+/// A workspace for `n x n` Lyapunov equations with a symmetric solution.
+#[derive(Debug, Clone)]
+pub struct Lyapunov {
+    n: usize,
+    /// `index[c n + r]`: the position in `vech` of `D(r, c)` (and of
+    /// `D(c, r)`).
+    index: Vec<usize>,
+    /// The half-vectorized operator (`N x N`, `N = n (n + 1) / 2`).
+    system: DMatrix<f64>,
+    lu: Lu,
+    rhs: Vec<f64>,
+    scratch: Vec<f64>,
+}
+
+impl Lyapunov {
+    /// A workspace for `n x n` equations.
+    pub fn new(n: usize) -> Self {
+        let half = n * (n + 1) / 2;
+        let mut index = vec![0; n * n];
+        let mut next = 0;
+        for c in 0..n {
+            for r in c..n {
+                index[c * n + r] = next;
+                index[r * n + c] = next;
+                next += 1;
+            }
+        }
+        Self {
+            n,
+            index,
+            system: DMatrix::zeros(half, half),
+            lu: Lu::new(half),
+            rhs: vec![0.0; half],
+            scratch: vec![0.0; half],
+        }
+    }
+
+    /// Solves `A D + D A^T = C` for `a` (`n x n`) and the symmetric part of
+    /// `c` (column-major, `n^2`; `(C + C^T) / 2` is what is solved, `C` is
+    /// meant symmetric up to round-off), writing the symmetric `D` into
+    /// `d` (column-major, `n^2`). `Err` if the operator is singular (`A`
+    /// has two eigenvalues adding to zero, to `Lu`'s tolerance).
+    pub fn solve(&mut self, a: &DMatrix<f64>, c: &[f64], d: &mut [f64]) -> Result<(), Singular> {
+        let n = self.n;
+        debug_assert_eq!((a.shape(), c.len(), d.len()), ((n, n), n * n, n * n));
+        let (index, a) = (&self.index, a.as_slice());
+        let system = &mut self.system;
+        system.as_mut_slice().fill(0.0);
+        for j in 0..n {
+            for i in j..n {
+                let row = index[j * n + i];
+                for k in 0..n {
+                    // A_ik D_kj and A_jk D_ik.
+                    system[(row, index[j * n + k])] += a[k * n + i];
+                    system[(row, index[k * n + i])] += a[k * n + j];
+                }
+                self.rhs[row] = 0.5 * (c[j * n + i] + c[i * n + j]);
+            }
+        }
+        self.lu.factor(system)?;
+        self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
+        for (k, v) in d.iter_mut().enumerate() {
+            *v = self.rhs[index[k]];
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::sample;
+
+    /// Against the Kronecker form solved by nalgebra, for the sizes of the
+    /// presets' continuous filters (2, 4) and others.
+    #[test]
+    fn lyapunov_matches_the_kronecker_form() {
+        for n in 1..7 {
+            let a = sample(n, 3 + n as u64);
+            let c0 = sample(n, 11 + n as u64);
+            let c = &c0 + c0.transpose();
+            let i = DMatrix::<f64>::identity(n, n);
+            let k = i.kronecker(&a) + a.kronecker(&i);
+            let expected = k
+                .lu()
+                .solve(&nalgebra::DVector::from_column_slice(c.as_slice()))
+                .unwrap();
+            let mut d = vec![f64::NAN; n * n];
+            let mut lyapunov = Lyapunov::new(n);
+            lyapunov.solve(&a, c.as_slice(), &mut d).unwrap();
+            for (got, want) in d.iter().zip(expected.iter()) {
+                assert!((got - want).abs() < 1e-12 * (1.0 + want.abs()), "n = {n}");
+            }
+            let dm = DMatrix::from_column_slice(n, n, &d);
+            assert!(
+                (&a * &dm + &dm * a.transpose() - &c).amax() < 1e-12,
+                "n = {n}"
+            );
+        }
+        // A singular operator: A with eigenvalues 1 and -1.
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, -1.0]);
+        let mut d = [0.0; 4];
+        assert!(Lyapunov::new(2)
+            .solve(&a, &[1.0, 0.0, 0.0, 1.0], &mut d)
+            .is_err());
+    }
+}
