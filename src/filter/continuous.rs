@@ -53,7 +53,10 @@
 //! (`ContinuousFilter::newton_on_covariance`), so `x1` and `P1` converge
 //! together, also where a fixed-point iteration on `P1` would not (it
 //! contracts only while `dt |P H^T W H|` < 1, which precise sensors break).
-//! The step has
+//! The state's Newton step then takes the residual and `J` at the `P1` just
+//! updated (`g1` is linear in `P1`: a block Gauss-Seidel step on the
+//! coupled `(x1, P1)`, one to three iterations fewer a step than from the
+//! residual at the previous `P1`, to the same tolerance). The step has
 //! converged when `max|r| <= tol (1 + max|x1|)` and, trapezoidal, the last
 //! change of `P1` is `<= tol (1 + max|P1|)`; after `max_iterations`
 //! evaluations without that, the step is an `Err` giving the residual.
@@ -495,6 +498,16 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
             {
                 converged = true;
                 break;
+            }
+            if trapezoidal && correcting {
+                // The state's step from the residual at the P1 just
+                // updated (`g1` is linear in P1: the block Gauss-Seidel
+                // step of the coupled system), and J with its K1.
+                self.end.drive(&self.p1, correcting);
+                for i in 0..n {
+                    self.residual[i] =
+                        self.x1[i] - self.x[i] - 0.5 * dt * (self.start.g[i] + self.end.g[i]);
+                }
             }
             // J = I - dt/2 (F1 - K1 H1), K1 H1 = P S.
             for j in 0..n {
