@@ -110,6 +110,62 @@ impl Cholesky {
         }
     }
 
+    /// Replaces each row `b_i` of `b` (`r x n`) by `a^-1 b_i^T` (as a row:
+    /// `b a^-1`, `a` symmetric), all rows at once. Each row gets exactly
+    /// the arithmetic of [`Cholesky::solve_in_place`] (the same products
+    /// and subtractions in the same order), so the bits are the same; the
+    /// rows run side by side in the inner loops (contiguous in `b`'s
+    /// columns) instead of one after the other.
+    pub fn solve_rows_in_place(&self, b: &mut DMatrix<f64>) {
+        let n = self.n;
+        debug_assert_eq!(b.ncols(), n);
+        match b.nrows() {
+            #[cfg(not(target_arch = "wasm32"))]
+            16 => self.solve_rows_any(b, 16),
+            #[cfg(not(target_arch = "wasm32"))]
+            10 => self.solve_rows_any(b, 10),
+            r => self.solve_rows_any(b, r),
+        }
+    }
+
+    #[inline(always)]
+    fn solve_rows_any(&self, b: &mut DMatrix<f64>, r: usize) {
+        let n = self.n;
+        let (l, inv) = (&self.l[..n * n], &self.inverse_diagonal[..n]);
+        let b = &mut b.as_mut_slice()[..r * n];
+        // Forward, L y = b: y_i = (b_i - sum_{k < i} L_ik y_k) / L_ii, the
+        // subtractions in increasing k.
+        for i in 0..n {
+            let (done, rest) = b.split_at_mut(i * r);
+            let col = &mut rest[..r];
+            for k in 0..i {
+                let f = l[k * n + i];
+                for (x, y) in col.iter_mut().zip(&done[k * r..(k + 1) * r]) {
+                    *x -= f * y;
+                }
+            }
+            for x in col.iter_mut() {
+                *x *= inv[i];
+            }
+        }
+        // Backward, L^T x = y: x_i = (y_i - sum_{k > i} L_ki x_k) / L_ii,
+        // the subtractions in increasing k.
+        for i in (0..n).rev() {
+            let (head, done) = b.split_at_mut((i + 1) * r);
+            let col = &mut head[i * r..];
+            for k in i + 1..n {
+                let f = l[i * n + k];
+                let y = &done[(k - i - 1) * r..(k - i) * r];
+                for (x, y) in col.iter_mut().zip(y) {
+                    *x -= f * y;
+                }
+            }
+            for x in col.iter_mut() {
+                *x *= inv[i];
+            }
+        }
+    }
+
     /// log det(a) = 2 sum log L_ii.
     pub fn log_det(&self) -> f64 {
         let n = self.n;
@@ -122,6 +178,27 @@ mod tests {
     use super::*;
     use crate::linalg::sample;
     use nalgebra::DVector;
+
+    /// The rows solved together carry the bits of one solve each.
+    #[test]
+    fn rows_solved_together_equal_one_solve_each_bit_for_bit() {
+        for (n, r) in [(1, 3), (3, 16), (4, 10), (5, 7), (12, 16)] {
+            let b0 = sample(n, 7);
+            let a = &b0 * b0.transpose() + DMatrix::identity(n, n);
+            let mut ch = Cholesky::new(n);
+            ch.factor(&a).unwrap();
+            let rhs = DMatrix::from_fn(r, n, |i, j| libm::sin((i * n + j) as f64) + 0.25);
+            let mut together = rhs.clone();
+            ch.solve_rows_in_place(&mut together);
+            for i in 0..r {
+                let mut row: Vec<f64> = (0..n).map(|j| rhs[(i, j)]).collect();
+                ch.solve_in_place(&mut row);
+                for j in 0..n {
+                    assert_eq!(together[(i, j)].to_bits(), row[j].to_bits(), "n={n} r={r}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn cholesky_solves_and_rejects_indefinite() {

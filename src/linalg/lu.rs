@@ -49,6 +49,10 @@ impl Lu {
             3 => self.factor_fixed::<3>(a),
             4 => self.factor_fixed::<4>(a),
             6 => self.factor_fixed::<6>(a),
+            // The five-bar's trapezoidal covariance step (`Lyapunov`,
+            // 4 x 4: 10 unknowns), natively: the wasm build's size budget.
+            #[cfg(not(target_arch = "wasm32"))]
+            10 => self.factor_fixed::<10>(a),
             n => self.factor_any(a, n),
         }
     }
@@ -123,6 +127,8 @@ impl Lu {
             3 => self.solve_sized(b, &mut [0.0; 3], 3),
             4 => self.solve_sized(b, &mut [0.0; 4], 4),
             6 => self.solve_sized(b, &mut [0.0; 6], 6),
+            #[cfg(not(target_arch = "wasm32"))]
+            10 => self.solve_sized(b, &mut [0.0; 10], 10),
             n => self.solve_sized(b, scratch, n),
         }
     }
