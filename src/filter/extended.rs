@@ -60,7 +60,7 @@
 //! [`ExtendedFilter::new`]; a covariance that stops being positive definite
 //! or a state that stops being finite is an `Err` naming it.
 
-use crate::linalg::{mul_into, Cholesky};
+use crate::linalg::{mul_into, mul_sparse_into, Cholesky};
 use nalgebra::DMatrix;
 
 /// A model observed by [`ExtendedFilter`]: the discrete dynamics `f`, the
@@ -185,7 +185,6 @@ pub struct ExtendedFilter<M> {
     innovation: Vec<f64>,
     /// Reading noise std (the model's, taken once: `Rv` is constant).
     std: Vec<f64>,
-    row: Vec<f64>,
     // The constraint passes' workspaces (k = the model's constraint count).
     c: Vec<f64>,
     cj: DMatrix<f64>,
@@ -196,7 +195,6 @@ pub struct ExtendedFilter<M> {
     xi: DMatrix<f64>,
     kc: DMatrix<f64>,
     chol_c: Cholesky,
-    row_c: Vec<f64>,
     residual: ConstraintResidual,
 }
 
@@ -261,7 +259,6 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
             expected: vec![0.0; m],
             innovation: vec![0.0; m],
             std,
-            row: vec![0.0; m],
             c: vec![0.0; k],
             cj: z(k, n),
             ct: z(n, k),
@@ -271,7 +268,6 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
             xi: z(k, k),
             kc: z(n, k),
             chol_c: Cholesky::new(k),
-            row_c: vec![0.0; k],
             residual: ConstraintResidual::default(),
             model,
         })
@@ -353,16 +349,10 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
         self.chol
             .factor(&self.s)
             .map_err(|_| "the innovation covariance S is not positive definite".to_string())?;
-        // K = P- H^T S^-1, row by row: S k_i^T = (P- H^T)_i^T (S symmetric).
-        for i in 0..n {
-            for j in 0..m {
-                self.row[j] = self.pht[(i, j)];
-            }
-            self.chol.solve_in_place(&mut self.row);
-            for j in 0..m {
-                self.k[(i, j)] = self.row[j];
-            }
-        }
+        // K = P- H^T S^-1, row by row: S k_i^T = (P- H^T)_i^T (S symmetric),
+        // the rows solved side by side (the bits of one solve each).
+        self.k.copy_from(&self.pht);
+        self.chol.solve_rows_in_place(&mut self.k);
         for i in 0..n {
             self.x[i] += (0..m)
                 .map(|j| self.k[(i, j)] * self.innovation[j])
@@ -411,7 +401,8 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
                 // P C^T and C P C^T at the current linearization.
                 self.cj.transpose_to(&mut self.ct);
                 mul_into(&mut self.pct, 1.0, &self.p, &self.ct);
-                mul_into(&mut self.w, 1.0, &self.cj, &self.pct);
+                // C is sparse (a constraint reads a few coordinates).
+                mul_sparse_into(&mut self.w, &self.cj, &self.pct);
                 symmetrize(&mut self.w);
                 if passes == 0 {
                     self.xi.copy_from(&self.w);
@@ -425,16 +416,9 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
                         passes + 1
                     )
                 })?;
-                // K = P C^T (C P C^T + Xi)^-1, row by row.
-                for i in 0..n {
-                    for j in 0..k {
-                        self.row_c[j] = self.pct[(i, j)];
-                    }
-                    self.chol_c.solve_in_place(&mut self.row_c);
-                    for j in 0..k {
-                        self.kc[(i, j)] = self.row_c[j];
-                    }
-                }
+                // K = P C^T (C P C^T + Xi)^-1, row by row (side by side).
+                self.kc.copy_from(&self.pct);
+                self.chol_c.solve_rows_in_place(&mut self.kc);
                 for i in 0..n {
                     self.x[i] -= (0..k).map(|j| self.kc[(i, j)] * self.c[j]).sum::<f64>();
                 }

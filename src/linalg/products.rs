@@ -62,6 +62,45 @@ fn mul_columns(
     }
 }
 
+/// `out = a * b` for a sparse `a` (at most 16 x 16; larger ones take
+/// [`mul_into`]): the products of `a`'s nonzero entries only, each entry of
+/// `out` summed over the same `p` in the same increasing order as
+/// [`mul_into`]'s (a zero of `a` adds a zero there, which changes no sum
+/// that starts at +0), so the bits are [`mul_into`]'s with `alpha = 1`.
+/// The constraint Jacobian `C` of the SCKF's passes is two-thirds zeros.
+pub fn mul_sparse_into(out: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    const MAX: usize = 16;
+    let (n, k, m) = (a.nrows(), a.ncols(), b.ncols());
+    debug_assert_eq!((b.nrows(), out.nrows(), out.ncols()), (k, n, m));
+    if n > MAX || k > MAX {
+        return mul_into(out, 1.0, a, b);
+    }
+    // Per column p of a, its nonzero rows.
+    let mut rows = [[0u8; MAX]; MAX];
+    let mut counts = [0usize; MAX];
+    let a = &a.as_slice()[..n * k];
+    for (p, column) in a.chunks_exact(n).enumerate() {
+        for (i, v) in column.iter().enumerate() {
+            if *v != 0.0 {
+                rows[p][counts[p]] = i as u8;
+                counts[p] += 1;
+            }
+        }
+    }
+    let (b, o) = (&b.as_slice()[..k * m], &mut out.as_mut_slice()[..n * m]);
+    for (col, bj) in o.chunks_exact_mut(n).zip(b.chunks_exact(k)) {
+        col.fill(0.0);
+        for (p, &f) in bj.iter().enumerate() {
+            if f != 0.0 {
+                let ap = &a[p * n..(p + 1) * n];
+                for &i in &rows[p][..counts[p]] {
+                    col[i as usize] += f * ap[i as usize];
+                }
+            }
+        }
+    }
+}
+
 /// `out = a^T * b`.
 pub fn mul_tr_into(out: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
     let (k, n, m) = (a.nrows(), a.ncols(), b.ncols());
@@ -96,6 +135,29 @@ mod tests {
             let mut out = DMatrix::from_element(n, n, f64::NAN);
             mul_into(&mut out, 1.0, &a, &b);
             assert!((out - &a * &b).amax() < 1e-12, "n = {n}");
+        }
+        // The sparse product: mul_into's bits, zeros of a and b skipped.
+        for (n, k, m) in [(12, 16, 12), (6, 8, 6), (3, 5, 2), (17, 4, 3)] {
+            let a = DMatrix::from_fn(n, k, |i, j| {
+                if (i * 5 + j * 3) % 3 == 0 {
+                    libm::sin((i * k + j) as f64)
+                } else {
+                    0.0
+                }
+            });
+            let b = DMatrix::from_fn(k, m, |i, j| {
+                if (i + j) % 4 == 1 {
+                    0.0
+                } else {
+                    libm::cos((i * m + j) as f64) - 0.3
+                }
+            });
+            let (mut dense, mut sparse) = (DMatrix::zeros(n, m), DMatrix::from_element(n, m, 9.0));
+            mul_into(&mut dense, 1.0, &a, &b);
+            mul_sparse_into(&mut sparse, &a, &b);
+            for (x, y) in dense.iter().zip(sparse.iter()) {
+                assert_eq!(x.to_bits(), y.to_bits(), "{n} x {k} x {m}");
+            }
         }
         let a = sample(5, 1).resize(5, 3, 0.5);
         let c = sample(5, 4).resize(5, 4, 2.0);
