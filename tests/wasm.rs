@@ -1534,3 +1534,290 @@ fn paper_tables_are_the_cores_for_the_same_runs() {
         "the cost rows"
     );
 }
+
+// ---------------------------------------------------------------------------
+// The fixed-interval smoother (scenario `smooth`, option `smooth`)
+
+/// Four-bar, encoder, 10 s (2,001 recorded steps, stride 1), two methods
+/// with force states, one without, one without a smoother.
+const SMOOTH: &str = r#"{"duration": 10, "warmup": 2, "methods": ["errorEKF", "AerrorEKF_SH", "errorEKF_CF", "DEKF"],
+    "filter": {"mlWindow": 50, "shWindow": 50}}"#;
+
+/// `target/release/mbkf run` on SMOOTH with `"smooth": true`, `--json`
+/// (2026-12-21): the filtered and smoothed RMSE (position, force) of
+/// errorEKF, AerrorEKF_SH and errorEKF_CF (no force). The four-bar's
+/// results are native's to the last bit (docs/API.md, "Equality with the
+/// native build").
+const SMOOTH_NATIVE: [(&str, [f64; 2], [f64; 2]); 3] = [
+    (
+        "errorEKF",
+        [0.005008279464084144, 7.619330898604979],
+        [0.0020480193154442613, 3.039980709889907],
+    ),
+    (
+        "AerrorEKF_SH",
+        [0.006139250497688813, 9.373538228261094],
+        [0.002274150255914881, 4.328931789227038],
+    ),
+    (
+        "errorEKF_CF",
+        [0.005464718535947353, f64::NAN],
+        [0.0022664206056633484, f64::NAN],
+    ),
+];
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs().max(1e-300)
+}
+
+fn has(v: &JsValue, key: &str) -> bool {
+    Reflect::has(v, &JsValue::from_str(key)).unwrap_or(false)
+}
+
+/// The RMSE of `estimate` against `truth` over the samples from `from` on.
+fn rmse_from(estimate: &[f64], truth: &[f64], from: usize) -> f64 {
+    assert_eq!(estimate.len(), truth.len());
+    let sq: f64 = estimate[from..]
+        .iter()
+        .zip(&truth[from..])
+        .map(|(e, t)| (e - t) * (e - t))
+        .sum();
+    (sq / (estimate.len() - from) as f64).sqrt()
+}
+
+fn smoothed_run(options: Option<&str>, scenario: &str) -> JsValue {
+    wasm::run_scenario(js(scenario), None, options.map(|t| js(t).unchecked_into()))
+        .unwrap_or_else(|e| panic!("{}", message(&e)))
+}
+
+#[wasm_bindgen_test]
+fn smoothed_results_are_the_native_ones_and_their_series_run_forward() {
+    let r = smoothed_run(Some(r#"{"smooth": true}"#), SMOOTH);
+    assert_eq!(get(&get(&r, "scenario"), "smooth").as_bool(), Some(true));
+    let summaries = list(&get(&r, "methods"));
+    let h = get(&r, "history");
+    let histories = list(&get(&h, "methods"));
+    let n = floats(&get(&h, "time")).len();
+    assert_eq!(n, 2001, "stride 1");
+    let truth = |level: &str| floats(&at(&get(&get(&h, "truth"), level), 0));
+    // Statistics from t = warmup (step 400) on, as the core's.
+    let from = 400;
+    for (i, (name, filtered, smoothed)) in SMOOTH_NATIVE.iter().enumerate() {
+        let (s, mh) = (&summaries[i], &histories[i]);
+        assert_eq!(get(s, "method").as_string().as_deref(), Some(*name));
+        let rmse = to_json(&get(s, "rmse"));
+        let sm = to_json(&get(&get(s, "smoothed"), "rmse"));
+        let seconds = get(&get(s, "smoothed"), "seconds").as_f64().unwrap();
+        assert!(seconds.is_finite() && seconds >= 0.0, "{name}: {seconds}");
+        let pos = |v: &Value| v["position"][0].as_f64().unwrap();
+        assert!(close(pos(&rmse), filtered[0], 1e-9), "{name}: {rmse}");
+        assert!(close(pos(&sm), smoothed[0], 1e-9), "{name}: {sm}");
+        assert!(pos(&sm) < pos(&rmse), "{name}: smoothing helps");
+        if filtered[1].is_nan() {
+            assert_eq!(sm["force"], "not estimated", "{name}");
+        } else {
+            let f = |v: &Value| v["force"][0].as_f64().unwrap();
+            assert!(close(f(&sm), smoothed[1], 1e-9), "{name}: {sm}");
+            assert!(f(&sm) < f(&rmse), "{name}: force smoothed better");
+        }
+        // The series: as long as the filtered ones, no coordinates, force
+        // only where estimated, the covariance's 3g.
+        let smh = get(mh, "smoothed");
+        let motion = get(&smh, "motion");
+        for level in ["position", "velocity", "acceleration"] {
+            let a = floats(&at(&get(&motion, level), 0));
+            assert_eq!(a.len(), n, "{name}.smoothed.{level}");
+            assert_eq!(
+                a.len(),
+                floats(&at(&get(&get(mh, "motion"), level), 0)).len()
+            );
+        }
+        assert_eq!(len(&get(&motion, "coordinates")), 0);
+        assert_eq!(
+            len(&get(&motion, "force")),
+            u32::from(!filtered[1].is_nan()),
+            "{name}"
+        );
+        let cov = list(&get(&smh, "covariance"));
+        assert_eq!(cov.len(), 3);
+        assert!(cov.iter().all(|c| floats(c).len() == n));
+        // The series run forward in time: their RMSE against the truth at
+        // the same samples is the summary's (a series left in the backward
+        // pass's order would not be), as the filtered ones' is.
+        let position = floats(&at(&get(&motion, "position"), 0));
+        assert!(
+            close(
+                rmse_from(&position, &truth("position"), from),
+                smoothed[0],
+                1e-9
+            ),
+            "{name}: smoothed position series against the truth"
+        );
+        let fpos = floats(&at(&get(&get(mh, "motion"), "position"), 0));
+        assert!(close(
+            rmse_from(&fpos, &truth("position"), from),
+            filtered[0],
+            1e-9
+        ));
+        if !filtered[1].is_nan() {
+            let force = floats(&at(&get(&motion, "force"), 0));
+            assert!(
+                close(rmse_from(&force, &truth("force"), from), smoothed[1], 1e-9),
+                "{name}: smoothed force series against the reference force"
+            );
+        }
+        // At the last step the smoothed estimate is the filtered one.
+        assert!(
+            (last(&position) - last(&fpos)).abs() <= 1e-9 * last(&fpos).abs().max(1.0),
+            "{name}: {} vs {}",
+            last(&position),
+            last(&fpos)
+        );
+    }
+    // DEKF has no smoother: nothing smoothed, and the keys are absent.
+    assert_eq!(
+        get(&summaries[3], "method").as_string().as_deref(),
+        Some("DEKF")
+    );
+    assert!(!has(&summaries[3], "smoothed"));
+    assert!(!has(&histories[3], "smoothed"));
+}
+
+#[wasm_bindgen_test]
+fn the_smooth_option_overrides_the_scenario() {
+    let short = r#"{"duration": 2, "warmup": 0.5, "methods": ["errorEKF"], "filter": {"mlWindow": 50, "shWindow": 50}"#;
+    let smoothing = format!(r#"{short}, "smooth": true}}"#);
+    let plain = format!("{short}}}");
+    let smoothed = |r: &JsValue| {
+        let m = at(&get(r, "methods"), 0);
+        let h = at(&get(&get(r, "history"), "methods"), 0);
+        assert_eq!(has(&m, "smoothed"), has(&h, "smoothed"));
+        has(&m, "smoothed")
+    };
+    assert!(
+        smoothed(&smoothed_run(None, &smoothing)),
+        "the scenario's field"
+    );
+    assert!(!smoothed(&smoothed_run(None, &plain)), "default false");
+    let off = smoothed_run(Some(r#"{"smooth": false}"#), &smoothing);
+    assert!(!smoothed(&off));
+    assert_eq!(get(&get(&off, "scenario"), "smooth").as_bool(), Some(false));
+    assert!(smoothed(&smoothed_run(Some(r#"{"smooth": true}"#), &plain)));
+    // The same numbers by the field and by the option.
+    let a = smoothed_run(None, &smoothing);
+    let b = smoothed_run(Some(r#"{"smooth": true, "maxPoints": 50}"#), &plain);
+    let rmse = |r: &JsValue| to_json(&get(&get(&at(&get(r, "methods"), 0), "smoothed"), "rmse"));
+    assert_eq!(rmse(&a), rmse(&b));
+    let e = wasm::run_scenario(
+        js(&plain),
+        None,
+        Some(js(r#"{"smooth": "yes"}"#).unchecked_into()),
+    )
+    .unwrap_err();
+    assert!(
+        message(&e).starts_with("options.smooth:"),
+        "{}",
+        message(&e)
+    );
+    assert_eq!(get(&e, "kind").as_string().as_deref(), Some("parse"));
+    let e = wasm::run_scenario(js(&format!(r#"{short}, "smooth": 1}}"#)), None, None).unwrap_err();
+    assert!(message(&e).starts_with("smooth:"), "{}", message(&e));
+}
+
+#[wasm_bindgen_test]
+fn method_details_say_which_methods_smooth() {
+    let p = to_json(&wasm::presets().unwrap());
+    let smoothing: Vec<&str> = p["methodDetails"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| m["smooths"].as_bool().expect("smooths: a boolean"))
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        smoothing,
+        [
+            "errorEKF",
+            "AerrorEKF",
+            "AerrorEKF_SH",
+            "errorEKF_SHaug",
+            "AerrorEKF_SHaug",
+            "errorEKF_CF",
+            "errorEKF_EJ"
+        ]
+    );
+}
+
+#[wasm_bindgen_test]
+fn observed_readings_smooth_as_the_simulated_run() {
+    use mbkf::wasm::observe::{observe_readings, readings_csv};
+    let text = r#"{"duration": 3, "warmup": 0.5, "methods": ["errorEKF", "errorEKF_CF", "DEKF"], "filter": {"mlWindow": 50, "shWindow": 50}}"#;
+    let opts = || Some(js(r#"{"smooth": true}"#).unchecked_into());
+    let r = wasm::run_scenario(JsValue::from_str(text), None, opts()).unwrap();
+    let csv = readings_csv(JsValue::from_str(text), None).unwrap();
+    let o = observe_readings(
+        JsValue::from_str(text),
+        JsValue::from_str(&csv),
+        None,
+        opts(),
+    )
+    .unwrap();
+    let plain =
+        observe_readings(JsValue::from_str(text), JsValue::from_str(&csv), None, None).unwrap();
+    for i in 0..3 {
+        let smoothed = |r: &JsValue| {
+            let m = at(&get(r, "methods"), i);
+            let h = at(&get(&get(r, "history"), "methods"), i);
+            (
+                to_json(&get(&get(&m, "smoothed"), "rmse")),
+                digest_motion(&get(&get(&h, "smoothed"), "motion")),
+                has(&m, "smoothed"),
+            )
+        };
+        let (a, b) = (smoothed(&r), smoothed(&o));
+        assert_eq!(a.2, i < 2, "method {i}");
+        assert_eq!(a.2, b.2);
+        if a.2 {
+            assert_eq!(a.0, b.0, "the smoothed RMSE, bit for bit");
+            assert_eq!(a.1, b.1, "the smoothed series");
+        }
+        assert!(!smoothed(&plain).2, "without the option, not smoothed");
+    }
+}
+
+#[wasm_bindgen_test]
+fn smoothed_history_columns_lead_to_the_smoothed_series() {
+    let r = smoothed_run(
+        Some(r#"{"smooth": true}"#),
+        r#"{"duration": 2, "warmup": 0.5, "methods": ["errorEKF", "errorEKF_CF", "DEKF"], "filter": {"mlWindow": 50, "shWindow": 50}}"#,
+    );
+    let of = js(r#"{"methods": ["errorEKF", "errorEKF_CF", "DEKF"], "smooth": true}"#);
+    Reflect::set(&of, &"labels".into(), &get(&r, "labels")).unwrap();
+    let cols = to_json(&wasm::history_columns(of).unwrap());
+    let cols = cols.as_array().unwrap();
+    let smoothed: Vec<(&str, &str)> = cols
+        .iter()
+        .filter(|c| c["name"].as_str().unwrap().contains(".smoothed."))
+        .map(|c| (c["name"].as_str().unwrap(), c["path"].as_str().unwrap()))
+        .collect();
+    assert!(
+        smoothed.contains(&(
+            "errorEKF.smoothed.crank.force",
+            "methods.0.smoothed.motion.force.0"
+        )),
+        "{smoothed:?}"
+    );
+    assert!(smoothed
+        .iter()
+        .any(|(n, _)| n.starts_with("errorEKF_CF.smoothed.crank.position")));
+    assert!(!smoothed
+        .iter()
+        .any(|(n, _)| n.starts_with("errorEKF_CF.smoothed.crank.force")));
+    assert!(!smoothed.iter().any(|(n, _)| n.starts_with("DEKF.")));
+    let h = get(&r, "history");
+    let n = floats(&get(&h, "time")).len();
+    let at = |path: &str| path.split('.').fold(h.clone(), |v, k| get(&v, k));
+    for (name, path) in &smoothed {
+        assert_eq!(floats(&at(path)).len(), n, "{name} at {path}");
+    }
+}

@@ -4,8 +4,8 @@
 
 use super::convert::{
     error_to_js, hook, js_error, now_seconds, parse_error_to_js, read_optional, read_scenario,
-    read_with, run_result_to_js, scenario_and_setup, set, to_js, ProgressCallback, RunOptionsArg,
-    SweepGridArg,
+    read_with, run_result_to_js, scenario_and_setup, scenario_and_setup_smoothing, set, to_js,
+    ProgressCallback, RunOptionsArg, SweepGridArg,
 };
 use super::presets::presets_value;
 use super::progress::JsMonitor;
@@ -82,7 +82,7 @@ pub fn run_scenario_with_clock(
     hook();
     let mut monitor = JsMonitor::with_clock(on_progress, clock)?;
     let options = RunOptions::read(options)?;
-    let (scenario, _) = scenario_and_setup(&scenario)?;
+    let (scenario, _) = scenario_and_setup_smoothing(&scenario, options.smooth)?;
     let result = run::run_with(
         &scenario,
         options.max_points,
@@ -99,11 +99,14 @@ pub fn run_scenario_with_clock(
 pub(crate) struct Validated {
     pub(crate) max_points: usize,
     pub(crate) open_loop: run::OpenLoop,
+    /// Replaces the scenario's `smooth` when given.
+    pub(crate) smooth: Option<bool>,
 }
 
 impl RunOptions {
     /// The validated options: `maxPoints` (default: every history point the
-    /// core keeps), `openLoop` (default: simulated).
+    /// core keeps), `openLoop` (default: simulated), `smooth` (default: the
+    /// scenario's).
     pub(crate) fn read(options: Option<RunOptionsArg>) -> Result<Validated, JsValue> {
         let options = read_optional::<RunOptions>(options.map(Into::into), "options")?;
         let open_loop = match options.open_loop {
@@ -121,6 +124,7 @@ impl RunOptions {
         Ok(Validated {
             max_points,
             open_loop,
+            smooth: options.smooth,
         })
     }
 }
@@ -134,6 +138,9 @@ pub(crate) struct RunOptions {
     /// `false`: skip the model's open-loop simulation (`history.model`
     /// empty; runScenario only).
     pub(crate) open_loop: Option<bool>,
+    /// Replaces the scenario's `smooth` field: run the smoothing methods'
+    /// fixed-interval smoother after their forward pass.
+    pub(crate) smooth: Option<bool>,
 }
 
 /// A random u32 for a "new seed" button (the noise itself always comes

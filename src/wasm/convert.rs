@@ -21,7 +21,7 @@ extern "C" {
     #[wasm_bindgen(typescript_type = "ProgressCallback")]
     pub type ProgressCallback;
 
-    /// `{maxPoints?}` (typed in the .d.ts).
+    /// `{maxPoints?, openLoop?, smooth?}` (typed in the .d.ts).
     #[wasm_bindgen(typescript_type = "RunOptions")]
     pub type RunOptionsArg;
 
@@ -155,7 +155,20 @@ pub(crate) fn read_scenario(input: &JsValue) -> Result<Scenario, FieldError> {
 /// The scenario and everything `Setup::new` checks (assembly of both
 /// linkages included), as JS errors.
 pub(crate) fn scenario_and_setup(input: &JsValue) -> Result<(Scenario, Setup), JsValue> {
-    let scenario = read_scenario(input).map_err(|e| parse_error_to_js(&e))?;
+    scenario_and_setup_smoothing(input, None)
+}
+
+/// [`scenario_and_setup`] with the scenario's `smooth` replaced by
+/// `smooth` when given (the run options' override), before the checks:
+/// the memory a run needs depends on it.
+pub(crate) fn scenario_and_setup_smoothing(
+    input: &JsValue,
+    smooth: Option<bool>,
+) -> Result<(Scenario, Setup), JsValue> {
+    let mut scenario = read_scenario(input).map_err(|e| parse_error_to_js(&e))?;
+    if let Some(smooth) = smooth {
+        scenario.smooth = smooth;
+    }
     let setup = Setup::new(&scenario).map_err(|e| error_to_js(&e))?;
     Ok((scenario, setup))
 }
@@ -222,15 +235,28 @@ pub fn run_result_to_js(r: &RunResult) -> Result<JsValue, JsValue> {
                         .into_js(),
                 })
                 .collect();
-            Obj::new()
+            let out = Obj::new()
                 .with("method", m.method.name())
                 .with("motion", motion_to_js(&m.motion))
                 .with("innovation", series(&m.innovation))
                 .with("plantNoise", series(&m.plant_noise))
                 .with("psi", series(&m.psi))
                 .with("covariance", series(&m.covariance))
-                .with("periodograms", periodograms)
-                .into_js()
+                .with("periodograms", periodograms);
+            // Absent (not null) when the method did not smooth, as in the
+            // summaries' JSON.
+            match &m.smoothed {
+                Some(sm) => out
+                    .with(
+                        "smoothed",
+                        Obj::new()
+                            .with("motion", motion_to_js(&sm.motion))
+                            .with("covariance", series(&sm.covariance))
+                            .into_js(),
+                    )
+                    .into_js(),
+                None => out.into_js(),
+            }
         })
         .collect();
     let history = Obj::new()

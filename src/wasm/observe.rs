@@ -5,8 +5,8 @@
 
 use super::api::RunOptions;
 use super::convert::{
-    hook, js_error, run_result_to_js, scenario_and_setup, set, to_js, ProgressCallback,
-    RunOptionsArg,
+    hook, js_error, run_result_to_js, scenario_and_setup, scenario_and_setup_smoothing, set, to_js,
+    ProgressCallback, RunOptionsArg,
 };
 use super::progress::JsMonitor;
 use crate::error::FieldError;
@@ -90,13 +90,19 @@ pub fn observe_readings(
 ) -> Result<JsValue, JsValue> {
     hook();
     let mut monitor = JsMonitor::new(on_progress)?;
-    let max_points = RunOptions::read(options)?.max_points;
+    let options = RunOptions::read(options)?;
     let text = csv_text(&csv)?;
-    let (scenario, _) = scenario_and_setup(&scenario)?;
+    let (scenario, _) = scenario_and_setup_smoothing(&scenario, options.smooth)?;
     let size = u64::from(text.length());
     let input = BufReader::with_capacity(1 << 16, JsText::new(text));
-    let result = readings::observe_readings(&scenario, input, Some(size), max_points, &mut monitor)
-        .map_err(|e| monitor.error(&e))?;
+    let result = readings::observe_readings(
+        &scenario,
+        input,
+        Some(size),
+        options.max_points,
+        &mut monitor,
+    )
+    .map_err(|e| monitor.error(&e))?;
     let out = run_result_to_js(&result.run)?;
     set(&out, "readings", &to_js(&result.readings)?);
     monitor.done();

@@ -126,6 +126,8 @@ struct MethodInfo {
     estimates_force: bool,
     /// What its `filter.plantNoise` means (rad²/s⁴ or rad²/s³).
     plant_noise_unit: &'static str,
+    /// Whether it has the fixed-interval smoother (scenario `smooth`).
+    smooths: bool,
 }
 
 #[derive(Serialize)]
@@ -267,6 +269,7 @@ pub(crate) fn presets_value() -> PresetsValue {
                     in_paper: m.in_paper(),
                     estimates_force: spec.estimates_force,
                     plant_noise_unit: spec.plant_noise_unit,
+                    smooths: m.smooths(),
                 }
             })
             .collect(),

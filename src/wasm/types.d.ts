@@ -122,6 +122,8 @@ export interface Scenario {
   seed?: number;
   sampleEvery?: number;
   filter?: FilterParams;
+  /** Also run the fixed-interval smoother of each method that has one (methodDetails' `smooths`) after its forward pass; default false. */
+  smooth?: boolean;
 }
 
 /** One problem with an input, located by a field path such as `filter.mlWindow`. */
@@ -172,6 +174,22 @@ export interface MethodSummary {
   plantNoise: number[];
   /** What the method leaves of the constraints over t >= warmup (SCKF only): the largest |Phi| and |Phi_q qd| at any step, and their RMS over constraints and steps. */
   constraintResidual?: ConstraintResidualSummary;
+  /** The fixed-interval smoother's results, when the run smoothed and the method has a smoother (methodDetails' `smooths`); absent otherwise. */
+  smoothed?: SmoothedSummary;
+}
+/** What the smoother gives of a run. */
+export interface SmoothedSummary {
+  /** The smoothed estimates' RMSE over the same steps as the filter's (force "not estimated" where the filter's is). */
+  rmse: Rmse;
+  /** Wall time of the backward pass (s). */
+  seconds: number;
+}
+/** A method's smoothed series at the same recorded steps as its filtered ones. */
+export interface SmoothedHistory {
+  /** Position, velocity, acceleration and (where estimated) force per DOF; `coordinates` is empty. */
+  motion: Motion;
+  /** Diagonal of the smoothed covariance per state (3g; NaN where the filter has no state). */
+  covariance: Float64Array[];
 }
 export interface ConstraintResidualSummary {
   positionMax: number;
@@ -209,6 +227,8 @@ export interface MethodHistory {
   covariance: Float64Array[];
   /** Per sensor. */
   periodograms: (Periodogram | null)[];
+  /** The smoother's series, when the method smoothed; absent otherwise. */
+  smoothed?: SmoothedHistory;
 }
 export interface History {
   stride: number;
@@ -257,7 +277,7 @@ export interface ObservedRun extends RunResult {
   readings: ReadingsInfo;
 }
 
-/** Options of runScenario. */
+/** Options of runScenario and observeReadings. */
 export interface RunOptions {
   /** Samples kept per history series, 2 ..= limits.maxHistoryPoints (default the maximum). */
   maxPoints?: number;
@@ -267,6 +287,8 @@ export interface RunOptions {
    * same. Default true.
    */
   openLoop?: boolean;
+  /** Replaces the scenario's `smooth` field when given (runScenario and observeReadings). */
+  smooth?: boolean;
 }
 
 /** The window grid of a sweep (default: sweepGrid()). */
@@ -425,6 +447,8 @@ export interface MethodInfo {
   estimatesForce: boolean;
   /** The unit of its `filter.plantNoise` (the errorEKF family's random-walk variance rad²/s⁴, the force-free filters' intensity rad²/s³). */
   plantNoiseUnit: string;
+  /** Whether it has the fixed-interval smoother (a scenario with `smooth: true` gives its `smoothed` results). */
+  smooths: boolean;
 }
 /** A scalar field of the scenario with its default and valid range. */
 export interface ParameterInfo {
