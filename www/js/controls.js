@@ -72,7 +72,7 @@ export class Controls {
     replace(
       this.root,
       this.section('Mechanism and sensors', 'mech', [this.mechanismField(), this.sensorsField()]),
-      this.section('Methods', 'methods', [this.methodsField()]),
+      this.section('Methods', 'methods', [this.methodsField(), this.smoothField()]),
       this.section('Filter', 'filter', this.filterFields()),
       this.section('Model errors', 'errors', [
         ...this.paramFields((p) => p.path.startsWith('modelErrors.') && !p.path.startsWith('modelErrors.onset') && !p.path.startsWith('modelErrors.bars')),
@@ -412,19 +412,66 @@ export class Controls {
         if (cb.checked) chosen.add(m.name);
         else chosen.delete(m.name);
         s.methods = this.meta.methods.map((x) => x.name).filter((n) => chosen.has(n));
-        this.changed();
+        // With smoothing on, the smooth field's note depends on the methods.
+        this.changed(s.smooth === true);
       });
       const swatch = h('span', { class: `swatch method-${m.name}`, 'aria-hidden': 'true' });
+      // With smoothing on, a method without a smoother says so at its name.
+      const noSmoother = s.smooth === true && !m.smooths;
       return h(
         'div',
         { class: 'check' },
         cb,
-        h('label', { for: id, title: m.text }, swatch, h('span', { text: m.name })),
+        h(
+          'label',
+          { for: id, title: m.text },
+          swatch,
+          h('span', { text: m.name }),
+          noSmoother ? h('span', { class: 'tag no-smoother', 'data-testid': 'no-smoother', text: 'filtered only: no smoother' }) : null,
+        ),
         h('div', { class: 'hint', text: m.text }),
       );
     });
     const wrap = h('div', { class: 'field methods' }, boxes, err);
     this.fields.set('methods', { wrap, error: err });
+    return wrap;
+  }
+
+  /** `smooth`: the fixed-interval smoother after each forward pass (the methods with `smooths`). */
+  smoothField() {
+    const s = this.scenario;
+    const on = s.smooth === true;
+    const cb = h('input', {
+      type: 'checkbox',
+      id: 'f-smooth',
+      'data-path': 'smooth',
+      'aria-describedby': 'f-smooth-hint f-smooth-err',
+      props: { checked: on },
+    });
+    cb.addEventListener('change', () => {
+      s.smooth = cb.checked;
+      // Re-rendered: the methods without a smoother say so while it is on.
+      this.changed(true);
+    });
+    const smoothing = this.meta.methods.filter((m) => m.smooths).map((m) => m.name);
+    const chosen = this.meta.methods.filter((m) => (s.methods ?? []).includes(m.name));
+    const none = on && chosen.length > 0 && !chosen.some((m) => m.smooths);
+    const err = h('div', { class: 'field-error', id: 'f-smooth-err', role: 'alert' });
+    const wrap = h(
+      'div',
+      { class: 'field smooth' },
+      h('div', { class: 'check' }, cb, h('label', { for: 'f-smooth', text: 'Smooth (offline)' })),
+      h('div', {
+        class: 'hint always',
+        id: 'f-smooth-hint',
+        text: `After each method's forward pass, a fixed-interval (Rauch–Tung–Striebel) smoother runs back over the whole record: estimates that use every reading, past and future, shown dashed beside the filtered ones. Only the error-state filters have one (${smoothing.join(', ')}).`,
+      }),
+      none
+        ? h('div', { class: 'hint always warn', 'data-testid': 'smooth-none', text: 'None of the chosen methods has a smoother: nothing will be smoothed.' })
+        : null,
+      err,
+    );
+    this.fields.set('smooth', { wrap, error: err, input: cb });
     return wrap;
   }
 

@@ -49,7 +49,16 @@ export function summaryCsv(result, levels) {
       rows.push(csvRow(['innovation', m.method, s, 'KS distance', m.innovation.ksDistance[j], '']));
       rows.push(csvRow(['innovation', m.method, s, 'KS 95% band', m.innovation.band[j], '']));
     });
+    // The smoother's RMSE (scenario `smooth`), at every level as the filter's.
+    if (m.smoothed) {
+      for (const { key, unit } of levels) {
+        const v = m.smoothed.rmse[key];
+        const values = v === NOT_ESTIMATED ? labels.dofs.map(() => NOT_ESTIMATED) : (v ?? []);
+        values.forEach((x, i) => rows.push(csvRow(['smoothed rmse', m.method, labels.dofs[i], key, x, unit])));
+      }
+    }
     rows.push(csvRow(['cost', m.method, 'observer', 'time', m.observerSeconds, 's']));
+    if (m.smoothed) rows.push(csvRow(['cost', m.method, 'smoother', 'time', m.smoothed.seconds, 's']));
     if (m.costRatio != null) rows.push(csvRow(['cost', m.method, 'observer', 'ratio to errorEKF', m.costRatio, '']));
   }
   return `${rows.join('\n')}\n`;

@@ -17,6 +17,8 @@
  * @property {boolean} estimatesForce whether it estimates the DOF force
  *   (if not, its rmse.force is "not estimated")
  * @property {string} plantNoiseUnit the unit of its filter.plantNoise
+ * @property {boolean} smooths whether it has the fixed-interval smoother
+ *   (scenario `smooth`: its `smoothed` results)
  */
 
 /** The page's view of `presets()` and the other metadata calls (worker.js `meta`). */
@@ -44,6 +46,7 @@ export function normalizeMeta(raw) {
     inPaper: d.inPaper,
     estimatesForce: d.estimatesForce !== false,
     plantNoiseUnit: d.plantNoiseUnit ?? '',
+    smooths: d.smooths === true,
   }));
   return {
     defaults: raw.defaultScenario,

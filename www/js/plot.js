@@ -220,7 +220,8 @@ export function lineChart(
     height,
     title: undefined,
     pxAlign: 0,
-    legend: { show: legend, live: true },
+    // A dashed series (a smoothed estimate) has a dashed legend marker.
+    legend: { show: legend, live: true, markers: { dash: (u, i) => (u.series[i].dash ? 'dashed' : 'solid') } },
     cursor: {
       sync: group ? { key: group.key, setSeries: false } : undefined,
       drag: { x: true, y: false, setScale: true },
@@ -379,7 +380,7 @@ export function barChart(container, { categories, series, values, yLabel, height
   const opts = {
     width,
     height,
-    legend: { show: true, live: false },
+    legend: { show: true, live: false, markers: { dash: (u, i) => (u.series[i].dash ? 'dashed' : 'solid') } },
     cursor: { show: true, drag: { x: false, y: false }, points: { show: false } },
     select: { show: false },
     scales: {
@@ -407,9 +408,11 @@ export function barChart(container, { categories, series, values, yLabel, height
       { label: 'group', value: (_u, v) => (v == null ? '–' : (categories[Math.round(v)] ?? '')) },
       ...series.map((s, si) => ({
         label: s.label,
-        fill: s.color,
+        // A bar with `fill` given (a smoothed estimate: a pale fill, a dashed outline in the method's colour).
+        fill: s.fill ?? s.color,
         stroke: s.color,
-        width: 0,
+        width: s.dash ? 1.5 : 0,
+        dash: s.dash,
         paths: barPaths(si),
         points: { show: false },
         value: (_u, v) => (v == null ? '–' : fmtTick(v)),
@@ -463,8 +466,20 @@ export function canvasWithLegend(u, title) {
   c.font = `${12 * r}px system-ui, sans-serif`;
   for (const s of items) {
     const color = typeof s._stroke === 'string' ? s._stroke : typeof s._fill === 'string' ? s._fill : typeof s.stroke === 'function' ? s.stroke(u, 1) : '#000';
-    c.fillStyle = color;
-    c.fillRect(x, y - 4 * r, 16 * r, 8 * r);
+    if (s.dash && !s.paths) {
+      // A dashed line (a smoothed estimate) as a dashed stroke.
+      c.strokeStyle = color;
+      c.lineWidth = 2.5 * r;
+      c.setLineDash(s.dash.map((d) => d * r * 0.6));
+      c.beginPath();
+      c.moveTo(x, y);
+      c.lineTo(x + 16 * r, y);
+      c.stroke();
+      c.setLineDash([]);
+    } else {
+      c.fillStyle = color;
+      c.fillRect(x, y - 4 * r, 16 * r, 8 * r);
+    }
     c.fillStyle = '#111';
     c.fillText(String(s.label), x + 20 * r, y);
     x += 28 * r + c.measureText(String(s.label)).width;

@@ -72,6 +72,10 @@ export function renderSummary() {
               text: `plant noise ${num(m.plantNoise[0], 3)} ${unitOf(m.method)}`,
             })
           : null,
+        // The smoother's force RMSE (its position RMSE for a method without
+        // force states), next to the filtered ones above; every level is in
+        // the Accuracy view.
+        m.smoothed ? smoothedLine(m, dofs) : null,
         // What a method that enforces the constraints as measurements
         // leaves of them (docs/API.md, constraintResidual).
         m.constraintResidual
@@ -88,4 +92,20 @@ export function renderSummary() {
     ),
   );
   strip.prepend(h('div', { class: 'summary-head' }, h('span', { text: `RMSE after warm-up (t ≥ ${r.scenario.warmup} s)` })));
+}
+
+/** One line: the smoothed RMSE at the force level (or position, for a method that does not estimate the force). */
+function smoothedLine(m, dofs) {
+  const force = levelValues(m.smoothed.rmse, 'force');
+  const key = force ? 'force' : 'position';
+  const values = force ?? levelValues(m.smoothed.rmse, 'position') ?? [];
+  const unit = state.meta.levels.find((l) => l.key === key)?.unit ?? '';
+  const text = values.map((v, i) => `${dofs.length > 1 ? `${dofs[i].replace(/-crank$/, '')} ` : ''}${num(v, 3)}`).join(', ');
+  return h('div', {
+    class: 'method-cost smoothed-line',
+    'data-testid': `smoothed-${key}`,
+    'data-value': String(values[0]),
+    title: `the fixed-interval smoother's ${key} RMSE over the same steps (backward pass ${seconds(m.smoothed.seconds)})`,
+    text: `smoothed ${key} ${text} ${unit}`,
+  });
 }

@@ -61,7 +61,12 @@ const ops = {
     return r;
   },
   exportFile({ kind, result }) {
-    if (kind === 'history-csv') return historyCsv(result, mbkf.historyColumns({ labels: result.labels, methods: result.history.methods.map((m) => m.method) }));
+    if (kind === 'history-csv')
+      return historyCsv(
+        result,
+        // With the smoothed columns of the methods that smoothed (the core names them, as `mbkf run --smooth --history`).
+        mbkf.historyColumns({ labels: result.labels, methods: result.history.methods.map((m) => m.method), smooth: result.scenario.smooth === true }),
+      );
     if (kind === 'summary-csv') return summaryCsv(result, mbkf.presets().levels);
     if (kind === 'json') return resultJson(result);
     throw new Error(`unknown export kind ${kind}`);

@@ -15,6 +15,7 @@ export const accuracyView = {
     const { result } = ctx;
     const dofs = result.labels.dofs;
     const methods = result.methods;
+    const smoothed = methods.some((m) => m.smoothed);
     let log = false;
     const grid = h('div', { class: 'plot-grid four' });
     const charts = new ChartSet();
@@ -36,7 +37,7 @@ export const accuracyView = {
         'div',
         { class: 'view-intro' },
         h('p', {
-          text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}.${noiseNote(ctx)}`,
+          text: `Root-mean-square error against the ground truth over t ≥ ${result.scenario.warmup} s; force against the reference force. One bar per method${dofs.length > 1 ? ' in each DOF' : ''}${smoothed ? ', and beside it, pale with a dashed outline, the same method smoothed (the fixed-interval smoother over the whole record, over the same steps)' : ''}.${noiseNote(ctx)}`,
         }),
         h(
           'div',
@@ -46,6 +47,7 @@ export const accuracyView = {
             'span',
             { class: 'shared-legend', 'aria-hidden': 'true' },
             methods.map((m) => h('span', { class: 'legend-item' }, h('span', { class: `swatch method-${m.method}` }), m.method)),
+            smoothed ? h('span', { class: 'legend-item' }, h('span', { class: 'swatch dashed' }), 'smoothed') : null,
           ),
         ),
       ),
@@ -60,6 +62,14 @@ export const accuracyView = {
         // The methods that estimate this level (a force-free observer has no force bar).
         const shown = methods.filter((m) => levelValues(m.rmse, level.key) != null);
         const missing = methods.filter((m) => levelValues(m.rmse, level.key) == null).map((m) => m.method);
+        // Each filtered bar, followed by its smoothed one where the method smoothed.
+        const bars = shown.flatMap((m) => {
+          const filtered = { label: m.method, color: methodColor(m.method), values: levelValues(m.rmse, level.key) };
+          const sm = levelValues(m.smoothed?.rmse, level.key);
+          return sm
+            ? [filtered, { label: `${m.method} smoothed`, color: methodColor(m.method), fill: `${methodColor(m.method)}55`, dash: [4, 3], values: sm }]
+            : [filtered];
+        });
         const { card: c, body, setPng } = card(title, { subtitle: `${level.unit}${missing.length ? ` · ${notEstimatedBy(missing.join(', '))}` : ''}` });
         grid.append(c);
         if (!shown.length) {
@@ -69,8 +79,8 @@ export const accuracyView = {
         charts.add(body, () => {
           const chart = barChart(body, {
             categories: dofs,
-            series: shown.map((m) => ({ label: m.method, color: methodColor(m.method) })),
-            values: shown.map((m) => dofs.map((_, i) => levelValues(m.rmse, level.key)[i])),
+            series: bars.map(({ label, color, fill, dash }) => ({ label, color, fill, dash })),
+            values: bars.map((b) => dofs.map((_, i) => b.values[i])),
             yLabel: `RMSE (${level.unit})`,
             height: 230,
             title,
@@ -93,15 +103,29 @@ function noiseNote({ result, meta }) {
   return seen.size ? ` For scale, the sensor noise: ${[...seen.values()].join(', ')}.` : '';
 }
 
-/** RMSE table: methods in rows, level x DOF in columns; the best of each column in bold. */
+/**
+ * RMSE table: methods in rows (a method that smoothed: its filtered row, then
+ * its smoothed row), level x DOF in columns; the best filtered value of each
+ * column in bold (the smoother sees future readings: a different contest).
+ */
 export function rmseTable(result, levels) {
   const dofs = result.labels.dofs;
   const cols = levels.flatMap((l) => dofs.map((d, i) => ({ l, d, i })));
   const best = cols.map(({ l, i }) => Math.min(...result.methods.map((m) => levelValues(m.rmse, l.key)?.[i]).filter(Number.isFinite)));
+  const smoothedRow = (m) =>
+    h(
+      'tr',
+      { class: 'smoothed-row', 'data-method': m.method, 'data-kind': 'smoothed' },
+      h('th', { scope: 'row' }, h('span', { class: `swatch dashed method-${m.method}`, 'aria-hidden': 'true' }), `${m.method} smoothed`),
+      cols.map(({ l, i }) => {
+        const values = levelValues(m.smoothed.rmse, l.key);
+        return valueCell(values?.[i], m.method, { estimated: values != null, attrs: { class: 'num' } });
+      }),
+    );
   return h(
     'table',
     { class: 'data rmse-table', 'data-testid': 'rmse-table' },
-    h('caption', { text: 'RMSE over the evaluation window (best in bold)' }),
+    h('caption', { text: `RMSE over the evaluation window (best${result.methods.some((m) => m.smoothed) ? ' filtered' : ''} in bold)` }),
     h(
       'thead',
       {},
@@ -122,10 +146,10 @@ export function rmseTable(result, levels) {
     h(
       'tbody',
       {},
-      result.methods.map((m) =>
+      result.methods.flatMap((m) => [
         h(
           'tr',
-          {},
+          { 'data-method': m.method, 'data-kind': 'filtered' },
           h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
           cols.map(({ l, i }, c) => {
             const values = levelValues(m.rmse, l.key);
@@ -133,7 +157,8 @@ export function rmseTable(result, levels) {
             return valueCell(v, m.method, { estimated: values != null, attrs: { class: v === best[c] && result.methods.length > 1 ? 'best num' : 'num' } });
           }),
         ),
-      ),
+        m.smoothed ? smoothedRow(m) : null,
+      ]),
     ),
   );
 }

@@ -57,7 +57,7 @@ export const historiesView = {
             result.readings
               ? `Your readings: the estimates at every level${result.readings.truthColumns.length ? ', against the truth columns the file gives' : ' (the file gives no truth)'}, and the model running on its own (dashed).`
               : 'Estimates against the ground truth at every level, and the estimated DOF force against the reference force (the force the model with errors needs to follow the truth).'
-          } Drag across a plot to zoom all of them, double-click to see the whole run; zoomed in, every recorded step is drawn. Grey: warm-up, not in the statistics. Click a legend entry to hide a series.`,
+          }${hist.methods.some((m) => m.smoothed) ? ' Dashed in a method’s colour: its smoothed estimate (the fixed-interval smoother over the whole record).' : ''} Drag across a plot to zoom all of them, double-click to see the whole run; zoomed in, every recorded step is drawn. Grey: warm-up, not in the statistics. Click a legend entry to hide a series.`,
         }),
         h('div', { class: 'toolbar' }, modeToggle.el, h('span', { class: 'spacer' }), ...zoomBtns),
       ),
@@ -121,6 +121,12 @@ export const historiesView = {
             if (!s) return;
             series.push({ label: m.method, color: methodColor(m.method), width: Math.max(1, 2.3 - 0.6 * k) });
             cols.push(errors ? minus(s, truth) : s);
+            // The smoother's estimate beside it (scenario `smooth`): same colour, dashed.
+            const sm = levelValues(m.smoothed?.motion, level.key)?.[i];
+            if (sm?.length) {
+              series.push({ label: `${m.method} smoothed`, color: methodColor(m.method), width: 1.6, dash: [7, 4] });
+              cols.push(errors ? minus(sm, truth) : sm);
+            }
           });
           const title = `${level.label}${errors ? (isForce ? ' error (estimate − reference)' : ' error') : isForce ? ' (DOF force)' : ''} · ${dof}`;
           // The methods without this level (a force-free observer's force: the
