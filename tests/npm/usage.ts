@@ -8,7 +8,7 @@ import init, {
 import type {
   Scenario, Presets, RunResult, FieldError, MbkfError, Motion, Sweep, PaperStudy,
   PaperReference, SessionState, ProgressCallback, MethodName, ParameterInfo,
-  ObservedRun, ReadingsInfo, PaperTables, TableCell,
+  ObservedRun, ReadingsInfo, PaperTables, TableCell, SmoothedSummary, SmoothedHistory,
 } from "mbkf";
 
 export async function main(): Promise<void> {
@@ -71,7 +71,25 @@ export async function main(): Promise<void> {
   const cell: TableCell = tables.groups[0].tables[0].rows[0][1];
   if (cell.kind === "pair") console.log(cell.value ?? "…", cell.paper, tables.csv.length);
 
+  // Smoothing: the scenario's field, the option, the results and the methods that have one.
+  const smoothing: Scenario = { ...s, smooth: true };
+  const sm: RunResult = runScenario(smoothing, undefined, { smooth: true, maxPoints: 100 });
+  observeReadings(s, csv, undefined, { smooth: false });
+  const smoothed: SmoothedSummary | undefined = sm.methods[0].smoothed;
+  const smoothedForce: number[] | "not estimated" | undefined = smoothed?.rmse.force;
+  const backward: number | undefined = smoothed?.seconds;
+  const series: SmoothedHistory | undefined = sm.history.methods[0].smoothed;
+  const smoothedPosition: Float64Array | undefined = series?.motion.position[0];
+  const smoothedP: Float64Array | undefined = series?.covariance[0];
+  const smooths: boolean = p.methodDetails[0].smooths;
+  console.log(smoothedForce, backward, smoothedPosition, smoothedP, smooths);
+
   // The typings are precise, not `any`:
+  // @ts-expect-error smooth is a boolean
+  runScenario(s, undefined, { smooth: "yes" });
+  // @ts-expect-error the smoothed series are Float64Arrays, not number[]
+  const wrongSmoothed: number[] | undefined = sm.history.methods[0].smoothed?.motion.force[0];
+  console.log(wrongSmoothed);
   // @ts-expect-error dt is a number
   runScenario({ dt: "fast" });
   // @ts-expect-error no such method
