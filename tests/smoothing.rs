@@ -80,7 +80,9 @@ fn the_smoothed_rmse_is_at_most_the_filtered_on_every_paper_scenario() {
                     {
                         gains.push(format!("{}[{dof}] {:.2}", level.key(), smoothed / filtered));
                         let checked = !known && (force_states || follows);
-                        if checked && !(smoothed <= slack * filtered) {
+                        // NaN counts as a loss.
+                        let within = smoothed <= slack * filtered;
+                        if checked && !within {
                             losses.push(format!(
                                 "{mechanism} {sensors} {} {} dof {dof}: smoothed {smoothed} > filtered {filtered}",
                                 m.method.name(),

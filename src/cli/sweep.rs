@@ -120,8 +120,8 @@ pub fn execute(a: SweepArgs) -> Res<()> {
 
 /// One piece of a sweep's work: errorEKF's run or one cell's, of a seed.
 enum Piece {
-    Reference(usize, MethodSummary),
-    Cell(usize, SweepCell),
+    Reference(usize, Box<MethodSummary>),
+    Cell(usize, Box<SweepCell>),
 }
 
 /// The window study of `base` once per seed, one sweep per seed in their
@@ -157,9 +157,9 @@ fn sweeps(base: &Scenario, seeds: &[u32], given: &Given) -> Res<Vec<Sweep>> {
         .par_iter()
         .map(|&(i, task)| match task {
             None => study::sweep_reference(&sims[i], &mut progress.piece())
-                .map(|s| Piece::Reference(i, s)),
+                .map(|s| Piece::Reference(i, Box::new(s))),
             Some((sh, ml)) => study::sweep_cell(&sims[i], sh, ml, &mut progress.piece())
-                .map(|c| Piece::Cell(i, c)),
+                .map(|c| Piece::Cell(i, Box::new(c))),
         })
         .collect();
     progress.finish();
@@ -167,8 +167,8 @@ fn sweeps(base: &Scenario, seeds: &[u32], given: &Given) -> Res<Vec<Sweep>> {
     let mut cells_of: Vec<Vec<SweepCell>> = vec![Vec::new(); seeds.len()];
     for p in pieces? {
         match p {
-            Piece::Reference(i, s) => refs[i] = Some(s),
-            Piece::Cell(i, c) => cells_of[i].push(c),
+            Piece::Reference(i, s) => refs[i] = Some(*s),
+            Piece::Cell(i, c) => cells_of[i].push(*c),
         }
     }
     let mut sweeps = Vec::with_capacity(seeds.len());

@@ -211,7 +211,7 @@ pub fn history_columns(
                 let quantities = levels
                     .iter()
                     .zip(level)
-                    .chain(force.then_some((&Quantity::Force, "force")).into_iter());
+                    .chain(force.then_some((&Quantity::Force, "force")));
                 for (&q, tag) in quantities {
                     cols.push(Column {
                         name: format!("{name}.smoothed.{d}.{tag}"),

@@ -26,6 +26,10 @@ use super::ErrorStateModel;
 use crate::linalg::{mul_into, Cholesky};
 use nalgebra::DMatrix;
 
+/// What [`KalmanFilter::smooth`] gives of step k: `visit(k, model, Ps_k)`,
+/// the model set to step k's smoothed state.
+pub type SmoothedModel<'a, M> = dyn FnMut(usize, &M, &DMatrix<f64>) -> Result<(), String> + 'a;
+
 /// An error-state Kalman filter on `model`, with the add-ons `hooks`.
 #[derive(Debug, Clone)]
 pub struct KalmanFilter<M, H = ()> {
@@ -132,10 +136,7 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
     /// fixed-interval smoother"): for k from the last step down to 0, the
     /// model is set to step k's smoothed state ([`ErrorStateModel::compose`])
     /// and `visit(k, model, Ps_k)` reads it. Consumes the record.
-    pub fn smooth(
-        &mut self,
-        visit: &mut dyn FnMut(usize, &M, &DMatrix<f64>) -> Result<(), String>,
-    ) -> Result<(), String> {
+    pub fn smooth(&mut self, visit: &mut SmoothedModel<M>) -> Result<(), String> {
         let record = self
             .record
             .take()

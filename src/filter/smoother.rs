@@ -25,6 +25,10 @@
 use crate::linalg::{mul_into, Cholesky};
 use nalgebra::DMatrix;
 
+/// What the backward pass gives of step k: `visit(k, nominal_k, e_k, Ps_k)`.
+pub type BackwardVisit<'a> =
+    dyn FnMut(usize, &[f64], &[f64], &DMatrix<f64>) -> Result<(), String> + 'a;
+
 /// A predicted variance below this fraction of the largest is a state
 /// known exactly: the smoother's gain leaves it out (a pseudo-inverse of
 /// `P-` on the states with a variance).
@@ -137,10 +141,7 @@ impl SmootherRecord {
     /// The backward pass: `visit(k, nominal_k, e_k, Ps_k)` for k from the
     /// last recorded step down to 0. A `P-` that is not positive definite
     /// (no gain `C` to form) is an error naming the step.
-    pub fn backward(
-        &self,
-        visit: &mut dyn FnMut(usize, &[f64], &[f64], &DMatrix<f64>) -> Result<(), String>,
-    ) -> Result<(), String> {
+    pub fn backward(&self, visit: &mut BackwardVisit) -> Result<(), String> {
         let n = self.n;
         let last = self.steps();
         if self.x_post.len() != (last + 1) * n {
