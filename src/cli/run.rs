@@ -143,11 +143,6 @@ const RUN: &[FieldFlag<RunArgs>] = &[
         field: "seed",
         apply: |a, sc| Ok(a.seed.map(|k| sc.seed = k).is_some()),
     },
-    FieldFlag {
-        flag: "--smooth",
-        field: "smooth",
-        apply: |a, sc| Ok(a.smooth.then(|| sc.smooth = true).is_some()),
-    },
 ];
 
 /// The scenario of `run`: the file's (or the default) with the flags applied.
@@ -160,6 +155,8 @@ pub fn scenario(a: &RunArgs) -> Res<(Scenario, Given)> {
     given.apply(RUN, a, &mut sc)?;
     given.apply(METHOD, &a.method, &mut sc)?;
     given.apply(TIMING, &a.timing, &mut sc)?;
+    // A switch: it turns the field on and has no value to be bad.
+    sc.smooth |= a.smooth;
     Ok((sc, given))
 }
 

@@ -25,6 +25,8 @@ const NOT_FIELDS: &[&str] = &[
     "--format",
     // robust-eval: prints a set and exits.
     "--print-set",
+    // run, observe: a switch that turns `smooth` on (no value to be bad).
+    "--smooth",
     "--model",
     "--help",
     "--version",
