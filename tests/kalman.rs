@@ -9,6 +9,10 @@ use mbkf::filter::{Correction, ErrorStateModel, Hook, KalmanFilter};
 use nalgebra::{DMatrix, DVector};
 use std::ops::Range;
 
+#[path = "common/augmented.rs"]
+mod augmented;
+use augmented::augmented_system;
+
 /// x_{k+1} = A x_k (+ plant noise), y = C x (+ reading noise), observed as
 /// an error state: the nominal `xhat` moves by A, the error is absorbed.
 #[derive(Debug, Clone)]
@@ -264,22 +268,7 @@ fn the_augmented_model_is_a_textbook_filter_on_the_augmented_system() {
     let model = AugmentedModel::new(inner, &params);
     let p0 = model.initial_covariance(0.5, &params);
     let mut filter = KalmanFilter::new(model, (), p0.clone(), params.noise.clone());
-    let mut fa = DMatrix::zeros(6, 6);
-    let mut ca = DMatrix::zeros(2, 6);
-    for i in 0..3 {
-        for j in 0..3 {
-            fa[(i, j)] = a[(i, j)];
-        }
-        fa[(i, 3 + i)] = 1.0;
-        fa[(3 + i, 3 + i)] = weight;
-    }
-    for i in 0..2 {
-        for j in 0..3 {
-            ca[(i, j)] = c[(i, j)];
-        }
-    }
-    let mut qa = DMatrix::zeros(6, 6);
-    qa[(5, 5)] = 0.3;
+    let (fa, ca, qa) = augmented_system(&a, &c, weight, 0.3);
     let mut book = Textbook {
         a: fa,
         c: ca,

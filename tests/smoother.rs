@@ -12,6 +12,10 @@ use mbkf::filter::augmented::{AugmentedModel, AugmentedShaping};
 use mbkf::filter::{ErrorStateModel, KalmanFilter};
 use nalgebra::{DMatrix, DVector};
 
+#[path = "common/augmented.rs"]
+mod augmented;
+use augmented::augmented_system;
+
 /// How the model treats the corrected error.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Keeps {
@@ -248,22 +252,7 @@ fn the_smoother_of_the_augmented_model_is_the_textbook_smoother() {
     let (a, c) = (inner.a.clone(), inner.c.clone());
     let model = AugmentedModel::new(inner, &params);
     let p0 = model.initial_covariance(0.5, &params);
-    let mut fa = DMatrix::zeros(6, 6);
-    let mut ca = DMatrix::zeros(2, 6);
-    for i in 0..3 {
-        for j in 0..3 {
-            fa[(i, j)] = a[(i, j)];
-        }
-        fa[(i, 3 + i)] = 1.0;
-        fa[(3 + i, 3 + i)] = weight;
-    }
-    for i in 0..2 {
-        for j in 0..3 {
-            ca[(i, j)] = c[(i, j)];
-        }
-    }
-    let mut qa = DMatrix::zeros(6, 6);
-    qa[(5, 5)] = 0.4;
+    let (fa, ca, qa) = augmented_system(&a, &c, weight, 0.4);
     let book = Textbook {
         a: fa,
         c: ca,
