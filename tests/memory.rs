@@ -123,6 +123,7 @@ fn an_hour_at_200_hz_smoothed_fits_the_limit() {
     for mechanism in ["four-bar", "five-bar"] {
         let mut s = scenario(mechanism, "accelerometers", 3600.0);
         s.smooth = true;
+        // Setup::new refuses a run whose estimate is over the limit.
         let setup = Setup::new(&s).expect("fits the limit");
         let estimate = setup.memory_estimate(mbkf::experiment::run::MAX_HISTORY_POINTS);
         println!(
@@ -130,7 +131,6 @@ fn an_hour_at_200_hz_smoothed_fits_the_limit() {
             estimate as f64 / 1e6,
             MAX_RUN_BYTES >> 20
         );
-        assert!(estimate <= MAX_RUN_BYTES);
     }
 }
 

@@ -157,7 +157,7 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
         self.hooks.transition(&mut self.model, &mut self.f);
         self.propagate_covariance();
         if let Some(r) = self.record.as_mut() {
-            r.push_prior(&self.f, &self.p, &self.x_prior);
+            r.push_prior(&self.f, &self.p, &self.x_prior)?;
         }
         self.steps_taken += 1;
         let corrected = reading.is_some();

@@ -116,10 +116,7 @@ impl SmootherRecord {
         nominal: &[f64],
     ) -> Result<(), String> {
         if self.x_post.len() / self.n.max(1) > self.capacity {
-            return Err(format!(
-                "the smoother's record is full ({} steps)",
-                self.capacity
-            ));
+            return Err(self.full());
         }
         debug_assert_eq!(nominal.len(), self.nominal_len);
         pack(p, &mut self.p_post);
@@ -130,12 +127,23 @@ impl SmootherRecord {
     }
 
     /// Step k's prediction.
-    pub(crate) fn push_prior(&mut self, f: &DMatrix<f64>, p: &DMatrix<f64>, x: &[f64]) {
-        if self.steps() < self.capacity {
-            self.f.extend_from_slice(f.as_slice());
-            pack(p, &mut self.p_prior);
-            self.x_prior.extend_from_slice(x);
+    pub(crate) fn push_prior(
+        &mut self,
+        f: &DMatrix<f64>,
+        p: &DMatrix<f64>,
+        x: &[f64],
+    ) -> Result<(), String> {
+        if self.steps() >= self.capacity {
+            return Err(self.full());
         }
+        self.f.extend_from_slice(f.as_slice());
+        pack(p, &mut self.p_prior);
+        self.x_prior.extend_from_slice(x);
+        Ok(())
+    }
+
+    fn full(&self) -> String {
+        format!("the smoother's record is full ({} steps)", self.capacity)
     }
 
     /// The backward pass: `visit(k, nominal_k, e_k, Ps_k)` for k from the
