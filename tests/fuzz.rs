@@ -749,6 +749,7 @@ fn four_bar_description(
             bar("coupler", "P1", "P2", masses.1, coupler),
             bar("rocker", "B", "P2", masses.2, rocker),
         ],
+        bodies: vec![],
         dofs: vec![DofSpec {
             bar: "crank".into(),
             angle: Some(angle),
@@ -822,6 +823,7 @@ fn five_bar() -> impl Strategy<Value = LinkageDescription> {
                         bar("right-coupler", "P2", "P3", masses[2], l3),
                         bar("right-crank", "B", "P3", masses[3], l4),
                     ],
+                    bodies: vec![],
                     dofs: vec![dof("left-crank", t1, w1), dof("right-crank", t2, w2)],
                 }
             },

@@ -138,6 +138,8 @@ fn linkages() -> Vec<Linkage> {
         Linkage::new(&presets::four_bar()).unwrap(),
         Linkage::new(&presets::five_bar()).unwrap(),
         Linkage::new(&linkages::seven_bar()).unwrap(),
+        Linkage::new(&linkages::triangle_coupler_four_bar()).unwrap(),
+        Linkage::new(&linkages::watt_six_bar()).unwrap(),
     ]
 }
 

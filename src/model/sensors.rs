@@ -284,13 +284,10 @@ pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
     let d = &l.description;
     let mut out = Vec::new();
     for (k, dof) in l.dofs.iter().enumerate() {
-        let crank = &d.bars[dof.bar];
+        let crank = &l.bars[dof.bar];
         // The crank runs from its fixed end to its tip.
-        let tip = if d.points.iter().any(|p| p.name == crank.from && p.fixed) {
-            &crank.to
-        } else {
-            &crank.from
-        };
+        let forward = d.points[crank.members[0]].fixed;
+        let tip = crank.members[usize::from(forward)];
         match name {
             "encoder" => out.push(SensorSpec::Encoder {
                 dof: k,
@@ -301,10 +298,10 @@ pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
                 std: GYROSCOPE_STD,
             }),
             "gyro-coupler" => {
-                let coupler = d
+                let coupler = l
                     .bars
                     .iter()
-                    .find(|b| b.name != crank.name && (&b.from == tip || &b.to == tip));
+                    .find(|b| b.name != crank.name && b.members.contains(&tip));
                 let Some(coupler) = coupler else {
                     return Err(crate::Error::field(
                         "sensors",
@@ -317,8 +314,7 @@ pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
                 });
             }
             "accelerometers" => {
-                let forward = &crank.to == tip;
-                let length = l.bars[dof.bar].length;
+                let length = crank.length;
                 // At the tip, whichever way the bar was described.
                 let (distance, flip) = if forward {
                     (length, 0.0)

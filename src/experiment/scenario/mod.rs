@@ -434,7 +434,7 @@ fn list_for_object(v: &serde_json::Value) -> Option<String> {
         }
     }
     if let Some(Value::Object(m)) = root.get("mechanism") {
-        for key in ["points", "bars", "dofs"] {
+        for key in ["points", "bars", "bodies", "dofs"] {
             if let Some(x) = m.get(key) {
                 lists.push((format!("mechanism.{key}"), x));
             }

@@ -117,7 +117,18 @@ impl Kinematics {
             let (dx, dy) = (pi[0] - pj[0], pi[1] - pj[1]);
             phi[r] = dx * dx + dy * dy - b.length * b.length;
         }
-        let nb = l.bars.len();
+        for (k, rp) in l.rigid.iter().enumerate() {
+            let (p, i, j) = (
+                rp.point.get(q, true),
+                rp.from.get(q, true),
+                rp.to.get(q, true),
+            );
+            let r = l.bars.len() + 2 * k;
+            // p - (1 - a) i - a j - b J (j - i), J (x, y) = (-y, x).
+            phi[r] = p[0] - (1.0 - rp.a) * i[0] - rp.a * j[0] + rp.b * (j[1] - i[1]);
+            phi[r + 1] = p[1] - (1.0 - rp.a) * i[1] - rp.a * j[1] - rp.b * (j[0] - i[0]);
+        }
+        let nb = l.dof_rows();
         let nd = l.n_dependent();
         for (k, d) in l.dofs.iter().enumerate() {
             let (sin, cos) = trig(k, q[nd + k]);
@@ -146,7 +157,24 @@ impl Kinematics {
                 self.jac[(r, j + 1)] = -dy;
             }
         }
-        let nb = l.bars.len();
+        for (k, rp) in l.rigid.iter().enumerate() {
+            let r = l.bars.len() + 2 * k;
+            // Constant: d/d(point) = I, d/d(from) = -(1 - a) I + b J,
+            // d/d(to) = -a I - b J.
+            for (end, s, t) in [
+                (rp.point, 1.0, 0.0),
+                (rp.from, rp.a - 1.0, rp.b),
+                (rp.to, -rp.a, -rp.b),
+            ] {
+                if let PointRef::Moving(c) = end {
+                    self.jac[(r, c)] = s;
+                    self.jac[(r, c + 1)] = -t;
+                    self.jac[(r + 1, c)] = t;
+                    self.jac[(r + 1, c + 1)] = s;
+                }
+            }
+        }
+        let nb = l.dof_rows();
         for (k, d) in l.dofs.iter().enumerate() {
             let c = self.nd + k;
             let (sin, cos) = Self::dof_trig(&mut self.trig, k, q[c]);
@@ -170,7 +198,9 @@ impl Kinematics {
             let (dx, dy) = (vi[0] - vj[0], vi[1] - vj[1]);
             out[r] = 2.0 * (dx * dx + dy * dy);
         }
-        let nb = l.bars.len();
+        // The rigid points' rows are linear: no velocity terms.
+        out[l.bars.len()..l.dof_rows()].fill(0.0);
+        let nb = l.dof_rows();
         let nd = l.n_dependent();
         for (k, d) in l.dofs.iter().enumerate() {
             let (theta, w) = (q[nd + k], qd[nd + k]);
@@ -264,7 +294,8 @@ impl Kinematics {
             }
             self.rhs[row] = v;
         }
-        let nb = l.bars.len();
+        self.rhs[l.bars.len()..l.dof_rows()].fill(0.0);
+        let nb = l.dof_rows();
         for (k, [kd, kt]) in self.curvature.iter().enumerate() {
             let c = nd + k;
             let mut v = 2.0 * kd * s.qd[c] * out.qd[c];
@@ -298,7 +329,8 @@ impl Kinematics {
             let (wi, wj) = (b.from.get(w, false), b.to.get(w, false));
             out[r] = 2.0 * ((vi[0] - vj[0]) * (wi[0] - wj[0]) + (vi[1] - vj[1]) * (wi[1] - wj[1]));
         }
-        let nb = l.bars.len();
+        out[l.bars.len()..l.dof_rows()].fill(0.0);
+        let nb = l.dof_rows();
         for (k, [kd, _]) in curvature.iter().enumerate() {
             out[nb + k] = kd * v[nd + k] * w[nd + k];
         }

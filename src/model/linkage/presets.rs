@@ -50,6 +50,7 @@ pub fn four_bar() -> LinkageDescription {
             bar("coupler", "P1", "P2", 8.0, Some(8.0)),
             bar("rocker", "B", "P2", 5.0, Some(5.0)),
         ],
+        bodies: vec![],
         dofs: vec![dof("crank", PI / 3.0)],
     }
 }
@@ -75,6 +76,7 @@ pub fn five_bar() -> LinkageDescription {
             bar("right-coupler", "P2", "P3", 2.0, None),
             bar("right-crank", "B", "P3", 3.0, None),
         ],
+        bodies: vec![],
         dofs: vec![dof("left-crank", 0.0), dof("right-crank", PI)],
     }
 }
