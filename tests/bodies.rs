@@ -379,3 +379,65 @@ fn every_method_runs_on_linkages_with_bodies() {
         }
     }
 }
+
+/// `modelErrors.bars` names a body too: the model's body is the real one
+/// scaled (length, centre, the rigid point's place, inertia by mass x
+/// length^2 x inertiaScale); an inertia factor on a bar is an error at
+/// its field.
+#[test]
+fn model_errors_scale_a_body_as_a_whole() {
+    use mbkf::experiment::simulation::Setup;
+    let scenario = |errors: serde_json::Value| {
+        let text = serde_json::json!({
+            "mechanism": linkages::triangle_coupler_four_bar(), "sensors": "encoder",
+            "methods": ["errorEKF"], "duration": 3, "warmup": 1,
+            "filter": {"plantNoise": 0.01}, "modelErrors": {"bars": errors}
+        });
+        Scenario::from_json(&text.to_string()).and_then(|sc| Setup::new(&sc))
+    };
+    let s = scenario(serde_json::json!([
+        {"body": "coupler", "massScale": 1.5, "lengthScale": 1.1, "inertiaScale": 2.0}
+    ]))
+    .unwrap();
+    let (t, m) = (&s.truth.bars[2], &s.model.bars[2]);
+    assert_eq!(t.name, "coupler");
+    assert!((m.mass - 12.0).abs() < 1e-12);
+    assert!((m.length - 8.8).abs() < 1e-12);
+    assert!((m.centre[0] - 3.3).abs() < 1e-12 && (m.centre[1] - 1.65).abs() < 1e-12);
+    assert!(
+        (m.inertia - 40.0 * 1.5 * 1.21 * 2.0).abs() < 1e-9,
+        "{}",
+        m.inertia
+    );
+    // The rigid point keeps its place per unit length.
+    let (tr, mr) = (&s.truth.rigid[0], &s.model.rigid[0]);
+    assert_eq!((tr.a, tr.b), (mr.a, mr.b));
+    let err = scenario(serde_json::json!([{"bar": "crank", "inertiaScale": 2.0}])).unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("modelErrors.bars[0].inertiaScale"), "{text}");
+}
+
+/// A body whose third point cannot reach the links it drives (the Watt
+/// six-bar's rocker with E drawn 20 m up, beyond the reach of E-F-G): the
+/// scenario is refused before any run, at the mechanism and at one of the
+/// second loop's elements.
+#[test]
+fn a_body_that_cannot_stay_rigid_with_the_others_is_refused_at_an_element() {
+    let mut d = linkages::watt_six_bar();
+    // The links keep the lengths of the drawing (their described ends).
+    d.bars[2].length = Some((1.5f64.powi(2) + 1.0).sqrt());
+    d.bars[3].length = Some((1.0f64 + 3.5 * 3.5).sqrt());
+    let e = d.points.iter_mut().find(|p| p.name == "E").unwrap();
+    e.y = 20.0;
+    let text = serde_json::json!({
+        "mechanism": d, "sensors": "encoder", "methods": ["errorEKF"],
+        "duration": 3, "warmup": 1, "filter": {"plantNoise": 0.01}
+    });
+    let err = Scenario::from_json(&text.to_string())
+        .and_then(|sc| mbkf::experiment::simulation::Setup::new(&sc))
+        .unwrap_err();
+    let paths: Vec<&str> = err.field_errors().iter().map(|e| e.path.as_str()).collect();
+    assert_eq!(paths[0], "mechanism", "{err}");
+    let second_loop = ["mechanism.bars[2]", "mechanism.bars[3]", "mechanism.bodies[0].points[2]"];
+    assert!(paths.len() == 2 && second_loop.contains(&paths[1]), "{err}");
+}

@@ -546,7 +546,8 @@ fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
     s.filter.sh_window = 100;
     let err = mbkf::experiment::simulation::Setup::new(&s).unwrap_err();
     let paths: Vec<&str> = err.field_errors().iter().map(|e| e.path.as_str()).collect();
-    assert_eq!(paths, ["mechanism"], "{err}");
+    // The short coupler's is the constraint left open: the editor marks it.
+    assert_eq!(paths, ["mechanism", "mechanism.bars[1]"], "{err}");
     // A model error that breaks the model's assembly names modelErrors.
     let mut s = Scenario {
         duration: 10.0,
@@ -559,6 +560,7 @@ fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
         bar: "coupler".into(),
         mass_scale: 1.0,
         length_scale: 0.2,
+        inertia_scale: 1.0,
     }];
     let err = mbkf::experiment::simulation::Setup::new(&s).unwrap_err();
     assert!(

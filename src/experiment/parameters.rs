@@ -224,6 +224,16 @@ pub fn bar_error_parameters() -> Vec<Parameter> {
         .min(0.0, true)
         .max(MAX_SCALE, false)
         .of_bar(|b| b.length_scale),
+        Parameter::new(
+            "inertiaScale",
+            "Inertia factor",
+            "",
+            Some(1.0),
+            "A body's model inertia is the true one times the mass factor, the length factor squared and this factor (bodies only).",
+        )
+        .min(0.0, true)
+        .max(MAX_SCALE, false)
+        .of_bar(|b| b.inertia_scale),
     ]
 }
 

@@ -138,7 +138,7 @@ impl Setup {
                 if truth.bar_index(&b.bar).is_none() {
                     p.push(
                         format!("modelErrors.bars[{i}].bar"),
-                        format!("no bar named \"{}\"; bars are {}", b.bar, truth.bar_names()),
+                        truth.unknown_bar(&b.bar),
                     );
                 }
             }
@@ -245,6 +245,15 @@ impl Setup {
                     path,
                     format!("{what} cannot be assembled at its initial angles: {cause}"),
                 );
+                // The element to look at first (the page's linkage editor
+                // marks it): the constraint the failed position problem
+                // left farthest from closure.
+                if let (true, Some(field)) = (path == "mechanism", farthest_constraint(l)) {
+                    p.push(
+                        format!("mechanism.{field}"),
+                        "its constraint is the one farthest from closure where the assembly stopped: look here first",
+                    );
+                }
                 break;
             }
         }
@@ -320,6 +329,29 @@ impl Setup {
             .map_err(|cause| Error::numerical(format!("{context}: assembly"), 0.0, cause))?;
         Ok(s)
     }
+}
+
+/// The description field (`bars[1]`, `bodies[0].points[2]`, `dofs[0]`)
+/// of the constraint farthest from closure where the position problem from
+/// the initial guess stops (a length row's `|d^2 - L^2| / 2L` is about
+/// `|d - L|` in m, like the other rows). None where it assembles or the
+/// iterate is not finite.
+fn farthest_constraint(l: &Linkage) -> Option<String> {
+    let mut kin = Kinematics::new(l);
+    let mut q = l.initial_guess.clone();
+    if assemble_from_guess(l, &mut kin, &mut q).is_ok() {
+        return None;
+    }
+    let mut phi = vec![0.0; l.n_dependent()];
+    Kinematics::constraints(l, &q, &mut phi);
+    let miss = |r: usize| match l.bars.get(r) {
+        Some(b) => phi[r].abs() / (2.0 * b.length),
+        None => phi[r].abs(),
+    };
+    let row = (0..phi.len())
+        .filter(|&r| miss(r).is_finite())
+        .max_by(|&a, &b| miss(a).total_cmp(&miss(b)))?;
+    Some(l.constraint_field(row))
 }
 
 /// The position problem from a guess (`q`, its DOF angles fixed): from `q`
@@ -435,39 +467,80 @@ fn model_description(
             dof.velocity,
         );
     }
-    // Masses compound over the entries naming a bar, the last length
-    // holds; a problem is the last entry's.
+    // Masses and inertia factors compound over the entries naming a bar or
+    // body, the last length holds; a problem is the last entry's.
+    let nb = d.bars.len();
+    let mut inertia_factor = vec![1.0; truth.bars.len()];
     for (j, b) in e.bars.iter().enumerate() {
         let Some(i) = truth.bar_index(&b.bar) else {
             continue;
         };
-        m.bars[i].mass *= b.mass_scale;
-        if e.bars[j + 1..].iter().any(|later| later.bar == b.bar) {
-            m.bars[i].length = Some(truth.bars[i].length * b.length_scale);
-            continue;
-        }
         let length = truth.bars[i].length * b.length_scale;
-        m.bars[i].length = Some(length);
-        let (mass_path, length_path) = (
-            format!("modelErrors.bars[{j}].massScale"),
-            format!("modelErrors.bars[{j}].lengthScale"),
-        );
-        blame(
-            p,
-            &mass_path,
-            whose,
-            Ranged::Mass,
-            format!("bars[{i}].mass"),
-            m.bars[i].mass,
-        );
-        blame(
-            p,
-            &length_path,
-            whose,
-            Ranged::Length,
-            format!("bars[{i}].length"),
-            length,
-        );
+        let last = !e.bars[j + 1..].iter().any(|later| later.bar == b.bar);
+        let (mass, field) = if i < nb {
+            let bar = &mut m.bars[i];
+            bar.mass *= b.mass_scale;
+            bar.length = Some(length);
+            if b.inertia_scale != 1.0 {
+                p.push(
+                    format!("modelErrors.bars[{j}].inertiaScale"),
+                    format!("\"{}\" is a bar, its inertia m l^2 / 12: describe it as a body to change its inertia alone", b.bar),
+                );
+            }
+            (bar.mass, format!("bars[{i}]"))
+        } else {
+            let body = &mut m.bodies[i - nb];
+            body.mass *= b.mass_scale;
+            body.length = Some(length);
+            inertia_factor[i] *= b.mass_scale * b.inertia_scale;
+            (body.mass, format!("bodies[{}]", i - nb))
+        };
+        if last {
+            let path = |field: &str| format!("modelErrors.bars[{j}].{field}");
+            let (mass_path, length_path) = (path("massScale"), path("lengthScale"));
+            blame(
+                p,
+                &mass_path,
+                whose,
+                Ranged::Mass,
+                format!("{field}.mass"),
+                mass,
+            );
+            blame(
+                p,
+                &length_path,
+                whose,
+                Ranged::Length,
+                format!("{field}.length"),
+                length,
+            );
+        }
+    }
+    // A body keeps its shape: its centre scales with its length, and its
+    // inertia with the mass, the length squared and the inertia factor
+    // (left to the defaults where those come from the outline and nothing
+    // but the mass and length changed).
+    for (k, body) in m.bodies.iter_mut().enumerate() {
+        let (t, i) = (&truth.bars[nb + k], nb + k);
+        let s = body.length.map_or(1.0, |l| l / t.length);
+        if let Some(c) = &mut body.centre {
+            *c = [c[0] * s, c[1] * s];
+        }
+        let mass_factor = body.mass / t.mass;
+        let extra = inertia_factor[i] / mass_factor;
+        if body.inertia.is_some() || extra != 1.0 {
+            let inertia = t.inertia * inertia_factor[i] * s * s;
+            body.inertia = Some(inertia);
+            let j = e.bars.iter().rposition(|b| b.bar == t.name).unwrap_or(0);
+            blame(
+                p,
+                &format!("modelErrors.bars[{j}].inertiaScale"),
+                whose,
+                Ranged::Inertia,
+                format!("bodies[{k}].inertia"),
+                inertia,
+            );
+        }
     }
     m
 }

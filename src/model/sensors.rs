@@ -458,10 +458,7 @@ impl SensorSet {
         let bar_at = |bar: &str, i: usize, p: &mut Problems| match l.bar_index(bar) {
             Some(b) => Some(b),
             None => {
-                p.push(
-                    format!("sensors[{i}].bar"),
-                    format!("no bar named \"{bar}\"; bars are {}", l.bar_names()),
-                );
+                p.push(format!("sensors[{i}].bar"), l.unknown_bar(bar));
                 None
             }
         };

@@ -47,19 +47,28 @@ pub enum Sensors {
     Custom(Vec<SensorSpec>),
 }
 
-/// A bar of the model with wrong mass or length.
+/// A bar or body of the model with wrong mass, size or inertia.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct BarError {
+    /// The name of a bar or a body.
+    #[serde(alias = "body")]
     pub bar: String,
     /// The model's mass is the true mass times this factor.
     #[serde(default = "one")]
     #[schemars(range(max = MAX_SCALE), extend("exclusiveMinimum" = 0.0))]
     pub mass_scale: f64,
-    /// The model's length is the true length times this factor.
+    /// The model's length is the true length times this factor (a body's
+    /// every dimension: its points' places and its centre).
     #[serde(default = "one")]
     #[schemars(range(max = MAX_SCALE), extend("exclusiveMinimum" = 0.0))]
     pub length_scale: f64,
+    /// A body's moment of inertia in the model is the true one times the
+    /// mass factor, the length factor squared and this factor (a bar's is
+    /// its `m l^2 / 12`: describe it as a body to change it alone).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    #[schemars(range(max = MAX_SCALE), extend("exclusiveMinimum" = 0.0))]
+    pub inertia_scale: f64,
 }
 
 /// A fault of the real mechanism that starts during the run: unmodelled
@@ -271,6 +280,10 @@ impl Default for Scenario {
 
 fn one() -> f64 {
     1.0
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 impl Scenario {

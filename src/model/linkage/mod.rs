@@ -600,11 +600,7 @@ impl Linkage {
                 {
                     p.push(
                         format!("dofs[{i}].bar"),
-                        format!(
-                            "no bar or body named \"{}\"; they are {}",
-                            dof.bar,
-                            element_names()
-                        ),
+                        unknown_element(d, &dof.bar, &element_names()),
                     );
                 }
                 continue;
@@ -757,6 +753,11 @@ impl Linkage {
         self.bars.iter().position(|b| b.name == name)
     }
 
+    /// The message for a bar or body `name` that `self` lacks.
+    pub fn unknown_bar(&self, name: &str) -> String {
+        unknown_element(&self.description, name, &self.bar_names())
+    }
+
     /// The names of the bars and bodies, comma-separated (for error
     /// messages).
     pub fn bar_names(&self) -> String {
@@ -790,6 +791,16 @@ impl Linkage {
         }
         let potential: f64 = (0..n).map(|i| -self.gravity_force[i] * q[i]).sum();
         kinetic + potential
+    }
+}
+
+/// "no bar named ..." (or "no bar or body named ..." once `d` has bodies),
+/// listing `names`.
+fn unknown_element(d: &LinkageDescription, name: &str, names: &str) -> String {
+    if d.bodies.is_empty() {
+        format!("no bar named \"{name}\"; bars are {names}")
+    } else {
+        format!("no bar or body named \"{name}\"; they are {names}")
     }
 }
 
