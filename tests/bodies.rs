@@ -131,7 +131,7 @@ fn a_hinged_body_swings_as_the_physical_pendulum() {
         "bars": [],
         "bodies": [{"name": "plate", "points": ["O", "A", "C"], "mass": mass,
                     "centre": centre, "inertia": inertia}],
-        "dofs": [{"body": "plate", "angle": 0.3, "velocity": 1.0}]
+        "dofs": [{"bar": "plate", "angle": 0.3, "velocity": 1.0}]
     }))
     .unwrap();
     let l = Linkage::new(&d).unwrap();
@@ -193,7 +193,7 @@ fn a_body_s_default_centre_and_inertia_are_its_outline_s() {
         ],
         "bars": [],
         "bodies": [{"name": "t", "points": ["O", "A", "C"], "mass": 12.0}],
-        "dofs": [{"body": "t"}]
+        "dofs": [{"bar": "t"}]
     }))
     .unwrap();
     let l = Linkage::new(&d).unwrap();
@@ -269,42 +269,42 @@ fn a_bad_body_is_an_error_at_its_field() {
     let cases = [
         (
             serde_json::json!([{"name": "p", "points": ["O", "A", "X"], "mass": 1.0}]),
-            serde_json::json!([{"body": "p"}]),
+            serde_json::json!([{"bar": "p"}]),
             "bodies[0].points[2]: no point named \"X\"",
         ),
         (
             serde_json::json!([{"name": "p", "points": ["O", "A", "A"], "mass": 1.0}]),
-            serde_json::json!([{"body": "p"}]),
+            serde_json::json!([{"bar": "p"}]),
             "bodies[0].points[2]: point \"A\" is already in this body",
         ),
         (
             serde_json::json!([{"name": "p", "points": ["O", "A", "G"], "mass": 1.0}]),
-            serde_json::json!([{"body": "p"}]),
+            serde_json::json!([{"bar": "p"}]),
             "bodies[0].points: two fixed points hold the body still",
         ),
         (
             serde_json::json!([{"name": "p", "points": ["A", "C", "O"], "mass": 1.0}]),
-            serde_json::json!([{"body": "p"}]),
+            serde_json::json!([{"bar": "p"}]),
             "dofs[0].bar: body \"p\" is not hinged at a fixed point by its first two points",
         ),
         (
             serde_json::json!([{"name": "p", "points": ["O", "A"], "mass": 1.0}]),
-            serde_json::json!([{"body": "p"}]),
+            serde_json::json!([{"bar": "p"}]),
             "bodies: 2 moving points need 3 bars for 1 DOF(s) (2 x points - DOFs), found 1 (bars, and 2 x points - 3 for each body): the linkage is under-constrained",
         ),
         (
             serde_json::json!([{"name": "p", "points": ["O"], "mass": 1.0}]),
-            serde_json::json!([{"body": "p"}]),
+            serde_json::json!([{"bar": "p"}]),
             "bodies[0].points: a body needs 2 to 16 points (got 1)",
         ),
         (
             serde_json::json!([{"name": "p", "points": ["O", "A", "C"], "mass": 1.0, "inertia": 0.0}]),
-            serde_json::json!([{"body": "p"}]),
+            serde_json::json!([{"bar": "p"}]),
             "bodies[0].inertia:",
         ),
         (
             serde_json::json!([{"name": "p", "points": ["O", "A", "C"], "mass": 1.0}]),
-            serde_json::json!([{"body": "q"}]),
+            serde_json::json!([{"bar": "q"}]),
             "dofs[0].bar: no bar or body named \"q\"; they are p",
         ),
     ];
@@ -325,7 +325,7 @@ fn a_bad_body_is_an_error_at_its_field() {
         points,
         serde_json::json!([{"name": "p", "from": "O", "to": "C", "mass": 1.0}]),
         serde_json::json!([{"name": "p", "points": ["O", "A"], "mass": 1.0}]),
-        serde_json::json!([{"body": "p"}]),
+        serde_json::json!([{"bar": "p"}]),
     ));
     assert!(
         got.iter()
@@ -396,7 +396,7 @@ fn model_errors_scale_a_body_as_a_whole() {
         Scenario::from_json(&text.to_string()).and_then(|sc| Setup::new(&sc))
     };
     let s = scenario(serde_json::json!([
-        {"body": "coupler", "massScale": 1.5, "lengthScale": 1.1, "inertiaScale": 2.0}
+        {"bar": "coupler", "massScale": 1.5, "lengthScale": 1.1, "inertiaScale": 2.0}
     ]))
     .unwrap();
     let (t, m) = (&s.truth.bars[2], &s.model.bars[2]);
@@ -438,6 +438,10 @@ fn a_body_that_cannot_stay_rigid_with_the_others_is_refused_at_an_element() {
         .unwrap_err();
     let paths: Vec<&str> = err.field_errors().iter().map(|e| e.path.as_str()).collect();
     assert_eq!(paths[0], "mechanism", "{err}");
-    let second_loop = ["mechanism.bars[2]", "mechanism.bars[3]", "mechanism.bodies[0].points[2]"];
+    let second_loop = [
+        "mechanism.bars[2]",
+        "mechanism.bars[3]",
+        "mechanism.bodies[0].points[2]",
+    ];
     assert!(paths.len() == 2 && second_loop.contains(&paths[1]), "{err}");
 }

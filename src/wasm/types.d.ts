@@ -25,7 +25,22 @@ export interface BarSpec {
   /** m; default: the distance between the initial points. */
   length?: number;
 }
+/** A rigid body of two or more points; frame: origin points[0], x towards points[1]. */
+export interface BodySpec {
+  name: string;
+  /** At least two point names, at most one of them fixed. */
+  points: string[];
+  /** kg */
+  mass: number;
+  /** m, between points[0] and points[1]; default: the described distance. */
+  length?: number;
+  /** [along, across] in m, in the body's frame; default: the outline's centre. */
+  centre?: [number, number];
+  /** kg m^2 about the centre; default: the outline's (m l^2 / 12 for two points). */
+  inertia?: number;
+}
 export interface DofSpec {
+  /** A bar with one fixed end, or a body whose first or second point is fixed. */
   bar: string;
   /** rad; default: the angle of the initial points. */
   angle?: number;
@@ -36,13 +51,14 @@ export interface DofSpec {
   /** N m */
   torque?: number;
 }
-/** A planar linkage of uniform slender bars. */
+/** A planar linkage of uniform slender bars and rigid bodies. */
 export interface LinkageDescription {
   name?: string;
   /** m/s^2, default [0, -9.81]. */
   gravity?: [number, number];
   points: PointSpec[];
   bars: BarSpec[];
+  bodies?: BodySpec[];
   dofs: DofSpec[];
 }
 
@@ -79,9 +95,12 @@ export type SensorSpec =
   | { kind: "angularAccelerometer"; bar: string; /** rad/s^2 */ std?: number };
 
 export interface BarError {
+  /** A bar or a body. */
   bar: string;
   massScale?: number;
   lengthScale?: number;
+  /** Bodies only: with the mass factor and the length factor squared. */
+  inertiaScale?: number;
 }
 export interface Onset {
   /** s */

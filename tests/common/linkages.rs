@@ -82,7 +82,7 @@ pub fn disc_crank_four_bar() -> mbkf::model::linkage::LinkageDescription {
             {"name": "disc", "points": ["A", "P1"], "mass": 2.0, "length": 2.0,
              "centre": [0.0, 0.0], "inertia": 4.0}
         ],
-        "dofs": [{"body": "disc", "angle": std::f64::consts::FRAC_PI_3}]
+        "dofs": [{"bar": "disc", "angle": std::f64::consts::FRAC_PI_3}]
     }))
     .expect("a linkage description")
 }

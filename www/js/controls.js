@@ -4,7 +4,7 @@
 // validation are shown at the field whose path they name.
 import { h, replace } from './dom.js';
 import { clone, getPath, setPath, isObject } from './scenario.js';
-import { linkageOf, dofBars, barLength } from './meta.js';
+import { linkageOf, dofBars, barLength, elementsOf } from './meta.js';
 import { unit as fmtUnit } from './format.js';
 
 const CUSTOM = 'custom';
@@ -300,7 +300,7 @@ export class Controls {
   sensorList() {
     const s = this.scenario;
     const l = this.linkage;
-    const bars = (l?.bars ?? []).map((b) => [b.name, b.name]);
+    const bars = elementsOf(l).map((b) => [b.name, b.name]);
     const points = (l?.points ?? []).map((p) => [p.name, p.name]);
     const dofs = dofBars(l).map((b, i) => [String(i), `${i}: ${b}`]);
     const rows = s.sensors.map((sensor, i) => {
@@ -394,7 +394,7 @@ export class Controls {
         } else {
           let help = f.help;
           if (f.name === 'distance') {
-            const bar = l?.bars.find((b) => b.name === sensor.bar);
+            const bar = elementsOf(l).find((b) => b.name === sensor.bar);
             const len = bar ? barLength(l, bar) : NaN;
             if (Number.isFinite(len)) help = `From the bar’s “${bar.from}” end: 0 to ${show(len)} m.`;
           }
@@ -520,7 +520,7 @@ export class Controls {
     const s = this.scenario;
     const e = (s.modelErrors ??= {});
     e.bars ??= [];
-    const bars = (this.linkage?.bars ?? []).map((b) => [b.name, b.name]);
+    const bars = elementsOf(this.linkage).map((b) => [b.name, b.name]);
     const rows = e.bars.map((b, i) => {
       const base = `modelErrors.bars[${i}]`;
       const barOpts = bars.some(([n]) => n === b.bar) ? bars : [...bars, [b.bar ?? '', `${b.bar ?? '?'} (not in this mechanism)`]];
@@ -672,12 +672,13 @@ function describeLinkage(mech) {
   const l = mech.linkage;
   const n = l.dofs?.length ?? 0;
   const bars = (l.bars ?? []).map((b) => `${b.name} ${show(barLength(l, b))} m, ${show(b.mass)} kg`).join('; ');
-  return `${n} DOF (${(l.dofs ?? []).map((d) => `${d.bar} angle`).join(', ')}), moved by gravity alone. Bars: ${bars}.`;
+  const bodies = (l.bodies ?? []).map((b) => `${b.name} (${(b.points ?? []).join('-')}) ${show(b.mass)} kg`).join('; ');
+  return `${n} DOF (${(l.dofs ?? []).map((d) => `${d.bar} angle`).join(', ')}), moved by gravity alone. Bars: ${bars}.${bodies ? ` Bodies: ${bodies}.` : ''}`;
 }
 
 /** The tip of the first DOF's bar (its moving end), else the first moving point. */
 function movingPoint(l) {
-  const crank = l?.bars?.find((b) => b.name === l?.dofs?.[0]?.bar);
+  const crank = elementsOf(l).find((b) => b.name === l?.dofs?.[0]?.bar);
   const fixed = new Set((l?.points ?? []).filter((p) => p.fixed).map((p) => p.name));
   if (crank) return fixed.has(crank.from) ? crank.to : crank.from;
   return (l?.points ?? []).find((p) => !p.fixed)?.name ?? '';
@@ -694,7 +695,7 @@ function newSensor(meta, kind, l) {
     else if (f.type === 'boolean') continue;
     else if (f.name === 'offsetAcross') continue;
     else if (f.name === 'distance') {
-      const bar = l?.bars.find((b) => b.name === crank);
+      const bar = elementsOf(l).find((b) => b.name === crank);
       out.distance = bar ? barLength(l, bar) : 0;
     } else if (f.name === 'axisAngle') out.axisAngle = Math.PI / 2;
     else if (f.default != null) out[f.name] = f.default;

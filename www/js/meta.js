@@ -76,6 +76,18 @@ export function linkageOf(meta, mechanism) {
   return meta.mechanisms.find((m) => m.name === mechanism)?.linkage ?? null;
 }
 
+/**
+ * The bars and bodies of a linkage as lines from their first to their second
+ * point (where sensors and DOFs sit): `{ name, from, to, mass, length, points }`,
+ * `points` all of an element's points (two for a bar). Read-only: the
+ * description keeps `bars` and `bodies` apart.
+ */
+export function elementsOf(l) {
+  const bars = (l?.bars ?? []).map((b) => ({ ...b, points: [b.from, b.to] }));
+  const bodies = (l?.bodies ?? []).map((b) => ({ name: b.name, from: b.points?.[0], to: b.points?.[1], mass: b.mass, length: b.length, points: b.points ?? [] }));
+  return [...bars, ...bodies];
+}
+
 /** Names of the DOF bars ("cranks") of a linkage. */
 export const dofBars = (l) => (l?.dofs ?? []).map((d) => d.bar);
 

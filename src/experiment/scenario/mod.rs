@@ -52,7 +52,6 @@ pub enum Sensors {
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct BarError {
     /// The name of a bar or a body.
-    #[serde(alias = "body")]
     pub bar: String,
     /// The model's mass is the true mass times this factor.
     #[serde(default = "one")]

@@ -103,7 +103,6 @@ pub struct BodySpec {
 pub struct DofSpec {
     /// The name of a bar with exactly one fixed end, or of a body whose
     /// first or second point is fixed.
-    #[serde(alias = "body")]
     pub bar: String,
     /// Initial angle (rad); default: the angle of the initial points.
     #[serde(default, skip_serializing_if = "Option::is_none")]

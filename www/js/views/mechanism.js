@@ -3,7 +3,7 @@
 // scrub and speed. Drawn on a canvas (a drawing, not a chart).
 import { h, replace, download } from '../dom.js';
 import { TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
-import { linkageOf, barLength } from '../meta.js';
+import { linkageOf, barLength, elementsOf } from '../meta.js';
 import { num, fixed } from '../format.js';
 
 const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 5, 10];
@@ -14,6 +14,7 @@ export const mechanismView = {
   render(el, ctx) {
     const { result, meta } = ctx;
     const linkage = linkageOf(meta, result.scenario.mechanism);
+    const elements = elementsOf(linkage);
     const hist = result.history;
     const labels = result.labels;
     const t = hist.time;
@@ -233,15 +234,13 @@ export const mechanismView = {
         c.lineWidth = layer.width;
         c.lineCap = 'round';
         c.setLineDash(layer.dash ?? []);
-        for (const bar of linkage.bars) {
-          const a = pointAt(layer.coords, bar.from, k),
-            b = pointAt(layer.coords, bar.to, k);
-          if (!a || !b) continue;
-          const [ax, ay] = toPx(a),
-            [bx, by] = toPx(b);
+        // A bar is a line; a body of more points its closed outline.
+        for (const el of elements) {
+          const corners = el.points.map((name) => pointAt(layer.coords, name, k));
+          if (corners.some((p) => !p)) continue;
           c.beginPath();
-          c.moveTo(ax, ay);
-          c.lineTo(bx, by);
+          corners.forEach((p, i) => (i ? c.lineTo(...toPx(p)) : c.moveTo(...toPx(p))));
+          if (corners.length > 2) c.closePath();
           c.stroke();
         }
         c.setLineDash([]);
@@ -278,7 +277,7 @@ export const mechanismView = {
       c.lineWidth = 2;
       for (const s of list) {
         if (s.kind === 'encoder') {
-          const bar = linkage.bars.find((b) => b.name === linkage.dofs[s.dof]?.bar);
+          const bar = elements.find((b) => b.name === linkage.dofs[s.dof]?.bar);
           const hub = bar && (fixedPts.get(bar.from) ?? fixedPts.get(bar.to));
           if (!hub) continue;
           const [px, py] = toPx(hub);
@@ -295,7 +294,7 @@ export const mechanismView = {
           c.stroke();
           label(c, `${s.kind === 'marker' ? 'marker' : 'marker v'} ${s.axis}`, px + 9, py - 9);
         } else {
-          const bar = linkage.bars.find((b) => b.name === s.bar);
+          const bar = elements.find((b) => b.name === s.bar);
           if (!bar) continue;
           const a = pointAt(ref, bar.from, kk),
             b = pointAt(ref, bar.to, kk);
