@@ -19,6 +19,7 @@
 
 mod api;
 mod convert;
+mod linkage_check;
 pub mod observe;
 mod presets;
 mod progress;
@@ -28,6 +29,7 @@ mod tables;
 
 pub use api::*;
 pub use convert::{run_result_to_js, MethodNameArg, ProgressCallback, RunOptionsArg, SweepGridArg};
+pub use linkage_check::check_linkage;
 pub use seeds::{seeded_scenarios, seeds_study};
 pub use session::Session;
 pub use tables::paper_tables;

@@ -149,6 +149,17 @@ export interface FieldError {
   path: string;
   message: string;
 }
+/** What checkLinkage answers: a linkage description checked before any run. */
+export interface LinkageCheck {
+  /** The core's problems, paths inside the description (`bars[2].from`); "" for an assembly failure. */
+  problems: FieldError[];
+  /** Valid, and assembles at its initial DOF angles. */
+  assembles: boolean;
+  /** Moving points as the core counts them (a valid description), else null. */
+  moving: number | null;
+  /** Every point at the assembled initial position (m), when it assembles; else null. */
+  points: { name: string; x: number; y: number; fixed: boolean }[] | null;
+}
 /** What every function of mbkf throws. */
 export interface MbkfError extends Error {
   kind: "invalid" | "parse" | "numerical" | "cancelled" | "internal";
