@@ -15,6 +15,7 @@ import { wireReadings } from './readings.js';
 import { wireShare } from './share.js';
 import { fatal, setStatus } from './notices.js';
 import { paintMethodColors } from './plot.js';
+import { openEditor } from './editor/panel.js';
 
 setPageState('booting');
 setAutorun(false);
@@ -64,6 +65,7 @@ async function boot() {
     onChange: (_scenario, local) => formChanged(local),
     onRandomSeed: () => metaWorker.call('randomSeed').catch(() => Math.floor(Math.random() * 2 ** 32)),
     expandSensors: (scenario) => metaWorker.call('sensorSpecs', { scenario }),
+    onEditMechanism: EMBED ? null : () => openEditor(),
   });
   setControls(controls);
   controls.setScenario(scenario);

@@ -35,7 +35,8 @@ export class Controls {
    * resolves with the scenario's sensors as the core expands a named set
    * (rejects with the core's error).
    */
-  constructor(root, meta, { onChange, onRandomSeed, expandSensors }) {
+  constructor(root, meta, { onChange, onRandomSeed, expandSensors, onEditMechanism }) {
+    this.onEditMechanism = onEditMechanism;
     this.root = root;
     this.meta = meta;
     this.onChange = onChange;
@@ -245,7 +246,7 @@ export class Controls {
     const opts = this.meta.mechanisms.map((m) => [m.name, m.label || m.name]);
     if (custom) opts.push([CUSTOM, `custom: ${s.mechanism.name || 'linkage'}`]);
     const mech = this.meta.mechanisms.find((m) => m.name === s.mechanism);
-    return this.selectField(
+    const field = this.selectField(
       'mechanism',
       'Mechanism',
       opts,
@@ -255,8 +256,15 @@ export class Controls {
         s.mechanism = v;
         this.changed(true);
       },
-      { help: custom ? `From the link or file. ${describeLinkage({ linkage: s.mechanism })}` : describeLinkage(mech) },
+      { help: custom ? `From the link, a file or the drawing. ${describeLinkage({ linkage: s.mechanism })}` : describeLinkage(mech) },
     );
+    if (this.onEditMechanism) {
+      const btn = h('button', { type: 'button', id: 'edit-mechanism', class: 'small', text: 'Draw / edit…', title: 'Draw the linkage or change this one' });
+      btn.addEventListener('click', () => this.onEditMechanism());
+      field.querySelector('select').after(btn);
+      field.classList.add('with-button');
+    }
+    return field;
   }
 
   sensorsField() {

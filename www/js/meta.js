@@ -29,6 +29,8 @@ export function normalizeMeta(raw) {
     label: m.name,
     // For drawing: the description with the assembled points and the bars with their lengths.
     linkage: { ...m.description, name: m.description.name || m.name, points: m.points, bars: m.bars },
+    // As written (the editor starts from it): the drawn points, the given lengths.
+    description: m.description,
     plantNoise: m.plantNoise,
     dofs: m.dofs,
     sensorSets: Object.fromEntries(m.sensorSets.map((x) => [x.name, x.sensors])),

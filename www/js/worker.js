@@ -36,6 +36,10 @@ const ops = {
   paperTables({ runs, sweeps, seeded }) {
     return mbkf.paperTables(runs, sweeps, seeded);
   },
+  /** A linkage description's problems, assembly and assembled points (the editor). */
+  checkLinkage({ description }) {
+    return mbkf.checkLinkage(description);
+  },
   validate({ scenario }) {
     return mbkf.validateScenario(scenario);
   },

@@ -1,0 +1,119 @@
+// The linkage editor's data (www/js/editor/model.js), without a browser:
+// Gruebler's count, joining points into bars and bodies (from/to in the
+// order chosen), DOFs at the drawn angle, renames and deletes that keep
+// the references consistent, every field the editor does not know kept,
+// and problem paths mapped to the drawn element.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import * as M from '../../www/js/editor/model.js';
+
+/** The paper's four-bar drawn as a user would: points, then bars, then the DOF. */
+function fourBar() {
+  const d = M.empty();
+  for (const [x, y, fixed] of [
+    [0, 0, true],
+    [10, 0, true],
+    [0, 2, false],
+    [10, 5, false],
+  ])
+    M.addPoint(d, x, y, fixed);
+  M.join(d, ['P1', 'P3']);
+  M.join(d, ['P3', 'P4']);
+  M.join(d, ['P2', 'P4']);
+  return d;
+}
+
+test('Gruebler: mobility = 2 x moving points - bars - (2P - 3) per body, with the sentence the status shows', () => {
+  const d = fourBar();
+  let m = M.mobility(d);
+  assert.deepEqual([m.moving, m.bars, m.value, m.dofs, m.matches], [2, 3, 1, 0, false]);
+  assert.equal(m.text, 'mobility 1 (2 × 2 moving points − 3 bars)');
+  assert.match(M.mobilityAdvice(m), /choose 1 DOF/);
+  M.toggleDof(d, 'bar1');
+  m = M.mobility(d);
+  assert.equal(m.matches, true);
+  assert.equal(M.mobilityAdvice(m), '');
+  // One bar too few: mobility 2 with 1 DOF.
+  M.deleteBar(d, 'bar2');
+  m = M.mobility(d);
+  assert.deepEqual([m.value, m.dofs, m.matches], [2, 1, false]);
+  assert.match(M.mobilityAdvice(m), /1 DOF chosen but the mobility is 2/);
+  // A rigid body of three moving points removes 2 x 3 - 3 = 3 coordinates.
+  const t = M.empty();
+  M.addPoint(t, 0, 0, true);
+  for (const [x, y] of [
+    [1, 0],
+    [2, 0],
+    [1, 1],
+  ])
+    M.addPoint(t, x, y);
+  assert.deepEqual(M.join(t, ['P2', 'P3', 'P4']), { kind: 'body', name: 'body1' });
+  assert.deepEqual(t.bodies, [{ name: 'body1', points: ['P2', 'P3', 'P4'], mass: 1 }]);
+  assert.equal(M.mobility(t).value, 2 * 3 - 3);
+  assert.equal(M.mobility(t).removed, 3);
+});
+
+test('joining two points makes a bar from the first chosen to the second; a DOF gets the angle from its fixed end', () => {
+  const d = fourBar();
+  assert.deepEqual(
+    d.bars.map((b) => [b.name, b.from, b.to, b.mass]),
+    [
+      ['bar1', 'P1', 'P3', 1],
+      ['bar2', 'P3', 'P4', 1],
+      ['bar3', 'P2', 'P4', 1],
+    ],
+  );
+  assert.equal(M.join(d, ['P4', 'P3']).error, 'P4 and P3 are already joined by a bar');
+  assert.match(M.join(d, ['P1']).error, /select two points/);
+  M.toggleDof(d, 'bar3');
+  // From B (fixed, 10, 0) to P4 (10, 5): straight up.
+  assert.deepEqual(d.dofs, [{ bar: 'bar3', angle: Number((Math.PI / 2).toFixed(6)) }]);
+  assert.equal(M.toggleDof(d, 'bar3'), false);
+  assert.deepEqual(d.dofs, []);
+});
+
+test('renames and deletes keep every reference; fields the editor does not know are kept', () => {
+  const d = M.normalize({
+    name: 'mine',
+    gravity: [0, -3.7],
+    points: [
+      { name: 'A', x: 0, y: 0, fixed: true },
+      { name: 'P1', x: 0, y: 2 },
+      { name: 'P2', x: 4, y: 2 },
+      { name: 'B', x: 4, y: 0, fixed: true },
+    ],
+    bars: [
+      { name: 'crank', from: 'A', to: 'P1', mass: 2, length: 2 },
+      { name: 'coupler', from: 'P1', to: 'P2', mass: 8 },
+      { name: 'rocker', from: 'B', to: 'P2', mass: 5 },
+    ],
+    dofs: [{ bar: 'crank', angle: 1, velocity: 0.5, damping: 0.1, torque: 2 }],
+  });
+  assert.equal(M.renamePoint(d, 'P1', 'C'), true);
+  assert.equal(M.renamePoint(d, 'C', 'P2'), false, 'a taken name');
+  assert.deepEqual(d.bars[0], { name: 'crank', from: 'A', to: 'C', mass: 2, length: 2 });
+  assert.equal(d.bars[1].from, 'C');
+  assert.equal(M.renameBar(d, 'crank', 'input'), true);
+  assert.deepEqual(d.dofs, [{ bar: 'input', angle: 1, velocity: 0.5, damping: 0.1, torque: 2 }]);
+  M.movePoint(d, 'P2', 4.0004, 2.5);
+  assert.deepEqual([d.points[2].x, d.points[2].y], [4, 2.5]);
+  assert.equal(d.name, 'mine');
+  assert.deepEqual(d.gravity, [0, -3.7]);
+  M.deletePoint(d, 'C');
+  assert.deepEqual(
+    d.bars.map((b) => b.name),
+    ['rocker'],
+  );
+  assert.deepEqual(d.dofs, [], 'the DOF of a deleted bar goes with it');
+});
+
+test('a problem path names the drawn element: a point, a bar, a DOF at its bar; the whole drawing otherwise', () => {
+  const d = fourBar();
+  M.toggleDof(d, 'bar1');
+  assert.deepEqual(M.targetOf(d, 'bars[2].from'), { kind: 'bar', name: 'bar3', field: 'from' });
+  assert.deepEqual(M.targetOf(d, 'mechanism.points[1].x'), { kind: 'point', name: 'P2', field: 'x' });
+  assert.deepEqual(M.targetOf(d, 'dofs[0].bar'), { kind: 'bar', name: 'bar1', field: 'dof' });
+  assert.equal(M.targetOf(d, 'bars'), null);
+  assert.equal(M.targetOf(d, ''), null);
+  assert.equal(M.targetOf(d, 'bars[9]'), null);
+});

@@ -1,0 +1,667 @@
+// The linkage editor's dialog: the tools, the drawing (drawing.js), the
+// side form of the selected point or bar, the mobility and the core's
+// problems (checkLinkage and validateScenario in the meta worker, at the
+// element they name), the sensors placed by clicking, and "Use this
+// mechanism", which writes the scenario's `mechanism` (and sensors) and
+// runs. The data is model.js's; nothing here computes the linkage.
+import { h, replace } from '../dom.js';
+import { clone, isObject } from '../scenario.js';
+import { parseNumber } from '../controls.js';
+import { controls, metaWorker, state, update } from '../state.js';
+import { validate } from '../form.js';
+import { run } from '../runs.js';
+import { Drawing, GRID, onGrid } from './drawing.js';
+import * as M from './model.js';
+
+const CHECK_DELAY_MS = 120;
+const show = (v) => (v == null ? '' : String(Number(Number(v).toPrecision(8))));
+
+let editor = null;
+
+/** Opens the editor on the form's current mechanism. */
+export function openEditor() {
+  editor ??= new Editor();
+  editor.open();
+}
+
+class Editor {
+  constructor() {
+    this.meta = state.meta;
+    this.dlg = h('dialog', { id: 'editor-dialog', class: 'dialog editor', 'aria-labelledby': 'editor-title' });
+    document.body.append(this.dlg);
+    this.dlg.addEventListener('cancel', () => this.close());
+    this.svg = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
+    this.svg.setAttribute('id', 'ed-svg');
+    this.svg.setAttribute('role', 'group');
+    this.svg.setAttribute(
+      'aria-label',
+      'The drawing: points and bars (Tab to each, arrows move a point, Enter selects, G grounds, D makes a DOF, Delete deletes)',
+    );
+    this.drawing = new Drawing(this.svg, {
+      pick: (kind, name, e) => this.pick(kind, name, e),
+      background: (x, y) => this.background(x, y),
+      move: (name, x, y, done) => this.dragTo(name, x, y, done),
+      key: (kind, name, e) => this.key(kind, name, e),
+    });
+    this.seq = 0;
+  }
+
+  open() {
+    const s = controls.scenario;
+    this.fromPreset = isObject(s.mechanism) ? null : s.mechanism;
+    this.d = M.normalize(this.startingPoint(s.mechanism));
+    this.sensors = Array.isArray(s.sensors) ? clone(s.sensors) : null;
+    this.namedSet = Array.isArray(s.sensors) ? null : s.sensors;
+    this.tool = 'select';
+    this.selected = new Set();
+    this.problems = new Map();
+    this.general = [];
+    this.check = null;
+    this.note = '';
+    this.build();
+    this.drawing.fit(this.d.points);
+    this.refresh();
+    this.dlg.showModal();
+    this.dlg.querySelector('#ed-tool-select')?.focus();
+  }
+
+  /** The description of a preset (as written, not assembled) or the scenario's own object. */
+  startingPoint(mechanism) {
+    if (isObject(mechanism)) return mechanism;
+    return this.meta.mechanisms.find((m) => m.name === mechanism)?.description ?? M.empty();
+  }
+
+  close() {
+    clearTimeout(this.timer);
+    if (this.dlg.open) this.dlg.close();
+    document.getElementById('edit-mechanism')?.focus();
+  }
+
+  build() {
+    const tool = (id, text, title) => {
+      const b = h('button', { type: 'button', id: `ed-tool-${id}`, class: 'small tool', title, text, 'aria-pressed': 'false' });
+      b.addEventListener('click', () => {
+        this.tool = id;
+        this.refresh();
+      });
+      return b;
+    };
+    const action = (id, text, title, fn) => {
+      const b = h('button', { type: 'button', id: `ed-${id}`, class: 'small', title, text });
+      b.addEventListener('click', fn);
+      return b;
+    };
+    const start = h(
+      'select',
+      { id: 'ed-start', 'aria-label': 'Start the drawing from' },
+      h('option', { value: '', text: 'Start from…' }),
+      this.meta.mechanisms.map((m) => h('option', { value: m.name, text: `the ${m.name}` })),
+      h('option', { value: '-empty', text: 'an empty drawing' }),
+    );
+    start.addEventListener('change', () => {
+      const v = start.value;
+      start.value = '';
+      if (!v) return;
+      this.d = M.normalize(v === '-empty' ? M.empty() : this.startingPoint(v));
+      this.fromPreset ??= v === '-empty' ? this.lastPreset() : v;
+      this.selected.clear();
+      this.drawing.fit(this.d.points);
+      this.edited(`Started from ${v === '-empty' ? 'an empty drawing' : `the ${v}`}.`);
+    });
+    const kinds = this.meta.sensorKinds.filter((k) => (k.fields ?? []).some((f) => f.type === 'bar' || f.type === 'point') || k.kind === 'encoder');
+    this.kindSel = h(
+      'select',
+      { id: 'ed-sensor-kind', 'aria-label': 'Sensor kind to place' },
+      kinds.map((k) => h('option', { value: k.kind, text: k.label, props: { selected: k.kind === 'gyroscope' } })),
+    );
+    this.status = h('p', { id: 'ed-status', class: 'ed-status', role: 'status', 'aria-live': 'polite' });
+    this.problemList = h('ul', { id: 'ed-problems', class: 'ed-problems' });
+    this.side = h('div', { class: 'ed-side', id: 'ed-side' });
+    this.sensorBox = h('div', { class: 'ed-sensors', id: 'ed-sensors' });
+    this.useBtn = h('button', { type: 'button', id: 'ed-use', class: 'primary', text: 'Use this mechanism' });
+    this.useBtn.addEventListener('click', () => this.use());
+    this.reason = h('span', { id: 'ed-use-reason', class: 'hint always' });
+    const cancel = h('button', { type: 'button', id: 'ed-cancel', text: 'Cancel' });
+    cancel.addEventListener('click', () => this.close());
+    replace(
+      this.dlg,
+      h('h2', { id: 'editor-title', text: 'Draw the mechanism' }),
+      h(
+        'div',
+        { class: 'ed-toolbar', role: 'toolbar', 'aria-label': 'Tools' },
+        tool('select', 'Select / drag', 'Click a point or bar to select it (Shift: add to the selection); drag a point to move it'),
+        tool('point', 'Add point', `Click on the drawing to add a point (on a ${GRID} m grid)`),
+        tool('sensor', 'Place sensor', 'Click a bar or a point to put the chosen sensor there'),
+        this.kindSel,
+        h('span', { class: 'sep', 'aria-hidden': 'true' }),
+        action('join', 'Join selected', 'Two selected points: a bar; three or more: a rigid body', () => this.joinSelected()),
+        action('ground', 'Ground', 'Pin the selected points to the ground, or free them (key G)', () => this.groundSelected()),
+        action('dof', 'DOF', 'Make the selected bar a degree of freedom, or not (key D)', () => this.dofSelected()),
+        action('delete', 'Delete', 'Delete the selection (key Delete)', () => this.deleteSelected()),
+        start,
+        action('fit', 'Fit', 'Fit the view to the drawing', () => {
+          this.drawing.fit(this.d.points);
+          this.refresh();
+        }),
+      ),
+      h('div', { class: 'ed-main' }, h('div', { class: 'ed-canvas' }, this.svg), this.side),
+      this.status,
+      this.problemList,
+      this.sensorBox,
+      h('div', { class: 'dialog-actions' }, this.reason, cancel, this.useBtn),
+    );
+  }
+
+  lastPreset() {
+    return this.meta.mechanisms[0]?.name ?? null;
+  }
+
+  keyOf = (kind, name) => `${kind}:${name}`;
+
+  selectedOf(kind) {
+    return [...this.selected].filter((k) => k.startsWith(`${kind}:`)).map((k) => k.slice(kind.length + 1));
+  }
+
+  // --- input --------------------------------------------------------------
+
+  pick(kind, name, e) {
+    if (this.tool === 'sensor') return this.placeSensor(kind, name);
+    const key = this.keyOf(kind, name);
+    if (e?.shiftKey || e?.ctrlKey || e?.metaKey || this.tool === 'point' || e?.type === 'keydown') {
+      if (this.selected.has(key)) this.selected.delete(key);
+      else this.selected.add(key);
+    } else {
+      const only = this.selected.size === 1 && this.selected.has(key);
+      this.selected.clear();
+      if (!only) this.selected.add(key);
+    }
+    this.refresh();
+  }
+
+  background(x, y) {
+    if (this.tool === 'point') {
+      const name = M.addPoint(this.d, x, y);
+      this.edited(`Added point ${name} at (${x}, ${y}) m.`);
+    } else if (this.tool === 'select' && this.selected.size) {
+      this.selected.clear();
+      this.refresh();
+    }
+  }
+
+  dragTo(name, x, y, done) {
+    M.movePoint(this.d, name, x, y);
+    if (done) this.edited(`Moved ${name} to (${x}, ${y}) m.`);
+    else this.drawOnly();
+  }
+
+  key(kind, name, e) {
+    const k = e.key;
+    if (k === 'Enter' || k === ' ') {
+      this.pick(kind, name, e);
+      return true;
+    }
+    if (k === 'Delete' || k === 'Backspace') {
+      if (kind === 'point') M.deletePoint(this.d, name);
+      else if (kind === 'bar') M.deleteBar(this.d, name);
+      this.selected.delete(this.keyOf(kind, name));
+      this.edited(`Deleted ${kind} ${name}.`);
+      this.svg.querySelector('[data-kind]')?.focus();
+      return true;
+    }
+    if (kind === 'point' && (k === 'g' || k === 'G')) {
+      M.toggleFixed(this.d, name);
+      this.edited(`${name} is ${M.findPoint(this.d, name)?.fixed ? 'fixed to the ground' : 'moving'}.`);
+      return true;
+    }
+    if (kind === 'bar' && (k === 'd' || k === 'D')) {
+      this.toggleDof(name);
+      return true;
+    }
+    const step = e.shiftKey ? 1 : GRID;
+    const dir = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] }[k];
+    if (kind === 'point' && dir) {
+      const p = M.findPoint(this.d, name);
+      M.movePoint(this.d, name, onGrid(p.x + dir[0] * step), onGrid(p.y + dir[1] * step));
+      this.edited(`Moved ${name} to (${show(p.x)}, ${show(p.y)}) m.`);
+      return true;
+    }
+    return false;
+  }
+
+  joinSelected() {
+    // Points in the order they were selected: a bar goes from the first to the second.
+    const r = M.join(this.d, this.selectedOf('point'));
+    if (r.error) return this.say(r.error);
+    this.selected = new Set([this.keyOf(r.kind, r.name)]);
+    this.edited(`Joined into ${r.kind} ${r.name}.`);
+  }
+
+  groundSelected() {
+    const pts = this.selectedOf('point');
+    if (!pts.length) return this.say('select a point to pin to the ground');
+    for (const n of pts) M.toggleFixed(this.d, n);
+    this.edited(`${pts.join(', ')}: ground toggled.`);
+  }
+
+  dofSelected() {
+    const bars = this.selectedOf('bar');
+    if (bars.length !== 1) return this.say('select one bar to make it a DOF');
+    this.toggleDof(bars[0]);
+  }
+
+  toggleDof(name) {
+    const on = M.toggleDof(this.d, name);
+    this.edited(on ? `${name} is a DOF.` : `${name} is no longer a DOF.`);
+  }
+
+  deleteSelected() {
+    if (!this.selected.size) return this.say('select what to delete');
+    for (const n of this.selectedOf('bar')) M.deleteBar(this.d, n);
+    for (const n of this.selectedOf('point')) M.deletePoint(this.d, n);
+    for (const n of this.selectedOf('body')) this.d.bodies = (this.d.bodies ?? []).filter((b) => b.name !== n);
+    if (this.d.bodies && !this.d.bodies.length) delete this.d.bodies;
+    this.selected.clear();
+    this.edited('Deleted the selection.');
+  }
+
+  // --- sensors ------------------------------------------------------------
+
+  async placeSensor(kind, name) {
+    if (this.sensors == null) {
+      // The named set as the core expands it on this drawing, so that placing one sensor keeps the others.
+      try {
+        this.sensors = await metaWorker.call('sensorSpecs', { scenario: this.candidate() });
+      } catch (e) {
+        this.sensors = [];
+        this.note = `The sensor set “${this.namedSet}” could not be expanded on this drawing (${e.message}): the list starts empty.`;
+      }
+    }
+    const sensor = this.newSensor(this.kindSel.value, kind, name);
+    if (!sensor) return this.say(`a ${this.kindSel.value} cannot go on a ${kind}`);
+    this.sensors.push(sensor);
+    this.edited(`Placed a ${sensor.kind} on ${kind} ${name}.`);
+  }
+
+  newSensor(kindName, kind, name) {
+    const info = this.meta.sensorKinds.find((k) => k.kind === kindName);
+    if (!info) return null;
+    const fields = info.fields ?? [];
+    if (kind === 'point' && !fields.some((f) => f.type === 'point')) {
+      // A point takes a marker whatever kind is chosen for bars.
+      return kindName === 'marker' ? null : this.newSensor('marker', kind, name);
+    }
+    const out = { kind: kindName };
+    if (kindName === 'encoder') {
+      const dof = this.d.dofs.findIndex((x) => x.bar === name);
+      if (kind !== 'bar' || dof < 0) return null;
+      out.dof = dof;
+    }
+    const bar = kind === 'bar' ? M.findBar(this.d, name) : null;
+    for (const f of fields) {
+      if (f.type === 'bar') {
+        if (!bar) return null;
+        out.bar = name;
+      } else if (f.type === 'point') out.point = name;
+      else if (f.type === 'choice') out[f.name] = f.options?.[0];
+      else if (f.name === 'distance') out.distance = bar ? Number((barLengthOf(this.d, bar) / 2).toFixed(6)) : 0;
+      else if (f.name === 'axisAngle') out.axisAngle = Math.PI / 2;
+      else if (f.type === 'number' && f.default != null && f.name !== 'offsetAcross') out[f.name] = f.default;
+    }
+    if (kind === 'point') delete out.bar;
+    out.std ??= info.std;
+    return out;
+  }
+
+  // --- state --------------------------------------------------------------
+
+  say(text) {
+    this.note = text;
+    this.renderStatus();
+  }
+
+  /** After every change of the drawing: draw now, check soon. */
+  edited(note = '') {
+    this.note = note;
+    this.refresh();
+    clearTimeout(this.timer);
+    this.timer = setTimeout(() => this.runCheck(), CHECK_DELAY_MS);
+  }
+
+  drawOnly() {
+    this.drawing.render({ d: this.d, tool: this.tool, selected: this.selected, problems: this.problems, assembled: null, sensors: this.sensors ?? [] });
+  }
+
+  refresh() {
+    for (const b of this.dlg.querySelectorAll('.tool')) b.setAttribute('aria-pressed', String(b.id === `ed-tool-${this.tool}`));
+    this.drawing.render({
+      d: this.d,
+      tool: this.tool,
+      selected: this.selected,
+      problems: this.problems,
+      assembled: this.check?.points ?? null,
+      sensors: this.sensors ?? [],
+    });
+    this.renderSide();
+    this.renderSensors();
+    this.renderStatus();
+  }
+
+  /** The scenario the drawing would make: the form's, with this mechanism and these sensors. */
+  candidate() {
+    const s = clone(controls.scenario);
+    s.mechanism = M.copy(this.d);
+    if (this.sensors) s.sensors = clone(this.sensors);
+    const tuned = this.meta.mechanisms.find((m) => m.name === this.fromPreset)?.plantNoise;
+    if (s.filter?.plantNoise == null && Number.isFinite(tuned)) s.filter = { ...s.filter, plantNoise: tuned };
+    return s;
+  }
+
+  async runCheck() {
+    const seq = ++this.seq;
+    this.dlg.dataset.check = 'checking';
+    const description = M.copy(this.d);
+    let check;
+    let problems;
+    try {
+      [check, problems] = await Promise.all([metaWorker.call('checkLinkage', { description }), validate(this.candidate())]);
+    } catch (e) {
+      check = { problems: [{ path: '', message: e.message }], assembles: false, points: null };
+      problems = [];
+    }
+    if (seq !== this.seq) return;
+    this.check = check;
+    this.problems = new Map();
+    this.general = [];
+    const add = (path, message) => {
+      const t = M.targetOf(this.d, path);
+      const key = t ? this.keyOf(t.kind === 'dof' ? 'bar' : t.kind, t.name) : null;
+      if (key && (t.kind === 'point' || t.kind === 'bar' || t.kind === 'body')) {
+        const prev = this.problems.get(key);
+        this.problems.set(key, prev ? `${prev}; ${message}` : message);
+      }
+      this.general.push({ path, message, key });
+    };
+    for (const p of check.problems) add(p.path, p.message);
+    // The scenario's other problems (sensors, model errors, filter); the mechanism's are the check's.
+    this.scenarioProblems = problems.filter((p) => !/^mechanism(\.|\[|$)/.test(p.path));
+    for (const p of this.scenarioProblems) this.general.push({ path: p.path, message: p.message, key: null });
+    this.dlg.dataset.check = 'done';
+    this.refresh();
+  }
+
+  /** Why the drawing cannot be used yet, or ''. */
+  blocker() {
+    const m = M.mobility(this.d);
+    if (!this.check || this.dlg.dataset.check === 'checking') return 'checking…';
+    if (!m.matches) return M.mobilityAdvice(m);
+    if (this.check.problems.length) return this.check.problems[0].message;
+    const sensor = this.scenarioProblems?.find((p) => p.path.startsWith('sensors'));
+    if (sensor) return `${sensor.path}: ${sensor.message}`;
+    return '';
+  }
+
+  renderStatus() {
+    const m = M.mobility(this.d);
+    const c = this.check;
+    const assembly = !c
+      ? 'checking…'
+      : c.assembles
+        ? 'assembles'
+        : c.problems.some((p) => p.path === '')
+          ? 'does not assemble'
+          : `${c.problems.length} problem${c.problems.length === 1 ? '' : 's'}`;
+    const advice = M.mobilityAdvice(m);
+    replace(
+      this.status,
+      h('span', { class: m.matches ? 'ok' : 'bad', 'data-testid': 'mobility', 'data-mobility': String(m.value), text: m.text }),
+      ` · ${m.dofs} DOF${m.dofs === 1 ? '' : 's'} chosen · `,
+      h('span', { class: c?.assembles ? 'ok' : 'bad', 'data-testid': 'assembly', text: assembly }),
+      advice ? h('span', { class: 'bad advice', 'data-testid': 'mobility-advice', text: ` — ${advice}` }) : null,
+      this.note ? h('span', { class: 'note', text: ` ${this.note}` }) : null,
+    );
+    this.dlg.classList.toggle('mobility-mismatch', !m.matches);
+    replace(
+      this.problemList,
+      this.general.map((p) => {
+        const li = h('li', { class: 'field-error' });
+        if (p.key) {
+          const b = h('button', { type: 'button', class: 'linklike', text: `${p.key.replace(':', ' ')}: ${p.message}` });
+          b.addEventListener('click', () => this.focusKey(p.key));
+          li.append(b);
+        } else li.textContent = `${p.path || 'the linkage'}: ${p.message}`;
+        return li;
+      }),
+    );
+    const why = this.blocker();
+    this.useBtn.disabled = why !== '';
+    this.reason.textContent = why ? `Can’t use it yet: ${why}` : '';
+  }
+
+  focusKey(key) {
+    const [kind, ...rest] = key.split(':');
+    const name = rest.join(':');
+    [...this.svg.querySelectorAll(`[data-kind="${kind}"]`)].find((el) => el.dataset.name === name)?.focus();
+  }
+
+  // --- side form ----------------------------------------------------------
+
+  renderSide() {
+    const pts = this.selectedOf('point');
+    const bars = this.selectedOf('bar');
+    const parts = [];
+    if (this.selected.size === 1 && pts.length === 1) parts.push(...this.pointForm(M.findPoint(this.d, pts[0])));
+    else if (this.selected.size === 1 && bars.length === 1) parts.push(...this.barForm(M.findBar(this.d, bars[0])));
+    else {
+      parts.push(
+        h('p', {
+          class: 'hint always',
+          text: this.selected.size
+            ? `${this.selected.size} selected: ${[...this.selected].map((k) => k.split(':')[1]).join(', ')}. Join them, ground them or delete them.`
+            : 'Add points (the Add point tool, or below), select two and Join them into a bar; Ground the fixed ones; make a bar hinged at a fixed point a DOF.',
+        }),
+        ...this.addPointForm(),
+      );
+    }
+    replace(this.side, parts);
+  }
+
+  /** A labelled text input; `commit(text)` on change returns an error message or ''. */
+  input(id, label, value, commit, unit = '') {
+    const input = h('input', { id, type: 'text', autocomplete: 'off', spellcheck: 'false', 'aria-describedby': `${id}-err`, props: { value } });
+    const err = h('div', { class: 'field-error', id: `${id}-err`, role: 'alert' });
+    input.addEventListener('change', () => {
+      const msg = commit(input.value);
+      err.textContent = msg || '';
+      input.setAttribute('aria-invalid', msg ? 'true' : 'false');
+    });
+    return h(
+      'div',
+      { class: 'field' },
+      h('label', { for: id }, h('span', { class: 'label-text', text: label }), unit ? h('span', { class: 'unit', text: unit }) : null),
+      input,
+      err,
+    );
+  }
+
+  number(text, { optional = false, positive = false } = {}) {
+    const v = parseNumber(text);
+    if (v.empty) return optional ? { value: undefined } : { error: 'required: enter a number' };
+    if (v.error) return v;
+    if (positive && !(v.value > 0)) return { error: 'must be greater than 0' };
+    return v;
+  }
+
+  pointForm(p) {
+    const coord = (axis) =>
+      this.input(
+        `ed-point-${axis}`,
+        axis,
+        show(p[axis]),
+        (t) => {
+          const v = this.number(t);
+          if (v.error) return v.error;
+          M.movePoint(this.d, p.name, axis === 'x' ? v.value : p.x, axis === 'y' ? v.value : p.y);
+          this.edited(`Moved ${p.name}.`);
+          return '';
+        },
+        'm',
+      );
+    const fixed = h('input', { type: 'checkbox', id: 'ed-point-fixed', props: { checked: !!p.fixed } });
+    fixed.addEventListener('change', () => {
+      M.toggleFixed(this.d, p.name);
+      this.edited(`${p.name} is ${p.fixed ? 'fixed to the ground' : 'moving'}.`);
+    });
+    return [
+      h('h3', { text: `Point ${p.name}` }),
+      this.input('ed-point-name', 'Name', p.name, (t) => {
+        const name = t.trim();
+        if (!M.renamePoint(this.d, p.name, name)) return name ? `“${name}” is taken` : 'required';
+        for (const s of this.sensors ?? []) if (s.point === p.name) s.point = name;
+        this.selected = new Set([this.keyOf('point', name)]);
+        this.edited(`Renamed to ${name}.`);
+        return '';
+      }),
+      coord('x'),
+      coord('y'),
+      h('div', { class: 'check' }, fixed, h('label', { for: 'ed-point-fixed', text: 'Fixed to the ground' })),
+    ];
+  }
+
+  barForm(b) {
+    const dofIndex = this.d.dofs.findIndex((x) => x.bar === b.name);
+    const dof = this.d.dofs[dofIndex];
+    const isDof = h('input', { type: 'checkbox', id: 'ed-bar-dof', props: { checked: !!dof } });
+    isDof.addEventListener('change', () => this.toggleDof(b.name));
+    const drawn = barLengthOf(this.d, { ...b, length: undefined });
+    return [
+      h('h3', { text: `Bar ${b.name} (${b.from} → ${b.to})` }),
+      this.input('ed-bar-name', 'Name', b.name, (t) => {
+        const name = t.trim();
+        if (!M.renameBar(this.d, b.name, name)) return name ? `“${name}” is taken` : 'required';
+        for (const s of this.sensors ?? []) if (s.bar === b.name) s.bar = name;
+        this.selected = new Set([this.keyOf('bar', name)]);
+        this.edited(`Renamed to ${name}.`);
+        return '';
+      }),
+      this.input(
+        'ed-bar-mass',
+        'Mass',
+        show(b.mass),
+        (t) => {
+          const v = this.number(t, { positive: true });
+          if (v.error) return v.error;
+          b.mass = v.value;
+          this.edited(`${b.name}: ${show(v.value)} kg.`);
+          return '';
+        },
+        'kg',
+      ),
+      this.input(
+        'ed-bar-length',
+        `Length (empty: the drawn ${show(drawn.toFixed(4))} m)`,
+        show(b.length),
+        (t) => {
+          const v = this.number(t, { optional: true, positive: true });
+          if (v.error) return v.error;
+          if (v.value === undefined) delete b.length;
+          else b.length = v.value;
+          this.edited(`${b.name}: length ${v.value === undefined ? 'as drawn' : `${show(v.value)} m`}.`);
+          return '';
+        },
+        'm',
+      ),
+      h('div', { class: 'check' }, isDof, h('label', { for: 'ed-bar-dof', text: 'A degree of freedom (hinged at its fixed end)' })),
+      dof
+        ? this.input(
+            'ed-dof-angle',
+            `DOF ${dofIndex} initial angle (empty: as drawn; pi/3 works)`,
+            show(dof.angle),
+            (t) => {
+              const v = this.number(t, { optional: true });
+              if (v.error) return v.error;
+              if (v.value === undefined) delete dof.angle;
+              else dof.angle = v.value;
+              this.edited(`${b.name}: initial angle ${v.value === undefined ? 'as drawn' : `${show(v.value)} rad`}.`);
+              return '';
+            },
+            'rad',
+          )
+        : null,
+    ];
+  }
+
+  addPointForm() {
+    const x = this.input('ed-new-x', 'New point x', '0', () => '', 'm');
+    const y = this.input('ed-new-y', 'New point y', '0', () => '', 'm');
+    const btn = h('button', { type: 'button', id: 'ed-add-point', class: 'small', text: 'Add point' });
+    btn.addEventListener('click', () => {
+      const vx = this.number(x.querySelector('input').value);
+      const vy = this.number(y.querySelector('input').value);
+      if (vx.error || vy.error) return this.say(`new point: ${vx.error ?? vy.error}`);
+      const name = M.addPoint(this.d, vx.value, vy.value);
+      this.edited(`Added point ${name} at (${show(vx.value)}, ${show(vy.value)}) m.`);
+      this.dlg.querySelector('#ed-add-point')?.focus();
+    });
+    return [x, y, btn];
+  }
+
+  renderSensors() {
+    if (this.sensors == null) {
+      replace(
+        this.sensorBox,
+        h('p', {
+          class: 'hint always',
+          text: `Sensors: the set “${this.namedSet}”. Place sensor (then click a bar or a point) starts an explicit list from it.`,
+        }),
+      );
+      return;
+    }
+    const problems = (this.scenarioProblems ?? []).filter((p) => p.path.startsWith('sensors['));
+    replace(
+      this.sensorBox,
+      h('h3', { text: `Sensors (${this.sensors.length})` }),
+      h(
+        'ul',
+        { class: 'ed-sensor-list' },
+        this.sensors.map((s, i) => {
+          const where = s.point != null ? `point ${s.point}` : s.bar != null ? `bar ${s.bar}` : s.dof != null ? `DOF ${s.dof}` : '';
+          const remove = h('button', { type: 'button', class: 'small ghost', 'aria-label': `Remove sensor ${i + 1}`, text: '×' });
+          remove.addEventListener('click', () => {
+            this.sensors.splice(i, 1);
+            this.edited(`Removed sensor ${i + 1}.`);
+          });
+          const msg = problems
+            .filter((p) => p.path === `sensors[${i}]` || p.path.startsWith(`sensors[${i}].`))
+            .map((p) => p.message)
+            .join('; ');
+          return h(
+            'li',
+            { 'data-sensor': String(i), class: msg ? 'invalid' : '' },
+            h('span', { text: `${i + 1}. ${s.kind} on ${where}` }),
+            remove,
+            msg ? h('span', { class: 'field-error', text: ` ${msg}` }) : null,
+          );
+        }),
+      ),
+    );
+  }
+
+  // --- use ----------------------------------------------------------------
+
+  use() {
+    if (this.blocker()) return;
+    const s = this.candidate();
+    controls.setScenario(s);
+    // The form's own unparsable fields went with setScenario; run() checks the rest.
+    update({ local: [] });
+    this.close();
+    run('editor');
+  }
+}
+
+function barLengthOf(d, bar) {
+  if (bar.length != null) return bar.length;
+  const a = M.findPoint(d, bar.from);
+  const b = M.findPoint(d, bar.to);
+  return a && b ? Math.hypot(b.x - a.x, b.y - a.y) : Number.NaN;
+}
