@@ -48,21 +48,28 @@ class Editor {
 
   open() {
     const s = controls.scenario;
-    this.fromPreset = isObject(s.mechanism) ? null : s.mechanism;
-    this.d = M.normalize(this.startingPoint(s.mechanism));
-    this.sensors = Array.isArray(s.sensors) ? clone(s.sensors) : null;
-    this.namedSet = Array.isArray(s.sensors) ? null : s.sensors;
-    this.tool = 'select';
-    this.selected = new Set();
-    this.problems = new Map();
-    this.general = [];
-    this.check = null;
-    this.note = '';
+    const base = JSON.stringify([s.mechanism, s.sensors]);
+    // A drawing left unfinished (Cancel, Escape) comes back as it was while the form's mechanism is the one it started from.
+    const resume = this.d && this.base === base;
+    this.base = base;
+    if (!resume) {
+      this.fromPreset = isObject(s.mechanism) ? null : s.mechanism;
+      this.d = M.normalize(this.startingPoint(s.mechanism));
+      this.sensors = Array.isArray(s.sensors) ? clone(s.sensors) : null;
+      this.namedSet = Array.isArray(s.sensors) ? null : s.sensors;
+      this.tool = 'select';
+      this.selected = new Set();
+      this.problems = new Map();
+      this.general = [];
+      this.check = null;
+    }
+    this.note = resume ? 'Your unfinished drawing, as you left it.' : '';
     this.build();
     this.drawing.fit(this.d.points);
     this.refresh();
     this.dlg.showModal();
     this.dlg.querySelector('#ed-tool-select')?.focus();
+    this.runCheck();
   }
 
   /** The description of a preset (as written, not assembled) or the scenario's own object. */
@@ -297,17 +304,18 @@ class Editor {
       out.dof = dof;
     }
     const bar = kind === 'bar' ? M.findBar(this.d, name) : null;
+    if (kind === 'bar' && kindName !== 'encoder' && !fields.some((f) => f.type === 'bar')) return null;
     for (const f of fields) {
       if (f.type === 'bar') {
-        if (!bar) return null;
-        out.bar = name;
-      } else if (f.type === 'point') out.point = name;
-      else if (f.type === 'choice') out[f.name] = f.options?.[0];
-      else if (f.name === 'distance') out.distance = bar ? Number((barLengthOf(this.d, bar) / 2).toFixed(6)) : 0;
-      else if (f.name === 'axisAngle') out.axisAngle = Math.PI / 2;
+        if (kind === 'bar') out.bar = name;
+      } else if (f.type === 'point') {
+        if (kind === 'point') out.point = name;
+      } else if (f.type === 'choice') out[f.name] = f.options?.[0];
+      else if (f.name === 'distance') {
+        if (bar) out.distance = Number((barLengthOf(this.d, bar) / 2).toFixed(6));
+      } else if (f.name === 'axisAngle') out.axisAngle = Math.PI / 2;
       else if (f.type === 'number' && f.default != null && f.name !== 'offsetAcross') out[f.name] = f.default;
     }
-    if (kind === 'point') delete out.bar;
     out.std ??= info.std;
     return out;
   }
@@ -384,6 +392,14 @@ class Editor {
     for (const p of check.problems) add(p.path, p.message);
     // The scenario's other problems (sensors, model errors, filter); the mechanism's are the check's.
     this.scenarioProblems = problems.filter((p) => !/^mechanism(\.|\[|$)/.test(p.path));
+    // A sensor on an element the drawing no longer has, also while the core stops at the linkage's problems.
+    (this.sensors ?? []).forEach((x, i) => {
+      const missing =
+        x.bar != null && !M.findBar(this.d, x.bar) ? ['bar', x.bar] : x.point != null && !M.findPoint(this.d, x.point) ? ['point', x.point] : null;
+      const path = `sensors[${i}].${missing?.[0]}`;
+      if (missing && !this.scenarioProblems.some((p) => p.path === path))
+        this.scenarioProblems.push({ path, message: `no ${missing[0]} named "${missing[1]}" in the drawing` });
+    });
     for (const p of this.scenarioProblems) this.general.push({ path: p.path, message: p.message, key: null });
     this.dlg.dataset.check = 'done';
     this.refresh();
@@ -654,6 +670,7 @@ class Editor {
     controls.setScenario(s);
     // The form's own unparsable fields went with setScenario; run() checks the rest.
     update({ local: [] });
+    this.d = null;
     this.close();
     run('editor');
   }
