@@ -87,6 +87,8 @@ export class Drawing {
       this.on.move(d.name, x, y, true);
       return;
     }
+    // A press on a point that did not move is a click on it (the capture made the root the event's target).
+    if (d) return this.on.pick('point', d.name, e);
     const el = e.target.closest('[data-kind]');
     if (el) this.on.pick(el.dataset.kind, el.dataset.name, e);
     else if (e.target.closest('svg') === this.root) {
