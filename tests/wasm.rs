@@ -1828,3 +1828,71 @@ fn smoothed_history_columns_lead_to_the_smoothed_series() {
         assert_eq!(floats(&at(path)).len(), n, "{name} at {path}");
     }
 }
+
+/// `checkLinkage` (the page's linkage editor): the core's problems at their
+/// paths inside the description, the assembly, the assembled points; every
+/// outcome a value, never a throw.
+#[wasm_bindgen_test]
+fn check_linkage_reports_problems_assembly_and_points_as_values() {
+    let presets = to_json(&wasm::presets().unwrap());
+    let four_bar = presets["mechanisms"][0]["description"].clone();
+    assert_eq!(four_bar["name"], "four-bar");
+    let check = |d: &Value| {
+        let text = d.to_string();
+        to_json(&wasm::check_linkage(JsValue::from_str(&text)).unwrap())
+    };
+    let ok = check(&four_bar);
+    assert_eq!(ok["assembles"], true, "{ok}");
+    assert_eq!(ok["problems"], json!([]));
+    assert_eq!(ok["moving"], 2);
+    // The crank's tip at pi/3 on its 2 m: (1, sqrt 3), not the drawn (0, 2).
+    let p1 = &ok["points"][2];
+    assert_eq!(p1["name"], "P1");
+    assert!((p1["x"].as_f64().unwrap() - 1.0).abs() < 1e-9, "{p1}");
+    assert!(
+        (p1["y"].as_f64().unwrap() - 3f64.sqrt()).abs() < 1e-9,
+        "{p1}"
+    );
+
+    let with = |f: &dyn Fn(&mut Value)| {
+        let mut d = four_bar.clone();
+        f(&mut d);
+        check(&d)
+    };
+    let missing = with(&|d| d["bars"][1]["to"] = json!("Q"));
+    assert_eq!(missing["assembles"], false);
+    assert_eq!(missing["problems"][0]["path"], "bars[1].to", "{missing}");
+    let few = with(&|d| {
+        d["bars"].as_array_mut().unwrap().pop();
+    });
+    assert_eq!(few["problems"][0]["path"], "bars", "{few}");
+    assert!(few["problems"][0]["message"]
+        .as_str()
+        .unwrap()
+        .contains("under-constrained"));
+    let unhinged = with(&|d| d["dofs"][0]["bar"] = json!("coupler"));
+    assert_eq!(unhinged["problems"][0]["path"], "dofs[0].bar", "{unhinged}");
+    // Too short to close: valid, but it does not assemble.
+    let open = with(&|d| {
+        d["bars"][1]["length"] = json!(1.0);
+        d["bars"][2]["length"] = json!(1.0);
+    });
+    assert_eq!(open["assembles"], false);
+    assert_eq!(open["moving"], 2);
+    assert_eq!(open["points"], Value::Null);
+    assert_eq!(open["problems"][0]["path"], "", "{open}");
+    assert!(open["problems"][0]["message"]
+        .as_str()
+        .unwrap()
+        .contains("cannot be assembled"));
+    // Not a description at all: a problem, not a throw.
+    for junk in [
+        JsValue::from_f64(42.0),
+        JsValue::UNDEFINED,
+        JsValue::from_str("{\"points\":"),
+    ] {
+        let r = to_json(&wasm::check_linkage(junk).unwrap());
+        assert_eq!(r["assembles"], false, "{r}");
+        assert_eq!(r["problems"].as_array().map(Vec::len), Some(1), "{r}");
+    }
+}

@@ -197,8 +197,26 @@ test('a wrong drawing says why at the drawing, runs nothing, and is kept; a sens
   assert.match(await page.textContent('#ed-sensors'), /Sensors \(2\)/);
   assert.match(await page.textContent('#ed-sensors li[data-sensor="1"]'), /gyroscope on bar coupler/);
 
-  // One bar too few: the mobility no longer matches the DOF.
+  // Three points joined: a rigid body where the core has them, else the editor says so and draws nothing.
   await page.click('#ed-tool-select');
+  await clickAt(page, 0, 2);
+  await clickAt(page, 10, 5, ['Shift']);
+  await clickAt(page, 10, 0, ['Shift']);
+  await page.click('#ed-join');
+  const probe = env.api.checkLinkage({ points: [], bars: [], dofs: [], bodies: [] });
+  if (probe.problems.some((p) => p.path === 'bodies')) {
+    await page.locator('#ed-status', { hasText: 'no rigid bodies' }).waitFor();
+    assert.equal(await page.locator('#ed-svg .ed-body').count(), 0);
+  } else {
+    await checked(page);
+    assert.equal(await page.locator('#ed-svg .ed-body').count(), 1);
+    await page.click('#ed-delete');
+    await checked(page);
+  }
+  await clickAt(page, 5, -1);
+  assert.equal(await page.locator('#ed-svg [aria-pressed="true"]').count(), 0, 'a click on the background clears the selection');
+
+  // One bar too few: the mobility no longer matches the DOF.
   await element(page, 'bar', 'rocker').focus();
   await page.keyboard.press('Delete');
   await checked(page);

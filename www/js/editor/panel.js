@@ -235,12 +235,29 @@ class Editor {
     return false;
   }
 
-  joinSelected() {
+  async joinSelected() {
     // Points in the order they were selected: a bar goes from the first to the second.
-    const r = M.join(this.d, this.selectedOf('point'));
+    const pts = this.selectedOf('point');
+    if (pts.length > 2 && !(await this.coreHasBodies()))
+      return this.say('this build of the core has no rigid bodies of three or more points yet: join them two at a time into bars');
+    const r = M.join(this.d, pts);
     if (r.error) return this.say(r.error);
     this.selected = new Set([this.keyOf(r.kind, r.name)]);
     this.edited(`Joined into ${r.kind} ${r.name}.`);
+  }
+
+  /** Whether the core takes a description's `bodies` (asked once: an empty list is valid, or an unknown field). */
+  async coreHasBodies() {
+    if (this.bodiesSupported == null) {
+      try {
+        const probe = { points: [], bars: [], dofs: [], bodies: [] };
+        const r = await metaWorker.call('checkLinkage', { description: probe });
+        this.bodiesSupported = !r.problems.some((p) => p.path === 'bodies' && /unknown field/.test(p.message));
+      } catch {
+        this.bodiesSupported = false;
+      }
+    }
+    return this.bodiesSupported;
   }
 
   groundSelected() {
