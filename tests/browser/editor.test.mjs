@@ -338,6 +338,7 @@ test('axe-core finds no violation with the editor open: a bar selected, a proble
   await page.keyboard.press('Delete');
   await checked(page);
   await clickAt(page, 0, 1);
+  await screenshot(page, 'editor-problem-sensors', '#editor-dialog');
   r = await axe(page);
   assert.deepEqual(r.violations, [], 'with a selection, a problem and a sensor list');
   assert.deepEqual(page.errors, []);
