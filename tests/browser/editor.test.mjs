@@ -329,7 +329,6 @@ test('axe-core finds no violation with the editor open: a bar selected, a proble
   let r = await axe(page);
   assert.deepEqual(r.violations, [], 'the editor as it opens');
   for (const rule of ['button-name', 'label', 'color-contrast']) assert.ok(r.passes.includes(rule), `${rule} among the passes`);
-  await clickAt(page, 0, 1);
   await page.click('#ed-tool-sensor');
   await clickAt(page, 10, 5);
   await checked(page);
@@ -338,6 +337,8 @@ test('axe-core finds no violation with the editor open: a bar selected, a proble
   await page.keyboard.press('Delete');
   await checked(page);
   await clickAt(page, 0, 1);
+  assert.equal(await element(page, 'bar', 'crank').getAttribute('aria-pressed'), 'true');
+  assert.equal(await page.textContent('#ed-side h3'), 'Bar crank (A → P1)');
   await screenshot(page, 'editor-problem-sensors', '#editor-dialog');
   r = await axe(page);
   assert.deepEqual(r.violations, [], 'with a selection, a problem and a sensor list');

@@ -442,7 +442,7 @@ class Editor {
         ? 'assembles'
         : c.problems.some((p) => p.path === '')
           ? 'does not assemble'
-          : `${c.problems.length} problem${c.problems.length === 1 ? '' : 's'}`;
+          : `the core finds ${c.problems.length} problem${c.problems.length === 1 ? '' : 's'} (below)`;
     const advice = M.mobilityAdvice(m);
     replace(
       this.status,
