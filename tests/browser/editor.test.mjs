@@ -197,6 +197,16 @@ test('a wrong drawing says why at the drawing, runs nothing, and is kept; a sens
   assert.match(await page.textContent('#ed-sensors'), /Sensors \(2\)/);
   assert.match(await page.textContent('#ed-sensors li[data-sensor="1"]'), /gyroscope on bar coupler/);
 
+  // A coupler too short to close the loop: valid, but it does not assemble at the start; put back, it does.
+  await page.click('#ed-tool-select');
+  await clickAt(page, 5, 3.5);
+  await setField(page, '#ed-bar-length', '1');
+  assert.match(await page.textContent('[data-testid="assembly"]'), /^does not assemble$/);
+  assert.match(await page.textContent('#ed-problems'), /cannot be assembled at its initial angles/);
+  assert.equal(await page.isDisabled('#ed-use'), true);
+  await setField(page, '#ed-bar-length', '8');
+  assert.equal(await page.textContent('[data-testid="assembly"]'), 'assembles');
+
   // Three points joined: a rigid body where the core has them, else the editor says so and draws nothing.
   await page.click('#ed-tool-select');
   await clickAt(page, 0, 2);
