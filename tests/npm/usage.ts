@@ -3,12 +3,13 @@
 import init, {
   defaultScenario, presets, validateScenario, runScenario, runSweep, runPaper,
   sweepGrid, sweepScenario, paperScenarios, paperReference, Session, randomSeed, version,
-  observeReadings, readingsCsv, paperTables,
+  observeReadings, readingsCsv, paperTables, checkLinkage,
 } from "mbkf";
 import type {
   Scenario, Presets, RunResult, FieldError, MbkfError, Motion, Sweep, PaperStudy,
   PaperReference, SessionState, ProgressCallback, MethodName, ParameterInfo,
   ObservedRun, ReadingsInfo, PaperTables, TableCell, SmoothedSummary, SmoothedHistory,
+  LinkageCheck, LinkageDescription,
 } from "mbkf";
 
 export async function main(): Promise<void> {
@@ -42,6 +43,10 @@ export async function main(): Promise<void> {
   const max: number | null = param.max;
   const x: number = p.mechanisms[0].points[0].x;
   const m: MethodName = p.methods[0];
+  const drawn: LinkageDescription = p.mechanisms[0].description;
+  const lc: LinkageCheck = checkLinkage(drawn);
+  const assembled: number | undefined = lc.points?.[2].x;
+  const where: string[] = checkLinkage(JSON.stringify(drawn)).problems.map((e: FieldError) => e.path);
   const grid = sweepGrid();
   const sw: Sweep = runSweep(sweepScenario("four-bar", "encoder"), undefined, { shWindows: grid.shWindows.slice(0, 1) });
   const paper: PaperStudy = runPaper(() => false);
