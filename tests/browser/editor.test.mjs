@@ -71,6 +71,27 @@ async function clickAt(page, x, y, modifiers = []) {
 const AUTO = { P1: [0, 0], P2: [10, 0], P3: [0, 2], P4: [10, 5] };
 const AT = { A: [0, 0], B: [10, 0], P1: [0, 2], P2: [10, 5] };
 
+/** Drags with the mouse from one world point to another (m), in steps. */
+async function dragFrom(page, [x0, y0], [x1, y1]) {
+  const px = (x, y) =>
+    page.evaluate(
+      ([wx, wy]) => {
+        const el = document.querySelector('#ed-svg');
+        const r = el.getBoundingClientRect();
+        const { scale, ox, oy } = el.dataset;
+        const k = r.width / 640;
+        return [r.left + (Number(ox) + wx * Number(scale)) * k, r.top + (Number(oy) - wy * Number(scale)) * k];
+      },
+      [x, y],
+    );
+  const a = await px(x0, y0);
+  const b = await px(x1, y1);
+  await page.mouse.move(...a);
+  await page.mouse.down();
+  await page.mouse.move(...b, { steps: 8 });
+  await page.mouse.up();
+}
+
 const element = (page, kind, name) => page.locator(`#ed-svg [data-kind="${kind}"][data-name="${name}"]`);
 
 /** Types into a side-form field and commits it (change on leaving the field). */
@@ -141,6 +162,12 @@ test('a four-bar drawn from an empty drawing (clicks and the side form) runs the
   assert.match(status, /^mobility 1 \(2 × 2 moving points − 3 bars\) · 1 DOF chosen · assembles/);
   // The assembled position (crank at 60 degrees) is drawn dashed over the drawn one.
   assert.ok((await page.locator('#ed-svg .ed-assembled line').count()) === 3);
+  // A gyroscope on the coupler, by clicking it with the sensor tool: the form's encoder set becomes a list with it.
+  await page.click('#ed-tool-sensor');
+  await page.selectOption('#ed-sensor-kind', 'gyroscope');
+  await clickAt(page, 5, 3.5);
+  await checked(page);
+  assert.match(await page.textContent('#ed-sensors'), /Sensors \(2\)/);
   await screenshot(page, 'editor-four-bar', '#editor-dialog');
   assert.equal(await page.isDisabled('#ed-use'), false);
   await page.click('#ed-use');
@@ -149,18 +176,24 @@ test('a four-bar drawn from an empty drawing (clicks and the side form) runs the
 
   const got = await lastRun(page);
   assert.deepEqual(got.scenario.mechanism, FOUR_BAR);
+  const sensors = [
+    { kind: 'encoder', dof: 0, std: got.scenario.sensors[0].std },
+    { kind: 'gyroscope', bar: 'coupler', std: got.scenario.sensors[1].std },
+  ];
+  assert.deepEqual(got.scenario.sensors, sensors);
+  assert.ok(sensors.every((x) => x.std > 0));
   // The same mechanism as JSON (with the four-bar's tuned plant noise, which the editor kept) under Node.
   const defaults = env.api.defaultScenario();
   const tuned = env.api.presets().mechanisms.find((m) => m.name === 'four-bar').plantNoise;
   assert.equal(got.scenario.filter.plantNoise, tuned);
-  const json = { ...defaults, ...SHORT, mechanism: FOUR_BAR, filter: { ...defaults.filter, plantNoise: tuned } };
+  const json = { ...defaults, ...SHORT, mechanism: FOUR_BAR, sensors, filter: { ...defaults.filter, plantNoise: tuned } };
   const node = env.api.runScenario(json, undefined, { maxPoints: 2 });
   assert.deepEqual(
     got.rmse,
     node.methods.map((m) => [m.method, m.rmse]),
   );
   // And the preset's numbers: the drawing is the paper's four-bar.
-  const preset = env.api.runScenario({ ...defaults, ...SHORT }, undefined, { maxPoints: 2 });
+  const preset = env.api.runScenario({ ...defaults, ...SHORT, sensors }, undefined, { maxPoints: 2 });
   assert.deepEqual(
     got.rmse,
     preset.methods.map((m) => [m.method, m.rmse]),
@@ -252,6 +285,12 @@ test('a wrong drawing says why at the drawing, runs nothing, and is kept; a sens
   assert.match(await page.textContent('#ed-sensors li[data-sensor="1"]'), /no bar named "coupler"/);
   await screenshot(page, 'editor-wrong', '#editor-dialog');
 
+  // A point dragged to a new place.
+  await page.click('#ed-tool-select');
+  await dragFrom(page, [10, 5], [9, 4.5]);
+  await checked(page);
+  assert.equal(await element(page, 'point', 'P2').getAttribute('aria-label'), 'point P2 at (9, 4.5) m, moving');
+
   // No run happened, the form is as it was; closed and opened again, the drawing is kept.
   assert.equal(await runCount(page), 1);
   await page.click('#ed-cancel');
@@ -261,6 +300,7 @@ test('a wrong drawing says why at the drawing, runs nothing, and is kept; a sens
   assert.equal(await element(page, 'bar', 'coupler').count(), 0);
   assert.equal(await element(page, 'bar', 'crank').count(), 1);
   assert.match(await page.textContent('#ed-status'), /unfinished drawing/);
+  assert.equal(await element(page, 'point', 'P2').getAttribute('aria-label'), 'point P2 at (9, 4.5) m, moving');
   assert.equal(await runCount(page), 1);
   assert.deepEqual(page.errors, []);
   await page.close();
@@ -342,6 +382,7 @@ test('axe-core finds no violation with the editor open: a bar selected, a proble
   await page.click('#ed-tool-sensor');
   await clickAt(page, 10, 5);
   await checked(page);
+  assert.match(await page.textContent('#ed-sensors li[data-sensor="1"]'), /marker on point P2/);
   await page.click('#ed-tool-select');
   await element(page, 'bar', 'rocker').focus();
   await page.keyboard.press('Delete');
