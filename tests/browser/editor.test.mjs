@@ -200,6 +200,21 @@ test('a four-bar drawn from an empty drawing (clicks and the side form) runs the
   );
   assert.match(await page.inputValue('#f-mechanism'), /custom/);
 
+  // The scenario file holds it, and opened (Open…) in a fresh page it is the form's mechanism again.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-scenario')]);
+  const file = readFileSync(await download.path(), 'utf8');
+  assert.deepEqual(JSON.parse(file).mechanism, FOUR_BAR);
+  const opened = await env.open(`#s=${b64(SHORT)}`);
+  await waitForRuns(opened, 1);
+  await opened.setInputFiles('#import-scenario', { name: 'drawn.json', mimeType: 'application/json', buffer: Buffer.from(file) });
+  await opened.waitForFunction(() => document.querySelector('#f-mechanism')?.value === 'custom');
+  await opened.click('#edit-mechanism');
+  await opened.waitForSelector('#editor-dialog[data-check="done"]', { state: 'attached' });
+  assert.equal(await opened.locator('#ed-svg [data-kind="bar"]').count(), 3);
+  assert.match(await opened.textContent('#ed-status'), /1 DOF chosen · assembles/);
+  assert.deepEqual(opened.errors, []);
+  await opened.close();
+
   // The link holds the drawn mechanism: a new page opened with it runs the same numbers.
   await page.waitForFunction(() => /(^#|&)s=/.test(location.hash));
   const again = await openPage(env.browser.context, page.url());
