@@ -51,6 +51,17 @@ test('Gruebler: mobility = 2 x moving points - bars - (2P - 3) per body, with th
   assert.deepEqual(t.bodies, [{ name: 'body1', points: ['P2', 'P3', 'P4'], mass: 1 }]);
   assert.equal(M.mobility(t).value, 2 * 3 - 3);
   assert.equal(M.mobility(t).removed, 3);
+  // A body hinged at a fixed point is a DOF about it: the angle of its first two points.
+  assert.deepEqual(M.join(t, ['P1', 'P4', 'P3']), { kind: 'body', name: 'body2' });
+  assert.equal(M.toggleDof(t, 'body2'), true);
+  assert.deepEqual(t.dofs, [{ bar: 'body2', angle: Number((Math.PI / 4).toFixed(6)) }]);
+  assert.deepEqual(M.targetOf(t, 'dofs[0].bar'), { kind: 'body', name: 'body2', field: 'dof' });
+  assert.equal(M.renameBody(t, 'body2', 'plate'), true);
+  assert.deepEqual(t.dofs[0].bar, 'plate');
+  M.deleteBody(t, 'plate');
+  assert.deepEqual(t.dofs, []);
+  M.deletePoint(t, 'P2');
+  assert.deepEqual(t.bodies, [{ name: 'body1', points: ['P3', 'P4'], mass: 1 }], 'a body keeps its other points');
 });
 
 test('joining two points makes a bar from the first chosen to the second; a DOF gets the angle from its fixed end', () => {

@@ -137,10 +137,14 @@ export class Drawing {
       const key = `body:${body.name}`;
       parts.push(
         svg('polygon', {
-          class: cls('ed-body', s, key),
+          class: cls(`ed-body${isDof(d, body.name) ? ' dof' : ''}`, s, key),
           points: pts.map((p) => p.join(',')).join(' '),
           'data-kind': 'body',
           'data-name': body.name,
+          tabindex: '0',
+          role: 'button',
+          'aria-pressed': String(s.selected.has(key)),
+          'aria-label': `rigid body ${body.name} of points ${(body.points ?? []).join(', ')}, ${fmt(body.mass ?? 0)} kg${isDof(d, body.name) ? ', a DOF' : ''}${s.problems.has(key) ? `; problem: ${s.problems.get(key)}` : ''}`,
         }),
       );
     }

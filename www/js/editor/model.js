@@ -28,6 +28,15 @@ export function freshName(d, prefix) {
 
 export const findPoint = (d, name) => d.points.find((p) => p.name === name) ?? null;
 export const findBar = (d, name) => d.bars.find((b) => b.name === name) ?? null;
+export const findBody = (d, name) => (d.bodies ?? []).find((b) => b.name === name) ?? null;
+
+/** A bar, or a body as the bar of its first two points (what a DOF on it turns). */
+function hinge(d, name) {
+  const bar = findBar(d, name);
+  if (bar) return bar;
+  const body = findBody(d, name);
+  return body && body.points?.length >= 2 ? { name, from: body.points[0], to: body.points[1] } : null;
+}
 
 /** Rounds a coordinate to the millimetre (what a click or a drag can mean). */
 export const snap = (v) => Math.round(v * 1000) / 1000;
@@ -93,7 +102,7 @@ export function toggleDof(d, name) {
     d.dofs.splice(i, 1);
     return false;
   }
-  const bar = findBar(d, name);
+  const bar = hinge(d, name);
   if (!bar) return false;
   const angle = barAngle(d, bar);
   d.dofs.push(angle == null ? { bar: name } : { bar: name, angle: Number(angle.toFixed(6)) });
@@ -124,6 +133,24 @@ export function renameBar(d, from, to) {
   b.name = to;
   for (const x of d.dofs) if (x.bar === from) x.bar = to;
   return true;
+}
+
+/** Renames a rigid body and its DOF; false when the name is taken or empty. */
+export function renameBody(d, from, to) {
+  if (!to || from === to) return from === to;
+  if (findBar(d, to) || findBody(d, to)) return false;
+  const b = findBody(d, from);
+  if (!b) return false;
+  b.name = to;
+  for (const x of d.dofs) if (x.bar === from) x.bar = to;
+  return true;
+}
+
+/** Deletes a rigid body and its DOF. */
+export function deleteBody(d, name) {
+  d.bodies = (d.bodies ?? []).filter((b) => b.name !== name);
+  if (!d.bodies.length) delete d.bodies;
+  d.dofs = d.dofs.filter((x) => x.bar !== name);
 }
 
 /** Deletes a bar and its DOF. */
@@ -185,7 +212,9 @@ export function targetOf(d, path) {
   if (list === 'points') return { kind: 'point', name: item.name, field: field ?? null };
   if (list === 'bars') return { kind: 'bar', name: item.name, field: field ?? null };
   if (list === 'bodies') return { kind: 'body', name: item.name, field: field ?? null };
-  return findBar(d, item.bar) ? { kind: 'bar', name: item.bar, field: 'dof' } : { kind: 'dof', name: String(item.bar), field: field ?? null };
+  if (findBar(d, item.bar)) return { kind: 'bar', name: item.bar, field: 'dof' };
+  if (findBody(d, item.bar)) return { kind: 'body', name: item.bar, field: 'dof' };
+  return { kind: 'dof', name: String(item.bar), field: field ?? null };
 }
 
 /** The bounds of the drawing's points (m): [x0, x1, y0, y1], at least 1 m wide. */

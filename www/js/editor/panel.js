@@ -210,6 +210,7 @@ class Editor {
     if (k === 'Delete' || k === 'Backspace') {
       if (kind === 'point') M.deletePoint(this.d, name);
       else if (kind === 'bar') M.deleteBar(this.d, name);
+      else if (kind === 'body') M.deleteBody(this.d, name);
       this.selected.delete(this.keyOf(kind, name));
       this.edited(`Deleted ${kind} ${name}.`);
       this.svg.querySelector('[data-kind]')?.focus();
@@ -220,7 +221,7 @@ class Editor {
       this.edited(`${name} is ${M.findPoint(this.d, name)?.fixed ? 'fixed to the ground' : 'moving'}.`);
       return true;
     }
-    if (kind === 'bar' && (k === 'd' || k === 'D')) {
+    if ((kind === 'bar' || kind === 'body') && (k === 'd' || k === 'D')) {
       this.toggleDof(name);
       return true;
     }
@@ -282,8 +283,7 @@ class Editor {
     if (!this.selected.size) return this.say('select what to delete');
     for (const n of this.selectedOf('bar')) M.deleteBar(this.d, n);
     for (const n of this.selectedOf('point')) M.deletePoint(this.d, n);
-    for (const n of this.selectedOf('body')) this.d.bodies = (this.d.bodies ?? []).filter((b) => b.name !== n);
-    if (this.d.bodies && !this.d.bodies.length) delete this.d.bodies;
+    for (const n of this.selectedOf('body')) M.deleteBody(this.d, n);
     this.selected.clear();
     this.edited('Deleted the selection.');
   }
@@ -484,6 +484,7 @@ class Editor {
     const parts = [];
     if (this.selected.size === 1 && pts.length === 1) parts.push(...this.pointForm(M.findPoint(this.d, pts[0])));
     else if (this.selected.size === 1 && bars.length === 1) parts.push(...this.barForm(M.findBar(this.d, bars[0])));
+    else if (this.selected.size === 1 && this.selectedOf('body').length === 1) parts.push(...this.bodyForm(M.findBody(this.d, this.selectedOf('body')[0])));
     else {
       parts.push(
         h('p', {
@@ -620,6 +621,37 @@ class Editor {
             'rad',
           )
         : null,
+    ];
+  }
+
+  /** A rigid body: name, mass and whether it is a DOF (turning about its first or second point, the fixed one). */
+  bodyForm(b) {
+    const dof = this.d.dofs.find((x) => x.bar === b.name);
+    const isDof = h('input', { type: 'checkbox', id: 'ed-body-dof', props: { checked: !!dof } });
+    isDof.addEventListener('change', () => this.toggleDof(b.name));
+    return [
+      h('h3', { text: `Body ${b.name} (${(b.points ?? []).join(', ')})` }),
+      this.input('ed-body-name', 'Name', b.name, (t) => {
+        const name = t.trim();
+        if (!M.renameBody(this.d, b.name, name)) return name ? `“${name}” is taken` : 'required';
+        this.selected = new Set([this.keyOf('body', name)]);
+        this.edited(`Renamed to ${name}.`);
+        return '';
+      }),
+      this.input(
+        'ed-body-mass',
+        'Mass',
+        show(b.mass),
+        (t) => {
+          const v = this.number(t, { positive: true });
+          if (v.error) return v.error;
+          b.mass = v.value;
+          this.edited(`${b.name}: ${show(v.value)} kg.`);
+          return '';
+        },
+        'kg',
+      ),
+      h('div', { class: 'check' }, isDof, h('label', { for: 'ed-body-dof', text: 'A degree of freedom (about its first or second point, the fixed one)' })),
     ];
   }
 
