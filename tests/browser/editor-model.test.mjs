@@ -38,6 +38,12 @@ test('Gruebler: mobility = 2 x moving points - bars - (2P - 3) per body, with th
   m = M.mobility(d);
   assert.deepEqual([m.value, m.dofs, m.matches], [2, 1, false]);
   assert.match(M.mobilityAdvice(m), /1 DOF chosen but the mobility is 2/);
+  // One bar too many: over-constrained.
+  M.join(d, ['P3', 'P4']);
+  M.join(d, ['P1', 'P4']);
+  m = M.mobility(d);
+  assert.deepEqual([m.value, m.dofs], [0, 1]);
+  assert.match(M.mobilityAdvice(m), /mobility is 0: the linkage is over-constrained, remove 1 bar/);
   // A rigid body of three moving points removes 2 x 3 - 3 = 3 coordinates.
   const t = M.empty();
   M.addPoint(t, 0, 0, true);

@@ -192,7 +192,7 @@ export function mobilityAdvice(m) {
   if (m.dofs === 0) return m.value > 0 ? `choose ${m.value} DOF${m.value === 1 ? '' : 's'}: a bar hinged at a fixed point` : 'a linkage needs at least one DOF';
   if (m.value === m.dofs) return '';
   if (m.value < m.dofs)
-    return `${m.dofs} DOF${m.dofs === 1 ? '' : 's'} chosen but the mobility is ${m.value}: add ${m.dofs - m.value} bar${m.dofs - m.value === 1 ? '' : 's'} or remove a DOF`;
+    return `${m.dofs} DOF${m.dofs === 1 ? '' : 's'} chosen but the mobility is ${m.value}: the linkage is over-constrained, remove ${m.dofs - m.value} bar${m.dofs - m.value === 1 ? '' : 's'} (or a DOF)`;
   return `${m.dofs} DOF${m.dofs === 1 ? '' : 's'} chosen but the mobility is ${m.value}: choose ${m.value - m.dofs} more DOF${m.value - m.dofs === 1 ? '' : 's'} or add a bar`;
 }
 
