@@ -1885,6 +1885,9 @@ fn check_linkage_reports_problems_assembly_and_points_as_values() {
         .as_str()
         .unwrap()
         .contains("cannot be assembled"));
+    // And the element to look at: one of the two shortened bars.
+    let second = open["problems"][1]["path"].as_str().unwrap_or("");
+    assert!(["bars[1]", "bars[2]"].contains(&second), "{open}");
     // Not a description at all: a problem, not a throw.
     for junk in [
         JsValue::from_f64(42.0),

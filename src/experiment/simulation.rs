@@ -336,7 +336,7 @@ impl Setup {
 /// the initial guess stops (a length row's `|d^2 - L^2| / 2L` is about
 /// `|d - L|` in m, like the other rows). None where it assembles or the
 /// iterate is not finite.
-fn farthest_constraint(l: &Linkage) -> Option<String> {
+pub fn farthest_constraint(l: &Linkage) -> Option<String> {
     let mut kin = Kinematics::new(l);
     let mut q = l.initial_guess.clone();
     if assemble_from_guess(l, &mut kin, &mut q).is_ok() {

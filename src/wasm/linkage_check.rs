@@ -9,7 +9,7 @@
 use super::convert::{hook, read_with, to_js};
 use crate::error::{Error, FieldError};
 use crate::experiment::scenario::parse_located;
-use crate::experiment::simulation::Setup;
+use crate::experiment::simulation::{farthest_constraint, Setup};
 use crate::model::linkage::{Linkage, LinkageDescription};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -29,7 +29,8 @@ struct AssembledPoint {
 #[serde(rename_all = "camelCase")]
 struct LinkageCheck {
     /// The core's problems, paths relative to the description
-    /// (`bars[2].from`); an assembly failure has the path `""`.
+    /// (`bars[2].from`); an assembly failure has the path `""`, followed by
+    /// the element whose constraint it left farthest from closure.
     problems: Vec<FieldError>,
     /// Whether the linkage is valid and assembles at its initial angles.
     assembles: bool,
@@ -99,11 +100,19 @@ fn check(input: &JsValue) -> LinkageCheck {
                 Error::Numerical { cause, .. } => cause,
                 other => other.to_string(),
             };
+            let mut problems = vec![FieldError::new(
+                "",
+                format!("the linkage cannot be assembled at its initial angles: {cause}"),
+            )];
+            // The element to look at first, as validateScenario names it.
+            if let Some(field) = farthest_constraint(&linkage) {
+                problems.push(FieldError::new(
+                    field,
+                    "its constraint is the one farthest from closure where the assembly stopped: look here first",
+                ));
+            }
             LinkageCheck {
-                problems: vec![FieldError::new(
-                    "",
-                    format!("the linkage cannot be assembled at its initial angles: {cause}"),
-                )],
+                problems,
                 assembles: false,
                 moving: Some(linkage.moving),
                 points: None,

@@ -86,7 +86,14 @@ export function linkageOf(meta, mechanism) {
  */
 export function elementsOf(l) {
   const bars = (l?.bars ?? []).map((b) => ({ ...b, points: [b.from, b.to] }));
-  const bodies = (l?.bodies ?? []).map((b) => ({ name: b.name, from: b.points?.[0], to: b.points?.[1], mass: b.mass, length: b.length, points: b.points ?? [] }));
+  const bodies = (l?.bodies ?? []).map((b) => ({
+    name: b.name,
+    from: b.points?.[0],
+    to: b.points?.[1],
+    mass: b.mass,
+    length: b.length,
+    points: b.points ?? [],
+  }));
   return [...bars, ...bodies];
 }
 
