@@ -143,7 +143,7 @@ fn warm_observer(sims: &ThreeSimulations, method: Method) -> Result<Observer, St
 /// draws around its estimate, each point with its own `LinkageAt`, as the
 /// UKF's model does, without the filter's algebra.
 fn observers(c: &mut Criterion) {
-    for mechanism in presets::NAMES {
+    for mechanism in presets::PAPER_NAMES {
         for set in BENCH_SETS {
             let sims = simulations(mechanism, set);
             let mut group = c.benchmark_group("observer step");

@@ -48,13 +48,18 @@ fn shipped_scenarios() -> Vec<(String, Value)> {
     }
     for name in presets::NAMES {
         for set in sensors::SET_NAMES {
+            let d = presets::by_name(name).unwrap();
+            let l = Linkage::new(&d).unwrap();
+            // A set the preset cannot carry (the pendulum has no coupler).
+            let Ok(specs) = sensors::named_set(set, &l) else {
+                assert_eq!((name, set), ("pendulum", "gyro-coupler"));
+                continue;
+            };
+            let specs: Vec<SensorSpec> = specs;
             out.push((
                 format!("sweep {name}/{set}"),
                 json!(mbkf::study::sweep_scenario(name, set)),
             ));
-            let d = presets::by_name(name).unwrap();
-            let l = Linkage::new(&d).unwrap();
-            let specs: Vec<SensorSpec> = sensors::named_set(set, &l).unwrap();
             let sc = Scenario {
                 mechanism: Mechanism::Custom(Box::new(d)),
                 sensors: Sensors::Custom(specs),

@@ -27,7 +27,7 @@ pub struct CompareArgs {
     /// Print JSON {rows: [{mechanism, sensors, method, dofs, sensorLabels, seeds, rmse, lag1Autocorrelation, ksDistance, microsecondsPerStep, costRatio}], failures: [{mechanism, sensors, method, seed, time, reason}]}.
     #[arg(long)]
     json: bool,
-    /// Presets, comma-separated [default: four-bar,five-bar].
+    /// Presets, comma-separated (any preset) [default: the paper's, four-bar,five-bar].
     #[arg(long, value_name = "LIST")]
     mechanism: Option<String>,
     /// Sensor sets, comma-separated [default: the paper's four].
@@ -48,10 +48,16 @@ fn methods_help() -> String {
     )
 }
 
-/// A comma-separated list of names from `known`.
-fn names(text: Option<&str>, known: &[&str], flag: &str, what: &str) -> Res<Vec<String>> {
+/// A comma-separated list of names from `known` (none given: `default`).
+fn names(
+    text: Option<&str>,
+    known: &[&str],
+    default: &[&str],
+    flag: &str,
+    what: &str,
+) -> Res<Vec<String>> {
     let Some(text) = text else {
-        return Ok(known.iter().map(|s| s.to_string()).collect());
+        return Ok(default.iter().map(|s| s.to_string()).collect());
     };
     text.split(',')
         .map(|s| {
@@ -76,10 +82,17 @@ pub fn execute(a: CompareArgs) -> Res<()> {
         mechanisms: names(
             a.mechanism.as_deref(),
             &presets::NAMES,
+            &presets::PAPER_NAMES,
             "--mechanism",
             "mechanism",
         )?,
-        sensors: names(a.sensors.as_deref(), &SET_NAMES, "--sensors", "sensor set")?,
+        sensors: names(
+            a.sensors.as_deref(),
+            &SET_NAMES,
+            &SET_NAMES,
+            "--sensors",
+            "sensor set",
+        )?,
         methods: match &a.method {
             Some(t) => parse_methods(t)?,
             None => Method::all().collect(),

@@ -30,7 +30,7 @@ pub struct RobustEvalArgs {
     /// Print JSON {results: [{mechanism, set, paper, range, seeds, dofs, sensorLabels, force, acceleration, position, lag1Excess, failures, misses}]}.
     #[arg(long)]
     json: bool,
-    /// Presets, comma-separated [default: four-bar,five-bar].
+    /// The paper's presets, comma-separated [default: four-bar,five-bar].
     #[arg(long, value_name = "LIST")]
     mechanism: Option<String>,
     /// Sets, comma-separated: the paper's (encoder, gyro-crank, gyro-coupler, accelerometers)
@@ -56,11 +56,11 @@ pub fn execute(a: RobustEvalArgs) -> Res<()> {
     if let Some(bad) = mechanisms
         .iter()
         .flatten()
-        .find(|m| !presets::NAMES.contains(&m.as_str()))
+        .find(|m| !presets::PAPER_NAMES.contains(&m.as_str()))
     {
         return Err(Failure::Input(format!(
-            "--mechanism: unknown mechanism \"{bad}\"; presets are {}",
-            presets::NAMES.join(", ")
+            "--mechanism: unknown mechanism \"{bad}\"; the evaluation's presets are {}",
+            presets::PAPER_NAMES.join(", ")
         )));
     }
     if let Some(name) = &a.print_set {

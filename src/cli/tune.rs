@@ -10,6 +10,7 @@ use super::progress::Progress;
 use clap::Args;
 use mbkf::experiment::scenario::Scenario;
 use mbkf::experiment::simulation::Setup;
+use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
 use mbkf::observers::Method;
 use mbkf::study::observers::run_compare_scenario;
@@ -34,7 +35,7 @@ pub struct TuneArgs {
     /// Search CEKF's and CEKF_TR's reading time filter.readingTime (s) instead of the plant noise (the plant noise at the method's default).
     #[arg(long)]
     reading_time: bool,
-    /// Named sensor sets, comma-separated (encoder, gyro-crank, gyro-coupler, accelerometers): a value's score is the geometric mean of its scores on them [default: encoder].
+    /// Named sensor sets, comma-separated (encoder, gyro-crank, gyro-coupler, accelerometers): a value's score is the geometric mean of its scores on them [default: the preset's default set, encoder on every preset].
     #[arg(long, value_name = "LIST")]
     sensors: Option<String>,
     /// Print JSON {method, mechanism, sensors, tuned, unit, grid: [{value, score, rmse, failure}], chosen, judged, judgedScore}.
@@ -59,6 +60,7 @@ pub fn execute(a: TuneArgs) -> Res<()> {
     let sets: Vec<&str> = a
         .sensors
         .as_deref()
+        .or_else(|| presets::preset(&a.mechanism).map(|p| p.default_sensors))
         .unwrap_or("encoder")
         .split(',')
         .map(str::trim)

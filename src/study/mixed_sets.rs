@@ -276,14 +276,18 @@ pub fn preset_mixed_specs(name: &str, mechanism: &str) -> Result<Vec<SensorSpec>
             ),
         )
     })?;
-    let d = presets::by_name(mechanism).ok_or_else(|| {
-        Error::field(
-            "mechanism",
-            format!(
-                "unknown mechanism \"{mechanism}\"; presets are {}",
-                presets::NAMES.join(", ")
-            ),
-        )
-    })?;
+    // The mixed sets are defined on the paper's presets alone.
+    let paper = presets::PAPER_NAMES.contains(&mechanism);
+    let d = presets::by_name(mechanism)
+        .filter(|_| paper)
+        .ok_or_else(|| {
+            Error::field(
+                "mechanism",
+                format!(
+                    "unknown mechanism \"{mechanism}\"; the mixed sets are defined on {}",
+                    presets::PAPER_NAMES.join(", ")
+                ),
+            )
+        })?;
     mixed_specs(set, &Linkage::new(&d)?)
 }

@@ -53,7 +53,7 @@ pub const SWEEP_SH: [usize; 4] = [50, 250, 500, 750];
 /// ML windows N of the window study (columns of Tables 4-5).
 pub const SWEEP_ML: [usize; 3] = [50, 250, 500];
 /// The paper's mechanisms, in the order of its figures.
-pub const PAPER_MECHANISMS: [&str; 2] = ["four-bar", "five-bar"];
+pub const PAPER_MECHANISMS: [&str; 2] = crate::model::linkage::presets::PAPER_NAMES;
 /// Histories kept per series by the paper runs (they only need summaries).
 pub const PAPER_HISTORY_POINTS: usize = 2;
 

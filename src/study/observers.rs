@@ -34,10 +34,20 @@ pub struct CompareSpec {
 
 impl CompareSpec {
     /// One scenario per mechanism, sensor set and seed, with every method.
+    /// A named set that a preset cannot carry (the gyroscope on the
+    /// coupler of the pendulum, which has none) is left out for it.
     pub fn scenarios(&self) -> Vec<Scenario> {
         let mut out = Vec::new();
         for mechanism in &self.mechanisms {
+            let linkage = crate::model::linkage::presets::by_name(mechanism)
+                .and_then(|d| crate::model::linkage::Linkage::new(&d).ok());
             for sensors in &self.sensors {
+                let carried = linkage.as_ref().map_or(true, |l| {
+                    crate::model::sensors::named_set(sensors, l).is_ok()
+                });
+                if !carried {
+                    continue;
+                }
                 for &seed in &self.seeds {
                     out.push(Scenario {
                         mechanism: Mechanism::Preset(mechanism.clone()),

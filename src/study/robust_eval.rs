@@ -88,7 +88,7 @@ impl EvalSet {
 /// mixed sets defined on it.
 pub fn evaluation_sets() -> Result<Vec<EvalSet>> {
     let mut out = Vec::new();
-    for mechanism in presets::NAMES {
+    for mechanism in presets::PAPER_NAMES {
         let d = presets::by_name(mechanism).expect("a preset name");
         let g = Linkage::new(&d)?.dofs.len();
         for set in SET_NAMES {

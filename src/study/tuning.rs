@@ -76,6 +76,11 @@ impl TuneSpec {
             grid: TUNING_GRID.to_vec(),
             base: Scenario {
                 mechanism: Mechanism::Preset(mechanism.into()),
+                sensors: Sensors::Named(
+                    crate::model::linkage::presets::preset(mechanism)
+                        .map_or("encoder", |p| p.default_sensors)
+                        .into(),
+                ),
                 ..Scenario::default()
             },
             sets: Vec::new(),

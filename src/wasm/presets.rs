@@ -47,6 +47,12 @@ struct Limits {
 #[serde(rename_all = "camelCase")]
 struct MechanismInfo {
     name: String,
+    /// For a list (the presets' table, `model/linkage/presets.rs`).
+    label: &'static str,
+    /// One of the paper's two mechanisms.
+    in_paper: bool,
+    /// The named sensor set to start from.
+    default_sensors: &'static str,
     description: crate::model::linkage::LinkageDescription,
     plant_noise: f64,
     dofs: Vec<String>,
@@ -144,7 +150,8 @@ struct ModelErrorKind {
 }
 
 fn mechanism_info(name: &str) -> Option<MechanismInfo> {
-    let description = presets::by_name(name)?;
+    let preset = presets::preset(name)?;
+    let description = (preset.describe)();
     let linkage = Linkage::new(&description).ok()?;
     let state = Setup::initial_state(&linkage, name).ok()?;
     let points = description
@@ -183,7 +190,10 @@ fn mechanism_info(name: &str) -> Option<MechanismInfo> {
         .collect();
     Some(MechanismInfo {
         name: name.to_string(),
-        plant_noise: presets::tuned_plant_noise(name).unwrap_or(f64::NAN),
+        label: preset.label,
+        in_paper: preset.in_paper,
+        default_sensors: preset.default_sensors,
+        plant_noise: preset.plant_noise,
         dofs: linkage
             .dofs
             .iter()

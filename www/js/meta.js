@@ -26,7 +26,7 @@ export function normalizeMeta(raw) {
   const p = raw.presets;
   const mechanisms = p.mechanisms.map((m) => ({
     name: m.name,
-    label: m.name,
+    label: m.label ?? m.name,
     // For drawing: the description with the assembled points and the bars with their lengths.
     linkage: { ...m.description, name: m.description.name || m.name, points: m.points, bars: m.bars },
     plantNoise: m.plantNoise,

@@ -164,7 +164,7 @@ impl JsonSchema for Mechanism {
         schemars::json_schema!({
             "description": "A preset name or a linkage description.",
             "oneOf": [
-                { "type": "string", "enum": presets::NAMES, "description": "A preset mechanism of the paper." },
+                { "type": "string", "enum": presets::NAMES, "description": "A preset mechanism: the paper's four-bar and five-bar, or one of mbkf's own (docs/ALGORITHMS.md, Mechanisms)." },
                 custom,
             ]
         })

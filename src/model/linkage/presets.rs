@@ -1,4 +1,13 @@
-//! The paper's mechanisms (Section 2, Tables 1-2) as linkage descriptions.
+//! The preset mechanisms as linkage descriptions: the paper's four-bar and
+//! five-bar (Section 2, Tables 1-2) and mbkf's own (issue 23), in one
+//! table, [`PRESETS`], that every front end reads (the CLI's
+//! `--mechanism`, the scenario schema's enum, the page's `presets()`).
+//!
+//! A preset is a row: its name, label, description builder, whether it is
+//! one of the paper's, its default sensor set and its tuned values. The
+//! paper's own studies (paper tables, seeds, robust-eval, mixed sets,
+//! window studies, the paper's reference values) loop over
+//! [`PAPER_NAMES`]; everything that takes any preset over [`NAMES`].
 
 use super::{BarSpec, DofSpec, LinkageDescription, PointSpec};
 use std::f64::consts::PI;
@@ -32,26 +41,42 @@ fn dof(bar: &str, angle: f64) -> DofSpec {
     }
 }
 
+/// A description under gravity `(0, -9.81)`: every preset is built here, so
+/// that a field the description gains is given once.
+fn linkage(
+    name: &str,
+    points: Vec<PointSpec>,
+    bars: Vec<BarSpec>,
+    dofs: Vec<DofSpec>,
+) -> LinkageDescription {
+    LinkageDescription {
+        name: name.into(),
+        gravity: [0.0, -9.81],
+        points,
+        bars,
+        dofs,
+    }
+}
+
 /// Four-bar linkage (1 DOF): ground A-B = 10 m, crank A-P1 (2 m, 2 kg),
 /// coupler P1-P2 (8 m, 8 kg), rocker P2-B (5 m, 5 kg); crank at pi/3,
 /// assembled with P2 above the x axis; gravity only.
 pub fn four_bar() -> LinkageDescription {
-    LinkageDescription {
-        name: "four-bar".into(),
-        gravity: [0.0, -9.81],
-        points: vec![
+    linkage(
+        "four-bar",
+        vec![
             point("A", 0.0, 0.0, true),
             point("B", 10.0, 0.0, true),
             point("P1", 0.0, 2.0, false),
             point("P2", 10.0, 5.0, false),
         ],
-        bars: vec![
+        vec![
             bar("crank", "A", "P1", 2.0, Some(2.0)),
             bar("coupler", "P1", "P2", 8.0, Some(8.0)),
             bar("rocker", "B", "P2", 5.0, Some(5.0)),
         ],
-        dofs: vec![dof("crank", PI / 3.0)],
-    }
+        vec![dof("crank", PI / 3.0)],
+    )
 }
 
 /// Five-bar linkage (2 DOF): ground A-B = 3 m, left crank A-P1 (0.5 m,
@@ -59,47 +84,232 @@ pub fn four_bar() -> LinkageDescription {
 /// (sqrt(10.25) m, 2 kg), right crank B-P3 (0.5 m, 3 kg); cranks at 0 and
 /// pi; lengths are the distances of the initial points.
 pub fn five_bar() -> LinkageDescription {
-    LinkageDescription {
-        name: "five-bar".into(),
-        gravity: [0.0, -9.81],
-        points: vec![
-            point("A", 0.0, 0.0, true),
-            point("B", 3.0, 0.0, true),
-            point("P1", 0.5, 0.0, false),
-            point("P2", 0.0, 2.0, false),
-            point("P3", 2.5, 0.0, false),
-        ],
-        bars: vec![
-            bar("left-crank", "A", "P1", 3.0, None),
-            bar("left-coupler", "P1", "P2", 1.0, None),
-            bar("right-coupler", "P2", "P3", 2.0, None),
-            bar("right-crank", "B", "P3", 3.0, None),
-        ],
-        dofs: vec![dof("left-crank", 0.0), dof("right-crank", PI)],
-    }
+    linkage(
+        "five-bar",
+        five_bar_points(),
+        five_bar_bars(1.0),
+        five_bar_dofs(),
+    )
 }
 
-/// The preset names, in the order the UI lists them.
-pub const NAMES: [&str; 2] = ["four-bar", "five-bar"];
+fn five_bar_points() -> Vec<PointSpec> {
+    vec![
+        point("A", 0.0, 0.0, true),
+        point("B", 3.0, 0.0, true),
+        point("P1", 0.5, 0.0, false),
+        point("P2", 0.0, 2.0, false),
+        point("P3", 2.5, 0.0, false),
+    ]
+}
+
+/// The five-bar's bars with every mass times `scale`.
+fn five_bar_bars(scale: f64) -> Vec<BarSpec> {
+    vec![
+        bar("left-crank", "A", "P1", 3.0 * scale, None),
+        bar("left-coupler", "P1", "P2", 1.0 * scale, None),
+        bar("right-coupler", "P2", "P3", 2.0 * scale, None),
+        bar("right-crank", "B", "P3", 3.0 * scale, None),
+    ]
+}
+
+fn five_bar_dofs() -> Vec<DofSpec> {
+    vec![dof("left-crank", 0.0), dof("right-crank", PI)]
+}
+
+/// The pendulum's initial angle (rad from +x): 60 degrees out from hanging
+/// straight down (-pi/2), so that it swings through +-60 degrees.
+pub const PENDULUM_ANGLE: f64 = -PI / 2.0 + PI / 3.0;
+
+/// Pendulum (1 DOF): one uniform bar "rod" (2 m, 5 kg) hinged at the fixed
+/// point O = (0, 0), its tip P free. The DOF is the rod's angle from +x,
+/// initially [`PENDULUM_ANGLE`] (-pi/6: 60 degrees from hanging down), at
+/// rest; gravity alone swings it through +-60 degrees (small-angle period
+/// `2 pi sqrt(2 L / 3 g)` = 2.3 s, a little longer at this amplitude).
+pub fn pendulum() -> LinkageDescription {
+    let (x, y) = (2.0 * PENDULUM_ANGLE.cos(), 2.0 * PENDULUM_ANGLE.sin());
+    linkage(
+        "pendulum",
+        vec![point("O", 0.0, 0.0, true), point("P", x, y, false)],
+        vec![bar("rod", "O", "P", 5.0, Some(2.0))],
+        vec![dof("rod", PENDULUM_ANGLE)],
+    )
+}
+
+/// A second four-bar (1 DOF), a Grashof crank-rocker: ground A-B = 4 m,
+/// crank A-P1 (1 m, 1 kg), coupler P1-P2 (sqrt(13) m, 4 kg), rocker B-P2
+/// (2 m, 2 kg); the crank at 0, so P1 = (1, 0) and P2 = (4, 2), the rocker
+/// upright: |P2 - P1| = |(3, 2)| = sqrt(13) exactly.
+///
+/// Why this assignment of the issue's lengths 1, 2, sqrt(13) (masses 1, 2,
+/// 4 kg with them): shortest + longest = 1 + 4 <= 2 + sqrt(13), so it is
+/// Grashof, and the shortest link is the crank, beside the ground: a
+/// crank-rocker, whose crank can turn all the way round. With coupler c
+/// and rocker r, `c^2 + r^2 = 17` and the diagonal B-P1 has
+/// `17 - 8 cos(theta)`, so `cos(mu) = 8 cos(theta) / (4 sqrt(13))`: the
+/// transmission angle `mu` between coupler and rocker stays within 56 to
+/// 124 degrees at every crank angle, far from the singular 0 and 180
+/// (swapping coupler and rocker gives the same range; this one starts at
+/// whole-number points). Started at rest it swings under gravity alone.
+pub fn four_bar_crank_rocker() -> LinkageDescription {
+    linkage(
+        "crank-rocker",
+        vec![
+            point("A", 0.0, 0.0, true),
+            point("B", 4.0, 0.0, true),
+            point("P1", 1.0, 0.0, false),
+            point("P2", 4.0, 2.0, false),
+        ],
+        vec![
+            bar("crank", "A", "P1", 1.0, Some(1.0)),
+            bar("coupler", "P1", "P2", 4.0, Some(13f64.sqrt())),
+            bar("rocker", "B", "P2", 2.0, Some(2.0)),
+        ],
+        vec![dof("crank", 0.0)],
+    )
+}
+
+/// The paper's five-bar with every mass ten times (30, 10, 20, 30 kg), the
+/// same geometry and initial angles. Under gravity alone its motion is the
+/// five-bar's (mass matrix and gravity force both scale by ten); it differs
+/// where a force does not scale: the unmodelled damping and torque of
+/// `modelErrors`, and the estimated forces (ten times).
+pub fn heavy_five_bar() -> LinkageDescription {
+    linkage(
+        "heavy-five-bar",
+        five_bar_points(),
+        five_bar_bars(10.0),
+        five_bar_dofs(),
+    )
+}
+
+/// One preset: every front end reads these rows.
+#[derive(Debug, Clone, Copy)]
+pub struct Preset {
+    /// The name a scenario's `mechanism` and `--mechanism` take.
+    pub name: &'static str,
+    /// For a UI's list.
+    pub label: &'static str,
+    pub describe: fn() -> LinkageDescription,
+    /// One of the paper's two (its studies run on these alone).
+    pub in_paper: bool,
+    /// The named sensor set a UI and `mbkf tune` start from.
+    pub default_sensors: &'static str,
+    /// The errorEKF family's plant noise (rad^2/s^4): MBDE's hand-tuned
+    /// values for the paper's, `mbkf tune --method errorEKF` for the others
+    /// (docs/ALGORITHMS.md, "Tuning constants").
+    pub plant_noise: f64,
+    /// The augmented shaping filter's S per DOF (rad^2/s^4); `None`: the
+    /// plant noise on every DOF (as for a custom linkage).
+    pub augmented_noise: Option<&'static [f64]>,
+}
+
+/// The presets, in the order the UI lists them.
+pub const PRESETS: &[Preset] = &[
+    Preset {
+        name: "four-bar",
+        label: "Four-bar (paper)",
+        describe: four_bar,
+        in_paper: true,
+        default_sensors: "encoder",
+        plant_noise: 2.2907e-3,
+        augmented_noise: Some(&[2.3428e-6]),
+    },
+    Preset {
+        name: "five-bar",
+        label: "Five-bar (paper)",
+        describe: five_bar,
+        in_paper: true,
+        default_sensors: "encoder",
+        plant_noise: 0.10996,
+        augmented_noise: Some(&[7.1105e-4, 2.1196e-4]),
+    },
+    Preset {
+        name: "pendulum",
+        label: "Pendulum (2 m, 5 kg)",
+        describe: pendulum,
+        in_paper: false,
+        default_sensors: "encoder",
+        plant_noise: PENDULUM_PLANT_NOISE,
+        augmented_noise: None,
+    },
+    Preset {
+        name: "crank-rocker",
+        label: "Four-bar crank-rocker (4, 1, sqrt 13, 2 m)",
+        describe: four_bar_crank_rocker,
+        in_paper: false,
+        default_sensors: "encoder",
+        plant_noise: CRANK_ROCKER_PLANT_NOISE,
+        augmented_noise: None,
+    },
+    Preset {
+        name: "heavy-five-bar",
+        label: "Heavy five-bar (paper's, masses x10)",
+        describe: heavy_five_bar,
+        in_paper: false,
+        default_sensors: "encoder",
+        plant_noise: HEAVY_FIVE_BAR_PLANT_NOISE,
+        augmented_noise: None,
+    },
+];
+
+// `mbkf tune --method errorEKF --mechanism P` (docs/RESULTS.md, "The
+// presets beyond the paper's").
+const PENDULUM_PLANT_NOISE: f64 = 3e-3;
+const CRANK_ROCKER_PLANT_NOISE: f64 = 1e-2;
+const HEAVY_FIVE_BAR_PLANT_NOISE: f64 = 0.1;
+
+const fn paper_count() -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i < PRESETS.len() {
+        if PRESETS[i].in_paper {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
+}
+
+/// Every preset's name, in [`PRESETS`]' order.
+pub const NAMES: [&str; PRESETS.len()] = {
+    let mut out = [""; PRESETS.len()];
+    let mut i = 0;
+    while i < PRESETS.len() {
+        out[i] = PRESETS[i].name;
+        i += 1;
+    }
+    out
+};
+
+/// The paper's presets (four-bar, five-bar): the paper's studies.
+pub const PAPER_NAMES: [&str; paper_count()] = {
+    let mut out = [""; paper_count()];
+    let (mut i, mut k) = (0, 0);
+    while i < PRESETS.len() {
+        if PRESETS[i].in_paper {
+            out[k] = PRESETS[i].name;
+            k += 1;
+        }
+        i += 1;
+    }
+    out
+};
+
+/// The row of the preset named `name`.
+pub fn preset(name: &str) -> Option<&'static Preset> {
+    PRESETS.iter().find(|p| p.name == name)
+}
 
 /// The preset named `name`.
 pub fn by_name(name: &str) -> Option<LinkageDescription> {
-    match name {
-        "four-bar" => Some(four_bar()),
-        "five-bar" => Some(five_bar()),
-        _ => None,
-    }
+    preset(name).map(|p| (p.describe)())
 }
 
-/// The hand-tuned errorEKF plant noise (variance of the acceleration
-/// noise, rad^2/s^4) of a preset: the same for every sensor set of a
-/// mechanism (docs/ALGORITHMS.md, "Tuning constants").
+/// The errorEKF plant noise (variance of the acceleration noise,
+/// rad^2/s^4) of a preset: the same for every sensor set of a mechanism
+/// (docs/ALGORITHMS.md, "Tuning constants").
 pub fn tuned_plant_noise(name: &str) -> Option<f64> {
-    match name {
-        "four-bar" => Some(2.2907e-3),
-        "five-bar" => Some(0.10996),
-        _ => None,
-    }
+    preset(name).map(|p| p.plant_noise)
 }
 
 /// The plant-noise intensity (rad^2/s^3, a white acceleration noise per
@@ -129,6 +339,29 @@ pub const TUNED_INTENSITIES: &[(&str, &str, f64)] = &[
     ("five-bar", "CEKF_TR", 100.0),
     ("four-bar", "SCKF", 3e-2),
     ("five-bar", "SCKF", 3e-1),
+    // The presets beyond the paper's: `mbkf tune --method M --mechanism P`
+    // (encoder, seed 1; docs/RESULTS.md, "The presets beyond the paper's").
+    ("pendulum", "errorEKF_CF", 1e-1),
+    ("pendulum", "errorEKF_EJ", 1e-1),
+    ("pendulum", "DEKF", 1e-1),
+    ("pendulum", "UKF", 1e-1),
+    ("pendulum", "CEKF", 10.0),
+    ("pendulum", "CEKF_TR", 10.0),
+    ("pendulum", "SCKF", 3e-2),
+    ("crank-rocker", "errorEKF_CF", 3e-1),
+    ("crank-rocker", "errorEKF_EJ", 1e-1),
+    ("crank-rocker", "DEKF", 1e-1),
+    ("crank-rocker", "UKF", 1e-1),
+    ("crank-rocker", "CEKF", 30.0),
+    ("crank-rocker", "CEKF_TR", 30.0),
+    ("crank-rocker", "SCKF", 1e-1),
+    ("heavy-five-bar", "errorEKF_CF", 1.0),
+    ("heavy-five-bar", "errorEKF_EJ", 1.0),
+    ("heavy-five-bar", "DEKF", 0.3),
+    ("heavy-five-bar", "UKF", 1.0),
+    ("heavy-five-bar", "CEKF", 100.0),
+    ("heavy-five-bar", "CEKF_TR", 100.0),
+    ("heavy-five-bar", "SCKF", 3e-1),
 ];
 
 /// CEKF's and CEKF_TR's reading time `tau` (s; the reading intensity
@@ -165,11 +398,9 @@ pub const TUNED_READING_TIMES: &[(&str, &str, &str, f64)] = &[
 
 /// The plant noise `S` of the augmented shaping filter on each DOF's
 /// acceleration noise state (rad^2/s^4) for a preset, the values used with
-/// the paper's mechanisms (docs/ALGORITHMS.md, "The earlier shaping filter by state augmentation").
+/// the paper's mechanisms (docs/ALGORITHMS.md, "The earlier shaping filter
+/// by state augmentation"); `None` for a preset without its own (the
+/// scenario then takes the plant noise on every DOF).
 pub fn augmented_noise(name: &str) -> Option<Vec<f64>> {
-    match name {
-        "four-bar" => Some(vec![2.3428e-6]),
-        "five-bar" => Some(vec![7.1105e-4, 2.1196e-4]),
-        _ => None,
-    }
+    preset(name)?.augmented_noise.map(<[f64]>::to_vec)
 }
