@@ -225,10 +225,13 @@ fn the_heavy_five_bar_moves_as_the_five_bar() {
 
 /// Every method runs on every new preset with the default sensors and
 /// the paper's model errors (initial angle pi/16 off): 20 s, statistics
-/// after 5 s. Each finishes with finite RMSE and a position RMSE below the
-/// encoder's own noise std (1 degree): a filter that tracks averages many
-/// readings of a smooth motion, and the tuning's choices are 3-4 times
-/// below it (docs/RESULTS.md, "The presets beyond the paper's"). Each
+/// after 5 s. Each finishes with finite RMSE, and its position RMSE is
+/// (a) below the encoder's own noise std (1 degree): a filter that tracks
+/// averages many readings of a smooth motion; (b) below 2.5 times
+/// errorEKF's on the same readings. The continuous filters come closest,
+/// as on the paper's five-bar (docs/RESULTS.md, "Which observer": 2.2
+/// times errorEKF's): CEKF's left crank on the heavy five-bar has 0.0158
+/// rad, 2.3 times errorEKF's 0.0070; every other is 0.005-0.010 rad. Each
 /// starts from its preset's tuned plant noise (the force-free methods'
 /// `mbkf tune` row, the errorEKF family's value), never another unit's.
 #[test]
@@ -237,6 +240,8 @@ fn every_method_runs_on_every_new_preset() {
         let r = go(name, Method::all().collect(), 20.0, true);
         assert!(r.failures.is_empty(), "{name}: {:?}", r.failures);
         let g = linkage(name).dofs.len();
+        let reference = r.methods[0].rmse.position.clone();
+        assert_eq!(r.methods[0].method, Method::ERROR_EKF);
         for m in &r.methods {
             let who = format!("{name} {}", m.method.name());
             let want = presets::tuned_intensity(name, m.method.name())
@@ -245,8 +250,9 @@ fn every_method_runs_on_every_new_preset() {
             for v in [&m.rmse.position, &m.rmse.velocity, &m.rmse.acceleration] {
                 assert!(v.iter().all(|x| x.is_finite()), "{who}: {v:?}");
             }
-            for p in &m.rmse.position {
+            for (p, e) in m.rmse.position.iter().zip(&reference) {
                 assert!(*p < ENCODER_STD, "{who}: position RMSE {p}");
+                assert!(*p < 2.5 * e, "{who}: position RMSE {p}, errorEKF's {e}");
             }
         }
     }

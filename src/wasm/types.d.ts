@@ -4,8 +4,8 @@
 export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH" | "errorEKF_SHaug" | "AerrorEKF_SHaug" | "errorEKF_CF" | "errorEKF_EJ" | "DEKF" | "UKF" | "CEKF" | "CEKF_TR" | "SCKF";
 /** A level the method does not estimate (docs/API.md, "Levels a method does not estimate"). */
 export type NotEstimated = "not estimated";
-/** The preset mechanisms. */
-export type MechanismName = "four-bar" | "five-bar";
+/** The preset mechanisms: the paper's two, then mbkf's own. */
+export type MechanismName = "four-bar" | "five-bar" | "pendulum" | "crank-rocker" | "heavy-five-bar";
 /** The paper's named sensor sets, defined for any linkage from its DOF bars. */
 export type SensorSetName = "encoder" | "gyro-crank" | "gyro-coupler" | "accelerometers";
 
@@ -418,8 +418,14 @@ export interface PointInfo {
 }
 export interface MechanismInfo {
   name: MechanismName;
+  /** For a list, e.g. "Pendulum (2 m, 5 kg)". */
+  label: string;
+  /** One of the paper's two mechanisms (its studies run on these alone). */
+  inPaper: boolean;
+  /** The named sensor set to start from. */
+  defaultSensors: SensorSetName;
   description: LinkageDescription;
-  /** The hand-tuned errorEKF plant noise (rad^2/s^4). */
+  /** The errorEKF family's plant noise (rad^2/s^4): hand-tuned for the paper's, `mbkf tune` for the others. */
   plantNoise: number;
   /** The DOF bars. */
   dofs: string[];

@@ -404,3 +404,21 @@ pub const TUNED_READING_TIMES: &[(&str, &str, &str, f64)] = &[
 pub fn augmented_noise(name: &str) -> Option<Vec<f64>> {
     preset(name)?.augmented_noise.map(<[f64]>::to_vec)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The TypeScript union of mechanism names is the table's names: the
+    /// npm package's types cannot fall behind a new row.
+    #[test]
+    fn the_typescript_mechanism_names_are_the_tables() {
+        let types = include_str!("../../wasm/types.d.ts");
+        let line = types
+            .lines()
+            .find(|l| l.starts_with("export type MechanismName ="))
+            .expect("types.d.ts declares MechanismName");
+        let names: Vec<&str> = line.split('"').skip(1).step_by(2).collect();
+        assert_eq!(names, NAMES);
+    }
+}
