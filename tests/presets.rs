@@ -257,3 +257,57 @@ fn every_method_runs_on_every_new_preset() {
         }
     }
 }
+
+fn mbkf(args: &[&str]) -> serde_json::Value {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mbkf"))
+        .args(args)
+        .output()
+        .expect("mbkf runs");
+    assert!(
+        out.status.success(),
+        "mbkf {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+/// The CLI takes every preset by name; `mbkf compare` leaves out the set
+/// the pendulum cannot carry (it has no coupler), and without
+/// `--mechanism` runs the paper's two alone.
+#[test]
+fn the_cli_takes_the_new_presets() {
+    let short = ["--duration", "3", "--warmup", "1", "--json"];
+    for name in NEW {
+        let r = mbkf(&[&["run", "--mechanism", name][..], &short].concat());
+        assert_eq!(r["scenario"]["mechanism"], name);
+        assert_eq!(r["methods"].as_array().unwrap().len(), 3, "{name}");
+    }
+    let c = mbkf(
+        &[
+            &["compare", "--mechanism", "pendulum", "--method", "errorEKF"][..],
+            &short,
+        ]
+        .concat(),
+    );
+    let sets: Vec<&str> = c["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["sensors"].as_str().unwrap())
+        .collect();
+    assert_eq!(sets, ["encoder", "gyro-crank", "accelerometers"]);
+    let c = mbkf(
+        &[
+            &["compare", "--sensors", "encoder", "--method", "errorEKF"][..],
+            &short,
+        ]
+        .concat(),
+    );
+    let mechanisms: Vec<&str> = c["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["mechanism"].as_str().unwrap())
+        .collect();
+    assert_eq!(mechanisms, presets::PAPER_NAMES);
+}
