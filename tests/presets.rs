@@ -244,8 +244,15 @@ fn every_method_runs_on_every_new_preset() {
         assert_eq!(r.methods[0].method, Method::ERROR_EKF);
         for m in &r.methods {
             let who = format!("{name} {}", m.method.name());
-            let want = presets::tuned_intensity(name, m.method.name())
-                .unwrap_or_else(|| presets::tuned_plant_noise(name).unwrap());
+            // The errorEKF family's unit (rad²/s⁴) or an intensity, which
+            // must have its own row (else it would run with the variance).
+            let family = Method::ERROR_EKF.spec().plant_noise_unit;
+            let want = if m.method.spec().plant_noise_unit == family {
+                presets::tuned_plant_noise(name).unwrap()
+            } else {
+                presets::tuned_intensity(name, m.method.name())
+                    .unwrap_or_else(|| panic!("{who}: no TUNED_INTENSITIES row"))
+            };
             assert_eq!(m.plant_noise, vec![want; g], "{who}: plant noise");
             for v in [&m.rmse.position, &m.rmse.velocity, &m.rmse.acceleration] {
                 assert!(v.iter().all(|x| x.is_finite()), "{who}: {v:?}");
