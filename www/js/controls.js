@@ -262,7 +262,10 @@ export class Controls {
   sensorsField() {
     const s = this.scenario;
     const custom = Array.isArray(s.sensors);
-    const opts = this.meta.sensorSets.map((x) => [x.name, x.label]);
+    // A named set the preset cannot carry (the pendulum has no coupler) is left out.
+    const mech = this.meta.mechanisms.find((m) => m.name === s.mechanism);
+    const carried = (x) => !mech || x.name in mech.sensorSets || x.name === s.sensors;
+    const opts = this.meta.sensorSets.filter(carried).map((x) => [x.name, x.label]);
     opts.push([CUSTOM, 'custom list…']);
     const set = this.meta.sensorSets.find((x) => x.name === s.sensors);
     const field = this.selectField(
