@@ -1,6 +1,7 @@
-//! The presets beyond the paper's (issue 23): their geometry pinned by
-//! numbers worked out by hand (not read back from the builders), and
-//! every method run briefly on each of them with its tuned plant noise.
+//! The presets beyond the paper's (pendulum, crank-rocker, heavy
+//! five-bar): their geometry pinned by numbers worked out by hand (not
+//! read back from the builders), and every method run briefly on each of
+//! them with its tuned plant noise.
 //!
 //! docs/ALGORITHMS.md, "Mechanisms" lists the presets with their data.
 

@@ -1,7 +1,8 @@
 //! The preset mechanisms as linkage descriptions: the paper's four-bar and
-//! five-bar (Section 2, Tables 1-2) and mbkf's own (issue 23), in one
-//! table, [`PRESETS`], that every front end reads (the CLI's
-//! `--mechanism`, the scenario schema's enum, the page's `presets()`).
+//! five-bar (Section 2, Tables 1-2) and mbkf's own (a pendulum, a
+//! crank-rocker four-bar, a heavy five-bar), in one table, [`PRESETS`],
+//! that every front end reads (the CLI's `--mechanism`, the scenario
+//! schema's enum, the page's `presets()`).
 //!
 //! A preset is a row: its name, label, description builder, whether it is
 //! one of the paper's, its default sensor set and its tuned values. The
