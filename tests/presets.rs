@@ -196,8 +196,8 @@ fn the_crank_rockers_transmission_angle_stays_far_from_a_dead_point() {
         .iter()
         .fold((f64::MAX, f64::MIN), |(a, b), &t| (a.min(t), b.max(t)));
     assert!(hi - lo > 0.5, "the crank moves: {lo}..{hi}");
-    for i in 0..c[0].len() {
-        let (x1, y1, x2, y2) = (c[0][i], c[1][i], c[2][i], c[3][i]);
+    let steps = c[0].iter().zip(&c[1]).zip(c[2].iter().zip(&c[3]));
+    for (i, ((&x1, &y1), (&x2, &y2))) in steps.enumerate() {
         let coupler = [x1 - x2, y1 - y2];
         let rocker = [4.0 - x2, -y2];
         let cos_mu = (coupler[0] * rocker[0] + coupler[1] * rocker[1]) / (13f64.sqrt() * 2.0);
