@@ -782,6 +782,14 @@ fn parameter_ranges_are_the_validated_ones() {
         let at = |v: f64| {
             let mut s = base.clone();
             s["modelErrors"] = json!({"bars": [{"bar": "crank", name: v}]});
+            if name == "inertiaScale" {
+                // Bodies only: the four-bar with its crank a two-point body.
+                let mut d = p["mechanisms"][0]["description"].clone();
+                let crank = d["bars"].as_array_mut().unwrap().remove(0);
+                d["bodies"] = json!([{"name": "crank", "points": [crank["from"], crank["to"]],
+                                      "mass": crank["mass"], "length": crank["length"]}]);
+                s["mechanism"] = d;
+            }
             problems_at(&s, &path)
         };
         let min = param["min"].as_f64().unwrap();
