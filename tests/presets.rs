@@ -13,7 +13,13 @@ use mbkf::model::sensors::{named_set, ENCODER_STD};
 use mbkf::observers::Method;
 use std::f64::consts::PI;
 
-const NEW: [&str; 3] = ["pendulum", "crank-rocker", "heavy-five-bar"];
+const NEW: [&str; 5] = [
+    "pendulum",
+    "crank-rocker",
+    "heavy-five-bar",
+    "disc-crank-four-bar",
+    "watt-six-bar",
+];
 
 fn linkage(name: &str) -> Linkage {
     Linkage::new(&presets::by_name(name).unwrap()).unwrap()
@@ -57,7 +63,9 @@ fn the_table_lists_the_paper_presets_first_and_apart() {
             "five-bar",
             "pendulum",
             "crank-rocker",
-            "heavy-five-bar"
+            "heavy-five-bar",
+            "disc-crank-four-bar",
+            "watt-six-bar"
         ]
     );
     assert_eq!(presets::PAPER_NAMES, ["four-bar", "five-bar"]);

@@ -5,7 +5,7 @@ export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH" | "errorEKF_S
 /** A level the method does not estimate (docs/API.md, "Levels a method does not estimate"). */
 export type NotEstimated = "not estimated";
 /** The preset mechanisms: the paper's two, then mbkf's own. */
-export type MechanismName = "four-bar" | "five-bar" | "pendulum" | "crank-rocker" | "heavy-five-bar";
+export type MechanismName = "four-bar" | "five-bar" | "pendulum" | "crank-rocker" | "heavy-five-bar" | "disc-crank-four-bar" | "watt-six-bar";
 /** The paper's named sensor sets, defined for any linkage from its DOF bars. */
 export type SensorSetName = "encoder" | "gyro-crank" | "gyro-coupler" | "accelerometers";
 

@@ -62,58 +62,16 @@ pub fn triangle_coupler_four_bar() -> mbkf::model::linkage::LinkageDescription {
     .expect("a linkage description")
 }
 
-/// The paper's four-bar with a disc for its crank: hinged at its centre A
-/// (so gravity has no torque on it), radius 2 m, 2 kg, `I = m r^2 / 2`.
+/// The disc-crank four-bar preset (a two-point body with its own centre
+/// and inertia).
 #[allow(dead_code)]
 pub fn disc_crank_four_bar() -> mbkf::model::linkage::LinkageDescription {
-    serde_json::from_value(serde_json::json!({
-        "name": "disc-crank four-bar",
-        "points": [
-            {"name": "A", "x": 0.0, "y": 0.0, "fixed": true},
-            {"name": "B", "x": 10.0, "y": 0.0, "fixed": true},
-            {"name": "P1", "x": 0.0, "y": 2.0},
-            {"name": "P2", "x": 10.0, "y": 5.0}
-        ],
-        "bars": [
-            {"name": "coupler", "from": "P1", "to": "P2", "mass": 8.0, "length": 8.0},
-            {"name": "rocker", "from": "B", "to": "P2", "mass": 5.0, "length": 5.0}
-        ],
-        "bodies": [
-            {"name": "disc", "points": ["A", "P1"], "mass": 2.0, "length": 2.0,
-             "centre": [0.0, 0.0], "inertia": 4.0}
-        ],
-        "dofs": [{"bar": "disc", "angle": std::f64::consts::FRAC_PI_3}]
-    }))
-    .expect("a linkage description")
+    mbkf::model::linkage::presets::disc_crank_four_bar()
 }
 
-/// A Watt six-bar: the ground (A, D, G) and the ternary rocker D-C-E are
-/// the two ternary links, joined at D. Crank A-B drives the four-bar
-/// A-B-C-D; the rocker's third point E drives the four-bar D-E-F-G. The
-/// rocker body keeps its outline's default centre and inertia.
+/// The Watt six-bar preset (the ternary rocker keeps its outline's centre
+/// and inertia).
 #[allow(dead_code)]
 pub fn watt_six_bar() -> mbkf::model::linkage::LinkageDescription {
-    serde_json::from_value(serde_json::json!({
-        "name": "Watt six-bar",
-        "points": [
-            {"name": "A", "x": 0.0, "y": 0.0, "fixed": true},
-            {"name": "D", "x": 4.0, "y": 0.0, "fixed": true},
-            {"name": "G", "x": 8.0, "y": 0.0, "fixed": true},
-            {"name": "B", "x": 0.0, "y": 1.0},
-            {"name": "C", "x": 3.5, "y": 3.0},
-            {"name": "E", "x": 5.5, "y": 2.5},
-            {"name": "F", "x": 7.0, "y": 3.5}
-        ],
-        "bars": [
-            {"name": "crank", "from": "A", "to": "B", "mass": 1.0},
-            {"name": "coupler", "from": "B", "to": "C", "mass": 2.0},
-            {"name": "link", "from": "E", "to": "F", "mass": 1.0},
-            {"name": "output", "from": "G", "to": "F", "mass": 2.0}
-        ],
-        "bodies": [
-            {"name": "rocker", "points": ["D", "C", "E"], "mass": 3.0}
-        ],
-        "dofs": [{"bar": "crank", "angle": std::f64::consts::FRAC_PI_2}]
-    }))
-    .expect("a linkage description")
+    mbkf::model::linkage::presets::watt_six_bar()
 }

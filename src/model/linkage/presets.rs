@@ -10,7 +10,7 @@
 //! window studies, the paper's reference values) loop over
 //! [`PAPER_NAMES`]; everything that takes any preset over [`NAMES`].
 
-use super::{BarSpec, DofSpec, LinkageDescription, PointSpec};
+use super::{BarSpec, BodySpec, DofSpec, LinkageDescription, PointSpec};
 use std::f64::consts::PI;
 
 fn point(name: &str, x: f64, y: f64, fixed: bool) -> PointSpec {
@@ -29,6 +29,24 @@ fn bar(name: &str, from: &str, to: &str, mass: f64, length: Option<f64>) -> BarS
         to: to.into(),
         mass,
         length,
+    }
+}
+
+fn body(
+    name: &str,
+    points: &[&str],
+    mass: f64,
+    length: Option<f64>,
+    centre: Option<[f64; 2]>,
+    inertia: Option<f64>,
+) -> BodySpec {
+    BodySpec {
+        name: name.into(),
+        points: points.iter().map(|p| (*p).into()).collect(),
+        mass,
+        length,
+        centre,
+        inertia,
     }
 }
 
@@ -184,6 +202,79 @@ pub fn heavy_five_bar() -> LinkageDescription {
     )
 }
 
+/// The paper's four-bar with a disc for its crank (docs/ALGORITHMS.md,
+/// "Rigid bodies"): the disc is hinged at its centre A, radius 2 m (the
+/// crank pin P1 on its rim), 2 kg, `I = m r^2 / 2 = 4 kg m^2`, so gravity
+/// has no torque on it; coupler and rocker as the paper's.
+pub fn disc_crank_four_bar() -> LinkageDescription {
+    let mut d = with_bodies(
+        "disc-crank-four-bar",
+        vec![
+            point("A", 0.0, 0.0, true),
+            point("B", 10.0, 0.0, true),
+            point("P1", 0.0, 2.0, false),
+            point("P2", 10.0, 5.0, false),
+        ],
+        vec![
+            bar("coupler", "P1", "P2", 8.0, Some(8.0)),
+            bar("rocker", "B", "P2", 5.0, Some(5.0)),
+        ],
+        vec![body(
+            "disc",
+            &["A", "P1"],
+            2.0,
+            Some(2.0),
+            Some([0.0, 0.0]),
+            Some(4.0),
+        )],
+    );
+    d.dofs = vec![dof("disc", PI / 3.0)];
+    d
+}
+
+/// A Watt six-bar (1 DOF): the ground (A, D, G) and the ternary rocker
+/// D-C-E are its two ternary links, joined at D. The crank A-B (1 m,
+/// 1 kg) drives the four-bar A-B-C-D (coupler B-C 2 kg); the rocker's third
+/// point E drives the four-bar D-E-F-G (link E-F 1 kg, output G-F 2 kg).
+/// The rocker (3 kg) keeps its outline's centre and inertia; lengths and
+/// shape are those of the drawn points. Loop A-B-C-D is Grashof with the
+/// crank shortest (1 + 4.03 <= 4 + 3.04): the crank can turn round.
+pub fn watt_six_bar() -> LinkageDescription {
+    let mut d = with_bodies(
+        "watt-six-bar",
+        vec![
+            point("A", 0.0, 0.0, true),
+            point("D", 4.0, 0.0, true),
+            point("G", 8.0, 0.0, true),
+            point("B", 0.0, 1.0, false),
+            point("C", 3.5, 3.0, false),
+            point("E", 5.5, 2.5, false),
+            point("F", 7.0, 3.5, false),
+        ],
+        vec![
+            bar("crank", "A", "B", 1.0, None),
+            bar("coupler", "B", "C", 2.0, None),
+            bar("link", "E", "F", 1.0, None),
+            bar("output", "G", "F", 2.0, None),
+        ],
+        vec![body("rocker", &["D", "C", "E"], 3.0, None, None, None)],
+    );
+    d.dofs = vec![dof("crank", PI / 2.0)];
+    d
+}
+
+/// [`linkage`] with bodies (the DOFs set by the caller).
+fn with_bodies(
+    name: &str,
+    points: Vec<PointSpec>,
+    bars: Vec<BarSpec>,
+    bodies: Vec<BodySpec>,
+) -> LinkageDescription {
+    let mut d = linkage(name, points, bars, vec![]);
+    d.bodies = bodies;
+    d
+}
+
 /// One preset: every front end reads these rows.
 #[derive(Debug, Clone, Copy)]
 pub struct Preset {
@@ -252,11 +343,31 @@ pub const PRESETS: &[Preset] = &[
         plant_noise: HEAVY_FIVE_BAR_PLANT_NOISE,
         augmented_noise: None,
     },
+    Preset {
+        name: "disc-crank-four-bar",
+        label: "Four-bar with a disc crank",
+        describe: disc_crank_four_bar,
+        in_paper: false,
+        default_sensors: "encoder",
+        plant_noise: DISC_CRANK_PLANT_NOISE,
+        augmented_noise: None,
+    },
+    Preset {
+        name: "watt-six-bar",
+        label: "Watt six-bar (ternary rocker)",
+        describe: watt_six_bar,
+        in_paper: false,
+        default_sensors: "encoder",
+        plant_noise: WATT_SIX_BAR_PLANT_NOISE,
+        augmented_noise: None,
+    },
 ];
 
 // `mbkf tune --method errorEKF --mechanism P` (docs/RESULTS.md, "The
 // presets beyond the paper's").
 const PENDULUM_PLANT_NOISE: f64 = 3e-3;
+const DISC_CRANK_PLANT_NOISE: f64 = 1e-3;
+const WATT_SIX_BAR_PLANT_NOISE: f64 = 3e-3;
 const CRANK_ROCKER_PLANT_NOISE: f64 = 1e-2;
 const HEAVY_FIVE_BAR_PLANT_NOISE: f64 = 0.1;
 
@@ -364,6 +475,20 @@ pub const TUNED_INTENSITIES: &[(&str, &str, f64)] = &[
     ("heavy-five-bar", "CEKF", 100.0),
     ("heavy-five-bar", "CEKF_TR", 100.0),
     ("heavy-five-bar", "SCKF", 3e-1),
+    ("disc-crank-four-bar", "errorEKF_CF", 3e-2),
+    ("disc-crank-four-bar", "errorEKF_EJ", 3e-2),
+    ("disc-crank-four-bar", "DEKF", 3e-2),
+    ("disc-crank-four-bar", "UKF", 3e-2),
+    ("disc-crank-four-bar", "CEKF", 3.0),
+    ("disc-crank-four-bar", "CEKF_TR", 3.0),
+    ("disc-crank-four-bar", "SCKF", 3e-2),
+    ("watt-six-bar", "errorEKF_CF", 1e-1),
+    ("watt-six-bar", "errorEKF_EJ", 3e-2),
+    ("watt-six-bar", "DEKF", 3e-2),
+    ("watt-six-bar", "UKF", 3e-2),
+    ("watt-six-bar", "CEKF", 3.0),
+    ("watt-six-bar", "CEKF_TR", 3.0),
+    ("watt-six-bar", "SCKF", 1e-1),
 ];
 
 /// CEKF's and CEKF_TR's reading time `tau` (s; the reading intensity
