@@ -3,6 +3,7 @@
 /// A seven-bar with three DOFs: two five-bars sharing the middle crank
 /// (cranks at A, B, C; couplers P1-P2-P3 and P3-P4-P5), lengths the
 /// distances of the initial points.
+#[allow(dead_code)]
 pub fn seven_bar() -> mbkf::model::linkage::LinkageDescription {
     serde_json::from_value(serde_json::json!({
         "name": "seven-bar",
