@@ -70,7 +70,8 @@ pub struct RunArgs {
     /// A scenario (JSON, camelCase keys; see --print-default-scenario); `-`: standard input. Flags override it.
     #[arg(value_name = "SCENARIO.json")]
     scenario: Option<PathBuf>,
-    /// Preset mechanism: four-bar or five-bar.
+    /// Preset mechanism: four-bar or five-bar (the paper's), pendulum, crank-rocker,
+    /// heavy-five-bar, disc-crank-four-bar or watt-six-bar.
     #[arg(long, value_name = "M")]
     mechanism: Option<String>,
     /// Named sensor set: encoder, gyro-crank, gyro-coupler or accelerometers.

@@ -29,7 +29,8 @@ enum ModelKind {
 
 #[derive(Args)]
 pub struct SimulateArgs {
-    /// Preset mechanism: four-bar or five-bar.
+    /// Preset mechanism: four-bar or five-bar (the paper's), pendulum, crank-rocker,
+    /// heavy-five-bar, disc-crank-four-bar or watt-six-bar.
     #[arg(long, default_value = "four-bar", conflicts_with = "linkage")]
     mechanism: String,
     /// Which simulation.
