@@ -227,6 +227,70 @@ test('a four-bar drawn from an empty drawing (clicks and the side form) runs the
   await page.close();
 });
 
+test('a disc crank drawn as a body (three points, its centre, inertia and DOF angle in the side form) runs the disc-crank preset’s numbers', {
+  timeout: 300_000,
+}, async () => {
+  const page = await env.open(`#s=${b64(SHORT)}`);
+  await waitForRuns(page, 1);
+  await openEditor(page);
+  // The four-bar's crank bar out, a third point of the disc in.
+  await page.click('#ed-tool-select');
+  await clickAt(page, 0, 1);
+  await page.click('#ed-delete');
+  await checked(page);
+  await page.click('#ed-tool-point');
+  await clickAt(page, 1, 1);
+  await checked(page);
+  await page.click('#ed-tool-select');
+  await clickAt(page, ...AT.A);
+  await clickAt(page, ...AT.P1, ['Shift']);
+  await clickAt(page, 1, 1, ['Shift']);
+  await page.click('#ed-join');
+  await checked(page);
+  await setField(page, '#ed-body-mass', '2');
+  await setField(page, '#ed-body-centre', '0, 0');
+  await setField(page, '#ed-body-inertia', '4');
+  await page.click('#ed-body-dof');
+  await checked(page);
+  await setField(page, '#ed-dof-angle', 'pi/3');
+  assert.match(await page.textContent('#ed-status'), /1 DOF chosen · assembles/);
+  await page.click('#ed-use');
+  await waitForRuns(page, 2);
+  const got = await lastRun(page);
+  const [disc] = got.scenario.mechanism.bodies;
+  assert.deepEqual(disc.points.slice(0, 2), ['A', 'P1']);
+  assert.equal(disc.points.length, 3);
+  assert.deepEqual([disc.mass, disc.centre, disc.inertia], [2, [0, 0], 4]);
+  assert.deepEqual(got.scenario.mechanism.dofs, [{ bar: disc.name, angle: Math.PI / 3 }]);
+  // The preset with the same plant noise: the third point carries no mass,
+  // so the numbers agree to round-off (more coordinates, other sums).
+  const defaults = env.api.defaultScenario();
+  const preset = env.api.runScenario(
+    {
+      ...defaults,
+      ...SHORT,
+      mechanism: 'disc-crank-four-bar',
+      sensors: got.scenario.sensors,
+      filter: { ...defaults.filter, plantNoise: got.scenario.filter.plantNoise },
+    },
+    undefined,
+    { maxPoints: 2 },
+  );
+  const want = preset.methods.map((m) => [m.method, m.rmse]);
+  assert.equal(got.rmse.length, want.length);
+  for (const [k, [method, rmse]] of got.rmse.entries()) {
+    assert.equal(method, want[k][0]);
+    for (const level of ['position', 'velocity', 'acceleration']) {
+      for (const [j, v] of rmse[level].entries()) {
+        const w = want[k][1][level][j];
+        assert.ok(Math.abs(v - w) <= 1e-6 * Math.abs(w), `${method} ${level}: ${v} vs ${w}`);
+      }
+    }
+  }
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
 test('a wrong drawing says why at the drawing, runs nothing, and is kept; a sensor placed by clicking, then left on a deleted bar, is flagged', {
   timeout: 300_000,
 }, async () => {
@@ -255,22 +319,16 @@ test('a wrong drawing says why at the drawing, runs nothing, and is kept; a sens
   await setField(page, '#ed-bar-length', '8');
   assert.equal(await page.textContent('[data-testid="assembly"]'), 'assembles');
 
-  // Three points joined: a rigid body where the core has them, else the editor says so and draws nothing.
+  // Three points joined: a rigid body, drawn; deleted again.
   await page.click('#ed-tool-select');
   await clickAt(page, 0, 2);
   await clickAt(page, 10, 5, ['Shift']);
   await clickAt(page, 10, 0, ['Shift']);
   await page.click('#ed-join');
-  const probe = env.api.checkLinkage({ points: [], bars: [], dofs: [], bodies: [] });
-  if (probe.problems.some((p) => p.path === 'bodies')) {
-    await page.locator('#ed-status', { hasText: 'no rigid bodies' }).waitFor();
-    assert.equal(await page.locator('#ed-svg .ed-body').count(), 0);
-  } else {
-    await checked(page);
-    assert.equal(await page.locator('#ed-svg .ed-body').count(), 1);
-    await page.click('#ed-delete');
-    await checked(page);
-  }
+  await checked(page);
+  assert.equal(await page.locator('#ed-svg .ed-body').count(), 1);
+  await page.click('#ed-delete');
+  await checked(page);
   await clickAt(page, 5, -1);
   assert.equal(await page.locator('#ed-svg [aria-pressed="true"]').count(), 0, 'a click on the background clears the selection');
 

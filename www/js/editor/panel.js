@@ -347,6 +347,9 @@ class Editor {
   /** After every change of the drawing: draw now, check soon. */
   edited(note = '') {
     this.note = note;
+    // Pending from now: a reader (a test, the status) waits for this
+    // check, not the last one.
+    this.dlg.dataset.check = 'pending';
     this.refresh();
     clearTimeout(this.timer);
     this.timer = setTimeout(() => this.runCheck(), CHECK_DELAY_MS);
@@ -425,7 +428,7 @@ class Editor {
   /** Why the drawing cannot be used yet, or ''. */
   blocker() {
     const m = M.mobility(this.d);
-    if (!this.check || this.dlg.dataset.check === 'checking') return 'checking…';
+    if (!this.check || this.dlg.dataset.check !== 'done') return 'checking…';
     if (!m.matches) return M.mobilityAdvice(m);
     if (this.check.problems.length) return this.check.problems[0].message;
     const sensor = this.scenarioProblems?.find((p) => p.path.startsWith('sensors'));
@@ -605,28 +608,36 @@ class Editor {
         'm',
       ),
       h('div', { class: 'check' }, isDof, h('label', { for: 'ed-bar-dof', text: 'A degree of freedom (hinged at its fixed end)' })),
-      dof
-        ? this.input(
-            'ed-dof-angle',
-            `DOF ${dofIndex} initial angle (empty: as drawn; pi/3 works)`,
-            show(dof.angle),
-            (t) => {
-              const v = this.number(t, { optional: true });
-              if (v.error) return v.error;
-              if (v.value === undefined) delete dof.angle;
-              else dof.angle = v.value;
-              this.edited(`${b.name}: initial angle ${v.value === undefined ? 'as drawn' : `${show(v.value)} rad`}.`);
-              return '';
-            },
-            'rad',
-          )
-        : null,
+      dof ? this.dofAngleInput(b.name, dof, dofIndex) : null,
     ];
   }
 
-  /** A rigid body: name, mass and whether it is a DOF (turning about its first or second point, the fixed one). */
+  /** The initial angle of DOF `dofIndex` on the bar or body `name`. */
+  dofAngleInput(name, dof, dofIndex) {
+    return this.input(
+      'ed-dof-angle',
+      `DOF ${dofIndex} initial angle (empty: as drawn; pi/3 works)`,
+      show(dof.angle),
+      (t) => {
+        const v = this.number(t, { optional: true });
+        if (v.error) return v.error;
+        if (v.value === undefined) delete dof.angle;
+        else dof.angle = v.value;
+        this.edited(`${name}: initial angle ${v.value === undefined ? 'as drawn' : `${show(v.value)} rad`}.`);
+        return '';
+      },
+      'rad',
+    );
+  }
+
+  /**
+   * A rigid body: name, mass, centre of mass and inertia (empty: the
+   * outline's, docs/ALGORITHMS.md "Rigid bodies") and whether it is a DOF
+   * (turning about its first or second point, the fixed one) with its angle.
+   */
   bodyForm(b) {
-    const dof = this.d.dofs.find((x) => x.bar === b.name);
+    const dofIndex = this.d.dofs.findIndex((x) => x.bar === b.name);
+    const dof = this.d.dofs[dofIndex];
     const isDof = h('input', { type: 'checkbox', id: 'ed-body-dof', props: { checked: !!dof } });
     isDof.addEventListener('change', () => this.toggleDof(b.name));
     return [
@@ -651,7 +662,42 @@ class Editor {
         },
         'kg',
       ),
+      this.input(
+        'ed-body-centre',
+        `Centre of mass: along, across from ${b.points?.[0]} towards ${b.points?.[1]} (empty: the outline's)`,
+        b.centre ? `${show(b.centre[0])}, ${show(b.centre[1])}` : '',
+        (t) => {
+          if (!t.trim()) {
+            delete b.centre;
+            this.edited(`${b.name}: centre of the outline.`);
+            return '';
+          }
+          const parts = t.split(',').map((x) => this.number(x));
+          if (parts.length !== 2) return 'two numbers: along, across';
+          const bad = parts.find((v) => v.error);
+          if (bad) return bad.error;
+          b.centre = parts.map((v) => v.value);
+          this.edited(`${b.name}: centre (${show(b.centre[0])}, ${show(b.centre[1])}) m.`);
+          return '';
+        },
+        'm',
+      ),
+      this.input(
+        'ed-body-inertia',
+        'Moment of inertia about the centre (empty: the outline’s)',
+        show(b.inertia),
+        (t) => {
+          const v = this.number(t, { optional: true, positive: true });
+          if (v.error) return v.error;
+          if (v.value === undefined) delete b.inertia;
+          else b.inertia = v.value;
+          this.edited(`${b.name}: inertia ${v.value === undefined ? 'of the outline' : `${show(v.value)} kg m²`}.`);
+          return '';
+        },
+        'kg m²',
+      ),
       h('div', { class: 'check' }, isDof, h('label', { for: 'ed-body-dof', text: 'A degree of freedom (about its first or second point, the fixed one)' })),
+      dof ? this.dofAngleInput(b.name, dof, dofIndex) : null,
     ];
   }
 
