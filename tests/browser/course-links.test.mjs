@@ -5,9 +5,7 @@
 // on the full page (docs/PLAYGROUND.md, "Share, embed, export").
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
-import { ROOT, playground, b64, openPage, showView, waitForRuns, waitReady, screenshot, typeInto } from './helpers.mjs';
+import { axe, playground, b64, openPage, showView, waitForRuns, waitReady, screenshot, typeInto } from './helpers.mjs';
 
 const env = playground({ api: true });
 
@@ -198,26 +196,6 @@ test('the Share dialog gives the compact and the readable JSON link, each copied
 
 /** Rules that apply to any page: the fixes for the embed's missing h1 and the heatmap's contrast are checked by these. */
 const PAGE_RULES = ['page-has-heading-one', 'color-contrast', 'landmark-one-main'];
-
-const AXE = readFileSync(join(ROOT, 'node_modules', 'axe-core', 'axe.min.js'), 'utf8');
-
-/**
- * axe-core's run on the page as it is now: {violations: ["rule (impact):
- * element: why", ...], passes: [rule ids]}. The page's CSP (script-src
- * 'self', no inline script) refuses an injected <script> (addScriptTag), so
- * axe's source is evaluated through the DevTools protocol, which the CSP
- * does not govern: the page is checked with its real policy.
- */
-async function axe(page) {
-  if (!(await page.evaluate(() => typeof window.axe === 'object'))) await page.evaluate(AXE);
-  return page.evaluate(async () => {
-    const r = await window.axe.run(document);
-    return {
-      violations: r.violations.flatMap((v) => v.nodes.map((n) => `${v.id} (${v.impact}): ${n.target.join(' ')}: ${n.failureSummary.replace(/\s+/g, ' ')}`)),
-      passes: r.passes.map((p) => p.id),
-    };
-  });
-}
 
 /** No violation, and axe did check: the rules `applied` applied and passed. */
 async function assertAccessible(page, where, applied = []) {

@@ -7,8 +7,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
-import { ROOT, playground, b64, openPage, waitForRuns, screenshot } from './helpers.mjs';
+import { axe, playground, b64, openPage, waitForRuns, screenshot } from './helpers.mjs';
 
 const env = playground({ api: true });
 
@@ -430,20 +429,6 @@ test('keyboard only: Tab to a point, arrows move it, G grounds and frees it, Ent
   assert.deepEqual(page.errors, []);
   await page.close();
 });
-
-const AXE = readFileSync(join(ROOT, 'node_modules', 'axe-core', 'axe.min.js'), 'utf8');
-
-/** axe-core's violations on the page as it is (evaluated through the DevTools protocol: the CSP refuses an injected script). */
-async function axe(page) {
-  if (!(await page.evaluate(() => typeof window.axe === 'object'))) await page.evaluate(AXE);
-  return page.evaluate(async () => {
-    const r = await window.axe.run(document);
-    return {
-      violations: r.violations.flatMap((v) => v.nodes.map((n) => `${v.id} (${v.impact}): ${n.target.join(' ')}: ${n.failureSummary.replace(/\s+/g, ' ')}`)),
-      passes: r.passes.map((p) => p.id),
-    };
-  });
-}
 
 test('axe-core finds no violation with the editor open: a bar selected, a problem shown, the sensors listed', { timeout: 300_000 }, async () => {
   const page = await env.open(`#s=${b64({ ...SHORT, sensors: 'gyro-coupler' })}`);

@@ -2,7 +2,7 @@
 // serve it with scripts/serve.mjs on a free port, drive Debian's Chromium
 // with playwright-core, and collect console errors per page.
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, rmSync, existsSync, statSync, readdirSync, cpSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, rmSync, existsSync, statSync, readdirSync, cpSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -241,4 +241,25 @@ export function shown3(v) {
     return `${minus(m)}\u00d710${[...e].map((c) => sup[c]).join('')}`;
   }
   return minus(String(Number(v.toPrecision(3))));
+}
+
+let axeSource = null;
+
+/**
+ * axe-core's run on the page as it is now: {violations: ["rule (impact):
+ * element: why", ...], passes: [rule ids]}. The page's CSP (script-src
+ * 'self', no inline script) refuses an injected <script> (addScriptTag), so
+ * axe's source is evaluated through the DevTools protocol, which the CSP
+ * does not govern: the page is checked with its real policy.
+ */
+export async function axe(page) {
+  axeSource ??= readFileSync(join(ROOT, 'node_modules', 'axe-core', 'axe.min.js'), 'utf8');
+  if (!(await page.evaluate(() => typeof window.axe === 'object'))) await page.evaluate(axeSource);
+  return page.evaluate(async () => {
+    const r = await window.axe.run(document);
+    return {
+      violations: r.violations.flatMap((v) => v.nodes.map((n) => `${v.id} (${v.impact}): ${n.target.join(' ')}: ${n.failureSummary.replace(/\s+/g, ' ')}`)),
+      passes: r.passes.map((p) => p.id),
+    };
+  });
 }
