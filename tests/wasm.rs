@@ -639,7 +639,10 @@ fn progress_is_throttled_and_ends_with_done() {
 fn presets_describe_both_mechanisms() {
     let p = to_json(&wasm::presets().unwrap());
     let mechs = p["mechanisms"].as_array().unwrap();
-    assert_eq!(mechs.len(), 2);
+    // Every preset of the table, the paper's two first.
+    let names: Vec<&str> = mechs.iter().map(|m| m["name"].as_str().unwrap()).collect();
+    assert_eq!(names, mbkf::model::linkage::presets::NAMES);
+    assert_eq!(&names[..2], mbkf::model::linkage::presets::PAPER_NAMES);
     let four = &mechs[0];
     assert_eq!(four["name"], "four-bar");
     assert_eq!(four["dofs"], json!(["crank"]));
