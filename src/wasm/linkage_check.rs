@@ -7,22 +7,13 @@
 //! bad description and never panics.
 
 use super::convert::{hook, read_with, to_js};
+use super::presets::{points_at, PointInfo};
 use crate::error::{Error, FieldError};
 use crate::experiment::scenario::parse_located;
 use crate::experiment::simulation::{farthest_constraint, Setup};
 use crate::model::linkage::{Linkage, LinkageDescription};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
-
-/// A point where the assembled linkage puts it (m).
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-struct AssembledPoint {
-    name: String,
-    x: f64,
-    y: f64,
-    fixed: bool,
-}
 
 /// What `checkLinkage` answers.
 #[derive(Serialize)]
@@ -38,7 +29,7 @@ struct LinkageCheck {
     /// descriptions only).
     moving: Option<usize>,
     /// The points at the assembled initial position (when it assembles).
-    points: Option<Vec<AssembledPoint>>,
+    points: Option<Vec<PointInfo>>,
 }
 
 /// Checks a linkage description (object or JSON string): the core's
@@ -78,22 +69,7 @@ fn check(input: &JsValue) -> LinkageCheck {
             problems: Vec::new(),
             assembles: true,
             moving: Some(linkage.moving),
-            points: Some(
-                description
-                    .points
-                    .iter()
-                    .zip(&linkage.points)
-                    .map(|(p, r)| {
-                        let [x, y] = r.get(&state.q, true);
-                        AssembledPoint {
-                            name: p.name.clone(),
-                            x,
-                            y,
-                            fixed: p.fixed,
-                        }
-                    })
-                    .collect(),
-            ),
+            points: Some(points_at(&description, &linkage, &state.q)),
         },
         Err(e) => {
             let cause = match e {

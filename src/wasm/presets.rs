@@ -7,7 +7,7 @@ use crate::experiment::parameters::{bar_error_parameters, parameters, Parameter}
 use crate::experiment::run::MAX_HISTORY_POINTS;
 use crate::experiment::scenario::{MAX_STEPS, MIN_STEPS};
 use crate::experiment::simulation::Setup;
-use crate::model::linkage::{presets, Linkage, PointRef};
+use crate::model::linkage::{presets, Linkage, LinkageDescription, PointRef};
 use crate::model::sensors::{self, SensorSpec};
 use crate::observers::methods::ShapingAddOn;
 use crate::observers::{Method, PAPER_METHODS};
@@ -72,12 +72,35 @@ struct BarInfo {
     mass: f64,
 }
 
+/// A point where the assembled linkage puts it (m).
 #[derive(Serialize)]
-struct PointInfo {
+pub(crate) struct PointInfo {
     name: String,
     x: f64,
     y: f64,
     fixed: bool,
+}
+
+/// Every described point at the positions `q` (for drawing).
+pub(crate) fn points_at(
+    description: &LinkageDescription,
+    linkage: &Linkage,
+    q: &[f64],
+) -> Vec<PointInfo> {
+    description
+        .points
+        .iter()
+        .zip(&linkage.points)
+        .map(|(p, r)| {
+            let [x, y] = r.get(q, true);
+            PointInfo {
+                name: p.name.clone(),
+                x,
+                y,
+                fixed: matches!(r, PointRef::Fixed(_)),
+            }
+        })
+        .collect()
 }
 
 #[derive(Serialize)]
@@ -154,20 +177,7 @@ fn mechanism_info(name: &str) -> Option<MechanismInfo> {
     let description = (preset.describe)();
     let linkage = Linkage::new(&description).ok()?;
     let state = Setup::initial_state(&linkage, name).ok()?;
-    let points = description
-        .points
-        .iter()
-        .zip(&linkage.points)
-        .map(|(p, r)| {
-            let [x, y] = r.get(&state.q, true);
-            PointInfo {
-                name: p.name.clone(),
-                x,
-                y,
-                fixed: matches!(r, PointRef::Fixed(_)),
-            }
-        })
-        .collect();
+    let points = points_at(&description, &linkage, &state.q);
     let bars = linkage
         .bars
         .iter()
