@@ -470,7 +470,8 @@ fn model_description(
     // Masses and inertia factors compound over the entries naming a bar or
     // body, the last length holds; a problem is the last entry's.
     let nb = d.bars.len();
-    let mut inertia_factor = vec![1.0; truth.bars.len()];
+    // The product of the inertiaScale entries per bar or body.
+    let mut inertia_scale = vec![1.0; truth.bars.len()];
     for (j, b) in e.bars.iter().enumerate() {
         let Some(i) = truth.bar_index(&b.bar) else {
             continue;
@@ -492,7 +493,7 @@ fn model_description(
             let body = &mut m.bodies[i - nb];
             body.mass *= b.mass_scale;
             body.length = Some(length);
-            inertia_factor[i] *= b.mass_scale * b.inertia_scale;
+            inertia_scale[i] *= b.inertia_scale;
             (body.mass, format!("bodies[{}]", i - nb))
         };
         if last {
@@ -526,10 +527,8 @@ fn model_description(
         if let Some(c) = &mut body.centre {
             *c = [c[0] * s, c[1] * s];
         }
-        let mass_factor = body.mass / t.mass;
-        let extra = inertia_factor[i] / mass_factor;
-        if body.inertia.is_some() || extra != 1.0 {
-            let inertia = t.inertia * inertia_factor[i] * s * s;
+        if body.inertia.is_some() || inertia_scale[i] != 1.0 {
+            let inertia = t.inertia * (body.mass / t.mass) * s * s * inertia_scale[i];
             body.inertia = Some(inertia);
             let j = e.bars.iter().rposition(|b| b.bar == t.name).unwrap_or(0);
             blame(
