@@ -980,18 +980,21 @@ fn a_step_allocates_nothing() {
     }
 }
 
-/// Newton's Jacobian `I - dt/2 (F - K H)` is exact on a linear model: with
-/// the Euler rule (P fixed over the step) the first update solves the step,
-/// so every step takes two evaluations at its end (the second confirms).
+/// The iterations start from the trapezoid linearized at the step's start,
+/// `x0 + (I - dt/2 (F0 - K0 H0))^-1 dt g0`: on a linear model with the
+/// Euler rule (P fixed over the step) that is the step's solution, so every
+/// step takes one evaluation at its end, which confirms it. (Newton's own
+/// matrix is exact there too: a start off by anything, or a matrix without
+/// its `K H`, takes more.)
 #[test]
-fn newton_takes_one_update_on_a_linear_model() {
+fn the_linearized_start_solves_a_linear_step() {
     let (model, qc, p0) = coupled();
     let mut f = ContinuousFilter::new(model, vec![0.1; 4], p0, qc, 0.01, Euler).unwrap();
     for k in 0..100 {
         let y = [0.2 * k as f64, 0.1];
         f.step(if k % 5 == 0 { None } else { Some(&y[..]) })
             .unwrap();
-        assert_eq!(f.iterations(), 2, "step {k}");
+        assert_eq!(f.iterations(), 1, "step {k}");
     }
 }
 

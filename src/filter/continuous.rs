@@ -44,9 +44,24 @@
 //! by Newton's method on `r(x1) = x1 - x0 - dt/2 (g0 + g1)` with the
 //! Jacobian `J = I - dt/2 (F1 - K1 H1)` at the current iterate (the term of
 //! `dH/dx` times the innovation is left out, so Newton is exact for linear
-//! models and converges linearly, at a rate of order `dt`, otherwise). The
-//! iteration starts from the explicit Euler step `x0 + dt g0` (and, for the
-//! trapezoidal rule, from `P1 = P0`). For the trapezoidal rule each
+//! models and converges linearly, at a rate of order `dt`, otherwise).
+//!
+//! **The iterations' start.** `x1` starts from the trapezoid linearized at
+//! the step's start, `x0 + (I - dt/2 (F0 - K0 H0))^-1 dt g0` (the explicit
+//! Euler step `x0 + dt g0` if that matrix is singular): exact for a linear
+//! model under the Euler rule, and about one iteration closer than the
+//! Euler step otherwise. For the trapezoidal rule `P1` starts from `P0`
+//! plus the last step's change `P1 - P0`, when the last step converged with
+//! the same readings' weights and the sum keeps a positive diagonal, else
+//! from `P0`.
+//!
+//! **The iterations.** The Newton matrices (the state's `J` and the
+//! covariance's Lyapunov operator below) are factored at the first
+//! iterate and kept while each iteration cuts the state's residual at
+//! least tenfold and the last change of `P1` is at most 1 % of
+//! `1 + max|P1|`, else factored again at the current iterate (a chord
+//! method: the iterates move by far less than the matrices' own error, the
+//! left-out `dH/dx` term, over a step). For the trapezoidal rule each
 //! iteration also takes one Newton step on `P1` at the current `x1`: the
 //! trapezoid `P1 = P0 + dt/2 (Pdot0 + Pdot(x1, P1))` is quadratic in `P1`,
 //! and its Newton step solves a Lyapunov equation
@@ -265,6 +280,12 @@ impl Point {
     }
 }
 
+/// The chord method keeps the Newton matrices while each iteration cuts
+/// the state's residual at least this many times...
+const CHORD_CONTRACTION: f64 = 0.1;
+/// ... and the last change of `P1` is at most this much of `1 + max|P1|`.
+const CHORD_COVARIANCE_CHANGE: f64 = 1e-2;
+
 /// A continuous-time EKF on `model` (module doc for the equations).
 #[derive(Debug, Clone)]
 pub struct ContinuousFilter<M> {
@@ -299,6 +320,14 @@ pub struct ContinuousFilter<M> {
     end_at: Vec<f64>,
     end_measured: bool,
     end_w: Vec<f64>,
+    /// The last step's change of `P`, `P1 - P0`, and whether it starts
+    /// the next step's `P1`: the last step converged (`last_converged`),
+    /// with a reading or not as this one (`last_correcting`) and the same
+    /// weights (`last_w`).
+    last_p_change: DMatrix<f64>,
+    last_converged: bool,
+    last_correcting: bool,
+    last_w: Vec<f64>,
     fp: DMatrix<f64>,
     psp: DMatrix<f64>,
     newton: DMatrix<f64>,
@@ -340,6 +369,22 @@ fn check_symmetric(name: &str, a: &DMatrix<f64>, n: usize) -> Result<(), String>
 /// `a` and `b` hold the same bits.
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits())
+}
+
+/// `diagonal I - dt/2 (F - P S)` at `point` (`F` alone without a reading):
+/// the state's Newton matrix (`diagonal` 1) and the covariance's `A`
+/// (1/2).
+fn newton_matrix(point: &Point, correcting: bool, dt: f64, diagonal: f64, out: &mut DMatrix<f64>) {
+    let n = out.nrows();
+    for j in 0..n {
+        for i in 0..n {
+            let mut v = point.jac[(i, j)];
+            if correcting {
+                v -= point.ps[(i, j)];
+            }
+            out[(i, j)] = if i == j { diagonal } else { 0.0 } - 0.5 * dt * v;
+        }
+    }
 }
 
 fn symmetrize(a: &mut DMatrix<f64>) {
@@ -429,6 +474,10 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
             end_at: vec![f64::NAN; n],
             end_measured: false,
             end_w: vec![0.0; m],
+            last_p_change: z(n, n),
+            last_converged: false,
+            last_correcting: false,
+            last_w: vec![0.0; m],
             fp: z(n, n),
             psp: z(n, n),
             newton: z(n, n),
@@ -502,15 +551,34 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
             ));
         }
 
-        // The explicit Euler step: the Euler rule's P1, the iterations' start.
+        // The iterations' start (module doc, "The iterations' start").
+        // The state: the trapezoid linearized at x0,
+        // x1 = x0 + (I - dt/2 (F0 - K0 H0))^-1 dt g0, or the explicit
+        // Euler step if that matrix is singular.
+        newton_matrix(&self.start, correcting, dt, 1.0, &mut self.newton);
         for i in 0..n {
-            self.x1[i] = self.x[i] + dt * self.start.g[i];
+            self.residual[i] = dt * self.start.g[i];
         }
+        if self.lu.factor(&self.newton).is_ok() {
+            self.lu
+                .solve_in_place(&mut self.residual, &mut self.scratch);
+        }
+        for i in 0..n {
+            self.x1[i] = self.x[i] + self.residual[i];
+        }
+        let extrapolate = self.last_converged
+            && self.last_correcting == correcting
+            && (!correcting || same_bits(&self.last_w, &self.w));
+        self.last_converged = false;
         if trapezoidal {
-            // Newton on P1 starts from P0: the explicit step may be far off
-            // (indefinite) when dt |P S| > 1, and the quadratic equation has
-            // other roots than the positive one.
+            // P1: P0 plus the last step's change when that keeps the
+            // diagonal positive, else P0. Not the explicit step: it may be
+            // far off (indefinite) when dt |P S| > 1, and the quadratic
+            // equation has other roots than the positive one.
             self.p1.copy_from(&self.p);
+            if extrapolate && (0..n).all(|i| self.p[(i, i)] + self.last_p_change[(i, i)] > 0.0) {
+                self.p1 += &self.last_p_change;
+            }
         } else {
             for (p1, (p, pd)) in self
                 .p1
@@ -528,6 +596,7 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
         self.iterations = 0;
         while self.iterations < self.max_iterations {
             self.iterations += 1;
+            let r_last = r_norm;
             self.end_at.fill(f64::NAN);
             self.end
                 .evaluate(&mut self.model, &self.x1, reading, &self.w)?;
@@ -546,8 +615,14 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
                     "the state is not finite in the step's iterations (residual {r_norm})"
                 ));
             }
+            // The Newton matrices are factored at the first iterate and
+            // again only where the iterations stop contracting or P moved
+            // far (a chord method: module doc, "The iterations").
+            let refactor = self.iterations == 1
+                || !(r_norm <= CHORD_CONTRACTION * r_last)
+                || p_change > CHORD_COVARIANCE_CHANGE * (1.0 + max_abs(self.p1.as_slice()));
             if trapezoidal {
-                self.newton_on_covariance(dt, correcting)?;
+                self.newton_on_covariance(dt, correcting, refactor)?;
                 p_change = max_abs(&self.riccati_step);
                 if !p_change.is_finite() {
                     return Err(format!(
@@ -573,19 +648,13 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
                         self.x1[i] - self.x[i] - 0.5 * dt * (self.start.g[i] + self.end.g[i]);
                 }
             }
-            // J = I - dt/2 (F1 - K1 H1), K1 H1 = P S.
-            for j in 0..n {
-                for i in 0..n {
-                    let mut v = self.end.jac[(i, j)];
-                    if correcting {
-                        v -= self.end.ps[(i, j)];
-                    }
-                    self.newton[(i, j)] = if i == j { 1.0 } else { 0.0 } - 0.5 * dt * v;
-                }
+            if refactor {
+                // J = I - dt/2 (F1 - K1 H1), K1 H1 = P S.
+                newton_matrix(&self.end, correcting, dt, 1.0, &mut self.newton);
+                self.lu.factor(&self.newton).map_err(|e| {
+                    format!("the Newton matrix I - dt/2 (F - K H) is singular ({e:?})")
+                })?;
             }
-            self.lu
-                .factor(&self.newton)
-                .map_err(|e| format!("the Newton matrix I - dt/2 (F - K H) is singular ({e:?})"))?;
             for r in self.residual.iter_mut() {
                 *r = -*r;
             }
@@ -623,6 +692,17 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
                 ));
             }
         }
+        for (d, (p1, p)) in self
+            .last_p_change
+            .as_mut_slice()
+            .iter_mut()
+            .zip(self.p1.as_slice().iter().zip(self.p.as_slice()))
+        {
+            *d = p1 - p;
+        }
+        self.last_converged = true;
+        self.last_correcting = correcting;
+        self.last_w.copy_from_slice(&self.w);
         self.x.copy_from_slice(&self.x1);
         self.p.copy_from(&self.p1);
         Ok(())
@@ -638,7 +718,12 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
     /// A fixed point `P1 <- P0 + dt/2 (...)` would contract only while
     /// `dt |P S|` < 1, which precise sensors break. Leaves the change `D`
     /// in `riccati_step`. Needs `end.drive(p1, _)` done.
-    fn newton_on_covariance(&mut self, dt: f64, correcting: bool) -> Result<(), String> {
+    fn newton_on_covariance(
+        &mut self,
+        dt: f64,
+        correcting: bool,
+        refactor: bool,
+    ) -> Result<(), String> {
         let n = self.p.nrows();
         self.end
             .rate(&self.p1, &self.qc, correcting, &mut self.fp, &mut self.psp);
@@ -648,22 +733,16 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
                 - 0.5 * dt * (self.start.pdot.as_slice()[k] + self.end.pdot.as_slice()[k]);
             self.riccati_rhs[k] = -g;
         }
-        for j in 0..n {
-            for i in 0..n {
-                let mut v = self.end.jac[(i, j)];
-                if correcting {
-                    v -= self.end.ps[(i, j)];
-                }
-                self.riccati_a[(i, j)] = if i == j { 0.5 } else { 0.0 } - 0.5 * dt * v;
-            }
+        if refactor {
+            newton_matrix(&self.end, correcting, dt, 0.5, &mut self.riccati_a);
+            self.riccati.factor(&self.riccati_a).map_err(|e| {
+                format!("the trapezoidal covariance's Newton matrix is singular ({e:?})")
+            })?;
         }
         // `G` is symmetric but for round-off (`P S P`); the solver takes its
         // symmetric part, and `D` is symmetric.
         self.riccati
-            .solve(&self.riccati_a, &self.riccati_rhs, &mut self.riccati_step)
-            .map_err(|e| {
-                format!("the trapezoidal covariance's Newton matrix is singular ({e:?})")
-            })?;
+            .solve_factored(&self.riccati_rhs, &mut self.riccati_step);
         for (p, d) in self.p1.as_mut_slice().iter_mut().zip(&self.riccati_step) {
             *p += d;
         }

@@ -57,28 +57,29 @@ impl Lyapunov {
     /// `d` (column-major, `n^2`). `Err` if the operator is singular (`A`
     /// has two eigenvalues adding to zero, to `Lu`'s tolerance).
     pub fn solve(&mut self, a: &DMatrix<f64>, c: &[f64], d: &mut [f64]) -> Result<(), Singular> {
+        self.factor(a)?;
+        self.solve_factored(c, d);
+        Ok(())
+    }
+
+    /// Factors the operator of `a` (`n x n`) for [`Lyapunov::solve_factored`].
+    /// `Err` as [`Lyapunov::solve`].
+    pub fn factor(&mut self, a: &DMatrix<f64>) -> Result<(), Singular> {
         // The continuous filters' 2g (2 and 4 on the presets) known at
         // compile time, natively (as `Lu`'s sizes): the loops unroll.
         match self.n {
             #[cfg(not(target_arch = "wasm32"))]
-            2 => self.solve_sized(a, c, d, 2),
+            2 => self.factor_sized(a, 2),
             #[cfg(not(target_arch = "wasm32"))]
-            4 => self.solve_sized(a, c, d, 4),
-            n => self.solve_sized(a, c, d, n),
+            4 => self.factor_sized(a, 4),
+            n => self.factor_sized(a, n),
         }
     }
 
     #[inline(always)]
-    fn solve_sized(
-        &mut self,
-        a: &DMatrix<f64>,
-        c: &[f64],
-        d: &mut [f64],
-        n: usize,
-    ) -> Result<(), Singular> {
-        debug_assert_eq!((a.shape(), c.len(), d.len()), ((n, n), n * n, n * n));
+    fn factor_sized(&mut self, a: &DMatrix<f64>, n: usize) -> Result<(), Singular> {
+        debug_assert_eq!(a.shape(), (n, n));
         let (index, a) = (&self.index[..n * n], &a.as_slice()[..n * n]);
-        let (c, d) = (&c[..n * n], &mut d[..n * n]);
         let half = n * (n + 1) / 2;
         let system = &mut self.system.as_mut_slice()[..half * half];
         system.fill(0.0);
@@ -90,15 +91,26 @@ impl Lyapunov {
                     system[index[j * n + k] * half + row] += a[k * n + i];
                     system[index[k * n + i] * half + row] += a[k * n + j];
                 }
-                self.rhs[row] = 0.5 * (c[j * n + i] + c[i * n + j]);
             }
         }
-        self.lu.factor(&self.system)?;
+        self.lu.factor(&self.system)
+    }
+
+    /// Solves `A D + D A^T = C` for the `A` last factored (`c`, `d` as in
+    /// [`Lyapunov::solve`]).
+    pub fn solve_factored(&mut self, c: &[f64], d: &mut [f64]) {
+        let n = self.n;
+        debug_assert_eq!((c.len(), d.len()), (n * n, n * n));
+        let index = &self.index[..n * n];
+        for j in 0..n {
+            for i in j..n {
+                self.rhs[index[j * n + i]] = 0.5 * (c[j * n + i] + c[i * n + j]);
+            }
+        }
         self.lu.solve_in_place(&mut self.rhs, &mut self.scratch);
         for (k, v) in d.iter_mut().enumerate() {
             *v = self.rhs[index[k]];
         }
-        Ok(())
     }
 }
 
