@@ -82,7 +82,6 @@ pub struct ForceFreeModel {
     state: MotionState,
     /// The prediction of the last step.
     predicted: MotionState,
-    work: MotionState,
     /// No external force: the model's own dynamics.
     zeros: Vec<f64>,
     a: DMatrix<f64>,
@@ -111,7 +110,6 @@ impl ForceFreeModel {
         Self {
             dy: Dynamics::new(&linkage),
             hjac: MeasurementJacobian::new(&linkage, m),
-            work: initial.clone(),
             predicted: initial.clone(),
             state: initial,
             zeros: vec![0.0; g],
@@ -173,11 +171,11 @@ impl ErrorStateModel for ForceFreeModel {
         let (g, dt) = (l.g(), self.dt);
         x_prior.fill(0.0);
         if self.transition == Transition::ExactJacobians {
-            self.dy.state_jacobians(
+            // The corrected state's accelerations are the dynamics' (`absorb`).
+            self.dy.consistent_state_jacobians(
                 l,
                 &self.state,
                 &self.zeros,
-                &mut self.work,
                 &mut self.a,
                 &mut self.b,
             )?;
@@ -206,13 +204,13 @@ impl ErrorStateModel for ForceFreeModel {
         let l = &self.linkage;
         let g = l.g();
         if self.reads_accelerations {
-            // A-, B- at the prediction, before H: both leave the dynamics'
+            // A-, B- at the prediction (the step's end: its accelerations
+            // are the dynamics'), before H: both leave the dynamics'
             // evaluation at the predicted positions.
-            self.dy.state_jacobians(
+            self.dy.consistent_state_jacobians(
                 l,
                 &self.predicted,
                 &self.zeros,
-                &mut self.work,
                 &mut self.a,
                 &mut self.b,
             )?;
@@ -259,7 +257,13 @@ impl ErrorStateModel for ForceFreeModel {
             self.zd[k] = self.predicted.qd[nd + k] + x[g + k];
         }
         self.dy
-            .accelerations(l, &self.zd, &self.zeros, &mut self.state)
+            .accelerations(l, &self.zd, &self.zeros, &mut self.state)?;
+        if self.reads_accelerations {
+            // A-, B- of `observe` linearize the next step's dynamics here.
+            self.dy
+                .linearized_near(l, &self.state, &self.zeros, &self.a, &self.b);
+        }
+        Ok(())
     }
 
     fn skip_correction(&mut self, _x_prior: &[f64]) -> Result<(), String> {

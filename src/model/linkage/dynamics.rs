@@ -407,14 +407,7 @@ impl Dynamics {
             // For the next step if it starts here (a simulation): the
             // dynamics linearized at `to`, with the A, B of this step's
             // iteration matrix (a nearby point: enough for a first iterate).
-            let c = &mut self.linearization;
-            c.q.copy_from_slice(&to.q);
-            c.zd.copy_from_slice(&to.qd[nd..]);
-            c.external.copy_from_slice(external);
-            c.zdd.copy_from_slice(&to.qdd[nd..]);
-            c.a.as_mut_slice().copy_from_slice(na.as_slice());
-            c.b.as_mut_slice().copy_from_slice(nb.as_slice());
-            c.valid = true;
+            self.linearized_near(l, to, external, &na, &nb);
         }
         self.na = na;
         self.nb = nb;
@@ -491,16 +484,55 @@ impl Dynamics {
         result?;
         self.jacobians_at(l, work, external, a, b);
         // Kept for a step from this state (the observer's next call): its
-        // predictor linearizes the dynamics here.
+        // predictor linearizes the dynamics here (`work` is `s` with the
+        // dynamics' accelerations).
+        self.linearized_near(l, work, external, a, b);
+        Ok(())
+    }
+
+    /// [`Dynamics::state_jacobians`] at a consistent state `s` whose
+    /// accelerations are the dynamics' own under `external` (a step's end,
+    /// a state completed by [`Dynamics::accelerations`]), without solving
+    /// them again: the same `A`, `B`.
+    pub fn consistent_state_jacobians(
+        &mut self,
+        l: &Linkage,
+        s: &MotionState,
+        external: &[f64],
+        a: &mut DMatrix<f64>,
+        b: &mut DMatrix<f64>,
+    ) -> Result<(), String> {
+        // Both skipped when `s` is the last state evaluated.
+        self.evaluate(l, &s.q)?;
+        self.factor_mass()?;
+        self.jacobians_at(l, s, external, a, b);
+        self.linearized_near(l, s, external, a, b);
+        Ok(())
+    }
+
+    /// Keeps `a`, `b` (`d zdd / dz`, `d zdd / d zd` taken at a state near
+    /// `s`) as the dynamics' linearization at the consistent state `s`
+    /// under `external`: the next [`Dynamics::step`] from `s` predicts its
+    /// first iterate with them, as after [`Dynamics::state_jacobians`] at
+    /// `s` itself. A filter that has `A`, `B` at its prediction and then
+    /// corrects by a little saves the integrator about one iteration.
+    pub fn linearized_near(
+        &mut self,
+        l: &Linkage,
+        s: &MotionState,
+        external: &[f64],
+        a: &DMatrix<f64>,
+        b: &DMatrix<f64>,
+    ) {
+        let nd = l.n_dependent();
         let c = &mut self.linearization;
         c.q.copy_from_slice(&s.q);
         c.zd.copy_from_slice(&s.qd[nd..]);
         c.external.copy_from_slice(external);
-        c.zdd.copy_from_slice(&work.qdd[nd..]);
+        c.zdd.copy_from_slice(&s.qdd[nd..]);
         c.a.as_mut_slice().copy_from_slice(a.as_slice());
         c.b.as_mut_slice().copy_from_slice(b.as_slice());
         c.valid = true;
-        Ok(())
     }
 
     /// [`Dynamics::state_jacobians`] at the state `s` of the last
