@@ -179,7 +179,7 @@ pub struct ExtendedFilter<M> {
     k: DMatrix<f64>,
     /// `K S / 2 - P- H^T` (n x m), the Joseph form's factor.
     u: DMatrix<f64>,
-    /// A column of the constraint passes' `K (P C^T)^T` (n).
+    /// A column of the constraint passes' `Y Y^T` (n).
     column: Vec<f64>,
     chol: Cholesky,
     expected: Vec<f64>,
@@ -193,7 +193,9 @@ pub struct ExtendedFilter<M> {
     pct: DMatrix<f64>,
     w: DMatrix<f64>,
     xi: DMatrix<f64>,
-    kc: DMatrix<f64>,
+    /// `Y = P C^T L^-T` (n x k) and `L^-1 c` (k), `L L^T = C P C^T + Xi`.
+    y: DMatrix<f64>,
+    lc: Vec<f64>,
     chol_c: Cholesky,
     residual: ConstraintResidual,
 }
@@ -264,7 +266,8 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
             pct: z(n, k),
             w: z(k, k),
             xi: z(k, k),
-            kc: z(n, k),
+            y: z(n, k),
+            lc: vec![0.0; k],
             chol_c: Cholesky::new(k),
             residual: ConstraintResidual::default(),
             model,
@@ -431,26 +434,30 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
                         passes + 1
                     )
                 })?;
-                // K = P C^T (C P C^T + Xi)^-1, row by row (side by side).
-                self.kc.copy_from(&self.pct);
-                self.chol_c.solve_rows_in_place(&mut self.kc);
+                // With W = C P C^T + Xi = L L^T and Y = P C^T L^-T (rows
+                // forward-solved side by side): K c = Y (L^-1 c) and
+                // K (P C^T)^T = P C^T W^-1 C P = Y Y^T, so the passes take
+                // the forward halves of the solves only.
+                self.y.copy_from(&self.pct);
+                self.chol_c.forward_rows_in_place(&mut self.y);
+                self.lc.copy_from_slice(&self.c);
+                self.chol_c.forward_in_place(&mut self.lc);
                 for i in 0..n {
-                    self.x[i] -= (0..k).map(|j| self.kc[(i, j)] * self.c[j]).sum::<f64>();
+                    self.x[i] -= (0..k).map(|j| self.y[(i, j)] * self.lc[j]).sum::<f64>();
                 }
-                // P = (I - K C) P = P - K (P C^T)^T (P symmetric), whose
-                // exact value is symmetric (K W K^T): the lower triangle,
-                // mirrored, at half the dense product's cost.
-                let (pct, kc) = (self.pct.as_slice(), self.kc.as_slice());
+                // P = (I - K C) P = P - Y Y^T: the lower triangle,
+                // mirrored, so P stays symmetric bit for bit.
+                let y = self.y.as_slice();
                 let p = self.p.as_mut_slice();
                 for j in 0..n {
-                    // Column j of K (P C^T)^T below the diagonal, summed
-                    // over c in increasing order (`mul_into`'s sums).
+                    // Column j of Y Y^T below the diagonal, summed over c in
+                    // increasing order.
                     let t = &mut self.column[j..n];
                     t.fill(0.0);
                     for c in 0..k {
-                        let f = pct[c * n + j];
+                        let f = y[c * n + j];
                         if f != 0.0 {
-                            for (t, x) in t.iter_mut().zip(&kc[c * n + j..(c + 1) * n]) {
+                            for (t, x) in t.iter_mut().zip(&y[c * n + j..(c + 1) * n]) {
                                 *t += f * x;
                             }
                         }

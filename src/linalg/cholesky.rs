@@ -133,26 +133,33 @@ impl Cholesky {
         }
     }
 
+    /// `b <- b L^-T` for each row of `b` (`r x n`): the forward half of
+    /// [`Cholesky::solve_rows_in_place`], `L y = b_i^T` per row. With
+    /// `Y = B L^-T`, `B a^-1 B^T = Y Y^T`.
+    pub fn forward_rows_in_place(&self, b: &mut DMatrix<f64>) {
+        debug_assert_eq!(b.ncols(), self.n);
+        match b.nrows() {
+            #[cfg(not(target_arch = "wasm32"))]
+            16 => self.forward_rows_any(b.as_mut_slice(), 16),
+            #[cfg(not(target_arch = "wasm32"))]
+            10 => self.forward_rows_any(b.as_mut_slice(), 10),
+            r => self.forward_rows_any(b.as_mut_slice(), r),
+        }
+    }
+
+    /// `b <- L^-1 b` (`n` values): the forward half of
+    /// [`Cholesky::solve_in_place`].
+    pub fn forward_in_place(&self, b: &mut [f64]) {
+        self.forward_rows_any(b, 1);
+    }
+
     #[inline(always)]
     fn solve_rows_any(&self, b: &mut DMatrix<f64>, r: usize) {
         let n = self.n;
+        let b = b.as_mut_slice();
+        self.forward_rows_any(b, r);
         let (l, inv) = (&self.l[..n * n], &self.inverse_diagonal[..n]);
-        let b = &mut b.as_mut_slice()[..r * n];
-        // Forward, L y = b: y_i = (b_i - sum_{k < i} L_ik y_k) / L_ii, the
-        // subtractions in increasing k.
-        for i in 0..n {
-            let (done, rest) = b.split_at_mut(i * r);
-            let col = &mut rest[..r];
-            for k in 0..i {
-                let f = l[k * n + i];
-                for (x, y) in col.iter_mut().zip(&done[k * r..(k + 1) * r]) {
-                    *x -= f * y;
-                }
-            }
-            for x in col.iter_mut() {
-                *x *= inv[i];
-            }
-        }
+        let b = &mut b[..r * n];
         // Backward, L^T x = y: x_i = (y_i - sum_{k > i} L_ki x_k) / L_ii,
         // the subtractions in increasing k.
         for i in (0..n).rev() {
@@ -162,6 +169,29 @@ impl Cholesky {
                 let f = l[i * n + k];
                 let y = &done[(k - i - 1) * r..(k - i) * r];
                 for (x, y) in col.iter_mut().zip(y) {
+                    *x -= f * y;
+                }
+            }
+            for x in col.iter_mut() {
+                *x *= inv[i];
+            }
+        }
+    }
+
+    /// Forward, `L y = b` for each of the `r` rows of `b` (column-major,
+    /// `r x n`): `y_i = (b_i - sum_{k < i} L_ik y_k) / L_ii`, the
+    /// subtractions in increasing k.
+    #[inline(always)]
+    fn forward_rows_any(&self, b: &mut [f64], r: usize) {
+        let n = self.n;
+        let (l, inv) = (&self.l[..n * n], &self.inverse_diagonal[..n]);
+        let b = &mut b[..r * n];
+        for i in 0..n {
+            let (done, rest) = b.split_at_mut(i * r);
+            let col = &mut rest[..r];
+            for k in 0..i {
+                let f = l[k * n + i];
+                for (x, y) in col.iter_mut().zip(&done[k * r..(k + 1) * r]) {
                     *x -= f * y;
                 }
             }
@@ -202,6 +232,37 @@ mod tests {
                     assert_eq!(together[(i, j)].to_bits(), row[j].to_bits(), "n={n} r={r}");
                 }
             }
+        }
+    }
+
+    /// The forward halves: `Y = B L^-T` gives `Y Y^T = B a^-1 B^T` and
+    /// `Y (L^-1 c) = B a^-1 c` (the SCKF's passes), against nalgebra's LU.
+    #[test]
+    fn forward_halves_give_the_symmetric_products() {
+        for (n, r) in [(1, 3), (3, 16), (4, 10), (12, 16)] {
+            let b0 = sample(n, 5);
+            let a = &b0 * b0.transpose() + DMatrix::identity(n, n);
+            let mut ch = Cholesky::new(n);
+            ch.factor(&a).unwrap();
+            let bm = DMatrix::from_fn(r, n, |i, j| libm::cos((3 * i + j) as f64) - 0.1);
+            let c: Vec<f64> = (0..n).map(|i| 0.5 - i as f64).collect();
+            let a_inv = a.clone().lu().try_inverse().unwrap();
+            let want_yy = &bm * &a_inv * bm.transpose();
+            let want_kc = &bm * &a_inv * DVector::from_column_slice(&c);
+            let mut y = bm.clone();
+            ch.forward_rows_in_place(&mut y);
+            let mut lc = c.clone();
+            ch.forward_in_place(&mut lc);
+            let yy = &y * y.transpose();
+            let kc = &y * DVector::from_column_slice(&lc);
+            assert!(
+                (yy - &want_yy).amax() < 1e-12 * (1.0 + want_yy.amax()),
+                "n={n}"
+            );
+            assert!(
+                (kc - &want_kc).amax() < 1e-12 * (1.0 + want_kc.amax()),
+                "n={n}"
+            );
         }
     }
 
