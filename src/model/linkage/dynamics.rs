@@ -482,12 +482,8 @@ impl Dynamics {
         let result = self.accelerations(l, &zd, external, work);
         self.zd = zd;
         result?;
-        self.jacobians_at(l, work, external, a, b);
-        // Kept for a step from this state (the observer's next call): its
-        // predictor linearizes the dynamics here (`work` is `s` with the
-        // dynamics' accelerations).
-        self.linearized_near(l, work, external, a, b);
-        Ok(())
+        // `work` is `s` with the dynamics' accelerations, just evaluated.
+        self.consistent_state_jacobians(l, work, external, a, b)
     }
 
     /// [`Dynamics::state_jacobians`] at a consistent state `s` whose
@@ -506,6 +502,8 @@ impl Dynamics {
         self.evaluate(l, &s.q)?;
         self.factor_mass()?;
         self.jacobians_at(l, s, external, a, b);
+        // Kept for a step from this state (the observer's next call): its
+        // predictor linearizes the dynamics here.
         self.linearized_near(l, s, external, a, b);
         Ok(())
     }
