@@ -983,9 +983,10 @@ fn a_step_allocates_nothing() {
 /// The iterations start from the trapezoid linearized at the step's start,
 /// `x0 + (I - dt/2 (F0 - K0 H0))^-1 dt g0`: on a linear model with the
 /// Euler rule (P fixed over the step) that is the step's solution, so every
-/// step takes one evaluation at its end, which confirms it. (Newton's own
-/// matrix is exact there too: a start off by anything, or a matrix without
-/// its `K H`, takes more.)
+/// step takes one evaluation at its end, which confirms it; a start matrix
+/// without its `K0 H0` takes two. (Newton's own matrix is not exercised
+/// here: without its `K H` it fails
+/// `the_presets_reading_times_run_the_precise_sensor_sets`.)
 #[test]
 fn the_linearized_start_solves_a_linear_step() {
     let (model, qc, p0) = coupled();

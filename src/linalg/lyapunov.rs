@@ -144,6 +144,15 @@ mod tests {
                 (&a * &dm + &dm * a.transpose() - &c).amax() < 1e-12,
                 "n = {n}"
             );
+            // A second right side on the same factorization (the
+            // continuous filter's chord iterations).
+            let c2 = c.map(|v| 1.0 - 2.0 * v);
+            lyapunov.solve_factored(c2.as_slice(), &mut d);
+            let dm = DMatrix::from_column_slice(n, n, &d);
+            assert!(
+                (&a * &dm + &dm * a.transpose() - &c2).amax() < 1e-12 * (1.0 + c2.amax()),
+                "n = {n}, second right side"
+            );
         }
         // A singular operator: A with eigenvalues 1 and -1.
         let a = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, -1.0]);
