@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Checksums of every history a set of runs writes (`mbkf run --history`:
 # every series at every step): the two presets with each of the paper's
-# sensor sets, every method, plus the example scenarios and the recorded
+# sensor sets, every method, and every other preset likewise, plus the example scenarios and the recorded
 # readings example (`mbkf observe`). Two builds that print the same lines
 # compute the same numbers, bit for bit, so this is the check that a
 # refactoring kept every result:
@@ -23,11 +23,17 @@ methods="${METHODS:-all}"
 
 sum() { sha256sum "$1" | cut -c1-16; }
 
-for mechanism in four-bar five-bar; do
+# Every preset (the schema's list) with each named set; a set a preset
+# cannot take (no coupler to put a gyroscope on) prints its refusal's sum.
+presets=$("$bin" schema | python3 -c 'import json,sys; print(" ".join(json.load(sys.stdin)["$defs"]["Mechanism"]["oneOf"][0]["enum"]))')
+for mechanism in $presets; do
   for sensors in encoder gyro-crank gyro-coupler accelerometers; do
-    "$bin" run --mechanism "$mechanism" --sensors "$sensors" --method "$methods" \
-      --history "$tmp/h.csv" > /dev/null
-    echo "$(sum "$tmp/h.csv") $mechanism $sensors"
+    if "$bin" run --mechanism "$mechanism" --sensors "$sensors" --method "$methods" \
+      --history "$tmp/h.csv" > /dev/null 2> "$tmp/err"; then
+      echo "$(sum "$tmp/h.csv") $mechanism $sensors"
+    else
+      echo "$(sum "$tmp/err") $mechanism $sensors (refused)"
+    fi
   done
 done
 for scenario in examples/scenarios/*.json; do
