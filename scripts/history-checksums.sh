@@ -32,7 +32,16 @@ for mechanism in $presets; do
       --history "$tmp/h.csv" > /dev/null 2> "$tmp/err"; then
       echo "$(sum "$tmp/h.csv") $mechanism $sensors"
     else
+      # A method that fails stops the run (CEKF untuned on a preset's
+      # other sets): its message's sum, then the rest without it.
       echo "$(sum "$tmp/err") $mechanism $sensors (refused)"
+      rest=$("$bin" run --help | grep -oE '^ +A method \([^)]*\)' | grep -oE '[A-Za-z_]+' \
+        | grep -vxE 'A|method|CEKF|CEKF_TR' | paste -sd, -)
+      [ "$methods" = all ] || rest=$(echo "$methods" | tr , '\n' | grep -vxE 'CEKF|CEKF_TR' | paste -sd, -)
+      if "$bin" run --mechanism "$mechanism" --sensors "$sensors" --method "$rest" \
+        --history "$tmp/h.csv" > /dev/null 2>&1; then
+        echo "$(sum "$tmp/h.csv") $mechanism $sensors (without CEKF, CEKF_TR)"
+      fi
     fi
   done
 done
