@@ -1,21 +1,39 @@
 // The playground page's start-up: the API's metadata from the meta worker,
 // the scenario and view from the URL, the form, the wiring of every part
 // of the page (one module each, see docs/PLAYGROUND.md, "How it is
-// built"), then the first run.
+// built"), then the first run. The parts show the state's keys they
+// subscribe to (state.js); the commands that cross parts (run, load a
+// scenario, import and export files) are put together here and handed to
+// the parts that trigger them, so that no part imports another in a loop.
 import { $ } from './dom.js';
 import { normalizeMeta } from './meta.js';
 import { Controls } from './controls.js';
 import { clone, decodeScenario, rawParam, readParams } from './scenario.js';
 import { EMBED, metaWorker, perf, query, setAutorun, setControls, setPageState, state, update } from './state.js';
-import { DEFAULT_VIEW, VIEWS, buildTabs, isView } from './tabs.js';
-import { checkForm, formChanged, validate, wireForm } from './form.js';
+import { DEFAULT_VIEW, VIEWS, isView, viewTitle } from './views/index.js';
+import { buildTabs, showView } from './tabs.js';
+import { checkForm, formChanged, loadScenario, setFormScenario, validate, wireForm } from './form.js';
 import { run, runWhenVisible, wireRuns } from './runs.js';
-import { followHash, keepLink, linkNotice } from './url.js';
+import { followHash, forgetLink, keepLink, linkNotice, wireUrl } from './url.js';
 import { wireReadings } from './readings.js';
-import { wireShare } from './share.js';
+import { exportFile, importScenario, wireShare } from './share.js';
+import { wireSummary } from './summary.js';
 import { fatal, setStatus } from './notices.js';
 import { paintMethodColors } from './plot.js';
 import { openEditor } from './editor/panel.js';
+
+/** The commands that cross the page's parts. */
+const commands = {
+  run,
+  // A scenario the user chose (an example, Reset, a file, the URL): it replaces any link kept.
+  load: (scenario) => {
+    forgetLink();
+    loadScenario(scenario);
+  },
+  importScenario: (file) => importScenario(file, commands.load),
+  exportFile,
+  showView,
+};
 
 setPageState('booting');
 setAutorun(false);
@@ -24,7 +42,7 @@ boot().catch((e) => {
   fatal(`The playground could not start: ${e.message}`);
   console.warn(e, e?.stack);
 });
-followHash();
+followHash(commands);
 
 async function boot() {
   document.body.classList.toggle('embed', EMBED);
@@ -36,7 +54,7 @@ async function boot() {
   const view = query.get('view') ?? hash.get('view');
   update({ meta, view: view && isView(view) ? view : DEFAULT_VIEW });
   // The embed's page heading (visually hidden): the iframe's title, as the Share dialog writes it.
-  if (EMBED) $('#embed-title').textContent = `mbkf playground: ${VIEWS.find((v) => v.id === state.view)?.title ?? ''}`;
+  if (EMBED) $('#embed-title').textContent = `mbkf playground: ${viewTitle(state.view)}`;
   // Each view checks its own parameters when it is drawn (ctx.params).
   const owned = VIEWS.flatMap((v) => v.params ?? []);
   update({ viewParams: Object.freeze(Object.fromEntries(owned.filter((k) => hash.has(k)).map((k) => [k, hash.get(k)]))) });
@@ -65,15 +83,17 @@ async function boot() {
     onChange: (_scenario, local) => formChanged(local),
     onRandomSeed: () => metaWorker.call('randomSeed').catch(() => Math.floor(Math.random() * 2 ** 32)),
     expandSensors: (scenario) => metaWorker.call('sensorSpecs', { scenario }),
-    onEditMechanism: EMBED ? null : () => openEditor(),
+    onEditMechanism: EMBED ? null : () => openEditor(commands),
   });
   setControls(controls);
-  controls.setScenario(scenario);
-  wireForm();
+  setFormScenario(scenario);
+  wireForm(commands);
   wireRuns();
-  wireShare();
-  wireReadings();
+  wireShare(commands);
+  wireReadings(commands);
+  wireSummary();
   buildTabs();
+  wireUrl();
   await checkForm();
   perf.ready = true;
   perf.readyAt = Math.round(performance.now());

@@ -1,11 +1,10 @@
 // The form's life: examples and reset, the API's validation of every edit
 // (the problems at their fields, the run button's reason), the automatic
-// run after an edit, and whether the shown result is stale.
+// run after an edit, and whether the shown result is stale. The form's
+// scenario goes into the state (state.scenario) at every edit.
 import { h, $, replace } from './dom.js';
 import { clone, merge, canonical } from './scenario.js';
-import { EMBED, controls, metaWorker, setAutorun, setFormState, state, update } from './state.js';
-import { forgetLink, updateUrl } from './url.js';
-import { run } from './runs.js';
+import { EMBED, controls, firstIssue, formIssues, formValid, metaWorker, setAutorun, setFormState, state, subscribe, update } from './state.js';
 
 const VALIDATE_DELAY_MS = 120;
 const AUTORUN_DELAY_MS = 500;
@@ -14,8 +13,16 @@ let validateTimer = 0;
 let autorunTimer = 0;
 let validateSeq = 0;
 
-/** Wires the examples, Reset, the run button's reason and the automatic-run switch. */
-export function wireForm() {
+// The commands this module triggers, given by app.js (wireForm).
+let commands = null;
+
+/**
+ * Wires the examples, Reset, the run button's reason, the automatic-run
+ * switch and the stale marker; `load(scenario)` puts a scenario chosen by
+ * the user in the form, `run(reason)` runs the form's scenario.
+ */
+export function wireForm({ load, run }) {
+  commands = { run };
   const meta = state.meta;
   const ex = $('#examples');
   const examples = exampleScenarios(meta);
@@ -27,9 +34,9 @@ export function wireForm() {
   ex.addEventListener('change', () => {
     const e = examples[Number(ex.value)];
     ex.value = '';
-    if (e) loadScenario(merge(meta.defaults, e.patch));
+    if (e) load(merge(meta.defaults, e.patch));
   });
-  $('#reset').addEventListener('click', () => loadScenario(meta.defaults));
+  $('#reset').addEventListener('click', () => load(meta.defaults));
   $('#controls-form').addEventListener('submit', (e) => e.preventDefault());
   $('#run-reason').addEventListener('click', () => {
     const p = firstIssue();
@@ -37,6 +44,8 @@ export function wireForm() {
   });
   $('#auto-run').checked = !EMBED && localStorage.getItem('mbkf.autorun') !== '0';
   $('#auto-run').addEventListener('change', (e) => localStorage.setItem('mbkf.autorun', e.target.checked ? '1' : '0'));
+  // Checked after each check of the form and around each run.
+  subscribe(['problems', 'running', 'result', 'submitted'], markStale);
 }
 
 function exampleScenarios(meta) {
@@ -57,20 +66,16 @@ function exampleScenarios(meta) {
   return list.filter((e) => !e.need || has(e.need));
 }
 
-/** The form's problems: the fields that do not parse, then the API's. */
-const formIssues = () => [...state.local, ...state.problems];
-
-/** The form's first problem, or undefined when it can run. */
-export const firstIssue = () => formIssues()[0];
-
-/** Whether the form's scenario can run (as last checked). */
-export const formValid = () => formIssues().length === 0;
-
 /** Puts `scenario` (an example, the defaults, a file, a link) in the form and checks it now. */
 export function loadScenario(scenario) {
-  forgetLink();
-  controls.setScenario(scenario);
+  setFormScenario(scenario);
   formChanged([], { immediate: true });
+}
+
+/** Rebuilds the form on `scenario` (not checked: the caller checks it). */
+export function setFormScenario(scenario) {
+  controls.setScenario(scenario);
+  update({ scenario: clone(controls.scenario), local: [] });
 }
 
 /**
@@ -78,7 +83,7 @@ export function loadScenario(scenario) {
  * short delay, then the automatic run if it is on and the form is valid.
  */
 export function formChanged(local, { immediate = false } = {}) {
-  update({ local });
+  update({ scenario: clone(controls.scenario), local });
   updateRunButton();
   setFormState('checking');
   clearTimeout(validateTimer);
@@ -88,7 +93,7 @@ export function formChanged(local, { immediate = false } = {}) {
       if (ok && $('#auto-run').checked) {
         clearTimeout(autorunTimer);
         setAutorun(true);
-        autorunTimer = setTimeout(() => run('auto'), immediate ? 0 : AUTORUN_DELAY_MS);
+        autorunTimer = setTimeout(() => commands.run('auto'), immediate ? 0 : AUTORUN_DELAY_MS);
       }
     },
     immediate ? 0 : VALIDATE_DELAY_MS,
@@ -101,10 +106,10 @@ export function cancelAutorun() {
   setAutorun(false);
 }
 
-/** Validates the form's scenario; shows the problems; true when it can run. */
+/** Validates the form's scenario; shows the problems; true when it can run (the URL follows, url.js). */
 export async function checkForm() {
   const seq = ++validateSeq;
-  const scenario = clone(controls.scenario);
+  const scenario = clone(state.scenario);
   setFormState('checking');
   const problems = state.local.length ? [] : await validate(scenario);
   if (seq !== validateSeq) return false;
@@ -118,8 +123,6 @@ export async function checkForm() {
   general.hidden = !unplaced.length;
   updateRunButton();
   const ok = formValid();
-  if (ok) updateUrl();
-  markStale();
   // A later edit is checked again: only the last check sets the state.
   if (seq === validateSeq) setFormState(ok ? 'valid' : 'invalid');
   return ok;
@@ -155,7 +158,7 @@ function updateRunButton() {
 }
 
 /** Shows "stale" when the valid form differs from the shown result's scenario (not during a run). */
-export function markStale() {
-  const stale = formValid() && state.result && state.submitted && canonical(state.submitted) !== canonical(controls.scenario);
+function markStale() {
+  const stale = formValid() && state.result && state.submitted && canonical(state.submitted) !== canonical(state.scenario);
   $('#stale').hidden = !stale || state.running;
 }

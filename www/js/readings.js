@@ -3,17 +3,21 @@
 // says what the shown result observed.
 import { h, $, replace } from './dom.js';
 import { num } from './format.js';
-import { state } from './state.js';
-import { run } from './runs.js';
-import { exportFile, importScenario } from './share.js';
+import { state, subscribe } from './state.js';
 import { notice } from './notices.js';
 
-/** Wires the readings file input, dropping a file on the page and the estimates' download. */
-export function wireReadings() {
+/**
+ * Wires the readings file input, dropping a file on the page, the
+ * estimates' download and the box that follows the result; the commands
+ * come from app.js: `run(reason, readings)`, `importScenario(file)`,
+ * `exportFile(button, kind, name, type)`.
+ */
+export function wireReadings({ run, importScenario, exportFile }) {
+  subscribe(['result'], renderReadingsInfo);
   $('#import-readings').addEventListener('change', (e) => {
     const file = e.target.files?.[0];
     e.target.value = '';
-    if (file) observeFile(file);
+    if (file) observeFile(file, run);
   });
   // A CSV dropped anywhere on the page: the readings; a JSON: a scenario.
   document.addEventListener('dragover', (e) => {
@@ -30,13 +34,13 @@ export function wireReadings() {
     if (!file) return;
     e.preventDefault();
     if (/\.json$/i.test(file.name)) importScenario(file);
-    else observeFile(file);
+    else observeFile(file, run);
   });
   $('#readings-download').addEventListener('click', (ev) => exportFile(ev.currentTarget, 'history-csv', 'mbkf-estimates.csv', 'text/csv'));
 }
 
 /** Reads a readings CSV file and observes it with the form's scenario. */
-async function observeFile(file) {
+async function observeFile(file, run) {
   let csv;
   try {
     csv = await file.text();
@@ -48,7 +52,7 @@ async function observeFile(file) {
 }
 
 /** What the shown result observed: the readings file, or nothing for a simulation. */
-export function renderReadingsInfo() {
+function renderReadingsInfo() {
   const box = $('#readings-info');
   const r = state.result;
   const info = r?.readings;

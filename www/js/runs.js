@@ -7,11 +7,9 @@ import { CancelledError, runSplit } from './api.js';
 import { clone, isObject } from './scenario.js';
 import { seconds } from './format.js';
 import { settled } from './plot.js';
-import { controls, perf, runWorkers, setPageState, state, update } from './state.js';
-import { cancelAutorun, checkForm, firstIssue, markStale } from './form.js';
+import { controls, firstIssue, perf, runWorkers, setPageState, state, update } from './state.js';
+import { cancelAutorun, checkForm } from './form.js';
 import { renderView, shownView } from './tabs.js';
-import { renderSummary } from './summary.js';
-import { renderReadingsInfo } from './readings.js';
 import { notice, setStatus } from './notices.js';
 
 /** Wires Run, Cancel and Ctrl+Enter. */
@@ -36,7 +34,6 @@ function setRunning(on) {
   document.body.classList.toggle('running', on);
   $('#cancel').hidden = !on;
   $('#progress').hidden = !on;
-  markStale();
 }
 
 function cancelRun() {
@@ -64,7 +61,7 @@ export async function run(reason, readings = null) {
   if (state.running) for (const w of runWorkers) if (w.busy) w.restart(); // a new run replaces the one going on
   update({ runToken: state.runToken + 1 });
   const token = state.runToken;
-  const scenario = clone(controls.scenario);
+  const scenario = clone(state.scenario);
   const t0 = performance.now();
   const longBefore = perf.longTasks.length;
   setRunning(true);
@@ -79,10 +76,9 @@ export async function run(reason, readings = null) {
     if (readings) result.readingsFile = readings.name;
     if (token !== state.runToken) return;
     const t1 = performance.now();
-    update({ result, submitted: scenario });
     performance.mark('mbkf:received');
-    renderSummary();
-    renderReadingsInfo();
+    // The summary and the readings' box follow the result (summary.js, readings.js).
+    update({ result, submitted: scenario });
     performance.measure('mbkf:summary', 'mbkf:received');
     performance.mark('mbkf:view');
     renderView(state.view);

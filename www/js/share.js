@@ -4,14 +4,16 @@
 // export.js).
 import { h, $, download } from './dom.js';
 import { isObject, merge } from './scenario.js';
-import { controls, metaWorker, state } from './state.js';
-import { VIEWS } from './tabs.js';
+import { metaWorker, state } from './state.js';
+import { VIEWS, viewTitle } from './views/index.js';
 import { shareUrl } from './url.js';
-import { loadScenario } from './form.js';
 import { notice } from './notices.js';
 
-/** Wires Share, the dialog's copy buttons, the scenario's export and import, and the result's downloads. */
-export function wireShare() {
+/**
+ * Wires Share, the dialog's copy buttons, the scenario's export and import
+ * (`importScenario(file)`, app.js's command), and the result's downloads.
+ */
+export function wireShare({ importScenario }) {
   $('#share').addEventListener('click', () => openShare());
   for (const [btn, field] of [
     ['#copy-link', '#share-link'],
@@ -32,7 +34,7 @@ export function wireShare() {
     });
   }
   $('#export-scenario').addEventListener('click', () => {
-    const s = state.submitted ?? controls.scenario;
+    const s = state.submitted ?? state.scenario;
     download(new Blob([`${JSON.stringify(s, null, 2)}\n`], { type: 'application/json' }), 'mbkf-scenario.json');
   });
   $('#import-scenario').addEventListener('change', (e) => {
@@ -57,7 +59,7 @@ function openShare() {
   viewSel.value = state.view;
   const update = () => {
     const src = shareUrl({ embed: true, view: viewSel.value });
-    const title = `mbkf playground: ${VIEWS.find((v) => v.id === viewSel.value)?.title ?? ''}`;
+    const title = `mbkf playground: ${viewTitle(viewSel.value)}`;
     $('#embed-code').value = `<iframe src="${attr(src)}" title="${attr(title)}" width="100%" height="560" style="border:0" loading="lazy"></iframe>`;
   };
   $('#share-link').value = link;
@@ -70,13 +72,13 @@ function openShare() {
 
 const attr = (s) => s.replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;');
 
-/** Loads a scenario JSON file (a diff from the defaults, or a whole scenario) into the form. */
-export async function importScenario(file) {
+/** Loads a scenario JSON file (a diff from the defaults, or a whole scenario) into the form with `load(scenario)`. */
+export async function importScenario(file, load) {
   try {
     if (file.size > 1 << 20) throw new Error('the file is larger than 1 MB');
     const parsed = JSON.parse(await file.text());
     if (!isObject(parsed)) throw new Error('it is not a JSON object');
-    loadScenario(merge(state.meta.defaults, parsed));
+    load(merge(state.meta.defaults, parsed));
     notice(`Loaded ${file.name}.`, 'info');
   } catch (err) {
     notice(`Could not open ${file.name}: ${err.message}.`, 'error');

@@ -31,9 +31,11 @@ export const query = readParams(location.search);
 export const EMBED = query.get('embed') === '1';
 
 // The page's state: replaced as a whole by update(), never written field
-// by field (it is frozen), so that every change is one visible call.
+// by field (it is frozen), so that every change is one visible call; the
+// parts that show a key subscribe to it (subscribe below).
 export let state = Object.freeze({
   meta: null,
+  scenario: null, // the form's scenario (a copy; controls.js edits its own)
   result: null, // the displayed result
   submitted: null, // the scenario of the displayed result, as sent
   problems: [], // API problems of the form's scenario
@@ -47,10 +49,36 @@ export let state = Object.freeze({
   viewParams: Object.freeze({}),
 });
 
-/** Replaces the fields of `patch` in the page's state. */
-export function update(patch) {
-  state = Object.freeze({ ...state, ...patch });
+const subscribers = [];
+
+/**
+ * Calls `fn(state, previous)` after every update() that changes one of
+ * `keys` (a key changes when its value is not the same object or value).
+ * Returns the function that ends the subscription.
+ */
+export function subscribe(keys, fn) {
+  const entry = { keys: new Set(keys), fn };
+  subscribers.push(entry);
+  return () => subscribers.splice(subscribers.indexOf(entry), 1);
 }
+
+/** Replaces the fields of `patch` in the page's state and notifies the subscribers of the keys that changed. */
+export function update(patch) {
+  const previous = state;
+  const changed = Object.keys(patch).filter((k) => previous[k] !== patch[k]);
+  state = Object.freeze({ ...state, ...patch });
+  if (!changed.length) return;
+  for (const s of [...subscribers]) if (changed.some((k) => s.keys.has(k))) s.fn(state, previous);
+}
+
+/** The form's problems: the fields that do not parse, then the API's. */
+export const formIssues = () => [...state.local, ...state.problems];
+
+/** The form's first problem, or undefined when it can run. */
+export const firstIssue = () => formIssues()[0];
+
+/** Whether the form's scenario can run (as last checked). */
+export const formValid = () => formIssues().length === 0;
 
 /** The worker for metadata, validation and export formatting. */
 export const metaWorker = new WasmWorker('mbkf-meta');

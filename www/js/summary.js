@@ -3,7 +3,7 @@
 // observer's time.
 import { h, $, replace } from './dom.js';
 import { num, seconds } from './format.js';
-import { state } from './state.js';
+import { state, subscribe } from './state.js';
 import { levelValues, valueCell } from './levels.js';
 
 /** The unit of a method's plant noise, from the core's methods table. */
@@ -11,7 +11,12 @@ function unitOf(method) {
   return state.meta.methods.find((d) => d.name === method)?.plantNoiseUnit ?? '';
 }
 
-export function renderSummary() {
+/** Draws the strip for every new result. */
+export function wireSummary() {
+  subscribe(['result'], renderSummary);
+}
+
+function renderSummary() {
   const r = state.result;
   const strip = $('#summary');
   const dofs = r.labels.dofs;

@@ -1,26 +1,12 @@
-// The views as tabs: their list, showing one, drawing it for the shown
-// result, and the context a view gets (the contract in views/common.js).
+// The views as tabs: showing one (it follows state.view), drawing it for
+// the shown result, and the context a view gets (the contract in
+// views/common.js; the list in views/index.js).
 import { h, $, replace } from './dom.js';
 import { later } from './plot.js';
-import { EMBED, controls, perf, query, runWorkers, state, update } from './state.js';
+import { EMBED, perf, query, runWorkers, state, subscribe, update } from './state.js';
 import { validate } from './form.js';
-import { updateLinks } from './url.js';
 import { notice } from './notices.js';
-import { mechanismView } from './views/mechanism.js';
-import { historiesView } from './views/histories.js';
-import { accuracyView } from './views/accuracy.js';
-import { innovationView } from './views/innovation.js';
-import { adaptationView } from './views/adaptation.js';
-import { sweepView } from './views/sweep.js';
-import { costView } from './views/cost.js';
-import { paperView } from './views/paper.js';
-import { observersView } from './views/observers.js';
-
-export const VIEWS = [mechanismView, historiesView, accuracyView, innovationView, adaptationView, sweepView, costView, paperView, observersView];
-export const DEFAULT_VIEW = 'mechanism';
-
-/** Whether `id` names a view. */
-export const isView = (id) => VIEWS.some((v) => v.id === id);
+import { VIEWS } from './views/index.js';
 
 export function buildTabs() {
   const nav = $('#tabs');
@@ -56,13 +42,21 @@ export function buildTabs() {
     panels.append(panel);
     state.views.set(v.id, { panel, tab, instance: null, renderedFor: null, saved: Object.freeze({}) });
   }
-  showView(state.view);
+  // The shown view follows state.view, whoever sets it (a tab, the URL).
+  subscribe(['view'], (now, before) => {
+    before.views.get(before.view)?.instance?.hide?.();
+    present(now.view);
+  });
+  present(state.view);
 }
 
+/** Shows view `id` (its tab selected, drawn for the current result). */
 export function showView(id) {
-  const prev = state.views.get(state.view);
-  if (prev && state.view !== id) prev.instance?.hide?.();
-  update({ view: id });
+  if (id === state.view) present(id);
+  else update({ view: id });
+}
+
+function present(id) {
   for (const [vid, v] of state.views) {
     const on = vid === id;
     v.tab.setAttribute('aria-selected', String(on));
@@ -71,7 +65,6 @@ export function showView(id) {
   }
   renderView(id);
   state.views.get(id).instance?.show?.();
-  updateLinks();
 }
 
 /** Renders view `id` for the current result if it is not drawn for it yet. */
@@ -127,7 +120,7 @@ function context(v) {
     },
     still: EMBED && query.get('play') === '0',
     embed: EMBED,
-    currentScenario: () => controls.scenario,
+    currentScenario: () => state.scenario,
     submitted: state.submitted,
     isCurrent: (r) => r === state.result,
     validate,
@@ -140,7 +133,6 @@ function context(v) {
         else next[k] = String(val);
       }
       update({ viewParams: Object.freeze(next) });
-      updateLinks();
     },
     notice,
     /** A run of every method in sequence on one worker (clean timings); summaries only. */

@@ -8,9 +8,9 @@
 // link stays readable while its scenario is edited.
 import { $ } from './dom.js';
 import { canonical, clone, decodeScenario, encodeScenario, encodeScenarioJson, isJsonForm, rawParam, readParams, readableLink } from './scenario.js';
-import { EMBED, controls, state } from './state.js';
-import { DEFAULT_VIEW, isView, showView } from './tabs.js';
-import { formValid, loadScenario, validate } from './form.js';
+import { EMBED, formValid, state, subscribe } from './state.js';
+import { DEFAULT_VIEW, isView } from './views/index.js';
+import { validate } from './form.js';
 import { notice } from './notices.js';
 
 /** Longest part of a link's JSON quoted in a notice (characters). */
@@ -32,15 +32,26 @@ function joinHash(pairs) {
     .join('&');
 }
 
+/**
+ * Keeps the URL and the "open full" link in step with the state: the view
+ * and its parameters whenever they change, the scenario after a check that
+ * found the form valid (form.js checkForm). Writes them once now.
+ */
+export function wireUrl() {
+  subscribe(['view', 'viewParams'], updateLinks);
+  subscribe(['problems'], () => formValid() && updateUrl());
+  updateLinks();
+}
+
 /** Writes the view, the form's scenario (when valid) and the views' parameters into the URL's hash. */
-export function updateUrl() {
+function updateUrl() {
   if (EMBED || !state.meta) return;
   const raw = rawParam(location.hash, 's');
   let s;
-  if (kept && canonical(controls.scenario) === kept.scenario) s = kept.raw;
+  if (kept && canonical(state.scenario) === kept.scenario) s = kept.raw;
   else {
     kept = null;
-    s = formValid() ? linkValue(controls.scenario, isJsonForm(raw ?? '')) : raw;
+    s = formValid() ? linkValue(state.scenario, isJsonForm(raw ?? '')) : raw;
   }
   const hash = joinHash([['view', state.view !== DEFAULT_VIEW ? state.view : ''], ['s', s], ...Object.entries(state.viewParams)]);
   const url = new URL(`${location.pathname}${location.search}${hash ? `#${hash}` : ''}`, location.href);
@@ -48,7 +59,7 @@ export function updateUrl() {
 }
 
 /** The URL and the "open full" link, after the view or its parameters changed. */
-export function updateLinks() {
+function updateLinks() {
   updateUrl();
   $('#open-full').href = fullUrl();
 }
@@ -59,7 +70,7 @@ export function updateLinks() {
  */
 export function shareUrl({ embed = false, view = state.view, json = false } = {}) {
   const base = new URL('.', location.href);
-  const sc = state.submitted ?? controls.scenario;
+  const sc = state.submitted ?? state.scenario;
   const s = json ? linkValue(sc, true) || '{}' : linkValue(sc, false);
   if (embed) base.search = `?embed=1&view=${encodeURIComponent(view)}`;
   base.hash = '';
@@ -96,10 +107,13 @@ export function forgetLink() {
   kept = null;
 }
 
-/** Follows the hash when the user edits it or goes back: its view and its scenario. */
-export function followHash() {
+/**
+ * Follows the hash when the user edits it or goes back: its view
+ * (`showView(id)`) and its scenario (`load(scenario)`), app.js's commands.
+ */
+export function followHash({ showView, load }) {
   window.addEventListener('hashchange', async () => {
-    if (EMBED || !controls) return; // before the form exists, the start-up reads the hash
+    if (EMBED || !state.scenario) return; // before the form exists, the start-up reads the hash
     // What the user entered now replaces any link kept before.
     kept = null;
     const hash = readParams(location.hash);
@@ -108,12 +122,12 @@ export function followHash() {
     const raw = rawParam(location.hash, 's');
     try {
       const sc = raw ? decodeScenario(raw, state.meta.defaults) : clone(state.meta.defaults);
-      if (canonical(sc) === canonical(controls.scenario)) return;
+      if (canonical(sc) === canonical(state.scenario)) return;
       const problems = await validate(sc);
       if (problems.length) throw new Error(`its scenario is invalid (${problems[0].path || 'scenario'}: ${problems[0].message})`);
-      loadScenario(sc);
+      load(sc);
     } catch (e) {
-      keepLink(raw, controls.scenario);
+      keepLink(raw, state.scenario);
       linkNotice(raw, e, 'The scenario was left as it was.');
     }
   });

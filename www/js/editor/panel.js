@@ -7,9 +7,8 @@
 import { h, replace } from '../dom.js';
 import { clone, isObject } from '../scenario.js';
 import { parseNumber } from '../controls.js';
-import { controls, metaWorker, state, update } from '../state.js';
-import { validate } from '../form.js';
-import { run } from '../runs.js';
+import { metaWorker, state } from '../state.js';
+import { setFormScenario, validate } from '../form.js';
 import { Drawing, GRID, onGrid } from './drawing.js';
 import * as M from './model.js';
 
@@ -18,14 +17,15 @@ const show = (v) => (v == null ? '' : String(Number(Number(v).toPrecision(8))));
 
 let editor = null;
 
-/** Opens the editor on the form's current mechanism. */
-export function openEditor() {
-  editor ??= new Editor();
+/** Opens the editor on the form's current mechanism; `run(reason)` (app.js's command) runs what it hands to the form. */
+export function openEditor({ run }) {
+  editor ??= new Editor(run);
   editor.open();
 }
 
 class Editor {
-  constructor() {
+  constructor(run) {
+    this.run = run;
     this.meta = state.meta;
     this.dlg = h('dialog', { id: 'editor-dialog', class: 'dialog editor', 'aria-labelledby': 'editor-title' });
     document.body.append(this.dlg);
@@ -47,7 +47,7 @@ class Editor {
   }
 
   open() {
-    const s = controls.scenario;
+    const s = state.scenario;
     const base = JSON.stringify([s.mechanism, s.sensors]);
     // A drawing left unfinished (Cancel, Escape) comes back as it was while the form's mechanism is the one it started from.
     const resume = this.d && this.base === base;
@@ -376,7 +376,7 @@ class Editor {
 
   /** The scenario the drawing would make: the form's, with this mechanism and these sensors. */
   candidate() {
-    const s = clone(controls.scenario);
+    const s = clone(state.scenario);
     s.mechanism = M.copy(this.d);
     if (this.sensors) s.sensors = clone(this.sensors);
     const tuned = this.meta.mechanisms.find((m) => m.name === this.fromPreset)?.plantNoise;
@@ -762,12 +762,11 @@ class Editor {
   use() {
     if (this.blocker()) return;
     const s = this.candidate();
-    controls.setScenario(s);
-    // The form's own unparsable fields went with setScenario; run() checks the rest.
-    update({ local: [] });
+    // The form's own unparsable fields go with it; run() checks the rest.
+    setFormScenario(s);
     this.d = null;
     this.close();
-    run('editor');
+    this.run('editor');
   }
 }
 
