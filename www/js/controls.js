@@ -4,29 +4,12 @@
 // validation are shown at the field whose path they name.
 import { h, replace } from './dom.js';
 import { clone, getPath, setPath, isObject } from './scenario.js';
-import { linkageOf, dofBars, barLength, elementsOf } from './meta.js';
+import { linkageOf, barLength, elementsOf } from './meta.js';
 import { unit as fmtUnit } from './format.js';
+import { parseNumber, show } from './number.js';
+import { sensorList } from './sensor-list.js';
 
 const CUSTOM = 'custom';
-
-/** Parses a number as typed: "0.005", "1e-3", "pi/16", "-2π", "2*pi/3". */
-export function parseNumber(text) {
-  const t = String(text)
-    .trim()
-    .replace(/\u2212/g, '-');
-  if (t === '') return { empty: true };
-  if (/^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(t)) return { value: Number(t) };
-  const m = /^([+-]?(?:\d+\.?\d*|\.\d+)?(?:e[+-]?\d+)?)\s*\*?\s*(?:pi|π)\s*(?:\/\s*(\d+\.?\d*|\.\d+))?$/i.exec(t);
-  if (m) {
-    const k = m[1] === '' || m[1] === '+' ? 1 : m[1] === '-' ? -1 : Number(m[1]);
-    const d = m[2] ? Number(m[2]) : 1;
-    if (Number.isFinite(k) && d !== 0) return { value: (k * Math.PI) / d };
-  }
-  return { error: 'enter a number (such as 0.005, 1e-3 or pi/16)' };
-}
-
-/** A value as shown in a field: short, but read back exactly when unchanged. */
-const show = (v) => (v == null ? '' : typeof v === 'number' ? String(Number(v.toPrecision(6))) : String(v));
 
 export class Controls {
   /**
@@ -305,152 +288,7 @@ export class Controls {
       },
       { help: custom ? 'Add, remove and place sensors below; noise σ per sensor.' : set?.text },
     );
-    return h('div', {}, field, custom ? this.sensorList() : null);
-  }
-
-  sensorList() {
-    const s = this.scenario;
-    const l = this.linkage;
-    const bars = elementsOf(l).map((b) => [b.name, b.name]);
-    const points = (l?.points ?? []).map((p) => [p.name, p.name]);
-    const dofs = dofBars(l).map((b, i) => [String(i), `${i}: ${b}`]);
-    const rows = s.sensors.map((sensor, i) => {
-      const base = `sensors[${i}]`;
-      const kind = this.meta.sensorKinds.find((k) => k.kind === sensor.kind);
-      const kindOpts = this.meta.sensorKinds.map((k) => [k.kind, k.label]);
-      if (!kind) kindOpts.push([String(sensor.kind), `${sensor.kind} (unknown)`]);
-      const parts = [
-        this.selectField(
-          `${base}.kind`,
-          'Kind',
-          kindOpts,
-          sensor.kind,
-          (v) => {
-            s.sensors[i] = newSensor(this.meta, v, l);
-            this.changed(true);
-          },
-          { id: `f-sensor-${i}-kind` },
-        ),
-      ];
-      for (const f of kind?.fields ?? []) {
-        const path = `${base}.${f.name}`;
-        const id = `f-sensor-${i}-${f.name}`;
-        if (f.type === 'bar') {
-          const opts = bars.some(([b]) => b === sensor.bar) ? bars : [...bars, [String(sensor.bar ?? ''), `${sensor.bar ?? '?'} (not in this mechanism)`]];
-          parts.push(
-            this.selectField(
-              path,
-              f.label,
-              opts,
-              sensor.bar,
-              (v) => {
-                sensor.bar = v;
-                this.changed(true);
-              },
-              { id },
-            ),
-          );
-        } else if (f.type === 'point' || f.type === 'choice') {
-          // A marker placed on a bar (JSON `bar`, `distance`, `offsetAcross`) keeps its place: the form shows no point then.
-          if (f.type === 'point' && sensor.point == null && sensor.bar != null) continue;
-          const list = f.type === 'point' ? points : (f.options ?? []).map((o) => [o, o]);
-          const value = sensor[f.name];
-          const opts = list.some(([v]) => v === value) ? list : [...list, [String(value ?? ''), `${value ?? '?'} (not in this mechanism)`]];
-          parts.push(
-            this.selectField(
-              path,
-              f.label,
-              opts,
-              value,
-              (v) => {
-                sensor[f.name] = v;
-                this.changed(true);
-              },
-              { id },
-            ),
-          );
-        } else if (f.type === 'boolean') {
-          parts.push(
-            this.selectField(
-              path,
-              f.label,
-              [
-                ['true', 'on'],
-                ['false', 'off'],
-              ],
-              String(sensor[f.name] ?? true),
-              (v) => {
-                if (v === 'true') delete sensor[f.name];
-                else sensor[f.name] = false;
-                this.changed(true);
-              },
-              { id },
-            ),
-          );
-        } else if (f.type === 'integer' && f.name === 'dof') {
-          const opts = dofs.some(([d]) => d === String(sensor.dof)) ? dofs : [...dofs, [String(sensor.dof), `${sensor.dof} (not in this mechanism)`]];
-          parts.push(
-            this.selectField(
-              path,
-              f.label,
-              opts,
-              String(sensor.dof ?? 0),
-              (v) => {
-                sensor.dof = Number(v);
-                this.changed();
-              },
-              { id },
-            ),
-          );
-        } else {
-          let help = f.help;
-          if (f.name === 'distance') {
-            const bar = elementsOf(l).find((b) => b.name === sensor.bar);
-            const len = bar ? barLength(l, bar) : NaN;
-            if (Number.isFinite(len)) help = `From the bar’s “${bar.from}” end: 0 to ${show(len)} m.`;
-          }
-          // offsetAcross may be left empty: 0, on the bar's line.
-          parts.push(
-            this.numberField(path, { label: f.label, unit: f.unit, help, min: f.min, integer: f.type === 'integer', optional: f.name === 'offsetAcross', id }),
-          );
-        }
-      }
-      const remove = h('button', {
-        type: 'button',
-        class: 'small ghost remove',
-        'aria-label': `Remove sensor ${i + 1}`,
-        title: 'Remove this sensor',
-        text: '×',
-      });
-      remove.addEventListener('click', () => {
-        s.sensors.splice(i, 1);
-        this.changed(true);
-      });
-      const err = h('div', { class: 'field-error', role: 'alert' });
-      const row = h(
-        'div',
-        { class: 'row-item' },
-        h('div', { class: 'row-head' }, h('span', { class: 'row-num', text: `Sensor ${i + 1}` }), remove),
-        h('div', { class: 'row-fields' }, parts),
-        err,
-      );
-      this.fields.set(base, { wrap: row, error: err });
-      return row;
-    });
-    const add = this.meta.sensorKinds.map((k) => {
-      const b = h('button', { type: 'button', class: 'small', text: `+ ${k.label}` });
-      b.addEventListener('click', () => {
-        s.sensors.push(newSensor(this.meta, k.kind, l));
-        this.changed(true);
-      });
-      return b;
-    });
-    return h(
-      'div',
-      { class: 'row-list' },
-      rows.length ? rows : h('p', { class: 'empty', text: 'No sensors: add at least one.' }),
-      h('div', { class: 'row-add' }, add),
-    );
+    return h('div', {}, field, custom ? sensorList(this) : null);
   }
 
   methodsField() {
@@ -685,32 +523,4 @@ function describeLinkage(mech) {
   const bars = (l.bars ?? []).map((b) => `${b.name} ${show(barLength(l, b))} m, ${show(b.mass)} kg`).join('; ');
   const bodies = (l.bodies ?? []).map((b) => `${b.name} (${(b.points ?? []).join('-')}) ${show(b.mass)} kg`).join('; ');
   return `${n} DOF (${(l.dofs ?? []).map((d) => `${d.bar} angle`).join(', ')}), moved by gravity alone. Bars: ${bars}.${bodies ? ` Bodies: ${bodies}.` : ''}`;
-}
-
-/** The tip of the first DOF's bar (its moving end), else the first moving point. */
-function movingPoint(l) {
-  const crank = elementsOf(l).find((b) => b.name === l?.dofs?.[0]?.bar);
-  const fixed = new Set((l?.points ?? []).filter((p) => p.fixed).map((p) => p.name));
-  if (crank) return fixed.has(crank.from) ? crank.to : crank.from;
-  return (l?.points ?? []).find((p) => !p.fixed)?.name ?? '';
-}
-
-function newSensor(meta, kind, l) {
-  const crank = l?.dofs?.[0]?.bar ?? l?.bars?.[0]?.name ?? '';
-  const info = meta.sensorKinds.find((k) => k.kind === kind);
-  const out = { kind };
-  for (const f of info?.fields ?? []) {
-    if (f.type === 'bar') out[f.name] = crank;
-    else if (f.type === 'point') out.point = movingPoint(l);
-    else if (f.type === 'choice') out[f.name] = f.options?.[0];
-    else if (f.type === 'boolean') continue;
-    else if (f.name === 'offsetAcross') continue;
-    else if (f.name === 'distance') {
-      const bar = elementsOf(l).find((b) => b.name === crank);
-      out.distance = bar ? barLength(l, bar) : 0;
-    } else if (f.name === 'axisAngle') out.axisAngle = Math.PI / 2;
-    else if (f.default != null) out[f.name] = f.default;
-  }
-  out.std ??= info?.std;
-  return out;
 }

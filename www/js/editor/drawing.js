@@ -5,6 +5,7 @@
 // label for screen readers; what an input means is left to the panel.
 import { svg, replace } from '../dom.js';
 import { bounds, isDof } from './model.js';
+import { sensorLook } from '../sensor-kinds.js';
 
 const W = 640;
 const H = 400;
@@ -215,7 +216,7 @@ export class Drawing {
     const marks = [];
     const perBar = new Map();
     (s.sensors ?? []).forEach((x, i) => {
-      const short = (x.kind ?? '?').slice(0, 1).toUpperCase();
+      const short = sensorLook(x.kind)?.badge ?? '?';
       if (x.point != null) {
         const p = P(x.point);
         if (p) marks.push(svg('circle', { class: 'ed-sensor', cx: p[0], cy: p[1], r: 11, 'data-sensor': i }));

@@ -1,16 +1,17 @@
 // The linkage editor's dialog: the tools, the drawing (drawing.js), the
-// side form of the selected point or bar, the mobility and the core's
+// side form of the selected point or bar (forms.js), the mobility and the core's
 // problems (checkLinkage and validateScenario in the meta worker, at the
 // element they name), the sensors placed by clicking, and "Use this
 // mechanism", which writes the scenario's `mechanism` (and sensors) and
 // runs. The data is model.js's; nothing here computes the linkage.
 import { h, replace } from '../dom.js';
 import { clone, isObject } from '../scenario.js';
-import { parseNumber } from '../controls.js';
 import { metaWorker, state } from '../state.js';
 import { setFormScenario, validate } from '../form.js';
 import { Drawing, GRID, onGrid } from './drawing.js';
+import { barLengthOf, sensorsPart, sideForm } from './forms.js';
 import * as M from './model.js';
+import { SENSOR_KINDS, sensorLook } from '../sensor-kinds.js';
 
 const CHECK_DELAY_MS = 120;
 const show = (v) => (v == null ? '' : String(Number(Number(v).toPrecision(8))));
@@ -115,7 +116,8 @@ class Editor {
       this.drawing.fit(this.d.points);
       this.edited(`Started from ${v === '-empty' ? 'an empty drawing' : `the ${v}`}.`);
     });
-    const kinds = this.meta.sensorKinds.filter((k) => (k.fields ?? []).some((f) => f.type === 'bar' || f.type === 'point') || k.kind === 'encoder');
+    // Every kind the drawing can place (sensor-kinds.js: on a DOF's bar, a bar or a point).
+    const kinds = this.meta.sensorKinds.filter((k) => sensorLook(k.kind) != null);
     this.kindSel = h(
       'select',
       { id: 'ed-sensor-kind', 'aria-label': 'Sensor kind to place' },
@@ -310,18 +312,20 @@ class Editor {
     const info = this.meta.sensorKinds.find((k) => k.kind === kindName);
     if (!info) return null;
     const fields = info.fields ?? [];
+    const onDof = sensorLook(kindName)?.place === 'dof';
     if (kind === 'point' && !fields.some((f) => f.type === 'point')) {
-      // A point takes a marker whatever kind is chosen for bars.
-      return kindName === 'marker' ? null : this.newSensor('marker', kind, name);
+      // A point takes the first kind placed at a point (a marker) whatever kind is chosen for bars.
+      const atPoint = Object.keys(SENSOR_KINDS).find((k) => SENSOR_KINDS[k].place === 'point');
+      return kindName === atPoint ? null : this.newSensor(atPoint, kind, name);
     }
     const out = { kind: kindName };
-    if (kindName === 'encoder') {
+    if (onDof) {
       const dof = this.d.dofs.findIndex((x) => x.bar === name);
       if (kind !== 'bar' || dof < 0) return null;
       out.dof = dof;
     }
     const bar = kind === 'bar' ? M.findBar(this.d, name) : null;
-    if (kind === 'bar' && kindName !== 'encoder' && !fields.some((f) => f.type === 'bar')) return null;
+    if (kind === 'bar' && !onDof && !fields.some((f) => f.type === 'bar')) return null;
     for (const f of fields) {
       if (f.type === 'bar') {
         if (kind === 'bar') out.bar = name;
@@ -479,282 +483,12 @@ class Editor {
     [...this.svg.querySelectorAll(`[data-kind="${kind}"]`)].find((el) => el.dataset.name === name)?.focus();
   }
 
-  // --- side form ----------------------------------------------------------
-
   renderSide() {
-    const pts = this.selectedOf('point');
-    const bars = this.selectedOf('bar');
-    const parts = [];
-    if (this.selected.size === 1 && pts.length === 1) parts.push(...this.pointForm(M.findPoint(this.d, pts[0])));
-    else if (this.selected.size === 1 && bars.length === 1) parts.push(...this.barForm(M.findBar(this.d, bars[0])));
-    else if (this.selected.size === 1 && this.selectedOf('body').length === 1) parts.push(...this.bodyForm(M.findBody(this.d, this.selectedOf('body')[0])));
-    else {
-      parts.push(
-        h('p', {
-          class: 'hint always',
-          text: this.selected.size
-            ? `${this.selected.size} selected: ${[...this.selected].map((k) => k.split(':')[1]).join(', ')}. Join them, ground them or delete them.`
-            : 'Add points (the Add point tool, or below), select two and Join them into a bar; Ground the fixed ones; make a bar hinged at a fixed point a DOF.',
-        }),
-        ...this.addPointForm(),
-      );
-    }
-    replace(this.side, parts);
-  }
-
-  /** A labelled text input; `commit(text)` on change returns an error message or ''. */
-  input(id, label, value, commit, unit = '') {
-    const input = h('input', { id, type: 'text', autocomplete: 'off', spellcheck: 'false', 'aria-describedby': `${id}-err`, props: { value } });
-    const err = h('div', { class: 'field-error', id: `${id}-err`, role: 'alert' });
-    input.addEventListener('change', () => {
-      const msg = commit(input.value);
-      err.textContent = msg || '';
-      input.setAttribute('aria-invalid', msg ? 'true' : 'false');
-    });
-    return h(
-      'div',
-      { class: 'field' },
-      h('label', { for: id }, h('span', { class: 'label-text', text: label }), unit ? h('span', { class: 'unit', text: unit }) : null),
-      input,
-      err,
-    );
-  }
-
-  number(text, { optional = false, positive = false } = {}) {
-    const v = parseNumber(text);
-    if (v.empty) return optional ? { value: undefined } : { error: 'required: enter a number' };
-    if (v.error) return v;
-    if (positive && !(v.value > 0)) return { error: 'must be greater than 0' };
-    return v;
-  }
-
-  pointForm(p) {
-    const coord = (axis) =>
-      this.input(
-        `ed-point-${axis}`,
-        axis,
-        show(p[axis]),
-        (t) => {
-          const v = this.number(t);
-          if (v.error) return v.error;
-          M.movePoint(this.d, p.name, axis === 'x' ? v.value : p.x, axis === 'y' ? v.value : p.y);
-          this.edited(`Moved ${p.name}.`);
-          return '';
-        },
-        'm',
-      );
-    const fixed = h('input', { type: 'checkbox', id: 'ed-point-fixed', props: { checked: !!p.fixed } });
-    fixed.addEventListener('change', () => {
-      M.toggleFixed(this.d, p.name);
-      this.edited(`${p.name} is ${p.fixed ? 'fixed to the ground' : 'moving'}.`);
-    });
-    return [
-      h('h3', { text: `Point ${p.name}` }),
-      this.input('ed-point-name', 'Name', p.name, (t) => {
-        const name = t.trim();
-        if (!M.renamePoint(this.d, p.name, name)) return name ? `“${name}” is taken` : 'required';
-        for (const s of this.sensors ?? []) if (s.point === p.name) s.point = name;
-        this.selected = new Set([this.keyOf('point', name)]);
-        this.edited(`Renamed to ${name}.`);
-        return '';
-      }),
-      coord('x'),
-      coord('y'),
-      h('div', { class: 'check' }, fixed, h('label', { for: 'ed-point-fixed', text: 'Fixed to the ground' })),
-    ];
-  }
-
-  barForm(b) {
-    const dofIndex = this.d.dofs.findIndex((x) => x.bar === b.name);
-    const dof = this.d.dofs[dofIndex];
-    const isDof = h('input', { type: 'checkbox', id: 'ed-bar-dof', props: { checked: !!dof } });
-    isDof.addEventListener('change', () => this.toggleDof(b.name));
-    const drawn = barLengthOf(this.d, { ...b, length: undefined });
-    return [
-      h('h3', { text: `Bar ${b.name} (${b.from} → ${b.to})` }),
-      this.input('ed-bar-name', 'Name', b.name, (t) => {
-        const name = t.trim();
-        if (!M.renameBar(this.d, b.name, name)) return name ? `“${name}” is taken` : 'required';
-        for (const s of this.sensors ?? []) if (s.bar === b.name) s.bar = name;
-        this.selected = new Set([this.keyOf('bar', name)]);
-        this.edited(`Renamed to ${name}.`);
-        return '';
-      }),
-      this.input(
-        'ed-bar-mass',
-        'Mass',
-        show(b.mass),
-        (t) => {
-          const v = this.number(t, { positive: true });
-          if (v.error) return v.error;
-          b.mass = v.value;
-          this.edited(`${b.name}: ${show(v.value)} kg.`);
-          return '';
-        },
-        'kg',
-      ),
-      this.input(
-        'ed-bar-length',
-        `Length (empty: the drawn ${show(drawn.toFixed(4))} m)`,
-        show(b.length),
-        (t) => {
-          const v = this.number(t, { optional: true, positive: true });
-          if (v.error) return v.error;
-          if (v.value === undefined) delete b.length;
-          else b.length = v.value;
-          this.edited(`${b.name}: length ${v.value === undefined ? 'as drawn' : `${show(v.value)} m`}.`);
-          return '';
-        },
-        'm',
-      ),
-      h('div', { class: 'check' }, isDof, h('label', { for: 'ed-bar-dof', text: 'A degree of freedom (hinged at its fixed end)' })),
-      dof ? this.dofAngleInput(b.name, dof, dofIndex) : null,
-    ];
-  }
-
-  /** The initial angle of DOF `dofIndex` on the bar or body `name`. */
-  dofAngleInput(name, dof, dofIndex) {
-    return this.input(
-      'ed-dof-angle',
-      `DOF ${dofIndex} initial angle (empty: as drawn; pi/3 works)`,
-      show(dof.angle),
-      (t) => {
-        const v = this.number(t, { optional: true });
-        if (v.error) return v.error;
-        if (v.value === undefined) delete dof.angle;
-        else dof.angle = v.value;
-        this.edited(`${name}: initial angle ${v.value === undefined ? 'as drawn' : `${show(v.value)} rad`}.`);
-        return '';
-      },
-      'rad',
-    );
-  }
-
-  /**
-   * A rigid body: name, mass, centre of mass and inertia (empty: the
-   * outline's, docs/ALGORITHMS.md "Rigid bodies") and whether it is a DOF
-   * (turning about its first or second point, the fixed one) with its angle.
-   */
-  bodyForm(b) {
-    const dofIndex = this.d.dofs.findIndex((x) => x.bar === b.name);
-    const dof = this.d.dofs[dofIndex];
-    const isDof = h('input', { type: 'checkbox', id: 'ed-body-dof', props: { checked: !!dof } });
-    isDof.addEventListener('change', () => this.toggleDof(b.name));
-    return [
-      h('h3', { text: `Body ${b.name} (${(b.points ?? []).join(', ')})` }),
-      this.input('ed-body-name', 'Name', b.name, (t) => {
-        const name = t.trim();
-        if (!M.renameBody(this.d, b.name, name)) return name ? `“${name}” is taken` : 'required';
-        this.selected = new Set([this.keyOf('body', name)]);
-        this.edited(`Renamed to ${name}.`);
-        return '';
-      }),
-      this.input(
-        'ed-body-mass',
-        'Mass',
-        show(b.mass),
-        (t) => {
-          const v = this.number(t, { positive: true });
-          if (v.error) return v.error;
-          b.mass = v.value;
-          this.edited(`${b.name}: ${show(v.value)} kg.`);
-          return '';
-        },
-        'kg',
-      ),
-      this.input(
-        'ed-body-centre',
-        `Centre of mass: along, across from ${b.points?.[0]} towards ${b.points?.[1]} (empty: the outline's)`,
-        b.centre ? `${show(b.centre[0])}, ${show(b.centre[1])}` : '',
-        (t) => {
-          if (!t.trim()) {
-            delete b.centre;
-            this.edited(`${b.name}: centre of the outline.`);
-            return '';
-          }
-          const parts = t.split(',').map((x) => this.number(x));
-          if (parts.length !== 2) return 'two numbers: along, across';
-          const bad = parts.find((v) => v.error);
-          if (bad) return bad.error;
-          b.centre = parts.map((v) => v.value);
-          this.edited(`${b.name}: centre (${show(b.centre[0])}, ${show(b.centre[1])}) m.`);
-          return '';
-        },
-        'm',
-      ),
-      this.input(
-        'ed-body-inertia',
-        'Moment of inertia about the centre (empty: the outline’s)',
-        show(b.inertia),
-        (t) => {
-          const v = this.number(t, { optional: true, positive: true });
-          if (v.error) return v.error;
-          if (v.value === undefined) delete b.inertia;
-          else b.inertia = v.value;
-          this.edited(`${b.name}: inertia ${v.value === undefined ? 'of the outline' : `${show(v.value)} kg m²`}.`);
-          return '';
-        },
-        'kg m²',
-      ),
-      h('div', { class: 'check' }, isDof, h('label', { for: 'ed-body-dof', text: 'A degree of freedom (about its first or second point, the fixed one)' })),
-      dof ? this.dofAngleInput(b.name, dof, dofIndex) : null,
-    ];
-  }
-
-  addPointForm() {
-    const x = this.input('ed-new-x', 'New point x', '0', () => '', 'm');
-    const y = this.input('ed-new-y', 'New point y', '0', () => '', 'm');
-    const btn = h('button', { type: 'button', id: 'ed-add-point', class: 'small', text: 'Add point' });
-    btn.addEventListener('click', () => {
-      const vx = this.number(x.querySelector('input').value);
-      const vy = this.number(y.querySelector('input').value);
-      if (vx.error || vy.error) return this.say(`new point: ${vx.error ?? vy.error}`);
-      const name = M.addPoint(this.d, vx.value, vy.value);
-      this.edited(`Added point ${name} at (${show(vx.value)}, ${show(vy.value)}) m.`);
-      this.dlg.querySelector('#ed-add-point')?.focus();
-    });
-    return [x, y, btn];
+    replace(this.side, sideForm(this));
   }
 
   renderSensors() {
-    if (this.sensors == null) {
-      replace(
-        this.sensorBox,
-        h('p', {
-          class: 'hint always',
-          text: `Sensors: the set “${this.namedSet}”. Place sensor (then click a bar or a point) starts an explicit list from it.`,
-        }),
-      );
-      return;
-    }
-    const problems = (this.scenarioProblems ?? []).filter((p) => p.path.startsWith('sensors['));
-    replace(
-      this.sensorBox,
-      h('h3', { text: `Sensors (${this.sensors.length})` }),
-      h(
-        'ul',
-        { class: 'ed-sensor-list' },
-        this.sensors.map((s, i) => {
-          const where = s.point != null ? `point ${s.point}` : s.bar != null ? `bar ${s.bar}` : s.dof != null ? `DOF ${s.dof}` : '';
-          const remove = h('button', { type: 'button', class: 'small ghost', 'aria-label': `Remove sensor ${i + 1}`, text: '×' });
-          remove.addEventListener('click', () => {
-            this.sensors.splice(i, 1);
-            this.edited(`Removed sensor ${i + 1}.`);
-          });
-          const msg = problems
-            .filter((p) => p.path === `sensors[${i}]` || p.path.startsWith(`sensors[${i}].`))
-            .map((p) => p.message)
-            .join('; ');
-          return h(
-            'li',
-            { 'data-sensor': String(i), class: msg ? 'invalid' : '' },
-            h('span', { text: `${i + 1}. ${s.kind} on ${where}` }),
-            remove,
-            msg ? h('span', { class: 'field-error', text: ` ${msg}` }) : null,
-          );
-        }),
-      ),
-    );
+    replace(this.sensorBox, sensorsPart(this));
   }
 
   // --- use ----------------------------------------------------------------
@@ -768,11 +502,4 @@ class Editor {
     this.close();
     this.run('editor');
   }
-}
-
-function barLengthOf(d, bar) {
-  if (bar.length != null) return bar.length;
-  const a = M.findPoint(d, bar.from);
-  const b = M.findPoint(d, bar.to);
-  return a && b ? Math.hypot(b.x - a.x, b.y - a.y) : Number.NaN;
 }

@@ -5,6 +5,7 @@ import { h, replace, download } from '../dom.js';
 import { TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
 import { linkageOf, barLength, elementsOf } from '../meta.js';
 import { num, fixed } from '../format.js';
+import { sensorLook } from '../sensor-kinds.js';
 
 const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 5, 10];
 
@@ -275,8 +276,11 @@ export const mechanismView = {
       c.strokeStyle = '#CC79A7';
       c.fillStyle = '#CC79A7';
       c.lineWidth = 2;
+      // Each kind's mark and label from its row (sensor-kinds.js).
       for (const s of list) {
-        if (s.kind === 'encoder') {
+        const look = sensorLook(s.kind);
+        if (!look) continue;
+        if (look.glyph === 'hub') {
           const bar = elements.find((b) => b.name === linkage.dofs[s.dof]?.bar);
           const hub = bar && (fixedPts.get(bar.from) ?? fixedPts.get(bar.to));
           if (!hub) continue;
@@ -284,15 +288,11 @@ export const mechanismView = {
           c.beginPath();
           c.arc(px, py, 11, 0, 2 * Math.PI);
           c.stroke();
-          label(c, 'encoder', px - 52, py + 4);
-        } else if ((s.kind === 'marker' || s.kind === 'markerVelocity') && s.point != null) {
+          label(c, look.short, px - 52, py + 4);
+        } else if (look.glyph === 'ring' && s.point != null) {
           const at = pointAt(ref, s.point, kk);
           if (!at) continue;
-          const [px, py] = toPx(at);
-          c.beginPath();
-          c.arc(px, py, 7, 0, 2 * Math.PI);
-          c.stroke();
-          label(c, `${s.kind === 'marker' ? 'marker' : 'marker v'} ${s.axis}`, px + 9, py - 9);
+          ring(c, toPx(at), `${look.short} ${s.axis}`);
         } else {
           const bar = elements.find((b) => b.name === s.bar);
           if (!bar) continue;
@@ -301,43 +301,37 @@ export const mechanismView = {
           if (!a || !b) continue;
           const len = Math.hypot(b[0] - a[0], b[1] - a[1]) || 1;
           const u = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
-          const names = { gyroscope: 'gyro', inclinometer: 'incl', angularAccelerometer: 'ang. acc.' };
-          if (names[s.kind]) {
+          if (look.glyph === 'arc') {
             const mid = toPx([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2]);
             c.beginPath();
             c.arc(mid[0], mid[1], 8, 0.3, 1.75 * Math.PI);
             c.stroke();
-            label(c, names[s.kind], mid[0] + 10, mid[1] + 12);
-          } else {
-            // Along the bar and across it (+90 degrees), in the drawn bar's scale.
-            const scale = len / (barLength(linkage, bar) || len);
-            const d = (s.distance ?? 0) * scale;
-            const across = (s.offsetAcross ?? 0) * scale;
-            const p = [a[0] + u[0] * d - u[1] * across, a[1] + u[1] * d + u[0] * across];
-            if (s.kind !== 'accelerometer') {
-              const [px, py] = toPx(p);
-              c.beginPath();
-              c.arc(px, py, 7, 0, 2 * Math.PI);
-              c.stroke();
-              label(c, `${s.kind === 'marker' ? 'marker' : 'marker v'} ${s.axis}`, px + 9, py - 9);
-              continue;
-            }
-            const [px, py] = toPx(p);
-            const ang = Math.atan2(u[1], u[0]) + (s.axisAngle ?? 0);
-            const ex = Math.cos(ang),
-              ey = -Math.sin(ang);
-            c.fillRect(px - 4, py - 4, 8, 8);
-            c.beginPath();
-            c.moveTo(px, py);
-            c.lineTo(px + ex * 26, py + ey * 26);
-            c.stroke();
-            c.beginPath();
-            c.moveTo(px + ex * 26, py + ey * 26);
-            c.lineTo(px + ex * 20 - ey * 4, py + ey * 20 + ex * 4);
-            c.lineTo(px + ex * 20 + ey * 4, py + ey * 20 - ex * 4);
-            c.closePath();
-            c.fill();
+            label(c, look.short, mid[0] + 10, mid[1] + 12);
+            continue;
           }
+          // Along the bar and across it (+90 degrees), in the drawn bar's scale.
+          const scale = len / (barLength(linkage, bar) || len);
+          const d = (s.distance ?? 0) * scale;
+          const across = (s.offsetAcross ?? 0) * scale;
+          const [px, py] = toPx([a[0] + u[0] * d - u[1] * across, a[1] + u[1] * d + u[0] * across]);
+          if (look.glyph === 'ring') {
+            ring(c, [px, py], `${look.short} ${s.axis}`);
+            continue;
+          }
+          const ang = Math.atan2(u[1], u[0]) + (s.axisAngle ?? 0);
+          const ex = Math.cos(ang),
+            ey = -Math.sin(ang);
+          c.fillRect(px - 4, py - 4, 8, 8);
+          c.beginPath();
+          c.moveTo(px, py);
+          c.lineTo(px + ex * 26, py + ey * 26);
+          c.stroke();
+          c.beginPath();
+          c.moveTo(px + ex * 26, py + ey * 26);
+          c.lineTo(px + ex * 20 - ey * 4, py + ey * 20 + ex * 4);
+          c.lineTo(px + ex * 20 + ey * 4, py + ey * 20 - ex * 4);
+          c.closePath();
+          c.fill();
         }
       }
       c.restore();
@@ -527,6 +521,14 @@ function groundSymbol(c, [x, y]) {
   c.fillStyle = '#444';
   c.fill();
   c.restore();
+}
+
+/** A ring at pixel `[px, py]` with its label (a marker). */
+function ring(c, [px, py], text) {
+  c.beginPath();
+  c.arc(px, py, 7, 0, 2 * Math.PI);
+  c.stroke();
+  label(c, text, px + 9, py - 9);
 }
 
 function label(c, text, x, y) {
