@@ -13,8 +13,8 @@ let validateTimer = 0;
 let autorunTimer = 0;
 let validateSeq = 0;
 
-// The commands this module triggers, given by app.js (wireForm).
-let commands = null;
+// The run command (app.js, through wireForm), for the automatic run.
+let runScenario = null;
 
 /**
  * Wires the examples, Reset, the run button's reason, the automatic-run
@@ -22,7 +22,7 @@ let commands = null;
  * the user in the form, `run(reason)` runs the form's scenario.
  */
 export function wireForm({ load, run }) {
-  commands = { run };
+  runScenario = run;
   const meta = state.meta;
   const ex = $('#examples');
   const examples = exampleScenarios(meta);
@@ -93,7 +93,7 @@ export function formChanged(local, { immediate = false } = {}) {
       if (ok && $('#auto-run').checked) {
         clearTimeout(autorunTimer);
         setAutorun(true);
-        autorunTimer = setTimeout(() => commands.run('auto'), immediate ? 0 : AUTORUN_DELAY_MS);
+        autorunTimer = setTimeout(() => runScenario('auto'), immediate ? 0 : AUTORUN_DELAY_MS);
       }
     },
     immediate ? 0 : VALIDATE_DELAY_MS,

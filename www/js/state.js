@@ -1,5 +1,6 @@
-// What every part of the page shares: the page's state, the states tests
-// and CSS wait on, the URL's query, the workers and the form.
+// What every part of the page shares: the page's state and its
+// subscribers, the states tests and CSS wait on, the URL's query, the
+// workers and the form.
 import { WasmWorker, runWorkerCount } from './api.js';
 import { readParams } from './scenario.js';
 
