@@ -21,6 +21,8 @@ import { wireSummary } from './summary.js';
 import { fatal, setStatus } from './notices.js';
 import { paintMethodColors } from './plot.js';
 import { openEditor } from './editor/panel.js';
+import { wireDrawer, wireTheme } from './drawer.js';
+import { wireGlossary } from './glossary.js';
 
 /** The commands that cross the page's parts. */
 const commands = {
@@ -37,6 +39,7 @@ const commands = {
 
 setPageState('booting');
 setAutorun(false);
+wireTheme();
 
 boot().catch((e) => {
   fatal(`The playground could not start: ${e.message}`);
@@ -88,6 +91,8 @@ async function boot() {
   setControls(controls);
   setFormScenario(scenario);
   wireForm(commands);
+  wireDrawer();
+  wireGlossary();
   wireRuns();
   wireShare(commands);
   wireReadings(commands);

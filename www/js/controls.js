@@ -8,6 +8,7 @@ import { linkageOf, barLength, elementsOf } from './meta.js';
 import { unit as fmtUnit } from './format.js';
 import { parseNumber, show } from './number.js';
 import { sensorList } from './sensor-list.js';
+import { glossaryButton, termOfField } from './glossary.js';
 
 const CUSTOM = 'custom';
 
@@ -106,6 +107,7 @@ export class Controls {
       h('label', { for: inputId }, h('span', { class: 'label-text', text: label }), unit ? h('span', { class: 'unit', text: fmtUnit(unit) }) : null),
       input,
       h('div', { class: 'hint', id: hintId, text: [help, rangeText].filter(Boolean).join(' ') }),
+      h('div', { class: 'field-glossary' }, glossaryButton(termOfField(path))),
       error,
     );
     const f = { wrap, error, input, exact: value, shown: show(value) };
@@ -185,6 +187,7 @@ export class Controls {
       label ? h('label', { for: inputId }, h('span', { class: 'label-text', text: label })) : null,
       sel,
       help ? h('div', { class: 'hint always', text: help }) : null,
+      h('div', { class: 'field-glossary always' }, glossaryButton(termOfField(path))),
       error,
     );
     sel.addEventListener('change', () => onPick(sel.value));

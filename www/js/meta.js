@@ -93,8 +93,22 @@ export function elementsOf(l) {
     mass: b.mass,
     length: b.length,
     points: b.points ?? [],
+    shape: bodyShape(b),
+    body: true,
   }));
   return [...bars, ...bodies];
+}
+
+/**
+ * How a rigid body is drawn: a disc when it has two points and its centre
+ * of mass at the first (the frame's origin: docs/ALGORITHMS.md, "Rigid
+ * bodies"), since a bar's centre would lie between them; its radius is the
+ * distance to the second point. Any other body is its filled outline.
+ */
+export function bodyShape(b) {
+  const c = b?.centre;
+  if ((b?.points?.length ?? 0) === 2 && c && c[0] === 0 && c[1] === 0) return 'disc';
+  return 'outline';
 }
 
 /** Names of the DOF bars ("cranks") of a linkage. */

@@ -3,25 +3,18 @@
 // button, level-of-detail decimation, synchronized cursors and zoom.
 import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { h, download } from './dom.js';
+import { downloadSvg } from './svg-export.js';
+import { isMethodName as isMethod, methodDash, methodStyle } from './palette.js';
+
+export { barChart, wrapLabel } from './bar-chart.js';
 
 export { uPlot };
 
-// Okabe-Ito: safe for the common colour-vision deficiencies.
-export const METHOD_COLORS = { errorEKF: '#0072B2', AerrorEKF: '#E69F00', AerrorEKF_SH: '#009E73', errorEKF_SHaug: '#CC79A7', AerrorEKF_SHaug: '#D55E00' };
-// For the methods beyond these five, in presets().methodDetails order
-// (paintMethodColors): Okabe-Ito's sky blue, then Paul Tol's muted set
-// (yellow last: weak on white).
-const SPARE = ['#56B4E9', '#882255', '#44AA99', '#332288', '#999933', '#AA4499', '#117733', '#661100', '#F0E442'];
 export const TRUTH_COLOR = '#000000';
 export const MODEL_COLOR = '#8c8c8c';
 export const BAND_FILL = 'rgba(86, 180, 233, 0.22)';
 
-let spare = 0;
-export function methodColor(name) {
-  if (METHOD_COLORS[name]) return METHOD_COLORS[name];
-  METHOD_COLORS[name] = SPARE[spare++ % SPARE.length];
-  return METHOD_COLORS[name];
-}
+export const methodColor = (name) => methodStyle(name).color;
 
 /**
  * Gives every method of the API (`names`, presets().methodDetails order)
@@ -37,6 +30,12 @@ export function paintMethodColors(names) {
     sheet.insertRule(`.swatch.${sel} { background: ${c}; }`, sheet.cssRules.length);
     sheet.insertRule(`.method-card.${sel} { border-left-color: ${c}; }`, sheet.cssRules.length);
     sheet.insertRule(`.line-swatch.${CSS.escape(`layer-${name}`)} { border-color: ${c}; }`, sheet.cssRules.length);
+    if (methodStyle(name).dotted) {
+      // The dotted group: hatched swatches, dotted card edges and line swatches (palette.js).
+      sheet.insertRule(`.swatch.${sel} { background: repeating-linear-gradient(135deg, ${c} 0 3px, #fff 3px 5px); }`, sheet.cssRules.length);
+      sheet.insertRule(`.method-card.${sel} { border-left-style: dotted; }`, sheet.cssRules.length);
+      sheet.insertRule(`.line-swatch.${CSS.escape(`layer-${name}`)} { border-top-style: dotted; }`, sheet.cssRules.length);
+    }
   }
   document.adoptedStyleSheets = [...document.adoptedStyleSheets, sheet];
 }
@@ -159,18 +158,29 @@ export function decimate(columns, lo, hi, max = MAX_POINTS) {
   });
 }
 
-/** A titled card around a chart with a PNG button; returns {card, body}. */
+/**
+ * A titled card around a chart with PNG and SVG buttons; returns {card,
+ * body, setPng}: `setPng(fn)` gives the buttons `fn(kind)`, kind "png" or
+ * "svg" (a chart's `save`).
+ */
 export function card(title, { subtitle, png } = {}) {
   const body = h('div', { class: 'plot-body' });
   const btn = h('button', { type: 'button', class: 'small ghost', title: `Download “${title}” as PNG`, text: 'PNG' });
+  const svgBtn = h('button', { type: 'button', class: 'small ghost svg-button', title: `Download “${title}” as SVG (vector)`, text: 'SVG' });
   const card = h(
     'figure',
     { class: 'plot-card' },
-    h('figcaption', {}, h('span', { class: 'plot-title', text: title }), subtitle ? h('span', { class: 'plot-sub', text: subtitle }) : null, btn),
+    h('figcaption', {}, h('span', { class: 'plot-title', text: title }), subtitle ? h('span', { class: 'plot-sub', text: subtitle }) : null, btn, svgBtn),
     body,
   );
-  btn.addEventListener('click', () => png?.());
+  btn.addEventListener('click', () => png?.('png'));
+  svgBtn.addEventListener('click', () => png?.('svg'));
   return { card, body, setPng: (fn) => (png = fn) };
+}
+
+/** A chart's download in `kind` ("png" or "svg"). */
+export function saver(u, title, options) {
+  return (kind, name, heading) => (kind === 'svg' ? downloadSvg(u, name, heading ?? title, options) : downloadPng(u, name, heading ?? title));
 }
 
 /** Charts whose x zoom (and cursor, via uPlot's sync) move together. */
@@ -203,7 +213,7 @@ export class SyncGroup {
  * Options: xLabel, yLabel, height, group (SyncGroup), log (y), decorate
  * (draw hook (u, ctx)), bands (uPlot bands), yRange.
  */
-const embedded = () => document.body.classList.contains('embed');
+export const embedded = () => document.body.classList.contains('embed');
 
 export function lineChart(
   container,
@@ -250,7 +260,7 @@ export function lineChart(
         label: s.label,
         stroke: s.color,
         width: s.width ?? 1.5,
-        dash: s.dash,
+        dash: lineDash(s),
         show: s.show ?? true,
         fill: s.fill,
         points: { show: false },
@@ -303,6 +313,7 @@ export function lineChart(
       }
     },
     png: (name, heading) => downloadPng(u, name, heading ?? title),
+    save: saver(u, title),
     destroy() {
       ro.disconnect();
       group?.remove(u);
@@ -311,9 +322,19 @@ export function lineChart(
   };
 }
 
-/** Splits of a log axis: 1, 2, 5 per decade over a narrow range, decades otherwise. */
+/**
+ * A series' dash: a series labelled with a method's name (or "NAME
+ * smoothed") takes that method's line style (palette.js methodDash), any
+ * other its own.
+ */
+function lineDash(s) {
+  const m = /^(\S+)( smoothed)?$/.exec(s.label ?? '');
+  if (m && isMethod(m[1])) return methodDash(m[1], Boolean(m[2]));
+  return s.dash;
+}
+
 /** The y axis of the line and bar charts: `values` formats its ticks. */
-function valueAxis(label, values, log) {
+export function valueAxis(label, values, log) {
   return {
     label,
     labelSize: 18,
@@ -350,90 +371,6 @@ export function fmtTick(v) {
   const a = Math.abs(v);
   if (a < 1e-3 || a >= 1e5) return v.toExponential(1).replace('e', 'e');
   return String(Number(v.toPrecision(4)));
-}
-
-/**
- * Grouped bar chart: categories along x, one bar per series in each group.
- * values[s][c] = height of series s in category c.
- */
-export function barChart(container, { categories, series, values, yLabel, height: h0 = 220, title, log }) {
-  const height = embedded() ? Math.round(h0 * 0.75) : h0;
-  const width = Math.max(260, container.clientWidth || 400);
-  const n = series.length;
-  const slot = 0.8 / Math.max(1, n);
-  const xs = categories.map((_, i) => i);
-  const barPaths = (si) =>
-    uPlot.paths.bars({
-      disp: {
-        x0: { unit: 1, values: () => xs.map((x) => x - 0.4 + si * slot + slot * 0.06) },
-        size: { unit: 1, values: () => [slot * 0.88] },
-      },
-    });
-  let maxV = 0;
-  let minPos = Infinity;
-  for (const row of values)
-    for (const v of row)
-      if (Number.isFinite(v)) {
-        maxV = Math.max(maxV, v);
-        if (v > 0) minPos = Math.min(minPos, v);
-      }
-  const opts = {
-    width,
-    height,
-    legend: { show: true, live: false, markers: { dash: (u, i) => (u.series[i].dash ? 'dashed' : 'solid') } },
-    cursor: { show: true, drag: { x: false, y: false }, points: { show: false } },
-    select: { show: false },
-    scales: {
-      x: { time: false, range: () => [-0.5, categories.length - 0.5] },
-      y: log
-        ? {
-            distr: 3,
-            range: () => [minPos === Infinity ? 1e-6 : 10 ** Math.floor(Math.log10(minPos)), maxV > 0 ? 10 ** Math.ceil(Math.log10(maxV * 1.05)) : 1],
-          }
-        : { range: () => [0, maxV > 0 ? maxV * 1.12 : 1] },
-    },
-    axes: [
-      {
-        stroke: '#333',
-        grid: { show: false },
-        ticks: { show: false },
-        splits: () => xs,
-        values: () => categories,
-        size: 22 + 14 * Math.max(...categories.map((c) => c.split('\n').length)),
-        gap: 6,
-      },
-      valueAxis(yLabel, (_u, s) => s.map((v) => (v == null ? '' : fmtTick(v))), log),
-    ],
-    series: [
-      { label: 'group', value: (_u, v) => (v == null ? '–' : (categories[Math.round(v)] ?? '')) },
-      ...series.map((s, si) => ({
-        label: s.label,
-        // A bar with `fill` given (a smoothed estimate: a pale fill, a dashed outline in the method's colour).
-        fill: s.fill ?? s.color,
-        stroke: s.color,
-        width: s.dash ? 1.5 : 0,
-        dash: s.dash,
-        paths: barPaths(si),
-        points: { show: false },
-        value: (_u, v) => (v == null ? '–' : fmtTick(v)),
-      })),
-    ],
-  };
-  const data = [Float64Array.from(xs), ...values.map((row) => row.map((v) => (Number.isFinite(v) ? v : null)))];
-  const u = new uPlot(opts, data, container);
-  const ro = new ResizeObserver(() => {
-    const w = container.clientWidth;
-    if (w > 0 && Math.abs(w - u.width) > 2) u.setSize({ width: w, height });
-  });
-  ro.observe(container);
-  return {
-    u,
-    png: (name, heading) => downloadPng(u, name, heading ?? title),
-    destroy() {
-      ro.disconnect();
-      u.destroy();
-    },
-  };
 }
 
 /** The chart's canvas with a title and its legend, as a PNG file. */
@@ -578,6 +515,7 @@ export function scatterChart(container, { points, xLabel, yLabel, height: h0 = 2
     u,
     marks: marks.map((p) => ({ label: p.label, x: p.x, y: p.y, color: p.color })),
     png: (name, heading) => downloadPng(u, name, heading ?? title),
+    save: saver(u, title),
     destroy() {
       ro.disconnect();
       u.destroy();

@@ -6,6 +6,7 @@
 import { svg, replace } from '../dom.js';
 import { bounds, isDof } from './model.js';
 import { sensorLook } from '../sensor-kinds.js';
+import { bodyShape } from '../meta.js';
 
 const W = 640;
 const H = 400;
@@ -136,10 +137,16 @@ export class Drawing {
     for (const body of d.bodies ?? []) {
       const pts = (body.points ?? []).map(P).filter(Boolean);
       const key = `body:${body.name}`;
+      // A disc as a disc, any other body as its filled outline (meta.js bodyShape).
+      const disc = bodyShape(body) === 'disc' && pts.length === 2;
+      const shape = disc
+        ? { cx: pts[0][0], cy: pts[0][1], r: Math.hypot(pts[1][0] - pts[0][0], pts[1][1] - pts[0][1]) }
+        : { points: pts.map((p) => p.join(',')).join(' ') };
+      const labelAt = disc ? pts[0] : pts.reduce((a, p) => [a[0] + p[0] / pts.length, a[1] + p[1] / pts.length], [0, 0]);
       parts.push(
-        svg('polygon', {
+        svg(disc ? 'circle' : 'polygon', {
           class: cls(`ed-body${isDof(d, body.name) ? ' dof' : ''}`, s, key),
-          points: pts.map((p) => p.join(',')).join(' '),
+          ...shape,
           'data-kind': 'body',
           'data-name': body.name,
           tabindex: '0',
@@ -148,6 +155,8 @@ export class Drawing {
           'aria-label': `rigid body ${body.name} of points ${(body.points ?? []).join(', ')}, ${fmt(body.mass ?? 0)} kg${isDof(d, body.name) ? ', a DOF' : ''}${s.problems.has(key) ? `; problem: ${s.problems.get(key)}` : ''}`,
         }),
       );
+      if (pts.length)
+        parts.push(svg('text', { class: 'ed-label ed-body-label', x: labelAt[0] + 8, y: labelAt[1] + 16, text: body.name, 'aria-hidden': 'true' }));
     }
     for (const b of d.bars) {
       const a = P(b.from);

@@ -86,7 +86,7 @@ export const accuracyView = {
             title,
             log,
           });
-          setPng(() => chart.png(`mbkf-rmse-${level.key}`, title));
+          setPng((kind) => chart.save(kind, `mbkf-rmse-${level.key}`, title));
           return chart;
         });
       }

@@ -61,7 +61,7 @@ export const adaptationView = {
           yRange: [-0.02, 1.02],
           title,
         });
-        setPng(() => chart.png(`mbkf-psi-${m.method}`, title));
+        setPng((kind) => chart.save(kind, `mbkf-psi-${m.method}`, title));
         return chart;
       });
     }
@@ -104,7 +104,7 @@ export const adaptationView = {
             log: true,
             title,
           });
-          setPng(() => chart.png(`mbkf-plant-noise-${dofs[i]}${units.length > 1 ? `-${units.indexOf(u) + 1}` : ''}`, title));
+          setPng((kind) => chart.save(kind, `mbkf-plant-noise-${dofs[i]}${units.length > 1 ? `-${units.indexOf(u) + 1}` : ''}`, title));
           return chart;
         });
       }

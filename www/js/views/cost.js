@@ -101,7 +101,7 @@ export const costView = {
             height: 240,
             title,
           });
-          setPng(() => chart.png('mbkf-cost-time', title));
+          setPng((kind) => chart.save(kind, 'mbkf-cost-time', title));
           return chart;
         });
       }
@@ -118,7 +118,7 @@ export const costView = {
             height: 240,
             title,
           });
-          setPng(() => chart.png('mbkf-cost-ratio', title));
+          setPng((kind) => chart.save(kind, 'mbkf-cost-ratio', title));
           return chart;
         });
       }

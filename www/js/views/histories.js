@@ -6,6 +6,7 @@ import { h, replace } from '../dom.js';
 import { card, lineChart, ChartSet, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
 import { timeDecor, segmented, emptyNote } from './common.js';
 import { levelValues, notEstimatedBy } from '../levels.js';
+import { glossaryButton } from '../glossary.js';
 
 export const historiesView = {
   id: 'histories',
@@ -134,6 +135,7 @@ export const historiesView = {
           const without = hist.methods.filter((m) => !levelValues(m.motion, level.key)?.[i]?.length).map((m) => m.method);
           const { card: c, body, setPng } = card(title, { subtitle: without.length ? notEstimatedBy(without.join(', ')) : undefined });
           grid.append(c);
+          if (isForce) for (const note of forgottenForceNotes(hist, dofs.length, i, result.scenario.warmup)) c.insertBefore(note, body);
           charts.add(body, () => {
             const chart = lineChart(body, {
               xWindow: win,
@@ -146,7 +148,7 @@ export const historiesView = {
               decorate,
               title,
             });
-            setPng(() => chart.png(`mbkf-${level.key}${errors ? '-error' : ''}-${dof}`, title));
+            setPng((kind) => chart.save(kind, `mbkf-${level.key}${errors ? '-error' : ''}-${dof}`, title));
             return chart;
           });
         }
@@ -157,3 +159,34 @@ export const historiesView = {
     return { destroy: () => charts.destroy() };
   },
 };
+
+/** Below this mean ψ after the warm-up, a method's carried force is mostly forgotten at every step. */
+const FORGETS = 0.1;
+
+/**
+ * A note for each method with a shaping filter whose ψ of DOF `i` (its
+ * acceleration state's, m.psi[2 g + i]) stays near 0 after the warm-up: its
+ * filtered force then stays near zero whatever the reference does, and the
+ * note says why (docs/RESULTS.md, "Why the paper's rule is less accurate
+ * than AerrorEKF").
+ */
+function forgottenForceNotes(hist, g, i, warmup) {
+  const t = hist.time;
+  const from = t.findIndex((v) => v >= (warmup ?? 0));
+  return hist.methods.flatMap((m) => {
+    const psi = m.psi?.[2 * g + i];
+    if (!psi?.length || from < 0) return [];
+    let sum = 0;
+    for (let k = from; k < psi.length; k++) sum += psi[k];
+    const mean = sum / (psi.length - from);
+    if (!(mean < FORGETS)) return [];
+    return [
+      h(
+        'p',
+        { class: 'note psi-note', 'data-method': m.method },
+        `${m.method}’s force stays near zero here: its ψ averages ${mean.toFixed(3)} after the warm-up, and ψ scales the carried force estimate before each step, so the force is forgotten step after step while the reference swings. The paper’s rule starts ψ at 0 and moves it only when the innovation is not white; the robust shaping rule (Filter, shaping rule) keeps the force. `,
+        glossaryButton('psi', 'What is ψ?'),
+      ),
+    ];
+  });
+}

@@ -72,7 +72,7 @@ export const innovationView = {
               legend: false,
               title,
             });
-            setPng(() => chart.png(`mbkf-periodogram${dev ? '-deviation' : ''}-${mh.method}-${j}`, title));
+            setPng((kind) => chart.save(kind, `mbkf-periodogram${dev ? '-deviation' : ''}-${mh.method}-${j}`, title));
             return chart;
           });
         });

@@ -5,6 +5,7 @@ import { h, replace, download } from '../dom.js';
 import { TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
 import { linkageOf, barLength, elementsOf } from '../meta.js';
 import { num, fixed } from '../format.js';
+import { methodDash } from '../palette.js';
 import { sensorLook } from '../sensor-kinds.js';
 
 const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 5, 10];
@@ -27,7 +28,15 @@ export const mechanismView = {
     const layers = [
       ...(hasTruth ? [{ name: 'ground truth', color: TRUTH_COLOR, width: 7, alpha: 0.28, coords: hist.truth.coordinates, key: 'truth' }] : []),
       { name: hasTruth ? 'model with errors' : 'model', color: MODEL_COLOR, width: 2.5, dash: [7, 5], alpha: 1, coords: hist.model.coordinates, key: 'model' },
-      ...hist.methods.map((m) => ({ name: m.method, color: methodColor(m.method), width: 2, alpha: 1, coords: m.motion.coordinates, key: m.method })),
+      ...hist.methods.map((m) => ({
+        name: m.method,
+        color: methodColor(m.method),
+        dash: methodDash(m.method),
+        width: 2,
+        alpha: 1,
+        coords: m.motion.coordinates,
+        key: m.method,
+      })),
     ];
     const visible = new Set(layers.map((l) => l.key));
     const pointIndex = new Map();
@@ -235,13 +244,23 @@ export const mechanismView = {
         c.lineWidth = layer.width;
         c.lineCap = 'round';
         c.setLineDash(layer.dash ?? []);
-        // A bar is a line; a body of more points its closed outline.
+        // A bar is a line; a body its filled outline, a disc a disc (meta.js bodyShape).
         for (const el of elements) {
           const corners = el.points.map((name) => pointAt(layer.coords, name, k));
           if (corners.some((p) => !p)) continue;
           c.beginPath();
-          corners.forEach((p, i) => (i ? c.lineTo(...toPx(p)) : c.moveTo(...toPx(p))));
-          if (corners.length > 2) c.closePath();
+          if (el.shape === 'disc') {
+            const [[ax, ay], [bx, by]] = corners.map(toPx);
+            c.arc(ax, ay, Math.hypot(bx - ax, by - ay), 0, 2 * Math.PI);
+          } else corners.forEach((p, i) => (i ? c.lineTo(...toPx(p)) : c.moveTo(...toPx(p))));
+          if (el.body && el.shape !== 'disc') c.closePath();
+          if (el.body && layer.key !== 'truth') {
+            c.save();
+            c.globalAlpha = 0.14;
+            c.fillStyle = layer.color;
+            c.fill();
+            c.restore();
+          }
           c.stroke();
         }
         c.setLineDash([]);
@@ -266,6 +285,16 @@ export const mechanismView = {
         if (!q) continue;
         const [px, py] = toPx(q);
         c.fillText(p.name, px + 8, py - 10);
+      }
+      // Each body's name at the middle of its points (a disc's at its centre, below the hinge's).
+      c.fillStyle = '#1f5f8b';
+      for (const el of elements) {
+        if (!el.body) continue;
+        const corners = el.points.map((name) => pointAt(ref, name, k));
+        if (corners.some((p) => !p)) continue;
+        const at = el.shape === 'disc' ? corners[0] : corners.reduce((s, p) => [s[0] + p[0] / corners.length, s[1] + p[1] / corners.length], [0, 0]);
+        const [px, py] = toPx(at);
+        c.fillText(el.name, px + 8, py + 12);
       }
       drawSensors(c, sensors, k);
       canvas.joints = joints;

@@ -288,7 +288,7 @@ export const observersView = {
               height: 270,
               title,
             });
-            setPng(() => chart.png(`mbkf-observers-${f.set}-${level.key}`, title));
+            setPng((kind) => chart.save(kind, `mbkf-observers-${f.set}-${level.key}`, title));
             return chart;
           }),
         );

@@ -212,7 +212,7 @@ export const paperView = {
                 title,
                 log: true,
               });
-              setPng(() => bars.png(`mbkf-paper-${sec.mechanism}-rmse-${chart.level}`, title));
+              setPng((kind) => bars.save(kind, `mbkf-paper-${sec.mechanism}-rmse-${chart.level}`, title));
               return bars;
             }),
           );
