@@ -33,7 +33,9 @@ const box = (page, sel) =>
   }, sel);
 const overflow = (page) => page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
 
-test('phone, 390×844: Run and the RMSE cards on the first screen, no horizontal scroll, the form in a sheet; tablet side by side', { timeout: 300_000 }, async () => {
+test('phone, 390×844: Run and the RMSE cards on the first screen, no horizontal scroll, the form in a sheet; tablet side by side', {
+  timeout: 300_000,
+}, async () => {
   const page = await at(PHONE, '');
   await waitForRuns(page, 1);
   const run = await box(page, '#run');
@@ -116,15 +118,20 @@ test('the theme toggle switches light and dark whatever the system says', { time
   const page = await at(DESKTOP, `#s=${SHORT}`, 'light');
   await waitForRuns(page, 1);
   const bg = () => page.evaluate(() => getComputedStyle(document.documentElement).backgroundColor);
-  const light = await bg();
-  await page.click('#theme'); // auto -> light
-  assert.equal(await bg(), light);
-  await page.click('#theme'); // light -> dark
-  assert.notEqual(await bg(), light);
-  assert.deepEqual((await axe(page)).violations, [], 'dark by the toggle');
-  await page.click('#theme'); // back to auto
-  assert.equal(await bg(), light);
-  await page.close();
+  try {
+    const light = await bg();
+    await page.click('#theme'); // auto -> light
+    assert.equal(await bg(), light);
+    await page.click('#theme'); // light -> dark
+    assert.notEqual(await bg(), light);
+    assert.deepEqual((await axe(page)).violations, [], 'dark by the toggle');
+    await page.click('#theme'); // back to auto
+    assert.equal(await bg(), light);
+  } finally {
+    // The choice is kept in localStorage, which the tests' pages share.
+    await page.evaluate(() => localStorage.removeItem('mbkf-theme'));
+    await page.close();
+  }
 });
 
 test('print: a handout with the scenario, the cards and the current view, without the controls', { timeout: 300_000 }, async () => {

@@ -7,7 +7,20 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { DOTTED, SOLID, methodDash, methodStyle } from '../../www/js/palette.js';
 
-const METHODS = ['errorEKF', 'AerrorEKF', 'AerrorEKF_SH', 'errorEKF_SHaug', 'AerrorEKF_SHaug', 'errorEKF_CF', 'errorEKF_EJ', 'DEKF', 'UKF', 'CEKF', 'CEKF_TR', 'SCKF'];
+const METHODS = [
+  'errorEKF',
+  'AerrorEKF',
+  'AerrorEKF_SH',
+  'errorEKF_SHaug',
+  'AerrorEKF_SHaug',
+  'errorEKF_CF',
+  'errorEKF_EJ',
+  'DEKF',
+  'UKF',
+  'CEKF',
+  'CEKF_TR',
+  'SCKF',
+];
 const SIMULATIONS = {
   normal: [
     [1, 0, 0],
