@@ -8,7 +8,7 @@
 
 use super::failure::{Failure, Res};
 use clap::Args;
-use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
+use mbkf::experiment::scenario::{default_warmup, Mechanism, Scenario, Sensors};
 use mbkf::filter::ShapingRule;
 use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
@@ -136,8 +136,8 @@ pub struct Timing {
     /// file's].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
-    /// Statistics use t >= warmup (s); must be below the duration [default: 20, the paper's;
-    /// `run SCENARIO.json`: the file's].
+    /// Statistics use t >= warmup (s); must be below the duration [default: min(20, duration / 5),
+    /// the paper's 20 s for its 180 s; `run SCENARIO.json`: the file's].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub warmup: Option<f64>,
 }
@@ -146,7 +146,17 @@ pub const TIMING: &[FieldFlag<Timing>] = &[
     FieldFlag {
         flag: "--duration",
         field: "duration",
-        apply: |a, sc| Ok(a.duration.map(|d| sc.duration = d).is_some()),
+        apply: |a, sc| {
+            let Some(d) = a.duration else {
+                return Ok(false);
+            };
+            // A warm-up on the default rule follows the new duration, unless --warmup sets it.
+            if a.warmup.is_none() && sc.warmup == default_warmup(sc.duration) {
+                sc.warmup = default_warmup(d);
+            }
+            sc.duration = d;
+            Ok(true)
+        },
     },
     FieldFlag {
         flag: "--warmup",

@@ -172,7 +172,7 @@ pub fn parameters() -> Vec<Parameter> {
     vec![
         P::new("dt", "Integration step", "s", Some(d.dt), "Step of the trapezoidal integrator and of the observer; readings come every sampleEvery steps.").min(0.0, true).max(MAX_DT, false),
         P::new("duration", "Duration", "s", Some(d.duration), "Simulated time: at least limits.minSteps and at most limits.maxSteps steps of dt.").min(0.0, true),
-        P::new("warmup", "Warm-up", "s", Some(d.warmup), "Statistics use t >= warmup (lets the adaptive methods settle); must be less than the duration.").min(0.0, false).max_field("duration", true),
+        P::new("warmup", "Warm-up", "s", Some(d.warmup), "Statistics use t >= warmup (lets the adaptive methods settle); must be less than the duration. Default: min(20 s, duration / 5).").min(0.0, false).max_field("duration", true),
         P::new("seed", "Noise seed", "", Some(f64::from(d.seed)), "Seed of the sensor noise: the same seed gives the same readings on every platform.").min(0.0, false).max(f64::from(u32::MAX), false).integer(),
         P::new("sampleEvery", "Steps between readings", "", Some(d.sample_every as f64), "1: a reading every step (200 Hz at dt = 5 ms).").min(1.0, false).integer(),
         // Its absence for a custom linkage is check_ranges' own rule.

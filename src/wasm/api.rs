@@ -159,6 +159,13 @@ pub fn random_seed() -> Result<u32, JsValue> {
     Ok(u32::from_le_bytes(b))
 }
 
+/// The warm-up of a scenario of `duration` s that gives none (docs/API.md,
+/// "warmup"): the core's one rule, for the page's form.
+#[wasm_bindgen(js_name = defaultWarmup)]
+pub fn default_warmup(duration: f64) -> f64 {
+    crate::experiment::scenario::default_warmup(duration)
+}
+
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {

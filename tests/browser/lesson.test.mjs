@@ -8,9 +8,10 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { axe, b64, openPage, playground, screenshot, showView, waitForRuns } from './helpers.mjs';
+import { axe, b64, openPage, playground, screenshot, showView, typeInto, waitForRuns } from './helpers.mjs';
+import { defaultWarmup } from '../../www/js/scenario.js';
 
-const env = playground();
+const env = playground({ api: true });
 const PHONE = { width: 390, height: 844 };
 const TABLET = { width: 768, height: 1024 };
 const DESKTOP = { width: 1400, height: 1000 };
@@ -80,8 +81,26 @@ test('a short hand-written link opens its scenario, the warm-up scaled to its du
   assert.equal(s.warmup, 2.4, 'min(20 s, duration / 5)');
   assert.equal(await page.locator('.notice.warn').count(), 0);
   assert.equal(await page.isDisabled('#run'), false);
+  assert.equal(await page.inputValue('#f-warmup'), '2.4');
+  // In the form: a warm-up on the rule follows the duration; one typed off it stays.
+  await typeInto(page, '#f-duration', '10');
+  assert.equal(await page.inputValue('#f-warmup'), '2');
+  await page.waitForSelector('body[data-form="valid"]', { state: 'attached' });
+  assert.equal(await page.isDisabled('#run'), false, 'a 10 s run can run');
+  await typeInto(page, '#f-warmup', '3');
+  await typeInto(page, '#f-duration', '30');
+  assert.equal(await page.inputValue('#f-warmup'), '3');
+  // An explicit warm-up too long is an error at its field.
+  await typeInto(page, '#f-warmup', '40');
+  await page.waitForSelector('body[data-form="invalid"]', { state: 'attached' });
+  assert.match(await page.textContent('#f-warmup-err'), /\S/);
   assert.deepEqual(page.errors, []);
   await page.close();
+});
+
+test('the page’s warm-up rule is the core’s (defaultWarmup of the wasm API)', () => {
+  for (const d of [0.05, 1, 7.3, 10, 12, 99.99, 100, 100.01, 180, 3600]) assert.equal(defaultWarmup(d), env.api.defaultWarmup(d), `duration ${d}`);
+  assert.equal(env.api.defaultScenario().warmup, 20);
 });
 
 test('axe-core finds no violation in light and dark, full page and embed, phone and desktop', { timeout: 600_000 }, async () => {

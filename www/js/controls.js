@@ -3,7 +3,7 @@
 // and reports local problems (unparsable text). Problems from the API's
 // validation are shown at the field whose path they name.
 import { h, replace } from './dom.js';
-import { clone, getPath, setPath, isObject } from './scenario.js';
+import { clone, defaultWarmup, getPath, setPath, isObject } from './scenario.js';
 import { linkageOf, barLength, elementsOf } from './meta.js';
 import { unit as fmtUnit } from './format.js';
 import { parseNumber, show } from './number.js';
@@ -128,12 +128,29 @@ export class Controls {
         this.local.set(path, 'must be a whole number');
       } else {
         this.local.delete(path);
+        const before = this.scenario.duration;
         setPath(this.scenario, path, v.value);
+        if (path === 'duration') this.followWarmup(before);
       }
       this.markLocal(path);
       this.changed();
     });
     return wrap;
+  }
+
+  /**
+   * A warm-up on the default rule for the duration `before` follows the new
+   * duration (defaultWarmup); one typed off the rule stays as typed.
+   */
+  followWarmup(before) {
+    const f = this.fields.get('warmup');
+    if (!f || this.local.has('warmup') || this.scenario.warmup !== defaultWarmup(before)) return;
+    const w = defaultWarmup(this.scenario.duration);
+    if (!Number.isFinite(w)) return;
+    this.scenario.warmup = w;
+    f.exact = w;
+    f.shown = show(w);
+    f.input.value = f.shown;
   }
 
   markLocal(path) {

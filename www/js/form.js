@@ -3,7 +3,7 @@
 // run after an edit, and whether the shown result is stale. The form's
 // scenario goes into the state (state.scenario) at every edit.
 import { h, $, replace } from './dom.js';
-import { clone, merge, canonical } from './scenario.js';
+import { clone, scenarioOver, canonical } from './scenario.js';
 import { EMBED, controls, firstIssue, formIssues, formValid, metaWorker, setAutorun, setFormState, state, subscribe, update } from './state.js';
 
 const VALIDATE_DELAY_MS = 120;
@@ -34,7 +34,7 @@ export function wireForm({ load, run }) {
   ex.addEventListener('change', () => {
     const e = examples[Number(ex.value)];
     ex.value = '';
-    if (e) load(merge(meta.defaults, e.patch));
+    if (e) load(scenarioOver(meta.defaults, e.patch));
   });
   $('#reset').addEventListener('click', () => load(meta.defaults));
   $('#controls-form').addEventListener('submit', (e) => e.preventDefault());

@@ -35,6 +35,24 @@ export function merge(base, patch) {
   return out;
 }
 
+/**
+ * The default warm-up of a run of `duration` s: min(20 s, duration / 5),
+ * the core's `default_warmup` (docs/API.md, `defaultWarmup`), which
+ * tests/browser/lesson.test.mjs holds this copy to.
+ */
+export const defaultWarmup = (duration) => Math.min(20, duration / 5);
+
+/**
+ * The scenario `patch` stands for over `defaults` (a link's, a file's, an
+ * example's): a patch without a warm-up takes the default warm-up of its
+ * duration, as the core does with a scenario without one.
+ */
+export function scenarioOver(defaults, patch) {
+  const out = merge(defaults, patch);
+  if (!Object.hasOwn(patch, 'warmup') && Number.isFinite(out.duration)) out.warmup = defaultWarmup(out.duration);
+  return out;
+}
+
 export function toBase64Url(text) {
   const bytes = new TextEncoder().encode(text);
   let bin = '';
@@ -89,7 +107,7 @@ export function decodeScenario(value, defaults) {
   if (value.length > MAX_URL_SCENARIO) throw new Error(`the scenario in the link is too long (${value.length} characters)`);
   const patch = isJsonForm(value) ? parseJsonForm(value) : parseCompactForm(value);
   if (!isObject(patch)) throw new Error('the scenario in the link is not a JSON object');
-  return merge(defaults, patch);
+  return scenarioOver(defaults, patch);
 }
 
 function parseCompactForm(value) {

@@ -3,7 +3,7 @@
 // and in, and the shown result's downloads (formatted in the meta worker,
 // export.js).
 import { h, $, download } from './dom.js';
-import { isObject, merge } from './scenario.js';
+import { isObject, scenarioOver } from './scenario.js';
 import { metaWorker, state } from './state.js';
 import { VIEWS, viewTitle } from './views/index.js';
 import { shareUrl } from './url.js';
@@ -78,7 +78,7 @@ export async function importScenario(file, load) {
     if (file.size > 1 << 20) throw new Error('the file is larger than 1 MB');
     const parsed = JSON.parse(await file.text());
     if (!isObject(parsed)) throw new Error('it is not a JSON object');
-    load(merge(state.meta.defaults, parsed));
+    load(scenarioOver(state.meta.defaults, parsed));
     notice(`Loaded ${file.name}.`, 'info');
   } catch (err) {
     notice(`Could not open ${file.name}: ${err.message}.`, 'error');

@@ -218,6 +218,17 @@ impl Default for FilterParams {
     }
 }
 
+/// The warm-up of a run of `duration` s when its scenario gives none: the
+/// paper's 20 s, or a fifth of a run shorter than 100 s, so that a short
+/// run keeps most of its record (docs/API.md, `defaultWarmup`). The one rule of
+/// the CLI, the scenario files and the wasm API (`defaultWarmup`).
+pub fn default_warmup(duration: f64) -> f64 {
+    DEFAULT_WARMUP.min(duration / 5.0)
+}
+
+/// The paper's warm-up (s), the default of a run of 100 s or more.
+pub const DEFAULT_WARMUP: f64 = 20.0;
+
 /// A three-simulation scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
@@ -236,7 +247,8 @@ pub struct Scenario {
     /// Simulated time (s): between MIN_STEPS and MAX_STEPS steps of dt.
     #[schemars(extend("exclusiveMinimum" = 0.0))]
     pub duration: f64,
-    /// Statistics use t >= warmup (s); below the duration.
+    /// Statistics use t >= warmup (s); below the duration. Absent: the
+    /// default warm-up of the duration, min(20 s, duration / 5).
     #[schemars(range(min = 0.0))]
     pub warmup: f64,
     /// Seed of the sensor noise.
@@ -267,7 +279,7 @@ impl Default for Scenario {
             model_errors: ModelErrors::default(),
             dt: 0.005,
             duration: 180.0,
-            warmup: 20.0,
+            warmup: default_warmup(180.0),
             seed: 1,
             sample_every: 1,
             filter: FilterParams::default(),
@@ -298,7 +310,7 @@ impl Scenario {
     /// (path "" for the whole text): the CLI and the wasm API both parse
     /// scenarios here.
     pub fn parse(text: &str) -> std::result::Result<Self, FieldError> {
-        let scenario = parse_located(text, "after the scenario: ")?;
+        let mut scenario: Self = parse_located(text, "after the scenario: ")?;
         let value: serde_json::Value =
             serde_json::from_str(text).map_err(|e| FieldError::new("", e.to_string()))?;
         if let Some(path) = list_for_object(&value) {
@@ -313,6 +325,9 @@ impl Scenario {
                     "invalid type: a list, expected an object with named fields",
                 )
             });
+        }
+        if value.get("warmup").is_none() {
+            scenario.warmup = default_warmup(scenario.duration);
         }
         Ok(scenario)
     }
