@@ -1,12 +1,15 @@
 //! The default warm-up rule (docs/API.md, `defaultWarmup`): a scenario
 //! without a warm-up takes min(20 s, duration / 5); an explicit one is
 //! kept, and one at or beyond the duration is still refused at `warmup`.
+use mbkf::experiment::monitor::NativeClock;
+use mbkf::experiment::run::run;
 use mbkf::experiment::scenario::{default_warmup, Scenario};
-use mbkf::experiment::simulation::Setup;
 
-/// The checks a run makes before it starts: Ok, or the problems' text.
+/// A run of `s` (its checks first): Ok, or the problems' text.
 fn check(s: &Scenario) -> Result<(), String> {
-    Setup::new(s).map(|_| ()).map_err(|e| e.to_string())
+    run(s, 2, &mut NativeClock::default())
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 #[test]
@@ -22,7 +25,7 @@ fn the_rule_is_the_papers_20_s_or_a_fifth_of_a_shorter_run() {
 fn a_scenario_without_a_warmup_takes_the_rule_of_its_duration() {
     let short = Scenario::parse(r#"{"mechanism":"pendulum","duration":12}"#).unwrap();
     assert_eq!(short.warmup, 2.4);
-    assert_eq!(check(&short), Ok(()), "a 12 s run is accepted");
+    assert_eq!(check(&short), Ok(()), "a 12 s run is accepted and runs");
     assert_eq!(Scenario::parse("{}").unwrap().warmup, 20.0);
     assert_eq!(Scenario::parse(r#"{"duration":60}"#).unwrap().warmup, 12.0);
 }
