@@ -1,4 +1,4 @@
-//! The continuous-time EKF (src/filter/continuous.rs) against references
+//! The continuous-time EKF (src/filter/continuous/) against references
 //! written here independently with plain nalgebra:
 //!
 //! - the continuous algebraic Riccati equation, solved twice (the matrix sign
@@ -1109,7 +1109,7 @@ fn the_reading_time_scales_each_sensors_intensity_by_its_kind() {
 #[test]
 fn the_presets_reading_times_run_the_precise_sensor_sets() {
     use mbkf::experiment::levels::{Level, PerLevel};
-    use mbkf::study::observers::run_compare_scenario;
+    use mbkf::study::compare::run_compare_scenario;
     for mechanism in ["four-bar", "five-bar"] {
         for set in ["gyro-crank", "gyro-coupler", "accelerometers"] {
             for method in ["CEKF", "CEKF_TR"] {

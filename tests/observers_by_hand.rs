@@ -6,7 +6,7 @@
 //! The linkage is a nonlinear pendulum: one uniform bar of mass `M` and
 //! length `LEN` from a fixed point to a moving point, its angle `theta` (from
 //! the x axis) the DOF, gravity `-G` along y and viscous damping `C` at the
-//! DOF. The mass model of `src/model/linkage/mod.rs` (a uniform rod: `m/3`
+//! DOF. The mass model of `src/model/linkage/compile/mass.rs` (a uniform rod: `m/3`
 //! on each moving end's axes, `m g / 2` of gravity at it) gives the moving
 //! end `M/3` on each axis, hence the kinetic energy `1/2 (M LEN^2 / 3)
 //! thetad^2`, and the generalized gravity force `(M/2)(-G) LEN cos theta`:
@@ -529,7 +529,7 @@ const CEKF_GYRO_STD: f64 = 0.05;
 
 /// CEKF_TR and CEKF, one step from the observer's initial state, equal
 /// the trapezoidal solution of the continuous filter's equations
-/// (src/filter/continuous.rs), solved here by fixed-point iteration to
+/// (src/filter/continuous/), solved here by fixed-point iteration to
 /// round-off; 1e-9 in the state (the observer's Newton tolerance), 1e-10 in the variances.
 ///
 /// ```text

@@ -15,7 +15,7 @@
 //!   (`augmented.rs`).
 //!
 //! - `extended.rs` (the total-state discrete EKF with the SCKF's
-//!   constraint passes), `unscented.rs` (the scaled UKF), `continuous.rs`
+//!   constraint passes), `unscented.rs` (the scaled UKF), `continuous/`
 //!   (the continuous-time EKF, CEKF and CEKF_TR): the other observers'
 //!   filters, each generic over its own small model trait.
 //!

@@ -4,7 +4,7 @@ use nalgebra::DMatrix;
 
 /// A sparse matrix by rows (compressed sparse rows). A linkage's mass
 /// matrix in natural coordinates has 2-4 non-zeros per row of a point's
-/// coordinate and none in the DOF angles' rows (src/model/linkage/mod.rs),
+/// coordinate and none in the DOF angles' rows (src/model/linkage/compile/mass.rs),
 /// and every step multiplies by it some ten times.
 #[derive(Debug, Clone)]
 pub struct SparseRows {
