@@ -1,6 +1,6 @@
 //! The paper's studies: scenarios, the window sweep on shared simulations,
 //! the reference values against the rendered tables, and the Markdown
-//! tables. (How numbers are written: `src/study/table.rs`'s tests.)
+//! tables. (How numbers are written: `src/study/report.rs`'s tests.)
 
 use mbkf::experiment::run::{run, run_method, Monitor, NativeClock, MAX_HISTORY_POINTS};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};

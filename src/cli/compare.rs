@@ -12,8 +12,8 @@ use mbkf::experiment::simulation::Setup;
 use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
 use mbkf::observers::Method;
+use mbkf::study::compare::{run_compare_scenario, CompareSpec, ObserverComparison};
 use mbkf::study::markdown::compare_markdown;
-use mbkf::study::observers::{run_compare_scenario, CompareSpec, ObserverComparison};
 use rayon::prelude::*;
 use std::time::Instant;
 

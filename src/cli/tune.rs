@@ -13,7 +13,7 @@ use mbkf::experiment::simulation::Setup;
 use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
 use mbkf::observers::Method;
-use mbkf::study::observers::run_compare_scenario;
+use mbkf::study::compare::run_compare_scenario;
 use mbkf::study::tuning::{tune, tuning_markdown, TuneSpec};
 use rayon::prelude::*;
 

@@ -2,7 +2,7 @@
 //! verdict on the runs (built by `tables.rs`).
 
 use crate::study::reference::PaperReference;
-use crate::study::table::NumberFormat;
+use crate::study::report::NumberFormat;
 use serde::Serialize;
 
 /// A piece of a claim's detail: text, or a number with its format.

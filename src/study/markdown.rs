@@ -4,10 +4,10 @@
 
 use crate::experiment::levels::{Level, PerLevel};
 use crate::observers::Method;
-use crate::study::comparison::{PaperRow, PaperStudy};
+use crate::study::paper::{PaperRow, PaperStudy};
 use crate::study::reference::paper_reference;
+use crate::study::report::{markdown_table, sig3, Cell, NumberFormat, Table};
 use crate::study::seeds::{SeedsRow, SeedsStudy, SeedsSweep, SeedsSweepCell, Stat};
-use crate::study::table::{markdown_table, sig3, Cell, NumberFormat, Table};
 use crate::study::window::{Sweep, SweepCell};
 use crate::study::{level_column, mechanism_name, sensors_name};
 use std::fmt::Write as _;
@@ -440,7 +440,7 @@ pub fn seeds_sweep_markdown(sw: &SeedsSweep) -> String {
 
 /// The observers' comparison (`mbkf compare`): one table per mechanism and
 /// sensor set, a row per method and DOF, then the failures.
-pub fn compare_markdown(c: &crate::study::observers::ObserverComparison) -> String {
+pub fn compare_markdown(c: &crate::study::compare::ObserverComparison) -> String {
     use crate::experiment::levels::Level;
     let cell = |s: &Stat, seeds: usize| {
         if seeds > 1 {

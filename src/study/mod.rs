@@ -1,20 +1,21 @@
-//! The paper's studies, one file per concern:
+//! The paper's studies, one file per concern (a subcommand's study is
+//! named for it):
 //!
-//! - `comparison.rs`: Section 3.2, both mechanisms x the four sensor sets
-//!   x the three methods;
-//! - `window.rs`: Section 3.1, the window study (Tables 4-5);
+//! - `paper.rs`: Section 3.2, both mechanisms x the four sensor sets
+//!   x the three methods (`mbkf paper`);
+//! - `window.rs`: Section 3.1, the window study (Tables 4-5, `mbkf sweep`);
 //! - `reference.rs`: the values the paper reports, the one table of them;
 //! - `seeds.rs`: statistics of both studies over noise seeds;
-//! - `observers.rs`: which observer, every method compared on the same
+//! - `compare.rs`: which observer, every method compared on the same
 //!   scenarios (`mbkf compare`); `tuning.rs`: the plant-noise search
 //!   (`mbkf tune`);
 //! - `mixed_sets.rs`: sensor sets of two kinds; `robust_eval.rs`: the
 //!   robust shaping rule on them and on the paper's sets (`mbkf robust-eval`);
-//! - `table.rs`: the one table model (columns, cells, number format),
+//! - `report.rs`: the one table model (columns, cells, number format),
 //!   written as Markdown, JSON and CSV;
 //! - `markdown.rs`: the studies as Markdown (the CLI, the wasm API,
 //!   docs/RESULTS.md);
-//! - `tables.rs` and `claims.rs`: the page's Paper view (its tables, the
+//! - `tables/` and `claims.rs`: the page's Paper view (its tables, the
 //!   paper's claims checked on the runs, the comparison CSV).
 //!
 //! Nothing here spawns threads, touches files or reads a clock: every
@@ -25,22 +26,22 @@
 //! (for WebAssembly).
 
 pub mod claims;
-pub mod comparison;
+pub mod compare;
 pub mod markdown;
 pub mod mixed_sets;
-pub mod observers;
+pub mod paper;
 pub mod reference;
+pub mod report;
 pub mod robust_eval;
 pub mod seeds;
-pub mod table;
 pub mod tables;
 pub mod tuning;
 pub mod window;
 
-pub use comparison::{paper_scenarios, run_paper, run_paper_scenario, PaperRow, PaperStudy};
 pub use markdown::{paper_markdown, sweep_markdown};
+pub use paper::{paper_scenarios, run_paper, run_paper_scenario, PaperRow, PaperStudy};
 pub use reference::{paper_reference, PaperReference, ReferenceCost, ReferenceSweep};
-pub use table::{corr4, markdown_table, sig3};
+pub use report::{corr4, markdown_table, sig3};
 pub use window::{
     assemble_sweep, check_windows, default_options, run_sweep, summarize, sweep_cell,
     sweep_reference, sweep_scenario, sweep_simulations, Sweep, SweepCell,

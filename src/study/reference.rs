@@ -6,7 +6,7 @@
 
 use crate::model::sensors::ENCODER_STD;
 use crate::observers::Method;
-use crate::study::table::NumberFormat;
+use crate::study::report::NumberFormat;
 use crate::study::{PAPER_MECHANISMS, SWEEP_ML, SWEEP_SH};
 use serde::Serialize;
 

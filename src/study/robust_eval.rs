@@ -10,8 +10,8 @@
 //! [`EvalPiece`], run by [`run_compare_scenario`]; the CLI runs them in
 //! parallel and [`RobustEvaluation::from_runs`] assembles them.
 
+use super::compare::CompareRun;
 use super::mixed_sets::{mixed_set_names, preset_mixed_specs};
-use super::observers::CompareRun;
 use crate::error::Result;
 use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::result::MethodSummary;
@@ -22,7 +22,7 @@ use crate::model::sensors::SET_NAMES;
 use crate::observers::Method;
 use serde::Serialize;
 
-pub use super::observers::run_compare_scenario;
+pub use super::compare::run_compare_scenario;
 
 /// Force and acceleration RMSE of AerrorEKF_SH (mean over the seeds) over
 /// AerrorEKF's, on every DOF of every set: at most this.

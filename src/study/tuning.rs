@@ -24,7 +24,7 @@ use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::run::{Monitor, Rmse};
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
 use crate::observers::Method;
-use crate::study::observers::{run_compare_scenario, CompareRun};
+use crate::study::compare::{run_compare_scenario, CompareRun};
 use crate::study::seeds::Stat;
 use serde::Serialize;
 
@@ -341,7 +341,7 @@ pub fn run_in_sequence(
 
 /// The search as Markdown: the grid, the choice and its judgement.
 pub fn tuning_markdown(t: &Tuning) -> String {
-    use crate::study::table::{markdown_table, sig3};
+    use crate::study::report::{markdown_table, sig3};
     let what = match t.tuned {
         Tuned::PlantNoise => "plant noise",
         Tuned::ReadingTime => "reading time",

@@ -607,7 +607,7 @@ export interface SeedsStudy {
   seeds: number[];
   rows: SeedsRow[];
 }
-/** How the page writes a number of the Paper view's tables (src/study/table.rs `NumberFormat`). */
+/** How the page writes a number of the Paper view's tables (src/study/report.rs `NumberFormat`). */
 export type TableFormat =
   | { kind: "sig3" }
   | { kind: "fixed"; decimals: number; suffix: string }

@@ -9,7 +9,7 @@ use crate::observers::{Method, PAPER_METHODS};
 use crate::study::claims::{encoder_claim, majority_claim, median, median_claim, Claims};
 use crate::study::level_column;
 use crate::study::reference::PaperReference;
-use crate::study::table::{Cell, Table};
+use crate::study::report::{Cell, Table};
 
 /// The accuracy section of `mechanism` from the single-seed runs, and its
 /// CSV rows.

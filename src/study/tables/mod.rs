@@ -3,7 +3,7 @@
 //! studies and, optionally, the study over seeds and rules, the figures'
 //! data, the tables with the paper's values alongside, the paper's claims
 //! with their verdicts ([`crate::study::claims`]), and the rows of the
-//! comparison CSV, all in the one table model ([`crate::study::table`]).
+//! comparison CSV, all in the one table model ([`crate::study::report`]).
 //!
 //! Any subset of the runs may be given (the page draws while its workers
 //! still run): a missing value is `None` and a claim is checked on the
@@ -20,15 +20,15 @@ use crate::model::sensors::SET_NAMES;
 use crate::observers::Method;
 use crate::study::claims::Claims;
 use crate::study::reference::PaperReference;
+use crate::study::report::th;
 use crate::study::seeds::SeedsStudy;
-use crate::study::table::th;
 use crate::study::window::Sweep;
 use crate::study::{mechanism_name, paper_reference, sensors_name, PAPER_MECHANISMS};
 use serde::ser::SerializeStruct;
 use serde::{Serialize, Serializer};
 
 pub use crate::study::claims::{Claim, Piece};
-pub use crate::study::table::{Cell, HeaderCell, NumberFormat, Table};
+pub use crate::study::report::{Cell, HeaderCell, NumberFormat, Table};
 
 /// A titled group of tables, with the claims checked on them.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -6,8 +6,8 @@ use crate::experiment::levels::{Level, PerLevel};
 use crate::observers::{Method, PAPER_METHODS};
 use crate::study::claims::{encoder_claim, majority_claim, median, median_claim, Claims};
 use crate::study::reference::PaperReference;
+use crate::study::report::{th, Cell, NumberFormat, Table};
 use crate::study::seeds::SeedsStudy;
-use crate::study::table::{th, Cell, NumberFormat, Table};
 use crate::study::{level_column, PAPER_MECHANISMS};
 
 /// Per mechanism: the RMSE over seeds (mean ± std) and the claims checked

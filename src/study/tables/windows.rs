@@ -4,7 +4,7 @@
 use super::{Runs, TableGroup};
 use crate::observers::Method;
 use crate::study::reference::PaperReference;
-use crate::study::table::{th, Cell, HeaderCell, Table};
+use crate::study::report::{th, Cell, HeaderCell, Table};
 use crate::study::window::{Sweep, SweepCell};
 use crate::study::{mechanism_name, sensors_name};
 

@@ -319,7 +319,7 @@ export const paperView = {
   },
 };
 
-/** A number in a table's or claim's format (src/study/table.rs `NumberFormat`). */
+/** A number in a table's or claim's format (src/study/report.rs `NumberFormat`). */
 function formatter(f) {
   if (f.kind === 'sig3') return (v) => num(v);
   if (f.kind === 'fixed') return (v) => (Number.isFinite(v) ? `${fixed(v, f.decimals)}${f.suffix}` : '…');
