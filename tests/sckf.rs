@@ -77,6 +77,48 @@ fn the_position_error_is_sane() {
     }
 }
 
+/// From the model's initial error (the crank off by pi/16 rad), every
+/// DOF's position error is below the encoder's std from 0.05 s on (10
+/// steps), over the first 2 s, on both presets' encoder sets (DEKF: from
+/// 0.015 s on the four-bar). With the prior already on the manifold
+/// (`P0 = J (p0 I) J^T` plus the small regularization alone) the passes
+/// read the first correction's curvature as a measurement of the crank:
+/// its error stayed 0.11 rad for 0.05 s and last crossed the bound at
+/// 0.4 s (docs/ALGORITHMS.md, "SCKF").
+#[test]
+fn the_start_from_the_model_error_reaches_the_encoder_bound_within_50_ms() {
+    const WITHIN: f64 = 0.05;
+    for mechanism in ["four-bar", "five-bar"] {
+        let s = sims(mechanism, "encoder", 2.0);
+        let (g, dt) = (s.truth.g, s.setup.scenario.dt);
+        let mut obs = s.observer(Method::from_name("SCKF").unwrap()).unwrap();
+        let mut last_above = 0.0_f64;
+        let mut worst_at_start = 0.0_f64;
+        for k in 1..=s.setup.steps {
+            obs.step(s.reading(k), "SCKF").unwrap();
+            let q = &obs.state().q;
+            let nd = q.len() - g;
+            for j in 0..g {
+                let e = (q[nd + j] - s.truth.z[k * g + j]).abs();
+                if k == 1 {
+                    worst_at_start = worst_at_start.max(e);
+                }
+                if e >= ENCODER_STD {
+                    last_above = k as f64 * dt;
+                }
+            }
+        }
+        eprintln!(
+            "{mechanism}: error after the first step {worst_at_start:.4} rad, \
+             last above the encoder's std at {last_above:.3} s"
+        );
+        assert!(
+            last_above <= WITHIN,
+            "{mechanism}: a DOF's error was above {ENCODER_STD} rad at {last_above} s"
+        );
+    }
+}
+
 /// `H = dh/d(q, qd)` against central differences of `h`, at a state off
 /// the constraints: exact for encoders and gyroscopes; for accelerometers
 /// exact on the columns that do not move the DOFs (the dependent

@@ -1,6 +1,6 @@
 //! SCKF: the smoothly constrained Kalman filter on all natural coordinates
-//! (docs/design OBSERVER-FAMILY.md, section 5; De Geeter et al. 1997,
-//! Teixeira et al. 2009), on `filter::ExtendedFilter` with its
+//! (docs/ALGORITHMS.md, "SCKF"; De Geeter et al. 1997, Teixeira et al.
+//! 2009), on `filter::ExtendedFilter` with its
 //! [`SmoothConstraints`] passes (defaults `a = 0.1`, `b = 10`, 5 passes,
 //! tolerance `1e-3`).
 //!
@@ -42,9 +42,15 @@
 //!   only (`dqdd = R (A dz + B dzd)`); the change of `R` and of `Rdot zd`
 //!   with `z` at fixed `zdd` is left out (encoders and gyroscopes do not
 //!   read accelerations and their `H` is exact).
-//! - Initial covariance: `R (p0 I) R^T` on the position and velocity blocks
-//!   (the DOFs' `p0` carried to every coordinate at the initial state) plus
-//!   the same regularization.
+//! - Initial covariance: `J (p0 I) J^T` (the DOFs' `p0` carried to every
+//!   coordinate at the initial state) plus the regularization, plus `p0` on
+//!   each dependent position: the prior the passes act on is not already
+//!   constrained. The first correction moves the DOFs a long way along the
+//!   tangent at `x-`; the passes must put the curvature's residual on the
+//!   dependent positions, not read it as a measurement of the DOFs (which
+//!   collapsed the crank's variance to 1e-7 rad² at the first step: the
+//!   encoder was then ignored, and the crank stayed off by more than the
+//!   encoder's std until 0.4 s). docs/ALGORITHMS.md, "SCKF".
 
 use super::{ConstraintResidual, Estimator, ObserverInput};
 use crate::filter::{DiscreteModel, ExtendedFilter, SmoothConstraints};
@@ -83,7 +89,9 @@ pub fn build(input: &ObserverInput) -> Result<Box<dyn Estimator>, String> {
     x0[n..].copy_from_slice(&input.initial.qd);
     model.report_at(&x0)?;
     // P0 = J (p0 I) J^T: the DOFs' initial variance carried to every
-    // coordinate along the constraint manifold.
+    // coordinate along the constraint manifold; then the regularization and
+    // the dependent positions' own p0 off it (the module's doc, "Initial
+    // covariance").
     let mut p0 = DMatrix::zeros(2 * n, 2 * n);
     let j = &model.tangent_map;
     for col in 0..2 * g {
@@ -94,6 +102,9 @@ pub fn build(input: &ObserverInput) -> Result<Box<dyn Estimator>, String> {
         }
     }
     model.regularize(&mut p0);
+    for i in 0..model.nd {
+        p0[(i, i)] += o.initial_covariance;
+    }
     let mut q = DMatrix::zeros(2 * n, 2 * n);
     model.plant_noise_into(o.plant_noise, &mut q);
     let filter = ExtendedFilter::new(model, x0, p0, q, Some(SmoothConstraints::default()))?;
