@@ -1004,7 +1004,7 @@ fn the_linearized_start_solves_a_linear_step() {
 use mbkf::experiment::run::{NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::Setup;
-use mbkf::model::sensors::{SensorSpec, ACCELEROMETER_STD, ENCODER_STD, GYROSCOPE_STD};
+use mbkf::model::sensors::{SensorKind, SensorSpec, ACCELEROMETER_STD, ENCODER_STD, GYROSCOPE_STD};
 use mbkf::observers::cekf::ReadingTimes;
 use mbkf::observers::Method;
 
@@ -1066,12 +1066,10 @@ fn the_reading_time_scales_each_sensors_intensity_by_its_kind() {
     ];
     let sims = four_bar_sims(Sensors::Custom(specs), 2.0);
     let (te, tg, ta) = (200.0, 300.0, 700.0);
-    let times = ReadingTimes {
-        encoder: te,
-        gyroscope: tg,
-        accelerometer: ta,
-        ..ReadingTimes::default()
-    };
+    let times = ReadingTimes::default()
+        .with(SensorKind::Encoder, te)
+        .with(SensorKind::Gyroscope, tg)
+        .with(SensorKind::Accelerometer, ta);
     let scaled_by = |f: &dyn Fn(f64) -> f64| {
         let mut scaled = four_bar_sims(sims.setup.scenario.sensors.clone(), 2.0);
         let stds = &mut scaled.setup.model_sensors.stds;
@@ -1087,12 +1085,10 @@ fn the_reading_time_scales_each_sensors_intensity_by_its_kind() {
         assert!(by_kind.is_some(), "{method} runs");
         let by_std = cekf_path(&scaled, method, ReadingTimes::default());
         assert_eq!(by_kind, by_std, "{method}");
-        let permuted = ReadingTimes {
-            encoder: ta,
-            gyroscope: te,
-            accelerometer: tg,
-            ..ReadingTimes::default()
-        };
+        let permuted = ReadingTimes::default()
+            .with(SensorKind::Encoder, ta)
+            .with(SensorKind::Gyroscope, te)
+            .with(SensorKind::Accelerometer, tg);
         assert_ne!(cekf_path(&sims, method, permuted), by_std, "{method}");
         let one = ReadingTimes::all(tg);
         assert_ne!(cekf_path(&sims, method, one), by_std, "{method}");

@@ -4,10 +4,9 @@
 //! page read these types; `experiment/run.rs` fills them.
 
 use crate::experiment::levels::{Level, PerLevel};
-use crate::experiment::run::sensor_label;
 use crate::experiment::scenario::Scenario;
 use crate::experiment::simulation::Setup;
-use crate::model::sensors::SensorSpec;
+use crate::model::sensors::{sensor_label, SensorSpec};
 use crate::observers::Method;
 use serde::Serialize;
 

@@ -10,7 +10,7 @@ use crate::model::linkage::presets;
 use crate::model::linkage::{
     Dynamics, Kinematics, Linkage, LinkageDescription, MotionState, Ranged,
 };
-use crate::model::sensors::SensorSet;
+use crate::model::sensors::{SensorKind, SensorSet};
 use crate::observers::cekf::ReadingTimes;
 use crate::observers::{Method, METHODS};
 use rand::{RngCore, SeedableRng};
@@ -64,26 +64,20 @@ impl Setup {
     /// The reading intensity of CEKF and CEKF_TR per sensor kind:
     /// `filter.readingTime` for every kind when given; else the preset's
     /// choice for the method and kind (`mbkf tune --reading-time`,
-    /// `model/linkage/presets.rs`), the literature's 1 s where it has none.
+    /// `model/linkage/presets.rs`), the kind's row of the sensor catalogue
+    /// (the literature's 1 s) where it has none.
     pub fn reading_times_of(&self, method: Method) -> ReadingTimes {
         let sc = &self.scenario;
         if let Some(tau) = sc.filter.reading_time {
             return ReadingTimes::all(tau);
         }
-        let tuned = |kind: &str| match &sc.mechanism {
-            Mechanism::Preset(name) => presets::tuned_reading_time(name, method.name(), kind),
+        let tuned = |kind: SensorKind| match &sc.mechanism {
+            Mechanism::Preset(name) => {
+                presets::tuned_reading_time(name, method.name(), kind.name())
+            }
             Mechanism::Custom(_) => None,
         };
-        let d = ReadingTimes::default();
-        ReadingTimes {
-            encoder: tuned("encoder").unwrap_or(d.encoder),
-            gyroscope: tuned("gyroscope").unwrap_or(d.gyroscope),
-            accelerometer: tuned("accelerometer").unwrap_or(d.accelerometer),
-            inclinometer: tuned("inclinometer").unwrap_or(d.inclinometer),
-            marker: tuned("marker").unwrap_or(d.marker),
-            marker_velocity: tuned("markerVelocity").unwrap_or(d.marker_velocity),
-            angular_accelerometer: tuned("angularAccelerometer").unwrap_or(d.angular_accelerometer),
-        }
+        ReadingTimes::from_fn(|kind| tuned(kind).unwrap_or(kind.row().reading_time))
     }
 
     /// Validates every field of `scenario` (all problems at once) and builds

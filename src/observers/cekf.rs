@@ -18,12 +18,8 @@
 use super::{leading_diagonal, Estimator, ObserverInput};
 use crate::filter::{ContinuousFilter, ContinuousModel, CovarianceRule};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
-use crate::model::sensors::{MeasurementJacobian, SensorSet, SensorSpec};
+use crate::model::sensors::{MeasurementJacobian, SensorKind, SensorSet, SensorSpec};
 use nalgebra::DMatrix;
-
-/// The literature's reading intensity `Rc = Rv` (Cuadrado et al. 2009), as
-/// a time: 1 s.
-pub const LITERATURE_READING_TIME: f64 = 1.0;
 
 /// The reading intensity of CEKF and CEKF_TR per sensor kind, as a time
 /// `tau` (s): a sensor of variance `Rv` has the intensity `Rc = tau Rv`
@@ -31,64 +27,48 @@ pub const LITERATURE_READING_TIME: f64 = 1.0;
 /// (a discrete filter's `R = Rv`); the literature's `Rc = Rv` is 1 s. A
 /// longer time trusts the readings less and slows the filter: with a
 /// precise sensor it is what keeps the gain's rate `|K H|` resolved by the
-/// step (docs/ALGORITHMS.md, "CEKF and CEKF_TR").
+/// step (docs/ALGORITHMS.md, "CEKF and CEKF_TR"). One time per row of the
+/// sensor catalogue, in its order.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReadingTimes {
-    pub encoder: f64,
-    pub gyroscope: f64,
-    pub accelerometer: f64,
-    pub inclinometer: f64,
-    pub marker: f64,
-    pub marker_velocity: f64,
-    pub angular_accelerometer: f64,
-}
+pub struct ReadingTimes([f64; SensorKind::COUNT]);
 
 impl Default for ReadingTimes {
-    /// The literature's `Rc = Rv` for every kind.
+    /// Each kind's reading time in the catalogue (the literature's
+    /// `Rc = Rv`).
     fn default() -> Self {
-        Self::all(LITERATURE_READING_TIME)
+        Self::from_fn(|kind| kind.row().reading_time)
     }
 }
 
 impl ReadingTimes {
     /// The same time for every kind.
     pub fn all(tau: f64) -> Self {
-        Self {
-            encoder: tau,
-            gyroscope: tau,
-            accelerometer: tau,
-            inclinometer: tau,
-            marker: tau,
-            marker_velocity: tau,
-            angular_accelerometer: tau,
-        }
+        Self([tau; SensorKind::COUNT])
     }
 
-    /// The time of the kind `kind` (`model::sensors::SENSOR_KINDS`).
-    pub fn of_kind(&self, kind: &str) -> Option<f64> {
-        match kind {
-            "encoder" => Some(self.encoder),
-            "gyroscope" => Some(self.gyroscope),
-            "accelerometer" => Some(self.accelerometer),
-            "inclinometer" => Some(self.inclinometer),
-            "marker" => Some(self.marker),
-            "markerVelocity" => Some(self.marker_velocity),
-            "angularAccelerometer" => Some(self.angular_accelerometer),
-            _ => None,
+    /// The time `tau(kind)` for each kind.
+    pub fn from_fn(mut tau: impl FnMut(SensorKind) -> f64) -> Self {
+        let mut times = [0.0; SensorKind::COUNT];
+        for kind in SensorKind::all() {
+            times[kind.index()] = tau(kind);
         }
+        Self(times)
+    }
+
+    /// These times with `tau` for `kind`.
+    pub fn with(mut self, kind: SensorKind, tau: f64) -> Self {
+        self.0[kind.index()] = tau;
+        self
+    }
+
+    /// The time of the kind `kind`.
+    pub fn of_kind(&self, kind: SensorKind) -> f64 {
+        self.0[kind.index()]
     }
 
     /// The time of `sensor`'s kind.
     pub fn of(&self, sensor: &SensorSpec) -> f64 {
-        match sensor {
-            SensorSpec::Encoder { .. } => self.encoder,
-            SensorSpec::Gyroscope { .. } => self.gyroscope,
-            SensorSpec::Accelerometer { .. } => self.accelerometer,
-            SensorSpec::Inclinometer { .. } => self.inclinometer,
-            SensorSpec::Marker { .. } => self.marker,
-            SensorSpec::MarkerVelocity { .. } => self.marker_velocity,
-            SensorSpec::AngularAccelerometer { .. } => self.angular_accelerometer,
-        }
+        self.of_kind(sensor.sensor_kind())
     }
 
     /// The square roots of `Rc`'s diagonal for sensors of standard

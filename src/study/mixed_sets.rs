@@ -10,7 +10,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::linkage::{presets, Linkage};
-use crate::model::sensors::{named_set, SensorSpec, ACCELEROMETER_STD};
+use crate::model::sensors::{named_set, SensorKind, SensorSpec, ACCELEROMETER_STD};
 use std::f64::consts::FRAC_PI_2;
 
 /// The sensors of one kind at each crank.
@@ -34,9 +34,11 @@ impl Piece {
     /// The kind of sensor of the piece.
     pub fn kind(self) -> &'static str {
         match self {
-            Piece::Encoder => "encoder",
-            Piece::GyroCrank | Piece::GyroCoupler => "gyroscope",
-            Piece::AccelerometersCrank | Piece::AccelerometersCoupler => "accelerometer",
+            Piece::Encoder => SensorKind::Encoder.name(),
+            Piece::GyroCrank | Piece::GyroCoupler => SensorKind::Gyroscope.name(),
+            Piece::AccelerometersCrank | Piece::AccelerometersCoupler => {
+                SensorKind::Accelerometer.name()
+            }
         }
     }
 }

@@ -9,11 +9,12 @@
 
 use crate::error::{Problems, Result};
 use crate::experiment::run::{
-    observer_options, run_method, run_observer, sensor_label, MethodSummary, Monitor, OpenLoop,
-    Rmse, Scaled, ThreeSimulations, Whiteness,
+    observer_options, run_method, run_observer, MethodSummary, Monitor, OpenLoop, Rmse, Scaled,
+    ThreeSimulations, Whiteness,
 };
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
 use crate::experiment::simulation::Setup;
+use crate::model::sensors::sensor_label;
 use crate::observers::{Method, ObserverOptions};
 use serde::Serialize;
 

@@ -8,7 +8,7 @@ use crate::experiment::run::MAX_HISTORY_POINTS;
 use crate::experiment::scenario::{MAX_STEPS, MIN_STEPS};
 use crate::experiment::simulation::Setup;
 use crate::model::linkage::{presets, Linkage, LinkageDescription, PointRef};
-use crate::model::sensors::{self, SensorSpec};
+use crate::model::sensors::{self, SensorField, SensorSpec};
 use crate::observers::methods::ShapingAddOn;
 use crate::observers::{Method, PAPER_METHODS};
 use serde::Serialize;
@@ -123,26 +123,7 @@ struct SensorKindInfo {
     label: &'static str,
     unit: &'static str,
     default_std: f64,
-    fields: Vec<SensorField>,
-}
-
-#[derive(Serialize)]
-struct SensorField {
-    name: &'static str,
-    label: &'static str,
-    /// "integer" (a DOF index), "number", "bar" (a bar name), "point" (a
-    /// point name), "choice" (one of `options`) or "boolean".
-    #[serde(rename = "type")]
-    ty: &'static str,
-    /// The values of a "choice".
-    #[serde(skip_serializing_if = "<[_]>::is_empty")]
-    options: &'static [&'static str],
-    unit: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    default: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    min: Option<f64>,
-    help: &'static str,
+    fields: &'static [SensorField],
 }
 
 #[derive(Serialize)]
@@ -218,27 +199,6 @@ fn mechanism_info(name: &str) -> Option<MechanismInfo> {
 }
 
 pub(crate) fn presets_value() -> PresetsValue {
-    let std_field = |default: f64, unit: &'static str| SensorField {
-        options: &[],
-        name: "std",
-        label: "Noise std",
-        ty: "number",
-        unit,
-        default: Some(default),
-        min: Some(0.0),
-        help:
-            "Standard deviation of the reading noise (> 0); default: docs/ALGORITHMS.md, Sensors.",
-    };
-    let bar_field = SensorField {
-        options: &[],
-        name: "bar",
-        label: "Bar",
-        ty: "bar",
-        unit: "",
-        default: None,
-        min: None,
-        help: "The name of the bar carrying the sensor.",
-    };
     PresetsValue {
         mechanisms: presets::NAMES.iter().filter_map(|n| mechanism_info(n)).collect(),
         sensor_sets: vec![
@@ -247,84 +207,17 @@ pub(crate) fn presets_value() -> PresetsValue {
             SensorSetInfo { name: "gyro-coupler", label: "Gyroscope on each coupler", help: "The angular velocity of the bar hinged at each crank's tip (rad/s)." },
             SensorSetInfo { name: "accelerometers", label: "Accelerometers at each crank tip", help: "Normal and longitudinal specific force at each crank's tip (m/s^2)." },
         ],
-        sensor_kinds: vec![
-            SensorKindInfo {
-                kind: "encoder",
-                label: "Encoder",
-                unit: "rad",
-                default_std: sensors::ENCODER_STD,
-                fields: vec![
-                    SensorField { options: &[], name: "dof", label: "DOF", ty: "integer", unit: "", default: Some(0.0), min: Some(0.0), help: "The index (0-based) of the DOF whose angle is read." },
-                    std_field(sensors::ENCODER_STD, "rad"),
-                ],
-            },
-            SensorKindInfo {
-                kind: "gyroscope",
-                label: "Gyroscope",
-                unit: "rad/s",
-                default_std: sensors::GYROSCOPE_STD,
-                fields: vec![
-                    SensorField { help: "The bar whose angular velocity is read.", ..bar_field },
-                    std_field(sensors::GYROSCOPE_STD, "rad/s"),
-                ],
-            },
-            SensorKindInfo {
-                kind: "accelerometer",
-                label: "Accelerometer",
-                unit: "m/s^2",
-                default_std: sensors::ACCELEROMETER_STD,
-                fields: vec![
-                    SensorField { options: &[], name: "bar", label: "Bar", ty: "bar", unit: "", default: None, min: None, help: "The bar carrying the accelerometer." },
-                    SensorField { options: &[], name: "distance", label: "Distance", ty: "number", unit: "m", default: None, min: Some(0.0), help: "From the bar's `from` point, between 0 and the bar's length." },
-                    SensorField { options: &[], name: "offsetAcross", label: "Offset across", ty: "number", unit: "m", default: Some(0.0), min: None, help: "Normal to the bar, +90 degrees from its direction (0: on the bar's line)." },
-                    SensorField { options: &[], name: "axisAngle", label: "Axis angle", ty: "number", unit: "rad", default: Some(0.0), min: None, help: "The axis from the bar direction: 0 along the bar, pi/2 normal to it." },
-                    SensorField { options: &[], name: "gravity", label: "Gravity", ty: "boolean", unit: "", default: None, min: None, help: "On (default): the specific force, which reads -g at rest; off: the kinematic acceleration only." },
-                    std_field(sensors::ACCELEROMETER_STD, "m/s^2"),
-                ],
-            },
-            SensorKindInfo {
-                kind: "inclinometer",
-                label: "Inclinometer",
-                unit: "rad",
-                default_std: sensors::INCLINOMETER_STD,
-                fields: vec![
-                    SensorField { help: "The bar whose absolute angle is read (from its `from` point to its `to` point, from +x).", ..bar_field },
-                    std_field(sensors::INCLINOMETER_STD, "rad"),
-                ],
-            },
-            SensorKindInfo {
-                kind: "marker",
-                label: "Marker (position)",
-                unit: "m",
-                default_std: sensors::MARKER_STD,
-                fields: vec![
-                    SensorField { options: &[], name: "point", label: "Point", ty: "point", unit: "", default: None, min: None, help: "The point whose coordinate is read (a camera marker, a linear encoder)." },
-                    SensorField { options: &["x", "y"], name: "axis", label: "Axis", ty: "choice", unit: "", default: None, min: None, help: "The coordinate read: x or y." },
-                    std_field(sensors::MARKER_STD, "m"),
-                ],
-            },
-            SensorKindInfo {
-                kind: "markerVelocity",
-                label: "Marker velocity",
-                unit: "m/s",
-                default_std: sensors::MARKER_VELOCITY_STD,
-                fields: vec![
-                    SensorField { options: &[], name: "point", label: "Point", ty: "point", unit: "", default: None, min: None, help: "The point whose velocity is read." },
-                    SensorField { options: &["x", "y"], name: "axis", label: "Axis", ty: "choice", unit: "", default: None, min: None, help: "The velocity component read: x or y." },
-                    std_field(sensors::MARKER_VELOCITY_STD, "m/s"),
-                ],
-            },
-            SensorKindInfo {
-                kind: "angularAccelerometer",
-                label: "Angular accelerometer",
-                unit: "rad/s^2",
-                default_std: sensors::ANGULAR_ACCELEROMETER_STD,
-                fields: vec![
-                    SensorField { help: "The bar whose angular acceleration is read.", ..bar_field },
-                    std_field(sensors::ANGULAR_ACCELEROMETER_STD, "rad/s^2"),
-                ],
-            },
-        ],
+        // One row per kind of the sensor catalogue (model/sensors/catalogue.rs).
+        sensor_kinds: sensors::CATALOGUE
+            .iter()
+            .map(|r| SensorKindInfo {
+                kind: r.name,
+                label: r.label,
+                unit: r.unit,
+                default_std: r.default_std,
+                fields: r.fields,
+            })
+            .collect(),
         // The paper's three (the default scenario's); methodDetails lists every method.
         methods: PAPER_METHODS.iter().map(|m| m.name()).collect(),
         method_details: Method::all()

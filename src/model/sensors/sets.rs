@@ -1,0 +1,79 @@
+//! The paper's named sensor sets (Figure 2), on any linkage.
+
+use super::{SensorSpec, ACCELEROMETER_STD, ENCODER_STD, GYROSCOPE_STD};
+use crate::error::Result;
+use crate::model::linkage::Linkage;
+use std::f64::consts::FRAC_PI_2;
+
+/// The paper's named sensor sets (Figure 2), defined for any linkage from
+/// its DOF bars ("cranks"): `encoder` (one per DOF), `gyro-crank` (on each
+/// crank), `gyro-coupler` (on the bar hinged at each crank's tip),
+/// `accelerometers` (normal and longitudinal at each crank's tip).
+pub const SET_NAMES: [&str; 4] = ["encoder", "gyro-crank", "gyro-coupler", "accelerometers"];
+
+/// The sensors of the named set `name` on `l`.
+pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
+    let d = &l.description;
+    let mut out = Vec::new();
+    for (k, dof) in l.dofs.iter().enumerate() {
+        let crank = &l.bars[dof.bar];
+        // The crank runs from its fixed end to its tip.
+        let forward = d.points[crank.members[0]].fixed;
+        let tip = crank.members[usize::from(forward)];
+        match name {
+            "encoder" => out.push(SensorSpec::Encoder {
+                dof: k,
+                std: ENCODER_STD,
+            }),
+            "gyro-crank" => out.push(SensorSpec::Gyroscope {
+                bar: crank.name.clone(),
+                std: GYROSCOPE_STD,
+            }),
+            "gyro-coupler" => {
+                let coupler = l
+                    .bars
+                    .iter()
+                    .find(|b| b.name != crank.name && b.members.contains(&tip));
+                let Some(coupler) = coupler else {
+                    return Err(crate::Error::field(
+                        "sensors",
+                        format!("no bar is hinged at the tip of \"{}\"", crank.name),
+                    ));
+                };
+                out.push(SensorSpec::Gyroscope {
+                    bar: coupler.name.clone(),
+                    std: GYROSCOPE_STD,
+                });
+            }
+            "accelerometers" => {
+                let length = crank.length;
+                // At the tip, whichever way the bar was described.
+                let (distance, flip) = if forward {
+                    (length, 0.0)
+                } else {
+                    (0.0, std::f64::consts::PI)
+                };
+                for axis in [FRAC_PI_2, 0.0] {
+                    out.push(SensorSpec::Accelerometer {
+                        bar: crank.name.clone(),
+                        distance,
+                        offset_across: 0.0,
+                        axis_angle: axis + flip,
+                        gravity: true,
+                        std: ACCELEROMETER_STD,
+                    });
+                }
+            }
+            _ => {
+                return Err(crate::Error::field(
+                    "sensors",
+                    format!(
+                        "unknown sensor set \"{name}\"; sets are {}",
+                        SET_NAMES.join(", ")
+                    ),
+                ))
+            }
+        }
+    }
+    Ok(out)
+}
