@@ -1029,7 +1029,7 @@ fn four_bar_sims(sensors: Sensors, duration: f64) -> ThreeSimulations {
 fn cekf_path(sims: &ThreeSimulations, method: &str, times: ReadingTimes) -> Option<Vec<f64>> {
     let method = Method::from_name(method).unwrap();
     let mut options = mbkf::experiment::run::observer_options(&sims.setup, method);
-    options.reading_times = times;
+    options.own = mbkf::observers::OwnOptions::ReadingTimes(times);
     let mut obs = sims.observer_with(method, options).unwrap();
     let mut path = Vec::new();
     for k in 1..=sims.setup.steps {

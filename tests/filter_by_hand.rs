@@ -85,8 +85,9 @@ fn check_case(mechanism: &str, sensors: &str, ml: usize, coverage: &mut Coverage
     let sims = ThreeSimulations::new(setup, 1, OpenLoop::Simulate, &mut NativeClock::default())
         .expect("simulates");
     let mut options = observer_options(&sims.setup, Method::AERROR_EKF_SH);
-    options.adaptation = Some(ml);
-    let shaping = options.shaping.expect("AerrorEKF_SH shapes");
+    let add_ons = options.error_state_mut().expect("AerrorEKF_SH has add-ons");
+    add_ons.adaptation = Some(ml);
+    let shaping = add_ons.shaping.expect("AerrorEKF_SH shapes");
     let (l, sensors) = (&sims.setup.model, &sims.setup.model_sensors);
     let dt = sc.dt;
     let (g, m, nd) = (l.g(), sensors.len(), l.n_dependent());

@@ -332,7 +332,8 @@ fn the_presets_fed_as_custom_linkages_give_the_same_results() {
         let mut custom = preset.clone();
         custom["mechanism"] = serde_json::to_value(presets::by_name(mechanism).unwrap()).unwrap();
         // A custom linkage has no tuned plant noise: the preset's.
-        custom["filter"]["plantNoise"] = json!(presets::tuned_plant_noise(mechanism).unwrap());
+        custom["filter"]["plantNoise"] =
+            json!(mbkf::observers::tuned::random_walk(mechanism).unwrap());
         let (a, b) = (go(&preset), go(&custom));
         assert_eq!(a.labels, b.labels, "{mechanism}");
         // As JSON, where NaN (no reading) is null and equals itself;

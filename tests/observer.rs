@@ -139,7 +139,7 @@ fn shaping_whitens_the_five_bar_gyroscope_innovations() {
 fn adaptation_estimates_a_plant_noise_and_errorekf_keeps_it() {
     let r = go(&scenario("four-bar", "encoder", 40.0));
     let h = &r.history.methods;
-    let q0 = mbkf::model::linkage::presets::tuned_plant_noise("four-bar").unwrap();
+    let q0 = mbkf::observers::tuned::random_walk("four-bar").unwrap();
     assert!(h[0].plant_noise[0].iter().all(|v| *v == q0));
     let last = *h[1].plant_noise[0].last().unwrap();
     assert!(last > 0.0 && last.is_finite() && last != q0);

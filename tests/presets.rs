@@ -10,7 +10,7 @@ use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::Setup;
 use mbkf::model::linkage::{presets, Linkage};
 use mbkf::model::sensors::{named_set, ENCODER_STD};
-use mbkf::observers::Method;
+use mbkf::observers::{tuned, Method, PlantNoiseMeaning};
 use std::f64::consts::PI;
 
 const NEW: [&str; 5] = [
@@ -77,16 +77,16 @@ fn the_table_lists_the_paper_presets_first_and_apart() {
         assert_eq!(l.description.name, p.name);
         named_set(p.default_sensors, &l).unwrap();
         assert!(!p.label.is_empty());
-        assert!(p.plant_noise > 0.0, "{}", p.name);
+        assert!(tuned::random_walk(p.name).unwrap() > 0.0, "{}", p.name);
     }
     // The paper's values are MBDE's, untouched.
-    assert_eq!(presets::tuned_plant_noise("four-bar"), Some(2.2907e-3));
-    assert_eq!(presets::tuned_plant_noise("five-bar"), Some(0.10996));
+    assert_eq!(tuned::random_walk("four-bar"), Some(2.2907e-3));
+    assert_eq!(tuned::random_walk("five-bar"), Some(0.10996));
     assert_eq!(
-        presets::augmented_noise("five-bar"),
+        tuned::augmented_noise("five-bar"),
         Some(vec![7.1105e-4, 2.1196e-4])
     );
-    assert_eq!(presets::augmented_noise("pendulum"), None);
+    assert_eq!(tuned::augmented_noise("pendulum"), None);
 }
 
 #[test]
@@ -255,12 +255,10 @@ fn every_method_runs_on_every_new_preset() {
             let who = format!("{name} {}", m.method.name());
             // The errorEKF family's unit (rad²/s⁴) or an intensity, which
             // must have its own row (else it would run with the variance).
-            let family = Method::ERROR_EKF.spec().plant_noise_unit;
-            let want = if m.method.spec().plant_noise_unit == family {
-                presets::tuned_plant_noise(name).unwrap()
-            } else {
-                presets::tuned_intensity(name, m.method.name())
-                    .unwrap_or_else(|| panic!("{who}: no TUNED_INTENSITIES row"))
+            let want = match m.method.spec().plant_noise {
+                PlantNoiseMeaning::RandomWalk => tuned::random_walk(name).unwrap(),
+                PlantNoiseMeaning::Intensity => tuned::intensity(name, m.method)
+                    .unwrap_or_else(|| panic!("{who}: no INTENSITIES row")),
             };
             assert_eq!(m.plant_noise, vec![want; g], "{who}: plant noise");
             for v in [&m.rmse.position, &m.rmse.velocity, &m.rmse.acceleration] {

@@ -66,7 +66,7 @@ fn shipped_scenarios() -> Vec<(String, Value)> {
                 ..Scenario::default()
             };
             let mut v = json!(sc);
-            v["filter"]["plantNoise"] = json!(presets::tuned_plant_noise(name).unwrap());
+            v["filter"]["plantNoise"] = json!(mbkf::observers::tuned::random_walk(name).unwrap());
             out.push((format!("preset {name} with {set} written out"), v));
         }
     }

@@ -7,7 +7,7 @@ use mbkf::experiment::run::{run, NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::Setup;
 use mbkf::filter::{Shaping, ShapingRule};
-use mbkf::observers::{Method, ObserverOptions};
+use mbkf::observers::{ErrorStateOptions, Method, ObserverOptions, OwnOptions};
 use mbkf::study::seeds::{parse_seeds, seeded_scenarios, SeedsStudy, Stat};
 
 fn scenario(mechanism: &str, sensors: &str, duration: f64) -> Scenario {
@@ -45,18 +45,18 @@ fn options_frozen(
     ObserverOptions {
         plant_noise: sims.setup.plant_noise,
         initial_covariance: f.initial_covariance,
-        adaptation: Some(f.ml_window),
-        shaping: rule.map(|rule| Shaping {
-            window: f.sh_window,
-            initial_psi: f.initial_psi,
-            threshold: f.sh_threshold,
-            rule,
-            dt: sims.setup.scenario.dt,
-            frozen,
+        own: OwnOptions::ErrorState(ErrorStateOptions {
+            adaptation: Some(f.ml_window),
+            shaping: rule.map(|rule| Shaping {
+                window: f.sh_window,
+                initial_psi: f.initial_psi,
+                threshold: f.sh_threshold,
+                rule,
+                dt: sims.setup.scenario.dt,
+                frozen,
+            }),
+            augmented: None,
         }),
-        augmented: None,
-        unscented: Default::default(),
-        reading_times: Default::default(),
     }
 }
 

@@ -154,7 +154,7 @@ pub struct MethodSummary {
     pub cost_ratio: Option<f64>,
     /// The plant noise the method started with, per DOF (the scenario's
     /// `filter.plantNoise` or the preset's value for the method), in the
-    /// method's unit (`MethodSpec::plant_noise_unit`).
+    /// method's unit (`MethodSpec::plant_noise`).
     #[serde(default)]
     pub plant_noise: Vec<f64>,
     /// What the method leaves of the constraints over the statistics

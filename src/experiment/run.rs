@@ -13,6 +13,7 @@ use crate::filter::Shaping;
 use crate::filter::UnscentedParameters;
 use crate::model::linkage::MotionState;
 use crate::observers::methods::ShapingAddOn;
+use crate::observers::{ErrorStateOptions, OptionsKind, OwnOptions};
 use crate::observers::{Method, ObserverOptions};
 use crate::observers::{Observer, ObserverInput};
 
@@ -27,34 +28,41 @@ pub use super::simulation::MAX_HISTORY_POINTS;
 /// Plotted periodograms keep at most this many frequencies.
 pub const MAX_PERIODOGRAM_POINTS: usize = 2_000;
 
-/// The observer configuration of `method` in `setup`.
+/// The observer configuration of `method` in `setup`: the scenario's
+/// `filter` fields its row's `options` asks for.
 pub fn observer_options(setup: &Setup, method: Method) -> ObserverOptions {
     let f = &setup.scenario.filter;
-    let shaping = method.spec().shaping;
-    ObserverOptions {
-        plant_noise: setup.plant_noise_of(method),
-        initial_covariance: f.initial_covariance,
-        adaptation: method.adapts().then_some(f.ml_window),
-        shaping: (shaping == ShapingAddOn::Weights).then_some(Shaping {
-            window: f.sh_window,
-            initial_psi: f.initial_psi,
-            threshold: f.sh_threshold,
-            rule: f.shaping_rule,
-            dt: setup.scenario.dt,
-            frozen: false,
+    let spec = method.spec();
+    let own = match spec.options {
+        OptionsKind::None => OwnOptions::None,
+        OptionsKind::ErrorState => OwnOptions::ErrorState(ErrorStateOptions {
+            adaptation: method.adapts().then_some(f.ml_window),
+            shaping: (spec.shaping == ShapingAddOn::Weights).then_some(Shaping {
+                window: f.sh_window,
+                initial_psi: f.initial_psi,
+                threshold: f.sh_threshold,
+                rule: f.shaping_rule,
+                dt: setup.scenario.dt,
+                frozen: false,
+            }),
+            augmented: (spec.shaping == ShapingAddOn::Augmented).then(|| AugmentedShaping {
+                window: f.sh_aug_window,
+                initial_weight: f.sh_aug_initial_weight,
+                noise: setup.sh_aug_noise.clone(),
+                initial_noise_covariance: f.sh_aug_initial_covariance,
+            }),
         }),
-        augmented: (shaping == ShapingAddOn::Augmented).then(|| AugmentedShaping {
-            window: f.sh_aug_window,
-            initial_weight: f.sh_aug_initial_weight,
-            noise: setup.sh_aug_noise.clone(),
-            initial_noise_covariance: f.sh_aug_initial_covariance,
-        }),
-        unscented: UnscentedParameters {
+        OptionsKind::Unscented => OwnOptions::Unscented(UnscentedParameters {
             alpha: f.ukf_alpha,
             beta: f.ukf_beta,
             kappa: f.ukf_kappa,
-        },
-        reading_times: setup.reading_times_of(method),
+        }),
+        OptionsKind::ReadingTimes => OwnOptions::ReadingTimes(setup.reading_times_of(method)),
+    };
+    ObserverOptions {
+        plant_noise: setup.plant_noise_of(method),
+        initial_covariance: f.initial_covariance,
+        own,
     }
 }
 

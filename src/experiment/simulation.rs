@@ -6,13 +6,12 @@
 use crate::error::{Error, Problems, Result};
 use crate::experiment::evaluation::PERIODOGRAM_F64_PER_SAMPLE;
 use crate::experiment::scenario::{sensor_specs, Mechanism, ModelErrors, Onset, Scenario};
-use crate::model::linkage::presets;
 use crate::model::linkage::{
     Dynamics, Kinematics, Linkage, LinkageDescription, MotionState, Ranged,
 };
 use crate::model::sensors::SensorSet;
 use crate::observers::cekf::ReadingTimes;
-use crate::observers::{Method, METHODS};
+use crate::observers::{tuned, Method, OptionsKind, PlantNoiseMeaning};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -46,16 +45,16 @@ impl Setup {
     /// The plant noise `method` runs with: `filter.plantNoise` when given;
     /// else the preset's value for the method's family (the errorEKF
     /// family's hand-tuned variance, or the force-free filters' intensity
-    /// chosen by `mbkf tune`, `model/linkage/presets.rs`).
+    /// chosen by `mbkf tune`, `observers/tuned.rs`).
     pub fn plant_noise_of(&self, method: Method) -> f64 {
-        if method.spec().plant_noise_unit == METHODS[0].plant_noise_unit {
+        if method.spec().plant_noise == PlantNoiseMeaning::RandomWalk {
             return self.plant_noise;
         }
         let sc = &self.scenario;
         sc.filter
             .plant_noise
             .or(match &sc.mechanism {
-                Mechanism::Preset(name) => presets::tuned_intensity(name, method.name()),
+                Mechanism::Preset(name) => tuned::intensity(name, method),
                 Mechanism::Custom(_) => None,
             })
             .unwrap_or(self.plant_noise)
@@ -64,14 +63,14 @@ impl Setup {
     /// The reading intensity of CEKF and CEKF_TR per sensor kind:
     /// `filter.readingTime` for every kind when given; else the preset's
     /// choice for the method and kind (`mbkf tune --reading-time`,
-    /// `model/linkage/presets.rs`), the literature's 1 s where it has none.
+    /// `observers/tuned.rs`), the literature's 1 s where it has none.
     pub fn reading_times_of(&self, method: Method) -> ReadingTimes {
         let sc = &self.scenario;
         if let Some(tau) = sc.filter.reading_time {
             return ReadingTimes::all(tau);
         }
         let tuned = |kind: &str| match &sc.mechanism {
-            Mechanism::Preset(name) => presets::tuned_reading_time(name, method.name(), kind),
+            Mechanism::Preset(name) => tuned::reading_time(name, method, kind),
             Mechanism::Custom(_) => None,
         };
         let d = ReadingTimes::default();
@@ -180,7 +179,10 @@ impl Setup {
         if let Some((_, model, _, _)) = &built {
             // L + lambda = alpha^2 (L + kappa) with L = 2 g: the scaled
             // transform needs it positive (docs/ALGORITHMS.md, "UKF").
-            let uses_ukf = scenario.methods.iter().any(|m| m.name() == "UKF");
+            let uses_ukf = scenario
+                .methods
+                .iter()
+                .any(|m| m.options() == OptionsKind::Unscented);
             let f = &scenario.filter;
             let l = 2.0 * model.g() as f64;
             if uses_ukf && f.ukf_alpha > 0.0 && !(l + f.ukf_kappa > 0.0) {

@@ -20,6 +20,7 @@
 //! and makes its column of `K` exactly zero, so the step equals one without
 //! that sensor. Nothing is allocated after [`KalmanFilter::new`].
 
+use super::gain::gain_by_rows;
 use super::hooks::{Correction, Hook};
 use super::smoother::SmootherRecord;
 use super::ErrorStateModel;
@@ -216,15 +217,7 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
             .factor(&self.s)
             .map_err(|_| "the innovation covariance S lost positive definiteness".to_string())?;
         // K = P- H^T S^-1, row by row: S k_i^T = (P- H^T)_i^T (S symmetric).
-        for i in 0..n {
-            for j in 0..m {
-                self.row[j] = self.pht[(i, j)];
-            }
-            self.chol.solve_in_place(&mut self.row);
-            for j in 0..m {
-                self.k[(i, j)] = self.row[j];
-            }
-        }
+        gain_by_rows(&self.chol, &self.pht, &mut self.row, &mut self.k);
         for i in 0..n {
             self.dx[i] = (0..m).map(|j| self.k[(i, j)] * self.innovation[j]).sum();
             self.x[i] = if prior_is_zero {

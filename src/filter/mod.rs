@@ -18,6 +18,9 @@
 //!   constraint passes), `unscented.rs` (the scaled UKF), `continuous.rs`
 //!   (the continuous-time EKF, CEKF and CEKF_TR): the other observers'
 //!   filters, each generic over its own small model trait.
+//! - The pieces two or more filters share: `gain.rs` (the gain `K = C S^-1`
+//!   row by row, errorEKF's and the UKF's), `van_loan.rs` (the exact
+//!   discretization of a white acceleration on `(z, zd)`).
 //!
 //! The multibody observers built from these pieces, and the table of
 //! methods, are in `crate::observers`.
@@ -26,12 +29,14 @@ pub mod adaptation;
 pub mod augmented;
 pub mod continuous;
 pub mod extended;
+pub mod gain;
 pub mod hooks;
 pub mod kalman;
 pub(crate) mod names;
 pub mod shaping;
 pub mod smoother;
 pub mod unscented;
+pub mod van_loan;
 pub mod window;
 
 use nalgebra::DMatrix;

@@ -43,6 +43,7 @@
 //! predicts: the prior becomes the state. Nothing is allocated after
 //! [`UnscentedFilter::new`].
 
+use super::gain::gain_by_rows;
 use crate::linalg::{mul_into, Cholesky};
 use nalgebra::DMatrix;
 
@@ -465,15 +466,7 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
             .factor(&self.pyy)
             .map_err(|_| "the reading covariance Pyy is not positive definite".to_string())?;
         // K = Pxy Pyy^-1, row by row: Pyy k_r^T = (Pxy)_r^T (Pyy symmetric).
-        for r in 0..l {
-            for j in 0..m {
-                self.row[j] = self.pxy[(r, j)];
-            }
-            self.chol.solve_in_place(&mut self.row);
-            for j in 0..m {
-                self.k[(r, j)] = self.row[j];
-            }
-        }
+        gain_by_rows(&self.chol, &self.pxy, &mut self.row, &mut self.k);
         for r in 0..l {
             let dx: f64 = (0..m).map(|j| self.k[(r, j)] * self.innovation[j]).sum();
             self.x_new[r] = self.x_prior[r] + dx;

@@ -139,7 +139,7 @@ fn build(input: &ObserverInput, rule: CovarianceRule) -> Result<Box<dyn Estimato
         ones: vec![1.0; 3 * g],
         intensity_stds: input
             .options
-            .reading_times
+            .reading_times()?
             .intensity_stds(&input.sensors.specs, &input.sensors.stds),
     };
     let mut p0 = DMatrix::identity(2 * g, 2 * g);

@@ -16,6 +16,7 @@
 //! `filter::ExtendedFilter`.
 
 use super::{leading_diagonal, Estimator, ObserverInput};
+use crate::filter::van_loan::van_loan;
 use crate::filter::{DiscreteModel, ExtendedFilter};
 use crate::model::at_state::LinkageAt;
 use crate::model::linkage::MotionState;
@@ -40,30 +41,6 @@ pub fn build(input: &ObserverInput) -> Result<Box<dyn Estimator>, String> {
     p0 *= input.options.initial_covariance;
     let q = van_loan(input.options.plant_noise, g, input.dt);
     Ok(Box::new(ExtendedFilter::new(model, x0, p0, q, None)?))
-}
-
-/// Van Loan's exact discretization over `dt` of a white acceleration of
-/// intensity `sigma2` on one DOF's `(z, zd)`: `[zz, zzd, zdzd]` of the
-/// block `sigma2 [dt^3/3, dt^2/2; dt^2/2, dt]`.
-pub fn van_loan_block(sigma2: f64, dt: f64) -> [f64; 3] {
-    [
-        sigma2 * dt * dt * dt / 3.0,
-        sigma2 * dt * dt / 2.0,
-        sigma2 * dt,
-    ]
-}
-
-/// [`van_loan_block`] on each of `g` DOFs, on `[z; zd]` (2g x 2g).
-pub fn van_loan(sigma2: f64, g: usize, dt: f64) -> DMatrix<f64> {
-    let mut q = DMatrix::zeros(2 * g, 2 * g);
-    let [zz, zzd, zdzd] = van_loan_block(sigma2, dt);
-    for j in 0..g {
-        q[(j, j)] = zz;
-        q[(j, g + j)] = zzd;
-        q[(g + j, j)] = zzd;
-        q[(g + j, g + j)] = zdzd;
-    }
-    q
 }
 
 /// The linkage as the DEKF's model: the estimate completed to every

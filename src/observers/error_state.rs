@@ -14,8 +14,8 @@ use crate::model::linkage::MotionState;
 use crate::model::observed::LinkageModel;
 use nalgebra::DMatrix;
 
-/// The filter of an errorEKF-family row: the add-ons are the options'
-/// (`adaptation`, `shaping`, `augmented`, set from the row by
+/// The filter of an errorEKF-family row: the add-ons are its options'
+/// ([`super::ErrorStateOptions`], set from the row by
 /// `experiment::run::observer_options`).
 pub fn build(input: &ObserverInput) -> Result<Box<dyn Estimator>, String> {
     let model = LinkageModel::new(
@@ -25,24 +25,25 @@ pub fn build(input: &ObserverInput) -> Result<Box<dyn Estimator>, String> {
         input.dt,
     );
     let options = input.options;
+    let add_ons = options.error_state()?;
     let (n, m) = (model.state_len(), model.reading_len());
-    Ok(match &options.augmented {
+    Ok(match &add_ons.augmented {
         None => {
             let mut p0 = DMatrix::identity(n, n);
             p0 *= options.initial_covariance;
             let q = vec![options.plant_noise; model.noise_states().len()];
-            let ml = options
+            let ml = add_ons
                 .adaptation
                 .map(|w| MlPlantNoise::new(model.noise_states(), w));
             let carried = model.noise_states().len();
-            let sh = options.shaping.map(|s| PsiShaping::new(s, n, carried, m));
+            let sh = add_ons.shaping.map(|s| PsiShaping::new(s, n, carried, m));
             Box::new(KalmanFilter::new(model, (ml, sh), p0, q))
         }
         Some(aug) => {
             let model = AugmentedModel::new(model, aug);
             let p0 = model.initial_covariance(options.initial_covariance, aug);
             let q = aug.noise.clone();
-            let ml = options
+            let ml = add_ons
                 .adaptation
                 .map(|w| MlPlantNoise::new(model.noise_states(), w));
             let weights = AugmentedWeights::new(aug, model.dofs());

@@ -20,8 +20,8 @@
 //! The Kalman step itself is `filter::KalmanFilter` (gain, Joseph form,
 //! missing readings), with this model and no add-ons.
 
-use super::dekf::van_loan_block;
 use super::{leading_diagonal, Estimator, ObserverInput, SmoothedVisit};
+use crate::filter::van_loan::van_loan_block;
 use crate::filter::{ErrorStateModel, KalmanFilter};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
 use crate::model::sensors::{MeasurementJacobian, SensorSet};

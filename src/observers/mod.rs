@@ -7,7 +7,11 @@
 //!   innovation, the plant noise, the covariance. Object-safe: a method
 //!   picked by name is one type, `Box<dyn Estimator>`.
 //! - [`methods`]: the table [`METHODS`], one row per method with its
-//!   constructor, read by the CLI, the wasm API, the page and the docs.
+//!   constructor, read by the CLI, the wasm API, the page and the docs;
+//!   [`Method`], the handle of a row.
+//! - [`options`]: what a constructor receives, [`ObserverOptions`]: the
+//!   plant noise, `P0` and its family's own options ([`OwnOptions`]).
+//! - [`tuned`]: the methods' values tuned per preset, keyed by [`Method`].
 //! - One file per family of methods: [`error_state`] (errorEKF,
 //!   AerrorEKF, AerrorEKF_SH and the augmented shaping filters, on
 //!   `filter::KalmanFilter`), [`force_free`] (errorEKF_CF, errorEKF_EJ),
@@ -16,14 +20,19 @@
 //!   `filter::ContinuousFilter`).
 //!
 //! Adding a method is one file (its filter on the linkage) and one row of
-//! [`METHODS`] (docs/ALGORITHMS.md, "The observer family").
+//! [`METHODS`] with its [`Method`] variant, and its tuned values in
+//! [`tuned`] (docs/ALGORITHMS.md, "The observer family"); the test
+//! `methods::tests::a_new_method_is_one_row_and_its_tuned_values` lists
+//! the places.
 
 pub mod cekf;
 pub mod dekf;
 pub mod error_state;
 pub mod force_free;
 pub mod methods;
+pub mod options;
 pub mod sckf;
+pub mod tuned;
 pub mod ukf;
 
 use crate::error::{Error, Result};
@@ -31,7 +40,8 @@ use crate::model::linkage::{Linkage, MotionState};
 use crate::model::sensors::SensorSet;
 use nalgebra::DMatrix;
 
-pub use methods::{Method, MethodSpec, ObserverOptions, ShapingAddOn, METHODS, PAPER_METHODS};
+pub use methods::{Method, MethodSpec, PlantNoiseMeaning, ShapingAddOn, METHODS, PAPER_METHODS};
+pub use options::{ErrorStateOptions, ObserverOptions, OptionsKind, OwnOptions};
 
 /// What any observer gives the experiment, step by step.
 ///
@@ -52,7 +62,7 @@ pub trait Estimator: Send {
     /// The last innovation `o - h` (one per reading).
     fn innovation(&self) -> &[f64];
     /// The plant noise in force, per DOF (its meaning is the method's: see
-    /// [`MethodSpec::plant_noise_unit`]).
+    /// [`MethodSpec::plant_noise`]).
     fn plant_noise(&self) -> &[f64];
     /// The shaping weights psi, 3g (position, velocity, acceleration
     /// blocks); ones for a method without shaping.

@@ -9,8 +9,8 @@
 //! Jacobians. Each point has its own `LinkageAt`, so the integrator's
 //! history of one point never reaches another.
 
-use super::dekf::van_loan;
 use super::{leading_diagonal, Estimator, ObserverInput};
+use crate::filter::van_loan::van_loan;
 use crate::filter::{UnscentedFilter, UnscentedModel};
 use crate::model::at_state::LinkageAt;
 use crate::model::linkage::MotionState;
@@ -38,7 +38,7 @@ pub fn build(input: &ObserverInput) -> Result<Box<dyn Estimator>, String> {
     p0 *= input.options.initial_covariance;
     let q = van_loan(input.options.plant_noise, g, input.dt);
     let x = x0.clone();
-    let filter = UnscentedFilter::new(model, x0, p0, q, input.options.unscented)?;
+    let filter = UnscentedFilter::new(model, x0, p0, q, input.options.unscented()?)?;
     Ok(Box::new(Ukf { filter, x }))
 }
 

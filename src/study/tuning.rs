@@ -303,7 +303,7 @@ pub fn tune(
             .join(","),
         tuned: spec.tuned,
         unit: match spec.tuned {
-            Tuned::PlantNoise => spec.method.spec().plant_noise_unit,
+            Tuned::PlantNoise => spec.method.spec().plant_noise.unit(),
             Tuned::ReadingTime => "s",
         },
         grid,

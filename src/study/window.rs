@@ -99,9 +99,11 @@ pub fn sweep_cell(
 ) -> Result<SweepCell> {
     check_windows(sims, sh, ml)?;
     let mut options = observer_options(&sims.setup, Method::AERROR_EKF_SH);
-    options.adaptation = Some(ml);
-    if let Some(shaping) = &mut options.shaping {
-        shaping.window = sh;
+    if let Some(add_ons) = options.error_state_mut() {
+        add_ons.adaptation = Some(ml);
+        if let Some(shaping) = &mut add_ons.shaping {
+            shaping.window = sh;
+        }
     }
     let s = summarize(sims, Method::AERROR_EKF_SH, options, monitor)?;
     Ok(SweepCell {

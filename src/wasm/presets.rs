@@ -203,7 +203,7 @@ fn mechanism_info(name: &str) -> Option<MechanismInfo> {
         label: preset.label,
         in_paper: preset.in_paper,
         default_sensors: preset.default_sensors,
-        plant_noise: preset.plant_noise,
+        plant_noise: crate::observers::tuned::random_walk(name)?,
         dofs: linkage
             .dofs
             .iter()
@@ -339,7 +339,7 @@ pub(crate) fn presets_value() -> PresetsValue {
                     augmented: spec.shaping == ShapingAddOn::Augmented,
                     in_paper: m.in_paper(),
                     estimates_force: spec.estimates_force,
-                    plant_noise_unit: spec.plant_noise_unit,
+                    plant_noise_unit: spec.plant_noise.unit(),
                     smooths: m.smooths(),
                 }
             })

@@ -28,8 +28,9 @@ pub fn adaptive_shaping_filter(
     let (l, sensors) = (&sims.setup.model, &sims.setup.model_sensors);
     let (g, m, n) = (l.g(), sensors.len(), 3 * l.g());
     let dt = sims.setup.scenario.dt;
-    let ml = options.adaptation.expect("an adaptive method");
-    let shaping = options.shaping.expect("a shaping method");
+    let add_ons = options.error_state().expect("an errorEKF-family method");
+    let ml = add_ons.adaptation.expect("an adaptive method");
+    let shaping = add_ons.shaping.expect("a shaping method");
     let model = LinkageModel::new(l.clone(), sensors.clone(), sims.model_initial.clone(), dt);
     let hooks = (
         Some(MlPlantNoise::new(model.noise_states(), ml)),

@@ -345,7 +345,7 @@ impl Scenario {
     /// The hand-tuned plant noise in force: the field, or the preset's.
     pub fn plant_noise(&self) -> Option<f64> {
         self.filter.plant_noise.or(match &self.mechanism {
-            Mechanism::Preset(name) => presets::tuned_plant_noise(name),
+            Mechanism::Preset(name) => crate::observers::tuned::random_walk(name),
             Mechanism::Custom(_) => None,
         })
     }
@@ -357,7 +357,7 @@ impl Scenario {
             return Some(v.clone());
         }
         if let Mechanism::Preset(name) = &self.mechanism {
-            if let Some(v) = presets::augmented_noise(name) {
+            if let Some(v) = crate::observers::tuned::augmented_noise(name) {
                 return Some(v);
             }
         }

@@ -5,7 +5,8 @@
 //! schema's enum, the page's `presets()`).
 //!
 //! A preset is a row: its name, label, description builder, whether it is
-//! one of the paper's, its default sensor set and its tuned values. The
+//! one of the paper's and its default sensor set (the methods' values tuned
+//! on it are the observers', `observers/tuned.rs`). The
 //! paper's own studies (paper tables, seeds, robust-eval, mixed sets,
 //! window studies, the paper's reference values) loop over
 //! [`PAPER_NAMES`]; everything that takes any preset over [`NAMES`].
@@ -287,13 +288,6 @@ pub struct Preset {
     pub in_paper: bool,
     /// The named sensor set a UI and `mbkf tune` start from.
     pub default_sensors: &'static str,
-    /// The errorEKF family's plant noise (rad^2/s^4): MBDE's hand-tuned
-    /// values for the paper's, `mbkf tune --method errorEKF` for the others
-    /// (docs/ALGORITHMS.md, "Tuning constants").
-    pub plant_noise: f64,
-    /// The augmented shaping filter's S per DOF (rad^2/s^4); `None`: the
-    /// plant noise on every DOF (as for a custom linkage).
-    pub augmented_noise: Option<&'static [f64]>,
 }
 
 /// The presets, in the order the UI lists them.
@@ -304,8 +298,6 @@ pub const PRESETS: &[Preset] = &[
         describe: four_bar,
         in_paper: true,
         default_sensors: "encoder",
-        plant_noise: 2.2907e-3,
-        augmented_noise: Some(&[2.3428e-6]),
     },
     Preset {
         name: "five-bar",
@@ -313,8 +305,6 @@ pub const PRESETS: &[Preset] = &[
         describe: five_bar,
         in_paper: true,
         default_sensors: "encoder",
-        plant_noise: 0.10996,
-        augmented_noise: Some(&[7.1105e-4, 2.1196e-4]),
     },
     Preset {
         name: "pendulum",
@@ -322,8 +312,6 @@ pub const PRESETS: &[Preset] = &[
         describe: pendulum,
         in_paper: false,
         default_sensors: "encoder",
-        plant_noise: PENDULUM_PLANT_NOISE,
-        augmented_noise: None,
     },
     Preset {
         name: "crank-rocker",
@@ -331,8 +319,6 @@ pub const PRESETS: &[Preset] = &[
         describe: four_bar_crank_rocker,
         in_paper: false,
         default_sensors: "encoder",
-        plant_noise: CRANK_ROCKER_PLANT_NOISE,
-        augmented_noise: None,
     },
     Preset {
         name: "heavy-five-bar",
@@ -340,8 +326,6 @@ pub const PRESETS: &[Preset] = &[
         describe: heavy_five_bar,
         in_paper: false,
         default_sensors: "encoder",
-        plant_noise: HEAVY_FIVE_BAR_PLANT_NOISE,
-        augmented_noise: None,
     },
     Preset {
         name: "disc-crank-four-bar",
@@ -349,8 +333,6 @@ pub const PRESETS: &[Preset] = &[
         describe: disc_crank_four_bar,
         in_paper: false,
         default_sensors: "encoder",
-        plant_noise: DISC_CRANK_PLANT_NOISE,
-        augmented_noise: None,
     },
     Preset {
         name: "watt-six-bar",
@@ -358,18 +340,8 @@ pub const PRESETS: &[Preset] = &[
         describe: watt_six_bar,
         in_paper: false,
         default_sensors: "encoder",
-        plant_noise: WATT_SIX_BAR_PLANT_NOISE,
-        augmented_noise: None,
     },
 ];
-
-// `mbkf tune --method errorEKF --mechanism P` (docs/RESULTS.md, "The
-// presets beyond the paper's").
-const PENDULUM_PLANT_NOISE: f64 = 3e-3;
-const DISC_CRANK_PLANT_NOISE: f64 = 1e-3;
-const WATT_SIX_BAR_PLANT_NOISE: f64 = 3e-3;
-const CRANK_ROCKER_PLANT_NOISE: f64 = 1e-2;
-const HEAVY_FIVE_BAR_PLANT_NOISE: f64 = 0.1;
 
 const fn paper_count() -> usize {
     let mut n = 0;
@@ -416,120 +388,6 @@ pub fn preset(name: &str) -> Option<&'static Preset> {
 /// The preset named `name`.
 pub fn by_name(name: &str) -> Option<LinkageDescription> {
     preset(name).map(|p| (p.describe)())
-}
-
-/// The errorEKF plant noise (variance of the acceleration noise,
-/// rad^2/s^4) of a preset: the same for every sensor set of a mechanism
-/// (docs/ALGORITHMS.md, "Tuning constants").
-pub fn tuned_plant_noise(name: &str) -> Option<f64> {
-    preset(name).map(|p| p.plant_noise)
-}
-
-/// The plant-noise intensity (rad^2/s^3, a white acceleration noise per
-/// DOF) of a force-free filter on a preset: the grid point `mbkf tune`
-/// chooses on seed 1 of the preset's paper scenario (docs/RESULTS.md,
-/// "Which observer").
-pub fn tuned_intensity(preset: &str, method: &str) -> Option<f64> {
-    let row = TUNED_INTENSITIES
-        .iter()
-        .find(|(p, m, _)| *p == preset && *m == method)?;
-    Some(row.2)
-}
-
-/// (preset, method, intensity): `mbkf tune`'s choices.
-pub const TUNED_INTENSITIES: &[(&str, &str, f64)] = &[
-    ("four-bar", "errorEKF_CF", 3e-2),
-    ("four-bar", "errorEKF_EJ", 3e-2),
-    ("five-bar", "errorEKF_CF", 1.0),
-    ("five-bar", "errorEKF_EJ", 1.0),
-    ("four-bar", "DEKF", 3e-2),
-    ("five-bar", "DEKF", 0.3),
-    ("four-bar", "UKF", 3e-2),
-    ("five-bar", "UKF", 1.0),
-    ("four-bar", "CEKF", 3.0),
-    ("five-bar", "CEKF", 100.0),
-    ("four-bar", "CEKF_TR", 3.0),
-    ("five-bar", "CEKF_TR", 100.0),
-    ("four-bar", "SCKF", 3e-2),
-    ("five-bar", "SCKF", 3e-1),
-    // The presets beyond the paper's: `mbkf tune --method M --mechanism P`
-    // (encoder, seed 1; docs/RESULTS.md, "The presets beyond the paper's").
-    ("pendulum", "errorEKF_CF", 1e-1),
-    ("pendulum", "errorEKF_EJ", 1e-1),
-    ("pendulum", "DEKF", 1e-1),
-    ("pendulum", "UKF", 1e-1),
-    ("pendulum", "CEKF", 10.0),
-    ("pendulum", "CEKF_TR", 10.0),
-    ("pendulum", "SCKF", 3e-2),
-    ("crank-rocker", "errorEKF_CF", 3e-1),
-    ("crank-rocker", "errorEKF_EJ", 1e-1),
-    ("crank-rocker", "DEKF", 1e-1),
-    ("crank-rocker", "UKF", 1e-1),
-    ("crank-rocker", "CEKF", 30.0),
-    ("crank-rocker", "CEKF_TR", 30.0),
-    ("crank-rocker", "SCKF", 1e-1),
-    ("heavy-five-bar", "errorEKF_CF", 1.0),
-    ("heavy-five-bar", "errorEKF_EJ", 1.0),
-    ("heavy-five-bar", "DEKF", 0.3),
-    ("heavy-five-bar", "UKF", 1.0),
-    ("heavy-five-bar", "CEKF", 100.0),
-    ("heavy-five-bar", "CEKF_TR", 100.0),
-    ("heavy-five-bar", "SCKF", 3e-1),
-    ("disc-crank-four-bar", "errorEKF_CF", 3e-2),
-    ("disc-crank-four-bar", "errorEKF_EJ", 3e-2),
-    ("disc-crank-four-bar", "DEKF", 3e-2),
-    ("disc-crank-four-bar", "UKF", 3e-2),
-    ("disc-crank-four-bar", "CEKF", 3.0),
-    ("disc-crank-four-bar", "CEKF_TR", 3.0),
-    ("disc-crank-four-bar", "SCKF", 3e-2),
-    ("watt-six-bar", "errorEKF_CF", 1e-1),
-    ("watt-six-bar", "errorEKF_EJ", 3e-2),
-    ("watt-six-bar", "DEKF", 3e-2),
-    ("watt-six-bar", "UKF", 3e-2),
-    ("watt-six-bar", "CEKF", 3.0),
-    ("watt-six-bar", "CEKF_TR", 3.0),
-    ("watt-six-bar", "SCKF", 1e-1),
-];
-
-/// CEKF's and CEKF_TR's reading time `tau` (s; the reading intensity
-/// `Rc = tau Rv`) for a sensor kind on a preset: the grid point `mbkf tune
-/// --reading-time` chooses (docs/ALGORITHMS.md, "CEKF and CEKF_TR"). A
-/// kind without a row has the literature's `Rc = Rv` (1 s).
-pub fn tuned_reading_time(preset: &str, method: &str, kind: &str) -> Option<f64> {
-    let row = TUNED_READING_TIMES
-        .iter()
-        .find(|(p, m, k, _)| *p == preset && *m == method && *k == kind)?;
-    Some(row.3)
-}
-
-/// (preset, method, sensor kind, reading time in s): `mbkf tune
-/// --reading-time`'s choices.
-pub const TUNED_READING_TIMES: &[(&str, &str, &str, f64)] = &[
-    // --sensors gyro-crank,gyro-coupler
-    ("four-bar", "CEKF", "gyroscope", 100.0),
-    ("five-bar", "CEKF", "gyroscope", 3e3),
-    ("four-bar", "CEKF_TR", "gyroscope", 10.0),
-    ("five-bar", "CEKF_TR", "gyroscope", 100.0),
-    // --sensors accelerometers
-    ("four-bar", "CEKF", "accelerometer", 1e5),
-    ("five-bar", "CEKF", "accelerometer", 300.0),
-    ("four-bar", "CEKF_TR", "accelerometer", 1e5),
-    ("five-bar", "CEKF_TR", "accelerometer", 300.0),
-    // --sensors as the one sensor {"kind": "markerVelocity", "point":
-    // "P1", "axis": "y"} on the four-bar: the grid 0.1 s to 1e4 s by
-    // decades with `filter.readingTime`, the time of least position RMSE
-    // over 30 s (CEKF fails at 1 s). The other new kinds' best is the
-    // literature's 1 s (docs/ALGORITHMS.md, "CEKF and CEKF_TR").
-    ("four-bar", "CEKF", "markerVelocity", 10.0),
-];
-
-/// The plant noise `S` of the augmented shaping filter on each DOF's
-/// acceleration noise state (rad^2/s^4) for a preset, the values used with
-/// the paper's mechanisms (docs/ALGORITHMS.md, "The earlier shaping filter
-/// by state augmentation"); `None` for a preset without its own (the
-/// scenario then takes the plant noise on every DOF).
-pub fn augmented_noise(name: &str) -> Option<Vec<f64>> {
-    preset(name)?.augmented_noise.map(<[f64]>::to_vec)
 }
 
 #[cfg(test)]
