@@ -204,9 +204,6 @@ fn no_file_outside_the_sensors_room_dispatches_on_kinds() {
     let mut files = Vec::new();
     rust_files(&Path::new(ROOT).join("src"), &mut files);
     let room = Path::new(ROOT).join("src/model/sensors");
-    // The tuned reading times are data keyed by the kind's name, to move
-    // with the tuned tables (docs/ALGORITHMS.md, "CEKF and CEKF_TR").
-    let tuned_table = Path::new(ROOT).join("src/model/linkage/presets.rs");
     let mut found = Vec::new();
     for file in files.iter().filter(|f| !f.starts_with(&room)) {
         let text = std::fs::read_to_string(file).unwrap();
@@ -238,11 +235,9 @@ fn no_file_outside_the_sensors_room_dispatches_on_kinds() {
                 found.push(format!("{shown}: a match arm on SensorSpec::{variant}"));
             }
         }
-        if file != &tuned_table {
-            for kind in SensorKind::all().filter(|&k| k != SensorKind::Encoder) {
-                if text.contains(&format!("\"{}\"", kind.name())) {
-                    found.push(format!("{shown}: the kind's name \"{}\"", kind.name()));
-                }
+        for kind in SensorKind::all().filter(|&k| k != SensorKind::Encoder) {
+            if text.contains(&format!("\"{}\"", kind.name())) {
+                found.push(format!("{shown}: the kind's name \"{}\"", kind.name()));
             }
         }
     }
