@@ -4,7 +4,6 @@
 //! tables, the study tables, the exports and the page (wasm
 //! `presets().levels`) read it.
 
-use crate::experiment::result::Rmse;
 use serde::Serialize;
 
 /// One level of the evaluation.
@@ -63,17 +62,6 @@ pub trait PerLevel<T> {
     fn level(&self, level: Level) -> &[T];
 }
 
-impl PerLevel<f64> for Rmse {
-    fn level(&self, level: Level) -> &[f64] {
-        match level {
-            Level::Position => &self.position,
-            Level::Velocity => &self.velocity,
-            Level::Acceleration => &self.acceleration,
-            Level::Force => &self.force,
-        }
-    }
-}
-
 /// A level as the page and the npm package receive it.
 #[derive(Debug, Clone, Serialize)]
 pub struct LevelInfo {
@@ -92,25 +80,4 @@ pub fn level_infos() -> Vec<LevelInfo> {
             unit: l.unit(),
         })
         .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn keys_are_the_rmse_fields() {
-        let rmse = Rmse {
-            position: vec![1.0],
-            velocity: vec![2.0],
-            acceleration: vec![3.0],
-            force: vec![4.0],
-            not_estimated: vec![],
-        };
-        let json = serde_json::to_value(&rmse).unwrap();
-        for (i, l) in Level::ALL.iter().enumerate() {
-            assert_eq!(json[l.key()][0], (i + 1) as f64, "{}", l.key());
-            assert_eq!(rmse.level(*l), &[(i + 1) as f64]);
-        }
-    }
 }

@@ -4,9 +4,7 @@
 //! page read these types; `experiment/run.rs` fills them.
 
 use crate::experiment::levels::{Level, PerLevel};
-use crate::experiment::run::sensor_label;
 use crate::experiment::scenario::Scenario;
-use crate::experiment::simulation::Setup;
 use crate::model::sensors::SensorSpec;
 use crate::observers::Method;
 use serde::Serialize;
@@ -19,21 +17,6 @@ pub struct Labels {
     pub sensors: Vec<String>,
     pub sensor_units: Vec<String>,
     pub coordinates: Vec<String>,
-}
-
-impl Labels {
-    /// The labels of a set-up: the DOF bars, the sensors and the
-    /// coordinates of the real mechanism.
-    pub fn of(setup: &Setup) -> Self {
-        let t = &setup.truth;
-        let specs = &setup.truth_sensors.specs;
-        Labels {
-            dofs: t.dofs.iter().map(|d| t.bars[d.bar].name.clone()).collect(),
-            sensors: specs.iter().map(sensor_label).collect(),
-            sensor_units: specs.iter().map(|s| s.unit().to_string()).collect(),
-            coordinates: t.coordinate_labels(),
-        }
-    }
 }
 
 /// RMSE per DOF over t >= warmup.
@@ -64,6 +47,17 @@ impl Rmse {
     /// Whether the method estimates `level`.
     pub fn estimates(&self, level: Level) -> bool {
         !self.not_estimated.contains(&level)
+    }
+}
+
+impl PerLevel<f64> for Rmse {
+    fn level(&self, level: Level) -> &[f64] {
+        match level {
+            Level::Position => &self.position,
+            Level::Velocity => &self.velocity,
+            Level::Acceleration => &self.acceleration,
+            Level::Force => &self.force,
+        }
     }
 }
 
@@ -284,4 +278,25 @@ pub struct RunResult {
     pub sensors: Vec<SensorSpec>,
     #[serde(skip)]
     pub history: History,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_are_the_rmse_fields() {
+        let rmse = Rmse {
+            position: vec![1.0],
+            velocity: vec![2.0],
+            acceleration: vec![3.0],
+            force: vec![4.0],
+            not_estimated: vec![],
+        };
+        let json = serde_json::to_value(&rmse).unwrap();
+        for (i, l) in Level::ALL.iter().enumerate() {
+            assert_eq!(json[l.key()][0], (i + 1) as f64, "{}", l.key());
+            assert_eq!(rmse.level(*l), &[(i + 1) as f64]);
+        }
+    }
 }
