@@ -8,7 +8,6 @@ use super::output::print;
 use super::progress::Progress;
 use clap::Args;
 use mbkf::experiment::scenario::Scenario;
-use mbkf::experiment::simulation::Setup;
 use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
 use mbkf::observers::Method;
@@ -102,7 +101,7 @@ pub fn execute(a: CompareArgs) -> Res<()> {
     };
     let scenarios = spec.scenarios();
     for sc in &scenarios {
-        Setup::new(sc).map_err(|e| given.failure(e))?;
+        sc.check().map_err(|e| given.failure(e))?;
     }
     let started = Instant::now();
     let progress = Progress::new(scenarios.len(), "compare");

@@ -9,7 +9,6 @@ use super::progress::Progress;
 use clap::Args;
 use mbkf::experiment::run::RunResult;
 use mbkf::experiment::scenario::Scenario;
-use mbkf::experiment::simulation::Setup;
 use mbkf::filter::ShapingRule;
 use mbkf::study::{self, seeds, PaperReference, PaperStudy};
 use rayon::prelude::*;
@@ -83,7 +82,7 @@ pub fn execute(a: PaperArgs) -> Res<()> {
         ));
     }
     for sc in &scenarios {
-        Setup::new(sc).map_err(|e| given.failure(e))?;
+        sc.check().map_err(|e| given.failure(e))?;
     }
     if let Some(seeds) = seeds {
         return execute_seeds(&a, &scenarios, &seeds, &rules);

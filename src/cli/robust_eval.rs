@@ -10,7 +10,6 @@ use super::output::print;
 use super::progress::Progress;
 use clap::Args;
 use mbkf::experiment::scenario::Scenario;
-use mbkf::experiment::simulation::Setup;
 use mbkf::model::linkage::presets;
 use mbkf::study::mixed_sets::{preset_mixed_specs, MIXED_SETS};
 use mbkf::study::robust_eval::{
@@ -114,7 +113,7 @@ pub fn execute(a: RobustEvalArgs) -> Res<()> {
     given.apply(TIMING, &a.timing, &mut base)?;
     let pieces = evaluation_pieces(&sets, &ranges, &base);
     for p in &pieces {
-        Setup::new(&p.scenario).map_err(|e| given.failure(e))?;
+        p.scenario.check().map_err(|e| given.failure(e))?;
     }
     let started = Instant::now();
     let progress = Progress::new(pieces.len(), "robust-eval");

@@ -11,11 +11,11 @@ use super::input::read_scenario;
 use super::output::{create, print};
 use super::progress::Progress;
 use clap::Args;
+use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::levels::{Level, PerLevel};
 use mbkf::experiment::readings::write_readings;
-use mbkf::experiment::run::{run, NativeClock, OpenLoop, RunResult, ThreeSimulations};
+use mbkf::experiment::run::{run_checked, NativeClock, OpenLoop, RunResult, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
-use mbkf::experiment::simulation::Setup;
 use mbkf::study::{self, corr4, markdown_table, sig3};
 use std::io::{self, Write};
 use std::path::PathBuf;
@@ -167,9 +167,9 @@ pub fn execute(a: RunArgs) -> Res<()> {
         return Ok(());
     }
     let (sc, given) = scenario(&a)?;
-    // Validate first (all problems at once) so that no file is created
-    // for a bad scenario.
-    Setup::new(&sc).map_err(|e| given.failure(e))?;
+    // Check first (all problems at once) so that no file is created for
+    // a bad scenario.
+    let checked = sc.check().map_err(|e| given.failure(e))?;
     let mut history_file = match &a.history {
         Some(path) => Some(create(path, "--history")?),
         None => None,
@@ -179,11 +179,16 @@ pub fn execute(a: RunArgs) -> Res<()> {
         None => None,
     };
     let progress = Progress::new(1, "run");
-    let result = run(&sc, max_points(a.history.is_some()), &mut progress.piece());
+    let result = run_checked(
+        checked.clone(),
+        max_points(a.history.is_some()),
+        OpenLoop::Simulate,
+        &mut progress.piece(),
+    );
     progress.finish();
     let result = result.map_err(|e| given.failure(e))?;
     if history_file.is_some() || readings_file.is_some() {
-        let sims = simulations(&result.scenario)?;
+        let sims = simulations(checked)?;
         if let (Some(file), Some(path)) = (history_file.as_mut(), &a.history) {
             let fail =
                 |e: io::Error| Failure::Numerical(format!("--history {}: {e}", path.display()));
@@ -222,8 +227,7 @@ pub fn execute(a: RunArgs) -> Res<()> {
 /// The run's ground truth and readings once more (the core's history does
 /// not keep the readings): the same seeded draw on the same ground truth,
 /// so the same numbers.
-fn simulations(scenario: &Scenario) -> Res<ThreeSimulations> {
-    let setup = Setup::new(scenario)?;
+fn simulations(setup: CheckedScenario) -> Res<ThreeSimulations> {
     let stride = setup.steps.max(1);
     Ok(ThreeSimulations::new(
         setup,

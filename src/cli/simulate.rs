@@ -9,7 +9,7 @@ use super::progress::Progress;
 use clap::{Args, ValueEnum};
 use mbkf::experiment::run::Monitor;
 use mbkf::experiment::scenario::{parse_located, Mechanism, Scenario, Sensors};
-use mbkf::experiment::simulation::{simulate, Setup};
+use mbkf::experiment::simulation::simulate;
 use mbkf::model::linkage::LinkageDescription;
 use mbkf::model::sensors::{SensorSpec, ENCODER_STD};
 use std::path::{Path, PathBuf};
@@ -127,7 +127,9 @@ pub fn scenario(a: &SimulateArgs) -> Res<(Scenario, Given)> {
 
 pub fn execute(a: SimulateArgs) -> Res<()> {
     let (sc, given) = scenario(&a)?;
-    let setup = Setup::new(&sc).map_err(|e| given.failure(given.only_flagged(e)))?;
+    let setup = sc
+        .check()
+        .map_err(|e| given.failure(given.only_flagged(e)))?;
     let (linkage, context) = match a.model {
         ModelKind::Gt => (&setup.truth, "ground truth"),
         ModelKind::Bad => (&setup.model, "model with errors"),

@@ -9,7 +9,6 @@ use super::output::print;
 use super::progress::Progress;
 use clap::Args;
 use mbkf::experiment::scenario::Scenario;
-use mbkf::experiment::simulation::Setup;
 use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
 use mbkf::observers::Method;
@@ -94,7 +93,9 @@ pub fn execute(a: TuneArgs) -> Res<()> {
             .collect::<Res<_>>()?;
     }
     for base in spec.bases() {
-        Setup::new(&spec.trial_on(&base, spec.grid[0], 1)).map_err(|e| given.failure(e))?;
+        spec.trial_on(&base, spec.grid[0], 1)
+            .check()
+            .map_err(|e| given.failure(e))?;
     }
     let mut run = |scenarios: &[Scenario]| {
         let progress = Progress::new(scenarios.len(), "tune");

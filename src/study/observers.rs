@@ -14,7 +14,6 @@ use crate::error::{Error, Result};
 use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::run::{run_method, Monitor, OpenLoop, ThreeSimulations};
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
-use crate::experiment::simulation::Setup;
 use crate::observers::Method;
 use crate::study::seeds::Stat;
 use crate::study::{mechanism_name, sensors_name, PAPER_HISTORY_POINTS};
@@ -90,7 +89,7 @@ pub struct CompareRun {
 /// method on their readings; a method's numerical failure is kept as its
 /// result, an invalid scenario is an error.
 pub fn run_compare_scenario(scenario: &Scenario, monitor: &mut dyn Monitor) -> Result<CompareRun> {
-    let setup = Setup::with_history(scenario, PAPER_HISTORY_POINTS)?;
+    let setup = scenario.check_with_history(PAPER_HISTORY_POINTS)?;
     let steps = setup.steps;
     let stride = (steps + 1).div_ceil(PAPER_HISTORY_POINTS).max(1);
     let sims = ThreeSimulations::new(setup, stride, OpenLoop::Skip, monitor)?;

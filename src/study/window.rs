@@ -13,7 +13,6 @@ use crate::experiment::run::{
     Rmse, Scaled, ThreeSimulations, Whiteness,
 };
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
-use crate::experiment::simulation::Setup;
 use crate::observers::{Method, ObserverOptions};
 use serde::Serialize;
 
@@ -73,7 +72,7 @@ pub fn sweep_simulations(
     scenario: &Scenario,
     monitor: &mut dyn Monitor,
 ) -> Result<ThreeSimulations> {
-    let setup = Setup::new(scenario)?;
+    let setup = scenario.check()?;
     // Positions of all coordinates are only kept for drawing: two samples;
     // the model's open-loop trajectory is not shown.
     let stride = setup.steps.max(1);

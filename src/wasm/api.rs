@@ -13,7 +13,6 @@ use crate::error::{Error, FieldError};
 use crate::experiment::columns;
 use crate::experiment::run::{self, Labels, MAX_HISTORY_POINTS};
 use crate::experiment::scenario::{self, parse_located, Scenario};
-use crate::experiment::simulation::Setup;
 use crate::model::linkage::Linkage;
 use crate::observers::Method;
 use crate::study;
@@ -49,7 +48,7 @@ pub fn validate_scenario(
 pub fn validate(input: &JsValue) -> Vec<FieldError> {
     match read_scenario(input) {
         Err(e) => vec![e],
-        Ok(s) => match Setup::new(&s) {
+        Ok(s) => match s.check() {
             Ok(_) => Vec::new(),
             Err(Error::Invalid(list)) => list,
             Err(other) => vec![FieldError::new("", other.to_string())],
@@ -82,14 +81,9 @@ pub fn run_scenario_with_clock(
     hook();
     let mut monitor = JsMonitor::with_clock(on_progress, clock)?;
     let options = RunOptions::read(options)?;
-    let (scenario, _) = scenario_and_setup_smoothing(&scenario, options.smooth)?;
-    let result = run::run_with(
-        &scenario,
-        options.max_points,
-        options.open_loop,
-        &mut monitor,
-    )
-    .map_err(|e| monitor.error(&e))?;
+    let (_, checked) = scenario_and_setup_smoothing(&scenario, options.smooth)?;
+    let result = run::run_checked(checked, options.max_points, options.open_loop, &mut monitor)
+        .map_err(|e| monitor.error(&e))?;
     let out = run_result_to_js(&result)?;
     monitor.done();
     Ok(out)

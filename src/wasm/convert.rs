@@ -4,9 +4,9 @@
 //! `Error`s with `kind` and `problems`.
 
 use crate::error::{Error, FieldError};
+use crate::experiment::checked::CheckedScenario;
 use crate::experiment::run::{Motion, RunResult};
 use crate::experiment::scenario::{parse_located, Scenario};
-use crate::experiment::simulation::Setup;
 use js_sys::{Array, Float64Array, JsString, Object, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -152,9 +152,9 @@ pub(crate) fn read_scenario(input: &JsValue) -> Result<Scenario, FieldError> {
     )
 }
 
-/// The scenario and everything `Setup::new` checks (assembly of both
+/// The scenario and its check ([`Scenario::check`]: assembly of both
 /// linkages included), as JS errors.
-pub(crate) fn scenario_and_setup(input: &JsValue) -> Result<(Scenario, Setup), JsValue> {
+pub(crate) fn scenario_and_setup(input: &JsValue) -> Result<(Scenario, CheckedScenario), JsValue> {
     scenario_and_setup_smoothing(input, None)
 }
 
@@ -164,12 +164,12 @@ pub(crate) fn scenario_and_setup(input: &JsValue) -> Result<(Scenario, Setup), J
 pub(crate) fn scenario_and_setup_smoothing(
     input: &JsValue,
     smooth: Option<bool>,
-) -> Result<(Scenario, Setup), JsValue> {
+) -> Result<(Scenario, CheckedScenario), JsValue> {
     let mut scenario = read_scenario(input).map_err(|e| parse_error_to_js(&e))?;
     if let Some(smooth) = smooth {
         scenario.smooth = smooth;
     }
-    let setup = Setup::new(&scenario).map_err(|e| error_to_js(&e))?;
+    let setup = scenario.check().map_err(|e| error_to_js(&e))?;
     Ok((scenario, setup))
 }
 

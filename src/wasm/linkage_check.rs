@@ -1,7 +1,7 @@
 //! `checkLinkage`: a linkage description checked as the page's editor
 //! needs it, before any run: the core's own validation (`Linkage::new`,
 //! every problem at once with its path inside the description), then the
-//! assembly at the initial DOF angles (`Setup::initial_state`, the check
+//! assembly at the initial DOF angles (`assembly::initial_state`, the check
 //! `validateScenario` does under `mechanism`), and the assembled positions
 //! of the points to draw. Every outcome is a value: it never throws for a
 //! bad description and never panics.
@@ -9,8 +9,8 @@
 use super::convert::{hook, read_with, to_js};
 use super::presets::{points_at, PointInfo};
 use crate::error::{Error, FieldError};
+use crate::experiment::assembly::{farthest_constraint, initial_state};
 use crate::experiment::scenario::parse_located;
-use crate::experiment::simulation::{farthest_constraint, Setup};
 use crate::model::linkage::{Linkage, LinkageDescription};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -64,7 +64,7 @@ fn check(input: &JsValue) -> LinkageCheck {
         Err(Error::Invalid(list)) => return failed(list),
         Err(other) => return failed(vec![FieldError::new("", other.to_string())]),
     };
-    match Setup::initial_state(&linkage, "the linkage") {
+    match initial_state(&linkage, "the linkage") {
         Ok(state) => LinkageCheck {
             problems: Vec::new(),
             assembles: true,

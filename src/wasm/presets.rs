@@ -2,11 +2,11 @@
 //! core's tables (mechanisms, named sensor sets, methods, the parameter
 //! table of experiment/parameters.rs, model-error kinds, limits).
 
+use crate::experiment::assembly::initial_state;
 use crate::experiment::levels::{level_infos, LevelInfo};
 use crate::experiment::parameters::{bar_error_parameters, parameters, Parameter};
 use crate::experiment::run::MAX_HISTORY_POINTS;
 use crate::experiment::scenario::{MAX_STEPS, MIN_STEPS};
-use crate::experiment::simulation::Setup;
 use crate::model::linkage::{presets, Linkage, LinkageDescription, PointRef};
 use crate::model::sensors::{self, SensorSpec};
 use crate::observers::methods::ShapingAddOn;
@@ -176,7 +176,7 @@ fn mechanism_info(name: &str) -> Option<MechanismInfo> {
     let preset = presets::preset(name)?;
     let description = (preset.describe)();
     let linkage = Linkage::new(&description).ok()?;
-    let state = Setup::initial_state(&linkage, name).ok()?;
+    let state = initial_state(&linkage, name).ok()?;
     let points = points_at(&description, &linkage, &state.q);
     let bars = linkage
         .bars

@@ -7,9 +7,9 @@
 use super::layout::{columns_of, Column, Layout};
 use super::{max_steps, Readings};
 use crate::error::{show, Error, Result};
+use crate::experiment::checked::{CheckedScenario, MAX_RUN_BYTES};
 use crate::experiment::run::{Observations, ThreeSimulations};
 use crate::experiment::scenario::MAX_STEPS;
-use crate::experiment::simulation::{Setup, MAX_RUN_BYTES};
 use std::io::{self, BufRead, Read, Write};
 
 /// Longest line of a readings file (bytes).
@@ -145,14 +145,72 @@ fn number(cell: &[u8], path: impl Fn() -> String) -> Result<Option<f64>> {
 /// read so far; false cancels.
 pub fn parse<R: BufRead>(
     mut input: R,
-    setup: &Setup,
+    setup: &CheckedScenario,
     progress: &mut dyn FnMut(u64) -> bool,
 ) -> Result<Readings> {
     let layout = Layout::new(setup);
     let m = layout.sensors.len();
     let mut line = Vec::new();
+    let header = read_header(&mut input, &mut line, &layout, setup.model.g())?;
+    let mut bytes = line.len() as u64 + 1;
+    let tc = header.truth_columns.len();
+    let limit = max_steps(setup, tc);
+    let width = header.target.len();
+    let mut out = Readings {
+        m,
+        step: Vec::new(),
+        values: Vec::new(),
+        truth_columns: header.truth_columns,
+        truth: Vec::new(),
+        truth_index: header.truth_index,
+        counts: vec![0; m],
+    };
+    let mut cells = vec![f64::NAN; width];
+    let mut previous: Option<(f64, usize)> = None;
     let mut row = 1;
-    if !next_line(&mut input, &mut line, row)? {
+    loop {
+        row += 1;
+        if !next_line(&mut input, &mut line, row)? {
+            break;
+        }
+        bytes += line.len() as u64 + 1;
+        if line.iter().all(|b| b.is_ascii_whitespace()) {
+            continue;
+        }
+        read_cells(&line, row, &header.labels, &mut cells)?;
+        let t = cells[0];
+        let k = step_of(t, row, layout.dt, limit, previous)?;
+        previous = Some((t, k));
+        out.step.push(k as u32);
+        store_row(&mut out, &header.target, &cells, tc);
+        if out.step.len() % 4096 == 0 && !progress(bytes) {
+            return Err(Error::Cancelled);
+        }
+    }
+    check_rows(&out)?;
+    progress(bytes);
+    Ok(out)
+}
+
+/// What the header row says: its labels, where each cell of a row goes
+/// (the time, a sensor or a truth column), and the truth columns.
+struct Header {
+    labels: Vec<String>,
+    target: Vec<Column>,
+    truth_columns: Vec<(String, usize, usize)>,
+    /// Per quantity and DOF, its truth column (if the file has it).
+    truth_index: [Vec<Option<usize>>; 4],
+}
+
+/// Row 1 (left in `line`): the header's cells against the layout of the
+/// scenario's columns, for a model of `g` DOFs.
+fn read_header<R: BufRead>(
+    input: &mut R,
+    line: &mut Vec<u8>,
+    layout: &Layout,
+    g: usize,
+) -> Result<Header> {
+    if !next_line(input, line, 1)? {
         return Err(Error::field(
             "readings",
             format!(
@@ -161,13 +219,12 @@ pub fn parse<R: BufRead>(
             ),
         ));
     }
-    let mut bytes = line.len() as u64 + 1;
     // A UTF-8 byte-order mark (spreadsheets write one).
-    let text = line.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&line);
+    let text = line.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(line);
     let text = std::str::from_utf8(text)
         .map_err(|_| Error::field("row 1", "the header is not text (not UTF-8)"))?;
-    let header = header_cells(text).map_err(|e| Error::field("row 1", e))?;
-    let columns = columns_of(&header, &layout)?;
+    let labels = header_cells(text).map_err(|e| Error::field("row 1", e))?;
+    let columns = columns_of(&labels, layout)?;
     let truth_columns: Vec<(String, usize, usize)> = columns
         .iter()
         .filter_map(|c| match c {
@@ -175,8 +232,6 @@ pub fn parse<R: BufRead>(
             _ => None,
         })
         .collect();
-    let tc = truth_columns.len();
-    let g = setup.model.g();
     let mut truth_index: [Vec<Option<usize>>; 4] = Default::default();
     for v in &mut truth_index {
         *v = vec![None; g];
@@ -184,7 +239,6 @@ pub fn parse<R: BufRead>(
     for (i, (_, q, dof)) in truth_columns.iter().enumerate() {
         truth_index[*q][*dof] = Some(i);
     }
-    // Where each cell of a row goes: the time, a sensor or a truth column.
     let target: Vec<Column> = {
         let mut next_truth = 0;
         columns
@@ -198,126 +252,129 @@ pub fn parse<R: BufRead>(
             })
             .collect()
     };
-    let dt = layout.dt;
-    let limit = max_steps(setup, tc);
-    let mut out = Readings {
-        m,
-        step: Vec::new(),
-        values: Vec::new(),
+    Ok(Header {
+        labels,
+        target,
         truth_columns,
-        truth: Vec::new(),
         truth_index,
-        counts: vec![0; m],
-    };
-    let mut cells = vec![f64::NAN; columns.len()];
-    let mut previous: Option<(f64, usize)> = None;
-    loop {
-        row += 1;
-        if !next_line(&mut input, &mut line, row)? {
-            break;
-        }
-        bytes += line.len() as u64 + 1;
-        if line.iter().all(|b| b.is_ascii_whitespace()) {
-            continue;
-        }
-        let count = line.split(|&b| b == b',').count();
-        if count != columns.len() {
-            return Err(Error::field(
-                format!("row {row}"),
-                format!(
-                    "has {count} cell(s), the header has {} column(s)",
-                    columns.len()
-                ),
-            ));
-        }
-        for (c, cell) in line.split(|&b| b == b',').enumerate() {
-            let path = || format!("row {row}, column {}", header[c]);
-            cells[c] = number(cell, path)?.unwrap_or(f64::NAN);
-        }
-        let t = cells[0];
-        let at_t = || format!("row {row}, column t");
-        if t.is_nan() {
-            return Err(Error::field(
-                at_t(),
-                "is empty: every row needs its time (s)",
-            ));
-        }
-        let k = (t / dt).round();
-        if (t / dt - k).abs() > GRID_TOLERANCE {
-            return Err(Error::field(
-                at_t(),
-                format!(
-                    "{} s is not on the grid of the scenario's dt = {} s (the nearest step is t = {} s)",
-                    show(t),
-                    show(dt),
-                    show(k * dt)
-                ),
-            ));
-        }
-        if k < 1.0 {
-            return Err(Error::field(
-                at_t(),
-                format!(
-                    "{} s: readings start at t = dt = {} s (t = 0 is the observer's initial state)",
-                    show(t),
-                    show(dt)
-                ),
-            ));
-        }
-        if k > limit as f64 {
-            return Err(Error::field(
-                at_t(),
-                format!(
-                    "{} s is step {} of dt: at most {limit} steps ({} s) of readings are allowed{}",
-                    show(t),
-                    show(k),
-                    show(limit as f64 * dt),
-                    if limit < MAX_STEPS {
-                        format!(
-                            " with these columns (the memory limit of {} MB)",
-                            MAX_RUN_BYTES >> 20
-                        )
-                    } else {
-                        " (the scenario's step limit)".into()
-                    }
-                ),
-            ));
-        }
-        let k = k as usize;
-        if let Some((t0, k0)) = previous {
-            if k <= k0 {
-                return Err(Error::field(
-                    at_t(),
+    })
+}
+
+/// The numbers of a data row into `cells` (NaN for an empty cell): as many
+/// cells as the header has columns.
+fn read_cells(line: &[u8], row: usize, labels: &[String], cells: &mut [f64]) -> Result<()> {
+    let count = line.split(|&b| b == b',').count();
+    if count != cells.len() {
+        return Err(Error::field(
+            format!("row {row}"),
+            format!(
+                "has {count} cell(s), the header has {} column(s)",
+                cells.len()
+            ),
+        ));
+    }
+    for (c, cell) in line.split(|&b| b == b',').enumerate() {
+        let path = || format!("row {row}, column {}", labels[c]);
+        cells[c] = number(cell, path)?.unwrap_or(f64::NAN);
+    }
+    Ok(())
+}
+
+/// The step of a row's time `t`: given, on the grid of `dt`, from step 1
+/// to `limit`, after the `previous` row's (time, step).
+fn step_of(
+    t: f64,
+    row: usize,
+    dt: f64,
+    limit: usize,
+    previous: Option<(f64, usize)>,
+) -> Result<usize> {
+    let at_t = || format!("row {row}, column t");
+    if t.is_nan() {
+        return Err(Error::field(
+            at_t(),
+            "is empty: every row needs its time (s)",
+        ));
+    }
+    let k = (t / dt).round();
+    if (t / dt - k).abs() > GRID_TOLERANCE {
+        return Err(Error::field(
+            at_t(),
+            format!(
+                "{} s is not on the grid of the scenario's dt = {} s (the nearest step is t = {} s)",
+                show(t),
+                show(dt),
+                show(k * dt)
+            ),
+        ));
+    }
+    if k < 1.0 {
+        return Err(Error::field(
+            at_t(),
+            format!(
+                "{} s: readings start at t = dt = {} s (t = 0 is the observer's initial state)",
+                show(t),
+                show(dt)
+            ),
+        ));
+    }
+    if k > limit as f64 {
+        return Err(Error::field(
+            at_t(),
+            format!(
+                "{} s is step {} of dt: at most {limit} steps ({} s) of readings are allowed{}",
+                show(t),
+                show(k),
+                show(limit as f64 * dt),
+                if limit < MAX_STEPS {
                     format!(
-                        "{} s is not after the previous row's {} s: times must increase",
-                        show(t),
-                        show(t0)
-                    ),
-                ));
-            }
-        }
-        previous = Some((t, k));
-        out.step.push(k as u32);
-        let base = out.values.len();
-        out.values.resize(base + m, f64::NAN);
-        let tbase = out.truth.len();
-        out.truth.resize(tbase + tc, f64::NAN);
-        for (c, target) in target.iter().enumerate() {
-            match *target {
-                Column::Time => {}
-                Column::Sensor(j) => {
-                    out.values[base + j] = cells[c];
-                    if !cells[c].is_nan() {
-                        out.counts[j] += 1;
-                    }
+                        " with these columns (the memory limit of {} MB)",
+                        MAX_RUN_BYTES >> 20
+                    )
+                } else {
+                    " (the scenario's step limit)".into()
                 }
-                Column::Truth(i) => out.truth[tbase + i] = cells[c],
-            }
-        }
-        if out.step.len() % 4096 == 0 && !progress(bytes) {
-            return Err(Error::Cancelled);
+            ),
+        ));
+    }
+    let k = k as usize;
+    if let Some((t0, k0)) = previous {
+        if k <= k0 {
+            return Err(Error::field(
+                at_t(),
+                format!(
+                    "{} s is not after the previous row's {} s: times must increase",
+                    show(t),
+                    show(t0)
+                ),
+            ));
         }
     }
+    Ok(k)
+}
+
+/// A row's cells into the readings and the `tc` truth columns.
+fn store_row(out: &mut Readings, target: &[Column], cells: &[f64], tc: usize) {
+    let base = out.values.len();
+    out.values.resize(base + out.m, f64::NAN);
+    let tbase = out.truth.len();
+    out.truth.resize(tbase + tc, f64::NAN);
+    for (c, target) in target.iter().enumerate() {
+        match *target {
+            Column::Time => {}
+            Column::Sensor(j) => {
+                out.values[base + j] = cells[c];
+                if !cells[c].is_nan() {
+                    out.counts[j] += 1;
+                }
+            }
+            Column::Truth(i) => out.truth[tbase + i] = cells[c],
+        }
+    }
+}
+
+/// A file with rows, and a reading in one of them at least.
+fn check_rows(out: &Readings) -> Result<()> {
     if out.step.is_empty() {
         return Err(Error::field(
             "readings",
@@ -330,8 +387,7 @@ pub fn parse<R: BufRead>(
             "no row has a reading: every sensor cell is empty",
         ));
     }
-    progress(bytes);
-    Ok(out)
+    Ok(())
 }
 
 /// Decimals that write every multiple of `dt` on its grid exactly enough.

@@ -2,8 +2,8 @@
 //! names of a header row map onto them (docs/READINGS.md, "The format").
 
 use crate::error::{Error, Result};
+use crate::experiment::checked::CheckedScenario;
 use crate::experiment::run::Labels;
-use crate::experiment::simulation::Setup;
 
 /// The truth quantities, in the order of `Observations::truth`.
 pub const QUANTITIES: [&str; 4] = ["position", "velocity", "acceleration", "force"];
@@ -21,7 +21,7 @@ pub struct Layout {
 }
 
 impl Layout {
-    pub fn new(setup: &Setup) -> Self {
+    pub fn new(setup: &CheckedScenario) -> Self {
         let l = Labels::of(setup);
         let mut truth = Vec::new();
         for (i, d) in l.dofs.iter().enumerate() {

@@ -17,10 +17,10 @@ pub use csv::{parse, write_readings, GRID_TOLERANCE, MAX_LINE_BYTES};
 pub use layout::{Layout, QUANTITIES};
 pub use observe::{observe_readings, read, run_readings, ObservedRun, ReadingsInfo};
 
+use crate::experiment::checked::{CheckedScenario, MAX_RUN_BYTES};
 use crate::experiment::evaluation::PERIODOGRAM_F64_PER_SAMPLE;
 use crate::experiment::run::{history_stride, Observations, MAX_HISTORY_POINTS};
 use crate::experiment::scenario::MAX_STEPS;
-use crate::experiment::simulation::{Setup, MAX_RUN_BYTES};
 
 /// Parsed readings: one row per line of data, in columns of numbers.
 #[derive(Debug, Clone)]
@@ -103,11 +103,11 @@ impl Observations for Readings {
 
 /// An upper bound of the bytes observing `rows` rows of readings over
 /// `steps` steps holds at its peak, in the manner of
-/// [`Setup::memory_estimate`]: the parsed columns (twice, for their
+/// [`CheckedScenario::memory_estimate`]: the parsed columns (twice, for their
 /// growth), the model's trajectory, the innovations and their
 /// periodogram, every history, and the smoother's record when it smooths.
 pub fn memory_estimate(
-    setup: &Setup,
+    setup: &CheckedScenario,
     steps: usize,
     rows: usize,
     truth_columns: usize,
@@ -130,7 +130,7 @@ pub fn memory_estimate(
 /// The most steps of readings (one row per step) that fit in
 /// [`MAX_RUN_BYTES`] with `truth_columns` truth columns, at most
 /// [`MAX_STEPS`].
-pub fn max_steps(setup: &Setup, truth_columns: usize) -> usize {
+pub fn max_steps(setup: &CheckedScenario, truth_columns: usize) -> usize {
     let fits =
         |s: usize| memory_estimate(setup, s, s, truth_columns, MAX_HISTORY_POINTS) <= MAX_RUN_BYTES;
     if fits(MAX_STEPS) {

@@ -4,12 +4,14 @@
 
 use super::{parse, Readings};
 use crate::error::{show, Error, Result};
+use crate::experiment::assembly::initial_state;
+use crate::experiment::checked::CheckedScenario;
 use crate::experiment::run::{
     history_stride, new_observer, observe, observer_options, recorded_times, set_cost_ratios,
     trajectory_motion, History, Labels, Monitor, Motion, RunResult, Scaled,
 };
 use crate::experiment::scenario::Scenario;
-use crate::experiment::simulation::{simulate, Setup};
+use crate::experiment::simulation::simulate;
 use serde::Serialize;
 use std::io::BufRead;
 
@@ -40,15 +42,15 @@ pub struct ObservedRun {
     pub readings: ReadingsInfo,
 }
 
-/// Validates `scenario` and reads its readings from `input`: the set-up
+/// Checks `scenario` and reads its readings from `input`: the set-up
 /// for the run (its steps and duration those of the last row) and the
 /// readings. `progress(bytes)` as in [`parse`].
 pub fn read<R: BufRead>(
     scenario: &Scenario,
     input: R,
     progress: &mut dyn FnMut(u64) -> bool,
-) -> Result<(Setup, Readings)> {
-    let mut setup = Setup::new(scenario)?;
+) -> Result<(CheckedScenario, Readings)> {
+    let mut setup = scenario.check()?;
     let readings = parse(input, &setup, progress)?;
     let steps = readings.last_step();
     let sc = &mut setup.scenario;
@@ -72,7 +74,7 @@ pub fn read<R: BufRead>(
 /// from its initial state, keeping at most `max_points` samples per
 /// history series.
 pub fn run_readings(
-    setup: &Setup,
+    setup: &CheckedScenario,
     readings: &Readings,
     max_points: usize,
     monitor: &mut dyn Monitor,
@@ -90,7 +92,7 @@ pub fn run_readings(
         "model with errors",
         &mut |k| monitor.progress(0.1 * k as f64 / total, "model with errors"),
     )?;
-    let initial = Setup::initial_state(&setup.model, "observer")?;
+    let initial = initial_state(&setup.model, "observer")?;
     let methods = &sc.methods;
     let mut summaries = Vec::new();
     let mut histories = Vec::new();
