@@ -7,6 +7,7 @@ use super::flags::{parse_methods, Given, SeedsArg, Timing, TIMING};
 use super::output::print;
 use super::progress::Progress;
 use clap::Args;
+use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::scenario::Scenario;
 use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
@@ -101,7 +102,7 @@ pub fn execute(a: CompareArgs) -> Res<()> {
     };
     let scenarios = spec.scenarios();
     for sc in &scenarios {
-        sc.check().map_err(|e| given.failure(e))?;
+        CheckedScenario::new(sc).map_err(|e| given.failure(e))?;
     }
     let started = Instant::now();
     let progress = Progress::new(scenarios.len(), "compare");

@@ -7,6 +7,7 @@ use super::flags::{parse_rules, FieldFlag, Given, MethodArg, SeedsArg, Timing, M
 use super::output::print;
 use super::progress::Progress;
 use clap::Args;
+use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::run::RunResult;
 use mbkf::experiment::scenario::Scenario;
 use mbkf::filter::ShapingRule;
@@ -82,7 +83,7 @@ pub fn execute(a: PaperArgs) -> Res<()> {
         ));
     }
     for sc in &scenarios {
-        sc.check().map_err(|e| given.failure(e))?;
+        CheckedScenario::new(sc).map_err(|e| given.failure(e))?;
     }
     if let Some(seeds) = seeds {
         return execute_seeds(&a, &scenarios, &seeds, &rules);

@@ -9,6 +9,7 @@ use super::flags::{Given, Timing, TIMING};
 use super::output::print;
 use super::progress::Progress;
 use clap::Args;
+use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::scenario::Scenario;
 use mbkf::model::linkage::presets;
 use mbkf::study::mixed_sets::{preset_mixed_specs, MIXED_SETS};
@@ -113,7 +114,7 @@ pub fn execute(a: RobustEvalArgs) -> Res<()> {
     given.apply(TIMING, &a.timing, &mut base)?;
     let pieces = evaluation_pieces(&sets, &ranges, &base);
     for p in &pieces {
-        p.scenario.check().map_err(|e| given.failure(e))?;
+        CheckedScenario::new(&p.scenario).map_err(|e| given.failure(e))?;
     }
     let started = Instant::now();
     let progress = Progress::new(pieces.len(), "robust-eval");

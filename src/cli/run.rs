@@ -169,7 +169,7 @@ pub fn execute(a: RunArgs) -> Res<()> {
     let (sc, given) = scenario(&a)?;
     // Check first (all problems at once) so that no file is created for
     // a bad scenario.
-    let checked = sc.check().map_err(|e| given.failure(e))?;
+    let checked = CheckedScenario::new(&sc).map_err(|e| given.failure(e))?;
     let mut history_file = match &a.history {
         Some(path) => Some(create(path, "--history")?),
         None => None,

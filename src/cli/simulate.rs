@@ -7,6 +7,7 @@ use super::input::{read_text, shown};
 use super::output::{print_columns, OutputFormat};
 use super::progress::Progress;
 use clap::{Args, ValueEnum};
+use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::run::Monitor;
 use mbkf::experiment::scenario::{parse_located, Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::simulate;
@@ -127,9 +128,7 @@ pub fn scenario(a: &SimulateArgs) -> Res<(Scenario, Given)> {
 
 pub fn execute(a: SimulateArgs) -> Res<()> {
     let (sc, given) = scenario(&a)?;
-    let setup = sc
-        .check()
-        .map_err(|e| given.failure(given.only_flagged(e)))?;
+    let setup = CheckedScenario::new(&sc).map_err(|e| given.failure(given.only_flagged(e)))?;
     let (linkage, context) = match a.model {
         ModelKind::Gt => (&setup.truth, "ground truth"),
         ModelKind::Bad => (&setup.model, "model with errors"),

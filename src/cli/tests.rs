@@ -5,6 +5,7 @@ use super::failure::Failure;
 use super::flags::Given;
 use super::{paper, run, simulate, sweep, Cli, Command};
 use clap::{CommandFactory, Parser};
+use mbkf::experiment::checked::CheckedScenario;
 use mbkf::filter::ShapingRule;
 use mbkf::model::linkage::presets;
 use mbkf::observers::Method;
@@ -104,7 +105,7 @@ fn check(args: &[&str]) -> (Given, Result<(), String>) {
     };
     let simulate = matches!(cli.command, Command::Simulate(_));
     for sc in &scenarios {
-        if let Err(e) = sc.check() {
+        if let Err(e) = CheckedScenario::new(sc) {
             let e = if simulate { given.only_flagged(e) } else { e };
             let m = message(given.failure(e));
             return (given, Err(m));

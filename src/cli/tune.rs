@@ -8,6 +8,7 @@ use super::flags::{set_mechanism, Given, Timing, TIMING};
 use super::output::print;
 use super::progress::Progress;
 use clap::Args;
+use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::scenario::Scenario;
 use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
@@ -93,8 +94,7 @@ pub fn execute(a: TuneArgs) -> Res<()> {
             .collect::<Res<_>>()?;
     }
     for base in spec.bases() {
-        spec.trial_on(&base, spec.grid[0], 1)
-            .check()
+        CheckedScenario::new(&spec.trial_on(&base, spec.grid[0], 1))
             .map_err(|e| given.failure(e))?;
     }
     let mut run = |scenarios: &[Scenario]| {

@@ -47,45 +47,6 @@ struct Linkages {
     model_sensors: SensorSet,
 }
 
-impl Scenario {
-    /// Checks every field (all problems at once) and builds both linkages
-    /// and sensor sets, for a run whose histories keep
-    /// [`MAX_HISTORY_POINTS`] samples per series.
-    pub fn check(&self) -> Result<CheckedScenario> {
-        self.check_with_history(MAX_HISTORY_POINTS)
-    }
-
-    /// [`Scenario::check`] for histories of at most `max_points` samples
-    /// per series: the memory limit is checked for that size.
-    pub fn check_with_history(&self, max_points: usize) -> Result<CheckedScenario> {
-        let mut p = Problems::default();
-        self.check_ranges(&mut p);
-        let built = build_linkages(self, &mut p);
-        if let Some(b) = &built {
-            check_filter(self, &b.model, &mut p);
-        }
-        let b = match built {
-            Some(b) if p.is_empty() => b,
-            _ => return Err(Error::Invalid(p.0)),
-        };
-        let checked = CheckedScenario {
-            plant_noise: self.plant_noise().expect("checked by check_ranges"),
-            sh_aug_noise: self
-                .sh_aug_noise(b.model.g())
-                .expect("checked by check_ranges"),
-            steps: self.steps(),
-            scenario: self.clone(),
-            truth: b.truth,
-            model: b.model,
-            truth_sensors: b.truth_sensors,
-            model_sensors: b.model_sensors,
-        };
-        checked.check_memory(max_points)?;
-        checked.check_assembly()?;
-        Ok(checked)
-    }
-}
-
 /// The user's linkage, the real mechanism and the model, and the sensors
 /// on both; None where a problem stops it (pushed to `p`).
 fn build_linkages(scenario: &Scenario, p: &mut Problems) -> Option<Linkages> {
@@ -187,14 +148,41 @@ fn check_filter(scenario: &Scenario, model: &Linkage, p: &mut Problems) {
 }
 
 impl CheckedScenario {
-    /// [`Scenario::check`] (the name the library's users and tests know).
+    /// Checks every field of `scenario` (all problems at once) and builds
+    /// both linkages and sensor sets, for a run whose histories keep
+    /// [`MAX_HISTORY_POINTS`] samples per series.
     pub fn new(scenario: &Scenario) -> Result<Self> {
-        scenario.check()
+        Self::with_history(scenario, MAX_HISTORY_POINTS)
     }
 
-    /// [`Scenario::check_with_history`].
+    /// [`CheckedScenario::new`] for histories of at most `max_points`
+    /// samples per series: the memory limit is checked for that size.
     pub fn with_history(scenario: &Scenario, max_points: usize) -> Result<Self> {
-        scenario.check_with_history(max_points)
+        let mut p = Problems::default();
+        scenario.check_ranges(&mut p);
+        let built = build_linkages(scenario, &mut p);
+        if let Some(b) = &built {
+            check_filter(scenario, &b.model, &mut p);
+        }
+        let b = match built {
+            Some(b) if p.is_empty() => b,
+            _ => return Err(Error::Invalid(p.0)),
+        };
+        let checked = CheckedScenario {
+            plant_noise: scenario.plant_noise().expect("checked by check_ranges"),
+            sh_aug_noise: scenario
+                .sh_aug_noise(b.model.g())
+                .expect("checked by check_ranges"),
+            steps: scenario.steps(),
+            scenario: scenario.clone(),
+            truth: b.truth,
+            model: b.model,
+            truth_sensors: b.truth_sensors,
+            model_sensors: b.model_sensors,
+        };
+        checked.check_memory(max_points)?;
+        checked.check_assembly()?;
+        Ok(checked)
     }
 
     /// That a run keeping at most `max_points` samples per history series

@@ -256,7 +256,7 @@ pub fn run_with(
     open_loop: OpenLoop,
     monitor: &mut dyn Monitor,
 ) -> Result<RunResult> {
-    let setup = scenario.check_with_history(max_points)?;
+    let setup = CheckedScenario::with_history(scenario, max_points)?;
     run_checked(setup, max_points, open_loop, monitor)
 }
 

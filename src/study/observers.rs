@@ -11,6 +11,7 @@
 //! readings; the CLI runs the pieces in parallel.
 
 use crate::error::{Error, Result};
+use crate::experiment::checked::CheckedScenario;
 use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::run::{run_method, Monitor, OpenLoop, ThreeSimulations};
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
@@ -89,7 +90,7 @@ pub struct CompareRun {
 /// method on their readings; a method's numerical failure is kept as its
 /// result, an invalid scenario is an error.
 pub fn run_compare_scenario(scenario: &Scenario, monitor: &mut dyn Monitor) -> Result<CompareRun> {
-    let setup = scenario.check_with_history(PAPER_HISTORY_POINTS)?;
+    let setup = CheckedScenario::with_history(scenario, PAPER_HISTORY_POINTS)?;
     let steps = setup.steps;
     let stride = (steps + 1).div_ceil(PAPER_HISTORY_POINTS).max(1);
     let sims = ThreeSimulations::new(setup, stride, OpenLoop::Skip, monitor)?;

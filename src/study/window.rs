@@ -8,6 +8,7 @@
 //! [`ThreeSimulations`], so the CLI may run the cells in parallel.
 
 use crate::error::{Problems, Result};
+use crate::experiment::checked::CheckedScenario;
 use crate::experiment::run::{
     observer_options, run_method, run_observer, sensor_label, MethodSummary, Monitor, OpenLoop,
     Rmse, Scaled, ThreeSimulations, Whiteness,
@@ -72,7 +73,7 @@ pub fn sweep_simulations(
     scenario: &Scenario,
     monitor: &mut dyn Monitor,
 ) -> Result<ThreeSimulations> {
-    let setup = scenario.check()?;
+    let setup = CheckedScenario::new(scenario)?;
     // Positions of all coordinates are only kept for drawing: two samples;
     // the model's open-loop trajectory is not shown.
     let stride = setup.steps.max(1);

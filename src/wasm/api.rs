@@ -10,6 +10,7 @@ use super::convert::{
 use super::presets::presets_value;
 use super::progress::JsMonitor;
 use crate::error::{Error, FieldError};
+use crate::experiment::checked::CheckedScenario;
 use crate::experiment::columns;
 use crate::experiment::run::{self, Labels, MAX_HISTORY_POINTS};
 use crate::experiment::scenario::{self, parse_located, Scenario};
@@ -48,7 +49,7 @@ pub fn validate_scenario(
 pub fn validate(input: &JsValue) -> Vec<FieldError> {
     match read_scenario(input) {
         Err(e) => vec![e],
-        Ok(s) => match s.check() {
+        Ok(s) => match CheckedScenario::new(&s) {
             Ok(_) => Vec::new(),
             Err(Error::Invalid(list)) => list,
             Err(other) => vec![FieldError::new("", other.to_string())],

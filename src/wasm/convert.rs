@@ -152,7 +152,7 @@ pub(crate) fn read_scenario(input: &JsValue) -> Result<Scenario, FieldError> {
     )
 }
 
-/// The scenario and its check ([`Scenario::check`]: assembly of both
+/// The scenario and its check ([`CheckedScenario::new`]: assembly of both
 /// linkages included), as JS errors.
 pub(crate) fn scenario_and_setup(input: &JsValue) -> Result<(Scenario, CheckedScenario), JsValue> {
     scenario_and_setup_smoothing(input, None)
@@ -169,7 +169,7 @@ pub(crate) fn scenario_and_setup_smoothing(
     if let Some(smooth) = smooth {
         scenario.smooth = smooth;
     }
-    let setup = scenario.check().map_err(|e| error_to_js(&e))?;
+    let setup = CheckedScenario::new(&scenario).map_err(|e| error_to_js(&e))?;
     Ok((scenario, setup))
 }
 

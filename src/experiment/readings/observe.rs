@@ -50,7 +50,7 @@ pub fn read<R: BufRead>(
     input: R,
     progress: &mut dyn FnMut(u64) -> bool,
 ) -> Result<(CheckedScenario, Readings)> {
-    let mut setup = scenario.check()?;
+    let mut setup = CheckedScenario::new(scenario)?;
     let readings = parse(input, &setup, progress)?;
     let steps = readings.last_step();
     let sc = &mut setup.scenario;
