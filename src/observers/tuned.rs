@@ -222,6 +222,9 @@ mod tests {
             reading_time("five-bar", Method::CekfTr, SensorKind::Gyroscope),
             Some(100.0)
         );
-        assert_eq!(reading_time("five-bar", Method::CekfTr, SensorKind::Encoder), None);
+        assert_eq!(
+            reading_time("five-bar", Method::CekfTr, SensorKind::Encoder),
+            None
+        );
     }
 }

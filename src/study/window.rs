@@ -8,12 +8,12 @@
 //! [`ThreeSimulations`], so the CLI may run the cells in parallel.
 
 use crate::error::{Problems, Result};
+use crate::experiment::checked::CheckedScenario;
 use crate::experiment::run::{
     observer_options, run_method, run_observer, MethodSummary, Monitor, OpenLoop, Rmse, Scaled,
     ThreeSimulations, Whiteness,
 };
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
-use crate::experiment::simulation::Setup;
 use crate::model::sensors::sensor_label;
 use crate::observers::{Method, ObserverOptions};
 use serde::Serialize;
@@ -74,7 +74,7 @@ pub fn sweep_simulations(
     scenario: &Scenario,
     monitor: &mut dyn Monitor,
 ) -> Result<ThreeSimulations> {
-    let setup = Setup::new(scenario)?;
+    let setup = CheckedScenario::new(scenario)?;
     // Positions of all coordinates are only kept for drawing: two samples;
     // the model's open-loop trajectory is not shown.
     let stride = setup.steps.max(1);
