@@ -31,6 +31,7 @@ pub mod linalg;
 pub mod model;
 pub mod observers;
 pub mod study;
+pub mod trust;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
 

@@ -1,0 +1,80 @@
+//! The lost-track test of a run (docs/ALGORITHMS.md, "Lost track"): a
+//! method has lost the mechanism when an estimated DOF angle is more than
+//! pi away from the truth at any recorded step after the warm-up (the
+//! estimate is on another turn or branch, whatever its covariance says),
+//! or when a DOF's normalized squared position error `e^2 / P` stays above
+//! [`WIDE_BOUND`] for [`SUSTAINED_SECONDS`] in a row (a consistent filter
+//! exceeds it with probability 1e-8 per sample).
+
+use serde::Serialize;
+
+/// The angle error beyond which the estimate is on another turn (rad).
+pub const ANGLE_BOUND: f64 = std::f64::consts::PI;
+/// A bound on `e^2 / P` of one DOF's position that a consistent filter
+/// passes with probability about 1e-8 (the chi-square(1) point is 32.8).
+pub const WIDE_BOUND: f64 = 32.8;
+/// How long the normalized error must stay beyond [`WIDE_BOUND`] (s).
+pub const SUSTAINED_SECONDS: f64 = 1.0;
+
+/// Why a method lost track.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct LostTrack {
+    /// The DOF's name.
+    pub dof: String,
+    /// When the test first failed (s).
+    pub time: f64,
+    pub reason: String,
+}
+
+/// One DOF's recorded series: the time, the true and estimated angle
+/// (rad) and the estimate's variance (rad^2; NaN where not kept).
+#[derive(Debug, Clone, Copy)]
+pub struct DofSeries<'a> {
+    pub dof: &'a str,
+    pub time: &'a [f64],
+    pub truth: &'a [f64],
+    pub estimate: &'a [f64],
+    pub variance: &'a [f64],
+}
+
+/// The first failure of the lost-track test on `series` at times
+/// `>= warmup`, or `None` when the method kept track.
+pub fn lost_track(series: &DofSeries, warmup: f64) -> Option<LostTrack> {
+    let mut beyond_since: Option<f64> = None;
+    for k in 0..series.time.len() {
+        let t = series.time[k];
+        if t < warmup {
+            continue;
+        }
+        let e = series.estimate[k] - series.truth[k];
+        if !(e.abs() <= ANGLE_BOUND) {
+            return Some(LostTrack {
+                dof: series.dof.to_string(),
+                time: t,
+                reason: format!(
+                    "{}: the angle error reached {:.2} rad at t = {t:.2} s, beyond pi: the estimate has left the mechanism's motion",
+                    series.dof,
+                    e.abs()
+                ),
+            });
+        }
+        let v = series.variance.get(k).copied().unwrap_or(f64::NAN);
+        if e * e / v > WIDE_BOUND {
+            let since = *beyond_since.get_or_insert(t);
+            if t - since >= SUSTAINED_SECONDS {
+                return Some(LostTrack {
+                    dof: series.dof.to_string(),
+                    time: since,
+                    reason: format!(
+                        "{}: the position error stayed above {WIDE_BOUND} times its variance from t = {since:.2} s for {SUSTAINED_SECONDS} s: the covariance no longer covers the error",
+                        series.dof
+                    ),
+                });
+            }
+        } else {
+            beyond_since = None;
+        }
+    }
+    None
+}

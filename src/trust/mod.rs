@@ -1,0 +1,12 @@
+//! Results that say when to trust them: observability before a run
+//! ([`observability`]), the NEES/NIS consistency of a run's covariances
+//! ([`consistency`]) and the lost-track test ([`lost_track`]);
+//! docs/ALGORITHMS.md, "Observability", "Consistency: NEES and NIS" and
+//! "Lost track".
+
+pub mod consistency;
+pub mod gramian;
+pub mod lost_track;
+pub mod observability;
+
+pub use observability::{observability, Observability};
