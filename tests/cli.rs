@@ -240,6 +240,12 @@ fn run_json_has_finite_statistics_for_the_requested_method() {
         v["scenario"]["methods"],
         serde_json::json!(["AerrorEKF_SH"])
     );
+    // The sensor set's observability (docs/ALGORITHMS.md, "Observability").
+    let families = v["observability"]["families"].as_array().unwrap();
+    assert_eq!(families.len(), 2, "with force states, force-free");
+    assert_eq!(families[0]["methods"], serde_json::json!(["AerrorEKF_SH"]));
+    assert_eq!(families[0]["dofs"][0]["position"]["verdict"], "observed");
+    assert_eq!(families[1]["dofs"][0]["force"], Value::Null);
 }
 
 #[test]
@@ -338,6 +344,7 @@ fn run_prints_a_readable_table() {
         "lag-1 autocorrelation",
         "observer time (s)",
         "encoder 0",
+        "Observability over the first 2 s (400 readings): with force states rank 3 of 3, every DOF observed",
     ] {
         assert!(text.contains(needle), "{needle} in\n{text}");
     }

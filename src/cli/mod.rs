@@ -28,6 +28,7 @@ mod simulate;
 mod sweep;
 #[cfg(test)]
 mod tests;
+mod trust;
 mod tune;
 
 #[derive(Parser)]

@@ -8,7 +8,7 @@ use super::flags::{
 };
 use super::history::{max_points, write_run_history};
 use super::input::read_scenario;
-use super::output::{create, print};
+use super::output::create;
 use super::progress::Progress;
 use clap::Args;
 use mbkf::experiment::levels::{Level, PerLevel};
@@ -198,7 +198,7 @@ pub fn execute(a: RunArgs) -> Res<()> {
             file.flush().map_err(fail)?;
         }
     }
-    print(a.json, &result, || table(&result))?;
+    super::trust::print_run(a.json, &result, || table(&result))?;
     // The others' results are printed; the exit code says one failed.
     match result.failures.first() {
         None => Ok(()),
