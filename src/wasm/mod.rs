@@ -26,6 +26,7 @@ mod progress;
 mod seeds;
 mod session;
 mod tables;
+mod trust;
 
 pub use api::*;
 pub use convert::{run_result_to_js, MethodNameArg, ProgressCallback, RunOptionsArg, SweepGridArg};
@@ -33,6 +34,7 @@ pub use linkage_check::check_linkage;
 pub use seeds::{seeded_scenarios, seeds_study};
 pub use session::Session;
 pub use tables::paper_tables;
+pub use trust::observability;
 
 // The TypeScript definitions of the structured values (appended to
 // mbkf.d.ts; tests/npm type-checks them with tsc).

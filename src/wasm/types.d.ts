@@ -678,3 +678,38 @@ export interface PaperTables {
   csvHeader: string[];
   csv: CsvCell[][];
 }
+/** The verdict on one state over the observability window. */
+export type ObservabilityVerdict = "observed" | "weakly" | "notObserved";
+/** One quantity of one DOF: its verdict and the posterior over prior variance. */
+export interface StateVerdict {
+  verdict: ObservabilityVerdict;
+  varianceRatio: number;
+}
+/** One DOF in one method family. */
+export interface DofVerdict {
+  dof: string;
+  position: StateVerdict;
+  velocity: StateVerdict;
+  /** The force at the DOF; null in the force-free family (not estimated). */
+  force: StateVerdict | null;
+  /** Why the DOF is not fully observed, naming the sensors; null when it is. */
+  reason: string | null;
+}
+/** One method family's Gramian and verdicts. */
+export interface FamilyObservability {
+  family: "forceStates" | "forceFree";
+  /** The scenario's methods in this family. */
+  methods: MethodName[];
+  states: number;
+  rank: number;
+  /** Of the prior-normalized Gramian; null when singular. */
+  condition: number | null;
+  dofs: DofVerdict[];
+}
+/** What observability answers (docs/ALGORITHMS.md, "Observability"). */
+export interface Observability {
+  /** The window (s) and its steps with readings. */
+  window: number;
+  readings: number;
+  families: FamilyObservability[];
+}
