@@ -1,4 +1,4 @@
-//! The continuous-time EKF (src/filter/continuous.rs) against references
+//! The continuous-time EKF (src/filter/continuous/) against references
 //! written here independently with plain nalgebra:
 //!
 //! - the continuous algebraic Riccati equation, solved twice (the matrix sign
@@ -1004,7 +1004,7 @@ fn the_linearized_start_solves_a_linear_step() {
 use mbkf::experiment::run::{NativeClock, OpenLoop, ThreeSimulations};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::Setup;
-use mbkf::model::sensors::{SensorSpec, ACCELEROMETER_STD, ENCODER_STD, GYROSCOPE_STD};
+use mbkf::model::sensors::{SensorKind, SensorSpec, ACCELEROMETER_STD, ENCODER_STD, GYROSCOPE_STD};
 use mbkf::observers::cekf::ReadingTimes;
 use mbkf::observers::Method;
 
@@ -1029,7 +1029,7 @@ fn four_bar_sims(sensors: Sensors, duration: f64) -> ThreeSimulations {
 fn cekf_path(sims: &ThreeSimulations, method: &str, times: ReadingTimes) -> Option<Vec<f64>> {
     let method = Method::from_name(method).unwrap();
     let mut options = mbkf::experiment::run::observer_options(&sims.setup, method);
-    options.reading_times = times;
+    options.own = mbkf::observers::OwnOptions::ReadingTimes(times);
     let mut obs = sims.observer_with(method, options).unwrap();
     let mut path = Vec::new();
     for k in 1..=sims.setup.steps {
@@ -1066,12 +1066,10 @@ fn the_reading_time_scales_each_sensors_intensity_by_its_kind() {
     ];
     let sims = four_bar_sims(Sensors::Custom(specs), 2.0);
     let (te, tg, ta) = (200.0, 300.0, 700.0);
-    let times = ReadingTimes {
-        encoder: te,
-        gyroscope: tg,
-        accelerometer: ta,
-        ..ReadingTimes::default()
-    };
+    let times = ReadingTimes::default()
+        .with(SensorKind::Encoder, te)
+        .with(SensorKind::Gyroscope, tg)
+        .with(SensorKind::Accelerometer, ta);
     let scaled_by = |f: &dyn Fn(f64) -> f64| {
         let mut scaled = four_bar_sims(sims.setup.scenario.sensors.clone(), 2.0);
         let stds = &mut scaled.setup.model_sensors.stds;
@@ -1087,12 +1085,10 @@ fn the_reading_time_scales_each_sensors_intensity_by_its_kind() {
         assert!(by_kind.is_some(), "{method} runs");
         let by_std = cekf_path(&scaled, method, ReadingTimes::default());
         assert_eq!(by_kind, by_std, "{method}");
-        let permuted = ReadingTimes {
-            encoder: ta,
-            gyroscope: te,
-            accelerometer: tg,
-            ..ReadingTimes::default()
-        };
+        let permuted = ReadingTimes::default()
+            .with(SensorKind::Encoder, ta)
+            .with(SensorKind::Gyroscope, te)
+            .with(SensorKind::Accelerometer, tg);
         assert_ne!(cekf_path(&sims, method, permuted), by_std, "{method}");
         let one = ReadingTimes::all(tg);
         assert_ne!(cekf_path(&sims, method, one), by_std, "{method}");
@@ -1109,7 +1105,7 @@ fn the_reading_time_scales_each_sensors_intensity_by_its_kind() {
 #[test]
 fn the_presets_reading_times_run_the_precise_sensor_sets() {
     use mbkf::experiment::levels::{Level, PerLevel};
-    use mbkf::study::observers::run_compare_scenario;
+    use mbkf::study::compare::run_compare_scenario;
     for mechanism in ["four-bar", "five-bar"] {
         for set in ["gyro-crank", "gyro-coupler", "accelerometers"] {
             for method in ["CEKF", "CEKF_TR"] {

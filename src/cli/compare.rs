@@ -7,13 +7,13 @@ use super::flags::{parse_methods, Given, SeedsArg, Timing, TIMING};
 use super::output::print;
 use super::progress::Progress;
 use clap::Args;
+use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::scenario::Scenario;
-use mbkf::experiment::simulation::Setup;
 use mbkf::model::linkage::presets;
 use mbkf::model::sensors::SET_NAMES;
 use mbkf::observers::Method;
+use mbkf::study::compare::{run_compare_scenario, CompareSpec, ObserverComparison};
 use mbkf::study::markdown::compare_markdown;
-use mbkf::study::observers::{run_compare_scenario, CompareSpec, ObserverComparison};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -102,7 +102,7 @@ pub fn execute(a: CompareArgs) -> Res<()> {
     };
     let scenarios = spec.scenarios();
     for sc in &scenarios {
-        Setup::new(sc).map_err(|e| given.failure(e))?;
+        CheckedScenario::new(sc).map_err(|e| given.failure(e))?;
     }
     let started = Instant::now();
     let progress = Progress::new(scenarios.len(), "compare");

@@ -7,9 +7,9 @@ use super::flags::{parse_rules, FieldFlag, Given, MethodArg, SeedsArg, Timing, M
 use super::output::print;
 use super::progress::Progress;
 use clap::Args;
+use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::run::RunResult;
 use mbkf::experiment::scenario::Scenario;
-use mbkf::experiment::simulation::Setup;
 use mbkf::filter::ShapingRule;
 use mbkf::study::{self, seeds, PaperReference, PaperStudy};
 use rayon::prelude::*;
@@ -83,7 +83,7 @@ pub fn execute(a: PaperArgs) -> Res<()> {
         ));
     }
     for sc in &scenarios {
-        Setup::new(sc).map_err(|e| given.failure(e))?;
+        CheckedScenario::new(sc).map_err(|e| given.failure(e))?;
     }
     if let Some(seeds) = seeds {
         return execute_seeds(&a, &scenarios, &seeds, &rules);

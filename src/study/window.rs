@@ -8,12 +8,13 @@
 //! [`ThreeSimulations`], so the CLI may run the cells in parallel.
 
 use crate::error::{Problems, Result};
+use crate::experiment::checked::CheckedScenario;
 use crate::experiment::run::{
-    observer_options, run_method, run_observer, sensor_label, MethodSummary, Monitor, OpenLoop,
-    Rmse, Scaled, ThreeSimulations, Whiteness,
+    observer_options, run_method, run_observer, MethodSummary, Monitor, OpenLoop, Rmse, Scaled,
+    ThreeSimulations, Whiteness,
 };
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
-use crate::experiment::simulation::Setup;
+use crate::model::sensors::sensor_label;
 use crate::observers::{Method, ObserverOptions};
 use serde::Serialize;
 
@@ -73,7 +74,7 @@ pub fn sweep_simulations(
     scenario: &Scenario,
     monitor: &mut dyn Monitor,
 ) -> Result<ThreeSimulations> {
-    let setup = Setup::new(scenario)?;
+    let setup = CheckedScenario::new(scenario)?;
     // Positions of all coordinates are only kept for drawing: two samples;
     // the model's open-loop trajectory is not shown.
     let stride = setup.steps.max(1);
@@ -99,9 +100,11 @@ pub fn sweep_cell(
 ) -> Result<SweepCell> {
     check_windows(sims, sh, ml)?;
     let mut options = observer_options(&sims.setup, Method::AERROR_EKF_SH);
-    options.adaptation = Some(ml);
-    if let Some(shaping) = &mut options.shaping {
-        shaping.window = sh;
+    if let Some(add_ons) = options.error_state_mut() {
+        add_ons.adaptation = Some(ml);
+        if let Some(shaping) = &mut add_ons.shaping {
+            shaping.window = sh;
+        }
     }
     let s = summarize(sims, Method::AERROR_EKF_SH, options, monitor)?;
     Ok(SweepCell {
