@@ -6,10 +6,10 @@
 
 use super::gramian::{Gramian, GramianSummary};
 use crate::error::{Error, Result};
-use crate::experiment::run::sensor_label;
 use crate::experiment::simulation::Setup;
 use crate::filter::ErrorStateModel;
 use crate::model::observed::LinkageModel;
+use crate::model::sensors::sensor_label;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
