@@ -90,7 +90,7 @@ fn every_row_has_its_file_and_its_values() {
     for entry in std::fs::read_dir(&room).unwrap() {
         let name = entry.unwrap().file_name().into_string().unwrap();
         let stem = name.trim_end_matches(".rs");
-        let shared = ["mod", "catalogue", "spec", "jacobian", "sets"].contains(&stem);
+        let shared = ["mod", "kind", "catalogue", "spec", "jacobian", "sets"].contains(&stem);
         assert!(
             shared || kinds.iter().any(|k| k == stem),
             "src/model/sensors/{name} is neither a kind's file nor a shared part"

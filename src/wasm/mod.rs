@@ -39,4 +39,8 @@ pub use trust::observability;
 // The TypeScript definitions of the structured values (appended to
 // mbkf.d.ts; tests/npm type-checks them with tsc).
 #[wasm_bindgen::prelude::wasm_bindgen(typescript_custom_section)]
-const TYPESCRIPT: &str = concat!(include_str!("types.d.ts"), "\n", include_str!("types-studies.d.ts"));
+const TYPESCRIPT: &str = concat!(
+    include_str!("types.d.ts"),
+    "\n",
+    include_str!("types-studies.d.ts")
+);

@@ -1,7 +1,7 @@
 //! An accelerometer: the specific force (or, without gravity, the
 //! acceleration) along an axis at a point of a bar (m/s^2).
 
-use super::catalogue::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
+use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 use super::{cross, diff, dot, Site, MAX_AXIS_ANGLE, MAX_OFFSET};
 use crate::error::Problems;
 use crate::model::linkage::{MotionState, PointRef};

@@ -1,6 +1,6 @@
 //! An angular accelerometer: the angular acceleration of a bar (rad/s^2).
 
-use super::catalogue::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
+use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 use super::{cross, diff, dot, Site};
 use crate::error::Problems;
 use crate::model::linkage::{MotionState, PointRef};

@@ -1,6 +1,6 @@
 //! An encoder: the angle of a DOF (rad).
 
-use super::catalogue::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
+use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 use super::Site;
 use crate::error::Problems;
 use crate::model::linkage::MotionState;

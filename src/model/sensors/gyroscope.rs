@@ -1,6 +1,6 @@
 //! A gyroscope: the angular velocity of a bar (rad/s).
 
-use super::catalogue::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
+use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 use super::{cross, diff, dot, Site};
 use crate::error::Problems;
 use crate::model::linkage::{MotionState, PointRef};

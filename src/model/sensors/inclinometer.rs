@@ -1,7 +1,7 @@
 //! An inclinometer: the absolute angle of a bar's direction (rad), on the
 //! branch continuous with the motion (docs/ALGORITHMS.md, "Sensors").
 
-use super::catalogue::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
+use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 use super::{cross, diff, dot, wrap, Site};
 use crate::error::Problems;
 use crate::model::linkage::{MotionState, PointRef};

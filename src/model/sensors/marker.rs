@@ -2,7 +2,7 @@
 //! point of a bar (`distance` along it, `offsetAcross` normal to it). Its
 //! velocity is `marker_velocity.rs`, on the same model.
 
-use super::catalogue::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
+use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 use super::{diff, Axis, Site, MAX_OFFSET};
 use crate::error::Problems;
 use crate::model::linkage::{MotionState, PointRef};

@@ -1,7 +1,7 @@
 //! A marker's velocity: the `axis` velocity (m/s) of a point, placed as a
 //! marker's (`marker.rs` holds the place and the model).
 
-use super::catalogue::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
+use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 use super::marker::{self, Marker, Place};
 use super::{Axis, Site};
 use crate::error::Problems;

@@ -11,8 +11,9 @@
 //! One file per kind holds its default noise, its row of the catalogue
 //! (label, unit, derivative order, CEKF's reading time, the editor's
 //! fields), its checks, its reading `h`, its tangent and its label;
-//! `catalogue.rs` lists the rows, `spec.rs` holds the serde form of every
-//! kind, and this file dispatches a sensor set to its kinds.
+//! `kind.rs` says what a row holds, `catalogue.rs` lists the rows,
+//! `spec.rs` holds the serde form of every kind, and this file dispatches
+//! a sensor set to its kinds.
 
 mod accelerometer;
 mod angular_accelerometer;
@@ -21,6 +22,7 @@ mod encoder;
 mod gyroscope;
 mod inclinometer;
 mod jacobian;
+mod kind;
 mod marker;
 mod marker_velocity;
 mod sets;
@@ -28,13 +30,12 @@ mod spec;
 
 pub use accelerometer::ACCELEROMETER_STD;
 pub use angular_accelerometer::ANGULAR_ACCELEROMETER_STD;
-pub use catalogue::{
-    KindRow, SensorField, SensorKind, CATALOGUE, LITERATURE_READING_TIME, SENSOR_KINDS,
-};
+pub use catalogue::{CATALOGUE, SENSOR_KINDS};
 pub use encoder::ENCODER_STD;
 pub use gyroscope::GYROSCOPE_STD;
 pub use inclinometer::{BRANCH_MARGIN, INCLINOMETER_STD};
 pub use jacobian::MeasurementJacobian;
+pub use kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 pub use marker::MARKER_STD;
 pub use marker_velocity::MARKER_VELOCITY_STD;
 pub use sets::{named_set, SET_NAMES};

@@ -3,7 +3,7 @@
 //! spec gives without its kind's model (its kind, noise, label). The rest
 //! of a kind lives in its own file beside this one.
 
-use super::catalogue::SensorKind;
+use super::kind::SensorKind;
 use super::{
     accelerometer, angular_accelerometer, encoder, gyroscope, inclinometer, marker,
     marker_velocity, MAX_AXIS_ANGLE, MAX_OFFSET, MAX_STD,
