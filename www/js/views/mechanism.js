@@ -237,6 +237,7 @@ export const mechanismView = {
       // Layers: truth first (wide, light), model, then the estimates.
       // The joints drawn (CSS pixels) are kept on the canvas for tests.
       const joints = [];
+      const firstShown = layers.find((l) => visible.has(l.key));
       for (const layer of layers) {
         if (!visible.has(layer.key)) continue;
         c.globalAlpha = layer.alpha;
@@ -254,9 +255,10 @@ export const mechanismView = {
             c.arc(ax, ay, Math.hypot(bx - ax, by - ay), 0, 2 * Math.PI);
           } else corners.forEach((p, i) => (i ? c.lineTo(...toPx(p)) : c.moveTo(...toPx(p))));
           if (el.body && el.shape !== 'disc') c.closePath();
-          if (el.body && layer.key !== 'truth') {
+          // Filled once, by the first layer drawn (the truth's when shown): stacked fills would hide the others.
+          if (el.body && layer === firstShown) {
             c.save();
-            c.globalAlpha = 0.14;
+            c.globalAlpha = 0.12;
             c.fillStyle = layer.color;
             c.fill();
             c.restore();
