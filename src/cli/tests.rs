@@ -199,11 +199,15 @@ fn a_bad_flag_says_which_and_why() {
         r,
         Err("--dt (dt): must be in (0, 0.05] s (got 0)".to_string())
     );
-    // The paper's 20 s warm-up does not fit a 10 s run: the message points
+    // A default warm-up follows a shorter duration (min(20 s, duration /
+    // 5): `scenario::default_warmup`), so a 10 s study is accepted; a
+    // warm-up given for a longer run does not fit, and the message points
     // to the flag that sets it.
     let (_, r) = check(&["mbkf", "paper", "--duration", "10"]);
+    assert_eq!(r, Ok(()));
+    let (_, r) = check(&["mbkf", "paper", "--duration", "10", "--warmup", "12"]);
     let m = r.unwrap_err();
-    assert!(m.starts_with("warmup (set it with --warmup): "), "{m}");
+    assert!(m.starts_with("--warmup (warmup): "), "{m}");
     let (_, r) = check(&["mbkf", "run", "--duration", "10", "--warmup", "12"]);
     let m = r.unwrap_err();
     assert!(m.starts_with("--warmup (warmup): "), "{m}");
