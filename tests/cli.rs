@@ -404,7 +404,13 @@ fn bad_input_names_the_field() {
         2,
         &["--sh-window", "filter.shWindow"],
     );
-    fails(&["run", "--duration", "5"], 2, &["warmup", "--warmup"]);
+    // The default warm-up follows the duration; one given for a longer
+    // run is refused at its flag.
+    fails(
+        &["run", "--duration", "5", "--warmup", "6"],
+        2,
+        &["warmup", "--warmup"],
+    );
     fails(&["run", "--duration", "-3"], 2, &["--duration"]);
     fails(&["run", "--duration", "nan"], 2, &["--duration"]);
     fails(

@@ -151,8 +151,8 @@ pub const READING_TIMES: &[(&str, Method, SensorKind, f64)] = &[
     ("five-bar", Method::Cekf, SensorKind::Accelerometer, 300.0),
     ("four-bar", Method::CekfTr, SensorKind::Accelerometer, 1e5),
     ("five-bar", Method::CekfTr, SensorKind::Accelerometer, 300.0),
-    // --sensors as the one sensor {"kind": "markerVelocity", "point":
-    // "P1", "axis": "y"} on the four-bar: the grid 0.1 s to 1e4 s by
+    // --sensors as the one marker-velocity sensor on point P1, axis y,
+    // on the four-bar: the grid 0.1 s to 1e4 s by
     // decades with `filter.readingTime`, the time of least position RMSE
     // over 30 s (CEKF fails at 1 s). The other new kinds' best is the
     // literature's 1 s (docs/ALGORITHMS.md, "CEKF and CEKF_TR").

@@ -154,8 +154,9 @@ pub fn random_seed() -> Result<u32, JsValue> {
     Ok(u32::from_le_bytes(b))
 }
 
-/// The warm-up of a scenario of `duration` s that gives none (docs/API.md,
-/// "warmup"): the core's one rule, for the page's form.
+/// The warm-up of a scenario of `duration` s that gives none: the core's
+/// one rule (`scenario::default_warmup`; docs/API.md under
+/// `defaultWarmup`), for the page's form.
 #[wasm_bindgen(js_name = defaultWarmup)]
 pub fn default_warmup(duration: f64) -> f64 {
     crate::experiment::scenario::default_warmup(duration)
