@@ -450,7 +450,11 @@ fn bad_input_names_the_field() {
         2,
         &["filter.shWindow", "750"],
     );
-    fails(&["paper", "--duration", "10"], 2, &["--warmup", "warmup"]);
+    fails(
+        &["paper", "--duration", "10", "--warmup", "12"],
+        2,
+        &["--warmup", "warmup"],
+    );
     let path = temp("bad-scenario.json");
     std::fs::write(&path, r#"{"filter": {"mlWindow": "big"}}"#).unwrap();
     fails(&["run", path.to_str().unwrap()], 2, &["filter.mlWindow"]);
