@@ -1,5 +1,5 @@
 //! Results that say when to trust them: observability before a run
-//! ([`observability`]), the NEES/NIS consistency of a run's covariances
+//! ([`mod@observability`]), the NEES/NIS consistency of a run's covariances
 //! ([`consistency`]) and the lost-track test ([`lost_track`]);
 //! docs/ALGORITHMS.md, "Observability", "Consistency: NEES and NIS" and
 //! "Lost track".
