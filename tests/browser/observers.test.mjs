@@ -82,7 +82,9 @@ test('Observers: a short run of three methods gives a mark each, a table row eac
   assert.equal(await page.textContent('#view-observers tr[data-method="errorEKF"] td[data-col="ratio"]'), '1');
   await screenshot(page, 'view-observers');
 
-  // Hovering a mark names it.
+  // Hovering a mark names it (the chart scrolled into the viewport first,
+  // as a user would: the mouse moves in viewport coordinates).
+  await page.locator('#view-observers [data-testid="obs-scatters"] .plot-body').first().scrollIntoViewIfNeeded();
   const spot = await page.evaluate(() => {
     const body = document.querySelector('#view-observers [data-testid="obs-scatters"] .plot-body');
     const { u, marks } = body.chart;
