@@ -69,9 +69,23 @@ export function fromBase64Url(text) {
   return new TextDecoder('utf-8', { fatal: true }).decode(bytes);
 }
 
+/**
+ * The fields a link or file of `s` keeps over `defaults`: those that
+ * differ, with the warm-up kept exactly when it is not the default
+ * warm-up of `s`'s duration (which a reader gives back, scenarioOver).
+ */
+export function patchOf(s, defaults) {
+  const d = diff(s, defaults);
+  if (Number.isFinite(s.duration) && s.warmup !== undefined) {
+    if (s.warmup === defaultWarmup(s.duration)) delete d.warmup;
+    else d.warmup = s.warmup;
+  }
+  return d;
+}
+
 /** The compact `#s=` value of scenario `s` (only the fields that differ from `defaults`); '' for the default. */
 export function encodeScenario(s, defaults) {
-  const d = diff(s, defaults);
+  const d = patchOf(s, defaults);
   return Object.keys(d).length ? toBase64Url(JSON.stringify(d)) : '';
 }
 
@@ -82,7 +96,7 @@ export function encodeScenario(s, defaults) {
  * as it was written; '' for the default.
  */
 export function encodeScenarioJson(s, defaults) {
-  const d = diff(s, defaults);
+  const d = patchOf(s, defaults);
   return Object.keys(d).length ? escapeForHash(JSON.stringify(d)) : '';
 }
 
