@@ -13,7 +13,8 @@ const env = playground({ api: true });
 const hashOf = (page) => new URLSearchParams(new URL(page.url()).hash.slice(1));
 
 test('Seeds and Rules are kept in the URL: a link restores them; bad values are named and the rest of the link is used', { timeout: 180_000 }, async () => {
-  const s = b64({ duration: 10, warmup: 2 });
+  // A warm-up off the default rule (2 s for 10 s): the page keeps it in its links.
+  const s = b64({ duration: 10, warmup: 3 });
   const page = await env.open(`#s=${s}&view=paper&seeds=3&rules=paper,robust`);
   await waitForRuns(page, 1);
   assert.equal(await page.inputValue('#paper-seeds'), '3');
