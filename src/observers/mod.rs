@@ -90,7 +90,28 @@ pub trait Estimator: Send {
     fn smooth(&mut self, _visit: &mut SmoothedVisit) -> std::result::Result<(), String> {
         Err("this method has no smoother".into())
     }
+    /// What the last correction's innovation says of the filter's own
+    /// innovation covariance `S` (docs/ALGORITHMS.md, "Consistency: NEES
+    /// and NIS"): `None` before the first correction, after a step without
+    /// readings, or for a method that does not form `S`.
+    fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        None
+    }
     fn clone_box(&self) -> Box<dyn Estimator>;
+}
+
+/// One correction's innovation `nu` (the readings that were applied) and
+/// its predicted covariance `S`: the NIS sample, `ln det S` (together the
+/// innovations' negative log-likelihood, `ln det S + nu^T S^-1 nu` up to a
+/// constant) and the number of readings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InnovationStatistics {
+    /// `nu^T S^-1 nu`.
+    pub normalized: f64,
+    /// `ln det S`.
+    pub log_det: f64,
+    /// The length of `nu`.
+    pub dimension: usize,
 }
 
 /// What the smoother gives of step `k`: `visit(k, state, force, covariance)`,
@@ -200,6 +221,12 @@ impl Observer {
     /// The last innovation `o - h` (one per reading).
     pub fn innovation(&self) -> &[f64] {
         self.filter.innovation()
+    }
+
+    /// The last correction's NIS sample and `ln det S`
+    /// ([`Estimator::innovation_statistics`]).
+    pub fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        self.filter.innovation_statistics()
     }
 
     /// The plant noise in force, per DOF.
