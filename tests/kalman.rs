@@ -5,121 +5,15 @@
 //! covariances to 1e-12.
 
 use mbkf::filter::augmented::{AugmentedModel, AugmentedShaping};
-use mbkf::filter::{Correction, ErrorStateModel, Hook, KalmanFilter};
+use mbkf::filter::{Correction, Hook, KalmanFilter};
 use nalgebra::{DMatrix, DVector};
-use std::ops::Range;
 
 #[path = "common/augmented.rs"]
 mod augmented;
+#[path = "common/linear.rs"]
+mod linear;
 use augmented::augmented_system;
-
-/// x_{k+1} = A x_k (+ plant noise), y = C x (+ reading noise), observed as
-/// an error state: the nominal `xhat` moves by A, the error is absorbed.
-#[derive(Debug, Clone)]
-struct Linear {
-    a: DMatrix<f64>,
-    c: DMatrix<f64>,
-    std: Vec<f64>,
-    xhat: DVector<f64>,
-    noise: Range<usize>,
-}
-
-impl Linear {
-    /// `x' = A x`, `y = C x` with reading noise `std`, from `xhat`; the plant
-    /// noise acts on the last state (the shape of [`system`]'s).
-    fn new(a: &DMatrix<f64>, c: &DMatrix<f64>, std: &[f64], xhat: DVector<f64>) -> Self {
-        Linear {
-            a: a.clone(),
-            c: c.clone(),
-            std: std.to_vec(),
-            xhat,
-            noise: 2..3,
-        }
-    }
-}
-
-impl ErrorStateModel for Linear {
-    fn state_len(&self) -> usize {
-        self.a.nrows()
-    }
-    fn reading_len(&self) -> usize {
-        self.c.nrows()
-    }
-    fn noise_states(&self) -> Range<usize> {
-        self.noise.clone()
-    }
-    fn reading_std(&self) -> &[f64] {
-        &self.std
-    }
-    fn predict(&mut self, x_prior: &mut [f64], f: &mut DMatrix<f64>) -> Result<(), String> {
-        self.xhat = &self.a * &self.xhat;
-        x_prior.fill(0.0);
-        f.copy_from(&self.a);
-        Ok(())
-    }
-    fn observe(&mut self, expected: &mut [f64], h: &mut DMatrix<f64>) -> Result<(), String> {
-        expected.copy_from_slice((&self.c * &self.xhat).as_slice());
-        h.copy_from(&self.c);
-        Ok(())
-    }
-    fn absorb(&mut self, x: &[f64]) -> Result<(), String> {
-        self.xhat += DVector::from_column_slice(x);
-        Ok(())
-    }
-    fn skip_correction(&mut self, _x_prior: &[f64]) -> Result<(), String> {
-        Ok(())
-    }
-}
-
-/// The textbook filter.
-struct Textbook {
-    a: DMatrix<f64>,
-    c: DMatrix<f64>,
-    q: DMatrix<f64>,
-    r: DMatrix<f64>,
-    x: DVector<f64>,
-    p: DMatrix<f64>,
-}
-
-impl Textbook {
-    fn step(&mut self, y: Option<&[f64]>) {
-        self.x = &self.a * &self.x;
-        self.p = &self.a * &self.p * self.a.transpose() + &self.q;
-        let Some(y) = y else { return };
-        // Sensors without a reading (NaN) are left out.
-        let rows: Vec<usize> = (0..y.len()).filter(|&i| !y[i].is_nan()).collect();
-        let c = self.c.select_rows(&rows);
-        let r = self.r.select_rows(&rows).select_columns(&rows);
-        let y = DVector::from_iterator(rows.len(), rows.iter().map(|&i| y[i]));
-        let s = &c * &self.p * c.transpose() + &r;
-        let k = &self.p * c.transpose() * s.try_inverse().expect("S invertible");
-        self.x = &self.x + &k * (y - &c * &self.x);
-        let i_kc = DMatrix::identity(self.x.len(), self.x.len()) - &k * &c;
-        self.p = &i_kc * &self.p * i_kc.transpose() + &k * &r * k.transpose();
-    }
-}
-
-/// A damped oscillator with a third, random-walk state (position, velocity,
-/// acceleration-like), observed by two sensors.
-fn system(dt: f64) -> (DMatrix<f64>, DMatrix<f64>, Vec<f64>) {
-    let a = DMatrix::from_row_slice(
-        3,
-        3,
-        &[
-            1.0,
-            dt,
-            0.5 * dt * dt,
-            -0.3 * dt,
-            1.0 - 0.1 * dt,
-            dt,
-            0.0,
-            0.0,
-            1.0,
-        ],
-    );
-    let c = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.0, 0.2, 1.0, 0.0]);
-    (a, c, vec![0.05, 0.2])
-}
+use linear::{system, Linear, Textbook};
 
 /// Deterministic pseudo-readings (no randomness needed: both filters see
 /// the same numbers).
@@ -150,20 +44,36 @@ fn run_against_textbook(q: Vec<f64>, readings: impl Fn(usize) -> Option<Vec<f64>
     let mut filter = KalmanFilter::new(model, (), p0.clone(), q.clone());
     let mut qm = DMatrix::zeros(3, 3);
     qm[(2, 2)] = q[0];
-    let mut book = Textbook {
+    let mut book = Textbook::new(
         a,
         c,
-        q: qm,
-        r: DMatrix::from_diagonal(&DVector::from_iterator(2, std.iter().map(|s| s * s))),
-        x: x0,
-        p: p0,
-    };
+        qm,
+        DMatrix::from_diagonal(&DVector::from_iterator(2, std.iter().map(|s| s * s))),
+        x0,
+        p0,
+    );
     for k in 1..=400 {
         let y = readings(k);
         filter.step(y.as_deref()).expect("the filter steps");
         book.step(y.as_deref());
         close(filter.model.xhat.as_slice(), book.x.as_slice(), "x", k);
         close(filter.covariance().as_slice(), book.p.as_slice(), "P", k);
+        let got = filter
+            .innovation_statistics()
+            .map(|s| (s.normalized, s.log_det, s.dimension));
+        match (got, book.statistics) {
+            (None, None) => {}
+            (Some(got), Some(want)) => {
+                close(
+                    &[got.0, got.1],
+                    &[want.0, want.1],
+                    "nu^T S^-1 nu, ln det S",
+                    k,
+                );
+                assert_eq!(got.2, want.2, "step {k}: the readings present");
+            }
+            other => panic!("step {k}: the statistics {other:?}"),
+        }
     }
 }
 
@@ -227,14 +137,14 @@ fn hooks_run_at_their_points() {
         absorbed: DVector::zeros(3),
     };
     let mut filter = KalmanFilter::new(model, hook, p0.clone(), vec![1e-3]);
-    let mut book = Textbook {
+    let mut book = Textbook::new(
         a,
         c,
-        q: DMatrix::zeros(3, 3),
-        r: DMatrix::from_diagonal(&DVector::from_iterator(2, std.iter().map(|s| s * s))),
-        x: x0,
-        p: p0,
-    };
+        DMatrix::zeros(3, 3),
+        DMatrix::from_diagonal(&DVector::from_iterator(2, std.iter().map(|s| s * s))),
+        x0,
+        p0,
+    );
     for k in 1..=20 {
         book.q[(2, 2)] = 1e-3 * 2f64.powi(k as i32);
         let y = reading(k);
@@ -269,14 +179,14 @@ fn the_augmented_model_is_a_textbook_filter_on_the_augmented_system() {
     let p0 = model.initial_covariance(0.5, &params);
     let mut filter = KalmanFilter::new(model, (), p0.clone(), params.noise.clone());
     let (fa, ca, qa) = augmented_system(&a, &c, weight, 0.3);
-    let mut book = Textbook {
-        a: fa,
-        c: ca,
-        q: qa,
-        r: DMatrix::from_diagonal(&DVector::from_iterator(2, std.iter().map(|s| s * s))),
-        x: DVector::zeros(6),
-        p: p0,
-    };
+    let mut book = Textbook::new(
+        fa,
+        ca,
+        qa,
+        DMatrix::from_diagonal(&DVector::from_iterator(2, std.iter().map(|s| s * s))),
+        DVector::zeros(6),
+        p0,
+    );
     for k in 1..=300 {
         let y = reading(k);
         filter.step(Some(&y)).expect("steps");

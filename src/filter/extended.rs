@@ -60,7 +60,9 @@
 //! [`ExtendedFilter::new`]; a covariance that stops being positive definite
 //! or a state that stops being finite is an `Err` naming it.
 
+use super::innovation::innovation_statistics;
 use crate::linalg::{mul_into, mul_sparse_symmetric_into, Cholesky};
+use crate::observers::InnovationStatistics;
 use nalgebra::DMatrix;
 
 /// A model observed by [`ExtendedFilter`]: the discrete dynamics `f`, the
@@ -184,6 +186,10 @@ pub struct ExtendedFilter<M> {
     chol: Cholesky,
     expected: Vec<f64>,
     innovation: Vec<f64>,
+    /// The last correction's NIS sample and `ln det S` (`None` after a
+    /// step without one), and its workspace (m).
+    statistics: Option<InnovationStatistics>,
+    statistics_work: Vec<f64>,
     /// Reading noise std (the model's, taken once: `Rv` is constant).
     std: Vec<f64>,
     // The constraint passes' workspaces (k = the model's constraint count).
@@ -259,6 +265,8 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
             chol: Cholesky::new(m),
             expected: vec![0.0; m],
             innovation: vec![0.0; m],
+            statistics: None,
+            statistics_work: vec![0.0; m],
             std,
             c: vec![0.0; k],
             cj: z(k, n),
@@ -298,6 +306,7 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
             }
         }
         self.predict()?;
+        self.statistics = None;
         match reading {
             Some(y) => self.correct(y)?,
             None => self.innovation.fill(0.0),
@@ -354,6 +363,13 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
         // the rows solved side by side (the bits of one solve each).
         self.k.copy_from(&self.pht);
         self.chol.solve_rows_in_place(&mut self.k);
+        self.statistics = innovation_statistics(
+            &self.chol,
+            &self.s,
+            &self.innovation,
+            |i| !y[i].is_nan(),
+            &mut self.statistics_work,
+        );
         for i in 0..n {
             self.x[i] += (0..m)
                 .map(|j| self.k[(i, j)] * self.innovation[j])
@@ -504,6 +520,12 @@ impl<M: DiscreteModel> ExtendedFilter<M> {
     /// `P` (after the last step).
     pub fn covariance(&self) -> &DMatrix<f64> {
         &self.p
+    }
+
+    /// The last correction's `nu^T S^-1 nu` and `ln det S` on the readings
+    /// present (`None` after a step without a correction).
+    pub fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        self.statistics
     }
 
     /// The last step's innovation `y - h(x-)` (m; zero for an absent

@@ -22,9 +22,11 @@
 
 use super::gain::gain_by_rows;
 use super::hooks::{Correction, Hook};
+use super::innovation::innovation_statistics;
 use super::smoother::SmootherRecord;
 use super::ErrorStateModel;
 use crate::linalg::{mul_into, Cholesky};
+use crate::observers::InnovationStatistics;
 use nalgebra::DMatrix;
 
 /// What [`KalmanFilter::smooth`] gives of step k: `visit(k, model, Ps_k)`,
@@ -56,6 +58,9 @@ pub struct KalmanFilter<M, H = ()> {
     dx: Vec<f64>,
     x: Vec<f64>,
     innovation: Vec<f64>,
+    /// The last correction's NIS sample and `ln det S` (`None` after a
+    /// step without one).
+    statistics: Option<InnovationStatistics>,
     expected: Vec<f64>,
     present: Vec<bool>,
     /// Reading noise std (the model's, taken once: `R` is constant).
@@ -98,6 +103,7 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
             dx: vec![0.0; n],
             x: vec![0.0; n],
             innovation: vec![0.0; m],
+            statistics: None,
             expected: vec![0.0; m],
             present: vec![true; m],
             std: model.reading_std().to_vec(),
@@ -161,6 +167,7 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
             r.push_prior(&self.f, &self.p, &self.x_prior)?;
         }
         self.steps_taken += 1;
+        self.statistics = None;
         let corrected = reading.is_some();
         match reading {
             Some(o) => self.correct(o)?,
@@ -218,6 +225,14 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
             .map_err(|_| "the innovation covariance S lost positive definiteness".to_string())?;
         // K = P- H^T S^-1, row by row: S k_i^T = (P- H^T)_i^T (S symmetric).
         gain_by_rows(&self.chol, &self.pht, &mut self.row, &mut self.k);
+        let present = &self.present;
+        self.statistics = innovation_statistics(
+            &self.chol,
+            &self.s,
+            &self.innovation,
+            |i| present[i],
+            &mut self.row,
+        );
         for i in 0..n {
             self.dx[i] = (0..m).map(|j| self.k[(i, j)] * self.innovation[j]).sum();
             self.x[i] = if prior_is_zero {
@@ -294,6 +309,12 @@ impl<M: ErrorStateModel, H: Hook<M>> KalmanFilter<M, H> {
     /// The last innovation `y` (m).
     pub fn innovation(&self) -> &[f64] {
         &self.innovation
+    }
+
+    /// The last correction's `nu^T S^-1 nu` and `ln det S` on the readings
+    /// present (`None` after a step without a correction).
+    pub fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        self.statistics
     }
 
     /// The last gain `K` (n x m).

@@ -15,11 +15,13 @@
 //!   (`augmented.rs`).
 //!
 //! - `extended.rs` (the total-state discrete EKF with the SCKF's
-//!   constraint passes), `unscented.rs` (the scaled UKF), `continuous/`
-//!   (the continuous-time EKF, CEKF and CEKF_TR): the other observers'
-//!   filters, each generic over its own small model trait.
+//!   constraint passes), `unscented.rs` (the scaled UKF; its sigma-point
+//!   sums in `sigma_sums.rs`), `continuous/` (the continuous-time EKF,
+//!   CEKF and CEKF_TR): the other observers' filters, each generic over
+//!   its own small model trait.
 //! - The pieces two or more filters share: `gain.rs` (the gain `K = C S^-1`
-//!   row by row, errorEKF's and the UKF's), `van_loan.rs` (the exact
+//!   row by row, errorEKF's and the UKF's), `innovation.rs` (the NIS sample
+//!   and `ln det S` from the factor of `S`), `van_loan.rs` (the exact
 //!   discretization of a white acceleration on `(z, zd)`).
 //!
 //! The multibody observers built from these pieces, and the table of
@@ -31,9 +33,11 @@ pub mod continuous;
 pub mod extended;
 pub mod gain;
 pub mod hooks;
+pub mod innovation;
 pub mod kalman;
 pub(crate) mod names;
 pub mod shaping;
+mod sigma_sums;
 pub mod smoother;
 pub mod unscented;
 pub mod van_loan;

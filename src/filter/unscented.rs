@@ -44,7 +44,10 @@
 //! [`UnscentedFilter::new`].
 
 use super::gain::gain_by_rows;
+use super::innovation::innovation_statistics;
+use super::sigma_sums::{deviations, outer_sum};
 use crate::linalg::{mul_into, Cholesky};
+use crate::observers::InnovationStatistics;
 use nalgebra::DMatrix;
 
 /// What the unscented filter needs of a model. Every call about a sigma
@@ -203,6 +206,8 @@ pub struct UnscentedFilter<M> {
     chol: Cholesky,
     row: Vec<f64>,
     innovation: Vec<f64>,
+    /// The last correction's NIS sample and `ln det Pyy` (`None` without).
+    statistics: Option<InnovationStatistics>,
     present: Vec<bool>,
 }
 
@@ -287,6 +292,7 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
             chol: Cholesky::new(m),
             row: vec![0.0; m],
             innovation: vec![0.0; m],
+            statistics: None,
             present: vec![true; m],
         };
         scaled_cholesky(&filter.p, filter.spread, &mut filter.sqrt).map_err(|j| {
@@ -340,6 +346,7 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
             }
         }
         self.predict();
+        self.statistics = None;
         match reading {
             Some(y) => self.correct(y)?,
             None => {
@@ -467,6 +474,9 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
             .map_err(|_| "the reading covariance Pyy is not positive definite".to_string())?;
         // K = Pxy Pyy^-1, row by row: Pyy k_r^T = (Pxy)_r^T (Pyy symmetric).
         gain_by_rows(&self.chol, &self.pxy, &mut self.row, &mut self.k);
+        let (present, innovation) = (&self.present, &self.innovation);
+        let (pyy, row) = (&self.pyy, &mut self.row);
+        self.statistics = innovation_statistics(&self.chol, pyy, innovation, |i| present[i], row);
         for r in 0..l {
             let dx: f64 = (0..m).map(|j| self.k[(r, j)] * self.innovation[j]).sum();
             self.x_new[r] = self.x_prior[r] + dx;
@@ -543,6 +553,12 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
         &self.innovation
     }
 
+    /// The last correction's `nu^T Pyy^-1 nu` and `ln det Pyy` on the
+    /// readings present (`None` after a step without a correction).
+    pub fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        self.statistics
+    }
+
     /// The gain `K` of the last correction (L x m).
     pub fn gain(&self) -> &DMatrix<f64> {
         &self.k
@@ -594,49 +610,6 @@ impl<M: UnscentedModel> UnscentedFilter<M> {
 
     pub fn propagation_order(&self) -> &[usize] {
         &self.order
-    }
-}
-
-/// Columns `i > 0` of `points` minus column 0 into `dev` (column `i - 1`),
-/// and `mean = w sum dev_i`.
-fn deviations(points: &DMatrix<f64>, dev: &mut DMatrix<f64>, w: f64, mean: &mut [f64]) {
-    for r in 0..points.nrows() {
-        let mut sum = 0.0;
-        for i in 1..points.ncols() {
-            let v = points[(r, i)] - points[(r, 0)];
-            dev[(r, i - 1)] = v;
-            sum += v;
-        }
-        mean[r] = w * sum;
-    }
-}
-
-/// `out = w sum_i a_i b_i^T + c u v^T` over the columns of `a` and `b`;
-/// exactly symmetric when `a` is `b` and `u` is `v` (the lower triangle is
-/// mirrored).
-fn outer_sum(
-    out: &mut DMatrix<f64>,
-    w: f64,
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    c: f64,
-    u: &[f64],
-    v: &[f64],
-) {
-    let same = std::ptr::eq(a, b) && std::ptr::eq(u, v);
-    for r in 0..out.nrows() {
-        let cols = if same { r + 1 } else { out.ncols() };
-        for col in 0..cols {
-            let mut sum = 0.0;
-            for i in 0..a.ncols() {
-                sum += a[(r, i)] * b[(col, i)];
-            }
-            let value = w * sum + c * u[r] * v[col];
-            out[(r, col)] = value;
-            if same {
-                out[(col, r)] = value;
-            }
-        }
     }
 }
 

@@ -15,7 +15,7 @@
 //! trapezoidal rule inside the state's Newton loop; the state, gain term
 //! included, by the trapezoidal rule in both.
 
-use super::{leading_diagonal, Estimator, ObserverInput};
+use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput};
 use crate::filter::{ContinuousFilter, ContinuousModel, CovarianceRule};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
 use crate::model::sensors::{MeasurementJacobian, SensorKind, SensorSet, SensorSpec};
@@ -133,6 +133,7 @@ fn build(input: &ObserverInput, rule: CovarianceRule) -> Result<Box<dyn Estimato
     // (1e-12 of the bars' squared lengths): the state's residual stalls
     // near 1e-12, so Newton stops at 1e-10.
     filter.set_newton(NEWTON_TOLERANCE, 50)?;
+    filter.set_reading_variance_std(&input.sensors.stds)?;
     Ok(Box::new(filter))
 }
 
@@ -340,6 +341,10 @@ impl Estimator for ContinuousFilter<CekfModel> {
     }
     fn covariance_diagonal(&self, out: &mut [f64]) {
         leading_diagonal(ContinuousFilter::covariance(self), out)
+    }
+    /// At the discrete readings (`filter/continuous/innovation.rs`).
+    fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        ContinuousFilter::innovation_statistics(self)
     }
     fn clone_box(&self) -> Box<dyn Estimator> {
         Box::new(self.clone())

@@ -15,7 +15,7 @@
 //! which the comparison shows as it is. The Kalman step is
 //! `filter::ExtendedFilter`.
 
-use super::{leading_diagonal, Estimator, ObserverInput};
+use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput};
 use crate::filter::van_loan::van_loan;
 use crate::filter::{DiscreteModel, ExtendedFilter};
 use crate::model::at_state::LinkageAt;
@@ -133,6 +133,9 @@ impl Estimator for ExtendedFilter<DekfModel> {
     }
     fn covariance_diagonal(&self, out: &mut [f64]) {
         leading_diagonal(ExtendedFilter::covariance(self), out)
+    }
+    fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        ExtendedFilter::innovation_statistics(self)
     }
     fn clone_box(&self) -> Box<dyn Estimator> {
         Box::new(self.clone())

@@ -5,7 +5,7 @@
 //! `filter/augmented.rs`); docs/ALGORITHMS.md, "errorEKF with force
 //! estimation".
 
-use super::{leading_diagonal, Estimator, ObserverInput, SmoothedVisit};
+use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput, SmoothedVisit};
 use crate::filter::adaptation::MlPlantNoise;
 use crate::filter::augmented::{AugmentedModel, AugmentedWeights};
 use crate::filter::shaping::PsiShaping;
@@ -107,6 +107,9 @@ where
     }
     fn covariance_diagonal(&self, out: &mut [f64]) {
         leading_diagonal(KalmanFilter::covariance(self), out)
+    }
+    fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        KalmanFilter::innovation_statistics(self)
     }
     fn keep_for_smoothing(&mut self, steps: usize) -> Result<(), String> {
         KalmanFilter::keep_for_smoothing(self, steps)

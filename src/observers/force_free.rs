@@ -20,7 +20,7 @@
 //! The Kalman step itself is `filter::KalmanFilter` (gain, Joseph form,
 //! missing readings), with this model and no add-ons.
 
-use super::{leading_diagonal, Estimator, ObserverInput, SmoothedVisit};
+use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput, SmoothedVisit};
 use crate::filter::van_loan::van_loan_block;
 use crate::filter::{ErrorStateModel, KalmanFilter};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
@@ -318,6 +318,9 @@ impl Estimator for KalmanFilter<ForceFreeModel, ()> {
     }
     fn covariance_diagonal(&self, out: &mut [f64]) {
         leading_diagonal(KalmanFilter::covariance(self), out)
+    }
+    fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        KalmanFilter::innovation_statistics(self)
     }
     fn keep_for_smoothing(&mut self, steps: usize) -> Result<(), String> {
         KalmanFilter::keep_for_smoothing(self, steps)

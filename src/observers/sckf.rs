@@ -52,7 +52,7 @@
 //!   encoder was then ignored, and the crank stayed off by more than the
 //!   encoder's std until 0.4 s). docs/ALGORITHMS.md, "SCKF".
 
-use super::{ConstraintResidual, Estimator, ObserverInput};
+use super::{ConstraintResidual, Estimator, InnovationStatistics, ObserverInput};
 use crate::filter::{DiscreteModel, ExtendedFilter, SmoothConstraints};
 use crate::model::at_state::LinkageAt;
 use crate::model::linkage::{Kinematics, MotionState};
@@ -535,6 +535,11 @@ impl Estimator for Sckf {
 
     fn constraint_residual(&self) -> Option<ConstraintResidual> {
         Some(self.residual)
+    }
+
+    /// The readings' correction's, before the constraint passes.
+    fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        self.filter.innovation_statistics()
     }
 
     fn clone_box(&self) -> Box<dyn Estimator> {

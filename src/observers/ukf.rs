@@ -9,7 +9,7 @@
 //! Jacobians. Each point has its own `LinkageAt`, so the integrator's
 //! history of one point never reaches another.
 
-use super::{leading_diagonal, Estimator, ObserverInput};
+use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput};
 use crate::filter::van_loan::van_loan;
 use crate::filter::{UnscentedFilter, UnscentedModel};
 use crate::model::at_state::LinkageAt;
@@ -138,6 +138,9 @@ impl Estimator for Ukf {
     }
     fn covariance_diagonal(&self, out: &mut [f64]) {
         leading_diagonal(self.filter.covariance(), out)
+    }
+    fn innovation_statistics(&self) -> Option<InnovationStatistics> {
+        self.filter.innovation_statistics()
     }
     fn clone_box(&self) -> Box<dyn Estimator> {
         Box::new(self.clone())

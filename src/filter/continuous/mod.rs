@@ -99,14 +99,17 @@
 //! and end; `iteration.rs` the readings' weights, the iterations' start,
 //! the Newton (chord) iterations on `x1` and their convergence test;
 //! `riccati.rs` the trapezoidal covariance's Newton step (a Lyapunov
-//! equation); `acceptance.rs` the checked end taken as the new state.
+//! equation); `acceptance.rs` the checked end taken as the new state;
+//! `innovation.rs` the NIS at the discrete readings.
 
 mod acceptance;
+mod innovation;
 mod iteration;
 mod point;
 mod riccati;
 
 use crate::linalg::{Lu, Lyapunov};
+use innovation::DiscreteInnovation;
 use nalgebra::DMatrix;
 use point::Point;
 
@@ -194,6 +197,9 @@ pub struct ContinuousFilter<M> {
     residual: Vec<f64>,
     scratch: Vec<f64>,
     innovation: Vec<f64>,
+    /// The discrete readings' NIS (`innovation.rs`), once their variance
+    /// is set.
+    discrete: Option<DiscreteInnovation>,
 }
 
 /// `Err` unless `a` (`name`) is an `n x n` symmetric matrix (to round-off)
@@ -328,6 +334,7 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
             residual: vec![0.0; n],
             scratch: vec![0.0; n],
             innovation: vec![0.0; m],
+            discrete: None,
         })
     }
 
@@ -355,6 +362,7 @@ impl<M: ContinuousModel> ContinuousFilter<M> {
         }
         let correcting = reading.is_some();
         self.evaluate_start(reading, correcting)?;
+        self.discrete_statistics(correcting);
         self.start_iterations(correcting);
         self.iterate(reading, correcting)?;
         self.accept(correcting)
