@@ -23,6 +23,7 @@ import { paintMethodColors } from './plot.js';
 import { openEditor } from './editor/panel.js';
 import { wireDrawer, wireTheme } from './drawer.js';
 import { wireGlossary } from './glossary.js';
+import { ObservabilityNote, wireSensorObservability } from './observability.js';
 
 /** The commands that cross the page's parts. */
 const commands = {
@@ -82,17 +83,20 @@ async function boot() {
     }
   }
 
+  const sensorNote = new ObservabilityNote({ id: 'sensor-observability' });
   const controls = new Controls($('#controls-form'), meta, {
     onChange: (_scenario, local) => formChanged(local),
     onRandomSeed: () => metaWorker.call('randomSeed').catch(() => Math.floor(Math.random() * 2 ** 32)),
     expandSensors: (scenario) => metaWorker.call('sensorSpecs', { scenario }),
     onEditMechanism: EMBED ? null : () => openEditor(commands),
+    sensorNote: sensorNote.el,
   });
   setControls(controls);
   setFormScenario(scenario);
   wireForm(commands);
   wireDrawer();
   wireGlossary();
+  wireSensorObservability(sensorNote);
   wireRuns();
   wireShare(commands);
   wireReadings(commands);

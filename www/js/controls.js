@@ -17,10 +17,12 @@ export class Controls {
    * root: the form element; meta: normalized presets; onChange(scenario,
    * localProblems, {structural}) after every edit; expandSensors(scenario)
    * resolves with the scenario's sensors as the core expands a named set
-   * (rejects with the core's error).
+   * (rejects with the core's error); sensorNote, an element kept under the
+   * sensor field across renders (the observability note).
    */
-  constructor(root, meta, { onChange, onRandomSeed, expandSensors, onEditMechanism }) {
+  constructor(root, meta, { onChange, onRandomSeed, expandSensors, onEditMechanism, sensorNote = null }) {
     this.onEditMechanism = onEditMechanism;
+    this.sensorNote = sensorNote;
     this.root = root;
     this.meta = meta;
     this.onChange = onChange;
@@ -308,7 +310,7 @@ export class Controls {
       },
       { help: custom ? 'Add, remove and place sensors below; noise σ per sensor.' : set?.text },
     );
-    return h('div', {}, field, custom ? sensorList(this) : null);
+    return h('div', {}, field, custom ? sensorList(this) : null, this.sensorNote);
   }
 
   methodsField() {

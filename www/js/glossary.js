@@ -51,6 +51,11 @@ export const TERMS = [
     term: 'Smoother',
     text: 'A second pass backwards over the whole record (Rauch–Tung–Striebel) that uses every reading, past and future: better estimates than the filter’s, but only after the run, not while it goes on.',
   },
+  {
+    id: 'observability',
+    term: 'Observability',
+    text: 'Whether the sensors’ readings can tell each state of the model apart (a DOF’s position, velocity and, for the methods with force states, its force), checked before any run on the model’s own motion over the first seconds: observed when the readings remove at least nine tenths of the observer’s starting uncertainty about it, weakly observed when they remove some, not observed when they remove less than a tenth. An observer cannot follow what its sensors do not observe, however it is tuned. The methods with force states and the force-free ones are checked apart, as their states differ (docs/ALGORITHMS.md, “Observability”).',
+  },
 ];
 
 let dialog = null;
@@ -98,7 +103,7 @@ const VIEW_TERMS = {
   innovation: ['innovation', 'whiteness', 'periodogram'],
   adaptation: ['psi', 'plant-noise'],
   mechanism: ['three-simulations'],
-  observers: ['rmse', 'plant-noise'],
+  observers: ['rmse', 'plant-noise', 'observability'],
   sweep: ['rmse', 'whiteness'],
   paper: ['rmse', 'whiteness'],
   cost: ['three-simulations'],

@@ -40,6 +40,10 @@ const ops = {
   checkLinkage({ description }) {
     return mbkf.checkLinkage(description);
   },
+  /** The sensor set's observability before a run, per DOF and method family (the core's observability). */
+  observability({ scenario }) {
+    return mbkf.observability(scenario);
+  },
   validate({ scenario }) {
     return mbkf.validateScenario(scenario);
   },

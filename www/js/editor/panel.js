@@ -12,6 +12,7 @@ import { Drawing, GRID, onGrid } from './drawing.js';
 import { barLengthOf, sensorsPart, sideForm } from './forms.js';
 import * as M from './model.js';
 import { SENSOR_KINDS, sensorLook } from '../sensor-kinds.js';
+import { ObservabilityNote } from '../observability.js';
 
 const CHECK_DELAY_MS = 120;
 const show = (v) => (v == null ? '' : String(Number(Number(v).toPrecision(8))));
@@ -45,6 +46,8 @@ class Editor {
       key: (kind, name, e) => this.key(kind, name, e),
     });
     this.seq = 0;
+    // The drawing's observability with the chosen sensors, before Use (kept across builds).
+    this.verdict = new ObservabilityNote({ id: 'ed-observability' });
   }
 
   open() {
@@ -155,6 +158,7 @@ class Editor {
       ),
       h('div', { class: 'ed-main' }, h('div', { class: 'ed-canvas' }, this.svg), this.side),
       this.status,
+      this.verdict.el,
       this.problemList,
       this.sensorBox,
       h('div', { class: 'dialog-actions' }, this.reason, cancel, this.useBtn),
@@ -427,6 +431,9 @@ class Editor {
     for (const p of this.scenarioProblems) this.general.push({ path: p.path, message: p.message, key: null });
     this.dlg.dataset.check = 'done';
     this.refresh();
+    const why = this.blocker();
+    if (why) this.verdict.blocked(why);
+    else this.verdict.show(this.candidate());
   }
 
   /** Why the drawing cannot be used yet, or ''. */

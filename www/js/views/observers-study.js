@@ -131,3 +131,19 @@ export function aggregate(runs, failures) {
     ratio: meanStd(ok.map((r) => r.ratio)),
   };
 }
+
+/**
+ * The scenario a sensor set of a choice studies, with every chosen method
+ * (the jobs run them one at a time): what its observability is asked of.
+ */
+export function studiedScenario(meta, choice, set) {
+  const d = meta.defaults;
+  return {
+    ...clone(d),
+    mechanism: choice.mechanism,
+    sensors: set,
+    methods: [...choice.methods],
+    duration: choice.duration,
+    warmup: warmupFor(d, choice.duration),
+  };
+}

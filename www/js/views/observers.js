@@ -9,7 +9,8 @@ import { runPool, poolSize, CancelledError, WasmWorker } from '../api.js';
 import { card, scatterChart, ChartSet, methodColor, settled } from '../plot.js';
 import { num, seconds } from '../format.js';
 import { segmented } from './common.js';
-import { MAX_DURATION, MAX_SEEDS, aggregate, minDuration, observerJobs, readObserverParams, warmupFor } from './observers-study.js';
+import { MAX_DURATION, MAX_SEEDS, aggregate, minDuration, observerJobs, readObserverParams, studiedScenario, warmupFor } from './observers-study.js';
+import { studyVerdicts } from '../observability.js';
 import { NOT_ESTIMATED, isNotEstimated, notEstimatedBy, valueCell } from '../levels.js';
 
 /** A table cell of a figure over seeds: the mean, and under it ± the std when there are several. */
@@ -305,6 +306,8 @@ export const observersView = {
           xPick.el,
         ),
         grid,
+        // Why a method fails: what each sensor set observes, next to the table.
+        studyVerdicts(figs.map((f) => ({ label: setLabel(f.set), scenario: studiedScenario(meta, store.ran, f.set) }))),
         h('div', { class: 'paper-wide' }, tableOf(figs)),
         failureList(figs),
       );
