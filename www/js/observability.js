@@ -64,9 +64,8 @@ export function verdictSummary(obs) {
 
 const methodsText = (methods) => (methods.length > SHOWN_METHODS ? `${methods.slice(0, SHOWN_METHODS).join(', ')}, …` : methods.join(', '));
 
-/** A group's heading: "force-free (errorEKF_CF, DEKF, …)". */
-function groupHead(g, many) {
-  if (!many) return null;
+/** A group's heading: "force-free (errorEKF_CF, DEKF, …): ". */
+function groupHead(g) {
   return h(
     'span',
     { class: 'observability-family', title: g.methods.join(', ') },
@@ -77,7 +76,8 @@ function groupHead(g, many) {
 /**
  * A live note on a scenario's observability: `el` (role=status, polite)
  * and `el.dataset.state` (waiting, checking, done, blocked, failed; and
- * data-observed all or partly once done) for the eye and the tests.
+ * data-observed all or partly once done; data-seq the check shown) for
+ * the eye and the tests.
  */
 export class ObservabilityNote {
   /** `id`: the element's id; `label`: what the note is about, before the verdict (the Observers view's sensor set). */
@@ -123,7 +123,6 @@ export class ObservabilityNote {
   }
 
   render(v) {
-    const many = v.groups.length > 1;
     const window = `over the first ${num(v.window)} s (${v.readings} readings)`;
     const lines = v.observed
       ? [h('span', { class: 'observability-line ok', title: `${v.groups.flatMap((g) => g.ranks).join('; ')}; ${window}`, text: 'Every DOF observed.' })]
@@ -131,7 +130,7 @@ export class ObservabilityNote {
           h(
             'div',
             { class: `observability-group ${g.reasons.length ? 'short' : 'ok'}`, title: `${g.ranks.join('; ')}; ${window}` },
-            groupHead(g, many),
+            groupHead(g),
             g.reasons.length
               ? h(
                   'ul',
@@ -147,6 +146,8 @@ export class ObservabilityNote {
 
   paint(s, ...body) {
     this.el.dataset.state = s;
+    // Which check this is (a reader waits for a later one after an edit).
+    this.el.dataset.seq = String(this.seq);
     delete this.el.dataset.observed;
     replace(
       this.el,

@@ -431,9 +431,8 @@ class Editor {
     for (const p of this.scenarioProblems) this.general.push({ path: p.path, message: p.message, key: null });
     this.dlg.dataset.check = 'done';
     this.refresh();
-    const why = this.blocker();
-    if (why) this.verdict.blocked(why);
-    else this.verdict.show(this.candidate());
+    // Also for a wrong drawing: the core's error is the note's message.
+    this.verdict.show(this.candidate());
   }
 
   /** Why the drawing cannot be used yet, or ''. */
