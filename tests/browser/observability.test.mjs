@@ -66,11 +66,11 @@ function assertShows(shown, want, what) {
   if (want.observed) assert.match(shown.text, /Every DOF observed\./, what);
   else {
     const label = { forceStates: 'with force states', forceFree: 'force-free' };
-    for (const f of want.families)
-      assert.ok(
-        shown.families.some((t) => t.includes(label[f.family])),
-        `${what}: ${f.family} named in ${shown.families}`,
-      );
+    for (const f of want.families) {
+      const head = shown.families.find((t) => t.includes(label[f.family]));
+      assert.ok(head, `${what}: ${f.family} named in ${shown.families}`);
+      assert.ok(head.includes(`rank ${f.rank} of ${f.states}`), `${what}: ${f.family}'s rank in ${head}`);
+    }
   }
 }
 
@@ -159,7 +159,7 @@ test('an angular accelerometer alone on the four-bar: with force states the cran
   assert.equal(shown.families.length, 2, shown.text);
   assert.match(shown.families[0], /^with force states \(errorEKF\)/);
   assert.match(shown.families[1], /^force-free \(errorEKF_CF, DEKF\)/);
-  assert.match(shown.text, /force-free \(errorEKF_CF, DEKF\): every DOF observed/);
+  assert.match(shown.text, /force-free \(errorEKF_CF, DEKF\) · rank 2 of 2: every DOF observed/);
   await screenshot(page, 'observability-sensor-field', '#sensor-observability');
   assert.deepEqual(page.errors, []);
   await page.close();

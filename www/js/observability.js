@@ -44,34 +44,42 @@ const reasonsOf = (f) => f.dofs.map((d) => d.reason).filter(Boolean);
 /**
  * What a verdict says, without the DOM: `observed` when every DOF of
  * every shown family is; `groups`, the shown families with the same
- * reasons together (one group when they agree), each with its label,
- * methods, rank text and the reasons of its DOFs not fully observed.
+ * reasons together (one group when they agree), each with its labels,
+ * methods, ranks and conditions (one per family) and the reasons of its
+ * DOFs not fully observed.
  */
 export function verdictSummary(obs) {
   const groups = [];
   for (const f of shownFamilies(obs)) {
     const reasons = reasonsOf(f);
-    const rank = `rank ${f.rank} of ${f.states}${f.condition == null ? ', singular' : `, condition ${num(f.condition, 2)}`}`;
+    const rank = `rank ${f.rank} of ${f.states}`;
+    const condition = f.condition == null ? 'singular' : `condition ${num(f.condition, 2)}`;
     const same = groups.find((g) => g.reasons.join('\n') === reasons.join('\n'));
     if (same) {
       same.labels.push(FAMILY_LABELS[f.family] ?? f.family);
       same.methods.push(...f.methods);
       same.ranks.push(rank);
-    } else groups.push({ labels: [FAMILY_LABELS[f.family] ?? f.family], methods: [...f.methods], ranks: [rank], reasons });
+      same.conditions.push(condition);
+    } else groups.push({ labels: [FAMILY_LABELS[f.family] ?? f.family], methods: [...f.methods], ranks: [rank], conditions: [condition], reasons });
   }
   return { observed: groups.every((g) => g.reasons.length === 0), groups, window: obs.window, readings: obs.readings };
 }
 
 const methodsText = (methods) => (methods.length > SHOWN_METHODS ? `${methods.slice(0, SHOWN_METHODS).join(', ')}, …` : methods.join(', '));
 
-/** A group's heading: "force-free (errorEKF_CF, DEKF, …): ". */
+/** A group's heading: "force-free (errorEKF_CF, DEKF, …) · rank 4 of 4: ". */
 function groupHead(g) {
   return h(
     'span',
     { class: 'observability-family', title: g.methods.join(', ') },
-    `${g.labels.join(' and ')}${g.methods.length ? ` (${methodsText(g.methods)})` : ''}: `,
+    `${g.labels.join(' and ')}${g.methods.length ? ` (${methodsText(g.methods)})` : ''}`,
+    h('span', { class: 'observability-rank', text: ` · ${g.ranks.join(', ')}` }),
+    ': ',
   );
 }
+
+/** The tooltip: each family's rank and condition, and the window. */
+const details = (groups, window) => `${groups.flatMap((g) => g.labels.map((l, i) => `${l}: ${g.ranks[i]}, ${g.conditions[i]}`)).join('; ')}; ${window}`;
 
 /**
  * A live note on a scenario's observability: `el` (role=status, polite)
@@ -125,11 +133,11 @@ export class ObservabilityNote {
   render(v) {
     const window = `over the first ${num(v.window)} s (${v.readings} readings)`;
     const lines = v.observed
-      ? [h('span', { class: 'observability-line ok', title: `${v.groups.flatMap((g) => g.ranks).join('; ')}; ${window}`, text: 'Every DOF observed.' })]
+      ? [h('span', { class: 'observability-line ok', title: details(v.groups, window), text: 'Every DOF observed.' })]
       : v.groups.map((g) =>
           h(
             'div',
-            { class: `observability-group ${g.reasons.length ? 'short' : 'ok'}`, title: `${g.ranks.join('; ')}; ${window}` },
+            { class: `observability-group ${g.reasons.length ? 'short' : 'ok'}`, title: details([g], window) },
             groupHead(g),
             g.reasons.length
               ? h(
