@@ -77,6 +77,22 @@ export function readObserverParams(p, meta) {
 /** The warm-up of a run of `duration` s: the default's, at most a fifth of the run. */
 export const warmupFor = (defaults, duration) => Math.min(defaults.warmup ?? 0, Math.floor(duration / 5));
 
+/**
+ * The scenario a sensor set of a choice studies, with every chosen method
+ * (the jobs run them one at a time): what its observability is asked of.
+ */
+export function studiedScenario(meta, choice, set) {
+  const d = meta.defaults;
+  return {
+    ...clone(d),
+    mechanism: choice.mechanism,
+    sensors: set,
+    methods: [...choice.methods],
+    duration: choice.duration,
+    warmup: warmupFor(d, choice.duration),
+  };
+}
+
 /** Every job ({op, args, weight, key}) of a choice: one per sensor set, seed and method. */
 export function observerJobs(meta, choice) {
   const d = meta.defaults;
@@ -129,21 +145,5 @@ export function aggregate(runs, failures) {
     ks: meanStd(ok.map((r) => r.summary.innovation.ksDistance[0])),
     perStep: meanStd(ok.map((r) => (r.summary.observerSeconds / r.steps) * 1e6)),
     ratio: meanStd(ok.map((r) => r.ratio)),
-  };
-}
-
-/**
- * The scenario a sensor set of a choice studies, with every chosen method
- * (the jobs run them one at a time): what its observability is asked of.
- */
-export function studiedScenario(meta, choice, set) {
-  const d = meta.defaults;
-  return {
-    ...clone(d),
-    mechanism: choice.mechanism,
-    sensors: set,
-    methods: [...choice.methods],
-    duration: choice.duration,
-    warmup: warmupFor(d, choice.duration),
   };
 }
