@@ -6,11 +6,16 @@
 use mbkf::experiment::run::{run, NativeClock};
 use mbkf::experiment::scenario::Scenario;
 use mbkf::experiment::simulation::Gaussian;
-use mbkf::filter::{ErrorStateModel, KalmanFilter};
-use mbkf::trust::consistency::{chi_square_quantile, normalized_squared, Accumulator, Averaged};
+use mbkf::filter::KalmanFilter;
+use mbkf::trust::consistency::{
+    chi_square_quantile, inconsistency, normalized_squared, Accumulator, Averaged, NeesWorkspace,
+};
 use mbkf::trust::lost_track::{lost_track, DofSeries};
 use nalgebra::{DMatrix, DVector};
-use std::ops::Range;
+
+#[path = "common/linear.rs"]
+mod linear;
+use linear::Linear;
 
 /// Tabulated chi-square points (p, k, value) from the standard tables.
 const TABLE: [(f64, f64, f64); 10] = [
@@ -72,48 +77,6 @@ fn the_normalized_squared_error_is_e_p_inverse_e() {
     assert!(normalized_squared(&e, &(-p)).is_none());
 }
 
-/// x' = A x + w (w on the last state), y = C x + v, as an error state.
-#[derive(Debug, Clone)]
-struct Linear {
-    a: DMatrix<f64>,
-    c: DMatrix<f64>,
-    std: Vec<f64>,
-    xhat: DVector<f64>,
-}
-
-impl ErrorStateModel for Linear {
-    fn state_len(&self) -> usize {
-        self.a.nrows()
-    }
-    fn reading_len(&self) -> usize {
-        self.c.nrows()
-    }
-    fn noise_states(&self) -> Range<usize> {
-        2..3
-    }
-    fn reading_std(&self) -> &[f64] {
-        &self.std
-    }
-    fn predict(&mut self, x_prior: &mut [f64], f: &mut DMatrix<f64>) -> Result<(), String> {
-        self.xhat = &self.a * &self.xhat;
-        x_prior.fill(0.0);
-        f.copy_from(&self.a);
-        Ok(())
-    }
-    fn observe(&mut self, expected: &mut [f64], h: &mut DMatrix<f64>) -> Result<(), String> {
-        expected.copy_from_slice((&self.c * &self.xhat).as_slice());
-        h.copy_from(&self.c);
-        Ok(())
-    }
-    fn absorb(&mut self, x: &[f64]) -> Result<(), String> {
-        self.xhat += DVector::from_column_slice(x);
-        Ok(())
-    }
-    fn skip_correction(&mut self, _x_prior: &[f64]) -> Result<(), String> {
-        Ok(())
-    }
-}
-
 const DT: f64 = 0.01;
 const Q: f64 = 1e-4;
 const STD: [f64; 2] = [0.05, 0.1];
@@ -143,12 +106,7 @@ fn run_once(seed: u32, q_scale: f64, std_scale: f64) -> (Vec<f64>, Averaged) {
     let mut noise = Gaussian::new(seed);
     let mut truth = DVector::from_fn(3, |_, _| P0.sqrt() * noise.sample());
     let assumed: Vec<f64> = STD.iter().map(|s| s * std_scale).collect();
-    let model = Linear {
-        a: a.clone(),
-        c: c.clone(),
-        std: assumed.clone(),
-        xhat: DVector::zeros(3),
-    };
+    let model = Linear::new(&a, &c, &assumed, DVector::zeros(3));
     let p0 = DMatrix::identity(3, 3) * P0;
     let mut kf = KalmanFilter::new(model, (), p0, vec![Q * q_scale]);
     let r = DMatrix::from_diagonal(&DVector::from_iterator(2, assumed.iter().map(|s| s * s)));
@@ -165,9 +123,21 @@ fn run_once(seed: u32, q_scale: f64, std_scale: f64) -> (Vec<f64>, Averaged) {
         let p_prior = &a * kf.covariance() * a.transpose() + &q;
         let s = &c * p_prior * c.transpose() + &r;
         kf.step(Some(&reading)).unwrap();
-        nis.add(normalized_squared(kf.innovation(), &s).unwrap(), 2);
+        // The filter's own statistics (what a run accumulates) are S's.
+        let own = kf.innovation_statistics().unwrap();
+        let by_hand = normalized_squared(kf.innovation(), &s).unwrap();
+        assert!((own.normalized - by_hand).abs() <= 1e-9 * (1.0 + by_hand));
+        nis.add(own.normalized, own.dimension);
+        // The run's NEES workspace (no allocation) against nalgebra's.
+        let mut w = NeesWorkspace::new(3);
+        for (i, e) in w.error_mut().iter_mut().enumerate() {
+            *e = truth[i] - kf.model.xhat[i];
+        }
         let e: Vec<f64> = (0..3).map(|i| truth[i] - kf.model.xhat[i]).collect();
-        nees.push(normalized_squared(&e, kf.covariance()).unwrap());
+        let by_hand = normalized_squared(&e, kf.covariance()).unwrap();
+        let v = w.sample(kf.covariance()).unwrap();
+        assert!((v - by_hand).abs() <= 1e-9 * (1.0 + by_hand));
+        nees.push(v);
     }
     (nees, nis.averaged().unwrap())
 }
@@ -219,11 +189,16 @@ fn a_kalman_filter_with_noises_ten_times_too_large_or_small_is_outside() {
             last.average > last.upper
         };
         assert!(side, "noises {what}: {last:?}");
+        // The flag's reason says which side.
+        let why = inconsistency(Some(last), None).expect("outside its band");
+        let which = if scale > 1.0 { "below" } else { "above" };
+        assert!(why.starts_with("NEES") && why.contains(which), "{why}");
     }
 }
 
 /// The four-bar with its accelerometers alone, errorEKF and DEKF: the
-/// lost-track test on each method's recorded crank angle and variance.
+/// lost-track test on each method's recorded crank angle and variance,
+/// and the run's flags (tests/flags.rs: over seeds, and the front ends).
 #[test]
 fn dekf_loses_the_four_bar_with_accelerometers_alone_and_error_ekf_does_not() {
     let sc = Scenario::from_json(
@@ -255,4 +230,7 @@ fn dekf_loses_the_four_bar_with_accelerometers_alone_and_error_ekf_does_not() {
         })
         .collect();
     assert_eq!(lost, [false, true], "errorEKF, DEKF");
+    // The run's flags are this test on the same series.
+    let flagged: Vec<bool> = result.methods.iter().map(|m| m.lost_track()).collect();
+    assert_eq!(flagged, lost, "the summaries' flags");
 }

@@ -24,7 +24,7 @@ pub const EXAMPLES: &str = "Examples:
 
 #[derive(Args)]
 pub struct CompareArgs {
-    /// Print JSON {rows: [{mechanism, sensors, method, dofs, sensorLabels, seeds, rmse, lag1Autocorrelation, ksDistance, microsecondsPerStep, costRatio}], failures: [{mechanism, sensors, method, seed, time, reason}]}.
+    /// Print JSON {rows: [{mechanism, sensors, method, dofs, sensorLabels, seeds, rmse, lag1Autocorrelation, ksDistance, microsecondsPerStep, costRatio, lostTrack: [{seed, dof, time, reason}], inconsistentSeeds}], failures: [{mechanism, sensors, method, seed, time, reason}]}.
     #[arg(long)]
     json: bool,
     /// Presets, comma-separated (any preset) [default: the paper's, four-bar,five-bar].
@@ -112,13 +112,15 @@ pub fn execute(a: CompareArgs) -> Res<()> {
         .collect::<Result<Vec<_>, _>>()?;
     progress.finish();
     let study = ObserverComparison::from_runs(&runs);
+    let lost: usize = study.rows.iter().map(|r| r.lost_track.len()).sum();
     eprintln!(
-        "mbkf compare: {} scenarios x {} methods in {:.1} s on {} threads; {} failed",
+        "mbkf compare: {} scenarios x {} methods in {:.1} s on {} threads; {} failed, {} lost track (left out of their rows' figures)",
         scenarios.len(),
         spec.methods.len(),
         started.elapsed().as_secs_f64(),
         rayon::current_num_threads(),
-        study.failures.len()
+        study.failures.len(),
+        lost
     );
     print(a.json, &study, || compare_markdown(&study))
 }

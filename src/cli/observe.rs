@@ -8,7 +8,7 @@ use super::history::{max_points, write_observed_history};
 use super::input::read_text;
 use super::output::{create, print};
 use super::progress::Progress;
-use super::run::{rmse_table, smoothed_table, whiteness_and_cost_tables};
+use super::run::{consistency_table, rmse_table, smoothed_table, whiteness_and_cost_tables};
 use clap::Args;
 use mbkf::experiment::readings::{self, ObservedRun};
 use mbkf::experiment::run::Monitor;
@@ -130,5 +130,6 @@ fn table(r: &ObservedRun) -> String {
         out.push_str(&smoothed_table(run));
     }
     out.push_str(&whiteness_and_cost_tables(run));
+    out.push_str(&consistency_table(run));
     out
 }

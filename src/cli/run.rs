@@ -14,9 +14,11 @@ use clap::Args;
 use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::levels::{Level, PerLevel};
 use mbkf::experiment::readings::write_readings;
+use mbkf::experiment::result::MethodSummary;
 use mbkf::experiment::run::{run_checked, NativeClock, OpenLoop, RunResult, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
 use mbkf::study::{self, corr4, markdown_table, sig3};
+use mbkf::trust::consistency::Averaged;
 use std::io::{self, Write};
 use std::path::PathBuf;
 
@@ -253,6 +255,7 @@ fn table(r: &RunResult) -> String {
     out.push_str(&smoothed_table(r));
     out.push_str(&whiteness_and_cost_tables(r));
     out.push_str(&constraint_residual_table(r));
+    out.push_str(&consistency_table(r));
     if !r.failures.is_empty() {
         out.push_str("\nFailed (the other methods' results above are kept)\n\n");
         let header: Vec<String> = ["method", "time (s)", "reason"]
@@ -287,7 +290,7 @@ pub fn rmse_table(r: &RunResult) -> String {
     let mut body = Vec::new();
     for m in &r.methods {
         for (i, d) in r.labels.dofs.iter().enumerate() {
-            let mut row = vec![m.method.name().to_string(), d.clone()];
+            let mut row = vec![method_cell(m), d.clone()];
             row.extend(Level::ALL.iter().map(|&l| {
                 if m.rmse.estimates(l) {
                     sig3(m.rmse.level(l)[i])
@@ -300,6 +303,11 @@ pub fn rmse_table(r: &RunResult) -> String {
     }
     let mut out = String::from("RMSE\n\n");
     out.push_str(&markdown_table(&header, &body));
+    if r.methods.iter().any(|m| m.lost_track()) {
+        out.push_str(&format!(
+            "\n{LOST_TRACK_MARK}: the method lost track (below, Consistency): its figures are not a working observer's\n"
+        ));
+    }
     if r.methods.iter().any(|m| !m.rmse.not_estimated.is_empty()) {
         out.push_str(&format!(
             "\n{NOT_ESTIMATED_CELL}: not estimated by the method (no force states)\n"
@@ -400,6 +408,69 @@ pub fn constraint_residual_table(r: &RunResult) -> String {
     .collect();
     let mut out = String::from("\nConstraint residual after each step (t >= warmup)\n\n");
     out.push_str(&markdown_table(&header, &body));
+    out
+}
+
+/// What marks a method that lost track in the tables.
+pub const LOST_TRACK_MARK: &str = "(lost track)";
+
+/// A method's name, marked when it lost track.
+fn method_cell(m: &MethodSummary) -> String {
+    if m.lost_track() {
+        format!("{} {LOST_TRACK_MARK}", m.method.name())
+    } else {
+        m.method.name().to_string()
+    }
+}
+
+/// Every method's time-averaged NEES and NIS with their 95 % bands and its
+/// flags, the flags' reasons below (docs/ALGORITHMS.md, "Consistency: NEES
+/// and NIS" and "Lost track"); `run`'s and `observe`'s.
+pub fn consistency_table(r: &RunResult) -> String {
+    let averaged = |a: &Option<Averaged>| {
+        a.as_ref().map_or("—".to_string(), |a| {
+            format!("{} [{}, {}]", sig3(a.average), sig3(a.lower), sig3(a.upper))
+        })
+    };
+    let header: Vec<String> = ["method", "NEES [95% band]", "NIS [95% band]", "flags"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let mut reasons = Vec::new();
+    let body: Vec<Vec<String>> = r
+        .methods
+        .iter()
+        .map(|m| {
+            let mut flags = Vec::new();
+            if let Some(l) = &m.flags.lost_track {
+                flags.push("lost track");
+                reasons.push(format!("{} lost track: {}", m.method.name(), l.reason));
+            }
+            if let Some(why) = &m.flags.inconsistent {
+                flags.push("inconsistent");
+                reasons.push(format!("{} inconsistent: {why}", m.method.name()));
+            }
+            vec![
+                m.method.name().to_string(),
+                averaged(&m.consistency.nees),
+                averaged(&m.consistency.nis),
+                if flags.is_empty() {
+                    "none".into()
+                } else {
+                    flags.join(", ")
+                },
+            ]
+        })
+        .collect();
+    let mut out =
+        String::from("\nConsistency (t >= warmup; NEES on the DOF blocks, — without a truth)\n\n");
+    out.push_str(&markdown_table(&header, &body));
+    if !reasons.is_empty() {
+        out.push('\n');
+        for reason in reasons {
+            out.push_str(&format!("- {reason}\n"));
+        }
+    }
     out
 }
 

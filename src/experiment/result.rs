@@ -7,6 +7,8 @@ use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::scenario::Scenario;
 use crate::model::sensors::SensorSpec;
 use crate::observers::Method;
+use crate::trust::consistency::Averaged;
+use crate::trust::lost_track::LostTrack;
 use serde::Serialize;
 
 /// Names of the DOFs, sensors and coordinates, for tables and plots.
@@ -160,6 +162,47 @@ pub struct MethodSummary {
     /// has a smoother; absent otherwise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub smoothed: Option<SmoothedSummary>,
+    /// The time-averaged NEES and NIS over the statistics window, with
+    /// their 95 % bands (docs/ALGORITHMS.md, "Consistency: NEES and NIS").
+    #[serde(default)]
+    pub consistency: Consistency,
+    /// Whether the method lost the mechanism or its covariance does not
+    /// match its errors (docs/ALGORITHMS.md, "Lost track").
+    #[serde(default)]
+    pub flags: Flags,
+}
+
+impl MethodSummary {
+    /// Whether the method lost track: its figures are not those of a
+    /// working observer, and no ranking takes them.
+    pub fn lost_track(&self) -> bool {
+        self.flags.lost_track.is_some()
+    }
+}
+
+/// A method's consistency over the statistics window: the NEES of its
+/// DOF blocks against the truth (absent without a truth, or for a filter
+/// that does not give that covariance) and the NIS of its corrections
+/// (absent without one).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Consistency {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nees: Option<Averaged>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nis: Option<Averaged>,
+}
+
+/// The flags of a run's method, each absent when it does not apply.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Flags {
+    /// The estimate left the mechanism: the DOF, when, and why.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lost_track: Option<LostTrack>,
+    /// Why the NEES or the NIS lies outside its band.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inconsistent: Option<String>,
 }
 
 /// What the fixed-interval smoother gives of a run: the RMSE of its

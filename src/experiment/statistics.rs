@@ -12,11 +12,14 @@ use crate::experiment::evaluation::{
 use crate::experiment::levels::Level;
 use crate::experiment::monitor::Monitor;
 use crate::experiment::result::{
-    ConstraintResidualSummary, MethodHistory, MethodSummary, Motion, Periodogram, Rmse,
-    SmoothedHistory, SmoothedSummary, Whiteness,
+    Consistency, ConstraintResidualSummary, Flags, MethodHistory, MethodSummary, Motion,
+    Periodogram, Rmse, SmoothedHistory, SmoothedSummary, Whiteness,
 };
 use crate::model::linkage::MotionState;
 use crate::observers::{Method, Observer};
+use crate::trust::consistency::{inconsistency, Accumulator, NeesWorkspace};
+use crate::trust::lost_track::{lost_track, DofSeries, LostTrack};
+use nalgebra::DMatrix;
 
 /// Plotted periodograms keep at most this many frequencies.
 pub const MAX_PERIODOGRAM_POINTS: usize = 2_000;
@@ -132,23 +135,59 @@ impl Recording {
 
 /// What the steps after the warm-up add up: the estimates' errors, each
 /// sensor's innovations at its readings, the constraints' residual (SCKF:
-/// max, and sums of squares per step).
+/// max, and sums of squares per step), the NEES and NIS samples.
 struct Statistics {
     errors: ErrorSums,
     evaluated: Vec<Vec<f64>>,
     residual: Option<ConstraintResidualSummary>,
     residual_steps: usize,
     nd: usize,
+    /// The DOF blocks' covariance (3g x 3g) and the NEES workspace, for a
+    /// method that gives that covariance.
+    covariance: DMatrix<f64>,
+    nees_workspace: Option<NeesWorkspace>,
+    nees: Accumulator,
+    nis: Accumulator,
 }
 
 impl Statistics {
-    fn new<O: Observations + ?Sized>(data: &O, setup: &CheckedScenario, from: usize) -> Self {
+    fn new<O: Observations + ?Sized>(
+        data: &O,
+        setup: &CheckedScenario,
+        from: usize,
+        obs: &Observer,
+    ) -> Self {
+        let g = setup.model.g();
+        let mut covariance = DMatrix::zeros(3 * g, 3 * g);
+        let d = obs.dof_covariance(&mut covariance);
         Self {
-            errors: ErrorSums::new(setup.model.g()),
+            errors: ErrorSums::new(g),
             evaluated: series_of(data.readings_from(from), setup.model_sensors.len()),
             residual: None,
             residual_steps: 0,
             nd: setup.model.n_dependent(),
+            covariance,
+            nees_workspace: (d > 0).then(|| NeesWorkspace::new(d)),
+            nees: Accumulator::default(),
+            nis: Accumulator::default(),
+        }
+    }
+
+    /// The NEES sample of step `k`: the estimate's error on the DOF
+    /// blocks against the data's truth (none where it is unknown).
+    fn add_nees<O: Observations + ?Sized>(&mut self, data: &O, k: usize, obs: &Observer) {
+        let Some(w) = self.nees_workspace.as_mut() else {
+            return;
+        };
+        obs.dof_covariance(&mut self.covariance);
+        let (s, nd, g) = (obs.state(), self.nd, self.errors.sq[0].len());
+        for (r, e) in w.error_mut().iter_mut().enumerate() {
+            let (level, dof) = (r / g, r % g);
+            let estimate = [&s.q, &s.qd, &s.qdd][level][nd + dof];
+            *e = estimate - data.truth(k, level, dof);
+        }
+        if let Some(v) = w.sample(&self.covariance) {
+            self.nees.add(v, w.dimension());
         }
     }
 
@@ -169,6 +208,10 @@ impl Statistics {
             self.residual_steps += 1;
         }
         self.errors.add(data, k, obs.state(), obs.force(), self.nd);
+        self.add_nees(data, k, obs);
+        if let Some(n) = obs.innovation_statistics() {
+            self.nis.add(n.normalized, n.dimension);
+        }
         if let Some(r) = reading {
             // A sensor's whiteness is over its own readings.
             for (j, v) in self.evaluated.iter_mut().enumerate() {
@@ -210,7 +253,7 @@ pub fn observe<O: Observations + ?Sized>(
     if smooth {
         obs.keep_for_smoothing(steps, method.name())?;
     }
-    let mut stats = Statistics::new(data, setup, warmup_step);
+    let mut stats = Statistics::new(data, setup, warmup_step, &obs);
     let initial_plant_noise = obs.plant_noise()[..setup.model.g()].to_vec();
     recording.record(&obs, 0, None);
     let elapsed = step_through(
@@ -234,6 +277,14 @@ pub fn observe<O: Observations + ?Sized>(
         (None, None)
     };
     let (innovation, periodograms) = whiteness(&stats.evaluated);
+    let consistency = Consistency {
+        nees: stats.nees.averaged(),
+        nis: stats.nis.averaged(),
+    };
+    let flags = Flags {
+        lost_track: first_lost_track(data, setup, &recording, stride),
+        inconsistent: inconsistency(consistency.nees.as_ref(), consistency.nis.as_ref()),
+    };
     let summary = MethodSummary {
         method,
         rmse: stats.errors.rmse(method),
@@ -243,6 +294,8 @@ pub fn observe<O: Observations + ?Sized>(
         plant_noise: initial_plant_noise,
         constraint_residual: stats.residual(),
         smoothed,
+        consistency,
+        flags,
     };
     let history = MethodHistory {
         method,
@@ -255,6 +308,41 @@ pub fn observe<O: Observations + ?Sized>(
         smoothed: smoothed_history,
     };
     Ok((summary, history))
+}
+
+/// The earliest failure of the lost-track test over the DOFs, on the
+/// recorded positions and variances against the data's truth at the
+/// recorded steps (docs/ALGORITHMS.md, "Lost track").
+fn first_lost_track<O: Observations + ?Sized>(
+    data: &O,
+    setup: &CheckedScenario,
+    recording: &Recording,
+    stride: usize,
+) -> Option<LostTrack> {
+    let steps: Vec<usize> = (0..=setup.steps).step_by(stride).collect();
+    let time: Vec<f64> = steps
+        .iter()
+        .map(|&k| k as f64 * setup.scenario.dt)
+        .collect();
+    let model = &setup.model;
+    let mut first: Option<LostTrack> = None;
+    for (i, d) in model.dofs.iter().enumerate() {
+        let dof = &model.bars[d.bar].name;
+        let truth: Vec<f64> = steps.iter().map(|&k| data.truth(k, 0, i)).collect();
+        let series = DofSeries {
+            dof,
+            time: &time,
+            truth: &truth,
+            estimate: &recording.motion.position[i],
+            variance: &recording.covariance[i],
+        };
+        if let Some(lost) = lost_track(&series, setup.scenario.warmup) {
+            if first.as_ref().map_or(true, |f| lost.time < f.time) {
+                first = Some(lost);
+            }
+        }
+    }
+    first
 }
 
 /// The steps 1..=steps of `obs` on `data` in chunks, timed (the observer's

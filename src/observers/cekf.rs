@@ -15,7 +15,7 @@
 //! trapezoidal rule inside the state's Newton loop; the state, gain term
 //! included, by the trapezoidal rule in both.
 
-use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput};
+use super::{leading_block, leading_diagonal, Estimator, InnovationStatistics, ObserverInput};
 use crate::filter::{ContinuousFilter, ContinuousModel, CovarianceRule};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
 use crate::model::sensors::{MeasurementJacobian, SensorKind, SensorSet, SensorSpec};
@@ -345,6 +345,9 @@ impl Estimator for ContinuousFilter<CekfModel> {
     /// At the discrete readings (`filter/continuous/innovation.rs`).
     fn innovation_statistics(&self) -> Option<InnovationStatistics> {
         ContinuousFilter::innovation_statistics(self)
+    }
+    fn dof_covariance(&self, out: &mut DMatrix<f64>) -> usize {
+        leading_block(ContinuousFilter::covariance(self), 2 * self.model.g(), out)
     }
     fn clone_box(&self) -> Box<dyn Estimator> {
         Box::new(self.clone())

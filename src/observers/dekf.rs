@@ -15,7 +15,7 @@
 //! which the comparison shows as it is. The Kalman step is
 //! `filter::ExtendedFilter`.
 
-use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput};
+use super::{leading_block, leading_diagonal, Estimator, InnovationStatistics, ObserverInput};
 use crate::filter::van_loan::van_loan;
 use crate::filter::{DiscreteModel, ExtendedFilter};
 use crate::model::at_state::LinkageAt;
@@ -136,6 +136,9 @@ impl Estimator for ExtendedFilter<DekfModel> {
     }
     fn innovation_statistics(&self) -> Option<InnovationStatistics> {
         ExtendedFilter::innovation_statistics(self)
+    }
+    fn dof_covariance(&self, out: &mut DMatrix<f64>) -> usize {
+        leading_block(ExtendedFilter::covariance(self), 2 * self.model.at.g(), out)
     }
     fn clone_box(&self) -> Box<dyn Estimator> {
         Box::new(self.clone())

@@ -5,7 +5,9 @@
 //! `filter/augmented.rs`); docs/ALGORITHMS.md, "errorEKF with force
 //! estimation".
 
-use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput, SmoothedVisit};
+use super::{
+    leading_block, leading_diagonal, Estimator, InnovationStatistics, ObserverInput, SmoothedVisit,
+};
 use crate::filter::adaptation::MlPlantNoise;
 use crate::filter::augmented::{AugmentedModel, AugmentedWeights};
 use crate::filter::shaping::PsiShaping;
@@ -110,6 +112,12 @@ where
     }
     fn innovation_statistics(&self) -> Option<InnovationStatistics> {
         KalmanFilter::innovation_statistics(self)
+    }
+    /// `[dz, dzd, dzdd]` lead the error state (the augmented model's
+    /// noise states follow).
+    fn dof_covariance(&self, out: &mut DMatrix<f64>) -> usize {
+        let g = self.model.reported().linkage().g();
+        leading_block(KalmanFilter::covariance(self), 3 * g, out)
     }
     fn keep_for_smoothing(&mut self, steps: usize) -> Result<(), String> {
         KalmanFilter::keep_for_smoothing(self, steps)

@@ -20,7 +20,9 @@
 //! The Kalman step itself is `filter::KalmanFilter` (gain, Joseph form,
 //! missing readings), with this model and no add-ons.
 
-use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput, SmoothedVisit};
+use super::{
+    leading_block, leading_diagonal, Estimator, InnovationStatistics, ObserverInput, SmoothedVisit,
+};
 use crate::filter::van_loan::van_loan_block;
 use crate::filter::{ErrorStateModel, KalmanFilter};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
@@ -321,6 +323,13 @@ impl Estimator for KalmanFilter<ForceFreeModel, ()> {
     }
     fn innovation_statistics(&self) -> Option<InnovationStatistics> {
         KalmanFilter::innovation_statistics(self)
+    }
+    fn dof_covariance(&self, out: &mut DMatrix<f64>) -> usize {
+        leading_block(
+            KalmanFilter::covariance(self),
+            2 * self.model.linkage.g(),
+            out,
+        )
     }
     fn keep_for_smoothing(&mut self, steps: usize) -> Result<(), String> {
         KalmanFilter::keep_for_smoothing(self, steps)

@@ -97,6 +97,14 @@ pub trait Estimator: Send {
     fn innovation_statistics(&self) -> Option<InnovationStatistics> {
         None
     }
+    /// The covariance of the DOFs' blocks the filter has, in the order
+    /// position, velocity and, for a filter with acceleration states,
+    /// acceleration, into the leading `d x d` of `out` (3g x 3g); returns
+    /// `d` (2g or 3g), or 0 for a filter that does not give it (the
+    /// default; then the run has no NEES).
+    fn dof_covariance(&self, _out: &mut DMatrix<f64>) -> usize {
+        0
+    }
     fn clone_box(&self) -> Box<dyn Estimator>;
 }
 
@@ -229,6 +237,11 @@ impl Observer {
         self.filter.innovation_statistics()
     }
 
+    /// [`Estimator::dof_covariance`].
+    pub fn dof_covariance(&self, out: &mut DMatrix<f64>) -> usize {
+        self.filter.dof_covariance(out)
+    }
+
     /// The plant noise in force, per DOF.
     pub fn plant_noise(&self) -> &[f64] {
         self.filter.plant_noise()
@@ -270,6 +283,17 @@ impl Observer {
             })
             .map_err(|cause| Error::numerical(format!("{context} (smoother)"), at, cause))
     }
+}
+
+/// The leading `d x d` block of `p` into `out` (a filter whose state
+/// starts with the DOFs' `d / g` blocks in order); `d`.
+pub(crate) fn leading_block(p: &DMatrix<f64>, d: usize, out: &mut DMatrix<f64>) -> usize {
+    for j in 0..d {
+        for i in 0..d {
+            out[(i, j)] = p[(i, j)];
+        }
+    }
+    d
 }
 
 /// The diagonal of `p` on its first `out.len()` entries (a filter whose

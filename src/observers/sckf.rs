@@ -542,6 +542,21 @@ impl Estimator for Sckf {
         self.filter.innovation_statistics()
     }
 
+    /// The DOFs' entries of `[q; qd]`: the independent coordinates, last
+    /// of `q` and of `qd`.
+    fn dof_covariance(&self, out: &mut DMatrix<f64>) -> usize {
+        let m = &self.filter.model;
+        let (n, nd, g) = (m.n, m.nd, m.g);
+        let p = self.filter.covariance();
+        let index = |i: usize| if i < g { nd + i } else { n + nd + i - g };
+        for j in 0..2 * g {
+            for i in 0..2 * g {
+                out[(i, j)] = p[(index(i), index(j))];
+            }
+        }
+        2 * g
+    }
+
     fn clone_box(&self) -> Box<dyn Estimator> {
         Box::new(self.clone())
     }

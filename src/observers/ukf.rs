@@ -9,7 +9,7 @@
 //! Jacobians. Each point has its own `LinkageAt`, so the integrator's
 //! history of one point never reaches another.
 
-use super::{leading_diagonal, Estimator, InnovationStatistics, ObserverInput};
+use super::{leading_block, leading_diagonal, Estimator, InnovationStatistics, ObserverInput};
 use crate::filter::van_loan::van_loan;
 use crate::filter::{UnscentedFilter, UnscentedModel};
 use crate::model::at_state::LinkageAt;
@@ -141,6 +141,9 @@ impl Estimator for Ukf {
     }
     fn innovation_statistics(&self) -> Option<InnovationStatistics> {
         self.filter.innovation_statistics()
+    }
+    fn dof_covariance(&self, out: &mut DMatrix<f64>) -> usize {
+        leading_block(self.filter.covariance(), self.x.len(), out)
     }
     fn clone_box(&self) -> Box<dyn Estimator> {
         Box::new(self.clone())

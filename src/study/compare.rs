@@ -4,7 +4,10 @@
 //! std over seeds), lag-1 autocorrelation and KS distance of the
 //! innovations, observer time per step and relative to errorEKF's, and
 //! failures (a method that fails on one seed is recorded as failed there,
-//! the other methods' and seeds' results are kept).
+//! the other methods' and seeds' results are kept). A seed on which a
+//! method lost track (docs/ALGORITHMS.md, "Lost track") is listed in its
+//! row and left out of the row's statistics: they are a working
+//! observer's figures, never averaged with a lost one's.
 //!
 //! One piece of work is a [`CompareRun`]: the three simulations of one
 //! scenario (mechanism, sensor set, seed) and every method on their
@@ -18,6 +21,7 @@ use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
 use crate::observers::Method;
 use crate::study::seeds::Stat;
 use crate::study::{mechanism_name, sensors_name, PAPER_HISTORY_POINTS};
+use crate::trust::lost_track::LostTrack;
 use serde::Serialize;
 
 /// What the comparison runs: the product of these.
@@ -151,6 +155,20 @@ pub struct CompareRow {
     /// Observer time relative to errorEKF's on the same seed (when errorEKF
     /// ran and completed there).
     pub cost_ratio: Option<Stat>,
+    /// The seeds on which the method completed but lost track: not in
+    /// `seeds` nor in any statistic of the row.
+    pub lost_track: Vec<LostSeed>,
+    /// The seeds (of `seeds`) on which its NEES or NIS lay outside its band.
+    pub inconsistent_seeds: Vec<u32>,
+}
+
+/// A seed on which a method lost track, and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct LostSeed {
+    pub seed: u32,
+    #[serde(flatten)]
+    pub lost: LostTrack,
 }
 
 /// RMSE statistics per level; a level the method does not estimate is
@@ -231,11 +249,66 @@ impl ObserverComparison {
         Self { rows, failures }
     }
 
+    /// The seeds on which a method lost track, as Markdown: which, when,
+    /// why, and that the rows' figures leave them out; empty when none.
+    pub fn lost_track_markdown(&self) -> String {
+        let body: Vec<Vec<String>> = self
+            .rows
+            .iter()
+            .flat_map(|r| {
+                r.lost_track.iter().map(|l| {
+                    vec![
+                        r.mechanism.clone(),
+                        r.sensors.clone(),
+                        r.method.name().to_string(),
+                        l.seed.to_string(),
+                        format!("{:.2}", l.lost.time),
+                        l.lost.reason.clone(),
+                    ]
+                })
+            })
+            .collect();
+        if body.is_empty() {
+            return String::new();
+        }
+        let header: Vec<String> = [
+            "mechanism",
+            "sensors",
+            "method",
+            "seed",
+            "time (s)",
+            "reason",
+        ]
+        .iter()
+        .map(|h| h.to_string())
+        .collect();
+        let mut out = String::from(
+            "\n## Lost track\n\nThese methods completed but their estimates left the mechanism (docs/ALGORITHMS.md, \"Lost track\"): the seeds below are left out of their rows' figures, which are over the seeds where they kept track (a row without any says \"lost track\"), and a lost method is no candidate for the best observer.\n\n",
+        );
+        out.push_str(&crate::study::markdown_table(&header, &body));
+        out
+    }
+
     /// The row of a mechanism, sensor set and method.
     pub fn row(&self, mechanism: &str, sensors: &str, method: Method) -> Option<&CompareRow> {
         self.rows
             .iter()
             .find(|r| r.mechanism == mechanism && r.sensors == sensors && r.method == method)
+    }
+}
+
+impl CompareRow {
+    /// The method's name, marked with the seeds on which it lost track.
+    pub fn marked_method(&self) -> String {
+        if self.lost_track.is_empty() {
+            return self.method.name().to_string();
+        }
+        let seeds: Vec<String> = self.lost_track.iter().map(|l| l.seed.to_string()).collect();
+        format!(
+            "{} (lost track: seed {})",
+            self.method.name(),
+            seeds.join(", ")
+        )
     }
 }
 
@@ -248,9 +321,23 @@ fn row(mechanism: &str, sensors: &str, method: Method, runs: &[&CompareRun]) -> 
             .and_then(|i| r.results[i].as_ref().ok())
             .cloned()
     };
-    let done: Vec<_> = runs
+    let completed: Vec<_> = runs
         .iter()
         .filter_map(|r| summary_of(r, method).map(|s| (*r, s)))
+        .collect();
+    let lost_track: Vec<LostSeed> = completed
+        .iter()
+        .filter_map(|(r, s)| {
+            let lost = s.flags.lost_track.clone()?;
+            Some(LostSeed {
+                seed: r.scenario.seed,
+                lost,
+            })
+        })
+        .collect();
+    let done: Vec<_> = completed
+        .into_iter()
+        .filter(|(_, s)| !s.lost_track())
         .collect();
     let (dofs, sensor_labels) = runs
         .first()
@@ -311,6 +398,12 @@ fn row(mechanism: &str, sensors: &str, method: Method, runs: &[&CompareRun]) -> 
         ks_distance: ks,
         microseconds_per_step: us,
         cost_ratio: (!ratios.is_empty()).then(|| Stat::of(ratios)),
+        lost_track,
+        inconsistent_seeds: done
+            .iter()
+            .filter(|(_, s)| s.flags.inconsistent.is_some())
+            .map(|(r, _)| r.scenario.seed)
+            .collect(),
         dofs,
         sensor_labels,
     }

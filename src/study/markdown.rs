@@ -477,9 +477,10 @@ pub fn compare_markdown(c: &crate::study::compare::ObserverComparison) -> String
         {
             let n = r.seeds.len();
             for (d, dof) in r.dofs.iter().enumerate() {
-                let mut row = vec![r.method.name().to_string(), dof.clone()];
+                let mut row = vec![r.marked_method(), dof.clone()];
                 for &l in &Level::ALL {
                     row.push(match r.rmse.level(l) {
+                        _ if n == 0 && !r.lost_track.is_empty() => "lost track".into(),
                         _ if n == 0 => "failed".into(),
                         Some(v) => cell(&v[d], n),
                         None => "—".into(),
@@ -509,6 +510,7 @@ pub fn compare_markdown(c: &crate::study::compare::ObserverComparison) -> String
     out.push_str(
         "\n—: not estimated by the method (no force states). lag-1 and KS: the first sensor's innovations. µs/step: the observer's time per step; × errorEKF: relative to errorEKF's on the same seed.\n",
     );
+    out.push_str(&c.lost_track_markdown());
     if !c.failures.is_empty() {
         out.push_str("\n## Failures\n\n");
         let header: Vec<String> = [

@@ -6,6 +6,7 @@
 //! degrees of freedom (Bar-Shalom, Li and Kirubarajan, ch. 5), so the
 //! average's band is `[chi2_0.025(d), chi2_0.975(d)] / N`.
 
+use crate::linalg::Cholesky;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
@@ -22,7 +23,7 @@ pub struct Accumulator {
 }
 
 /// What an accumulator gives: the average, its band, whether inside.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Averaged {
     pub average: f64,
@@ -64,6 +65,90 @@ impl Accumulator {
             samples: self.samples,
             dimension: self.degrees as f64 / n,
         })
+    }
+}
+
+/// The NEES of a run's steps without allocating: `e^T P^-1 e` on a
+/// covariance block of a fixed dimension `d`, factored in place.
+#[derive(Debug, Clone)]
+pub struct NeesWorkspace {
+    block: DMatrix<f64>,
+    chol: Cholesky,
+    e: Vec<f64>,
+}
+
+impl NeesWorkspace {
+    pub fn new(d: usize) -> Self {
+        Self {
+            block: DMatrix::zeros(d, d),
+            chol: Cholesky::new(d),
+            e: vec![0.0; d],
+        }
+    }
+
+    pub fn dimension(&self) -> usize {
+        self.e.len()
+    }
+
+    /// The error vector to fill (`d`).
+    pub fn error_mut(&mut self) -> &mut [f64] {
+        &mut self.e
+    }
+
+    /// `e^T P^-1 e` with `P` the leading `d x d` block of `p`, `None` when
+    /// it is not positive definite or `e` is not finite.
+    pub fn sample(&mut self, p: &DMatrix<f64>) -> Option<f64> {
+        let d = self.e.len();
+        if self.e.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        for j in 0..d {
+            for i in 0..d {
+                self.block[(i, j)] = p[(i, j)];
+            }
+        }
+        self.chol.factor(&self.block).ok()?;
+        // With L L^T = P, e^T P^-1 e = |L^-1 e|^2.
+        self.chol.forward_in_place(&mut self.e);
+        Some(self.e.iter().map(|v| v * v).sum())
+    }
+}
+
+/// Why `nees` or `nis` lies outside its 95 % band, `None` when each is
+/// inside or absent (docs/ALGORITHMS.md, "Lost track", the flag rules).
+pub fn inconsistency(nees: Option<&Averaged>, nis: Option<&Averaged>) -> Option<String> {
+    let reasons: Vec<String> = [("NEES", nees), ("NIS", nis)]
+        .into_iter()
+        .filter_map(|(name, a)| {
+            let a = a?;
+            let (side, claim) = if a.average > a.upper {
+                ("above", "less")
+            } else if a.average < a.lower {
+                ("below", "more")
+            } else {
+                return None;
+            };
+            Some(format!(
+                "{name} {} {side} its 95 % band [{}, {}] (dimension {}): the covariance claims {claim} error than there is",
+                significant(a.average),
+                significant(a.lower),
+                significant(a.upper),
+                significant(a.dimension)
+            ))
+        })
+        .collect();
+    (!reasons.is_empty()).then(|| reasons.join("; "))
+}
+
+/// Three significant digits (a whole number as it is).
+fn significant(v: f64) -> String {
+    if v == libm::round(v) && v.abs() < 1e4 {
+        format!("{v}")
+    } else if v != 0.0 && (v.abs() >= 1e4 || v.abs() < 1e-2) {
+        format!("{v:.2e}")
+    } else {
+        let digits = (2 - libm::floor(libm::log10(v.abs().max(1e-300))) as i32).max(0) as usize;
+        format!("{v:.digits$}")
     }
 }
 

@@ -17,7 +17,7 @@ pub const WIDE_BOUND: f64 = 32.8;
 pub const SUSTAINED_SECONDS: f64 = 1.0;
 
 /// Why a method lost track.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct LostTrack {
     /// The DOF's name.
@@ -45,6 +45,10 @@ pub fn lost_track(series: &DofSeries, warmup: f64) -> Option<LostTrack> {
     for k in 0..series.time.len() {
         let t = series.time[k];
         if t < warmup {
+            continue;
+        }
+        if series.truth[k].is_nan() {
+            // No truth at this step (recorded readings): nothing to test.
             continue;
         }
         let e = series.estimate[k] - series.truth[k];

@@ -225,6 +225,38 @@ export interface MethodSummary {
   constraintResidual?: ConstraintResidualSummary;
   /** The fixed-interval smoother's results, when the run smoothed and the method has a smoother (methodDetails' `smooths`); absent otherwise. */
   smoothed?: SmoothedSummary;
+  /** Time-averaged NEES and NIS over t >= warmup with their 95 % bands (docs/ALGORITHMS.md, "Consistency: NEES and NIS"). */
+  consistency: Consistency;
+  /** Lost track and inconsistent, each absent when it does not apply (docs/ALGORITHMS.md, "Lost track"). */
+  flags: MethodFlags;
+}
+/** A time-averaged normalized squared error and its two-sided 95 % chi-square band. */
+export interface Averaged {
+  average: number;
+  lower: number;
+  upper: number;
+  samples: number;
+  /** The dimension of one sample (the mean when it varies). */
+  dimension: number;
+}
+export interface Consistency {
+  /** On the DOF blocks the method has, against the truth; absent without a truth. */
+  nees?: Averaged;
+  /** Of the corrections' innovations; absent without a correction. */
+  nis?: Averaged;
+}
+export interface LostTrack {
+  /** The DOF's name (labels.dofs). */
+  dof: string;
+  /** When the test first failed (s). */
+  time: number;
+  reason: string;
+}
+export interface MethodFlags {
+  /** The estimate left the mechanism: its figures are not a working observer's and no ranking takes them. */
+  lostTrack?: LostTrack;
+  /** Why the NEES or the NIS lies outside its band. */
+  inconsistent?: string;
 }
 /** What the smoother gives of a run. */
 export interface SmoothedSummary {

@@ -9,7 +9,7 @@ import type {
   Scenario, Presets, RunResult, FieldError, MbkfError, Motion, Sweep, PaperStudy,
   PaperReference, SessionState, ProgressCallback, MethodName, ParameterInfo,
   ObservedRun, ReadingsInfo, PaperTables, TableCell, SmoothedSummary, SmoothedHistory,
-  LinkageCheck, LinkageDescription,
+  LinkageCheck, LinkageDescription, Averaged, LostTrack,
 } from "mbkf";
 
 export async function main(): Promise<void> {
@@ -88,6 +88,13 @@ export async function main(): Promise<void> {
   const smoothedP: Float64Array | undefined = series?.covariance[0];
   const smooths: boolean = p.methodDetails[0].smooths;
   console.log(smoothedForce, backward, smoothedPosition, smoothedP, smooths);
+
+  // Consistency and the flags of every method's run.
+  const nees: Averaged | undefined = r.methods[0].consistency.nees;
+  const nisInside: boolean | undefined = r.methods[0].consistency.nis && r.methods[0].consistency.nis.average <= r.methods[0].consistency.nis.upper;
+  const lost: LostTrack | undefined = r.methods[0].flags.lostTrack;
+  const inconsistent: string | undefined = r.methods[0].flags.inconsistent;
+  console.log(nees?.lower, nisInside, lost?.dof, lost?.time, inconsistent);
 
   // The typings are precise, not `any`:
   // @ts-expect-error smooth is a boolean

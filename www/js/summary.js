@@ -28,8 +28,14 @@ function renderSummary() {
     r.methods.map((m) =>
       h(
         'div',
-        { class: `method-card method-${m.method}`, 'data-method': m.method },
-        h('div', { class: 'method-name' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
+        { class: `method-card method-${m.method}${m.flags?.lostTrack ? ' lost-track' : ''}`, 'data-method': m.method },
+        h(
+          'div',
+          { class: 'method-name' },
+          h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }),
+          m.method,
+          m.flags?.lostTrack ? h('span', { class: 'flag bad', 'data-testid': 'lost-track-mark', text: ' lost track' }) : null,
+        ),
         h(
           'table',
           { class: 'card-table' },
@@ -94,10 +100,48 @@ function renderSummary() {
               text: `constraints: max |Φ| ${num(m.constraintResidual.positionMax, 2)}, max |Φ_q q̇| ${num(m.constraintResidual.velocityMax, 2)}`,
             })
           : null,
+        flagLines(m),
       ),
     ),
   );
   strip.prepend(h('div', { class: 'summary-head' }, h('span', { text: `RMSE after warm-up (t ≥ ${r.scenario.warmup} s)` })));
+}
+
+/** `average [lower, upper]` of a consistency average, or null. */
+function averaged(name, a) {
+  return a ? `${name} ${num(a.average, 3)} [${num(a.lower, 3)}, ${num(a.upper, 3)}]` : null;
+}
+
+/**
+ * The method's consistency (NEES and NIS with their 95 % bands) and its
+ * flags, each with its reason (docs/ALGORITHMS.md, "Lost track"): a lost
+ * method's figures above stay, marked.
+ */
+function flagLines(m) {
+  const c = m.consistency ?? {};
+  const text = [averaged('NEES', c.nees), averaged('NIS', c.nis)].filter(Boolean).join(' · ');
+  const lost = m.flags?.lostTrack;
+  const inconsistent = m.flags?.inconsistent;
+  return [
+    text
+      ? h('div', {
+          class: inconsistent ? 'method-cost consistency bad' : 'method-cost consistency',
+          'data-testid': 'consistency',
+          title: inconsistent ?? 'time-averaged NEES and NIS after the warm-up, inside their 95 % bands',
+          text: `${text}${inconsistent ? ' (inconsistent)' : ''}`,
+        })
+      : null,
+    lost
+      ? h('div', {
+          class: 'method-cost lost-track-reason bad',
+          role: 'note',
+          'data-testid': 'lost-track',
+          'data-dof': lost.dof,
+          'data-time': String(lost.time),
+          text: `lost track: ${lost.reason}`,
+        })
+      : null,
+  ];
 }
 
 /** One line: the smoothed RMSE at the force level (or position, for a method that does not estimate the force). */

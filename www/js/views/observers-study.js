@@ -104,14 +104,23 @@ export function observerJobs(meta, choice) {
 }
 
 /**
- * The figures of one (sensor set, method) over its seeds: per level the
- * per-DOF mean ± std (or NOT_ESTIMATED), the first sensor's lag-1
- * autocorrelation and KS distance, the time per step (µs), the ratio to
- * errorEKF (when it ran), and the failures.
+ * The figures of one (sensor set, method) over its seeds (`runs[seed - 1]`):
+ * per level the per-DOF mean ± std (or NOT_ESTIMATED), the first sensor's
+ * lag-1 autocorrelation and KS distance, the time per step (µs), the ratio
+ * to errorEKF (when it ran), the failures, and the seeds on which the
+ * method lost track (`lost`: {seed, dof, time, reason}). A lost run's
+ * figures are left out of every statistic (docs/ALGORITHMS.md, "Lost
+ * track"): without a run that kept track, `rmse` is null and the row is
+ * not ranked.
  */
 export function aggregate(runs, failures) {
-  const ok = runs.filter(Boolean);
-  if (!ok.length) return { seeds: 0, failures, rmse: null };
+  const lost = [];
+  runs.forEach((r, i) => {
+    const l = r?.summary.flags?.lostTrack;
+    if (l) lost.push({ seed: i + 1, ...l });
+  });
+  const ok = runs.filter((r) => r && !r.summary.flags?.lostTrack);
+  if (!ok.length) return { seeds: 0, failures, lost, rmse: null };
   const first = ok[0];
   const dofs = first.labels.dofs;
   const rmse = {};
@@ -122,6 +131,7 @@ export function aggregate(runs, failures) {
   return {
     seeds: ok.length,
     failures,
+    lost,
     dofs,
     sensor: first.labels.sensors[0] ?? '',
     rmse,

@@ -245,11 +245,13 @@ export const observersView = {
       const pending = [];
       for (const f of figs) {
         const skipped = f.rows.filter((r) => r.rmse && isNotEstimated(r.rmse[level.key])).map((r) => r.method);
-        const failed = f.rows.filter((r) => !r.rmse).map((r) => r.method);
+        const failed = f.rows.filter((r) => !r.rmse && !r.lost.length).map((r) => r.method);
+        const lost = f.rows.filter((r) => r.lost.length).map((r) => r.method);
         const title = setLabel(f.set);
         const notes = [
           skipped.length ? `${level.label}: ${notEstimatedBy(skipped.join(', '))}.` : null,
           failed.length ? `Failed: ${failed.join(', ')}.` : null,
+          lost.length ? `Lost track: ${lost.join(', ')} (those runs are left out).` : null,
         ].filter(Boolean);
         const {
           card: c,
@@ -354,8 +356,18 @@ export const observersView = {
             f.rows.map((r) =>
               h(
                 'tr',
-                { 'data-method': r.method, 'data-sensors': f.set, class: r.rmse ? null : 'failed-row' },
-                h('th', { scope: 'row' }, h('span', { class: `swatch method-${r.method}`, 'aria-hidden': 'true' }), r.method),
+                {
+                  'data-method': r.method,
+                  'data-sensors': f.set,
+                  class: [r.rmse ? null : 'failed-row', r.lost.length ? 'lost-row' : null].filter(Boolean).join(' ') || null,
+                },
+                h(
+                  'th',
+                  { scope: 'row' },
+                  h('span', { class: `swatch method-${r.method}`, 'aria-hidden': 'true' }),
+                  r.method,
+                  r.lost.length ? h('span', { class: 'flag bad', 'data-testid': 'lost-track-mark', text: ' (lost track)' }) : null,
+                ),
                 meta.levels.flatMap((l) =>
                   dofs.map((_, i) => {
                     const attrs = { 'data-level': l.key, 'data-dof': String(i) };
@@ -368,19 +380,7 @@ export const observersView = {
                 statCell(r.ks, { 'data-col': 'ks' }),
                 statCell(r.perStep, { 'data-col': 'per-step' }),
                 statCell(r.ratio, { 'data-col': 'ratio' }),
-                h('td', {
-                  class: r.failures.length ? 'failures bad' : 'failures',
-                  'data-col': 'failures',
-                  title: r.failures.length ? r.failures.map((x) => `seed ${x.seed}: ${x.message}`).join('\n') : null,
-                  text: r.failures.length
-                    ? `${r.seeds ? '' : 'all: '}seed${r.failures.length > 1 ? 's' : ''} ${r.failures
-                        .map((x) => x.seed)
-                        .sort((a, b) => a - b)
-                        .join(', ')}`
-                    : r.seeds
-                      ? 'none'
-                      : 'not run',
-                }),
+                failuresCell(r),
               ),
             ),
           ),
@@ -388,23 +388,45 @@ export const observersView = {
       );
     };
 
-    /** Every failed run with its message, under the table. */
+    /** The failures column: the seeds that failed and those that lost track (left out of the figures). */
+    const failuresCell = (r) => {
+      const seeds = (xs) => xs.map((x) => x.seed).sort((a, b) => a - b);
+      const parts = [];
+      if (r.failures.length) parts.push(`${r.seeds || r.lost.length ? '' : 'all: '}seed${r.failures.length > 1 ? 's' : ''} ${seeds(r.failures).join(', ')}`);
+      if (r.lost.length) parts.push(`lost track: seed${r.lost.length > 1 ? 's' : ''} ${seeds(r.lost).join(', ')}${r.seeds ? ' (left out)' : ''}`);
+      const bad = r.failures.length || r.lost.length;
+      return h('td', {
+        class: bad ? 'failures bad' : 'failures',
+        'data-col': 'failures',
+        title: bad
+          ? [...r.failures.map((x) => `seed ${x.seed}: ${x.message}`), ...r.lost.map((x) => `seed ${x.seed}: lost track: ${x.reason}`)].join('\n')
+          : null,
+        text: parts.length ? parts.join('; ') : r.seeds ? 'none' : 'not run',
+      });
+    };
+
+    /** Every failed run with its message, and every run that lost track with its reason, under the table. */
     const failureList = (figs) => {
-      const items = figs.flatMap((f) =>
-        f.rows.flatMap((r) =>
-          [...r.failures]
-            .sort((a, b) => a.seed - b.seed)
-            .map((x) =>
-              h(
-                'li',
-                { 'data-method': r.method, 'data-sensors': f.set },
-                h('strong', { text: `${r.method}, ${setLabel(f.set).toLowerCase()}, seed ${x.seed}: ` }),
-                x.message,
-              ),
-            ),
-        ),
-      );
-      return items.length ? h('div', { class: 'obs-failures', role: 'note' }, h('h2', { text: `Failed runs (${items.length})` }), h('ul', {}, items)) : null;
+      const item = (f, r, seed, text) =>
+        h(
+          'li',
+          { 'data-method': r.method, 'data-sensors': f.set },
+          h('strong', { text: `${r.method}, ${setLabel(f.set).toLowerCase()}, seed ${seed}: ` }),
+          text,
+        );
+      const failed = figs.flatMap((f) => f.rows.flatMap((r) => [...r.failures].sort((a, b) => a.seed - b.seed).map((x) => item(f, r, x.seed, x.message))));
+      const lost = figs.flatMap((f) => f.rows.flatMap((r) => r.lost.map((x) => item(f, r, x.seed, x.reason))));
+      return [
+        failed.length ? h('div', { class: 'obs-failures', role: 'note' }, h('h2', { text: `Failed runs (${failed.length})` }), h('ul', {}, failed)) : null,
+        lost.length
+          ? h(
+              'div',
+              { class: 'obs-failures obs-lost', role: 'note', 'data-testid': 'obs-lost' },
+              h('h2', { text: `Lost track (${lost.length}): left out of the figures and the plots` }),
+              h('ul', {}, lost),
+            )
+          : null,
+      ];
     };
 
     /** The table as CSV: one row per sensor set and method, mean and std columns. */
@@ -436,7 +458,8 @@ export const observersView = {
               else if (isNotEstimated(r.rmse[l.key])) row.push(NOT_ESTIMATED, NOT_ESTIMATED);
               else row.push(...ms(r.rmse[l.key][i]));
             }
-          row.push(...ms(r.lag1), ...ms(r.ks), ...ms(r.perStep), ...ms(r.ratio), r.failures.map((x) => `seed ${x.seed}: ${x.message}`).join('; '));
+          const failures = [...r.failures.map((x) => `seed ${x.seed}: ${x.message}`), ...r.lost.map((x) => `seed ${x.seed}: lost track: ${x.reason}`)];
+          row.push(...ms(r.lag1), ...ms(r.ks), ...ms(r.perStep), ...ms(r.ratio), failures.join('; '));
           rows.push(row);
         }
       return `${rows.map((r) => r.map(esc).join(',')).join('\n')}\n`;
