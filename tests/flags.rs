@@ -155,8 +155,9 @@ fn every_method_gives_a_nees_and_a_nis() {
             "{name}: {nees:?}"
         );
         assert_eq!(nis.dimension, 1.0, "{name}: one encoder reading a step");
-        // 2 s after the warm-up at 5 ms: 400 steps, each with a reading.
-        assert_eq!((nees.samples, nis.samples), (400, 400), "{name}");
+        // t = 1 s to 3 s at 5 ms, both ends counted: 401 steps, each with
+        // a reading.
+        assert_eq!((nees.samples, nis.samples), (401, 401), "{name}");
         let blocks = if m.method.spec().estimates_force {
             3.0
         } else {
