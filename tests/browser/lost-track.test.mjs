@@ -23,6 +23,11 @@ test('a run where DEKF loses track: its card is marked with the reason, errorEKF
   assert.doesNotMatch(await ekf.getAttribute('class'), /lost-track/);
   assert.equal(await ekf.locator('[data-testid="lost-track"]').count(), 0);
   assert.match(await ekf.locator('[data-testid="consistency"]').textContent(), /^NEES .* · NIS /);
+  // The RMSE table keeps DEKF's row, marked, and never bolds it.
+  const dekfRow = page.locator('[data-testid="rmse-table"] tr[data-method="DEKF"][data-kind="filtered"]');
+  assert.equal(await dekfRow.locator('[data-testid="rmse-lost-track"]').count(), 1);
+  assert.equal(await dekfRow.locator('td.best').count(), 0);
+  assert.ok((await page.locator('[data-testid="rmse-table"] tr[data-method="errorEKF"] td.best').count()) > 0);
   await screenshot(page, 'summary-lost-track');
 });
 

@@ -106,12 +106,16 @@ function noiseNote({ result, meta }) {
 /**
  * RMSE table: methods in rows (a method that smoothed: its filtered row, then
  * its smoothed row), level x DOF in columns; the best filtered value of each
- * column in bold (the smoother sees future readings: a different contest).
+ * column in bold among the methods that kept track (the smoother sees future
+ * readings: a different contest).
  */
 export function rmseTable(result, levels) {
   const dofs = result.labels.dofs;
   const cols = levels.flatMap((l) => dofs.map((d, i) => ({ l, d, i })));
-  const best = cols.map(({ l, i }) => Math.min(...result.methods.map((m) => levelValues(m.rmse, l.key)?.[i]).filter(Number.isFinite)));
+  // A method that lost track keeps its row but never takes the bold: its
+  // figures are not a ranking (docs/ALGORITHMS.md, "Lost track").
+  const ranked = result.methods.filter((m) => !m.flags?.lostTrack);
+  const best = cols.map(({ l, i }) => Math.min(...ranked.map((m) => levelValues(m.rmse, l.key)?.[i]).filter(Number.isFinite)));
   const smoothedRow = (m) =>
     h(
       'tr',
@@ -150,11 +154,20 @@ export function rmseTable(result, levels) {
         h(
           'tr',
           { 'data-method': m.method, 'data-kind': 'filtered' },
-          h('th', { scope: 'row' }, h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }), m.method),
+          h(
+            'th',
+            { scope: 'row' },
+            h('span', { class: `swatch method-${m.method}`, 'aria-hidden': 'true' }),
+            m.method,
+            m.flags?.lostTrack
+              ? h('span', { class: 'flag bad', 'data-testid': 'rmse-lost-track', title: m.flags.lostTrack.reason, text: ' (lost track)' })
+              : null,
+          ),
           cols.map(({ l, i }, c) => {
             const values = levelValues(m.rmse, l.key);
             const v = values?.[i];
-            return valueCell(v, m.method, { estimated: values != null, attrs: { class: v === best[c] && result.methods.length > 1 ? 'best num' : 'num' } });
+            const isBest = v === best[c] && ranked.length > 1 && !m.flags?.lostTrack;
+            return valueCell(v, m.method, { estimated: values != null, attrs: { class: isBest ? 'best num' : 'num' } });
           }),
         ),
         m.smoothed ? smoothedRow(m) : null,
