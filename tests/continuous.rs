@@ -1125,7 +1125,7 @@ fn the_presets_reading_times_run_the_precise_sensor_sets() {
                 let position = summary.rmse.level(Level::Position);
                 assert!(position.iter().all(|e| e.is_finite()), "{what}");
                 if set == "gyro-crank" && mechanism == "four-bar" {
-                    sc.filter.reading_time = Some(1.0);
+                    sc.filter.reading_time = Some(1.0.into());
                     let run = run_compare_scenario(&sc, &mut NativeClock::default()).unwrap();
                     assert!(run.results[0].is_err(), "{what} with Rc = Rv");
                 }

@@ -541,7 +541,7 @@ fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
         warmup: 1.0,
         ..Scenario::default()
     };
-    s.filter.plant_noise = Some(0.01);
+    s.filter.plant_noise = Some(0.01.into());
     s.filter.ml_window = 100;
     s.filter.sh_window = 100;
     let err = mbkf::experiment::simulation::Setup::new(&s).unwrap_err();

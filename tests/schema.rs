@@ -117,6 +117,10 @@ fn schema_rejects_what_it_should() {
         json!({"sensors": [{"kind": "encoder", "dof": 0, "bar": "crank"}]}),
         json!({"seed": -1}),
         json!({"seed": 4294967296u64}),
+        json!({"filter": {"plantNoise": {"DEKFX": 1.0}}}),
+        json!({"filter": {"plantNoise": {"errorEKF": 0.0}}}),
+        json!({"filter": {"plantNoise": [1.0]}}),
+        json!({"filter": {"readingTime": {"errorEKF": 1.0}}}),
     ] {
         assert!(!v.is_valid(&bad), "the schema accepts {bad}");
         let core = Scenario::from_json(&bad.to_string()).and_then(|s| Setup::new(&s).map(|_| ()));
@@ -127,7 +131,7 @@ fn schema_rejects_what_it_should() {
 /// A valid scenario that has every numeric field of the format: a custom
 /// linkage (every optional field set), one sensor of each kind, a bar
 /// error and an onset.
-fn full_scenario() -> Value {
+fn full_scenario(per_method: bool) -> Value {
     let d = presets::four_bar();
     let l = Linkage::new(&d).unwrap();
     let mut mech = json!(d);
@@ -145,7 +149,7 @@ fn full_scenario() -> Value {
             {"kind": "gyroscope", "bar": "coupler", "std": 0.001},
             {"kind": "accelerometer", "bar": "crank", "distance": 1.0, "axisAngle": 0.5, "std": 0.05},
         ],
-        "methods": ["errorEKF", "AerrorEKF_SH"],
+        "methods": ["errorEKF", "AerrorEKF_SH", "CEKF"],
         "modelErrors": {
             "gravity": 1.0, "initialAngle": 0.1, "initialVelocity": 0.1,
             "bars": [{"bar": "coupler", "massScale": 1.2, "lengthScale": 1.0}],
@@ -154,7 +158,13 @@ fn full_scenario() -> Value {
         },
         "dt": 0.005, "duration": 2.0, "warmup": 0.5, "seed": 7, "sampleEvery": 1,
         "filter": {
-            "plantNoise": 1.0, "initialCovariance": 0.01, "mlWindow": 50, "shWindow": 50,
+            "plantNoise": if per_method {
+                json!({"errorEKF": 1.0, "AerrorEKF_SH": 2.0, "CEKF": 3.0})
+            } else {
+                json!(1.0)
+            },
+            "readingTime": if per_method { json!({"CEKF": 10.0}) } else { json!(10.0) },
+            "initialCovariance": 0.01, "mlWindow": 50, "shWindow": 50,
             "initialPsi": 0.1, "shThreshold": 1.96,
         },
     })
@@ -228,11 +238,17 @@ const CROSS_FIELD: [&str; 14] = [
     "sensors[2].distance",
 ];
 
+/// Both forms of the per-method fields (`filter.plantNoise.CEKF` is probed
+/// like any other number).
 #[test]
 fn schema_ranges_equal_the_cores() {
+    ranges_equal_the_cores(full_scenario(false));
+    ranges_equal_the_cores(full_scenario(true));
+}
+
+fn ranges_equal_the_cores(base: Value) {
     use mbkf::experiment::scenario as s;
     let v = validator();
-    let base = full_scenario();
     assert!(errors(&v, &base).is_empty(), "{:#?}", errors(&v, &base));
     assert!(!core_rejects_at(&base, ""), "the base scenario is valid");
     Setup::new(&Scenario::from_json(&base.to_string()).unwrap()).unwrap();
@@ -243,6 +259,7 @@ fn schema_ranges_equal_the_cores() {
     let bounds = [
         s::MAX_DT,
         s::MAX_VARIANCE,
+        s::MAX_READING_TIME,
         s::MAX_ANGLE_ERROR,
         s::MAX_SCALE,
         s::MAX_SH_THRESHOLD,

@@ -30,6 +30,7 @@ mod sweep;
 mod tests;
 mod trust;
 mod tune;
+mod tune_scenario;
 
 #[derive(Parser)]
 #[command(

@@ -121,7 +121,7 @@ pub fn scenario(a: &SimulateArgs) -> Res<(Scenario, Given)> {
     sc.filter.ml_window = 2;
     sc.filter.sh_window = 2;
     if matches!(sc.mechanism, Mechanism::Custom(_)) {
-        sc.filter.plant_noise = Some(1.0);
+        sc.filter.plant_noise = Some(1.0.into());
     }
     Ok((sc, given))
 }

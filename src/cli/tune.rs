@@ -1,7 +1,9 @@
 //! `mbkf tune`: the plant-noise search of a method on a preset, the one
 //! that gives the force-free methods their defaults
-//! (`study/tuning.rs`; docs/RESULTS.md, "Which observer"), and with
-//! `--reading-time` the same search of CEKF's reading time on a sensor set.
+//! (`study/tuning/mod.rs`; docs/RESULTS.md, "Which observer"), and with
+//! `--reading-time` the same search of CEKF's reading time on a sensor set;
+//! `mbkf tune SCENARIO.json` tunes every chosen method on the user's own
+//! scenario (`tune_scenario.rs`).
 
 use super::failure::{Failure, Res};
 use super::flags::{set_mechanism, Given, Timing, TIMING};
@@ -16,19 +18,32 @@ use mbkf::observers::Method;
 use mbkf::study::compare::run_compare_scenario;
 use mbkf::study::tuning::{tune, tuning_markdown, TuneSpec};
 use rayon::prelude::*;
+use std::path::PathBuf;
 
 pub const EXAMPLES: &str = "Examples:
+  mbkf tune my-linkage.json
+  mbkf tune my-linkage.json --method DEKF,UKF --write
+  mbkf tune recorded.json --readings recorded.csv
   mbkf tune --method errorEKF_CF --mechanism four-bar
   mbkf tune --method errorEKF_EJ --mechanism five-bar --grid 0.1,1,10 --json
   mbkf tune --method CEKF --mechanism four-bar --reading-time --sensors gyro-crank,gyro-coupler";
 
 #[derive(Args)]
 pub struct TuneArgs {
+    /// A scenario file (`-`: standard input) to tune every chosen method on: its linkage, sensors and model errors [the other form: --mechanism].
+    #[arg(value_name = "SCENARIO.json", conflicts_with_all = ["mechanism", "grid", "reading_time", "sensors"])]
+    pub(super) scenario: Option<PathBuf>,
     #[arg(long, help = method_help())]
-    method: String,
+    pub(super) method: Option<String>,
     /// The preset whose paper scenario it is tuned on.
-    #[arg(long, value_name = "PRESET")]
-    mechanism: String,
+    #[arg(long, value_name = "PRESET", required_unless_present = "scenario")]
+    mechanism: Option<String>,
+    /// With SCENARIO: tune on these recorded readings (CSV, as `mbkf observe`), scored by the innovations' negative log-likelihood.
+    #[arg(long, value_name = "FILE.csv", requires = "scenario")]
+    pub(super) readings: Option<PathBuf>,
+    /// With SCENARIO (a file, not `-`): merge the chosen values into it, keeping every other field.
+    #[arg(long, requires = "scenario")]
+    pub(super) write: bool,
     /// The values to try, comma-separated [default: plant noises 1e-4 to 1e4, reading times 1 to 1e5 s, in half-decades].
     #[arg(long, value_name = "LIST")]
     grid: Option<String>,
@@ -38,29 +53,40 @@ pub struct TuneArgs {
     /// Named sensor sets, comma-separated (encoder, gyro-crank, gyro-coupler, accelerometers): a value's score is the geometric mean of its scores on them [default: the preset's default set, encoder on every preset].
     #[arg(long, value_name = "LIST")]
     sensors: Option<String>,
-    /// Print JSON {method, mechanism, sensors, tuned, unit, grid: [{value, score, rmse, failure}], chosen, judged, judgedScore}.
+    /// Print JSON: with --mechanism {method, mechanism, sensors, tuned, unit, grid: [{value, score, rmse, failure}], chosen, judged, judgedScore}; with SCENARIO {score, methods: [{method, plantNoise, readingTime, judged, judgedScore}], patch, runs}.
     #[arg(long)]
-    json: bool,
+    pub(super) json: bool,
     #[command(flatten)]
-    timing: Timing,
+    pub(super) timing: Timing,
 }
 
 fn method_help() -> String {
-    format!("The method to tune ({})", Method::names())
+    format!(
+        "The method to tune ({}); with SCENARIO: `all` (the default: every method of the scenario) or a comma-separated list of the scenario's methods",
+        Method::names()
+    )
 }
 
 pub fn execute(a: TuneArgs) -> Res<()> {
-    let method = Method::from_name(a.method.trim()).ok_or_else(|| {
+    if a.scenario.is_some() {
+        return super::tune_scenario::execute(a);
+    }
+    let (Some(method), Some(mechanism)) = (a.method.as_deref(), a.mechanism.as_deref()) else {
+        return Err(Failure::Input(
+            "--method: give the method to tune on the preset (--mechanism)".into(),
+        ));
+    };
+    let method = Method::from_name(method.trim()).ok_or_else(|| {
         Failure::Input(format!(
             "--method: unknown method \"{}\"; methods are {}",
-            a.method,
+            method,
             Method::names()
         ))
     })?;
     let sets: Vec<&str> = a
         .sensors
         .as_deref()
-        .or_else(|| presets::preset(&a.mechanism).map(|p| p.default_sensors))
+        .or_else(|| presets::preset(mechanism).map(|p| p.default_sensors))
         .unwrap_or("encoder")
         .split(',')
         .map(str::trim)
@@ -72,14 +98,14 @@ pub fn execute(a: TuneArgs) -> Res<()> {
         )));
     }
     let mut spec = if a.reading_time {
-        TuneSpec::reading_time(method, &a.mechanism, &sets)
+        TuneSpec::reading_time(method, mechanism, &sets)
     } else {
-        let mut spec = TuneSpec::new(method, &a.mechanism);
+        let mut spec = TuneSpec::new(method, mechanism);
         spec.sets = sets.iter().map(|s| s.to_string()).collect();
         spec
     };
     let mut given = Given::default();
-    set_mechanism(&mut spec.base, Some(&a.mechanism))?;
+    set_mechanism(&mut spec.base, Some(mechanism))?;
     given.apply(TIMING, &a.timing, &mut spec.base)?;
     if let Some(text) = &a.grid {
         spec.grid = text

@@ -33,9 +33,10 @@ pub struct CheckedScenario {
     pub truth_sensors: SensorSet,
     /// The same sensors on the model (the observer's measurement model).
     pub model_sensors: SensorSet,
+    /// The errorEKF family's plant noise in force (`Scenario::plant_noise`):
+    /// the value of a method the scenario gives none of its own
+    /// (`plant_noise_of`).
     pub plant_noise: f64,
-    /// The augmented shaping filter's S per DOF of the model.
-    pub sh_aug_noise: Vec<f64>,
     pub steps: usize,
 }
 
@@ -174,9 +175,6 @@ impl CheckedScenario {
         };
         let checked = CheckedScenario {
             plant_noise: scenario.plant_noise().expect("checked by check_ranges"),
-            sh_aug_noise: scenario
-                .sh_aug_noise(b.model.g())
-                .expect("checked by check_ranges"),
             steps: scenario.steps(),
             scenario: scenario.clone(),
             truth: b.truth,
@@ -187,6 +185,15 @@ impl CheckedScenario {
         checked.check_memory(max_points)?;
         checked.check_assembly()?;
         Ok(checked)
+    }
+
+    /// The augmented shaping filter's S per DOF of the model for `method`
+    /// (`Scenario::sh_aug_noise`, its plant noise on every DOF by default).
+    pub fn sh_aug_noise_of(&self, method: crate::observers::Method) -> Vec<f64> {
+        let g = self.model.g();
+        self.scenario
+            .sh_aug_noise(g, method)
+            .unwrap_or_else(|| vec![self.plant_noise; g])
     }
 
     /// That a run keeping at most `max_points` samples per history series

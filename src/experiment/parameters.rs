@@ -13,7 +13,7 @@
 
 use crate::error::{show, Problems};
 use crate::experiment::scenario::{
-    method_names, BarError, Mechanism, Scenario, MAX_ANGLE_ERROR, MAX_DT, MAX_READING_TIME,
+    method_names, BarError, PerMethod, Scenario, MAX_ANGLE_ERROR, MAX_DT, MAX_READING_TIME,
     MAX_SCALE, MAX_SH_THRESHOLD, MAX_STEPS, MAX_VARIANCE, MIN_STEPS,
 };
 use crate::model::linkage::limits::{MAX_BARS, MAX_DAMPING, MAX_GRAVITY, MAX_TORQUE, MAX_VELOCITY};
@@ -176,7 +176,7 @@ pub fn parameters() -> Vec<Parameter> {
         P::new("seed", "Noise seed", "", Some(f64::from(d.seed)), "Seed of the sensor noise: the same seed gives the same readings on every platform.").min(0.0, false).max(f64::from(u32::MAX), false).integer(),
         P::new("sampleEvery", "Steps between readings", "", Some(d.sample_every as f64), "1: a reading every step (200 Hz at dt = 5 ms).").min(1.0, false).integer(),
         // Its absence for a custom linkage is check_ranges' own rule.
-        P::new("filter.plantNoise", "Plant noise", "rad^2/s^4", None, "The errorEKF family: variance of each DOF's acceleration noise (rad^2/s^4), the errorEKF's hand-tuned value and the adaptive methods' start. The methods without force states (errorEKF_CF, errorEKF_EJ, DEKF, UKF, CEKF, CEKF_TR): the intensity of a white acceleration noise per DOF (rad^2/s^3; CEKF's reading intensity is filter.readingTime's). Absent: each method's value for the preset (mbkf tune); required for a custom linkage.").min(0.0, true).max(MAX_VARIANCE, false).optional().of(|s| s.filter.plant_noise),
+        P::new("filter.plantNoise", "Plant noise", "rad^2/s^4", None, "The errorEKF family: variance of each DOF's acceleration noise (rad^2/s^4), the errorEKF's hand-tuned value and the adaptive methods' start. The methods without force states (errorEKF_CF, errorEKF_EJ, DEKF, UKF, CEKF, CEKF_TR): the intensity of a white acceleration noise per DOF (rad^2/s^3; CEKF's reading intensity is filter.readingTime's). Absent: each method's value for the preset (mbkf tune); required for a custom linkage.").min(0.0, true).max(MAX_VARIANCE, false).optional().of(|s| s.filter.plant_noise.as_ref().and_then(PerMethod::number)),
         P::new("filter.initialCovariance", "Initial covariance P0", "", Some(f.initial_covariance), "P0 = p0 I.").min(0.0, true).max(MAX_VARIANCE, false).of(|s| Some(s.filter.initial_covariance)),
         P::new("filter.mlWindow", "ML window N", "corrections", Some(f.ml_window as f64), "Window of the maximum-likelihood plant-noise estimate (AerrorEKF, AerrorEKF_SH); at most the number of readings of the run.").min(2.0, false).max_field("readings", false).integer(),
         P::new("filter.shWindow", "Shaping window n", "innovations", Some(f.sh_window as f64), "Window of the innovation's lag-1 autocorrelation (AerrorEKF_SH); at most the number of readings of the run.").min(2.0, false).max_field("readings", false).integer(),
@@ -186,7 +186,7 @@ pub fn parameters() -> Vec<Parameter> {
         P::new("filter.shAugWindow", "Augmented shaping window", "corrections", Some(f.sh_aug_window as f64), "Window of corrected acceleration errors for the weights of the augmented shaping filter (errorEKF_SHaug, AerrorEKF_SHaug).").between(2.0, MAX_STEPS as f64).integer().of(|s| Some(s.filter.sh_aug_window as f64)),
         P::new("filter.shAugInitialWeight", "Augmented initial weight W", "", Some(f.sh_aug_initial_weight), "Initial weight of the augmented shaping filter's noise states (0: white noise, 1: random walk).").between(0.0, 1.0).of(|s| Some(s.filter.sh_aug_initial_weight)),
         P::new("filter.shAugInitialCovariance", "Augmented initial covariance", "", Some(f.sh_aug_initial_covariance), "Initial covariance of the augmented shaping filter's noise states.").min(0.0, true).max(MAX_VARIANCE, false).of(|s| Some(s.filter.sh_aug_initial_covariance)),
-        P::new("filter.readingTime", "CEKF reading time", "s", None, "CEKF and CEKF_TR: the reading intensity Rc = tau Rv of every sensor (Rv its variance) as the time tau; dt is the discrete reading's own intensity, 1 s the literature's Rc = Rv; longer trusts the readings less. Absent: the preset's choice per sensor kind (mbkf tune --reading-time), 1 s for a custom linkage.").min(0.0, true).max(MAX_READING_TIME, false).optional().of(|s| s.filter.reading_time),
+        P::new("filter.readingTime", "CEKF reading time", "s", None, "CEKF and CEKF_TR: the reading intensity Rc = tau Rv of every sensor (Rv its variance) as the time tau; dt is the discrete reading's own intensity, 1 s the literature's Rc = Rv; longer trusts the readings less. Absent: the preset's choice per sensor kind (mbkf tune --reading-time), 1 s for a custom linkage.").min(0.0, true).max(MAX_READING_TIME, false).optional().of(|s| s.filter.reading_time.as_ref().and_then(PerMethod::number)),
         P::new("filter.ukfAlpha", "UKF alpha", "", Some(f.ukf_alpha), "Spread of the UKF's sigma points around the mean (0 < alpha <= 1; 1e-3 the usual choice).").min(0.0, true).max(1.0, false).of(|s| Some(s.filter.ukf_alpha)),
         P::new("filter.ukfBeta", "UKF beta", "", Some(f.ukf_beta), "The UKF's weight of prior knowledge of the distribution in the central covariance weight (2: Gaussian).").between(0.0, 10.0).of(|s| Some(s.filter.ukf_beta)),
         P::new("filter.ukfKappa", "UKF kappa", "", Some(f.ukf_kappa), "The UKF's secondary scaling; alpha^2 (L + kappa) must be > 0 for the state length L = 2 g.").between(-10.0, 10.0).of(|s| Some(s.filter.ukf_kappa)),
@@ -319,12 +319,8 @@ impl Scenario {
         let f = &self.filter;
         // The fixed ranges: the parameter table's (experiment/parameters.rs).
         check_table(self, p);
-        if f.plant_noise.is_none() && matches!(self.mechanism, Mechanism::Custom(_)) {
-            p.push(
-                "filter.plantNoise",
-                "required for a custom linkage (the errorEKF's hand-tuned value)",
-            );
-        }
+        // The values per method, and a custom linkage's plant noise.
+        self.check_per_method(p);
         self.check_window(p, "filter.mlWindow", f.ml_window);
         self.check_window(p, "filter.shWindow", f.sh_window);
         if let Some(noise) = &f.sh_aug_noise {

@@ -28,7 +28,9 @@ pub use super::result::{
 pub use super::statistics::{observe, Observations, MAX_PERIODOGRAM_POINTS};
 
 /// The observer configuration of `method` in `setup`: the scenario's
-/// `filter` fields its row's `options` asks for.
+/// `filter` fields its row's `options` asks for, a per-method value
+/// (`filter.plantNoise.<method>`) before the scenario's number before the
+/// tuned default (`experiment/scenario/per_method.rs`).
 pub fn observer_options(setup: &CheckedScenario, method: Method) -> ObserverOptions {
     let f = &setup.scenario.filter;
     let spec = method.spec();
@@ -47,7 +49,7 @@ pub fn observer_options(setup: &CheckedScenario, method: Method) -> ObserverOpti
             augmented: (spec.shaping == ShapingAddOn::Augmented).then(|| AugmentedShaping {
                 window: f.sh_aug_window,
                 initial_weight: f.sh_aug_initial_weight,
-                noise: setup.sh_aug_noise.clone(),
+                noise: setup.sh_aug_noise_of(method),
                 initial_noise_covariance: f.sh_aug_initial_covariance,
             }),
         }),

@@ -10,7 +10,7 @@ use crate::experiment::scenario::{Mechanism, Onset};
 use crate::model::linkage::{Dynamics, Linkage, MotionState};
 use crate::model::sensors::{SensorKind, SensorSet};
 use crate::observers::cekf::ReadingTimes;
-use crate::observers::{tuned, Method, PlantNoiseMeaning};
+use crate::observers::{tuned, Method};
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -19,32 +19,25 @@ use rand_chacha::ChaCha8Rng;
 pub use crate::experiment::checked::{CheckedScenario as Setup, MAX_HISTORY_POINTS, MAX_RUN_BYTES};
 
 impl Setup {
-    /// The plant noise `method` runs with: `filter.plantNoise` when given;
-    /// else the preset's value for the method's family (the errorEKF
-    /// family's hand-tuned variance, or the force-free filters' intensity
-    /// chosen by `mbkf tune`, `observers/tuned.rs`).
+    /// The plant noise `method` runs with: `filter.plantNoise.<method>` or
+    /// its number when given; else the preset's value for the method's
+    /// family (the errorEKF family's hand-tuned variance, or the
+    /// force-free filters' intensity chosen by `mbkf tune`,
+    /// `observers/tuned.rs`; `Scenario::plant_noise_for`).
     pub fn plant_noise_of(&self, method: Method) -> f64 {
-        if method.spec().plant_noise == PlantNoiseMeaning::RandomWalk {
-            return self.plant_noise;
-        }
-        let sc = &self.scenario;
-        sc.filter
-            .plant_noise
-            .or(match &sc.mechanism {
-                Mechanism::Preset(name) => tuned::intensity(name, method),
-                Mechanism::Custom(_) => None,
-            })
+        self.scenario
+            .plant_noise_for(method)
             .unwrap_or(self.plant_noise)
     }
 
     /// The reading intensity of CEKF and CEKF_TR per sensor kind:
-    /// `filter.readingTime` for every kind when given; else the preset's
-    /// choice for the method and kind (`mbkf tune --reading-time`,
-    /// `observers/tuned.rs`), the kind's row of the sensor catalogue
-    /// (the literature's 1 s) where it has none.
+    /// `filter.readingTime.<method>` or its number for every kind when
+    /// given; else the preset's choice for the method and kind (`mbkf tune
+    /// --reading-time`, `observers/tuned.rs`), the kind's row of the sensor
+    /// catalogue (the literature's 1 s) where it has none.
     pub fn reading_times_of(&self, method: Method) -> ReadingTimes {
         let sc = &self.scenario;
-        if let Some(tau) = sc.filter.reading_time {
+        if let Some(tau) = sc.reading_time_for(method) {
             return ReadingTimes::all(tau);
         }
         let tuned = |kind: SensorKind| match &sc.mechanism {

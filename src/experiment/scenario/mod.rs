@@ -15,6 +15,9 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 mod forms;
+mod per_method;
+
+pub use per_method::{takes_reading_time, PerMethod};
 
 /// Largest number of integration steps one run may take (2 h at 200 Hz).
 pub const MAX_STEPS: usize = 1_440_000;
@@ -137,11 +140,13 @@ impl Default for ModelErrors {
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
 pub struct FilterParams {
     /// errorEKF plant-noise variance of each DOF acceleration (rad^2/s^4),
-    /// also the adaptive methods' starting value; default: the preset's
-    /// hand-tuned value (required for a custom linkage).
+    /// also the adaptive methods' starting value, and the force-free
+    /// methods' intensity (rad^2/s^3): a number for every method or an
+    /// object keyed by method name (`PerMethod`); default: the preset's
+    /// tuned value (required for a custom linkage).
     #[serde(skip_serializing_if = "Option::is_none")]
-    #[schemars(range(max = MAX_VARIANCE), extend("exclusiveMinimum" = 0.0))]
-    pub plant_noise: Option<f64>,
+    #[schemars(schema_with = "per_method::plant_noise_schema")]
+    pub plant_noise: Option<PerMethod>,
     /// Initial covariance P0 = p0 I.
     #[schemars(range(max = MAX_VARIANCE), extend("exclusiveMinimum" = 0.0))]
     pub initial_covariance: f64,
@@ -180,10 +185,11 @@ pub struct FilterParams {
     /// CEKF's and CEKF_TR's reading intensity `Rc = tau Rv` as the time
     /// `tau` (s) for every sensor (`Rv` its variance); default: the
     /// preset's choice per sensor kind (`mbkf tune --reading-time`), or the
-    /// literature's `Rc = Rv` (1 s) for a custom linkage.
+    /// literature's `Rc = Rv` (1 s) for a custom linkage. A number or an
+    /// object keyed by CEKF, CEKF_TR (`PerMethod`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    #[schemars(range(max = MAX_READING_TIME), extend("exclusiveMinimum" = 0.0))]
-    pub reading_time: Option<f64>,
+    #[schemars(schema_with = "per_method::reading_time_schema")]
+    pub reading_time: Option<PerMethod>,
     /// The UKF's spread of the sigma points alpha (0 < alpha <= 1).
     #[schemars(range(max = 1.0), extend("exclusiveMinimum" = 0.0))]
     pub ukf_alpha: f64,
@@ -357,17 +363,23 @@ impl Scenario {
         }
     }
 
-    /// The hand-tuned plant noise in force: the field, or the preset's.
+    /// The hand-tuned plant noise in force: the field's number, or the
+    /// preset's; given per method only, the first method's
+    /// ([`Scenario::plant_noise_for`] is each method's).
     pub fn plant_noise(&self) -> Option<f64> {
-        self.filter.plant_noise.or(match &self.mechanism {
-            Mechanism::Preset(name) => crate::observers::tuned::random_walk(name),
-            Mechanism::Custom(_) => None,
-        })
+        let number = self.filter.plant_noise.as_ref().and_then(PerMethod::number);
+        number
+            .or(match &self.mechanism {
+                Mechanism::Preset(name) => crate::observers::tuned::random_walk(name),
+                Mechanism::Custom(_) => None,
+            })
+            .or_else(|| self.methods.first().and_then(|m| self.plant_noise_for(*m)))
     }
 
-    /// The augmented filter's plant noise S per DOF for `g` DOFs: the
-    /// field, the preset's, or the hand-tuned plant noise on every DOF.
-    pub fn sh_aug_noise(&self, g: usize) -> Option<Vec<f64>> {
+    /// The augmented filter's plant noise S per DOF for `g` DOFs with
+    /// `method`: the field, the preset's, or the method's plant noise on
+    /// every DOF.
+    pub fn sh_aug_noise(&self, g: usize, method: Method) -> Option<Vec<f64>> {
         if let Some(v) = &self.filter.sh_aug_noise {
             return Some(v.clone());
         }
@@ -376,7 +388,7 @@ impl Scenario {
                 return Some(v);
             }
         }
-        self.plant_noise().map(|q| vec![q; g])
+        self.plant_noise_for(method).map(|q| vec![q; g])
     }
 
     /// The first step whose state counts in the statistics (t >= warmup).

@@ -19,6 +19,13 @@
 //! [`READING_TIME_GRID`]) on a named sensor set, the plant noise at the
 //! method's default.
 
+pub mod likelihood;
+mod markdown;
+pub mod scenario;
+pub mod search;
+
+pub use markdown::scenario_markdown;
+
 use crate::error::Result;
 use crate::experiment::levels::{Level, PerLevel};
 use crate::experiment::run::{Monitor, Rmse};
@@ -142,8 +149,8 @@ impl TuneSpec {
             ..base.clone()
         };
         match self.tuned {
-            Tuned::PlantNoise => sc.filter.plant_noise = Some(q),
-            Tuned::ReadingTime => sc.filter.reading_time = Some(q),
+            Tuned::PlantNoise => sc.filter.plant_noise = Some(q.into()),
+            Tuned::ReadingTime => sc.filter.reading_time = Some(q.into()),
         }
         sc
     }
