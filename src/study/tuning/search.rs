@@ -178,7 +178,11 @@ mod tests {
         for &v in &first {
             s.record(v, Ok((v / 0.01).log10().abs()));
         }
-        assert_eq!(s.next_round(), [3.2e-3, 3.2e-2], "half a decade, two digits");
+        assert_eq!(
+            s.next_round(),
+            [3.2e-3, 3.2e-2],
+            "half a decade, two digits"
+        );
     }
 
     /// Failed values never win; every value failing leaves no best and
