@@ -471,5 +471,8 @@ fn tuning_on_recorded_readings_scores_the_likelihood() {
     let cut = cut.join("\n") + "\n";
     let (setup, data) = readings::read(&sc, cut.as_bytes(), &mut |_| true).unwrap();
     let e = check_sensors_read(&setup, &data).unwrap_err().to_string();
-    assert!(e.starts_with("readings: no reading of gyro rod after the warm-up"), "{e}");
+    assert!(
+        e.starts_with("readings: no reading of gyro rod after the warm-up"),
+        "{e}"
+    );
 }

@@ -7,7 +7,7 @@
 //! - `reference.rs`: the values the paper reports, the one table of them;
 //! - `seeds.rs`: statistics of both studies over noise seeds;
 //! - `compare.rs`: which observer, every method compared on the same
-//!   scenarios (`mbkf compare`); `tuning.rs`: the plant-noise search
+//!   scenarios (`mbkf compare`); `tuning/`: the plant-noise search
 //!   (`mbkf tune`);
 //! - `mixed_sets.rs`: sensor sets of two kinds; `robust_eval.rs`: the
 //!   robust shaping rule on them and on the paper's sets (`mbkf robust-eval`);

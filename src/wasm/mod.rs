@@ -27,6 +27,7 @@ mod seeds;
 mod session;
 mod tables;
 mod trust;
+mod tune;
 
 pub use api::*;
 pub use convert::{run_result_to_js, MethodNameArg, ProgressCallback, RunOptionsArg, SweepGridArg};
@@ -35,6 +36,7 @@ pub use seeds::{seeded_scenarios, seeds_study};
 pub use session::Session;
 pub use tables::paper_tables;
 pub use trust::observability;
+pub use tune::tune_scenario;
 
 // The TypeScript definitions of the structured values (appended to
 // mbkf.d.ts; tests/npm type-checks them with tsc).

@@ -374,3 +374,49 @@ export interface Observability {
   readings: number;
   families: FamilyObservability[];
 }
+/** tuneScenario's options. */
+export interface TuneOptions {
+  /** The scenario's methods to tune; absent: all of them. */
+  methods?: MethodName[];
+  /** Called at most every 50 ms and once with (1, "done"); returning false cancels. */
+  onProgress?: ProgressCallback;
+  /** Aborting it cancels the tuning at its next run (the promise rejects with kind "cancelled"). */
+  signal?: AbortSignal;
+}
+/** One value tried on the tuning seed. */
+export interface TunedValue {
+  value: number;
+  /** null: its run failed. */
+  score: number | null;
+  failure?: string;
+}
+/** One field's search (docs/ALGORITHMS.md, "Tuning on any scenario"). */
+export interface FieldTuning {
+  tuned: "plantNoise" | "readingTime";
+  unit: string;
+  /** The scenario's own value; null: the tuned reading time of each sensor kind. */
+  start: number | null;
+  /** In the order tried: 5 coarse points, then up to 3 rounds of 2. */
+  tried: TunedValue[];
+  chosen: number;
+}
+/** One method's tuning. */
+export interface MethodTuning {
+  method: MethodName;
+  plantNoise: FieldTuning;
+  /** CEKF and CEKF_TR only. */
+  readingTime?: FieldTuning;
+  /** [seed, score or null if it failed] on the judging seeds 2-10. */
+  judged: [number, number | null][];
+  judgedScore: { mean: number; std: number; seeds: number[] } | null;
+}
+/** tuneScenario's result. */
+export interface ScenarioTuning {
+  /** "rmse": geometric mean of RMSE / RMSE_start (1: as good as the scenario's own values). */
+  score: "rmse" | "nll";
+  methods: MethodTuning[];
+  /** Merge into the scenario: its values become each method's. */
+  patch: { filter: { plantNoise: Partial<Record<MethodName, number>>; readingTime?: Partial<Record<"CEKF" | "CEKF_TR", number>> } };
+  /** Scenario runs made. */
+  runs: number;
+}

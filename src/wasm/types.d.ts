@@ -125,9 +125,11 @@ export interface ModelErrors {
   torque?: number;
   onset?: Onset;
 }
+/** A filter value for every method (a number) or per method (an object keyed by method name; the others take their default). */
+export type PerMethod<M extends string = MethodName> = number | Partial<Record<M, number>>;
 export interface FilterParams {
-  /** rad^2/s^4; absent: the preset's tuned value. */
-  plantNoise?: number;
+  /** rad^2/s^4 (the errorEKF family) or rad^2/s^3 (the force-free methods); a number for every method or an object keyed by method name; absent: the preset's tuned value. */
+  plantNoise?: PerMethod;
   initialCovariance?: number;
   mlWindow?: number;
   shWindow?: number;
@@ -141,8 +143,8 @@ export interface FilterParams {
   /** rad^2/s^4 per DOF; absent: the preset's. */
   shAugNoise?: number[];
   shAugInitialCovariance?: number;
-  /** s; CEKF and CEKF_TR: the reading intensity Rc = tau Rv of every sensor as the time tau; absent: the preset's per sensor kind (1 s, Rc = Rv, for a custom linkage). */
-  readingTime?: number;
+  /** s; CEKF and CEKF_TR: the reading intensity Rc = tau Rv of every sensor as the time tau, a number or per method; absent: the preset's per sensor kind (1 s, Rc = Rv, for a custom linkage). */
+  readingTime?: PerMethod<"CEKF" | "CEKF_TR">;
 }
 /** A three-simulation scenario: every field has a default (the paper's). */
 export interface Scenario {

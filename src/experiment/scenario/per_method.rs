@@ -1,7 +1,7 @@
 //! A filter value given for every method or per method:
 //! `filter.plantNoise` and `filter.readingTime` are a number (every
-//! method) or an object keyed by method name (docs/SCENARIO.md, "Values
-//! per method"). A method resolves its value as its own key, else the
+//! method) or an object keyed by method name (docs/ALGORITHMS.md,
+//! "Values per method"). A method resolves its value as its own key, else the
 //! scenario's number, else its tuned default (`observers/tuned.rs`).
 //!
 //! The keys are read by the methods' name visitor (`filter/names.rs`), so
