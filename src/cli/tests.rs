@@ -22,6 +22,8 @@ const NOT_FIELDS: &[&str] = &[
     "--grid",
     // tune: which field the grid is of (filter.readingTime instead of filter.plantNoise).
     "--reading-time",
+    // tune SCENARIO.json: merges the patch into the file.
+    "--write",
     "--format",
     // robust-eval: prints a set and exits.
     "--print-set",

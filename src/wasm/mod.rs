@@ -36,7 +36,7 @@ pub use seeds::{seeded_scenarios, seeds_study};
 pub use session::Session;
 pub use tables::paper_tables;
 pub use trust::observability;
-pub use tune::tune_scenario;
+pub use tune::{tune_scenario, TuneOptionsArg};
 
 // The TypeScript definitions of the structured values (appended to
 // mbkf.d.ts; tests/npm type-checks them with tsc).
