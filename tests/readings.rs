@@ -1,7 +1,9 @@
 //! Recorded readings (src/experiment/readings/): the readings of a
 //! three-simulation run written with `--readings-out` and observed again
 //! reproduce the run bit for bit; a dropped reading is a step without
-//! that sensor; every bad file is an error naming its row and column.
+//! that sensor; times off the grid go to their nearest step, the latest
+//! reading of a sensor in a step kept; every bad file is an error naming
+//! its row and column.
 #![cfg(not(target_arch = "wasm32"))]
 
 use mbkf::experiment::readings::{self, max_steps, ObservedRun};
@@ -317,15 +319,10 @@ fn every_bad_file_names_its_row_and_column() {
         "t,reading.0\n0.005,1\n,2\n",
         "row 3, column t: is empty: every row needs its time (s)",
     );
-    bad("t,reading.0\n0.005,1\n0.0123,2\n", "row 3, column t: 0.0123 s is not on the grid of the scenario's dt = 0.005 s (the nearest step is t = 0.01 s)");
-    bad("t,reading.0\n0,1\n", "row 2, column t: 0 s: readings start at t = dt = 0.005 s (t = 0 is the observer's initial state)");
+    bad("t,reading.0\n0.002,1\n", "row 2, column t: 0.002 s: readings start at t = dt = 0.005 s (t = 0 is the observer's initial state; a time is applied at its nearest step)");
     bad(
-        "t,reading.0\n0.01,1\n0.005,2\n",
-        "row 3, column t: 0.005 s is not after the previous row's 0.01 s: times must increase",
-    );
-    bad(
-        "t,reading.0\n0.01,1\n0.01,2\n",
-        "row 3, column t: 0.01 s is not after the previous row's 0.01 s: times must increase",
+        "t,reading.0\n0.01,1\n0.0099,2\n",
+        "row 3, column t: 0.0099 s is before the previous row's 0.01 s: times must not go back (the line is refused)",
     );
     bad(
         "t,reading.0\n0.005,1\n0.01,\u{1F600}\n",
@@ -488,4 +485,156 @@ fn cli_bad_readings_exit_2_naming_the_file_row_and_column() {
         err.contains("--readings-out /nonexistent/x.csv: cannot create"),
         "{err}"
     );
+}
+
+/// A jitter in [-amplitude, amplitude] for row `i`, the same every run.
+fn jitter(i: usize, amplitude: f64) -> f64 {
+    let mut x = (i as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    x ^= x >> 29;
+    x = x.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    x ^= x >> 32;
+    amplitude * (2.0 * (x >> 11) as f64 / (1u64 << 53) as f64 - 1.0)
+}
+
+/// `text` with each row's time `t` replaced by `time(row, t)`.
+fn retimed(text: &str, time: impl Fn(usize, f64) -> String) -> String {
+    let mut lines = text.lines();
+    let mut out = format!("{}\n", lines.next().unwrap());
+    for (i, l) in lines.enumerate() {
+        let (t, rest) = l.split_once(',').unwrap();
+        out.push_str(&format!("{},{rest}\n", time(i, t.parse().unwrap())));
+    }
+    out
+}
+
+#[test]
+fn times_off_the_grid_are_applied_at_their_nearest_step() {
+    let sc = scenario(TWO_SENSORS);
+    let dt = sc.dt;
+    let text = readings_of(&sc);
+    let on_grid = observe_text(&sc, &text).unwrap();
+    assert_eq!(on_grid.readings.off_grid, 0);
+    // A rig's clock: up to 30 % of dt either way, and rows close to half
+    // a step on either side of their step.
+    for amplitude in [0.3, 0.499] {
+        let shifted = retimed(&text, |i, t| format!("{}", t + jitter(i, amplitude) * dt));
+        let off = observe_text(&sc, &shifted).unwrap();
+        same_estimates(&on_grid.run, &off.run);
+        for (a, b) in off.run.methods.iter().zip(&on_grid.run.methods) {
+            assert_eq!(
+                (&a.rmse, &a.innovation),
+                (&b.rmse, &b.innovation),
+                "the RMSE and whiteness"
+            );
+        }
+        assert!(off.readings.off_grid > off.readings.rows * 9 / 10);
+        assert_eq!(off.readings.steps, on_grid.readings.steps);
+    }
+}
+
+#[test]
+fn the_latest_reading_of_a_sensor_in_a_step_is_kept() {
+    let sc = scenario(TWO_SENSORS);
+    let dt = sc.dt;
+    let text = drop_columns(&readings_of(&sc), "gt.");
+    let on_grid = observe_text(&sc, &text).unwrap();
+    // Before each row, a wrong reading earlier in its step; after it, a
+    // row of the same step whose empty cells keep what it had.
+    let mut lines = text.lines();
+    let mut doubled = format!("{}\n", lines.next().unwrap());
+    let mut readings = 0;
+    for l in lines {
+        let (t, rest) = l.split_once(',').unwrap();
+        let t: f64 = t.parse().unwrap();
+        let wrong: Vec<String> = rest
+            .split(',')
+            .map(|c| {
+                if c.is_empty() {
+                    String::new()
+                } else {
+                    readings += 1;
+                    format!("{}", c.parse::<f64>().unwrap() + 1.0)
+                }
+            })
+            .collect();
+        doubled.push_str(&format!(
+            "{},{}\n{l}\n{},,\n",
+            t - 0.4 * dt,
+            wrong.join(","),
+            t + 0.2 * dt
+        ));
+    }
+    let r = observe_text(&sc, &doubled).unwrap();
+    same_estimates(&on_grid.run, &r.run);
+    assert_eq!(r.readings.rows, on_grid.readings.rows, "one row per step");
+    assert_eq!(r.readings.readings, on_grid.readings.readings);
+    assert_eq!(r.readings.replaced, readings);
+}
+
+#[test]
+fn gaps_between_readings_are_counted_not_refused() {
+    let sc = scenario(TWO_SENSORS);
+    let text = readings_of(&sc);
+    let full = observe_text(&sc, &text).unwrap();
+    assert_eq!((full.readings.gaps, full.readings.longest_gap), (0, 0.01));
+    // No row from 2 s to 2.5 s, nor from 4 s to 4.1 s (readings every 10 ms).
+    let cut: String = text
+        .lines()
+        .filter(|l| {
+            let t: f64 = l.split(',').next().unwrap().parse().unwrap_or(-1.0);
+            !(2.0..2.5).contains(&t) && !(4.0..4.1).contains(&t)
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let r = observe_text(&sc, &cut).unwrap();
+    assert_eq!(r.readings.gaps, 2);
+    assert!(
+        (r.readings.longest_gap - 0.51).abs() < 1e-9,
+        "{}",
+        r.readings.longest_gap
+    );
+}
+
+/// The RMSE of errorEKF (position, velocity of the crank) on readings
+/// taken at the steps of dt, or up to 30 % of dt off them, from one
+/// simulation on a grid ten times finer.
+#[test]
+fn readings_taken_at_jittered_times_give_an_rmse_close_to_the_grids() {
+    let fine = scenario(
+        r#"{"dt": 0.0005, "duration": 8, "warmup": 2, "sensors": [{"kind": "encoder", "dof": 0}, {"kind": "gyroscope", "bar": "coupler"}], "methods": ["errorEKF"]}"#,
+    );
+    let coarse = scenario(
+        r#"{"dt": 0.005, "duration": 8, "warmup": 2, "sensors": [{"kind": "encoder", "dof": 0}, {"kind": "gyroscope", "bar": "coupler"}], "methods": ["errorEKF"]}"#,
+    );
+    let text = readings_of(&fine);
+    let rows: Vec<&str> = text.lines().collect();
+    let header = rows[0];
+    let m = 2;
+    let file = |offset: &dyn Fn(usize) -> i64| {
+        let mut out = format!("{header}\n");
+        for k in 1..(rows.len() - 4) / 10 {
+            let at = (10 * k as i64 + offset(k)) as usize;
+            let taken: Vec<&str> = rows[at].split(',').collect();
+            let truth: Vec<&str> = rows[10 * k].split(',').collect();
+            out.push_str(&format!(
+                "{},{},{}\n",
+                taken[0],
+                taken[1..=m].join(","),
+                truth[m + 1..].join(",")
+            ));
+        }
+        out
+    };
+    let rmse = |text: &str| {
+        let r = observe_text(&coarse, text).unwrap();
+        let e = &r.run.methods[0].rmse;
+        (e.position[0], e.velocity[0])
+    };
+    let (p0, v0) = rmse(&file(&|_| 0));
+    let (p1, v1) = rmse(&file(&|k| (jitter(k, 3.49)).round() as i64));
+    eprintln!("on the grid: {p0:e} rad, {v0:e} rad/s; jittered: {p1:e}, {v1:e}");
+    // Measured 2.15 times for both (2026-12-24): the offset's error, the
+    // rates times up to 1.5 ms, is of the order of the sensors' noise.
+    assert!(p1 < 2.5 * p0 && v1 < 2.5 * v0, "within 2.5 times");
+    assert!(p1 != p0, "the readings differ");
 }

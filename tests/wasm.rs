@@ -1211,9 +1211,9 @@ fn bad_readings_throw_errors_naming_row_and_column() {
     };
     fails(JsValue::from_str(""), "readings", "the file is empty");
     fails(
-        JsValue::from_str("t,reading.0\n0.005,1\n0.0101,2\n"),
+        JsValue::from_str("t,reading.0\n0.01,1\n0.0099,2\n"),
         "row 3, column t",
-        "not on the grid",
+        "times must not go back",
     );
     fails(
         JsValue::from_str("t,reading.0\n0.005,Infinity\n"),
@@ -1909,4 +1909,78 @@ fn check_linkage_reports_problems_assembly_and_points_as_values() {
         assert_eq!(r["assembles"], false, "{r}");
         assert_eq!(r["problems"].as_array().map(Vec::len), Some(1), "{r}");
     }
+}
+
+// ---------------------------------------------------------------------------
+// The streaming observer (src/wasm/live.rs)
+
+#[wasm_bindgen_test]
+fn live_observer_gives_observe_readings_numbers_and_errors_as_values() {
+    use mbkf::wasm::observe::{observe_readings, readings_csv};
+    use mbkf::wasm::LiveObserver;
+    let text = r#"{"sensors": [{"kind": "encoder", "dof": 0}, {"kind": "gyroscope", "bar": "coupler"}],
+        "duration": 3, "warmup": 0.5, "sampleEvery": 2, "methods": ["AerrorEKF"], "filter": {"mlWindow": 50}}"#;
+    let csv = readings_csv(JsValue::from_str(text), None).unwrap();
+    let o = observe_readings(JsValue::from_str(text), JsValue::from_str(&csv), None, None).unwrap();
+    let mut live = LiveObserver::new(
+        JsValue::from_str(text),
+        Some(js(r#"{"historySeconds": 1}"#)),
+    )
+    .unwrap();
+    assert_eq!(live.sensors(), ["encoder 0", "gyro coupler"]);
+    let mut done = 0;
+    for (i, line) in csv.lines().skip(1).enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        // A rig's clock: 30 % of dt either way, the same steps.
+        let t = cells[0].parse::<f64>().unwrap() + [0.3, -0.3, 0.0][i % 3] * 0.005;
+        let readings = js_sys::Array::new();
+        for c in &cells[1..3] {
+            readings.push(&c.parse::<f64>().map_or(JsValue::NULL, JsValue::from_f64));
+        }
+        done += live.push(t, readings.into()).unwrap();
+    }
+    // Errors are values, and the observer goes on.
+    let e = live.push(0.1, js("[1, 2]")).unwrap_err();
+    assert_eq!(
+        get(&at(&get(&e, "problems"), 0), "path")
+            .as_string()
+            .unwrap(),
+        "t"
+    );
+    assert!(message(&e).contains("must not go back"), "{}", message(&e));
+    let e = live.push(3.1, js("[1]")).unwrap_err();
+    assert_eq!(
+        get(&at(&get(&e, "problems"), 0), "path")
+            .as_string()
+            .unwrap(),
+        "readings"
+    );
+    assert_eq!(done, 599, "the last step is completed by close()");
+    let summary = to_json(&live.close().unwrap());
+    assert_eq!(summary["steps"], 600);
+    assert_eq!(summary["skipped"], 2);
+    assert_eq!(summary["offGrid"], 400);
+    assert_eq!(
+        summary["readings"],
+        to_json(&get(&get(&o, "readings"), "readings"))
+    );
+    // The ring: the last second (200 steps), the batch history's values.
+    let est = live.estimates();
+    let columns: Vec<String> = list(&get(&est, "columns"))
+        .iter()
+        .map(|c| c.as_string().unwrap())
+        .collect();
+    let series = get(&est, "series");
+    let motion = get(&at(&get(&get(&o, "history"), "methods"), 0), "motion");
+    for (name, field) in [
+        ("AerrorEKF.crank.position", "position"),
+        ("AerrorEKF.crank.velocity", "velocity"),
+    ] {
+        let c = columns.iter().position(|n| n == name).unwrap() as u32;
+        let ring = floats(&at(&series, c));
+        let batch = floats(&at(&get(&motion, field), 0));
+        assert_eq!(ring.len(), 200);
+        assert_eq!(ring[..], batch[batch.len() - 200..], "{name}");
+    }
+    assert!(live.push(3.2, js("[1, 2]")).is_err(), "closed");
 }

@@ -15,6 +15,7 @@ mod compare;
 mod completions;
 mod failure;
 mod flags;
+mod follow;
 mod history;
 mod input;
 mod observe;

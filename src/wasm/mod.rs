@@ -20,6 +20,7 @@
 mod api;
 mod convert;
 mod linkage_check;
+mod live;
 pub mod observe;
 mod presets;
 mod progress;
@@ -31,6 +32,7 @@ mod trust;
 pub use api::*;
 pub use convert::{run_result_to_js, MethodNameArg, ProgressCallback, RunOptionsArg, SweepGridArg};
 pub use linkage_check::check_linkage;
+pub use live::LiveObserver;
 pub use seeds::{seeded_scenarios, seeds_study};
 pub use session::Session;
 pub use tables::paper_tables;

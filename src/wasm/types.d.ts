@@ -317,6 +317,50 @@ export interface ReadingsInfo {
   readings: number[];
   /** The truth columns given (gt.<dof>.<quantity>); none: every RMSE is NaN. */
   truthColumns: string[];
+  /** Rows off the grid of dt, applied at their nearest step. */
+  offGrid: number;
+  /** Readings replaced by a later one of the same sensor in the same step. */
+  replaced: number;
+  /** Intervals between steps with a reading over twice the most common one. */
+  gaps: number;
+  /** The longest interval between steps with a reading (s). */
+  longestGap: number;
+}
+
+/** Options of `new LiveObserver(scenario, options)`. */
+export interface LiveOptions {
+  /** The method observed (default: the scenario's first). */
+  method?: MethodName;
+  /** Seconds of estimates the ring keeps (default 10; at most 64 MB of them). */
+  historySeconds?: number;
+}
+
+/** `LiveObserver.estimates()`: the ring, oldest step first. */
+export interface LiveEstimates {
+  /** `t`, `reading.<j>`, then the method's columns (`mbkf observe --history`'s names). */
+  columns: string[];
+  /** One series per column, over the steps the ring holds. */
+  series: Float64Array[];
+}
+
+/** `LiveObserver.close()`: what the stream was. */
+export interface LiveSummary {
+  /** Steps observed: the step of the last reading. */
+  steps: number;
+  /** s */
+  duration: number;
+  /** Pushes accepted. */
+  rows: number;
+  /** Readings applied per sensor. */
+  readings: number[];
+  replaced: number;
+  offGrid: number;
+  gaps: number;
+  longestGap: number;
+  /** Pushes refused (a time going back, a bad value). */
+  skipped: number;
+  /** The method's RMSE after the warm-up: NaN, no truth is pushed. */
+  methods: { method: MethodName; rmse: Rmse }[];
 }
 /**
  * observeReadings' result: runScenario's, with RMSE NaN where the file gives no truth, truth

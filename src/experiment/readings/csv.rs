@@ -5,17 +5,15 @@
 //! the writer of a three-simulation run's readings.
 
 use super::layout::{columns_of, Column, Layout};
+use super::timing::Clock;
 use super::{max_steps, Readings};
-use crate::error::{show, Error, Result};
-use crate::experiment::checked::{CheckedScenario, MAX_RUN_BYTES};
+use crate::error::{Error, Result};
+use crate::experiment::checked::CheckedScenario;
 use crate::experiment::run::{Observations, ThreeSimulations};
-use crate::experiment::scenario::MAX_STEPS;
 use std::io::{self, BufRead, Read, Write};
 
 /// Longest line of a readings file (bytes).
 pub const MAX_LINE_BYTES: usize = 1 << 16;
-/// A time is on the grid when it is within this fraction of dt of a step.
-pub const GRID_TOLERANCE: f64 = 1e-3;
 
 /// One line (without its end) into `buf`; false at the end of the input.
 fn next_line<R: BufRead>(input: &mut R, buf: &mut Vec<u8>, row: usize) -> Result<bool> {
@@ -164,9 +162,12 @@ pub fn parse<R: BufRead>(
         truth: Vec::new(),
         truth_index: header.truth_index,
         counts: vec![0; m],
+        replaced: 0,
+        off_grid: 0,
+        gaps: Default::default(),
     };
     let mut cells = vec![f64::NAN; width];
-    let mut previous: Option<(f64, usize)> = None;
+    let mut clock = Clock::new(layout.dt, limit);
     let mut row = 1;
     loop {
         row += 1;
@@ -178,15 +179,23 @@ pub fn parse<R: BufRead>(
             continue;
         }
         read_cells(&line, row, &header.labels, &mut cells)?;
-        let t = cells[0];
-        let k = step_of(t, row, layout.dt, limit, previous)?;
-        previous = Some((t, k));
-        out.step.push(k as u32);
-        store_row(&mut out, &header.target, &cells, tc);
-        if out.step.len() % 4096 == 0 && !progress(bytes) {
+        let placed = clock
+            .place(cells[0])
+            .map_err(|m| Error::field(format!("row {row}, column t"), m))?;
+        if !placed.same_step {
+            out.step.push(placed.step as u32);
+        }
+        store_row(&mut out, &header.target, &cells, tc, placed.same_step);
+        let row_values = &out.values[out.values.len() - m..];
+        if row_values.iter().any(|v| !v.is_nan()) {
+            clock.reading_at(placed.step);
+        }
+        if !placed.same_step && out.step.len() % 4096 == 0 && !progress(bytes) {
             return Err(Error::Cancelled);
         }
     }
+    out.off_grid = clock.off_grid;
+    out.gaps = clock.gaps();
     check_rows(&out)?;
     progress(bytes);
     Ok(out)
@@ -219,6 +228,12 @@ fn read_header<R: BufRead>(
             ),
         ));
     }
+    header_of(line, layout, g)
+}
+
+/// The header `line` (row 1) against the layout of the scenario's columns,
+/// for a model of `g` DOFs.
+fn header_of(line: &[u8], layout: &Layout, g: usize) -> Result<Header> {
     // A UTF-8 byte-order mark (spreadsheets write one).
     let text = line.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(line);
     let text = std::str::from_utf8(text)
@@ -280,93 +295,105 @@ fn read_cells(line: &[u8], row: usize, labels: &[String], cells: &mut [f64]) -> 
     Ok(())
 }
 
-/// The step of a row's time `t`: given, on the grid of `dt`, from step 1
-/// to `limit`, after the `previous` row's (time, step).
-fn step_of(
-    t: f64,
+/// A readings CSV read one line at a time, as a live source gives it
+/// (docs/READINGS.md, "Following a stream"): the header's line first, then
+/// each row's time with its readings and truth in the layout's order. A
+/// bad row is an error naming it, and the reader goes on with the next.
+pub struct RowReader {
+    header: Header,
+    cells: Vec<f64>,
+    /// `layout.truth`'s index of each truth column of the file.
+    truth_at: Vec<usize>,
     row: usize,
-    dt: f64,
-    limit: usize,
-    previous: Option<(f64, usize)>,
-) -> Result<usize> {
-    let at_t = || format!("row {row}, column t");
-    if t.is_nan() {
-        return Err(Error::field(
-            at_t(),
-            "is empty: every row needs its time (s)",
-        ));
-    }
-    let k = (t / dt).round();
-    if (t / dt - k).abs() > GRID_TOLERANCE {
-        return Err(Error::field(
-            at_t(),
-            format!(
-                "{} s is not on the grid of the scenario's dt = {} s (the nearest step is t = {} s)",
-                show(t),
-                show(dt),
-                show(k * dt)
-            ),
-        ));
-    }
-    if k < 1.0 {
-        return Err(Error::field(
-            at_t(),
-            format!(
-                "{} s: readings start at t = dt = {} s (t = 0 is the observer's initial state)",
-                show(t),
-                show(dt)
-            ),
-        ));
-    }
-    if k > limit as f64 {
-        return Err(Error::field(
-            at_t(),
-            format!(
-                "{} s is step {} of dt: at most {limit} steps ({} s) of readings are allowed{}",
-                show(t),
-                show(k),
-                show(limit as f64 * dt),
-                if limit < MAX_STEPS {
-                    format!(
-                        " with these columns (the memory limit of {} MB)",
-                        MAX_RUN_BYTES >> 20
-                    )
-                } else {
-                    " (the scenario's step limit)".into()
-                }
-            ),
-        ));
-    }
-    let k = k as usize;
-    if let Some((t0, k0)) = previous {
-        if k <= k0 {
-            return Err(Error::field(
-                at_t(),
-                format!(
-                    "{} s is not after the previous row's {} s: times must increase",
-                    show(t),
-                    show(t0)
-                ),
-            ));
-        }
-    }
-    Ok(k)
+    /// The last row's readings, one per sensor (NaN: none).
+    pub values: Vec<f64>,
+    /// The last row's truth, one per column of `layout.truth` (NaN:
+    /// unknown).
+    pub truth: Vec<f64>,
 }
 
-/// A row's cells into the readings and the `tc` truth columns.
-fn store_row(out: &mut Readings, target: &[Column], cells: &[f64], tc: usize) {
-    let base = out.values.len();
-    out.values.resize(base + out.m, f64::NAN);
-    let tbase = out.truth.len();
-    out.truth.resize(tbase + tc, f64::NAN);
+impl RowReader {
+    /// The reader of a file whose header (row 1) is `line`.
+    pub fn new(line: &[u8], layout: &Layout, g: usize) -> Result<Self> {
+        let header = header_of(line, layout, g)?;
+        let truth_at = header
+            .truth_columns
+            .iter()
+            .map(|(name, _, _)| layout.truth.iter().position(|(n, _, _)| n == name))
+            .collect::<Option<Vec<usize>>>()
+            .ok_or_else(|| Error::field("row 1", "a truth column is not of the layout"))?;
+        Ok(Self {
+            cells: vec![f64::NAN; header.target.len()],
+            header,
+            truth_at,
+            row: 1,
+            values: vec![f64::NAN; layout.sensors.len()],
+            truth: vec![f64::NAN; layout.truth.len()],
+        })
+    }
+
+    /// The columns of `layout.truth` the file gives.
+    pub fn truth_given(&self) -> &[usize] {
+        &self.truth_at
+    }
+
+    /// The row number of the last line read (the header is row 1).
+    pub fn row(&self) -> usize {
+        self.row
+    }
+
+    /// The next line (without its end): its time, with `values` and
+    /// `truth` filled; `None` for a blank line.
+    pub fn read(&mut self, line: &[u8]) -> Result<Option<f64>> {
+        self.row += 1;
+        let line = line.strip_suffix(b"\r").unwrap_or(line);
+        if line.len() > MAX_LINE_BYTES {
+            return Err(Error::field(
+                format!("row {}", self.row),
+                format!("is longer than {MAX_LINE_BYTES} bytes (is the input CSV text?)"),
+            ));
+        }
+        if line.iter().all(|b| b.is_ascii_whitespace()) {
+            return Ok(None);
+        }
+        read_cells(line, self.row, &self.header.labels, &mut self.cells)?;
+        self.values.fill(f64::NAN);
+        self.truth.fill(f64::NAN);
+        for (c, target) in self.header.target.iter().enumerate() {
+            match *target {
+                Column::Time => {}
+                Column::Sensor(j) => self.values[j] = self.cells[c],
+                Column::Truth(i) => self.truth[self.truth_at[i]] = self.cells[c],
+            }
+        }
+        Ok(Some(self.cells[0]))
+    }
+}
+
+/// A row's cells into the readings and the `tc` truth columns: a new row,
+/// or into the last one when `same_step` (docs/READINGS.md, "Readings at
+/// their own times": a later reading of a sensor in the same step
+/// replaces the earlier one, an empty cell keeps it).
+fn store_row(out: &mut Readings, target: &[Column], cells: &[f64], tc: usize, same_step: bool) {
+    if !same_step {
+        out.values.resize(out.values.len() + out.m, f64::NAN);
+        out.truth.resize(out.truth.len() + tc, f64::NAN);
+    }
+    let base = out.values.len() - out.m;
+    let tbase = out.truth.len() - tc;
     for (c, target) in target.iter().enumerate() {
+        if cells[c].is_nan() {
+            continue;
+        }
         match *target {
             Column::Time => {}
             Column::Sensor(j) => {
-                out.values[base + j] = cells[c];
-                if !cells[c].is_nan() {
+                if out.values[base + j].is_nan() {
                     out.counts[j] += 1;
+                } else {
+                    out.replaced += 1;
                 }
+                out.values[base + j] = cells[c];
             }
             Column::Truth(i) => out.truth[tbase + i] = cells[c],
         }

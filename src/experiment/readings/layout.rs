@@ -40,7 +40,7 @@ impl Layout {
     }
 
     /// The columns in words, for messages.
-    pub(super) fn described(&self) -> String {
+    pub fn described(&self) -> String {
         let sensors: Vec<String> = self
             .sensors
             .iter()

@@ -4,18 +4,24 @@
 //! - `layout.rs`: the columns a scenario's readings file has and how a
 //!   header names them.
 //! - `csv.rs`: the readings CSV text: the streaming parser and the writer.
+//! - `timing.rs`: the one rule that puts a reading's time on a step.
 //! - `observe.rs`: running the scenario's methods on parsed readings.
+//! - `live.rs`: the streaming observer, one reading at a time.
 //!
 //! This file: what parsed readings are, as the observers see them, and
 //! the memory they may take.
 
 mod csv;
 mod layout;
+mod live;
 mod observe;
+mod timing;
 
-pub use csv::{parse, write_readings, GRID_TOLERANCE, MAX_LINE_BYTES};
+pub use csv::{parse, write_readings, RowReader, MAX_LINE_BYTES};
 pub use layout::{Layout, QUANTITIES};
+pub use live::{Live, LiveSummary};
 pub use observe::{observe_readings, read, run_readings, ObservedRun, ReadingsInfo};
+pub use timing::{Clock, Gaps, Placed, GRID_TOLERANCE};
 
 use crate::experiment::checked::{CheckedScenario, MAX_RUN_BYTES};
 use crate::experiment::evaluation::PERIODOGRAM_F64_PER_SAMPLE;
@@ -39,6 +45,13 @@ pub struct Readings {
     truth_index: [Vec<Option<usize>>; 4],
     /// Readings per sensor.
     pub counts: Vec<usize>,
+    /// Readings replaced by a later one of the same sensor in the same
+    /// step (docs/READINGS.md, "Readings at their own times").
+    pub replaced: usize,
+    /// Rows off the grid of dt, applied at their nearest step.
+    pub off_grid: usize,
+    /// The gaps between rows.
+    pub gaps: Gaps,
 }
 
 impl Readings {

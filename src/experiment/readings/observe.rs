@@ -28,6 +28,15 @@ pub struct ReadingsInfo {
     pub readings: Vec<usize>,
     /// The truth columns given (none: no RMSE).
     pub truth_columns: Vec<String>,
+    /// Rows off the grid of dt, applied at their nearest step, and
+    /// readings replaced by a later one in the same step
+    /// (docs/READINGS.md, "Readings at their own times").
+    pub off_grid: usize,
+    pub replaced: usize,
+    /// Intervals between rows over twice the most common one, and the
+    /// longest interval (s).
+    pub gaps: usize,
+    pub longest_gap: f64,
 }
 
 /// A run of the scenario's methods on recorded readings: the same result
@@ -145,6 +154,10 @@ pub fn run_readings(
                 .iter()
                 .map(|(n, _, _)| n.clone())
                 .collect(),
+            off_grid: readings.off_grid,
+            replaced: readings.replaced,
+            gaps: readings.gaps.count,
+            longest_gap: readings.gaps.longest,
         },
     })
 }
