@@ -1,5 +1,5 @@
 //! `LiveObserver`: the streaming observer from JavaScript
-//! (src/experiment/readings/live.rs; docs/API.md, "LiveObserver"): push
+//! (src/experiment/readings/live.rs; docs/API.md, "`class LiveObserver`"): push
 //! readings at their own times, read the estimates of the last seconds
 //! (a ring: memory stays flat however long the stream), close for the
 //! summary.

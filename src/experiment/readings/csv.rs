@@ -1,8 +1,10 @@
 //! The readings CSV text (docs/READINGS.md, "The format"): the parser,
 //! which reads line by line from any [`BufRead`] into columns of numbers
 //! (the text is never held whole) and stops at the first problem, naming
-//! its row (the line of the file, the header being row 1) and column; and
-//! the writer of a three-simulation run's readings.
+//! its row (the line of the file, the header being row 1) and column
+//! (each row's time goes to its step by `timing.rs`); [`RowReader`], the
+//! same rows one line at a time for a stream; and the writer of a
+//! three-simulation run's readings.
 
 use super::layout::{columns_of, Column, Layout};
 use super::timing::Clock;
