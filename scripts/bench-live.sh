@@ -20,8 +20,9 @@ python3 -c 'import json; s=json.load(open("examples/readings/rig.json")); s["met
 python3 -c 'import json; s=json.load(open("examples/readings/rig.json")); s.update(duration=120, methods=["errorEKF"]); print(json.dumps(s))' > "$tmp/run.json"
 "$bin" run "$tmp/run.json" --readings-out "$tmp/r.csv" > /dev/null
 echo "== 120 s at dt = 5 ms (24,000 steps), errorEKF: --follow (A) against observe (B)"
-farm-bench -n 5 --timeout 600 -- sh -c "exec '$bin' observe '$tmp/one.json' --readings - --follow < '$tmp/r.csv' > /dev/null 2>&1" \
-  --vs "sh -c 'exec $bin observe $tmp/one.json --readings $tmp/r.csv > /dev/null 2>&1'"
+farm-bench -n 5 --timeout 600 \
+  --vs "sh -c 'exec $bin observe $tmp/one.json --readings $tmp/r.csv > /dev/null 2>&1'" \
+  -- sh -c "exec '$bin' observe '$tmp/one.json' --readings - --follow < '$tmp/r.csv' > /dev/null 2>&1"
 
 # A synthetic stream of `seconds` s at 200 Hz (an encoder and a gyroscope
 # on a slow swing), piped into --follow; its peak memory (KiB).
@@ -41,4 +42,5 @@ for seconds in 600 3600; do
   /usr/bin/time -f "%M" -o "$tmp/rss" "$bin" observe "$tmp/one.json" --readings - --follow \
     < "$tmp/s.csv" > /dev/null 2> "$tmp/err"
   echo "== --follow over a $seconds s stream: peak RSS $(cat "$tmp/rss") KiB"
+  grep -o 'rows over [^;]*' "$tmp/err"
 done
