@@ -1919,7 +1919,7 @@ fn live_observer_gives_observe_readings_numbers_and_errors_as_values() {
     use mbkf::wasm::observe::{observe_readings, readings_csv};
     use mbkf::wasm::LiveObserver;
     let text = r#"{"sensors": [{"kind": "encoder", "dof": 0}, {"kind": "gyroscope", "bar": "coupler"}],
-        "duration": 3, "warmup": 0.5, "sampleEvery": 2, "methods": ["AerrorEKF"], "filter": {"mlWindow": 50}}"#;
+        "duration": 3, "warmup": 0.5, "sampleEvery": 2, "methods": ["AerrorEKF"], "filter": {"mlWindow": 50, "shWindow": 50}}"#;
     let csv = readings_csv(JsValue::from_str(text), None).unwrap();
     let o = observe_readings(JsValue::from_str(text), JsValue::from_str(&csv), None, None).unwrap();
     let mut live = LiveObserver::new(
