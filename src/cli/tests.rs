@@ -27,6 +27,8 @@ const NOT_FIELDS: &[&str] = &[
     "--print-set",
     // run, observe: a switch that turns `smooth` on (no value to be bad).
     "--smooth",
+    // observe: readings as they come (a mode, no field).
+    "--follow",
     "--model",
     "--help",
     "--version",
