@@ -65,7 +65,10 @@ fn the_table_lists_the_paper_presets_first_and_apart() {
             "crank-rocker",
             "heavy-five-bar",
             "disc-crank-four-bar",
-            "watt-six-bar"
+            "watt-six-bar",
+            "slider-crank",
+            "offset-slider-crank",
+            "inverted-slider-crank"
         ]
     );
     assert_eq!(presets::PAPER_NAMES, ["four-bar", "five-bar"]);

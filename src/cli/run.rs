@@ -286,8 +286,8 @@ pub fn rmse_table(r: &RunResult) -> String {
     );
     let mut body = Vec::new();
     for m in &r.methods {
-        for (i, d) in r.labels.dofs.iter().enumerate() {
-            let mut row = vec![m.method.name().to_string(), d.clone()];
+        for i in 0..r.labels.dofs.len() {
+            let mut row = vec![m.method.name().to_string(), r.labels.dof_cell(i)];
             row.extend(Level::ALL.iter().map(|&l| {
                 if m.rmse.estimates(l) {
                     sig3(m.rmse.level(l)[i])
@@ -325,8 +325,8 @@ pub fn smoothed_table(r: &RunResult) -> String {
     let mut body = Vec::new();
     for m in &r.methods {
         let Some(s) = &m.smoothed else { continue };
-        for (i, d) in r.labels.dofs.iter().enumerate() {
-            let mut row = vec![m.method.name().to_string(), d.clone()];
+        for i in 0..r.labels.dofs.len() {
+            let mut row = vec![m.method.name().to_string(), r.labels.dof_cell(i)];
             row.extend(Level::ALL.iter().map(|&l| {
                 if s.rmse.estimates(l) {
                     let (smoothed, filtered) = (s.rmse.level(l)[i], m.rmse.level(l)[i]);

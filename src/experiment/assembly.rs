@@ -57,9 +57,9 @@ pub fn assemble_from_guess(
         q.copy_from_slice(&guess);
         let nd = l.n_dependent();
         for (k, d) in l.dofs.iter().enumerate() {
-            let theta = q[nd + k];
-            q[d.tip] = d.pivot[0] + d.length * libm::cos(theta);
-            q[d.tip + 1] = d.pivot[1] + d.length * libm::sin(theta);
+            let [x, y] = d.tip_at(q[nd + k]);
+            q[d.tip] = x;
+            q[d.tip + 1] = y;
         }
         kin.assemble(l, q)
     })

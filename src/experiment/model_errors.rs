@@ -78,7 +78,12 @@ pub fn model_description(
     );
     for (k, dof) in m.dofs.iter_mut().enumerate() {
         let angle = truth.initial_angles[k] + e.initial_angle;
-        dof.angle = Some(angle);
+        // A slider DOF's start is a displacement (m), in the DOF's unit.
+        if dof.slider.is_some() {
+            dof.position = Some(angle);
+        } else {
+            dof.angle = Some(angle);
+        }
         dof.velocity += e.initial_velocity;
         blame(
             p,

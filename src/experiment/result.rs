@@ -14,9 +14,29 @@ use serde::Serialize;
 #[serde(rename_all = "camelCase")]
 pub struct Labels {
     pub dofs: Vec<String>,
+    /// Each DOF's kind, `angle` (rad, N m) or `slider` (m, N)
+    /// (`model::linkage::DofKind`); left out of JSON when every DOF is an
+    /// angle, so that a reader takes `angle` when it is absent.
+    #[serde(default, skip_serializing_if = "every_angle")]
+    pub dof_kinds: Vec<String>,
     pub sensors: Vec<String>,
     pub sensor_units: Vec<String>,
     pub coordinates: Vec<String>,
+}
+
+fn every_angle(kinds: &[String]) -> bool {
+    kinds.iter().all(|k| k == "angle")
+}
+
+impl Labels {
+    /// DOF `i` for a table whose header has the angle units: its name, and
+    /// for a slider DOF its own units after it.
+    pub fn dof_cell(&self, i: usize) -> String {
+        match self.dof_kinds.get(i).map(String::as_str) {
+            Some("slider") => format!("{} (m, m/s, m/s², N)", self.dofs[i]),
+            _ => self.dofs[i].clone(),
+        }
+    }
 }
 
 /// RMSE per DOF over t >= warmup.

@@ -365,9 +365,10 @@ impl Labels {
         let t = &setup.truth;
         let specs = &setup.truth_sensors.specs;
         Labels {
-            dofs: t.dofs.iter().map(|d| t.bars[d.bar].name.clone()).collect(),
+            dofs: t.dofs.iter().map(|d| d.name.clone()).collect(),
+            dof_kinds: t.dofs.iter().map(|d| d.kind.name().to_string()).collect(),
             sensors: specs.iter().map(sensor_label).collect(),
-            sensor_units: specs.iter().map(|s| s.unit().to_string()).collect(),
+            sensor_units: specs.iter().map(|s| s.unit_on(t).to_string()).collect(),
             coordinates: t.coordinate_labels(),
         }
     }

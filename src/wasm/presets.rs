@@ -56,6 +56,8 @@ struct MechanismInfo {
     description: crate::model::linkage::LinkageDescription,
     plant_noise: f64,
     dofs: Vec<String>,
+    /// Each DOF's kind: `angle` (rad, N m) or `slider` (m, N).
+    dof_kinds: Vec<&'static str>,
     bars: Vec<BarInfo>,
     points: Vec<PointInfo>,
     /// Coordinate labels, in the order of `q` and of `Motion.coordinates`.
@@ -185,11 +187,8 @@ fn mechanism_info(name: &str) -> Option<MechanismInfo> {
         in_paper: preset.in_paper,
         default_sensors: preset.default_sensors,
         plant_noise: crate::observers::tuned::random_walk(name)?,
-        dofs: linkage
-            .dofs
-            .iter()
-            .map(|d| linkage.bars[d.bar].name.clone())
-            .collect(),
+        dofs: linkage.dofs.iter().map(|d| d.name.clone()).collect(),
+        dof_kinds: linkage.dofs.iter().map(|d| d.kind.name()).collect(),
         bars,
         points,
         coordinates: linkage.coordinate_labels(),

@@ -120,6 +120,8 @@ export interface MechanismInfo {
   plantNoise: number;
   /** The DOF bars. */
   dofs: string[];
+  /** Each DOF's kind: "angle" (rad, N m) or "slider" (m, N). */
+  dofKinds: DofKind[];
   bars: BarInfo[];
   points: PointInfo[];
   coordinates: string[];

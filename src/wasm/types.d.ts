@@ -6,7 +6,7 @@ export type MethodName = "errorEKF" | "AerrorEKF" | "AerrorEKF_SH" | "errorEKF_S
 /** A level the method does not estimate (docs/API.md, "Levels a method does not estimate"). */
 export type NotEstimated = "not estimated";
 /** The preset mechanisms: the paper's two, then mbkf's own. */
-export type MechanismName = "four-bar" | "five-bar" | "pendulum" | "crank-rocker" | "heavy-five-bar" | "disc-crank-four-bar" | "watt-six-bar";
+export type MechanismName = "four-bar" | "five-bar" | "pendulum" | "crank-rocker" | "heavy-five-bar" | "disc-crank-four-bar" | "watt-six-bar" | "slider-crank" | "offset-slider-crank" | "inverted-slider-crank";
 /** The paper's named sensor sets, defined for any linkage from its DOF bars. */
 export type SensorSetName = "encoder" | "gyro-crank" | "gyro-coupler" | "accelerometers";
 
@@ -40,17 +40,37 @@ export interface BodySpec {
   /** kg m^2 about the centre; default: the outline's (m l^2 / 12 for two points). */
   inertia?: number;
 }
+/** What a DOF's coordinate is: a bar's angle (rad, N m) or a slider's displacement along its fixed guide (m, N). */
+export type DofKind = "angle" | "slider";
 export interface DofSpec {
-  /** A bar with one fixed end, or a body whose first or second point is fixed. */
-  bar: string;
+  /** An angle DOF: a bar with one fixed end, or a body whose first or second point is fixed. */
+  bar?: string;
+  /** A slider DOF: a slider on a fixed guide, instead of `bar`. */
+  slider?: string;
   /** rad; default: the angle of the initial points. */
   angle?: number;
-  /** rad/s */
+  /** A slider DOF's start, m along the guide's direction from `through`; default: the point's. */
+  position?: number;
+  /** rad/s (m/s for a slider DOF) */
   velocity?: number;
-  /** N m s/rad */
+  /** N m s/rad (N s/m for a slider DOF) */
   damping?: number;
-  /** N m */
+  /** N m (N for a slider DOF) */
   torque?: number;
+}
+/** A point sliding along a fixed guide (`through`, `direction`) or along the line of a bar's first two points (`bar`). */
+export interface SliderSpec {
+  name: string;
+  /** The moving point that slides. */
+  point: string;
+  /** A fixed guide: a point of its line, m. */
+  through?: [number, number];
+  /** A fixed guide: its direction, not zero. */
+  direction?: [number, number];
+  /** A moving guide: a bar or body. */
+  bar?: string;
+  /** kg, the block's point mass at `point`; default 0. */
+  mass?: number;
 }
 /** A planar linkage of uniform slender bars and rigid bodies. */
 export interface LinkageDescription {
@@ -61,6 +81,7 @@ export interface LinkageDescription {
   bars: BarSpec[];
   bodies?: BodySpec[];
   dofs: DofSpec[];
+  sliders?: SliderSpec[];
 }
 
 export type SensorSpec =
@@ -191,6 +212,8 @@ export type ProgressCallback = (fraction: number, stage: string) => boolean | vo
 
 export interface Labels {
   dofs: string[];
+  /** Each DOF's kind: "angle" (rad, rad/s, rad/s², N m) or "slider" (m, m/s, m/s², N); absent when every DOF is an angle. */
+  dofKinds?: DofKind[];
   sensors: string[];
   sensorUnits: string[];
   coordinates: string[];

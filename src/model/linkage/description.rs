@@ -1,5 +1,5 @@
 //! The serde description of a linkage, as a user writes it (points, bars,
-//! bodies, DOF angles), with its schema and the valid ranges of its values.
+//! bodies, sliders, DOF angles and displacements), with its schema and the valid ranges of its values.
 //! `compile/` turns it into a [`Linkage`](super::Linkage).
 
 use crate::error::Problems;
@@ -74,31 +74,90 @@ pub struct BodySpec {
     pub inertia: Option<f64>,
 }
 
+/// A prismatic joint (docs/ALGORITHMS.md, "Sliders"): a moving point that
+/// slides along a guide. The guide is either fixed, the line through
+/// `through` along `direction`, or moving, the line through the first two
+/// points of bar or body `bar` (a slider block on a rotating guide). Give
+/// `through` and `direction`, or `bar`. Guides are whole lines: they have
+/// no ends.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct SliderSpec {
+    #[schemars(length(min = 1, max = MAX_NAME))]
+    pub name: String,
+    /// The name of the moving point that slides.
+    pub point: String,
+    /// A fixed guide: a point of its line (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(inner(range(min = -MAX_COORDINATE, max = MAX_COORDINATE)))]
+    pub through: Option<[f64; 2]>,
+    /// A fixed guide: its direction, any length but zero; a slider DOF's
+    /// displacement is positive along it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(inner(range(min = -MAX_COORDINATE, max = MAX_COORDINATE)))]
+    pub direction: Option<[f64; 2]>,
+    /// A moving guide: the name of a bar or body; the point slides along the
+    /// line through its first two points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bar: Option<String>,
+    /// Mass of the slider block, a point mass at `point` (kg); default 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    #[schemars(range(min = 0.0, max = MAX_MASS))]
+    pub mass: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 /// A degree of freedom: the angle (rad, from +x) of a bar hinged at a fixed
 /// point, measured from the fixed end to the moving end; for a body, of the
-/// line through its first two points, one of them fixed.
+/// line through its first two points, one of them fixed. Or, with `slider`
+/// instead of `bar`, the displacement (m) of a slider on a fixed guide
+/// along its direction from the guide's `through` point
+/// (docs/ALGORITHMS.md, "Sliders").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct DofSpec {
     /// The name of a bar with exactly one fixed end, or of a body whose
-    /// first or second point is fixed.
+    /// first or second point is fixed (an angle DOF).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
     pub bar: String,
-    /// Initial angle (rad); default: the angle of the initial points.
+    /// The name of a slider on a fixed guide (a slider DOF), instead of
+    /// `bar`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slider: Option<String>,
+    /// Initial angle (rad) of an angle DOF; default: the angle of the
+    /// initial points.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = -MAX_ANGLE, max = MAX_ANGLE))]
     pub angle: Option<f64>,
-    /// Initial angular velocity (rad/s).
+    /// Initial displacement (m) of a slider DOF; default: that of the
+    /// sliding point's initial position.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = -MAX_COORDINATE, max = MAX_COORDINATE))]
+    pub position: Option<f64>,
+    /// Initial velocity (rad/s; m/s for a slider DOF).
     #[serde(default)]
     #[schemars(range(min = -MAX_VELOCITY, max = MAX_VELOCITY))]
     pub velocity: f64,
-    /// Viscous damping at this DOF (N m s/rad): torque `-c * thetadot`.
+    /// Viscous damping at this DOF (N m s/rad; N s/m for a slider DOF):
+    /// the force `-c * zdot`.
     #[serde(default)]
     #[schemars(range(min = 0.0, max = MAX_DAMPING))]
     pub damping: f64,
-    /// Constant torque at this DOF (N m).
+    /// Constant torque at this DOF (N m; a force along the guide, N, for a
+    /// slider DOF).
     #[serde(default)]
     #[schemars(range(min = -MAX_TORQUE, max = MAX_TORQUE))]
     pub torque: f64,
+}
+
+impl DofSpec {
+    /// The element the DOF is of: its slider's name, or its bar's.
+    pub fn element(&self) -> &str {
+        self.slider.as_deref().unwrap_or(&self.bar)
+    }
 }
 
 /// Valid ranges of a linkage description (docs/RELIABILITY.md has the
@@ -194,4 +253,8 @@ pub struct LinkageDescription {
     pub bodies: Vec<BodySpec>,
     #[schemars(length(min = 1, max = MAX_DOFS))]
     pub dofs: Vec<DofSpec>,
+    /// Prismatic joints: points sliding along fixed or moving guides.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schemars(length(max = MAX_BARS))]
+    pub sliders: Vec<SliderSpec>,
 }

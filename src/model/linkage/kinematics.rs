@@ -1,7 +1,7 @@
 //! Constraints, their Jacobian and the position, velocity and acceleration
 //! problems (docs/ALGORITHMS.md, "Kinematics").
 
-use super::{Linkage, PointRef};
+use super::{DofKind, Guide, Linkage, PointRef, Slider};
 use crate::linalg::Lu;
 use nalgebra::DMatrix;
 
@@ -128,9 +128,19 @@ impl Kinematics {
             phi[r] = p[0] - (1.0 - rp.a) * i[0] - rp.a * j[0] + rp.b * (j[1] - i[1]);
             phi[r + 1] = p[1] - (1.0 - rp.a) * i[1] - rp.a * j[1] - rp.b * (j[0] - i[0]);
         }
+        for (k, s) in l.sliders.iter().enumerate() {
+            phi[l.slider_rows() + k] = slider_constraint(s, q);
+        }
         let nb = l.dof_rows();
         let nd = l.n_dependent();
         for (k, d) in l.dofs.iter().enumerate() {
+            if d.kind == DofKind::Slider {
+                // u . (P - through) - s.
+                let u = d.direction;
+                phi[nb + k] =
+                    u[0] * (q[d.tip] - d.pivot[0]) + u[1] * (q[d.tip + 1] - d.pivot[1]) - q[nd + k];
+                continue;
+            }
             let (sin, cos) = trig(k, q[nd + k]);
             phi[nb + k] = if y_form(sin) {
                 q[d.tip + 1] - d.pivot[1] - d.length * sin
@@ -174,9 +184,20 @@ impl Kinematics {
                 }
             }
         }
+        for (k, s) in l.sliders.iter().enumerate() {
+            slider_jacobian_row(s, q, l.slider_rows() + k, &mut self.jac);
+        }
         let nb = l.dof_rows();
         for (k, d) in l.dofs.iter().enumerate() {
             let c = self.nd + k;
+            if d.kind == DofKind::Slider {
+                // Linear: constant row, no curvature.
+                self.jac[(nb + k, d.tip)] = d.direction[0];
+                self.jac[(nb + k, d.tip + 1)] = d.direction[1];
+                self.jac[(nb + k, c)] = -1.0;
+                self.curvature[k] = [0.0, 0.0];
+                continue;
+            }
             let (sin, cos) = Self::dof_trig(&mut self.trig, k, q[c]);
             if y_form(sin) {
                 self.jac[(nb + k, d.tip + 1)] = 1.0;
@@ -199,10 +220,17 @@ impl Kinematics {
             out[r] = 2.0 * (dx * dx + dy * dy);
         }
         // The rigid points' rows are linear: no velocity terms.
-        out[l.bars.len()..l.dof_rows()].fill(0.0);
+        out[l.bars.len()..l.slider_rows()].fill(0.0);
+        for (k, s) in l.sliders.iter().enumerate() {
+            out[l.slider_rows() + k] = slider_bilinear(s, qd, qd);
+        }
         let nb = l.dof_rows();
         let nd = l.n_dependent();
         for (k, d) in l.dofs.iter().enumerate() {
+            if d.kind == DofKind::Slider {
+                out[nb + k] = 0.0;
+                continue;
+            }
             let (theta, w) = (q[nd + k], qd[nd + k]);
             let sin = libm::sin(theta);
             out[nb + k] = if y_form(sin) {
@@ -294,7 +322,15 @@ impl Kinematics {
             }
             self.rhs[row] = v;
         }
-        self.rhs[l.bars.len()..l.dof_rows()].fill(0.0);
+        self.rhs[l.bars.len()..l.slider_rows()].fill(0.0);
+        for (k, sl) in l.sliders.iter().enumerate() {
+            // Quadratic like a bar's: 2 B(qd, dqd) + B(dq, qdd).
+            let mut v = 2.0 * slider_bilinear(sl, &s.qd, &out.qd);
+            if moves {
+                v += slider_bilinear(sl, &out.q, &s.qdd);
+            }
+            self.rhs[l.slider_rows() + k] = v;
+        }
         let nb = l.dof_rows();
         for (k, [kd, kt]) in self.curvature.iter().enumerate() {
             let c = nd + k;
@@ -329,7 +365,10 @@ impl Kinematics {
             let (wi, wj) = (b.from.get(w, false), b.to.get(w, false));
             out[r] = 2.0 * ((vi[0] - vj[0]) * (wi[0] - wj[0]) + (vi[1] - vj[1]) * (wi[1] - wj[1]));
         }
-        out[l.bars.len()..l.dof_rows()].fill(0.0);
+        out[l.bars.len()..l.slider_rows()].fill(0.0);
+        for (k, s) in l.sliders.iter().enumerate() {
+            out[l.slider_rows() + k] = slider_bilinear(s, v, w);
+        }
         let nb = l.dof_rows();
         for (k, [kd, _]) in curvature.iter().enumerate() {
             out[nb + k] = kd * v[nd + k] * w[nd + k];
@@ -478,4 +517,66 @@ pub fn mul_r(r: &DMatrix<f64>, x: &[f64], out: &mut [f64]) {
             }
         }
     }
+}
+
+/// A slider's constraint (docs/ALGORITHMS.md, "Sliders"): on a fixed guide
+/// `n . (P - A)`, `n = J u = (-u_y, u_x)`; on a moving guide through `i`,
+/// `j`, the cross product `(P - i) x (j - i)`.
+fn slider_constraint(s: &Slider, q: &[f64]) -> f64 {
+    let p = [q[s.point], q[s.point + 1]];
+    match s.guide {
+        Guide::Fixed { through, direction } => {
+            -direction[1] * (p[0] - through[0]) + direction[0] * (p[1] - through[1])
+        }
+        Guide::Moving { from, to } => {
+            let (i, j) = (from.get(q, true), to.get(q, true));
+            (p[0] - i[0]) * (j[1] - i[1]) - (p[1] - i[1]) * (j[0] - i[0])
+        }
+    }
+}
+
+/// Row `row` of `Phi_q` for a slider: `n` at `P` on a fixed guide; on a
+/// moving one `d/dP = (j_y - i_y, -(j_x - i_x))`, `d/dj = (-(P_y - i_y),
+/// P_x - i_x)`, `d/di = (P_y - j_y, j_x - P_x)`.
+fn slider_jacobian_row(s: &Slider, q: &[f64], row: usize, jac: &mut DMatrix<f64>) {
+    let c = s.point;
+    match s.guide {
+        Guide::Fixed { direction, .. } => {
+            jac[(row, c)] = -direction[1];
+            jac[(row, c + 1)] = direction[0];
+        }
+        Guide::Moving { from, to } => {
+            let p = [q[c], q[c + 1]];
+            let (i, j) = (from.get(q, true), to.get(q, true));
+            jac[(row, c)] = j[1] - i[1];
+            jac[(row, c + 1)] = -(j[0] - i[0]);
+            if let PointRef::Moving(ci) = from {
+                jac[(row, ci)] = p[1] - j[1];
+                jac[(row, ci + 1)] = j[0] - p[0];
+            }
+            if let PointRef::Moving(cj) = to {
+                jac[(row, cj)] = -(p[1] - i[1]);
+                jac[(row, cj + 1)] = p[0] - i[0];
+            }
+        }
+    }
+}
+
+/// `(dPhi_q[v]) w` of a slider's row: 0 on a fixed guide (linear); on a
+/// moving one `B(v, w) = (v_P - v_i) x (w_j - w_i) + (w_P - w_i) x (v_j -
+/// v_i)`, symmetric, with `B(qd, qd)` the row of `(dPhi_q/dt) qd`.
+fn slider_bilinear(s: &Slider, v: &[f64], w: &[f64]) -> f64 {
+    let Guide::Moving { from, to } = s.guide else {
+        return 0.0;
+    };
+    let rel = |x: &[f64], a: PointRef, b: [f64; 2]| {
+        let pa = a.get(x, false);
+        [b[0] - pa[0], b[1] - pa[1]]
+    };
+    let (vp, wp) = ([v[s.point], v[s.point + 1]], [w[s.point], w[s.point + 1]]);
+    let (vj, wj) = (to.get(v, false), to.get(w, false));
+    let (dv, dw) = (rel(v, from, vp), rel(w, from, wp));
+    let (ev, ew) = (rel(v, from, vj), rel(w, from, wj));
+    let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
+    cross(dv, ew) + cross(dw, ev)
 }

@@ -1,22 +1,25 @@
-//! Planar linkages of slender bars and rigid bodies in natural coordinates.
+//! Planar linkages of slender bars, rigid bodies and sliders in natural
+//! coordinates.
 //!
 //! A [`LinkageDescription`] is the serde form a user writes (points, bars,
-//! bodies, DOF angles); [`Linkage::new`] validates it and compiles it into
-//! the coordinate layout the kinematics and dynamics work on:
+//! bodies, sliders, DOFs); [`Linkage::new`] validates it and compiles it
+//! into the coordinate layout the kinematics and dynamics work on:
 //!
-//! `q = [x1, y1, ..., xK, yK, theta1, ..., thetag]`
+//! `q = [x1, y1, ..., xK, yK, z1, ..., zg]`
 //!
-//! the x, y of every moving point followed by one angle per degree of freedom
-//! (the independent coordinates `z`). Constraints (docs/ALGORITHMS.md,
-//! "Rigid bodies") are one per bar and per body (the constant distance of
-//! its first two points), two per further point of a body (its place in
-//! the body's frame, linear in `q`) and one per DOF (the angle of its bar),
-//! `2K` in all.
+//! the x, y of every moving point followed by one independent coordinate
+//! per degree of freedom: a bar's angle or a slider's displacement
+//! ([`DofKind`]). Constraints (docs/ALGORITHMS.md, "Rigid bodies" and
+//! "Sliders") are one per bar and per body (the constant distance of its
+//! first two points), two per further point of a body (its place in the
+//! body's frame, linear in `q`), one per slider (its point on its guide)
+//! and one per DOF (the angle of its bar, or the displacement along its
+//! guide), `2K` in all.
 //!
 //! `description.rs` holds the serde types, their schema and ranges;
 //! `compile/` the compilation, one file per stage (points, bars, bodies,
-//! DOFs, the mass matrix and gravity force); this file the compiled
-//! [`Linkage`] and what it answers.
+//! sliders, DOFs, the mass matrix and gravity force); this file the
+//! compiled [`Linkage`] and what it answers.
 
 mod compile;
 mod description;
@@ -25,7 +28,9 @@ mod kinematics;
 mod predictor;
 pub mod presets;
 
-pub use description::{limits, BarSpec, BodySpec, DofSpec, LinkageDescription, PointSpec, Ranged};
+pub use description::{
+    limits, BarSpec, BodySpec, DofSpec, LinkageDescription, PointSpec, Ranged, SliderSpec,
+};
 pub use dynamics::Dynamics;
 pub use kinematics::{mul_r, Kinematics, MotionState};
 
@@ -91,18 +96,94 @@ pub struct RigidPoint {
     pub b: f64,
 }
 
+/// The guide of a compiled slider (docs/ALGORITHMS.md, "Sliders").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Guide {
+    /// The fixed line through `through` along the unit `direction`: one
+    /// linear constraint `n . (P - through) = 0`, `n = J direction`.
+    Fixed {
+        through: [f64; 2],
+        direction: [f64; 2],
+    },
+    /// The line through a bar's or body's first two points `from`, `to`:
+    /// `(P - from) x (to - from) = 0`, quadratic.
+    Moving { from: PointRef, to: PointRef },
+}
+
+/// A compiled prismatic joint: the moving point `point` (the index of its
+/// x in `q`) on `guide`, with a point mass.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Slider {
+    pub name: String,
+    pub point: usize,
+    pub guide: Guide,
+    pub mass: f64,
+}
+
+/// What a DOF's independent coordinate is, and so its units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DofKind {
+    /// The angle of a bar hinged at a fixed point (rad, N m).
+    Angle,
+    /// The displacement of a slider along its fixed guide (m, N).
+    Slider,
+}
+
+impl DofKind {
+    /// The JSON name of the kind (`presets()`, the run's labels).
+    pub fn name(self) -> &'static str {
+        match self {
+            DofKind::Angle => "angle",
+            DofKind::Slider => "slider",
+        }
+    }
+
+    /// The units of the DOF's position, velocity, acceleration and force.
+    pub fn units(self) -> [&'static str; 4] {
+        match self {
+            DofKind::Angle => ["rad", "rad/s", "rad/s²", "N m"],
+            DofKind::Slider => ["m", "m/s", "m/s²", "N"],
+        }
+    }
+}
+
 /// A compiled degree of freedom.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Dof {
-    /// Index of the bar.
+    pub kind: DofKind,
+    /// The name of its bar, or of its slider.
+    pub name: String,
+    /// Index of the bar; for a slider DOF, of the first bar or body
+    /// through the sliding point (the named sensor sets put sensors on it).
     pub bar: usize,
-    /// Position of the fixed end.
+    /// Position of the fixed end; for a slider DOF, the guide's `through`.
     pub pivot: [f64; 2],
-    /// Index of the moving end's x in `q`.
+    /// Index of the moving end's x in `q`; for a slider DOF, the sliding
+    /// point's.
     pub tip: usize,
+    /// The bar's length; 0 for a slider DOF.
     pub length: f64,
+    /// A slider DOF's unit guide direction; zero for an angle DOF.
+    pub direction: [f64; 2],
     pub damping: f64,
     pub torque: f64,
+}
+
+impl Dof {
+    /// The place of the tip at the DOF's coordinate `z`: on the circle of
+    /// the bar, or on the guide.
+    pub fn tip_at(&self, z: f64) -> [f64; 2] {
+        match self.kind {
+            DofKind::Angle => [
+                self.pivot[0] + self.length * libm::cos(z),
+                self.pivot[1] + self.length * libm::sin(z),
+            ],
+            DofKind::Slider => [
+                self.pivot[0] + z * self.direction[0],
+                self.pivot[1] + z * self.direction[1],
+            ],
+        }
+    }
 }
 
 /// A validated linkage: coordinate layout, mass matrix, gravity forces.
@@ -115,6 +196,8 @@ pub struct Linkage {
     pub bars: Vec<Bar>,
     /// The bodies' points beyond their first two, in body order.
     pub rigid: Vec<RigidPoint>,
+    /// The prismatic joints, in description order.
+    pub sliders: Vec<Slider>,
     pub dofs: Vec<Dof>,
     pub gravity: [f64; 2],
     /// Number of moving points K.
@@ -148,10 +231,16 @@ impl Linkage {
         2 * self.moving
     }
 
-    /// The first constraint row of the DOFs: after one distance row per
+    /// The first constraint row of the sliders: after one distance row per
     /// bar and body and two rows per rigid point.
-    pub fn dof_rows(&self) -> usize {
+    pub fn slider_rows(&self) -> usize {
         self.bars.len() + 2 * self.rigid.len()
+    }
+
+    /// The first constraint row of the DOFs: after the sliders' rows, one
+    /// each.
+    pub fn dof_rows(&self) -> usize {
+        self.slider_rows() + self.sliders.len()
     }
 
     /// The description field whose constraint is row `row` of `Phi`
@@ -163,6 +252,9 @@ impl Linkage {
         }
         if row < self.bars.len() {
             return format!("bodies[{}]", row - nb);
+        }
+        if row >= self.slider_rows() && row < self.dof_rows() {
+            return format!("sliders[{}]", row - self.slider_rows());
         }
         if row < self.dof_rows() {
             // Rigid points are stored body by body.
@@ -178,17 +270,17 @@ impl Linkage {
         format!("dofs[{}]", row.saturating_sub(self.dof_rows()))
     }
 
-    /// A label per coordinate of `q`: `P1.x`, `P1.y`, ..., `crank.angle`.
+    /// A label per coordinate of `q`: `P1.x`, `P1.y`, ..., `crank.angle`
+    /// (`piston.displacement` for a slider DOF).
     pub fn coordinate_labels(&self) -> Vec<String> {
         let moving = self.description.points.iter().filter(|p| !p.fixed);
         let mut out: Vec<String> = moving
             .flat_map(|p| [format!("{}.x", p.name), format!("{}.y", p.name)])
             .collect();
-        out.extend(
-            self.dofs
-                .iter()
-                .map(|dof| format!("{}.angle", self.bars[dof.bar].name)),
-        );
+        out.extend(self.dofs.iter().map(|dof| match dof.kind {
+            DofKind::Angle => format!("{}.angle", dof.name),
+            DofKind::Slider => format!("{}.displacement", dof.name),
+        }));
         out
     }
 

@@ -11,7 +11,7 @@
 //! window studies, the paper's reference values) loop over
 //! [`PAPER_NAMES`]; everything that takes any preset over [`NAMES`].
 
-use super::{BarSpec, BodySpec, DofSpec, LinkageDescription, PointSpec};
+use super::{BarSpec, BodySpec, DofSpec, LinkageDescription, PointSpec, SliderSpec};
 use std::f64::consts::PI;
 
 fn point(name: &str, x: f64, y: f64, fixed: bool) -> PointSpec {
@@ -54,7 +54,9 @@ fn body(
 fn dof(bar: &str, angle: f64) -> DofSpec {
     DofSpec {
         bar: bar.into(),
+        slider: None,
         angle: Some(angle),
+        position: None,
         velocity: 0.0,
         damping: 0.0,
         torque: 0.0,
@@ -76,6 +78,7 @@ fn linkage(
         bars,
         bodies: vec![],
         dofs,
+        sliders: vec![],
     }
 }
 
@@ -264,6 +267,137 @@ pub fn watt_six_bar() -> LinkageDescription {
     d
 }
 
+/// The slider-crank's crank radius, connecting rod and offset (m), and the
+/// piston's mass (kg): docs/ALGORITHMS.md, "Mechanisms".
+pub const SLIDER_CRANK: SliderCrank = SliderCrank {
+    crank: 0.5,
+    rod: 2.0,
+    offset: 0.0,
+    piston: 3.0,
+};
+
+/// The offset slider-crank driven at the piston: the guide 0.2 m above the
+/// crank's pivot.
+pub const OFFSET_SLIDER_CRANK: SliderCrank = SliderCrank {
+    crank: 0.5,
+    rod: 2.0,
+    offset: 0.2,
+    piston: 3.0,
+};
+
+/// A slider-crank's dimensions: crank `r`, rod `l`, the guide's offset `e`
+/// (the guide is the line `y = e` along +x) and the piston's mass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SliderCrank {
+    pub crank: f64,
+    pub rod: f64,
+    pub offset: f64,
+    pub piston: f64,
+}
+
+impl SliderCrank {
+    /// The piston's place along the guide at crank angle `theta`:
+    /// `x = r cos(theta) + sqrt(l^2 - (r sin(theta) - e)^2)`.
+    pub fn piston_at(&self, theta: f64) -> f64 {
+        let (r, l, e) = (self.crank, self.rod, self.offset);
+        let across = r * libm::sin(theta) - e;
+        r * libm::cos(theta) + (l * l - across * across).sqrt()
+    }
+
+    /// The linkage at crank angle `theta`: crank O-A (2 kg), rod A-B
+    /// (4 kg), the piston B on the guide `y = e`.
+    fn linkage(&self, name: &str, theta: f64) -> LinkageDescription {
+        let (r, l) = (self.crank, self.rod);
+        let a = [r * libm::cos(theta), r * libm::sin(theta)];
+        let mut d = linkage(
+            name,
+            vec![
+                point("O", 0.0, 0.0, true),
+                point("A", a[0], a[1], false),
+                point("B", self.piston_at(theta), self.offset, false),
+            ],
+            vec![
+                bar("crank", "O", "A", 2.0, Some(r)),
+                bar("rod", "A", "B", 4.0, Some(l)),
+            ],
+            vec![],
+        );
+        d.sliders = vec![SliderSpec {
+            name: "piston".into(),
+            point: "B".into(),
+            through: Some([0.0, self.offset]),
+            direction: Some([1.0, 0.0]),
+            bar: None,
+            mass: self.piston,
+        }];
+        d
+    }
+}
+
+/// The slider-crank (1 DOF, the crank angle): crank 0.5 m, 2 kg; rod 2 m,
+/// 4 kg; a 3 kg piston on a horizontal guide through the crank's pivot;
+/// the crank at pi/3, at rest, swinging under gravity.
+pub fn slider_crank() -> LinkageDescription {
+    let mut d = SLIDER_CRANK.linkage("slider-crank", PI / 3.0);
+    d.dofs = vec![dof("crank", PI / 3.0)];
+    d
+}
+
+/// The offset slider-crank driven at the piston (1 DOF, the piston's
+/// displacement, m): [`OFFSET_SLIDER_CRANK`], started at rest with the
+/// crank 0.6 rad from hanging, so that under gravity it swings about the
+/// hanging crank and the piston stays clear of the dead centres, where a
+/// piston DOF locks.
+pub fn offset_slider_crank() -> LinkageDescription {
+    let theta = -PI / 2.0 + 0.6;
+    let mut d = OFFSET_SLIDER_CRANK.linkage("offset-slider-crank", theta);
+    d.dofs = vec![DofSpec {
+        bar: String::new(),
+        slider: Some("piston".into()),
+        angle: None,
+        position: Some(OFFSET_SLIDER_CRANK.piston_at(theta)),
+        velocity: 0.0,
+        damping: 0.0,
+        torque: 0.0,
+    }];
+    d
+}
+
+/// The inverted slider-crank (1 DOF, the crank angle): crank O-A (0.5 m,
+/// 2 kg); the guide bar C-D (2.5 m, 3 kg) hinged at C, 1.5 m from O; a
+/// 1 kg block at A slides along it. |A - C| stays within 1 to 2 m, so the
+/// crank turns round and the block stays on the guide bar.
+pub fn inverted_slider_crank() -> LinkageDescription {
+    let theta = PI / 3.0;
+    let a = [0.5 * libm::cos(theta), 0.5 * libm::sin(theta)];
+    let c = [1.5, 0.0];
+    let (dx, dy) = (a[0] - c[0], a[1] - c[1]);
+    let k = 2.5 / (dx * dx + dy * dy).sqrt();
+    let mut d = linkage(
+        "inverted-slider-crank",
+        vec![
+            point("O", 0.0, 0.0, true),
+            point("C", c[0], c[1], true),
+            point("A", a[0], a[1], false),
+            point("D", c[0] + k * dx, c[1] + k * dy, false),
+        ],
+        vec![
+            bar("crank", "O", "A", 2.0, Some(0.5)),
+            bar("guide", "C", "D", 3.0, Some(2.5)),
+        ],
+        vec![dof("crank", theta)],
+    );
+    d.sliders = vec![SliderSpec {
+        name: "block".into(),
+        point: "A".into(),
+        through: None,
+        direction: None,
+        bar: Some("guide".into()),
+        mass: 1.0,
+    }];
+    d
+}
+
 /// [`linkage`] with bodies (the DOFs set by the caller).
 fn with_bodies(
     name: &str,
@@ -338,6 +472,27 @@ pub const PRESETS: &[Preset] = &[
         name: "watt-six-bar",
         label: "Watt six-bar (ternary rocker)",
         describe: watt_six_bar,
+        in_paper: false,
+        default_sensors: "encoder",
+    },
+    Preset {
+        name: "slider-crank",
+        label: "Slider-crank (0.5, 2 m, 3 kg piston)",
+        describe: slider_crank,
+        in_paper: false,
+        default_sensors: "encoder",
+    },
+    Preset {
+        name: "offset-slider-crank",
+        label: "Offset slider-crank driven at the piston",
+        describe: offset_slider_crank,
+        in_paper: false,
+        default_sensors: "encoder",
+    },
+    Preset {
+        name: "inverted-slider-crank",
+        label: "Inverted slider-crank (block on a turning guide)",
+        describe: inverted_slider_crank,
         in_paper: false,
         default_sensors: "encoder",
     },

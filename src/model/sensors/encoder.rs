@@ -1,4 +1,5 @@
-//! An encoder: the angle of a DOF (rad).
+//! An encoder: the angle of a DOF (rad), or a slider DOF's displacement
+//! along its guide (m): a linear encoder (docs/ALGORITHMS.md, "Sliders").
 
 use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 use super::Site;

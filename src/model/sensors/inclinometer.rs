@@ -4,7 +4,7 @@
 use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
 use super::{cross, diff, dot, wrap, Site};
 use crate::error::Problems;
-use crate::model::linkage::{MotionState, PointRef};
+use crate::model::linkage::{Dof, DofKind, MotionState, PointRef};
 use std::f64::consts::PI;
 
 /// rad: the paper's encoder (about 1 degree), so that an inclinometer set
@@ -57,7 +57,8 @@ impl Inclinometer {
         let l = at.l;
         let b = at.bar_at(bar, p)?;
         let (from, to) = (l.bars[b].from, l.bars[b].to);
-        let branch = match l.dofs.iter().position(|d| d.bar == b) {
+        let is_angle_of = |d: &Dof| d.bar == b && d.kind == DofKind::Angle;
+        let branch = match l.dofs.iter().position(is_angle_of) {
             Some(k) => Branch::Dof {
                 coord: l.n_dependent() + k,
                 // The DOF's angle runs from the pivot.

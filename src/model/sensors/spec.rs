@@ -12,6 +12,7 @@ use super::{
     ACCELEROMETER_STD, ANGULAR_ACCELEROMETER_STD, ENCODER_STD, GYROSCOPE_STD, INCLINOMETER_STD,
     MARKER_STD, MARKER_VELOCITY_STD,
 };
+use crate::model::linkage::{DofKind, Linkage};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -41,7 +42,8 @@ impl Axis {
     deny_unknown_fields
 )]
 pub enum SensorSpec {
-    /// The angle of DOF `dof` (0-based), rad.
+    /// The angle of DOF `dof` (0-based), rad; of a slider DOF, its
+    /// displacement along the guide, m (a linear encoder).
     Encoder {
         dof: usize,
         /// Noise standard deviation (rad).
@@ -203,6 +205,19 @@ impl SensorSpec {
     /// The unit of the reading.
     pub fn unit(&self) -> &'static str {
         self.sensor_kind().row().unit
+    }
+
+    /// The unit of the reading on `l`: the row's, but an encoder on a
+    /// slider DOF reads its displacement, in m (docs/ALGORITHMS.md,
+    /// "Sliders").
+    pub fn unit_on(&self, l: &Linkage) -> &'static str {
+        match self {
+            SensorSpec::Encoder { dof, .. } => match l.dofs.get(*dof) {
+                Some(d) if d.kind == DofKind::Slider => "m",
+                _ => self.unit(),
+            },
+            _ => self.unit(),
+        }
     }
 
     /// The kind (the JSON `kind`, one of [`SENSOR_KINDS`](super::SENSOR_KINDS)).

@@ -1,16 +1,29 @@
 //! The constant mass matrix and gravity force in natural coordinates, added
 //! bar by bar and body by body (docs/ALGORITHMS.md, "Rigid bodies").
 
-use crate::model::linkage::{Bar, PointRef};
+use crate::model::linkage::{Bar, PointRef, Slider};
 use nalgebra::{DMatrix, DVector};
 
 /// `M` (n x n) and `Q_g` (n) of `bars`, added in their order (the order
-/// fixes the sums' rounding).
-pub(super) fn assemble(bars: &[Bar], gravity: [f64; 2], n: usize) -> (DMatrix<f64>, DVector<f64>) {
+/// fixes the sums' rounding), then the sliders' blocks: a point mass `m`
+/// adds `m I` to its point's block and `m g` to its force.
+pub(super) fn assemble(
+    bars: &[Bar],
+    sliders: &[Slider],
+    gravity: [f64; 2],
+    n: usize,
+) -> (DMatrix<f64>, DVector<f64>) {
     let mut mass = DMatrix::zeros(n, n);
     let mut gravity_force = DVector::zeros(n);
     for b in bars {
         add_body_mass(b, gravity, &mut mass, &mut gravity_force);
+    }
+    for s in sliders.iter().filter(|s| s.mass != 0.0) {
+        let i = s.point;
+        mass[(i, i)] += s.mass;
+        mass[(i + 1, i + 1)] += s.mass;
+        gravity_force[i] += s.mass * gravity[0];
+        gravity_force[i + 1] += s.mass * gravity[1];
     }
     (mass, gravity_force)
 }

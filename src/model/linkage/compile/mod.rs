@@ -1,7 +1,7 @@
 //! A [`LinkageDescription`] compiled into a [`Linkage`]: one stage per
 //! file, run in the order their problems are reported (sizes, points,
-//! bars, bodies, DOFs and the constraint count), then the mass matrix and
-//! the gravity force of the valid description.
+//! bars, bodies, sliders, DOFs and the constraint count), then the mass
+//! matrix and the gravity force of the valid description.
 
 mod bars;
 mod bodies;
@@ -9,6 +9,7 @@ mod dofs;
 mod mass;
 mod points;
 mod sizes;
+mod sliders;
 
 use super::limits::{MAX_LENGTH, MAX_NAME, MIN_LENGTH};
 use super::{Linkage, LinkageDescription};
@@ -29,11 +30,12 @@ impl Linkage {
         let (points, moving) = points::layout(d, &mut p);
         let mut bars = bars::compile(d, &points, &mut p);
         let rigid = bodies::compile(d, &points, &mut bars, &mut p);
-        let dofs = dofs::compile(d, &points, &bars, &mut p);
+        let sliders = sliders::compile(d, &points, &bars, &mut p);
+        let dofs = dofs::compile(d, &points, &bars, &sliders, &mut p);
         dofs::check_count(d, rigid.len(), moving, &mut p);
         p.into_result(())?;
         let n = 2 * moving + dofs.dofs.len();
-        let (mass, gravity_force) = mass::assemble(&bars, d.gravity, n);
+        let (mass, gravity_force) = mass::assemble(&bars, &sliders, d.gravity, n);
         let mut initial_guess = Vec::with_capacity(n);
         for pt in d.points.iter().filter(|x| !x.fixed) {
             initial_guess.extend([pt.x, pt.y]);
@@ -44,6 +46,7 @@ impl Linkage {
             points,
             bars,
             rigid,
+            sliders,
             dofs: dofs.dofs,
             gravity: d.gravity,
             moving,
