@@ -752,11 +752,14 @@ fn four_bar_description(
         bodies: vec![],
         dofs: vec![DofSpec {
             bar: "crank".into(),
+            slider: None,
+            position: None,
             angle: Some(angle),
             velocity,
             damping,
             torque,
         }],
+        sliders: vec![],
     }
 }
 
@@ -802,6 +805,8 @@ fn five_bar() -> impl Strategy<Value = LinkageDescription> {
                     .unwrap_or([0.5 * (p1[0] + p3[0]), 0.5 * (p1[1] + p3[1]) + 0.1]);
                 let dof = |bar: &str, angle, velocity| DofSpec {
                     bar: bar.into(),
+                    slider: None,
+                    position: None,
                     angle: Some(angle),
                     velocity,
                     damping,
@@ -825,6 +830,7 @@ fn five_bar() -> impl Strategy<Value = LinkageDescription> {
                     ],
                     bodies: vec![],
                     dofs: vec![dof("left-crank", t1, w1), dof("right-crank", t2, w2)],
+                    sliders: vec![],
                 }
             },
         )

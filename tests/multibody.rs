@@ -609,6 +609,8 @@ mod exact_jacobians {
     fn dof(bar: &str, velocity: f64, damping: f64) -> DofSpec {
         DofSpec {
             bar: bar.into(),
+            slider: None,
+            position: None,
             angle: None,
             velocity,
             damping,
@@ -637,6 +639,7 @@ mod exact_jacobians {
             ],
             bodies: vec![],
             dofs: vec![crank],
+            sliders: vec![],
         }
     }
 
@@ -670,6 +673,7 @@ mod exact_jacobians {
                 dof("c2", -0.5, 0.2),
                 dof("c3", 0.8, 0.0),
             ],
+            sliders: vec![],
         }
     }
 

@@ -72,7 +72,7 @@ fn scenario_paths_have_no_leading_dot() {
     let e = invalid_paths(r#"{"mechanism": "six-bar"}"#);
     assert_eq!(
         e,
-        ["mechanism: unknown mechanism \"six-bar\"; presets are four-bar, five-bar, pendulum, crank-rocker, heavy-five-bar, disc-crank-four-bar, watt-six-bar"],
+        ["mechanism: unknown mechanism \"six-bar\"; presets are four-bar, five-bar, pendulum, crank-rocker, heavy-five-bar, disc-crank-four-bar, watt-six-bar, slider-crank, offset-slider-crank, inverted-slider-crank"],
         "no plant-noise complaint either"
     );
 }

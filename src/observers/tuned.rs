@@ -24,11 +24,12 @@ pub const RANDOM_WALK: &[(&str, f64)] = &[
     ("heavy-five-bar", 0.1),
     ("disc-crank-four-bar", 1e-3),
     ("watt-six-bar", 3e-3),
-    // The sliders' presets: the offset slider-crank's DOF is the piston's
+    // The sliders' presets, `mbkf tune --method errorEKF --mechanism P`
+    // (encoder, 2026-12-24): the offset slider-crank's DOF is the piston's
     // displacement, its plant noise in m^2/s^4.
-    ("slider-crank", 3e-3),
-    ("offset-slider-crank", 3e-3),
-    ("inverted-slider-crank", 3e-3),
+    ("slider-crank", 3e-2),
+    ("offset-slider-crank", 1e-3),
+    ("inverted-slider-crank", 1e-1),
 ];
 
 /// The errorEKF family's plant noise (rad^2/s^4) on `preset`: the same for
@@ -130,27 +131,29 @@ pub const INTENSITIES: &[(&str, Method, f64)] = &[
     ("watt-six-bar", Method::Cekf, 3.0),
     ("watt-six-bar", Method::CekfTr, 3.0),
     ("watt-six-bar", Method::Sckf, 1e-1),
-    ("slider-crank", Method::ErrorEkfCf, 1e-1),
-    ("slider-crank", Method::ErrorEkfEj, 3e-2),
-    ("slider-crank", Method::Dekf, 3e-2),
-    ("slider-crank", Method::Ukf, 3e-2),
-    ("slider-crank", Method::Cekf, 3.0),
-    ("slider-crank", Method::CekfTr, 3.0),
-    ("slider-crank", Method::Sckf, 1e-1),
-    ("offset-slider-crank", Method::ErrorEkfCf, 1e-1),
-    ("offset-slider-crank", Method::ErrorEkfEj, 3e-2),
-    ("offset-slider-crank", Method::Dekf, 3e-2),
-    ("offset-slider-crank", Method::Ukf, 3e-2),
-    ("offset-slider-crank", Method::Cekf, 3.0),
-    ("offset-slider-crank", Method::CekfTr, 3.0),
-    ("offset-slider-crank", Method::Sckf, 1e-1),
-    ("inverted-slider-crank", Method::ErrorEkfCf, 1e-1),
-    ("inverted-slider-crank", Method::ErrorEkfEj, 3e-2),
-    ("inverted-slider-crank", Method::Dekf, 3e-2),
-    ("inverted-slider-crank", Method::Ukf, 3e-2),
-    ("inverted-slider-crank", Method::Cekf, 3.0),
-    ("inverted-slider-crank", Method::CekfTr, 3.0),
-    ("inverted-slider-crank", Method::Sckf, 1e-1),
+    // The sliders' presets: `mbkf tune --method M --mechanism P` (encoder,
+    // seed 1, 2026-12-24); the offset slider-crank's in m^2/s^3.
+    ("slider-crank", Method::ErrorEkfCf, 3e-1),
+    ("slider-crank", Method::ErrorEkfEj, 3e-1),
+    ("slider-crank", Method::Dekf, 3e-1),
+    ("slider-crank", Method::Ukf, 3e-1),
+    ("slider-crank", Method::Cekf, 30.0),
+    ("slider-crank", Method::CekfTr, 30.0),
+    ("slider-crank", Method::Sckf, 3e-1),
+    ("offset-slider-crank", Method::ErrorEkfCf, 1e-2),
+    ("offset-slider-crank", Method::ErrorEkfEj, 1e-2),
+    ("offset-slider-crank", Method::Dekf, 1e-2),
+    ("offset-slider-crank", Method::Ukf, 1e-2),
+    ("offset-slider-crank", Method::Cekf, 1.0),
+    ("offset-slider-crank", Method::CekfTr, 1.0),
+    ("offset-slider-crank", Method::Sckf, 1e-2),
+    ("inverted-slider-crank", Method::ErrorEkfCf, 1.0),
+    ("inverted-slider-crank", Method::ErrorEkfEj, 3e-1),
+    ("inverted-slider-crank", Method::Dekf, 1.0),
+    ("inverted-slider-crank", Method::Ukf, 3e-1),
+    ("inverted-slider-crank", Method::Cekf, 100.0),
+    ("inverted-slider-crank", Method::CekfTr, 100.0),
+    ("inverted-slider-crank", Method::Sckf, 1.0),
 ];
 
 /// CEKF's and CEKF_TR's reading time `tau` (s; the reading intensity

@@ -61,7 +61,7 @@ console.log("ok errors name their fields");
 
 // 3. Presets, studies, session, seeds.
 const p = presets();
-assert.deepEqual(p.mechanisms.map((m) => m.name), ["four-bar", "five-bar", "pendulum", "crank-rocker", "heavy-five-bar", "disc-crank-four-bar", "watt-six-bar"]);
+assert.deepEqual(p.mechanisms.map((m) => m.name), ["four-bar", "five-bar", "pendulum", "crank-rocker", "heavy-five-bar", "disc-crank-four-bar", "watt-six-bar", "slider-crank", "offset-slider-crank", "inverted-slider-crank"]);
 assert.deepEqual(p.mechanisms.filter((m) => m.inPaper).map((m) => m.name), ["four-bar", "five-bar"]);
 assert.ok(p.parameters.some((x) => x.path === "filter.mlWindow" && x.integer && x.min === 2));
 assert.deepEqual(sweepGrid(), { shWindows: [50, 250, 500, 750], mlWindows: [50, 250, 500] });
