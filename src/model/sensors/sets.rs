@@ -7,7 +7,8 @@ use std::f64::consts::FRAC_PI_2;
 
 /// The paper's named sensor sets (Figure 2), defined for any linkage from
 /// its DOF bars ("cranks"): `encoder` (one per DOF), `gyro-crank` (on each
-/// crank), `gyro-coupler` (on the bar hinged at each crank's tip),
+/// crank), `gyro-coupler` (on the bar hinged at each crank's tip, or the
+/// moving guide its tip slides on),
 /// `accelerometers` (normal and longitudinal at each crank's tip).
 pub const SET_NAMES: [&str; 4] = ["encoder", "gyro-crank", "gyro-coupler", "accelerometers"];
 
@@ -30,10 +31,19 @@ pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
                 std: GYROSCOPE_STD,
             }),
             "gyro-coupler" => {
+                // Else the guide a block at the tip slides on (the inverted
+                // slider-crank's turning guide).
+                let guide = || {
+                    let name = &d.points[tip].name;
+                    let s = d.sliders.iter().find(|s| &s.point == name)?;
+                    let bar = s.bar.as_ref()?;
+                    l.bars.iter().find(|b| &b.name == bar)
+                };
                 let coupler = l
                     .bars
                     .iter()
-                    .find(|b| b.name != crank.name && b.members.contains(&tip));
+                    .find(|b| b.name != crank.name && b.members.contains(&tip))
+                    .or_else(guide);
                 let Some(coupler) = coupler else {
                     return Err(crate::Error::field(
                         "sensors",
