@@ -479,7 +479,7 @@ fn a_start_that_does_not_assemble_names_the_element() {
         warmup: 1.0,
         ..Scenario::default()
     };
-    s.filter.plant_noise = Some(0.01);
+    s.filter.plant_noise = Some(0.01.into());
     let err = mbkf::experiment::simulation::Setup::new(&s).unwrap_err();
     let paths: Vec<&str> = err.field_errors().iter().map(|e| e.path.as_str()).collect();
     assert!(
