@@ -24,6 +24,7 @@ import { openEditor } from './editor/panel.js';
 import { wireDrawer, wireTheme } from './drawer.js';
 import { wireGlossary } from './glossary.js';
 import { ObservabilityNote, wireSensorObservability } from './observability.js';
+import { wireTuneOffer } from './tune.js';
 
 /** The commands that cross the page's parts. */
 const commands = {
@@ -36,6 +37,8 @@ const commands = {
   importScenario: (file) => importScenario(file, commands.load),
   exportFile,
   showView,
+  // After the editor's Use: the tuning of the drawn linkage's methods, under the run bar.
+  offerTuning: () => {},
 };
 
 setPageState('booting');
@@ -101,6 +104,7 @@ async function boot() {
   wireShare(commands);
   wireReadings(commands);
   wireSummary();
+  if (!EMBED) commands.offerTuning = wireTuneOffer($('#tune-offer-box'));
   buildTabs();
   wireUrl();
   await checkForm();

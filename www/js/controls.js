@@ -9,6 +9,7 @@ import { unit as fmtUnit } from './format.js';
 import { parseNumber, show } from './number.js';
 import { sensorList } from './sensor-list.js';
 import { glossaryButton, termOfField } from './glossary.js';
+import { PER_METHOD_PATHS, perMethodField } from './per-method.js';
 
 const CUSTOM = 'custom';
 
@@ -169,11 +170,12 @@ export class Controls {
       if (p.path === 'filter.plantNoise') {
         const mech = this.meta.mechanisms.find((m) => m.name === this.scenario.mechanism);
         const tuned = mech?.plantNoise;
-        return this.numberField(p.path, {
+        return perMethodField(this, p.path, {
           optional: tuned != null,
           placeholder: tuned != null ? `${show(tuned)} (${mech.name} tuned)` : 'required for a custom linkage',
         });
       }
+      if (PER_METHOD_PATHS.has(p.path)) return perMethodField(this, p.path, {});
       if (p.path === 'seed' && this.onRandomSeed) {
         const f = this.numberField(p.path);
         const btn = h('button', { type: 'button', class: 'small', text: 'New seed', title: 'Draw a random seed: new sensor noise, same everything else' });
@@ -324,8 +326,8 @@ export class Controls {
         if (cb.checked) chosen.add(m.name);
         else chosen.delete(m.name);
         s.methods = this.meta.methods.map((x) => x.name).filter((n) => chosen.has(n));
-        // With smoothing on, the smooth field's note depends on the methods.
-        this.changed(s.smooth === true);
+        // With smoothing on, the smooth field's note depends on the methods; so do the per-method rows.
+        this.changed(s.smooth === true || isObject(s.filter?.plantNoise) || isObject(s.filter?.readingTime));
       });
       const swatch = h('span', { class: `swatch method-${m.name}`, 'aria-hidden': 'true' });
       // With smoothing on, a method without a smoother says so at its name.

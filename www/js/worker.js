@@ -8,6 +8,8 @@ import { historyCsv, summaryCsv, resultJson } from './export.js';
 
 const ready = init();
 const PROGRESS_INTERVAL_MS = 50;
+// The tunings going on, by request id: their AbortControllers.
+const tunings = new Map();
 
 const ops = {
   meta() {
@@ -68,6 +70,25 @@ const ops = {
     delete r.markdown;
     return r;
   },
+  /**
+   * The core's tuning of the scenario's `methods` (tuneScenario, a Promise
+   * that yields between runs, so messages are read meanwhile): an `abort`
+   * message aborts its signal and it rejects with kind "cancelled".
+   */
+  async tune({ id, scenario, methods }, progress) {
+    const controller = new AbortController();
+    tunings.set(id, controller);
+    try {
+      return await mbkf.tuneScenario(scenario, { methods, onProgress: progress, signal: controller.signal });
+    } finally {
+      tunings.delete(id);
+    }
+  },
+  /** Aborts every tuning of this worker (the signal of `tune`); how many there were. */
+  abort() {
+    for (const c of tunings.values()) c.abort();
+    return tunings.size;
+  },
   exportFile({ kind, result }) {
     if (kind === 'history-csv')
       return historyCsv(
@@ -96,7 +117,7 @@ self.onmessage = async ({ data }) => {
       }
       return true;
     };
-    const value = fn(data, progress);
+    const value = await fn(data, progress);
     self.postMessage({ id, ok: true, value }, transferables(value));
   } catch (e) {
     self.postMessage({ id, ok: false, error: describe(e) });

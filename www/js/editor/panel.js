@@ -20,14 +20,15 @@ const show = (v) => (v == null ? '' : String(Number(Number(v).toPrecision(8))));
 let editor = null;
 
 /** Opens the editor on the form's current mechanism; `run(reason)` (app.js's command) runs what it hands to the form. */
-export function openEditor({ run }) {
-  editor ??= new Editor(run);
+export function openEditor({ run, offerTuning }) {
+  editor ??= new Editor(run, offerTuning);
   editor.open();
 }
 
 class Editor {
-  constructor(run) {
+  constructor(run, offerTuning) {
     this.run = run;
+    this.offerTuning = offerTuning;
     this.meta = state.meta;
     this.dlg = h('dialog', { id: 'editor-dialog', class: 'dialog editor', 'aria-labelledby': 'editor-title' });
     document.body.append(this.dlg);
@@ -507,5 +508,6 @@ class Editor {
     this.d = null;
     this.close();
     this.run('editor');
+    this.offerTuning?.();
   }
 }

@@ -93,8 +93,22 @@ export function studiedScenario(meta, choice, set) {
   };
 }
 
-/** Every job ({op, args, weight, key}) of a choice: one per sensor set, seed and method. */
-export function observerJobs(meta, choice) {
+/**
+ * The default filter with `method`'s values of `tuned` (a tuning's
+ * `patch.filter`: per-method objects), each as that method's number.
+ */
+export function filterWith(filter, tuned, method) {
+  const out = { ...filter };
+  for (const [key, values] of Object.entries(tuned ?? {})) if (Number.isFinite(values?.[method])) out[key] = values[method];
+  return out;
+}
+
+/**
+ * Every job ({op, args, weight, key}) of a choice: one per sensor set,
+ * seed and method; with `tuned` (a tuning's `patch.filter`), each method
+ * runs at its tuned values.
+ */
+export function observerJobs(meta, choice, tuned = null) {
   const d = meta.defaults;
   const jobs = [];
   for (const set of choice.sets)
@@ -109,6 +123,7 @@ export function observerJobs(meta, choice) {
               mechanism: choice.mechanism,
               sensors: set,
               methods: [method],
+              filter: filterWith(d.filter, tuned, method),
               seed,
               duration: choice.duration,
               warmup: warmupFor(d, choice.duration),

@@ -9,6 +9,7 @@ import { runPool, poolSize, CancelledError, WasmWorker } from '../api.js';
 import { card, scatterChart, ChartSet, methodColor, settled } from '../plot.js';
 import { num, seconds } from '../format.js';
 import { segmented } from './common.js';
+import { TunePanel } from '../tune.js';
 import { MAX_DURATION, MAX_SEEDS, aggregate, minDuration, observerJobs, readObserverParams, studiedScenario, warmupFor } from './observers-study.js';
 import { studyVerdicts } from '../observability.js';
 import { NOT_ESTIMATED, isNotEstimated, notEstimatedBy, valueCell } from '../levels.js';
@@ -129,6 +130,14 @@ export const observersView = {
     const plan = h('span', { class: 'note' });
     const bar = h('progress', { max: '1', props: { value: 0, hidden: true } });
     const out = h('div', { class: 'observers-out' });
+    // Tuning the form's scenario; its values rerun these figures on request (once, by the next Run).
+    const tune = new TunePanel({
+      id: 'obs-tune',
+      onRerun: (patch) => {
+        store.tuned = patch.filter;
+        runBtn.click();
+      },
+    });
     const controls = [mechSelect, seedsInput, durationInput, oneWorker, ...setBoxes, ...methodBoxes].map((x) =>
       x.tagName === 'LABEL' ? x.querySelector('input') : x,
     );
@@ -173,6 +182,7 @@ export const observersView = {
           ),
         ),
         h('div', { class: 'toolbar' }, runBtn, cancelBtn, bar, status, h('span', { class: 'spacer' }), csvBtn),
+        h('details', { class: 'obs-tune' }, h('summary', { text: 'Tune for this scenario (the form’s)' }), tune.el),
       ),
       out,
     );
@@ -469,7 +479,9 @@ export const observersView = {
     };
     runBtn.addEventListener('click', async () => {
       const c = choice();
-      const jobs = observerJobs(meta, c);
+      const tuned = store.tuned;
+      store.tuned = null;
+      const jobs = observerJobs(meta, c, tuned);
       if (!jobs.length) return;
       store.ran = c;
       store.cells = new Map();
@@ -477,7 +489,7 @@ export const observersView = {
       setRunning(true);
       el.dataset.study = 'running';
       const t0 = performance.now();
-      status.textContent = `Running ${jobs.length} runs…`;
+      status.textContent = `Running ${jobs.length} runs${tuned ? ' with the tuned values' : ''}…`;
       let timer = 0;
       const soon = () => {
         if (!timer)
@@ -539,6 +551,11 @@ export const observersView = {
     cancelBtn.addEventListener('click', () => store.cancel?.());
     csvBtn.addEventListener('click', () => download(new Blob([csvText()], { type: 'text/csv' }), `mbkf-observers-${store.ran.mechanism}.csv`));
     draw();
-    return { destroy: () => charts.destroy() };
+    return {
+      destroy: () => {
+        charts.destroy();
+        tune.destroy();
+      },
+    };
   },
 };
