@@ -157,6 +157,7 @@ export class TunePanel {
     this.bar = h('progress', { max: '1', props: { value: 0, hidden: true } });
     this.status = h('span', { class: 'status-text', role: 'status', 'aria-live': 'polite' });
     this.result = h('div', { class: 'tune-result' });
+    this.applyBtn = h('button', { type: 'button', id: `${id}-apply`, class: 'small', text: 'Apply', props: { hidden: true } });
     this.rerunBtn = onRerun ? h('button', { type: 'button', id: `${id}-rerun`, class: 'small', text: rerunLabel, props: { hidden: true } }) : null;
     this.el = h(
       'div',
@@ -167,10 +168,15 @@ export class TunePanel {
         text: 'Searches each method’s plant noise (and CEKF’s reading time) on this scenario’s own linkage, sensors and model errors, judged on nine more noise seeds; the values chosen go into the form and the link.',
       }),
       this.result,
+      this.applyBtn,
       this.rerunBtn,
     );
     this.tuneBtn.addEventListener('click', () => this.tune());
     this.cancelBtn.addEventListener('click', () => this.job?.cancel());
+    this.applyBtn.addEventListener('click', () => {
+      if (state.local.length) this.status.textContent = `Fix ${state.local[0].path} first: ${state.local[0].message}.`;
+      else this.apply();
+    });
     this.rerunBtn?.addEventListener('click', () => this.last && onRerun(this.last.patch));
     this.unsubscribe = subscribe(['problems', 'local', 'scenario'], () => this.refresh());
     this.refresh();
@@ -199,10 +205,12 @@ export class TunePanel {
       const t = await this.job.done;
       this.last = t;
       replace(this.result, tuningTable(t));
-      this.status.textContent = `Tuned in ${t.runs} runs (${seconds((performance.now() - t0) / 1000)}); the values are in the form.`;
-      // The form may have changed meanwhile: the values go over what it holds now.
-      loadScenario(withTuning(state.scenario, t.patch));
-      if (this.rerunBtn) this.rerunBtn.hidden = false;
+      const took = `Tuned in ${t.runs} runs (${seconds((performance.now() - t0) / 1000)})`;
+      // Text typed meanwhile that does not parse would be lost by a reload of the form: it waits for Apply.
+      if (state.local.length) {
+        this.applyBtn.hidden = false;
+        this.status.textContent = `${took}; the form has text that does not parse (${state.local[0].path}): fix it, then Apply.`;
+      } else this.apply(took);
     } catch (e) {
       end = e instanceof CancelledError ? 'cancelled' : 'failed';
       this.status.textContent = e instanceof CancelledError ? 'Cancelled; the form is as it was.' : `Tuning failed: ${describe(e)}`;
@@ -214,8 +222,17 @@ export class TunePanel {
     }
   }
 
+  /** Writes the last tuning's values over what the form holds now (it may have changed meanwhile). */
+  apply(took = 'Tuned') {
+    loadScenario(withTuning(state.scenario, this.last.patch));
+    this.applyBtn.hidden = true;
+    if (this.rerunBtn) this.rerunBtn.hidden = false;
+    this.status.textContent = `${took}; the values are in the form.`;
+  }
+
   setRunning(on) {
     this.el.dataset.tune = on ? 'running' : this.el.dataset.tune;
+    if (on) this.applyBtn.hidden = true;
     this.cancelBtn.hidden = !on;
     this.bar.hidden = !on;
     this.bar.value = 0;
