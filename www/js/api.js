@@ -3,6 +3,8 @@
 // cancelling ends the worker and starts a fresh one) and a pool that spreads
 // independent runs (window-study cells, the paper's scenarios) over cores.
 
+import { isObject, withMethods } from './scenario.js';
+
 const WORKER_URL = new URL('./worker.js', import.meta.url);
 
 export class CancelledError extends Error {
@@ -179,7 +181,7 @@ export async function runSplit(workers, scenario, onProgress) {
         workers[i]
           .call(
             'run',
-            { scenario: { ...scenario, methods: g }, openLoop: i === 0 },
+            { scenario: withMethods(scenario, g), openLoop: i === 0 },
             {
               onProgress: (f, stage) => {
                 fractions[i] = f;
@@ -220,8 +222,11 @@ export async function runSplit(workers, scenario, onProgress) {
     else s.costRatio = ratios[i];
   });
   const base = done[0];
+  // Each share held only its own methods' per-method values: the scenario's are every method's.
+  const filter = { ...base.scenario.filter };
+  for (const key of ['plantNoise', 'readingTime']) if (isObject(scenario.filter?.[key])) filter[key] = scenario.filter[key];
   return {
-    scenario: { ...base.scenario, methods },
+    scenario: { ...base.scenario, methods, ...(base.scenario.filter ? { filter } : {}) },
     labels: base.labels,
     sensors: base.sensors,
     methods: summaries,

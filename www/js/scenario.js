@@ -9,6 +9,21 @@ export const isObject = (v) => v != null && typeof v === 'object' && !Array.isAr
 
 export const clone = (v) => (v === undefined ? undefined : JSON.parse(JSON.stringify(v)));
 
+/**
+ * `s` running only `methods` (a share of a run split over workers): the
+ * per-method values of `filter.plantNoise` and `filter.readingTime` keep
+ * only those methods' keys, since a key for a method not in the scenario
+ * is an error (docs/ALGORITHMS.md, "Values per method").
+ */
+export function withMethods(s, methods) {
+  const out = { ...s, methods };
+  for (const key of ['plantNoise', 'readingTime']) {
+    const v = s.filter?.[key];
+    if (isObject(v)) out.filter = { ...out.filter, [key]: Object.fromEntries(Object.entries(v).filter(([m]) => methods.includes(m))) };
+  }
+  return out;
+}
+
 /** The fields of `s` that differ from `base` (objects compared field by field, arrays whole). */
 export function diff(s, base) {
   const out = {};
