@@ -119,3 +119,20 @@ test('Cancel stops the tuning and leaves the form and the link as they were', { 
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+test('after the editor’s Use, the tuning is offered under the run bar for the drawn linkage', { timeout: 300_000 }, async () => {
+  const page = await env.open(`#s=${b64(SHORT)}`);
+  await waitForRuns(page, 1);
+  assert.equal(await page.isHidden('#tune-offer-box'), true, 'not before Use');
+  await page.click('#edit-mechanism');
+  await page.waitForSelector('#ed-use:not([disabled])', { timeout: 30_000 });
+  await page.click('#ed-use');
+  await page.waitForSelector('#tune-offer-box:not([hidden]) #tune-offer-run');
+  await page.waitForSelector('body[data-form="valid"]');
+  assert.equal(await page.isEnabled('#tune-offer-run'), true);
+  assert.equal(typeof hashScenario(page.url()).mechanism, 'object', 'the drawn linkage is the scenario’s');
+  await page.click('#tune-offer-box [aria-label="Close the tuning"]');
+  assert.equal(await page.isHidden('#tune-offer-box'), true);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
