@@ -1,12 +1,14 @@
 //! Observability before a run (src/trust/, docs/ALGORITHMS.md,
 //! "Observability"): the Gramian against the rank of the textbook
-//! observability matrix on linear systems, and the verdicts on linkages
-//! whose answer is known by hand.
+//! observability matrix on linear systems, the covariance recursion with
+//! plant noise on a linear system whose answer is known, and the verdicts
+//! on linkages whose answer is known by hand.
 
 use mbkf::experiment::scenario::Scenario;
 use mbkf::experiment::simulation::Setup;
 use mbkf::trust::gramian::Gramian;
 use mbkf::trust::observability::{observability, Family, Observability, Verdict};
+use mbkf::trust::riccati::Riccati;
 use nalgebra::DMatrix;
 
 fn of(json: &str) -> Observability {
@@ -89,9 +91,47 @@ fn the_gramian_is_the_sum_of_phi_h_r_h_phi() {
 }
 
 #[test]
+fn an_unobservable_random_walk_keeps_its_open_loop_variance() {
+    // A position read directly and a random walk nothing reads or feeds:
+    // the readings pin the first down, the second keeps its open-loop
+    // variance (prior plus the steps' plant noise). Without the plant
+    // noise the first would read as observed too, but so would a drifting
+    // state; with it the first's filtered variance stays bounded.
+    let f = DMatrix::<f64>::identity(2, 2);
+    let h = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
+    let r = DMatrix::from_element(1, 1, 1e-4);
+    let q = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1e-3, 1e-3]));
+    let mut k = Riccati::new(DMatrix::identity(2, 2), q, vec![f64::INFINITY; 2]);
+    for step in 1..=200 {
+        k.propagate(&f);
+        k.observe(&h, &r);
+        if step > 100 {
+            k.judge();
+        }
+    }
+    let ratio = k.variance_ratio();
+    assert!(ratio[0] < 0.01, "{ratio:?}");
+    assert_eq!(ratio[1], 1.0, "{ratio:?}");
+    assert!((k.open_loop()[(1, 1)] - 1.2).abs() < 1e-12);
+    assert!((k.filtered()[(1, 1)] - 1.2).abs() < 1e-12);
+    // Read by its sum with the first, the walk is observed: the first is
+    // known, so the sum gives the second.
+    let h2 = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 1.0, 1.0]);
+    let r2 = DMatrix::identity(2, 2) * 1e-4;
+    let q = DMatrix::identity(2, 2) * 1e-3;
+    let mut k = Riccati::new(DMatrix::identity(2, 2), q, vec![f64::INFINITY; 2]);
+    for _ in 0..200 {
+        k.propagate(&f);
+        k.observe(&h2, &r2);
+        k.judge();
+    }
+    assert!(k.variance_ratio()[1] < 0.5, "{:?}", k.variance_ratio());
+}
+
+#[test]
 fn a_pendulum_with_an_encoder_observes_everything() {
     let o = of(r#"{"mechanism": "pendulum", "sensors": "encoder"}"#);
-    assert_eq!(o.readings, 400);
+    assert_eq!(o.readings, 1200);
     for f in &o.families {
         assert_eq!(f.rank, f.states, "{:?}", f.family);
         assert!(f.condition.is_finite());
@@ -165,31 +205,72 @@ fn a_gyroscope_on_one_of_two_free_pendulums_leaves_the_other_unobserved() {
 }
 
 #[test]
-fn a_five_bar_with_one_crank_gyroscope_sees_the_other_crank_only_through_the_coupling() {
-    // The linearized five-bar couples its cranks through the mass matrix
-    // and the geometry (the A block of F): the right crank's gyroscope
-    // observes the left crank's states too, but it leaves them far more of
-    // their prior variance than the right crank's own.
+fn a_five_bar_with_one_crank_gyroscope_loses_the_other_crank() {
+    // The linearized five-bar couples its cranks (the A block of F): the
+    // Gramian alone, without plant noise, calls the left crank observed
+    // through the right crank's gyroscope. With each family's plant noise
+    // the readings cannot keep the left crank's angle within its prior,
+    // which is what the runs show (it drifts). The right crank stays
+    // observed in the family with force states.
     let right = of(
         r#"{"mechanism": "five-bar", "sensors": [{"kind": "gyroscope", "bar": "right-crank"}]}"#,
     );
-    let both = of(r#"{"mechanism": "five-bar", "sensors": "gyro-crank"}"#);
-    for (r, b) in right.families.iter().zip(&both.families) {
-        let (left, own) = (&r.dofs[0], &r.dofs[1]);
+    for f in &right.families {
+        let (left, own) = (&f.dofs[0], &f.dofs[1]);
         assert_eq!(
             (left.dof.as_str(), own.dof.as_str()),
             ("left-crank", "right-crank")
         );
+        assert_eq!(
+            left.position.verdict,
+            Verdict::NotObserved,
+            "{:?}",
+            f.family
+        );
+        assert!(left.position.gramian_ratio < 0.1, "{left:?}");
+        let reason = left.reason.as_deref().unwrap();
         assert!(
-            left.velocity.variance_ratio > 3.0 * own.velocity.variance_ratio,
-            "{:?}: {left:?} {own:?}",
-            r.family
+            reason.starts_with("left-crank: position not observed"),
+            "{reason}"
         );
         assert!(
-            left.velocity.variance_ratio > 10.0 * b.dofs[0].velocity.variance_ratio,
-            "{:?}: {left:?} against both gyroscopes {:?}",
-            r.family,
-            b.dofs[0]
+            reason.contains("only gyro right-crank depends on it, through the coupling"),
+            "{reason}"
         );
+        assert_eq!(own.velocity.verdict, Verdict::Observed, "{own:?}");
     }
+    assert_eq!(right.families[0].dofs[1].reason, None);
+    assert!(
+        right.text().contains("1 DOF(s) not fully observed"),
+        "{}",
+        right.text()
+    );
+    // Both cranks' gyroscopes (the paper's set): both observed.
+    let both = of(r#"{"mechanism": "five-bar", "sensors": "gyro-crank"}"#);
+    for f in &both.families {
+        assert!(f.all_observed(), "{:?}: {:?}", f.family, f.dofs);
+    }
+}
+
+#[test]
+fn the_four_bars_accelerometers_fix_the_angle_far_better_with_the_force_estimated() {
+    // An accelerometer reads the acceleration: with force states it is a
+    // state the readings pin down; without them it is the dynamics' plus
+    // the plant noise's white acceleration, which the readings carry as
+    // noise. The force-free family keeps fifty times more of the angle's
+    // variance (measured: 0.0018 and 0.090 of its prior).
+    let o = of(r#"{"mechanism": "four-bar", "sensors": "accelerometers"}"#);
+    let (full, free) = (&o.families[0], &o.families[1]);
+    assert_eq!(
+        (full.family, free.family),
+        (Family::ForceStates, Family::ForceFree)
+    );
+    let (a, b) = (
+        full.dofs[0].position.variance_ratio,
+        free.dofs[0].position.variance_ratio,
+    );
+    assert!(b > 20.0 * a, "with force states {a}, force-free {b}");
+    assert_eq!(full.representative, "errorEKF");
+    assert_eq!(free.representative, "errorEKF_CF");
+    assert_eq!(free.plant_noise, 3e-2);
 }

@@ -8,5 +8,6 @@ pub mod consistency;
 pub mod gramian;
 pub mod lost_track;
 pub mod observability;
+pub mod riccati;
 
 pub use observability::{observability, Observability};

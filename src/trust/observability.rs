@@ -1,25 +1,31 @@
 //! Observability before a run (docs/ALGORITHMS.md, "Observability"): the
 //! error-state system of the errorEKF linearized along the model's own
-//! motion over the first [`WINDOW_SECONDS`], its Gramian normalized by the
-//! sensors' noise and the filter's prior, and a verdict per DOF and
-//! quantity, per method family (with force states, force-free).
+//! motion over the first [`WINDOW_SECONDS`]; per method family (with force
+//! states, force-free) the covariance recursion with the family's plant
+//! noise, filtered against open loop, gives the verdict per DOF and
+//! quantity, and the Gramian (no plant noise) its rank and conditioning.
 
 use super::gramian::{Gramian, GramianSummary};
+use super::riccati::Riccati;
 use crate::error::{Error, Result};
+use crate::experiment::run::observer_options;
 use crate::experiment::simulation::Setup;
+use crate::filter::van_loan::van_loan;
 use crate::filter::ErrorStateModel;
 use crate::model::observed::LinkageModel;
 use crate::model::sensors::sensor_label;
+use crate::observers::Method;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
 /// The window the Gramian is taken over (s, or the run when shorter).
-pub const WINDOW_SECONDS: f64 = 2.0;
-/// A state is observed when the window leaves at most this fraction of its
-/// prior variance (it removes at least nine tenths).
+pub const WINDOW_SECONDS: f64 = 6.0;
+/// A state is observed when the readings keep its variance at the window's
+/// end at most this fraction of its open-loop variance (they remove at
+/// least nine tenths).
 pub const OBSERVED_RATIO: f64 = 0.1;
-/// A state is not observed when the window leaves more than this fraction
-/// of its prior variance (it removes less than a tenth).
+/// A state is not observed when the readings leave it more than this
+/// fraction of its open-loop variance (they remove less than a tenth).
 pub const NOT_OBSERVED_RATIO: f64 = 0.9;
 /// A sensor depends on a state when its own information on it is at least
 /// this fraction of the prior's.
@@ -59,8 +65,14 @@ impl Verdict {
 #[serde(rename_all = "camelCase")]
 pub struct StateVerdict {
     pub verdict: Verdict,
-    /// Posterior over prior variance after the window.
+    /// With the family's plant noise, the worst over the window's second
+    /// half of the filtered variance over its open-loop variance (for a
+    /// position, over the smaller of that and its prior): the verdict's
+    /// figure.
     pub variance_ratio: f64,
+    /// Posterior over prior variance of the initial error by the Gramian
+    /// (no plant noise): the deterministic system's figure, for comparison.
+    pub gramian_ratio: f64,
 }
 
 /// One DOF in one family.
@@ -103,6 +115,11 @@ pub struct FamilyObservability {
     pub family: Family,
     /// The scenario's methods in this family.
     pub methods: Vec<String>,
+    /// The method whose plant noise the recursion takes (errorEKF,
+    /// errorEKF_CF), and that value in its meaning (rad^2/s^4 per step of
+    /// the random walk; rad^2/s^3 the white acceleration's intensity).
+    pub representative: String,
+    pub plant_noise: f64,
     pub states: usize,
     pub rank: usize,
     /// Of the prior-normalized Gramian (`null` in JSON when singular).
@@ -136,6 +153,73 @@ fn finite_or_null<S: serde::Serializer>(v: &f64, s: S) -> std::result::Result<S:
     }
 }
 
+/// What one family accumulates over the window: its Gramian (rank,
+/// conditioning, the sensors' shares) and its covariance recursion.
+struct Accumulated {
+    family: Family,
+    representative: Method,
+    plant_noise: f64,
+    gramian: Gramian,
+    riccati: Riccati,
+}
+
+impl Accumulated {
+    /// The family's states start at the filter's prior `P0 = p0 I`; the
+    /// plant noise is the representative's (`observer_options`): the
+    /// random walk on the accelerations, or Van Loan's blocks of the white
+    /// acceleration on `[z, zd]` (docs/ALGORITHMS.md, "The observer family").
+    fn new(setup: &Setup, family: Family, g: usize, m: usize) -> Self {
+        let representative = match family {
+            Family::ForceStates => Method::ERROR_EKF,
+            Family::ForceFree => Method::ErrorEkfCf,
+        };
+        let options = observer_options(setup, representative);
+        let q = options.plant_noise;
+        let (n, noise) = match family {
+            Family::ForceStates => {
+                let mut noise = DMatrix::zeros(3 * g, 3 * g);
+                for k in 2 * g..3 * g {
+                    noise[(k, k)] = q;
+                }
+                (3 * g, noise)
+            }
+            Family::ForceFree => (2 * g, van_loan(q, g, setup.scenario.dt)),
+        };
+        let p0 = DMatrix::identity(n, n) * options.initial_covariance;
+        // An angle is judged against its prior too: one the readings leave
+        // as uncertain as at the start is not tracked, however much they
+        // slow its open-loop drift (docs/ALGORITHMS.md, "Observability").
+        let cap = (0..n)
+            .map(|i| {
+                if i < g {
+                    options.initial_covariance
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect();
+        Self {
+            family,
+            representative,
+            plant_noise: q,
+            gramian: Gramian::new(n, m),
+            riccati: Riccati::new(p0, noise, cap),
+        }
+    }
+
+    fn propagate(&mut self, f: &DMatrix<f64>) {
+        self.gramian.propagate(f);
+        self.riccati.propagate(f);
+    }
+
+    /// `r` is the readings' noise covariance the recursion takes; the
+    /// Gramian takes the sensors' own `std`.
+    fn observe(&mut self, h: &DMatrix<f64>, std: &[f64], r: &DMatrix<f64>) {
+        self.gramian.observe(h, std);
+        self.riccati.observe(h, r);
+    }
+}
+
 /// The observability of a set-up's sensors on its model with errors.
 pub fn observability(setup: &Setup) -> Result<Observability> {
     let sc = &setup.scenario;
@@ -144,12 +228,18 @@ pub fn observability(setup: &Setup) -> Result<Observability> {
     let steps = ((WINDOW_SECONDS / dt).round() as usize).clamp(1, setup.steps.max(1));
     let initial = Setup::initial_state(l, "observability")?;
     let mut model = LinkageModel::new(l.clone(), sensors.clone(), initial, dt);
-    let (mut full, mut free) = (Gramian::new(3 * g, m), Gramian::new(2 * g, m));
+    let mut full = Accumulated::new(setup, Family::ForceStates, g, m);
+    let mut free = Accumulated::new(setup, Family::ForceFree, g, m);
     let (mut f, mut h) = (DMatrix::zeros(3 * g, 3 * g), DMatrix::zeros(m, 3 * g));
     let (mut x, mut expected) = (vec![0.0; 3 * g], vec![0.0; m]);
     let (mut f_free, mut h_free) = (DMatrix::zeros(2 * g, 2 * g), DMatrix::zeros(m, 2 * g));
     let mut readings = 0;
     let std = sensors.stds.clone();
+    let r = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+        m,
+        std.iter().map(|s| s * s),
+    ));
+    let mut r_free = r.clone();
     let prior = sc.filter.initial_covariance;
     for k in 1..=steps {
         let at = |cause: String| Error::numerical("observability", k as f64 * dt, cause);
@@ -159,33 +249,58 @@ pub fn observability(setup: &Setup) -> Result<Observability> {
         free.propagate(&f_free);
         if k % sc.sample_every.max(1) == 0 {
             model.observe(&mut expected, &mut h).map_err(at)?;
-            full.observe(&h, &std);
+            full.observe(&h, &std, &r);
             force_free_h(&f, &h, g, dt, &mut h_free);
-            free.observe(&h_free, &std);
+            acceleration_noise(&h, &r, g, free.plant_noise / dt, &mut r_free);
+            free.observe(&h_free, &std, &r_free);
             readings += 1;
         }
         model.skip_correction(&x).map_err(at)?;
+        if 2 * k > steps {
+            full.riccati.judge();
+            free.riccati.judge();
+        }
     }
     let labels: Vec<String> = sensors.specs.iter().map(sensor_label).collect();
     let dofs: Vec<String> = l.dofs.iter().map(|d| l.bars[d.bar].name.clone()).collect();
-    let family = |family: Family, gram: &Gramian, states: usize| {
+    let family = |acc: &Accumulated| {
         let methods = sc
             .methods
             .iter()
-            .filter(|m| m.spec().estimates_force == (family == Family::ForceStates))
+            .filter(|m| m.spec().estimates_force == (acc.family == Family::ForceStates))
             .map(|m| m.name().to_string())
             .collect();
-        let summary = gram.summary(&vec![prior; states]);
-        verdicts(family, methods, &summary, &dofs, &labels)
+        let states = acc.riccati.filtered().nrows();
+        let summary = acc.gramian.summary(&vec![prior; states]);
+        let ratios = acc.riccati.variance_ratio();
+        let mut found = verdicts(acc.family, methods, &summary, ratios, &dofs, &labels);
+        found.representative = acc.representative.name().to_string();
+        found.plant_noise = acc.plant_noise;
+        found
     };
     Ok(Observability {
         window: steps as f64 * dt,
         readings,
-        families: vec![
-            family(Family::ForceStates, &full, 3 * g),
-            family(Family::ForceFree, &free, 2 * g),
-        ],
+        families: vec![family(&full), family(&free)],
     })
+}
+
+/// The readings' noise in the force-free family: its accelerations are
+/// `zdd(z, zd) + w`, `w` white of intensity `q`, so a reading of an
+/// acceleration reads `w` too; over one step `w`'s mean has the variance
+/// `q / dt` (`per_step`), which adds `H_a (q / dt) H_a^T` to `R` (its
+/// correlation with the step's plant noise neglected). Without it an
+/// accelerometer would fix an angle the force-free filters cannot.
+fn acceleration_noise(
+    h: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    g: usize,
+    per_step: f64,
+    out: &mut DMatrix<f64>,
+) {
+    let h_a = h.columns(2 * g, g);
+    out.copy_from(r);
+    out.gemm(per_step, &h_a, &h_a.transpose(), 1.0);
 }
 
 /// `H` of the force-free family: its accelerations are the dynamics'
@@ -208,18 +323,22 @@ fn force_free_h(f: &DMatrix<f64>, h: &DMatrix<f64>, g: usize, dt: f64, out: &mut
     }
 }
 
+/// The verdicts of one family: `ratios` (filtered over open loop, per
+/// state) judge, the Gramian's summary `s` gives the rank, conditioning,
+/// its own ratios and the sensors' shares the reasons name.
 fn verdicts(
     family: Family,
     methods: Vec<String>,
     s: &GramianSummary,
+    ratios: &[f64],
     dofs: &[String],
     sensors: &[String],
 ) -> FamilyObservability {
     let g = dofs.len();
-    let ratios = &s.variance_ratio;
     let state = |i: usize| StateVerdict {
         verdict: Verdict::of(ratios[i]),
         variance_ratio: ratios[i],
+        gramian_ratio: s.variance_ratio[i],
     };
     let dofs = dofs
         .iter()
@@ -229,20 +348,23 @@ fn verdicts(
             if family == Family::ForceStates {
                 indices.push(("force", 2 * g + k));
             }
-            let reason = reason(name, &indices, s, sensors);
+            let states: Vec<(&str, usize, StateVerdict)> =
+                indices.iter().map(|&(q, i)| (q, i, state(i))).collect();
             DofVerdict {
                 dof: name.clone(),
                 position: state(k),
                 velocity: state(g + k),
                 force: (family == Family::ForceStates).then(|| state(2 * g + k)),
-                reason,
+                reason: reason(name, &states, s, sensors),
             }
         })
         .collect();
     FamilyObservability {
         family,
         methods,
-        states: s.variance_ratio.len(),
+        representative: String::new(),
+        plant_noise: 0.0,
+        states: ratios.len(),
         rank: s.rank,
         condition: s.condition,
         dofs,
@@ -250,30 +372,28 @@ fn verdicts(
 }
 
 /// One line on a DOF whose states are not all observed: which, by how
-/// much, and the sensors whose readings depend on them.
+/// much, and the sensors whose readings depend on them; when the Gramian
+/// alone would call them observed, that the plant noise is the cause.
 fn reason(
     dof: &str,
-    indices: &[(&str, usize)],
+    states: &[(&str, usize, StateVerdict)],
     s: &GramianSummary,
     sensors: &[String],
 ) -> Option<String> {
-    let ratios = &s.variance_ratio;
-    let short: Vec<(&str, usize)> = indices
+    let short: Vec<&(&str, usize, StateVerdict)> = states
         .iter()
-        .copied()
-        .filter(|&(_, i)| Verdict::of(ratios[i]) != Verdict::Observed)
+        .filter(|(_, _, v)| v.verdict != Verdict::Observed)
         .collect();
     if short.is_empty() {
         return None;
     }
     let what: Vec<String> = short
         .iter()
-        .map(|&(q, i)| {
-            let r = ratios[i];
+        .map(|(q, _, v)| {
             format!(
-                "{q} {} ({:.0} % of its prior variance left)",
-                Verdict::of(r).text(),
-                100.0 * r
+                "{q} {} ({:.0} % of its open-loop or prior variance left)",
+                v.verdict.text(),
+                100.0 * v.variance_ratio
             )
         })
         .collect();
@@ -281,7 +401,7 @@ fn reason(
         .filter(|&j| {
             short
                 .iter()
-                .any(|&(_, i)| s.sensor_information[(j, i)] >= SENSITIVE_INFORMATION)
+                .any(|&&(_, i, _)| s.sensor_information[(j, i)] >= SENSITIVE_INFORMATION)
         })
         .map(|j| sensors[j].as_str())
         .collect();
@@ -295,10 +415,19 @@ fn reason(
             }
         )
     } else {
+        let deterministic = short
+            .iter()
+            .all(|(_, _, v)| Verdict::of(v.gramian_ratio) == Verdict::Observed);
+        let how = if deterministic {
+            "through the coupling with the other states: enough to fix its initial error, \
+             too little to bound its drift under the plant noise"
+        } else {
+            "too little or only together with other states"
+        };
         format!(
-            "only {} depend{} on it, too little or only together with other states",
+            "only {} depend{} on it, {how}",
             reading.join(", "),
-            if reading.len() == 1 { "s" } else { "" }
+            if reading.len() == 1 { "s" } else { "" },
         )
     };
     Some(format!("{dof}: {}; {why}", what.join(", ")))
