@@ -344,7 +344,7 @@ fn run_prints_a_readable_table() {
         "lag-1 autocorrelation",
         "observer time (s)",
         "encoder 0",
-        "Observability over the first 2 s (400 readings): with force states rank 3 of 3, every DOF observed",
+        "Observability over the first 5 s (1000 readings): with force states rank 3 of 3, every DOF observed",
     ] {
         assert!(text.contains(needle), "{needle} in\n{text}");
     }

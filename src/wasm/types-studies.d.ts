@@ -341,10 +341,13 @@ export interface PaperTables {
 }
 /** The verdict on one state over the observability window. */
 export type ObservabilityVerdict = "observed" | "weakly" | "notObserved";
-/** One quantity of one DOF: its verdict and the posterior over prior variance. */
+/** One quantity of one DOF: its verdict and its figures. */
 export interface StateVerdict {
   verdict: ObservabilityVerdict;
+  /** With the family's plant noise: the worst filtered over open-loop variance (an angle: also over its prior) in the window's second half. */
   varianceRatio: number;
+  /** The Gramian's (no plant noise): the initial error's posterior over prior variance. */
+  gramianRatio: number;
 }
 /** One DOF in one method family. */
 export interface DofVerdict {
@@ -361,6 +364,9 @@ export interface FamilyObservability {
   family: "forceStates" | "forceFree";
   /** The scenario's methods in this family. */
   methods: MethodName[];
+  /** The method whose plant noise the recursion takes (errorEKF, errorEKF_CF), and that value. */
+  representative: MethodName;
+  plantNoise: number;
   states: number;
   rank: number;
   /** Of the prior-normalized Gramian; null when singular. */
