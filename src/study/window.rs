@@ -161,7 +161,7 @@ pub fn assemble_sweep(
             .truth
             .dofs
             .iter()
-            .map(|d| setup.truth.bars[d.bar].name.clone())
+            .map(|d| d.name.clone())
             .collect(),
         sensor_labels: setup.truth_sensors.specs.iter().map(sensor_label).collect(),
         sh_windows: sh_windows.to_vec(),

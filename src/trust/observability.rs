@@ -262,7 +262,7 @@ pub fn observability(setup: &Setup) -> Result<Observability> {
         }
     }
     let labels: Vec<String> = sensors.specs.iter().map(sensor_label).collect();
-    let dofs: Vec<String> = l.dofs.iter().map(|d| l.bars[d.bar].name.clone()).collect();
+    let dofs: Vec<String> = l.dofs.iter().map(|d| d.name.clone()).collect();
     let family = |acc: &Accumulated| {
         let methods = sc
             .methods

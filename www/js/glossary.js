@@ -54,7 +54,7 @@ export const TERMS = [
   {
     id: 'observability',
     term: 'Observability',
-    text: 'Whether the sensors’ readings can tell each state of the model apart (a DOF’s position, velocity and, for the methods with force states, its force), checked before any run on the model’s own motion over the first seconds: observed when the readings remove at least nine tenths of the observer’s starting uncertainty about it, weakly observed when they remove some, not observed when they remove less than a tenth. An observer cannot follow what its sensors do not observe, however it is tuned. The methods with force states and the force-free ones are checked apart, as their states differ (docs/ALGORITHMS.md, “Observability”).',
+    text: 'Whether the sensors’ readings can tell each state of the model apart (a DOF’s position, velocity and, for the methods with force states, its force), checked before any run on the model’s own motion over the first seconds, with each family’s own plant noise: observed when the readings keep its uncertainty under a tenth of what it would grow to without them (an angle also under a tenth of its starting uncertainty), weakly observed between, not observed when they keep less than a tenth of it away. An observer cannot follow what its sensors do not observe, however it is tuned. The methods with force states and the force-free ones are checked apart, as their states differ (docs/ALGORITHMS.md, “Observability”).',
   },
 ];
 
