@@ -216,6 +216,7 @@ fn dekf_loses_the_four_bar_with_accelerometers_alone_and_error_ekf_does_not() {
             (0..g).any(|k| {
                 let series = DofSeries {
                     dof: &result.labels.dofs[k],
+                    angle: true,
                     time: &h.time,
                     truth: &h.truth.position[k],
                     estimate: &m.motion.position[k],

@@ -15,7 +15,7 @@ use crate::experiment::result::{
     Consistency, ConstraintResidualSummary, Flags, MethodHistory, MethodSummary, Motion,
     Periodogram, Rmse, SmoothedHistory, SmoothedSummary, Whiteness,
 };
-use crate::model::linkage::MotionState;
+use crate::model::linkage::{DofKind, MotionState};
 use crate::observers::{Method, Observer};
 use crate::trust::consistency::{inconsistency, Accumulator, NeesWorkspace};
 use crate::trust::lost_track::{lost_track, DofSeries, LostTrack};
@@ -327,10 +327,11 @@ fn first_lost_track<O: Observations + ?Sized>(
     let model = &setup.model;
     let mut first: Option<LostTrack> = None;
     for (i, d) in model.dofs.iter().enumerate() {
-        let dof = &model.bars[d.bar].name;
+        let dof = &d.name;
         let truth: Vec<f64> = steps.iter().map(|&k| data.truth(k, 0, i)).collect();
         let series = DofSeries {
             dof,
+            angle: d.kind == DofKind::Angle,
             time: &time,
             truth: &truth,
             estimate: &recording.motion.position[i],

@@ -157,12 +157,7 @@ pub fn assemble_sweep(
     let setup = &sims.setup;
     Sweep {
         scenario: setup.scenario.clone(),
-        dofs: setup
-            .truth
-            .dofs
-            .iter()
-            .map(|d| d.name.clone())
-            .collect(),
+        dofs: setup.truth.dofs.iter().map(|d| d.name.clone()).collect(),
         sensor_labels: setup.truth_sensors.specs.iter().map(sensor_label).collect(),
         sh_windows: sh_windows.to_vec(),
         ml_windows: ml_windows.to_vec(),

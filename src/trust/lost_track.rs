@@ -27,11 +27,16 @@ pub struct LostTrack {
     pub reason: String,
 }
 
-/// One DOF's recorded series: the time, the true and estimated angle
-/// (rad) and the estimate's variance (rad^2; NaN where not kept).
+/// One DOF's recorded series: the time, the true and estimated position
+/// (an angle in rad, a slider's displacement in m) and the estimate's
+/// variance (NaN where not kept).
 #[derive(Debug, Clone, Copy)]
 pub struct DofSeries<'a> {
     pub dof: &'a str,
+    /// Whether the DOF is an angle: the beyond-pi test is an angle's (a
+    /// slider's displacement has no other turn), the variance test is
+    /// every DOF's.
+    pub angle: bool,
     pub time: &'a [f64],
     pub truth: &'a [f64],
     pub estimate: &'a [f64],
@@ -52,7 +57,12 @@ pub fn lost_track(series: &DofSeries, warmup: f64) -> Option<LostTrack> {
             continue;
         }
         let e = series.estimate[k] - series.truth[k];
-        if !(e.abs() <= ANGLE_BOUND) {
+        let beyond = if series.angle {
+            !(e.abs() <= ANGLE_BOUND)
+        } else {
+            !e.is_finite()
+        };
+        if beyond {
             return Some(LostTrack {
                 dof: series.dof.to_string(),
                 time: t,
@@ -81,4 +91,41 @@ pub fn lost_track(series: &DofSeries, warmup: f64) -> Option<LostTrack> {
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn series<'a>(
+        angle: bool,
+        time: &'a [f64],
+        truth: &'a [f64],
+        estimate: &'a [f64],
+        variance: &'a [f64],
+    ) -> DofSeries<'a> {
+        DofSeries {
+            dof: "d",
+            angle,
+            time,
+            truth,
+            estimate,
+            variance,
+        }
+    }
+
+    #[test]
+    fn beyond_pi_is_an_angles_test_and_not_a_sliders() {
+        // A 4 rad (or 4 m) error with a covariance that covers it: an angle
+        // is on another turn; a slider's displacement is merely far.
+        let time = [0.0, 0.1, 0.2];
+        let truth = [0.0; 3];
+        let estimate = [0.0, 4.0, 4.0];
+        let variance = [100.0; 3];
+        let angle = lost_track(&series(true, &time, &truth, &estimate, &variance), 0.0);
+        assert_eq!(angle.map(|l| l.time), Some(0.1));
+        assert!(lost_track(&series(false, &time, &truth, &estimate, &variance), 0.0).is_none());
+        let nan = [0.0, f64::NAN, 0.0];
+        assert!(lost_track(&series(false, &time, &truth, &nan, &variance), 0.0).is_some());
+    }
 }
