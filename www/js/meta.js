@@ -24,17 +24,22 @@
 /** The page's view of `presets()` and the other metadata calls (worker.js `meta`). */
 export function normalizeMeta(raw) {
   const p = raw.presets;
-  const mechanisms = p.mechanisms.map((m) => ({
-    name: m.name,
-    label: m.label ?? m.name,
-    // For drawing: the description with the assembled points and the bars with their lengths.
-    linkage: { ...m.description, name: m.description.name || m.name, points: m.points, bars: m.bars },
-    // As written (the editor starts from it): the drawn points, the given lengths.
-    description: m.description,
-    plantNoise: m.plantNoise,
-    dofs: m.dofs,
-    sensorSets: Object.fromEntries(m.sensorSets.map((x) => [x.name, x.sensors])),
-  }));
+  // The page neither draws nor edits sliders yet, nor shows a slider DOF's
+  // metres (docs/PLAYGROUND.md, "Use it"): the slider presets stay in the
+  // CLI and npm until it does.
+  const mechanisms = p.mechanisms
+    .filter((m) => !m.description.sliders?.length)
+    .map((m) => ({
+      name: m.name,
+      label: m.label ?? m.name,
+      // For drawing: the description with the assembled points and the bars with their lengths.
+      linkage: { ...m.description, name: m.description.name || m.name, points: m.points, bars: m.bars },
+      // As written (the editor starts from it): the drawn points, the given lengths.
+      description: m.description,
+      plantNoise: m.plantNoise,
+      dofs: m.dofs,
+      sensorSets: Object.fromEntries(m.sensorSets.map((x) => [x.name, x.sensors])),
+    }));
   const sensorSets = p.sensorSets.map((s) => ({ name: s.name, label: s.label, text: s.help }));
   const sensorKinds = p.sensorKinds.map((k) => ({ kind: k.kind, label: k.label, unit: k.unit, std: k.defaultStd, fields: k.fields }));
   /** @type {MethodMeta[]} */
