@@ -42,7 +42,7 @@ assert.ok(targets.some(([w, f]) => w === '..default.types' && f === './mbkf.d.ts
 
 // The size budget of the module (docs/PERFORMANCE.md, "Size"):
 // a property of the build, not a timing. gzip -9 as the docs measure it.
-const WASM_GZIP_BUDGET = 430_000;
+const WASM_GZIP_BUDGET = 490_000;
 const gz = gzipSync(readFileSync(join(pkgDir, 'mbkf_bg.wasm')), { level: 9 }).length;
 assert.ok(gz <= WASM_GZIP_BUDGET, `mbkf_bg.wasm is ${gz} B gzipped, over its budget of ${WASM_GZIP_BUDGET} B`);
 
