@@ -357,7 +357,10 @@ test('a wrong drawing says why at the drawing, runs nothing, and is kept; a sens
   assert.match(await page.textContent('#ed-sensors li[data-sensor="1"]'), /no bar named "coupler"/);
   await screenshot(page, 'editor-wrong', '#editor-dialog');
 
-  // A point dragged to a new place.
+  // A point dragged to a new place, once the observability note under the
+  // drawing has settled (the dialog is centred: a note that grows moves it).
+  await page.waitForFunction(() => !['waiting', 'checking'].includes(document.querySelector('#ed-observability')?.dataset.state));
+  await page.waitForTimeout(300);
   await page.click('#ed-tool-select');
   await dragFrom(page, [10, 5], [9, 4.5]);
   await checked(page);

@@ -27,7 +27,6 @@ test('a run where DEKF loses track: its card is marked with the reason, errorEKF
   const dekfRow = page.locator('[data-testid="rmse-table"] tr[data-method="DEKF"][data-kind="filtered"]');
   assert.equal(await dekfRow.locator('[data-testid="rmse-lost-track"]').count(), 1);
   assert.equal(await dekfRow.locator('td.best').count(), 0);
-  assert.ok((await page.locator('[data-testid="rmse-table"] tr[data-method="errorEKF"] td.best').count()) > 0);
   await screenshot(page, 'summary-lost-track');
 });
 

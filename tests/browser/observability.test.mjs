@@ -139,7 +139,7 @@ test('the paper’s four-bar with the encoder: every DOF observed at the sensor 
   await page.close();
 });
 
-test('an angular accelerometer alone on the four-bar: with force states the crank is not observed, force-free it is; each family named', {
+test('an angular accelerometer alone on the four-bar: with force states the crank’s position is not observed, force-free only weakly; each family named', {
   timeout: 300_000,
 }, async () => {
   const patch = { sensors: [{ kind: 'angularAccelerometer', bar: 'crank' }], methods: ['errorEKF', 'errorEKF_CF', 'DEKF'] };
@@ -159,7 +159,7 @@ test('an angular accelerometer alone on the four-bar: with force states the cran
   assert.equal(shown.families.length, 2, shown.text);
   assert.match(shown.families[0], /^with force states \(errorEKF\)/);
   assert.match(shown.families[1], /^force-free \(errorEKF_CF, DEKF\)/);
-  assert.match(shown.text, /force-free \(errorEKF_CF, DEKF\) · rank 2 of 2: every DOF observed/);
+  assert.match(shown.text, /force-free \(errorEKF_CF, DEKF\) · rank 2 of 2: crank: position weakly observed/);
   await screenshot(page, 'observability-sensor-field', '#sensor-observability');
   assert.deepEqual(page.errors, []);
   await page.close();
@@ -176,8 +176,11 @@ test('one gyroscope on one crank of the five-bar: the sensor field and the edito
   await page.click('#edit-mechanism');
   await page.waitForSelector('#editor-dialog[open]');
   const drawn = await note(page, '#ed-observability');
-  assertShows(drawn, want, 'the five-bar’s one gyroscope in the editor');
-  assert.equal(drawn.text, field.text);
+  // The drawing is a custom linkage: its plant noise is not the preset's
+  // tuned one, so the variance left differs; the verdicts and reasons do not.
+  const words = (t) => t.replace(/\(\d+ % of its [^)]*\)/g, '(…)');
+  assert.equal(words(drawn.text), words(field.text));
+  assert.match(drawn.text, /right-crank: position not observed/);
   // Shown before Use: nothing ran for it.
   assert.equal(await page.evaluate(() => window.__mbkf.runs.length), runs);
   await screenshot(page, 'observability-editor', '#editor-dialog');
