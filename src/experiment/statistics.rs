@@ -430,13 +430,16 @@ fn whiteness(evaluated: &[Vec<f64>]) -> (Whiteness, Vec<Option<Periodogram>>) {
 /// Squared errors and their counts per quantity (position, velocity,
 /// acceleration, force) and DOF: a series the data never knows has a count
 /// of 0 and an RMSE of NaN.
-struct ErrorSums {
+/// The streaming observer keeps one per method too
+/// (`readings::live`).
+#[derive(Debug, Clone)]
+pub(crate) struct ErrorSums {
     sq: [Vec<f64>; 4],
     counted: [Vec<usize>; 4],
 }
 
 impl ErrorSums {
-    fn new(g: usize) -> Self {
+    pub(crate) fn new(g: usize) -> Self {
         Self {
             sq: std::array::from_fn(|_| vec![0.0; g]),
             counted: std::array::from_fn(|_| vec![0; g]),
@@ -452,6 +455,17 @@ impl ErrorSums {
         force: Option<&[f64]>,
         nd: usize,
     ) {
+        self.add_against(|quantity, i| data.truth(k, quantity, i), s, force, nd);
+    }
+
+    /// The estimate against `truth(quantity, dof)` (NaN: not known).
+    pub(crate) fn add_against(
+        &mut self,
+        truth: impl Fn(usize, usize) -> f64,
+        s: &MotionState,
+        force: Option<&[f64]>,
+        nd: usize,
+    ) {
         for i in 0..self.sq[0].len() {
             let estimate = [
                 s.q[nd + i],
@@ -460,7 +474,7 @@ impl ErrorSums {
                 force.map_or(f64::NAN, |f| f[i]),
             ];
             for (quantity, x) in estimate.into_iter().enumerate() {
-                let truth = data.truth(k, quantity, i);
+                let truth = truth(quantity, i);
                 if !truth.is_nan() {
                     let e = x - truth;
                     self.sq[quantity][i] += e * e;
@@ -470,7 +484,7 @@ impl ErrorSums {
         }
     }
 
-    fn rmse(&self, method: Method) -> Rmse {
+    pub(crate) fn rmse(&self, method: Method) -> Rmse {
         let rms = |q: usize| -> Vec<f64> {
             self.sq[q]
                 .iter()

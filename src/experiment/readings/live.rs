@@ -17,10 +17,10 @@ use crate::error::{Error, Result};
 use crate::experiment::assembly::initial_state;
 use crate::experiment::checked::CheckedScenario;
 use crate::experiment::columns::{history_columns, Column, Quantity, Series};
-use crate::experiment::levels::Level;
 use crate::experiment::result::Rmse;
 use crate::experiment::run::{new_observer, observer_options, Labels};
 use crate::experiment::scenario::MAX_STEPS;
+use crate::experiment::statistics::ErrorSums;
 use crate::observers::{Method, Observer};
 use serde::Serialize;
 
@@ -58,13 +58,6 @@ pub struct LiveMethod {
     pub rmse: Rmse,
 }
 
-/// Squared errors per quantity and DOF, and how many were added.
-#[derive(Debug, Clone)]
-struct Sums {
-    sq: [Vec<f64>; 4],
-    counted: [Vec<usize>; 4],
-}
-
 /// The streaming observer of a scenario's methods.
 pub struct Live {
     setup: CheckedScenario,
@@ -83,7 +76,7 @@ pub struct Live {
     replaced: usize,
     rows: usize,
     skipped: usize,
-    sums: Vec<Sums>,
+    sums: Vec<ErrorSums>,
     p_diag: Vec<f64>,
     failed: Option<Error>,
 }
@@ -110,10 +103,7 @@ impl Live {
                 _ => true,
             })
             .collect();
-        let zeros = Sums {
-            sq: std::array::from_fn(|_| vec![0.0; g]),
-            counted: std::array::from_fn(|_| vec![0; g]),
-        };
+        let zeros = ErrorSums::new(g);
         Ok(Self {
             clock: Clock::new(setup.scenario.dt, MAX_STEPS),
             sums: vec![zeros; observers.len()],
@@ -295,7 +285,7 @@ impl Live {
                     return Err(e);
                 }
                 if k >= warmup_step && here {
-                    sums.add(obs, &self.truth, nd);
+                    sums.add_against(|q, i| self.truth[4 * i + q], obs.state(), obs.force(), nd);
                 }
             }
             self.fill_row(k, here);
@@ -371,56 +361,5 @@ fn method_value(
         Quantity::PlantNoise => obs.plant_noise()[i],
         Quantity::Psi => obs.psi()[i],
         Quantity::Covariance => p_diag[i],
-    }
-}
-
-impl Sums {
-    /// The estimate of `obs` against `truth` (per `layout.truth` column).
-    fn add(&mut self, obs: &Observer, truth: &[f64], nd: usize) {
-        let s = obs.state();
-        let force = obs.force();
-        for i in 0..self.sq[0].len() {
-            let estimate = [
-                s.q[nd + i],
-                s.qd[nd + i],
-                s.qdd[nd + i],
-                force.map_or(f64::NAN, |f| f[i]),
-            ];
-            for (quantity, x) in estimate.into_iter().enumerate() {
-                let t = truth[4 * i + quantity];
-                if !t.is_nan() {
-                    let e = x - t;
-                    self.sq[quantity][i] += e * e;
-                    self.counted[quantity][i] += 1;
-                }
-            }
-        }
-    }
-
-    fn rmse(&self, method: Method) -> Rmse {
-        let rms = |q: usize| -> Vec<f64> {
-            self.sq[q]
-                .iter()
-                .zip(&self.counted[q])
-                .map(|(s, &c)| {
-                    if c > 0 {
-                        (s / c as f64).sqrt()
-                    } else {
-                        f64::NAN
-                    }
-                })
-                .collect()
-        };
-        Rmse {
-            position: rms(0),
-            velocity: rms(1),
-            acceleration: rms(2),
-            force: rms(3),
-            not_estimated: if method.spec().estimates_force {
-                vec![]
-            } else {
-                vec![Level::Force]
-            },
-        }
     }
 }
