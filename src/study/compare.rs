@@ -24,6 +24,17 @@ use crate::study::{mechanism_name, sensors_name, PAPER_HISTORY_POINTS};
 use crate::trust::lost_track::LostTrack;
 use serde::Serialize;
 
+/// The columns of a table of run events (a failure, a lost track): where,
+/// which method and seed, when, and why.
+pub const RUN_EVENT_COLUMNS: [&str; 6] = [
+    "mechanism",
+    "sensors",
+    "method",
+    "seed",
+    "time (s)",
+    "reason",
+];
+
 /// What the comparison runs: the product of these.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompareSpec {
@@ -271,17 +282,7 @@ impl ObserverComparison {
         if body.is_empty() {
             return String::new();
         }
-        let header: Vec<String> = [
-            "mechanism",
-            "sensors",
-            "method",
-            "seed",
-            "time (s)",
-            "reason",
-        ]
-        .iter()
-        .map(|h| h.to_string())
-        .collect();
+        let header: Vec<String> = RUN_EVENT_COLUMNS.iter().map(|h| h.to_string()).collect();
         let mut out = String::from(
             "\n## Lost track\n\nThese methods completed but their estimates left the mechanism (docs/ALGORITHMS.md, \"Lost track\"): the seeds below are left out of their rows' figures, which are over the seeds where they kept track (a row without any says \"lost track\"), and a lost method is no candidate for the best observer.\n\n",
         );

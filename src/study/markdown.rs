@@ -513,17 +513,10 @@ pub fn compare_markdown(c: &crate::study::compare::ObserverComparison) -> String
     out.push_str(&c.lost_track_markdown());
     if !c.failures.is_empty() {
         out.push_str("\n## Failures\n\n");
-        let header: Vec<String> = [
-            "mechanism",
-            "sensors",
-            "method",
-            "seed",
-            "time (s)",
-            "reason",
-        ]
-        .iter()
-        .map(|h| h.to_string())
-        .collect();
+        let header: Vec<String> = crate::study::compare::RUN_EVENT_COLUMNS
+            .iter()
+            .map(|h| h.to_string())
+            .collect();
         let body: Vec<Vec<String>> = c
             .failures
             .iter()
