@@ -4,8 +4,8 @@
 // validation are shown at the field whose path they name.
 import { h, replace } from './dom.js';
 import { clone, defaultWarmup, getPath, setPath, isObject } from './scenario.js';
-import { linkageOf, barLength, elementsOf } from './meta.js';
-import { unit as fmtUnit } from './format.js';
+import { linkageOf, barLength, elementsOf, dofKindsOf } from './meta.js';
+import { unit as fmtUnit, asDofsUnit, dofUnits } from './format.js';
 import { parseNumber, show } from './number.js';
 import { sensorList } from './sensor-list.js';
 import { glossaryButton, termOfField } from './glossary.js';
@@ -37,6 +37,16 @@ export class Controls {
 
   get linkage() {
     return linkageOf(this.meta, this.scenario.mechanism);
+  }
+
+  /**
+   * A scenario field's unit as the core writes it for angle DOFs (the
+   * initial-angle error in rad, the torque in N m, the plant noise in
+   * rad²/s⁴) in the units of the mechanism's DOFs (m, N, m²/s⁴ for a
+   * slider's); units without rad or N m are unchanged.
+   */
+  dofUnit(unit) {
+    return asDofsUnit(unit, dofKindsOf(this.meta, this.scenario.mechanism));
   }
 
   /** Replaces the scenario and rebuilds the form. */
@@ -84,7 +94,7 @@ export class Controls {
     const p = spec ?? this.params.get(path) ?? {};
     optional ??= p.optional && p.default == null;
     label ??= p.label ?? path;
-    unit ??= p.unit;
+    unit ??= this.dofUnit(p.unit);
     help ??= p.help;
     integer ??= p.integer;
     const inputId = id ?? `f-${path.replace(/[^a-zA-Z0-9]+/g, '-')}`;
@@ -546,5 +556,7 @@ function describeLinkage(mech) {
   const n = l.dofs?.length ?? 0;
   const bars = (l.bars ?? []).map((b) => `${b.name} ${show(barLength(l, b))} m, ${show(b.mass)} kg`).join('; ');
   const bodies = (l.bodies ?? []).map((b) => `${b.name} (${(b.points ?? []).join('-')}) ${show(b.mass)} kg`).join('; ');
-  return `${n} DOF (${(l.dofs ?? []).map((d) => `${d.bar} angle`).join(', ')}), moved by gravity alone. Bars: ${bars}.${bodies ? ` Bodies: ${bodies}.` : ''}`;
+  const dofs = (l.dofs ?? []).map((d) => (d.slider ? `${d.slider} ${dofUnits('slider').quantity}` : `${d.bar} ${dofUnits('angle').quantity}`));
+  const sliders = (l.sliders ?? []).map((x) => `${x.name} (${show(x.mass ?? 0)} kg) on ${x.bar != null ? `the bar ${x.bar}` : 'a fixed guide'}`).join('; ');
+  return `${n} DOF (${dofs.join(', ')}), moved by gravity alone. Bars: ${bars}.${bodies ? ` Bodies: ${bodies}.` : ''}${sliders ? ` Sliders: ${sliders}.` : ''}`;
 }

@@ -1,5 +1,6 @@
 // Results as files: CSV (histories, summary) and JSON. Pure functions with
 // no DOM, so that the worker can format large files off the main thread.
+import { asDofUnit } from './format.js';
 
 /** The marker of a level a method does not estimate (levels.js; no DOM import here). */
 const NOT_ESTIMATED = 'not estimated';
@@ -33,16 +34,18 @@ export function historyCsv(result, columns) {
 
 /**
  * RMSE, whiteness and cost of each method, long format. `levels`: the
- * API's presets().levels, each {key, unit}, in the tables' order.
+ * API's presets().levels, each {key, unit}, in the tables' order; each
+ * DOF's row in its own unit (labels.dofKinds: m and N for a slider).
  */
 export function summaryCsv(result, levels) {
   const { labels, methods } = result;
+  const unitOf = (unit, i) => asDofUnit(unit, labels.dofKinds?.[i]);
   const rows = [csvRow(['section', 'method', 'item', 'quantity', 'value', 'unit'])];
   for (const m of methods) {
     for (const { key, unit } of levels) {
       // A level the method does not estimate: "not estimated" for each DOF.
       const values = m.rmse[key] === NOT_ESTIMATED ? labels.dofs.map(() => NOT_ESTIMATED) : (m.rmse[key] ?? []);
-      values.forEach((v, i) => rows.push(csvRow(['rmse', m.method, labels.dofs[i], key, v, unit])));
+      values.forEach((v, i) => rows.push(csvRow(['rmse', m.method, labels.dofs[i], key, v, unitOf(unit, i)])));
     }
     labels.sensors.forEach((s, j) => {
       rows.push(csvRow(['innovation', m.method, s, 'lag-1 autocorrelation', m.innovation.lag1Autocorrelation[j], '']));
@@ -54,7 +57,7 @@ export function summaryCsv(result, levels) {
       for (const { key, unit } of levels) {
         const v = m.smoothed.rmse[key];
         const values = v === NOT_ESTIMATED ? labels.dofs.map(() => NOT_ESTIMATED) : (v ?? []);
-        values.forEach((x, i) => rows.push(csvRow(['smoothed rmse', m.method, labels.dofs[i], key, x, unit])));
+        values.forEach((x, i) => rows.push(csvRow(['smoothed rmse', m.method, labels.dofs[i], key, x, unitOf(unit, i)])));
       }
     }
     rows.push(csvRow(['cost', m.method, 'observer', 'time', m.observerSeconds, 's']));

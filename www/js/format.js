@@ -32,3 +32,34 @@ export function seconds(s) {
 
 /** Unit strings as the API writes them ("m/s^2") in typographic form. */
 export const unit = (u) => (u ?? '').replace(/\^2/g, '²').replace(/\^3/g, '³').replace(/\^4/g, '⁴').replace(/\^-1/g, '⁻¹');
+
+// A DOF's units follow its kind (docs/ALGORITHMS.md, "Sliders"): a bar's
+// angle or a slider's displacement along its fixed guide. The core writes
+// the units of the per-DOF fields and levels for an angle DOF (presets():
+// its levels, parameters and methods); asDofUnit turns them into a DOF's.
+const DOF_UNITS = {
+  angle: { quantity: 'angle', position: 'rad', velocity: 'rad/s', acceleration: 'rad/s²', force: 'N m' },
+  slider: { quantity: 'displacement', position: 'm', velocity: 'm/s', acceleration: 'm/s²', force: 'N' },
+};
+
+/** What a DOF of `kind` ("angle", the default, or "slider") is called and its units at the four levels. */
+export const dofUnits = (kind) => DOF_UNITS[kind] ?? DOF_UNITS.angle;
+
+/**
+ * A unit the core writes for an angle DOF ("rad", "rad^2/s^4", "N m s/rad",
+ * "N m") in the units of a DOF of `kind` ("m", "m^2/s^4", "N s/m", "N"
+ * for a slider); unchanged for an angle.
+ */
+export function asDofUnit(angleUnit, kind) {
+  const u = dofUnits(kind);
+  return (angleUnit ?? '').replace(/N m/g, u.force).replace(/rad/g, u.position);
+}
+
+/**
+ * The same for several DOFs under one heading: the one unit when they
+ * share it, else each DOF's in their order ("rad, m").
+ */
+export function asDofsUnit(angleUnit, kinds) {
+  const units = (kinds?.length ? kinds : ['angle']).map((k) => asDofUnit(angleUnit, k));
+  return units.every((u) => u === units[0]) ? units[0] : units.join(', ');
+}

@@ -24,22 +24,19 @@
 /** The page's view of `presets()` and the other metadata calls (worker.js `meta`). */
 export function normalizeMeta(raw) {
   const p = raw.presets;
-  // The page neither draws nor edits sliders yet, nor shows a slider DOF's
-  // metres (docs/PLAYGROUND.md, "Use it"): the slider presets stay in the
-  // CLI and npm until it does.
-  const mechanisms = p.mechanisms
-    .filter((m) => !m.description.sliders?.length)
-    .map((m) => ({
-      name: m.name,
-      label: m.label ?? m.name,
-      // For drawing: the description with the assembled points and the bars with their lengths.
-      linkage: { ...m.description, name: m.description.name || m.name, points: m.points, bars: m.bars },
-      // As written (the editor starts from it): the drawn points, the given lengths.
-      description: m.description,
-      plantNoise: m.plantNoise,
-      dofs: m.dofs,
-      sensorSets: Object.fromEntries(m.sensorSets.map((x) => [x.name, x.sensors])),
-    }));
+  const mechanisms = p.mechanisms.map((m) => ({
+    name: m.name,
+    label: m.label ?? m.name,
+    // For drawing: the description with the assembled points and the bars with their lengths.
+    linkage: { ...m.description, name: m.description.name || m.name, points: m.points, bars: m.bars },
+    // As written (the editor starts from it): the drawn points, the given lengths.
+    description: m.description,
+    plantNoise: m.plantNoise,
+    dofs: m.dofs,
+    // Each DOF's kind, "angle" or "slider" (its units: format.js dofUnits).
+    dofKinds: m.dofKinds ?? m.dofs.map(() => 'angle'),
+    sensorSets: Object.fromEntries(m.sensorSets.map((x) => [x.name, x.sensors])),
+  }));
   const sensorSets = p.sensorSets.map((s) => ({ name: s.name, label: s.label, text: s.help }));
   const sensorKinds = p.sensorKinds.map((k) => ({ kind: k.kind, label: k.label, unit: k.unit, std: k.defaultStd, fields: k.fields }));
   /** @type {MethodMeta[]} */
@@ -116,8 +113,21 @@ export function bodyShape(b) {
   return 'outline';
 }
 
-/** Names of the DOF bars ("cranks") of a linkage. */
-export const dofBars = (l) => (l?.dofs ?? []).map((d) => d.bar);
+/**
+ * Each DOF's kind ("angle" or "slider") of a scenario's mechanism, before
+ * any run: a preset's from the core, a description's from its DOFs (a
+ * slider DOF names its `slider`).
+ */
+export function dofKindsOf(meta, mechanism) {
+  if (mechanism != null && typeof mechanism === 'object') return (mechanism.dofs ?? []).map((d) => (d.slider ? 'slider' : 'angle'));
+  return meta.mechanisms.find((m) => m.name === mechanism)?.dofKinds ?? [];
+}
+
+/** Each DOF's kind in a run's labels (`dofKinds`, absent when every DOF is an angle). */
+export const resultDofKinds = (labels) => (labels?.dofs ?? []).map((_, i) => labels.dofKinds?.[i] ?? 'angle');
+
+/** Names of the DOFs' elements of a linkage: a DOF's bar ("crank"), or a slider DOF's slider. */
+export const dofBars = (l) => (l?.dofs ?? []).map((d) => d.bar || d.slider);
 
 /** A preset's named sensor set as the core expands it (presets()), or null. */
 export const presetSensorSet = (meta, mechanism, set) => meta.mechanisms.find((m) => m.name === mechanism)?.sensorSets[set] ?? null;

@@ -63,7 +63,7 @@ export function perMethodField(controls, path, options) {
   const rows = names.map((m) =>
     controls.numberField(`${path}.${m}`, {
       label: m,
-      unit: path === 'filter.plantNoise' ? methodMeta(controls.meta, m)?.plantNoiseUnit || p.unit : p.unit,
+      unit: controls.dofUnit(path === 'filter.plantNoise' ? methodMeta(controls.meta, m)?.plantNoiseUnit || p.unit : p.unit),
       help: methodsOf(path, s).includes(m) ? '' : `${m} is not a method of this scenario: remove it or add the method.`,
       optional: true,
       placeholder: 'default',

@@ -2,9 +2,10 @@
 // (the levels and their units from the core, presets().levels) and the
 // observer's time.
 import { h, $, replace } from './dom.js';
-import { num, seconds } from './format.js';
+import { num, seconds, asDofUnit, asDofsUnit } from './format.js';
 import { state, subscribe } from './state.js';
 import { levelValues, valueCell } from './levels.js';
+import { resultDofKinds } from './meta.js';
 
 /** The unit of a method's plant noise, from the core's methods table. */
 function unitOf(method) {
@@ -20,6 +21,8 @@ function renderSummary() {
   const r = state.result;
   const strip = $('#summary');
   const dofs = r.labels.dofs;
+  // Each DOF's units by its kind (format.js asDofUnit): rad or m, N m or N.
+  const kinds = resultDofKinds(r.labels);
   const many = dofs.length > 1;
   strip.classList.toggle('many', many);
   const parallel = (r.workers ?? 1) > 1;
@@ -67,7 +70,7 @@ function renderSummary() {
                     attrs: { 'data-testid': i === 0 ? `rmse-${key}` : null },
                   }),
                 ),
-                h('td', { class: 'unit', text: unit }),
+                h('td', { class: 'unit', text: asDofsUnit(unit, kinds) }),
               ),
             ),
           ),
@@ -81,13 +84,13 @@ function renderSummary() {
           ? h('div', {
               class: 'method-cost',
               'data-testid': 'plant-noise',
-              text: `plant noise ${num(m.plantNoise[0], 3)} ${unitOf(m.method)}`,
+              text: `plant noise ${num(m.plantNoise[0], 3)} ${asDofUnit(unitOf(m.method), kinds[0])}`,
             })
           : null,
         // The smoother's force RMSE (its position RMSE for a method without
         // force states), next to the filtered ones above; every level is in
         // the Accuracy view.
-        m.smoothed ? smoothedLine(m, dofs) : null,
+        m.smoothed ? smoothedLine(m, dofs, kinds) : null,
         // What a method that enforces the constraints as measurements
         // leaves of them (docs/API.md, constraintResidual).
         m.constraintResidual
@@ -145,11 +148,11 @@ function flagLines(m) {
 }
 
 /** One line: the smoothed RMSE at the force level (or position, for a method that does not estimate the force). */
-function smoothedLine(m, dofs) {
+function smoothedLine(m, dofs, kinds) {
   const force = levelValues(m.smoothed.rmse, 'force');
   const key = force ? 'force' : 'position';
   const values = force ?? levelValues(m.smoothed.rmse, 'position') ?? [];
-  const unit = state.meta.levels.find((l) => l.key === key)?.unit ?? '';
+  const unit = asDofsUnit(state.meta.levels.find((l) => l.key === key)?.unit ?? '', kinds);
   const text = values.map((v, i) => `${dofs.length > 1 ? `${dofs[i].replace(/-crank$/, '')} ` : ''}${num(v, 3)}`).join(', ');
   return h('div', {
     class: 'method-cost smoothed-line',

@@ -7,9 +7,10 @@
 import { h, replace } from './dom.js';
 import { CancelledError, WasmWorker, poolSize } from './api.js';
 import { clone, isObject } from './scenario.js';
-import { num, unit as fmtUnit, seconds } from './format.js';
+import { num, unit as fmtUnit, seconds, asDofsUnit } from './format.js';
 import { controls, formIssues, state, subscribe } from './state.js';
 import { loadScenario } from './form.js';
+import { dofKindsOf } from './meta.js';
 
 /**
  * `methods` in at most `n` groups, one tuning on a worker each. Each
@@ -89,14 +90,14 @@ export function startTuning(scenario, { size = poolSize(), onProgress } = {}) {
   };
 }
 
-/** How a field's search ended: its value with its unit. */
-const valueText = (f) => (f ? `${num(f.chosen, 3)} ${fmtUnit(f.unit)}` : '–');
+/** How a field's search ended: its value with its unit, in the units of DOFs of `kinds` (m²/s⁴ for a slider's). */
+const valueText = (f, kinds) => (f ? `${num(f.chosen, 3)} ${fmtUnit(asDofsUnit(f.unit, kinds))}` : '–');
 
 /** The judged score on the judging seeds: mean ± std (1: as good as the scenario's own values). */
 const judgedText = (m) => (m.judgedScore ? `${num(m.judgedScore.mean, 3)} ± ${num(m.judgedScore.std, 2)}` : '–');
 
-/** The result's table: method, the values chosen, the judged score. */
-export function tuningTable(t) {
+/** The result's table: method, the values chosen, the judged score; `kinds`: the tuned mechanism's DOF kinds. */
+export function tuningTable(t, kinds = []) {
   const anyReading = t.methods.some((m) => m.readingTime);
   return h(
     'table',
@@ -124,8 +125,8 @@ export function tuningTable(t) {
           'tr',
           { 'data-method': m.method },
           h('td', { text: m.method }),
-          h('td', { text: valueText(m.plantNoise) }),
-          anyReading ? h('td', { text: valueText(m.readingTime) }) : null,
+          h('td', { text: valueText(m.plantNoise, kinds) }),
+          anyReading ? h('td', { text: valueText(m.readingTime, kinds) }) : null,
           h('td', { text: judgedText(m) }),
         ),
       ),
@@ -204,7 +205,7 @@ export class TunePanel {
     try {
       const t = await this.job.done;
       this.last = t;
-      replace(this.result, tuningTable(t));
+      replace(this.result, tuningTable(t, dofKindsOf(state.meta, scenario.mechanism)));
       const took = `Tuned in ${t.runs} runs (${seconds((performance.now() - t0) / 1000)})`;
       // Text typed meanwhile that does not parse would be lost by a reload of the form: it waits for Apply.
       if (state.local.length) {

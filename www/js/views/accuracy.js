@@ -4,8 +4,8 @@ import { h, replace } from '../dom.js';
 import { card, barChart, ChartSet, methodColor } from '../plot.js';
 import { num } from '../format.js';
 import { segmented } from './common.js';
-import { sensorUnit } from '../meta.js';
-import { unit as fmtUnit } from '../format.js';
+import { resultDofKinds } from '../meta.js';
+import { unit as fmtUnit, asDofUnit, asDofsUnit } from '../format.js';
 import { levelValues, notEstimatedBy, valueCell } from '../levels.js';
 
 export const accuracyView = {
@@ -16,6 +16,7 @@ export const accuracyView = {
     const dofs = result.labels.dofs;
     const methods = result.methods;
     const smoothed = methods.some((m) => m.smoothed);
+    const kinds = resultDofKinds(result.labels);
     let log = false;
     const grid = h('div', { class: 'plot-grid four' });
     const charts = new ChartSet();
@@ -59,6 +60,7 @@ export const accuracyView = {
       grid.replaceChildren();
       for (const level of ctx.meta.levels) {
         const title = `${level.label} RMSE`;
+        const unit = asDofsUnit(level.unit, kinds);
         // The methods that estimate this level (a force-free observer has no force bar).
         const shown = methods.filter((m) => levelValues(m.rmse, level.key) != null);
         const missing = methods.filter((m) => levelValues(m.rmse, level.key) == null).map((m) => m.method);
@@ -70,7 +72,7 @@ export const accuracyView = {
             ? [filtered, { label: `${m.method} smoothed`, color: methodColor(m.method), fill: `${methodColor(m.method)}55`, dash: [4, 3], values: sm }]
             : [filtered];
         });
-        const { card: c, body, setPng } = card(title, { subtitle: `${level.unit}${missing.length ? ` · ${notEstimatedBy(missing.join(', '))}` : ''}` });
+        const { card: c, body, setPng } = card(title, { subtitle: `${unit}${missing.length ? ` · ${notEstimatedBy(missing.join(', '))}` : ''}` });
         grid.append(c);
         if (!shown.length) {
           body.append(h('p', { class: 'empty-view', text: `${level.label}: ${notEstimatedBy(missing.join(', '))}.` }));
@@ -81,7 +83,7 @@ export const accuracyView = {
             categories: dofs,
             series: bars.map(({ label, color, fill, dash }) => ({ label, color, fill, dash })),
             values: bars.map((b) => dofs.map((_, i) => b.values[i])),
-            yLabel: `RMSE (${level.unit})`,
+            yLabel: `RMSE (${unit})`,
             height: 230,
             title,
             log,
@@ -96,10 +98,16 @@ export const accuracyView = {
   },
 };
 
-/** For scale: the noise of the sensors the observers read. */
-function noiseNote({ result, meta }) {
+/**
+ * For scale: the noise of the sensors the observers read, in each one's
+ * unit as the run labels it (an encoder on a slider DOF reads metres).
+ */
+function noiseNote({ result }) {
   const seen = new Map();
-  for (const s of result.sensors) if (!seen.has(s.kind)) seen.set(s.kind, `${s.kind} σ = ${num(s.std, 4)} ${fmtUnit(sensorUnit(meta, s.kind))}`);
+  result.sensors.forEach((s, j) => {
+    const key = `${s.kind} ${result.labels.sensorUnits[j]}`;
+    if (!seen.has(key)) seen.set(key, `${s.kind} σ = ${num(s.std, 4)} ${fmtUnit(result.labels.sensorUnits[j])}`);
+  });
   return seen.size ? ` For scale, the sensor noise: ${[...seen.values()].join(', ')}.` : '';
 }
 
@@ -111,6 +119,9 @@ function noiseNote({ result, meta }) {
  */
 export function rmseTable(result, levels) {
   const dofs = result.labels.dofs;
+  const kinds = resultDofKinds(result.labels);
+  // A linkage with angle and slider DOFs: each DOF's column says its unit.
+  const mixed = new Set(kinds).size > 1;
   const cols = levels.flatMap((l) => dofs.map((d, i) => ({ l, d, i })));
   // A method that lost track keeps its row but never takes the bold: its
   // figures are not a ranking (docs/ALGORITHMS.md, "Lost track").
@@ -137,13 +148,13 @@ export function rmseTable(result, levels) {
         'tr',
         {},
         h('th', { rowspan: dofs.length > 1 ? 2 : 1, text: 'method' }),
-        levels.map((l) => h('th', { colspan: dofs.length, text: `${l.label} (${l.unit})` })),
+        levels.map((l) => h('th', { colspan: dofs.length, text: mixed ? l.label : `${l.label} (${asDofsUnit(l.unit, kinds)})` })),
       ),
       dofs.length > 1
         ? h(
             'tr',
             {},
-            cols.map(({ d }) => h('th', { text: d })),
+            cols.map(({ l, d, i }) => h('th', { text: mixed ? `${d} (${asDofUnit(l.unit, kinds[i])})` : d })),
           )
         : null,
     ),

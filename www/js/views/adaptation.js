@@ -3,8 +3,8 @@
 // methods, constant for the errorEKF).
 import { h, replace } from '../dom.js';
 import { card, lineChart, ChartSet, SyncGroup, methodColor } from '../plot.js';
-import { methodMeta } from '../meta.js';
-import { unit as fmtUnit } from '../format.js';
+import { methodMeta, resultDofKinds } from '../meta.js';
+import { unit as fmtUnit, asDofUnit } from '../format.js';
 import { timeDecor, emptyNote } from './common.js';
 
 const DASHES = [undefined, [6, 3], [2, 3], [8, 3, 2, 3]];
@@ -79,9 +79,12 @@ export const adaptationView = {
     // plantNoiseUnit): one chart per unit, never two units on one axis.
     const unitOf = (m) => methodMeta(ctx.meta, m.method)?.plantNoiseUnit || 'rad^2/s^4';
     const units = [...new Set(hist.methods.map(unitOf))];
+    const kinds = resultDofKinds(result.labels);
     for (let i = 0; i < g; i++)
       for (const u of units) {
-        const title = `Plant noise · ${dofs[i]}${units.length > 1 ? ` · ${fmtUnit(u)}` : ''}`;
+        // In DOF i's units: m²/s⁴ for a slider DOF.
+        const shown = fmtUnit(asDofUnit(u, kinds[i]));
+        const title = `Plant noise · ${dofs[i]}${units.length > 1 ? ` · ${shown}` : ''}`;
         const { card: c, body, setPng } = card(title, { subtitle: 'log scale' });
         grid.append(c);
         const series = [];
@@ -97,7 +100,7 @@ export const adaptationView = {
             columns: cols,
             series,
             xLabel: 'time (s)',
-            yLabel: `plant noise (${fmtUnit(u)})`,
+            yLabel: `plant noise (${shown})`,
             height: 230,
             group,
             decorate,

@@ -7,6 +7,8 @@ import { card, lineChart, ChartSet, SyncGroup, TRUTH_COLOR, MODEL_COLOR, methodC
 import { timeDecor, segmented, emptyNote } from './common.js';
 import { levelValues, notEstimatedBy } from '../levels.js';
 import { glossaryButton } from '../glossary.js';
+import { resultDofKinds } from '../meta.js';
+import { asDofUnit, dofUnits } from '../format.js';
 
 export const historiesView = {
   id: 'histories',
@@ -15,6 +17,7 @@ export const historiesView = {
     const { result } = ctx;
     const hist = result.history;
     const dofs = result.labels.dofs;
+    const kinds = resultDofKinds(result.labels);
     const charts = new ChartSet();
     let mode = 'values';
     const grid = h('div', { class: 'plot-grid' });
@@ -85,7 +88,7 @@ export const historiesView = {
       const decorate = timeDecor(result.scenario);
       const missing = [];
       dofs.forEach((dof, i) => {
-        if (dofs.length > 1) grid.append(h('h2', { class: 'grid-heading', text: `DOF ${i + 1}: ${dof} angle` }));
+        if (dofs.length > 1) grid.append(h('h2', { class: 'grid-heading', text: `DOF ${i + 1}: ${dof} ${dofUnits(kinds[i]).quantity}` }));
         for (const level of ctx.meta.levels) {
           // Recorded readings may give no truth at this level (observeReadings: empty arrays).
           const truth = hist.truth[level.key]?.[i]?.length ? hist.truth[level.key][i] : null;
@@ -142,7 +145,7 @@ export const historiesView = {
               columns: cols,
               series,
               xLabel: 'time (s)',
-              yLabel: `${level.key}${errors ? ' error' : ''} (${level.unit})`,
+              yLabel: `${level.key}${errors ? ' error' : ''} (${asDofUnit(level.unit, kinds[i])})`,
               height: 210,
               group,
               decorate,

@@ -4,9 +4,11 @@
 import { h, replace, download } from '../dom.js';
 import { TRUTH_COLOR, MODEL_COLOR, methodColor } from '../plot.js';
 import { linkageOf, barLength, elementsOf } from '../meta.js';
-import { num, fixed } from '../format.js';
+import { fixed } from '../format.js';
 import { methodDash } from '../palette.js';
 import { sensorLook } from '../sensor-kinds.js';
+import { slidersOf, guideTravel, drawGuide, drawBlock, screenAngle } from './mechanism-sliders.js';
+import { readoutTable } from './mechanism-readout.js';
 
 const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 5, 10];
 
@@ -46,6 +48,7 @@ export const mechanismView = {
     });
     const fixedPts = new Map(linkage.points.filter((p) => p.fixed).map((p) => [p.name, [p.x, p.y]]));
     const sensors = result.sensors; // as the core expanded the scenario's set
+    const sliders = slidersOf(linkage);
 
     const pointAt = (coords, name, k) => {
       const f = fixedPts.get(name);
@@ -72,6 +75,17 @@ export const mechanismView = {
         y0 = Math.min(y0, ay);
         y1 = Math.max(y1, by);
       }
+    }
+    // A fixed guide is drawn over the travel of its block in every layer.
+    const guides = new Map();
+    for (const sl of sliders) {
+      const ix = pointIndex.get(sl.point);
+      if (!sl.u || !ix) continue;
+      const ends = guideTravel(
+        sl,
+        layers.map((l) => [l.coords[ix.x], l.coords[ix.y]]),
+      );
+      if (ends) guides.set(sl.name, ends);
     }
     const span = Math.max(x1 - x0, y1 - y0, 1e-6);
     [x0, x1, y0, y1] = [x0 - 0.08 * span, x1 + 0.08 * span, y0 - 0.08 * span, y1 + 0.08 * span];
@@ -226,6 +240,26 @@ export const mechanismView = {
       }
       c.setLineDash([]);
       for (const p of fixedList) groundSymbol(c, toPx(p));
+      for (const [, [a, b]] of guides) drawGuide(c, toPx(a), toPx(b));
+    }
+
+    /** Each slider's block in `layer` at step k: on its fixed guide, or along its guide bar. */
+    function drawBlocks(c, layer, fill, blocks) {
+      for (const sl of sliders) {
+        const at = pointAt(layer.coords, sl.point, k);
+        if (!at) continue;
+        let angle = sl.u ? screenAngle([0, 0], sl.u) : null;
+        if (sl.bar != null) {
+          const bar = elements.find((b) => b.name === sl.bar);
+          const a = bar && pointAt(layer.coords, bar.from, k);
+          const b = bar && pointAt(layer.coords, bar.to, k);
+          if (!a || !b) continue;
+          angle = screenAngle(a, b);
+        }
+        const px = toPx(at);
+        drawBlock(c, px, angle, fill);
+        blocks.push({ slider: sl.name, layer: layer.key, x: px[0], y: px[1], angle });
+      }
     }
 
     function draw() {
@@ -237,6 +271,7 @@ export const mechanismView = {
       // Layers: truth first (wide, light), model, then the estimates.
       // The joints drawn (CSS pixels) are kept on the canvas for tests.
       const joints = [];
+      const blocks = [];
       const firstShown = layers.find((l) => visible.has(l.key));
       for (const layer of layers) {
         if (!visible.has(layer.key)) continue;
@@ -265,6 +300,9 @@ export const mechanismView = {
           }
           c.stroke();
         }
+        // A block is a rectangle, not a bar: the truth's in a narrower line.
+        c.lineWidth = Math.min(layer.width, 3);
+        drawBlocks(c, layer, layer === firstShown ? layer.color : null, blocks);
         c.setLineDash([]);
         c.fillStyle = layer.color;
         for (const name of pointIndex.keys()) {
@@ -298,8 +336,17 @@ export const mechanismView = {
         const [px, py] = toPx(at);
         c.fillText(el.name, px + 8, py + 12);
       }
+      // Each slider's name under its block and its guide's hatching.
+      for (const sl of sliders) {
+        const q = pointAt(ref, sl.point, k);
+        if (!q) continue;
+        const [px, py] = toPx(q);
+        c.fillText(sl.name, px - 14, py + 26);
+      }
       drawSensors(c, sensors, k);
+      // What was drawn (CSS pixels), for tests: the joints, each slider's block per layer and each fixed guide's ends.
       canvas.joints = joints;
+      canvas.sliders = { blocks, guides: [...guides].map(([name, ends]) => ({ slider: name, ends: ends.map(toPx) })) };
     }
 
     function drawSensors(c, list, kk) {
@@ -368,48 +415,7 @@ export const mechanismView = {
       c.restore();
     }
 
-    const dofs = labels.dofs;
-    const cell = () => h('td', { class: 'num' });
-    // Without a true angle (readings without gt.<dof>.position) every row shows its own angle.
-    const vs = (x, i) => (truthPos ? `${signed(x - truthPos[i][k])} rad` : `${fixed(x, 4)} rad`);
-    const readRows = [
-      ...(truthPos ? [{ name: 'ground truth', get: (i) => `${fixed(truthPos[i][k], 4)} rad`, cells: dofs.map(cell) }] : []),
-      { name: hasTruth ? 'model with errors' : 'model', key: 'model', get: (i) => vs(hist.model.position[i][k], i), cells: dofs.map(cell) },
-      ...hist.methods.map((m) => ({
-        name: m.method,
-        method: m.method,
-        get: (i) => vs(m.motion.position[i][k], i),
-        cells: dofs.map(cell),
-      })),
-    ];
-    const readCaption = h('caption', {});
-    replace(
-      readout,
-      readCaption,
-      h(
-        'thead',
-        {},
-        h(
-          'tr',
-          {},
-          h('th', { scope: 'col' }, h('span', { class: 'visually-hidden', text: 'series' })),
-          dofs.map((d, i) => h('th', { text: i === 0 && dofs.length === 1 && truthPos ? `${d} angle (estimates: error)` : `${d} angle` })),
-        ),
-      ),
-      h(
-        'tbody',
-        {},
-        readRows.map((r) =>
-          h('tr', {}, h('th', {}, r.method ? h('span', { class: `swatch method-${r.method}`, 'aria-hidden': 'true' }) : null, r.name), r.cells),
-        ),
-      ),
-    );
-    function updateReadout() {
-      readCaption.textContent = truthPos
-        ? `At t = ${fixed(t[k], 2)} s: angle of the truth; the others’ difference from it`
-        : `At t = ${fixed(t[k], 2)} s: the estimated angles`;
-      for (const r of readRows) r.cells.forEach((c, i) => (c.textContent = r.get(i)));
-    }
+    const updateReadout = readoutTable(readout, { labels, hist, truthPos, hasTruth, time: t, step: () => k });
 
     const setFrame = (i) => {
       k = Math.max(0, Math.min(t.length - 1, i));
@@ -515,12 +521,6 @@ function tracePath(c, xs, ys, n, x0, y1, sc, ox, oy) {
 function splitLabel(c) {
   const i = c.lastIndexOf('.');
   return i < 0 ? [c, ''] : [c.slice(0, i), c.slice(i + 1)];
-}
-
-function signed(v) {
-  if (!Number.isFinite(v)) return '–';
-  const s = num(v, 2);
-  return v > 0 ? `+${s}` : s;
 }
 
 function niceLength(v) {

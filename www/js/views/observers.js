@@ -7,7 +7,8 @@
 import { h, replace, download } from '../dom.js';
 import { runPool, poolSize, CancelledError, WasmWorker } from '../api.js';
 import { card, scatterChart, ChartSet, methodColor, settled } from '../plot.js';
-import { num, seconds } from '../format.js';
+import { num, seconds, asDofUnit, asDofsUnit } from '../format.js';
+import { dofKindsOf } from '../meta.js';
 import { segmented } from './common.js';
 import { TunePanel } from '../tune.js';
 import { MAX_DURATION, MAX_SEEDS, aggregate, minDuration, observerJobs, readObserverParams, studiedScenario, warmupFor } from './observers-study.js';
@@ -213,6 +214,8 @@ export const observersView = {
       if (!anyEkf && store.xMode === 'ratio') store.xMode = 'time';
       const dofs = figs.flatMap((f) => f.rows).find((r) => r.dofs)?.dofs ?? [];
       const dof = Math.min(store.dof, Math.max(0, dofs.length - 1));
+      // The level's unit for the DOF plotted (m, m/s, m/s², N for a slider DOF).
+      const unit = asDofUnit(level.unit, dofKindsOf(meta, store.ran.mechanism)[dof]);
       const levelPick = segmented(
         'Level',
         meta.levels.map((l) => [l.key, l.label]),
@@ -285,7 +288,7 @@ export const observersView = {
               x: x?.mean,
               y: y.mean,
               detail: [
-                `${level.label} RMSE ${pm(y)} ${level.unit}`,
+                `${level.label} RMSE ${pm(y)} ${unit}`,
                 `${pm(r.perStep)} µs per step`,
                 r.ratio ? `${pm(r.ratio)}× errorEKF` : null,
                 r.seeds > 1 ? `${r.seeds} seeds` : null,
@@ -297,7 +300,7 @@ export const observersView = {
             const chart = scatterChart(body, {
               points,
               xLabel: store.xMode === 'ratio' ? 'observer time / errorEKF’s' : 'observer time per step (µs)',
-              yLabel: `${level.label} RMSE (${level.unit})`,
+              yLabel: `${level.label} RMSE (${unit})`,
               height: 270,
               title,
             });
@@ -331,6 +334,7 @@ export const observersView = {
     const tableOf = (figs) => {
       const dofs = figs.flatMap((f) => f.rows).find((r) => r.dofs)?.dofs ?? [''];
       const many = dofs.length > 1;
+      const kinds = dofKindsOf(meta, store.ran.mechanism);
       const sensorOf = (f) => f.rows.find((r) => r.sensor)?.sensor ?? 'first sensor';
       const ncols = 1 + meta.levels.length * dofs.length + 5;
       return h(
@@ -346,7 +350,9 @@ export const observersView = {
             'tr',
             {},
             h('th', { rowspan: many ? 2 : 1, text: 'method' }),
-            meta.levels.map((l) => h('th', { colspan: many ? dofs.length : null, class: many ? 'center' : null, text: `${l.label} (${l.unit})` })),
+            meta.levels.map((l) =>
+              h('th', { colspan: many ? dofs.length : null, class: many ? 'center' : null, text: `${l.label} (${asDofsUnit(l.unit, kinds)})` }),
+            ),
             h('th', { rowspan: many ? 2 : 1, text: 'lag-1 autocorr.' }),
             h('th', { rowspan: many ? 2 : 1, text: 'KS distance' }),
             h('th', { rowspan: many ? 2 : 1, text: 'time per step (µs)' }),
@@ -448,7 +454,12 @@ export const observersView = {
       const dofs = figs.flatMap((f) => f.rows).find((r) => r.dofs)?.dofs ?? [];
       const esc = (v) => (v == null ? '' : /[",\n\r]/.test(String(v)) ? `"${String(v).replace(/"/g, '""')}"` : String(v));
       const header = ['mechanism', 'sensors', 'method', 'seeds', 'first sensor'];
-      for (const l of meta.levels) for (const d of dofs) header.push(`${l.key} RMSE ${d} mean (${l.unit})`, `${l.key} RMSE ${d} std (${l.unit})`);
+      const kinds = dofKindsOf(meta, store.ran.mechanism);
+      for (const l of meta.levels)
+        dofs.forEach((d, i) => {
+          const unit = asDofUnit(l.unit, kinds[i]);
+          header.push(`${l.key} RMSE ${d} mean (${unit})`, `${l.key} RMSE ${d} std (${unit})`);
+        });
       header.push(
         'lag-1 autocorrelation mean',
         'lag-1 autocorrelation std',
