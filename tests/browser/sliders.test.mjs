@@ -129,7 +129,10 @@ test('the offset slider-crank’s piston DOF is in m, m/s, m/s² and N on the ca
   const heads = await page.$$eval('#view-accuracy [data-testid="rmse-table"] thead th', (ths) => ths.map((t) => t.textContent));
   assert.deepEqual(heads, ['method', 'Position (m)', 'Velocity (m/s)', 'Acceleration (m/s²)', 'Force (N)']);
   await page.waitForFunction(() => [...document.querySelectorAll('#view-accuracy .plot-body')].every((b) => b.chart));
-  assert.deepEqual(await axisLabels(page, 'accuracy'), units.map((u) => `RMSE (${u})`));
+  assert.deepEqual(
+    await axisLabels(page, 'accuracy'),
+    units.map((u) => `RMSE (${u})`),
+  );
   const intro = await page.textContent('#view-accuracy .view-intro');
   assert.match(intro, /encoder σ = [0-9.e×⁻]+ m\b/, 'the encoder on the piston reads metres');
 
@@ -179,7 +182,7 @@ test('the four-bar’s crank still says rad, rad/s, rad/s² and N m', { timeout:
   await page.waitForFunction(() => [...document.querySelectorAll('#view-accuracy .plot-body')].every((b) => b.chart));
   assert.deepEqual(await axisLabels(page, 'accuracy'), ['RMSE (rad)', 'RMSE (rad/s)', 'RMSE (rad/s²)', 'RMSE (N m)']);
   await showView(page, 'mechanism');
-  assert.match(await page.textContent('#view-mechanism .readout'), /angle of the truth[^]*crank angle \(estimates: error\)[^]*rad/);
+  assert.match(await page.textContent('#view-mechanism .readout'), /angle of the truth[\s\S]*crank angle \(estimates: error\)[\s\S]*rad/);
   const canvasSliders = await page.$eval('#view-mechanism .mech-canvas', (c) => c.sliders);
   assert.deepEqual(canvasSliders, { blocks: [], guides: [] }, 'no slider drawn on the four-bar');
   const unitOf = (path) => page.$eval(`[data-path="${path}"]`, (i) => i.closest('.field').querySelector('label .unit')?.textContent);

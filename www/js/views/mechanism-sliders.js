@@ -49,7 +49,7 @@ export function guideTravel(slider, runs) {
 /**
  * A fixed guide from pixel `a` to pixel `b`, longer by the block at each
  * end: a line with the ground's hatching on its lower side (on the right
- * of a vertical guide). Returns its drawn ends.
+ * of a vertical guide).
  */
 export function drawGuide(c, a, b) {
   let [ex, ey] = [b[0] - a[0], b[1] - a[1]];
@@ -88,7 +88,6 @@ export function drawGuide(c, a, b) {
   c.lineTo(to[0], to[1]);
   c.stroke();
   c.restore();
-  return { from, to };
 }
 
 /**
