@@ -1,5 +1,6 @@
 //! The inclinometer, the markers (position and velocity), the accelerometer
-//! off the bar's line and without gravity, and the angular accelerometer
+//! off the bar's line and without gravity, the angular accelerometer, and
+//! on sliders the linear encoder and the accelerometer along the guide
 //! (docs/ALGORITHMS.md, "Sensors"): their values against a hand computation
 //! of the four-bar's kinematics, their tangent against central differences
 //! (through the kinematics, as the filters use `H`, and off the
@@ -130,6 +131,17 @@ fn new_sensors(l: &Linkage, rng: &mut Rng) -> Vec<SensorSpec> {
         out.push(accel(&b.name, r, c, rng.uniform(-3.2, 3.2), k % 2 == 0));
         out.push(accel(&b.name, r, -c, rng.uniform(-3.2, 3.2), k % 2 == 1));
     }
+    for (k, s) in l.sliders.iter().enumerate() {
+        out.push(SensorSpec::LinearEncoder {
+            slider: s.name.clone(),
+            std: 0.01,
+        });
+        out.push(SensorSpec::SliderAccelerometer {
+            slider: s.name.clone(),
+            gravity: k % 2 == 0,
+            std: 0.01,
+        });
+    }
     out
 }
 
@@ -140,7 +152,34 @@ fn linkages() -> Vec<Linkage> {
         Linkage::new(&linkages::seven_bar()).unwrap(),
         Linkage::new(&linkages::triangle_coupler_four_bar()).unwrap(),
         Linkage::new(&linkages::watt_six_bar()).unwrap(),
+        // On fixed guides (a crank DOF, a piston DOF) and a moving one.
+        Linkage::new(&presets::slider_crank()).unwrap(),
+        Linkage::new(&presets::offset_slider_crank()).unwrap(),
+        Linkage::new(&presets::inverted_slider_crank()).unwrap(),
+        Linkage::new(&block_on_two_guides()).unwrap(),
     ]
+}
+
+/// An elliptic trammel: a bar P-Q (1 m) whose ends slide on two crossing
+/// fixed guides, neither through the origin, the DOF P's displacement,
+/// without gravity; moving away from its dead points (P at x = 0 or 1)
+/// over the states the tests take.
+fn block_on_two_guides() -> LinkageDescription {
+    serde_json::from_value(serde_json::json!({
+        "name": "trammel",
+        "gravity": [0.0, 0.0],
+        "points": [
+            {"name": "P", "x": 0.8, "y": 0.0},
+            {"name": "Q", "x": 0.0, "y": 0.6}
+        ],
+        "bars": [{"name": "trammel", "from": "P", "to": "Q", "mass": 2.0}],
+        "sliders": [
+            {"name": "p", "point": "P", "through": [-1.0, 0.0], "direction": [1.0, 0.0], "mass": 1.0},
+            {"name": "q", "point": "Q", "through": [0.0, -0.5], "direction": [0.0, 2.0], "mass": 0.5}
+        ],
+        "dofs": [{"slider": "p", "position": 1.8, "velocity": -0.5}]
+    }))
+    .expect("a linkage description")
 }
 
 /// Consistent states along the free motion, with random velocities and
@@ -175,15 +214,15 @@ fn chunks(specs: &[SensorSpec], l: &Linkage) -> Vec<(Vec<SensorSpec>, SensorSet)
         .collect()
 }
 
-/// `|got - fd| <= 1e-6 (|fd| + 1e-3 max|fd| of the row)`, naming the
-/// sensor of a wrong row.
-fn check(what: &str, specs: &[SensorSpec], got: &DMatrix<f64>, fd: &DMatrix<f64>) {
+/// `|got - fd| <= 1e-6 (|fd| + 1e-3 max|fd| of the row) + floor`, naming
+/// the sensor of a wrong row.
+fn check(what: &str, specs: &[SensorSpec], got: &DMatrix<f64>, fd: &DMatrix<f64>, floor: f64) {
     for i in 0..fd.nrows() {
         let scale = fd.row(i).amax();
         for j in 0..fd.ncols() {
             let (x, e) = (got[(i, j)], fd[(i, j)]);
             assert!(
-                (x - e).abs() <= 1e-6 * (e.abs() + 1e-3 * scale) + 1e-12,
+                (x - e).abs() <= 1e-6 * (e.abs() + 1e-3 * scale) + floor,
                 "{what}[{i},{j}] = {x}, finite differences {e}: {:?}",
                 specs[i]
             );
@@ -212,7 +251,11 @@ fn the_jacobian_of_each_new_sensor_is_the_derivative_of_its_reading() {
             let mut h = DMatrix::zeros(m, 3 * g);
             jac.compute(set, &l, &mut dy, s, &mut h).unwrap();
             let fd = differences::measurement_jacobian(&l, set, s);
-            check(&format!("{}: H", l.description.name), specs, &h, &fd);
+            // The slider presets' positions are assembled to Newton's
+            // tolerance, which differences over 1e-3 see as up to 1.4e-7
+            // (an angular accelerometer on the slider-crank's crank).
+            let floor = if l.sliders.is_empty() { 1e-12 } else { 1e-6 };
+            check(&format!("{}: H", l.description.name), specs, &h, &fd, floor);
         }
     }
 }
@@ -263,6 +306,7 @@ fn the_tangent_of_each_new_sensor_is_exact_off_the_constraints() {
                 specs,
                 &DMatrix::from_column_slice(m, 1, &got),
                 &DMatrix::from_column_slice(m, 1, &fd),
+                1e-12,
             );
         }
     }
@@ -534,6 +578,15 @@ fn a_bad_new_sensor_is_an_error_at_its_field() {
             r#"{"kind": "angularAccelerometer", "bar": "coupler", "std": 0}"#,
             "sensors[0].std:",
         ),
+        (
+            r#"{"kind": "linearEncoder", "slider": "piston"}"#,
+            "sensors[0].slider: no slider named \"piston\": the linkage has no sliders",
+        ),
+        (
+            r#"{"kind": "sliderAccelerometer", "slider": "piston", "std": -1}"#,
+            "sensors[0].std:",
+        ),
+        (r#"{"kind": "linearEncoder", "bar": "crank"}"#, "sensors[0]"),
         (r#"{"kind": "marker", "point": "P1"}"#, "sensors[0]"),
         (r#"{"kind": "marker", "point": "P1", "axis": "z"}"#, "sensors[0]"),
         (r#"{"kind": "inclinometer", "bar": "crank", "dof": 0}"#, "sensors[0]"),

@@ -4,7 +4,8 @@
 
 use super::kind::{KindRow, SensorKind};
 use super::{
-    accelerometer, angular_accelerometer, encoder, gyroscope, inclinometer, marker, marker_velocity,
+    accelerometer, angular_accelerometer, encoder, gyroscope, inclinometer, linear_encoder, marker,
+    marker_velocity, slider_accelerometer,
 };
 
 /// Every row of the catalogue, in the order of [`SensorKind`].
@@ -16,6 +17,8 @@ pub const CATALOGUE: [KindRow; SensorKind::COUNT] = [
     marker::ROW,
     marker_velocity::ROW,
     angular_accelerometer::ROW,
+    linear_encoder::ROW,
+    slider_accelerometer::ROW,
 ];
 
 /// The `kind` of each `SensorSpec` variant, in their order (the scenario
@@ -34,7 +37,7 @@ const fn kind_names() -> [&'static str; SensorKind::COUNT] {
 }
 
 impl SensorKind {
-    pub const COUNT: usize = 7;
+    pub const COUNT: usize = 9;
 
     /// Every kind, in the catalogue's order.
     pub fn all() -> impl Iterator<Item = SensorKind> {

@@ -19,6 +19,8 @@ pub enum SensorKind {
     Marker,
     MarkerVelocity,
     AngularAccelerometer,
+    LinearEncoder,
+    SliderAccelerometer,
 }
 
 /// What every front end knows of a kind.
@@ -50,7 +52,8 @@ pub struct SensorField {
     pub name: &'static str,
     pub label: &'static str,
     /// "integer" (a DOF index), "number", "bar" (a bar name), "point" (a
-    /// point name), "choice" (one of `options`) or "boolean".
+    /// point name), "slider" (a slider name), "choice" (one of `options`)
+    /// or "boolean".
     #[serde(rename = "type")]
     pub ty: &'static str,
     /// The values of a "choice".
@@ -86,6 +89,21 @@ impl SensorField {
             name: "bar",
             label: "Bar",
             ty: "bar",
+            unit: "",
+            default: None,
+            min: None,
+            help,
+        }
+    }
+
+    /// The slider carrying the sensor (field `slider`), with the kind's
+    /// `help`.
+    pub const fn slider(help: &'static str) -> Self {
+        Self {
+            options: &[],
+            name: "slider",
+            label: "Slider",
+            ty: "slider",
             unit: "",
             default: None,
             min: None,

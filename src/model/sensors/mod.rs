@@ -1,12 +1,13 @@
-//! Encoders, gyroscopes, accelerometers, inclinometers, markers and angular
-//! accelerometers (docs/ALGORITHMS.md, "Sensors"): the measurement
+//! Encoders, gyroscopes, accelerometers, inclinometers, markers, angular
+//! accelerometers, and on sliders linear encoders and accelerometers along
+//! the guide (docs/ALGORITHMS.md, "Sensors"): the measurement
 //! `h(q, qd, qdd)` and its Jacobian with respect to the filter state
 //! `[z, zd, zdd]`.
 //!
 //! A sensor sits on a body, today a two-point bar: its place is given in
 //! the body's frame (`distance` along the bar from its `from` point,
 //! `offsetAcross` normal to it), so a rigid body of more points only has to
-//! supply the frame.
+//! supply the frame; or on a slider, in its guide's frame.
 //!
 //! One file per kind holds its default noise, its row of the catalogue
 //! (label, unit, derivative order, CEKF's reading time, the editor's
@@ -23,9 +24,11 @@ mod gyroscope;
 mod inclinometer;
 mod jacobian;
 mod kind;
+mod linear_encoder;
 mod marker;
 mod marker_velocity;
 mod sets;
+mod slider_accelerometer;
 mod spec;
 
 pub use accelerometer::ACCELEROMETER_STD;
@@ -36,13 +39,14 @@ pub use gyroscope::GYROSCOPE_STD;
 pub use inclinometer::{BRANCH_MARGIN, INCLINOMETER_STD};
 pub use jacobian::MeasurementJacobian;
 pub use kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
+pub use linear_encoder::LINEAR_ENCODER_STD;
 pub use marker::MARKER_STD;
 pub use marker_velocity::MARKER_VELOCITY_STD;
-pub use sets::{named_set, SET_NAMES};
+pub use sets::{all_set_names, named_set, SET_NAMES, SLIDER_SET_NAMES};
 pub use spec::{sensor_label, Axis, SensorSpec};
 
 use crate::error::{Problems, Result};
-use crate::model::linkage::{Linkage, MotionState, PointRef};
+use crate::model::linkage::{Guide, Linkage, MotionState, PointRef};
 use std::f64::consts::TAU;
 
 /// At most this many sensors (readings) per scenario: the observer factors
@@ -65,6 +69,8 @@ enum Model {
     /// A marker or a marker's velocity (`marker_velocity.rs`).
     Marker(marker::Marker),
     AngularAccelerometer(angular_accelerometer::AngularAccelerometer),
+    LinearEncoder(linear_encoder::LinearEncoder),
+    SliderAccelerometer(slider_accelerometer::SliderAccelerometer),
 }
 
 /// Validated sensors on one linkage, with the nominal gravity the
@@ -103,6 +109,25 @@ impl Site<'_> {
     fn ends(&self, bar: &str, p: &mut Problems) -> Option<(PointRef, PointRef, f64)> {
         let b = &self.l.bars[self.bar_at(bar, p)?];
         Some((b.from, b.to, b.length))
+    }
+
+    /// Slider `name`'s point and guide (field `slider`).
+    fn slider(&self, name: &str, p: &mut Problems) -> Option<(PointRef, Guide)> {
+        let sliders = &self.l.sliders;
+        if let Some(s) = sliders.iter().find(|s| s.name == name) {
+            return Some((PointRef::Moving(s.point), s.guide));
+        }
+        let message = if sliders.is_empty() {
+            format!("no slider named \"{name}\": the linkage has no sliders")
+        } else {
+            let names: Vec<&str> = sliders.iter().map(|s| s.name.as_str()).collect();
+            format!(
+                "no slider named \"{name}\"; sliders are {}",
+                names.join(", ")
+            )
+        };
+        p.push(self.path("slider"), message);
+        None
     }
 
     /// A distance along a bar: from its `from` point to its other end.
@@ -219,6 +244,13 @@ impl SensorSet {
                 angular_accelerometer::AngularAccelerometer::new(bar, at, p)
                     .map(Model::AngularAccelerometer)
             }
+            SensorSpec::LinearEncoder { slider, .. } => {
+                linear_encoder::LinearEncoder::new(slider, at, p).map(Model::LinearEncoder)
+            }
+            SensorSpec::SliderAccelerometer {
+                slider, gravity, ..
+            } => slider_accelerometer::SliderAccelerometer::new(slider, *gravity, at, p)
+                .map(Model::SliderAccelerometer),
         }
     }
 
@@ -263,6 +295,8 @@ impl SensorSet {
                 Model::Inclinometer(k) => k.measure(s),
                 Model::Marker(k) => k.measure(s),
                 Model::AngularAccelerometer(k) => k.measure(s),
+                Model::LinearEncoder(k) => k.measure(s),
+                Model::SliderAccelerometer(k) => k.measure(s, self.gravity),
             };
         }
     }
@@ -278,6 +312,8 @@ impl SensorSet {
                 Model::Inclinometer(k) => k.tangent(s, ds),
                 Model::Marker(k) => k.tangent(ds),
                 Model::AngularAccelerometer(k) => k.tangent(s, ds),
+                Model::LinearEncoder(k) => k.tangent(s, ds),
+                Model::SliderAccelerometer(k) => k.tangent(s, ds, self.gravity),
             };
         }
     }

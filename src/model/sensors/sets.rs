@@ -1,6 +1,7 @@
-//! The paper's named sensor sets (Figure 2), on any linkage.
+//! The named sensor sets: the paper's (Figure 2), on any linkage, and the
+//! sliders' (docs/ALGORITHMS.md, "Sliders"), on a linkage with sliders.
 
-use super::{SensorSpec, ACCELEROMETER_STD, ENCODER_STD, GYROSCOPE_STD};
+use super::{SensorSpec, ACCELEROMETER_STD, ENCODER_STD, GYROSCOPE_STD, LINEAR_ENCODER_STD};
 use crate::error::Result;
 use crate::model::linkage::Linkage;
 use std::f64::consts::FRAC_PI_2;
@@ -12,8 +13,21 @@ use std::f64::consts::FRAC_PI_2;
 /// `accelerometers` (normal and longitudinal at each crank's tip).
 pub const SET_NAMES: [&str; 4] = ["encoder", "gyro-crank", "gyro-coupler", "accelerometers"];
 
+/// The sets of a linkage with sliders, beside [`SET_NAMES`] (which the
+/// paper's studies loop over): `piston`, a linear encoder and an
+/// accelerometer along the guide on each slider.
+pub const SLIDER_SET_NAMES: [&str; 1] = ["piston"];
+
+/// Every named set: [`SET_NAMES`], then [`SLIDER_SET_NAMES`].
+pub fn all_set_names() -> impl Iterator<Item = &'static str> {
+    SET_NAMES.into_iter().chain(SLIDER_SET_NAMES)
+}
+
 /// The sensors of the named set `name` on `l`.
 pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
+    if name == "piston" {
+        return piston(l);
+    }
     let d = &l.description;
     let mut out = Vec::new();
     for (k, dof) in l.dofs.iter().enumerate() {
@@ -79,11 +93,35 @@ pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
                     "sensors",
                     format!(
                         "unknown sensor set \"{name}\"; sets are {}",
-                        SET_NAMES.join(", ")
+                        all_set_names().collect::<Vec<_>>().join(", ")
                     ),
                 ))
             }
         }
+    }
+    Ok(out)
+}
+
+/// `piston`: on each slider its displacement along the guide (a linear
+/// encoder) and the specific force along the guide (an accelerometer).
+fn piston(l: &Linkage) -> Result<Vec<SensorSpec>> {
+    if l.sliders.is_empty() {
+        return Err(crate::Error::field(
+            "sensors",
+            "the sensor set \"piston\" needs a slider: the linkage has none",
+        ));
+    }
+    let mut out = Vec::new();
+    for s in &l.sliders {
+        out.push(SensorSpec::LinearEncoder {
+            slider: s.name.clone(),
+            std: LINEAR_ENCODER_STD,
+        });
+        out.push(SensorSpec::SliderAccelerometer {
+            slider: s.name.clone(),
+            gravity: true,
+            std: ACCELEROMETER_STD,
+        });
     }
     Ok(out)
 }

@@ -5,12 +5,12 @@
 
 use super::kind::SensorKind;
 use super::{
-    accelerometer, angular_accelerometer, encoder, gyroscope, inclinometer, marker,
-    marker_velocity, MAX_AXIS_ANGLE, MAX_OFFSET, MAX_STD,
+    accelerometer, angular_accelerometer, encoder, gyroscope, inclinometer, linear_encoder, marker,
+    marker_velocity, slider_accelerometer, MAX_AXIS_ANGLE, MAX_OFFSET, MAX_STD,
 };
 use super::{
     ACCELEROMETER_STD, ANGULAR_ACCELEROMETER_STD, ENCODER_STD, GYROSCOPE_STD, INCLINOMETER_STD,
-    MARKER_STD, MARKER_VELOCITY_STD,
+    LINEAR_ENCODER_STD, MARKER_STD, MARKER_VELOCITY_STD,
 };
 use crate::model::linkage::{DofKind, Linkage};
 use schemars::JsonSchema;
@@ -143,6 +143,29 @@ pub enum SensorSpec {
         #[schemars(range(max = MAX_STD), extend("exclusiveMinimum" = 0.0))]
         std: f64,
     },
+    /// The displacement (m) of slider `slider` along its guide: from the
+    /// guide's `through` on a fixed guide, from the guide bar's first point
+    /// on a moving one.
+    LinearEncoder {
+        slider: String,
+        /// Noise standard deviation (m).
+        #[serde(default = "linear_encoder_std")]
+        #[schemars(range(max = MAX_STD), extend("exclusiveMinimum" = 0.0))]
+        std: f64,
+    },
+    /// The specific force (or, with `gravity: false`, the acceleration) of
+    /// slider `slider`'s point along its guide, m/s^2.
+    SliderAccelerometer {
+        slider: String,
+        /// true (default): the specific force, which reads `-g` along the
+        /// guide at rest; false: the kinematic acceleration only.
+        #[serde(default = "yes", skip_serializing_if = "is_true")]
+        gravity: bool,
+        /// Noise standard deviation (m/s^2).
+        #[serde(default = "accelerometer_std")]
+        #[schemars(range(max = MAX_STD), extend("exclusiveMinimum" = 0.0))]
+        std: f64,
+    },
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -175,6 +198,9 @@ fn marker_velocity_std() -> f64 {
 fn angular_accelerometer_std() -> f64 {
     ANGULAR_ACCELEROMETER_STD
 }
+fn linear_encoder_std() -> f64 {
+    LINEAR_ENCODER_STD
+}
 
 impl SensorSpec {
     pub fn std(&self) -> f64 {
@@ -185,7 +211,9 @@ impl SensorSpec {
             | SensorSpec::Inclinometer { std, .. }
             | SensorSpec::Marker { std, .. }
             | SensorSpec::MarkerVelocity { std, .. }
-            | SensorSpec::AngularAccelerometer { std, .. } => *std,
+            | SensorSpec::AngularAccelerometer { std, .. }
+            | SensorSpec::LinearEncoder { std, .. }
+            | SensorSpec::SliderAccelerometer { std, .. } => *std,
         }
     }
 
@@ -199,6 +227,8 @@ impl SensorSpec {
             SensorSpec::Marker { .. } => SensorKind::Marker,
             SensorSpec::MarkerVelocity { .. } => SensorKind::MarkerVelocity,
             SensorSpec::AngularAccelerometer { .. } => SensorKind::AngularAccelerometer,
+            SensorSpec::LinearEncoder { .. } => SensorKind::LinearEncoder,
+            SensorSpec::SliderAccelerometer { .. } => SensorKind::SliderAccelerometer,
         }
     }
 
@@ -265,6 +295,10 @@ impl SensorSpec {
                 marker_velocity::label(&at, *axis)
             }
             SensorSpec::AngularAccelerometer { bar, .. } => angular_accelerometer::label(bar),
+            SensorSpec::LinearEncoder { slider, .. } => linear_encoder::label(slider),
+            SensorSpec::SliderAccelerometer {
+                slider, gravity, ..
+            } => slider_accelerometer::label(slider, *gravity),
         }
     }
 }
@@ -318,6 +352,15 @@ mod kinds {
             },
             SensorSpec::AngularAccelerometer {
                 bar: "b".into(),
+                std: 1.0,
+            },
+            SensorSpec::LinearEncoder {
+                slider: "s".into(),
+                std: 1.0,
+            },
+            SensorSpec::SliderAccelerometer {
+                slider: "s".into(),
+                gravity: true,
                 std: 1.0,
             },
         ];
