@@ -7,8 +7,10 @@
 //! scenario's schema and parser, CEKF's reading times, the editor's fields
 //! (which `presets().sensorKinds` serializes; tests/wasm.rs checks its
 //! kinds), and that no file outside the sensors room dispatches on kinds.
+//! A field of a new type is also the list in `kind.rs` (`SensorField`),
+//! `spec_from_fields` below, and the page's form (www/js/sensor-list.js).
 
-use mbkf::experiment::scenario::{json_schema, Scenario, Sensors};
+use mbkf::experiment::scenario::{json_schema, Mechanism, Scenario, Sensors};
 use mbkf::model::linkage::{presets, Linkage};
 use mbkf::model::sensors::{SensorKind, SensorSet, SensorSpec, CATALOGUE, SENSOR_KINDS};
 use mbkf::observers::cekf::ReadingTimes;
@@ -31,8 +33,15 @@ fn snake(name: &str) -> String {
     out
 }
 
+/// Whether a kind sits on a slider (a field of type "slider"): its specs
+/// are built on the slider-crank, the others on the four-bar.
+fn on_a_slider(kind: SensorKind) -> bool {
+    kind.row().fields.iter().any(|f| f.ty == "slider")
+}
+
 /// A spec of each kind from the editor's fields alone (`std` left out, so
-/// it takes its default), on the four-bar.
+/// it takes its default), on the four-bar or, on a slider, the
+/// slider-crank.
 fn spec_from_fields(kind: SensorKind) -> Value {
     let row = kind.row();
     let mut v = json!({ "kind": row.name });
@@ -41,6 +50,7 @@ fn spec_from_fields(kind: SensorKind) -> Value {
             "integer" => json!(0),
             "bar" => json!("crank"),
             "point" => json!("P1"),
+            "slider" => json!("piston"),
             "choice" => json!(f.options[0]),
             "boolean" => json!(true),
             "number" => json!(f.default.unwrap_or(1.0)),
@@ -124,6 +134,8 @@ fn every_kind_is_in_the_schema_and_the_parser() {
 #[test]
 fn every_kind_is_built_from_its_fields() {
     let four_bar = Linkage::new(&(presets::preset("four-bar").unwrap().describe)()).unwrap();
+    let slider_crank = Linkage::new(&presets::slider_crank()).unwrap();
+    assert!(SensorKind::all().any(on_a_slider));
     for kind in SensorKind::all() {
         let row = kind.row();
         let spec: SensorSpec = serde_json::from_value(spec_from_fields(kind))
@@ -134,9 +146,15 @@ fn every_kind_is_built_from_its_fields() {
         assert_eq!(spec.derivative_order(), row.derivative_order);
         assert_eq!(spec.std(), row.default_std, "{}", row.name);
         assert!(!spec.label().is_empty(), "{}", row.name);
-        let set = SensorSet::new(std::slice::from_ref(&spec), &four_bar, [0.0, -9.81]);
+        let (l, mechanism) = if on_a_slider(kind) {
+            (&slider_crank, "slider-crank")
+        } else {
+            (&four_bar, "four-bar")
+        };
+        let set = SensorSet::new(std::slice::from_ref(&spec), l, [0.0, -9.81]);
         assert!(set.is_ok(), "{}: {:?}", row.name, set.err());
         let sc = Scenario {
+            mechanism: Mechanism::Preset(mechanism.into()),
             sensors: Sensors::Custom(vec![spec.clone()]),
             ..Scenario::default()
         };

@@ -487,3 +487,119 @@ fn a_start_that_does_not_assemble_names_the_element() {
         "{paths:?}: {err}"
     );
 }
+
+/// The linear encoder and the accelerometer along the guide on both
+/// slider-cranks against the closed form: the piston's displacement from
+/// the guide's `through` (moved back 1 m along the same line: `x + 1`),
+/// and its acceleration `x'' = d2 w^2 + d1 alpha`, which is the specific
+/// force along the horizontal guide (gravity has no component along it).
+/// On the offset slider-crank the linear encoder is the DOF's encoder; on
+/// the inverted one, the block's distance from the guide bar's hinge C.
+#[test]
+fn the_piston_s_sensors_read_the_closed_form() {
+    let piston = |gravity: bool| SensorSpec::SliderAccelerometer {
+        slider: "piston".into(),
+        gravity,
+        std: 1.0,
+    };
+    let specs = [
+        SensorSpec::LinearEncoder {
+            slider: "piston".into(),
+            std: 1.0,
+        },
+        piston(true),
+        piston(false),
+        SensorSpec::Encoder { dof: 0, std: 1.0 },
+    ];
+    for (name, k) in [
+        ("slider-crank", SLIDER_CRANK),
+        ("offset-slider-crank", OFFSET_SLIDER_CRANK),
+    ] {
+        let mut d = presets::by_name(name).unwrap();
+        d.sliders[0].through = Some([-1.0, k.offset]);
+        if let Some(x) = &mut d.dofs[0].position {
+            *x += 1.0;
+        }
+        let l = Linkage::new(&d).unwrap();
+        let set = SensorSet::new(&specs, &l, l.gravity).unwrap();
+        let mut worst = [0.0_f64; 3];
+        for s in simulate(&l, 0.005, 600).iter().step_by(7) {
+            let (a, va, aa) = ([s.q[0], s.q[1]], [s.qd[0], s.qd[1]], [s.qdd[0], s.qdd[1]]);
+            let r2 = k.crank * k.crank;
+            let theta = a[1].atan2(a[0]);
+            let w = (a[0] * va[1] - a[1] * va[0]) / r2;
+            let alpha = (a[0] * aa[1] - a[1] * aa[0]) / r2;
+            let [x, d1, d2] = closed_form(&k, theta);
+            let mut y = [0.0; 4];
+            set.measure(s, &mut y);
+            let acceleration = d2 * w * w + d1 * alpha;
+            worst[0] = worst[0].max((y[0] - (x + 1.0)).abs());
+            worst[1] = worst[1].max((y[1] - acceleration).abs() / (1.0 + acceleration.abs()));
+            assert_eq!(y[1], y[2], "{name}: no gravity along the guide");
+            if name == "offset-slider-crank" {
+                worst[2] = worst[2].max((y[0] - y[3]).abs());
+            }
+        }
+        eprintln!("{name}: worst displacement, acceleration, encoder {worst:?}");
+        assert!(worst.iter().all(|e| *e < 1e-9), "{name}: {worst:?}");
+    }
+    let l = linkage("inverted-slider-crank");
+    let on_block = |gravity: bool| SensorSpec::SliderAccelerometer {
+        slider: "block".into(),
+        gravity,
+        std: 1.0,
+    };
+    let block = [
+        SensorSpec::LinearEncoder {
+            slider: "block".into(),
+            std: 1.0,
+        },
+        on_block(true),
+        on_block(false),
+    ];
+    let set = SensorSet::new(&block, &l, l.gravity).unwrap();
+    for s in simulate(&l, 0.005, 300).iter().step_by(11) {
+        // A (q[0], q[1]) from C = (1.5, 0), along the guide C-D (D: q[2], q[3]).
+        let want = (s.q[0] - 1.5).hypot(s.q[1]);
+        let mut y = [0.0; 3];
+        set.measure(s, &mut y);
+        assert!((y[0] - want).abs() < 1e-9, "{} vs {want}", y[0]);
+        // The specific force is the acceleration less g along the guide.
+        let u_y = s.q[3] / (s.q[2] - 1.5).hypot(s.q[3]);
+        let less_g = y[1] - y[2];
+        assert!(
+            (less_g - 9.81 * u_y).abs() < 1e-12,
+            "{less_g} vs {}",
+            9.81 * u_y
+        );
+    }
+}
+
+/// Every method of the table runs 20 s on every slider preset with the
+/// `piston` set (a linear encoder on each slider), which only a linkage
+/// with sliders has.
+#[test]
+fn every_method_runs_on_the_piston_set() {
+    for name in SLIDER_PRESETS {
+        let sc = Scenario {
+            mechanism: Mechanism::Preset(name.into()),
+            sensors: Sensors::Named("piston".into()),
+            methods: Method::all().collect(),
+            duration: 20.0,
+            warmup: 5.0,
+            ..Scenario::default()
+        };
+        let r = run(&sc, MAX_HISTORY_POINTS, &mut NativeClock::default()).expect("runs");
+        assert!(r.failures.is_empty(), "{name}: {:?}", r.failures);
+        for m in &r.methods {
+            let p = &m.rmse.position;
+            assert!(p.iter().all(|x| x.is_finite()), "{name} {:?}", m.method);
+            // The continuous filters trust the 10 µm encoder a million
+            // times less (its reading time); 0.017 rad measured.
+            assert!(p[0] < 0.05, "{name} {:?}: {p:?}", m.method);
+        }
+    }
+    let four_bar = linkage("four-bar");
+    let err = mbkf::model::sensors::named_set("piston", &four_bar).unwrap_err();
+    assert!(err.to_string().contains("needs a slider"), "{err}");
+}

@@ -136,7 +136,7 @@ export interface SensorSetInfo {
 export interface SensorFieldInfo {
   name: string;
   label: string;
-  type: "integer" | "number" | "bar" | "point" | "choice" | "boolean";
+  type: "integer" | "number" | "bar" | "point" | "slider" | "choice" | "boolean";
   /** The values of a "choice". */
   options?: string[];
   unit: string;

@@ -8,7 +8,7 @@ export type NotEstimated = "not estimated";
 /** The preset mechanisms: the paper's two, then mbkf's own. */
 export type MechanismName = "four-bar" | "five-bar" | "pendulum" | "crank-rocker" | "heavy-five-bar" | "disc-crank-four-bar" | "watt-six-bar" | "slider-crank" | "offset-slider-crank" | "inverted-slider-crank";
 /** The paper's named sensor sets, defined for any linkage from its DOF bars. */
-export type SensorSetName = "encoder" | "gyro-crank" | "gyro-coupler" | "accelerometers";
+export type SensorSetName = "encoder" | "gyro-crank" | "gyro-coupler" | "accelerometers" | "piston";
 
 export interface PointSpec {
   name: string;
@@ -114,7 +114,18 @@ export type SensorSpec =
       /** m (marker) or m/s (markerVelocity) */
       std?: number;
     }
-  | { kind: "angularAccelerometer"; bar: string; /** rad/s^2 */ std?: number };
+  | { kind: "angularAccelerometer"; bar: string; /** rad/s^2 */ std?: number }
+  /** A slider's displacement along its guide (m). */
+  | { kind: "linearEncoder"; slider: string; /** m */ std?: number }
+  | {
+      kind: "sliderAccelerometer";
+      /** along the slider's guide */
+      slider: string;
+      /** true (default): specific force; false: kinematic acceleration */
+      gravity?: boolean;
+      /** m/s^2 */
+      std?: number;
+    };
 
 export interface BarError {
   /** A bar or a body. */

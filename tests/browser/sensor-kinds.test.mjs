@@ -29,7 +29,7 @@ test("a row's place and glyph agree with the kind's fields", async () => {
     if (!row) continue; // named by the test above
     const types = new Set(k.fields.map((f) => f.type));
     const names = new Set(k.fields.map((f) => f.name));
-    const needs = { dof: names.has('dof'), bar: types.has('bar'), point: types.has('point') }[row.place];
+    const needs = { dof: names.has('dof'), bar: types.has('bar'), point: types.has('point'), slider: types.has('slider') }[row.place];
     assert.ok(needs, `${k.kind}: placed at a ${row.place} but it has no such field`);
     assert.ok(['hub', 'arc', 'ring', 'arrow'].includes(row.glyph), `${k.kind}: glyph ${row.glyph}`);
     // The hub is found from the DOF; a ring's label names the axis read.

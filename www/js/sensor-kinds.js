@@ -5,7 +5,9 @@
 //
 //   place  where it sits: 'dof' (the fixed hub of its DOF's bar), 'bar'
 //          (on a bar: its middle, or its place along and across the bar),
-//          'point' (at a point, or placed on a bar)
+//          'point' (at a point, or placed on a bar), 'slider' (on a slider:
+//          the page neither draws nor places sliders yet, docs/PLAYGROUND.md,
+//          "Use it", so neither view marks it)
 //   glyph  the Mechanism view's mark: 'hub' a ring round the hub, 'arc' an
 //          open ring at the bar's middle, 'ring' a ring at its place,
 //          'arrow' a square with its measuring axis
@@ -19,6 +21,8 @@ export const SENSOR_KINDS = Object.freeze({
   marker: { place: 'point', glyph: 'ring', short: 'marker', badge: 'M' },
   markerVelocity: { place: 'point', glyph: 'ring', short: 'marker v', badge: 'M' },
   angularAccelerometer: { place: 'bar', glyph: 'arc', short: 'ang. acc.', badge: 'A' },
+  linearEncoder: { place: 'slider', glyph: 'arrow', short: 'lin. enc.', badge: 'L' },
+  sliderAccelerometer: { place: 'slider', glyph: 'arrow', short: null, badge: 'A' },
 });
 
 /** The row of sensor kind `kind`, or null for a kind the page does not know. */

@@ -12,6 +12,7 @@ export function sensorList(form) {
   const l = form.linkage;
   const bars = elementsOf(l).map((b) => [b.name, b.name]);
   const points = (l?.points ?? []).map((p) => [p.name, p.name]);
+  const sliders = (l?.sliders ?? []).map((x) => [x.name, x.name]);
   const dofs = dofBars(l).map((b, i) => [String(i), `${i}: ${b}`]);
   const rows = s.sensors.map((sensor, i) => {
     const base = `sensors[${i}]`;
@@ -49,10 +50,10 @@ export function sensorList(form) {
             { id },
           ),
         );
-      } else if (f.type === 'point' || f.type === 'choice') {
+      } else if (f.type === 'point' || f.type === 'slider' || f.type === 'choice') {
         // A marker placed on a bar (JSON `bar`, `distance`, `offsetAcross`) keeps its place: the form shows no point then.
         if (f.type === 'point' && sensor.point == null && sensor.bar != null) continue;
-        const list = f.type === 'point' ? points : (f.options ?? []).map((o) => [o, o]);
+        const list = { point: points, slider: sliders }[f.type] ?? (f.options ?? []).map((o) => [o, o]);
         const value = sensor[f.name];
         const opts = list.some(([v]) => v === value) ? list : [...list, [String(value ?? ''), `${value ?? '?'} (not in this mechanism)`]];
         parts.push(
@@ -167,6 +168,7 @@ function newSensor(meta, kind, l) {
   for (const f of info?.fields ?? []) {
     if (f.type === 'bar') out[f.name] = crank;
     else if (f.type === 'point') out.point = movingPoint(l);
+    else if (f.type === 'slider') out[f.name] = l?.sliders?.[0]?.name ?? '';
     else if (f.type === 'choice') out[f.name] = f.options?.[0];
     else if (f.type === 'boolean') continue;
     else if (f.name === 'offsetAcross') continue;

@@ -181,7 +181,7 @@ impl JsonSchema for Sensors {
         schemars::json_schema!({
             "description": "A named sensor set of the paper (defined on any linkage from its DOF bars) or a list of sensors.",
             "oneOf": [
-                { "type": "string", "enum": sensors::SET_NAMES, "description": "A named sensor set (Figure 2 of the paper)." },
+                { "type": "string", "enum": sensors::all_set_names().collect::<Vec<_>>(), "description": "A named sensor set: Figure 2 of the paper's four, and piston on a linkage with sliders." },
                 { "type": "array", "items": spec, "minItems": 1, "maxItems": sensors::MAX_SENSORS },
             ]
         })

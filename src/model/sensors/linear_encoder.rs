@@ -2,7 +2,7 @@
 //! guide's `through` on a fixed guide, from the guide bar's first point on
 //! a moving one (docs/ALGORITHMS.md, "Sliders").
 
-use super::kind::{KindRow, SensorField, SensorKind, LITERATURE_READING_TIME};
+use super::kind::{KindRow, SensorField, SensorKind};
 use super::{diff, dot, Site};
 use crate::error::Problems;
 use crate::model::linkage::{Guide, MotionState, PointRef};
@@ -13,6 +13,13 @@ use crate::model::linkage::{Guide, MotionState, PointRef};
 /// room for the scale's mounting (docs/ALGORITHMS.md, "Sensors").
 pub const LINEAR_ENCODER_STD: f64 = 1e-5;
 
+/// CEKF's and CEKF_TR's reading time (s). Euler's first step from `P0 =
+/// 7.6e-3` keeps `P` positive only for `tau > dt p0 / std^2` = 3.8e5 s
+/// (docs/ALGORITHMS.md, "CEKF and CEKF_TR": why precise sensors need a
+/// longer time); at 3e5 s CEKF loses `P` on the offset slider-crank, at
+/// 1e6 s both run on the three slider presets (the piston set, 20 s).
+pub const LINEAR_ENCODER_READING_TIME: f64 = 1e6;
+
 pub const ROW: KindRow = KindRow {
     kind: SensorKind::LinearEncoder,
     name: "linearEncoder",
@@ -20,7 +27,7 @@ pub const ROW: KindRow = KindRow {
     unit: "m",
     default_std: LINEAR_ENCODER_STD,
     derivative_order: 0,
-    reading_time: LITERATURE_READING_TIME,
+    reading_time: LINEAR_ENCODER_READING_TIME,
     fields: &[
         SensorField::slider("The slider whose displacement along its guide is read."),
         SensorField::std(LINEAR_ENCODER_STD, "m"),

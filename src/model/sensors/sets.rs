@@ -14,8 +14,7 @@ use std::f64::consts::FRAC_PI_2;
 pub const SET_NAMES: [&str; 4] = ["encoder", "gyro-crank", "gyro-coupler", "accelerometers"];
 
 /// The sets of a linkage with sliders, beside [`SET_NAMES`] (which the
-/// paper's studies loop over): `piston`, a linear encoder and an
-/// accelerometer along the guide on each slider.
+/// paper's studies loop over): `piston`, a linear encoder on each slider.
 pub const SLIDER_SET_NAMES: [&str; 1] = ["piston"];
 
 /// Every named set: [`SET_NAMES`], then [`SLIDER_SET_NAMES`].
@@ -102,8 +101,10 @@ pub fn named_set(name: &str, l: &Linkage) -> Result<Vec<SensorSpec>> {
     Ok(out)
 }
 
-/// `piston`: on each slider its displacement along the guide (a linear
-/// encoder) and the specific force along the guide (an accelerometer).
+/// `piston`: on each slider its displacement along the guide, a linear
+/// encoder. Without an accelerometer along the guide: every method runs on
+/// the set, and the SCKF's constraint passes lose their covariance with
+/// any accelerometer at the piston (docs/ALGORITHMS.md, "Sliders").
 fn piston(l: &Linkage) -> Result<Vec<SensorSpec>> {
     if l.sliders.is_empty() {
         return Err(crate::Error::field(
@@ -111,17 +112,9 @@ fn piston(l: &Linkage) -> Result<Vec<SensorSpec>> {
             "the sensor set \"piston\" needs a slider: the linkage has none",
         ));
     }
-    let mut out = Vec::new();
-    for s in &l.sliders {
-        out.push(SensorSpec::LinearEncoder {
-            slider: s.name.clone(),
-            std: LINEAR_ENCODER_STD,
-        });
-        out.push(SensorSpec::SliderAccelerometer {
-            slider: s.name.clone(),
-            gravity: true,
-            std: ACCELEROMETER_STD,
-        });
-    }
-    Ok(out)
+    let encoders = l.sliders.iter().map(|s| SensorSpec::LinearEncoder {
+        slider: s.name.clone(),
+        std: LINEAR_ENCODER_STD,
+    });
+    Ok(encoders.collect())
 }
