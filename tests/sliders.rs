@@ -603,3 +603,35 @@ fn every_method_runs_on_the_piston_set() {
     let err = mbkf::model::sensors::named_set("piston", &four_bar).unwrap_err();
     assert!(err.to_string().contains("needs a slider"), "{err}");
 }
+
+/// A sensor on a slider names its field: a slider the linkage lacks lists
+/// the sliders it has; the `piston` set on a linkage without sliders says
+/// so.
+#[test]
+fn a_sensor_on_a_missing_slider_names_its_field() {
+    let bad = Scenario::from_json(
+        r#"{"mechanism": "slider-crank", "sensors": [{"kind": "sliderAccelerometer", "slider": "pistn"}]}"#,
+    )
+    .unwrap();
+    let err = mbkf::experiment::simulation::Setup::new(&bad).unwrap_err();
+    let found: Vec<(String, String)> = err
+        .field_errors()
+        .iter()
+        .map(|e| (e.path.clone(), e.message.clone()))
+        .collect();
+    assert!(
+        found.contains(&(
+            "sensors[0].slider".into(),
+            "no slider named \"pistn\"; sliders are piston".into()
+        )),
+        "{found:?}"
+    );
+    let on_four_bar = Scenario::from_json(r#"{"sensors": "piston"}"#).unwrap();
+    let err = mbkf::experiment::simulation::Setup::new(&on_four_bar).unwrap_err();
+    assert!(
+        err.field_errors()
+            .iter()
+            .any(|e| e.path == "sensors" && e.message.contains("needs a slider")),
+        "{err}"
+    );
+}
