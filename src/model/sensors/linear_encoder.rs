@@ -17,7 +17,8 @@ pub const LINEAR_ENCODER_STD: f64 = 1e-5;
 /// 7.6e-3` keeps `P` positive only for `tau > dt p0 / std^2` = 3.8e5 s
 /// (docs/ALGORITHMS.md, "CEKF and CEKF_TR": why precise sensors need a
 /// longer time); at 3e5 s CEKF loses `P` on the offset slider-crank, at
-/// 1e6 s both run on the three slider presets (the piston set, 20 s).
+/// 1e6 s both run on the three slider presets (the piston set) with a
+/// factor 2.6 of `p0` in hand.
 pub const LINEAR_ENCODER_READING_TIME: f64 = 1e6;
 
 pub const ROW: KindRow = KindRow {
