@@ -667,7 +667,7 @@ fn presets_describe_both_mechanisms() {
         p["methods"],
         json!(["errorEKF", "AerrorEKF", "AerrorEKF_SH"])
     );
-    assert_eq!(p["sensorSets"].as_array().unwrap().len(), 5);
+    assert_eq!(p["sensorSets"].as_array().unwrap().len(), 4);
     // The page's sensor editor offers every kind the core reads.
     let kinds: Vec<&str> = p["sensorKinds"]
         .as_array()

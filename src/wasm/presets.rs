@@ -204,7 +204,6 @@ pub(crate) fn presets_value() -> PresetsValue {
             SensorSetInfo { name: "gyro-crank", label: "Gyroscope on each crank", help: "The angular velocity of every DOF bar (rad/s)." },
             SensorSetInfo { name: "gyro-coupler", label: "Gyroscope on each coupler", help: "The angular velocity of the bar hinged at each crank's tip (rad/s)." },
             SensorSetInfo { name: "accelerometers", label: "Accelerometers at each crank tip", help: "Normal and longitudinal specific force at each crank's tip (m/s^2)." },
-            SensorSetInfo { name: "piston", label: "Linear encoder on each slider", help: "The displacement of every slider along its guide (m); a linkage with sliders only." },
         ],
         // One row per kind of the sensor catalogue (model/sensors/catalogue.rs).
         sensor_kinds: sensors::CATALOGUE

@@ -13,12 +13,15 @@ export function sensorList(form) {
   const bars = elementsOf(l).map((b) => [b.name, b.name]);
   const points = (l?.points ?? []).map((p) => [p.name, p.name]);
   const sliders = (l?.sliders ?? []).map((x) => [x.name, x.name]);
+  // A kind that sits on a slider is offered only where there is one.
+  const offered = form.meta.sensorKinds.filter((k) => sliders.length || !k.fields.some((f) => f.type === 'slider'));
   const dofs = dofBars(l).map((b, i) => [String(i), `${i}: ${b}`]);
   const rows = s.sensors.map((sensor, i) => {
     const base = `sensors[${i}]`;
     const kind = form.meta.sensorKinds.find((k) => k.kind === sensor.kind);
-    const kindOpts = form.meta.sensorKinds.map((k) => [k.kind, k.label]);
+    const kindOpts = offered.map((k) => [k.kind, k.label]);
     if (!kind) kindOpts.push([String(sensor.kind), `${sensor.kind} (unknown)`]);
+    else if (!offered.includes(kind)) kindOpts.push([kind.kind, `${kind.label} (no slider here)`]);
     const parts = [
       form.selectField(
         `${base}.kind`,
@@ -137,7 +140,7 @@ export function sensorList(form) {
     form.fields.set(base, { wrap: row, error: err });
     return row;
   });
-  const add = form.meta.sensorKinds.map((k) => {
+  const add = offered.map((k) => {
     const b = h('button', { type: 'button', class: 'small', text: `+ ${k.label}` });
     b.addEventListener('click', () => {
       s.sensors.push(newSensor(form.meta, k.kind, l));
