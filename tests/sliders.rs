@@ -635,3 +635,46 @@ fn a_sensor_on_a_missing_slider_names_its_field() {
         "{err}"
     );
 }
+
+/// Every named set a slider preset carries (the paper's four and `piston`)
+/// runs with the errorEKF family and the discrete force-free filters
+/// (20 s) to the end: the offset slider-crank's gyroscope and
+/// accelerometer sets exist. Its full runs
+/// stop at CEKF (no reading time tuned for these kinds beyond the paper's
+/// presets) and at the SCKF, whose position drifts past the piston's dead
+/// centre (docs/ALGORITHMS.md, "Sliders").
+#[test]
+fn every_set_a_slider_preset_carries_runs() {
+    use mbkf::model::sensors::{all_set_names, named_set};
+    let methods = [
+        Method::ErrorEkf,
+        Method::AerrorEkf,
+        Method::ErrorEkfEj,
+        Method::Ukf,
+    ];
+    for name in SLIDER_PRESETS {
+        let l = linkage(name);
+        let sets: Vec<&str> = all_set_names()
+            .filter(|s| named_set(s, &l).is_ok())
+            .collect();
+        assert_eq!(sets.len(), 5, "{name}: {sets:?}");
+        for set in sets {
+            let sc = Scenario {
+                mechanism: Mechanism::Preset(name.into()),
+                sensors: Sensors::Named(set.into()),
+                methods: methods.to_vec(),
+                duration: 20.0,
+                warmup: 5.0,
+                ..Scenario::default()
+            };
+            let r = run(&sc, MAX_HISTORY_POINTS, &mut NativeClock::default()).expect("runs");
+            assert!(r.failures.is_empty(), "{name} {set}: {:?}", r.failures);
+            // Finite; not all close: on the offset slider-crank errorEKF
+            // loses track on gyro-coupler (0.069 m) and accelerometers
+            // (0.058 m), where errorEKF_EJ and the UKF keep 0.0023 m and
+            // lose it (0.32 m) respectively.
+            let position: Vec<f64> = r.methods.iter().map(|m| m.rmse.position[0]).collect();
+            assert!(position.iter().all(|x| x.is_finite()), "{name} {set}");
+        }
+    }
+}
