@@ -173,9 +173,8 @@ fn mechanism_info(name: &str) -> Option<MechanismInfo> {
             mass: b.mass,
         })
         .collect();
-    let sensor_sets = sensors::SET_NAMES
-        .iter()
-        .filter_map(|&set| {
+    let sensor_sets = sensors::all_set_names()
+        .filter_map(|set| {
             sensors::named_set(set, &linkage)
                 .ok()
                 .map(|sensors| NamedSensors { name: set, sensors })
