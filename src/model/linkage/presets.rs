@@ -491,7 +491,7 @@ pub const PRESETS: &[Preset] = &[
     },
     Preset {
         name: "inverted-slider-crank",
-        label: "Inverted slider-crank (block on a turning guide)",
+        label: "Quick-return (inverted slider-crank, crank and slotted lever)",
         describe: inverted_slider_crank,
         in_paper: false,
         default_sensors: "encoder",
