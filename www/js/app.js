@@ -16,6 +16,7 @@ import { checkForm, formChanged, loadScenario, setFormScenario, validate, wireFo
 import { run, runWhenVisible, wireRuns } from './runs.js';
 import { followHash, forgetLink, keepLink, linkNotice, wireUrl } from './url.js';
 import { wireReadings } from './readings.js';
+import { wireLive } from './live/panel.js';
 import { exportFile, importScenario, wireShare } from './share.js';
 import { wireSummary } from './summary.js';
 import { fatal, setStatus } from './notices.js';
@@ -100,6 +101,7 @@ async function boot() {
   wireRuns();
   wireShare(commands);
   wireReadings(commands);
+  wireLive();
   wireSummary();
   buildTabs();
   wireUrl();
