@@ -1,0 +1,179 @@
+// The page's Live source (www/js/live/; docs/PLAYGROUND.md, "The Live
+// source") in headless Chromium: a WebSocket server inside the test streams
+// the example rig's file and the page's final estimates are
+// observeReadings' on it; malformed lines and a dropped socket give their
+// messages; synthetic DeviceMotionEvents drive the observer and a silence
+// gives its message; each time the recording is offered and downloads.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { createServer } from 'node:http';
+import { createHash } from 'node:crypto';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { ROOT, b64, playground, screenshot, waitReady } from './helpers.mjs';
+
+const env = playground({ api: true });
+const scenario = JSON.parse(readFileSync(join(ROOT, 'examples', 'readings', 'rig.json'), 'utf8'));
+const rigCsv = readFileSync(join(ROOT, 'examples', 'readings', 'rig-jittered.csv'), 'utf8');
+
+/**
+ * A WebSocket server (RFC 6455 by hand: the handshake and unmasked text
+ * frames from the server, which is all the page needs) that calls
+ * `onSocket({send, close})` for each connection.
+ */
+function socketServer(onSocket) {
+  const server = createServer((_req, res) => res.writeHead(426).end());
+  server.on('upgrade', (req, socket) => {
+    const accept = createHash('sha1')
+      .update(`${req.headers['sec-websocket-key']}258EAFA5-E914-47DA-95CA-C5AB0DC85B11`)
+      .digest('base64');
+    socket.write(`HTTP/1.1 101 Switching Protocols\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Accept: ${accept}\r\n\r\n`);
+    socket.on('error', () => {});
+    socket.on('data', () => {}); // the page's frames (its close) are not read
+    const frame = (opcode, payload) => {
+      const n = payload.length;
+      const head = n < 126 ? Buffer.from([0x80 | opcode, n]) : n < 65536 ? Buffer.from([0x80 | opcode, 126, n >> 8, n & 255]) : null;
+      if (!head) throw new Error('frame too long for this test server');
+      socket.write(Buffer.concat([head, payload]));
+    };
+    onSocket({
+      send: (text) => frame(0x1, Buffer.from(text)),
+      close: () => {
+        frame(0x8, Buffer.from([0x03, 0xe8]));
+        socket.end();
+      },
+    });
+  });
+  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve({ url: `ws://127.0.0.1:${server.address().port}`, stop: () => server.close() })));
+}
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function openLive(page, source) {
+  await waitReady(page);
+  await page.click('#live-button');
+  await page.waitForSelector('#live-panel:not([hidden]) #live-method option');
+  await page.selectOption('#live-source', source);
+}
+
+/** Clicks a recording's download button; resolves the file's text. */
+async function downloaded(page, what) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click(`#live-record button[data-file="${what}"]`)]);
+  return readFileSync(await dl.path(), 'utf8');
+}
+
+const liveState = (page) => page.evaluate(() => window.__mbkf.live);
+
+test('a WebSocket streams the example rig: the final estimates are observeReadings’, the recording observes again to the same numbers', { timeout: 240_000 }, async () => {
+  const lines = rigCsv.trimEnd().split('\n');
+  const server = await socketServer(async (ws) => {
+    // A message of a few lines each, as a rig's bridge would send them, then the line `end`.
+    for (let i = 0; i < lines.length; i += 40) {
+      ws.send(lines.slice(i, i + 40).join('\n'));
+      await sleep(2);
+    }
+    ws.send('end');
+  });
+  const page = await env.open(`#s=${b64(scenario)}`);
+  await openLive(page, 'socket');
+  await page.fill('#live-url', server.url);
+  await page.click('#live-start');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed', null, { timeout: 120_000 });
+  const live = await liveState(page);
+
+  const batch = env.api.observeReadings(scenario, rigCsv);
+  const m = batch.history.methods[0];
+  assert.equal(m.method, scenario.methods[0]);
+  const last = batch.history.time.length - 1;
+  assert.equal(live.summary.steps, Math.round(batch.history.time[last] / scenario.dt));
+  assert.equal(live.latest.t, batch.history.time[last]);
+  assert.equal(live.latest['errorEKF.crank.position'], m.motion.position[0][last]);
+  assert.equal(live.latest['errorEKF.crank.velocity'], m.motion.velocity[0][last]);
+  assert.equal(live.skipped, 0);
+  assert.match(await page.textContent('#live-status'), /Stopped/);
+  await page.waitForSelector('#live-plots canvas');
+  await screenshot(page, 'live-socket-desktop', '#live-panel');
+
+  // The recording: the readings in the readings format, observed in batch to the same estimates.
+  const readings = await downloaded(page, 'readings');
+  assert.equal(readings.split('\n')[0], 't,reading.0,reading.1');
+  assert.equal(readings.trimEnd().split('\n').length, lines.length);
+  const again = env.api.observeReadings(scenario, readings);
+  assert.equal(again.history.methods[0].motion.position[0][last], m.motion.position[0][last]);
+  const estimates = (await downloaded(page, 'estimates')).trimEnd().split('\n');
+  assert.equal(estimates.length - 1, live.summary.steps);
+  const header = estimates[0].split(',');
+  const lastRow = estimates.at(-1).split(',');
+  assert.equal(Number(lastRow[header.indexOf('errorEKF.crank.position')]), live.latest['errorEKF.crank.position']);
+
+  await page.setViewportSize({ width: 390, height: 900 });
+  await sleep(300);
+  await screenshot(page, 'live-socket-390', '#live-panel');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+  server.stop();
+});
+
+test('malformed lines are skipped and counted, a dropped socket says so and keeps the recording', { timeout: 120_000 }, async () => {
+  const lines = rigCsv.trimEnd().split('\n').slice(0, 201);
+  const bad = [...lines.slice(0, 100), '0.5,abc,1', '0.001,0.1,0.2,3,4', 'nonsense', ...lines.slice(100)];
+  const server = await socketServer(async (ws) => {
+    ws.send(bad.join('\n'));
+    await sleep(300);
+    ws.close();
+  });
+  const page = await env.open(`#s=${b64(scenario)}`);
+  await openLive(page, 'socket');
+  await page.fill('#live-url', server.url);
+  await page.click('#live-start');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed', null, { timeout: 60_000 });
+  assert.match(await page.textContent('#live-message'), /socket .* closed.*recording so far is kept/);
+  const live = await liveState(page);
+  assert.equal(live.skipped, 3);
+  assert.match(await page.textContent('#live-status'), /3 lines skipped, the last: .*nonsense/);
+  const readings = (await downloaded(page, 'readings')).trimEnd().split('\n');
+  assert.equal(readings.length, 201, 'the header and the 200 good rows');
+  await screenshot(page, 'live-socket-dropped', '#live-panel');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+  server.stop();
+});
+
+test('synthetic DeviceMotionEvents drive the observer as the coupler’s gyroscope; a silent sensor gives its message and the recording', { timeout: 120_000 }, async () => {
+  const page = await env.open(`#s=${b64(scenario)}`);
+  await openLive(page, 'motion');
+  assert.deepEqual(
+    await page.$$eval('#live-bar option', (os) => os.map((o) => o.value)),
+    ['coupler'],
+  );
+  await page.click('#live-start');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'running');
+  const sent = await page.evaluate(async () => {
+    const rates = [];
+    for (let i = 0; i < 60; i++) {
+      const alpha = 20 * Math.sin(i / 10); // deg/s
+      rates.push(alpha);
+      window.dispatchEvent(new DeviceMotionEvent('devicemotion', { rotationRate: { alpha, beta: 0, gamma: 0 }, interval: 10 }));
+      await new Promise((r) => setTimeout(r, 10));
+    }
+    return rates;
+  });
+  await page.waitForFunction(() => window.__mbkf.live.stepsDone > 50);
+  // The silence: no event for 2 s.
+  await page.waitForFunction(() => /No readings for 2 s/.test(document.querySelector('#live-message').textContent), null, { timeout: 10_000 });
+  assert.match(await page.textContent('#live-message'), /motion sensors stopped/);
+  const readings = (await downloaded(page, 'readings')).trimEnd().split('\n');
+  assert.equal(readings[0], 't,reading.0,reading.1');
+  assert.equal(readings.length - 1, sent.length);
+  // Rad/s in the gyroscope's column, nothing for the encoder.
+  const [, encoder, gyro] = readings[5].split(',');
+  assert.equal(encoder, '');
+  assert.ok(Math.abs(Number(gyro) - (sent[4] * Math.PI) / 180) < 1e-12, readings[5]);
+  await page.click('#live-stop');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed');
+  const live = await liveState(page);
+  assert.equal(live.summary.readings[1], sent.length);
+  assert.equal(live.summary.readings[0], 0);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
