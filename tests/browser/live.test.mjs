@@ -6,46 +6,14 @@
 // gives its message; each time the recording is offered and downloads.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { createServer } from 'node:http';
-import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT, b64, playground, screenshot, waitReady } from './helpers.mjs';
+import { socketServer } from '../../scripts/websocket-server.mjs';
 
 const env = playground({ api: true });
 const scenario = JSON.parse(readFileSync(join(ROOT, 'examples', 'readings', 'rig.json'), 'utf8'));
 const rigCsv = readFileSync(join(ROOT, 'examples', 'readings', 'rig-jittered.csv'), 'utf8');
-
-/**
- * A WebSocket server (RFC 6455 by hand: the handshake and unmasked text
- * frames from the server, which is all the page needs) that calls
- * `onSocket({send, close})` for each connection.
- */
-function socketServer(onSocket) {
-  const server = createServer((_req, res) => res.writeHead(426).end());
-  server.on('upgrade', (req, socket) => {
-    const accept = createHash('sha1')
-      .update(`${req.headers['sec-websocket-key']}258EAFA5-E914-47DA-95CA-C5AB0DC85B11`)
-      .digest('base64');
-    socket.write(`HTTP/1.1 101 Switching Protocols\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Accept: ${accept}\r\n\r\n`);
-    socket.on('error', () => {});
-    socket.on('data', () => {}); // the page's frames (its close) are not read
-    const frame = (opcode, payload) => {
-      const n = payload.length;
-      const head = n < 126 ? Buffer.from([0x80 | opcode, n]) : n < 65536 ? Buffer.from([0x80 | opcode, 126, n >> 8, n & 255]) : null;
-      if (!head) throw new Error('frame too long for this test server');
-      socket.write(Buffer.concat([head, payload]));
-    };
-    onSocket({
-      send: (text) => frame(0x1, Buffer.from(text)),
-      close: () => {
-        frame(0x8, Buffer.from([0x03, 0xe8]));
-        socket.end();
-      },
-    });
-  });
-  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => resolve({ url: `ws://127.0.0.1:${server.address().port}`, stop: () => server.close() })));
-}
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
@@ -64,7 +32,9 @@ async function downloaded(page, what) {
 
 const liveState = (page) => page.evaluate(() => window.__mbkf.live);
 
-test('a WebSocket streams the example rig: the final estimates are observeReadings’, the recording observes again to the same numbers', { timeout: 240_000 }, async () => {
+test('a WebSocket streams the example rig: the final estimates are observeReadings’, the recording observes again to the same numbers', {
+  timeout: 240_000,
+}, async () => {
   const lines = rigCsv.trimEnd().split('\n');
   const server = await socketServer(async (ws) => {
     // A message of a few lines each, as a rig's bridge would send them, then the line `end`.
@@ -139,13 +109,12 @@ test('malformed lines are skipped and counted, a dropped socket says so and keep
   server.stop();
 });
 
-test('synthetic DeviceMotionEvents drive the observer as the coupler’s gyroscope; a silent sensor gives its message and the recording', { timeout: 120_000 }, async () => {
+test('synthetic DeviceMotionEvents drive the observer as the coupler’s gyroscope; a silent sensor gives its message and the recording', {
+  timeout: 120_000,
+}, async () => {
   const page = await env.open(`#s=${b64(scenario)}`);
   await openLive(page, 'motion');
-  assert.deepEqual(
-    await page.$$eval('#live-bar option', (os) => os.map((o) => o.value)),
-    ['coupler'],
-  );
+  assert.deepEqual(await page.$$eval('#live-bar option', (os) => os.map((o) => o.value)), ['coupler']);
   await page.click('#live-start');
   await page.waitForFunction(() => window.__mbkf.live.state === 'running');
   const sent = await page.evaluate(async () => {
