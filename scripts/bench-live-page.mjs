@@ -69,7 +69,7 @@ const b64 = Buffer.from(JSON.stringify(scenario)).toString('base64url');
 await page.goto(`${server.url}#s=${b64}`);
 await page.waitForFunction(() => window.__mbkf?.ready === true, null, { timeout: 60_000 });
 await page.click('#live-button');
-await page.waitForSelector('#live-panel:not([hidden]) #live-method option');
+await page.waitForSelector('#live-panel:not([hidden]) #live-method option', { state: 'attached' });
 await page.fill('#live-url', ws.url);
 const longBefore = await page.evaluate(() => window.__mbkf.longTasks.length);
 await page.click('#live-start');

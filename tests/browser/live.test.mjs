@@ -20,7 +20,7 @@ const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 async function openLive(page, source) {
   await waitReady(page);
   await page.click('#live-button');
-  await page.waitForSelector('#live-panel:not([hidden]) #live-method option');
+  await page.waitForSelector('#live-panel:not([hidden]) #live-method option', { state: 'attached' });
   await page.selectOption('#live-source', source);
 }
 

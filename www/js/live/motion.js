@@ -54,10 +54,12 @@ export function motionSource(specs, bar, dt) {
       sink.line(['t', ...specs.map((_, j) => `reading.${j}`)].join(','));
       let first = null;
       const onMotion = (e) => {
+        const values = motionReadings(specs, bar, e);
+        // An event without data (a browser without the sensors sends one) is no reading.
+        if (values.every((v) => v === null)) return;
         first ??= e.timeStamp;
         // The first reading at one step: t = 0 is the observer's initial state.
         const t = dt + (e.timeStamp - first) / 1000;
-        const values = motionReadings(specs, bar, e);
         sink.line([t, ...values.map((v) => (v === null ? '' : v))].join(','));
       };
       window.addEventListener('devicemotion', onMotion);

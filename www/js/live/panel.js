@@ -4,6 +4,7 @@
 // the ring's seconds; the recording is offered on Stop, on a disconnect
 // and on a silence, and a closed tab's recording on the next visit.
 import { h, $, download, replace } from '../dom.js';
+import { num } from '../format.js';
 import { lineChart } from '../plot.js';
 import { methodColor } from '../plot.js';
 import { metaWorker, perf, state } from '../state.js';
@@ -192,7 +193,7 @@ function begin(src, method, ui) {
       live.state = 'closed';
       if (closed) Object.assign(live, { latest: closed.latest, summary: closed.summary });
       if (closed?.summary)
-        ui.status.textContent += ` Stopped: ${closed.summary.steps.toLocaleString('en')} steps over ${closed.summary.duration} s, ${closed.summary.skipped} lines skipped.`;
+        ui.status.textContent += ` Stopped: ${closed.summary.steps.toLocaleString('en')} steps over ${num(closed.summary.duration, 4)} s, ${closed.summary.skipped} lines skipped.`;
       offer(ui.record, s.recorder.files(), 'The recording');
     },
   });

@@ -38,8 +38,8 @@ function start({ scenario, method, historySeconds }) {
   const sensors = live.sensors();
   reader = lineReader(sensors);
   columns = live.columns();
-  // The plots: each DOF's estimated position and velocity.
-  plotted = columns.map((c, i) => (/\.(position|velocity)$/.test(c) && !c.startsWith('reading.') ? i : -1)).filter((i) => i >= 0);
+  // The plots: each DOF's estimated position and velocity (`<method>.<dof>.position`).
+  plotted = columns.map((c, i) => (/^[^.]+\.[^.]+\.(position|velocity)$/.test(c) && !c.startsWith('reading.') ? i : -1)).filter((i) => i >= 0);
   recordedSteps = 0;
   skipped = 0;
   lastProblem = null;
