@@ -55,7 +55,7 @@ test('a WebSocket streams the example rig: the final estimates are observeReadin
   const m = batch.history.methods[0];
   assert.equal(m.method, scenario.methods[0]);
   const last = batch.history.time.length - 1;
-  assert.equal(live.summary.steps, Math.round(batch.history.time[last] / scenario.dt));
+  assert.equal(live.summary.steps, Math.round(batch.history.time[last] / scenario.dt), JSON.stringify({ message: live.message, rows: live.summary.rows, skipped: live.skipped }));
   assert.equal(live.latest.t, batch.history.time[last]);
   assert.equal(live.latest['errorEKF.crank.position'], m.motion.position[0][last]);
   assert.equal(live.latest['errorEKF.crank.velocity'], m.motion.velocity[0][last]);
