@@ -541,7 +541,7 @@ fn a_scenario_whose_linkage_cannot_assemble_names_the_field() {
         warmup: 1.0,
         ..Scenario::default()
     };
-    s.filter.plant_noise = Some(0.01);
+    s.filter.plant_noise = Some(0.01.into());
     s.filter.ml_window = 100;
     s.filter.sh_window = 100;
     let err = mbkf::experiment::simulation::Setup::new(&s).unwrap_err();
@@ -609,6 +609,8 @@ mod exact_jacobians {
     fn dof(bar: &str, velocity: f64, damping: f64) -> DofSpec {
         DofSpec {
             bar: bar.into(),
+            slider: None,
+            position: None,
             angle: None,
             velocity,
             damping,
@@ -637,6 +639,7 @@ mod exact_jacobians {
             ],
             bodies: vec![],
             dofs: vec![crank],
+            sliders: vec![],
         }
     }
 
@@ -670,6 +673,7 @@ mod exact_jacobians {
                 dof("c2", -0.5, 0.2),
                 dof("c3", 0.8, 0.0),
             ],
+            sliders: vec![],
         }
     }
 

@@ -22,11 +22,15 @@ const NOT_FIELDS: &[&str] = &[
     "--grid",
     // tune: which field the grid is of (filter.readingTime instead of filter.plantNoise).
     "--reading-time",
+    // tune SCENARIO.json: merges the patch into the file.
+    "--write",
     "--format",
     // robust-eval: prints a set and exits.
     "--print-set",
     // run, observe: a switch that turns `smooth` on (no value to be bad).
     "--smooth",
+    // observe: readings as they come (a mode, no field).
+    "--follow",
     "--model",
     "--help",
     "--version",

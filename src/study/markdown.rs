@@ -477,9 +477,10 @@ pub fn compare_markdown(c: &crate::study::compare::ObserverComparison) -> String
         {
             let n = r.seeds.len();
             for (d, dof) in r.dofs.iter().enumerate() {
-                let mut row = vec![r.method.name().to_string(), dof.clone()];
+                let mut row = vec![r.marked_method(), dof.clone()];
                 for &l in &Level::ALL {
                     row.push(match r.rmse.level(l) {
+                        _ if n == 0 && !r.lost_track.is_empty() => "lost track".into(),
                         _ if n == 0 => "failed".into(),
                         Some(v) => cell(&v[d], n),
                         None => "—".into(),
@@ -509,19 +510,13 @@ pub fn compare_markdown(c: &crate::study::compare::ObserverComparison) -> String
     out.push_str(
         "\n—: not estimated by the method (no force states). lag-1 and KS: the first sensor's innovations. µs/step: the observer's time per step; × errorEKF: relative to errorEKF's on the same seed.\n",
     );
+    out.push_str(&c.lost_track_markdown());
     if !c.failures.is_empty() {
         out.push_str("\n## Failures\n\n");
-        let header: Vec<String> = [
-            "mechanism",
-            "sensors",
-            "method",
-            "seed",
-            "time (s)",
-            "reason",
-        ]
-        .iter()
-        .map(|h| h.to_string())
-        .collect();
+        let header: Vec<String> = crate::study::compare::RUN_EVENT_COLUMNS
+            .iter()
+            .map(|h| h.to_string())
+            .collect();
         let body: Vec<Vec<String>> = c
             .failures
             .iter()

@@ -120,6 +120,8 @@ export interface MechanismInfo {
   plantNoise: number;
   /** The DOF bars. */
   dofs: string[];
+  /** Each DOF's kind: "angle" (rad, N m) or "slider" (m, N). */
+  dofKinds: DofKind[];
   bars: BarInfo[];
   points: PointInfo[];
   coordinates: string[];
@@ -341,10 +343,13 @@ export interface PaperTables {
 }
 /** The verdict on one state over the observability window. */
 export type ObservabilityVerdict = "observed" | "weakly" | "notObserved";
-/** One quantity of one DOF: its verdict and the posterior over prior variance. */
+/** One quantity of one DOF: its verdict and its figures. */
 export interface StateVerdict {
   verdict: ObservabilityVerdict;
+  /** With the family's plant noise: the worst filtered over open-loop variance (an angle: also over its prior) in the window's second half. */
   varianceRatio: number;
+  /** The Gramian's (no plant noise): the initial error's posterior over prior variance. */
+  gramianRatio: number;
 }
 /** One DOF in one method family. */
 export interface DofVerdict {
@@ -361,6 +366,9 @@ export interface FamilyObservability {
   family: "forceStates" | "forceFree";
   /** The scenario's methods in this family. */
   methods: MethodName[];
+  /** The method whose plant noise the recursion takes (errorEKF, errorEKF_CF), and that value. */
+  representative: MethodName;
+  plantNoise: number;
   states: number;
   rank: number;
   /** Of the prior-normalized Gramian; null when singular. */
@@ -373,4 +381,50 @@ export interface Observability {
   window: number;
   readings: number;
   families: FamilyObservability[];
+}
+/** tuneScenario's options. */
+export interface TuneOptions {
+  /** The scenario's methods to tune; absent: all of them. */
+  methods?: MethodName[];
+  /** Called at most every 50 ms and once with (1, "done"); returning false cancels. */
+  onProgress?: ProgressCallback;
+  /** Aborting it cancels the tuning at its next run (the promise rejects with kind "cancelled"). */
+  signal?: AbortSignal;
+}
+/** One value tried on the tuning seed. */
+export interface TunedValue {
+  value: number;
+  /** null: its run failed. */
+  score: number | null;
+  failure?: string;
+}
+/** One field's search (docs/ALGORITHMS.md, "Tuning on any scenario"). */
+export interface FieldTuning {
+  tuned: "plantNoise" | "readingTime";
+  unit: string;
+  /** The scenario's own value; null: the tuned reading time of each sensor kind. */
+  start: number | null;
+  /** In the order tried: 5 coarse points, then up to 3 rounds of 2. */
+  tried: TunedValue[];
+  chosen: number;
+}
+/** One method's tuning. */
+export interface MethodTuning {
+  method: MethodName;
+  plantNoise: FieldTuning;
+  /** CEKF and CEKF_TR only. */
+  readingTime?: FieldTuning;
+  /** [seed, score or null if it failed] on the judging seeds 2-10. */
+  judged: [number, number | null][];
+  judgedScore: { mean: number; std: number; seeds: number[] } | null;
+}
+/** tuneScenario's result. */
+export interface ScenarioTuning {
+  /** "rmse": geometric mean of RMSE / RMSE_start (1: as good as the scenario's own values). */
+  score: "rmse" | "nll";
+  methods: MethodTuning[];
+  /** Merge into the scenario: its values become each method's. */
+  patch: { filter: { plantNoise: Partial<Record<MethodName, number>>; readingTime?: Partial<Record<"CEKF" | "CEKF_TR", number>> } };
+  /** Scenario runs made. */
+  runs: number;
 }
