@@ -34,7 +34,7 @@ const liveState = (page) => page.evaluate(() => window.__mbkf.live);
 
 test('a WebSocket streams the example rig: the final estimates are observeReadings’, the recording observes again to the same numbers', {
   timeout: 240_000,
-}, async () => {
+}, async (t) => {
   const lines = rigCsv.trimEnd().split('\n');
   const server = await socketServer(async (ws) => {
     // A message of a few lines each, as a rig's bridge would send them, then the line `end`.
@@ -44,6 +44,7 @@ test('a WebSocket streams the example rig: the final estimates are observeReadin
     }
     ws.send('end');
   });
+  t.after(server.stop);
   const page = await env.open(`#s=${b64(scenario)}`);
   await openLive(page, 'socket');
   await page.fill('#live-url', server.url);
@@ -55,7 +56,11 @@ test('a WebSocket streams the example rig: the final estimates are observeReadin
   const m = batch.history.methods[0];
   assert.equal(m.method, scenario.methods[0]);
   const last = batch.history.time.length - 1;
-  assert.equal(live.summary.steps, Math.round(batch.history.time[last] / scenario.dt), JSON.stringify({ message: live.message, rows: live.summary.rows, skipped: live.skipped }));
+  assert.equal(
+    live.summary.steps,
+    Math.round(batch.history.time[last] / scenario.dt),
+    JSON.stringify({ message: live.message, rows: live.summary.rows, skipped: live.skipped }),
+  );
   assert.equal(live.latest.t, batch.history.time[last]);
   assert.equal(live.latest['errorEKF.crank.position'], m.motion.position[0][last]);
   assert.equal(live.latest['errorEKF.crank.velocity'], m.motion.velocity[0][last]);
@@ -81,10 +86,40 @@ test('a WebSocket streams the example rig: the final estimates are observeReadin
   await screenshot(page, 'live-socket-390', '#live-panel');
   assert.deepEqual(page.errors, []);
   await page.close();
-  server.stop();
 });
 
-test('malformed lines are skipped and counted, a dropped socket says so and keeps the recording', { timeout: 120_000 }, async () => {
+test('a gap longer than the ring: every step is recorded, each the batch observer’s', { timeout: 120_000 }, async (t) => {
+  // The rig's first 3 s, then 3 s of it 10 s later: 13 s without a reading, more than the ring's 10 s.
+  const [head, ...rows] = rigCsv.trimEnd().split('\n');
+  const time = (l) => Number(l.split(',', 1)[0]);
+  const later = rows.filter((l) => time(l) > 6 && time(l) <= 9).map((l) => `${(time(l) + 10).toFixed(4)}${l.slice(l.indexOf(','))}`);
+  const text = [head, ...rows.filter((l) => time(l) <= 3), ...later].join('\n');
+  const server = await socketServer(async (ws) => {
+    ws.send(text);
+    ws.send('end');
+  });
+  t.after(server.stop);
+  const errorEKF = { ...scenario, methods: ['errorEKF'] };
+  const page = await env.open(`#s=${b64(errorEKF)}`);
+  await openLive(page, 'socket');
+  await page.fill('#live-url', server.url);
+  await page.click('#live-start');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed', null, { timeout: 60_000 });
+  const live = await liveState(page);
+  const batch = env.api.observeReadings(errorEKF, `${text}\n`);
+  const position = batch.history.methods[0].motion.position[0];
+  assert.equal(live.summary.steps, position.length - 1, live.message);
+  assert.equal(live.summary.rows, text.split('\n').length - 1, 'the rows read, none of the gap’s');
+  const estimates = (await downloaded(page, 'estimates')).trimEnd().split('\n');
+  const column = estimates[0].split(',').indexOf('errorEKF.crank.position');
+  assert.equal(estimates.length - 1, live.summary.steps);
+  // Row k is step k: the steps in the gap only predict, as in the batch.
+  estimates.slice(1).forEach((row, i) => assert.equal(Number(row.split(',')[column]), position[i + 1], `step ${i + 1}`));
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('malformed lines are skipped and counted, a dropped socket says so and keeps the recording', { timeout: 120_000 }, async (t) => {
   const lines = rigCsv.trimEnd().split('\n').slice(0, 201);
   const bad = [...lines.slice(0, 100), '0.5,abc,1', '0.001,0.1,0.2,3,4', 'nonsense', ...lines.slice(100)];
   const server = await socketServer(async (ws) => {
@@ -92,6 +127,7 @@ test('malformed lines are skipped and counted, a dropped socket says so and keep
     await sleep(300);
     ws.close();
   });
+  t.after(server.stop);
   const page = await env.open(`#s=${b64(scenario)}`);
   await openLive(page, 'socket');
   await page.fill('#live-url', server.url);
@@ -106,7 +142,6 @@ test('malformed lines are skipped and counted, a dropped socket says so and keep
   await screenshot(page, 'live-socket-dropped', '#live-panel');
   assert.deepEqual(page.errors, []);
   await page.close();
-  server.stop();
 });
 
 test('synthetic DeviceMotionEvents drive the observer as the coupler’s gyroscope; a silent sensor gives its message and the recording', {
