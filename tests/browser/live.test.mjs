@@ -144,6 +144,40 @@ test('malformed lines are skipped and counted, a dropped socket says so and keep
   await page.close();
 });
 
+test('Replay a file in real time: the estimates arrive, Stop keeps the recording, which observes again to the same numbers', {
+  timeout: 120_000,
+}, async () => {
+  const page = await env.open(`#s=${b64(scenario)}`);
+  await openLive(page, 'replay');
+  await page.setInputFiles('#live-file', join(ROOT, 'examples', 'readings', 'rig-jittered.csv'));
+  await page.selectOption('#live-speed', '10');
+  await page.click('#live-start');
+  // 20 s of readings at 10×: stopped at about half.
+  await page.waitForFunction(() => window.__mbkf.live.stepsDone > 1500, null, { timeout: 30_000 });
+  await page.click('#live-stop');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed');
+  const live = await liveState(page);
+  assert.ok(live.summary.steps > 1500 && live.summary.steps < 3900, `stopped before the end: ${live.summary.steps} steps`);
+  assert.match(await page.textContent('#live-status'), /the file rig-jittered\.csv: .*Stopped/);
+  // The readings recorded are the file's first rows, as they were sent.
+  const readings = (await downloaded(page, 'readings')).trimEnd().split('\n');
+  assert.equal(readings.length - 1, live.summary.rows);
+  const file = rigCsv.trimEnd().split('\n');
+  for (const i of [1, readings.length - 1]) {
+    assert.deepEqual(readings[i].split(',').map(Number), file[i].split(',').slice(0, 3).map(Number), `row ${i}`);
+  }
+  const estimates = (await downloaded(page, 'estimates')).trimEnd().split('\n');
+  assert.equal(estimates.length - 1, live.summary.steps);
+  const again = env.api.observeReadings(scenario, `${readings.join('\n')}\n`);
+  const position = again.history.methods[0].motion.position[0];
+  assert.equal(position.length - 1, live.summary.steps);
+  const column = estimates[0].split(',').indexOf('errorEKF.crank.position');
+  assert.equal(Number(estimates.at(-1).split(',')[column]), position.at(-1));
+  assert.equal(live.latest['errorEKF.crank.position'], position.at(-1));
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
 test('synthetic DeviceMotionEvents drive the observer as the coupler’s gyroscope; a silent sensor gives its message and the recording', {
   timeout: 120_000,
 }, async () => {
