@@ -185,7 +185,7 @@ function begin(src, method, ui) {
     onMessage: (text, kind) => {
       showMessage(text);
       live.message = text;
-      if (kind === 'silence' && text) offer(ui.record, s.recorder.files(), 'The recording so far');
+      if (kind === 'silence' && text) offer(ui.record, s.recorder, 'The recording so far');
     },
     onClosed: (closed) => {
       setRunning(false);
@@ -194,7 +194,7 @@ function begin(src, method, ui) {
       if (closed) Object.assign(live, { latest: closed.latest, summary: closed.summary });
       if (closed?.summary)
         ui.status.textContent += ` Stopped: ${closed.summary.steps.toLocaleString('en')} steps over ${num(closed.summary.duration, 4)} s, ${closed.summary.skipped} lines skipped.`;
-      offer(ui.record, s.recorder.files(), 'The recording');
+      offer(ui.record, s.recorder, 'The recording');
     },
   });
   session = s;
@@ -207,18 +207,15 @@ function showMessage(text) {
   el.hidden = !text;
 }
 
-/** The recording's two files as download buttons. */
-function offer(box, files, what, onDone) {
-  const rows = Math.max(0, files[0].text.split('\n').length - 2);
+/** The recording's two files as download buttons (`recording`: {rows, files()}). */
+function offer(box, recording, what) {
+  const files = recording.files();
   replace(
     box,
-    h('span', { text: `${what}: ${rows.toLocaleString('en')} readings. ` }),
+    h('span', { text: `${what}: ${recording.rows.toLocaleString('en')} readings. ` }),
     ...files.map((f) => {
       const b = h('button', { type: 'button', class: 'small', 'data-file': f.what, text: `Download the ${f.what} (CSV)` });
-      b.addEventListener('click', () => {
-        download(new Blob([f.text], { type: 'text/csv' }), f.name);
-        onDone?.();
-      });
+      b.addEventListener('click', () => download(f.blob, f.name));
       return b;
     }),
   );
@@ -229,7 +226,7 @@ function offer(box, files, what, onDone) {
 function offerStored(box) {
   const kept = storedRecording();
   if (!kept) return;
-  offer(box, kept.files, `A live recording from ${kept.startedAt} was kept when its tab closed`);
+  offer(box, { rows: kept.rows, files: () => kept.files }, `A live recording from ${kept.startedAt} was kept when its tab closed`);
   const discard = h('button', { type: 'button', class: 'small ghost', id: 'live-discard', text: 'Discard' });
   discard.addEventListener('click', () => {
     forgetStored();

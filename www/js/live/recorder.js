@@ -1,9 +1,9 @@
 // The Live source's recording: the readings as they were applied (the
 // readings format of docs/READINGS.md, so the file can be observed again
 // in batch) and the estimates (the columns of `mbkf observe --follow`),
-// kept in memory and, as a fallback for a closed tab, in localStorage in
-// chunks that the next visit offers (docs/PLAYGROUND.md, "The Live
-// source").
+// kept as a Blob a chunk (the page's heap stays flat over a long stream)
+// and, as a fallback for a closed tab, in localStorage in chunks that the
+// next visit offers (docs/PLAYGROUND.md, "The Live source").
 
 const PREFIX = 'mbkf-live-recording';
 // A chunk is written when this much text is pending (and on pagehide).
@@ -19,9 +19,11 @@ const storage = () => {
 
 export class Recorder {
   constructor() {
-    this.readings = [];
-    this.estimates = [];
+    // The recording so far as Blobs, a chunk each (the browser may keep a large Blob out of the page's memory), and the lines not yet in one.
+    this.blobs = { readings: [], estimates: [] };
     this.pending = { r: [], e: [], chars: 0 };
+    this.headers = ['', ''];
+    this.rows = 0;
     this.chunks = 0;
     this.stored = true;
     this.startedAt = new Date().toISOString();
@@ -29,34 +31,38 @@ export class Recorder {
 
   /** The two files' header rows; forgets a recording the storage still held. */
   begin(readingsHeader, estimatesHeader) {
-    this.readings = [readingsHeader];
-    this.estimates = [estimatesHeader];
+    this.headers = [readingsHeader, estimatesHeader];
+    this.blobs = { readings: [new Blob([`${readingsHeader}\n`])], estimates: [new Blob([`${estimatesHeader}\n`])] };
     forgetStored();
     this.write('meta', JSON.stringify({ startedAt: this.startedAt, chunks: 0, readingsHeader, estimatesHeader }));
   }
 
   add(readings, estimates) {
-    this.readings.push(...readings);
-    this.estimates.push(...estimates);
-    this.pending.r.push(...readings);
-    this.pending.e.push(...estimates);
-    this.pending.chars += readings.reduce((n, l) => n + l.length, 0) + estimates.reduce((n, l) => n + l.length, 0);
-    if (this.pending.chars >= CHUNK_CHARS) this.flush();
+    const p = this.pending;
+    for (const l of readings) {
+      p.r.push(l);
+      p.chars += l.length;
+    }
+    for (const l of estimates) {
+      p.e.push(l);
+      p.chars += l.length;
+    }
+    this.rows += readings.length;
+    if (p.chars >= CHUNK_CHARS) this.flush();
   }
 
-  get rows() {
-    return Math.max(0, this.readings.length - 1);
-  }
-
-  /** Writes the pending text as one chunk (a full storage stops the fallback, not the recording in memory). */
+  /** The pending lines as one chunk: a Blob of each file, and the storage's copy (a full storage stops the fallback, not the recording). */
   flush() {
-    if (!this.pending.chars || !this.stored) return;
-    const i = this.chunks;
-    const ok = this.write(`r${i}`, this.pending.r.join('\n')) && this.write(`e${i}`, this.pending.e.join('\n'));
+    const { r, e, chars } = this.pending;
+    if (!chars) return;
     this.pending = { r: [], e: [], chars: 0 };
-    if (!ok) return;
+    if (r.length) this.blobs.readings.push(new Blob([`${r.join('\n')}\n`]));
+    if (e.length) this.blobs.estimates.push(new Blob([`${e.join('\n')}\n`]));
+    if (!this.stored) return;
+    const i = this.chunks;
+    if (!(this.write(`r${i}`, r.join('\n')) && this.write(`e${i}`, e.join('\n')))) return;
     this.chunks++;
-    const [readingsHeader, estimatesHeader] = [this.readings[0], this.estimates[0]];
+    const [readingsHeader, estimatesHeader] = this.headers;
     this.write('meta', JSON.stringify({ startedAt: this.startedAt, chunks: this.chunks, readingsHeader, estimatesHeader }));
   }
 
@@ -70,16 +76,18 @@ export class Recorder {
     }
   }
 
+  /** The two files so far, as Blobs. */
   files() {
-    return recordingFiles(this.readings, this.estimates, this.startedAt);
+    this.flush();
+    return recordingFiles(this.blobs.readings, this.blobs.estimates, this.startedAt);
   }
 }
 
 function recordingFiles(readings, estimates, startedAt) {
   const stamp = startedAt.replace(/[:.]/g, '-').slice(0, 19);
   return [
-    { name: `mbkf-live-readings-${stamp}.csv`, text: `${readings.join('\n')}\n`, what: 'readings' },
-    { name: `mbkf-live-estimates-${stamp}.csv`, text: `${estimates.join('\n')}\n`, what: 'estimates' },
+    { name: `mbkf-live-readings-${stamp}.csv`, blob: new Blob(readings, { type: 'text/csv' }), what: 'readings' },
+    { name: `mbkf-live-estimates-${stamp}.csv`, blob: new Blob(estimates, { type: 'text/csv' }), what: 'estimates' },
   ];
 }
 
@@ -93,15 +101,19 @@ export function storedRecording() {
     return null;
   }
   if (!meta?.chunks) return null;
-  const readings = [meta.readingsHeader];
-  const estimates = [meta.estimatesHeader];
+  const readings = [`${meta.readingsHeader}\n`];
+  const estimates = [`${meta.estimatesHeader}\n`];
+  let rows = 0;
   for (let i = 0; i < meta.chunks; i++) {
     const r = s.getItem(`${PREFIX}:r${i}`);
     const e = s.getItem(`${PREFIX}:e${i}`);
-    if (r) readings.push(r);
-    if (e) estimates.push(e);
+    if (r) {
+      readings.push(`${r}\n`);
+      rows += r.split('\n').length;
+    }
+    if (e) estimates.push(`${e}\n`);
   }
-  return { startedAt: meta.startedAt, files: recordingFiles(readings, estimates, meta.startedAt) };
+  return { startedAt: meta.startedAt, rows, files: recordingFiles(readings, estimates, meta.startedAt) };
 }
 
 export function forgetStored() {
