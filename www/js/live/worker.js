@@ -149,8 +149,24 @@ function progress() {
     stepsDone: live.stepsDone,
     skipped,
     lastProblem,
-    plot: [ring.series[0], ...plotted.map((i) => ring.series[i])],
+    plot: thinned([ring.series[0], ...plotted.map((i) => ring.series[i])]),
   };
+}
+
+// The plots' points a series: a chart is at most a few thousand pixels wide.
+const PLOT_POINTS = 2000;
+
+/** Every k-th row of the ring's columns, the latest kept: at most PLOT_POINTS a series, so that the page's thread clones and draws little. */
+function thinned(columns) {
+  const len = columns[0]?.length ?? 0;
+  const step = Math.ceil(len / PLOT_POINTS);
+  if (step <= 1) return columns;
+  const n = Math.ceil(len / step);
+  return columns.map((c) => {
+    const out = new Float64Array(n);
+    for (let i = 0; i < n; i++) out[i] = c[len - 1 - (n - 1 - i) * step];
+    return out;
+  });
 }
 
 function close() {
