@@ -11,7 +11,7 @@
 // panel in headless Chromium. Every second it samples the steps the page
 // has observed against the readings sent (the lag, s); at the end the
 // main thread's longest task (PerformanceObserver "longtask") during the
-// stream and the steps observed per second of wall time.
+// stream, the page's heap, and the steps observed per second of wall time.
 import { existsSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { join } from 'node:path';
@@ -68,20 +68,29 @@ const page = await browser.context.newPage();
 const b64 = Buffer.from(JSON.stringify(scenario)).toString('base64url');
 await page.goto(`${server.url}#s=${b64}`);
 await page.waitForFunction(() => window.__mbkf?.ready === true, null, { timeout: 60_000 });
+// The page's own first run and its drawing are not the Live source's: they end before it starts.
+await page.waitForFunction(() => window.__mbkf.runs.length >= 1, null, { timeout: 120_000 });
+await new Promise((r) => setTimeout(r, 2000));
 await page.click('#live-button');
 await page.waitForSelector('#live-panel:not([hidden]) #live-method option', { state: 'attached' });
 await page.fill('#live-url', ws.url);
 const longBefore = await page.evaluate(() => window.__mbkf.longTasks.length);
+const startedAt = await page.evaluate(() => performance.now());
 await page.click('#live-start');
 const samples = [];
 for (;;) {
   await new Promise((r) => setTimeout(r, 1000));
-  const live = await page.evaluate(() => ({ state: window.__mbkf.live.state, steps: window.__mbkf.live.stepsDone }));
-  if (sentAt !== null) samples.push({ wall: (performance.now() - sentAt) / 1000, sent: sentLines, observed: live.steps });
+  const live = await page.evaluate(() => ({
+    state: window.__mbkf.live.state,
+    steps: window.__mbkf.live.stepsDone,
+    heap: performance.memory?.usedJSHeapSize,
+  }));
+  if (sentAt !== null) samples.push({ wall: (performance.now() - sentAt) / 1000, sent: sentLines, observed: live.steps, heap: live.heap });
   if (live.state === 'closed') break;
 }
-const end = await page.evaluate(() => ({ live: window.__mbkf.live, long: window.__mbkf.longTasks }));
-const longest = end.long.slice(longBefore).reduce((m, t) => Math.max(m, t.duration), 0);
+const end = await page.evaluate(() => ({ live: window.__mbkf.live, long: window.__mbkf.longTasks, now: performance.now() }));
+const long = end.long.slice(longBefore);
+const longest = long.reduce((m, t) => Math.max(m, t.duration), 0);
 const wall = (performance.now() - sentAt) / 1000;
 const lags = samples.filter((s) => s.sent < lines.length - 1).map((s) => (s.sent - s.observed) / rate);
 console.log(
@@ -96,7 +105,11 @@ console.log(
       stepsPerSecond: Math.round((end.live.summary?.steps ?? 0) / wall),
       lagSeconds: { median: lags.sort((a, b) => a - b)[Math.floor(lags.length / 2)] ?? null, max: lags.at(-1) ?? null },
       longestMainThreadTaskMs: longest,
-      longTasks: end.long.length - longBefore,
+      // The page's JS heap (MB, Chromium's performance.memory) after the first second, at the middle and at the end of the stream.
+      heapMB: [samples[0], samples[samples.length >> 1], samples.at(-1)].map((x) => Math.round((x?.heap ?? 0) / 1e6)),
+      // Each long task: when it began (s after Start, of the page's clock) and how long it took (ms).
+      longTasks: long.map((t) => [Number(((t.start - startedAt) / 1000).toFixed(2)), t.duration]),
+      endedAtSeconds: Number(((end.now - startedAt) / 1000).toFixed(2)),
       load: loadavg().map((x) => x.toFixed(2)),
     },
     null,
