@@ -8,7 +8,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ROOT, b64, playground, screenshot, waitReady } from './helpers.mjs';
+import { ROOT, axe, b64, playground, screenshot, waitReady } from './helpers.mjs';
 import { socketServer } from '../../scripts/websocket-server.mjs';
 
 const env = playground({ api: true });
@@ -80,6 +80,9 @@ test('a WebSocket streams the example rig: the final estimates are observeReadin
   const header = estimates[0].split(',');
   const lastRow = estimates.at(-1).split(',');
   assert.equal(Number(lastRow[header.indexOf('errorEKF.crank.position')]), live.latest['errorEKF.crank.position']);
+
+  // The panel with its plots and the recording's buttons: no accessibility violation.
+  assert.deepEqual((await axe(page)).violations, []);
 
   await page.setViewportSize({ width: 390, height: 900 });
   await sleep(300);
@@ -158,7 +161,7 @@ test('Replay a file in real time: the estimates arrive, Stop keeps the recording
   await page.waitForFunction(() => window.__mbkf.live.state === 'closed');
   const live = await liveState(page);
   assert.ok(live.summary.steps > 1500 && live.summary.steps < 3900, `stopped before the end: ${live.summary.steps} steps`);
-  assert.match(await page.textContent('#live-status'), /the file rig-jittered\.csv: .*Stopped/);
+  assert.match(await page.textContent('#live-status'), /^The file rig-jittered\.csv: .*Stopped/);
   // The readings recorded are the file's first rows, as they were sent.
   const readings = (await downloaded(page, 'readings')).trimEnd().split('\n');
   assert.equal(readings.length - 1, live.summary.rows);

@@ -178,7 +178,7 @@ function begin(src, method, ui) {
     },
     onTick: (tick) => {
       Object.assign(live, { stepsDone: tick.stepsDone, skipped: tick.skipped });
-      ui.status.textContent = `${src.label}: ${tick.stepsDone.toLocaleString('en')} steps, ${s.recorder.rows.toLocaleString('en')} readings recorded${tick.skipped ? `; ${tick.skipped} lines skipped, the last: ${tick.lastProblem}` : ''}.`;
+      ui.status.textContent = `${src.label[0].toUpperCase()}${src.label.slice(1)}: ${tick.stepsDone.toLocaleString('en')} steps, ${s.recorder.rows.toLocaleString('en')} readings recorded${tick.skipped ? `; ${tick.skipped} lines skipped, the last: ${tick.lastProblem}` : ''}.`;
       pendingPlot = tick.plot;
       drawSoon();
     },
