@@ -1,0 +1,220 @@
+// The page's Live source (www/js/live/; docs/PLAYGROUND.md, "The Live
+// source") in headless Chromium: a WebSocket server inside the test streams
+// the example rig's file and the page's final estimates are
+// observeReadings' on it; malformed lines and a dropped socket give their
+// messages; synthetic DeviceMotionEvents drive the observer and a silence
+// gives its message; each time the recording is offered and downloads.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { ROOT, axe, b64, playground, screenshot, waitReady } from './helpers.mjs';
+import { socketServer } from '../../scripts/websocket-server.mjs';
+
+const env = playground({ api: true });
+const scenario = JSON.parse(readFileSync(join(ROOT, 'examples', 'readings', 'rig.json'), 'utf8'));
+const rigCsv = readFileSync(join(ROOT, 'examples', 'readings', 'rig-jittered.csv'), 'utf8');
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function openLive(page, source) {
+  await waitReady(page);
+  await page.click('#live-button');
+  await page.waitForSelector('#live-panel:not([hidden]) #live-method option', { state: 'attached' });
+  await page.selectOption('#live-source', source);
+}
+
+/** Clicks a recording's download button; resolves the file's text. */
+async function downloaded(page, what) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click(`#live-record button[data-file="${what}"]`)]);
+  return readFileSync(await dl.path(), 'utf8');
+}
+
+const liveState = (page) => page.evaluate(() => window.__mbkf.live);
+
+test('a WebSocket streams the example rig: the final estimates are observeReadings’, the recording observes again to the same numbers', {
+  timeout: 240_000,
+}, async (t) => {
+  const lines = rigCsv.trimEnd().split('\n');
+  const server = await socketServer(async (ws) => {
+    // A message of a few lines each, as a rig's bridge would send them, then the line `end`.
+    for (let i = 0; i < lines.length; i += 40) {
+      ws.send(lines.slice(i, i + 40).join('\n'));
+      await sleep(2);
+    }
+    ws.send('end');
+  });
+  t.after(server.stop);
+  const page = await env.open(`#s=${b64(scenario)}`);
+  await openLive(page, 'socket');
+  await page.fill('#live-url', server.url);
+  await page.click('#live-start');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed', null, { timeout: 120_000 });
+  const live = await liveState(page);
+
+  const batch = env.api.observeReadings(scenario, rigCsv);
+  const m = batch.history.methods[0];
+  assert.equal(m.method, scenario.methods[0]);
+  const last = batch.history.time.length - 1;
+  assert.equal(
+    live.summary.steps,
+    Math.round(batch.history.time[last] / scenario.dt),
+    JSON.stringify({ message: live.message, rows: live.summary.rows, skipped: live.skipped }),
+  );
+  assert.equal(live.latest.t, batch.history.time[last]);
+  assert.equal(live.latest['errorEKF.crank.position'], m.motion.position[0][last]);
+  assert.equal(live.latest['errorEKF.crank.velocity'], m.motion.velocity[0][last]);
+  assert.equal(live.skipped, 0);
+  assert.match(await page.textContent('#live-status'), /Stopped/);
+  await page.waitForSelector('#live-plots canvas');
+  await screenshot(page, 'live-socket-desktop', '#live-panel');
+
+  // The recording: the readings in the readings format, observed in batch to the same estimates.
+  const readings = await downloaded(page, 'readings');
+  assert.equal(readings.split('\n')[0], 't,reading.0,reading.1');
+  assert.equal(readings.trimEnd().split('\n').length, lines.length);
+  const again = env.api.observeReadings(scenario, readings);
+  assert.equal(again.history.methods[0].motion.position[0][last], m.motion.position[0][last]);
+  const estimates = (await downloaded(page, 'estimates')).trimEnd().split('\n');
+  assert.equal(estimates.length - 1, live.summary.steps);
+  const header = estimates[0].split(',');
+  const lastRow = estimates.at(-1).split(',');
+  assert.equal(Number(lastRow[header.indexOf('errorEKF.crank.position')]), live.latest['errorEKF.crank.position']);
+
+  // The panel with its plots and the recording's buttons: no accessibility violation.
+  assert.deepEqual((await axe(page)).violations, []);
+
+  await page.setViewportSize({ width: 390, height: 900 });
+  await sleep(300);
+  await screenshot(page, 'live-socket-390', '#live-panel');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('a gap longer than the ring: every step is recorded, each the batch observer’s', { timeout: 120_000 }, async (t) => {
+  // The rig's first 3 s, then 3 s of it 10 s later: 13 s without a reading, more than the ring's 10 s.
+  const [head, ...rows] = rigCsv.trimEnd().split('\n');
+  const time = (l) => Number(l.split(',', 1)[0]);
+  const later = rows.filter((l) => time(l) > 6 && time(l) <= 9).map((l) => `${(time(l) + 10).toFixed(4)}${l.slice(l.indexOf(','))}`);
+  const text = [head, ...rows.filter((l) => time(l) <= 3), ...later].join('\n');
+  const server = await socketServer(async (ws) => {
+    ws.send(text);
+    ws.send('end');
+  });
+  t.after(server.stop);
+  const errorEKF = { ...scenario, methods: ['errorEKF'] };
+  const page = await env.open(`#s=${b64(errorEKF)}`);
+  await openLive(page, 'socket');
+  await page.fill('#live-url', server.url);
+  await page.click('#live-start');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed', null, { timeout: 60_000 });
+  const live = await liveState(page);
+  const batch = env.api.observeReadings(errorEKF, `${text}\n`);
+  const position = batch.history.methods[0].motion.position[0];
+  assert.equal(live.summary.steps, position.length - 1, live.message);
+  assert.equal(live.summary.rows, text.split('\n').length - 1, 'the rows read, none of the gap’s');
+  const estimates = (await downloaded(page, 'estimates')).trimEnd().split('\n');
+  const column = estimates[0].split(',').indexOf('errorEKF.crank.position');
+  assert.equal(estimates.length - 1, live.summary.steps);
+  // Row k is step k: the steps in the gap only predict, as in the batch.
+  estimates.slice(1).forEach((row, i) => assert.equal(Number(row.split(',')[column]), position[i + 1], `step ${i + 1}`));
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('malformed lines are skipped and counted, a dropped socket says so and keeps the recording', { timeout: 120_000 }, async (t) => {
+  const lines = rigCsv.trimEnd().split('\n').slice(0, 201);
+  const bad = [...lines.slice(0, 100), '0.5,abc,1', '0.001,0.1,0.2,3,4', 'nonsense', ...lines.slice(100)];
+  const server = await socketServer(async (ws) => {
+    ws.send(bad.join('\n'));
+    await sleep(300);
+    ws.close();
+  });
+  t.after(server.stop);
+  const page = await env.open(`#s=${b64(scenario)}`);
+  await openLive(page, 'socket');
+  await page.fill('#live-url', server.url);
+  await page.click('#live-start');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed', null, { timeout: 60_000 });
+  assert.match(await page.textContent('#live-message'), /socket .* closed.*recording so far is kept/);
+  const live = await liveState(page);
+  assert.equal(live.skipped, 3);
+  assert.match(await page.textContent('#live-status'), /3 lines skipped, the last: .*nonsense/);
+  const readings = (await downloaded(page, 'readings')).trimEnd().split('\n');
+  assert.equal(readings.length, 201, 'the header and the 200 good rows');
+  await screenshot(page, 'live-socket-dropped', '#live-panel');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('Replay a file in real time: the estimates arrive, Stop keeps the recording, which observes again to the same numbers', {
+  timeout: 120_000,
+}, async () => {
+  const page = await env.open(`#s=${b64(scenario)}`);
+  await openLive(page, 'replay');
+  await page.setInputFiles('#live-file', join(ROOT, 'examples', 'readings', 'rig-jittered.csv'));
+  await page.selectOption('#live-speed', '10');
+  await page.click('#live-start');
+  // 20 s of readings at 10×: stopped at about half.
+  await page.waitForFunction(() => window.__mbkf.live.stepsDone > 1500, null, { timeout: 30_000 });
+  await page.click('#live-stop');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed');
+  const live = await liveState(page);
+  assert.ok(live.summary.steps > 1500 && live.summary.steps < 3900, `stopped before the end: ${live.summary.steps} steps`);
+  assert.match(await page.textContent('#live-status'), /^The file rig-jittered\.csv: .*Stopped/);
+  // The readings recorded are the file's first rows, as they were sent.
+  const readings = (await downloaded(page, 'readings')).trimEnd().split('\n');
+  assert.equal(readings.length - 1, live.summary.rows);
+  const file = rigCsv.trimEnd().split('\n');
+  for (const i of [1, readings.length - 1]) {
+    assert.deepEqual(readings[i].split(',').map(Number), file[i].split(',').slice(0, 3).map(Number), `row ${i}`);
+  }
+  const estimates = (await downloaded(page, 'estimates')).trimEnd().split('\n');
+  assert.equal(estimates.length - 1, live.summary.steps);
+  const again = env.api.observeReadings(scenario, `${readings.join('\n')}\n`);
+  const position = again.history.methods[0].motion.position[0];
+  assert.equal(position.length - 1, live.summary.steps);
+  const column = estimates[0].split(',').indexOf('errorEKF.crank.position');
+  assert.equal(Number(estimates.at(-1).split(',')[column]), position.at(-1));
+  assert.equal(live.latest['errorEKF.crank.position'], position.at(-1));
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('synthetic DeviceMotionEvents drive the observer as the coupler’s gyroscope; a silent sensor gives its message and the recording', {
+  timeout: 120_000,
+}, async () => {
+  const page = await env.open(`#s=${b64(scenario)}`);
+  await openLive(page, 'motion');
+  assert.deepEqual(await page.$$eval('#live-bar option', (os) => os.map((o) => o.value)), ['coupler']);
+  await page.click('#live-start');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'running');
+  const sent = await page.evaluate(async () => {
+    const rates = [];
+    for (let i = 0; i < 60; i++) {
+      const alpha = 20 * Math.sin(i / 10); // deg/s
+      rates.push(alpha);
+      window.dispatchEvent(new DeviceMotionEvent('devicemotion', { rotationRate: { alpha, beta: 0, gamma: 0 }, interval: 10 }));
+      await new Promise((r) => setTimeout(r, 10));
+    }
+    return rates;
+  });
+  await page.waitForFunction(() => window.__mbkf.live.stepsDone > 50);
+  // The silence: no event for 2 s.
+  await page.waitForFunction(() => /No readings for 2 s/.test(document.querySelector('#live-message').textContent), null, { timeout: 10_000 });
+  assert.match(await page.textContent('#live-message'), /motion sensors stopped/);
+  const readings = (await downloaded(page, 'readings')).trimEnd().split('\n');
+  assert.equal(readings[0], 't,reading.0,reading.1');
+  assert.equal(readings.length - 1, sent.length);
+  // Rad/s in the gyroscope's column, nothing for the encoder.
+  const [, encoder, gyro] = readings[5].split(',');
+  assert.equal(encoder, '');
+  assert.ok(Math.abs(Number(gyro) - (sent[4] * Math.PI) / 180) < 1e-12, readings[5]);
+  await page.click('#live-stop');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed');
+  const live = await liveState(page);
+  assert.equal(live.summary.readings[1], sent.length);
+  assert.equal(live.summary.readings[0], 0);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
