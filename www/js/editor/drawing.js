@@ -1,12 +1,13 @@
 // The linkage editor's drawing: an SVG of the description being edited
-// (points, bars, bodies, DOFs, sensors, the assembled position as a dashed
+// (points, bars, bodies, sliders with their guides, DOFs, sensors, the assembled position as a dashed
 // overlay, the core's problems at their elements), and the pointer and
-// keyboard input on it. Every point and bar is a focusable button with a
+// keyboard input on it. Every point, bar, body and slider is a focusable button with a
 // label for screen readers; what an input means is left to the panel.
 import { svg, replace } from '../dom.js';
 import { bounds, isDof } from './model.js';
 import { sensorLook } from '../sensor-kinds.js';
 import { bodyShape } from '../meta.js';
+import { guideLine, isSliderDof, onFixedGuide } from './slider-model.js';
 
 const W = 640;
 const H = 400;
@@ -101,7 +102,9 @@ export class Drawing {
 
   /**
    * Draws `s`: {d, tool, selected (Set of "kind:name"), problems (Map
-   * "kind:name" -> message), assembled (points or null), sensors}.
+   * "kind:name" -> message), assembled (points or null), sensors, pending
+   * (a guide's first click [x, y] while the slider tool waits for its
+   * direction, or null)}.
    */
   render(s) {
     this.tool = s.tool;
@@ -158,6 +161,11 @@ export class Drawing {
       if (pts.length)
         parts.push(svg('text', { class: 'ed-label ed-body-label', x: labelAt[0] + 8, y: labelAt[1] + 16, text: body.name, 'aria-hidden': 'true' }));
     }
+    for (const x of d.sliders ?? []) parts.push(this.slider(s, x, P));
+    if (s.pending) {
+      const [x, y] = this.px(...s.pending);
+      parts.push(svg('path', { class: 'ed-pending', d: `M${x - 7} ${y} h14 M${x} ${y - 7} v14`, 'aria-hidden': 'true' }));
+    }
     for (const b of d.bars) {
       const a = P(b.from);
       const c = P(b.to);
@@ -213,6 +221,55 @@ export class Drawing {
       const name = rest.join(':');
       [...this.layer.querySelectorAll(`[data-kind="${kind}"]`)].find((el) => el.dataset.name === name)?.focus();
     }
+  }
+
+  /**
+   * A slider: its fixed guide as a line through the view (a square at its
+   * `through` point), and the block as a rectangle along the guide at the
+   * sliding point; on a moving guide the bar is the guide, only the block.
+   */
+  slider(s, x, P) {
+    const key = `slider:${x.name}`;
+    const line = guideLine(s.d, x);
+    const fixed = onFixedGuide(x);
+    const dof = isSliderDof(s.d, x.name);
+    const at = P(x.point);
+    const unit = line?.unit ?? [1, 0];
+    // Screen y points down: the screen direction of `unit` is (ux, -uy).
+    const turn = (-Math.atan2(unit[1], unit[0]) * 180) / Math.PI;
+    const kids = [];
+    if (fixed && line) {
+      const [cx, cy] = this.px(...line.at);
+      if (line.unit) {
+        const [ex, ey] = [line.unit[0] * 2 * (W + H), -line.unit[1] * 2 * (W + H)];
+        const ends = { x1: cx - ex, y1: cy - ey, x2: cx + ex, y2: cy + ey };
+        kids.push(svg('line', { class: 'hit', ...ends }), svg('line', { class: 'guide', ...ends }));
+      }
+      kids.push(svg('rect', { class: 'through', x: cx - 4, y: cy - 4, width: 8, height: 8 }));
+    }
+    if (at) {
+      kids.push(
+        svg('rect', { class: 'block', x: at[0] - 13, y: at[1] - 8, width: 26, height: 16, rx: 2, transform: `rotate(${fmt(turn)} ${at[0]} ${at[1]})` }),
+        svg('text', { class: 'ed-label', x: at[0] + 9, y: at[1] + 22, text: `${x.name}${dof ? ' (DOF)' : ''}` }),
+        this.problemText(s, key, at[0] + 9, at[1] + 36),
+      );
+    }
+    const guide = fixed
+      ? `on the fixed guide through (${(x.through ?? []).map(fmt).join(', ')}) m along ${line?.unit ? `(${(x.direction ?? []).map(fmt).join(', ')})` : 'no direction'}`
+      : `on bar ${x.bar}`;
+    return svg(
+      'g',
+      {
+        class: cls(`ed-slider${dof ? ' dof' : ''}`, s, key),
+        'data-kind': 'slider',
+        'data-name': x.name,
+        tabindex: '0',
+        role: 'button',
+        'aria-pressed': String(s.selected.has(key)),
+        'aria-label': `slider ${x.name}: point ${x.point} ${guide}, ${fmt(x.mass ?? 0)} kg${dof ? ', a DOF' : ''}${s.problems.has(key) ? `; problem: ${s.problems.get(key)}` : ''}`,
+      },
+      kids,
+    );
   }
 
   problemText(s, key, x, y) {

@@ -1,5 +1,5 @@
-// The editor's forms (panel.js holds the dialog): the side form of the
-// one selected point, bar or body (names, coordinates, masses, lengths, a
+// The editor's forms (panel.js holds the dialog; sliders.js a slider's):
+// the side form of the one selected point, bar or body (names, coordinates, masses, lengths, a
 // DOF's angle), adding a point by its coordinates, and the drawing's
 // sensor list. Each form edits the editor's description `ed.d` and calls
 // `ed.edited(note)`.
@@ -7,7 +7,7 @@ import { h } from '../dom.js';
 import { parseNumber } from '../number.js';
 import * as M from './model.js';
 
-const show = (v) => (v == null ? '' : String(Number(Number(v).toPrecision(8))));
+export const show = (v) => (v == null ? '' : String(Number(Number(v).toPrecision(8))));
 
 /** The side form: the one selected point, bar or body, else the hint and a new point. */
 export function sideForm(ed) {
@@ -23,7 +23,7 @@ export function sideForm(ed) {
         class: 'hint always',
         text: ed.selected.size
           ? `${ed.selected.size} selected: ${[...ed.selected].map((k) => k.split(':')[1]).join(', ')}. Join them, ground them or delete them.`
-          : 'Add points (the Add point tool, or below), select two and Join them into a bar; Ground the fixed ones; make a bar hinged at a fixed point a DOF.',
+          : 'Add points (the Add point tool, or below), select two and Join them into a bar; Ground the fixed ones; make a bar hinged at a fixed point a DOF. A point slides on a guide or a bar: the Add slider tool, or select the point.',
       }),
       ...addPointForm(ed),
     );
@@ -32,7 +32,7 @@ export function sideForm(ed) {
 }
 
 /** A labelled text input; `commit(text)` on change returns an error message or ''. */
-function input(id, label, value, commit, unit = '') {
+export function input(id, label, value, commit, unit = '') {
   const input = h('input', { id, type: 'text', autocomplete: 'off', spellcheck: 'false', 'aria-describedby': `${id}-err`, props: { value } });
   const err = h('div', { class: 'field-error', id: `${id}-err`, role: 'alert' });
   input.addEventListener('change', () => {
@@ -49,7 +49,7 @@ function input(id, label, value, commit, unit = '') {
   );
 }
 
-function number(text, { optional = false, positive = false } = {}) {
+export function number(text, { optional = false, positive = false } = {}) {
   const v = parseNumber(text);
   if (v.empty) return optional ? { value: undefined } : { error: 'required: enter a number' };
   if (v.error) return v;
@@ -142,7 +142,7 @@ function barForm(ed, b) {
 }
 
 /** The initial angle of DOF `dofIndex` on the bar or body `name`. */
-function dofAngleInput(ed, name, dof, dofIndex) {
+export function dofAngleInput(ed, name, dof, dofIndex) {
   return input(
     'ed-dof-angle',
     `DOF ${dofIndex} initial angle (empty: as drawn; pi/3 works)`,

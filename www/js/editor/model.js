@@ -1,6 +1,6 @@
 // The linkage editor's data: a linkage description (the scenario's
 // `mechanism` object, LinkageDescription of src/model/linkage) edited in
-// place, so that every field the editor does not know (gravity, a DOF's
+// place (its sliders' own operations are in slider-model.js), so that every field the editor does not know (gravity, a DOF's
 // velocity, damping and torque, rigid `bodies`, ...) is kept as it was.
 // Pure functions of plain objects: no DOM, unit-tested under Node
 // (tests/browser/editor-model.test.mjs).
@@ -20,15 +20,16 @@ export function normalize(d) {
   return out;
 }
 
-/** A name `prefix`N not used by any point, bar or body of `d`. */
+/** A name `prefix`N not used by any point, bar, body or slider of `d`. */
 export function freshName(d, prefix) {
-  const used = new Set([...d.points, ...d.bars, ...(d.bodies ?? [])].map((x) => x.name));
+  const used = new Set([...d.points, ...d.bars, ...(d.bodies ?? []), ...(d.sliders ?? [])].map((x) => x.name));
   for (let n = 1; ; n++) if (!used.has(`${prefix}${n}`)) return `${prefix}${n}`;
 }
 
 export const findPoint = (d, name) => d.points.find((p) => p.name === name) ?? null;
 export const findBar = (d, name) => d.bars.find((b) => b.name === name) ?? null;
 export const findBody = (d, name) => (d.bodies ?? []).find((b) => b.name === name) ?? null;
+export const findSlider = (d, name) => (d.sliders ?? []).find((s) => s.name === name) ?? null;
 
 /** A bar, or a body as the bar of its first two points (what a DOF on it turns). */
 function hinge(d, name) {
@@ -92,12 +93,12 @@ export function barAngle(d, bar) {
   return Math.atan2(q.y - p.y, q.x - p.x);
 }
 
-/** Whether a bar is a DOF. */
-export const isDof = (d, name) => d.dofs.some((x) => x.bar === name);
+/** Whether a bar or body is an angle DOF. */
+export const isDof = (d, name) => d.dofs.some((x) => x.bar === name && x.slider == null);
 
 /** Makes a bar a DOF (at the angle of its drawn points) or takes its DOF away. */
 export function toggleDof(d, name) {
-  const i = d.dofs.findIndex((x) => x.bar === name);
+  const i = d.dofs.findIndex((x) => x.bar === name && x.slider == null);
   if (i >= 0) {
     d.dofs.splice(i, 1);
     return false;
@@ -109,7 +110,7 @@ export function toggleDof(d, name) {
   return true;
 }
 
-/** Renames a point everywhere it is named (bars, bodies); false when the name is taken or empty. */
+/** Renames a point everywhere it is named (bars, bodies, sliders); false when the name is taken or empty. */
 export function renamePoint(d, from, to) {
   if (!to || from === to) return from === to;
   if (findPoint(d, to)) return false;
@@ -121,50 +122,71 @@ export function renamePoint(d, from, to) {
     if (b.to === from) b.to = to;
   }
   for (const body of d.bodies ?? []) body.points = body.points.map((n) => (n === from ? to : n));
+  for (const s of d.sliders ?? []) if (s.point === from) s.point = to;
   return true;
 }
 
-/** Renames a bar and its DOF; false when the name is taken or empty. */
+/** Renames a bar, its DOF and the sliders it guides; false when the name is taken or empty. */
 export function renameBar(d, from, to) {
   if (!to || from === to) return from === to;
   if (findBar(d, to)) return false;
   const b = findBar(d, from);
   if (!b) return false;
   b.name = to;
-  for (const x of d.dofs) if (x.bar === from) x.bar = to;
+  renameGuideRefs(d, from, to);
   return true;
 }
 
-/** Renames a rigid body and its DOF; false when the name is taken or empty. */
+/** Renames a rigid body, its DOF and the sliders it guides; false when the name is taken or empty. */
 export function renameBody(d, from, to) {
   if (!to || from === to) return from === to;
   if (findBar(d, to) || findBody(d, to)) return false;
   const b = findBody(d, from);
   if (!b) return false;
   b.name = to;
-  for (const x of d.dofs) if (x.bar === from) x.bar = to;
+  renameGuideRefs(d, from, to);
   return true;
 }
 
-/** Deletes a rigid body and its DOF. */
+function renameGuideRefs(d, from, to) {
+  for (const x of d.dofs) if (x.bar === from) x.bar = to;
+  for (const s of d.sliders ?? []) if (s.bar === from) s.bar = to;
+}
+
+/** Deletes a slider and its DOF. */
+export function deleteSlider(d, name) {
+  d.sliders = (d.sliders ?? []).filter((s) => s.name !== name);
+  if (!d.sliders.length) delete d.sliders;
+  d.dofs = d.dofs.filter((x) => x.slider !== name);
+}
+
+/** Deletes a bar or body's DOF and the sliders it guides (a guide without its bar means nothing). */
+function deleteGuided(d, name) {
+  d.dofs = d.dofs.filter((x) => x.bar !== name);
+  for (const s of (d.sliders ?? []).filter((s) => s.bar === name)) deleteSlider(d, s.name);
+}
+
+/** Deletes a rigid body, its DOF and its sliders. */
 export function deleteBody(d, name) {
   d.bodies = (d.bodies ?? []).filter((b) => b.name !== name);
   if (!d.bodies.length) delete d.bodies;
-  d.dofs = d.dofs.filter((x) => x.bar !== name);
+  deleteGuided(d, name);
 }
 
-/** Deletes a bar and its DOF. */
+/** Deletes a bar, its DOF and its sliders. */
 export function deleteBar(d, name) {
   d.bars = d.bars.filter((b) => b.name !== name);
-  d.dofs = d.dofs.filter((x) => x.bar !== name);
+  deleteGuided(d, name);
 }
 
-/** Deletes a point with the bars that use it (and their DOFs); bodies lose the point. */
+/** Deletes a point with the bars and sliders that use it (and their DOFs); bodies lose the point. */
 export function deletePoint(d, name) {
   for (const b of d.bars.filter((b) => b.from === name || b.to === name)) deleteBar(d, b.name);
+  for (const s of (d.sliders ?? []).filter((s) => s.point === name)) deleteSlider(d, s.name);
   d.points = d.points.filter((p) => p.name !== name);
   if (d.bodies) {
     for (const body of d.bodies) body.points = body.points.filter((n) => n !== name);
+    for (const body of d.bodies.filter((body) => body.points.length < 2)) deleteGuided(d, body.name);
     d.bodies = d.bodies.filter((body) => body.points.length >= 2);
     if (!d.bodies.length) delete d.bodies;
   }
@@ -173,18 +195,21 @@ export function deletePoint(d, name) {
 /**
  * Gruebler's count in natural coordinates: each moving point has two
  * coordinates, each bar removes one, each rigid body of P points removes
- * 2P - 3 (its 1 + 2(P - 2) distances). Returns the counts and a sentence.
+ * 2P - 3 (its 1 + 2(P - 2) distances), each slider one
+ * (docs/ALGORITHMS.md, "Sliders", Count). Returns the counts and a sentence.
  */
 export function mobility(d) {
   const moving = d.points.filter((p) => !p.fixed).length;
   const bars = d.bars.length;
   const bodies = (d.bodies ?? []).map((b) => (b.points?.length ?? 0) * 2 - 3);
-  const removed = bars + bodies.reduce((a, b) => a + b, 0);
+  const sliders = d.sliders?.length ?? 0;
+  const removed = bars + bodies.reduce((a, b) => a + b, 0) + sliders;
   const value = 2 * moving - removed;
   const dofs = d.dofs.length;
   const parts = [`${bars} bar${bars === 1 ? '' : 's'}`, ...bodies.map((c) => `${c} (body)`)];
+  if (sliders) parts.push(`${sliders} slider${sliders === 1 ? '' : 's'}`);
   const text = `mobility ${value} (2 × ${moving} moving point${moving === 1 ? '' : 's'} − ${parts.join(' − ')})`;
-  return { moving, bars, removed, value, dofs, matches: value === dofs && dofs > 0, text };
+  return { moving, bars, sliders, removed, value, dofs, matches: value === dofs && dofs > 0, text };
 }
 
 /** What the mobility says to do, or '' when the DOFs match it. */
@@ -199,12 +224,13 @@ export function mobilityAdvice(m) {
 /**
  * The drawn element a problem path names: a path inside the description
  * (`bars[2].from`, `points[0].x`, `dofs[0].bar`, `bodies[1].points[2]`,
- * optionally under `mechanism.`) as {kind, name, field}; a DOF's problem
- * is at its bar. Null for the whole drawing (`bars`, `dofs`, ``).
+ * `sliders[0].direction`, optionally under `mechanism.`) as {kind, name,
+ * field}; a DOF's problem is at its bar or slider. Null for the whole
+ * drawing (`bars`, `dofs`, ``).
  */
 export function targetOf(d, path) {
   const p = String(path ?? '').replace(/^mechanism\.?/, '');
-  const m = /^(points|bars|dofs|bodies)\[(\d+)\](?:\.(\w+))?/.exec(p);
+  const m = /^(points|bars|dofs|bodies|sliders)\[(\d+)\](?:\.(\w+))?/.exec(p);
   if (!m) return null;
   const [, list, index, field] = m;
   const item = d[list]?.[Number(index)];
@@ -212,9 +238,11 @@ export function targetOf(d, path) {
   if (list === 'points') return { kind: 'point', name: item.name, field: field ?? null };
   if (list === 'bars') return { kind: 'bar', name: item.name, field: field ?? null };
   if (list === 'bodies') return { kind: 'body', name: item.name, field: field ?? null };
+  if (list === 'sliders') return { kind: 'slider', name: item.name, field: field ?? null };
+  if (item.slider != null && findSlider(d, item.slider)) return { kind: 'slider', name: item.slider, field: 'dof' };
   if (findBar(d, item.bar)) return { kind: 'bar', name: item.bar, field: 'dof' };
   if (findBody(d, item.bar)) return { kind: 'body', name: item.bar, field: 'dof' };
-  return { kind: 'dof', name: String(item.bar), field: field ?? null };
+  return { kind: 'dof', name: String(item.slider ?? item.bar), field: field ?? null };
 }
 
 /** The bounds of the drawing's points (m): [x0, x1, y0, y1], at least 1 m wide. */

@@ -1,5 +1,5 @@
 // The linkage editor's dialog: the tools, the drawing (drawing.js), the
-// side form of the selected point or bar (forms.js), the mobility and the core's
+// side form of the selected point or bar (forms.js) or slider (sliders.js), the mobility and the core's
 // problems (checkLinkage and validateScenario in the meta worker, at the
 // element they name), the sensors placed by clicking, and "Use this
 // mechanism", which writes the scenario's `mechanism` (and sensors) and
@@ -11,6 +11,8 @@ import { setFormScenario, validate } from '../form.js';
 import { Drawing, GRID, onGrid } from './drawing.js';
 import { barLengthOf, sensorsPart, sideForm } from './forms.js';
 import * as M from './model.js';
+import { toggleSliderDof } from './slider-model.js';
+import { newSliderForm, sliderForm, sliderToolClick, sliderToolHint } from './sliders.js';
 import { SENSOR_KINDS, sensorLook } from '../sensor-kinds.js';
 import { ObservabilityNote } from '../observability.js';
 
@@ -38,7 +40,7 @@ class Editor {
     this.svg.setAttribute('role', 'group');
     this.svg.setAttribute(
       'aria-label',
-      'The drawing: points and bars (Tab to each, arrows move a point, Enter selects, G grounds, D makes a DOF, Delete deletes)',
+      'The drawing: points, bars and sliders (Tab to each, arrows move a point, Enter selects, G grounds, D makes a DOF, Delete deletes)',
     );
     this.drawing = new Drawing(this.svg, {
       pick: (kind, name, e) => this.pick(kind, name, e),
@@ -63,6 +65,7 @@ class Editor {
       this.sensors = Array.isArray(s.sensors) ? clone(s.sensors) : null;
       this.namedSet = Array.isArray(s.sensors) ? null : s.sensors;
       this.tool = 'select';
+      this.pendingSlider = null;
       this.selected = new Set();
       this.problems = new Map();
       this.general = [];
@@ -94,6 +97,8 @@ class Editor {
       const b = h('button', { type: 'button', id: `ed-tool-${id}`, class: 'small tool', title, text, 'aria-pressed': 'false' });
       b.addEventListener('click', () => {
         this.tool = id;
+        this.pendingSlider = null;
+        this.note = id === 'slider' ? sliderToolHint(null) : this.note;
         this.refresh();
       });
       return b;
@@ -117,6 +122,7 @@ class Editor {
       this.d = M.normalize(v === '-empty' ? M.empty() : this.startingPoint(v));
       this.fromPreset ??= v === '-empty' ? this.lastPreset() : v;
       this.selected.clear();
+      this.pendingSlider = null;
       this.drawing.fit(this.d.points);
       this.edited(`Started from ${v === '-empty' ? 'an empty drawing' : `the ${v}`}.`);
     });
@@ -144,12 +150,13 @@ class Editor {
         { class: 'ed-toolbar', role: 'toolbar', 'aria-label': 'Tools' },
         tool('select', 'Select / drag', 'Click a point or bar to select it (Shift: add to the selection); drag a point to move it'),
         tool('point', 'Add point', `Click on the drawing to add a point (on a ${GRID} m grid)`),
+        tool('slider', 'Add slider', 'Click the point that slides, then a bar, or where its fixed guide passes and a second place for its direction'),
         tool('sensor', 'Place sensor', 'Click a bar or a point to put the chosen sensor there'),
         this.kindSel,
         h('span', { class: 'sep', 'aria-hidden': 'true' }),
         action('join', 'Join selected', 'Two selected points: a bar; three or more: a rigid body', () => this.joinSelected()),
         action('ground', 'Ground', 'Pin the selected points to the ground, or free them (key G)', () => this.groundSelected()),
-        action('dof', 'DOF', 'Make the selected bar a degree of freedom, or not (key D)', () => this.dofSelected()),
+        action('dof', 'DOF', 'Make the selected bar or slider a degree of freedom, or not (key D)', () => this.dofSelected()),
         action('delete', 'Delete', 'Delete the selection (key Delete)', () => this.deleteSelected()),
         start,
         action('fit', 'Fit', 'Fit the view to the drawing', () => {
@@ -180,6 +187,10 @@ class Editor {
 
   pick(kind, name, e) {
     if (this.tool === 'sensor') return this.placeSensor(kind, name);
+    // A click (not a key) has a place on the drawing; a guide line under it is no target for these tools.
+    const [x, y] = e?.clientX != null ? this.drawing.world(e) : [null, null];
+    if (this.tool === 'slider') return sliderToolClick(this, kind, name, x, y);
+    if (this.tool === 'point' && kind === 'slider' && x != null) return this.background(x, y);
     const key = this.keyOf(kind, name);
     if (e?.shiftKey || e?.ctrlKey || e?.metaKey || this.tool === 'point' || e?.type === 'keydown') {
       if (this.selected.has(key)) this.selected.delete(key);
@@ -193,7 +204,8 @@ class Editor {
   }
 
   background(x, y) {
-    if (this.tool === 'point') {
+    if (this.tool === 'slider') sliderToolClick(this, null, null, x, y);
+    else if (this.tool === 'point') {
       const name = M.addPoint(this.d, x, y);
       this.edited(`Added point ${name} at (${x}, ${y}) m.`);
     } else if (this.tool === 'select' && this.selected.size) {
@@ -218,6 +230,7 @@ class Editor {
       if (kind === 'point') M.deletePoint(this.d, name);
       else if (kind === 'bar') M.deleteBar(this.d, name);
       else if (kind === 'body') M.deleteBody(this.d, name);
+      else if (kind === 'slider') M.deleteSlider(this.d, name);
       this.selected.delete(this.keyOf(kind, name));
       this.edited(`Deleted ${kind} ${name}.`);
       this.svg.querySelector('[data-kind]')?.focus();
@@ -230,6 +243,10 @@ class Editor {
     }
     if ((kind === 'bar' || kind === 'body') && (k === 'd' || k === 'D')) {
       this.toggleDof(name);
+      return true;
+    }
+    if (kind === 'slider' && (k === 'd' || k === 'D')) {
+      this.toggleSliderDof(name);
       return true;
     }
     const step = e.shiftKey ? 1 : GRID;
@@ -276,9 +293,11 @@ class Editor {
   }
 
   dofSelected() {
-    const bars = this.selectedOf('bar');
-    if (bars.length !== 1) return this.say('select one bar to make it a DOF');
-    this.toggleDof(bars[0]);
+    const bars = [...this.selectedOf('bar'), ...this.selectedOf('body')];
+    const sliders = this.selectedOf('slider');
+    if (bars.length + sliders.length !== 1) return this.say('select one bar or slider to make it a DOF');
+    if (sliders.length) this.toggleSliderDof(sliders[0]);
+    else this.toggleDof(bars[0]);
   }
 
   toggleDof(name) {
@@ -286,8 +305,14 @@ class Editor {
     this.edited(on ? `${name} is a DOF.` : `${name} is no longer a DOF.`);
   }
 
+  toggleSliderDof(name) {
+    const on = toggleSliderDof(this.d, name);
+    this.edited(on ? `${name}’s displacement is a DOF.` : `${name} is no longer a DOF.`);
+  }
+
   deleteSelected() {
     if (!this.selected.size) return this.say('select what to delete');
+    for (const n of this.selectedOf('slider')) M.deleteSlider(this.d, n);
     for (const n of this.selectedOf('bar')) M.deleteBar(this.d, n);
     for (const n of this.selectedOf('point')) M.deletePoint(this.d, n);
     for (const n of this.selectedOf('body')) M.deleteBody(this.d, n);
@@ -325,10 +350,12 @@ class Editor {
     }
     const out = { kind: kindName };
     if (onDof) {
-      const dof = this.d.dofs.findIndex((x) => x.bar === name);
-      if (kind !== 'bar' || dof < 0) return null;
+      // An encoder reads a bar's angle or a slider's displacement, when that is a DOF.
+      const dof = this.d.dofs.findIndex((x) => (kind === 'slider' ? x.slider === name : x.bar === name && x.slider == null));
+      if ((kind !== 'bar' && kind !== 'slider') || dof < 0) return null;
       out.dof = dof;
     }
+    if (kind === 'slider' && !onDof) return null;
     const bar = kind === 'bar' ? M.findBar(this.d, name) : null;
     if (kind === 'bar' && !onDof && !fields.some((f) => f.type === 'bar')) return null;
     for (const f of fields) {
@@ -365,7 +392,15 @@ class Editor {
   }
 
   drawOnly() {
-    this.drawing.render({ d: this.d, tool: this.tool, selected: this.selected, problems: this.problems, assembled: null, sensors: this.sensors ?? [] });
+    this.drawing.render({
+      d: this.d,
+      tool: this.tool,
+      selected: this.selected,
+      problems: this.problems,
+      assembled: null,
+      sensors: this.sensors ?? [],
+      pending: this.pendingSlider?.through ?? null,
+    });
   }
 
   refresh() {
@@ -377,6 +412,7 @@ class Editor {
       problems: this.problems,
       assembled: this.check?.points ?? null,
       sensors: this.sensors ?? [],
+      pending: this.pendingSlider?.through ?? null,
     });
     this.renderSide();
     this.renderSensors();
@@ -412,7 +448,7 @@ class Editor {
     const add = (path, message) => {
       const t = M.targetOf(this.d, path);
       const key = t ? this.keyOf(t.kind === 'dof' ? 'bar' : t.kind, t.name) : null;
-      if (key && (t.kind === 'point' || t.kind === 'bar' || t.kind === 'body')) {
+      if (key && ['point', 'bar', 'body', 'slider'].includes(t.kind)) {
         const prev = this.problems.get(key);
         this.problems.set(key, prev ? `${prev}; ${message}` : message);
       }
@@ -491,7 +527,13 @@ class Editor {
   }
 
   renderSide() {
-    replace(this.side, sideForm(this));
+    const [slider] = this.selectedOf('slider');
+    const [point] = this.selected.size === 1 ? this.selectedOf('point') : [];
+    const p = point != null ? M.findPoint(this.d, point) : null;
+    if (this.selected.size === 1 && slider != null) replace(this.side, sliderForm(this, M.findSlider(this.d, slider)));
+    // A moving point on no guide yet can be put on one (the keyboard's way to the Add slider tool).
+    else if (p && !p.fixed && !(this.d.sliders ?? []).some((s) => s.point === p.name)) replace(this.side, sideForm(this), newSliderForm(this, p));
+    else replace(this.side, sideForm(this));
   }
 
   renderSensors() {
