@@ -2,10 +2,12 @@
 // Gruebler's count, joining points into bars and bodies (from/to in the
 // order chosen), DOFs at the drawn angle, renames and deletes that keep
 // the references consistent, every field the editor does not know kept,
-// and problem paths mapped to the drawn element.
+// and problem paths mapped to the drawn element; sliders (slider-model.js)
+// counted, renamed and deleted with their DOFs.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import * as M from '../../www/js/editor/model.js';
+import * as S from '../../www/js/editor/slider-model.js';
 
 /** The paper's four-bar drawn as a user would: points, then bars, then the DOF. */
 function fourBar() {
@@ -133,4 +135,94 @@ test('a problem path names the drawn element: a point, a bar, a DOF at its bar; 
   assert.equal(M.targetOf(d, 'bars'), null);
   assert.equal(M.targetOf(d, ''), null);
   assert.equal(M.targetOf(d, 'bars[9]'), null);
+});
+
+/** The slider-crank drawn as a user would: O fixed, the crank O-A, the rod A-B, B on the line y = 0. */
+function sliderCrank() {
+  const d = M.empty();
+  M.addPoint(d, 0, 0, true);
+  M.addPoint(d, 0.25, 0.433);
+  M.addPoint(d, 2.203, 0);
+  M.join(d, ['P1', 'P2']);
+  M.join(d, ['P2', 'P3']);
+  return d;
+}
+
+test('a slider removes one coordinate; its DOF is the drawn displacement along its fixed guide from the through point', () => {
+  const d = sliderCrank();
+  assert.deepEqual(S.addSlider(d, 'P3', { through: [0, 0], direction: S.directionOf(0) }, 3), { name: 'slider1' });
+  assert.deepEqual(d.sliders, [{ name: 'slider1', point: 'P3', through: [0, 0], direction: [1, 0], mass: 3 }]);
+  let m = M.mobility(d);
+  assert.deepEqual([m.moving, m.bars, m.sliders, m.value], [2, 2, 1, 1]);
+  assert.equal(m.text, 'mobility 1 (2 × 2 moving points − 2 bars − 1 slider)');
+  // Its displacement as the DOF, not the crank's angle.
+  assert.equal(S.toggleSliderDof(d, 'slider1'), true);
+  assert.deepEqual(d.dofs, [{ slider: 'slider1', position: 2.203 }]);
+  assert.equal(M.isDof(d, 'slider1'), false, 'an angle DOF is a bar’s');
+  assert.equal(S.isSliderDof(d, 'slider1'), true);
+  assert.equal(M.mobility(d).matches, true);
+  // A guide at 90 degrees through (1, -1): the displacement is along +y from there.
+  d.sliders[0].through = [1, -1];
+  d.sliders[0].direction = S.directionOf(90);
+  assert.deepEqual(d.sliders[0].direction, [0, 1]);
+  S.toggleSliderDof(d, 'slider1');
+  S.toggleSliderDof(d, 'slider1');
+  assert.deepEqual(d.dofs, [{ slider: 'slider1', position: 1 }]);
+  assert.deepEqual(S.directionOf(180), [-1, 0], 'no -0 at a quarter turn');
+  assert.equal(S.degreesOf([0, -2]), -90);
+  assert.equal(S.degreesOf([0, 0]), null);
+  // On a bar instead: the same count, no through point, no direction.
+  m = M.mobility(d);
+  const t = sliderCrank();
+  assert.deepEqual(S.addSlider(t, 'P3', { bar: 'bar1' }), { name: 'slider1' });
+  assert.deepEqual(t.sliders, [{ name: 'slider1', point: 'P3', bar: 'bar1', mass: 1 }]);
+  assert.equal(M.mobility(t).value, m.value);
+  assert.deepEqual(S.guideLine(t, t.sliders[0]).at, [0, 0]);
+  assert.match(S.addSlider(t, 'P9', { bar: 'bar1' }).error, /no point named/);
+  assert.match(S.addSlider(t, 'P3', { bar: 'nope' }).error, /no bar or body named/);
+});
+
+test('renames follow a slider, its point and its guide bar; deleting the point or the bar deletes the slider and its DOF', () => {
+  const d = sliderCrank();
+  S.addSlider(d, 'P3', { through: [0, 0], direction: [1, 0] });
+  S.addSlider(d, 'P2', { bar: 'bar2' });
+  S.toggleSliderDof(d, 'slider1');
+  assert.equal(S.renameSlider(d, 'slider1', 'piston'), true);
+  assert.equal(S.renameSlider(d, 'piston', 'bar1'), false, 'a taken name');
+  assert.deepEqual(
+    d.dofs.map((x) => x.slider),
+    ['piston'],
+  );
+  M.renamePoint(d, 'P3', 'B');
+  M.renameBar(d, 'bar2', 'rod');
+  assert.deepEqual(
+    d.sliders.map((s) => [s.name, s.point, s.bar]),
+    [
+      ['piston', 'B', undefined],
+      ['slider2', 'P2', 'rod'],
+    ],
+  );
+  assert.equal(M.freshName(d, 'piston'), 'piston1');
+  assert.equal(M.freshName(d, 'slider'), 'slider1');
+  M.deleteBar(d, 'rod');
+  assert.deepEqual(
+    d.sliders.map((s) => s.name),
+    ['piston'],
+    'a slider on a deleted bar goes with it',
+  );
+  M.deletePoint(d, 'B');
+  assert.equal(d.sliders, undefined, 'no empty list left behind');
+  assert.deepEqual(d.dofs, [], 'nor the slider’s DOF');
+});
+
+test('a slider’s problem paths name the slider, and a slider DOF’s its slider', () => {
+  const d = sliderCrank();
+  S.addSlider(d, 'P3', { through: [0, 0], direction: [0, 0] });
+  S.toggleSliderDof(d, 'slider1');
+  assert.deepEqual(d.dofs, [{ slider: 'slider1' }], 'no displacement along a zero direction');
+  assert.deepEqual(M.targetOf(d, 'sliders[0].direction'), { kind: 'slider', name: 'slider1', field: 'direction' });
+  assert.deepEqual(M.targetOf(d, 'mechanism.sliders[0]'), { kind: 'slider', name: 'slider1', field: null });
+  assert.deepEqual(M.targetOf(d, 'dofs[0].slider'), { kind: 'slider', name: 'slider1', field: 'dof' });
+  d.dofs[0].slider = 'gone';
+  assert.deepEqual(M.targetOf(d, 'dofs[0].slider'), { kind: 'dof', name: 'gone', field: 'slider' });
 });

@@ -248,14 +248,17 @@ export class Drawing {
       kids.push(svg('rect', { class: 'through', x: cx - 4, y: cy - 4, width: 8, height: 8 }));
     }
     if (at) {
+      // The name right of the block in the drawing's left half, left of it in the right half; the
+      // problem (up to 70 characters) centred across the view under it: both stay in view.
+      const [tx, anchor] = at[0] > W / 2 ? [at[0] - 9, 'end'] : [at[0] + 9, 'start'];
       kids.push(
         svg('rect', { class: 'block', x: at[0] - 13, y: at[1] - 8, width: 26, height: 16, rx: 2, transform: `rotate(${fmt(turn)} ${at[0]} ${at[1]})` }),
-        svg('text', { class: 'ed-label', x: at[0] + 9, y: at[1] + 22, text: `${x.name}${dof ? ' (DOF)' : ''}` }),
-        this.problemText(s, key, at[0] + 9, at[1] + 36),
+        svg('text', { class: 'ed-label', x: tx, y: at[1] + 24, 'text-anchor': anchor, text: `${x.name}${dof ? ' (DOF)' : ''}` }),
+        this.problemText(s, key, W / 2, at[1] + 38, 'middle'),
       );
     }
     const guide = fixed
-      ? `on the fixed guide through (${(x.through ?? []).map(fmt).join(', ')}) m along ${line?.unit ? `(${(x.direction ?? []).map(fmt).join(', ')})` : 'no direction'}`
+      ? `on the fixed guide through (${(x.through ?? []).map(fmt).join(', ')}) m ${line?.unit ? `along (${(x.direction ?? []).map(fmt).join(', ')})` : 'of zero direction'}`
       : `on bar ${x.bar}`;
     return svg(
       'g',
@@ -272,9 +275,9 @@ export class Drawing {
     );
   }
 
-  problemText(s, key, x, y) {
+  problemText(s, key, x, y, anchor = 'start') {
     const msg = s.problems.get(key);
-    return msg ? svg('text', { class: 'ed-problem', x, y, text: msg.length > 70 ? `${msg.slice(0, 68)}…` : msg }) : null;
+    return msg ? svg('text', { class: 'ed-problem', x, y, 'text-anchor': anchor, text: msg.length > 70 ? `${msg.slice(0, 68)}…` : msg }) : null;
   }
 
   /** The scenario's sensors where they are: a badge at a bar's middle, a ring at a point. */

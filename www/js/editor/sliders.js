@@ -37,19 +37,22 @@ export function sliderToolClick(ed, kind, name, x, y) {
   const pending = ed.pendingSlider;
   if (!pending) {
     if (kind !== 'point') return ed.say(sliderToolHint(null));
-    ed.pendingSlider = { point: name };
-    return ed.say(sliderToolHint(ed.pendingSlider));
+    return step(ed, { point: name });
   }
   if (!pending.through && (kind === 'bar' || kind === 'body')) return finish(ed, pending.point, { bar: name });
   // A point gives its own coordinates; elsewhere, the grid point clicked.
   const p = kind === 'point' ? M.findPoint(ed.d, name) : null;
   const at = p ? [p.x, p.y] : [x, y];
-  if (!pending.through) {
-    ed.pendingSlider = { ...pending, through: at };
-    return ed.say(sliderToolHint(ed.pendingSlider));
-  }
+  if (!pending.through) return step(ed, { ...pending, through: at });
   // The second place sets the direction; the same place twice gives a zero one, which the core names.
   finish(ed, pending.point, { through: pending.through, direction: [at[0] - pending.through[0], at[1] - pending.through[1]] });
+}
+
+/** The tool's next step: what it holds so far, drawn (the first place's mark) and said. */
+function step(ed, pending) {
+  ed.pendingSlider = pending;
+  ed.note = sliderToolHint(pending);
+  ed.refresh();
 }
 
 function finish(ed, point, guide) {
