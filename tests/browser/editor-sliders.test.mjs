@@ -260,7 +260,9 @@ test('the core’s slider problems show at the slider: a zero direction (the mou
   await inv.close();
 });
 
-test('axe-core finds no violation with a slider open in the editor, its form, and a point’s new-slider form', { timeout: 300_000 }, async () => {
+test('axe-core finds no violation with a slider open in the editor, its form, and a point’s new-slider form; an encoder goes on a slider DOF', {
+  timeout: 300_000,
+}, async () => {
   const page = await openOn('offset-slider-crank');
   await openEditor(page);
   await press(page, 'slider', 'piston', 'Enter');
@@ -275,6 +277,12 @@ test('axe-core finds no violation with a slider open in the editor, its form, an
   assert.equal(await page.locator('#ed-add-slider').count(), 1);
   r = await axe(page);
   assert.deepEqual(r.violations, [], 'a point with its new-slider form');
+  // An encoder placed on the piston's guide reads its DOF, the displacement.
+  await page.click('#ed-tool-sensor');
+  await page.selectOption('#ed-sensor-kind', 'encoder');
+  await clickAt(page, 1, 0.2);
+  await checked(page);
+  assert.match(await page.textContent('#ed-sensors li[data-sensor="1"]'), /encoder on DOF 0/);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
