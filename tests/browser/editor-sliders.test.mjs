@@ -165,8 +165,9 @@ test('the slider-crank drawn from an empty drawing by keyboard (points, bars, a 
   assert.deepEqual(mechanism.bars, want.bars);
   assert.deepEqual(mechanism.sliders, want.sliders);
   assert.deepEqual(mechanism.dofs, [{ bar: 'crank', angle: Math.PI / 3 }]);
-  // The drawn points are the preset's to the millimetre; the assembly closes them the same.
-  assertClose(got.rmse, presetRun('slider-crank', got.scenario), 1e-9);
+  // The drawn points are the preset's to the millimetre; the assembly closes them to the same
+  // start but for the last bits.
+  assertClose(got.rmse, presetRun('slider-crank', got.scenario), 1e-12);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
