@@ -137,7 +137,9 @@ test('the slider-crank drawn from an empty drawing by keyboard (points, bars, a 
   assert.equal(await page.textContent('[data-testid="mobility"]'), 'mobility 2 (2 × 2 moving points − 2 bars)');
   // B on the horizontal guide through the pivot, a 3 kg piston.
   await press(page, 'point', 'B', 'Enter');
-  assert.equal(await page.textContent('#ed-side h3:last-of-type'), 'Make B slide');
+  assert.equal(await page.textContent('#ed-new-slider summary'), 'Make B slide…');
+  await page.focus('#ed-new-slider summary');
+  await page.keyboard.press('Enter');
   await page.fill('#ed-new-slider-through', '0, 0');
   await page.fill('#ed-new-slider-angle', '0');
   await page.fill('#ed-new-slider-mass', '3');

@@ -23,7 +23,7 @@ export function sideForm(ed) {
         class: 'hint always',
         text: ed.selected.size
           ? `${ed.selected.size} selected: ${[...ed.selected].map((k) => k.split(':')[1]).join(', ')}. Join them, ground them or delete them.`
-          : 'Add points (the Add point tool, or below), select two and Join them into a bar; Ground the fixed ones; make a bar hinged at a fixed point a DOF. A point slides on a guide or a bar: the Add slider tool, or select the point.',
+          : 'Add points (the Add point tool, or below), select two and Join them into a bar; Ground the fixed ones; make a bar hinged at a fixed point a DOF.',
       }),
       ...addPointForm(ed),
     );

@@ -91,14 +91,22 @@ export function newSliderForm(ed, p) {
     ed.selected = new Set([ed.keyOf('slider', r.name)]);
     ed.edited(`${p.name} slides ${guide.bar != null ? `on bar ${guide.bar}` : 'on a fixed guide'}: slider ${r.name}.`);
   });
-  return [
-    h('h3', { class: 'ed-subhead', text: `Make ${p.name} slide` }),
+  // Folded, so that selecting a point does not grow the side form (the dialog is centred: it would move the drawing).
+  const box = h(
+    'details',
+    { class: 'ed-new-slider', id: 'ed-new-slider', open: !!ed.newSliderOpen },
+    h('summary', { text: `Make ${p.name} slide…` }),
     h('div', { class: 'field' }, h('label', { for: 'ed-new-slider-on', text: 'On' }), on),
     through,
     angle,
     mass,
     add,
-  ];
+  );
+  // Open stays open across the side form's redraws.
+  box.addEventListener('toggle', () => {
+    ed.newSliderOpen = box.open;
+  });
+  return box;
 }
 
 /** The side form of a selected slider. */
