@@ -155,6 +155,7 @@ test('a slider removes one coordinate; its DOF is the drawn displacement along i
   let m = M.mobility(d);
   assert.deepEqual([m.moving, m.bars, m.sliders, m.value], [2, 2, 1, 1]);
   assert.equal(m.text, 'mobility 1 (2 × 2 moving points − 2 bars − 1 slider)');
+  assert.equal(M.mobilityAdvice(m), 'choose 1 DOF: a bar hinged at a fixed point or a slider on a fixed guide');
   // Its displacement as the DOF, not the crank's angle.
   assert.equal(S.toggleSliderDof(d, 'slider1'), true);
   assert.deepEqual(d.dofs, [{ slider: 'slider1', position: 2.203 }]);

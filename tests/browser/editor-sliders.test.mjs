@@ -143,6 +143,7 @@ test('the slider-crank drawn from an empty drawing by keyboard (points, bars, a 
   await page.fill('#ed-new-slider-through', '0, 0');
   await page.fill('#ed-new-slider-angle', '0');
   await page.fill('#ed-new-slider-mass', '3');
+  await screenshot(page, 'editor-new-slider-form', '#editor-dialog');
   await page.press('#ed-add-slider', 'Enter');
   await checked(page);
   await setField(page, '#ed-slider-name', 'piston');

@@ -214,11 +214,13 @@ export function mobility(d) {
 
 /** What the mobility says to do, or '' when the DOFs match it. */
 export function mobilityAdvice(m) {
-  if (m.dofs === 0) return m.value > 0 ? `choose ${m.value} DOF${m.value === 1 ? '' : 's'}: a bar hinged at a fixed point` : 'a linkage needs at least one DOF';
+  const onGuide = m.sliders ? ' or a slider on a fixed guide' : '';
+  if (m.dofs === 0)
+    return m.value > 0 ? `choose ${m.value} DOF${m.value === 1 ? '' : 's'}: a bar hinged at a fixed point${onGuide}` : 'a linkage needs at least one DOF';
   if (m.value === m.dofs) return '';
   if (m.value < m.dofs)
     return `${m.dofs} DOF${m.dofs === 1 ? '' : 's'} chosen but the mobility is ${m.value}: the linkage is over-constrained, remove ${m.dofs - m.value} bar${m.dofs - m.value === 1 ? '' : 's'} (or a DOF)`;
-  return `${m.dofs} DOF${m.dofs === 1 ? '' : 's'} chosen but the mobility is ${m.value}: choose ${m.value - m.dofs} more DOF${m.value - m.dofs === 1 ? '' : 's'} or add a bar`;
+  return `${m.dofs} DOF${m.dofs === 1 ? '' : 's'} chosen but the mobility is ${m.value}: choose ${m.value - m.dofs} more DOF${m.value - m.dofs === 1 ? '' : 's'} or add a bar or a slider`;
 }
 
 /**
