@@ -20,10 +20,12 @@ const lastRun = (page) => page.evaluate(() => ({ scenario: window.__mbkf.lastSce
 const element = (page, kind, name) => page.locator(`#ed-svg [data-kind="${kind}"][data-name="${name}"]`);
 const preset = (name) => env.api.presets().mechanisms.find((m) => m.name === name);
 
-/** Waits for the editor's check of the drawing (checkLinkage, validateScenario) to settle. */
+/** Waits for the editor's check of the drawing (checkLinkage, validateScenario) and its observability note to settle. */
 async function checked(page) {
   await page.waitForTimeout(50);
   await page.waitForSelector('#editor-dialog[data-check="done"]', { state: 'attached' });
+  // And the observability note under the drawing, which the check starts.
+  await page.waitForFunction(() => !['waiting', 'checking'].includes(document.querySelector('#ed-observability')?.dataset.state));
 }
 
 async function openEditor(page) {

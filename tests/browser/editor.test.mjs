@@ -41,10 +41,12 @@ async function openEditor(page) {
   await checked(page);
 }
 
-/** Waits for the editor's check of the drawing (checkLinkage, validateScenario) to settle. */
+/** Waits for the editor's check of the drawing (checkLinkage, validateScenario) and its observability note to settle. */
 async function checked(page) {
   await page.waitForTimeout(50);
   await page.waitForSelector('#editor-dialog[data-check="done"]', { state: 'attached' });
+  // And the observability note under the drawing, which the check starts.
+  await page.waitForFunction(() => !['waiting', 'checking'].includes(document.querySelector('#ed-observability')?.dataset.state));
 }
 
 /** Clicks the drawing at world coordinates (m), as the drawing maps them (its data-scale, -ox, -oy). */
