@@ -178,8 +178,10 @@ test('the slider-crank drawn from an empty drawing by keyboard (points, bars, a 
 });
 
 for (const name of SLIDER_PRESETS) {
-  test(`${name}: loaded into the editor and used, it comes back unchanged and runs the preset’s numbers`, { timeout: 300_000 }, async () => {
-    const page = await openOn(name);
+  test(`${name}: chosen, then opened in the editor and used, it comes back unchanged and runs the preset’s numbers`, { timeout: 300_000 }, async () => {
+    const page = await env.open(`#s=${b64({ ...SHORT, mechanism: name })}`);
+    await waitForRuns(page, 1);
+    const chosen = await lastRun(page);
     await openEditor(page);
     const slider = preset(name).description.sliders[0];
     assert.equal(await element(page, 'slider', slider.name).count(), 1);
@@ -189,10 +191,12 @@ for (const name of SLIDER_PRESETS) {
     await waitForRuns(page, 2);
     const got = await lastRun(page);
     assert.deepEqual(got.scenario.mechanism, preset(name).description);
-    // The numbers of the description sent back, and of the preset by name:
-    // the core's two ways differ in the last bits on offset-slider-crank.
+    assert.equal(got.scenario.filter.plantNoise, preset(name).plantNoise, 'the preset’s tuned plant noise goes with it');
+    // The numbers of the description sent back, exactly, and of the preset
+    // as chosen: the core's two ways differ in the last bits on the offset
+    // slider-crank.
     assert.deepEqual(got.rmse, presetRun(preset(name).description, got.scenario));
-    assertClose(got.rmse, presetRun(name, got.scenario), 1e-12);
+    assertClose(got.rmse, chosen.rmse, 1e-12);
     assert.deepEqual(page.errors, []);
     await page.close();
   });
@@ -266,7 +270,7 @@ test('the core’s slider problems show at the slider: a zero direction (the mou
   await inv.close();
 });
 
-test('axe-core finds no violation with a slider open in the editor, its form, and a point’s new-slider form; an encoder goes on a slider DOF', {
+test('axe-core finds no violation with a slider open in the editor, its form, and a point’s new-slider form; an encoder and a linear encoder go on a slider', {
   timeout: 300_000,
 }, async () => {
   const page = await openOn('offset-slider-crank');
@@ -289,6 +293,15 @@ test('axe-core finds no violation with a slider open in the editor, its form, an
   await clickAt(page, 1, 0.2);
   await checked(page);
   assert.match(await page.textContent('#ed-sensors li[data-sensor="1"]'), /encoder on DOF 0/);
+  // A linear encoder on it names the slider; a bar takes none.
+  await page.selectOption('#ed-sensor-kind', 'linearEncoder');
+  await clickAt(page, 1, 0.2);
+  await checked(page);
+  assert.match(await page.textContent('#ed-sensors li[data-sensor="2"]'), /linearEncoder on slider piston/);
+  assert.equal(await page.locator('#ed-svg .ed-sensor[data-sensor="2"]').count(), 1, 'its badge at the block');
+  assert.deepEqual(await page.evaluate(() => document.querySelector('#ed-sensors li[data-sensor="2"] .field-error')?.textContent ?? null), null);
+  r = await axe(page);
+  assert.deepEqual(r.violations, [], 'with sensors on the slider');
   assert.deepEqual(page.errors, []);
   await page.close();
 });

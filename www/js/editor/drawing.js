@@ -280,12 +280,26 @@ export class Drawing {
     return msg ? svg('text', { class: 'ed-problem', x, y, 'text-anchor': anchor, text: msg.length > 70 ? `${msg.slice(0, 68)}…` : msg }) : null;
   }
 
-  /** The scenario's sensors where they are: a badge at a bar's middle, a ring at a point. */
+  /** The scenario's sensors where they are: a badge at a bar's middle or above a slider's block, a ring at a point. */
   sensorMarks(s, P) {
     const marks = [];
     const perBar = new Map();
+    const badge = (i, mx, my, short) =>
+      svg(
+        'g',
+        { class: 'ed-sensor', 'data-sensor': i },
+        svg('rect', { x: mx - 7, y: my - 7, width: 14, height: 14, rx: 3 }),
+        svg('text', { x: mx, y: my + 4, text: short }),
+      );
     (s.sensors ?? []).forEach((x, i) => {
       const short = sensorLook(x.kind)?.badge ?? '?';
+      if (x.slider != null) {
+        const at = P((s.d.sliders ?? []).find((y) => y.name === x.slider)?.point);
+        const k = perBar.get(`slider:${x.slider}`) ?? 0;
+        perBar.set(`slider:${x.slider}`, k + 1);
+        if (at) marks.push(badge(i, at[0] + 16 * k, at[1] - 22, short));
+        return;
+      }
       if (x.point != null) {
         const p = P(x.point);
         if (p) marks.push(svg('circle', { class: 'ed-sensor', cx: p[0], cy: p[1], r: 11, 'data-sensor': i }));
@@ -298,15 +312,7 @@ export class Drawing {
       if (!a || !c) return;
       const k = perBar.get(b.name) ?? 0;
       perBar.set(b.name, k + 1);
-      const [mx, my] = [(a[0] + c[0]) / 2 - 14 * k, (a[1] + c[1]) / 2 + 16];
-      marks.push(
-        svg(
-          'g',
-          { class: 'ed-sensor', 'data-sensor': i },
-          svg('rect', { x: mx - 7, y: my - 7, width: 14, height: 14, rx: 3 }),
-          svg('text', { x: mx, y: my + 4, text: short }),
-        ),
-      );
+      marks.push(badge(i, (a[0] + c[0]) / 2 - 14 * k, (a[1] + c[1]) / 2 + 16, short));
     });
     return svg('g', { 'aria-hidden': 'true' }, marks);
   }

@@ -262,7 +262,8 @@ export function sensorsPart(ed) {
       'ul',
       { class: 'ed-sensor-list' },
       ed.sensors.map((s, i) => {
-        const where = s.point != null ? `point ${s.point}` : s.bar != null ? `bar ${s.bar}` : s.dof != null ? `DOF ${s.dof}` : '';
+        const where =
+          s.point != null ? `point ${s.point}` : s.bar != null ? `bar ${s.bar}` : s.slider != null ? `slider ${s.slider}` : s.dof != null ? `DOF ${s.dof}` : '';
         const remove = h('button', { type: 'button', class: 'small ghost', 'aria-label': `Remove sensor ${i + 1}`, text: '×' });
         remove.addEventListener('click', () => {
           ed.sensors.splice(i, 1);

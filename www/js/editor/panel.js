@@ -355,7 +355,8 @@ class Editor {
       if ((kind !== 'bar' && kind !== 'slider') || dof < 0) return null;
       out.dof = dof;
     }
-    if (kind === 'slider' && !onDof) return null;
+    // A slider takes the kinds that name one (linearEncoder, sliderAccelerometer) and, when it is a DOF, the encoder.
+    if (kind === 'slider' && !onDof && !fields.some((f) => f.type === 'slider')) return null;
     const bar = kind === 'bar' ? M.findBar(this.d, name) : null;
     if (kind === 'bar' && !onDof && !fields.some((f) => f.type === 'bar')) return null;
     for (const f of fields) {
@@ -363,6 +364,9 @@ class Editor {
         if (kind === 'bar') out.bar = name;
       } else if (f.type === 'point') {
         if (kind === 'point') out.point = name;
+      } else if (f.type === 'slider') {
+        if (kind !== 'slider') return null;
+        out.slider = name;
       } else if (f.type === 'choice') out[f.name] = f.options?.[0];
       else if (f.name === 'distance') {
         if (bar) out.distance = Number((barLengthOf(this.d, bar) / 2).toFixed(6));
@@ -460,7 +464,13 @@ class Editor {
     // A sensor on an element the drawing no longer has, also while the core stops at the linkage's problems.
     (this.sensors ?? []).forEach((x, i) => {
       const missing =
-        x.bar != null && !M.findBar(this.d, x.bar) ? ['bar', x.bar] : x.point != null && !M.findPoint(this.d, x.point) ? ['point', x.point] : null;
+        x.bar != null && !M.findBar(this.d, x.bar)
+          ? ['bar', x.bar]
+          : x.point != null && !M.findPoint(this.d, x.point)
+            ? ['point', x.point]
+            : x.slider != null && !M.findSlider(this.d, x.slider)
+              ? ['slider', x.slider]
+              : null;
       const path = `sensors[${i}].${missing?.[0]}`;
       if (missing && !this.scenarioProblems.some((p) => p.path === path))
         this.scenarioProblems.push({ path, message: `no ${missing[0]} named "${missing[1]}" in the drawing` });

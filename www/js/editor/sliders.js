@@ -119,6 +119,7 @@ export function sliderForm(ed, s) {
     input('ed-slider-name', 'Name', s.name, (t) => {
       const name = t.trim();
       if (!S.renameSlider(ed.d, s.name, name)) return name ? `“${name}” is taken` : 'required';
+      for (const x of ed.sensors ?? []) if (x.slider === s.name) x.slider = name;
       ed.selected = new Set([ed.keyOf('slider', name)]);
       ed.edited(`Renamed to ${name}.`);
       return '';
