@@ -6,8 +6,8 @@
 //   place  where it sits: 'dof' (the fixed hub of its DOF's bar), 'bar'
 //          (on a bar: its middle, or its place along and across the bar),
 //          'point' (at a point, or placed on a bar), 'slider' (on a slider:
-//          the page neither draws nor places sliders yet, docs/PLAYGROUND.md,
-//          "Use it", so neither view marks it)
+//          the editor lists it at its slider; the Mechanism view does
+//          not mark it)
 //   glyph  the Mechanism view's mark: 'hub' a ring round the hub, 'arc' an
 //          open ring at the bar's middle, 'ring' a ring at its place,
 //          'arrow' a square with its measuring axis

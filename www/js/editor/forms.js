@@ -1,5 +1,5 @@
-// The editor's forms (panel.js holds the dialog): the side form of the
-// one selected point, bar or body (names, coordinates, masses, lengths, a
+// The editor's forms (panel.js holds the dialog; sliders.js a slider's):
+// the side form of the one selected point, bar or body (names, coordinates, masses, lengths, a
 // DOF's angle), adding a point by its coordinates, and the drawing's
 // sensor list. Each form edits the editor's description `ed.d` and calls
 // `ed.edited(note)`.
@@ -7,7 +7,7 @@ import { h } from '../dom.js';
 import { parseNumber } from '../number.js';
 import * as M from './model.js';
 
-const show = (v) => (v == null ? '' : String(Number(Number(v).toPrecision(8))));
+export const show = (v) => (v == null ? '' : String(Number(Number(v).toPrecision(8))));
 
 /** The side form: the one selected point, bar or body, else the hint and a new point. */
 export function sideForm(ed) {
@@ -32,7 +32,7 @@ export function sideForm(ed) {
 }
 
 /** A labelled text input; `commit(text)` on change returns an error message or ''. */
-function input(id, label, value, commit, unit = '') {
+export function input(id, label, value, commit, unit = '') {
   const input = h('input', { id, type: 'text', autocomplete: 'off', spellcheck: 'false', 'aria-describedby': `${id}-err`, props: { value } });
   const err = h('div', { class: 'field-error', id: `${id}-err`, role: 'alert' });
   input.addEventListener('change', () => {
@@ -49,7 +49,7 @@ function input(id, label, value, commit, unit = '') {
   );
 }
 
-function number(text, { optional = false, positive = false } = {}) {
+export function number(text, { optional = false, positive = false } = {}) {
   const v = parseNumber(text);
   if (v.empty) return optional ? { value: undefined } : { error: 'required: enter a number' };
   if (v.error) return v;
@@ -142,7 +142,7 @@ function barForm(ed, b) {
 }
 
 /** The initial angle of DOF `dofIndex` on the bar or body `name`. */
-function dofAngleInput(ed, name, dof, dofIndex) {
+export function dofAngleInput(ed, name, dof, dofIndex) {
   return input(
     'ed-dof-angle',
     `DOF ${dofIndex} initial angle (empty: as drawn; pi/3 works)`,
@@ -262,7 +262,8 @@ export function sensorsPart(ed) {
       'ul',
       { class: 'ed-sensor-list' },
       ed.sensors.map((s, i) => {
-        const where = s.point != null ? `point ${s.point}` : s.bar != null ? `bar ${s.bar}` : s.dof != null ? `DOF ${s.dof}` : '';
+        const where =
+          s.point != null ? `point ${s.point}` : s.bar != null ? `bar ${s.bar}` : s.slider != null ? `slider ${s.slider}` : s.dof != null ? `DOF ${s.dof}` : '';
         const remove = h('button', { type: 'button', class: 'small ghost', 'aria-label': `Remove sensor ${i + 1}`, text: '×' });
         remove.addEventListener('click', () => {
           ed.sensors.splice(i, 1);
