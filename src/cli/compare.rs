@@ -24,7 +24,7 @@ pub const EXAMPLES: &str = "Examples:
 
 #[derive(Args)]
 pub struct CompareArgs {
-    /// Print JSON {rows: [{mechanism, sensors, method, dofs, sensorLabels, seeds, rmse, lag1Autocorrelation, ksDistance, microsecondsPerStep, costRatio, lostTrack: [{seed, dof, time, reason}], inconsistentSeeds}], failures: [{mechanism, sensors, method, seed, time, reason}]}.
+    /// Print JSON {rows: [{mechanism, sensors, method, dofs, dofKinds (absent when every DOF is an angle), sensorLabels, seeds, rmse, lag1Autocorrelation, ksDistance, microsecondsPerStep, costRatio, lostTrack: [{seed, dof, time, reason}], inconsistentSeeds}], failures: [{mechanism, sensors, method, seed, time, reason}]}.
     #[arg(long)]
     json: bool,
     /// Presets, comma-separated (any preset) [default: the paper's, four-bar,five-bar].

@@ -9,8 +9,10 @@
 use super::failure::{Failure, Res};
 use super::input::{is_stdin, shown};
 use mbkf::experiment::checked::CheckedScenario;
+use mbkf::experiment::levels::Level;
 use mbkf::experiment::readings::{Layout, Live, LiveSummary, RowReader, MAX_LINE_BYTES};
 use mbkf::experiment::scenario::Scenario;
+use mbkf::study::units::DofUnits;
 use std::fs::File;
 use std::io::{self, BufRead, BufReader, Read, Write};
 use std::path::Path;
@@ -142,6 +144,7 @@ pub fn execute(scenario: &Scenario, scenario_path: &Path, readings: &Path, json:
     };
     let read_fail = |e: io::Error| Failure::Input(format!("{at}: cannot be read: {e}"));
     let layout = Layout::new(&setup);
+    let units = DofUnits::new(setup.truth.dofs.iter().map(|d| d.kind).collect());
     let Some(header) = lines.next().map_err(read_fail)? else {
         return Err(Failure::Input(format!(
             "{at}: the input is empty: expected a header row with the columns {}",
@@ -217,13 +220,13 @@ pub fn execute(scenario: &Scenario, scenario_path: &Path, readings: &Path, json:
         }
         printer.flush()
     } else {
-        eprint!("{}", described(&summary, &layout));
+        eprint!("{}", described(&summary, &layout, &units));
         Ok(())
     }
 }
 
 /// The summary in words, on standard error after a CSV stream.
-fn described(s: &LiveSummary, layout: &Layout) -> String {
+fn described(s: &LiveSummary, layout: &Layout, units: &DofUnits) -> String {
     let counts: Vec<String> = layout
         .labels
         .iter()
@@ -246,12 +249,26 @@ fn described(s: &LiveSummary, layout: &Layout) -> String {
         let r = &m.rmse;
         if r.position.iter().chain(&r.velocity).any(|v| !v.is_nan()) {
             out.push_str(&format!(
-                "  {} RMSE: position {:?} rad, velocity {:?} rad/s\n",
+                "  {} RMSE: position {:?} {}, velocity {:?} {}\n",
                 m.method.name(),
                 r.position,
-                r.velocity
+                unit_of(units, Level::Position, r.position.len()),
+                r.velocity,
+                unit_of(units, Level::Velocity, r.velocity.len())
             ));
         }
     }
     out
+}
+
+/// The unit after a level's list of `g` RMSE: the DOFs' one unit, or each
+/// DOF's in a list like the values' when they have both kinds.
+fn unit_of(units: &DofUnits, level: Level, g: usize) -> String {
+    match units.shared() {
+        Some(_) => units.unit(0, level).to_string(),
+        None => {
+            let each: Vec<&str> = (0..g).map(|i| units.unit(i, level)).collect();
+            format!("[{}]", each.join(", "))
+        }
+    }
 }

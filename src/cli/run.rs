@@ -17,6 +17,7 @@ use mbkf::experiment::readings::write_readings;
 use mbkf::experiment::result::MethodSummary;
 use mbkf::experiment::run::{run_checked, NativeClock, OpenLoop, RunResult, ThreeSimulations};
 use mbkf::experiment::scenario::Scenario;
+use mbkf::study::units::DofUnits;
 use mbkf::study::{self, corr4, markdown_table, sig3};
 use mbkf::trust::consistency::Averaged;
 use std::io::{self, Write};
@@ -41,26 +42,26 @@ History CSV (--history FILE.csv): one row per integration step (t = 0, dt, 2 dt,
 series at every step, 'NaN' where a series has no value at a step (readings and innovations at \
 steps without a reading, e.g. t = 0). Columns, in this order:
   t                               time (s)
-  gt.<dof>.position               ground truth DOF angle (rad)
-  gt.<dof>.velocity               ground truth DOF angular velocity (rad/s)
-  gt.<dof>.acceleration           ground truth DOF angular acceleration (rad/s^2)
-  gt.<dof>.force                  reference force: the DOF torque the bad model needs to follow the ground truth (N m)
-  gt.q.<coordinate>               every natural coordinate of the ground truth (<point>.x, <point>.y in m; <dof>.angle in rad)
+  gt.<dof>.position               ground truth DOF angle (rad; a slider DOF's displacement, m)
+  gt.<dof>.velocity               ground truth DOF angular velocity (rad/s; a slider DOF's, m/s)
+  gt.<dof>.acceleration           ground truth DOF angular acceleration (rad/s^2; a slider DOF's, m/s^2)
+  gt.<dof>.force                  reference force: the DOF torque the bad model needs to follow the ground truth (N m; a slider DOF's force, N)
+  gt.q.<coordinate>               every natural coordinate of the ground truth (<point>.x, <point>.y in m; <dof>.angle in rad; <slider>.displacement in m)
   model.<dof>.position|velocity|acceleration   the model with errors, without observer
   model.q.<coordinate>            every natural coordinate of the model with errors
-  reading.<j>                     the noisy reading of sensor j (0-based index in the sensor list; rad, rad/s or m/s^2)
+  reading.<j>                     the noisy reading of sensor j (0-based index in the sensor list; rad, rad/s, m or m/s^2)
 then for each method run (<method> = errorEKF, AerrorEKF, AerrorEKF_SH):
   <method>.<dof>.position|velocity|acceleration   the observer's estimate
-  <method>.<dof>.force            the estimated DOF force Qm (N m)
+  <method>.<dof>.force            the estimated DOF force Qm (N m; N for a slider DOF)
   <method>.q.<coordinate>         the observer's natural coordinates
   <method>.innovation.<j>         innovation (reading minus prediction) of sensor j
-  <method>.plantNoise.<dof>       plant-noise variance of the DOF acceleration (rad^2/s^4)
+  <method>.plantNoise.<dof>       plant-noise variance of the DOF acceleration (rad^2/s^4; m^2/s^4 for a slider DOF)
   <method>.psi.<dof>.<level>      shaping weight psi of the state <level> (position, velocity, acceleration) of <dof>
   <method>.P.<dof>.<level>        diagonal of the state covariance P for that state
 with --smooth, after them for each method that has a smoother:
   <method>.smoothed.<dof>.position|velocity|acceleration|force   the fixed-interval smoother's estimate
   <method>.smoothed.P.<dof>.<level>   diagonal of the smoothed covariance
-<dof> is the name of the DOF's bar (crank; left-crank, right-crank for the five-bar)."
+<dof> is the name of the DOF's bar (crank; left-crank, right-crank for the five-bar) or slider (piston on the offset-slider-crank)."
     };
 }
 
@@ -73,7 +74,8 @@ pub struct RunArgs {
     #[arg(value_name = "SCENARIO.json")]
     scenario: Option<PathBuf>,
     /// Preset mechanism: four-bar or five-bar (the paper's), pendulum, crank-rocker,
-    /// heavy-five-bar, disc-crank-four-bar or watt-six-bar.
+    /// heavy-five-bar, disc-crank-four-bar, watt-six-bar,
+    /// slider-crank, offset-slider-crank (its DOF a slider's, in m) or inverted-slider-crank.
     #[arg(long, value_name = "M")]
     mechanism: Option<String>,
     /// Named sensor set: encoder, gyro-crank, gyro-coupler or accelerometers.
@@ -281,16 +283,13 @@ fn table(r: &RunResult) -> String {
 /// The RMSE of every method and DOF at every level (`run`'s table, and
 /// `observe`'s with truth columns).
 pub fn rmse_table(r: &RunResult) -> String {
+    let units = DofUnits::of_labels(&r.labels);
     let mut header: Vec<String> = vec!["method".into(), "DOF".into()];
-    header.extend(
-        Level::ALL
-            .iter()
-            .map(|l| format!("{} ({})", l.key(), l.unit())),
-    );
+    header.extend(Level::ALL.iter().map(|&l| units.heading(l)));
     let mut body = Vec::new();
     for m in &r.methods {
         for i in 0..r.labels.dofs.len() {
-            let mut row = vec![method_cell(m), r.labels.dof_cell(i)];
+            let mut row = vec![method_cell(m), units.dof_cell(i, &r.labels.dofs[i])];
             row.extend(Level::ALL.iter().map(|&l| {
                 if m.rmse.estimates(l) {
                     sig3(m.rmse.level(l)[i])
@@ -323,18 +322,18 @@ pub fn smoothed_table(r: &RunResult) -> String {
     if !r.scenario.smooth {
         return String::new();
     }
+    let units = DofUnits::of_labels(&r.labels);
     let mut header: Vec<String> = vec!["method".into(), "DOF".into()];
-    header.extend(
-        Level::ALL
-            .iter()
-            .map(|l| format!("{} ({})", l.key(), l.unit())),
-    );
+    header.extend(Level::ALL.iter().map(|&l| units.heading(l)));
     header.push("backward pass (s)".into());
     let mut body = Vec::new();
     for m in &r.methods {
         let Some(s) = &m.smoothed else { continue };
         for i in 0..r.labels.dofs.len() {
-            let mut row = vec![m.method.name().to_string(), r.labels.dof_cell(i)];
+            let mut row = vec![
+                m.method.name().to_string(),
+                units.dof_cell(i, &r.labels.dofs[i]),
+            ];
             row.extend(Level::ALL.iter().map(|&l| {
                 if s.rmse.estimates(l) {
                     let (smoothed, filtered) = (s.rmse.level(l)[i], m.rmse.level(l)[i]);

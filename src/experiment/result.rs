@@ -26,19 +26,9 @@ pub struct Labels {
     pub coordinates: Vec<String>,
 }
 
-fn every_angle(kinds: &[String]) -> bool {
+/// Whether every kind is an angle (the JSON then leaves the kinds out).
+pub fn every_angle(kinds: &[String]) -> bool {
     kinds.iter().all(|k| k == "angle")
-}
-
-impl Labels {
-    /// DOF `i` for a table whose header has the angle units: its name, and
-    /// for a slider DOF its own units after it.
-    pub fn dof_cell(&self, i: usize) -> String {
-        match self.dof_kinds.get(i).map(String::as_str) {
-            Some("slider") => format!("{} (m, m/s, m/s², N)", self.dofs[i]),
-            _ => self.dofs[i].clone(),
-        }
-    }
 }
 
 /// RMSE per DOF over t >= warmup.

@@ -16,6 +16,7 @@
 use crate::error::{Error, Result};
 use crate::experiment::checked::CheckedScenario;
 use crate::experiment::levels::{Level, PerLevel};
+use crate::experiment::result::every_angle;
 use crate::experiment::run::{run_method, Monitor, OpenLoop, ThreeSimulations};
 use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
 use crate::observers::Method;
@@ -96,6 +97,8 @@ pub struct MethodFailure {
 pub struct CompareRun {
     pub scenario: Scenario,
     pub dofs: Vec<String>,
+    /// Each DOF's kind (`Labels::dof_kinds`).
+    pub dof_kinds: Vec<String>,
     pub sensor_labels: Vec<String>,
     pub steps: usize,
     pub results: Vec<std::result::Result<crate::experiment::run::MethodSummary, MethodFailure>>,
@@ -139,6 +142,7 @@ pub fn run_compare_scenario(scenario: &Scenario, monitor: &mut dyn Monitor) -> R
     Ok(CompareRun {
         scenario: scenario.clone(),
         dofs: labels.dofs,
+        dof_kinds: labels.dof_kinds,
         sensor_labels: labels.sensors,
         steps,
         results,
@@ -153,6 +157,10 @@ pub struct CompareRow {
     pub sensors: String,
     pub method: Method,
     pub dofs: Vec<String>,
+    /// Each DOF's kind, `angle` or `slider`; left out of JSON when every
+    /// DOF is an angle, as in a run's labels.
+    #[serde(skip_serializing_if = "every_angle")]
+    pub dof_kinds: Vec<String>,
     pub sensor_labels: Vec<String>,
     /// The seeds it completed.
     pub seeds: Vec<u32>,
@@ -340,9 +348,9 @@ fn row(mechanism: &str, sensors: &str, method: Method, runs: &[&CompareRun]) -> 
         .into_iter()
         .filter(|(_, s)| !s.lost_track())
         .collect();
-    let (dofs, sensor_labels) = runs
+    let (dofs, dof_kinds, sensor_labels) = runs
         .first()
-        .map(|r| (r.dofs.clone(), r.sensor_labels.clone()))
+        .map(|r| (r.dofs.clone(), r.dof_kinds.clone(), r.sensor_labels.clone()))
         .unwrap_or_default();
     let per = |values: &dyn Fn(usize) -> Vec<f64>, count: usize| -> Vec<Stat> {
         (0..count).map(|i| Stat::of(values(i))).collect()
@@ -406,6 +414,7 @@ fn row(mechanism: &str, sensors: &str, method: Method, runs: &[&CompareRun]) -> 
             .map(|(r, _)| r.scenario.seed)
             .collect(),
         dofs,
+        dof_kinds,
         sensor_labels,
     }
 }

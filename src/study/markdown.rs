@@ -8,6 +8,7 @@ use crate::study::paper::{PaperRow, PaperStudy};
 use crate::study::reference::paper_reference;
 use crate::study::report::{markdown_table, sig3, Cell, NumberFormat, Table};
 use crate::study::seeds::{SeedsRow, SeedsStudy, SeedsSweep, SeedsSweepCell, Stat};
+use crate::study::units::DofUnits;
 use crate::study::window::{Sweep, SweepCell};
 use crate::study::{level_column, mechanism_name, sensors_name};
 use std::fmt::Write as _;
@@ -263,13 +264,14 @@ pub fn sweep_markdown(sweep: &Sweep) -> String {
             None => out.push('\n'),
         }
     }
+    let units = DofUnits::of_scenario(&sweep.scenario);
     for l in Level::ALL {
         for (d, dof) in sweep.dofs.iter().enumerate() {
             let _ = writeln!(
                 out,
                 "### {mech}, {sensors}: RMSE of {} of {dof} ({})\n",
                 l.key(),
-                l.unit()
+                units.unit(d, l)
             );
             let cell = |c: &SweepCell| Cell::value(Some(c.rmse.level(l)[d]));
             let ekf = Cell::value(Some(sweep.error_ekf.rmse.level(l)[d]));
@@ -421,13 +423,14 @@ pub fn seeds_sweep_markdown(sw: &SeedsSweep) -> String {
         }));
         out.push('\n');
     }
+    let units = DofUnits::of_scenario(&sw.scenario);
     for l in Level::ALL {
         for (d, dof) in sw.dofs.iter().enumerate() {
             let _ = writeln!(
                 out,
                 "### {mech}, {sens} ({rule} rule): RMSE of {} of {dof} ({}), mean ± std over {what}\n",
                 l.key(),
-                l.unit()
+                units.unit(d, l)
             );
             out.push_str(&grid(NumberFormat::Sig3, &|cell| {
                 mean_std(&cell.rmse.level(l)[d])
@@ -458,12 +461,15 @@ pub fn compare_markdown(c: &crate::study::compare::ObserverComparison) -> String
     }
     for (mechanism, sensors) in groups {
         out.push_str(&format!("\n## {mechanism}, {sensors}\n\n"));
+        let units = c
+            .rows
+            .iter()
+            .find(|r| r.mechanism == mechanism)
+            .map_or(DofUnits::new(Vec::new()), |r| {
+                DofUnits::of_names(&r.dof_kinds, r.dofs.len())
+            });
         let mut header: Vec<String> = vec!["method".into(), "DOF".into()];
-        header.extend(
-            Level::ALL
-                .iter()
-                .map(|l| format!("{} ({})", l.key(), l.unit())),
-        );
+        header.extend(Level::ALL.iter().map(|&l| units.heading(l)));
         header.extend(
             ["lag-1", "KS", "µs/step", "× errorEKF", "seeds"]
                 .iter()
@@ -477,7 +483,7 @@ pub fn compare_markdown(c: &crate::study::compare::ObserverComparison) -> String
         {
             let n = r.seeds.len();
             for (d, dof) in r.dofs.iter().enumerate() {
-                let mut row = vec![r.marked_method(), dof.clone()];
+                let mut row = vec![r.marked_method(), units.dof_cell(d, dof)];
                 for &l in &Level::ALL {
                     row.push(match r.rmse.level(l) {
                         _ if n == 0 && !r.lost_track.is_empty() => "lost track".into(),

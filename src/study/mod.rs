@@ -11,6 +11,7 @@
 //!   (`mbkf tune`);
 //! - `mixed_sets.rs`: sensor sets of two kinds; `robust_eval.rs`: the
 //!   robust shaping rule on them and on the paper's sets (`mbkf robust-eval`);
+//! - `units.rs`: the units of the DOFs' levels, from each DOF's kind;
 //! - `report.rs`: the one table model (columns, cells, number format),
 //!   written as Markdown, JSON and CSV;
 //! - `markdown.rs`: the studies as Markdown (the CLI, the wasm API,
@@ -36,6 +37,7 @@ pub mod robust_eval;
 pub mod seeds;
 pub mod tables;
 pub mod tuning;
+pub mod units;
 pub mod window;
 
 pub use markdown::{paper_markdown, sweep_markdown};

@@ -33,6 +33,7 @@ use crate::experiment::scenario::{Mechanism, Scenario, Sensors};
 use crate::observers::Method;
 use crate::study::compare::{run_compare_scenario, CompareRun};
 use crate::study::seeds::Stat;
+use crate::study::units::DofUnits;
 use serde::Serialize;
 
 /// The plant noises tried: 1e-4 to 1e4 in half-decades.
@@ -179,7 +180,10 @@ pub struct Tuning {
     /// The field varied.
     pub tuned: Tuned,
     /// The unit of its values.
-    pub unit: &'static str,
+    pub unit: String,
+    /// The kinds of the DOFs, for the units of the RMSE.
+    #[serde(skip)]
+    pub units: DofUnits,
     pub grid: Vec<GridPoint>,
     /// The chosen value (`None`: every grid point failed).
     pub chosen: Option<f64>,
@@ -300,6 +304,7 @@ pub fn tune(
         }
     }
     let done: Vec<f64> = judged.iter().filter_map(|(_, s)| *s).collect();
+    let units = DofUnits::of_scenario(&spec.base);
     Ok(Tuning {
         method: spec.method,
         mechanism: spec.mechanism.clone(),
@@ -310,9 +315,10 @@ pub fn tune(
             .join(","),
         tuned: spec.tuned,
         unit: match spec.tuned {
-            Tuned::PlantNoise => spec.method.spec().plant_noise.unit(),
-            Tuned::ReadingTime => "s",
+            Tuned::PlantNoise => units.plant_noise(spec.method.spec().plant_noise),
+            Tuned::ReadingTime => "s".into(),
         },
+        units,
         grid,
         chosen,
         judged,
@@ -360,12 +366,14 @@ pub fn tuning_markdown(t: &Tuning) -> String {
         t.mechanism,
         t.sensors
     );
+    // The RMSE shown are the first DOF's.
+    let rmse_heading = |l: Level| format!("{} ({})", l.key(), t.units.unit(0, l));
     let header: Vec<String> = [
         format!("{what} ({})", t.unit),
         "score".into(),
-        "position (rad)".into(),
-        "velocity (rad/s)".into(),
-        "acceleration (rad/s²)".into(),
+        rmse_heading(Level::Position),
+        rmse_heading(Level::Velocity),
+        rmse_heading(Level::Acceleration),
         String::new(),
     ]
     .to_vec();

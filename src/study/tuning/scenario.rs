@@ -28,6 +28,7 @@ use crate::experiment::scenario::{takes_reading_time, PerMethod, Scenario};
 use crate::observers::Method;
 use crate::study::compare::CompareRun;
 use crate::study::seeds::Stat;
+use crate::study::units::DofUnits;
 use serde::Serialize;
 
 /// What one method's run gives the search.
@@ -64,7 +65,7 @@ pub fn outcomes_of(run: &CompareRun) -> Vec<Outcome> {
 #[serde(rename_all = "camelCase")]
 pub struct FieldTuning {
     pub tuned: Tuned,
-    pub unit: &'static str,
+    pub unit: String,
     /// The value the scenario starts from (`None`: the tuned reading time
     /// of each sensor kind).
     pub start: Option<f64>,
@@ -407,13 +408,14 @@ impl ScenarioSearch {
 
     /// The result, once [`ScenarioSearch::next_batch`] gave `None`.
     pub fn finish(&self) -> ScenarioTuning {
+        let units = DofUnits::of_scenario(&self.base);
         let field =
             |tuned: Tuned, start: Option<f64>, search: &LogSearch, chosen: f64, m: Method| {
                 FieldTuning {
                     tuned,
                     unit: match tuned {
-                        Tuned::PlantNoise => m.spec().plant_noise.unit(),
-                        Tuned::ReadingTime => "s",
+                        Tuned::PlantNoise => units.plant_noise(m.spec().plant_noise),
+                        Tuned::ReadingTime => "s".into(),
                     },
                     start,
                     tried: search.tried.clone(),
