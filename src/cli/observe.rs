@@ -22,9 +22,11 @@ Readings CSV (--readings FILE.csv; docs/READINGS.md): a header, then one row per
   t                        time (s) after t = 0 (the initial state), never going back: a reading is applied at
                            the nearest step of the scenario's dt; a later reading of a sensor in the same step
                            replaces the earlier
-  reading.<j>              sensor j of the scenario (0-based; or its label, e.g. 'encoder 0'), in rad, rad/s
-                           or m/s^2; an empty cell: no reading of that sensor at that step
-  gt.<dof>.position|velocity|acceleration|force   optional truth (the --history labels): turns on the RMSE
+  reading.<j>              sensor j of the scenario (0-based; or its label, e.g. 'encoder 0'), in rad, rad/s,
+                           m (an encoder on a slider DOF) or m/s^2; an empty cell: no reading of that sensor
+                           at that step
+  gt.<dof>.position|velocity|acceleration|force   optional truth (the --history labels and units: rad, rad/s,
+                           rad/s^2, N m; m, m/s, m/s^2, N for a slider DOF): turns on the RMSE
 Steps without a row, and rows whose reading cells are all empty, have no reading. The run lasts until the
 last row (the scenario's duration is replaced); the model is the scenario's model with errors from its
 initial state.

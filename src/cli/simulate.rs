@@ -11,7 +11,7 @@ use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::run::Monitor;
 use mbkf::experiment::scenario::{parse_located, Mechanism, Scenario, Sensors};
 use mbkf::experiment::simulation::simulate;
-use mbkf::model::linkage::LinkageDescription;
+use mbkf::model::linkage::{DofKind, LinkageDescription};
 use mbkf::model::sensors::{SensorSpec, ENCODER_STD};
 use std::path::{Path, PathBuf};
 
@@ -31,7 +31,8 @@ enum ModelKind {
 #[derive(Args)]
 pub struct SimulateArgs {
     /// Preset mechanism: four-bar or five-bar (the paper's), pendulum, crank-rocker,
-    /// heavy-five-bar, disc-crank-four-bar or watt-six-bar.
+    /// heavy-five-bar, disc-crank-four-bar, watt-six-bar,
+    /// slider-crank, offset-slider-crank (its DOF a slider's, in m) or inverted-slider-crank.
     #[arg(long, default_value = "four-bar", conflicts_with = "linkage")]
     mechanism: String,
     /// Which simulation.
@@ -49,7 +50,8 @@ pub struct SimulateArgs {
     )]
     dt: f64,
     /// Output format. CSV columns: t,theta1,omega1,alpha1[,theta2,omega2,alpha2],<point>x,<point>y,...,energy
-    /// (the DOF angles, velocities and accelerations, the x,y of each moving point in description
+    /// (the DOF angles, velocities and accelerations in rad, rad/s, rad/s², a slider DOF's
+    /// displacement as s1,sdot1,sddot1 in m, m/s, m/s²; the x,y of each moving point in description
     /// order, lower-case names, then the mechanical energy in J). JSON: one object of arrays with the same keys.
     #[arg(long, value_enum, default_value = "csv")]
     format: OutputFormat,
@@ -147,11 +149,16 @@ pub fn execute(a: SimulateArgs) -> Res<()> {
         "t".into(),
         (0..rows).map(|k| round_time(k as f64 * sc.dt)).collect(),
     ));
-    for i in 0..g {
+    for (i, dof) in linkage.dofs.iter().enumerate().take(g) {
         let pick = |v: &[f64]| (0..rows).map(|k| v[k * g + i]).collect::<Vec<_>>();
-        cols.push((format!("theta{}", i + 1), pick(&traj.z)));
-        cols.push((format!("omega{}", i + 1), pick(&traj.zd)));
-        cols.push((format!("alpha{}", i + 1), pick(&traj.zdd)));
+        // An angle's columns, or a slider's displacement s and its rates.
+        let names = match dof.kind {
+            DofKind::Angle => ["theta", "omega", "alpha"],
+            DofKind::Slider => ["s", "sdot", "sddot"],
+        };
+        for (name, values) in names.iter().zip([&traj.z, &traj.zd, &traj.zdd]) {
+            cols.push((format!("{name}{}", i + 1), pick(values)));
+        }
     }
     let n = traj.n;
     let moving = linkage.description.points.iter().filter(|p| !p.fixed);

@@ -23,7 +23,8 @@ pub const EXAMPLES: &str = "Examples:
 #[derive(Args)]
 pub struct SweepArgs {
     /// Preset mechanism: four-bar or five-bar (the paper's), pendulum, crank-rocker,
-    /// heavy-five-bar, disc-crank-four-bar or watt-six-bar.
+    /// heavy-five-bar, disc-crank-four-bar, watt-six-bar,
+    /// slider-crank, offset-slider-crank (its DOF a slider's, in m) or inverted-slider-crank.
     #[arg(long, value_name = "M")]
     mechanism: String,
     /// Named sensor set: encoder, gyro-crank, gyro-coupler or accelerometers.

@@ -66,11 +66,19 @@ pub fn lost_track(series: &DofSeries, warmup: f64) -> Option<LostTrack> {
             return Some(LostTrack {
                 dof: series.dof.to_string(),
                 time: t,
-                reason: format!(
-                    "{}: the angle error reached {:.2} rad at t = {t:.2} s, beyond pi: the estimate has left the mechanism's motion",
-                    series.dof,
-                    e.abs()
-                ),
+                reason: if series.angle {
+                    format!(
+                        "{}: the angle error reached {:.2} rad at t = {t:.2} s, beyond pi: the estimate has left the mechanism's motion",
+                        series.dof,
+                        e.abs()
+                    )
+                } else {
+                    format!(
+                        "{}: the displacement error is {} m at t = {t:.2} s: the estimate has left the mechanism's motion",
+                        series.dof,
+                        e.abs()
+                    )
+                },
             });
         }
         let v = series.variance.get(k).copied().unwrap_or(f64::NAN);
@@ -126,6 +134,11 @@ mod tests {
         assert_eq!(angle.map(|l| l.time), Some(0.1));
         assert!(lost_track(&series(false, &time, &truth, &estimate, &variance), 0.0).is_none());
         let nan = [0.0, f64::NAN, 0.0];
-        assert!(lost_track(&series(false, &time, &truth, &nan, &variance), 0.0).is_some());
+        let slider = lost_track(&series(false, &time, &truth, &nan, &variance), 0.0);
+        let reason = slider.map(|l| l.reason).unwrap_or_default();
+        assert!(
+            reason.contains("displacement error is NaN m") && !reason.contains("rad"),
+            "{reason}"
+        );
     }
 }
