@@ -8,9 +8,7 @@
 use mbkf::experiment::run::{run, NativeClock, MAX_HISTORY_POINTS};
 use mbkf::experiment::scenario::{Mechanism, Scenario, Sensors};
 use mbkf::model::linkage::presets::{self, SliderCrank, OFFSET_SLIDER_CRANK, SLIDER_CRANK};
-use mbkf::model::linkage::{
-    DofKind, Dynamics, Kinematics, Linkage, LinkageDescription, MotionState,
-};
+use mbkf::model::linkage::{DofKind, Dynamics, Linkage, LinkageDescription};
 use mbkf::model::sensors::{Axis, MeasurementJacobian, SensorSet, SensorSpec};
 use mbkf::observers::Method;
 use nalgebra::DMatrix;
@@ -18,6 +16,9 @@ use serde_json::json;
 
 #[path = "common/differences.rs"]
 mod differences;
+#[path = "common/jacobians.rs"]
+mod jacobians;
+use jacobians::simulate;
 
 const SLIDER_PRESETS: [&str; 3] = [
     "slider-crank",
@@ -27,28 +28,6 @@ const SLIDER_PRESETS: [&str; 3] = [
 
 fn linkage(name: &str) -> Linkage {
     Linkage::new(&presets::by_name(name).unwrap()).unwrap()
-}
-
-fn initial_state(l: &Linkage, dy: &mut Dynamics) -> MotionState {
-    let mut s = MotionState::zeros(l.n());
-    s.q.copy_from_slice(&l.initial_guess);
-    dy.settle(l, &l.initial_velocities, &vec![0.0; l.g()], &mut s)
-        .unwrap();
-    s
-}
-
-fn simulate(l: &Linkage, dt: f64, steps: usize) -> Vec<MotionState> {
-    let mut dy = Dynamics::new(l);
-    let mut s = initial_state(l, &mut dy);
-    let ext = vec![0.0; l.g()];
-    let mut out = vec![s.clone()];
-    let mut next = s.clone();
-    for _ in 0..steps {
-        dy.step(l, &s, &ext, dt, &mut next).unwrap();
-        std::mem::swap(&mut s, &mut next);
-        out.push(s.clone());
-    }
-    out
 }
 
 /// The piston's `x`, `dx/dtheta`, `d2x/dtheta2` at crank angle `theta`,
@@ -145,63 +124,8 @@ fn energy_is_conserved_on_every_slider_preset() {
 fn constraint_jacobians_agree_with_finite_differences() {
     for name in SLIDER_PRESETS {
         let l = linkage(name);
-        let s = &simulate(&l, 0.005, 150)[150];
-        let (nd, n) = (l.n_dependent(), l.n());
-        let mut kin = Kinematics::new(&l);
-        kin.jacobian(&l, &s.q);
-        let (mut pp, mut pm) = (vec![0.0; nd], vec![0.0; nd]);
-        let h = 1e-6;
-        for c in 0..n {
-            let (mut qp, mut qm) = (s.q.clone(), s.q.clone());
-            qp[c] += h;
-            qm[c] -= h;
-            Kinematics::constraints(&l, &qp, &mut pp);
-            Kinematics::constraints(&l, &qm, &mut pm);
-            for r in 0..nd {
-                let fd = (pp[r] - pm[r]) / (2.0 * h);
-                let got = kin.jac[(r, c)];
-                assert!(
-                    (got - fd).abs() < 1e-6,
-                    "{name}: Phi_q[{r},{c}] {got} vs {fd}"
-                );
-            }
-        }
-        let mut dot = vec![0.0; nd];
-        Kinematics::jacobian_dot_qd(&l, &s.q, &s.qd, &mut dot);
-        let jq = |q: &[f64], kin: &mut Kinematics| {
-            kin.jacobian(&l, q);
-            (0..nd)
-                .map(|r| (0..n).map(|c| kin.jac[(r, c)] * s.qd[c]).sum::<f64>())
-                .collect::<Vec<_>>()
-        };
-        let qp: Vec<f64> = s.q.iter().zip(&s.qd).map(|(q, v)| q + h * v).collect();
-        let qm: Vec<f64> = s.q.iter().zip(&s.qd).map(|(q, v)| q - h * v).collect();
-        let (a, b) = (jq(&qp, &mut kin), jq(&qm, &mut kin));
-        for r in 0..nd {
-            let fd = (a[r] - b[r]) / (2.0 * h);
-            assert!(
-                (dot[r] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
-                "{name}: row {r}: {} vs {fd}",
-                dot[r]
-            );
-        }
-        kin.jacobian(&l, &s.q);
-        for r in 0..nd {
-            let v: f64 = (0..n).map(|c| kin.jac[(r, c)] * s.qd[c]).sum();
-            assert!(v.abs() < 1e-9, "{name}: velocity constraint {r}: {v}");
-        }
+        jacobians::check_constraint_jacobians(&l, &simulate(&l, 0.005, 150)[150]);
     }
-}
-
-/// `zdd` from scratch at `(z, zd)`.
-fn zdd_fresh(l: &Linkage, z: &[f64], zd: &[f64], guess: &[f64]) -> Vec<f64> {
-    let mut dy = Dynamics::new(l);
-    let mut s = MotionState::zeros(l.n());
-    s.q.copy_from_slice(guess);
-    let nd = l.n_dependent();
-    s.q[nd..].copy_from_slice(z);
-    dy.settle(l, zd, &vec![0.0; l.g()], &mut s).unwrap();
-    s.qdd[nd..].to_vec()
 }
 
 /// The state Jacobians `A = dzdd/dz`, `B = dzdd/dzd` against central
@@ -214,34 +138,7 @@ fn state_jacobians_agree_with_finite_differences() {
         d.dofs[0].damping = 2.0;
         d.dofs[0].velocity = 0.5;
         let l = Linkage::new(&d).unwrap();
-        let s = &simulate(&l, 0.005, 100)[100];
-        let (nd, g) = (l.n_dependent(), l.g());
-        let mut dy = Dynamics::new(&l);
-        let mut work = s.clone();
-        let (mut a, mut b) = (DMatrix::zeros(g, g), DMatrix::zeros(g, g));
-        dy.state_jacobians(&l, s, &vec![0.0; g], &mut work, &mut a, &mut b)
-            .unwrap();
-        let (z, zd) = (&s.q[nd..], &s.qd[nd..]);
-        let h = 1e-4;
-        for (col, jac) in [(0, &a), (1, &b)] {
-            let (mut p, mut m) = ((z.to_vec(), zd.to_vec()), (z.to_vec(), zd.to_vec()));
-            if col == 0 {
-                p.0[0] += h;
-                m.0[0] -= h;
-            } else {
-                p.1[0] += h;
-                m.1[0] -= h;
-            }
-            let fp = zdd_fresh(&l, &p.0, &p.1, &s.q);
-            let fm = zdd_fresh(&l, &m.0, &m.1, &s.q);
-            let fd = (fp[0] - fm[0]) / (2.0 * h);
-            let got = jac[(0, 0)];
-            assert!(
-                (got - fd).abs() < 1e-5 * (1.0 + fd.abs()),
-                "{name}: d zdd / d {}: {got} vs {fd}",
-                ["z", "zd"][col]
-            );
-        }
+        jacobians::check_state_jacobians(&l, &simulate(&l, 0.005, 100)[100]);
     }
 }
 
