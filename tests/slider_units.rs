@@ -283,3 +283,85 @@ fn both_kinds_give_each_dofs_units_beside_it() {
         serde_json::json!(["angle", "slider"])
     );
 }
+
+/// `--sensors piston` (the slider presets' linear encoders) is taken by
+/// every subcommand with `--sensors`, and refused with a clear message
+/// on a linkage without sliders.
+#[test]
+fn the_piston_set_is_taken_by_the_flags() {
+    let run = mbkf(
+        &[
+            "run",
+            "--mechanism",
+            "offset-slider-crank",
+            "--sensors",
+            "piston",
+            "--method",
+            "errorEKF",
+            "--duration",
+            "4",
+            "--warmup",
+            "1",
+        ],
+        None,
+    );
+    assert!(text(&run).contains("linear encoder"), "{}", text(&run));
+    let compare = mbkf(
+        &[
+            "compare",
+            "--mechanism",
+            "slider-crank",
+            "--sensors",
+            "piston",
+            "--method",
+            "errorEKF",
+            "--duration",
+            "4",
+            "--warmup",
+            "1",
+        ],
+        None,
+    );
+    assert!(
+        text(&compare).contains("slider-crank, piston"),
+        "{}",
+        text(&compare)
+    );
+    let tune = mbkf(
+        &[
+            "tune",
+            "--method",
+            "errorEKF",
+            "--mechanism",
+            "slider-crank",
+            "--sensors",
+            "piston",
+            "--grid",
+            "0.01,0.1",
+            "--duration",
+            "4",
+            "--warmup",
+            "1",
+        ],
+        None,
+    );
+    assert!(text(&tune).contains("piston"), "{}", text(&tune));
+    let four_bar = Command::new(env!("CARGO_BIN_EXE_mbkf"))
+        .args([
+            "run",
+            "--mechanism",
+            "four-bar",
+            "--sensors",
+            "piston",
+            "--duration",
+            "4",
+        ])
+        .output()
+        .unwrap();
+    assert!(!four_bar.status.success());
+    let message = String::from_utf8_lossy(&four_bar.stderr);
+    assert!(
+        message.contains("piston") && message.contains("slider"),
+        "{message}"
+    );
+}

@@ -10,7 +10,7 @@ use clap::Args;
 use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::scenario::Scenario;
 use mbkf::model::linkage::presets;
-use mbkf::model::sensors::SET_NAMES;
+use mbkf::model::sensors::{all_set_names, SET_NAMES};
 use mbkf::observers::Method;
 use mbkf::study::compare::{run_compare_scenario, CompareSpec, ObserverComparison};
 use mbkf::study::markdown::compare_markdown;
@@ -30,7 +30,7 @@ pub struct CompareArgs {
     /// Presets, comma-separated (any preset) [default: the paper's, four-bar,five-bar].
     #[arg(long, value_name = "LIST")]
     mechanism: Option<String>,
-    /// Sensor sets, comma-separated [default: the paper's four].
+    /// Sensor sets, comma-separated (piston too, on a slider preset) [default: the paper's four].
     #[arg(long, value_name = "LIST")]
     sensors: Option<String>,
     #[arg(long, value_name = "LIST", help = methods_help())]
@@ -88,7 +88,7 @@ pub fn execute(a: CompareArgs) -> Res<()> {
         )?,
         sensors: names(
             a.sensors.as_deref(),
-            &SET_NAMES,
+            &all_set_names().collect::<Vec<_>>(),
             &SET_NAMES,
             "--sensors",
             "sensor set",

@@ -11,7 +11,7 @@ use clap::Args;
 use mbkf::experiment::scenario::{default_warmup, Mechanism, Scenario, Sensors};
 use mbkf::filter::ShapingRule;
 use mbkf::model::linkage::presets;
-use mbkf::model::sensors::SET_NAMES;
+use mbkf::model::sensors::all_set_names;
 use mbkf::observers::{Method, PAPER_METHODS};
 
 /// A flag that sets one field of the scenario.
@@ -248,10 +248,10 @@ pub fn set_sensors(sc: &mut Scenario, name: Option<&str>) -> Res<bool> {
     let Some(name) = name else {
         return Ok(false);
     };
-    if !SET_NAMES.contains(&name) {
+    if !all_set_names().any(|s| s == name) {
         return Err(Failure::Input(format!(
             "--sensors: unknown sensor set \"{name}\"; sets are {}",
-            SET_NAMES.join(", ")
+            all_set_names().collect::<Vec<_>>().join(", ")
         )));
     }
     sc.sensors = Sensors::Named(name.to_string());

@@ -78,7 +78,7 @@ pub struct RunArgs {
     /// slider-crank, offset-slider-crank (its DOF a slider's, in m) or inverted-slider-crank.
     #[arg(long, value_name = "M")]
     mechanism: Option<String>,
-    /// Named sensor set: encoder, gyro-crank, gyro-coupler or accelerometers.
+    /// Named sensor set: encoder, gyro-crank, gyro-coupler or accelerometers; piston (a linear encoder on each slider) on a slider preset.
     #[arg(long, value_name = "S")]
     sensors: Option<String>,
     #[command(flatten)]

@@ -13,7 +13,7 @@ use clap::Args;
 use mbkf::experiment::checked::CheckedScenario;
 use mbkf::experiment::scenario::Scenario;
 use mbkf::model::linkage::presets;
-use mbkf::model::sensors::SET_NAMES;
+use mbkf::model::sensors::all_set_names;
 use mbkf::observers::Method;
 use mbkf::study::compare::run_compare_scenario;
 use mbkf::study::tuning::{tune, tuning_markdown, TuneSpec};
@@ -50,7 +50,7 @@ pub struct TuneArgs {
     /// Search CEKF's and CEKF_TR's reading time filter.readingTime (s) instead of the plant noise (the plant noise at the method's default).
     #[arg(long)]
     reading_time: bool,
-    /// Named sensor sets, comma-separated (encoder, gyro-crank, gyro-coupler, accelerometers): a value's score is the geometric mean of its scores on them [default: the preset's default set, encoder on every preset].
+    /// Named sensor sets, comma-separated (encoder, gyro-crank, gyro-coupler, accelerometers; piston on a slider preset): a value's score is the geometric mean of its scores on them [default: the preset's default set, encoder on every preset].
     #[arg(long, value_name = "LIST")]
     sensors: Option<String>,
     /// Print JSON: with --mechanism {method, mechanism, sensors, tuned, unit, grid: [{value, score, rmse, failure}], chosen, judged, judgedScore}; with SCENARIO {score, methods: [{method, plantNoise, readingTime, judged, judgedScore}], patch, runs}.
@@ -91,10 +91,10 @@ pub fn execute(a: TuneArgs) -> Res<()> {
         .split(',')
         .map(str::trim)
         .collect();
-    if let Some(bad) = sets.iter().find(|s| !SET_NAMES.contains(s)) {
+    if let Some(bad) = sets.iter().find(|s| !all_set_names().any(|n| n == **s)) {
         return Err(Failure::Input(format!(
             "--sensors: unknown sensor set \"{bad}\"; sets are {}",
-            SET_NAMES.join(", ")
+            all_set_names().collect::<Vec<_>>().join(", ")
         )));
     }
     let mut spec = if a.reading_time {
