@@ -191,13 +191,13 @@ pub fn parameters() -> Vec<Parameter> {
         P::new("filter.ukfBeta", "UKF beta", "", Some(f.ukf_beta), "The UKF's weight of prior knowledge of the distribution in the central covariance weight (2: Gaussian).").between(0.0, 10.0).of(|s| Some(s.filter.ukf_beta)),
         P::new("filter.ukfKappa", "UKF kappa", "", Some(f.ukf_kappa), "The UKF's secondary scaling; alpha^2 (L + kappa) must be > 0 for the state length L = 2 g.").between(-10.0, 10.0).of(|s| Some(s.filter.ukf_kappa)),
         P::new("modelErrors.gravity", "Gravity error", "m/s^2", Some(e.gravity), "Model gravity minus true gravity along y: +1 gives the model -8.81 for a true -9.81.").magnitude(MAX_GRAVITY).of(|s| Some(s.model_errors.gravity)),
-        P::new("modelErrors.initialAngle", "Initial-angle error", "rad", Some(e.initial_angle), "Added to every DOF's initial angle in the model.").magnitude(MAX_ANGLE_ERROR).of(|s| Some(s.model_errors.initial_angle)),
-        P::new("modelErrors.initialVelocity", "Initial-velocity error", "rad/s", Some(e.initial_velocity), "Added to every DOF's initial velocity in the model.").magnitude(MAX_VELOCITY).of(|s| Some(s.model_errors.initial_velocity)),
-        P::new("modelErrors.damping", "Unmodelled damping", "N m s/rad", Some(e.damping), "Viscous damping at every DOF of the real mechanism that the model lacks.").min(0.0, false).max(MAX_DAMPING, false).of(|s| Some(s.model_errors.damping)),
-        P::new("modelErrors.torque", "Unmodelled torque", "N m", Some(e.torque), "Constant torque at every DOF of the real mechanism that the model lacks.").magnitude(MAX_TORQUE).of(|s| Some(s.model_errors.torque)),
+        P::new("modelErrors.initialAngle", "Initial-position error", "rad", Some(e.initial_angle), "Added to every DOF's initial position in the model: an angle's in rad, a slider's in m.").magnitude(MAX_ANGLE_ERROR).of(|s| Some(s.model_errors.initial_angle)),
+        P::new("modelErrors.initialVelocity", "Initial-velocity error", "rad/s", Some(e.initial_velocity), "Added to every DOF's initial velocity in the model: an angle's in rad/s, a slider's in m/s.").magnitude(MAX_VELOCITY).of(|s| Some(s.model_errors.initial_velocity)),
+        P::new("modelErrors.damping", "Unmodelled damping", "N m s/rad", Some(e.damping), "Viscous damping at every DOF of the real mechanism that the model lacks (N s/m at a slider DOF).").min(0.0, false).max(MAX_DAMPING, false).of(|s| Some(s.model_errors.damping)),
+        P::new("modelErrors.torque", "Unmodelled torque or force", "N m", Some(e.torque), "Constant torque at every DOF of the real mechanism that the model lacks (a force in N at a slider DOF).").magnitude(MAX_TORQUE).of(|s| Some(s.model_errors.torque)),
         P::new("modelErrors.onset.time", "Fault onset time", "s", None, "When a fault (extra damping and torque) appears in the real mechanism; absent: no fault.").min(0.0, false).max_field("duration", false).optional(),
         P::new("modelErrors.onset.damping", "Fault damping", "N m s/rad", Some(0.0), "Extra viscous damping at every DOF from the onset on.").min(0.0, false).max(MAX_DAMPING, false).optional().of(|s| s.model_errors.onset.as_ref().map(|o| o.damping)),
-        P::new("modelErrors.onset.torque", "Fault torque", "N m", Some(0.0), "Extra constant torque at every DOF from the onset on.").magnitude(MAX_TORQUE).optional().of(|s| s.model_errors.onset.as_ref().map(|o| o.torque)),
+        P::new("modelErrors.onset.torque", "Fault torque or force", "N m", Some(0.0), "Extra constant torque at every DOF from the onset on (a force in N at a slider DOF).").magnitude(MAX_TORQUE).optional().of(|s| s.model_errors.onset.as_ref().map(|o| o.torque)),
     ]
 }
 

@@ -247,11 +247,11 @@ pub(crate) fn presets_value() -> PresetsValue {
         bar_error_parameters: bar_error_parameters(),
         model_error_kinds: vec![
             ModelErrorKind { name: "gravity", label: "Gravity", help: "The model's gravity differs from the true one.", parameters: vec!["modelErrors.gravity"] },
-            ModelErrorKind { name: "initialAngle", label: "Initial angle", help: "The model starts at wrong angles.", parameters: vec!["modelErrors.initialAngle"] },
-            ModelErrorKind { name: "initialVelocity", label: "Initial velocity", help: "The model starts at wrong angular velocities.", parameters: vec!["modelErrors.initialVelocity"] },
+            ModelErrorKind { name: "initialAngle", label: "Initial position", help: "The model starts at wrong positions (angles, or slider displacements).", parameters: vec!["modelErrors.initialAngle"] },
+            ModelErrorKind { name: "initialVelocity", label: "Initial velocity", help: "The model starts at wrong velocities (angular, or along a slider's guide).", parameters: vec!["modelErrors.initialVelocity"] },
             ModelErrorKind { name: "bars", label: "Bar mass and length", help: "Bars of the model with wrong mass or length: entries {bar, massScale, lengthScale} of modelErrors.bars.", parameters: vec!["modelErrors.bars"] },
             ModelErrorKind { name: "damping", label: "Unmodelled damping", help: "Friction in the real mechanism that the model lacks.", parameters: vec!["modelErrors.damping"] },
-            ModelErrorKind { name: "torque", label: "Unmodelled torque", help: "A constant torque in the real mechanism that the model lacks.", parameters: vec!["modelErrors.torque"] },
+            ModelErrorKind { name: "torque", label: "Unmodelled torque or force", help: "A constant torque (a force at a slider DOF) in the real mechanism that the model lacks.", parameters: vec!["modelErrors.torque"] },
             ModelErrorKind {
                 name: "onset",
                 label: "Fault during the run",
