@@ -289,73 +289,31 @@ fn both_kinds_give_each_dofs_units_beside_it() {
 /// on a linkage without sliders.
 #[test]
 fn the_piston_set_is_taken_by_the_flags() {
-    let run = mbkf(
-        &[
-            "run",
-            "--mechanism",
-            "offset-slider-crank",
-            "--sensors",
-            "piston",
-            "--method",
-            "errorEKF",
-            "--duration",
-            "4",
-            "--warmup",
-            "1",
-        ],
-        None,
-    );
-    assert!(text(&run).contains("linear encoder"), "{}", text(&run));
-    let compare = mbkf(
-        &[
-            "compare",
-            "--mechanism",
-            "slider-crank",
-            "--sensors",
-            "piston",
-            "--method",
-            "errorEKF",
-            "--duration",
-            "4",
-            "--warmup",
-            "1",
-        ],
-        None,
-    );
-    assert!(
-        text(&compare).contains("slider-crank, piston"),
-        "{}",
-        text(&compare)
-    );
-    let tune = mbkf(
-        &[
-            "tune",
-            "--method",
-            "errorEKF",
-            "--mechanism",
-            "slider-crank",
-            "--sensors",
-            "piston",
-            "--grid",
-            "0.01,0.1",
-            "--duration",
-            "4",
-            "--warmup",
-            "1",
-        ],
-        None,
-    );
-    assert!(text(&tune).contains("piston"), "{}", text(&tune));
+    let short = "--method errorEKF --duration 4 --warmup 1";
+    let args = |line: String| -> Vec<String> { line.split(' ').map(String::from).collect() };
+    let mbkf_line = |line: String| {
+        let a = args(line);
+        text(&mbkf(
+            &a.iter().map(String::as_str).collect::<Vec<_>>(),
+            None,
+        ))
+    };
+    let run = mbkf_line(format!(
+        "run --mechanism offset-slider-crank --sensors piston {short}"
+    ));
+    assert!(run.contains("linear encoder"), "{run}");
+    let compare = mbkf_line(format!(
+        "compare --mechanism slider-crank --sensors piston {short}"
+    ));
+    assert!(compare.contains("slider-crank, piston"), "{compare}");
+    let tune = mbkf_line(format!(
+        "tune --mechanism slider-crank --sensors piston --grid 0.01,0.1 {short}"
+    ));
+    assert!(tune.contains("piston"), "{tune}");
     let four_bar = Command::new(env!("CARGO_BIN_EXE_mbkf"))
-        .args([
-            "run",
-            "--mechanism",
-            "four-bar",
-            "--sensors",
-            "piston",
-            "--duration",
-            "4",
-        ])
+        .args(args(format!(
+            "run --mechanism four-bar --sensors piston {short}"
+        )))
         .output()
         .unwrap();
     assert!(!four_bar.status.success());

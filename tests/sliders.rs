@@ -270,21 +270,28 @@ fn a_slider_dof_is_a_block_on_an_incline() {
     assert!(worst < 1e-6, "{worst}");
 }
 
+/// Every method of the table for 20 s on preset `name` with the named set
+/// `set`, its tuned values and the paper's model errors; no run fails.
+fn every_method_for_20_s(name: &str, set: &str) -> mbkf::experiment::result::RunResult {
+    let sc = Scenario {
+        mechanism: Mechanism::Preset(name.into()),
+        sensors: Sensors::Named(set.into()),
+        methods: Method::all().collect(),
+        duration: 20.0,
+        warmup: 5.0,
+        ..Scenario::default()
+    };
+    let r = run(&sc, MAX_HISTORY_POINTS, &mut NativeClock::default()).expect("runs");
+    assert!(r.failures.is_empty(), "{name} {set}: {:?}", r.failures);
+    r
+}
+
 /// Every method of the table runs 20 s on every slider preset with its
 /// tuned values and the paper's model errors; the estimates are finite.
 #[test]
 fn every_method_runs_on_every_slider_preset() {
     for name in SLIDER_PRESETS {
-        let sc = Scenario {
-            mechanism: Mechanism::Preset(name.into()),
-            sensors: Sensors::Named("encoder".into()),
-            methods: Method::all().collect(),
-            duration: 20.0,
-            warmup: 5.0,
-            ..Scenario::default()
-        };
-        let r = run(&sc, MAX_HISTORY_POINTS, &mut NativeClock::default()).expect("runs");
-        assert!(r.failures.is_empty(), "{name}: {:?}", r.failures);
+        let r = every_method_for_20_s(name, "encoder");
         for m in &r.methods {
             for v in [&m.rmse.position, &m.rmse.velocity, &m.rmse.acceleration] {
                 assert!(
@@ -478,16 +485,7 @@ fn the_piston_s_sensors_read_the_closed_form() {
 #[test]
 fn every_method_runs_on_the_piston_set() {
     for name in SLIDER_PRESETS {
-        let sc = Scenario {
-            mechanism: Mechanism::Preset(name.into()),
-            sensors: Sensors::Named("piston".into()),
-            methods: Method::all().collect(),
-            duration: 20.0,
-            warmup: 5.0,
-            ..Scenario::default()
-        };
-        let r = run(&sc, MAX_HISTORY_POINTS, &mut NativeClock::default()).expect("runs");
-        assert!(r.failures.is_empty(), "{name}: {:?}", r.failures);
+        let r = every_method_for_20_s(name, "piston");
         for m in &r.methods {
             let p = &m.rmse.position;
             assert!(p.iter().all(|x| x.is_finite()), "{name} {:?}", m.method);
