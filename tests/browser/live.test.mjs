@@ -218,3 +218,134 @@ test('synthetic DeviceMotionEvents drive the observer as the coupler’s gyrosco
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+/** The rig's rows `copies` times over, each copy 20 s after the one before: a long stream of the same rig. */
+function longStream(copies) {
+  const [, ...rows] = rigCsv.trimEnd().split('\n');
+  const out = [];
+  for (let c = 0; c < copies; c++) {
+    for (const l of rows) {
+      const comma = l.indexOf(',');
+      out.push(`${(Number(l.slice(0, comma)) + 20 * c).toFixed(4)}${l.slice(comma)}`);
+    }
+  }
+  return out;
+}
+
+/**
+ * Streams `rows` but the last 50 (the rig's header first), keeps the
+ * socket open and the page streaming; `send(lines)` sends more.
+ */
+async function streamOpen(rows) {
+  const header = rigCsv.split('\n', 1)[0];
+  let socket = null;
+  const server = await socketServer(async (ws) => {
+    socket = ws;
+    ws.send(header);
+    for (let i = 0; i < rows.length - 50; i += 500) {
+      ws.send(rows.slice(i, Math.min(i + 500, rows.length - 50)).join('\n'));
+      await sleep(5);
+    }
+  });
+  return { ...server, send: (lines) => socket.send(lines.join('\n')) };
+}
+
+/** Resolves once the page has recorded `n` readings rows (the page's counts in the failure otherwise). */
+async function recorded(page, n) {
+  await page
+    .waitForFunction((k) => window.__mbkf.live.recorded === k, n, { timeout: 120_000 })
+    .catch(async (e) => assert.fail(`${e.message} ${JSON.stringify({ ...(await liveState(page)), latest: null, columns: null })}`));
+}
+
+/**
+ * Opens the page, streams until every row is recorded, closes the tab
+ * without Stop; resolves the page's counts then. The last 25 rows come
+ * alone just after the 25 before them: a tick shorter than a chunk, too
+ * soon after the last copy for another (recorder.js, TAIL_MS), so only
+ * the tail's copy on `pagehide` holds them.
+ */
+async function recordAndClose(t, rows, scenario) {
+  const server = await streamOpen(rows);
+  t.after(server.stop);
+  const page = await env.open(`#s=${b64(scenario)}`);
+  await openLive(page, 'socket');
+  await page.fill('#live-url', server.url);
+  await page.click('#live-start');
+  await recorded(page, rows.length - 50);
+  server.send(rows.slice(-50, -25));
+  await recorded(page, rows.length - 25);
+  server.send(rows.slice(-25));
+  await recorded(page, rows.length);
+  const live = await liveState(page);
+  assert.equal(live.state, 'running', 'still streaming when the tab closes');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+  return live;
+}
+
+/** A kept recording's Save button; resolves the downloaded file's text. */
+async function savedKept(page, id, what) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click(`#live-kept [data-kept="${id}"] button[data-file="${what}"]`)]);
+  return readFileSync(await dl.path(), 'utf8');
+}
+
+/** The streamed rows as the recording writes them: t and the two readings, as numbers. */
+const asNumbers = (line) =>
+  line
+    .split(',')
+    .slice(0, 3)
+    .map((v) => (v === '' ? null : Number(v)));
+
+test('a tab closed without Stop keeps the whole recording in IndexedDB: the next visit offers it, Save downloads it as recorded, Discard removes it', {
+  timeout: 300_000,
+}, async (t) => {
+  // 22,000 rows: with their estimates some 7 M characters, more than localStorage's 5 MB would hold.
+  const rows = longStream(11);
+  const errorEKF = { ...scenario, methods: ['errorEKF'] };
+  const live = await recordAndClose(t, rows, errorEKF);
+
+  const page = await env.open(`#s=${b64(errorEKF)}`);
+  await waitReady(page);
+  const item = `#live-kept [data-kept="${live.recordingId}"]`;
+  await page.waitForSelector(item);
+  assert.match(await page.textContent(item), new RegExp(`${rows.length.toLocaleString('en')} readings, was kept when its tab closed`));
+  assert.deepEqual((await axe(page)).violations, []);
+  await screenshot(page, 'live-kept', '#live-panel');
+
+  const readings = (await savedKept(page, live.recordingId, 'readings')).trimEnd().split('\n');
+  assert.equal(readings[0], 't,reading.0,reading.1');
+  assert.equal(readings.length - 1, rows.length, 'every row streamed, the tail of the last chunk too');
+  for (let i = 0; i < rows.length; i++) assert.deepEqual(asNumbers(readings[i + 1]), asNumbers(rows[i]), `row ${i + 1}`);
+  const estimates = await savedKept(page, live.recordingId, 'estimates');
+  assert.ok(readings.join('\n').length + estimates.length > 5 * 1024 * 1024, 'more than localStorage holds');
+  const steps = estimates.trimEnd().split('\n');
+  assert.equal(steps.length - 1, live.stepsDone, 'a row per step done when the tab closed');
+  // The estimates are the batch observer's on the readings: a step's only depend on the readings before it.
+  const batch = env.api.observeReadings(errorEKF, `${readings.slice(0, 2001).join('\n')}\n`);
+  const position = batch.history.methods[0].motion.position[0];
+  const column = steps[0].split(',').indexOf('errorEKF.crank.position');
+  for (const k of [1, 1000, 3000]) assert.equal(Number(steps[k].split(',')[column]), position[k], `step ${k}`);
+  // Both files saved: the copy is gone, the next visit offers nothing of it.
+  await page.waitForSelector(item, { state: 'detached' });
+  assert.deepEqual(page.errors, []);
+  await page.close();
+  const again = await env.open(`#s=${b64(errorEKF)}`);
+  await waitReady(again);
+  await sleep(500);
+  assert.equal(await again.$(item), null);
+  await again.close();
+
+  // Discard: a second closed tab's recording, offered, then gone for good.
+  const second = await recordAndClose(t, rows.slice(0, 3000), errorEKF);
+  const third = await env.open(`#s=${b64(errorEKF)}`);
+  await waitReady(third);
+  const secondItem = `#live-kept [data-kept="${second.recordingId}"]`;
+  await third.click(`${secondItem} button[data-discard]`);
+  await third.waitForSelector(secondItem, { state: 'detached' });
+  await third.reload();
+  await waitReady(third);
+  await sleep(500);
+  assert.equal(await third.$(secondItem), null);
+  assert.deepEqual(third.errors, []);
+  await third.close();
+});

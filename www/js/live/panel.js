@@ -9,7 +9,8 @@ import { lineChart } from '../plot.js';
 import { methodColor } from '../plot.js';
 import { metaWorker, perf, state } from '../state.js';
 import { LiveSession } from './session.js';
-import { forgetStored, storedRecording } from './recorder.js';
+import { keptFiles } from './recorder.js';
+import { deleteRecording, keptRecordings } from './store.js';
 import { socketSource } from './socket.js';
 import { replaySource } from './replay.js';
 import { serialSource, serialUnavailable } from './serial.js';
@@ -59,6 +60,8 @@ export function wireLive() {
   const status = h('p', { id: 'live-status', class: 'live-status', role: 'status', 'aria-live': 'polite' });
   const message = h('p', { id: 'live-message', class: 'error-box', role: 'alert', hidden: true });
   const record = h('div', { id: 'live-record', class: 'live-record', hidden: true });
+  const copy = h('p', { id: 'live-copy', class: 'error-box', role: 'status', hidden: true });
+  const kept = h('div', { id: 'live-kept', hidden: true });
   const plots = h('div', { id: 'live-plots', class: 'live-plots' });
   replace(
     panel,
@@ -71,8 +74,10 @@ export function wireLive() {
     h('div', { class: 'live-row' }, field('Source', source), field('Method', method), ...Object.values(fields)),
     note,
     h('div', { class: 'live-row' }, start, pause, stop),
+    kept,
     status,
     message,
+    copy,
     record,
     plots,
   );
@@ -101,7 +106,7 @@ export function wireLive() {
       showMessage(e.message);
       return;
     }
-    begin(src, method.value, { start, pause, stop, status, record, plots });
+    begin(src, method.value, { start, pause, stop, status, record, copy, plots });
   });
   pause.addEventListener('click', () => {
     paused = !paused;
@@ -110,15 +115,20 @@ export function wireLive() {
     if (!paused) drawSoon();
   });
   stop.addEventListener('click', () => session?.stop());
-  // A closing tab cannot download: the recording's last chunk goes to the storage, offered on the next visit.
-  addEventListener('pagehide', () => session?.recorder.flush());
+  // A closing tab cannot download: the recording's tail goes to the closed-tab copy, offered on the next visit.
+  addEventListener('pagehide', () => session?.recorder.keepTail());
+  addEventListener('visibilitychange', () => {
+    if (document.visibilityState === 'hidden') session?.recorder.keepTail();
+  });
   addEventListener('beforeunload', (e) => {
     if (session && session.state !== 'closed' && session.recorder.rows > 0) {
-      session.recorder.flush();
+      session.recorder.keepTail();
       e.preventDefault();
     }
   });
-  offerStored(record);
+  offerKept(kept).catch(() => {
+    kept.hidden = true;
+  });
 }
 
 /** The form's scenario's methods and the bars the motion sensors can be. */
@@ -155,11 +165,12 @@ async function chosenSource(kind, { url, baud, bar, file, speed }) {
 function begin(src, method, ui) {
   showMessage('');
   ui.record.hidden = true;
+  ui.copy.hidden = true;
   paused = false;
   for (const c of charts) c.destroy();
   charts = [];
   replace(ui.plots);
-  Object.assign(live, { state: 'starting', stepsDone: 0, skipped: 0, message: '', latest: null, summary: null });
+  Object.assign(live, { state: 'starting', stepsDone: 0, skipped: 0, recorded: 0, copyStopped: '', message: '', latest: null, summary: null });
   const setRunning = (on) => {
     ui.start.disabled = on;
     ui.pause.disabled = !on;
@@ -177,7 +188,7 @@ function begin(src, method, ui) {
       makeCharts(ui.plots, info, method);
     },
     onTick: (tick) => {
-      Object.assign(live, { stepsDone: tick.stepsDone, skipped: tick.skipped });
+      Object.assign(live, { stepsDone: tick.stepsDone, skipped: tick.skipped, recorded: s.recorder.rows });
       ui.status.textContent = `${src.label[0].toUpperCase()}${src.label.slice(1)}: ${tick.stepsDone.toLocaleString('en')} steps, ${s.recorder.rows.toLocaleString('en')} readings recorded${tick.skipped ? `; ${tick.skipped} lines skipped, the last: ${tick.lastProblem}` : ''}.`;
       pendingPlot = tick.plot;
       drawSoon();
@@ -194,9 +205,15 @@ function begin(src, method, ui) {
       if (closed) Object.assign(live, { latest: closed.latest, summary: closed.summary });
       if (closed?.summary)
         ui.status.textContent += ` Stopped: ${closed.summary.steps.toLocaleString('en')} steps over ${num(closed.summary.duration, 4)} s, ${closed.summary.skipped} lines skipped.`;
-      offer(ui.record, s.recorder, 'The recording');
+      offer(ui.record, s.recorder, 'The recording', () => s.recorder.forget());
     },
   });
+  live.recordingId = s.recorder.id;
+  s.recorder.onCopyStopped = (text) => {
+    live.copyStopped = text;
+    ui.copy.textContent = text;
+    ui.copy.hidden = false;
+  };
   session = s;
   s.open();
 }
@@ -207,32 +224,75 @@ function showMessage(text) {
   el.hidden = !text;
 }
 
-/** The recording's two files as download buttons (`recording`: {rows, files()}). */
-function offer(box, recording, what) {
+/**
+ * The recording's two files as download buttons (`recording`: {rows,
+ * files()}); once both are saved, `whenSaved()` (a finished recording's
+ * closed-tab copy goes; one still going keeps it).
+ */
+function offer(box, recording, what, whenSaved = null) {
   const files = recording.files();
+  const saved = new Set();
   replace(
     box,
     h('span', { text: `${what}: ${recording.rows.toLocaleString('en')} readings. ` }),
     ...files.map((f) => {
       const b = h('button', { type: 'button', class: 'small', 'data-file': f.what, text: `Download the ${f.what} (CSV)` });
-      b.addEventListener('click', () => download(f.blob, f.name));
+      b.addEventListener('click', () => {
+        download(f.blob, f.name);
+        saved.add(f.what);
+        if (saved.size === files.length) whenSaved?.();
+      });
       return b;
     }),
   );
   box.hidden = false;
 }
 
-/** A recording a closed tab left: offered until downloaded or discarded. */
-function offerStored(box) {
-  const kept = storedRecording();
-  if (!kept) return;
-  offer(box, { rows: kept.rows, files: () => kept.files }, `A live recording from ${kept.startedAt} was kept when its tab closed`);
-  const discard = h('button', { type: 'button', class: 'small ghost', id: 'live-discard', text: 'Discard' });
-  discard.addEventListener('click', () => {
-    forgetStored();
-    box.hidden = true;
-  });
-  box.append(discard);
+/** The recordings closed tabs left in IndexedDB: each offered until both its files are saved, or discarded. */
+async function offerKept(box) {
+  const all = await keptRecordings();
+  // A stream that recorded nothing before its tab closed leaves nothing to offer.
+  for (const r of all) if (!r.rows) deleteRecording(r.id);
+  const recordings = all.filter((r) => r.rows > 0);
+  if (!recordings.length) return;
+  const gone = (item, id) => {
+    item.remove();
+    box.hidden = !box.children.length;
+    return deleteRecording(id);
+  };
+  for (const meta of recordings) {
+    const item = h('div', { class: 'live-record', 'data-kept': meta.id });
+    let files = null;
+    const saved = new Set();
+    const save = (what) => {
+      const b = h('button', { type: 'button', class: 'small', 'data-file': what, text: `Save the ${what} (CSV)` });
+      b.addEventListener('click', async () => {
+        try {
+          files ??= await keptFiles(meta);
+        } catch (e) {
+          showMessage(`The kept recording could not be read: ${e?.message ?? e}.`);
+          return;
+        }
+        const f = files.find((x) => x.what === what);
+        download(f.blob, f.name);
+        saved.add(what);
+        if (saved.size === files.length) gone(item, meta.id);
+      });
+      return b;
+    };
+    const discard = h('button', { type: 'button', class: 'small ghost', 'data-discard': '', text: 'Discard' });
+    discard.addEventListener('click', () => gone(item, meta.id));
+    item.append(
+      h('span', {
+        text: `A live recording from ${meta.startedAt}, ${meta.rows.toLocaleString('en')} readings, was kept when its tab closed. `,
+      }),
+      save('readings'),
+      save('estimates'),
+      discard,
+    );
+    box.append(item);
+  }
+  box.hidden = false;
   $('#live-panel').hidden = false;
 }
 

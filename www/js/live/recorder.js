@@ -2,20 +2,14 @@
 // readings format of docs/READINGS.md, so the file can be observed again
 // in batch) and the estimates (the columns of `mbkf observe --follow`),
 // kept as a Blob a chunk (the page's heap stays flat over a long stream)
-// and, as a fallback for a closed tab, in localStorage in chunks that the
-// next visit offers (docs/PLAYGROUND.md, "The Live source").
+// and, for a closed tab, copied chunk by chunk to IndexedDB (store.js),
+// which the next visit offers (docs/PLAYGROUND.md, "The Live source").
+import { deleteRecording, holdLock, putChunk, recordingParts } from './store.js';
 
-const PREFIX = 'mbkf-live-recording';
-// A chunk is written when this much text is pending (and on pagehide).
+// A chunk is written when this much text is pending (and when the stream ends).
 const CHUNK_CHARS = 64 * 1024;
-
-const storage = () => {
-  try {
-    return window.localStorage;
-  } catch {
-    return null;
-  }
-};
+// The pending tail is copied at most this often between chunks (a tab killed without `pagehide` loses less).
+const TAIL_MS = 1000;
 
 export class Recorder {
   constructor() {
@@ -24,17 +18,23 @@ export class Recorder {
     this.pending = { r: [], e: [], chars: 0 };
     this.headers = ['', ''];
     this.rows = 0;
-    this.chunks = 0;
-    this.stored = true;
     this.startedAt = new Date().toISOString();
+    this.id = `${this.startedAt}-${Math.random().toString(36).slice(2, 8)}`;
+    // The closed-tab copy: the next chunk's index, the readings rows in the chunks before it, whether it goes on.
+    this.chunks = 0;
+    this.rowsInChunks = 0;
+    this.copying = true;
+    this.copiedAt = 0;
+    /** Called once with a sentence when the copy stops (a full storage); the recording in memory goes on. */
+    this.onCopyStopped = null;
   }
 
-  /** The two files' header rows; forgets a recording the storage still held. */
+  /** The two files' header rows; starts the closed-tab copy. */
   begin(readingsHeader, estimatesHeader) {
     this.headers = [readingsHeader, estimatesHeader];
     this.blobs = { readings: [new Blob([`${readingsHeader}\n`])], estimates: [new Blob([`${estimatesHeader}\n`])] };
-    forgetStored();
-    this.write('meta', JSON.stringify({ startedAt: this.startedAt, chunks: 0, readingsHeader, estimatesHeader }));
+    holdLock(this.id);
+    this.copy(null);
   }
 
   add(readings, estimates) {
@@ -49,31 +49,59 @@ export class Recorder {
     }
     this.rows += readings.length;
     if (p.chars >= CHUNK_CHARS) this.flush();
+    else if (p.chars && performance.now() - this.copiedAt > TAIL_MS) this.keepTail();
   }
 
-  /** The pending lines as one chunk: a Blob of each file, and the storage's copy (a full storage stops the fallback, not the recording). */
+  /** The pending lines as one chunk: a Blob of each file, and the closed-tab copy's next chunk. */
   flush() {
     const { r, e, chars } = this.pending;
     if (!chars) return;
     this.pending = { r: [], e: [], chars: 0 };
-    if (r.length) this.blobs.readings.push(new Blob([`${r.join('\n')}\n`]));
-    if (e.length) this.blobs.estimates.push(new Blob([`${e.join('\n')}\n`]));
-    if (!this.stored) return;
-    const i = this.chunks;
-    if (!(this.write(`r${i}`, r.join('\n')) && this.write(`e${i}`, e.join('\n')))) return;
+    const readings = r.length ? `${r.join('\n')}\n` : '';
+    const estimates = e.length ? `${e.join('\n')}\n` : '';
+    if (readings) this.blobs.readings.push(new Blob([readings]));
+    if (estimates) this.blobs.estimates.push(new Blob([estimates]));
+    this.copy({ index: this.chunks, readings, estimates, rows: r.length });
     this.chunks++;
-    const [readingsHeader, estimatesHeader] = this.headers;
-    this.write('meta', JSON.stringify({ startedAt: this.startedAt, chunks: this.chunks, readingsHeader, estimatesHeader }));
+    this.rowsInChunks += r.length;
   }
 
-  write(key, text) {
-    try {
-      storage()?.setItem(`${PREFIX}:${key}`, text);
-      return true;
-    } catch {
-      this.stored = false;
-      return false;
-    }
+  /** Copies the pending lines as the next chunk so far (that chunk, once complete, overwrites it): on `pagehide`, on a hidden tab. */
+  keepTail() {
+    const { r, e, chars } = this.pending;
+    if (!chars) return;
+    const join = (lines) => (lines.length ? `${lines.join('\n')}\n` : '');
+    this.copy({ index: this.chunks, readings: join(r), estimates: join(e), rows: r.length });
+  }
+
+  /**
+   * Writes a chunk (or, with null, the recording's record alone) to the
+   * copy. Transactions run in the order they are made, so a failed one is
+   * followed by one that deletes its chunk and those after it: the copy
+   * stays the recording's first rows, with no hole.
+   */
+  copy(chunk) {
+    if (!this.copying) return;
+    this.copiedAt = performance.now();
+    const before = this.rowsInChunks;
+    const [readingsHeader, estimatesHeader] = this.headers;
+    const meta = { id: this.id, startedAt: this.startedAt, readingsHeader, estimatesHeader, rows: before + (chunk?.rows ?? 0) };
+    putChunk(meta, chunk, (error) => {
+      if (!error || !this.copying) return;
+      this.copying = false;
+      const index = chunk?.index ?? 0;
+      putChunk({ ...meta, rows: before }, null, () => {}, index);
+      const why = error.name === 'QuotaExceededError' ? 'the storage is full' : `the storage refused it (${error.message || error.name})`;
+      this.onCopyStopped?.(
+        `The closed-tab copy stopped at ${before.toLocaleString('en')} rows: ${why}. The recording goes on in this tab: save it before closing the tab.`,
+      );
+    });
+  }
+
+  /** Deletes the closed-tab copy (the files were saved). */
+  forget() {
+    this.copying = false;
+    return deleteRecording(this.id);
   }
 
   /** The two files so far, as Blobs. */
@@ -83,7 +111,7 @@ export class Recorder {
   }
 }
 
-function recordingFiles(readings, estimates, startedAt) {
+export function recordingFiles(readings, estimates, startedAt) {
   const stamp = startedAt.replace(/[:.]/g, '-').slice(0, 19);
   return [
     { name: `mbkf-live-readings-${stamp}.csv`, blob: new Blob(readings, { type: 'text/csv' }), what: 'readings' },
@@ -91,33 +119,8 @@ function recordingFiles(readings, estimates, startedAt) {
   ];
 }
 
-/** The recording a closed tab left in the storage, as files, or null. */
-export function storedRecording() {
-  const s = storage();
-  let meta;
-  try {
-    meta = JSON.parse(s?.getItem(`${PREFIX}:meta`) ?? 'null');
-  } catch {
-    return null;
-  }
-  if (!meta?.chunks) return null;
-  const readings = [`${meta.readingsHeader}\n`];
-  const estimates = [`${meta.estimatesHeader}\n`];
-  let rows = 0;
-  for (let i = 0; i < meta.chunks; i++) {
-    const r = s.getItem(`${PREFIX}:r${i}`);
-    const e = s.getItem(`${PREFIX}:e${i}`);
-    if (r) {
-      readings.push(`${r}\n`);
-      rows += r.split('\n').length;
-    }
-    if (e) estimates.push(`${e}\n`);
-  }
-  return { startedAt: meta.startedAt, rows, files: recordingFiles(readings, estimates, meta.startedAt) };
-}
-
-export function forgetStored() {
-  const s = storage();
-  if (!s) return;
-  for (const key of Object.keys(s)) if (key.startsWith(`${PREFIX}:`)) s.removeItem(key);
+/** A kept recording's (store.js keptRecordings) two files, exactly as recorded. */
+export async function keptFiles(meta) {
+  const { readings, estimates } = await recordingParts(meta);
+  return recordingFiles(readings, estimates, meta.startedAt);
 }
