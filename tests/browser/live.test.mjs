@@ -264,10 +264,11 @@ async function recorded(page, n) {
  * soon after the last copy for another (recorder.js, TAIL_MS), so only
  * the tail's copy on `pagehide` holds them.
  */
-async function recordAndClose(t, rows, scenario) {
+async function recordAndClose(t, rows, scenario, before = async () => {}) {
   const server = await streamOpen(rows);
   t.after(server.stop);
   const page = await env.open(`#s=${b64(scenario)}`);
+  await before(page);
   await openLive(page, 'socket');
   await page.fill('#live-url', server.url);
   await page.click('#live-start');
@@ -348,4 +349,41 @@ test('a tab closed without Stop keeps the whole recording in IndexedDB: the next
   assert.equal(await third.$(secondItem), null);
   assert.deepEqual(third.errors, []);
   await third.close();
+});
+
+test('a full storage stops the closed-tab copy with a message, not the recording; the copy kept is the first rows, whole', { timeout: 300_000 }, async (t) => {
+  const rows = longStream(4);
+  const errorEKF = { ...scenario, methods: ['errorEKF'] };
+  const origin = new URL(env.url).origin;
+  // The origin's quota: what it uses now and 2 MB more, some 4,500 of the 8,000 rows' readings and estimates (the database's files grow in steps).
+  const live = await recordAndClose(t, rows, errorEKF, async (page) => {
+    const cdp = await page.context().newCDPSession(page);
+    // The usage once the page has opened its database (its files count).
+    await waitReady(page);
+    await page.waitForFunction(() => indexedDB.databases().then((d) => d.some((x) => x.name === 'mbkf-live')));
+    const usage = await page.evaluate(async () => (await navigator.storage.estimate()).usage);
+    await cdp.send('Storage.overrideQuotaForOrigin', { origin, quotaSize: usage + 2 * 1024 * 1024 });
+    t.after(async () => {
+      const other = await env.browser.context.newPage();
+      await (await env.browser.context.newCDPSession(other)).send('Storage.overrideQuotaForOrigin', { origin });
+      await other.close();
+    });
+  });
+  const stopped = live.copyStopped.match(/^The closed-tab copy stopped at ([\d,]+) rows: the storage is full\./);
+  assert.ok(stopped, live.copyStopped);
+  const kept = Number(stopped[1].replaceAll(',', ''));
+  assert.ok(kept > 0 && kept < rows.length, `${kept} rows kept`);
+  assert.equal(live.recorded, rows.length, 'the recording in memory goes on');
+
+  const page = await env.open(`#s=${b64(errorEKF)}`);
+  await waitReady(page);
+  const item = `#live-kept [data-kept="${live.recordingId}"]`;
+  assert.match(await page.textContent(item), new RegExp(`${stopped[1]} readings, was kept`));
+  const readings = (await savedKept(page, live.recordingId, 'readings')).trimEnd().split('\n');
+  assert.equal(readings.length - 1, kept);
+  for (let i = 0; i < kept; i++) assert.deepEqual(asNumbers(readings[i + 1]), asNumbers(rows[i]), `row ${i + 1}`);
+  await page.click(`${item} button[data-discard]`);
+  await page.waitForSelector(item, { state: 'detached' });
+  assert.deepEqual(page.errors, []);
+  await page.close();
 });

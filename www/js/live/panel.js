@@ -88,10 +88,13 @@ export function wireLive() {
     start.disabled = Boolean(why) || Boolean(session);
   };
   source.addEventListener('change', showFields);
-  $('#live-button').addEventListener('click', async () => {
+  const openPanel = async () => {
     panel.hidden = false;
     await fillScenario(method, bar);
     showFields();
+  };
+  $('#live-button').addEventListener('click', async () => {
+    await openPanel();
     panel.scrollIntoView({ block: 'nearest' });
   });
   $('#live-close').addEventListener('click', () => {
@@ -126,7 +129,7 @@ export function wireLive() {
       e.preventDefault();
     }
   });
-  offerKept(kept).catch(() => {
+  offerKept(kept, openPanel).catch(() => {
     kept.hidden = true;
   });
 }
@@ -249,7 +252,7 @@ function offer(box, recording, what, whenSaved = null) {
 }
 
 /** The recordings closed tabs left in IndexedDB: each offered until both its files are saved, or discarded. */
-async function offerKept(box) {
+async function offerKept(box, openPanel) {
   const all = await keptRecordings();
   // A stream that recorded nothing before its tab closed leaves nothing to offer.
   for (const r of all) if (!r.rows) deleteRecording(r.id);
@@ -284,7 +287,7 @@ async function offerKept(box) {
     discard.addEventListener('click', () => gone(item, meta.id));
     item.append(
       h('span', {
-        text: `A live recording from ${meta.startedAt}, ${meta.rows.toLocaleString('en')} readings, was kept when its tab closed. `,
+        text: `A live recording from ${meta.startedAt.slice(0, 19).replace('T', ' ')} UTC, ${meta.rows.toLocaleString('en')} readings, was kept when its tab closed. `,
       }),
       save('readings'),
       save('estimates'),
@@ -293,7 +296,7 @@ async function offerKept(box) {
     box.append(item);
   }
   box.hidden = false;
-  $('#live-panel').hidden = false;
+  await openPanel();
 }
 
 function makeCharts(container, info, method) {
