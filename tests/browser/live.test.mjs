@@ -8,7 +8,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ROOT, axe, b64, playground, screenshot, waitReady } from './helpers.mjs';
+import { ROOT, axe, b64, launch, openPage, playground, screenshot, waitReady } from './helpers.mjs';
 import { socketServer } from '../../scripts/websocket-server.mjs';
 
 const env = playground({ api: true });
@@ -264,10 +264,10 @@ async function recorded(page, n) {
  * soon after the last copy for another (recorder.js, TAIL_MS), so only
  * the tail's copy on `pagehide` holds them.
  */
-async function recordAndClose(t, rows, scenario, before = async () => {}) {
+async function recordAndClose(t, rows, scenario, { open = env.open, before = async () => {} } = {}) {
   const server = await streamOpen(rows);
   t.after(server.stop);
-  const page = await env.open(`#s=${b64(scenario)}`);
+  const page = await open(`#s=${b64(scenario)}`);
   await before(page);
   await openLive(page, 'socket');
   await page.fill('#live-url', server.url);
@@ -354,28 +354,26 @@ test('a tab closed without Stop keeps the whole recording in IndexedDB: the next
 test('a full storage stops the closed-tab copy with a message, not the recording; the copy kept is the first rows, whole', { timeout: 300_000 }, async (t) => {
   const rows = longStream(4);
   const errorEKF = { ...scenario, methods: ['errorEKF'] };
-  const origin = new URL(env.url).origin;
-  // The origin's quota: what it uses now and 2 MB more, some 4,500 of the 8,000 rows' readings and estimates (the database's files grow in steps).
-  const live = await recordAndClose(t, rows, errorEKF, async (page) => {
-    const cdp = await page.context().newCDPSession(page);
-    // The usage once the page has opened its database (its files count).
+  // A browser of its own, with a profile the other tests have not written to: the database's files grow in steps, with its history.
+  const own = await launch();
+  t.after(own.close);
+  const open = (path) => openPage(own.context, `${env.url}${path}`);
+  // The origin's quota: what it uses once the page has opened its database, and 2 MB more (some 4,500 of the 8,000 rows).
+  const before = async (page) => {
     await waitReady(page);
     await page.waitForFunction(() => indexedDB.databases().then((d) => d.some((x) => x.name === 'mbkf-live')));
     const usage = await page.evaluate(async () => (await navigator.storage.estimate()).usage);
-    await cdp.send('Storage.overrideQuotaForOrigin', { origin, quotaSize: usage + 2 * 1024 * 1024 });
-    t.after(async () => {
-      const other = await env.browser.context.newPage();
-      await (await env.browser.context.newCDPSession(other)).send('Storage.overrideQuotaForOrigin', { origin });
-      await other.close();
-    });
-  });
+    const cdp = await own.context.newCDPSession(page);
+    await cdp.send('Storage.overrideQuotaForOrigin', { origin: new URL(env.url).origin, quotaSize: usage + 2 * 1024 * 1024 });
+  };
+  const live = await recordAndClose(t, rows, errorEKF, { open, before });
   const stopped = live.copyStopped.match(/^The closed-tab copy stopped at ([\d,]+) rows: the storage is full\./);
   assert.ok(stopped, live.copyStopped);
   const kept = Number(stopped[1].replaceAll(',', ''));
   assert.ok(kept > 0 && kept < rows.length, `${kept} rows kept`);
   assert.equal(live.recorded, rows.length, 'the recording in memory goes on');
 
-  const page = await env.open(`#s=${b64(errorEKF)}`);
+  const page = await open(`#s=${b64(errorEKF)}`);
   await waitReady(page);
   const item = `#live-kept [data-kept="${live.recordingId}"]`;
   assert.match(await page.textContent(item), new RegExp(`${stopped[1]} readings, was kept`));
