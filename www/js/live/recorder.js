@@ -37,19 +37,20 @@ export class Recorder {
     this.copy(null);
   }
 
+  /** A tick's lines, a chunk each CHUNK_CHARS however long the tick: the copy's transactions stay small, so a full storage stops it near where it filled. */
   add(readings, estimates) {
-    const p = this.pending;
     for (const l of readings) {
-      p.r.push(l);
-      p.chars += l.length;
+      this.pending.r.push(l);
+      this.pending.chars += l.length;
+      this.rows++;
+      if (this.pending.chars >= CHUNK_CHARS) this.flush();
     }
     for (const l of estimates) {
-      p.e.push(l);
-      p.chars += l.length;
+      this.pending.e.push(l);
+      this.pending.chars += l.length;
+      if (this.pending.chars >= CHUNK_CHARS) this.flush();
     }
-    this.rows += readings.length;
-    if (p.chars >= CHUNK_CHARS) this.flush();
-    else if (p.chars && performance.now() - this.copiedAt > TAIL_MS) this.keepTail();
+    if (this.pending.chars && performance.now() - this.copiedAt > TAIL_MS) this.keepTail();
   }
 
   /** The pending lines as one chunk: a Blob of each file, and the closed-tab copy's next chunk. */
