@@ -1,7 +1,8 @@
 // The page's Live source (www/js/live/; docs/PLAYGROUND.md, "The Live
 // source") in headless Chromium: a WebSocket server inside the test streams
 // the example rig's file and the page's final estimates are
-// observeReadings' on it; malformed lines and a dropped socket give their
+// observeReadings' on it, and so does a stand-in serial port; malformed
+// lines, a dropped socket and a closed port give their
 // messages; synthetic DeviceMotionEvents drive the observer and a silence
 // gives its message; each time the recording is offered and downloads.
 import { test } from 'node:test';
@@ -143,6 +144,58 @@ test('malformed lines are skipped and counted, a dropped socket says so and keep
   const readings = (await downloaded(page, 'readings')).trimEnd().split('\n');
   assert.equal(readings.length, 201, 'the header and the 200 good rows');
   await screenshot(page, 'live-socket-dropped', '#live-panel');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('a serial port (Web Serial, a stand-in port) streams the rig until it closes: its estimates are observeReadings’, the closing says so and keeps the recording', {
+  timeout: 120_000,
+}, async () => {
+  // The browser's own Web Serial needs a device and the user's pick; the
+  // stand-in gives the page's serial source what a port gives it: open(),
+  // a readable stream of bytes in pieces that cut lines, close().
+  const lines = rigCsv.trimEnd().split('\n').slice(0, 1201);
+  const page = await openPage(env.browser.context);
+  await page.addInitScript(
+    (text) => {
+      const bytes = new TextEncoder().encode(text);
+      let at = 0;
+      const readable = new ReadableStream({
+        async pull(c) {
+          if (at >= bytes.length) return c.close();
+          await new Promise((r) => setTimeout(r, 1));
+          c.enqueue(bytes.slice(at, at + 777));
+          at += 777;
+        },
+      });
+      const port = {
+        readable,
+        opened: null,
+        open: async (o) => {
+          port.opened = o;
+        },
+        close: async () => {},
+      };
+      window.__serialPort = port;
+      Object.defineProperty(navigator, 'serial', { value: { requestPort: async () => port }, configurable: true });
+    },
+    `${lines.join('\n')}\n`,
+  );
+  await page.goto(`${env.url}#s=${b64(scenario)}`);
+  await openLive(page, 'serial');
+  await page.click('#live-start');
+  await page.waitForFunction(() => window.__mbkf.live.state === 'closed', null, { timeout: 60_000 });
+  assert.match(await page.textContent('#live-message'), /serial port closed/);
+  assert.deepEqual(await page.evaluate(() => window.__serialPort.opened), { baudRate: 115200 });
+  const live = await liveState(page);
+  assert.equal(live.skipped, 0);
+  const batch = env.api.observeReadings(scenario, `${lines.join('\n')}\n`);
+  const m = batch.history.methods[0];
+  const last = batch.history.time.length - 1;
+  assert.equal(live.latest.t, batch.history.time[last]);
+  assert.equal(live.latest['errorEKF.crank.position'], m.motion.position[0][last]);
+  const readings = (await downloaded(page, 'readings')).trimEnd().split('\n');
+  assert.equal(readings.length, lines.length, 'the header and every row the port gave');
   assert.deepEqual(page.errors, []);
   await page.close();
 });
