@@ -12,7 +12,8 @@
 // steps are one to one. The batch side is observeReadings on the CSV: its
 // wall time, and its `observerSeconds` (the observer's loop alone, without
 // parsing the text or building the result). The live side pushes the same
-// readings, parsed to numbers beforehand, one `push` each, then `close()`;
+// readings, parsed to numbers beforehand, one `push` each, then `close()`,
+// and again one `pushMany` per 40 readings (a message's worth);
 // the ring keeps the default 10 s. The repeats alternate the sides so that
 // a slow spell of this shared machine falls on both; the medians count.
 import { readFileSync } from 'node:fs';
@@ -70,20 +71,49 @@ function live(scenario, readings) {
   return { wall, steps: summary.steps };
 }
 
+/** The readings in batches of `size` ({times, values} row-major), for pushMany. */
+function batches(readings, size) {
+  const out = [];
+  for (let i = 0; i < readings.length; i += size) {
+    const part = readings.slice(i, i + size);
+    const width = part[0].values.length;
+    const values = new Float64Array(part.length * width);
+    part.forEach((r, k) => values.set(r.values, k * width));
+    out.push({ times: Float64Array.from(part, (r) => r.t), values });
+  }
+  return out;
+}
+
+/** pushMany a batch at a time, as the page's worker gets lines a message at a time. */
+function liveMany(scenario, parts) {
+  const t0 = performance.now();
+  const obs = new api.LiveObserver(scenario, { method: 'errorEKF' });
+  for (const p of parts) obs.pushMany(p.times, p.values);
+  const summary = obs.close();
+  const wall = (performance.now() - t0) / 1000;
+  obs.free();
+  return { wall, steps: summary.steps };
+}
+
 const out = [];
 for (const c of cases) {
   const csv = api.readingsCsv(c.scenario);
   const readings = parsed(csv);
-  const runs = { batchWall: [], batchObserver: [], live: [] };
+  const parts = batches(readings, 40);
+  const runs = { batchWall: [], batchObserver: [], live: [], liveMany: [] };
   let steps = 0;
   for (let k = 0; k < repeat; k++) {
     const b = batch(c.scenario, csv);
     const l = live(c.scenario, readings);
-    if (b.steps !== l.steps) throw new Error(`${c.name}: the live observer took ${l.steps} steps, the batch ${b.steps}`);
+    const lm = liveMany(c.scenario, parts);
+    if (b.steps !== l.steps || b.steps !== lm.steps) {
+      throw new Error(`${c.name}: the live observer took ${l.steps} (pushMany ${lm.steps}) steps, the batch ${b.steps}`);
+    }
     steps = b.steps;
     runs.batchWall.push(b.wall);
     runs.batchObserver.push(b.observer);
     runs.live.push(l.wall);
+    runs.liveMany.push(lm.wall);
   }
   const us = (s, n) => Number(((median(s) / n) * 1e6).toFixed(2));
   const perReading = us(runs.live, readings.length);
@@ -97,6 +127,8 @@ for (const c of cases) {
     batchWallMicrosecondsPerStep: us(runs.batchWall, steps),
     liveOverBatchObserver: Number((perReading / perStep).toFixed(3)),
     liveOverBatchWall: Number((perReading / us(runs.batchWall, steps)).toFixed(3)),
+    liveManyMicrosecondsPerReading: us(runs.liveMany, readings.length),
+    liveManyOverBatchObserver: Number((us(runs.liveMany, readings.length) / perStep).toFixed(3)),
   });
 }
 console.log(JSON.stringify({ node: process.version, repeat, seconds, cases: out, load: loadavg().map((x) => x.toFixed(2)) }, null, 1));

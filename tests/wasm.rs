@@ -852,7 +852,7 @@ fn session_reproduces_run_scenario() {
         assert_eq!(floats(&get(&s.model(), "force")).len(), 0);
         assert!(s.has_reading());
         assert_eq!(floats(&s.reading()).len(), 2);
-        s.reset();
+        s.reset().unwrap();
         assert_eq!(s.step_index(), 0);
         assert!(s.reading().is_null());
         assert!(floats(&get(&s.state(), "innovation"))
@@ -1983,4 +1983,71 @@ fn live_observer_gives_observe_readings_numbers_and_errors_as_values() {
         assert_eq!(ring[..], batch[batch.len() - 200..], "{name}");
     }
     assert!(live.push(3.2, js("[1, 2]")).is_err(), "closed");
+}
+
+#[wasm_bindgen_test]
+fn live_observer_push_many_is_push_in_turn_and_skips_a_bad_row() {
+    use mbkf::wasm::observe::readings_csv;
+    use mbkf::wasm::LiveObserver;
+    let text = r#"{"sensors": [{"kind": "encoder", "dof": 0}, {"kind": "gyroscope", "bar": "coupler"}],
+        "duration": 3, "warmup": 0.5, "methods": ["errorEKF"]}"#;
+    let csv = readings_csv(JsValue::from_str(text), None).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .take(3)
+                .map(|c| c.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let mut one = LiveObserver::new(JsValue::from_str(text), None).unwrap();
+    for r in &rows {
+        one.push(r[0], js_sys::Float64Array::from(&r[1..]).into())
+            .unwrap();
+    }
+    // The same rows in one call, with a time that goes back after row 10
+    // and a row with a value that is not finite after row 20.
+    let (mut times, mut values) = (vec![], vec![]);
+    for (i, r) in rows.iter().enumerate() {
+        times.push(r[0]);
+        values.extend_from_slice(&r[1..]);
+        if i == 10 {
+            times.push(0.01);
+            values.extend_from_slice(&[0.0, 0.0]);
+        }
+        if i == 20 {
+            times.push(r[0] + 0.001);
+            values.extend_from_slice(&[f64::INFINITY, 0.0]);
+        }
+    }
+    let mut many = LiveObserver::new(JsValue::from_str(text), None).unwrap();
+    let out = many.push_many(&times, &values).unwrap();
+    assert_eq!(
+        get(&out, "steps").as_f64().unwrap(),
+        f64::from(one.steps_done())
+    );
+    let skipped = get(&out, "skipped");
+    assert_eq!(list(&skipped).len(), 2);
+    assert_eq!(get(&at(&skipped, 0), "index").as_f64(), Some(11.0));
+    assert_eq!(
+        get(&at(&skipped, 0), "path").as_string().unwrap(),
+        "times[11]"
+    );
+    assert_eq!(
+        get(&at(&skipped, 1), "path").as_string().unwrap(),
+        "readings[22]"
+    );
+    assert_eq!(to_json(&many.latest()), to_json(&one.latest()));
+    let (a, b) = (
+        to_json(&one.close().unwrap()),
+        to_json(&many.close().unwrap()),
+    );
+    assert_eq!(a["steps"], b["steps"]);
+    assert_eq!(b["skipped"], 2);
+    // A length that does not match the sensors is an error at readings.
+    let mut bad = LiveObserver::new(JsValue::from_str(text), None).unwrap();
+    let e = bad.push_many(&[0.005, 0.01], &[1.0, 2.0, 3.0]).unwrap_err();
+    assert!(message(&e).contains("2 numbers a time"), "{}", message(&e));
 }

@@ -177,6 +177,60 @@ impl LiveObserver {
         Ok(done as u32)
     }
 
+    /// Many readings at once, each as [`LiveObserver::push`] in turn:
+    /// `times` (s), and `readings` row-major, `sensors().length` numbers a
+    /// time (NaN where a sensor has none). One call for a batch of lines
+    /// crosses into wasm once, not once a reading (docs/PERFORMANCE.md,
+    /// "The live observer"). A row `push` would refuse is skipped, counted
+    /// and listed, and the rest are applied. Returns `{steps, skipped:
+    /// [{index, path, message}]}`: the steps completed, and the rows
+    /// skipped with the path of the field at fault (`times[i]`,
+    /// `readings[i]`). An observer that fails throws, as `push` does.
+    #[wasm_bindgen(js_name = pushMany, unchecked_return_type = "LivePushed")]
+    pub fn push_many(&mut self, times: &[f64], readings: &[f64]) -> Result<JsValue, JsValue> {
+        if self.closed {
+            return Err(invalid("pushMany", "the observer is closed".into()));
+        }
+        let width = self.live.layout().labels.len();
+        if readings.len() != times.len() * width {
+            return Err(invalid(
+                "readings",
+                format!(
+                    "must hold {width} numbers a time ({} for {} times), got {}",
+                    times.len() * width,
+                    times.len(),
+                    readings.len()
+                ),
+            ));
+        }
+        let ring = &mut self.ring;
+        let skipped = Array::new();
+        let mut steps = 0;
+        for (i, &t) in times.iter().enumerate() {
+            let row = &readings[i * width..(i + 1) * width];
+            match self.live.push(t, row, &[], &mut |r| ring.push(r)) {
+                Ok(done) => steps += done,
+                Err(e) if !self.live.has_failed() => {
+                    let field = if e.field_errors().first().is_some_and(|f| f.path == "t") {
+                        "times"
+                    } else {
+                        "readings"
+                    };
+                    let entry = Object::new();
+                    let _ = Reflect::set(&entry, &"index".into(), &JsValue::from_f64(i as f64));
+                    let _ = Reflect::set(&entry, &"path".into(), &format!("{field}[{i}]").into());
+                    let _ = Reflect::set(&entry, &"message".into(), &e.to_string().into());
+                    skipped.push(&entry);
+                }
+                Err(e) => return Err(error_to_js(&e)),
+            }
+        }
+        let out = Object::new();
+        let _ = Reflect::set(&out, &"steps".into(), &JsValue::from_f64(steps as f64));
+        let _ = Reflect::set(&out, &"skipped".into(), &skipped);
+        Ok(out.into())
+    }
+
     /// The columns of a row: `t`, `reading.<j>`, then the method's
     /// (`errorEKF.crank.position`, ...): `mbkf observe --history`'s names.
     pub fn columns(&self) -> Vec<String> {

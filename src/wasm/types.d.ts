@@ -403,6 +403,14 @@ export interface LiveOptions {
   historySeconds?: number;
 }
 
+/** `LiveObserver.pushMany(times, readings)`: what the batch did. */
+export interface LivePushed {
+  /** Steps completed by the batch. */
+  steps: number;
+  /** The rows skipped (as `push` would refuse them): their index in `times`, the field at fault (`times[i]`, `readings[i]`), why. */
+  skipped: { index: number; path: string; message: string }[];
+}
+
 /** `LiveObserver.estimates()`: the ring, oldest step first. */
 export interface LiveEstimates {
   /** `t`, `reading.<j>`, then the method's columns (`mbkf observe --history`'s names). */

@@ -143,6 +143,12 @@ impl Live {
         self.done
     }
 
+    /// Whether an observer's failure has ended the stream (every later
+    /// push returns it).
+    pub fn has_failed(&self) -> bool {
+        self.failed.is_some()
+    }
+
     /// Counts a row refused before it reached [`Live::push`] (a bad line).
     pub fn skip(&mut self) {
         self.skipped += 1;
