@@ -200,7 +200,7 @@ pub(crate) fn presets_value() -> PresetsValue {
     PresetsValue {
         mechanisms: presets::NAMES.iter().filter_map(|n| mechanism_info(n)).collect(),
         sensor_sets: vec![
-            SensorSetInfo { name: "encoder", label: "Encoder on each crank", help: "The angle of every DOF (rad)." },
+            SensorSetInfo { name: "encoder", label: "Encoder on each crank", help: "The position of every DOF: a bar's angle (rad), a slider's displacement (m)." },
             SensorSetInfo { name: "gyro-crank", label: "Gyroscope on each crank", help: "The angular velocity of every DOF bar (rad/s)." },
             SensorSetInfo { name: "gyro-coupler", label: "Gyroscope on each coupler", help: "The angular velocity of the bar hinged at each crank's tip (rad/s)." },
             SensorSetInfo { name: "accelerometers", label: "Accelerometers at each crank tip", help: "Normal and longitudinal specific force at each crank's tip (m/s^2)." },
